@@ -1,0 +1,117 @@
+"""Operators: each reads Blender data through convert.py and calls rotkit."""
+
+import bpy
+import rotkit
+from bpy.props import BoolProperty, EnumProperty
+
+from . import convert
+
+
+def _mesh_objects(context):
+    return [ob for ob in context.selected_objects if ob.type == "MESH"]
+
+
+class ROTKIT_OT_principal_axes(bpy.types.Operator):
+    """Compute the principal axes (long, medium, short) of the selected meshes' vertices"""
+
+    bl_idname = "object.rotkit_principal_axes"
+    bl_label = "Compute Principal Axes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    space: EnumProperty(
+        name="Space",
+        items=(("WORLD", "World", "Vertices in world space"), ("LOCAL", "Local", "Vertices in object space")),
+        default="WORLD",
+    )
+    add_empty: BoolProperty(
+        name="Add Box Empty",
+        default=False,
+        description="Add a cube empty at the principal frame, scaled to the oriented bounding box",
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        if not _mesh_objects(context):
+            cls.poll_message_set("Select at least one mesh object")
+            return False
+        return True
+
+    def execute(self, context):
+        depsgraph = context.evaluated_depsgraph_get()
+        done, failed = [], []
+        for ob in _mesh_objects(context):
+            try:
+                result = self._compute(ob, depsgraph)
+            except ValueError as err:
+                failed.append(f"{ob.name}: {err}")
+                continue
+            self._store(ob, result)
+            if self.add_empty:
+                self._add_empty(context, ob, result)
+            done.append((ob, result))
+
+        for message in failed:
+            self.report({"ERROR"}, message)
+        if not done:
+            return {"CANCELLED"}
+        for ob, r in done:
+            axis = convert.quat_to_blender(r.orientation).to_matrix().col[0]
+            self.report(
+                {"INFO"},
+                f"{ob.name}: long axis ({axis.x:.3f}, {axis.y:.3f}, {axis.z:.3f}), "
+                f"variances {r.variances[0]:.4g} / {r.variances[1]:.4g} / {r.variances[2]:.4g}",
+            )
+        return {"FINISHED"}
+
+    def _compute(self, ob, depsgraph):
+        evaluated = ob.evaluated_get(depsgraph)
+        mesh = evaluated.to_mesh()
+        try:
+            points = convert.mesh_vertices(mesh)
+        finally:
+            evaluated.to_mesh_clear()
+        if len(points) == 0:
+            raise ValueError("the mesh has no vertices")
+        if self.space == "WORLD":
+            points = convert.transform_points(ob.matrix_world, points)
+        return rotkit.principal_axes(points)
+
+    def _store(self, ob, r):
+        p = ob.rotkit.principal
+        p.valid = True
+        p.world_space = self.space == "WORLD"
+        p.center = r.center
+        p.orientation = r.orientation
+        p.variances = r.variances
+        p.box_center = r.box_center
+        p.box_size = r.box_size
+
+    def _add_empty(self, context, ob, r):
+        empty = bpy.data.objects.new(f"{ob.name}_principal_axes", None)
+        empty.empty_display_type = "CUBE"
+        empty.empty_display_size = 1.0
+        empty.rotation_mode = "QUATERNION"
+        empty.rotation_quaternion = convert.quat_to_blender(r.orientation)
+        empty.location = convert.vec_to_blender(r.box_center)
+        # A cube empty spans [-1, 1]: scale by half the box size (tiny floor so
+        # a flat cloud still gives an invertible matrix).
+        empty.scale = [max(0.5 * s, 1e-6) for s in r.box_size]
+        if self.space == "LOCAL":
+            empty.parent = ob
+        context.collection.objects.link(empty)
+
+
+_classes = (ROTKIT_OT_principal_axes,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

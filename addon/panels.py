@@ -1,0 +1,42 @@
+"""N-panel (sidebar) sections in the 3D viewport, tab "Rotation"."""
+
+import bpy
+
+
+class ROTKIT_PT_principal_axes(bpy.types.Panel):
+    bl_label = "Principal Axes"
+    bl_idname = "ROTKIT_PT_principal_axes"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Rotation"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator("object.rotkit_principal_axes")
+        ob = context.active_object
+        if ob is None or ob.type != "MESH":
+            layout.label(text="Select a mesh object", icon="INFO")
+            return
+        p = ob.rotkit.principal
+        if not p.valid:
+            layout.label(text="Not computed yet", icon="INFO")
+            return
+        col = layout.column(align=True)
+        col.label(text="World space" if p.world_space else "Object space")
+        col.prop(p, "center")
+        col.prop(p, "orientation")
+        col.prop(p, "variances")
+        col.prop(p, "box_size")
+
+
+_classes = (ROTKIT_PT_principal_axes,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

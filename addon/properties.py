@@ -1,0 +1,38 @@
+"""Per-object results stored in the .blend file (Object.rotkit)."""
+
+import bpy
+from bpy.props import BoolProperty, FloatVectorProperty, PointerProperty
+
+
+class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
+    """Principal axes of an object's vertices, from Compute Principal Axes."""
+
+    valid: BoolProperty(name="Valid", default=False, description="Computed at least once")
+    world_space: BoolProperty(name="World Space", default=True)
+    center: FloatVectorProperty(name="Center", size=3, subtype="TRANSLATION", description="Mean of the vertices")
+    orientation: FloatVectorProperty(
+        name="Orientation", size=4, subtype="QUATERNION", default=(1.0, 0.0, 0.0, 0.0),
+        description="[w, x, y, z]; local X, Y, Z = long, medium, short axis",
+    )
+    variances: FloatVectorProperty(name="Variances", size=3, description="Along the long, medium, short axes")
+    box_center: FloatVectorProperty(name="Box Center", size=3, subtype="TRANSLATION")
+    box_size: FloatVectorProperty(name="Box Size", size=3, subtype="XYZ_LENGTH")
+
+
+class ROTKIT_PG_object(bpy.types.PropertyGroup):
+    principal: PointerProperty(type=ROTKIT_PG_principal_axes)
+
+
+_classes = (ROTKIT_PG_principal_axes, ROTKIT_PG_object)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.rotkit = PointerProperty(type=ROTKIT_PG_object)
+
+
+def unregister():
+    del bpy.types.Object.rotkit
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

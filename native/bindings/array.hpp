@@ -1,0 +1,167 @@
+// Array conversion and batch broadcasting for the bindings: no math here.
+//
+// Every rotkit function takes numpy arrays (float64 or float32, or anything
+// numpy turns into a real array) with a fixed trailing "core" shape and any
+// leading batch shape. Leading shapes broadcast against each other like numpy.
+// float64 C-contiguous inputs are used in place (no copy); others are
+// converted once. Results are float64.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rotkit::bind {
+
+namespace py = pybind11;
+using Shape = std::vector<py::ssize_t>;
+using Array = py::array_t<double, py::array::c_style>;
+
+inline std::string shape_str(const Shape& s) {
+  std::string out = "(";
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i) out += ", ";
+    out += std::to_string(s[i]);
+  }
+  if (s.size() == 1) out += ",";
+  return out + ")";
+}
+
+inline std::string core_str(const Shape& core) {
+  std::string out = "(...";
+  for (auto d : core) out += ", " + (d < 0 ? std::string("n") : std::to_string(d));
+  return out + ")";
+}
+
+// One validated argument: a float64 C-contiguous array and its batch shape.
+struct Arg {
+  Array array;
+  Shape batch;  // leading dimensions (before the core shape)
+  Shape core;   // trailing dimensions as received
+  std::size_t core_size = 1;
+  const double* data() const { return array.data(); }
+};
+
+// Takes argument `name` of function `fn` with trailing dimensions `core`
+// (-1 = any length). Raises ValueError naming the argument and the problem.
+inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& core,
+                bool require_finite = true) {
+  if (obj.is_none())
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' is None; expected an array of shape " +
+                          core_str(core));
+  py::array any = py::array::ensure(obj);
+  if (!any)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' is not convertible to an array");
+  const char kind = any.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a real-valued array (float32 or float64), got dtype " +
+                          std::string(py::str(any.dtype())));
+  Shape shape(any.shape(), any.shape() + any.ndim());
+  const std::size_t nc = core.size();
+  bool ok = shape.size() >= nc;
+  for (std::size_t i = 0; ok && i < nc; ++i) {
+    const auto want = core[i], got = shape[shape.size() - nc + i];
+    if (want >= 0 && want != got) ok = false;
+  }
+  if (!ok)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape " + core_str(core) +
+                          ", got " + shape_str(shape));
+  Arg a;
+  a.array = Array::ensure(any);
+  if (!a.array) throw py::error_already_set();
+  a.batch.assign(shape.begin(), shape.end() - nc);
+  a.core.assign(shape.end() - nc, shape.end());
+  for (auto d : a.core) a.core_size *= static_cast<std::size_t>(d);
+  if (require_finite) {
+    const double* p = a.data();
+    const py::ssize_t n = a.array.size();
+    for (py::ssize_t i = 0; i < n; ++i)
+      if (!std::isfinite(p[i])) {
+        // Report the batch position and the component of the first bad value.
+        std::string where = a.core_size ? ("element " + std::to_string(i / static_cast<py::ssize_t>(a.core_size)) +
+                                           ", component " + std::to_string(i % static_cast<py::ssize_t>(a.core_size)))
+                                        : std::to_string(i);
+        throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
+                              (std::isnan(p[i]) ? "NaN" : "inf") + " at " + where);
+      }
+  }
+  return a;
+}
+
+// Leading shapes of several arguments broadcast together (numpy rules), and
+// for each argument the element stride (in core blocks) of every broadcast
+// dimension (0 where it is broadcast).
+struct Broadcast {
+  Shape shape;
+  std::size_t size = 1;
+  std::vector<std::vector<std::size_t>> strides;
+};
+
+inline Broadcast broadcast(const char* fn, const std::vector<std::pair<const char*, const Arg*>>& args) {
+  Broadcast b;
+  std::size_t nd = 0;
+  for (auto& [n, a] : args) nd = std::max(nd, a->batch.size());
+  b.shape.assign(nd, 1);
+  for (auto& [n, a] : args) {
+    const std::size_t off = nd - a->batch.size();
+    for (std::size_t i = 0; i < a->batch.size(); ++i) {
+      const auto d = a->batch[i];
+      auto& out = b.shape[off + i];
+      if (d == out || d == 1) continue;
+      if (out == 1) {
+        out = d;
+        continue;
+      }
+      std::string msg = std::string(fn) + ": leading shapes do not broadcast:";
+      for (auto& [n2, a2] : args) msg += std::string(" '") + n2 + "' " + shape_str(a2->batch);
+      throw py::value_error(msg);
+    }
+  }
+  for (auto d : b.shape) b.size *= static_cast<std::size_t>(d);
+  for (auto& [n, a] : args) {
+    std::vector<std::size_t> st(nd, 0);
+    const std::size_t off = nd - a->batch.size();
+    std::size_t s = 1;
+    for (std::size_t i = a->batch.size(); i-- > 0;) {
+      st[off + i] = a->batch[i] == 1 ? 0 : s;
+      s *= static_cast<std::size_t>(a->batch[i]);
+    }
+    b.strides.push_back(std::move(st));
+  }
+  return b;
+}
+
+// Walks the broadcast batch in C order, keeping each argument's block offset.
+class BatchCursor {
+ public:
+  explicit BatchCursor(const Broadcast& b) : b_(b), idx_(b.shape.size(), 0), off_(b.strides.size(), 0) {}
+  std::size_t offset(std::size_t arg) const { return off_[arg]; }
+  void next() {
+    for (std::size_t d = idx_.size(); d-- > 0;) {
+      if (++idx_[d] < static_cast<std::size_t>(b_.shape[d])) {
+        for (std::size_t a = 0; a < off_.size(); ++a) off_[a] += b_.strides[a][d];
+        return;
+      }
+      for (std::size_t a = 0; a < off_.size(); ++a) off_[a] -= b_.strides[a][d] * (idx_[d] - 1);
+      idx_[d] = 0;
+    }
+  }
+
+ private:
+  const Broadcast& b_;
+  std::vector<std::size_t> idx_;
+  std::vector<std::size_t> off_;
+};
+
+// A new float64 array of shape batch + core.
+inline Array make_out(const Shape& batch, const Shape& core) {
+  Shape s = batch;
+  s.insert(s.end(), core.begin(), core.end());
+  return Array(s);
+}
+
+}  // namespace rotkit::bind

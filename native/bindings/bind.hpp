@@ -1,0 +1,10 @@
+// One registration function per layer; module.cpp calls them all.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace rotkit::bind {
+void bind_math(pybind11::module_& m);
+void bind_geometry(pybind11::module_& m);
+void bind_subdiv(pybind11::module_& m);
+}  // namespace rotkit::bind

@@ -1,0 +1,25 @@
+// Orientation of a point cloud: covariance, diagonalized (long, medium, short
+// axes), plus the oriented box of the points in that frame.
+// Conventions: rotkit/conventions.hpp.
+#pragma once
+
+#include <cstddef>
+
+#include "rotkit/conventions.hpp"
+
+namespace rotkit {
+
+struct PrincipalAxes {
+  vec3 center;       // weighted mean of the points
+  quat orientation;  // columns of R(orientation): long, medium, short axis; w >= 0
+  vec3 variances;    // covariance eigenvalues, descending (units: length^2)
+  vec3 box_center;   // center of the oriented bounding box, world coordinates
+  vec3 box_size;     // full side lengths of that box along the three axes
+};
+
+// points   #N by 3, row-major (x, y, z per point)
+// weights  #N non-negative weights, or nullptr for all ones
+// Requires N >= 1 and a positive weight sum (checked by the caller).
+PrincipalAxes principal_axes(const double* points, const double* weights, std::size_t n);
+
+}  // namespace rotkit

@@ -1,0 +1,38 @@
+import numpy as np
+import pytest
+
+import rotkit
+
+CUBE_V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
+# Outward-facing quads of that cube (vertex index = 4x + 2y + z with 0/1 coordinates).
+CUBE_F = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]])
+
+
+def test_counts_follow_catmull_clark():
+    for level in range(4):
+        v, q = rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), level)
+        faces = 6 * 4**level
+        assert q.shape == (faces, 4)
+        # Closed genus-0 quad mesh: V - E + F = 2 and E = 2F.
+        assert len(v) == 2 + faces
+
+
+def test_first_level_points_match_catmull_clark_rules():
+    v, _ = rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 1)
+    # Hand-derived for the cube: corners move to (5/9)(+-1), face points stay on the faces.
+    corner = v[np.argmin(np.linalg.norm(v - [1, 1, 1], axis=1))]
+    assert np.allclose(corner, [5 / 9] * 3)
+    assert np.any(np.all(np.isclose(v, [1, 0, 0]), axis=1))
+    # Edge points of the cube: average of endpoints and adjacent face points -> (3/4, 3/4, 0).
+    assert np.any(np.all(np.isclose(v, [0.75, 0.75, 0]), axis=1))
+
+
+def test_bad_topology_is_reported():
+    with pytest.raises(ValueError, match="out of range"):
+        rotkit.subdivide(CUBE_V, [4], [0, 1, 2, 99], 1)
+    with pytest.raises(ValueError, match="face_sizes sum to 8 but there are 4 face indices"):
+        rotkit.subdivide(CUBE_V, [4, 4], [0, 1, 2, 3], 1)
+    with pytest.raises(ValueError, match="has 2 corners"):
+        rotkit.subdivide(CUBE_V, [2], [0, 1], 1)
+    with pytest.raises(ValueError, match="level must be in 0..8"):
+        rotkit.subdivide(CUBE_V, [4], [0, 1, 3, 2], 9)
