@@ -1,0 +1,107 @@
+"""Headless Blender test session.
+
+Before bpy is imported, BLENDER_USER_RESOURCES points at a fresh temporary
+folder, so Blender's user directory is isolated. At session start the built
+extension zip (ROTKIT_EXTENSION_ZIP, else dist/rotation_toolkit-*.zip) is
+installed through Blender's own extension API and enabled; every Blender test
+then uses the add-on and the rotkit wheel exactly as a user's Blender would.
+"""
+
+import contextlib
+import glob
+import importlib.util
+import io
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+assert "bpy" not in sys.modules, "tests/blender must run in their own process (bpy imported too early)"
+USER_DIR = Path(tempfile.mkdtemp(prefix="rotkit-blender-user-"))
+os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
+
+import bpy  # noqa: E402, I001  (must come after the environment is set)
+import addon_utils  # noqa: E402  (importable once bpy is)
+
+ROOT = Path(__file__).resolve().parents[2]
+REPO = "user_default"
+MODULE = f"bl_ext.{REPO}.rotation_toolkit"
+
+
+def _zip_path() -> Path:
+    env = os.environ.get("ROTKIT_EXTENSION_ZIP")
+    if env:
+        return Path(env).resolve()
+    hits = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
+    if not hits:
+        raise RuntimeError("no extension zip: run scripts/build first")
+    return Path(hits[-1])
+
+
+class Installed:
+    """What the session-start install saw (read by tests/blender/test_install.py)."""
+
+    zip_path: Path
+    rotkit_findable_before: bool
+    output: str
+    result: set
+    handlers_before: dict
+
+
+def handler_snapshot() -> dict:
+    """Every app handler list and the draw handlers we could leave, by name."""
+    snap = {}
+    for name in dir(bpy.app.handlers):
+        value = getattr(bpy.app.handlers, name)
+        if isinstance(value, list):
+            snap[name] = [getattr(f, "__module__", "") for f in value]
+    return snap
+
+
+def install_extension() -> None:
+    Installed.zip_path = _zip_path()
+    Installed.handlers_before = handler_snapshot()
+    Installed.rotkit_findable_before = importlib.util.find_spec("rotkit") is not None
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        Installed.result = bpy.ops.extensions.package_install_files(
+            filepath=str(Installed.zip_path), repo=REPO, enable_on_install=True
+        )
+    Installed.output = buf.getvalue()
+    # The installer reports most failures as printed ERROR lines, not exceptions.
+    errors = [line for line in Installed.output.splitlines() if line.startswith("ERROR")]
+    if errors or MODULE not in bpy.context.preferences.addons:
+        raise RuntimeError(f"installing {Installed.zip_path} failed:\n{Installed.output}")
+
+
+def pytest_sessionstart(session):
+    install_extension()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if MODULE in bpy.context.preferences.addons:
+        addon_utils.disable(MODULE, default_set=True)
+    shutil.rmtree(USER_DIR, ignore_errors=True)
+
+
+@pytest.fixture
+def scene():
+    """An empty scene in Object Mode (the add-on stays enabled)."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    yield bpy.context.scene
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+
+def operator_reports(op, **kwargs):
+    """Run an operator and return (result, printed report lines)."""
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        try:
+            result = op(**kwargs)
+        except RuntimeError as err:  # operators that report ERROR raise in background mode
+            result = {"ERROR"}
+            print(str(err))
+    return result, buf.getvalue()

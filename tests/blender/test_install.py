@@ -1,0 +1,127 @@
+"""The extension as a user installs it: real zip, real installer, isolated user dir."""
+
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import addon_utils
+import bpy
+import numpy as np
+from conftest import MODULE, USER_DIR, Installed, handler_snapshot, operator_reports
+
+
+def test_zip_bundles_a_self_contained_wheel():
+    with zipfile.ZipFile(Installed.zip_path) as z:
+        wheels = [n for n in z.namelist() if n.startswith("wheels/") and n.endswith(".whl")]
+        assert len(wheels) == 1, wheels
+        assert "blender_manifest.toml" in z.namelist()
+        with z.open(wheels[0]) as f, zipfile.ZipFile(f) as wheel:
+            names = wheel.namelist()
+    assert wheels[0].endswith("-cp311-cp311-manylinux_2_34_x86_64.whl")
+    assert any(n.startswith("rotkit.libs/libosdCPU-") for n in names), names
+    assert any(n.startswith("rotkit/_native.") and n.endswith(".so") for n in names)
+
+
+def test_installed_and_enabled_in_isolated_user_dir():
+    assert not Installed.rotkit_findable_before, "rotkit must not be importable before the extension installs"
+    assert Installed.result == {"FINISHED"}
+    assert MODULE in bpy.context.preferences.addons
+    assert MODULE in sys.modules
+    import rotkit
+
+    path = Path(rotkit.__file__).resolve()
+    assert USER_DIR.resolve() in path.parents, path
+    assert Path(sys.prefix).resolve() not in path.parents
+
+
+def test_opensubdiv_resolves_from_inside_the_extension():
+    import rotkit
+
+    native = Path(rotkit._native.__file__)
+    maps = Path("/proc/self/maps").read_text().splitlines()
+    ours = [line.split()[-1] for line in maps if "libosdCPU-" in line]
+    assert ours and all(USER_DIR.resolve() in Path(p).resolve().parents for p in ours), ours
+    assert not any("/usr/lib" in line and "libosdCPU" in line for line in maps)
+    # The ELF itself: needs the bundled (hash-renamed) library, found through $ORIGIN.
+    dyn = subprocess.run(["readelf", "-d", str(native)], capture_output=True, text=True, check=True).stdout
+    assert "$ORIGIN" in dyn and "libosdCPU-" in dyn
+    assert rotkit.OPENSUBDIV_VERSION.startswith("v3_")
+
+
+def test_operators_and_panels_registered():
+    assert bpy.ops.object.rotkit_principal_axes.get_rna_type().identifier == "OBJECT_OT_rotkit_principal_axes"
+    assert hasattr(bpy.types, "ROTKIT_PT_principal_axes")
+    assert hasattr(bpy.types.Object, "rotkit")
+
+
+def test_operator_matches_independent_covariance(scene):
+    rng = np.random.default_rng(5)
+    local = rng.normal(size=(500, 3)) * [3.0, 1.5, 0.4]
+    mesh = bpy.data.meshes.new("cloud")
+    mesh.from_pydata(local.tolist(), [], [])
+    ob = bpy.data.objects.new("Cloud", mesh)
+    scene.collection.objects.link(ob)
+    ob.location = (10.0, -4.0, 2.0)
+    ob.rotation_euler = (0.4, -0.3, 1.2)
+    bpy.context.view_layer.objects.active = ob
+    ob.select_set(True)
+    bpy.context.view_layer.update()
+
+    result, out = operator_reports(bpy.ops.object.rotkit_principal_axes, add_empty=True)
+    assert result == {"FINISHED"}
+    assert "Cloud: long axis" in out
+
+    # Independent truth: numpy on world-space float32 vertices, via mathutils matrices.
+    verts = np.array([ob.matrix_world @ v.co for v in mesh.vertices])
+    cov = np.cov(verts.T, bias=True)
+    evals, evecs = np.linalg.eigh(cov)
+    p = ob.rotkit.principal
+    assert p.valid
+    assert np.allclose(p.center, verts.mean(axis=0), atol=1e-4)
+    assert np.allclose(p.variances, evals[::-1], rtol=1e-4)
+    long_axis = np.array(p.orientation.to_matrix().col[0])
+    assert abs(abs(long_axis @ evecs[:, -1]) - 1.0) < 1e-4
+
+    empty = bpy.data.objects["Cloud_principal_axes"]
+    assert empty.empty_display_type == "CUBE"
+    # The empty's local X is the long axis; its scale spans the box (half sizes).
+    ex = np.array(empty.matrix_world.to_3x3().col[0])
+    assert abs(abs(ex @ evecs[:, -1]) - np.linalg.norm(ex)) < 1e-3
+    proj = (verts - np.array(empty.location)) @ evecs[:, ::-1]
+    assert np.allclose(np.abs(proj).max(axis=0), np.array(empty.scale), rtol=1e-3)
+
+
+def test_operator_poll_and_bad_input(scene):
+    # No mesh selected: poll fails with a message.
+    assert not bpy.ops.object.rotkit_principal_axes.poll()
+    mesh = bpy.data.meshes.new("empty")
+    ob = bpy.data.objects.new("EmptyMesh", mesh)
+    scene.collection.objects.link(ob)
+    ob.select_set(True)
+    bpy.context.view_layer.objects.active = ob
+    assert bpy.ops.object.rotkit_principal_axes.poll()
+    n_objects = len(bpy.data.objects)
+    result, out = operator_reports(bpy.ops.object.rotkit_principal_axes, add_empty=True)
+    assert result == {"ERROR"} and "EmptyMesh: the mesh has no vertices" in out
+    assert len(bpy.data.objects) == n_objects and not ob.rotkit.principal.valid
+
+
+def test_disable_leaves_nothing_behind():
+    try:
+        addon_utils.disable(MODULE, default_set=True)
+        assert MODULE not in bpy.context.preferences.addons
+        for name in ("ROTKIT_PT_principal_axes", "ROTKIT_PG_principal_axes", "ROTKIT_PG_object"):
+            assert not hasattr(bpy.types, name), name
+        assert not hasattr(bpy.types.Object, "rotkit")
+        try:
+            bpy.ops.object.rotkit_principal_axes.get_rna_type()
+            registered = True
+        except KeyError:
+            registered = False
+        assert not registered
+        assert handler_snapshot() == Installed.handlers_before
+    finally:
+        addon_utils.enable(MODULE, default_set=True)
+    assert MODULE in bpy.context.preferences.addons
+    assert hasattr(bpy.types.Object, "rotkit")
