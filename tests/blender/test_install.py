@@ -78,8 +78,8 @@ def test_operator_matches_independent_covariance(scene):
     evals, evecs = np.linalg.eigh(cov)
     p = ob.rotkit.principal
     assert p.valid
-    assert np.allclose(p.center, verts.mean(axis=0), atol=1e-4)
-    assert np.allclose(p.variances, evals[::-1], rtol=1e-4)
+    assert np.allclose(p.center, verts.mean(axis=0), rtol=0, atol=1e-4)
+    assert np.allclose(p.variances, evals[::-1], rtol=1e-4, atol=0)
     long_axis = np.array(p.orientation.to_matrix().col[0])
     assert abs(abs(long_axis @ evecs[:, -1]) - 1.0) < 1e-4
 

@@ -34,7 +34,7 @@ def test_batch_shapes_and_dtypes(rng):
     assert q.shape == (3, 4, 4) and lam.shape == (3, 4, 3)
     q32, lam32 = rotkit.diagonalize(S.astype(np.float32))
     assert q32.dtype == np.float64
-    assert np.allclose(lam32, np.linalg.eigh(S.astype(np.float32).astype(np.float64))[0][..., ::-1], atol=1e-12)
+    assert np.allclose(lam32, np.linalg.eigh(S.astype(np.float32).astype(np.float64))[0][..., ::-1], rtol=0, atol=1e-12)
     q1, lam1 = rotkit.diagonalize(S[0, 0])
     assert q1.shape == (4,) and lam1.shape == (3,)
 
@@ -44,9 +44,9 @@ def test_repeated_eigenvalues_reconstruct(rng):
     for lam in ([2, 2, 2], [3, 3, 1], [5, 1, 1]):
         S = R @ np.diag(lam) @ np.swapaxes(R, -1, -2)
         q, got = rotkit.diagonalize(S)
-        assert np.allclose(got, lam, atol=1e-13)
+        assert np.allclose(got, lam, rtol=0, atol=1e-13)
         Rq = _matrices(q)
-        assert np.allclose(Rq @ np.diag(lam) @ np.swapaxes(Rq, -1, -2), S, atol=1e-12)
+        assert np.allclose(Rq @ np.diag(lam) @ np.swapaxes(Rq, -1, -2), S, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -62,3 +62,26 @@ def test_repeated_eigenvalues_reconstruct(rng):
 def test_bad_input_names_the_argument(bad, message):
     with pytest.raises(ValueError, match=message):
         rotkit.diagonalize(bad)
+
+
+def test_releases_the_gil_during_batch_work(rng):
+    """While one thread diagonalizes a large batch, Python code in another keeps running."""
+    import threading
+
+    S = _random_symmetric(rng, 1_000_000)
+    started, done = threading.Event(), threading.Event()
+
+    def work():
+        started.set()
+        rotkit.diagonalize(S)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    started.wait()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+    t.join()
+    # With the GIL held for the whole call this loop could not advance while it ran.
+    assert ticks > 1000

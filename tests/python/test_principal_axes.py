@@ -16,7 +16,7 @@ def test_recovers_a_known_frame_far_from_origin(rng):
     offset = np.array([1e5, -2e5, 3e4])
     pts = local @ true_R.T + offset
     r = rotkit.principal_axes(pts)
-    assert np.allclose(r.center, pts.mean(axis=0), atol=1e-7)
+    assert np.allclose(r.center, pts.mean(axis=0), rtol=0, atol=1e-8)
     cov = np.cov(pts.T, bias=True)
     assert np.allclose(r.variances, np.linalg.eigh(cov)[0][::-1], rtol=1e-9)
     R = _R(r.orientation)
@@ -25,8 +25,8 @@ def test_recovers_a_known_frame_far_from_origin(rng):
     assert np.linalg.det(R) > 0
     # The box: in the frame, the points span box_size and are centred on box_center.
     proj = (pts - r.box_center) @ R
-    assert np.allclose(proj.max(axis=0) - proj.min(axis=0), r.box_size, atol=1e-8)
-    assert np.allclose(proj.max(axis=0), r.box_size / 2, atol=1e-8)
+    assert np.allclose(proj.max(axis=0) - proj.min(axis=0), r.box_size, rtol=0, atol=1e-8)
+    assert np.allclose(proj.max(axis=0), r.box_size / 2, rtol=0, atol=1e-8)
 
 
 def test_weights_equal_repeated_points(rng):
@@ -34,7 +34,8 @@ def test_weights_equal_repeated_points(rng):
     w = rng.integers(1, 4, size=50)
     a = rotkit.principal_axes(pts, w.astype(float))
     b = rotkit.principal_axes(np.repeat(pts, w, axis=0))
-    assert np.allclose(a.center, b.center) and np.allclose(a.variances, b.variances)
+    assert np.allclose(a.center, b.center, rtol=0, atol=1e-13)
+    assert np.allclose(a.variances, b.variances, rtol=1e-12, atol=0)
 
 
 @pytest.mark.parametrize(

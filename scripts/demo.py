@@ -1,0 +1,94 @@
+"""Rotation Toolkit demo: a generated sample scene, processed by the installed extension.
+
+Run through scripts/demo (which sets up and builds first). Installs
+dist/rotation_toolkit-*.zip into a fresh Blender user directory under
+out/demo/, builds the sample scene, runs the toolkit's operators on it, prints
+a summary and writes out/demo/sample.blend and out/demo/summary.json.
+"""
+
+import contextlib
+import glob
+import io
+import json
+import math
+import os
+import shutil
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "out" / "demo"
+USER_DIR = OUT / "blender-user"
+shutil.rmtree(USER_DIR, ignore_errors=True)
+USER_DIR.mkdir(parents=True)
+os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
+
+import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
+
+MODULE = "bl_ext.user_default.rotation_toolkit"
+
+
+def install() -> None:
+    zips = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
+    if not zips:
+        sys.exit("demo: no extension zip in dist/: run scripts/build")
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        bpy.ops.extensions.package_install_files(filepath=zips[-1], repo="user_default", enable_on_install=True)
+    if MODULE not in bpy.context.preferences.addons:
+        sys.exit(f"demo: installing {zips[-1]} failed:\n{buf.getvalue()}")
+
+
+def build_sample_scene():
+    """A plank (long, medium, short axes known), Suzanne and a cylinder, each posed."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    objs = []
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0, 0, 0))
+    plank = bpy.context.active_object
+    plank.name = "Plank"
+    plank.scale = (4.0, 1.0, 0.25)
+    plank.rotation_euler = (math.radians(20), math.radians(-35), math.radians(60))
+    objs.append(plank)
+    bpy.ops.mesh.primitive_monkey_add(location=(6, 0, 0), rotation=(0.3, 0.2, 1.0))
+    bpy.context.active_object.name = "Suzanne"
+    objs.append(bpy.context.active_object)
+    bpy.ops.mesh.primitive_cylinder_add(radius=0.5, depth=3.0, location=(-6, 0, 0), rotation=(0.0, math.radians(70), 0.0))
+    bpy.context.active_object.name = "Cylinder"
+    objs.append(bpy.context.active_object)
+    return objs
+
+
+def main() -> None:
+    install()
+    objs = build_sample_scene()
+    bpy.ops.object.select_all(action="SELECT")
+    bpy.context.view_layer.objects.active = objs[0]
+    bpy.ops.object.rotkit_principal_axes(space="WORLD", add_empty=True)
+
+    summary = {"blender": bpy.app.version_string, "objects": {}}
+    print(f"\nRotation Toolkit demo (Blender {bpy.app.version_string})")
+    print(f"{'object':<10} {'long axis (world)':<26} {'box size':<24} variances")
+    for ob in objs:
+        p = ob.rotkit.principal
+        axis = p.orientation.to_matrix().col[0]
+        row = {
+            "center": list(p.center),
+            "orientation_wxyz": list(p.orientation),
+            "variances": list(p.variances),
+            "box_size": list(p.box_size),
+        }
+        summary["objects"][ob.name] = row
+        print(
+            f"{ob.name:<10} {f'({axis.x:+.3f}, {axis.y:+.3f}, {axis.z:+.3f})':<26} "
+            f"{f'({p.box_size[0]:.3f}, {p.box_size[1]:.3f}, {p.box_size[2]:.3f})':<24} "
+            + ", ".join(f"{v:.4f}" for v in p.variances)
+        )
+    blend = OUT / "sample.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
+    (OUT / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(f"\nwrote {blend.relative_to(ROOT)} (with a principal-axes box empty per object) "
+          f"and {(OUT / 'summary.json').relative_to(ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
