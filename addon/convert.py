@@ -34,3 +34,66 @@ def quat_to_blender(q) -> Quaternion:
 
 def vec_to_blender(v) -> Vector:
     return Vector((float(v[0]), float(v[1]), float(v[2])))
+
+
+# F-curves -------------------------------------------------------------------
+
+# Keyframe.interpolation as foreach_get/foreach_set see it (Blender's DNA values).
+INTERPOLATION_CONSTANT, INTERPOLATION_LINEAR, INTERPOLATION_BEZIER = 0, 1, 2
+EXTRAPOLATION = {"CONSTANT": 0, "LINEAR": 1}
+
+
+def fcurve_key_arrays(fcurves):
+    """Concatenated keyframe arrays of several F-curves, for rotkit.fcurves_sample.
+
+    Returns dict co, handle_left, handle_right (K, 2) float64 as (frame, value),
+    interpolation (K,) int32, key_counts (C,), extrapolation (C,).
+    """
+    counts = np.array([len(fc.keyframe_points) for fc in fcurves], dtype=np.int32)
+    total = int(counts.sum())
+    out = {
+        "co": np.empty(2 * total, dtype=np.float64),
+        "handle_left": np.empty(2 * total, dtype=np.float64),
+        "handle_right": np.empty(2 * total, dtype=np.float64),
+        "interpolation": np.empty(total, dtype=np.int32),
+    }
+    start = 0
+    for fc, n in zip(fcurves, counts):
+        kp = fc.keyframe_points
+        for name in ("co", "handle_left", "handle_right"):
+            buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender
+            kp.foreach_get(name, buf)
+            out[name][2 * start : 2 * (start + n)] = buf
+        kp.foreach_get("interpolation", out["interpolation"][start : start + n])
+        start += n
+    for name in ("co", "handle_left", "handle_right"):
+        out[name] = out[name].reshape(-1, 2)
+    out["key_counts"] = counts
+    out["extrapolation"] = np.array([EXTRAPOLATION[fc.extrapolation] for fc in fcurves], dtype=np.int32)
+    return out
+
+
+def fcurve_native_ok(fc) -> bool:
+    """rotkit.fcurves_sample handles this curve (no modifiers, CONSTANT/LINEAR/BEZIER keys)."""
+    if len(fc.keyframe_points) == 0 or len(fc.modifiers) or fc.extrapolation not in EXTRAPOLATION:
+        return False
+    interp = np.empty(len(fc.keyframe_points), dtype=np.int32)
+    fc.keyframe_points.foreach_get("interpolation", interp)
+    return bool(np.all(interp[:-1] <= INTERPOLATION_BEZIER))
+
+
+def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
+    """Replace fc's keys with LINEAR keys at (frames, values), in bulk."""
+    kp = fc.keyframe_points
+    kp.clear()
+    n = len(frames)
+    kp.add(n)
+    co = np.empty((n, 2), dtype=np.float32)
+    co[:, 0] = frames
+    co[:, 1] = values
+    flat = co.ravel()
+    kp.foreach_set("co", flat)
+    kp.foreach_set("handle_left", flat)
+    kp.foreach_set("handle_right", flat)
+    kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
+    fc.update()

@@ -105,3 +105,10 @@ def operator_reports(op, **kwargs):
             result = {"ERROR"}
             print(str(err))
     return result, buf.getvalue()
+
+
+def addon_module(name: str):
+    """A submodule of the installed add-on, e.g. addon_module("convert")."""
+    import importlib
+
+    return importlib.import_module(f"{MODULE}.{name}")

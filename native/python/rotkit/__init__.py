@@ -11,6 +11,7 @@ from rotkit._native import (
     OPENSUBDIV_VERSION,
     PrincipalAxes,
     diagonalize,
+    fcurves_sample,
     principal_axes,
     subdivide,
 )
@@ -21,6 +22,7 @@ __all__ = [
     "OPENSUBDIV_VERSION",
     "PrincipalAxes",
     "diagonalize",
+    "fcurves_sample",
     "principal_axes",
     "subdivide",
 ]

@@ -1,0 +1,77 @@
+"""Blender's action API differences, isolated here and nowhere else.
+
+- Blender 4.2 / 4.3: an Action holds its F-curves directly (Action.fcurves).
+- Blender 4.4+: slotted (layered) actions. An ID animates through
+  AnimData.action + AnimData.action_slot; the F-curves live in the channelbag
+  of that slot in the action's first layer/strip. Action.fcurves still exists
+  as a legacy proxy in 4.4 / 4.5 and is gone in 5.0.
+
+Everything else in the add-on asks this module for F-curves.
+"""
+
+import bpy
+
+# True on 4.4+ (slotted actions). Tests flip it to run the legacy path on 4.5.
+LAYERED = hasattr(bpy.types, "ActionSlot")
+
+
+def action_of(id_data):
+    ad = getattr(id_data, "animation_data", None)
+    return ad.action if ad is not None else None
+
+
+def _channelbag(id_data, create=False):
+    ad = id_data.animation_data
+    action, slot = ad.action, ad.action_slot
+    if slot is None:
+        if not create:
+            return None
+        slot = action.slots.new(id_type=id_data.id_type, name=id_data.name)
+        ad.action_slot = slot
+    from bpy_extras import anim_utils
+
+    if create:
+        return anim_utils.action_ensure_channelbag_for_slot(action, slot)
+    return anim_utils.action_get_channelbag_for_slot(action, slot)
+
+
+def fcurves(id_data):
+    """The F-curve collection animating id_data, or None when it has no action."""
+    action = action_of(id_data)
+    if action is None:
+        return None
+    if LAYERED:
+        bag = _channelbag(id_data)
+        return bag.fcurves if bag is not None else None
+    return action.fcurves
+
+
+def ensure_action(id_data, name=None):
+    """The action of id_data, created (with a slot on 4.4+) when missing."""
+    ad = id_data.animation_data or id_data.animation_data_create()
+    if ad.action is None:
+        ad.action = bpy.data.actions.new(name or f"{id_data.name}Action")
+    if LAYERED:
+        _channelbag(id_data, create=True)
+    return ad.action
+
+
+def find_fcurve(id_data, data_path, index):
+    curves = fcurves(id_data)
+    return curves.find(data_path, index=index) if curves is not None else None
+
+
+def ensure_fcurve(id_data, data_path, index, group=""):
+    """The F-curve for (data_path, index), created when missing."""
+    ensure_action(id_data)
+    curves = fcurves(id_data)
+    found = curves.find(data_path, index=index)
+    if found is not None:
+        return found
+    if LAYERED:
+        return curves.new(data_path, index=index, group_name=group) if group else curves.new(data_path, index=index)
+    return curves.new(data_path, index=index, action_group=group)
+
+
+def remove_fcurve(id_data, fcurve):
+    fcurves(id_data).remove(fcurve)

@@ -1,0 +1,132 @@
+#include "rotkit/anim/fcurve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rotkit {
+namespace {
+
+struct P2 {
+  double x, y;
+};
+
+P2 at(const double* a, std::size_t i) { return {a[2 * i], a[2 * i + 1]}; }
+
+// Cubic Bezier coordinate at parameter t.
+double bezier(double p0, double p1, double p2, double p3, double t) {
+  const double s = 1.0 - t;
+  return s * s * s * p0 + 3.0 * s * s * t * p1 + 3.0 * s * t * t * p2 + t * t * t * p3;
+}
+
+double bezier_derivative(double p0, double p1, double p2, double p3, double t) {
+  const double s = 1.0 - t;
+  return 3.0 * (s * s * (p1 - p0) + 2.0 * s * t * (p2 - p1) + t * t * (p3 - p2));
+}
+
+// Value of the Bezier segment from key a (with right handle) to key b (with
+// left handle) at frame x, a.x <= x <= b.x.
+double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
+  // Blender's handle correction (since 2.91): neither handle may reach past
+  // the other key in time; each too-long handle is shortened on its own,
+  // which keeps x(t) monotonic.
+  const double len = v4.x - v1.x;
+  const double len1 = std::abs(v1.x - v2.x), len2 = std::abs(v4.x - v3.x);
+  if (len1 > len) {
+    const double fac = len / len1;
+    v2 = {v1.x - fac * (v1.x - v2.x), v1.y - fac * (v1.y - v2.y)};
+  }
+  if (len2 > len) {
+    const double fac = len / len2;
+    v3 = {v4.x - fac * (v4.x - v3.x), v4.y - fac * (v4.y - v3.y)};
+  }
+  // Solve x(t) = x on [0, 1]. x(t) is monotonic after the correction but may
+  // be flat at the root (handles meeting the other key), so: Newton steps
+  // kept inside a shrinking bracket, bisection when Newton is slow, and a stop
+  // on the step size rather than on |x(t) - x|.
+  double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - v1.x) / len, 0.0, 1.0) : 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double f = bezier(v1.x, v2.x, v3.x, v4.x, t) - x;
+    if (f == 0.0) break;
+    if (f < 0.0) lo = t; else hi = t;
+    const double d = bezier_derivative(v1.x, v2.x, v3.x, v4.x, t);
+    double next = d > 0.0 ? t - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi) || std::abs(next - t) > 0.25 * (hi - lo)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - t);
+    t = next;
+    if (step < 1e-15 || hi - lo < 1e-15) break;
+  }
+  return bezier(v1.y, v2.y, v3.y, v4.y, t);
+}
+
+}  // namespace
+
+bool fcurve_supported(const FCurveKeys& k) {
+  for (std::size_t i = 0; i + 1 < k.count; ++i)
+    if (k.interpolation[i] < 0 || k.interpolation[i] > 2) return false;
+  return k.count > 0;
+}
+
+double fcurve_evaluate(const FCurveKeys& k, double frame) {
+  const std::size_t n = k.count;
+  const P2 first = at(k.co, 0), last = at(k.co, n - 1);
+  // Linear extrapolation (as Blender): constant past a CONSTANT end key, toward
+  // the neighbour key past a LINEAR one, along the handle past any other
+  // (so a single Bezier key still extrapolates along its handles).
+  const bool bez_first = k.interpolation[0] != static_cast<int>(Interp::Linear);
+  const bool bez_last = k.interpolation[n - 1] != static_cast<int>(Interp::Linear);
+  if (n == 1 && (!bez_first || k.interpolation[0] == static_cast<int>(Interp::Constant) ||
+                 k.extrapolation == Extrapolation::Constant || frame == first.x))
+    return first.y;
+  if (frame <= first.x) {
+    if (frame == first.x || k.extrapolation == Extrapolation::Constant ||
+        k.interpolation[0] == static_cast<int>(Interp::Constant))
+      return first.y;
+    // Linear extrapolation: along the handle for Bezier keys, else toward the next key.
+    P2 dir;
+    if (bez_first) {
+      const P2 h = at(k.handle_left, 0);
+      dir = {first.x - h.x, first.y - h.y};
+    } else {
+      const P2 b = at(k.co, 1);
+      dir = {b.x - first.x, b.y - first.y};
+    }
+    return dir.x != 0.0 ? first.y + (frame - first.x) * dir.y / dir.x : first.y;
+  }
+  if (frame >= last.x) {
+    if (frame == last.x || k.extrapolation == Extrapolation::Constant ||
+        k.interpolation[n - 1] == static_cast<int>(Interp::Constant))
+      return last.y;
+    P2 dir;
+    if (bez_last) {
+      const P2 h = at(k.handle_right, n - 1);
+      dir = {h.x - last.x, h.y - last.y};
+    } else {
+      const P2 a = at(k.co, n - 2);
+      dir = {last.x - a.x, last.y - a.y};
+    }
+    return dir.x != 0.0 ? last.y + (frame - last.x) * dir.y / dir.x : last.y;
+  }
+  // Segment [i, i + 1] containing frame: the last key with x <= frame.
+  std::size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (k.co[2 * mid] <= frame) lo = mid; else hi = mid;
+  }
+  const P2 a = at(k.co, lo), b = at(k.co, lo + 1);
+  if (frame == a.x) return a.y;
+  switch (static_cast<Interp>(k.interpolation[lo])) {
+    case Interp::Constant:
+      return a.y;
+    case Interp::Linear:
+      return a.y + (b.y - a.y) * (frame - a.x) / (b.x - a.x);
+    case Interp::Bezier:
+    default:
+      return bezier_segment(a, at(k.handle_right, lo), at(k.handle_left, lo + 1), b, frame);
+  }
+}
+
+void fcurve_sample(const FCurveKeys& keys, const double* frames, std::size_t m, double* out) {
+  for (std::size_t i = 0; i < m; ++i) out[i] = fcurve_evaluate(keys, frames[i]);
+}
+
+}  // namespace rotkit
