@@ -1,9 +1,9 @@
 """Rotation Toolkit: Blender extension (registration only; see the submodules)."""
 
-from . import operators, panels, properties
+from . import cli, operators, panels, properties
 
 # Order matters: properties before the operators and panels that use them.
-_modules = (properties, operators, panels)
+_modules = (properties, operators, panels, cli)
 
 
 def register():

@@ -58,7 +58,7 @@ def fcurve_key_arrays(fcurves):
         "interpolation": np.empty(total, dtype=np.int32),
     }
     start = 0
-    for fc, n in zip(fcurves, counts):
+    for fc, n in zip(fcurves, counts, strict=True):
         kp = fc.keyframe_points
         for name in ("co", "handle_left", "handle_right"):
             buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender

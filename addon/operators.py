@@ -1,8 +1,9 @@
 """Operators: each reads Blender data through convert.py and calls rotkit."""
 
 import bpy
-import rotkit
 from bpy.props import BoolProperty, EnumProperty
+
+import rotkit
 
 from . import convert
 

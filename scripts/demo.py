@@ -52,7 +52,9 @@ def build_sample_scene():
     bpy.ops.mesh.primitive_monkey_add(location=(6, 0, 0), rotation=(0.3, 0.2, 1.0))
     bpy.context.active_object.name = "Suzanne"
     objs.append(bpy.context.active_object)
-    bpy.ops.mesh.primitive_cylinder_add(radius=0.5, depth=3.0, location=(-6, 0, 0), rotation=(0.0, math.radians(70), 0.0))
+    bpy.ops.mesh.primitive_cylinder_add(
+        radius=0.5, depth=3.0, location=(-6, 0, 0), rotation=(0.0, math.radians(70), 0.0)
+    )
     bpy.context.active_object.name = "Cylinder"
     objs.append(bpy.context.active_object)
     return objs

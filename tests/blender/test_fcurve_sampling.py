@@ -18,7 +18,7 @@ def _random_curve(ob, index, rng, interpolations):
     n = int(rng.integers(1, 9))
     frames = np.sort(rng.choice(np.arange(-20, 120), size=n, replace=False)).astype(float)
     fc.keyframe_points.add(n)
-    for kp, f in zip(fc.keyframe_points, frames):
+    for kp, f in zip(fc.keyframe_points, frames, strict=True):
         kp.co = (f, rng.normal() * 3)
         kp.interpolation = rng.choice(interpolations)
         kp.handle_left_type = kp.handle_right_type = rng.choice(HANDLE_TYPES)

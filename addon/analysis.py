@@ -1,0 +1,94 @@
+"""Read-only findings about the open .blend file (the batch tool's `report`)."""
+
+from collections import Counter
+
+import bpy
+import numpy as np
+
+from . import action_api, sampling
+
+
+def _ranges(frames) -> list:
+    """[[start, end], ...] runs of consecutive integer frames."""
+    out = []
+    for f in frames:
+        f = int(round(f))
+        if out and f == out[-1][1] + 1:
+            out[-1][1] = f
+        else:
+            out.append([f, f])
+    return out
+
+
+def mesh_is_closed(mesh) -> bool:
+    """Every edge is used by exactly two faces."""
+    if len(mesh.polygons) == 0:
+        return False
+    edge_index = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("edge_index", edge_index)
+    uses = np.bincount(edge_index, minlength=len(mesh.edges))
+    return bool(np.all(uses == 2))
+
+
+def gimbal_frames(id_data, owner, owner_path, frames, threshold_deg):
+    """Frames where the middle Euler angle is within threshold of +-90 degrees."""
+    order = owner.rotation_mode
+    middle = "XYZ".index(order[1])
+    eul = sampling.sample_property(id_data, owner, owner_path, "rotation_euler", 3, frames)
+    near = np.abs(np.cos(eul[middle])) < np.sin(np.radians(threshold_deg))
+    return _ranges(frames[near])
+
+
+def antipodal_keys(id_data, owner, owner_path):
+    """Neighbouring quaternion keys with a negative dot product (the long way round)."""
+    path = sampling.channel_path(owner_path, "rotation_quaternion")
+    keys = sampling.key_frames(id_data, {path})
+    if len(keys) < 2:
+        return []
+    q = sampling.sample_property(id_data, owner, owner_path, "rotation_quaternion", 4, keys).T
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    dots = np.sum(q[:-1] * q[1:], axis=1)
+    return [[float(keys[i]), float(keys[i + 1])] for i in np.nonzero(dots < 0)[0]]
+
+
+def report(threshold_deg: float = 5.0) -> dict:
+    """Findings for bpy.data as loaded now.
+
+    Rotation modes, animated channels, gimbal lock, antipodal keys, open rigid bodies.
+    """
+    scene = bpy.context.scene
+    frames = np.arange(scene.frame_start, scene.frame_end + 1, dtype=np.float64)
+    modes = Counter()
+    objects = {}
+    open_rigid = []
+    for ob in bpy.data.objects:
+        entry = {"type": ob.type, "rotation_mode": ob.rotation_mode}
+        curves = action_api.fcurves(ob)
+        if curves is not None:
+            entry["animated_channels"] = sorted({f"{fc.data_path}[{fc.array_index}]" for fc in curves})
+        targets = {}
+        for owner, owner_path in sampling.rotation_targets(ob):
+            modes[owner.rotation_mode] += 1
+            if curves is None:
+                continue
+            path, _ = sampling.rotation_path(owner)
+            if action_api.find_fcurve(ob, sampling.channel_path(owner_path, path), 0) is None:
+                continue
+            finding = {"rotation_mode": owner.rotation_mode}
+            if owner.rotation_mode in sampling.EULER_ORDERS:
+                finding["gimbal_lock_frames"] = gimbal_frames(ob, owner, owner_path, frames, threshold_deg)
+            elif owner.rotation_mode == "QUATERNION":
+                finding["antipodal_key_pairs"] = antipodal_keys(ob, owner, owner_path)
+            targets[owner_path or "object"] = finding
+        if targets:
+            entry["rotation_animation"] = targets
+        if ob.type == "MESH" and ob.rigid_body is not None and not mesh_is_closed(ob.data):
+            open_rigid.append(ob.name)
+        objects[ob.name] = entry
+    return {
+        "frame_range": [scene.frame_start, scene.frame_end],
+        "rotation_modes": dict(sorted(modes.items())),
+        "objects": objects,
+        "open_meshes_with_rigid_body": sorted(open_rigid),
+        "gimbal_threshold_deg": threshold_deg,
+    }

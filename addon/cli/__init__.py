@@ -1,0 +1,79 @@
+"""Rotation Toolkit's command line: one implementation, two entry points.
+
+- Desktop Blender: `blender -b --command rotation_toolkit <subcommand> ...`
+  (registered with bpy.utils.register_cli_command while the add-on is enabled).
+- The bpy module, no Blender binary: `scripts/batch <subcommand> ...`.
+"""
+
+import argparse
+import sys
+
+from .tasks import TASKS
+
+_handle = None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rotation_toolkit",
+        description="Run a Rotation Toolkit task over many .blend files (each in a worker process).",
+    )
+    sub = parser.add_subparsers(dest="task", required=True, metavar="SUBCOMMAND")
+    for task in TASKS.values():
+        p = sub.add_parser(task.name, help=task.help, description=task.help)
+        p.add_argument("inputs", nargs="+", help=".blend files, folders (searched recursively) or globs")
+        p.add_argument("-o", "--output", default="rotkit-out",
+                       help="folder for outputs and logs (default ./rotkit-out); inputs are never modified")
+        if task.writes_blend:
+            p.add_argument("--in-place", action="store_true",
+                           help="overwrite the inputs (a .rotkit-backup.blend copy is made first)")
+        p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes (default 1)")
+        p.add_argument("--force", action="store_true", help="redo files whose outputs are up to date")
+        p.add_argument("--timeout", type=float, default=None, metavar="S", help="give up on a file after S seconds")
+        p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary output")
+        task.add_arguments(p)
+    return parser
+
+
+def main(argv) -> int:
+    argv = list(argv)
+    if argv[:1] == ["_worker"]:
+        from . import worker
+
+        return worker.serve()
+    args = build_parser().parse_args(argv)
+    if not hasattr(args, "in_place"):
+        args.in_place = False
+    if args.jobs < 1:
+        print("rotation_toolkit: -j must be at least 1", file=sys.stderr)
+        return 2
+    from . import runner
+
+    try:
+        return runner.run(TASKS[args.task], args)
+    except (FileNotFoundError, ValueError) as err:
+        print(f"rotation_toolkit: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _execute(argv) -> int:
+    try:
+        return main(argv)
+    except SystemExit as exit_:  # argparse --help / usage errors
+        return exit_.code if isinstance(exit_.code, int) else 1
+
+
+def register():
+    global _handle
+    import bpy
+
+    _handle = bpy.utils.register_cli_command("rotation_toolkit", _execute)
+
+
+def unregister():
+    global _handle
+    import bpy
+
+    if _handle is not None:
+        bpy.utils.unregister_cli_command(_handle)
+        _handle = None

@@ -1,0 +1,89 @@
+"""Input discovery and atomic, never-half-written outputs."""
+
+import glob
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+TMP_MARK = ".rotkit-tmp-"
+
+
+def discover(inputs) -> list[tuple[Path, Path]]:
+    """(file, root) for every .blend named by files, folders (recursive) or globs.
+
+    root is the folder the file's output path is made relative to.
+    Raises FileNotFoundError naming an input that matches nothing.
+    """
+    found = {}
+    for item in inputs:
+        p = Path(item)
+        if p.is_dir():
+            for f in sorted(p.rglob("*.blend")):
+                found.setdefault(f.resolve(), (f, p))
+        elif p.is_file():
+            found.setdefault(p.resolve(), (p, p.parent))
+        else:
+            hits = sorted(glob.glob(item, recursive=True))
+            if not hits:
+                raise FileNotFoundError(f"no such file, folder or match: {item}")
+            for h in hits:
+                hp = Path(h)
+                if hp.is_file():
+                    found.setdefault(hp.resolve(), (hp, hp.parent))
+    return [(f.resolve(), root.resolve()) for f, root in found.values() if TMP_MARK not in f.name]
+
+
+def temp_path_for(final: Path) -> Path:
+    final.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}", dir=final.parent)
+    os.close(fd)
+    return Path(name)
+
+
+def atomic_write_text(final: Path, text: str) -> None:
+    tmp = temp_path_for(final)
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, final)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def atomic_save_blend(final: Path) -> None:
+    """Save the open file as a copy at final, via a temporary file and a rename."""
+    import bpy
+
+    tmp = temp_path_for(final).with_suffix(".blend")
+    try:
+        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, compress=False)
+        if not tmp.is_file() or tmp.stat().st_size == 0:
+            raise RuntimeError(f"Blender did not write {tmp}")
+        os.replace(tmp, final)
+    finally:
+        tmp.unlink(missing_ok=True)
+        for stray in tmp.parent.glob(tmp.name + "*"):  # Blender's own .blend1 / @ files
+            stray.unlink(missing_ok=True)
+
+
+def backup_once(path: Path) -> Path:
+    """Copy path to path.rotkit-backup.blend (kept if it already exists)."""
+    backup = path.with_name(path.stem + ".rotkit-backup.blend")
+    if not backup.exists():
+        tmp = temp_path_for(backup)
+        try:
+            shutil.copy2(path, tmp)
+            os.replace(tmp, backup)
+        finally:
+            tmp.unlink(missing_ok=True)
+    return backup
+
+
+def remove_temporaries(folder: Path) -> int:
+    """Delete temporary files a killed worker may have left under folder."""
+    n = 0
+    if folder.is_dir():
+        for p in folder.rglob(f"*{TMP_MARK}*"):
+            p.unlink(missing_ok=True)
+            n += 1
+    return n

@@ -1,0 +1,236 @@
+"""The batch runner: discovers files, skips up-to-date ones, feeds worker
+processes, logs every file (JSON lines), prints progress and a summary.
+
+Nothing is ever half-written: workers write through files.atomic_*; a worker
+that dies mid-file costs that file only (it is recorded, the worker restarted);
+Ctrl-C stops the workers and removes their temporary files.
+"""
+
+import json
+import os
+import queue
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+from . import files
+from .worker import REPLY
+
+_BOOT = (
+    "import os, sys, bpy, addon_utils, importlib\n"
+    "mod = os.environ['ROTKIT_ADDON_MODULE']\n"
+    "addon_utils.enable(mod, default_set=True)\n"
+    "sys.exit(importlib.import_module(mod + '.cli.worker').serve())\n"
+)
+
+
+def addon_module() -> str:
+    return __package__.rsplit(".", 1)[0]
+
+
+def worker_command() -> list[str]:
+    import bpy
+
+    if bpy.app.binary_path:  # a desktop Blender: workers are Blender processes too
+        return [bpy.app.binary_path, "-b", "--command", "rotation_toolkit", "_worker"]
+    return [sys.executable, "-c", _BOOT]  # the bpy module
+
+
+def _stat(path: Path) -> dict:
+    st = path.stat()
+    return {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
+
+
+class Worker:
+    def __init__(self, index: int, log_dir: Path):
+        self.index = index
+        self.log_path = log_dir / f"worker-{index}.log"
+        self.proc = None
+
+    def _start(self):
+        env = dict(os.environ, ROTKIT_ADDON_MODULE=addon_module())
+        self.log = open(self.log_path, "a")
+        self.proc = subprocess.Popen(
+            worker_command(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log,
+            text=True, bufsize=1, env=env, start_new_session=True,
+        )
+
+    def process(self, job: dict, timeout: float | None) -> dict:
+        if self.proc is None or self.proc.poll() is not None:
+            self._start()
+        timer = threading.Timer(timeout, self.proc.kill) if timeout else None
+        try:
+            if timer:
+                timer.start()
+            self.proc.stdin.write(json.dumps(job) + "\n")
+            self.proc.stdin.flush()
+            for line in self.proc.stdout:
+                if line.startswith(REPLY):
+                    return json.loads(line[len(REPLY):])
+                self.log.write(line)
+        except (BrokenPipeError, OSError):
+            pass
+        finally:
+            if timer:
+                timer.cancel()
+        code = self.proc.wait()
+        self.proc = None
+        why = f"timed out after {timeout:g} s" if timeout and code < 0 else f"exited with code {code}"
+        return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"]}
+
+    def stop(self):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        self.proc = None
+
+
+def _plan(task, args, out_dir: Path) -> list[dict]:
+    options = task.options(args)
+    jobs = []
+    for src, root in files.discover(args.inputs):
+        rel = src.relative_to(root)
+        record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
+        outputs = {"json": str(record)}
+        if task.writes_blend:
+            blend = src if args.in_place else out_dir / rel
+            if blend.resolve() == src and not args.in_place:
+                raise ValueError(f"output {blend} would overwrite its input; use another --output or --in-place")
+            outputs["blend"] = str(blend)
+        job = {"task": task.name, "input": str(src), "rel": str(rel), "source": _stat(src),
+               "options": options, "outputs": outputs}
+        job["skip"] = not args.force and _up_to_date(job, args.in_place)
+        jobs.append(job)
+    return jobs
+
+
+def _up_to_date(job: dict, in_place: bool) -> bool:
+    record_path = Path(job["outputs"]["json"])
+    try:
+        record = json.loads(record_path.read_text())
+    except (OSError, ValueError):
+        return False
+    if record.get("options") != job["options"] or record.get("task") != job["task"]:
+        return False
+    if "blend" in job["outputs"] and not Path(job["outputs"]["blend"]).is_file():
+        return False
+    current = job["source"]
+    # In place, the input is the output: it is up to date if it is what we wrote.
+    return record.get("source") == current or (in_place and record.get("written") == current)
+
+
+class Progress:
+    def __init__(self, total: int, quiet: bool):
+        self.total, self.done, self.quiet = total, 0, quiet
+        self.tty = sys.stderr.isatty()
+
+    def step(self, rel: str, status: str, seconds: float):
+        self.done += 1
+        if self.quiet:
+            return
+        width = 24
+        filled = int(width * self.done / max(self.total, 1))
+        bar = "#" * filled + "-" * (width - filled)
+        sys.stderr.write(f"[{bar}] {self.done}/{self.total} {rel}  {seconds:.2f}s  {status}\n")
+        sys.stderr.flush()
+
+
+def run(task, args) -> int:
+    out_dir = Path(args.output).resolve()
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = files.temp_path_for(out_dir / "probe")
+        probe.unlink()
+    except OSError as err:
+        raise ValueError(f"cannot create the output folder {out_dir} or write in it: {err.strerror or err}") from err
+    jobs = _plan(task, args, out_dir)
+    log_path = out_dir / "rotkit-batch.jsonl"
+    progress = Progress(len(jobs), args.quiet)
+    results = []
+    lock = threading.Lock()
+
+    def record(job, reply):
+        entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "task": task.name, "input": job["input"],
+                 "ok": reply["ok"], "skipped": reply.get("skipped", False),
+                 "seconds": round(reply.get("seconds", 0.0), 4)}
+        if not reply["ok"]:
+            entry["error"] = reply["error"]
+        with lock:
+            results.append((job, reply))
+            with open(log_path, "a") as log:
+                log.write(json.dumps(entry) + "\n")
+            if entry["skipped"]:
+                status = "skipped (up to date)"
+            else:
+                status = "ok" if reply["ok"] else f"FAILED: {reply['error']}"
+            progress.step(job["rel"], status, entry["seconds"])
+
+    pending = queue.Queue()
+    for job in jobs:
+        if job["skip"]:
+            record(job, {"ok": True, "skipped": True})
+        else:
+            if args.in_place and task.writes_blend:
+                files.backup_once(Path(job["input"]))
+            pending.put(job)
+
+    workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
+
+    def drain(worker):
+        while True:
+            try:
+                job = pending.get_nowait()
+            except queue.Empty:
+                return
+            record(job, worker.process({k: v for k, v in job.items() if k != "skip"}, args.timeout))
+
+    threads = [threading.Thread(target=drain, args=(w,), daemon=True) for w in workers]
+    t0 = time.perf_counter()
+    try:
+        for t in threads:
+            t.start()
+        while any(t.is_alive() for t in threads):
+            for t in threads:
+                t.join(timeout=0.1)
+    except KeyboardInterrupt:
+        while not pending.empty():
+            pending.get_nowait()
+        for w in workers:
+            w.stop()
+        removed = files.remove_temporaries(out_dir)
+        if args.in_place:
+            for job in jobs:
+                files.remove_temporaries(Path(job["input"]).parent)
+        sys.stderr.write(f"interrupted: workers stopped, {removed} temporary file(s) removed; "
+                         f"finished files are complete, the others untouched\n")
+        return 130
+    finally:
+        for w in workers:
+            w.stop()
+    elapsed = time.perf_counter() - t0
+    return _summarize(task, results, out_dir, elapsed, args.quiet)
+
+
+def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool) -> int:
+    ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
+    skipped = [r for r in results if r[1].get("skipped")]
+    failed = [r for r in results if not r[1]["ok"]]
+    summary = {
+        "task": task.name, "files": len(results), "ok": len(ok), "skipped": len(skipped), "failed": len(failed),
+        "seconds": round(elapsed, 3),
+        "files_per_minute": round(60.0 * len(ok) / elapsed, 2) if elapsed > 0 and ok else None,
+        "failures": {job["input"]: reply["error"] for job, reply in failed},
+    }
+    files.atomic_write_text(out_dir / f"summary-{task.name}.json", json.dumps(summary, indent=1))
+    if not quiet:
+        print(f"\n{task.name}: {len(results)} file(s): {len(ok)} done, {len(skipped)} up to date, "
+              f"{len(failed)} failed, {elapsed:.1f} s  (outputs in {out_dir})")
+        for job, reply in sorted(ok, key=lambda r: r[0]["rel"]):
+            line = task.summary(reply["result"])
+            if line:
+                print(f"  {job['rel']}: {line}")
+        for job, reply in failed:
+            print(f"  FAILED {job['rel']}: {reply['error']}")
+    return 0 if not failed else 1

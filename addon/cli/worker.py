@@ -1,0 +1,74 @@
+"""A batch worker: one process, bpy imported once, many files.
+
+Reads jobs as JSON lines on stdin; answers each with one line on stdout that
+starts with REPLY (Blender prints other lines there too). Every output is
+written atomically, so a worker killed mid-file leaves none half-written.
+"""
+
+import json
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from . import files
+from .tasks import TASKS
+
+REPLY = "@@rotkit-reply@@ "
+
+
+def _missing_libraries():
+    import bpy
+
+    return [
+        lib.filepath
+        for lib in bpy.data.libraries
+        if lib.is_missing or not Path(bpy.path.abspath(lib.filepath)).exists()
+    ]
+
+
+def run_job(job: dict) -> dict:
+    import bpy
+
+    task = TASKS[job["task"]]
+    source = Path(job["input"])
+    bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
+    missing = _missing_libraries()
+    if missing:
+        raise RuntimeError(f"missing library file(s): {', '.join(missing)}")
+    result = task.run(job)
+    if task.writes_blend:
+        files.atomic_save_blend(Path(job["outputs"]["blend"]))
+    record = {
+        "tool": "rotation_toolkit",
+        "task": task.name,
+        "input": str(source),
+        "source": job["source"],
+        "options": job["options"],
+        "outputs": job["outputs"],
+        "result": result,
+    }
+    if task.writes_blend:
+        st = Path(job["outputs"]["blend"]).stat()
+        record["written"] = {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
+    files.atomic_write_text(Path(job["outputs"]["json"]), json.dumps(record, indent=1, default=float))
+    return result
+
+
+def serve() -> int:
+    for line in sys.stdin:
+        if not line.strip():
+            continue
+        job = json.loads(line)
+        t0 = time.perf_counter()
+        try:
+            result = run_job(job)
+            reply = {"ok": True, "result": result}
+        except Exception as err:  # reported per file; the batch goes on
+            reply = {"ok": False, "error": f"{type(err).__name__}: {err}".strip(),
+                     "trace": traceback.format_exc(limit=4)}
+        reply["seconds"] = time.perf_counter() - t0
+        reply["input"] = job["input"]
+        sys.stdout.write(REPLY + json.dumps(reply, default=float) + "\n")
+        sys.stdout.flush()
+    return 0

@@ -1,0 +1,83 @@
+"""Sampling animated channels over many frames at once, without frame_set.
+
+F-curves are read in bulk (convert.fcurve_key_arrays) and evaluated natively
+(rotkit.fcurves_sample); a curve the native evaluator does not cover (easing
+modes, F-curve modifiers) falls back to Blender's FCurve.evaluate.
+"""
+
+import numpy as np
+
+import rotkit
+
+from . import action_api, convert
+
+# Rotation channels by rotation_mode: (data path, number of components).
+ROTATION_PATHS = {
+    "QUATERNION": ("rotation_quaternion", 4),
+    "AXIS_ANGLE": ("rotation_axis_angle", 4),
+}
+EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
+for _order in EULER_ORDERS:
+    ROTATION_PATHS[_order] = ("rotation_euler", 3)
+
+
+def rotation_path(target) -> tuple[str, int]:
+    """(property name, components) holding target's rotation in its rotation_mode."""
+    return ROTATION_PATHS[target.rotation_mode]
+
+
+def channel_path(owner_path: str, prop: str) -> str:
+    """F-curve data path of a property: 'location' or 'pose.bones["B"].location'."""
+    return f"{owner_path}.{prop}" if owner_path else prop
+
+
+def sample_curves(curves, frames: np.ndarray) -> np.ndarray:
+    """(C, M) values of C F-curves at M frames."""
+    frames = np.asarray(frames, dtype=np.float64)
+    out = np.empty((len(curves), len(frames)))
+    native = [i for i, fc in enumerate(curves) if convert.fcurve_native_ok(fc)]
+    if native:
+        arrays = convert.fcurve_key_arrays([curves[i] for i in native])
+        out[native] = rotkit.fcurves_sample(frames=frames, **arrays)
+    for i, fc in enumerate(curves):
+        if i not in native:
+            out[i] = [fc.evaluate(f) for f in frames]
+    return out
+
+
+def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frames) -> np.ndarray:
+    """(size, M) values of owner.prop at frames; unanimated components hold their current value."""
+    frames = np.asarray(frames, dtype=np.float64)
+    current = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
+    out = np.repeat(current[:, None], len(frames), axis=1)
+    path = channel_path(owner_path, prop)
+    curves, rows = [], []
+    for i in range(size):
+        fc = action_api.find_fcurve(id_data, path, i)
+        if fc is not None and len(fc.keyframe_points) and not fc.mute:
+            curves.append(fc)
+            rows.append(i)
+    if curves:
+        out[rows] = sample_curves(curves, frames)
+    return out
+
+
+def key_frames(id_data, paths) -> np.ndarray:
+    """Sorted unique keyframe frames over all F-curves whose data path is in paths."""
+    curves = action_api.fcurves(id_data)
+    frames = []
+    if curves is not None:
+        for fc in curves:
+            if fc.data_path in paths and len(fc.keyframe_points):
+                co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+                fc.keyframe_points.foreach_get("co", co)
+                frames.append(co[0::2])
+    return np.unique(np.concatenate(frames)).astype(np.float64) if frames else np.empty(0)
+
+
+def rotation_targets(ob):
+    """(owner, owner_path) pairs with a rotation: the object, and its pose bones."""
+    yield ob, ""
+    if ob.type == "ARMATURE" and ob.pose is not None:
+        for pb in ob.pose.bones:
+            yield pb, f'pose.bones["{pb.name}"]'

@@ -1,0 +1,163 @@
+"""The batch tool end to end: real CLI, real worker processes, real files.
+
+The samples are written by scripts/samples.py in this (bpy) process; the batch
+runs as `scripts/batch` subprocesses with their own Blender user directory.
+"""
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+from conftest import MODULE, ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+import samples  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def sample_dir(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("samples")
+    samples.write_samples(folder)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def batch_env(tmp_path_factory):
+    env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp_path_factory.mktemp("batch-user")))
+    env.pop("BLENDER_USER_RESOURCES", None)
+    return env
+
+
+def batch(env, *args, timeout=300):
+    return subprocess.run([str(ROOT / "scripts" / "batch"), *map(str, args)], capture_output=True, text=True,
+                          env=env, timeout=timeout)
+
+
+def digest(folder: Path) -> dict:
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.glob("*.blend"))}
+
+
+def test_report_over_a_folder_matches_blender_evaluation(sample_dir, batch_env, tmp_path):
+    before = digest(sample_dir)
+    r = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out", "-j", "2")
+    assert r.returncode == 0, r.stderr + r.stdout
+    assert "4 file(s): 4 done, 0 up to date, 0 failed" in r.stdout
+    assert digest(sample_dir) == before  # inputs untouched
+    rec = json.loads((tmp_path / "out" / "objects_euler.blend.report.json").read_text())["result"]
+    # Independent check: Blender's own F-curve evaluation of the middle (Y) angle, frame by frame.
+    bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "objects_euler.blend"))
+    ob = bpy.data.objects["Gimbal"]
+    fc = ob.animation_data.action.fcurves.find("rotation_euler", index=1)
+    frames = [f for f in range(1, 49) if abs(np.cos(fc.evaluate(f))) < np.sin(np.radians(5.0))]
+    got = rec["objects"]["Gimbal"]["rotation_animation"]["object"]["gimbal_lock_frames"]
+    assert [f for a, b in got for f in range(a, b + 1)] == frames and frames
+    assert rec["objects"]["Spinner"]["rotation_animation"]["object"]["gimbal_lock_frames"] == []
+    q = json.loads((tmp_path / "out" / "quaternion_keys.blend.report.json").read_text())["result"]
+    assert q["objects"]["Flipper"]["rotation_animation"]["object"]["antipodal_key_pairs"] == [[1.0, 24.0], [24.0, 48.0]]
+    rb = json.loads((tmp_path / "out" / "rigid_bodies.blend.report.json").read_text())["result"]
+    assert rb["open_meshes_with_rigid_body"] == ["Suzanne"]
+    arm = json.loads((tmp_path / "out" / "armature.blend.report.json").read_text())["result"]
+    assert set(arm["objects"]["Rig"]["rotation_animation"]) == {
+        'pose.bones["Bone0"]', 'pose.bones["Bone1"]', 'pose.bones["Bone2"]'}
+    log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
+    assert len(log) == 4 and all(e["ok"] for e in log)
+
+    # A second run skips what is up to date; --force redoes it.
+    again = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out")
+    assert again.returncode == 0 and "0 done, 4 up to date" in again.stdout
+    forced = batch(batch_env, "report", sample_dir / "armature.blend", "-o", tmp_path / "out", "--force")
+    assert "1 done, 0 up to date" in forced.stdout
+
+
+def test_a_corrupt_file_is_recorded_and_the_batch_goes_on(sample_dir, batch_env, tmp_path):
+    inputs = tmp_path / "in"
+    inputs.mkdir()
+    (inputs / "good.blend").write_bytes((sample_dir / "quaternion_keys.blend").read_bytes())
+    (inputs / "broken.blend").write_bytes(b"BLENDER-v405" + os.urandom(2000))
+    before = digest(inputs)
+    r = batch(batch_env, "report", inputs, "-o", tmp_path / "out")
+    assert r.returncode == 1
+    assert "1 done, 0 up to date, 1 failed" in r.stdout and "FAILED broken.blend" in r.stdout
+    assert (tmp_path / "out" / "good.blend.report.json").is_file()
+    assert not (tmp_path / "out" / "broken.blend.report.json").exists()
+    assert digest(inputs) == before
+    summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
+    assert summary["failed"] == 1 and str(inputs / "broken.blend") in summary["failures"]
+
+
+def test_missing_input_and_unwritable_output_are_clear_errors(sample_dir, batch_env, tmp_path):
+    r = batch(batch_env, "report", tmp_path / "nope*.blend", "-o", tmp_path / "out")
+    assert r.returncode == 2 and "no such file, folder or match" in r.stderr
+    ro = tmp_path / "readonly"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        if os.access(ro, os.W_OK):  # root ignores permission bits: make the folder a file's child instead
+            ro.chmod(0o700)
+            blocker = tmp_path / "blocker"
+            blocker.write_text("not a folder")
+            target = blocker / "out"
+        else:
+            target = ro / "out"
+        r = batch(batch_env, "report", sample_dir / "armature.blend", "-o", target)
+        assert r.returncode == 2 and "cannot create the output folder" in r.stderr
+        assert not list(tmp_path.rglob("*.report.json"))
+    finally:
+        ro.chmod(0o700)
+
+
+def test_a_worker_killed_mid_file_leaves_no_partial_output(sample_dir, batch_env, tmp_path):
+    # A timeout far below the time to open a file makes the watchdog kill the worker mid-file.
+    r = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out", "--timeout", "0.05")
+    assert r.returncode == 1
+    assert "worker timed out after 0.05 s while processing this file" in r.stdout
+    out = tmp_path / "out"
+    leftovers = [p for p in out.rglob("*") if ".rotkit-tmp-" in p.name]
+    assert leftovers == []
+    for p in out.glob("*.report.json"):
+        json.loads(p.read_text())  # whatever exists is complete
+
+
+def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
+    many = tmp_path / "many"
+    many.mkdir()
+    for i in range(12):
+        (many / f"f{i:02d}.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    before = digest(many)
+    proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", str(many), "-o", str(tmp_path / "out")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=batch_env)
+    # Wait for the first finished file, then interrupt.
+    first = proc.stderr.readline()
+    assert "1/12" in first, first
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, (out, err)
+    assert "interrupted: workers stopped" in err
+    assert digest(many) == before
+    written = list((tmp_path / "out").glob("*.report.json"))
+    assert 1 <= len(written) < 12
+    for p in written:
+        json.loads(p.read_text())
+    assert not [p for p in (tmp_path / "out").rglob("*") if ".rotkit-tmp-" in p.name]
+    time.sleep(0.2)
+    # No worker process survives the interrupt.
+    ps = subprocess.run(["pgrep", "-f", "cli.worker"], capture_output=True, text=True).stdout.split()
+    assert not [pid for pid in ps if int(pid) != os.getpid()]
+
+
+def test_cli_command_is_registered_with_blender():
+    # Desktop Blender's `--command rotation_toolkit` dispatches to the same main.
+    import importlib
+
+    cli = importlib.import_module(f"{MODULE}.cli")
+    assert cli._handle is not None
+    assert cli._execute(["--help"]) == 0
