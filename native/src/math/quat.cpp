@@ -1,10 +1,30 @@
 #include "rotkit/math/quat.hpp"
 
+#include <cfloat>
 #include <cmath>
 
 namespace rotkit {
 
-mat3 matrix_from_quat(const quat& q) {
+bool quat_is_nonzero(const quat& q) {
+  const double n2 = glm::dot(q, q);
+  return n2 > DBL_MIN && std::isfinite(n2);
+}
+
+quat quat_normalize(const quat& q) {
+  const double inv = 1.0 / std::sqrt(glm::dot(q, q));
+  return quat(q.w * inv, q.x * inv, q.y * inv, q.z * inv);
+}
+
+vec3 quat_rotate(const quat& q_in, const vec3& v) {
+  const quat q = quat_normalize(q_in);
+  const vec3 u(q.x, q.y, q.z);
+  // v' = v + 2 w (u x v) + 2 u x (u x v)
+  const vec3 c = glm::cross(u, v);
+  return v + 2.0 * (q.w * c + glm::cross(u, c));
+}
+
+mat3 matrix_from_quat(const quat& q_in) {
+  const quat q = quat_normalize(q_in);
   const double w = q.w, x = q.x, y = q.y, z = q.z;
   mat3 R;  // R[col][row]
   R[0][0] = 1 - 2 * (y * y + z * z);
@@ -37,7 +57,26 @@ quat quat_from_matrix(const mat3& R) {
     const double s = 2.0 * std::sqrt(1.0 - r(0, 0) - r(1, 1) + r(2, 2));  // 4z
     q = quat((r(1, 0) - r(0, 1)) / s, (r(0, 2) + r(2, 0)) / s, (r(1, 2) + r(2, 1)) / s, 0.25 * s);
   }
-  return quat_canonical(glm::normalize(q));
+  return quat_canonical(quat_normalize(q));
+}
+
+quat quat_from_axis_angle(const vec3& axis, double angle) {
+  const vec3 a = axis / glm::length(axis);
+  const double s = std::sin(0.5 * angle);
+  return quat(std::cos(0.5 * angle), s * a.x, s * a.y, s * a.z);
+}
+
+void axis_angle_from_quat(const quat& q_in, vec3* axis, double* angle) {
+  const quat q = quat_canonical(quat_normalize(q_in));
+  const vec3 v(q.x, q.y, q.z);
+  const double s = glm::length(v);
+  *angle = 2.0 * std::atan2(s, q.w);
+  *axis = s > 0.0 ? v / s : vec3(1.0, 0.0, 0.0);
+}
+
+double quat_angle(const quat& a, const quat& b) {
+  const quat d = glm::conjugate(quat_normalize(a)) * quat_normalize(b);
+  return 2.0 * std::atan2(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), std::abs(d.w));
 }
 
 }  // namespace rotkit

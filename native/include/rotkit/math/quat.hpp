@@ -1,19 +1,48 @@
-// Quaternion basics. Conventions: rotkit/conventions.hpp.
+// Quaternion basics: products, rotation of vectors, matrices, axis-angle.
+// Conventions: rotkit/conventions.hpp (Hamilton, active, q2 * q1 applies q1
+// first, v' = q v q^-1). Functions that read a rotation from q use q / |q|;
+// callers reject zero quaternions before calling.
 #pragma once
 
 #include "rotkit/conventions.hpp"
 
 namespace rotkit {
 
-// Rotation matrix of a unit quaternion q (columns are the rotated basis axes).
+// Hamilton product a * b (applies b first). Not normalized.
+inline quat quat_mul(const quat& a, const quat& b) { return a * b; }
+
+// Conjugate (w, -x, -y, -z); the inverse rotation of a unit quaternion.
+inline quat quat_conj(const quat& q) { return glm::conjugate(q); }
+
+// q / |q|. |q| must be > 0 (squared norm above DBL_MIN).
+quat quat_normalize(const quat& q);
+
+// True when q has a usable norm (squared norm above DBL_MIN, finite).
+bool quat_is_nonzero(const quat& q);
+
+// q with w >= 0 (the same rotation: q and -q are one rotation).
+inline quat quat_canonical(const quat& q) { return q.w < 0.0 ? -q : q; }
+
+// R(q) v for the rotation of q / |q|.
+vec3 quat_rotate(const quat& q, const vec3& v);
+
+// Rotation matrix of q / |q| (columns are the rotated basis axes).
 mat3 matrix_from_quat(const quat& q);
 
 // Unit quaternion (w >= 0) of a proper rotation matrix R, by Shepperd's method
 // (pivot on the largest of w^2, x^2, y^2, z^2, so no branch loses precision).
-// R is assumed orthonormal with det +1.
+// R is assumed orthonormal with det +1 (see nearest_rotation otherwise).
 quat quat_from_matrix(const mat3& R);
 
-// q with w >= 0 (the same rotation: q and -q are one rotation).
-inline quat quat_canonical(const quat& q) { return q.w < 0.0 ? -q : q; }
+// Rotation by `angle` (radians, right-hand rule) about axis / |axis|; |axis| > 0.
+quat quat_from_axis_angle(const vec3& axis, double angle);
+
+// Axis (unit) and angle in [0, pi] of q / |q| (the w >= 0 representative);
+// angle = 2 atan2(|v|, |w|). The identity gives axis (1, 0, 0), angle 0.
+void axis_angle_from_quat(const quat& q, vec3* axis, double* angle);
+
+// Rotation angle in [0, pi] of a^-1 b, i.e. between the rotations a and b
+// (both normalized; insensitive to the sign of either). Uses atan2, not acos.
+double quat_angle(const quat& a, const quat& b);
 
 }  // namespace rotkit

@@ -1,0 +1,34 @@
+// Euler angles with exactly Blender's six rotation orders.
+// Conventions: rotkit/conventions.hpp.
+//
+// Angles are always stored as [x, y, z] (the angle about each axis, radians),
+// whatever the order, like mathutils.Euler. The order names the axis applied
+// first: 'XYZ' is R = Rz(z) Ry(y) Rx(x) (X first), 'ZYX' is R = Rx Ry Rz.
+#pragma once
+
+#include <string>
+
+#include "rotkit/conventions.hpp"
+
+namespace rotkit {
+
+enum class EulerOrder { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
+
+// Parses "XYZ" ... "ZYX" (upper case, as Blender spells them); false otherwise.
+bool parse_euler_order(const std::string& name, EulerOrder* order);
+
+// Unit quaternion of the Euler rotation (product of the three axis rotations).
+quat quat_from_euler(const vec3& angles, EulerOrder order);
+
+// Euler angles of q / |q|: of the two solutions (middle angle in [-pi/2, pi/2]
+// and its mirror) the one with the smallest sum of |angles|, as mathutils'
+// Quaternion.to_euler(order). Near gimbal lock (cos of the middle angle below
+// 1e-12) the last angle is 0 and the first carries the rest.
+vec3 euler_from_quat(const quat& q, EulerOrder order);
+
+// As above, but each of the two solutions is moved by multiples of 2 pi (and
+// single-axis flips) toward `previous`, and the closer one is returned: like
+// mathutils' to_euler(order, compatible) (mathutils' compatible_eul rules).
+vec3 euler_from_quat_compatible(const quat& q, EulerOrder order, const vec3& previous);
+
+}  // namespace rotkit

@@ -1,0 +1,32 @@
+#include "rotkit/math/dualquat.hpp"
+
+#include <cmath>
+
+#include "rotkit/math/quat.hpp"
+
+namespace rotkit {
+
+DualQuat dq_from_transform(const quat& q_in, const vec3& t) {
+  const quat q = quat_normalize(q_in);
+  return {q, 0.5 * (quat(0.0, t.x, t.y, t.z) * q)};
+}
+
+DualQuat dq_normalize(const DualQuat& d) {
+  const double inv = 1.0 / std::sqrt(glm::dot(d.real, d.real));
+  const quat r = d.real * inv;
+  quat du = d.dual * inv;
+  du -= glm::dot(r, du) * r;
+  return {r, du};
+}
+
+vec3 dq_translation(const DualQuat& d) {
+  const quat t = 2.0 * (d.dual * glm::conjugate(d.real));
+  return vec3(t.x, t.y, t.z);
+}
+
+vec3 dq_apply(const DualQuat& d_in, const vec3& p) {
+  const DualQuat d = dq_normalize(d_in);
+  return quat_rotate(d.real, p) + dq_translation(d);
+}
+
+}  // namespace rotkit

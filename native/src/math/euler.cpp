@@ -1,0 +1,126 @@
+#include "rotkit/math/euler.hpp"
+
+#include <cmath>
+
+#include "rotkit/math/quat.hpp"
+
+namespace rotkit {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Axes in the order they are applied (first, second, third) and whether that
+// permutation of (x, y, z) is odd (odd orders negate the angles of the even
+// formula). XYZ, YZX, ZXY are cyclic (even).
+struct OrderInfo {
+  int i, j, k;
+  bool odd;
+};
+
+OrderInfo info(EulerOrder o) {
+  switch (o) {
+    case EulerOrder::XYZ: return {0, 1, 2, false};
+    case EulerOrder::XZY: return {0, 2, 1, true};
+    case EulerOrder::YXZ: return {1, 0, 2, true};
+    case EulerOrder::YZX: return {1, 2, 0, false};
+    case EulerOrder::ZXY: return {2, 0, 1, false};
+    case EulerOrder::ZYX: return {2, 1, 0, true};
+  }
+  return {0, 1, 2, false};
+}
+
+quat axis_quat(int axis, double angle) {
+  quat q(std::cos(0.5 * angle), 0.0, 0.0, 0.0);
+  q[axis] = std::sin(0.5 * angle);  // glm::dquat operator[] indexes x, y, z, w
+  return q;
+}
+
+// The two Euler solutions of rotation matrix R for order o.
+void two_solutions(const mat3& R, EulerOrder o, vec3* e1, vec3* e2) {
+  const OrderInfo f = info(o);
+  const int i = f.i, j = f.j, k = f.k;
+  auto r = [&](int row, int col) { return R[col][row]; };
+  // For an even order R = R_k(c) R_j(b) R_i(a): r(k, i) = -sin b,
+  // r(k, j) = cos b sin a, r(k, k) = cos b cos a, r(j, i) = cos b sin c,
+  // r(i, i) = cos b cos c. An odd order is the mirror image (i, j, k is a left-
+  // handed triple): the same formulas give the negated angles.
+  const double s = 1.0;
+  const double cb = std::hypot(r(i, i), r(j, i));
+  vec3 a, b;
+  if (cb > 1e-12) {
+    a[i] = std::atan2(s * r(k, j), r(k, k));
+    a[j] = std::atan2(-s * r(k, i), cb);
+    a[k] = std::atan2(s * r(j, i), r(i, i));
+    b[i] = std::atan2(-s * r(k, j), -r(k, k));
+    b[j] = std::atan2(-s * r(k, i), -cb);
+    b[k] = std::atan2(-s * r(j, i), -r(i, i));
+  } else {
+    a[i] = std::atan2(-s * r(j, k), r(j, j));
+    a[j] = std::atan2(-s * r(k, i), cb);
+    a[k] = 0.0;
+    b = a;
+  }
+  if (f.odd) {
+    a = -a;
+    b = -b;
+  }
+  *e1 = a;
+  *e2 = b;
+}
+
+double l1(const vec3& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); }
+
+// Moves e by whole turns (and, for one large axis, one more turn) toward old.
+void make_compatible(vec3& e, const vec3& old) {
+  const double two_pi = 2.0 * kPi;
+  vec3 d;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = e[i] - old[i];
+    if (d[i] > kPi) {
+      e[i] -= std::floor(d[i] / two_pi + 0.5) * two_pi;
+      d[i] = e[i] - old[i];
+    } else if (d[i] < -kPi) {
+      e[i] += std::floor(-d[i] / two_pi + 0.5) * two_pi;
+      d[i] = e[i] - old[i];
+    }
+  }
+  // One axis more than ~180 degrees away while the others are close.
+  for (int i = 0; i < 3; ++i) {
+    const int p = (i + 1) % 3, q = (i + 2) % 3;
+    if (std::abs(d[i]) > 3.2 && std::abs(d[p]) < 1.6 && std::abs(d[q]) < 1.6) e[i] += d[i] > 0.0 ? -two_pi : two_pi;
+  }
+}
+
+}  // namespace
+
+bool parse_euler_order(const std::string& name, EulerOrder* order) {
+  static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
+  for (int n = 0; n < 6; ++n)
+    if (name == names[n]) {
+      *order = static_cast<EulerOrder>(n);
+      return true;
+    }
+  return false;
+}
+
+quat quat_from_euler(const vec3& e, EulerOrder o) {
+  const OrderInfo f = info(o);
+  // R = R_k R_j R_i: the first axis i is applied first (rightmost).
+  return axis_quat(f.k, e[f.k]) * axis_quat(f.j, e[f.j]) * axis_quat(f.i, e[f.i]);
+}
+
+vec3 euler_from_quat(const quat& q, EulerOrder o) {
+  vec3 e1, e2;
+  two_solutions(matrix_from_quat(q), o, &e1, &e2);
+  return l1(e1) > l1(e2) ? e2 : e1;
+}
+
+vec3 euler_from_quat_compatible(const quat& q, EulerOrder o, const vec3& previous) {
+  vec3 e1, e2;
+  two_solutions(matrix_from_quat(q), o, &e1, &e2);
+  make_compatible(e1, previous);
+  make_compatible(e2, previous);
+  return l1(e1 - previous) > l1(e2 - previous) ? e2 : e1;
+}
+
+}  // namespace rotkit
