@@ -5,6 +5,12 @@
 
 namespace rotkit::bind {
 void bind_math(pybind11::module_& m);
+void bind_quat(pybind11::module_& m);
+void bind_interp(pybind11::module_& m);
+void bind_arc(pybind11::module_& m);
+void bind_euler(pybind11::module_& m);
+void bind_dualquat(pybind11::module_& m);
+void bind_screw(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_subdiv(pybind11::module_& m);
 }  // namespace rotkit::bind

@@ -1,0 +1,100 @@
+// The one elementwise loop every math binding uses: broadcast the leading
+// shapes of the inputs, allocate the outputs, release the GIL, run a body per
+// element, and turn the first failure into a ValueError that names the
+// argument, the problem and the batch index. No math here.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "array.hpp"
+
+namespace rotkit::bind {
+
+// What a loop body returns: ok, or which input (index into the inputs) is bad and why.
+struct Fail {
+  int arg = -1;
+  const char* what = nullptr;
+};
+inline constexpr Fail kOk{};
+
+inline std::string index_str(const Shape& shape, std::size_t flat) {
+  if (shape.empty()) return "";
+  Shape idx(shape.size());
+  for (std::size_t d = shape.size(); d-- > 0;) {
+    idx[d] = static_cast<py::ssize_t>(flat % static_cast<std::size_t>(shape[d]));
+    flat /= static_cast<std::size_t>(shape[d]);
+  }
+  std::string s = " at index (";
+  for (std::size_t d = 0; d < idx.size(); ++d) s += (d ? ", " : "") + std::to_string(idx[d]);
+  return s + (idx.size() == 1 ? ",)" : ")");
+}
+
+// A 0-d result becomes a numpy float64 scalar; others stay arrays.
+inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
+
+// Inputs `args` (named `names`) broadcast over their leading shapes; outputs
+// have the broadcast shape + out_cores[o]. body(in, out) gets pointers to one
+// element of each input and output and returns kOk or a Fail.
+template <std::size_t NI, std::size_t NO, class Body>
+std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI>& names,
+                                const std::array<const Arg*, NI>& args, const std::array<Shape, NO>& out_cores,
+                                Body&& body) {
+  std::vector<std::pair<const char*, const Arg*>> named;
+  for (std::size_t a = 0; a < NI; ++a) named.emplace_back(names[a], args[a]);
+  const Broadcast b = broadcast(fn, named);
+  std::array<Array, NO> outs;
+  std::array<std::size_t, NO> out_size{};
+  std::array<double*, NO> out_base{};
+  for (std::size_t o = 0; o < NO; ++o) {
+    outs[o] = make_out(b.shape, out_cores[o]);
+    out_size[o] = 1;
+    for (auto d : out_cores[o]) out_size[o] *= static_cast<std::size_t>(d);
+    out_base[o] = outs[o].mutable_data();
+  }
+  std::array<const double*, NI> in_base{};
+  std::array<std::size_t, NI> in_size{};
+  bool simple = true;  // every input is either full size or a single element
+  for (std::size_t a = 0; a < NI; ++a) {
+    in_base[a] = args[a]->data();
+    in_size[a] = args[a]->core_size;
+    const std::size_t n = static_cast<std::size_t>(args[a]->array.size()) / std::max<std::size_t>(in_size[a], 1);
+    if (n != b.size && n != 1) simple = false;
+    if (n == 1 && b.size != 1) in_size[a] = 0;  // repeat the single element
+  }
+  std::size_t bad = b.size;
+  Fail fail;
+  {
+    py::gil_scoped_release nogil;
+    std::array<const double*, NI> in{};
+    std::array<double*, NO> out{};
+    if (simple) {
+      for (std::size_t i = 0; i < b.size; ++i) {
+        for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
+        for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
+        fail = body(in, out);
+        if (fail.arg >= 0) {
+          bad = i;
+          break;
+        }
+      }
+    } else {
+      BatchCursor cur(b);
+      for (std::size_t i = 0; i < b.size; ++i, cur.next()) {
+        for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + cur.offset(a) * args[a]->core_size;
+        for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
+        fail = body(in, out);
+        if (fail.arg >= 0) {
+          bad = i;
+          break;
+        }
+      }
+    }
+  }
+  if (bad < b.size)
+    throw py::value_error(std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what +
+                          index_str(b.shape, bad));
+  return outs;
+}
+
+}  // namespace rotkit::bind

@@ -1,0 +1,84 @@
+// Euler-angle bindings: conversion and wiring only.
+#include <string>
+
+#include "array.hpp"
+#include "batch.hpp"
+#include "bind.hpp"
+#include "checks.hpp"
+#include "rotkit/math/euler.hpp"
+
+namespace rotkit::bind {
+
+namespace {
+
+using In1 = std::array<const double*, 1>;
+using In2 = std::array<const double*, 2>;
+using Out1 = std::array<double*, 1>;
+
+EulerOrder take_order(const char* fn, const std::string& name) {
+  EulerOrder o;
+  if (!parse_euler_order(name, &o))
+    throw py::value_error(std::string(fn) +
+                          ": argument 'order' must be one of 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', got '" + name +
+                          "'");
+  return o;
+}
+
+py::object quat_from_euler_py(py::handle angles_obj, const std::string& order_name) {
+  const char* fn = "quat_from_euler";
+  const EulerOrder order = take_order(fn, order_name);
+  Arg e = take(angles_obj, fn, "angles", {3});
+  auto out = run_batch<1, 1>(fn, {"angles"}, {&e}, {Shape{4}}, [order](const In1& in, const Out1& o) {
+    quat_to_wxyz(quat_from_euler(vec3_from(in[0]), order), o[0]);
+    return kOk;
+  });
+  return result(out[0]);
+}
+
+py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, py::handle compatible_obj) {
+  const char* fn = "euler_from_quat";
+  const EulerOrder order = take_order(fn, order_name);
+  Arg q = take(q_obj, fn, "q", {4});
+  if (compatible_obj.is_none()) {
+    auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{3}}, [order](const In1& in, const Out1& o) {
+      const quat qq = quat_from_wxyz(in[0]);
+      if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
+      vec3_to(euler_from_quat(qq, order), o[0]);
+      return kOk;
+    });
+    return result(out[0]);
+  }
+  Arg c = take(compatible_obj, fn, "compatible", {3});
+  auto out = run_batch<2, 1>(fn, {"q", "compatible"}, {&q, &c}, {Shape{3}}, [order](const In2& in, const Out1& o) {
+    const quat qq = quat_from_wxyz(in[0]);
+    if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
+    vec3_to(euler_from_quat_compatible(qq, order, vec3_from(in[1])), o[0]);
+    return kOk;
+  });
+  return result(out[0]);
+}
+
+}  // namespace
+
+void bind_euler(py::module_& m) {
+  m.def("quat_from_euler", &quat_from_euler_py, py::arg("angles"), py::arg("order") = "XYZ",
+        R"doc(Quaternion of Euler angles, with exactly Blender's rotation orders.
+
+angles: (..., 3) radians, always [x, y, z] (the angle about each axis, like
+mathutils.Euler, whatever the order); order: 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY'
+or 'ZYX', the axis applied first leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+Returns (..., 4) float64 [w, x, y, z], unit (matches
+mathutils.Euler(angles, order).to_quaternion() up to sign).)doc");
+  m.def("euler_from_quat", &euler_from_quat_py, py::arg("q"), py::arg("order") = "XYZ",
+        py::arg("compatible") = py::none(),
+        R"doc(Euler angles [x, y, z] of q for a Blender rotation order.
+
+q: (..., 4) [w, x, y, z], normalized first; order as in quat_from_euler;
+compatible: None or (..., 3) previous Euler angles (broadcast with q). Like
+mathutils Quaternion.to_euler(order[, compatible]): without `compatible`, the
+solution with the smallest sum of |angles|; with it, each of the two solutions
+is wrapped by whole turns toward `compatible` and the closer one is returned
+(keeps F-curves free of 360-degree jumps). Returns (..., 3) float64 radians.)doc");
+}
+
+}  // namespace rotkit::bind
