@@ -44,21 +44,29 @@ void two_solutions(const mat3& R, EulerOrder o, vec3* e1, vec3* e2) {
   // r(k, j) = cos b sin a, r(k, k) = cos b cos a, r(j, i) = cos b sin c,
   // r(i, i) = cos b cos c. An odd order is the mirror image (i, j, k is a left-
   // handed triple): the same formulas give the negated angles.
-  const double s = 1.0;
+  // Only at exact gimbal lock (cos b = 0 to rounding) do we take the first
+  // angle from the other pair and make the third 0, as Blender does. Blender
+  // (float32) does so already for cos b < 16 FLT_EPSILON, which misplaces R by
+  // up to ~cos b; we keep the general formula there, so both give the same
+  // rotation but may split it differently between the first and third angle.
   const double cb = std::hypot(r(i, i), r(j, i));
+  const bool locked = !(cb > 1e-300);
+  // The third angle from the first (Day's method), not from its own atan2, so
+  // the angles reproduce R to rounding even next to gimbal lock.
+  auto third = [&](double first) {
+    const double s1 = std::sin(first), c1 = std::cos(first);
+    return std::atan2(s1 * r(i, k) - c1 * r(i, j), c1 * r(j, j) - s1 * r(j, k));
+  };
   vec3 a, b;
-  if (cb > 1e-12) {
-    a[i] = std::atan2(s * r(k, j), r(k, k));
-    a[j] = std::atan2(-s * r(k, i), cb);
-    a[k] = std::atan2(s * r(j, i), r(i, i));
-    b[i] = std::atan2(-s * r(k, j), -r(k, k));
-    b[j] = std::atan2(-s * r(k, i), -cb);
-    b[k] = std::atan2(-s * r(j, i), -r(i, i));
-  } else {
-    a[i] = std::atan2(-s * r(j, k), r(j, j));
-    a[j] = std::atan2(-s * r(k, i), cb);
-    a[k] = 0.0;
+  a[i] = locked ? std::atan2(-r(j, k), r(j, j)) : std::atan2(r(k, j), r(k, k));
+  a[j] = std::atan2(-r(k, i), cb);
+  a[k] = third(a[i]);
+  if (locked) {
     b = a;
+  } else {
+    b[i] = std::atan2(-r(k, j), -r(k, k));
+    b[j] = std::atan2(-r(k, i), -cb);
+    b[k] = third(b[i]);
   }
   if (f.odd) {
     a = -a;

@@ -69,7 +69,7 @@ quat quat_from_axis_angle(const vec3& axis, double angle) {
 void axis_angle_from_quat(const quat& q_in, vec3* axis, double* angle) {
   const quat q = quat_canonical(quat_normalize(q_in));
   const vec3 v(q.x, q.y, q.z);
-  const double s = glm::length(v);
+  const double s = std::hypot(v.x, v.y, v.z);  // no underflow for tiny angles
   *angle = 2.0 * std::atan2(s, q.w);
   *axis = s > 0.0 ? v / s : vec3(1.0, 0.0, 0.0);
 }

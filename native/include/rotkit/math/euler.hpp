@@ -22,8 +22,11 @@ quat quat_from_euler(const vec3& angles, EulerOrder order);
 
 // Euler angles of q / |q|: of the two solutions (middle angle in [-pi/2, pi/2]
 // and its mirror) the one with the smallest sum of |angles|, as mathutils'
-// Quaternion.to_euler(order). Near gimbal lock (cos of the middle angle below
-// 1e-12) the last angle is 0 and the first carries the rest.
+// Quaternion.to_euler(order). At exact gimbal lock the last angle is 0 and the
+// first carries the rest. The last angle is derived from the first (Day's
+// method), so the result reproduces q to rounding everywhere, also next to
+// gimbal lock (where mathutils, in float32, already sets the last angle to 0
+// for cos(middle) < 1.9e-6 and so may split first/last differently).
 vec3 euler_from_quat(const quat& q, EulerOrder order);
 
 // As above, but each of the two solutions is moved by multiples of 2 pi (and
