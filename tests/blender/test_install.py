@@ -18,7 +18,7 @@ def test_zip_bundles_a_self_contained_wheel():
         assert "blender_manifest.toml" in z.namelist()
         with z.open(wheels[0]) as f, zipfile.ZipFile(f) as wheel:
             names = wheel.namelist()
-    assert wheels[0].endswith("-cp311-cp311-manylinux_2_34_x86_64.whl")
+    assert wheels[0].endswith("-cp311-cp311-manylinux_2_36_x86_64.whl")
     assert any(n.startswith("rotkit.libs/libosdCPU-") for n in names), names
     assert any(n.startswith("rotkit/_native.") and n.endswith(".so") for n in names)
 
