@@ -1,9 +1,9 @@
 """Rotation Toolkit: Blender extension (registration only; see the submodules)."""
 
-from . import cli, operators, panels, properties
+from . import cli, operators, panels, properties, screw_ops
 
 # Order matters: properties before the operators and panels that use them.
-_modules = (properties, operators, panels, cli)
+_modules = (properties, operators, screw_ops, panels, cli)
 
 
 def register():

@@ -28,11 +28,16 @@ def _channelbag(id_data, create=False):
             return None
         slot = action.slots.new(id_type=id_data.id_type, name=id_data.name)
         ad.action_slot = slot
-    from bpy_extras import anim_utils
-
-    if create:
-        return anim_utils.action_ensure_channelbag_for_slot(action, slot)
-    return anim_utils.action_get_channelbag_for_slot(action, slot)
+    if not action.layers:
+        if not create:
+            return None
+        action.layers.new("Layer")
+    layer = action.layers[0]
+    if not layer.strips:
+        if not create:
+            return None
+        layer.strips.new(type="KEYFRAME")
+    return layer.strips[0].channelbag(slot, ensure=create)
 
 
 def fcurves(id_data):
@@ -69,7 +74,11 @@ def ensure_fcurve(id_data, data_path, index, group=""):
     if found is not None:
         return found
     if LAYERED:
-        return curves.new(data_path, index=index, group_name=group) if group else curves.new(data_path, index=index)
+        fc = curves.new(data_path, index=index)
+        if group:
+            bag = _channelbag(id_data)
+            fc.group = bag.groups.get(group) or bag.groups.new(group)
+        return fc
     return curves.new(data_path, index=index, action_group=group)
 
 

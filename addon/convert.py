@@ -5,6 +5,7 @@ mathutils.Matrix is row-major, the same as rotkit's arrays, so nothing is
 reordered; each conversion says so on its line.
 """
 
+import bpy
 import numpy as np
 from mathutils import Matrix, Quaternion, Vector
 
@@ -82,18 +83,56 @@ def fcurve_native_ok(fc) -> bool:
     return bool(np.all(interp[:-1] <= INTERPOLATION_BEZIER))
 
 
-def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
-    """Replace fc's keys with LINEAR keys at (frames, values), in bulk."""
+_KEY_ATTRS = (("co", 2, np.float32), ("handle_left", 2, np.float32), ("handle_right", 2, np.float32),
+              ("interpolation", 1, np.int32), ("handle_left_type", 1, np.int32),
+              ("handle_right_type", 1, np.int32), ("easing", 1, np.int32))
+
+
+def read_keys(fc) -> dict:
+    """All keyframe attributes of fc as arrays (co and handles (K, 2), the rest (K,))."""
+    n = len(fc.keyframe_points)
+    out = {}
+    for name, width, dtype in _KEY_ATTRS:
+        buf = np.empty(n * width, dtype=dtype)
+        fc.keyframe_points.foreach_get(name, buf)
+        out[name] = buf.reshape(n, width) if width == 2 else buf
+    return out
+
+
+def write_keys(fc, keys: dict) -> None:
+    """Replace fc's keyframes by `keys` (the layout read_keys returns), in bulk."""
     kp = fc.keyframe_points
     kp.clear()
-    n = len(frames)
+    n = len(keys["co"])
     kp.add(n)
-    co = np.empty((n, 2), dtype=np.float32)
-    co[:, 0] = frames
-    co[:, 1] = values
-    flat = co.ravel()
-    kp.foreach_set("co", flat)
-    kp.foreach_set("handle_left", flat)
-    kp.foreach_set("handle_right", flat)
-    kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
+    for name, _width, dtype in _KEY_ATTRS:
+        kp.foreach_set(name, np.ascontiguousarray(keys[name], dtype=dtype).ravel())
     fc.update()
+
+
+def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:
+    """New LINEAR keys (VECTOR handles on the keys) at (frames, values)."""
+    n = len(frames)
+    co = np.column_stack([frames, values]).astype(np.float32)
+    vector = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items["VECTOR"].value
+    return {"co": co, "handle_left": co.copy(), "handle_right": co.copy(),
+            "interpolation": np.full(n, INTERPOLATION_LINEAR, dtype=np.int32),
+            "handle_left_type": np.full(n, vector, dtype=np.int32),
+            "handle_right_type": np.full(n, vector, dtype=np.int32),
+            "easing": np.zeros(n, dtype=np.int32)}
+
+
+def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
+    """LINEAR keys at (frames, values); keys outside [frames[0], frames[-1]] keep all their attributes."""
+    old = read_keys(fc)
+    f = old["co"][:, 0] if len(old["co"]) else np.empty(0)
+    keep = (f < frames[0] - 1e-4) | (f > frames[-1] + 1e-4)
+    new = linear_keys(frames, values)
+    merged = {k: np.concatenate([old[k][keep], new[k]]) for k in new}
+    order = np.argsort(merged["co"][:, 0], kind="stable")
+    write_keys(fc, {k: v[order] for k, v in merged.items()})
+
+
+def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
+    """Replace all of fc's keys with LINEAR keys at (frames, values), in bulk."""
+    write_keys(fc, linear_keys(frames, values))

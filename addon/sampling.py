@@ -38,6 +38,10 @@ def sample_curves(curves, frames: np.ndarray) -> np.ndarray:
     native = [i for i, fc in enumerate(curves) if convert.fcurve_native_ok(fc)]
     if native:
         arrays = convert.fcurve_key_arrays([curves[i] for i in native])
+        bad = ~np.all(np.isfinite(arrays["co"]), axis=1)
+        if bad.any():
+            fc = curves[native[int(np.searchsorted(np.cumsum(arrays["key_counts"]), np.argmax(bad), side="right"))]]
+            raise ValueError(f"{fc.data_path}[{fc.array_index}] has a NaN or inf key")
         out[native] = rotkit.fcurves_sample(frames=frames, **arrays)
     for i, fc in enumerate(curves):
         if i not in native:

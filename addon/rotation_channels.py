@@ -1,0 +1,77 @@
+"""Rotation in any of Blender's modes <-> unit quaternions, in bulk.
+
+Blender keeps a rotation in one of: QUATERNION (rotation_quaternion
+[w, x, y, z]), AXIS_ANGLE (rotation_axis_angle [angle, x, y, z]) or Euler
+(rotation_euler [x, y, z] with an order). These functions convert sampled
+channel values (components along axis 0, frames along axis 1, as
+sampling.sample_property returns them) to and from (M, 4) quaternions with
+continuity: quaternion hemispheres kept, Euler angles free of 360-degree
+jumps, axis-angle without flips.
+"""
+
+import numpy as np
+import rotkit
+
+from . import action_api, sampling
+
+
+def quats_from_channels(values: np.ndarray, mode: str) -> np.ndarray:
+    """(k, M) channel values in `mode` -> (M, 4) unit quaternions [w, x, y, z]."""
+    v = np.asarray(values, dtype=np.float64).T
+    if mode == "QUATERNION":
+        norm = np.linalg.norm(v, axis=1, keepdims=True)
+        if np.any(norm == 0.0):
+            raise ValueError("a quaternion key is zero")
+        return v / norm
+    if mode == "AXIS_ANGLE":
+        axis, angle = v[:, 1:], v[:, 0]
+        q = np.tile([1.0, 0.0, 0.0, 0.0], (len(v), 1))
+        ok = np.linalg.norm(axis, axis=1) > 0.0  # Blender treats a zero axis as no rotation
+        if np.any(ok):
+            q[ok] = rotkit.quat_from_axis_angle(axis[ok], angle[ok])
+        return q
+    return rotkit.quat_from_euler(v, mode)
+
+
+def channels_from_quats(q: np.ndarray, mode: str, start=None) -> np.ndarray:
+    """(M, 4) quaternions -> (k, M) channel values in `mode`, continuous along M.
+
+    start: the channel values the sequence should stay close to at its first
+    frame (e.g. the original Euler angles), or None.
+    """
+    q = rotkit.quat_continuity(np.asarray(q, dtype=np.float64))
+    if mode == "QUATERNION":
+        if start is not None and np.dot(q[0], np.asarray(start, dtype=np.float64)) < 0:
+            q = -q
+        return q.T.copy()
+    if mode == "AXIS_ANGLE":
+        # From the continuous quaternions, angle in [0, 2 pi): no axis flips.
+        vec = q[:, 1:]
+        s = np.linalg.norm(vec, axis=1)
+        angle = 2.0 * np.arctan2(s, q[:, 0])
+        axis = np.where(s[:, None] > 0, vec / np.where(s > 0, s, 1.0)[:, None], [0.0, 1.0, 0.0])
+        return np.column_stack([angle, axis]).T.copy()
+    # Euler: each frame's solution closest to the previous frame's.
+    out = np.empty((len(q), 3))
+    prev = None if start is None else np.asarray(start, dtype=np.float64)
+    for i in range(len(q)):
+        prev = rotkit.euler_from_quat(q[i], mode, compatible=prev)
+        out[i] = prev
+    return out.T.copy()
+
+
+def group_name(owner_path: str, owner) -> str:
+    return owner.name if owner_path else "Object Transforms"
+
+
+def write_channel(id_data, owner, owner_path: str, prop: str, frames: np.ndarray, values: np.ndarray) -> None:
+    """Key owner.prop with LINEAR keys at frames (k components in values (k, M)).
+
+    Keys of the same channels outside [frames[0], frames[-1]] are kept as they were.
+    """
+    from . import convert
+
+    path = sampling.channel_path(owner_path, prop)
+    for i in range(values.shape[0]):
+        fc = action_api.ensure_fcurve(id_data, path, i, group=group_name(owner_path, owner))
+        convert.replace_keys_in_range(fc, frames, values[i])

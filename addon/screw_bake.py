@@ -1,0 +1,223 @@
+"""Bake Screw Interpolation: key-to-key motion resampled along the screw.
+
+For each target (an object or a pose bone) the poses at its keys are read
+from its F-curves; between consecutive keys the rigid part (rotation and
+translation together, as a dual quaternion) follows rotkit.dq_sclerp and the
+scale is interpolated log-linearly. New LINEAR keys are written in the
+target's own rotation mode, every frame, every Nth frame, or adaptively (the
+fewest keys whose linear interpolation stays within the angle and distance
+tolerances of the screw path at every frame). Everything is computed first
+(plan) and written only when every target is valid (apply), so a bad target
+changes nothing.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import rotkit
+
+from . import action_api, rotation_channels, sampling
+
+
+class BakeError(ValueError):
+    """A target that cannot be baked; the message names it and the problem."""
+
+
+@dataclass
+class BakeOptions:
+    space: str = "LOCAL"  # LOCAL (the channels' own space) or WORLD (objects only)
+    keys: str = "EVERY"  # EVERY, STEP, ADAPTIVE
+    step: int = 1
+    angle_tolerance: float = np.radians(0.05)  # ADAPTIVE: radians
+    distance_tolerance: float = 1e-4  # ADAPTIVE: scene units (also relative scale)
+    ease: bool = False  # map each segment's original ease onto the screw parameter
+    frame_start: float | None = None
+    frame_end: float | None = None
+
+
+@dataclass
+class Target:
+    ob: object  # the object whose action holds the channels
+    owner: object  # the object itself or a pose bone
+    path: str  # "" or 'pose.bones["name"]'
+
+    @property
+    def label(self) -> str:
+        return f"{self.ob.name}:{self.owner.name}" if self.path else self.ob.name
+
+
+@dataclass
+class BakePlan:
+    target: Target
+    key_frames: np.ndarray
+    frames: np.ndarray
+    location: np.ndarray  # (3, M)
+    rotation: np.ndarray  # (k, M) in the owner's rotation mode
+    scale: np.ndarray  # (3, M)
+    rotation_prop: str
+    notes: list = field(default_factory=list)
+
+
+def channel_props(owner) -> list[tuple[str, int]]:
+    return [("location", 3), sampling.rotation_path(owner), ("scale", 3)]
+
+
+def _check(target: Target, opts: BakeOptions) -> None:
+    ob, owner, path = target.ob, target.owner, target.path
+    action = action_api.action_of(ob)
+    if ob.library is not None or (action is not None and action.library is not None):
+        raise BakeError(f"{target.label}: linked library data cannot be changed")
+    if ob.override_library is not None and action is not None and action.library is not None:
+        raise BakeError(f"{target.label}: the action comes from a library override")
+    paths = {sampling.channel_path(path, p) for p, _ in channel_props(owner)}
+    ad = ob.animation_data
+    if ad is not None:
+        for d in ad.drivers:
+            if d.data_path in paths:
+                raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; remove the driver first")
+    locks = []
+    for prop, attr in (("location", "lock_location"), ("scale", "lock_scale")):
+        if any(getattr(owner, attr)):
+            locks.append(prop)
+    if any(owner.lock_rotation) or (owner.rotation_mode in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotation_w):
+        locks.append("rotation")
+    if locks:
+        raise BakeError(f"{target.label}: locked {', '.join(locks)} channels; unlock them to bake")
+    if opts.space == "WORLD" and path:
+        raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
+
+
+def _range_keys(target: Target, opts: BakeOptions) -> np.ndarray:
+    paths = {sampling.channel_path(target.path, p) for p, _ in channel_props(target.owner)}
+    keys = sampling.key_frames(target.ob, paths)
+    lo = -np.inf if opts.frame_start is None else opts.frame_start
+    hi = np.inf if opts.frame_end is None else opts.frame_end
+    return keys[(keys >= lo) & (keys <= hi)]
+
+
+def _sample(target: Target, frames):
+    """(loc (3, M), quats (M, 4), scale (3, M), raw rotation channels (k, M))."""
+    ob, owner, path = target.ob, target.owner, target.path
+    loc = sampling.sample_property(ob, owner, path, "location", 3, frames)
+    prop, k = sampling.rotation_path(owner)
+    rot = sampling.sample_property(ob, owner, path, prop, k, frames)
+    scale = sampling.sample_property(ob, owner, path, "scale", 3, frames)
+    for name, arr in (("location", loc), ("rotation", rot), ("scale", scale)):
+        if not np.all(np.isfinite(arr)):
+            raise BakeError(f"{target.label}: the {name} keys contain NaN or inf")
+    return loc, rotation_channels.quats_from_channels(rot, owner.rotation_mode), scale, rot
+
+
+def _segment_params(target: Target, keys, frames, ease: bool):
+    """Segment index and screw parameter u in [0, 1] (eased if asked) for each frame."""
+    seg = np.clip(np.searchsorted(keys, frames, side="right") - 1, 0, len(keys) - 2)
+    u = (frames - keys[seg]) / (keys[seg + 1] - keys[seg])
+    if ease:
+        # The ease of each segment: the normalized progress of its most-changing original channel.
+        rows = []
+        for prop, k in channel_props(target.owner):
+            rows.append(sampling.sample_property(target.ob, target.owner, target.path, prop, k, frames))
+            rows.append(sampling.sample_property(target.ob, target.owner, target.path, prop, k, keys))
+        at_f = np.vstack(rows[0::2])
+        at_k = np.vstack(rows[1::2])
+        span = at_k[:, 1:] - at_k[:, :-1]  # (channels, segments)
+        best = np.argmax(np.abs(span), axis=0)
+        for s in range(len(keys) - 1):
+            c = best[s]
+            if abs(span[c, s]) > 1e-9:
+                m = seg == s
+                u[m] = (at_f[c, m] - at_k[c, s]) / span[c, s]
+    return seg, u
+
+
+def _interpolate(dq_keys, scale_keys, seg, u):
+    dq = rotkit.dq_sclerp(dq_keys[seg], dq_keys[seg + 1], u)
+    q, t = rotkit.transform_from_dq(dq)
+    s0, s1 = scale_keys[:, seg], scale_keys[:, seg + 1]
+    positive = (s0 > 0) & (s1 > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        loglin = np.exp((1 - u) * np.log(np.where(positive, s0, 1)) + u * np.log(np.where(positive, s1, 1)))
+    scale = np.where(positive, loglin, (1 - u) * s0 + u * s1)
+    return q, t.T, scale
+
+
+def _adaptive_frames(keys, frames, q_true, t_true, s_true, mode, rot_true, opts):
+    """The fewest frames (keys always included) whose LINEAR keys stay within tolerance."""
+    chosen = np.isin(frames, keys)
+    for _ in range(64):
+        f_sel = frames[chosen]
+        approx_rot = np.vstack([np.interp(frames, f_sel, r[chosen]) for r in rot_true])
+        q_approx = rotation_channels.quats_from_channels(approx_rot, mode)
+        ang = rotkit.quat_angle(q_approx, q_true)
+        loc = np.vstack([np.interp(frames, f_sel, r[chosen]) for r in t_true])
+        dist = np.linalg.norm(loc - t_true, axis=0)
+        sc = np.vstack([np.interp(frames, f_sel, r[chosen]) for r in s_true])
+        serr = np.max(np.abs(sc - s_true) / np.maximum(np.abs(s_true), 1e-12), axis=0)
+        bad = (ang > opts.angle_tolerance) | (dist > opts.distance_tolerance) | (serr > opts.distance_tolerance)
+        if not bad.any():
+            break
+        # Per gap between chosen frames, add its worst frame.
+        score = np.maximum.reduce([ang / opts.angle_tolerance, dist / opts.distance_tolerance,
+                                   serr / opts.distance_tolerance])
+        gap = np.cumsum(chosen) - 1
+        for g in np.unique(gap[bad]):
+            m = (gap == g) & ~chosen
+            if m.any():
+                idx = np.nonzero(m)[0]
+                chosen[idx[np.argmax(score[idx])]] = True
+    return chosen
+
+
+def plan(target: Target, opts: BakeOptions) -> BakePlan:
+    """Compute the baked channels of one target; raises BakeError, changes nothing."""
+    _check(target, opts)
+    keys = _range_keys(target, opts)
+    if len(keys) < 2:
+        raise BakeError(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
+    loc_k, q_k, scale_k, rot_k = _sample(target, keys)
+    first, last = keys[0], keys[-1]
+    grid = np.arange(np.ceil(first), np.floor(last) + 1.0)
+    if opts.keys == "STEP":
+        grid = grid[(grid - grid[0]) % max(1, opts.step) == 0]
+    frames = np.union1d(grid, keys)
+    notes = []
+    if opts.space == "WORLD" and target.ob.parent is not None:
+        from . import screw_world
+
+        return screw_world.plan_world(target, keys, frames, opts, BakePlan)
+    dq_k = rotkit.dq_from_transform(q_k, loc_k.T)
+    seg, u = _segment_params(target, keys, frames, opts.ease)
+    q, t, s = _interpolate(dq_k, scale_k, seg, u)
+    mode = target.owner.rotation_mode
+    prop, _ = sampling.rotation_path(target.owner)
+    rot = rotation_channels.channels_from_quats(q, mode, start=rot_k[:, 0])
+    if opts.keys == "ADAPTIVE":
+        chosen = _adaptive_frames(keys, frames, q, t, s, mode, rot, opts)
+        frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
+        notes.append(f"{len(frames)} adaptive keys")
+    return BakePlan(target, keys, frames, t, rot, s, prop, notes)
+
+
+def apply(p: BakePlan) -> None:
+    """Write a plan's keys (only after every plan of an operation succeeded)."""
+    tg = p.target
+    rotation_channels.write_channel(tg.ob, tg.owner, tg.path, "location", p.frames, p.location)
+    rotation_channels.write_channel(tg.ob, tg.owner, tg.path, p.rotation_prop, p.frames, p.rotation)
+    rotation_channels.write_channel(tg.ob, tg.owner, tg.path, "scale", p.frames, p.scale)
+
+
+def bake(targets, opts: BakeOptions):
+    """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails."""
+    plans, errors = [], []
+    for t in targets:
+        try:
+            plans.append(plan(t, opts))
+        except BakeError as err:
+            errors.append(str(err))
+        except ValueError as err:  # rotkit's own validation (e.g. a zero quaternion key)
+            errors.append(f"{t.label}: {err}")
+    if errors:
+        return [], errors
+    for p in plans:
+        apply(p)
+    return plans, []

@@ -1,0 +1,68 @@
+"""World-space screw bake for parented objects (the parent may be animated).
+
+The poses at the keys are taken in world space (parent world matrix @
+parent inverse @ channels), the world motion follows the screw between them,
+and each frame's world pose is brought back into the channels through that
+frame's parent matrix. Reading an animated parent needs the scene evaluated
+per frame (scene.frame_set), so this path is slower than the local one.
+"""
+
+import math
+
+import bpy
+import numpy as np
+import rotkit
+from mathutils import Matrix, Quaternion, Vector
+
+from . import rotation_channels, sampling
+
+
+def _parent_matrices(ob, frames):
+    scene = bpy.context.scene
+    keep = (scene.frame_current, scene.frame_subframe)
+    mats = []
+    try:
+        for f in frames:
+            whole = math.floor(f)
+            scene.frame_set(int(whole), subframe=float(f - whole))
+            mats.append(ob.parent.matrix_world @ ob.matrix_parent_inverse)
+    finally:
+        scene.frame_set(keep[0], subframe=keep[1])
+    return mats
+
+
+def _decompose(m: Matrix):
+    t, q, s = m.decompose()
+    return np.array(t), np.array(q), np.array(s)
+
+
+def plan_world(target, keys, frames, opts, plan_cls):
+    from .screw_bake import BakeError, _interpolate, _sample, _segment_params
+
+    ob = target.ob
+    if ob.parent_type != "OBJECT":
+        raise BakeError(f"{target.label}: world space needs an object parent (parent type is {ob.parent_type})")
+    loc_k, q_k, scale_k, rot_k = _sample(target, keys)
+    p_keys = _parent_matrices(ob, keys)
+    world = []
+    for i, P in enumerate(p_keys):
+        basis = Matrix.LocRotScale(Vector(loc_k[:, i]), Quaternion(q_k[i]), Vector(scale_k[:, i]))
+        world.append(_decompose(P @ basis))
+    wt = np.array([w[0] for w in world])
+    wq = np.array([w[1] for w in world])
+    ws = np.array([w[2] for w in world]).T
+    dq_k = rotkit.dq_from_transform(wq, wt)
+    seg, u = _segment_params(target, keys, frames, opts.ease)
+    q, t, s = _interpolate(dq_k, ws, seg, u)
+    p_frames = _parent_matrices(ob, frames)
+    loc, quat, scale = [], [], []
+    for i, P in enumerate(p_frames):
+        w = Matrix.LocRotScale(Vector(t[:, i]), Quaternion(q[i]), Vector(s[:, i]))
+        lt, lq, ls = _decompose(P.inverted() @ w)
+        loc.append(lt)
+        quat.append(lq)
+        scale.append(ls)
+    mode = target.owner.rotation_mode
+    prop, _ = sampling.rotation_path(target.owner)
+    rot = rotation_channels.channels_from_quats(np.array(quat), mode, start=rot_k[:, 0])
+    return plan_cls(target, keys, frames, np.array(loc).T, rot, np.array(scale).T, prop, ["world space"])

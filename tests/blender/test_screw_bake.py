@@ -1,0 +1,303 @@
+"""Bake Screw Interpolation, checked frame by frame against pytransform3d's ScLERP.
+
+Truth: the key poses (read with mathutils from the keyed values) interpolated
+by pytransform3d.dual_quaternion_sclerp, which shares no code with rotkit.
+Blender evaluates the baked result (scene.frame_set, matrix_world/matrix_basis).
+"""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+import pytransform3d.transformations as pt
+from conftest import addon_module, operator_reports
+from mathutils import Euler, Matrix, Quaternion, Vector
+
+TOL = 2e-6  # keys are float32 in Blender
+
+
+def truth_sclerp(M0: Matrix, M1: Matrix, u: float) -> np.ndarray:
+    """Rigid part of M0 -> M1 at u by pytransform3d (its own conventions: 4x4 A2B, dq (pw, px, ...))."""
+    def rigid(M):
+        t, q, _ = M.decompose()
+        return np.array(Matrix.LocRotScale(t, q, None))
+    start = pt.dual_quaternion_from_transform(rigid(M0))
+    end = pt.dual_quaternion_from_transform(rigid(M1))
+    if np.dot(start[:4], end[:4]) < 0:  # short path: pytransform3d leaves the hemisphere to the caller
+        end = -end
+    return pt.transform_from_dual_quaternion(pt.dual_quaternion_sclerp(start, end, u))
+
+
+def rigid_of(M: Matrix) -> np.ndarray:
+    t, q, _ = M.decompose()
+    return np.array(Matrix.LocRotScale(t, q, None))
+
+
+def key_object(scene, name, mode, poses, parent=None):
+    """poses: [(frame, location, rotation as mathutils Quaternion)]"""
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.parent = parent
+    ob.rotation_mode = mode
+    for frame, loc, q in poses:
+        ob.location = loc
+        if mode == "QUATERNION":
+            ob.rotation_quaternion = q
+        elif mode == "AXIS_ANGLE":
+            axis, angle = q.to_axis_angle()
+            ob.rotation_axis_angle = (angle, *axis)
+        else:
+            ob.rotation_euler = q.to_euler(mode)
+        for prop in ("location", {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(
+                mode, "rotation_euler")):
+            ob.keyframe_insert(prop, frame=frame)
+    return ob
+
+
+def world_at(scene, ob, frame) -> Matrix:
+    scene.frame_set(frame)
+    return ob.matrix_world.copy()
+
+
+def select_only(*obs):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    for o in obs:
+        o.select_set(True)
+    bpy.context.view_layer.objects.active = obs[0]
+
+
+POSES = [
+    (1, (0.0, 0.0, 0.0), Quaternion((0, 0, 1), 0.0)),
+    (21, (3.0, 1.0, -2.0), Quaternion((1, 2, 0.5), 2.4)),
+    (41, (-1.0, 4.0, 1.0), Quaternion((0.3, -1, 0.2), -1.1)),
+]
+
+
+@pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
+def test_every_frame_follows_the_screw_for_every_rotation_mode(scene, mode):
+    ob = key_object(scene, "Mover", mode, POSES)
+    keys = {f: world_at(scene, ob, f) for f, _, _ in POSES}
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, keys="EVERY")
+    assert result == {"FINISHED"}, out
+    assert ob.rotation_mode == mode
+    worst = 0.0
+    for (f0, _, _), (f1, _, _) in zip(POSES[:-1], POSES[1:], strict=True):
+        for f in range(f0, f1 + 1):
+            want = truth_sclerp(keys[f0], keys[f1], (f - f0) / (f1 - f0))
+            got = rigid_of(world_at(scene, ob, f))
+            worst = max(worst, np.abs(got - want).max())
+    assert worst < TOL * 10, worst
+    # Euler and hemisphere continuity: no jump between neighbouring frames' channel values.
+    prop = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(mode, "rotation_euler")
+    vals = []
+    for f in range(1, 42):
+        scene.frame_set(f)
+        vals.append(np.array(getattr(ob, prop)))
+        if mode not in ("QUATERNION", "AXIS_ANGLE") and len(vals) > 1:
+            # mathutils' own continuity rule picks the same Euler solution.
+            ref = ob.matrix_basis.to_euler(mode, Euler(vals[-2], mode))
+            assert np.abs(np.array(ref) - vals[-1]).max() < 1e-4
+    assert np.abs(np.diff(np.array(vals), axis=0)).max() < 1.0  # no 180/360-degree jumps
+
+
+def test_constant_screw_speed_and_short_path_with_antipodal_keys(scene):
+    q0 = Quaternion((0, 0, 1), 0.2)
+    q1 = Quaternion((0, 0, 1), 1.4)
+    q1_neg = Quaternion((-q1.w, -q1.x, -q1.y, -q1.z))  # the same rotation, other hemisphere
+    ob = key_object(scene, "Anti", "QUATERNION", [(1, (0, 0, 0), q0), (31, (2, 0, 1), q1_neg)])
+    select_only(ob)
+    assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
+    steps = []
+    prev = None
+    for f in range(1, 32):
+        cur = world_at(scene, ob, f)
+        if prev is not None:
+            rel = prev.inverted() @ cur
+            steps.append((rel.to_quaternion().angle, rel.translation.length))
+        prev = cur
+    steps = np.array(steps)
+    # Short path: 1.2 rad in 30 frames, the same amount every frame (constant screw speed).
+    assert np.allclose(steps[:, 0], 1.2 / 30, rtol=0, atol=1e-5)
+    assert np.allclose(steps[:, 1], steps[0, 1], rtol=0, atol=1e-5)
+
+
+def test_parented_object_world_motion_is_the_world_screw(scene):
+    parent = bpy.data.objects.new("Parent", None)
+    scene.collection.objects.link(parent)
+    parent.location = (5, -2, 1)
+    parent.rotation_euler = (0.4, 0.1, -0.7)
+    child = key_object(scene, "Child", "XYZ", POSES[:2], parent=parent)
+    keys = {f: world_at(scene, child, f) for f in (1, 21)}
+    select_only(child)
+    assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
+    for f in range(1, 22):
+        want = truth_sclerp(keys[1], keys[21], (f - 1) / 20)
+        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < TOL * 10
+
+
+def test_world_space_under_an_animated_parent(scene):
+    parent = bpy.data.objects.new("Spin", None)
+    scene.collection.objects.link(parent)
+    for f, angle in ((1, 0.0), (21, 1.5)):
+        parent.rotation_euler = (0, 0, angle)
+        parent.keyframe_insert("rotation_euler", frame=f)
+    child = key_object(scene, "Rider", "QUATERNION", POSES[:2], parent=parent)
+    keys = {f: world_at(scene, child, f) for f in (1, 21)}
+    select_only(child)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, space="WORLD")
+    assert result == {"FINISHED"}, out
+    for f in range(1, 22):
+        want = truth_sclerp(keys[1], keys[21], (f - 1) / 20)
+        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < 1e-5
+
+
+def make_chain(scene):
+    arm = bpy.data.armatures.new("Chain")
+    rig = bpy.data.objects.new("Rig", arm)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    parent = None
+    for i in range(3):
+        eb = arm.edit_bones.new(f"B{i}")
+        eb.head, eb.tail = (0, 0, i), (0, 0.2, i + 1)
+        eb.parent = parent
+        parent = eb
+    bpy.ops.object.mode_set(mode="OBJECT")
+    rng = np.random.default_rng(4)
+    for pb in rig.pose.bones:
+        pb.rotation_mode = "QUATERNION"
+        for f in (1, 15, 30):
+            pb.location = rng.normal(size=3) * 0.3
+            pb.rotation_quaternion = Quaternion(rng.normal(size=3), rng.uniform(-2, 2))
+            pb.keyframe_insert("location", frame=f)
+            pb.keyframe_insert("rotation_quaternion", frame=f)
+    return rig
+
+
+def test_pose_bones_in_a_chain(scene):
+    rig = make_chain(scene)
+    keys = {}
+    for f in (1, 15, 30):
+        scene.frame_set(f)
+        keys[f] = {pb.name: pb.matrix_basis.copy() for pb in rig.pose.bones}
+    select_only(rig)
+    bpy.ops.object.mode_set(mode="POSE")
+    for pb in rig.pose.bones:
+        pb.bone.select = True
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert result == {"FINISHED"}, out
+    for f in range(1, 31):
+        f0, f1 = (1, 15) if f <= 15 else (15, 30)
+        scene.frame_set(f)
+        for pb in rig.pose.bones:
+            want = truth_sclerp(keys[f0][pb.name], keys[f1][pb.name], (f - f0) / (f1 - f0))
+            assert np.abs(rigid_of(pb.matrix_basis) - want).max() < TOL * 10
+            # Blender's evaluated pose matrix is the chain of those bases.
+            if pb.parent is not None:
+                rest = pb.parent.bone.matrix_local.inverted() @ pb.bone.matrix_local
+                expect = pb.parent.matrix @ rest @ pb.matrix_basis
+                assert np.abs(np.array(pb.matrix) - np.array(expect)).max() < 1e-5
+
+
+def test_adaptive_keys_stay_within_tolerance_at_every_frame(scene):
+    ob = key_object(scene, "Adaptive", "QUATERNION", POSES)
+    keys = {f: world_at(scene, ob, f) for f, _, _ in POSES}
+    select_only(ob)
+    angle_tol, dist_tol = math.radians(0.5), 0.05
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, keys="ADAPTIVE",
+                                   angle_tolerance=angle_tol, distance_tolerance=dist_tol)
+    assert result == {"FINISHED"}, out
+    n_keys = len(ob.animation_data.action.fcurves.find("location", index=0).keyframe_points)
+    assert 3 < n_keys < 41  # fewer than every frame, more than the original keys
+    for (f0, _, _), (f1, _, _) in zip(POSES[:-1], POSES[1:], strict=True):
+        for f in range(f0, f1 + 1):
+            want = truth_sclerp(keys[f0], keys[f1], (f - f0) / (f1 - f0))
+            got = rigid_of(world_at(scene, ob, f))
+            rel = np.linalg.inv(want) @ got
+            angle = Matrix(rel[:3, :3].tolist()).to_quaternion().angle
+            assert angle <= angle_tol * 1.01 + 1e-6
+            assert np.linalg.norm(got[:3, 3] - want[:3, 3]) <= dist_tol * 1.01 + 1e-6
+
+
+def test_ease_follows_the_original_timing(scene):
+    ob = key_object(scene, "Eased", "QUATERNION", POSES[:2])
+    fc = ob.animation_data.action.fcurves.find("location", index=0)  # the most-changing channel (0 -> 3)
+    orig = {f: fc.evaluate(f) for f in range(1, 22)}
+    keys = {f: world_at(scene, ob, f) for f in (1, 21)}
+    select_only(ob)
+    assert operator_reports(bpy.ops.anim.rotkit_bake_screw, ease=True)[0] == {"FINISHED"}
+    for f in range(1, 22):
+        u = (orig[f] - orig[1]) / (orig[21] - orig[1])
+        want = truth_sclerp(keys[1], keys[21], u)
+        assert np.abs(rigid_of(world_at(scene, ob, f)) - want).max() < 1e-5
+
+
+def snapshot(ob):
+    return [(fc.data_path, fc.array_index, [tuple(k.co) for k in fc.keyframe_points])
+            for fc in ob.animation_data.action.fcurves]
+
+
+def test_bad_input_reports_and_changes_nothing(scene):
+    good = key_object(scene, "Good", "QUATERNION", POSES)
+    single = key_object(scene, "Single", "QUATERNION", POSES[:1])
+    select_only(good, single)
+    before = snapshot(good), snapshot(single)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "Single: needs at least two keys" in out
+    assert (snapshot(good), snapshot(single)) == before
+
+    locked = key_object(scene, "Locked", "XYZ", POSES)
+    locked.lock_rotation[1] = True
+    select_only(locked)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "Locked: locked rotation channels" in out
+
+    driven = key_object(scene, "Driven", "XYZ", POSES)
+    d = driven.driver_add("location", 2)
+    d.driver.expression = "1.0"
+    select_only(driven)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "is driven" in out
+
+    nan = key_object(scene, "NaNKeys", "QUATERNION", POSES)
+    nan.animation_data.action.fcurves.find("location", index=1).keyframe_points[1].co.y = float("nan")
+    select_only(nan)
+    before = snapshot(nan)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "NaNKeys: location[1] has a NaN or inf key" in out
+    assert str(snapshot(nan)) == str(before)
+
+    still = bpy.data.objects.new("Still", None)
+    scene.collection.objects.link(still)
+    select_only(still)
+    assert not bpy.ops.anim.rotkit_bake_screw.poll()
+
+
+def test_identical_keys_stay_put_and_other_channels_are_untouched(scene):
+    q = Quaternion((1, 1, 0), 0.5)
+    ob = key_object(scene, "Hold", "QUATERNION", [(1, (1, 2, 3), q), (11, (1, 2, 3), q)])
+    ob.keyframe_insert("hide_viewport", frame=5)
+    select_only(ob)
+    assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
+    ref = world_at(scene, ob, 1)
+    for f in range(1, 12):
+        assert np.abs(np.array(world_at(scene, ob, f)) - np.array(ref)).max() < 1e-6
+    hv = ob.animation_data.action.fcurves.find("hide_viewport")
+    assert [k.co.x for k in hv.keyframe_points] == [5.0]
+
+
+def test_legacy_action_api_path_gives_the_same_keys(scene, monkeypatch):
+    action_api = addon_module("action_api")
+    results = []
+    for layered in (True, False):
+        monkeypatch.setattr(action_api, "LAYERED", layered)
+        ob = key_object(scene, f"Path{layered}", "ZXY", POSES)
+        select_only(ob)
+        assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
+        results.append(snapshot(ob))
+    assert results[0] == results[1]
