@@ -6,37 +6,17 @@ out/demo/, builds the sample scene, runs the toolkit's operators on it, prints
 a summary and writes out/demo/sample.blend and out/demo/summary.json.
 """
 
-import contextlib
-import glob
-import io
 import json
 import math
-import os
-import shutil
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "out" / "demo"
-USER_DIR = OUT / "blender-user"
-shutil.rmtree(USER_DIR, ignore_errors=True)
-USER_DIR.mkdir(parents=True)
-os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
+sys.path.insert(0, str(ROOT / "scripts"))
+import blender_session  # noqa: E402
 
-import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
-
-MODULE = "bl_ext.user_default.rotation_toolkit"
-
-
-def install() -> None:
-    zips = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
-    if not zips:
-        sys.exit("demo: no extension zip in dist/: run scripts/build")
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        bpy.ops.extensions.package_install_files(filepath=zips[-1], repo="user_default", enable_on_install=True)
-    if MODULE not in bpy.context.preferences.addons:
-        sys.exit(f"demo: installing {zips[-1]} failed:\n{buf.getvalue()}")
+bpy, _addon = blender_session.start(OUT / "blender-user")
 
 
 def build_sample_scene():
@@ -61,7 +41,6 @@ def build_sample_scene():
 
 
 def main() -> None:
-    install()
     objs = build_sample_scene()
     bpy.ops.object.select_all(action="SELECT")
     bpy.context.view_layer.objects.active = objs[0]

@@ -1,0 +1,43 @@
+"""Start headless Blender (the bpy module) with the built extension installed.
+
+    import blender_session
+    bpy, module = blender_session.start("out/bench/blender-user")
+
+Sets BLENDER_USER_RESOURCES to a fresh folder *before* importing bpy,
+installs dist/rotation_toolkit-*.zip with Blender's own extension installer
+and enables it. Used by the demo and the benchmarks.
+"""
+
+import contextlib
+import glob
+import io
+import os
+import shutil
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MODULE = "bl_ext.user_default.rotation_toolkit"
+
+
+def start(user_dir, fresh: bool = True):
+    user_dir = Path(user_dir).resolve()
+    if "bpy" in sys.modules:
+        raise RuntimeError("blender_session.start must run before anything imports bpy")
+    if fresh:
+        shutil.rmtree(user_dir, ignore_errors=True)
+    user_dir.mkdir(parents=True, exist_ok=True)
+    os.environ["BLENDER_USER_RESOURCES"] = str(user_dir)
+    import bpy
+
+    zips = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
+    if not zips:
+        sys.exit("no extension zip in dist/: run scripts/build")
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        bpy.ops.extensions.package_install_files(filepath=zips[-1], repo="user_default", enable_on_install=True)
+    if MODULE not in bpy.context.preferences.addons:
+        sys.exit(f"installing {zips[-1]} failed:\n{buf.getvalue()}")
+    import importlib
+
+    return bpy, importlib.import_module(MODULE)
