@@ -1,9 +1,9 @@
 """Rotation Toolkit: Blender extension (registration only; see the submodules)."""
 
-from . import cli, operators, panels, properties, screw_ops
+from . import cli, operators, panels, properties, rotation_ops, screw_ops
 
 # Order matters: properties before the operators and panels that use them.
-_modules = (properties, operators, screw_ops, panels, cli)
+_modules = (properties, operators, screw_ops, rotation_ops, panels, cli)
 
 
 def register():

@@ -110,11 +110,16 @@ def write_keys(fc, keys: dict) -> None:
     fc.update()
 
 
+def handle_type_value(name: str) -> int:
+    """Keyframe handle type name -> the integer foreach_set expects."""
+    return bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items[name].value
+
+
 def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:
     """New LINEAR keys (VECTOR handles on the keys) at (frames, values)."""
     n = len(frames)
     co = np.column_stack([frames, values]).astype(np.float32)
-    vector = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items["VECTOR"].value
+    vector = handle_type_value("VECTOR")
     return {"co": co, "handle_left": co.copy(), "handle_right": co.copy(),
             "interpolation": np.full(n, INTERPOLATION_LINEAR, dtype=np.int32),
             "handle_left_type": np.full(n, vector, dtype=np.int32),

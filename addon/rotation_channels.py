@@ -51,13 +51,9 @@ def channels_from_quats(q: np.ndarray, mode: str, start=None) -> np.ndarray:
         angle = 2.0 * np.arctan2(s, q[:, 0])
         axis = np.where(s[:, None] > 0, vec / np.where(s > 0, s, 1.0)[:, None], [0.0, 1.0, 0.0])
         return np.column_stack([angle, axis]).T.copy()
-    # Euler: each frame's solution closest to the previous frame's.
-    out = np.empty((len(q), 3))
-    prev = None if start is None else np.asarray(start, dtype=np.float64)
-    for i in range(len(q)):
-        prev = rotkit.euler_from_quat(q[i], mode, compatible=prev)
-        out[i] = prev
-    return out.T.copy()
+    # Euler: each frame's solution closest to the previous frame's (native, sequential).
+    start = None if start is None else np.asarray(start, dtype=np.float64)
+    return rotkit.euler_sequence_from_quat(q, mode, start=start).T.copy()
 
 
 def group_name(owner_path: str, owner) -> str:

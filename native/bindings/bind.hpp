@@ -14,4 +14,5 @@ void bind_screw(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_subdiv(pybind11::module_& m);
 void bind_anim(pybind11::module_& m);
+void bind_sequence(pybind11::module_& m);
 }  // namespace rotkit::bind

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_geometry(m);
   rotkit::bind::bind_subdiv(m);
   rotkit::bind::bind_anim(m);
+  rotkit::bind::bind_sequence(m);
 }

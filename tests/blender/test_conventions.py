@@ -39,3 +39,20 @@ def test_diagonalize_frame_reads_directly_into_mathutils():
             # Each column is the eigenvector of eigenvalue i (up to sign).
             assert abs(abs(Rq.col[i].dot(R.col[i])) - 1.0) < 1e-6  # mathutils is float32
         assert Rq.determinant() > 0
+
+
+def test_euler_sequence_matches_mathutils_compatible_chain():
+    rng = np.random.default_rng(8)
+    for order in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"):
+        # A smooth motion that spins several turns and passes within 4 degrees of gimbal lock
+        # (at exact lock the first/last split is arbitrary and mathutils' float32 differs).
+        t = np.linspace(0, 1, 400)
+        angles = np.column_stack([7 * t, 1.5 * np.sin(3 * t), -9 * t + rng.normal() * 0.1])
+        quats = [Euler(a.tolist(), order).to_quaternion() for a in angles]
+        got = rotkit.euler_sequence_from_quat(np.array([list(q) for q in quats]), order, start=angles[0])
+        for i, q in enumerate(quats):
+            # Each step picks the solution mathutils picks from the same previous set.
+            prev = Euler((angles[0] if i == 0 else got[i - 1]).tolist(), order)
+            assert np.abs(np.array(q.to_euler(order, prev)) - got[i]).max() < 2e-3, (order, i)
+            assert Euler(got[i].tolist(), order).to_quaternion().rotation_difference(q).angle < 1e-5
+        assert np.abs(np.diff(got, axis=0)).max() < 0.5

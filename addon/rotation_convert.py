@@ -1,0 +1,128 @@
+"""Convert animated rotations between modes by sampling the whole motion.
+
+Changing rotation_mode in Blender does not convert the F-curves. This module
+samples the source rotation channels over the animated range (every frame,
+natively), converts to the new mode with continuity (quaternion hemispheres,
+Euler without 360-degree or branch jumps), writes the new channels, removes
+the old ones and sets rotation_mode. It reports the fidelity: the largest
+angle between the original and the converted rotation over all frames.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import rotkit
+
+from . import action_api, convert, rotation_channels, sampling
+from .screw_bake import Target
+
+MODES = ("QUATERNION", "AXIS_ANGLE", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
+
+
+class ConvertError(ValueError):
+    pass
+
+
+@dataclass
+class ConvertPlan:
+    target: Target
+    mode: str
+    frames: np.ndarray  # frames that get keys
+    values: np.ndarray  # (k, M) channel values in the new mode
+    check_frames: np.ndarray  # every frame of the range, for the fidelity report
+    original: np.ndarray  # (F, 4) original rotations at check_frames
+    interpolation: str  # LINEAR (every frame) or BEZIER (sparser keys)
+
+
+def _rotation_paths(owner_path):
+    return {sampling.channel_path(owner_path, p) for p in ("rotation_quaternion", "rotation_axis_angle",
+                                                            "rotation_euler")}
+
+
+def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertPlan | None:
+    """None when the target has no rotation animation (nothing to convert)."""
+    if mode not in MODES:
+        raise ConvertError(f"{target.label}: unknown rotation mode {mode!r}")
+    ob, owner, path = target.ob, target.owner, target.path
+    if ob.library is not None:
+        raise ConvertError(f"{target.label}: linked library data cannot be changed")
+    if action_api.find_fcurve(ob, sampling.channel_path(path, "rotation_mode"), 0) is not None:
+        raise ConvertError(f"{target.label}: rotation_mode itself is animated; remove those keys first")
+    src_prop, k = sampling.rotation_path(owner)
+    src_path = sampling.channel_path(path, src_prop)
+    keys = sampling.key_frames(ob, {src_path})
+    if len(keys) == 0:
+        return None
+    ad = ob.animation_data
+    if ad is not None and any(d.data_path in _rotation_paths(path) for d in ad.drivers):
+        raise ConvertError(f"{target.label}: its rotation is driven; remove the driver first")
+    every = np.union1d(np.arange(np.ceil(keys[0]), np.floor(keys[-1]) + 1.0), keys)
+    src = sampling.sample_property(ob, owner, path, src_prop, k, every)
+    if not np.all(np.isfinite(src)):
+        raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
+    quats = rotation_channels.quats_from_channels(src, owner.rotation_mode)
+    if density == "every":
+        frames, interp = every, "LINEAR"
+    elif density == "source":
+        frames, interp = keys, "BEZIER"
+    else:
+        grid = every[(every - every[0]) % max(1, step) == 0]
+        frames, interp = np.union1d(grid, keys), ("LINEAR" if step == 1 else "BEZIER")
+    sel = np.isin(every, frames)
+    values = rotation_channels.channels_from_quats(quats, mode)[:, sel]
+    if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode:
+        values = src[:, sel]
+    return ConvertPlan(target, mode, frames, values, every, quats, interp)
+
+
+def apply(p: ConvertPlan) -> float:
+    """Write the plan; returns the fidelity (largest angle, radians) over all frames."""
+    ob, owner, path = p.target.ob, p.target.owner, p.target.path
+    for prop in ("rotation_quaternion", "rotation_axis_angle", "rotation_euler"):
+        for i in range(4):
+            fc = action_api.find_fcurve(ob, sampling.channel_path(path, prop), i)
+            if fc is not None:
+                action_api.remove_fcurve(ob, fc)
+    owner.rotation_mode = p.mode
+    new_prop, _ = sampling.rotation_path(owner)
+    group = rotation_channels.group_name(path, owner)
+    for i, row in enumerate(p.values):
+        fc = action_api.ensure_fcurve(ob, sampling.channel_path(path, new_prop), i, group=group)
+        keys = convert.linear_keys(p.frames, row)
+        if p.interpolation == "BEZIER":
+            auto = convert.handle_type_value("AUTO_CLAMPED")  # smooth, no overshoot at extremes
+            keys["interpolation"][:] = convert.INTERPOLATION_BEZIER
+            keys["handle_left_type"][:] = auto
+            keys["handle_right_type"][:] = auto
+        convert.write_keys(fc, keys)
+    return fidelity(p)
+
+
+def fidelity(p: ConvertPlan) -> float:
+    ob, owner, path = p.target.ob, p.target.owner, p.target.path
+    prop, k = sampling.rotation_path(owner)
+    now = sampling.sample_property(ob, owner, path, prop, k, p.check_frames)
+    q_now = rotation_channels.quats_from_channels(now, owner.rotation_mode)
+    return float(np.max(rotkit.quat_angle(q_now, p.original)))
+
+
+def convert_targets(targets, mode, density="source", step=1):
+    """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
+    plans, errors = [], []
+    for t in targets:
+        try:
+            p = plan(t, mode, density, step)
+        except ValueError as err:
+            errors.append(str(err) if isinstance(err, ConvertError) else f"{t.label}: {err}")
+            continue
+        if p is not None:
+            plans.append(p)
+    if errors:
+        return {}, errors
+    unanimated = [t for t in targets if not any(p.target is t for p in plans)]
+    for t in unanimated:  # no rotation keys: just the mode, with the current rotation kept
+        if t.owner.rotation_mode != mode:
+            m = t.owner.matrix_basis.copy()
+            t.owner.rotation_mode = mode
+            t.owner.matrix_basis = m
+    return {p.target.label: apply(p) for p in plans}, []

@@ -1,0 +1,60 @@
+"""Operator: Convert Rotation Mode (keeps the animation)."""
+
+import bpy
+import numpy as np
+from bpy.props import EnumProperty, IntProperty
+
+from . import rotation_convert
+from .screw_ops import targets_from_context
+
+_MODE_ITEMS = [(m, m.replace("_", " ").title() if "_" in m or m == "QUATERNION" else f"{m} Euler", "")
+               for m in rotation_convert.MODES]
+
+
+class ROTKIT_OT_convert_rotation(bpy.types.Operator):
+    """Change the rotation mode of the selected objects or pose bones and convert their animation"""
+
+    bl_idname = "anim.rotkit_convert_rotation"
+    bl_label = "Convert Rotation Mode"
+    bl_options = {"REGISTER", "UNDO"}
+
+    mode: EnumProperty(name="Mode", items=_MODE_ITEMS, default="QUATERNION")
+    keys: EnumProperty(name="Keys", default="SOURCE", items=(
+        ("SOURCE", "Source Keys", "Keys where the source channels had keys (Bezier)"),
+        ("EVERY", "Every Frame", "A key on every frame (exact at every frame)"),
+        ("STEP", "Every Nth Frame", "A key every Step frames, and on the source keys"),
+    ))
+    step: IntProperty(name="Step", default=2, min=1)
+
+    @classmethod
+    def poll(cls, context):
+        if not targets_from_context(context):
+            cls.poll_message_set("Select objects, or pose bones in Pose Mode")
+            return False
+        return True
+
+    def execute(self, context):
+        targets = targets_from_context(context)
+        fidelity, errors = rotation_convert.convert_targets(targets, self.mode, self.keys.lower(), self.step)
+        for e in errors:
+            self.report({"ERROR"}, e)
+        if errors:
+            self.report({"ERROR"}, "Nothing was changed")
+            return {"CANCELLED"}
+        worst = max(fidelity.values(), default=0.0)
+        self.report({"INFO"}, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
+                              f"largest difference from the original motion {np.degrees(worst):.3g} deg")
+        return {"FINISHED"}
+
+
+_classes = (ROTKIT_OT_convert_rotation,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,75 @@
+// Sequence bindings (values that depend on the previous element): wiring only.
+#include <string>
+
+#include "array.hpp"
+#include "bind.hpp"
+#include "rotkit/math/euler.hpp"
+
+namespace rotkit::bind {
+
+namespace {
+
+Array euler_sequence_from_quat_py(py::handle q_obj, const std::string& order_name, py::handle start_obj) {
+  const char* fn = "euler_sequence_from_quat";
+  EulerOrder order;
+  if (!parse_euler_order(order_name, &order))
+    throw py::value_error(std::string(fn) + ": argument 'order' must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '" +
+                          order_name + "'");
+  Arg q = take(q_obj, fn, "q", {-1, 4});
+  const std::size_t n = static_cast<std::size_t>(q.core[0]);
+  std::size_t sequences = 1;
+  for (auto d : q.batch) sequences *= static_cast<std::size_t>(d);
+  Arg start;
+  const bool has_start = !start_obj.is_none();
+  if (has_start) {
+    start = take(start_obj, fn, "start", {3});
+    if (start.batch != q.batch)
+      throw py::value_error(std::string(fn) + ": argument 'start' must have shape " + shape_str(q.batch) +
+                            " + (3,) to match 'q', got " + shape_str(start.batch) + " + (3,)");
+  }
+  const double* qp = q.data();
+  for (std::size_t i = 0; i < sequences * n; ++i) {
+    const double* e = qp + 4 * i;
+    if (e[0] == 0.0 && e[1] == 0.0 && e[2] == 0.0 && e[3] == 0.0)
+      throw py::value_error(std::string(fn) + ": argument 'q' has a zero quaternion at element " + std::to_string(i));
+  }
+  Shape core{static_cast<py::ssize_t>(n), 3};
+  Array out = make_out(q.batch, core);
+  double* o = out.mutable_data();
+  const double* sp = has_start ? start.data() : nullptr;
+  {
+    py::gil_scoped_release nogil;
+    for (std::size_t s = 0; s < sequences; ++s) {
+      const double* qs = qp + 4 * n * s;
+      double* os = o + 3 * n * s;
+      vec3 prev;
+      for (std::size_t i = 0; i < n; ++i) {
+        const quat qi = quat_from_wxyz(qs + 4 * i);
+        vec3 e;
+        if (i == 0 && !sp)
+          e = euler_from_quat(qi, order);
+        else
+          e = euler_from_quat_compatible(qi, order, i == 0 ? vec3_from(sp + 3 * s) : prev);
+        vec3_to(e, os + 3 * i);
+        prev = e;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_sequence(py::module_& m) {
+  m.def("euler_sequence_from_quat", &euler_sequence_from_quat_py, py::arg("q"), py::arg("order") = "XYZ",
+        py::arg("start") = py::none(),
+        R"doc(Euler angles of a sequence of rotations, continuous along the sequence.
+
+q: (..., n, 4) [w, x, y, z] (normalized first); each sequence runs along axis -2.
+order as in quat_from_euler. Element i is euler_from_quat(q[i], order,
+compatible=result[i - 1]); the first uses `start` ((..., 3), e.g. the original
+angles) as its compatible set, or none. No 360-degree jumps and no branch flips
+between neighbours: what an F-curve needs. Returns (..., n, 3) float64.)doc");
+}
+
+}  // namespace rotkit::bind

@@ -1,0 +1,156 @@
+"""Rotation-mode conversion, checked against mathutils frame by frame."""
+
+import json
+import subprocess
+
+import bpy
+import numpy as np
+import pytest
+from conftest import ROOT, operator_reports
+from mathutils import Euler, Quaternion
+
+ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
+
+
+def euler_object(scene, order, name="E"):
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = order
+    r = np.radians
+    for f, a in [(1, (0, 0, 0)), (20, (r(60), r(80), r(-150))), (45, (r(200), r(-40), r(300))),
+                 (60, (r(10), r(89), r(20)))]:
+        ob.rotation_euler = a
+        ob.keyframe_insert("rotation_euler", frame=f)
+    return ob
+
+
+def motion(scene, ob, frames):
+    """Rotation at each frame, by Blender's own evaluation (as mathutils quaternions)."""
+    out = []
+    for f in frames:
+        scene.frame_set(f)
+        out.append(ob.matrix_basis.to_quaternion())
+    return out
+
+
+def channel_values(scene, ob, prop, frames):
+    vals = []
+    for f in frames:
+        scene.frame_set(f)
+        vals.append(np.array(getattr(ob, prop)))
+    return np.array(vals)
+
+
+def angle_between(a, b) -> float:
+    """Rotation angle between two mathutils quaternions, in [0, pi] (q and -q alike)."""
+    x = a.rotation_difference(b).angle
+    return min(x, 2 * np.pi - x)
+
+
+def select_only(ob):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    ob.select_set(True)
+    bpy.context.view_layer.objects.active = ob
+
+
+@pytest.mark.parametrize("order", ORDERS)
+def test_euler_quaternion_euler_round_trip_every_frame(scene, order):
+    ob = euler_object(scene, order)
+    frames = range(1, 61)
+    original = channel_values(scene, ob, "rotation_euler", frames)
+    before = motion(scene, ob, frames)
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, out
+    assert ob.rotation_mode == "QUATERNION"
+    assert ob.animation_data.action.fcurves.find("rotation_euler") is None
+    quats = channel_values(scene, ob, "rotation_quaternion", frames)
+    assert np.all(np.sum(quats[1:] * quats[:-1], axis=1) > 0)  # hemisphere continuity
+    # Fidelity: compared with mathutils, independently of our report.
+    worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
+    reported = float(out.split("largest difference from the original motion ")[1].split(" deg")[0])
+    assert worst < 1e-5 and abs(np.degrees(worst) - reported) < 1e-3
+    result, _ = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=order, keys="EVERY")
+    back = channel_values(scene, ob, "rotation_euler", frames)
+    # The same Euler angles as the original on every frame (float32 keys: ~1e-6 rad), no flips.
+    assert np.abs(back - original).max() < 2e-5
+
+
+def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
+    ob = euler_object(scene, "XYZ")
+    frames = range(1, 61)
+    before = motion(scene, ob, frames)
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZXY", keys="SOURCE")
+    assert result == {"FINISHED"}
+    assert [k.co.x for k in ob.animation_data.action.fcurves.find("rotation_euler").keyframe_points] == [1, 20, 45, 60]
+    worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
+    reported = float(out.split("largest difference from the original motion ")[1].split(" deg")[0])
+    assert abs(np.degrees(worst) - reported) < 1e-2 * max(1.0, reported)
+
+
+def test_pose_bones_and_axis_angle(scene):
+    arm = bpy.data.armatures.new("A")
+    rig = bpy.data.objects.new("Rig", arm)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    arm.edit_bones.new("Bone").tail = (0, 0, 1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    pb = rig.pose.bones["Bone"]
+    pb.rotation_mode = "QUATERNION"
+    for f, q in [(1, Quaternion()), (30, Quaternion((1, 1, 0), 2.5)), (50, Quaternion((0, 1, 1), -3.0))]:
+        pb.rotation_quaternion = q
+        pb.keyframe_insert("rotation_quaternion", frame=f)
+    frames = range(1, 51)
+
+    def bone_motion():
+        out = []
+        for f in frames:
+            scene.frame_set(f)
+            out.append(pb.matrix_basis.to_quaternion())
+        return out
+
+    before = bone_motion()
+    select_only(rig)
+    bpy.ops.object.mode_set(mode="POSE")
+    pb.bone.select = True
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="AXIS_ANGLE", keys="EVERY")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert result == {"FINISHED"}, out
+    assert pb.rotation_mode == "AXIS_ANGLE"
+    worst = max(angle_between(a, b) for a, b in zip(before, bone_motion(), strict=True))
+    assert worst < 1e-5
+
+
+def test_batch_convert_rotation_writes_a_converted_copy(scene, tmp_path):
+    ob = euler_object(scene, "YZX", name="Turner")
+    src = tmp_path / "in" / "turner.blend"
+    src.parent.mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), check_existing=False)
+    before = motion(scene, ob, range(1, 61))
+    r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(src), "--to", "QUATERNION",
+                        "--keys", "every", "-o", str(tmp_path / "out")], capture_output=True, text=True,
+                       env={**__import__("os").environ, "ROTKIT_BATCH_USER_DIR": str(tmp_path / "user")})
+    assert r.returncode == 0, r.stdout + r.stderr
+    record = json.loads((tmp_path / "out" / "turner.blend.convert-rotation.json").read_text())
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "out" / "turner.blend"))
+    scene = bpy.context.scene
+    ob = bpy.data.objects["Turner"]
+    assert ob.rotation_mode == "QUATERNION"
+    worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, range(1, 61)), strict=True))
+    assert worst < 1e-5
+    assert abs(record["result"]["max_angle_error_rad"] - worst) < 1e-5
+    bpy.ops.wm.open_mainfile(filepath=str(src))
+    assert bpy.data.objects["Turner"].rotation_mode == "YZX"  # the input is untouched
+
+
+def test_convert_refuses_driven_rotation(scene):
+    ob = euler_object(scene, "XYZ", name="DrivenRot")
+    ob.animation_data.action.fcurves.remove(ob.animation_data.action.fcurves.find("rotation_euler", index=2))
+    ob.driver_add("rotation_euler", 2).driver.expression = "0.5"
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
+    assert result == {"ERROR"} and "DrivenRot: its rotation is driven" in out
+    assert ob.rotation_mode == "XYZ"
