@@ -61,11 +61,22 @@ def fcurve_key_arrays(fcurves):
     start = 0
     for fc, n in zip(fcurves, counts, strict=True):
         kp = fc.keyframe_points
-        for name in ("co", "handle_left", "handle_right"):
+        interp = out["interpolation"][start : start + n]
+        kp.foreach_get("interpolation", interp)
+        names = ("co", "handle_left", "handle_right")
+        # Handles matter for Bezier segments, and for linear extrapolation past an end
+        # key that is not LINEAR/CONSTANT; otherwise skip reading them.
+        uses_handles = np.any(interp[:-1] == INTERPOLATION_BEZIER) or (
+            fc.extrapolation == "LINEAR" and interp[-1] > INTERPOLATION_LINEAR)
+        if not uses_handles:
+            names = ("co",)
+        for name in names:
             buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender
             kp.foreach_get(name, buf)
             out[name][2 * start : 2 * (start + n)] = buf
-        kp.foreach_get("interpolation", out["interpolation"][start : start + n])
+        if len(names) == 1:
+            out["handle_left"][2 * start : 2 * (start + n)] = out["co"][2 * start : 2 * (start + n)]
+            out["handle_right"][2 * start : 2 * (start + n)] = out["co"][2 * start : 2 * (start + n)]
         start += n
     for name in ("co", "handle_left", "handle_right"):
         out[name] = out[name].reshape(-1, 2)
@@ -74,13 +85,17 @@ def fcurve_key_arrays(fcurves):
     return out
 
 
-def fcurve_native_ok(fc) -> bool:
-    """rotkit.fcurves_sample handles this curve (no modifiers, CONSTANT/LINEAR/BEZIER keys)."""
+def fcurve_native_ok(fc, interpolation=None) -> bool:
+    """rotkit.fcurves_sample handles this curve (no modifiers, CONSTANT/LINEAR/BEZIER keys).
+
+    interpolation: the curve's Keyframe.interpolation array if already read.
+    """
     if len(fc.keyframe_points) == 0 or len(fc.modifiers) or fc.extrapolation not in EXTRAPOLATION:
         return False
-    interp = np.empty(len(fc.keyframe_points), dtype=np.int32)
-    fc.keyframe_points.foreach_get("interpolation", interp)
-    return bool(np.all(interp[:-1] <= INTERPOLATION_BEZIER))
+    if interpolation is None:
+        interpolation = np.empty(len(fc.keyframe_points), dtype=np.int32)
+        fc.keyframe_points.foreach_get("interpolation", interpolation)
+    return bool(np.all(interpolation[:-1] <= INTERPOLATION_BEZIER))
 
 
 _KEY_ATTRS = (("co", 2, np.float32), ("handle_left", 2, np.float32), ("handle_right", 2, np.float32),
@@ -100,14 +115,24 @@ def read_keys(fc) -> dict:
 
 
 def write_keys(fc, keys: dict) -> None:
-    """Replace fc's keyframes by `keys` (the layout read_keys returns), in bulk."""
+    """Replace fc's keyframes by `keys` (the layout read_keys returns), in bulk.
+
+    Keys must be sorted by frame. When every key is LINEAR the handles are
+    irrelevant to evaluation, so Blender's handle recalculation is skipped.
+    """
     kp = fc.keyframe_points
     kp.clear()
     n = len(keys["co"])
     kp.add(n)
+    default_handle = handle_type_value(bpy.context.preferences.edit.keyframe_new_handle_type)
     for name, _width, dtype in _KEY_ATTRS:
+        if name == "easing" and not np.any(keys[name]):
+            continue  # new keys already have AUTO easing
+        if name.endswith("_type") and np.all(keys[name] == default_handle):
+            continue  # ... and the preferences' handle type
         kp.foreach_set(name, np.ascontiguousarray(keys[name], dtype=dtype).ravel())
-    fc.update()
+    if n and not np.all(keys["interpolation"][:-1] == INTERPOLATION_LINEAR):
+        fc.update()
 
 
 def handle_type_value(name: str) -> int:
@@ -116,14 +141,15 @@ def handle_type_value(name: str) -> int:
 
 
 def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:
-    """New LINEAR keys (VECTOR handles on the keys) at (frames, values)."""
+    """New LINEAR keys at (frames, values), handles on the keys and AUTO_CLAMPED
+    (so switching them to Bezier later gives smooth handles)."""
     n = len(frames)
     co = np.column_stack([frames, values]).astype(np.float32)
-    vector = handle_type_value("VECTOR")
+    auto = handle_type_value("AUTO_CLAMPED")
     return {"co": co, "handle_left": co.copy(), "handle_right": co.copy(),
             "interpolation": np.full(n, INTERPOLATION_LINEAR, dtype=np.int32),
-            "handle_left_type": np.full(n, vector, dtype=np.int32),
-            "handle_right_type": np.full(n, vector, dtype=np.int32),
+            "handle_left_type": np.full(n, auto, dtype=np.int32),
+            "handle_right_type": np.full(n, auto, dtype=np.int32),
             "easing": np.zeros(n, dtype=np.int32)}
 
 

@@ -10,6 +10,7 @@ jumps, axis-angle without flips.
 """
 
 import numpy as np
+
 import rotkit
 
 from . import action_api, sampling

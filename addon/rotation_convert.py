@@ -11,6 +11,7 @@ angle between the original and the converted rotation over all frames.
 from dataclasses import dataclass
 
 import numpy as np
+
 import rotkit
 
 from . import action_api, convert, rotation_channels, sampling
@@ -101,7 +102,11 @@ def apply(p: ConvertPlan) -> float:
 def fidelity(p: ConvertPlan) -> float:
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
     prop, k = sampling.rotation_path(owner)
-    now = sampling.sample_property(ob, owner, path, prop, k, p.check_frames)
+    if p.interpolation == "LINEAR" and len(p.frames) == len(p.check_frames):
+        # A key on every frame: Blender evaluates each frame to its key's stored (float32) value.
+        now = p.values.astype(np.float32).astype(np.float64)
+    else:
+        now = sampling.sample_property(ob, owner, path, prop, k, p.check_frames)
     q_now = rotation_channels.quats_from_channels(now, owner.rotation_mode)
     return float(np.max(rotkit.quat_angle(q_now, p.original)))
 

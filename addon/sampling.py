@@ -35,9 +35,17 @@ def sample_curves(curves, frames: np.ndarray) -> np.ndarray:
     """(C, M) values of C F-curves at M frames."""
     frames = np.asarray(frames, dtype=np.float64)
     out = np.empty((len(curves), len(frames)))
-    native = [i for i, fc in enumerate(curves) if convert.fcurve_native_ok(fc)]
+    if not curves:
+        return out
+    arrays = convert.fcurve_key_arrays(curves)
+    starts = np.r_[0, np.cumsum(arrays["key_counts"])]
+    native = [i for i, fc in enumerate(curves)
+              if convert.fcurve_native_ok(fc, arrays["interpolation"][starts[i]:starts[i + 1]])]
+    if len(native) < len(curves):
+        keep = np.concatenate([np.arange(starts[i], starts[i + 1]) for i in native]) if native else []
+        arrays = {k: (v[keep] if k in ("co", "handle_left", "handle_right", "interpolation") else v[native])
+                  for k, v in arrays.items()}
     if native:
-        arrays = convert.fcurve_key_arrays([curves[i] for i in native])
         bad = ~np.all(np.isfinite(arrays["co"]), axis=1)
         if bad.any():
             fc = curves[native[int(np.searchsorted(np.cumsum(arrays["key_counts"]), np.argmax(bad), side="right"))]]

@@ -14,6 +14,7 @@ changes nothing.
 from dataclasses import dataclass, field
 
 import numpy as np
+
 import rotkit
 
 from . import action_api, rotation_channels, sampling

@@ -11,8 +11,9 @@ import math
 
 import bpy
 import numpy as np
-import rotkit
 from mathutils import Matrix, Quaternion, Vector
+
+import rotkit
 
 from . import rotation_channels, sampling
 

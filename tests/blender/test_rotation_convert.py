@@ -7,7 +7,7 @@ import bpy
 import numpy as np
 import pytest
 from conftest import ROOT, operator_reports
-from mathutils import Euler, Quaternion
+from mathutils import Quaternion
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
 

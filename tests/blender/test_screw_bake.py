@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import pytransform3d.transformations as pt
 from conftest import addon_module, operator_reports
-from mathutils import Euler, Matrix, Quaternion, Vector
+from mathutils import Euler, Matrix, Quaternion
 
 TOL = 2e-6  # keys are float32 in Blender
 

@@ -1,0 +1,155 @@
+"""Benchmark: rotation-mode conversion vs the frame-by-frame approach and nla.bake, same file, same run.
+
+100 pose bones x 10,000 frames of XYZ Euler animation: converted to
+quaternions and back (ours: anim.rotkit_convert_rotation, every frame), vs
+(a) frame by frame: scene.frame_set and reading each bone's matrix_basis,
+converting with mathutils and keying (Rigify's converter's approach), and
+(b) bpy.ops.nla.bake with visual keying. The peers run on the same rig,
+one way (Euler -> quaternion), so their times are a lower bound.
+Also: files per minute of `scripts/batch report` over the sample set with -j 1 and -j 2.
+Writes out/bench/convert.json.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+import blender_session  # noqa: E402
+
+bpy, _addon = blender_session.start(ROOT / "out" / "bench" / "blender-user-convert")
+import numpy as np  # noqa: E402
+
+
+def make_rig(name, bones, frames, seed=3):
+    arm = bpy.data.armatures.new(name)
+    rig = bpy.data.objects.new(name, arm)
+    bpy.context.scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    for i in range(bones):
+        eb = arm.edit_bones.new(f"B{i:03d}")
+        eb.head, eb.tail = (i * 0.1, 0, 0), (i * 0.1, 0, 1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    rng = np.random.default_rng(seed)
+    key_frames = np.unique(np.r_[np.arange(1, frames, 100), frames]).astype(int)
+    for pb in rig.pose.bones:
+        pb.rotation_mode = "XYZ"
+        for f in key_frames:
+            pb.rotation_euler = rng.uniform(-3, 3, 3)
+            pb.keyframe_insert("rotation_euler", frame=int(f))
+    return rig
+
+
+def pose_select(rig):
+    for ob in bpy.context.view_layer.objects:
+        ob.select_set(False)
+    rig.select_set(True)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="POSE")
+    for pb in rig.pose.bones:
+        pb.bone.select = True
+
+
+def frame_by_frame(rig, frames):
+    """Rigify-style: evaluate every frame, read each bone's matrix, key quaternions."""
+    scene = bpy.context.scene
+    bones = list(rig.pose.bones)
+    samples = {pb.name: [] for pb in bones}
+    prev = {}
+    for f in range(1, frames + 1):
+        scene.frame_set(f)
+        for pb in bones:
+            q = pb.matrix_basis.to_quaternion()
+            p = prev.get(pb.name)
+            if p is not None and p.dot(q) < 0:
+                q.negate()
+            prev[pb.name] = q
+            samples[pb.name].append(q)
+    for pb in bones:
+        pb.rotation_mode = "QUATERNION"
+        for f, q in enumerate(samples[pb.name], start=1):
+            pb.rotation_quaternion = q
+            pb.keyframe_insert("rotation_quaternion", frame=f)
+
+
+def files_per_minute(jobs):
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(Path(tmp) / "user"))
+        subprocess.run([sys.executable, str(ROOT / "scripts" / "samples.py"), str(Path(tmp) / "in")],
+                       check=True, capture_output=True, env=env)
+        t0 = time.perf_counter()
+        r = subprocess.run([str(ROOT / "scripts" / "batch"), "report", str(Path(tmp) / "in"), "-o",
+                            str(Path(tmp) / "out"), "-j", str(jobs), "-q"], env=env, capture_output=True, text=True)
+        dt = time.perf_counter() - t0
+        assert r.returncode == 0, r.stderr
+        n = len(list((Path(tmp) / "in").glob("*.blend")))
+        return {"files": n, "seconds": round(dt, 3), "files_per_minute": round(60 * n / dt, 1)}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bones", type=int, default=100)
+    ap.add_argument("--frames", type=int, default=10000)
+    ap.add_argument("--peer-frames", type=int, default=1000,
+                    help="frames for the slow peers (their time is scaled up to --frames)")
+    args = ap.parse_args()
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, args.frames
+
+    rig = make_rig("Ours", args.bones, args.frames)
+    pose_select(rig)
+    t0 = time.perf_counter()
+    assert bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION", keys="EVERY") == {"FINISHED"}
+    to_quat = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    assert bpy.ops.anim.rotkit_convert_rotation(mode="XYZ", keys="EVERY") == {"FINISHED"}
+    back = time.perf_counter() - t0
+    bpy.ops.object.mode_set(mode="OBJECT")
+    ours = to_quat + back
+
+    # Peers on a shorter animation of the same kind, scaled linearly to --frames (both are per frame).
+    pf = args.peer_frames
+    scale = args.frames / pf
+    scene.frame_end = pf
+    peer_rig = make_rig("FrameByFrame", args.bones, pf)
+    t0 = time.perf_counter()
+    frame_by_frame(peer_rig, pf)
+    fbf = (time.perf_counter() - t0) * scale
+    bake_rig = make_rig("NlaBake", args.bones, pf)
+    pose_select(bake_rig)
+    for pb in bake_rig.pose.bones:
+        pb.rotation_mode = "QUATERNION"
+    t0 = time.perf_counter()
+    bpy.ops.nla.bake(frame_start=1, frame_end=pf, only_selected=True, visual_keying=True,
+                     use_current_action=False, bake_types={"POSE"})
+    nla = (time.perf_counter() - t0) * scale
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+    faster_peer = min(fbf, nla)
+    out = {
+        "bones": args.bones, "frames": args.frames,
+        "rotkit_euler_to_quat_s": round(to_quat, 4), "rotkit_quat_to_euler_s": round(back, 4),
+        "rotkit_round_trip_s": round(ours, 4),
+        "frame_by_frame_one_way_s (scaled from %d frames)" % pf: round(fbf, 3),
+        "nla_bake_one_way_s (scaled from %d frames)" % pf: round(nla, 3),
+        "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),
+        "target": ">= 20x faster than the faster peer, < 2 s per file",
+        "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
+        "blender": bpy.app.version_string,
+    }
+    path = ROOT / "out" / "bench" / "convert.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1))
+    print(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
