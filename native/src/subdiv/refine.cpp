@@ -4,9 +4,9 @@
 #include <string>
 
 #include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
 #include <opensubdiv/version.h>
+
+#include "topology.hpp"
 
 namespace rotkit {
 namespace {
@@ -24,44 +24,13 @@ struct Point {
   }
 };
 
-void validate(const PolyMesh& m, int level) {
-  if (level < 0 || level > 8)
-    throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
-  if (m.num_vertices == 0) throw std::invalid_argument("mesh has no vertices");
-  if (m.num_faces == 0) throw std::invalid_argument("mesh has no faces");
-  std::size_t total = 0;
-  for (std::size_t f = 0; f < m.num_faces; ++f) {
-    if (m.face_sizes[f] < 3)
-      throw std::invalid_argument("face " + std::to_string(f) + " has " +
-                                  std::to_string(m.face_sizes[f]) + " corners (needs >= 3)");
-    total += static_cast<std::size_t>(m.face_sizes[f]);
-  }
-  if (total != m.num_indices)
-    throw std::invalid_argument("face_sizes sum to " + std::to_string(total) + " but there are " +
-                                std::to_string(m.num_indices) + " face indices");
-  for (std::size_t i = 0; i < m.num_indices; ++i)
-    if (m.face_indices[i] < 0 || static_cast<std::size_t>(m.face_indices[i]) >= m.num_vertices)
-      throw std::invalid_argument("face index " + std::to_string(m.face_indices[i]) + " at position " +
-                                  std::to_string(i) + " is out of range for " +
-                                  std::to_string(m.num_vertices) + " vertices");
-}
-
 }  // namespace
 
 QuadMesh subdivide_uniform(const PolyMesh& mesh, int level) {
-  validate(mesh, level);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  Far::TopologyDescriptor desc;
-  desc.numVertices = static_cast<int>(mesh.num_vertices);
-  desc.numFaces = static_cast<int>(mesh.num_faces);
-  desc.numVertsPerFace = mesh.face_sizes;
-  desc.vertIndicesPerFace = mesh.face_indices;
-
-  Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
-  if (!refiner) throw std::invalid_argument("OpenSubdiv rejected the mesh topology");
+  if (level < 0 || level > 8)
+    throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
+  detail::validate_poly_mesh(mesh);
+  std::unique_ptr<Far::TopologyRefiner> refiner = detail::create_refiner(mesh);
   refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
 
   std::vector<Point> verts(refiner->GetNumVerticesTotal());

@@ -1,0 +1,116 @@
+#include "rotkit/geometry/overlay.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "rotkit/math/quat.hpp"
+
+namespace rotkit {
+namespace {
+
+// Writes segment a -> b in color rgba at vertex index v (two vertices).
+inline void segment(const vec3& a, const vec3& b, const float* rgba, std::size_t v, float* pos, float* col) {
+  float* p = pos + 3 * v;
+  p[0] = static_cast<float>(a.x);
+  p[1] = static_cast<float>(a.y);
+  p[2] = static_cast<float>(a.z);
+  p[3] = static_cast<float>(b.x);
+  p[4] = static_cast<float>(b.y);
+  p[5] = static_cast<float>(b.z);
+  float* c = col + 4 * v;
+  for (int k = 0; k < 4; ++k) c[k] = c[4 + k] = rgba[k];
+}
+
+// v / |v|, or zero for a zero vector (so it draws nothing rather than NaN).
+inline vec3 unit_or_zero(const vec3& v) {
+  const double len = glm::length(v);
+  return len > 0.0 ? v / len : vec3(0.0);
+}
+
+mat3 rotation_of(const double* q_wxyz, std::size_t i, const char* what) {
+  const quat q = quat_from_wxyz(q_wxyz);
+  const double len = glm::length(q);
+  if (!(len > 0.0))
+    throw std::invalid_argument(std::string(what) + " at element " + std::to_string(i) + " has zero length");
+  return matrix_from_quat(q / len);
+}
+
+}  // namespace
+
+AxisColors default_axis_colors() {
+  return {{{1.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 1.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 1.0f, 1.0f}}};
+}
+
+AxisColors default_left_handed_colors() {
+  return {{{1.0f, 0.55f, 0.0f, 1.0f}, {0.0f, 0.9f, 0.9f, 1.0f}, {0.55f, 0.55f, 1.0f, 1.0f}}};
+}
+
+void triad_lines_from_matrices(const double* matrices, std::size_t n, Strided sizes, bool normalize_axes,
+                               const AxisColors& colors, float* positions, float* out_colors) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const mat4 m = mat4_from_rowmajor(matrices + 16 * i);
+    const vec3 origin(m[3]);
+    const double s = sizes[i];
+    for (int a = 0; a < 3; ++a) {
+      const vec3 axis(m[a]);
+      const vec3 d = normalize_axes ? unit_or_zero(axis) : axis;
+      segment(origin, origin + s * d, colors.rgba[a], kTriadVertices * i + 2 * a, positions, out_colors);
+    }
+  }
+}
+
+void triad_lines_from_quats(const double* origins, const double* quats, std::size_t n, Strided sizes,
+                            const AxisColors& colors, float* positions, float* out_colors) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const mat3 R = rotation_of(quats + 4 * i, i, "quaternion");
+    const vec3 origin = vec3_from(origins + 3 * i);
+    const double s = sizes[i];
+    for (int a = 0; a < 3; ++a)
+      segment(origin, origin + s * R[a], colors.rgba[a], kTriadVertices * i + 2 * a, positions, out_colors);
+  }
+}
+
+void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
+                         const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
+                         const AxisColors& left_colors, float* positions, float* out_colors) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const vec3 p = vec3_from(points + 3 * i);
+    const vec3 t = unit_or_zero(vec3_from(tangents + 3 * i));
+    const vec3 nrm = unit_or_zero(vec3_from(normals + 3 * i));
+    const bool left = signs[i] < 0.0;
+    const vec3 b = (left ? -1.0 : 1.0) * unit_or_zero(glm::cross(nrm, t));
+    const AxisColors& c = left ? left_colors : colors;
+    const double s = sizes[i];
+    const std::size_t v = kTriadVertices * i;
+    segment(p, p + s * t, c.rgba[0], v, positions, out_colors);
+    segment(p, p + s * b, c.rgba[1], v + 2, positions, out_colors);
+    segment(p, p + s * nrm, c.rgba[2], v + 4, positions, out_colors);
+  }
+}
+
+void box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
+               const AxisColors& colors, float* positions, float* out_colors) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const mat3 R = rotation_of(quats + 4 * i, i, "quaternion");
+    const vec3 c = vec3_from(centers + 3 * i);
+    const vec3 half = 0.5 * vec3_from(sizes + 3 * i);
+    std::size_t v = kBoxVertices * i;
+    for (int a = 0; a < 3; ++a) {
+      const int b = (a + 1) % 3, d = (a + 2) % 3;  // the two other axes
+      for (int sb = -1; sb <= 1; sb += 2)
+        for (int sd = -1; sd <= 1; sd += 2) {
+          vec3 lo(0.0);
+          lo[b] = sb * half[b];
+          lo[d] = sd * half[d];
+          vec3 hi = lo;
+          lo[a] = -half[a];
+          hi[a] = half[a];
+          segment(c + R * lo, c + R * hi, colors.rgba[a], v, positions, out_colors);
+          v += 2;
+        }
+    }
+  }
+}
+
+}  // namespace rotkit

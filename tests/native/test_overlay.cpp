@@ -1,0 +1,162 @@
+// Overlay line builders against independent constructions (GLM's quaternion
+// rotation, explicit corner enumeration).
+#include "rotkit/geometry/overlay.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "testing.hpp"
+
+namespace rotkit {
+namespace {
+
+using rotkit::testing::random_quat;
+
+vec3 vertex(const std::vector<float>& pos, std::size_t v) { return vec3(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]); }
+
+void expect_color(const std::vector<float>& col, std::size_t v, const float* rgba) {
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(col[4 * v + k], rgba[k]) << "vertex " << v << " channel " << k;
+}
+
+void expect_near(const vec3& a, const vec3& b, double tol) {
+  EXPECT_LE(glm::length(a - b), tol) << "(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y
+                                     << ", " << b.z << ")";
+}
+
+TEST(Overlay, TriadsFromMatricesFollowColumnsAndSize) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  const std::size_t n = 20;
+  std::vector<double> m(16 * n);
+  for (double& x : m) x = u(rng);
+  for (std::size_t i = 0; i < n; ++i) {  // affine: last row 0 0 0 1
+    m[16 * i + 12] = m[16 * i + 13] = m[16 * i + 14] = 0.0;
+    m[16 * i + 15] = 1.0;
+  }
+  const double size = 0.75;
+  const AxisColors colors = default_axis_colors();
+  for (bool normalize : {true, false}) {
+    std::vector<float> pos(3 * kTriadVertices * n), col(4 * kTriadVertices * n);
+    triad_lines_from_matrices(m.data(), n, Strided{&size, 0}, normalize, colors, pos.data(), col.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* a = &m[16 * i];  // row-major: a[row * 4 + col]
+      const vec3 origin(a[3], a[7], a[11]);
+      for (int ax = 0; ax < 3; ++ax) {
+        vec3 column(a[ax], a[4 + ax], a[8 + ax]);
+        if (normalize) column /= glm::length(column);
+        const std::size_t v = kTriadVertices * i + 2 * ax;
+        expect_near(vertex(pos, v), origin, 1e-5);
+        expect_near(vertex(pos, v + 1), origin + size * column, 1e-5);
+        expect_color(col, v, colors.rgba[ax]);
+        expect_color(col, v + 1, colors.rgba[ax]);
+      }
+    }
+  }
+}
+
+TEST(Overlay, TriadsFromQuatsMatchQuaternionRotationOfTheBasis) {
+  std::mt19937_64 rng(11);
+  const std::size_t n = 50;
+  std::vector<double> origins(3 * n), quats(4 * n), sizes(n);
+  std::vector<quat> qs;
+  for (std::size_t i = 0; i < n; ++i) {
+    const quat q = random_quat(rng);
+    qs.push_back(q);
+    // Scaled by 3: the builder normalizes.
+    quats[4 * i] = 3 * q.w, quats[4 * i + 1] = 3 * q.x, quats[4 * i + 2] = 3 * q.y, quats[4 * i + 3] = 3 * q.z;
+    origins[3 * i] = double(i), origins[3 * i + 1] = -2.0, origins[3 * i + 2] = 0.5 * i;
+    sizes[i] = 0.1 * (i + 1);
+  }
+  std::vector<float> pos(3 * kTriadVertices * n), col(4 * kTriadVertices * n);
+  triad_lines_from_quats(origins.data(), quats.data(), n, Strided{sizes.data(), 1}, default_axis_colors(),
+                         pos.data(), col.data());
+  const vec3 basis[3] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int ax = 0; ax < 3; ++ax) {
+      const vec3 o = vec3_from(&origins[3 * i]);
+      const vec3 d = qs[i] * basis[ax];  // GLM's q v q^-1, independent of matrix_from_quat
+      expect_near(vertex(pos, kTriadVertices * i + 2 * ax + 1), o + sizes[i] * d, 1e-5);
+      // Red, green, blue for X, Y, Z.
+      EXPECT_EQ(col[4 * (kTriadVertices * i + 2 * ax) + ax], 1.0f);
+    }
+}
+
+TEST(Overlay, ZeroQuaternionIsRejectedWithItsIndex) {
+  const double origins[6] = {0, 0, 0, 1, 1, 1}, quats[8] = {1, 0, 0, 0, 0, 0, 0, 0}, size = 1.0;
+  std::vector<float> pos(3 * 2 * kTriadVertices), col(4 * 2 * kTriadVertices);
+  try {
+    triad_lines_from_quats(origins, quats, 2, Strided{&size, 0}, default_axis_colors(), pos.data(), col.data());
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("element 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Overlay, TangentFramesHandednessAndColors) {
+  // Frame 0 right-handed, frame 1 left-handed (mirrored UVs), frame 2 zero tangent.
+  const double p[9] = {0, 0, 0, 1, 2, 3, 0, 0, 0};
+  const double t[9] = {2, 0, 0, 0, 0.5, 0, 0, 0, 0};
+  const double nrm[9] = {0, 0, 3, 1, 0, 0, 0, 0, 1};
+  const double signs[3] = {1, -1, 1};
+  const double size = 0.5;
+  const AxisColors right = default_axis_colors(), left = default_left_handed_colors();
+  std::vector<float> pos(3 * 3 * kTriadVertices), col(4 * 3 * kTriadVertices);
+  tangent_frame_lines(p, t, signs, nrm, 3, Strided{&size, 0}, right, left, pos.data(), col.data());
+  // Right-handed: T = x, B = cross(z, x) = y, N = z.
+  expect_near(vertex(pos, 1), vec3(0.5, 0, 0), 1e-6);
+  expect_near(vertex(pos, 3), vec3(0, 0.5, 0), 1e-6);
+  expect_near(vertex(pos, 5), vec3(0, 0, 0.5), 1e-6);
+  for (int a = 0; a < 3; ++a) expect_color(col, 2 * a, right.rgba[a]);
+  // Left-handed: N = x, T = y, B = -cross(x, y) = -z; det(T, B, N) < 0.
+  const vec3 o(1, 2, 3);
+  const vec3 T = vertex(pos, 7) - o, B = vertex(pos, 9) - o, N = vertex(pos, 11) - o;
+  expect_near(T, vec3(0, 0.5, 0), 1e-6);
+  expect_near(B, vec3(0, 0, -0.5), 1e-6);
+  expect_near(N, vec3(0.5, 0, 0), 1e-6);
+  EXPECT_LT(glm::dot(glm::cross(T, B), N), 0.0);
+  for (int a = 0; a < 3; ++a) expect_color(col, kTriadVertices + 2 * a, left.rgba[a]);
+  // Left colors really differ from right ones on every axis.
+  for (int a = 0; a < 3; ++a) EXPECT_FALSE(std::equal(left.rgba[a], left.rgba[a] + 4, right.rgba[a]));
+  // Zero tangent: zero-length T and B, no NaN.
+  for (std::size_t k = 3 * 2 * kTriadVertices; k < pos.size(); ++k) EXPECT_TRUE(std::isfinite(pos[k]));
+  expect_near(vertex(pos, 2 * kTriadVertices + 1), vec3(0), 0);
+  expect_near(vertex(pos, 2 * kTriadVertices + 5), vec3(0, 0, 0.5), 1e-6);
+}
+
+TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
+  std::mt19937_64 rng(3);
+  const quat q = random_quat(rng);
+  const double center[3] = {1, -2, 4}, quats[4] = {q.w, q.x, q.y, q.z}, sizes[3] = {3.0, 1.0, 0.25};
+  const AxisColors colors = default_axis_colors();
+  std::vector<float> pos(3 * kBoxVertices), col(4 * kBoxVertices);
+  box_lines(center, quats, sizes, 1, colors, pos.data(), col.data());
+  const vec3 c = vec3_from(center);
+  const vec3 axes[3] = {q * vec3(1, 0, 0), q * vec3(0, 1, 0), q * vec3(0, 0, 1)};
+  // The 8 corners, independently: c + sum_k (+-size_k / 2) axis_k.
+  std::vector<vec3> corners;
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      for (int sz = -1; sz <= 1; sz += 2)
+        corners.push_back(c + 0.5 * (sx * sizes[0] * axes[0] + sy * sizes[1] * axes[1] + sz * sizes[2] * axes[2]));
+  std::vector<int> uses(8, 0);
+  for (std::size_t v = 0; v < kBoxVertices; ++v) {
+    const vec3 p = vertex(pos, v);
+    int hit = -1;
+    for (int k = 0; k < 8; ++k)
+      if (glm::length(p - corners[k]) < 1e-5) hit = k;
+    ASSERT_GE(hit, 0) << "vertex " << v << " is not a corner";
+    ++uses[hit];
+  }
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(uses[k], 3) << "corner " << k;  // 3 edges meet at each corner
+  for (int e = 0; e < 12; ++e) {
+    const int a = e / 4;  // 4 edges per axis, X first
+    const vec3 d = vertex(pos, 2 * e + 1) - vertex(pos, 2 * e);
+    EXPECT_NEAR(glm::length(d), sizes[a], 1e-5);
+    EXPECT_NEAR(std::abs(glm::dot(glm::normalize(d), axes[a])), 1.0, 1e-6);
+    expect_color(col, 2 * e, colors.rgba[a]);
+  }
+}
+
+}  // namespace
+}  // namespace rotkit
