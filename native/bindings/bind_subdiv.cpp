@@ -4,6 +4,7 @@
 
 #include "array.hpp"
 #include "bind.hpp"
+#include "rotkit/subdiv/limit.hpp"
 #include "rotkit/subdiv/refine.hpp"
 
 namespace rotkit::bind {
@@ -19,19 +20,89 @@ IntArray take_int(py::handle obj, const char* fn, const char* name) {
   return IntArray::ensure(any);
 }
 
+// A cage from the three arrays; the arrays keep the data alive.
+struct CageArgs {
+  Arg vertices;
+  IntArray sizes, indices;
+  PolyMesh mesh() const {
+    PolyMesh m;
+    m.vertices = vertices.data();
+    m.num_vertices = static_cast<std::size_t>(vertices.core[0]);
+    m.face_sizes = sizes.data();
+    m.num_faces = static_cast<std::size_t>(sizes.size());
+    m.face_indices = indices.data();
+    m.num_indices = static_cast<std::size_t>(indices.size());
+    return m;
+  }
+};
+
+CageArgs take_cage(const char* fn, py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj) {
+  CageArgs c;
+  c.vertices = take(vertices_obj, fn, "vertices", {-1, 3});
+  if (!c.vertices.batch.empty())
+    throw py::value_error(std::string(fn) + ": argument 'vertices' must have shape (n, 3)");
+  c.sizes = take_int(sizes_obj, fn, "face_sizes");
+  c.indices = take_int(indices_obj, fn, "face_indices");
+  return c;
+}
+
+Array copy_rows(const std::vector<double>& v, py::ssize_t width) {
+  Array a({static_cast<py::ssize_t>(v.size()) / width, width});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::dict limit_surface_frames_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj, int density,
+                                 int approx_level) {
+  const char* fn = "limit_surface_frames";
+  const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
+  LimitFrames fr;
+  try {
+    py::gil_scoped_release nogil;
+    fr = LimitSurface(cage.mesh(), approx_level).grid_frames(density);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string(fn) + ": " + e.what());
+  }
+  py::array_t<int> faces(static_cast<py::ssize_t>(fr.faces.size()));
+  std::copy(fr.faces.begin(), fr.faces.end(), faces.mutable_data());
+  py::dict out;
+  out["faces"] = faces;
+  out["uv"] = copy_rows(fr.uv, 2);
+  out["positions"] = copy_rows(fr.positions, 3);
+  out["du"] = copy_rows(fr.du, 3);
+  out["dv"] = copy_rows(fr.dv, 3);
+  out["normals"] = copy_rows(fr.normals, 3);
+  return out;
+}
+
+py::tuple limit_surface_evaluate_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj,
+                                    py::handle faces_obj, py::handle uv_obj, int approx_level) {
+  const char* fn = "limit_surface_evaluate";
+  const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
+  IntArray faces = take_int(faces_obj, fn, "faces");
+  Arg uv = take(uv_obj, fn, "uv", {-1, 2});
+  if (!uv.batch.empty() || uv.core[0] != faces.size())
+    throw py::value_error(std::string(fn) + ": argument 'uv' must have shape (" + std::to_string(faces.size()) +
+                          ", 2) to match 'faces'");
+  const py::ssize_t n = faces.size();
+  Array P({n, py::ssize_t(3)}), Du({n, py::ssize_t(3)}), Dv({n, py::ssize_t(3)});
+  double *p = P.mutable_data(), *du = Du.mutable_data(), *dv = Dv.mutable_data();
+  const int* f = faces.data();
+  try {
+    py::gil_scoped_release nogil;
+    const LimitSurface s(cage.mesh(), approx_level);
+    for (py::ssize_t i = 0; i < n; ++i)
+      s.evaluate(f[i], uv.data()[2 * i], uv.data()[2 * i + 1], p + 3 * i, du + 3 * i, dv + 3 * i);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string(fn) + ": " + e.what());
+  }
+  return py::make_tuple(P, Du, Dv);
+}
+
 py::tuple subdivide_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj, int level) {
   const char* fn = "subdivide";
-  Arg v = take(vertices_obj, fn, "vertices", {-1, 3});
-  if (!v.batch.empty()) throw py::value_error(std::string(fn) + ": argument 'vertices' must have shape (n, 3)");
-  IntArray sizes = take_int(sizes_obj, fn, "face_sizes");
-  IntArray idx = take_int(indices_obj, fn, "face_indices");
-  PolyMesh mesh;
-  mesh.vertices = v.data();
-  mesh.num_vertices = static_cast<std::size_t>(v.core[0]);
-  mesh.face_sizes = sizes.data();
-  mesh.num_faces = static_cast<std::size_t>(sizes.size());
-  mesh.face_indices = idx.data();
-  mesh.num_indices = static_cast<std::size_t>(idx.size());
+  const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
+  const PolyMesh mesh = cage.mesh();
   QuadMesh out;
   try {
     py::gil_scoped_release nogil;
@@ -60,6 +131,27 @@ face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
 polygon loop layout); level: 0..8. Boundaries interpolate edges, like Blender's
 Subdivision Surface modifier with Boundary Smooth = All. Returns (vertices (m, 3)
 float64, quads (q, 4) int32). Raises ValueError for bad topology or input.)doc");
+  m.def("limit_surface_frames", &limit_surface_frames_py, py::arg("vertices"), py::arg("face_sizes"),
+        py::arg("face_indices"), py::arg("density") = 2, py::arg("approx_level") = kDefaultLimitApproxLevel,
+        R"doc(Frames on the Catmull-Clark limit surface (OpenSubdiv Bfr).
+
+The cage is given as for subdivide. density: 1..64; each quad gets a density x
+density grid of samples at cell centers of its (u, v) in [0, 1]^2, each other
+n-gon the same grid on each of its n quad sub-faces. approx_level: 1..10
+adaptive depth near irregular vertices (3 = Blender's default quality).
+Returns a dict of arrays, S samples, faces in order: faces (S,) int32,
+uv (S, 2) OpenSubdiv face parameters, positions (S, 3), du (S, 3) dP/du,
+dv (S, 3) dP/dv, normals (S, 3) unit(du x dv) (zero where degenerate). Holes
+and faces without a limit surface get no samples. Raises ValueError for bad
+topology or input.)doc");
+  m.def("limit_surface_evaluate", &limit_surface_evaluate_py, py::arg("vertices"), py::arg("face_sizes"),
+        py::arg("face_indices"), py::arg("faces"), py::arg("uv"), py::arg("approx_level") = kDefaultLimitApproxLevel,
+        R"doc(Limit surface position and first derivatives at given face parameters.
+
+The cage is given as for subdivide; faces: (S,) integer face indices; uv: (S, 2)
+OpenSubdiv face parameters (as limit_surface_frames returns). Returns
+(positions (S, 3), du (S, 3), dv (S, 3)) float64. Raises ValueError for a face
+out of range or without a limit surface.)doc");
   m.attr("OPENSUBDIV_VERSION") = opensubdiv_version();
 }
 

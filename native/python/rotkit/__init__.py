@@ -8,11 +8,19 @@ and returns float64.
 """
 
 from rotkit._native import (
+    DEFAULT_AXIS_COLORS,
+    DEFAULT_LEFT_HANDED_COLORS,
     OPENSUBDIV_VERSION,
     PrincipalAxes,
+    box_lines,
     diagonalize,
+    limit_surface_evaluate,
+    limit_surface_frames,
     principal_axes,
     subdivide,
+    tangent_frame_lines,
+    triad_lines,
+    triad_lines_from_quats,
 )
 
 __version__ = "0.1.0"
@@ -23,4 +31,12 @@ __all__ = [
     "diagonalize",
     "principal_axes",
     "subdivide",
+    "DEFAULT_AXIS_COLORS",
+    "DEFAULT_LEFT_HANDED_COLORS",
+    "box_lines",
+    "limit_surface_evaluate",
+    "limit_surface_frames",
+    "tangent_frame_lines",
+    "triad_lines",
+    "triad_lines_from_quats",
 ]

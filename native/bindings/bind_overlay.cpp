@@ -1,0 +1,186 @@
+// Overlay geometry bindings: conversion and wiring only.
+#include <string>
+
+#include "array.hpp"
+#include "bind.hpp"
+#include "rotkit/geometry/overlay.hpp"
+
+namespace rotkit::bind {
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style>;
+using Lines = std::pair<FloatArray, FloatArray>;  // positions (v, 3), colors (v, 4)
+
+std::size_t count(const Shape& batch) {
+  std::size_t n = 1;
+  for (auto d : batch) n *= static_cast<std::size_t>(d);
+  return n;
+}
+
+// Every argument after the first must have the first one's leading shape.
+void same_batch(const char* fn, const std::vector<std::pair<const char*, const Arg*>>& args) {
+  for (auto& [name, a] : args)
+    if (a->batch != args.front().second->batch)
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' has leading shape " + shape_str(a->batch) +
+                            " but '" + args.front().first + "' has " + shape_str(args.front().second->batch));
+}
+
+// size: a scalar or one value per element (the elements' leading shape).
+Strided take_size(py::handle obj, const char* fn, const Shape& batch, Arg& keep) {
+  keep = take(obj, fn, "size", {});
+  if (keep.batch.empty()) return Strided{keep.data(), 0};
+  if (keep.batch != batch)
+    throw py::value_error(std::string(fn) + ": argument 'size' must be a scalar or have shape " + shape_str(batch) +
+                          ", got " + shape_str(keep.batch));
+  return Strided{keep.data(), 1};
+}
+
+AxisColors take_colors(py::handle obj, const char* fn, const char* name, const AxisColors& fallback) {
+  if (obj.is_none()) return fallback;
+  Arg a = take(obj, fn, name, {3, 4});
+  if (!a.batch.empty())
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (3, 4), got leading shape " +
+                          shape_str(a.batch));
+  AxisColors c;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) c.rgba[i][k] = static_cast<float>(a.data()[4 * i + k]);
+  return c;
+}
+
+Lines make_lines(std::size_t vertices) {
+  const auto v = static_cast<py::ssize_t>(vertices);
+  return {FloatArray({v, py::ssize_t(3)}), FloatArray({v, py::ssize_t(4)})};
+}
+
+// Runs `build` without the GIL, turning std::invalid_argument into ValueError.
+template <class F>
+void run(const char* fn, F&& build) {
+  try {
+    py::gil_scoped_release nogil;
+    build();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string(fn) + ": " + e.what());
+  }
+}
+
+Lines triad_lines_py(py::handle matrices_obj, py::handle size_obj, bool normalize, py::handle colors_obj) {
+  const char* fn = "triad_lines";
+  Arg m = take(matrices_obj, fn, "matrices", {4, 4});
+  Arg size_keep;
+  const Strided size = take_size(size_obj, fn, m.batch, size_keep);
+  const AxisColors colors = take_colors(colors_obj, fn, "colors", default_axis_colors());
+  const std::size_t n = count(m.batch);
+  Lines out = make_lines(kTriadVertices * n);
+  float* p = out.first.mutable_data();
+  float* c = out.second.mutable_data();
+  run(fn, [&] { triad_lines_from_matrices(m.data(), n, size, normalize, colors, p, c); });
+  return out;
+}
+
+Lines triad_lines_from_quats_py(py::handle origins_obj, py::handle quats_obj, py::handle size_obj,
+                                py::handle colors_obj) {
+  const char* fn = "triad_lines_from_quats";
+  Arg o = take(origins_obj, fn, "origins", {3});
+  Arg q = take(quats_obj, fn, "quaternions", {4});
+  same_batch(fn, {{"origins", &o}, {"quaternions", &q}});
+  Arg size_keep;
+  const Strided size = take_size(size_obj, fn, o.batch, size_keep);
+  const AxisColors colors = take_colors(colors_obj, fn, "colors", default_axis_colors());
+  const std::size_t n = count(o.batch);
+  Lines out = make_lines(kTriadVertices * n);
+  float* p = out.first.mutable_data();
+  float* c = out.second.mutable_data();
+  run(fn, [&] { triad_lines_from_quats(o.data(), q.data(), n, size, colors, p, c); });
+  return out;
+}
+
+Lines tangent_frame_lines_py(py::handle points_obj, py::handle tangents_obj, py::handle signs_obj,
+                             py::handle normals_obj, py::handle size_obj, py::handle colors_obj,
+                             py::handle left_obj) {
+  const char* fn = "tangent_frame_lines";
+  Arg pts = take(points_obj, fn, "points", {3});
+  Arg tan = take(tangents_obj, fn, "tangents", {3});
+  Arg sg = take(signs_obj, fn, "bitangent_signs", {});
+  Arg nrm = take(normals_obj, fn, "normals", {3});
+  same_batch(fn, {{"points", &pts}, {"tangents", &tan}, {"bitangent_signs", &sg}, {"normals", &nrm}});
+  Arg size_keep;
+  const Strided size = take_size(size_obj, fn, pts.batch, size_keep);
+  const AxisColors colors = take_colors(colors_obj, fn, "colors", default_axis_colors());
+  const AxisColors left = take_colors(left_obj, fn, "left_colors", default_left_handed_colors());
+  const std::size_t n = count(pts.batch);
+  Lines out = make_lines(kTriadVertices * n);
+  float* p = out.first.mutable_data();
+  float* c = out.second.mutable_data();
+  run(fn, [&] { tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c); });
+  return out;
+}
+
+Lines box_lines_py(py::handle centers_obj, py::handle quats_obj, py::handle sizes_obj, py::handle colors_obj) {
+  const char* fn = "box_lines";
+  Arg ctr = take(centers_obj, fn, "centers", {3});
+  Arg q = take(quats_obj, fn, "quaternions", {4});
+  Arg sz = take(sizes_obj, fn, "sizes", {3});
+  same_batch(fn, {{"centers", &ctr}, {"quaternions", &q}, {"sizes", &sz}});
+  const AxisColors colors = take_colors(colors_obj, fn, "colors", default_axis_colors());
+  const std::size_t n = count(ctr.batch);
+  Lines out = make_lines(kBoxVertices * n);
+  float* p = out.first.mutable_data();
+  float* c = out.second.mutable_data();
+  run(fn, [&] { box_lines(ctr.data(), q.data(), sz.data(), n, colors, p, c); });
+  return out;
+}
+
+Array colors_array(const AxisColors& c) {
+  Array a = make_out({}, {3, 4});
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) a.mutable_data()[4 * i + k] = c.rgba[i][k];
+  return a;
+}
+
+}  // namespace
+
+void bind_overlay(py::module_& m) {
+  m.def("triad_lines", &triad_lines_py, py::arg("matrices"), py::arg("size") = 1.0, py::arg("normalize") = true,
+        py::arg("colors") = py::none(),
+        R"doc(Orientation triads as line segments, from 4x4 transforms.
+
+matrices: (..., 4, 4) row-major affine matrices (mathutils.Matrix layout):
+origin = column 3, local X/Y/Z = columns 0/1/2. size: scalar or (...,).
+normalize: True draws each axis size world units long; False draws size
+times the matrix's own (scaled) column. colors: optional (3, 4) RGBA for X, Y, Z
+(default red, green, blue). Returns (positions (6N, 3), colors (6N, 4)) float32,
+N = number of matrices: per frame the segments origin->X, origin->Y, origin->Z.)doc");
+  m.def("triad_lines_from_quats", &triad_lines_from_quats_py, py::arg("origins"), py::arg("quaternions"),
+        py::arg("size") = 1.0, py::arg("colors") = py::none(),
+        R"doc(Orientation triads as line segments, from positions and rotations.
+
+origins: (..., 3); quaternions: (..., 4) [w, x, y, z] (normalized here), same
+leading shape; size: scalar or (...,) world units; colors: optional (3, 4).
+Returns (positions (6N, 3), colors (6N, 4)) float32, as triad_lines. Raises
+ValueError naming the element for a zero quaternion.)doc");
+  m.def("tangent_frame_lines", &tangent_frame_lines_py, py::arg("points"), py::arg("tangents"),
+        py::arg("bitangent_signs"), py::arg("normals"), py::arg("size") = 0.1, py::arg("colors") = py::none(),
+        py::arg("left_colors") = py::none(),
+        R"doc(Tangent frames as line segments (Blender's MikkTSpace data).
+
+points, tangents, normals: (..., 3); bitangent_signs: (...,), all the same
+leading shape (e.g. per face corner from Mesh.calc_tangents()). Per frame the
+segments along unit(tangent), sign * unit(cross(normal, tangent)) (Blender's
+bitangent) and unit(normal), each size long (scalar or (...,)). Frames with
+sign < 0 (left-handed, mirrored UVs) are drawn in left_colors (default orange,
+cyan, pale blue) instead of colors (default red, green, blue), both (3, 4).
+Returns (positions (6N, 3), colors (6N, 4)) float32.)doc");
+  m.def("box_lines", &box_lines_py, py::arg("centers"), py::arg("quaternions"), py::arg("sizes"),
+        py::arg("colors") = py::none(),
+        R"doc(Oriented boxes as line segments: 12 edges per box.
+
+centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
+side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
+edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
+(24N, 3), colors (24N, 4)) float32.)doc");
+  m.attr("DEFAULT_AXIS_COLORS") = colors_array(default_axis_colors());
+  m.attr("DEFAULT_LEFT_HANDED_COLORS") = colors_array(default_left_handed_colors());
+}
+
+}  // namespace rotkit::bind

@@ -1,0 +1,118 @@
+"""Overlay line builders against numpy / SciPy constructions."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import rotkit
+
+RGB = np.array([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], dtype=np.float32)
+
+
+def _random_affine(rng, n):
+    m = np.zeros((n, 4, 4))
+    m[:, :3, :3] = Rotation.random(n, random_state=rng).as_matrix() * rng.uniform(0.2, 3.0, size=(n, 1, 3))
+    m[:, :3, 3] = rng.normal(size=(n, 3)) * 10
+    m[:, 3, 3] = 1.0
+    return m
+
+
+def test_triads_from_matrices_counts_positions_colors(rng):
+    m = _random_affine(rng, 40)
+    pos, col = rotkit.triad_lines(m, size=0.5)
+    assert pos.shape == (240, 3) and col.shape == (240, 4)
+    assert pos.dtype == np.float32 and col.dtype == np.float32
+    seg = pos.reshape(40, 3, 2, 3)  # frame, axis, end, xyz
+    assert np.allclose(seg[:, :, 0], m[:, None, :3, 3], atol=1e-5)
+    axes = np.transpose(m[:, :3, :3], (0, 2, 1))  # frame, axis, xyz: columns of the matrix
+    unit = axes / np.linalg.norm(axes, axis=2, keepdims=True)
+    assert np.allclose(seg[:, :, 1] - seg[:, :, 0], 0.5 * unit, atol=1e-5)
+    assert np.array_equal(col.reshape(40, 3, 2, 4), np.broadcast_to(RGB[None, :, None], (40, 3, 2, 4)))
+
+
+def test_triads_relative_to_object_scale_and_per_element_size(rng):
+    m = _random_affine(rng, 5)
+    size = np.arange(1, 6, dtype=float)
+    pos, _ = rotkit.triad_lines(m, size=size, normalize=False)
+    d = (pos[1::2] - pos[0::2]).reshape(5, 3, 3)
+    assert np.allclose(d, size[:, None, None] * np.transpose(m[:, :3, :3], (0, 2, 1)), atol=1e-4)
+
+
+def test_triads_from_quats_match_scipy(rng):
+    q = rng.normal(size=(100, 4))  # not unit: normalized by the builder
+    o = rng.normal(size=(100, 3))
+    pos, col = rotkit.triad_lines_from_quats(o, q, size=2.0)
+    R = Rotation.from_quat(np.roll(q, -1, axis=1)).as_matrix()  # SciPy is [x, y, z, w]
+    d = (pos[1::2] - pos[0::2]).reshape(100, 3, 3)
+    assert np.allclose(d, 2.0 * np.transpose(R, (0, 2, 1)), atol=1e-5)
+    # -q is the same rotation: the same triad.
+    pos2, _ = rotkit.triad_lines_from_quats(o, -q, size=2.0)
+    assert np.allclose(pos, pos2, atol=1e-6)
+
+
+def test_tangent_frames_handedness(rng):
+    n = 200
+    normals = rng.normal(size=(n, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    t = rng.normal(size=(n, 3))
+    t -= np.sum(t * normals, axis=1, keepdims=True) * normals
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    signs = np.where(rng.uniform(size=n) < 0.3, -1.0, 1.0)
+    pts = rng.normal(size=(n, 3))
+    pos, col = rotkit.tangent_frame_lines(pts, t, signs, normals, size=0.25)
+    assert pos.shape == (6 * n, 3)
+    d = (pos[1::2] - pos[0::2]).reshape(n, 3, 3)
+    assert np.allclose(d[:, 0], 0.25 * t, atol=1e-5)
+    assert np.allclose(d[:, 1], 0.25 * signs[:, None] * np.cross(normals, t), atol=1e-5)
+    assert np.allclose(d[:, 2], 0.25 * normals, atol=1e-5)
+    det = np.linalg.det(d)
+    assert np.all(np.sign(det) == signs)
+    left = np.asarray(rotkit.DEFAULT_LEFT_HANDED_COLORS, dtype=np.float32)
+    frame_colors = col.reshape(n, 3, 2, 4)[:, :, 0]
+    assert np.array_equal(frame_colors[signs > 0], np.broadcast_to(RGB, ((signs > 0).sum(), 3, 4)))
+    assert np.array_equal(frame_colors[signs < 0], np.broadcast_to(left, ((signs < 0).sum(), 3, 4)))
+    assert not np.any(np.all(left == RGB, axis=1)), "left-handed colors must differ on every axis"
+
+
+def test_boxes_match_corner_construction(rng):
+    n = 10
+    c = rng.normal(size=(n, 3))
+    q = Rotation.random(n, random_state=rng).as_quat()[:, [3, 0, 1, 2]]
+    s = rng.uniform(0.1, 4.0, size=(n, 3))
+    pos, col = rotkit.box_lines(c, q, s)
+    assert pos.shape == (24 * n, 3) and col.shape == (24 * n, 4)
+    R = Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_matrix()
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+    for i in range(n):
+        corners = c[i] + (signs * s[i] / 2) @ R[i].T
+        p = pos[24 * i : 24 * (i + 1)]
+        dist = np.linalg.norm(p[:, None] - corners[None], axis=2)
+        assert np.all(dist.min(axis=1) < 1e-5)
+        assert np.array_equal(np.bincount(dist.argmin(axis=1), minlength=8), np.full(8, 3))
+        edges = (p[1::2] - p[0::2]).reshape(3, 4, 3)  # axis, edge, xyz
+        for a in range(3):
+            assert np.allclose(np.abs(edges[a] @ R[i][:, a]), s[i, a], atol=1e-5)
+            assert np.all(col[24 * i + 8 * a : 24 * i + 8 * (a + 1)] == RGB[a])
+
+
+def test_custom_colors_and_empty_input():
+    colors = np.array([[0.1, 0.2, 0.3, 0.4]] * 3)
+    _, col = rotkit.triad_lines(np.eye(4)[None], colors=colors)
+    assert np.allclose(col, 0.1 * np.array([1, 2, 3, 4]), atol=1e-7)
+    pos, col = rotkit.triad_lines(np.zeros((0, 4, 4)))
+    assert pos.shape == (0, 3) and col.shape == (0, 4)
+
+
+def test_bad_input_names_the_argument():
+    with pytest.raises(ValueError, match="'matrices' must have shape"):
+        rotkit.triad_lines(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="'quaternions' has leading shape"):
+        rotkit.triad_lines_from_quats(np.zeros((2, 3)), np.ones((3, 4)))
+    with pytest.raises(ValueError, match="element 1 has zero length"):
+        rotkit.triad_lines_from_quats(np.zeros((2, 3)), [[1, 0, 0, 0], [0, 0, 0, 0]])
+    with pytest.raises(ValueError, match="'size' must be a scalar or have shape"):
+        rotkit.triad_lines(np.tile(np.eye(4), (2, 1, 1)), size=[1, 2, 3])
+    with pytest.raises(ValueError, match="'normals' contains NaN"):
+        rotkit.tangent_frame_lines(np.zeros((1, 3)), [[1, 0, 0]], [1], [[np.nan, 0, 1]])
+    with pytest.raises(ValueError, match="'colors' must have shape"):
+        rotkit.box_lines(np.zeros((1, 3)), [[1, 0, 0, 0]], np.ones((1, 3)), colors=np.ones((4, 4)))
