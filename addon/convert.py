@@ -34,3 +34,81 @@ def quat_to_blender(q) -> Quaternion:
 
 def vec_to_blender(v) -> Vector:
     return Vector((float(v[0]), float(v[1]), float(v[2])))
+
+
+# --- Overlay inputs (bulk foreach_get; world-space conversions) -------------
+
+
+def object_matrices(objects) -> np.ndarray:
+    """(N, 4, 4) float64 world matrices of objects, row-major like mathutils (one per object)."""
+    out = np.empty((len(objects), 4, 4), dtype=np.float64)
+    for i, ob in enumerate(objects):
+        out[i] = ob.matrix_world  # mathutils.Matrix -> row-major rows, no transpose
+    return out
+
+
+def pose_bone_matrices(ob) -> tuple[np.ndarray, np.ndarray]:
+    """World matrices (B, 4, 4) row-major and lengths (B,) of an armature's pose bones."""
+    bones = ob.pose.bones
+    flat = np.empty(len(bones) * 16, dtype=np.float32)
+    bones.foreach_get("matrix", flat)
+    # foreach_get yields Blender's memory order, float[4][4] column-major: transpose to row-major.
+    local = flat.reshape(-1, 4, 4).transpose(0, 2, 1).astype(np.float64)
+    lengths = np.empty(len(bones), dtype=np.float32)
+    bones.foreach_get("length", lengths)
+    return matrix_to_array(ob.matrix_world) @ local, lengths.astype(np.float64)
+
+
+def transform_directions(matrix: Matrix, vectors: np.ndarray) -> np.ndarray:
+    """Apply the linear part of a 4x4 Matrix to (N, 3) directions (column vectors)."""
+    return vectors @ matrix_to_array(matrix)[:3, :3].T
+
+
+def transform_normals(matrix: Matrix, normals: np.ndarray) -> np.ndarray:
+    """Normals under a 4x4 Matrix: the inverse transpose of its linear part (unnormalized)."""
+    m = matrix_to_array(matrix)[:3, :3]
+    return normals @ np.linalg.inv(m) if abs(np.linalg.det(m)) > 1e-30 else normals @ m.T
+
+
+def mesh_corner_tangents(mesh) -> dict:
+    """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
+
+    Calls mesh.calc_tangents() (MikkTSpace). Returns points (L, 3), tangents
+    (L, 3), bitangent_signs (L,), normals (L, 3), float64, or raises ValueError
+    when the mesh has no UV map or has n-gons (MikkTSpace takes tris and quads).
+    """
+    if len(mesh.uv_layers) == 0:
+        raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    if np.any(sizes > 4):
+        raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
+    mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
+    n = len(mesh.loops)
+    vidx = np.empty(n, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", vidx)
+    tangents = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("tangent", tangents)
+    signs = np.empty(n, dtype=np.float32)
+    mesh.loops.foreach_get("bitangent_sign", signs)
+    normals = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("normal", normals)
+    mesh.free_tangents()
+    return {
+        "points": mesh_vertices(mesh)[vidx],
+        "tangents": tangents.reshape(-1, 3).astype(np.float64),
+        "bitangent_signs": signs.astype(np.float64),
+        "normals": normals.reshape(-1, 3).astype(np.float64),
+    }
+
+
+def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A Mesh as rotkit's cage: vertices (V, 3), face_sizes (F,), face_indices (sum,), object space.
+
+    Face corners follow Blender's polygon loop order (loops are stored face after face).
+    """
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    indices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", indices)
+    return mesh_vertices(mesh), sizes, indices

@@ -3,11 +3,14 @@ OpenSubdiv limit positions; positions against Far's uniform refinement."""
 
 import numpy as np
 import pytest
+import rotkit
 from scipy.spatial import cKDTree
 
-import rotkit
-
-CUBE_V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float) * [1.0, 0.7, 0.4]
+CUBE_V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float) * [
+    1.0,
+    0.7,
+    0.4,
+]
 CUBE_F = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]])
 
 
@@ -22,7 +25,9 @@ def test_counts_and_frames():
     n = fr["normals"]
     assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
     assert np.allclose(np.sum(n * fr["du"], axis=1), 0.0, atol=1e-9)
-    assert np.allclose(n, np.cross(fr["du"], fr["dv"]) / np.linalg.norm(np.cross(fr["du"], fr["dv"]), axis=1)[:, None])
+    assert np.allclose(
+        n, np.cross(fr["du"], fr["dv"]) / np.linalg.norm(np.cross(fr["du"], fr["dv"]), axis=1)[:, None]
+    )
     # Outward on a convex closed cage.
     assert np.all(np.sum(n * fr["positions"], axis=1) > 0)
 
@@ -44,7 +49,7 @@ def test_derivatives_match_central_differences(approx_level):
     # Cell centers 1/8 from the valence-3 corners are outside the Gregory patches from level 3 on.
     assert np.abs(du_fd - fr["du"]).max() < 1e-6 * scale
     assert np.abs(dv_fd - fr["dv"]).max() < 1e-6 * scale
-    p, du, dv = rotkit.limit_surface_evaluate(*_cage(), faces, uv, approx_level=approx_level)
+    p, du, _ = rotkit.limit_surface_evaluate(*_cage(), faces, uv, approx_level=approx_level)
     assert np.array_equal(p, fr["positions"]) and np.array_equal(du, fr["du"])
 
 

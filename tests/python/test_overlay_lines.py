@@ -2,9 +2,8 @@
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 import rotkit
+from scipy.spatial.transform import Rotation
 
 RGB = np.array([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], dtype=np.float32)
 
@@ -41,7 +40,7 @@ def test_triads_relative_to_object_scale_and_per_element_size(rng):
 def test_triads_from_quats_match_scipy(rng):
     q = rng.normal(size=(100, 4))  # not unit: normalized by the builder
     o = rng.normal(size=(100, 3))
-    pos, col = rotkit.triad_lines_from_quats(o, q, size=2.0)
+    pos, _ = rotkit.triad_lines_from_quats(o, q, size=2.0)
     R = Rotation.from_quat(np.roll(q, -1, axis=1)).as_matrix()  # SciPy is [x, y, z, w]
     d = (pos[1::2] - pos[0::2]).reshape(100, 3, 3)
     assert np.allclose(d, 2.0 * np.transpose(R, (0, 2, 1)), atol=1e-5)

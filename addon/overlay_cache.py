@@ -1,0 +1,346 @@
+"""Overlay geometry per (object, layer): flat line arrays built by rotkit, kept
+until Blender data changes.
+
+Entries hold numpy arrays only (never Blender objects), so a deleted object can
+never be touched while drawing. They are rebuilt when a depsgraph update touches
+a shown object, when the frame changes (animated objects), on undo/redo and when
+the settings change; a file load clears everything. overlay_draw turns entries
+into GPU batches inside its draw callback.
+"""
+
+import bpy
+import numpy as np
+import rotkit
+from bpy.app.handlers import persistent
+
+from . import convert
+
+LAYERS = ("object_triads", "bone_triads", "tangent_frames", "limit_frames", "principal_boxes")
+
+
+class Entry:
+    """Lines of one layer of one object: positions (V, 3) and colors (V, 4) float32."""
+
+    __slots__ = ("colors", "frames", "message", "positions", "total")
+
+    def __init__(self, positions, colors, frames, total, message=""):
+        self.positions = positions
+        self.colors = colors
+        self.frames = frames  # frames (triads, tangent frames, boxes) drawn
+        self.total = total  # frames there are before the Max Frames cap
+        self.message = message  # why less (or nothing) is drawn, "" if all is drawn
+
+
+class Cache:
+    def __init__(self):
+        self.clear()
+
+    def clear(self):
+        self.entries = {}  # (object session_uid, layer) -> Entry
+        self.dirty = set()  # session_uids whose entries are rebuilt on the next refresh
+        self.all_dirty = False
+        self.rebuilds = 0  # entries built so far (tests and the panel read it)
+
+    @property
+    def frames(self):
+        return sum(e.frames for e in self.entries.values())
+
+    @property
+    def total(self):
+        return sum(e.total for e in self.entries.values())
+
+    @property
+    def capped(self):
+        return self.total > self.frames
+
+    def notes(self, names):
+        """'Object: message' lines of entries with a message (names: session_uid -> name)."""
+        return [
+            f"{names.get(uid, '?')}: {e.message}" for (uid, _), e in sorted(self.entries.items()) if e.message
+        ]
+
+
+CACHE = Cache()
+
+
+def invalidate_all():
+    CACHE.all_dirty = True
+
+
+# --- builders: one per layer, (object, evaluated object, settings, budget) -> Entry or None
+
+
+def _axis_colors(s):
+    return np.array([s.color_x, s.color_y, s.color_z], dtype=np.float64)
+
+
+def _left_colors(s):
+    return np.array([s.left_x, s.left_y, s.left_z], dtype=np.float64)
+
+
+def _thin(n, budget):
+    """Indices of at most `budget` of n items, evenly spread (all of them if n <= budget)."""
+    if n <= budget:
+        return slice(None)
+    return np.linspace(0, n - 1, max(budget, 0)).round().astype(np.int64)
+
+
+def _capped_message(frames, total, what):
+    return f"{what}: showing {frames} of {total} (Max Frames)" if frames < total else ""
+
+
+def _object_triads(ob, ob_eval, s, budget):
+    m = convert.object_matrices([ob_eval])
+    relative = s.size_mode == "RELATIVE"
+    pos, col = rotkit.triad_lines(m, size=s.size, normalize=not relative, colors=_axis_colors(s))
+    return Entry(pos, col, 1, 1)
+
+
+def _bone_triads(ob, ob_eval, s, budget):
+    if ob.type != "ARMATURE" or ob_eval.pose is None or len(ob_eval.pose.bones) == 0:
+        return None
+    m, lengths = convert.pose_bone_matrices(ob_eval)
+    total = len(m)
+    keep = _thin(total, budget)
+    m, lengths = m[keep], lengths[keep]
+    if s.size_mode == "RELATIVE":
+        size = s.size * lengths  # world-length axes, scaled by each bone's length
+    else:
+        size = s.size
+    pos, col = rotkit.triad_lines(m, size=size, normalize=True, colors=_axis_colors(s))
+    return Entry(pos, col, len(m), total, _capped_message(len(m), total, "bone triads"))
+
+
+def _tangent_frames(ob, ob_eval, s, budget):
+    if ob.type != "MESH":
+        return None
+    mesh = ob_eval.to_mesh()
+    try:
+        if len(mesh.loops) == 0:
+            return Entry(*_empty(), 0, 0, "tangent frames: the mesh has no faces")
+        try:
+            t = convert.mesh_corner_tangents(mesh)
+        except ValueError as err:
+            return Entry(*_empty(), 0, 0, f"tangent frames: the mesh {err}")
+        except RuntimeError as err:  # calc_tangents reports failures this way
+            return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
+    finally:
+        ob_eval.to_mesh_clear()
+    total = len(t["points"])
+    keep = _thin(total, budget)
+    mw = ob_eval.matrix_world
+    signs = t["bitangent_signs"][keep]
+    if np.linalg.det(convert.matrix_to_array(mw)[:3, :3]) < 0:
+        signs = -signs  # a mirroring transform flips cross(normal, tangent): keep the bitangent's direction
+    pos, col = rotkit.tangent_frame_lines(
+        convert.transform_points(mw, t["points"][keep]),
+        convert.transform_directions(mw, t["tangents"][keep]),
+        signs,
+        convert.transform_normals(mw, t["normals"][keep]),
+        size=s.frame_size,
+        colors=_axis_colors(s),
+        left_colors=_left_colors(s),
+    )
+    frames = len(signs)
+    return Entry(pos, col, frames, total, _capped_message(frames, total, "tangent frames"))
+
+
+def has_subsurf(ob):
+    return ob.type == "MESH" and any(m.type == "SUBSURF" and m.show_viewport for m in ob.modifiers)
+
+
+def _limit_frames(ob, ob_eval, s, budget):
+    """Frames on the limit surface of the object's own mesh (modifiers before the subsurf are not applied)."""
+    if not has_subsurf(ob):
+        return None
+    vertices, sizes, indices = convert.mesh_cage(ob.data)
+    if len(sizes) == 0:
+        return Entry(*_empty(), 0, 0, "limit frames: the mesh has no faces")
+    tiles = int(np.where(sizes == 4, 1, sizes).sum())  # quads: one (u, v) tile, n-gons: n
+    density = s.limit_density
+    total = tiles * density**2
+    message = ""
+    if total > budget:
+        density = int(np.sqrt(max(budget, 0) / tiles))
+        if density < 1:
+            return Entry(*_empty(), 0, total, f"limit frames: {len(sizes)} faces exceed Max Frames")
+        message = f"limit frames: density lowered to {density} (Max Frames)"
+    try:
+        fr = rotkit.limit_surface_frames(vertices, sizes, indices, density=density)
+    except ValueError as err:
+        return Entry(*_empty(), 0, 0, f"limit frames: {err}")
+    mw = ob_eval.matrix_world
+    n = len(fr["faces"])
+    pos, col = rotkit.tangent_frame_lines(
+        convert.transform_points(mw, fr["positions"]),
+        convert.transform_directions(mw, fr["du"]),
+        np.ones(n),
+        convert.transform_normals(mw, fr["normals"]),
+        size=s.frame_size,
+        colors=_axis_colors(s),
+    )
+    return Entry(pos, col, n, max(total, n), message)
+
+
+def _principal_boxes(ob, ob_eval, s, budget):
+    p = getattr(ob, "rotkit", None)
+    if p is None or not p.principal.valid:
+        return None
+    p = p.principal
+    q = np.array(p.orientation, dtype=np.float64)  # [w, x, y, z] as stored
+    size = np.array(p.box_size, dtype=np.float64)
+    pos, col = rotkit.box_lines(np.array([p.box_center]), q[None], size[None], colors=_axis_colors(s))
+    # The principal axes from the center, reaching the box faces: columns R diag(size / 2).
+    axes = np.eye(4)
+    axes[:3, :3] = convert.matrix_to_array(convert.quat_to_blender(q).to_matrix()) @ np.diag(size / 2)
+    axes[:3, 3] = p.center
+    apos, acol = rotkit.triad_lines(axes[None], size=1.0, normalize=False, colors=_axis_colors(s))
+    pos, col = np.concatenate([pos, apos]), np.concatenate([col, acol])
+    if not p.world_space:  # stored in object space: follow the object
+        pos = convert.transform_points(ob_eval.matrix_world, pos).astype(np.float32)
+    return Entry(pos, col, 1, 1)
+
+
+def _empty():
+    return np.zeros((0, 3), np.float32), np.zeros((0, 4), np.float32)
+
+
+_BUILDERS = {
+    "object_triads": _object_triads,
+    "bone_triads": _bone_triads,
+    "tangent_frames": _tangent_frames,
+    "limit_frames": _limit_frames,
+    "principal_boxes": _principal_boxes,
+}
+
+
+def shown_objects(scene, view_layer):
+    s = scene.rotkit_overlay
+    out = []
+    for ob in scene.objects:
+        if not ob.visible_get(view_layer=view_layer):
+            continue
+        if s.selected_only and not ob.select_get(view_layer=view_layer):
+            continue
+        out.append(ob)
+    return out
+
+
+def refresh(scene, depsgraph):
+    """Brings the cache up to date for `scene`: builds missing and dirty entries, drops the rest."""
+    s = scene.rotkit_overlay
+    if not s.enabled:
+        CACHE.entries.clear()
+        CACHE.dirty.clear()
+        CACHE.all_dirty = False
+        return
+    budget = s.max_count
+    keep = {}
+    for ob in shown_objects(scene, depsgraph.view_layer):
+        uid = ob.session_uid
+        stale = CACHE.all_dirty or uid in CACHE.dirty
+        ob_eval = None
+        for layer in LAYERS:
+            if not getattr(s, layer):
+                continue
+            key = (uid, layer)
+            entry = None if stale else CACHE.entries.get(key)
+            if entry is None:
+                if ob_eval is None:
+                    ob_eval = ob.evaluated_get(depsgraph)
+                entry = _BUILDERS[layer](ob, ob_eval, s, budget)
+                CACHE.rebuilds += 1
+            if entry is not None:
+                keep[key] = entry
+                budget -= entry.frames
+    CACHE.entries = keep
+    CACHE.dirty.clear()
+    CACHE.all_dirty = False
+
+
+def tag_redraw(context=None):
+    wm = (context or bpy.context).window_manager
+    for window in wm.windows if wm else ():
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+
+
+def _is_animated(ob):
+    while ob is not None:
+        if ob.animation_data or ob.constraints or ob.type == "ARMATURE":
+            return True
+        if any(m.type in {"ARMATURE", "HOOK", "LATTICE", "CURVE"} for m in getattr(ob, "modifiers", ())):
+            return True
+        keys = getattr(ob.data, "shape_keys", None)
+        if keys is not None and keys.animation_data:
+            return True
+        ob = ob.parent
+    return False
+
+
+# --- handlers (persistent: they must survive file loads) --------------------
+
+
+@persistent
+def on_depsgraph_update(scene, depsgraph):
+    if not scene.rotkit_overlay.enabled:
+        return
+    data_users = None
+    for update in depsgraph.updates:
+        original = update.id.original
+        if isinstance(original, bpy.types.Object):
+            CACHE.dirty.add(original.session_uid)
+        elif isinstance(original, (bpy.types.Mesh, bpy.types.Armature)):
+            if data_users is None:
+                data_users = {}
+                for ob in scene.objects:
+                    if ob.data is not None:
+                        data_users.setdefault(ob.data.session_uid, []).append(ob.session_uid)
+            CACHE.dirty.update(data_users.get(original.session_uid, ()))
+    refresh(scene, depsgraph)
+
+
+@persistent
+def on_frame_change(scene, depsgraph):
+    if not scene.rotkit_overlay.enabled:
+        return
+    CACHE.dirty.update(ob.session_uid for ob in scene.objects if _is_animated(ob))
+    refresh(scene, depsgraph)
+
+
+@persistent
+def on_load(*args):
+    CACHE.clear()
+    context = bpy.context
+    if context.scene is not None and context.scene.rotkit_overlay.enabled:
+        refresh(context.scene, context.evaluated_depsgraph_get())
+
+
+@persistent
+def on_undo(*args):
+    # Undo restores data: objects may be new Python wrappers; rebuild all.
+    invalidate_all()
+    on_load()
+
+
+_HANDLERS = (
+    (bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
+    (bpy.app.handlers.frame_change_post, on_frame_change),
+    (bpy.app.handlers.load_post, on_load),
+    (bpy.app.handlers.undo_post, on_undo),
+    (bpy.app.handlers.redo_post, on_undo),
+)
+
+
+def register():
+    for handlers, fn in _HANDLERS:
+        if fn not in handlers:
+            handlers.append(fn)
+
+
+def unregister():
+    for handlers, fn in _HANDLERS:
+        while fn in handlers:
+            handlers.remove(fn)
+    CACHE.clear()

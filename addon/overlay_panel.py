@@ -1,0 +1,63 @@
+"""N-panel section "Overlay" (tab Rotation): layer toggles, style, and what is drawn."""
+
+import bpy
+
+from . import overlay_cache
+
+
+class ROTKIT_PT_overlay(bpy.types.Panel):
+    bl_label = "Overlay"
+    bl_idname = "ROTKIT_PT_overlay"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Rotation"
+
+    def draw_header(self, context):
+        self.layout.prop(context.scene.rotkit_overlay, "enabled", text="")
+
+    def draw(self, context):
+        s = context.scene.rotkit_overlay
+        layout = self.layout
+        layout.active = s.enabled
+        col = layout.column(align=True)
+        for name in overlay_cache.LAYERS:
+            col.prop(s, name)
+        col = layout.column(align=True)
+        col.prop(s, "selected_only")
+        col.prop(s, "size_mode")
+        col.prop(s, "size")
+        col.prop(s, "frame_size")
+        col.prop(s, "limit_density")
+        col.prop(s, "line_width")
+        col.prop(s, "max_count")
+        box = layout.box()
+        box.label(text="Colors (X / Y / Z)")
+        row = box.row(align=True)
+        for name in ("color_x", "color_y", "color_z"):
+            row.prop(s, name, text="")
+        box.label(text="Left-handed tangent frames")
+        row = box.row(align=True)
+        for name in ("left_x", "left_y", "left_z"):
+            row.prop(s, name, text="")
+        if not s.enabled:
+            return
+        cache = overlay_cache.CACHE
+        layout.label(text=f"{cache.frames} frames drawn", icon="INFO")
+        if cache.capped:
+            layout.label(text=f"Capped: {cache.frames} of {cache.total} frames (Max Frames)", icon="ERROR")
+        names = {ob.session_uid: ob.name for ob in context.scene.objects}
+        for line in cache.notes(names)[:8]:
+            layout.label(text=line, icon="ERROR")
+
+
+_classes = (ROTKIT_PT_overlay,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

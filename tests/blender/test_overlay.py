@@ -1,0 +1,390 @@
+"""The viewport overlay in headless Blender: settings, cache, handlers, layers.
+
+No GPU here: the draw callback is never run; what it would draw (the cache's
+line arrays) is checked against mathutils and Blender's own data.
+"""
+
+import math
+import sys
+
+import addon_utils
+import bmesh
+import bpy
+import numpy as np
+import pytest
+from conftest import MODULE, Installed, handler_snapshot
+from mathutils import Matrix, Vector
+
+
+def cache_module():
+    return sys.modules[f"{MODULE}.overlay_cache"]
+
+
+def entries(layer):
+    return {uid: e for (uid, lay), e in cache_module().CACHE.entries.items() if lay == layer}
+
+
+def entry(ob, layer):
+    return cache_module().CACHE.entries.get((ob.session_uid, layer))
+
+
+def segments(e):
+    """(frames, 3 axes, 2 ends, 3) positions and (frames, 3, 4) colors of a 6-vertex-per-frame entry."""
+    return e.positions.reshape(-1, 3, 2, 3).astype(np.float64), e.colors.reshape(-1, 3, 2, 4)[:, :, 0]
+
+
+@pytest.fixture
+def overlay(scene):
+    s = scene.rotkit_overlay
+    s.enabled = True
+    for layer in ("object_triads", "bone_triads", "tangent_frames", "limit_frames", "principal_boxes"):
+        setattr(s, layer, False)
+    yield s
+
+
+def add_mesh_object(scene, name, bm_fn, location=(0, 0, 0)):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bm_fn(bm)
+    bm.to_mesh(mesh)
+    bm.free()
+    ob = bpy.data.objects.new(name, mesh)
+    scene.collection.objects.link(ob)
+    ob.location = location
+    return ob
+
+
+def cube(bm):
+    bm.loops.layers.uv.new("UVMap")
+    bmesh.ops.create_cube(bm, size=2.0, calc_uvs=True)
+
+
+def test_registered_with_handlers_and_draw_handler():
+    assert hasattr(bpy.types.Scene, "rotkit_overlay")
+    assert hasattr(bpy.types, "ROTKIT_PT_overlay")
+    assert bpy.types.ROTKIT_PT_overlay.bl_category == "Rotation"
+    mod = cache_module()
+    assert mod.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post
+    assert mod.on_frame_change in bpy.app.handlers.frame_change_post
+    assert mod.on_load in bpy.app.handlers.load_post
+    assert sys.modules[f"{MODULE}.overlay_draw"]._handle is not None
+
+
+def test_disable_removes_overlay_handlers_and_settings():
+    try:
+        addon_utils.disable(MODULE, default_set=True)
+        assert not hasattr(bpy.types.Scene, "rotkit_overlay")
+        assert not hasattr(bpy.types, "ROTKIT_PT_overlay")
+        assert not hasattr(bpy.types, "ROTKIT_PG_overlay")
+        assert sys.modules[f"{MODULE}.overlay_draw"]._handle is None
+        assert handler_snapshot() == Installed.handlers_before
+    finally:
+        addon_utils.enable(MODULE, default_set=True)
+    assert hasattr(bpy.types.Scene, "rotkit_overlay")
+    assert sys.modules[f"{MODULE}.overlay_draw"]._handle is not None
+
+
+def test_object_triads_follow_transforms(scene, overlay):
+    a = bpy.data.objects.new("A", None)
+    b = bpy.data.objects.new("B", None)
+    for ob in (a, b):
+        scene.collection.objects.link(ob)
+    a.location, a.rotation_euler, a.scale = (1, 2, 3), (0.3, -0.2, 1.1), (2, 1, 0.5)
+    b.location = (-4, 0, 1)
+    overlay.size = 0.5
+    overlay.object_triads = True
+    bpy.context.view_layer.update()
+    assert set(entries("object_triads")) == {a.session_uid, b.session_uid}
+
+    def expect(ob):
+        seg, col = segments(entry(ob, "object_triads"))
+        mw = ob.matrix_world
+        for axis in range(3):
+            tip = mw.translation + 0.5 * mw.to_3x3().col[axis].normalized()  # world units: unit axes
+            assert np.allclose(seg[0, axis, 0], mw.translation, atol=1e-5)
+            assert np.allclose(seg[0, axis, 1], tip, atol=1e-5)
+            assert np.allclose(col[0, axis], [1.0 * (axis == 0), 1.0 * (axis == 1), 1.0 * (axis == 2), 1])
+
+    expect(a)
+    expect(b)
+    rebuilds = cache_module().CACHE.rebuilds
+    a.location.x += 5
+    bpy.context.view_layer.update()
+    expect(a)
+    assert cache_module().CACHE.rebuilds == rebuilds + 1  # only the moved object was rebuilt
+
+    overlay.size_mode = "RELATIVE"
+    seg, _ = segments(entry(a, "object_triads"))
+    assert np.allclose(seg[0, 2, 1] - seg[0, 2, 0], 0.5 * a.matrix_world.to_3x3().col[2], atol=1e-5)
+
+    overlay.selected_only = True
+    b.select_set(True)
+    bpy.context.view_layer.update()
+    assert set(entries("object_triads")) == {b.session_uid}
+
+
+def _armature(scene, n_bones):
+    arm = bpy.data.armatures.new("Rig")
+    ob = bpy.data.objects.new("Rig", arm)
+    scene.collection.objects.link(ob)
+    bpy.context.view_layer.objects.active = ob
+    bpy.ops.object.mode_set(mode="EDIT")
+    parent = None
+    for i in range(n_bones):
+        eb = arm.edit_bones.new(f"B{i}")
+        eb.head = (0, 0, i)
+        eb.tail = (0.3 * math.sin(i), 0.2, i + 1)
+        eb.parent = parent
+        parent = eb
+    bpy.ops.object.mode_set(mode="OBJECT")
+    ob.location, ob.rotation_euler = (2, -1, 0.5), (0.2, 0.1, -0.4)
+    for i, pb in enumerate(ob.pose.bones):
+        pb.rotation_mode = "XYZ"
+        pb.rotation_euler = (0.1 * i, -0.05 * i, 0.2)
+    return ob
+
+
+def test_bone_triads_match_pose_matrices(scene, overlay):
+    ob = _armature(scene, 6)
+    overlay.bone_triads = True
+    overlay.size = 0.25
+    bpy.context.view_layer.update()
+    seg, col = segments(entry(ob, "bone_triads"))
+    assert seg.shape[0] == 6
+    for i, pb in enumerate(ob.pose.bones):
+        m = ob.matrix_world @ pb.matrix  # mathutils, independent of the foreach_get path
+        assert np.allclose(seg[i, :, 0], [m.translation] * 3, atol=1e-4)
+        for axis in range(3):
+            assert np.allclose(
+                seg[i, axis, 1], m.translation + 0.25 * m.to_3x3().col[axis].normalized(), atol=1e-4
+            )
+    # Y is along the bone (Blender's convention), drawn green.
+    y_dir = seg[:, 1, 1] - seg[:, 1, 0]
+    bone_dir = np.array([(ob.matrix_world @ pb.tail) - (ob.matrix_world @ pb.head) for pb in ob.pose.bones])
+    cos = np.sum(y_dir * bone_dir, axis=1) / np.linalg.norm(y_dir, axis=1) / np.linalg.norm(bone_dir, axis=1)
+    assert np.allclose(cos, 1.0, atol=1e-4)
+    assert np.allclose(col[:, 1], [0, 1, 0, 1])
+
+
+def test_frame_change_rebuilds_animated_objects(scene, overlay):
+    ob = bpy.data.objects.new("Anim", None)
+    still = bpy.data.objects.new("Still", None)
+    scene.collection.objects.link(ob)
+    scene.collection.objects.link(still)
+    ob.location = (0, 0, 0)
+    ob.keyframe_insert("location", frame=1)
+    ob.location = (10, 0, 0)
+    ob.keyframe_insert("location", frame=11)
+    overlay.object_triads = True
+    scene.frame_set(1)
+    assert np.allclose(segments(entry(ob, "object_triads"))[0][0, 0, 0], (0, 0, 0), atol=1e-5)
+    still_entry = entry(still, "object_triads")
+    scene.frame_set(11)
+    assert np.allclose(segments(entry(ob, "object_triads"))[0][0, 0, 0], (10, 0, 0), atol=1e-5)
+    assert entry(still, "object_triads") is still_entry  # not animated: not rebuilt
+
+
+def test_tangent_frames_match_blender_tangents_and_handedness(scene, overlay):
+    ob = add_mesh_object(scene, "Cube", cube, location=(1, 2, 3))
+    ob.rotation_euler = (0.4, 0.0, 0.7)
+    mesh = ob.data
+    # Mirror the UVs of face 0 in u: its frames become left-handed.
+    uv = mesh.uv_layers.active.data
+    for li in mesh.polygons[0].loop_indices:
+        uv[li].uv.x = 1.0 - uv[li].uv.x
+    overlay.tangent_frames = True
+    overlay.frame_size = 0.2
+    bpy.context.view_layer.update()
+    e = entry(ob, "tangent_frames")
+    seg, col = segments(e)
+    assert seg.shape[0] == len(mesh.loops) == e.frames == e.total
+
+    mesh.calc_tangents()
+    mw = ob.matrix_world
+    rot = mw.to_3x3()
+    signs = np.array([loop.bitangent_sign for loop in mesh.loops])
+    assert set(signs[list(mesh.polygons[0].loop_indices)]) == {-1.0}
+    assert np.sum(signs < 0) == 4
+    for i, loop in enumerate(mesh.loops):
+        origin = mw @ mesh.vertices[loop.vertex_index].co
+        assert np.allclose(seg[i, :, 0], [origin] * 3, atol=1e-5)
+        # Blender's own bitangent (not recomputed here) gives the direction of the green axis.
+        for axis, vec in enumerate((loop.tangent, loop.bitangent, loop.normal)):
+            assert np.allclose(seg[i, axis, 1] - seg[i, axis, 0], 0.2 * (rot @ vec).normalized(), atol=1e-4)
+    left = col[signs < 0]
+    right = col[signs > 0]
+    assert np.allclose(right[:, 0], [1, 0, 0, 1]) and np.allclose(right[:, 2], [0, 0, 1, 1])
+    assert np.allclose(left, [list(overlay.left_x), list(overlay.left_y), list(overlay.left_z)])
+    assert not np.allclose(left[0], right[0])
+    mesh.free_tangents()
+
+
+def test_tangent_layer_without_uvs_says_why(scene, overlay):
+    ob = add_mesh_object(scene, "NoUV", lambda bm: bmesh.ops.create_cube(bm, size=1.0))
+
+    def ngon_disc(bm):
+        bm.loops.layers.uv.new("UVMap")
+        bmesh.ops.create_circle(bm, cap_ends=True, segments=7, calc_uvs=True)
+
+    ngon = add_mesh_object(scene, "Ngon", ngon_disc)
+    overlay.tangent_frames = True
+    bpy.context.view_layer.update()
+    e = entry(ob, "tangent_frames")
+    assert e.frames == 0 and len(e.positions) == 0
+    assert "no UV map" in e.message
+    assert "n-gons" in entry(ngon, "tangent_frames").message
+    names = {o.session_uid: o.name for o in scene.objects}
+    assert any(
+        line.startswith("NoUV: tangent frames: the mesh has no UV map")
+        for line in cache_module().CACHE.notes(names)
+    )
+
+
+def test_limit_frames_lie_on_blenders_limit_surface(scene, overlay):
+    import rotkit
+
+    def squashed_cube(bm):
+        bmesh.ops.create_cube(bm, size=2.0)
+        bm.verts.ensure_lookup_table()
+        bm.verts[0].co += Vector((0.3, -0.2, 0.4))
+
+    ob = add_mesh_object(scene, "Smooth", squashed_cube)
+    mod = ob.modifiers.new("Subdivision", "SUBSURF")
+    mod.levels = 5
+    mod.use_limit_surface = True
+    bpy.context.view_layer.update()
+    dg = bpy.context.evaluated_depsgraph_get()
+    ev = ob.evaluated_get(dg).to_mesh()
+    blender = np.array([v.co for v in ev.vertices])
+    ob.evaluated_get(dg).to_mesh_clear()
+    verts = np.array([v.co for v in ob.data.vertices])
+    sizes = np.array([p.loop_total for p in ob.data.polygons])
+    idx = np.array([loop.vertex_index for loop in ob.data.loops])
+    # Quads: cell centers of a 16 x 16 grid are level-5 vertices.
+    fr = rotkit.limit_surface_frames(verts, sizes, idx, density=16)
+    dist = np.linalg.norm(fr["positions"][:, None] - blender[None], axis=2).min(axis=1)
+    assert dist.max() < 1e-3, dist.max()
+
+    # Without limit-surface placement, Blender's vertices converge to ours as the level grows.
+    mod.use_limit_surface = False
+    fr = rotkit.limit_surface_frames(verts, sizes, idx, density=4)
+    errors = []
+    for level in (2, 4, 6):
+        mod.levels = level
+        bpy.context.view_layer.update()
+        ev = ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh()
+        pts = np.array([v.co for v in ev.vertices])
+        ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh_clear()
+        errors.append(np.linalg.norm(fr["positions"][:, None] - pts[None], axis=2).min(axis=1).max())
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 0.02, errors
+
+
+def test_limit_frame_layer_for_subdivided_meshes(scene, overlay):
+    ob = add_mesh_object(scene, "Sub", cube, location=(0, 0, 2))
+    ob.rotation_euler = (0.3, 0.5, -0.2)
+    plain = add_mesh_object(scene, "Plain", cube)
+    mod = ob.modifiers.new("Subdivision", "SUBSURF")
+    mod.levels = 3
+    mod.use_limit_surface = True
+    overlay.limit_frames = True
+    overlay.limit_density = 2  # cell centers 1/4, 3/4: level-3 vertices
+    overlay.frame_size = 0.1
+    bpy.context.view_layer.update()
+    assert entry(plain, "limit_frames") is None
+    seg, col = segments(entry(ob, "limit_frames"))
+    assert seg.shape[0] == 6 * 4
+    origins = seg[:, 0, 0]
+    # World space: on Blender's own subdivided surface, transformed by matrix_world.
+    dg = bpy.context.evaluated_depsgraph_get()
+    ev = ob.evaluated_get(dg).to_mesh()
+    blender = np.array([ob.matrix_world @ v.co for v in ev.vertices])
+    ob.evaluated_get(dg).to_mesh_clear()
+    dist = np.linalg.norm(origins[:, None] - blender[None], axis=2).min(axis=1)
+    assert dist.max() < 1e-3, dist.max()
+    n = seg[:, 2, 1] - seg[:, 2, 0]
+    center = np.array(ob.matrix_world.translation)
+    assert np.allclose(np.linalg.norm(n, axis=1), 0.1, atol=1e-5)
+    assert np.all(np.sum(n * (origins - center), axis=1) > 0)  # outward
+    t = seg[:, 0, 1] - seg[:, 0, 0]
+    assert np.allclose(np.sum(t * n, axis=1), 0, atol=1e-6)
+    assert np.allclose(col[:, 0], [1, 0, 0, 1])
+
+
+def test_principal_boxes_from_stored_axes(scene, overlay):
+    ob = add_mesh_object(scene, "Plank", cube)
+    p = ob.rotkit.principal
+    p.valid, p.world_space = True, True
+    p.center = p.box_center = (1, 2, 3)
+    q = Matrix.Rotation(0.6, 3, Vector((1, 1, 0)).normalized()).to_quaternion()
+    p.orientation = q
+    p.box_size = (4, 2, 1)
+    overlay.principal_boxes = True
+    bpy.context.view_layer.update()
+    e = entry(ob, "principal_boxes")
+    assert len(e.positions) == 24 + 6
+    R = q.to_matrix()
+    corners = [
+        Vector((1, 2, 3)) + R @ Vector((sx * 2, sy * 1, sz * 0.5))
+        for sx in (-1, 1)
+        for sy in (-1, 1)
+        for sz in (-1, 1)
+    ]
+    d = np.linalg.norm(e.positions[:24, None].astype(float) - np.array(corners)[None], axis=2)
+    assert d.min(axis=1).max() < 1e-5
+    tips = e.positions[24 + 1 :: 2]  # the axes reach the box faces
+    assert np.allclose(tips, [Vector((1, 2, 3)) + R.col[i] * s for i, s in enumerate((2, 1, 0.5))], atol=1e-5)
+
+
+def test_cap_thins_out_and_says_so(scene, overlay):
+    ob = _armature(scene, 20)
+    overlay.bone_triads = True
+    overlay.max_count = 5
+    bpy.context.view_layer.update()
+    e = entry(ob, "bone_triads")
+    assert (e.frames, e.total) == (5, 20)
+    assert "showing 5 of 20" in e.message
+    assert cache_module().CACHE.capped
+
+
+def test_bad_input_raises_nothing(scene, overlay):
+    def non_manifold(bm):
+        v = [bm.verts.new(c) for c in ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1))]
+        bm.faces.new((v[0], v[1], v[2]))
+        bm.faces.new((v[1], v[0], v[3]))
+        bm.faces.new((v[0], v[1], v[4]))  # three faces on edge 0-1
+        bm.loops.layers.uv.new("UV")
+
+    ob = add_mesh_object(scene, "NonManifold", non_manifold)
+    ob.modifiers.new("Subdivision", "SUBSURF")
+    empty_mesh = add_mesh_object(scene, "Nothing", lambda bm: None)
+    empty_mesh.modifiers.new("Subdivision", "SUBSURF")
+    for layer in ("object_triads", "tangent_frames", "limit_frames", "principal_boxes"):
+        setattr(overlay, layer, True)
+    bpy.context.view_layer.update()
+    assert entry(ob, "object_triads") is not None
+    assert "no faces" in entry(empty_mesh, "limit_frames").message
+
+    # Deleted while shown: its entries go.
+    uid = ob.session_uid
+    bpy.data.objects.remove(ob)
+    bpy.context.view_layer.update()
+    assert not [k for k in cache_module().CACHE.entries if k[0] == uid]
+
+
+def test_file_load_and_undo_while_on(scene, overlay, tmp_path):
+    ob = bpy.data.objects.new("Saved", None)
+    scene.collection.objects.link(ob)
+    overlay.object_triads = True
+    bpy.context.view_layer.update()
+    path = str(tmp_path / "overlay.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    assert cache_module().CACHE.entries == {}  # no stale entries from the old file
+    bpy.ops.wm.open_mainfile(filepath=path)
+    loaded = bpy.data.objects["Saved"]
+    assert bpy.context.scene.rotkit_overlay.enabled
+    assert entry(loaded, "object_triads") is not None  # rebuilt on load_post
+    cache_module().on_undo()  # what undo_post runs
+    assert entry(loaded, "object_triads") is not None
+    bpy.context.scene.rotkit_overlay.enabled = False
+    assert cache_module().CACHE.entries == {}
