@@ -1,5 +1,7 @@
 // Overlay geometry bindings: conversion and wiring only.
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "array.hpp"
 #include "bind.hpp"
@@ -131,6 +133,28 @@ Lines box_lines_py(py::handle centers_obj, py::handle quats_obj, py::handle size
   return out;
 }
 
+py::tuple line_tubes_py(py::handle positions_obj, double radius, int sides) {
+  const char* fn = "line_tubes";
+  Arg pos = take(positions_obj, fn, "positions", {-1, 3});
+  if (!pos.batch.empty() || pos.core[0] % 2 != 0)
+    throw py::value_error(std::string(fn) + ": argument 'positions' must have shape (2S, 3): segment ends in pairs");
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw py::value_error(std::string(fn) + ": radius must be positive, got " + std::to_string(radius));
+  if (sides < 3 || sides > 64)
+    throw py::value_error(std::string(fn) + ": sides must be in 3..64, got " + std::to_string(sides));
+  const std::size_t segments = static_cast<std::size_t>(pos.core[0]) / 2;
+  std::vector<float> ends(pos.data(), pos.data() + 6 * segments);
+  FloatArray vertices({static_cast<py::ssize_t>(2 * sides * segments), py::ssize_t(3)});
+  py::array_t<int> quads({static_cast<py::ssize_t>(sides * segments), py::ssize_t(4)});
+  float* v = vertices.mutable_data();
+  int* q = quads.mutable_data();
+  {
+    py::gil_scoped_release nogil;
+    line_tubes(ends.data(), segments, radius, sides, v, q);
+  }
+  return py::make_tuple(vertices, quads);
+}
+
 Array colors_array(const AxisColors& c) {
   Array a = make_out({}, {3, 4});
   for (int i = 0; i < 3; ++i)
@@ -179,6 +203,13 @@ centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
 side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
 edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
 (24N, 3), colors (24N, 4)) float32.)doc");
+  m.def("line_tubes", &line_tubes_py, py::arg("positions"), py::arg("radius"), py::arg("sides") = 6,
+        R"doc(Thin tubes around line segments (for rendering overlay lines).
+
+positions: (2S, 3) segment ends in pairs, as the *_lines functions return;
+radius > 0 world units; sides: 3..64. Returns (vertices (2 * sides * S, 3)
+float32, quads (sides * S, 4) int32): per segment a ring of `sides` vertices
+at its start, then one at its end, and `sides` outward-facing side quads.)doc");
   m.attr("DEFAULT_AXIS_COLORS") = colors_array(default_axis_colors());
   m.attr("DEFAULT_LEFT_HANDED_COLORS") = colors_array(default_left_handed_colors());
 }

@@ -158,5 +158,33 @@ TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
   }
 }
 
+TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {
+  const float seg[12] = {0, 0, 0, 0, 0, 2, 1, 1, 1, 3, 0, 1};
+  const int sides = 6;
+  const double radius = 0.05;
+  std::vector<float> v(2 * 2 * sides * 3);
+  std::vector<int> q(2 * sides * 4);
+  line_tubes(seg, 2, radius, sides, v.data(), q.data());
+  for (int s = 0; s < 2; ++s) {
+    const vec3 a(seg[6 * s], seg[6 * s + 1], seg[6 * s + 2]), b(seg[6 * s + 3], seg[6 * s + 4], seg[6 * s + 5]);
+    const vec3 d = glm::normalize(b - a);
+    for (int k = 0; k < 2 * sides; ++k) {
+      const vec3 p = vertex(v, 2 * sides * s + k);
+      const vec3 end = k < sides ? a : b;
+      EXPECT_NEAR(glm::dot(p - end, d), 0.0, 1e-6);  // in the end's plane
+      EXPECT_NEAR(glm::length(p - end), radius, 1e-6);
+    }
+    for (int f = 0; f < sides; ++f) {
+      const int* quad = &q[4 * (sides * s + f)];
+      for (int c = 0; c < 4; ++c) EXPECT_TRUE(quad[c] >= 2 * sides * s && quad[c] < 2 * sides * (s + 1));
+      const vec3 p0 = vertex(v, quad[0]), p1 = vertex(v, quad[1]), p3 = vertex(v, quad[3]);
+      const vec3 normal = glm::cross(p1 - p0, p3 - p0);
+      const vec3 mid = 0.5 * (p1 + p3);
+      const vec3 radial = (mid - a) - glm::dot(mid - a, d) * d;
+      EXPECT_GT(glm::dot(normal, radial), 0.0) << "segment " << s << " quad " << f;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rotkit

@@ -115,3 +115,22 @@ def test_bad_input_names_the_argument():
         rotkit.tangent_frame_lines(np.zeros((1, 3)), [[1, 0, 0]], [1], [[np.nan, 0, 1]])
     with pytest.raises(ValueError, match="'colors' must have shape"):
         rotkit.box_lines(np.zeros((1, 3)), [[1, 0, 0, 0]], np.ones((1, 3)), colors=np.ones((4, 4)))
+
+
+def test_line_tubes_wrap_each_segment(rng):
+    pos, _ = rotkit.triad_lines_from_quats(rng.normal(size=(5, 3)), rng.normal(size=(5, 4)), size=0.7)
+    verts, quads = rotkit.line_tubes(pos, radius=0.02, sides=8)
+    assert verts.shape == (15 * 16, 3) and quads.shape == (15 * 8, 4)
+    a, b = pos[0::2].astype(float), pos[1::2].astype(float)
+    d = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
+    rings = verts.reshape(15, 2, 8, 3).astype(float)
+    for end, p in ((0, a), (1, b)):
+        off = rings[:, end] - p[:, None]
+        assert np.allclose(np.linalg.norm(off, axis=2), 0.02, atol=1e-6)
+        assert np.allclose(np.einsum("sk,sjk->sj", d, off), 0.0, atol=1e-6)
+    # Every quad stays on its own segment's tube.
+    assert np.array_equal(quads.min(axis=1) // 16, np.repeat(np.arange(15), 8))
+    with pytest.raises(ValueError, match="segment ends in pairs"):
+        rotkit.line_tubes(np.zeros((3, 3)), radius=0.1)
+    with pytest.raises(ValueError, match="radius must be positive"):
+        rotkit.line_tubes(np.zeros((2, 3)), radius=0.0)

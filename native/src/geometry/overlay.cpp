@@ -113,4 +113,37 @@ void box_lines(const double* centers, const double* quats, const double* sizes, 
   }
 }
 
+void line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
+                int* out_quads) {
+  const double two_pi = 6.283185307179586;
+  for (std::size_t s = 0; s < segments; ++s) {
+    const vec3 a(positions[6 * s], positions[6 * s + 1], positions[6 * s + 2]);
+    const vec3 b(positions[6 * s + 3], positions[6 * s + 4], positions[6 * s + 5]);
+    const vec3 d = unit_or_zero(b - a);
+    // Any unit vector not parallel to d, then an orthonormal pair (e1, e2) with e1 x e2 = d.
+    const vec3 helper = std::abs(d.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0);
+    const vec3 e1 = unit_or_zero(glm::cross(d, helper));
+    const vec3 e2 = glm::cross(d, e1);
+    const std::size_t base = 2 * static_cast<std::size_t>(sides) * s;
+    for (int k = 0; k < sides; ++k) {
+      const double t = two_pi * k / sides;
+      const vec3 off = radius * (std::cos(t) * e1 + std::sin(t) * e2);
+      for (int end = 0; end < 2; ++end) {
+        const vec3 p = (end ? b : a) + off;
+        float* v = out_vertices + 3 * (base + end * sides + k);
+        v[0] = static_cast<float>(p.x);
+        v[1] = static_cast<float>(p.y);
+        v[2] = static_cast<float>(p.z);
+      }
+      const int k1 = (k + 1) % sides;
+      int* q = out_quads + 4 * (static_cast<std::size_t>(sides) * s + k);
+      // start k -> start k+1 -> end k+1 -> end k: counter-clockwise seen from outside.
+      q[0] = static_cast<int>(base + k);
+      q[1] = static_cast<int>(base + k1);
+      q[2] = static_cast<int>(base + sides + k1);
+      q[3] = static_cast<int>(base + sides + k);
+    }
+  }
+}
+
 }  // namespace rotkit

@@ -73,4 +73,14 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
 void box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
                const AxisColors& colors, float* positions, float* out_colors);
 
+// Thin tubes around line segments, for baking an overlay into renderable geometry.
+// positions  #2S by 3 floats: segment s runs from vertex 2s to vertex 2s + 1
+// radius     tube radius (world units);  sides  3..64 vertices around each ring
+// Writes 2 * sides ring vertices per segment (the ring at the start, then the
+// ring at the end) into out_vertices (#2S*sides by 3 floats) and sides quads
+// per segment into out_quads (#S*sides by 4 vertex indices), wound so their
+// normals point away from the axis. A zero-length segment gives a collapsed tube.
+void line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
+                int* out_quads);
+
 }  // namespace rotkit
