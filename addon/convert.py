@@ -5,6 +5,7 @@ mathutils.Matrix is row-major, the same as rotkit's arrays, so nothing is
 reordered; each conversion says so on its line.
 """
 
+import bpy
 import numpy as np
 from mathutils import Matrix, Quaternion, Vector
 
@@ -112,3 +113,18 @@ def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     indices = np.empty(len(mesh.loops), dtype=np.int32)
     mesh.loops.foreach_get("vertex_index", indices)
     return mesh_vertices(mesh), sizes, indices
+
+
+def mesh_from_quads(name: str, vertices: np.ndarray, quads: np.ndarray, material_indices: np.ndarray):
+    """A new bpy.types.Mesh from (V, 3) vertices, (Q, 4) quads and (Q,) material slots (bulk foreach_set)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(vertices))
+    mesh.vertices.foreach_set("co", np.ascontiguousarray(vertices, dtype=np.float32).ravel())
+    mesh.loops.add(4 * len(quads))
+    mesh.loops.foreach_set("vertex_index", np.ascontiguousarray(quads, dtype=np.int32).ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, 4 * len(quads), 4, dtype=np.int32))
+    mesh.polygons.foreach_set("material_index", np.ascontiguousarray(material_indices, dtype=np.int32))
+    mesh.update()
+    mesh.validate()
+    return mesh

@@ -218,8 +218,8 @@ def shown_objects(scene, view_layer):
     s = scene.rotkit_overlay
     out = []
     for ob in scene.objects:
-        if not ob.visible_get(view_layer=view_layer):
-            continue
+        if ob.get("rotkit_overlay_bake") or not ob.visible_get(view_layer=view_layer):
+            continue  # baked overlay geometry is not overlaid again
         if s.selected_only and not ob.select_get(view_layer=view_layer):
             continue
         out.append(ob)

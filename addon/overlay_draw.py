@@ -16,20 +16,29 @@ _shader = None
 _batches = {}  # (session_uid, layer) -> (Entry the batch was built from, GPUBatch)
 
 
-def _batch_for(key, entry):
+def _make_batch(shader, entry):
     from gpu_extras.batch import batch_for_shader
 
+    return batch_for_shader(shader, "LINES", {"pos": entry.positions, "color": entry.colors})
+
+
+def _batch_for(key, entry):
     cached = _batches.get(key)
     if cached is not None and cached[0] is entry:
         return cached[1]
-    batch = batch_for_shader(_shader, "LINES", {"pos": entry.positions, "color": entry.colors})
+    batch = _make_batch(_shader, entry)
     _batches[key] = (entry, batch)
     return batch
 
 
 def draw():
+    """The POST_VIEW callback."""
+    draw_in(bpy.context)
+
+
+def draw_in(context):
+    """Draws the cached overlay in context's region (context: scene and region)."""
     global _shader
-    context = bpy.context
     scene = context.scene
     if scene is None or not scene.rotkit_overlay.enabled:
         return

@@ -39,6 +39,7 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
         row = box.row(align=True)
         for name in ("left_x", "left_y", "left_z"):
             row.prop(s, name, text="")
+        layout.operator("object.rotkit_bake_overlay", icon="MESH_CYLINDER")
         if not s.enabled:
             return
         cache = overlay_cache.CACHE

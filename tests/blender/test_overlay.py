@@ -388,3 +388,122 @@ def test_file_load_and_undo_while_on(scene, overlay, tmp_path):
     assert entry(loaded, "object_triads") is not None
     bpy.context.scene.rotkit_overlay.enabled = False
     assert cache_module().CACHE.entries == {}
+
+
+def test_bake_overlay_to_geometry(scene, overlay):
+    from conftest import operator_reports
+
+    overlay.enabled = False
+    assert not bpy.ops.object.rotkit_bake_overlay.poll()
+    overlay.enabled = True
+    ob = add_mesh_object(scene, "Cube", cube)
+    ob.location = (1, 0, 0)
+    overlay.object_triads = True
+    overlay.tangent_frames = True
+    overlay.size = 1.0
+    bpy.context.view_layer.update()
+    n_tangent = len(ob.data.loops)
+    result, out = operator_reports(bpy.ops.object.rotkit_bake_overlay, radius=0.01, sides=5)
+    assert result == {"FINISHED"}, out
+    assert f"Baked {3 + 3 * n_tangent} overlay lines into 2 objects" in out
+    baked = bpy.data.collections["Rotation Overlay Bake"].objects
+    triads = baked["Overlay Object Triads"]
+    assert triads["rotkit_overlay_bake"]
+    mesh = triads.data
+    assert len(mesh.polygons) == 3 * 5 and len(mesh.vertices) == 3 * 10
+    # Each tube's material is the emissive color of its axis, and it runs along that axis.
+    co = np.array([v.co for v in mesh.vertices]).reshape(3, 10, 3)
+    for axis in range(3):
+        poly = mesh.polygons[5 * axis]
+        mat = mesh.materials[poly.material_index]
+        emission = mat.node_tree.nodes["Emission"].inputs["Color"].default_value
+        assert np.allclose(emission[:3], np.eye(3)[axis])
+        along = co[axis, 5:].mean(axis=0) - co[axis, :5].mean(axis=0)
+        assert np.allclose(along, np.eye(3)[axis], atol=1e-5)
+    assert len(baked["Overlay Tangent Frames"].data.polygons) == 3 * n_tangent * 5
+    # Baked objects are not overlaid themselves.
+    bpy.context.view_layer.update()
+    assert entry(triads, "object_triads") is None
+    # Nothing to bake: a clear warning, nothing created.
+    overlay.object_triads = overlay.tangent_frames = False
+    n = len(bpy.data.objects)
+    result, out = operator_reports(bpy.ops.object.rotkit_bake_overlay)
+    assert result == {"CANCELLED"} and "draws nothing" in out
+    assert len(bpy.data.objects) == n
+
+
+class _Recorder:
+    """Stands in for gpu (no GPU in background mode) and records what the callback does."""
+
+    def __init__(self):
+        self.calls = []
+        self.shader = self
+        self.state = self
+
+    def __getattr__(self, name):
+        def record(*args, **kwargs):
+            self.calls.append(name)
+            return self
+
+        return record
+
+
+def test_draw_callback_builds_batches_once_per_cache_entry(scene, overlay, monkeypatch):
+    from types import SimpleNamespace
+
+    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    fake = _Recorder()
+    made = []
+    monkeypatch.setattr(draw, "gpu", fake)
+    monkeypatch.setattr(
+        draw, "_make_batch", lambda shader, e: made.append(e) or SimpleNamespace(draw=lambda s: None)
+    )
+    monkeypatch.setattr(draw, "_shader", None)
+    a = bpy.data.objects.new("A", None)
+    b = bpy.data.objects.new("B", None)
+    scene.collection.objects.link(a)
+    scene.collection.objects.link(b)
+    overlay.object_triads = True
+    bpy.context.view_layer.update()
+    ctx = SimpleNamespace(scene=scene, region=SimpleNamespace(width=640, height=480))
+    draw.draw_in(ctx)
+    draw.draw_in(ctx)
+    assert len(made) == 2  # one batch per entry, reused on the second redraw
+    a.location.x = 3
+    bpy.context.view_layer.update()
+    draw.draw_in(ctx)
+    assert len(made) == 3 and made[-1] is entry(a, "object_triads")  # only the moved object's batch
+    bpy.data.objects.remove(b)
+    bpy.context.view_layer.update()
+    draw.draw_in(ctx)
+    assert set(draw._batches) == {(a.session_uid, "object_triads")}  # the deleted object's batch is gone
+    assert fake.calls.count("from_builtin") == 1
+
+
+class _Layout:
+    """Records the labels a panel's draw() writes (Blender's layout needs a UI)."""
+
+    def __init__(self, labels):
+        self.labels = labels
+        self.active = True
+
+    def label(self, text="", **kwargs):
+        self.labels.append(text)
+
+    def __getattr__(self, name):
+        return lambda *args, **kwargs: self
+
+
+def test_panel_shows_cap_and_reasons(scene, overlay):
+    from types import SimpleNamespace
+
+    _armature(scene, 12)
+    add_mesh_object(scene, "NoUV", lambda bm: bmesh.ops.create_cube(bm, size=1.0))
+    overlay.bone_triads = overlay.tangent_frames = True
+    overlay.max_count = 4
+    bpy.context.view_layer.update()
+    labels = []
+    panel = SimpleNamespace(layout=_Layout(labels))
+    bpy.types.ROTKIT_PT_overlay.draw(panel, SimpleNamespace(scene=scene))
+    assert any(t.startswith("Capped: 4 of 12 frames") for t in labels), labels
+    assert any(t.startswith("NoUV: tangent frames: the mesh has no UV map") for t in labels), labels
