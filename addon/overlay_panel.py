@@ -51,14 +51,28 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
             layout.label(text=line, icon="ERROR")
 
 
+def draw_popover(self, context):
+    """Appended to the viewport's Overlays popover: the on/off switch and the layers."""
+    s = context.scene.rotkit_overlay
+    layout = self.layout
+    layout.label(text="Rotation")
+    layout.prop(s, "enabled")
+    col = layout.column(align=True)
+    col.active = s.enabled
+    for name in overlay_cache.LAYERS:
+        col.prop(s, name)
+
+
 _classes = (ROTKIT_PT_overlay,)
 
 
 def register():
     for cls in _classes:
         bpy.utils.register_class(cls)
+    bpy.types.VIEW3D_PT_overlay.append(draw_popover)
 
 
 def unregister():
+    bpy.types.VIEW3D_PT_overlay.remove(draw_popover)
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)

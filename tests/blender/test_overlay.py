@@ -70,9 +70,15 @@ def test_registered_with_handlers_and_draw_handler():
     assert sys.modules[f"{MODULE}.overlay_draw"]._handle is not None
 
 
+def _popover_draw_funcs():
+    return [getattr(f, "__module__", "") for f in bpy.types.VIEW3D_PT_overlay._dyn_ui_initialize()]
+
+
 def test_disable_removes_overlay_handlers_and_settings():
+    assert f"{MODULE}.overlay_panel" in _popover_draw_funcs()
     try:
         addon_utils.disable(MODULE, default_set=True)
+        assert not any(m.startswith(MODULE) for m in _popover_draw_funcs())
         assert not hasattr(bpy.types.Scene, "rotkit_overlay")
         assert not hasattr(bpy.types, "ROTKIT_PT_overlay")
         assert not hasattr(bpy.types, "ROTKIT_PG_overlay")
@@ -507,3 +513,11 @@ def test_panel_shows_cap_and_reasons(scene, overlay):
     bpy.types.ROTKIT_PT_overlay.draw(panel, SimpleNamespace(scene=scene))
     assert any(t.startswith("Capped: 4 of 12 frames") for t in labels), labels
     assert any(t.startswith("NoUV: tangent frames: the mesh has no UV map") for t in labels), labels
+
+
+def test_overlay_popover_entry_draws(scene, overlay):
+    from types import SimpleNamespace
+
+    labels = []
+    sys.modules[f"{MODULE}.overlay_panel"].draw_popover(SimpleNamespace(layout=_Layout(labels)), bpy.context)
+    assert labels == ["Rotation"]
