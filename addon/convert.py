@@ -75,7 +75,8 @@ def mesh_corner_tangents(mesh) -> dict:
     """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
 
     Calls mesh.calc_tangents() (MikkTSpace). Returns points (L, 3), tangents
-    (L, 3), bitangent_signs (L,), normals (L, 3), float64, or raises ValueError
+    (L, 3), bitangent_signs (L,), normals (L, 3), float64, and vertex_indices
+    (L,) int32 (each corner's vertex), or raises ValueError
     when the mesh has no UV map or has n-gons (MikkTSpace takes tris and quads).
     """
     if len(mesh.uv_layers) == 0:
@@ -100,6 +101,7 @@ def mesh_corner_tangents(mesh) -> dict:
         "tangents": tangents.reshape(-1, 3).astype(np.float64),
         "bitangent_signs": signs.astype(np.float64),
         "normals": normals.reshape(-1, 3).astype(np.float64),
+        "vertex_indices": vidx,
     }
 
 

@@ -126,6 +126,9 @@ def _tangent_frames(ob, ob_eval, s, budget):
             return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
     finally:
         ob_eval.to_mesh_clear()
+    if s.tangent_domain == "VERTEX":  # each vertex's first corner
+        _, first = np.unique(t["vertex_indices"], return_index=True)
+        t = {k: v[first] for k, v in t.items()}
     total = len(t["points"])
     keep = _thin(total, budget)
     mw = ob_eval.matrix_world

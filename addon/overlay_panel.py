@@ -23,6 +23,7 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
         for name in overlay_cache.LAYERS:
             col.prop(s, name)
         col = layout.column(align=True)
+        col.prop(s, "tangent_domain")
         col.prop(s, "selected_only")
         col.prop(s, "size_mode")
         col.prop(s, "size")

@@ -65,6 +65,15 @@ class ROTKIT_PG_overlay(bpy.types.PropertyGroup):
         update=_rebuild,
         description="Boxes and axes from stored principal axes (Compute Principal Axes)",
     )
+    tangent_domain: EnumProperty(
+        name="Tangent Domain",
+        items=(
+            ("CORNER", "Face Corners", "One frame per face corner (Blender stores tangents per corner)"),
+            ("VERTEX", "Vertices", "One frame per vertex: the frame of its first face corner"),
+        ),
+        default="CORNER",
+        update=_rebuild,
+    )
     selected_only: BoolProperty(name="Selected Only", default=False, update=_rebuild)
     size_mode: EnumProperty(
         name="Size",

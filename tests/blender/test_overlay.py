@@ -222,6 +222,16 @@ def test_tangent_frames_match_blender_tangents_and_handedness(scene, overlay):
     assert np.allclose(right[:, 0], [1, 0, 0, 1]) and np.allclose(right[:, 2], [0, 0, 1, 1])
     assert np.allclose(left, [list(overlay.left_x), list(overlay.left_y), list(overlay.left_z)])
     assert not np.allclose(left[0], right[0])
+
+    # Per vertex: one frame each, that of the vertex's first corner.
+    overlay.tangent_domain = "VERTEX"
+    vseg, _ = segments(entry(ob, "tangent_frames"))
+    assert vseg.shape[0] == len(mesh.vertices)
+    first = {}
+    for i, loop in enumerate(mesh.loops):
+        first.setdefault(loop.vertex_index, i)
+    for v in range(len(mesh.vertices)):
+        assert np.allclose(vseg[v], seg[first[v]], atol=1e-6)
     mesh.free_tangents()
 
 
