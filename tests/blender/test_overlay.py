@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from conftest import MODULE, Installed, handler_snapshot
 from mathutils import Matrix, Vector
+from scipy.spatial import cKDTree
 
 
 def cache_module():
@@ -278,8 +279,8 @@ def test_limit_frames_lie_on_blenders_limit_surface(scene, overlay):
     idx = np.array([loop.vertex_index for loop in ob.data.loops])
     # Quads: cell centers of a 16 x 16 grid are level-5 vertices.
     fr = rotkit.limit_surface_frames(verts, sizes, idx, density=16)
-    dist = np.linalg.norm(fr["positions"][:, None] - blender[None], axis=2).min(axis=1)
-    assert dist.max() < 1e-3, dist.max()
+    dist = cKDTree(blender).query(fr["positions"])[0]
+    assert dist.max() < 1e-5, dist.max()  # float32 agreement (2.8e-7 when written)
 
     # Without limit-surface placement, Blender's vertices converge to ours as the level grows.
     mod.use_limit_surface = False
@@ -291,8 +292,8 @@ def test_limit_frames_lie_on_blenders_limit_surface(scene, overlay):
         ev = ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh()
         pts = np.array([v.co for v in ev.vertices])
         ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh_clear()
-        errors.append(np.linalg.norm(fr["positions"][:, None] - pts[None], axis=2).min(axis=1).max())
-    assert errors[0] > errors[1] > errors[2] and errors[2] < 0.02, errors
+        errors.append(cKDTree(pts).query(fr["positions"])[0].max())
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 1e-3, errors
 
 
 def test_limit_frame_layer_for_subdivided_meshes(scene, overlay):
@@ -315,8 +316,8 @@ def test_limit_frame_layer_for_subdivided_meshes(scene, overlay):
     ev = ob.evaluated_get(dg).to_mesh()
     blender = np.array([ob.matrix_world @ v.co for v in ev.vertices])
     ob.evaluated_get(dg).to_mesh_clear()
-    dist = np.linalg.norm(origins[:, None] - blender[None], axis=2).min(axis=1)
-    assert dist.max() < 1e-3, dist.max()
+    dist = cKDTree(blender).query(origins)[0]
+    assert dist.max() < 1e-5, dist.max()
     n = seg[:, 2, 1] - seg[:, 2, 0]
     center = np.array(ob.matrix_world.translation)
     assert np.allclose(np.linalg.norm(n, axis=1), 0.1, atol=1e-5)
