@@ -351,6 +351,15 @@ def test_principal_boxes_from_stored_axes(scene, overlay):
     tips = e.positions[24 + 1 :: 2]  # the axes reach the box faces
     assert np.allclose(tips, [Vector((1, 2, 3)) + R.col[i] * s for i, s in enumerate((2, 1, 0.5))], atol=1e-5)
 
+    # Stored in object space: the box follows the object.
+    p.world_space = False
+    ob.location = (10, 0, 0)
+    ob.rotation_euler = (0, 0, math.pi / 2)
+    bpy.context.view_layer.update()
+    moved = entry(ob, "principal_boxes").positions.astype(float)
+    expected = [ob.matrix_world @ Vector(v) for v in e.positions.astype(float)]
+    assert np.allclose(moved, expected, atol=1e-5)
+
 
 def test_cap_thins_out_and_says_so(scene, overlay):
     ob = _armature(scene, 20)
