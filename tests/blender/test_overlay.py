@@ -34,6 +34,14 @@ def segments(e):
     return e.positions.reshape(-1, 3, 2, 3).astype(np.float64), e.colors.reshape(-1, 3, 2, 4)[:, :, 0]
 
 
+@pytest.fixture(autouse=True)
+def no_tracebacks(capfd):
+    """Blender prints exceptions raised in handlers instead of propagating them: fail on any."""
+    yield
+    out, err = capfd.readouterr()
+    assert "Traceback" not in err + out, err + out
+
+
 @pytest.fixture
 def overlay(scene):
     s = scene.rotkit_overlay
@@ -541,3 +549,30 @@ def test_overlay_popover_entry_draws(scene, overlay):
     labels = []
     sys.modules[f"{MODULE}.overlay_panel"].draw_popover(SimpleNamespace(layout=_Layout(labels)), bpy.context)
     assert labels == ["Rotation"]
+
+
+def test_modes_and_edits_while_every_layer_is_on(scene, overlay):
+    for layer in ("object_triads", "bone_triads", "tangent_frames", "limit_frames", "principal_boxes"):
+        setattr(overlay, layer, True)
+    ob = add_mesh_object(scene, "Edited", cube)
+    ob.modifiers.new("Subdivision", "SUBSURF")
+    rig = _armature(scene, 3)
+    bpy.context.view_layer.objects.active = ob
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.transform.translate(value=(0, 0, 1))
+    bpy.ops.mesh.subdivide()
+    bpy.ops.object.mode_set(mode="OBJECT")
+    seg, _ = segments(entry(ob, "limit_frames"))
+    assert seg[:, 0, 0, 2].min() > 0.0  # rebuilt from the moved cage
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="POSE")
+    rig.pose.bones[0].rotation_euler = (1.0, 0, 0)
+    bpy.context.view_layer.update()
+    bpy.ops.object.mode_set(mode="OBJECT")
+    m = rig.matrix_world @ rig.pose.bones[0].matrix
+    seg, _ = segments(entry(rig, "bone_triads"))
+    assert np.allclose(seg[0, 2, 1] - seg[0, 2, 0], overlay.size * m.to_3x3().col[2].normalized(), atol=1e-4)
+    bpy.ops.object.select_all(action="SELECT")
+    bpy.ops.object.delete()
+    assert cache_module().CACHE.entries == {}
