@@ -172,7 +172,40 @@ def bench_warm_refresh():
     t_cold, _ = best(cold, 5)
     t_warm, _ = best(lambda: cache.refresh(scene, dg), 20)
     frames = cache.CACHE.frames
-    return {"bones": frames, "rebuild_ms": 1e3 * t_cold, "warm_refresh_ms": 1e3 * t_warm}
+    return {
+        "bones": frames,
+        "rebuild_ms": 1e3 * t_cold,
+        "warm_refresh_ms": 1e3 * t_warm,
+        "warm_redraw_cpu_ms": 1e3 * warm_redraw_cpu(scene),
+    }
+
+
+class _StandInGpu:
+    """Accepts every gpu call and does nothing: what remains is the callback's own Python cost."""
+
+    def __getattr__(self, name):
+        return lambda *args, **kwargs: self
+
+    shader = property(lambda self: self)
+    state = property(lambda self: self)
+
+
+def warm_redraw_cpu(scene):
+    """CPU time of one redraw with warm caches, GPU work stubbed out (background Blender has no GPU)."""
+    from types import SimpleNamespace
+
+    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    saved = draw.gpu, draw._make_batch, draw._shader
+    draw.gpu, draw._shader = _StandInGpu(), None
+    draw._make_batch = lambda shader, entry: SimpleNamespace(draw=lambda s: None)
+    try:
+        ctx = SimpleNamespace(scene=scene, region=SimpleNamespace(width=1920, height=1080))
+        draw.draw_in(ctx)  # builds the (stand-in) batches once
+        t, _ = best(lambda: draw.draw_in(ctx), 50)
+    finally:
+        draw.gpu, draw._make_batch, draw._shader = saved
+        draw._batches.clear()
+    return t
 
 
 def main() -> None:
@@ -189,7 +222,8 @@ def main() -> None:
         "bone_triads": bench_triads(rng, rotkit),
         "tangent_frames": bench_tangents(rng, rotkit),
         "armature_cache": bench_warm_refresh(),
-        "redraw": "not timed: background Blender has no GPU (the draw callback only binds cached batches)",
+        "redraw": "warm_redraw_cpu_ms times the draw callback with gpu stubbed out (background Blender has "
+        "no GPU); the GPU's own draw time is not measured",
     }
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "overlay.json").write_text(json.dumps(report, indent=2))
@@ -201,7 +235,8 @@ def main() -> None:
         )
     a = report["armature_cache"]
     print(
-        f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh {a['warm_refresh_ms']:.3f} ms"
+        f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh "
+        f"{a['warm_refresh_ms']:.3f} ms, warm redraw (CPU side) {a['warm_redraw_cpu_ms']:.3f} ms"
     )
     print(f"wrote {(OUT / 'overlay.json').relative_to(ROOT)}")
 
