@@ -133,6 +133,27 @@ Lines box_lines_py(py::handle centers_obj, py::handle quats_obj, py::handle size
   return out;
 }
 
+Lines angular_velocity_lines_py(py::handle origins_obj, py::handle before_obj, py::handle after_obj, double dt,
+                                double scale, py::handle color_obj) {
+  const char* fn = "angular_velocity_lines";
+  Arg o = take(origins_obj, fn, "origins", {3});
+  Arg b = take(before_obj, fn, "before", {4});
+  Arg a = take(after_obj, fn, "after", {4});
+  same_batch(fn, {{"origins", &o}, {"before", &b}, {"after", &a}});
+  float rgba[4] = {1.0f, 0.85f, 0.0f, 1.0f};
+  if (!color_obj.is_none()) {
+    Arg c = take(color_obj, fn, "color", {4});
+    if (!c.batch.empty()) throw py::value_error(std::string(fn) + ": argument 'color' must have shape (4,)");
+    for (int k = 0; k < 4; ++k) rgba[k] = static_cast<float>(c.data()[k]);
+  }
+  const std::size_t n = count(o.batch);
+  Lines out = make_lines(kArrowVertices * n);
+  float* p = out.first.mutable_data();
+  float* c = out.second.mutable_data();
+  run(fn, [&] { angular_velocity_lines(o.data(), b.data(), a.data(), n, dt, scale, rgba, p, c); });
+  return out;
+}
+
 py::tuple line_tubes_py(py::handle positions_obj, double radius, int sides) {
   const char* fn = "line_tubes";
   Arg pos = take(positions_obj, fn, "positions", {-1, 3});
@@ -203,6 +224,16 @@ centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
 side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
 edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
 (24N, 3), colors (24N, 4)) float32.)doc");
+  m.def("angular_velocity_lines", &angular_velocity_lines_py, py::arg("origins"), py::arg("before"),
+        py::arg("after"), py::arg("dt"), py::arg("scale") = 1.0, py::arg("color") = py::none(),
+        R"doc(Angular velocity arrows by finite differences of two rotations.
+
+origins: (..., 3); before, after: (..., 4) [w, x, y, z] world rotations dt
+apart (normalized here), same leading shape; dt > 0. omega = 2 log(after *
+before^-1) / dt (rad per unit of dt, world axes), the shorter way round (q and
+-q are one rotation; atan2, so exact near 0 and pi). Per arrow a shaft from the
+origin to origin + scale * omega and two head strokes, in color ((4,) RGBA,
+default amber). Returns (positions (6N, 3), colors (6N, 4)) float32.)doc");
   m.def("line_tubes", &line_tubes_py, py::arg("positions"), py::arg("radius"), py::arg("sides") = 6,
         R"doc(Thin tubes around line segments (for rendering overlay lines).
 

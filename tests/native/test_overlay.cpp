@@ -158,6 +158,31 @@ TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
   }
 }
 
+TEST(Overlay, AngularVelocityIsTheRotationVectorRateIncludingNearPi) {
+  // About a known axis at known angles: the relative rotation's axis * angle / dt.
+  const vec3 axis = glm::normalize(vec3(1, -2, 0.5));
+  const quat q0 = glm::angleAxis(0.7, glm::normalize(vec3(0.3, 0.1, -1)));
+  const double dt = 0.5;
+  const float rgba[4] = {1, 1, 0, 1};
+  for (double angle : {1e-9, 1e-4, 0.3, 2.0, 3.14159265358979 - 1e-7}) {
+    const quat q1 = glm::angleAxis(angle, axis) * q0;
+    const double origin[3] = {1, 2, 3};
+    double b[4], a[4];
+    quat_to_wxyz(q0, b);
+    quat_to_wxyz(-q1, a);  // -q1: the same rotation, other hemisphere
+    std::vector<float> pos(3 * kArrowVertices), col(4 * kArrowVertices);
+    angular_velocity_lines(origin, b, a, 1, dt, 2.0, rgba, pos.data(), col.data());
+    const vec3 shaft = vertex(pos, 1) - vertex(pos, 0);
+    const vec3 want = 2.0 * angle / dt * axis;
+    EXPECT_LE(glm::length(shaft - want), 1e-5 * std::max(1.0, glm::length(want))) << "angle " << angle;
+    expect_near(vertex(pos, 0), vec3(1, 2, 3), 1e-6);
+    expect_near(vertex(pos, 2), vertex(pos, 1), 0);  // the head starts at the tip
+  }
+  const double o[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
+  std::vector<float> pos(3 * kArrowVertices), col(4 * kArrowVertices);
+  EXPECT_THROW(angular_velocity_lines(o, q, q, 1, 0.0, 1.0, rgba, pos.data(), col.data()), std::invalid_argument);
+}
+
 TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {
   const float seg[12] = {0, 0, 0, 0, 0, 2, 1, 1, 1, 3, 0, 1};
   const int sides = 6;

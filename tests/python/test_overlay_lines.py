@@ -134,3 +134,23 @@ def test_line_tubes_wrap_each_segment(rng):
         rotkit.line_tubes(np.zeros((3, 3)), radius=0.1)
     with pytest.raises(ValueError, match="radius must be positive"):
         rotkit.line_tubes(np.zeros((2, 3)), radius=0.0)
+
+
+def test_angular_velocity_matches_scipy_rotvec(rng):
+    n = 200
+    r0 = Rotation.random(n, random_state=rng)
+    # Steps up to just below pi, in both quaternion hemispheres.
+    step = Rotation.from_rotvec(rng.normal(size=(n, 3)) * rng.uniform(0.0, 1.0, size=(n, 1)))
+    r1 = step * r0
+    q0 = r0.as_quat()[:, [3, 0, 1, 2]]
+    q1 = r1.as_quat()[:, [3, 0, 1, 2]] * np.where(rng.uniform(size=(n, 1)) < 0.5, -1, 1)
+    o = rng.normal(size=(n, 3))
+    pos, col = rotkit.angular_velocity_lines(o, q0, q1, dt=0.25, scale=0.5)
+    assert pos.shape == (6 * n, 3)
+    shaft = (pos[1::6] - pos[0::6]).astype(float)
+    omega = (r1 * r0.inv()).as_rotvec() / 0.25
+    assert np.allclose(shaft, 0.5 * omega, atol=1e-5 * max(1.0, np.abs(omega).max()))
+    assert np.allclose(pos[0::6], o, atol=1e-6)
+    assert np.allclose(col, [1.0, 0.85, 0.0, 1.0])
+    with pytest.raises(ValueError, match="dt must be positive"):
+        rotkit.angular_velocity_lines(o, q0, q1, dt=0.0)

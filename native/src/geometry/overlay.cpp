@@ -28,12 +28,26 @@ inline vec3 unit_or_zero(const vec3& v) {
   return len > 0.0 ? v / len : vec3(0.0);
 }
 
-mat3 rotation_of(const double* q_wxyz, std::size_t i, const char* what) {
+quat unit_quat(const double* q_wxyz, std::size_t i, const char* what) {
   const quat q = quat_from_wxyz(q_wxyz);
   const double len = glm::length(q);
   if (!(len > 0.0))
     throw std::invalid_argument(std::string(what) + " at element " + std::to_string(i) + " has zero length");
-  return matrix_from_quat(q / len);
+  return q / len;
+}
+
+mat3 rotation_of(const double* q_wxyz, std::size_t i, const char* what) {
+  return matrix_from_quat(unit_quat(q_wxyz, i, what));
+}
+
+// Rotation vector (axis * angle) of a unit quaternion, angle in [0, pi]: atan2
+// of the vector and scalar parts, so it stays precise near 0 and near pi.
+vec3 rotation_vector(quat q) {
+  if (q.w < 0.0) q = -q;  // the shorter way round
+  const vec3 v(q.x, q.y, q.z);
+  const double s = glm::length(v);
+  if (s < 1e-12) return (2.0 / q.w) * v;  // series: angle ~ 2 s / w
+  return (2.0 * std::atan2(s, q.w) / s) * v;
 }
 
 }  // namespace
@@ -110,6 +124,28 @@ void box_lines(const double* centers, const double* quats, const double* sizes, 
           v += 2;
         }
     }
+  }
+}
+
+void angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
+                            double dt, double scale, const float rgba[4], float* positions, float* out_colors) {
+  if (!(dt > 0.0)) throw std::invalid_argument("dt must be positive, got " + std::to_string(dt));
+  for (std::size_t i = 0; i < n; ++i) {
+    const quat q0 = unit_quat(before + 4 * i, i, "'before' quaternion");
+    const quat q1 = unit_quat(after + 4 * i, i, "'after' quaternion");
+    const vec3 omega = rotation_vector(q1 * glm::conjugate(q0)) / dt;
+    const vec3 o = vec3_from(origins + 3 * i);
+    const vec3 shaft = scale * omega;
+    const vec3 tip = o + shaft;
+    // Head: two strokes back from the tip, a quarter of the shaft long, in a plane through the shaft.
+    const vec3 d = unit_or_zero(shaft);
+    const vec3 side = unit_or_zero(glm::cross(d, std::abs(d.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)));
+    const double len = glm::length(shaft);
+    const vec3 back = -0.25 * len * d, spread = 0.12 * len * side;
+    const std::size_t v = kArrowVertices * i;
+    segment(o, tip, rgba, v, positions, out_colors);
+    segment(tip, tip + back + spread, rgba, v + 2, positions, out_colors);
+    segment(tip, tip + back - spread, rgba, v + 4, positions, out_colors);
   }
 }
 

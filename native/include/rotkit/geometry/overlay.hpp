@@ -73,6 +73,18 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
 void box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
                const AxisColors& colors, float* positions, float* out_colors);
 
+constexpr std::size_t kArrowVertices = 6;  // shaft + two head strokes
+
+// Angular velocity arrows from two rotations dt apart (finite difference).
+// origins  #N by 3;  before, after  #N by 4 [w, x, y, z] world rotations at
+// t and t + dt (normalized here; q and -q are the same rotation)
+// omega = log(after * before^-1) * 2 / dt (rad per time unit, world axes),
+// taking the shorter way round; the arrow runs from the origin to
+// origin + scale * omega with a head of two strokes, all in `rgba`.
+// Throws std::invalid_argument for dt <= 0 or a zero quaternion.
+void angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
+                            double dt, double scale, const float rgba[4], float* positions, float* out_colors);
+
 // Thin tubes around line segments, for baking an overlay into renderable geometry.
 // positions  #2S by 3 floats: segment s runs from vertex 2s to vertex 2s + 1
 // radius     tube radius (world units);  sides  3..64 vertices around each ring
