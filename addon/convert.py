@@ -7,7 +7,7 @@ reordered; each conversion says so on its line.
 
 import bpy
 import numpy as np
-from mathutils import Matrix, Quaternion, Vector
+from mathutils import Euler, Matrix, Quaternion, Vector
 
 
 def mesh_vertices(mesh) -> np.ndarray:
@@ -130,3 +130,48 @@ def mesh_from_quads(name: str, vertices: np.ndarray, quads: np.ndarray, material
     mesh.update()
     mesh.validate()
     return mesh
+
+
+# --- Rotation channels evaluated from F-curves (no frame change needed) -----
+
+_ROTATION_PATHS = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}
+
+
+def action_fcurves(id_data):
+    """The F-curves of an ID's action (its slot's channel bag on Blender 4.4+), or () if none."""
+    anim = getattr(id_data, "animation_data", None)
+    action = anim.action if anim else None
+    if action is None:
+        return ()
+    slot = getattr(anim, "action_slot", None)
+    if slot is not None:
+        from bpy_extras import anim_utils
+
+        bag = anim_utils.action_get_channelbag_for_slot(action, slot)
+        return bag.fcurves if bag is not None else ()
+    return action.fcurves
+
+
+def rotation_path(rotation_mode: str) -> str:
+    return _ROTATION_PATHS.get(rotation_mode, "rotation_euler")
+
+
+def rotation_at(fcurves, prefix: str, owner, frame: float) -> Quaternion:
+    """owner's (Object or PoseBone) local rotation at `frame` from its F-curves; un-animated
+    channels keep their current value. prefix: '' for objects, 'pose.bones["name"].' for bones."""
+    path = rotation_path(owner.rotation_mode)
+    current = list(getattr(owner, path))
+    values = []
+    for i, value in enumerate(current):
+        fc = fcurves.find(prefix + path, index=i)
+        values.append(fc.evaluate(frame) if fc is not None else value)
+    if owner.rotation_mode == "QUATERNION":
+        return Quaternion(values).normalized()  # [w, x, y, z], as stored
+    if owner.rotation_mode == "AXIS_ANGLE":
+        return Quaternion(Vector(values[1:]), values[0])  # stored (angle, x, y, z)
+    return Euler(values, owner.rotation_mode).to_quaternion()
+
+
+def quat_to_array(q: Quaternion) -> np.ndarray:
+    """mathutils.Quaternion -> (4,) [w, x, y, z]; same order."""
+    return np.array((q.w, q.x, q.y, q.z), dtype=np.float64)

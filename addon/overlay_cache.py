@@ -15,7 +15,14 @@ from bpy.app.handlers import persistent
 
 from . import convert
 
-LAYERS = ("object_triads", "bone_triads", "tangent_frames", "limit_frames", "principal_boxes")
+LAYERS = (
+    "object_triads",
+    "bone_triads",
+    "tangent_frames",
+    "limit_frames",
+    "principal_boxes",
+    "angular_velocity",
+)
 
 
 class Entry:
@@ -204,6 +211,51 @@ def _principal_boxes(ob, ob_eval, s, budget):
     return Entry(pos, col, 1, 1)
 
 
+def _angular_velocity(ob, ob_eval, s, budget):
+    """Arrows of omega (rad/s, world axes) for the object and its pose bones whose rotation is animated:
+    central differences of the F-curves half a frame either side; parents and rest poses are taken as
+    they are at the current frame (constraints and drivers are not differentiated)."""
+    fcurves = convert.action_fcurves(ob)
+    if not fcurves:
+        return None
+    scene = s.id_data  # the settings' scene
+    frame = scene.frame_current + scene.frame_subframe
+    fps = scene.render.fps / scene.render.fps_base
+    h = 0.5
+    animated = {fc.data_path for fc in fcurves}
+    owners = []  # (owner, F-curve path prefix, world rotation of its parent space, origin)
+    if convert.rotation_path(ob.rotation_mode) in animated:
+        parent_space = ob_eval.matrix_world @ ob_eval.matrix_basis.inverted_safe()
+        owners.append((ob, "", parent_space, ob_eval.matrix_world.translation))
+    if ob.type == "ARMATURE" and ob_eval.pose is not None:
+        for pb in ob_eval.pose.bones:
+            prefix = f'pose.bones["{pb.name}"].'
+            if prefix + convert.rotation_path(pb.rotation_mode) in animated:
+                world = ob_eval.matrix_world @ pb.matrix
+                owners.append((pb, prefix, world @ pb.matrix_basis.inverted_safe(), world.translation))
+    if not owners:
+        return None
+    total = len(owners)
+    owners = [owners[i] for i in np.arange(total)[_thin(total, budget)]]
+    before, after, origins = [], [], []
+    for owner, prefix, parent_space, origin in owners:
+        r = parent_space.to_3x3().normalized().to_quaternion()
+        before.append(convert.quat_to_array(r @ convert.rotation_at(fcurves, prefix, owner, frame - h)))
+        after.append(convert.quat_to_array(r @ convert.rotation_at(fcurves, prefix, owner, frame + h)))
+        origins.append(origin[:])
+    color = np.array(s.velocity_color, dtype=np.float64)
+    pos, col = rotkit.angular_velocity_lines(
+        np.array(origins),
+        np.array(before),
+        np.array(after),
+        dt=2 * h / fps,
+        scale=s.velocity_scale,
+        color=color,
+    )
+    n = len(owners)
+    return Entry(pos, col, n, total, _capped_message(n, total, "angular velocity arrows"))
+
+
 def _empty():
     return np.zeros((0, 3), np.float32), np.zeros((0, 4), np.float32)
 
@@ -214,6 +266,7 @@ _BUILDERS = {
     "tangent_frames": _tangent_frames,
     "limit_frames": _limit_frames,
     "principal_boxes": _principal_boxes,
+    "angular_velocity": _angular_velocity,
 }
 
 

@@ -29,6 +29,7 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
         col.prop(s, "size")
         col.prop(s, "frame_size")
         col.prop(s, "limit_density")
+        col.prop(s, "velocity_scale")
         col.prop(s, "line_width")
         col.prop(s, "max_count")
         box = layout.box()
@@ -40,6 +41,7 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
         row = box.row(align=True)
         for name in ("left_x", "left_y", "left_z"):
             row.prop(s, name, text="")
+        box.prop(s, "velocity_color")
         layout.operator("object.rotkit_bake_overlay", icon="MESH_CYLINDER")
         if not s.enabled:
             return

@@ -74,6 +74,21 @@ class ROTKIT_PG_overlay(bpy.types.PropertyGroup):
         default="CORNER",
         update=_rebuild,
     )
+    angular_velocity: BoolProperty(
+        name="Angular Velocity",
+        default=False,
+        update=_rebuild,
+        description="Arrows of the angular velocity of animated rotations (objects and pose bones), from F-curves",
+    )
+    velocity_scale: FloatProperty(
+        name="Velocity Scale",
+        default=0.2,
+        min=0.0,
+        soft_max=2.0,
+        update=_rebuild,
+        description="Arrow length per rad/s (seconds)",
+    )
+    velocity_color: _color("Angular Velocity", (1.0, 0.85, 0.0, 1.0))
     selected_only: BoolProperty(name="Selected Only", default=False, update=_rebuild)
     size_mode: EnumProperty(
         name="Size",

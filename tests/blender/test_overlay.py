@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 import pytest
 from conftest import MODULE, Installed, handler_snapshot
-from mathutils import Matrix, Vector
+from mathutils import Matrix, Quaternion, Vector
 from scipy.spatial import cKDTree
 
 
@@ -576,3 +576,59 @@ def test_modes_and_edits_while_every_layer_is_on(scene, overlay):
     bpy.ops.object.select_all(action="SELECT")
     bpy.ops.object.delete()
     assert cache_module().CACHE.entries == {}
+
+
+def _blender_angular_velocity(scene, world_matrix, frame, h=0.5):
+    """omega (rad/s) from Blender's own world matrices at frame -+ h (mathutils), same difference."""
+    fps = scene.render.fps / scene.render.fps_base
+    q = []
+    for f in (frame - h, frame + h):
+        scene.frame_set(math.floor(f), subframe=f - math.floor(f))
+        q.append(world_matrix().to_3x3().normalized().to_quaternion())
+    d = q[1] @ q[0].inverted()
+    if d.w < 0:
+        d.negate()
+    scene.frame_set(frame)
+    return np.array(d.axis) * d.angle / (2 * h / fps)
+
+
+def test_angular_velocity_of_animated_objects_and_bones(scene, overlay):
+    parent = bpy.data.objects.new("Parent", None)
+    spin = bpy.data.objects.new("Spin", None)
+    still = bpy.data.objects.new("Still", None)
+    for ob in (parent, spin, still):
+        scene.collection.objects.link(ob)
+    spin.parent = parent
+    parent.rotation_euler = (math.pi / 2, 0, 0.3)
+    spin.location = (1, 0, 0)
+    spin.rotation_mode = "QUATERNION"
+    axis = Vector((1, 2, 2)).normalized()
+    for frame, angle in ((1, 0.0), (11, 1.5)):
+        spin.rotation_quaternion = Quaternion(axis, angle)
+        spin.keyframe_insert("rotation_quaternion", frame=frame)
+    rig = _armature(scene, 2)
+    bone = rig.pose.bones[1]
+    for frame, z in ((1, 0.0), (11, -0.8)):
+        bone.rotation_euler = (0.2, 0.0, z)
+        rig.keyframe_insert('pose.bones["B1"].rotation_euler', frame=frame)
+    overlay.angular_velocity = True
+    overlay.velocity_scale = 0.5
+    scene.frame_set(4)
+    assert entry(still, "angular_velocity") is None
+
+    e = entry(spin, "angular_velocity")
+    shaft = (e.positions[1] - e.positions[0]).astype(float)
+    assert np.allclose(e.positions[0], spin.matrix_world.translation, atol=1e-5)
+    omega = _blender_angular_velocity(scene, lambda: spin.matrix_world, 4)
+    assert np.linalg.norm(omega) > 1.0
+    assert np.allclose(shaft, 0.5 * omega, rtol=1e-4, atol=1e-4), (shaft, omega)
+    # About the keyed axis, carried into world axes by the parent.
+    world_axis = parent.matrix_world.to_3x3().normalized() @ axis
+    assert abs(np.dot(shaft / np.linalg.norm(shaft), world_axis)) > 1 - 1e-5
+
+    e = entry(rig, "angular_velocity")
+    assert e.frames == 1  # only the animated bone
+    seg = (e.positions[1] - e.positions[0]).astype(float)
+    w_fd = _blender_angular_velocity(scene, lambda: rig.matrix_world @ rig.pose.bones[1].matrix, 4)
+    assert np.allclose(seg, 0.5 * w_fd, rtol=1e-4, atol=1e-4), (seg, w_fd)
+    assert np.allclose(e.positions[0], (rig.matrix_world @ rig.pose.bones[1].matrix).translation, atol=1e-4)
