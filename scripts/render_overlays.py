@@ -5,7 +5,8 @@ Run with the project's Python after scripts/build (the main demo calls it):
 Installs dist/rotation_toolkit-*.zip into a fresh Blender user directory under
 out/render/, builds a sample (posed objects and a bone chain with triads, a
 subdivided cube with tangent frames including mirrored-UV faces, a subdivided
-Suzanne with limit-surface frames, a plank with its principal-axes box), bakes
+Suzanne with limit-surface frames, a plank with its principal-axes box, a
+spinning die with its angular velocity arrow), bakes
 each overlay layer with object.rotkit_bake_overlay, and writes PNGs and
 overlays.blend into out/render/.
 """
@@ -76,6 +77,12 @@ def build_sample():
         ob.name = f"Die{i}"
         ob.data.materials.append(gray)
         dice.append(ob)
+    # The middle die spins: its angular velocity arrow.
+    spinner = dice[1]
+    spinner.keyframe_insert("rotation_euler", frame=1)
+    spinner.rotation_euler = (1.5, 1.2, 2.4)
+    spinner.keyframe_insert("rotation_euler", frame=21)
+    bpy.context.scene.frame_set(9)
     groups["triads"] = dice
 
     # A bone chain: pose-bone triads.
@@ -139,7 +146,14 @@ def bake(objects, layers, radius=0.012, **settings):
     s = bpy.context.scene.rotkit_overlay
     s.enabled = True
     s.selected_only = True
-    for layer in ("object_triads", "bone_triads", "tangent_frames", "limit_frames", "principal_boxes"):
+    for layer in (
+        "object_triads",
+        "bone_triads",
+        "tangent_frames",
+        "limit_frames",
+        "principal_boxes",
+        "angular_velocity",
+    ):
         setattr(s, layer, layer in layers)
     for key, value in settings.items():
         setattr(s, key, value)
@@ -191,7 +205,13 @@ def main() -> None:
     start = time.time()
     install()
     groups = build_sample()
-    bake(groups["triads"], {"object_triads"}, size=0.6, size_mode="WORLD")
+    bake(
+        groups["triads"],
+        {"object_triads", "angular_velocity"},
+        size=0.6,
+        size_mode="WORLD",
+        velocity_scale=0.35,
+    )
     bake(groups["bones"], {"bone_triads"}, size=0.35)
     bake(groups["tangents"], {"tangent_frames"}, frame_size=0.18)
     bake(groups["limit"], {"limit_frames"}, frame_size=0.08, limit_density=1, radius=0.006)
@@ -200,7 +220,7 @@ def main() -> None:
     setup_render()
     shots = {
         "overview": ((0.0, -13.0, 6.5), (0.0, 0.0, 0.6), 22.0),
-        "triads": ((-5.5, -6.0, 3.5), (-5.5, 0.0, 1.0), 50.0),
+        "triads": ((-5.8, -7.5, 3.5), (-5.6, 0.0, 0.8), 50.0),
         "tangent_frames": ((1.0, -4.2, 3.2), (-0.5, 0.0, 0.8), 50.0),
         "limit_frames": ((3.5, -4.5, 2.2), (3.0, 0.0, 0.9), 50.0),
         "principal_box": ((7.0, -6.5, 3.5), (7.0, 0.0, 0.8), 50.0),
