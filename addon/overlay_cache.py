@@ -44,6 +44,7 @@ class Cache:
 
     def clear(self):
         self.entries = {}  # (object session_uid, layer) -> Entry
+        self.scene_uid = None  # session_uid of the scene the entries belong to
         self.dirty = set()  # session_uids whose entries are rebuilt on the next refresh
         self.all_dirty = False
         self.rebuilds = 0  # entries built so far (tests and the panel read it)
@@ -285,6 +286,9 @@ def shown_objects(scene, view_layer):
 def refresh(scene, depsgraph):
     """Brings the cache up to date for `scene`: builds missing and dirty entries, drops the rest."""
     s = scene.rotkit_overlay
+    if CACHE.scene_uid != scene.session_uid:  # another scene: nothing cached applies
+        CACHE.entries.clear()
+        CACHE.scene_uid = scene.session_uid
     if not s.enabled:
         CACHE.entries.clear()
         CACHE.dirty.clear()

@@ -42,7 +42,8 @@ def draw_in(context):
     scene = context.scene
     if scene is None or not scene.rotkit_overlay.enabled:
         return
-    entries = overlay_cache.CACHE.entries
+    cache = overlay_cache.CACHE
+    entries = cache.entries if cache.scene_uid == scene.session_uid else {}  # built for another scene
     for key in [k for k in _batches if k not in entries]:
         del _batches[key]  # objects deleted or no longer shown: no stale drawing
     if not entries:

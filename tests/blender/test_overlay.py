@@ -514,6 +514,35 @@ def test_draw_callback_builds_batches_once_per_cache_entry(scene, overlay, monke
     assert fake.calls.count("from_builtin") == 1
 
 
+def test_entries_belong_to_one_scene(scene, overlay, monkeypatch):
+    from types import SimpleNamespace
+
+    a = bpy.data.objects.new("InA", None)
+    scene.collection.objects.link(a)
+    overlay.object_triads = True
+    bpy.context.view_layer.update()
+    assert entry(a, "object_triads") is not None
+    other = bpy.data.scenes.new("Other")
+    other.rotkit_overlay.enabled = True
+    other.rotkit_overlay.object_triads = True
+    b = bpy.data.objects.new("InB", None)
+    other.collection.objects.link(b)
+    cache = cache_module()
+    other.view_layers[0].update()  # creates that scene's depsgraph (and runs the handlers for it)
+    cache.refresh(other, other.view_layers[0].depsgraph)
+    assert set(cache.CACHE.entries) == {(b.session_uid, "object_triads")}
+    # Drawing the first scene now draws nothing rather than the other scene's lines.
+    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    made = []
+    monkeypatch.setattr(draw, "gpu", _Recorder())
+    monkeypatch.setattr(
+        draw, "_make_batch", lambda shader, e: made.append(e) or SimpleNamespace(draw=lambda s: None)
+    )
+    draw.draw_in(SimpleNamespace(scene=scene, region=SimpleNamespace(width=10, height=10)))
+    assert made == []
+    bpy.data.scenes.remove(other)
+
+
 class _Layout:
     """Records the labels a panel's draw() writes (Blender's layout needs a UI)."""
 
