@@ -1,9 +1,33 @@
 """Rotation Toolkit: Blender extension (registration only; see the submodules)."""
 
-from . import cli, operators, panels, properties, rotation_ops, screw_ops
+from . import (
+    cli,
+    operators,
+    overlay_bake,
+    overlay_cache,
+    overlay_draw,
+    overlay_panel,
+    overlay_props,
+    panels,
+    properties,
+    rotation_ops,
+    screw_ops,
+)
 
 # Order matters: properties before the operators and panels that use them.
-_modules = (properties, operators, screw_ops, rotation_ops, panels, cli)
+_modules = (
+    properties,
+    overlay_props,
+    overlay_cache,
+    overlay_draw,
+    operators,
+    screw_ops,
+    rotation_ops,
+    overlay_bake,
+    panels,
+    overlay_panel,
+    cli,
+)
 
 
 def register():

@@ -7,7 +7,7 @@ reordered; each conversion says so on its line.
 
 import bpy
 import numpy as np
-from mathutils import Matrix, Quaternion, Vector
+from mathutils import Euler, Matrix, Quaternion, Vector
 
 
 def mesh_vertices(mesh) -> np.ndarray:
@@ -167,3 +167,136 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
 def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
     """Replace all of fc's keys with LINEAR keys at (frames, values), in bulk."""
     write_keys(fc, linear_keys(frames, values))
+
+
+# --- Overlay inputs (bulk foreach_get; world-space conversions) -------------
+
+
+def object_matrices(objects) -> np.ndarray:
+    """(N, 4, 4) float64 world matrices of objects, row-major like mathutils (one per object)."""
+    out = np.empty((len(objects), 4, 4), dtype=np.float64)
+    for i, ob in enumerate(objects):
+        out[i] = ob.matrix_world  # mathutils.Matrix -> row-major rows, no transpose
+    return out
+
+
+def pose_bone_matrices(ob) -> tuple[np.ndarray, np.ndarray]:
+    """World matrices (B, 4, 4) row-major and lengths (B,) of an armature's pose bones."""
+    bones = ob.pose.bones
+    flat = np.empty(len(bones) * 16, dtype=np.float32)
+    bones.foreach_get("matrix", flat)
+    # foreach_get yields Blender's memory order, float[4][4] column-major: transpose to row-major.
+    local = flat.reshape(-1, 4, 4).transpose(0, 2, 1).astype(np.float64)
+    lengths = np.empty(len(bones), dtype=np.float32)
+    bones.foreach_get("length", lengths)
+    return matrix_to_array(ob.matrix_world) @ local, lengths.astype(np.float64)
+
+
+def transform_directions(matrix: Matrix, vectors: np.ndarray) -> np.ndarray:
+    """Apply the linear part of a 4x4 Matrix to (N, 3) directions (column vectors)."""
+    return vectors @ matrix_to_array(matrix)[:3, :3].T
+
+
+def transform_normals(matrix: Matrix, normals: np.ndarray) -> np.ndarray:
+    """Normals under a 4x4 Matrix: the inverse transpose of its linear part (unnormalized)."""
+    m = matrix_to_array(matrix)[:3, :3]
+    return normals @ np.linalg.inv(m) if abs(np.linalg.det(m)) > 1e-30 else normals @ m.T
+
+
+def mesh_corner_tangents(mesh) -> dict:
+    """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
+
+    Calls mesh.calc_tangents() (MikkTSpace). Returns points (L, 3), tangents
+    (L, 3), bitangent_signs (L,), normals (L, 3), float64, and vertex_indices
+    (L,) int32 (each corner's vertex), or raises ValueError
+    when the mesh has no UV map or has n-gons (MikkTSpace takes tris and quads).
+    """
+    if len(mesh.uv_layers) == 0:
+        raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    if np.any(sizes > 4):
+        raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
+    mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
+    n = len(mesh.loops)
+    vidx = np.empty(n, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", vidx)
+    tangents = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("tangent", tangents)
+    signs = np.empty(n, dtype=np.float32)
+    mesh.loops.foreach_get("bitangent_sign", signs)
+    normals = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("normal", normals)
+    mesh.free_tangents()
+    return {
+        "points": mesh_vertices(mesh)[vidx],
+        "tangents": tangents.reshape(-1, 3).astype(np.float64),
+        "bitangent_signs": signs.astype(np.float64),
+        "normals": normals.reshape(-1, 3).astype(np.float64),
+        "vertex_indices": vidx,
+    }
+
+
+def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A Mesh as rotkit's cage: vertices (V, 3), face_sizes (F,), face_indices (sum,), object space.
+
+    Face corners follow Blender's polygon loop order (loops are stored face after face).
+    """
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    indices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", indices)
+    return mesh_vertices(mesh), sizes, indices
+
+
+def mesh_from_quads(name: str, vertices: np.ndarray, quads: np.ndarray, material_indices: np.ndarray):
+    """A new bpy.types.Mesh from (V, 3) vertices, (Q, 4) quads and (Q,) material slots (bulk foreach_set)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(vertices))
+    mesh.vertices.foreach_set("co", np.ascontiguousarray(vertices, dtype=np.float32).ravel())
+    mesh.loops.add(4 * len(quads))
+    mesh.loops.foreach_set("vertex_index", np.ascontiguousarray(quads, dtype=np.int32).ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, 4 * len(quads), 4, dtype=np.int32))
+    mesh.polygons.foreach_set("material_index", np.ascontiguousarray(material_indices, dtype=np.int32))
+    mesh.update()
+    mesh.validate()
+    return mesh
+
+
+# --- Rotation channels evaluated from F-curves (no frame change needed) -----
+
+_ROTATION_PATHS = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}
+
+
+def action_fcurves(id_data):
+    """The F-curves of an ID's action (its slot's channel bag on Blender 4.4+), or () if none."""
+    from . import action_api
+
+    curves = action_api.fcurves(id_data)
+    return curves if curves is not None else ()
+
+
+def rotation_path(rotation_mode: str) -> str:
+    return _ROTATION_PATHS.get(rotation_mode, "rotation_euler")
+
+
+def rotation_at(fcurves, prefix: str, owner, frame: float) -> Quaternion:
+    """owner's (Object or PoseBone) local rotation at `frame` from its F-curves; un-animated
+    channels keep their current value. prefix: '' for objects, 'pose.bones["name"].' for bones."""
+    path = rotation_path(owner.rotation_mode)
+    current = list(getattr(owner, path))
+    values = []
+    for i, value in enumerate(current):
+        fc = fcurves.find(prefix + path, index=i)
+        values.append(fc.evaluate(frame) if fc is not None else value)
+    if owner.rotation_mode == "QUATERNION":
+        return Quaternion(values).normalized()  # [w, x, y, z], as stored
+    if owner.rotation_mode == "AXIS_ANGLE":
+        return Quaternion(Vector(values[1:]), values[0])  # stored (angle, x, y, z)
+    return Euler(values, owner.rotation_mode).to_quaternion()
+
+
+def quat_to_array(q: Quaternion) -> np.ndarray:
+    """mathutils.Quaternion -> (4,) [w, x, y, z]; same order."""
+    return np.array((q.w, q.x, q.y, q.z), dtype=np.float64)

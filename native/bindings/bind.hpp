@@ -15,4 +15,5 @@ void bind_geometry(pybind11::module_& m);
 void bind_subdiv(pybind11::module_& m);
 void bind_anim(pybind11::module_& m);
 void bind_sequence(pybind11::module_& m);
+void bind_overlay(pybind11::module_& m);
 }  // namespace rotkit::bind

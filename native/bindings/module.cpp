@@ -15,4 +15,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_subdiv(m);
   rotkit::bind::bind_anim(m);
   rotkit::bind::bind_sequence(m);
+  rotkit::bind::bind_overlay(m);
 }

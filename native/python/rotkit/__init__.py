@@ -8,9 +8,13 @@ and returns float64.
 """
 
 from rotkit._native import (
+    DEFAULT_AXIS_COLORS,
+    DEFAULT_LEFT_HANDED_COLORS,
     OPENSUBDIV_VERSION,
     PrincipalAxes,
+    angular_velocity_lines,
     axis_angle_from_quat,
+    box_lines,
     diagonalize,
     dq_apply,
     dq_blend,
@@ -25,6 +29,9 @@ from rotkit._native import (
     euler_from_quat,
     euler_sequence_from_quat,
     fcurves_sample,
+    limit_surface_evaluate,
+    limit_surface_frames,
+    line_tubes,
     matrix_from_dq,
     matrix_from_quat,
     principal_axes,
@@ -44,15 +51,22 @@ from rotkit._native import (
     screw_from_dq,
     subdivide,
     swing_twist,
+    tangent_frame_lines,
     transform_from_dq,
+    triad_lines,
+    triad_lines_from_quats,
 )
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DEFAULT_AXIS_COLORS",
+    "DEFAULT_LEFT_HANDED_COLORS",
     "OPENSUBDIV_VERSION",
     "PrincipalAxes",
+    "angular_velocity_lines",
     "axis_angle_from_quat",
+    "box_lines",
     "diagonalize",
     "dq_apply",
     "dq_blend",
@@ -67,6 +81,9 @@ __all__ = [
     "euler_from_quat",
     "euler_sequence_from_quat",
     "fcurves_sample",
+    "limit_surface_evaluate",
+    "limit_surface_frames",
+    "line_tubes",
     "matrix_from_dq",
     "matrix_from_quat",
     "principal_axes",
@@ -86,5 +103,8 @@ __all__ = [
     "screw_from_dq",
     "subdivide",
     "swing_twist",
+    "tangent_frame_lines",
     "transform_from_dq",
+    "triad_lines",
+    "triad_lines_from_quats",
 ]
