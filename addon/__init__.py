@@ -12,6 +12,7 @@ from . import (
     properties,
     rotation_ops,
     screw_ops,
+    screw_panel,
 )
 
 # Order matters: properties before the operators and panels that use them.
@@ -25,6 +26,7 @@ _modules = (
     rotation_ops,
     overlay_bake,
     panels,
+    screw_panel,
     overlay_panel,
     cli,
 )

@@ -1,7 +1,7 @@
 """Per-object results stored in the .blend file (Object.rotkit)."""
 
 import bpy
-from bpy.props import BoolProperty, FloatVectorProperty, PointerProperty
+from bpy.props import BoolProperty, CollectionProperty, FloatProperty, FloatVectorProperty, PointerProperty
 
 
 class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
@@ -19,11 +19,34 @@ class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
     box_size: FloatVectorProperty(name="Box Size", size=3, subtype="XYZ_LENGTH")
 
 
+def _screw_blend_changed(self, context):
+    from . import screw_blend
+
+    screw_blend.update_all(bpy.context.scene)
+
+
+class ROTKIT_PG_screw_blend_target(bpy.types.PropertyGroup):
+    """One parent of a Screw Blend: an object and its weight."""
+
+    target: PointerProperty(name="Target", type=bpy.types.Object, update=_screw_blend_changed)
+    weight: FloatProperty(name="Weight", default=1.0, min=0.0, soft_max=1.0, update=_screw_blend_changed)
+
+
+class ROTKIT_PG_screw_blend(bpy.types.PropertyGroup):
+    """The object follows the dual-quaternion blend (DLB) of its targets' world transforms."""
+
+    enabled: BoolProperty(name="Screw Blend", default=False, update=_screw_blend_changed,
+                          description="Follow the dual-quaternion blend of the targets (no shear, no candy-wrapper)")
+    targets: CollectionProperty(type=ROTKIT_PG_screw_blend_target)
+    active_index: bpy.props.IntProperty()
+
+
 class ROTKIT_PG_object(bpy.types.PropertyGroup):
     principal: PointerProperty(type=ROTKIT_PG_principal_axes)
+    screw_blend: PointerProperty(type=ROTKIT_PG_screw_blend)
 
 
-_classes = (ROTKIT_PG_principal_axes, ROTKIT_PG_object)
+_classes = (ROTKIT_PG_principal_axes, ROTKIT_PG_screw_blend_target, ROTKIT_PG_screw_blend, ROTKIT_PG_object)
 
 
 def register():

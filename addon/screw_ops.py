@@ -86,14 +86,87 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
         return {"FINISHED"}
 
 
-_classes = (ROTKIT_OT_bake_screw,)
+class ROTKIT_OT_screw_blend_setup(bpy.types.Operator):
+    """Make the active object follow the dual-quaternion blend of the other selected objects (equal weights)"""
+
+    bl_idname = "object.rotkit_screw_blend_setup"
+    bl_label = "Screw Blend From Selected"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        ob = context.active_object
+        if ob is None or len([o for o in context.selected_objects if o != ob]) < 1:
+            cls.poll_message_set("Select the targets, then the follower last (active)")
+            return False
+        return True
+
+    def execute(self, context):
+        from . import screw_blend
+
+        ob = context.active_object
+        if ob.library is not None:
+            self.report({"ERROR"}, f"{ob.name}: linked library data cannot be changed")
+            return {"CANCELLED"}
+        sb = ob.rotkit.screw_blend
+        targets = [o for o in context.selected_objects if o != ob]
+        sb.targets.clear()
+        for t in targets:
+            item = sb.targets.add()
+            item.target = t
+            item.weight = 1.0 / len(targets)
+        sb.enabled = True
+        screw_blend.update_all(context.scene)
+        self.report({"INFO"}, f"{ob.name} follows the screw blend of {', '.join(t.name for t in targets)}")
+        return {"FINISHED"}
+
+
+class ROTKIT_OT_screw_blend_bake(bpy.types.Operator):
+    """Key the active object's Screw Blend on every frame of the scene range, then turn the live blend off"""
+
+    bl_idname = "object.rotkit_screw_blend_bake"
+    bl_label = "Bake Screw Blend"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        ob = context.active_object
+        if ob is None or not ob.rotkit.screw_blend.enabled:
+            cls.poll_message_set("The active object has no Screw Blend turned on")
+            return False
+        return True
+
+    def execute(self, context):
+        from . import screw_blend
+
+        ob = context.active_object
+        try:
+            screw_blend.blend_matrix(ob)
+            n = screw_blend.bake(ob, context.scene.frame_start, context.scene.frame_end)
+        except screw_blend.BlendError as err:
+            self.report({"ERROR"}, str(err))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"{ob.name}: baked the screw blend on {n} frames")
+        return {"FINISHED"}
+
+
+_classes = (ROTKIT_OT_bake_screw, ROTKIT_OT_screw_blend_setup, ROTKIT_OT_screw_blend_bake)
 
 
 def register():
+    from . import screw_blend
+
     for cls in _classes:
         bpy.utils.register_class(cls)
+    screw_blend.register()
 
 
 def unregister():
+    from . import screw_blend
+
+    screw_blend.unregister()
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)
