@@ -23,6 +23,7 @@ LAYERS = (
     "limit_frames",
     "principal_boxes",
     "angular_velocity",
+    "screw_axes",
 )
 
 
@@ -258,6 +259,53 @@ def _angular_velocity(ob, ob_eval, s, budget):
     return Entry(pos, col, n, total, _capped_message(n, total, "angular velocity arrows"))
 
 
+SCREW_PATH_SAMPLES = 48
+
+
+def _screw_axes(ob, ob_eval, s, budget):
+    """The screw between the keys around the current frame, for the active object or pose bone:
+    its axis line and the helical path of the origin, in world space."""
+    from . import screw_bake, screw_params
+
+    view_layer = bpy.context.view_layer
+    if view_layer is None or view_layer.objects.active != ob:
+        return None
+    target = screw_bake.Target(ob, ob, "")
+    parent_space = ob_eval.matrix_world @ ob_eval.matrix_basis.inverted_safe()
+    if ob.type == "ARMATURE" and ob.mode == "POSE" and ob.data.bones.active is not None:
+        pb = ob.pose.bones[ob.data.bones.active.name]
+        pb_eval = ob_eval.pose.bones[pb.name]
+        target = screw_bake.Target(ob, pb, f'pose.bones["{pb.name}"]')
+        parent_space = ob_eval.matrix_world @ pb_eval.matrix @ pb_eval.matrix_basis.inverted_safe()
+    if convert.action_fcurves(ob) == ():
+        return None
+    try:
+        p = screw_params.screw_between_keys(target, s.id_data.frame_current)
+    except ValueError as err:
+        return Entry(*_empty(), 0, 0, f"screw axes: {err}")
+    if p is None:
+        return Entry(*_empty(), 0, 0, "screw axes: needs two keys")
+    keys = np.array([p.frame_a, p.frame_b])
+    loc, q, _scale, _rot = screw_bake._sample(target, keys)
+    dq = rotkit.dq_from_transform(q, loc.T)
+    u = np.linspace(0.0, 1.0, SCREW_PATH_SAMPLES)
+    _q, path = rotkit.transform_from_dq(rotkit.dq_sclerp(dq[0], dq[1], u))
+    path = convert.transform_points(parent_space, path)
+    m = convert.matrix_to_array(parent_space)
+    axis = m[:3, :3] @ p.axis
+    axis /= max(np.linalg.norm(axis), 1e-300)
+    point = convert.transform_points(parent_space, p.point[None])[0]
+    mid = path.mean(axis=0)
+    center = point + np.dot(mid - point, axis) * axis
+    half = 0.6 * max(np.ptp(path @ axis), 2.0 * np.linalg.norm(path - center, axis=1).max(), 1e-3)
+    pos = [center - half * axis, center + half * axis]
+    col = [s.screw_color[:], s.screw_color[:]]
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        pos += [a, b]
+        col += [s.path_color[:], s.path_color[:]]
+    return Entry(np.array(pos, np.float32), np.array(col, np.float32), 1, 1)
+
+
 def _empty():
     return np.zeros((0, 3), np.float32), np.zeros((0, 4), np.float32)
 
@@ -269,6 +317,7 @@ _BUILDERS = {
     "limit_frames": _limit_frames,
     "principal_boxes": _principal_boxes,
     "angular_velocity": _angular_velocity,
+    "screw_axes": _screw_axes,
 }
 
 

@@ -42,6 +42,9 @@ class ROTKIT_PT_overlay(bpy.types.Panel):
         for name in ("left_x", "left_y", "left_z"):
             row.prop(s, name, text="")
         box.prop(s, "velocity_color")
+        row = box.row(align=True)
+        row.prop(s, "screw_color", text="Screw")
+        row.prop(s, "path_color", text="Path")
         layout.operator("object.rotkit_bake_overlay", icon="MESH_CYLINDER")
         if not s.enabled:
             return

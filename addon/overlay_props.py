@@ -90,6 +90,15 @@ class ROTKIT_PG_overlay(bpy.types.PropertyGroup):
         description="Arrow length per rad/s (seconds)",
     )
     velocity_color: _color("Angular Velocity", (1.0, 0.85, 0.0, 1.0))
+    screw_axes: BoolProperty(
+        name="Screw Axes",
+        default=False,
+        update=_rebuild,
+        description="For the active object or pose bone: the screw axis and the helical path between "
+        "the keys around the current frame",
+    )
+    screw_color: _color("Screw Axis", (1.0, 0.3, 0.9, 1.0))
+    path_color: _color("Screw Path", (0.95, 0.95, 0.95, 1.0))
     selected_only: BoolProperty(name="Selected Only", default=False, update=_rebuild)
     size_mode: EnumProperty(
         name="Size",

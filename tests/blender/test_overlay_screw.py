@@ -1,0 +1,79 @@
+"""The overlay's screw-axes layer: axis line and helical path, checked against
+pytransform3d's screw parameters and Blender's own evaluated world matrices."""
+
+import bpy
+import numpy as np
+import pytest
+import pytransform3d.transformations as pt
+from conftest import addon_module
+from mathutils import Matrix
+
+
+@pytest.fixture
+def overlay(scene):
+    s = scene.rotkit_overlay
+    s.enabled = True
+    for layer in addon_module("overlay_cache").LAYERS:
+        setattr(s, layer, False)
+    s.screw_axes = True
+    yield s
+    s.enabled = False
+
+
+def keyed(scene, parent=None):
+    ob = bpy.data.objects.new("Screwer", None)
+    scene.collection.objects.link(ob)
+    ob.parent = parent
+    for fr, loc, rot in ((1, (1, 0, 0), (0, 0, 0)), (21, (0.5, 2, 1.5), (0.3, -0.2, 1.6))):
+        ob.location, ob.rotation_euler = loc, rot
+        ob.keyframe_insert("location", frame=fr)
+        ob.keyframe_insert("rotation_euler", frame=fr)
+    bpy.context.view_layer.objects.active = ob
+    return ob
+
+
+def test_axis_and_helix_in_world_space(scene, overlay):
+    parent = bpy.data.objects.new("Base", None)
+    scene.collection.objects.link(parent)
+    parent.location, parent.rotation_euler = (3, -1, 2), (0.5, 0.2, -0.4)
+    ob = keyed(scene, parent)
+    scene.frame_set(5)
+    w = {}
+    for fr in (1, 21):
+        scene.frame_set(fr)
+        t, q, _ = ob.matrix_world.decompose()
+        w[fr] = np.array(Matrix.LocRotScale(t, q, None))
+    scene.frame_set(5)
+    bpy.context.view_layer.update()
+    e = addon_module("overlay_cache").CACHE.entries.get((ob.session_uid, "screw_axes"))
+    assert e is not None and e.message == ""
+    pos = e.positions.astype(np.float64)
+    axis_a, axis_b = pos[0], pos[1]
+    path = np.vstack([pos[2::2], pos[-1:]])
+    q, s_axis, h, theta = pt.screw_parameters_from_dual_quaternion(
+        pt.dual_quaternion_from_transform(w[21] @ np.linalg.inv(w[1])))
+    d = (axis_b - axis_a) / np.linalg.norm(axis_b - axis_a)
+    assert abs(abs(d @ s_axis) - 1.0) < 1e-5  # the world screw axis direction
+    assert np.linalg.norm(np.cross(axis_a - q, s_axis)) < 1e-4  # ... through pytransform3d's axis point
+    # The path runs from the origin at one key to the origin at the next, on a helix round that axis.
+    assert np.abs(path[0] - w[1][:3, 3]).max() < 1e-5 and np.abs(path[-1] - w[21][:3, 3]).max() < 1e-5
+    radius = np.linalg.norm(np.cross(path - q, s_axis), axis=1)
+    assert np.ptp(radius) < 1e-5
+    along = (path - q) @ s_axis
+    assert abs((along[-1] - along[0]) - h * theta) < 1e-5
+
+
+def test_only_the_active_object_and_reasons(scene, overlay):
+    ob = keyed(scene)
+    other = bpy.data.objects.new("Other", None)
+    scene.collection.objects.link(other)
+    bpy.context.view_layer.objects.active = other
+    bpy.context.view_layer.update()
+    cache = addon_module("overlay_cache").CACHE
+    assert (ob.session_uid, "screw_axes") not in cache.entries
+    one = bpy.data.objects.new("OneKey", None)
+    scene.collection.objects.link(one)
+    one.keyframe_insert("location", frame=1)
+    bpy.context.view_layer.objects.active = one
+    bpy.context.view_layer.update()
+    assert cache.entries[(one.session_uid, "screw_axes")].message == "screw axes: needs two keys"
