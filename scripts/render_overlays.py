@@ -139,6 +139,20 @@ def build_sample():
     groups["box"] = [plank]
     select_only([plank])
     bpy.ops.object.rotkit_principal_axes(space="WORLD")
+
+    # A die moving along a screw between two keys: its screw axis and helical path.
+    bpy.ops.mesh.primitive_cube_add(size=0.4, location=(-1.5, 3.0, 0.4))
+    screwer = bpy.context.active_object
+    screwer.name = "Screwer"
+    screwer.data.materials.append(gray)
+    screwer.keyframe_insert("location", frame=1)
+    screwer.keyframe_insert("rotation_euler", frame=1)
+    screwer.location = (0.5, 4.5, 1.6)
+    screwer.rotation_euler = (0.0, 0.3, 2.6)
+    screwer.keyframe_insert("location", frame=21)
+    screwer.keyframe_insert("rotation_euler", frame=21)
+    bpy.context.scene.frame_set(9)
+    groups["screw"] = [screwer]
     return groups
 
 
@@ -153,6 +167,7 @@ def bake(objects, layers, radius=0.012, **settings):
         "limit_frames",
         "principal_boxes",
         "angular_velocity",
+        "screw_axes",
     ):
         setattr(s, layer, layer in layers)
     for key, value in settings.items():
@@ -216,6 +231,7 @@ def main() -> None:
     bake(groups["tangents"], {"tangent_frames"}, frame_size=0.18)
     bake(groups["limit"], {"limit_frames"}, frame_size=0.08, limit_density=1, radius=0.006)
     bake(groups["box"], {"principal_boxes"})
+    bake(groups["screw"], {"screw_axes", "object_triads"}, size=0.4, radius=0.015)
     bpy.context.scene.rotkit_overlay.enabled = False
     setup_render()
     shots = {
@@ -224,6 +240,7 @@ def main() -> None:
         "tangent_frames": ((1.0, -4.2, 3.2), (-0.5, 0.0, 0.8), 50.0),
         "limit_frames": ((3.5, -4.5, 2.2), (3.0, 0.0, 0.9), 50.0),
         "principal_box": ((7.0, -6.5, 3.5), (7.0, 0.0, 0.8), 50.0),
+        "screw_path": ((-0.5, -2.5, 4.0), (-0.4, 3.6, 0.9), 40.0),
     }
     for name, (loc, target, lens) in shots.items():
         render(camera_at(f"Cam_{name}", loc, target, lens), name)

@@ -124,7 +124,8 @@ def test_screw_parameters_between_keys_match_pytransform3d(scene):
     p = screw_params.screw_between_keys(screw_bake.Target(ob, ob, ""), 5)
     A = np.array(Matrix.LocRotScale(poses[0][1], Euler(poses[0][2]), None))
     B = np.array(Matrix.LocRotScale(poses[1][1], Euler(poses[1][2]), None))
-    q, s_axis, h, theta = pt.screw_parameters_from_dual_quaternion(pt.dual_quaternion_from_transform(B @ np.linalg.inv(A)))
+    motion = pt.dual_quaternion_from_transform(B @ np.linalg.inv(A))
+    q, s_axis, h, theta = pt.screw_parameters_from_dual_quaternion(motion)
     assert (p.frame_a, p.frame_b) == (1, 21)
     assert abs(p.angle - theta) < 1e-5
     assert np.allclose(p.axis, s_axis, atol=1e-5)
