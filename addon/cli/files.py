@@ -34,9 +34,10 @@ def discover(inputs) -> list[tuple[Path, Path]]:
     return [(f.resolve(), root.resolve()) for f, root in found.values() if TMP_MARK not in f.name]
 
 
-def temp_path_for(final: Path) -> Path:
+def temp_path_for(final: Path, suffix: str = "") -> Path:
+    """A new, unique, empty file beside final, named so that remove_temporaries finds it."""
     final.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}", dir=final.parent)
+    fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}", suffix=suffix, dir=final.parent)
     os.close(fd)
     return Path(name)
 
@@ -54,7 +55,7 @@ def atomic_save_blend(final: Path) -> None:
     """Save the open file as a copy at final, via a temporary file and a rename."""
     import bpy
 
-    tmp = temp_path_for(final).with_suffix(".blend")
+    tmp = temp_path_for(final, suffix=".blend")
     try:
         bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, compress=False)
         if not tmp.is_file() or tmp.stat().st_size == 0:

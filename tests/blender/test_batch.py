@@ -161,3 +161,57 @@ def test_cli_command_is_registered_with_blender():
     cli = importlib.import_module(f"{MODULE}.cli")
     assert cli._handle is not None
     assert cli._execute(["--help"]) == 0
+
+
+def test_missing_library_is_a_recorded_failure(sample_dir, batch_env, tmp_path):
+    lib = tmp_path / "lib.blend"
+    bpy.ops.wm.read_homefile(use_empty=True)
+    ob = bpy.data.objects.new("Shared", None)
+    bpy.context.scene.collection.objects.link(ob)
+    bpy.data.libraries.write(str(lib), {ob})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
+        dst.objects = ["Shared"]
+    bpy.context.scene.collection.objects.link(bpy.data.objects["Shared"])
+    user = tmp_path / "in" / "user.blend"
+    user.parent.mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(user), check_existing=False)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    lib.unlink()
+    r = batch(batch_env, "report", user, "-o", tmp_path / "out")
+    assert r.returncode == 1
+    assert "missing library file(s)" in r.stdout and "lib.blend" in r.stdout
+    assert not (tmp_path / "out" / "user.blend.report.json").exists()
+
+
+def test_in_place_keeps_a_backup_and_is_atomic(sample_dir, batch_env, tmp_path):
+    work = tmp_path / "work"
+    work.mkdir()
+    target = work / "objects_euler.blend"
+    target.write_bytes((sample_dir / "objects_euler.blend").read_bytes())
+    original = hashlib.sha256(target.read_bytes()).hexdigest()
+    r = batch(batch_env, "convert-rotation", target, "--to", "QUATERNION", "--keys", "every", "--in-place",
+              "-o", tmp_path / "records")
+    assert r.returncode == 0, r.stdout + r.stderr
+    backup = work / "objects_euler.rotkit-backup.blend"
+    assert hashlib.sha256(backup.read_bytes()).hexdigest() == original
+    assert hashlib.sha256(target.read_bytes()).hexdigest() != original
+    bpy.ops.wm.open_mainfile(filepath=str(target))
+    assert {o.rotation_mode for o in bpy.data.objects} == {"QUATERNION"}
+    assert not [p for p in work.iterdir() if ".rotkit-tmp-" in p.name]
+    # Re-running is a no-op: the file is what the last run wrote.
+    again = batch(batch_env, "convert-rotation", target, "--to", "QUATERNION", "--keys", "every", "--in-place",
+                  "-o", tmp_path / "records")
+    assert "0 done, 1 up to date" in again.stdout
+
+
+def test_killed_blend_writers_leave_inputs_and_no_partial_blends(sample_dir, batch_env, tmp_path):
+    before = digest(sample_dir)
+    r = batch(batch_env, "convert-rotation", sample_dir, "--to", "ZYX", "--keys", "every", "-o", tmp_path / "out",
+              "--timeout", "0.05")
+    assert r.returncode == 1
+    assert digest(sample_dir) == before
+    out = tmp_path / "out"
+    assert not [p for p in out.rglob("*") if ".rotkit-tmp-" in p.name]
+    for blend in out.glob("*.blend"):  # whatever was written is a whole file Blender opens
+        bpy.ops.wm.open_mainfile(filepath=str(blend))

@@ -301,3 +301,18 @@ def test_legacy_action_api_path_gives_the_same_keys(scene, monkeypatch):
         assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
         results.append(snapshot(ob))
     assert results[0] == results[1]
+
+
+def test_linked_library_object_is_refused(scene, tmp_path):
+    ob = key_object(scene, "LibMover", "QUATERNION", POSES)
+    lib_file = tmp_path / "lib.blend"
+    bpy.data.libraries.write(str(lib_file), {ob, ob.animation_data.action})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(str(lib_file), link=True) as (src, dst):
+        dst.objects = ["LibMover"]
+    linked = bpy.data.objects["LibMover"]
+    bpy.context.scene.collection.objects.link(linked)
+    assert linked.library is not None
+    select_only(linked)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "LibMover: linked library data cannot be changed" in out
