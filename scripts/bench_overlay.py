@@ -31,9 +31,9 @@ shutil.rmtree(USER_DIR, ignore_errors=True)
 USER_DIR.mkdir(parents=True)
 os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
 
-import bpy  # (after BLENDER_USER_RESOURCES)
-import numpy as np
-from mathutils import Matrix, Vector
+import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
+import numpy as np  # noqa: E402
+from mathutils import Matrix, Vector  # noqa: E402
 
 MODULE = "bl_ext.user_default.rotation_toolkit"
 

@@ -28,7 +28,7 @@ shutil.rmtree(USER_DIR, ignore_errors=True)
 USER_DIR.mkdir(parents=True)
 os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
 
-import bpy  # (after BLENDER_USER_RESOURCES)
+import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
 
 MODULE = "bl_ext.user_default.rotation_toolkit"
 RESOLUTION = (480, 320)
@@ -202,7 +202,7 @@ def camera_at(name, location, target, lens=50.0):
     bpy.context.scene.collection.objects.link(cam)
     cam.location = location
     direction = bpy.context.scene.cursor.location.copy()
-    direction.x, direction.y, direction.z = (t - l for t, l in zip(target, location, strict=True))
+    direction.x, direction.y, direction.z = (t - s for t, s in zip(target, location, strict=True))
     cam.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
     return cam
 
