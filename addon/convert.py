@@ -125,13 +125,16 @@ def write_keys(fc, keys: dict) -> None:
     n = len(keys["co"])
     kp.add(n)
     default_handle = handle_type_value(bpy.context.preferences.edit.keyframe_new_handle_type)
+    all_linear = n > 0 and bool(np.all(keys["interpolation"] == INTERPOLATION_LINEAR))
     for name, _width, dtype in _KEY_ATTRS:
         if name == "easing" and not np.any(keys[name]):
             continue  # new keys already have AUTO easing
         if name.endswith("_type") and np.all(keys[name] == default_handle):
             continue  # ... and the preferences' handle type
+        if all_linear and name.startswith("handle_") and not name.endswith("_type"):
+            continue  # LINEAR keys never use their handles (an update recomputes them if needed)
         kp.foreach_set(name, np.ascontiguousarray(keys[name], dtype=dtype).ravel())
-    if n and not np.all(keys["interpolation"][:-1] == INTERPOLATION_LINEAR):
+    if n and not all_linear:
         fc.update()
 
 

@@ -69,10 +69,11 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     else:
         grid = every[(every - every[0]) % max(1, step) == 0]
         frames, interp = np.union1d(grid, keys), ("LINEAR" if step == 1 else "BEZIER")
-    sel = np.isin(every, frames)
-    values = rotation_channels.channels_from_quats(quats, mode)[:, sel]
+    sel = slice(None) if frames is every else np.isin(every, frames)
     if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode:
-        values = src[:, sel]
+        values = src[:, sel]  # the same Euler order: the sampled angles as they are
+    else:
+        values = rotation_channels.channels_from_quats(quats, mode)[:, sel]
     return ConvertPlan(target, mode, frames, values, every, quats, interp)
 
 

@@ -4,8 +4,9 @@
 quaternions and back (ours: anim.rotkit_convert_rotation, every frame), vs
 (a) frame by frame: scene.frame_set and reading each bone's matrix_basis,
 converting with mathutils and keying (Rigify's converter's approach), and
-(b) bpy.ops.nla.bake with visual keying. The peers run on the same rig,
-one way (Euler -> quaternion), so their times are a lower bound.
+(b) bpy.ops.nla.bake with visual keying. Every approach does the same round
+trip (Euler -> quaternion -> Euler); the slow peers run on the first 1000
+frames of the same kind of rig and are scaled linearly (they are per frame).
 Also: files per minute of `scripts/batch report` over the sample set with -j 1 and -j 2.
 Writes out/bench/convert.json.
 """
@@ -57,8 +58,8 @@ def pose_select(rig):
         pb.bone.select = True
 
 
-def frame_by_frame(rig, frames):
-    """Rigify-style: evaluate every frame, read each bone's matrix, key quaternions."""
+def frame_by_frame(rig, frames, mode):
+    """Rigify-style: evaluate every frame, read each bone's matrix, key it in the new mode."""
     scene = bpy.context.scene
     bones = list(rig.pose.bones)
     samples = {pb.name: [] for pb in bones}
@@ -66,17 +67,25 @@ def frame_by_frame(rig, frames):
     for f in range(1, frames + 1):
         scene.frame_set(f)
         for pb in bones:
-            q = pb.matrix_basis.to_quaternion()
+            m = pb.matrix_basis
             p = prev.get(pb.name)
-            if p is not None and p.dot(q) < 0:
-                q.negate()
-            prev[pb.name] = q
-            samples[pb.name].append(q)
+            if mode == "QUATERNION":
+                r = m.to_quaternion()
+                if p is not None and p.dot(r) < 0:
+                    r.negate()
+            else:
+                r = m.to_euler(mode, p) if p is not None else m.to_euler(mode)
+            prev[pb.name] = r
+            samples[pb.name].append(r)
+    action = rig.animation_data.action
+    for fc in list(action.fcurves):
+        action.fcurves.remove(fc)
+    prop = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
     for pb in bones:
-        pb.rotation_mode = "QUATERNION"
-        for f, q in enumerate(samples[pb.name], start=1):
-            pb.rotation_quaternion = q
-            pb.keyframe_insert("rotation_quaternion", frame=f)
+        pb.rotation_mode = mode
+        for f, r in enumerate(samples[pb.name], start=1):
+            setattr(pb, prop, r)
+            pb.keyframe_insert(prop, frame=f)
 
 
 def files_per_minute(jobs):
@@ -121,15 +130,17 @@ def main():
     scene.frame_end = pf
     peer_rig = make_rig("FrameByFrame", args.bones, pf)
     t0 = time.perf_counter()
-    frame_by_frame(peer_rig, pf)
+    frame_by_frame(peer_rig, pf, "QUATERNION")
+    frame_by_frame(peer_rig, pf, "XYZ")
     fbf = (time.perf_counter() - t0) * scale
     bake_rig = make_rig("NlaBake", args.bones, pf)
     pose_select(bake_rig)
-    for pb in bake_rig.pose.bones:
-        pb.rotation_mode = "QUATERNION"
     t0 = time.perf_counter()
-    bpy.ops.nla.bake(frame_start=1, frame_end=pf, only_selected=True, visual_keying=True,
-                     use_current_action=False, bake_types={"POSE"})
+    for mode in ("QUATERNION", "XYZ"):
+        for pb in bake_rig.pose.bones:
+            pb.rotation_mode = mode
+        bpy.ops.nla.bake(frame_start=1, frame_end=pf, only_selected=True, visual_keying=True,
+                         use_current_action=True, clear_parents=False, bake_types={"POSE"})
     nla = (time.perf_counter() - t0) * scale
     bpy.ops.object.mode_set(mode="OBJECT")
 
@@ -138,8 +149,8 @@ def main():
         "bones": args.bones, "frames": args.frames,
         "rotkit_euler_to_quat_s": round(to_quat, 4), "rotkit_quat_to_euler_s": round(back, 4),
         "rotkit_round_trip_s": round(ours, 4),
-        "frame_by_frame_one_way_s (scaled from %d frames)" % pf: round(fbf, 3),
-        "nla_bake_one_way_s (scaled from %d frames)" % pf: round(nla, 3),
+        f"frame_by_frame_round_trip_s (scaled from {pf} frames)": round(fbf, 3),
+        f"nla_bake_round_trip_s (scaled from {pf} frames)": round(nla, 3),
         "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),
         "target": ">= 20x faster than the faster peer, < 2 s per file",
         "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
