@@ -14,7 +14,7 @@ import pytransform3d.transformations as pt
 from conftest import addon_module, operator_reports
 from mathutils import Euler, Matrix, Quaternion
 
-TOL = 2e-6  # keys are float32 in Blender
+TOL = 1e-6  # the issue's bound; keys are float32 in Blender (worst seen ~3.5e-7)
 
 
 def truth_sclerp(M0: Matrix, M1: Matrix, u: float) -> np.ndarray:
@@ -89,7 +89,8 @@ def test_every_frame_follows_the_screw_for_every_rotation_mode(scene, mode):
             want = truth_sclerp(keys[f0], keys[f1], (f - f0) / (f1 - f0))
             got = rigid_of(world_at(scene, ob, f))
             worst = max(worst, np.abs(got - want).max())
-    assert worst < TOL * 10, worst
+    print(f"{mode}: worst |world - ScLERP| = {worst:.2e}")
+    assert worst < TOL, worst
     # Euler and hemisphere continuity: no jump between neighbouring frames' channel values.
     prop = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(mode, "rotation_euler")
     vals = []
@@ -135,7 +136,7 @@ def test_parented_object_world_motion_is_the_world_screw(scene):
     assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
     for f in range(1, 22):
         want = truth_sclerp(keys[1], keys[21], (f - 1) / 20)
-        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < TOL * 10
+        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < TOL
 
 
 def test_world_space_under_an_animated_parent(scene):
@@ -151,7 +152,7 @@ def test_world_space_under_an_animated_parent(scene):
     assert result == {"FINISHED"}, out
     for f in range(1, 22):
         want = truth_sclerp(keys[1], keys[21], (f - 1) / 20)
-        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < 1e-5
+        assert np.abs(rigid_of(world_at(scene, child, f)) - want).max() < TOL
 
 
 def make_chain(scene):
@@ -196,7 +197,7 @@ def test_pose_bones_in_a_chain(scene):
         scene.frame_set(f)
         for pb in rig.pose.bones:
             want = truth_sclerp(keys[f0][pb.name], keys[f1][pb.name], (f - f0) / (f1 - f0))
-            assert np.abs(rigid_of(pb.matrix_basis) - want).max() < TOL * 10
+            assert np.abs(rigid_of(pb.matrix_basis) - want).max() < TOL
             # Blender's evaluated pose matrix is the chain of those bases.
             if pb.parent is not None:
                 rest = pb.parent.bone.matrix_local.inverted() @ pb.bone.matrix_local
@@ -234,7 +235,7 @@ def test_ease_follows_the_original_timing(scene):
     for f in range(1, 22):
         u = (orig[f] - orig[1]) / (orig[21] - orig[1])
         want = truth_sclerp(keys[1], keys[21], u)
-        assert np.abs(rigid_of(world_at(scene, ob, f)) - want).max() < 1e-5
+        assert np.abs(rigid_of(world_at(scene, ob, f)) - want).max() < TOL
 
 
 def snapshot(ob):
