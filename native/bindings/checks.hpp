@@ -12,6 +12,6 @@ constexpr const char* kZeroQuat = "is a zero quaternion (norm 0), which is no ro
 constexpr const char* kZeroAxis = "is a zero-length vector, which has no direction";
 constexpr const char* kZeroReal = "has a zero real part (norm 0), which is no rigid transform";
 
-inline bool vec_is_nonzero(const vec3& v) { return glm::dot(v, v) > DBL_MIN; }
+inline bool vec_is_nonzero(const vec3& v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0; }
 
 }  // namespace rotkit::bind

@@ -1,5 +1,6 @@
 #include "rotkit/math/quat.hpp"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 
@@ -10,8 +11,16 @@ bool quat_is_nonzero(const quat& q) {
   return n2 > DBL_MIN && std::isfinite(n2);
 }
 
+vec3 vec_normalize(const vec3& v) {
+  const double m = std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
+  const vec3 s = v / m;
+  return s / glm::length(s);
+}
+
 quat quat_normalize(const quat& q) {
-  const double inv = 1.0 / std::sqrt(glm::dot(q, q));
+  const double n2 = glm::dot(q, q);
+  if (std::abs(n2 - 1.0) <= 4.0 * DBL_EPSILON) return q;  // unit to rounding: keep it bit for bit
+  const double inv = 1.0 / std::sqrt(n2);
   return quat(q.w * inv, q.x * inv, q.y * inv, q.z * inv);
 }
 
@@ -61,7 +70,7 @@ quat quat_from_matrix(const mat3& R) {
 }
 
 quat quat_from_axis_angle(const vec3& axis, double angle) {
-  const vec3 a = axis / glm::length(axis);
+  const vec3 a = vec_normalize(axis);
   const double s = std::sin(0.5 * angle);
   return quat(std::cos(0.5 * angle), s * a.x, s * a.y, s * a.z);
 }

@@ -52,7 +52,7 @@ Screw screw_from_dq(const DualQuat& d) {
 }
 
 DualQuat dq_from_screw(const Screw& s) {
-  const vec3 l = s.axis / glm::length(s.axis);
+  const vec3 l = vec_normalize(s.axis);
   const vec3 p = s.point - glm::dot(s.point, l) * l;
   const double h = 0.5 * s.angle;
   const double sh = std::sin(h), ch = std::cos(h);

@@ -6,19 +6,9 @@
 #include "rotkit/math/quat.hpp"
 
 namespace rotkit {
-namespace {
-
-vec3 unit(const vec3& v) {
-  // Scale first so tiny or huge inputs do not under/overflow the dot product.
-  const double m = std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
-  const vec3 s = v / m;
-  return s / glm::length(s);
-}
-
-}  // namespace
 
 quat quat_between(const vec3& v0, const vec3& v1) {
-  const vec3 u0 = unit(v0), u1 = unit(v1);
+  const vec3 u0 = vec_normalize(v0), u1 = vec_normalize(v1);
   vec3 c = glm::cross(u0, u1);
   const double d = glm::dot(u0, u1);
   const double sin_a = glm::length(c);
@@ -34,14 +24,14 @@ quat quat_between(const vec3& v0, const vec3& v1) {
     c = glm::cross(u0, e);
     c -= glm::dot(c, u0) * u0;
   }
-  const vec3 axis = unit(c);
+  const vec3 axis = vec_normalize(c);
   const double s = std::sin(0.5 * angle);
   return quat(std::cos(0.5 * angle), s * axis.x, s * axis.y, s * axis.z);
 }
 
 void swing_twist(const quat& q_in, const vec3& axis, quat* swing, quat* twist) {
   const quat q = quat_normalize(q_in);
-  const vec3 a = unit(axis);
+  const vec3 a = vec_normalize(axis);
   const double p = q.x * a.x + q.y * a.y + q.z * a.z;
   const quat tw(q.w, p * a.x, p * a.y, p * a.z);
   *twist = quat_is_nonzero(tw) ? quat_normalize(tw) : quat(1.0, 0.0, 0.0, 0.0);

@@ -14,7 +14,11 @@ inline quat quat_mul(const quat& a, const quat& b) { return a * b; }
 // Conjugate (w, -x, -y, -z); the inverse rotation of a unit quaternion.
 inline quat quat_conj(const quat& q) { return glm::conjugate(q); }
 
-// q / |q|. |q| must be > 0 (squared norm above DBL_MIN).
+// v / |v| without under/overflow (scaled by its largest component); v != 0.
+vec3 vec_normalize(const vec3& v);
+
+// q / |q|; q itself when |q|^2 is 1 to within 4 ulp (so unit inputs pass
+// through bit for bit). |q| must be > 0 (squared norm above DBL_MIN).
 quat quat_normalize(const quat& q);
 
 // True when q has a usable norm (squared norm above DBL_MIN, finite).
