@@ -37,3 +37,25 @@ def hamilton(a, b):
         ],
         axis=-1,
     )
+
+
+def screw_matrix(axis, point, angle, displacement):
+    """4x4 of rotating by angle about the line point + s axis, then sliding along it (numpy/SciPy only)."""
+    axis = np.asarray(axis, dtype=float)
+    l = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
+    R = Rotation.from_rotvec(l * np.asarray(angle)[..., None]).as_matrix()
+    p = np.asarray(point, dtype=float)
+    t = p - np.einsum("...ij,...j->...i", R, p) + np.asarray(displacement)[..., None] * l
+    M = np.zeros(R.shape[:-2] + (4, 4))
+    M[..., :3, :3] = R
+    M[..., :3, 3] = t
+    M[..., 3, 3] = 1
+    return M
+
+
+def random_transforms(rng, n, scale=3.0):
+    M = np.zeros((n, 4, 4))
+    M[:, :3, :3] = Rotation.random(n, random_state=rng.integers(1 << 31)).as_matrix()
+    M[:, :3, 3] = scale * rng.normal(size=(n, 3))
+    M[:, 3, 3] = 1
+    return M

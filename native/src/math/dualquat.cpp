@@ -1,5 +1,6 @@
 #include "rotkit/math/dualquat.hpp"
 
+#include <cfloat>
 #include <cmath>
 
 #include "rotkit/math/quat.hpp"
@@ -12,7 +13,12 @@ DualQuat dq_from_transform(const quat& q_in, const vec3& t) {
 }
 
 DualQuat dq_normalize(const DualQuat& d) {
-  const double inv = 1.0 / std::sqrt(glm::dot(d.real, d.real));
+  const double n2 = glm::dot(d.real, d.real);
+  const double rd = glm::dot(d.real, d.dual);
+  // Unit to rounding already: keep it bit for bit (exact ScLERP endpoints).
+  if (std::abs(n2 - 1.0) <= 4.0 * DBL_EPSILON && std::abs(rd) <= 4.0 * DBL_EPSILON * std::sqrt(glm::dot(d.dual, d.dual)))
+    return d;
+  const double inv = 1.0 / std::sqrt(n2);
   const quat r = d.real * inv;
   quat du = d.dual * inv;
   du -= glm::dot(r, du) * r;

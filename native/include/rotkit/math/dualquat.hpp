@@ -32,6 +32,7 @@ inline DualQuat dq_conj(const DualQuat& d) { return {glm::conjugate(d.real), glm
 
 // Unit dual quaternion: real / |real|, then the dual part divided by |real| and
 // made orthogonal to the real part (real . dual = 0). |real| must be > 0.
+// A dq that is unit to rounding (4 ulp) is returned bit for bit.
 DualQuat dq_normalize(const DualQuat& d);
 
 // Translation t = 2 (dual real*) of a unit dq (the vector part).
