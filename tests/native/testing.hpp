@@ -29,6 +29,30 @@ inline double quat_distance(const quat& a, const quat& b) {
   return std::min(glm::length(a - b), glm::length(a + b));
 }
 
+// Gaussian random vector with standard deviation `scale`.
+inline vec3 random_vec(std::mt19937_64& rng, double scale = 1.0) {
+  std::normal_distribution<double> n(0.0, scale);
+  return vec3(n(rng), n(rng), n(rng));
+}
+
+// Rotation matrix by Rodrigues' formula, written out independently of rotkit:
+// R = I + sin(a) K + (1 - cos(a)) K^2 for K the cross-product matrix of unit axis.
+inline mat3 rodrigues(const vec3& axis, double angle) {
+  const vec3 u = axis / std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z);
+  mat3 K(0.0);  // K[col][row]
+  K[1][0] = -u.z;
+  K[2][0] = u.y;
+  K[0][1] = u.z;
+  K[2][1] = -u.x;
+  K[0][2] = -u.y;
+  K[1][2] = u.x;
+  return mat3(1.0) + std::sin(angle) * K + (1.0 - std::cos(angle)) * (K * K);
+}
+
+inline double max_abs_diff(const vec3& a, const vec3& b) {
+  return std::max(std::abs(a.x - b.x), std::max(std::abs(a.y - b.y), std::abs(a.z - b.z)));
+}
+
 }  // namespace rotkit::testing
 
 #define EXPECT_QUAT_NEAR(a, b, tol) EXPECT_LE(::rotkit::testing::quat_distance((a), (b)), (tol))

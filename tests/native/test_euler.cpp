@@ -1,0 +1,57 @@
+#include "rotkit/math/euler.hpp"
+
+#include <cmath>
+
+#include "rotkit/math/quat.hpp"
+#include "testing.hpp"
+
+namespace rotkit {
+namespace {
+
+constexpr EulerOrder kOrders[] = {EulerOrder::XYZ, EulerOrder::XZY, EulerOrder::YXZ,
+                                  EulerOrder::YZX, EulerOrder::ZXY, EulerOrder::ZYX};
+const char* kNames[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
+
+TEST(Euler, OrderNamesTheAxisAppliedFirst) {
+  const vec3 e(0.3, -0.7, 1.1);
+  for (int o = 0; o < 6; ++o) {
+    EulerOrder parsed;
+    ASSERT_TRUE(parse_euler_order(kNames[o], &parsed));
+    EXPECT_EQ(parsed, kOrders[o]);
+    const vec3 ax[3] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)};
+    const int i = kNames[o][0] - 'X', j = kNames[o][1] - 'X', k = kNames[o][2] - 'X';
+    const mat3 want = testing::rodrigues(ax[k], e[k]) * testing::rodrigues(ax[j], e[j]) * testing::rodrigues(ax[i], e[i]);
+    EXPECT_LE(testing::max_abs_diff(matrix_from_quat(quat_from_euler(e, kOrders[o])), want), 1e-15 * 4) << kNames[o];
+  }
+  EulerOrder dummy;
+  EXPECT_FALSE(parse_euler_order("xyz", &dummy));
+  EXPECT_FALSE(parse_euler_order("XYX", &dummy));
+}
+
+TEST(Euler, RoundTripEverywhereIncludingGimbalLock) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-3.1, 3.1);
+  for (int o = 0; o < 6; ++o) {
+    const int mid = kNames[o][1] - 'X';
+    for (int i = 0; i < 3000; ++i) {
+      vec3 e(u(rng), u(rng), u(rng));
+      if (i % 3 == 1) e[mid] = 1.5707963267948966 + std::pow(10.0, -std::uniform_real_distribution<double>(0, 16)(rng));
+      if (i % 3 == 2) e[mid] = -1.5707963267948966;
+      const quat q = quat_from_euler(e, kOrders[o]);
+      const vec3 back = euler_from_quat(q, kOrders[o]);
+      EXPECT_QUAT_NEAR(quat_from_euler(back, kOrders[o]), q, 1e-15 * 4);
+    }
+  }
+}
+
+TEST(Euler, CompatibleStaysNearThePreviousSet) {
+  const vec3 e(0.2, 0.4, 3.1);
+  const quat q = quat_from_euler(e, EulerOrder::XYZ);
+  const vec3 prev(0.2 + 4 * 3.14159265358979323846, 0.4, -3.1);
+  const vec3 got = euler_from_quat_compatible(q, EulerOrder::XYZ, prev);
+  EXPECT_LT(std::abs(got.x - prev.x) + std::abs(got.y - prev.y) + std::abs(got.z - prev.z), 0.1);
+  EXPECT_QUAT_NEAR(quat_from_euler(got, EulerOrder::XYZ), q, 1e-14);
+}
+
+}  // namespace
+}  // namespace rotkit
