@@ -72,7 +72,8 @@ def test_swing_twist(rng):
 
 @settings(max_examples=300, deadline=None)
 @given(
-    st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3), st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3)
+    st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3),
+    st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3),
 )
 def test_between_property(v0, v1):
     v0, v1 = np.array(v0), np.array(v1)

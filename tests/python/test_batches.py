@@ -101,7 +101,10 @@ def test_broadcast_mismatch_lists_the_shapes():
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: rotkit.quat_rotate([0, 0, 0, 0], [1, 2, 3]), "quat_rotate: argument 'q' is a zero quaternion"),
+        (
+            lambda: rotkit.quat_rotate([0, 0, 0, 0], [1, 2, 3]),
+            "quat_rotate: argument 'q' is a zero quaternion",
+        ),
         (lambda: rotkit.quat_slerp(Q, [0, 0, 0, 0], 0.5), "quat_slerp: argument 'b' is a zero quaternion"),
         (lambda: rotkit.quat_angle([0, 0, 0, 0], Q), "quat_angle: argument 'a' is a zero quaternion"),
         (lambda: rotkit.matrix_from_quat([0, 0, 0, 0]), "argument 'q' is a zero quaternion"),
@@ -144,7 +147,9 @@ def test_t_broadcasts_like_any_leading_dimension(rng):
     with pytest.raises(ValueError, match="leading shapes do not broadcast"):
         rotkit.dq_sclerp(a, b, t)  # (5,) vs (7,): explicit axes needed
     # non-contiguous and integer inputs are accepted
-    assert np.allclose(rotkit.quat_conj(np.asarray(a[:, ::2][:, :4])), rotkit.quat_conj(a[:, ::2][:, :4].copy()))
+    assert np.allclose(
+        rotkit.quat_conj(np.asarray(a[:, ::2][:, :4])), rotkit.quat_conj(a[:, ::2][:, :4].copy())
+    )
     assert np.allclose(rotkit.quat_conj(np.array([1, 0, 0, 0])), [1, 0, 0, 0])
 
 

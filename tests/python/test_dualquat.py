@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 import pytransform3d.transformations as pt
-from oracles import quat_dist, random_quats, random_transforms, scipy_rot
+from oracles import quat_dist, random_quats, random_transforms
 
 import rotkit
 

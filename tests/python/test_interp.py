@@ -21,7 +21,9 @@ def test_slerp_matches_scipy_and_mathutils(rng):
     t = rng.uniform(0, 1, 3000)
     got = rotkit.quat_slerp(a, b, t)
     assert np.max(quat_dist(got, _scipy_slerp(a, b, t))) < 1e-14
-    ref = np.array([list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(a, b, t)])
+    ref = np.array(
+        [list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(a, b, t)]
+    )
     assert np.max(quat_dist(got, ref)) < 1e-6  # float32 oracle
 
 

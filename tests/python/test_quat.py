@@ -134,7 +134,9 @@ def test_quat_angle_uses_atan2(rng):
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.lists(st.floats(-10, 10), min_size=4, max_size=4), st.lists(st.floats(-10, 10), min_size=3, max_size=3))
+@given(
+    st.lists(st.floats(-10, 10), min_size=4, max_size=4), st.lists(st.floats(-10, 10), min_size=3, max_size=3)
+)
 def test_rotate_preserves_length_property(qv, v):
     q = np.array(qv)
     if np.dot(q, q) < 1e-6:

@@ -61,7 +61,9 @@ def test_screw_near_pi(rng):
         assert np.max(np.abs(rotkit.matrix_from_dq(dq) - M)) < 1e-13
 
 
-@pytest.mark.parametrize("angle", [0.0, 1e-14, 1e-10, 1e-6, 1e-3, 0.5, 2.0, np.pi - 1e-3, np.pi - 1e-8, np.pi - 1e-13])
+@pytest.mark.parametrize(
+    "angle", [0.0, 1e-14, 1e-10, 1e-6, 1e-3, 0.5, 2.0, np.pi - 1e-3, np.pi - 1e-8, np.pi - 1e-13]
+)
 def test_sclerp_follows_the_analytic_screw_path(rng, angle):
     # b = a * S(angle, d): ScLERP at t must be a * S(t angle, t d), built by numpy/SciPy.
     A = random_transforms(rng, 200)
@@ -105,7 +107,10 @@ def test_sclerp_identities(rng):
     # dq_pow composes: d^s d^t = d^(s+t)
     d = rotkit.dq_mul(rotkit.dq_conj(a), b)
     d = np.where(d[:, :1] < 0, -d, d)
-    assert np.max(np.abs(rotkit.dq_mul(rotkit.dq_pow(d, 0.25), rotkit.dq_pow(d, 0.5)) - rotkit.dq_pow(d, 0.75))) < 1e-13
+    assert (
+        np.max(np.abs(rotkit.dq_mul(rotkit.dq_pow(d, 0.25), rotkit.dq_pow(d, 0.5)) - rotkit.dq_pow(d, 0.75)))
+        < 1e-13
+    )
 
 
 def test_sclerp_antipodal_one_ulp_and_non_unit(rng):
@@ -145,7 +150,9 @@ def test_blend_matches_a_numpy_dlb_and_stays_rigid(rng):
     assert np.max(quat_dist(one, dqs[:, 0])) < 1e-15 * 4
     # two transforms: DLB agrees with ScLERP to first order for close inputs
     a = dqs[:, 0]
-    close = rotkit.dq_sclerp(a, rotkit.dq_mul(a, rotkit.dq_from_transform([1, 1e-4, 0, 0], [1e-4, 0, 0])), 1.0)
+    close = rotkit.dq_sclerp(
+        a, rotkit.dq_mul(a, rotkit.dq_from_transform([1, 1e-4, 0, 0], [1e-4, 0, 0])), 1.0
+    )
     mid = rotkit.dq_blend(np.stack([a, close], axis=1), [0.5, 0.5])
     assert np.max(quat_dist(mid, rotkit.dq_sclerp(a, close, 0.5))) < 1e-8
 

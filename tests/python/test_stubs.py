@@ -12,10 +12,14 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 def test_committed_stubs_are_up_to_date(tmp_path):
     out = tmp_path / "_native.pyi"
-    env = dict(os.environ, ROTKIT_PYTHONPATH=str(pathlib.Path(rotkit.__file__).parents[1]), PYTHON=sys.executable)
+    env = dict(
+        os.environ, ROTKIT_PYTHONPATH=str(pathlib.Path(rotkit.__file__).parents[1]), PYTHON=sys.executable
+    )
     subprocess.run([str(ROOT / "scripts" / "stubs"), str(out)], check=True, env=env, capture_output=True)
     committed = (ROOT / "native" / "python" / "rotkit" / "_native.pyi").read_text()
-    assert out.read_text() == committed, "stubs are stale: run scripts/stubs and commit native/python/rotkit/_native.pyi"
+    assert out.read_text() == committed, (
+        "stubs are stale: run scripts/stubs and commit native/python/rotkit/_native.pyi"
+    )
 
 
 def test_stubs_list_every_public_name():
