@@ -12,8 +12,13 @@ endif()
 
 option(ROTKIT_BUILD_PYTHON "Build the pybind11 module rotkit._native" ON)
 option(ROTKIT_BUILD_TESTS "Build the GoogleTest suite" OFF)
+option(ROTKIT_BUILD_BENCH "Build the C++ benchmark loops (native/bench)" OFF)
 
 add_subdirectory(native)
+
+if(ROTKIT_BUILD_BENCH)
+  add_subdirectory(native/bench)
+endif()
 
 if(ROTKIT_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "array.hpp"
@@ -30,11 +31,18 @@ inline std::string index_str(const Shape& shape, std::size_t flat) {
   return s + (idx.size() == 1 ? ",)" : ")");
 }
 
+// An argument for run_batch: validated for dtype and shape now; NaN and inf are
+// checked inside the loop, element by element (one pass over memory, not two).
+inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& core) {
+  return take(obj, fn, name, core, /*require_finite=*/false);
+}
+
 // A 0-d result becomes a numpy float64 scalar; others stay arrays.
 inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
 
-// Inputs `args` (named `names`) broadcast over their leading shapes; outputs
-// have the broadcast shape + out_cores[o]. body(in, out) gets pointers to one
+// Inputs `args` (named `names`, taken with arg()) broadcast over their leading
+// shapes; outputs have the broadcast shape + out_cores[o]. Each element of each
+// input is checked for NaN / inf, then body(in, out) gets pointers to one
 // element of each input and output and returns kOk or a Fail.
 template <std::size_t NI, std::size_t NO, class Body>
 std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI>& names,
@@ -62,8 +70,22 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
     if (n != b.size && n != 1) simple = false;
     if (n == 1 && b.size != 1) in_size[a] = 0;  // repeat the single element
   }
+  std::array<std::size_t, NI> check{};  // values per element of each input
+  for (std::size_t a = 0; a < NI; ++a) check[a] = args[a]->core_size;
   std::size_t bad = b.size;
   Fail fail;
+  std::size_t bad_component = 0;
+  bool not_finite = false;
+  auto finite = [&](const std::array<const double*, NI>& in) {
+    for (std::size_t a = 0; a < NI; ++a)
+      for (std::size_t c = 0; c < check[a]; ++c)
+        if (!std::isfinite(in[a][c])) {
+          bad_component = c;
+          not_finite = true;
+          return Fail{static_cast<int>(a), std::isnan(in[a][c]) ? "contains NaN" : "contains inf"};
+        }
+    return kOk;
+  };
   {
     py::gil_scoped_release nogil;
     std::array<const double*, NI> in{};
@@ -72,7 +94,8 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       for (std::size_t i = 0; i < b.size; ++i) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
         for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = body(in, out);
+        fail = finite(in);
+        if (fail.arg < 0) fail = body(in, out);
         if (fail.arg >= 0) {
           bad = i;
           break;
@@ -83,7 +106,8 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       for (std::size_t i = 0; i < b.size; ++i, cur.next()) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + cur.offset(a) * args[a]->core_size;
         for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = body(in, out);
+        fail = finite(in);
+        if (fail.arg < 0) fail = body(in, out);
         if (fail.arg >= 0) {
           bad = i;
           break;
@@ -91,9 +115,12 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       }
     }
   }
-  if (bad < b.size)
-    throw py::value_error(std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what +
-                          index_str(b.shape, bad));
+  if (bad < b.size) {
+    std::string msg = std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what + index_str(b.shape, bad);
+    if (not_finite && args[fail.arg]->core_size > 1)
+      msg += (b.shape.empty() ? " at component " : ", component ") + std::to_string(bad_component);
+    throw py::value_error(msg);
+  }
   return outs;
 }
 

@@ -15,7 +15,7 @@ using Out2 = std::array<double*, 2>;
 
 py::object quat_between_py(py::handle v0_obj, py::handle v1_obj) {
   const char* fn = "quat_between";
-  Arg v0 = take(v0_obj, fn, "v0", {3}), v1 = take(v1_obj, fn, "v1", {3});
+  Arg v0 = arg(v0_obj, fn, "v0", {3}), v1 = arg(v1_obj, fn, "v1", {3});
   auto out = run_batch<2, 1>(fn, {"v0", "v1"}, {&v0, &v1}, {Shape{4}}, [](const In2& in, const Out1& o) {
     const vec3 a = vec3_from(in[0]), b = vec3_from(in[1]);
     if (!vec_is_nonzero(a)) return Fail{0, kZeroAxis};
@@ -28,7 +28,7 @@ py::object quat_between_py(py::handle v0_obj, py::handle v1_obj) {
 
 py::tuple swing_twist_py(py::handle q_obj, py::handle axis_obj) {
   const char* fn = "swing_twist";
-  Arg q = take(q_obj, fn, "q", {4}), axis = take(axis_obj, fn, "axis", {3});
+  Arg q = arg(q_obj, fn, "q", {4}), axis = arg(axis_obj, fn, "axis", {3});
   auto out = run_batch<2, 2>(fn, {"q", "axis"}, {&q, &axis}, {Shape{4}, Shape{4}}, [](const In2& in, const Out2& o) {
     const quat qq = quat_from_wxyz(in[0]);
     const vec3 a = vec3_from(in[1]);

@@ -19,7 +19,7 @@ using Out2 = std::array<double*, 2>;
 
 py::object dq_from_transform_py(py::handle q_obj, py::handle t_obj) {
   const char* fn = "dq_from_transform";
-  Arg q = take(q_obj, fn, "q", {4}), t = take(t_obj, fn, "t", {3});
+  Arg q = arg(q_obj, fn, "q", {4}), t = arg(t_obj, fn, "t", {3});
   auto out = run_batch<2, 1>(fn, {"q", "t"}, {&q, &t}, {Shape{8}}, [](const In2& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
@@ -31,7 +31,7 @@ py::object dq_from_transform_py(py::handle q_obj, py::handle t_obj) {
 
 py::tuple transform_from_dq_py(py::handle dq_obj) {
   const char* fn = "transform_from_dq";
-  Arg d = take(dq_obj, fn, "dq", {8});
+  Arg d = arg(dq_obj, fn, "dq", {8});
   auto out = run_batch<1, 2>(fn, {"dq"}, {&d}, {Shape{4}, Shape{3}}, [](const In1& in, const Out2& o) {
     const DualQuat dq = dq_from_array(in[0]);
     if (!quat_is_nonzero(dq.real)) return Fail{0, kZeroReal};
@@ -45,7 +45,7 @@ py::tuple transform_from_dq_py(py::handle dq_obj) {
 
 py::object dq_from_matrix_py(py::handle m_obj) {
   const char* fn = "dq_from_matrix";
-  Arg m = take(m_obj, fn, "M", {4, 4});
+  Arg m = arg(m_obj, fn, "M", {4, 4});
   auto out = run_batch<1, 1>(fn, {"M"}, {&m}, {Shape{8}}, [](const In1& in, const Out1& o) {
     DualQuat d;
     switch (dq_from_matrix(mat4_from_rowmajor(in[0]), &d)) {
@@ -62,7 +62,7 @@ py::object dq_from_matrix_py(py::handle m_obj) {
 
 py::object matrix_from_dq_py(py::handle dq_obj) {
   const char* fn = "matrix_from_dq";
-  Arg d = take(dq_obj, fn, "dq", {8});
+  Arg d = arg(dq_obj, fn, "dq", {8});
   auto out = run_batch<1, 1>(fn, {"dq"}, {&d}, {Shape{4, 4}}, [](const In1& in, const Out1& o) {
     const DualQuat dq = dq_from_array(in[0]);
     if (!quat_is_nonzero(dq.real)) return Fail{0, kZeroReal};
@@ -74,7 +74,7 @@ py::object matrix_from_dq_py(py::handle dq_obj) {
 
 py::object dq_mul_py(py::handle a_obj, py::handle b_obj) {
   const char* fn = "dq_mul";
-  Arg a = take(a_obj, fn, "a", {8}), b = take(b_obj, fn, "b", {8});
+  Arg a = arg(a_obj, fn, "a", {8}), b = arg(b_obj, fn, "b", {8});
   auto out = run_batch<2, 1>(fn, {"a", "b"}, {&a, &b}, {Shape{8}}, [](const In2& in, const Out1& o) {
     dq_to_array(dq_mul(dq_from_array(in[0]), dq_from_array(in[1])), o[0]);
     return kOk;
@@ -84,7 +84,7 @@ py::object dq_mul_py(py::handle a_obj, py::handle b_obj) {
 
 py::object dq_conj_py(py::handle d_obj) {
   const char* fn = "dq_conj";
-  Arg d = take(d_obj, fn, "dq", {8});
+  Arg d = arg(d_obj, fn, "dq", {8});
   auto out = run_batch<1, 1>(fn, {"dq"}, {&d}, {Shape{8}}, [](const In1& in, const Out1& o) {
     dq_to_array(dq_conj(dq_from_array(in[0])), o[0]);
     return kOk;
@@ -94,7 +94,7 @@ py::object dq_conj_py(py::handle d_obj) {
 
 py::object dq_apply_py(py::handle d_obj, py::handle p_obj) {
   const char* fn = "dq_apply";
-  Arg d = take(d_obj, fn, "dq", {8}), p = take(p_obj, fn, "points", {3});
+  Arg d = arg(d_obj, fn, "dq", {8}), p = arg(p_obj, fn, "points", {3});
   auto out = run_batch<2, 1>(fn, {"dq", "points"}, {&d, &p}, {Shape{3}}, [](const In2& in, const Out1& o) {
     const DualQuat dq = dq_from_array(in[0]);
     if (!quat_is_nonzero(dq.real)) return Fail{0, kZeroReal};
@@ -106,7 +106,7 @@ py::object dq_apply_py(py::handle d_obj, py::handle p_obj) {
 
 py::object dq_normalize_py(py::handle d_obj) {
   const char* fn = "dq_normalize";
-  Arg d = take(d_obj, fn, "dq", {8});
+  Arg d = arg(d_obj, fn, "dq", {8});
   auto out = run_batch<1, 1>(fn, {"dq"}, {&d}, {Shape{8}}, [](const In1& in, const Out1& o) {
     const DualQuat dq = dq_from_array(in[0]);
     if (!quat_is_nonzero(dq.real)) return Fail{0, kZeroReal};

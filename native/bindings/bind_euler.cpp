@@ -27,7 +27,7 @@ EulerOrder take_order(const char* fn, const std::string& name) {
 py::object quat_from_euler_py(py::handle angles_obj, const std::string& order_name) {
   const char* fn = "quat_from_euler";
   const EulerOrder order = take_order(fn, order_name);
-  Arg e = take(angles_obj, fn, "angles", {3});
+  Arg e = arg(angles_obj, fn, "angles", {3});
   auto out = run_batch<1, 1>(fn, {"angles"}, {&e}, {Shape{4}}, [order](const In1& in, const Out1& o) {
     quat_to_wxyz(quat_from_euler(vec3_from(in[0]), order), o[0]);
     return kOk;
@@ -38,7 +38,7 @@ py::object quat_from_euler_py(py::handle angles_obj, const std::string& order_na
 py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, py::handle compatible_obj) {
   const char* fn = "euler_from_quat";
   const EulerOrder order = take_order(fn, order_name);
-  Arg q = take(q_obj, fn, "q", {4});
+  Arg q = arg(q_obj, fn, "q", {4});
   if (compatible_obj.is_none()) {
     auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{3}}, [order](const In1& in, const Out1& o) {
       const quat qq = quat_from_wxyz(in[0]);
@@ -48,7 +48,7 @@ py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, p
     });
     return result(out[0]);
   }
-  Arg c = take(compatible_obj, fn, "compatible", {3});
+  Arg c = arg(compatible_obj, fn, "compatible", {3});
   auto out = run_batch<2, 1>(fn, {"q", "compatible"}, {&q, &c}, {Shape{3}}, [order](const In2& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};

@@ -17,7 +17,7 @@ using Out1 = std::array<double*, 1>;
 
 template <quat (*F)(const quat&, const quat&, double)>
 py::object interp_py(const char* fn, py::handle a_obj, py::handle b_obj, py::handle t_obj) {
-  Arg a = take(a_obj, fn, "a", {4}), b = take(b_obj, fn, "b", {4}), t = take(t_obj, fn, "t", {});
+  Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4}), t = arg(t_obj, fn, "t", {});
   auto out = run_batch<3, 1>(fn, {"a", "b", "t"}, {&a, &b, &t}, {Shape{4}}, [](const In3& in, const Out1& o) {
     const quat qa = quat_from_wxyz(in[0]), qb = quat_from_wxyz(in[1]);
     if (!quat_is_nonzero(qa)) return Fail{0, kZeroQuat};

@@ -1,5 +1,6 @@
 // Math bindings: conversion and wiring only; the math is in native/src/math.
 #include "array.hpp"
+#include "batch.hpp"
 #include "bind.hpp"
 #include "rotkit/math/diagonalize.hpp"
 
@@ -9,22 +10,15 @@ namespace {
 
 py::tuple diagonalize_py(py::handle S_obj) {
   const char* fn = "diagonalize";
-  Arg S = take(S_obj, fn, "S", {3, 3});
-  Array q = make_out(S.batch, {4});
-  Array values = make_out(S.batch, {3});
-  const std::size_t n = static_cast<std::size_t>(S.array.size()) / 9;
-  const double* in = S.data();
-  double* qo = q.mutable_data();
-  double* vo = values.mutable_data();
-  {
-    py::gil_scoped_release nogil;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen3 e = diagonalize(mat3_from_rowmajor(in + 9 * i));
-      quat_to_wxyz(e.orientation, qo + 4 * i);
-      vec3_to(e.values, vo + 3 * i);
-    }
-  }
-  return py::make_tuple(q, values);
+  Arg S = arg(S_obj, fn, "S", {3, 3});
+  auto out = run_batch<1, 2>(fn, {"S"}, {&S}, {Shape{4}, Shape{3}},
+                             [](const std::array<const double*, 1>& in, const std::array<double*, 2>& o) {
+                               const Eigen3 e = diagonalize(mat3_from_rowmajor(in[0]));
+                               quat_to_wxyz(e.orientation, o[0]);
+                               vec3_to(e.values, o[1]);
+                               return kOk;
+                             });
+  return py::make_tuple(out[0], out[1]);
 }
 
 }  // namespace

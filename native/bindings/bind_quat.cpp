@@ -20,7 +20,7 @@ using Out2 = std::array<double*, 2>;
 
 py::object quat_mul_py(py::handle a_obj, py::handle b_obj) {
   const char* fn = "quat_mul";
-  Arg a = take(a_obj, fn, "a", {4}), b = take(b_obj, fn, "b", {4});
+  Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4});
   auto out = run_batch<2, 1>(fn, {"a", "b"}, {&a, &b}, {Shape{4}}, [](const In2& in, const Out1& o) {
     quat_to_wxyz(quat_mul(quat_from_wxyz(in[0]), quat_from_wxyz(in[1])), o[0]);
     return kOk;
@@ -30,7 +30,7 @@ py::object quat_mul_py(py::handle a_obj, py::handle b_obj) {
 
 py::object quat_conj_py(py::handle q_obj) {
   const char* fn = "quat_conj";
-  Arg q = take(q_obj, fn, "q", {4});
+  Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{4}}, [](const In1& in, const Out1& o) {
     quat_to_wxyz(quat_conj(quat_from_wxyz(in[0])), o[0]);
     return kOk;
@@ -40,7 +40,7 @@ py::object quat_conj_py(py::handle q_obj) {
 
 py::object quat_rotate_py(py::handle q_obj, py::handle v_obj) {
   const char* fn = "quat_rotate";
-  Arg q = take(q_obj, fn, "q", {4}), v = take(v_obj, fn, "v", {3});
+  Arg q = arg(q_obj, fn, "q", {4}), v = arg(v_obj, fn, "v", {3});
   auto out = run_batch<2, 1>(fn, {"q", "v"}, {&q, &v}, {Shape{3}}, [](const In2& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
@@ -52,7 +52,7 @@ py::object quat_rotate_py(py::handle q_obj, py::handle v_obj) {
 
 py::object quat_from_matrix_py(py::handle m_obj) {
   const char* fn = "quat_from_matrix";
-  Arg m = take(m_obj, fn, "M", {-1, -1});
+  Arg m = arg(m_obj, fn, "M", {-1, -1});
   const int n = static_cast<int>(m.core[0]);
   if (!((m.core[0] == 3 && m.core[1] == 3) || (m.core[0] == 4 && m.core[1] == 4)))
     throw py::value_error(std::string(fn) + ": argument 'M' must have shape (..., 3, 3) or (..., 4, 4), got " +
@@ -82,7 +82,7 @@ py::object matrix_from_quat_py(py::handle q_obj, int size) {
   const char* fn = "matrix_from_quat";
   if (size != 3 && size != 4)
     throw py::value_error(std::string(fn) + ": argument 'size' must be 3 or 4, got " + std::to_string(size));
-  Arg q = take(q_obj, fn, "q", {4});
+  Arg q = arg(q_obj, fn, "q", {4});
   const py::ssize_t s = size;
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{s, s}}, [size](const In1& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
@@ -99,7 +99,7 @@ py::object matrix_from_quat_py(py::handle q_obj, int size) {
 
 py::object quat_from_axis_angle_py(py::handle axis_obj, py::handle angle_obj) {
   const char* fn = "quat_from_axis_angle";
-  Arg axis = take(axis_obj, fn, "axis", {3}), angle = take(angle_obj, fn, "angle", {});
+  Arg axis = arg(axis_obj, fn, "axis", {3}), angle = arg(angle_obj, fn, "angle", {});
   auto out = run_batch<2, 1>(fn, {"axis", "angle"}, {&axis, &angle}, {Shape{4}}, [](const In2& in, const Out1& o) {
     const vec3 a = vec3_from(in[0]);
     if (!vec_is_nonzero(a)) return Fail{0, kZeroAxis};
@@ -111,7 +111,7 @@ py::object quat_from_axis_angle_py(py::handle axis_obj, py::handle angle_obj) {
 
 py::tuple axis_angle_from_quat_py(py::handle q_obj) {
   const char* fn = "axis_angle_from_quat";
-  Arg q = take(q_obj, fn, "q", {4});
+  Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 2>(fn, {"q"}, {&q}, {Shape{3}, Shape{}}, [](const In1& in, const Out2& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
@@ -125,7 +125,7 @@ py::tuple axis_angle_from_quat_py(py::handle q_obj) {
 
 py::object quat_angle_py(py::handle a_obj, py::handle b_obj) {
   const char* fn = "quat_angle";
-  Arg a = take(a_obj, fn, "a", {4}), b = take(b_obj, fn, "b", {4});
+  Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4});
   auto out = run_batch<2, 1>(fn, {"a", "b"}, {&a, &b}, {Shape{}}, [](const In2& in, const Out1& o) {
     const quat qa = quat_from_wxyz(in[0]), qb = quat_from_wxyz(in[1]);
     if (!quat_is_nonzero(qa)) return Fail{0, kZeroQuat};
@@ -138,7 +138,7 @@ py::object quat_angle_py(py::handle a_obj, py::handle b_obj) {
 
 py::object quat_log_py(py::handle q_obj) {
   const char* fn = "quat_log";
-  Arg q = take(q_obj, fn, "q", {4});
+  Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{4}}, [](const In1& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, "is a zero quaternion (norm 0), whose log is -inf"};
@@ -150,7 +150,7 @@ py::object quat_log_py(py::handle q_obj) {
 
 py::object quat_exp_py(py::handle p_obj) {
   const char* fn = "quat_exp";
-  Arg p = take(p_obj, fn, "p", {4});
+  Arg p = arg(p_obj, fn, "p", {4});
   auto out = run_batch<1, 1>(fn, {"p"}, {&p}, {Shape{4}}, [](const In1& in, const Out1& o) {
     if (in[0][0] > 709.0) return Fail{0, "has a real part above 709, whose exp overflows"};
     quat_to_wxyz(quat_exp(quat_from_wxyz(in[0])), o[0]);

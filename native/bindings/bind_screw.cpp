@@ -23,7 +23,7 @@ using Out4 = std::array<double*, 4>;
 
 py::tuple screw_from_dq_py(py::handle d_obj) {
   const char* fn = "screw_from_dq";
-  Arg d = take(d_obj, fn, "dq", {8});
+  Arg d = arg(d_obj, fn, "dq", {8});
   auto out = run_batch<1, 4>(fn, {"dq"}, {&d}, {Shape{3}, Shape{3}, Shape{}, Shape{}},
                              [](const In1& in, const Out4& o) {
                                const DualQuat dq = dq_from_array(in[0]);
@@ -40,8 +40,8 @@ py::tuple screw_from_dq_py(py::handle d_obj) {
 
 py::object dq_from_screw_py(py::handle axis_obj, py::handle point_obj, py::handle angle_obj, py::handle disp_obj) {
   const char* fn = "dq_from_screw";
-  Arg axis = take(axis_obj, fn, "axis", {3}), point = take(point_obj, fn, "point", {3});
-  Arg angle = take(angle_obj, fn, "angle", {}), disp = take(disp_obj, fn, "displacement", {});
+  Arg axis = arg(axis_obj, fn, "axis", {3}), point = arg(point_obj, fn, "point", {3});
+  Arg angle = arg(angle_obj, fn, "angle", {}), disp = arg(disp_obj, fn, "displacement", {});
   auto out = run_batch<4, 1>(fn, {"axis", "point", "angle", "displacement"}, {&axis, &point, &angle, &disp},
                              {Shape{8}}, [](const In4& in, const Out1& o) {
                                Screw s;
@@ -58,7 +58,7 @@ py::object dq_from_screw_py(py::handle axis_obj, py::handle point_obj, py::handl
 
 py::object dq_pow_py(py::handle d_obj, py::handle t_obj) {
   const char* fn = "dq_pow";
-  Arg d = take(d_obj, fn, "dq", {8}), t = take(t_obj, fn, "t", {});
+  Arg d = arg(d_obj, fn, "dq", {8}), t = arg(t_obj, fn, "t", {});
   auto out = run_batch<2, 1>(fn, {"dq", "t"}, {&d, &t}, {Shape{8}}, [](const In2& in, const Out1& o) {
     const DualQuat dq = dq_from_array(in[0]);
     if (!quat_is_nonzero(dq.real)) return Fail{0, kZeroReal};
@@ -70,7 +70,7 @@ py::object dq_pow_py(py::handle d_obj, py::handle t_obj) {
 
 py::object dq_sclerp_py(py::handle a_obj, py::handle b_obj, py::handle t_obj) {
   const char* fn = "dq_sclerp";
-  Arg a = take(a_obj, fn, "a", {8}), b = take(b_obj, fn, "b", {8}), t = take(t_obj, fn, "t", {});
+  Arg a = arg(a_obj, fn, "a", {8}), b = arg(b_obj, fn, "b", {8}), t = arg(t_obj, fn, "t", {});
   auto out = run_batch<3, 1>(fn, {"a", "b", "t"}, {&a, &b, &t}, {Shape{8}}, [](const In3& in, const Out1& o) {
     const DualQuat da = dq_from_array(in[0]), db = dq_from_array(in[1]);
     if (!quat_is_nonzero(da.real)) return Fail{0, kZeroReal};
@@ -83,7 +83,7 @@ py::object dq_sclerp_py(py::handle a_obj, py::handle b_obj, py::handle t_obj) {
 
 py::object dq_blend_py(py::handle d_obj, py::handle w_obj) {
   const char* fn = "dq_blend";
-  Arg d = take(d_obj, fn, "dqs", {-1, 8}), w = take(w_obj, fn, "weights", {-1});
+  Arg d = arg(d_obj, fn, "dqs", {-1, 8}), w = arg(w_obj, fn, "weights", {-1});
   const py::ssize_t k = d.core[0];
   if (k == 0) throw py::value_error(std::string(fn) + ": argument 'dqs' is empty (no dual quaternion to blend)");
   if (w.core[0] != k)

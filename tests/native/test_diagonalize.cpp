@@ -80,3 +80,30 @@ TEST(QuatFromMatrix, RoundTripsEveryBranch) {
 
 }  // namespace
 }  // namespace rotkit
+
+namespace rotkit {
+namespace {
+
+// The written-out q * (ch + sh e_k) in diagonalize must equal GLM's product:
+// checked through the result, against a frame built with GLM products only.
+TEST(Diagonalize, AxisAlignedRotationsAccumulateLikeGlmProducts) {
+  const double h = 0.3;
+  for (int k = 0; k < 3; ++k) {
+    quat jr(std::cos(h), 0.0, 0.0, 0.0);
+    jr[k] = std::sin(h);
+    const quat q = quat(0.9, 0.1, -0.3, 0.2) * jr;
+    const mat3 R = matrix_from_quat(q);
+    mat3 D(0.0);
+    D[0][0] = 3.0;
+    D[1][1] = 2.0;
+    D[2][2] = 1.0;
+    const Eigen3 e = diagonalize(R * D * glm::transpose(R));
+    EXPECT_NEAR(e.values[0], 3.0, 1e-14);
+    EXPECT_NEAR(e.values[2], 1.0, 1e-14);
+    const mat3 Rq = matrix_from_quat(e.orientation);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::abs(glm::dot(Rq[c], R[c])), 1.0, 1e-13);
+  }
+}
+
+}  // namespace
+}  // namespace rotkit
