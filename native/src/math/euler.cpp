@@ -49,7 +49,7 @@ void two_solutions(const mat3& R, EulerOrder o, vec3* e1, vec3* e2) {
   // (float32) does so already for cos b < 16 FLT_EPSILON, which misplaces R by
   // up to ~cos b; we keep the general formula there, so both give the same
   // rotation but may split it differently between the first and third angle.
-  const double cb = std::hypot(r(i, i), r(j, i));
+  const double cb = safe_norm(r(i, i), r(j, i), 0.0);
   const bool locked = !(cb > 1e-300);
   // The third angle from the first (Day's method), not from its own atan2, so
   // the angles reproduce R to rounding even next to gimbal lock.

@@ -11,6 +11,13 @@ bool quat_is_nonzero(const quat& q) {
   return n2 > DBL_MIN && std::isfinite(n2);
 }
 
+double safe_norm(double x, double y, double z) {
+  const double m = std::max(std::abs(x), std::max(std::abs(y), std::abs(z)));
+  if (!(m > 0.0)) return 0.0;
+  const double a = x / m, b = y / m, c = z / m;
+  return m * std::sqrt(a * a + b * b + c * c);
+}
+
 vec3 vec_normalize(const vec3& v) {
   const double m = std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
   const vec3 s = v / m;
@@ -78,7 +85,7 @@ quat quat_from_axis_angle(const vec3& axis, double angle) {
 void axis_angle_from_quat(const quat& q_in, vec3* axis, double* angle) {
   const quat q = quat_canonical(quat_normalize(q_in));
   const vec3 v(q.x, q.y, q.z);
-  const double s = std::hypot(v.x, v.y, v.z);  // no underflow for tiny angles
+  const double s = safe_norm(v.x, v.y, v.z);  // no underflow for tiny angles
   *angle = 2.0 * std::atan2(s, q.w);
   *axis = s > 0.0 ? v / s : vec3(1.0, 0.0, 0.0);
 }

@@ -2,13 +2,14 @@
 
 #include <cmath>
 
+#include "rotkit/math/quat.hpp"
 #include "rotkit/math/series.hpp"
 
 namespace rotkit {
 
 quat quat_log(const quat& q) {
-  const double s = std::hypot(q.x, q.y, q.z);  // no underflow for tiny vector parts
-  const double n = std::hypot(std::hypot(q.w, q.x), std::hypot(q.y, q.z));
+  const double s = safe_norm(q.x, q.y, q.z);  // no underflow for tiny vector parts
+  const double n = safe_norm(safe_norm(q.w, q.x, 0.0), q.y, q.z);
   const double a = std::log(n);
   if (s == 0.0) return q.w >= 0.0 ? quat(a, 0.0, 0.0, 0.0) : quat(a, 3.14159265358979323846, 0.0, 0.0);
   const double f = atan2_over(s, q.w);  // atan2(s, w) / s, scale-free in (s, w)

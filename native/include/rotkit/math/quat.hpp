@@ -14,6 +14,11 @@ inline quat quat_mul(const quat& a, const quat& b) { return a * b; }
 // Conjugate (w, -x, -y, -z); the inverse rotation of a unit quaternion.
 inline quat quat_conj(const quat& q) { return glm::conjugate(q); }
 
+// sqrt(x^2 + y^2 + z^2) without under/overflow (scaled by the largest |component|).
+// Our own, not std::hypot: libm's hypot is a GLIBC_2.35 symbol, which would
+// raise the wheel's manylinux tag.
+double safe_norm(double x, double y, double z);
+
 // v / |v| without under/overflow (scaled by its largest component); v != 0.
 vec3 vec_normalize(const vec3& v);
 
