@@ -10,7 +10,7 @@ the same data times:
     has no DLB, so dq_blend is compared with a vectorized numpy DLB,
   * diagonalize against numpy.linalg.eigh on the same batch of symmetric 3x3,
   * the Python batch path against a plain C++ loop over the same core functions.
-Times are best of --repeat runs; throughput in million elements per second.
+Times are the best of --repeat interleaved rounds (the machine may be shared); throughput in million elements per second.
 """
 
 import argparse
@@ -90,7 +90,7 @@ def main():
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--peer-n", type=int, default=10_000, help="subset for per-element pytransform3d calls")
     ap.add_argument("--k", type=int, default=4, help="transforms per blend")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5, help="interleaved rounds; best of each")
     args = ap.parse_args()
     n, k, m = args.n, args.k, args.peer_n
     rng = np.random.default_rng(1)
@@ -117,22 +117,30 @@ def main():
         "cpu_count": os.cpu_count(),
     }
 
-    # rotkit, Python batch path
-    rk = {
-        "dq_sclerp": best(lambda: rotkit.dq_sclerp(a, b, t), args.repeat),
-        "quat_slerp": best(lambda: rotkit.quat_slerp(a[:, :4], b[:, :4], t), args.repeat),
-        "dq_blend": best(lambda: rotkit.dq_blend(dqs, w), args.repeat),
-        "diagonalize": best(lambda: rotkit.diagonalize(S), args.repeat),
+    qa, qb = np.ascontiguousarray(a[:, :4]), np.ascontiguousarray(b[:, :4])
+    calls = {
+        "dq_sclerp": lambda: rotkit.dq_sclerp(a, b, t),
+        "quat_slerp": lambda: rotkit.quat_slerp(qa, qb, t),
+        "dq_blend": lambda: rotkit.dq_blend(dqs, w),
+        "diagonalize": lambda: rotkit.diagonalize(S),
     }
-    # plain C++ loops, same data
     exe = bench_exe()
+    # The machine may be shared: interleave the Python batch path, the plain C++
+    # loop and numpy's eigh round by round, and keep the best time of each.
+    rk = dict.fromkeys(calls, float("inf"))
+    cpp = dict.fromkeys(calls, float("inf"))
+    eigh = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
         for name, arr in {"a": a, "b": b, "t": t, "dqs": dqs, "w": w, "S": S}.items():
             np.ascontiguousarray(arr, dtype=np.float64).tofile(os.path.join(tmp, f"{name}.f64"))
-        out = subprocess.run(
-            [str(exe), tmp, str(n), str(k), str(args.repeat)], check=True, capture_output=True, text=True
-        )
-    cpp = json.loads(out.stdout)
+        for _ in range(args.repeat):
+            for key, fn in calls.items():
+                rk[key] = min(rk[key], best(fn, 1))
+            out = subprocess.run(
+                [str(exe), tmp, str(n), str(k), "1"], check=True, capture_output=True, text=True
+            )
+            cpp = {key: min(cpp[key], json.loads(out.stdout)[key]) for key in calls}
+            eigh = min(eigh, best(lambda: np.linalg.eigh(S), 1))
 
     # peers
     bb = np.where(
@@ -150,7 +158,7 @@ def main():
         )
         / n,
         "numpy DLB (vectorized; pytransform3d has no DLB)": best(lambda: dlb_numpy(dqs, w), args.repeat) / n,
-        "numpy.linalg.eigh": best(lambda: np.linalg.eigh(S), args.repeat) / n,
+        "numpy.linalg.eigh": eigh / n,
     }
     per = {key: v / n for key, v in rk.items()}
     res["rotkit_seconds_per_element"] = per

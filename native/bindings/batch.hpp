@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "array.hpp"
@@ -18,6 +20,18 @@ struct Fail {
   const char* what = nullptr;
 };
 inline constexpr Fail kOk{};
+
+// True when none of p[0..n-1] is NaN or inf: a branch-free test of the exponent
+// bits (all ones <=> not finite) that the compiler vectorizes.
+inline bool all_finite(const double* p, std::size_t n) {
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    bad |= (bits & 0x7FF0000000000000ull) + 0x0010000000000000ull;  // bit 63 set iff exponent all ones
+  }
+  return (bad >> 63) == 0;
+}
 
 inline std::string index_str(const Shape& shape, std::size_t flat) {
   if (shape.empty()) return "";
@@ -77,13 +91,15 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
   std::size_t bad_component = 0;
   bool not_finite = false;
   auto finite = [&](const std::array<const double*, NI>& in) {
-    for (std::size_t a = 0; a < NI; ++a)
+    for (std::size_t a = 0; a < NI; ++a) {
+      if (all_finite(in[a], check[a])) continue;
       for (std::size_t c = 0; c < check[a]; ++c)
         if (!std::isfinite(in[a][c])) {
           bad_component = c;
           not_finite = true;
           return Fail{static_cast<int>(a), std::isnan(in[a][c]) ? "contains NaN" : "contains inf"};
         }
+    }
     return kOk;
   };
   {
