@@ -4,6 +4,8 @@ import bpy  # noqa: F401  (mathutils comes with the bpy module)
 import mathutils
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from oracles import quat_dist, random_quats
 
 import rotkit
@@ -92,3 +94,12 @@ def test_bad_order_is_named():
         rotkit.quat_from_euler([0, 0, 0], "XYX")
     with pytest.raises(ValueError, match="argument 'compatible' must have shape"):
         rotkit.euler_from_quat([1, 0, 0, 0], "XYZ", compatible=[0, 0])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(ORDERS), st.lists(st.floats(-20, 20), min_size=3, max_size=3))
+def test_euler_round_trip_property(order, e):
+    q = rotkit.quat_from_euler(e, order)
+    back = rotkit.euler_from_quat(q, order)
+    assert quat_dist(rotkit.quat_from_euler(back, order), q) < 1e-15 * 4
+    assert np.all(np.abs(back) <= np.pi + 1e-15)

@@ -174,3 +174,17 @@ def test_pow_is_scaled_screw_property(angle, disp, t):
     if angle > np.pi - 1e-9:
         return  # a half turn is its own mirror: either way round is valid
     assert np.max(np.abs(got - want)) < 1e-12
+
+
+def test_sclerp_float32_inputs_with_tiny_relative_angle():
+    # float32 input is read exactly (as float64); a 1e-6 rad relative turn must
+    # interpolate linearly, not collapse to 0 or blow up.
+    a = rotkit.dq_from_transform([1, 0, 0, 0], [0, 0, 0]).astype(np.float32)
+    b = rotkit.dq_from_transform(rotkit.quat_from_axis_angle([0, 0, 1], 1e-6), [1, 0, 0]).astype(np.float32)
+    out = rotkit.dq_sclerp(a, b, 0.5)
+    assert out.dtype == np.float64
+    _, ang = rotkit.axis_angle_from_quat(out[:4])
+    full = rotkit.quat_angle(a[:4].astype(float), b[:4].astype(float))
+    assert ang == pytest.approx(0.5 * full, rel=1e-9)
+    q, t = rotkit.transform_from_dq(out)
+    assert np.allclose(t, [0.5, 0, 0], atol=1e-6)
