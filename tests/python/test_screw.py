@@ -186,5 +186,5 @@ def test_sclerp_float32_inputs_with_tiny_relative_angle():
     _, ang = rotkit.axis_angle_from_quat(out[:4])
     full = rotkit.quat_angle(a[:4].astype(float), b[:4].astype(float))
     assert ang == pytest.approx(0.5 * full, rel=1e-9)
-    q, t = rotkit.transform_from_dq(out)
+    _, t = rotkit.transform_from_dq(out)
     assert np.allclose(t, [0.5, 0, 0], atol=1e-6)
