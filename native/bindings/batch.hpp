@@ -5,6 +5,9 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "array.hpp"
@@ -18,6 +21,18 @@ struct Fail {
 };
 inline constexpr Fail kOk{};
 
+// True when none of p[0..n-1] is NaN or inf: a branch-free test of the exponent
+// bits (all ones <=> not finite) that the compiler vectorizes.
+inline bool all_finite(const double* p, std::size_t n) {
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    bad |= (bits & 0x7FF0000000000000ull) + 0x0010000000000000ull;  // bit 63 set iff exponent all ones
+  }
+  return (bad >> 63) == 0;
+}
+
 inline std::string index_str(const Shape& shape, std::size_t flat) {
   if (shape.empty()) return "";
   Shape idx(shape.size());
@@ -30,11 +45,18 @@ inline std::string index_str(const Shape& shape, std::size_t flat) {
   return s + (idx.size() == 1 ? ",)" : ")");
 }
 
+// An argument for run_batch: validated for dtype and shape now; NaN and inf are
+// checked inside the loop, element by element (one pass over memory, not two).
+inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& core) {
+  return take(obj, fn, name, core, /*require_finite=*/false);
+}
+
 // A 0-d result becomes a numpy float64 scalar; others stay arrays.
 inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
 
-// Inputs `args` (named `names`) broadcast over their leading shapes; outputs
-// have the broadcast shape + out_cores[o]. body(in, out) gets pointers to one
+// Inputs `args` (named `names`, taken with arg()) broadcast over their leading
+// shapes; outputs have the broadcast shape + out_cores[o]. Each element of each
+// input is checked for NaN / inf, then body(in, out) gets pointers to one
 // element of each input and output and returns kOk or a Fail.
 template <std::size_t NI, std::size_t NO, class Body>
 std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI>& names,
@@ -62,8 +84,24 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
     if (n != b.size && n != 1) simple = false;
     if (n == 1 && b.size != 1) in_size[a] = 0;  // repeat the single element
   }
+  std::array<std::size_t, NI> check{};  // values per element of each input
+  for (std::size_t a = 0; a < NI; ++a) check[a] = args[a]->core_size;
   std::size_t bad = b.size;
   Fail fail;
+  std::size_t bad_component = 0;
+  bool not_finite = false;
+  auto finite = [&](const std::array<const double*, NI>& in) {
+    for (std::size_t a = 0; a < NI; ++a) {
+      if (all_finite(in[a], check[a])) continue;
+      for (std::size_t c = 0; c < check[a]; ++c)
+        if (!std::isfinite(in[a][c])) {
+          bad_component = c;
+          not_finite = true;
+          return Fail{static_cast<int>(a), std::isnan(in[a][c]) ? "contains NaN" : "contains inf"};
+        }
+    }
+    return kOk;
+  };
   {
     py::gil_scoped_release nogil;
     std::array<const double*, NI> in{};
@@ -72,7 +110,8 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       for (std::size_t i = 0; i < b.size; ++i) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
         for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = body(in, out);
+        fail = finite(in);
+        if (fail.arg < 0) fail = body(in, out);
         if (fail.arg >= 0) {
           bad = i;
           break;
@@ -83,7 +122,8 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       for (std::size_t i = 0; i < b.size; ++i, cur.next()) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + cur.offset(a) * args[a]->core_size;
         for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = body(in, out);
+        fail = finite(in);
+        if (fail.arg < 0) fail = body(in, out);
         if (fail.arg >= 0) {
           bad = i;
           break;
@@ -91,9 +131,12 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       }
     }
   }
-  if (bad < b.size)
-    throw py::value_error(std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what +
-                          index_str(b.shape, bad));
+  if (bad < b.size) {
+    std::string msg = std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what + index_str(b.shape, bad);
+    if (not_finite && args[fail.arg]->core_size > 1)
+      msg += (b.shape.empty() ? " at component " : ", component ") + std::to_string(bad_component);
+    throw py::value_error(msg);
+  }
   return outs;
 }
 

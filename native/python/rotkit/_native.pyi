@@ -1,0 +1,434 @@
+"""
+Rotation Toolkit native core. Quaternions are [w, x, y, z], dual quaternions [rw, rx, ry, rz, dw, dx, dy, dz], matrices row-major; see docs/conventions.md.
+"""
+from __future__ import annotations
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'matrix_from_dq', 'matrix_from_quat', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+class PrincipalAxes:
+    """
+    Result of principal_axes: the frame of a point cloud and its oriented box.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def box_center(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) center of the oriented bounding box
+        """
+    @property
+    def box_size(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) full side lengths of that box along the axes
+        """
+    @property
+    def center(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) weighted mean of the points
+        """
+    @property
+    def orientation(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (4,) [w, x, y, z], w >= 0: R's columns are the long, medium and short axes
+        """
+    @property
+    def variances(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) covariance eigenvalues along those axes, descending (length^2)
+        """
+def angular_velocity_lines(origins: typing.Any, before: typing.Any, after: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, color: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    Angular velocity arrows by finite differences of two rotations.
+    
+    origins: (..., 3); before, after: (..., 4) [w, x, y, z] world rotations dt
+    apart (normalized here), same leading shape; dt > 0. omega = 2 log(after *
+    before^-1) / dt (rad per unit of dt, world axes), the shorter way round (q and
+    -q are one rotation; atan2, so exact near 0 and pi). Per arrow a shaft from the
+    origin to origin + scale * omega and two head strokes, in color ((4,) RGBA,
+    default amber). Returns (positions (6N, 3), colors (6N, 4)) float32.
+    """
+def axis_angle_from_quat(q: typing.Any) -> tuple:
+    """
+    Axis and angle of q (normalized first; the w >= 0 representative).
+    
+    q: (..., 4) [w, x, y, z]. Returns (axis (..., 3) unit, angle (...) in [0, pi]),
+    float64; angle = 2 atan2(|v|, |w|) (no acos). The identity gives axis [1, 0, 0]
+    and angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.
+    """
+def box_lines(centers: typing.Any, quaternions: typing.Any, sizes: typing.Any, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    Oriented boxes as line segments: 12 edges per box.
+    
+    centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
+    side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
+    edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
+    (24N, 3), colors (24N, 4)) float32.
+    """
+def diagonalize(S: typing.Any) -> tuple:
+    """
+    Diagonalize symmetric 3x3 matrices by Jacobi rotations accumulated in a quaternion.
+    
+    S: (..., 3, 3) row-major symmetric matrices (only (S + S^T)/2 is used).
+    Returns (q, eigenvalues): q (..., 4) unit quaternions [w, x, y, z] with w >= 0, and
+    eigenvalues (..., 3) sorted descending, such that S = R diag(eigenvalues) R^T with
+    R = matrix_from_quat(q) a right-handed rotation whose columns are the eigenvectors.
+    With repeated eigenvalues the axes of that eigenspace are arbitrary (orthonormal).
+    Raises ValueError for a wrong shape, a non-real dtype, NaN or inf.
+    """
+def dq_apply(dq: typing.Any, points: typing.Any) -> typing.Any:
+    """
+    Transform points: p' = R p + t of dq_normalize(dq).
+    
+    dq: (..., 8); points: (..., 3); shapes broadcast (one dq for many points:
+    dq of shape (8,) and points (N, 3)). Returns (..., 3) float64.
+    """
+def dq_blend(dqs: typing.Any, weights: typing.Any) -> typing.Any:
+    """
+    Dual-quaternion linear blending (DLB, Kavan et al. 2008).
+    
+    dqs: (..., K, 8); weights: (..., K); leading shapes broadcast, K must match.
+    Each dq is scaled to a unit real part, its sign flipped if its real part has a
+    negative dot with the pivot (the dq of largest weight, the first on ties), the
+    weighted sum is taken and fully normalized (dq_normalize). Raises ValueError if
+    the weights cancel to a zero real part. Returns (..., 8) float64, unit.
+    """
+def dq_conj(dq: typing.Any) -> typing.Any:
+    """
+    Quaternion conjugate of both parts, [r*, d*]: the inverse of a unit dq.
+    
+    dq: (..., 8). Returns (..., 8) float64.
+    """
+def dq_from_matrix(M: typing.Any) -> typing.Any:
+    """
+    Dual quaternion of a 4x4 rigid transform.
+    
+    M: (..., 4, 4) row-major, affine (last row [0, 0, 0, 1]), translation in the
+    last column. Its 3x3 block goes through quat_from_matrix's rules (scale and
+    shear removed by the nearest rotation; reflections and singular blocks raise).
+    Returns (..., 8) float64, real w >= 0.
+    """
+def dq_from_screw(axis: typing.Any, point: typing.Any, angle: typing.Any, displacement: typing.Any) -> typing.Any:
+    """
+    Unit dual quaternion of a screw motion (inverse of screw_from_dq).
+    
+    axis: (..., 3) direction (normalized; zero raises); point: (..., 3) any point on
+    the axis; angle: (...) radians; displacement: (...) along axis. Shapes
+    broadcast. Returns (..., 8) float64.
+    """
+def dq_from_transform(q: typing.Any, t: typing.Any) -> typing.Any:
+    """
+    Unit dual quaternion of the rigid transform p -> R(q) p + t.
+    
+    q: (..., 4) [w, x, y, z], normalized first; t: (..., 3); shapes broadcast.
+    Returns (..., 8) float64 [rw, rx, ry, rz, dw, dx, dy, dz], dual = 1/2 (0, t) q.
+    """
+def dq_mul(a: typing.Any, b: typing.Any) -> typing.Any:
+    """
+    Dual-quaternion product a * b (the transform b first, then a).
+    
+    a, b: (..., 8); shapes broadcast. Returns (..., 8) float64; not normalized.
+    """
+def dq_normalize(dq: typing.Any) -> typing.Any:
+    """
+    Unit dual quaternion: real part unit AND real . dual = 0.
+    
+    dq: (..., 8), real part non-zero. real / |real|; dual / |real| minus its
+    component along the real part (dividing by the real norm alone leaves
+    real . dual != 0, which is no rigid transform). Returns (..., 8) float64.
+    """
+def dq_pow(dq: typing.Any, t: typing.Any) -> typing.Any:
+    """
+    Power dq^t of a rigid transform: the same screw with angle and displacement times t.
+    
+    dq: (..., 8), dq_normalize'd and taken with real w >= 0 (the short way round);
+    t: (...) scalars; shapes broadcast as in dq_sclerp. Closed form without the
+    axis point, smooth as the angle goes to 0 (pure translation) and to pi.
+    Returns (..., 8) float64, unit.
+    """
+def dq_sclerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+    """
+    Screw linear interpolation a (a* b)^t on the short path.
+    
+    a, b: (..., 8), dq_normalize'd first; t: (...) scalars. All three leading
+    shapes broadcast like numpy (the Batches rule in docs/conventions.md): for N
+    pairs at M times pass a[:, None], b[:, None] and t of shape (M,) -> (N, M, 8).
+    b is replaced by -b when a.real . b.real < 0. Exactly a at t = 0 and +-b at
+    t = 1; smooth as the relative angle goes to 0 and to pi. Returns (..., 8)
+    float64, unit.
+    """
+def euler_from_quat(q: typing.Any, order: str = 'XYZ', compatible: typing.Any = None) -> typing.Any:
+    """
+    Euler angles [x, y, z] of q for a Blender rotation order.
+    
+    q: (..., 4) [w, x, y, z], normalized first; order as in quat_from_euler;
+    compatible: None or (..., 3) previous Euler angles (broadcast with q). Like
+    mathutils Quaternion.to_euler(order[, compatible]): without `compatible`, the
+    solution with the smallest sum of |angles|; with it, each of the two solutions
+    is wrapped by whole turns toward `compatible` and the closer one is returned
+    (keeps F-curves free of 360-degree jumps). Returns (..., 3) float64 radians.
+    """
+def euler_sequence_from_quat(q: typing.Any, order: str = 'XYZ', start: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Euler angles of a sequence of rotations, continuous along the sequence.
+    
+    q: (..., n, 4) [w, x, y, z] (normalized first); each sequence runs along axis -2.
+    order as in quat_from_euler. Element i is euler_from_quat(q[i], order,
+    compatible=result[i - 1]); the first uses `start` ((..., 3), e.g. the original
+    angles) as its compatible set, or none. No 360-degree jumps and no branch flips
+    between neighbours: what an F-curve needs. Returns (..., n, 3) float64.
+    """
+def fcurves_sample(co: typing.Any, handle_left: typing.Any, handle_right: typing.Any, interpolation: typing.Any, key_counts: typing.Any, extrapolation: typing.Any, frames: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Evaluate many Blender F-curves at the same frames, from their keyframe arrays.
+    
+    The keys of C curves are concatenated in order: co, handle_left, handle_right
+    (k, 2) as (frame, value); interpolation (k,) Blender's Keyframe.interpolation
+    values as foreach_get returns them (0 CONSTANT, 1 LINEAR, 2 BEZIER; others are
+    rejected: evaluate those curves in Blender); key_counts (C,) keys per curve;
+    extrapolation (C,) 0 constant, 1 linear; frames (m,). Returns (C, m) float64.
+    Bezier segments get Blender's handle correction, so results match
+    FCurve.evaluate to Blender's float32 precision.
+    """
+def limit_surface_evaluate(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, faces: typing.Any, uv: typing.Any, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> tuple:
+    """
+    Limit surface position and first derivatives at given face parameters.
+    
+    The cage is given as for subdivide; faces: (S,) integer face indices; uv: (S, 2)
+    OpenSubdiv face parameters (as limit_surface_frames returns). Returns
+    (positions (S, 3), du (S, 3), dv (S, 3)) float64. Raises ValueError for a face
+    out of range or without a limit surface.
+    """
+def limit_surface_frames(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, density: typing.SupportsInt | typing.SupportsIndex = 2, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> dict:
+    """
+    Frames on the Catmull-Clark limit surface (OpenSubdiv Bfr).
+    
+    The cage is given as for subdivide. density: 1..64; each quad gets a density x
+    density grid of samples at cell centers of its (u, v) in [0, 1]^2, each other
+    n-gon the same grid on each of its n quad sub-faces. approx_level: 1..10
+    adaptive depth near irregular vertices (3 = Blender's default quality).
+    Returns a dict of arrays, S samples, faces in order: faces (S,) int32,
+    uv (S, 2) OpenSubdiv face parameters, positions (S, 3), du (S, 3) dP/du,
+    dv (S, 3) dP/dv, normals (S, 3) unit(du x dv) (zero where degenerate). Holes
+    and faces without a limit surface get no samples. Raises ValueError for bad
+    topology or input.
+    """
+def line_tubes(positions: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, sides: typing.SupportsInt | typing.SupportsIndex = 6) -> tuple:
+    """
+    Thin tubes around line segments (for rendering overlay lines).
+    
+    positions: (2S, 3) segment ends in pairs, as the *_lines functions return;
+    radius > 0 world units; sides: 3..64. Returns (vertices (2 * sides * S, 3)
+    float32, quads (sides * S, 4) int32): per segment a ring of `sides` vertices
+    at its start, then one at its end, and `sides` outward-facing side quads.
+    """
+def matrix_from_dq(dq: typing.Any) -> typing.Any:
+    """
+    4x4 rigid transform of a dual quaternion (dq_normalize'd first).
+    
+    dq: (..., 8). Returns (..., 4, 4) float64, row-major, translation in the last column.
+    """
+def matrix_from_quat(q: typing.Any, size: typing.SupportsInt | typing.SupportsIndex = 3) -> typing.Any:
+    """
+    Rotation matrix of q (normalized first; a zero quaternion raises).
+    
+    q: (..., 4) [w, x, y, z]; size: 3 or 4. Returns (..., 3, 3) or (..., 4, 4) float64,
+    row-major; the 4x4 has zero translation. Columns are the rotated basis axes.
+    """
+def principal_axes(points: typing.Any, weights: typing.Any = None) -> PrincipalAxes:
+    """
+    Principal axes of a point cloud (orientation from its covariance).
+    
+    points: (n, 3) positions; weights: optional (n,) non-negative weights (sum > 0).
+    The covariance sum w (p - c)(p - c)^T / sum w about the weighted mean c is
+    diagonalized (see diagonalize); columns of R(orientation) are the long, medium
+    and short axes. Returns PrincipalAxes with center (3,), orientation (4,)
+    [w, x, y, z], variances (3,) descending, box_center (3,) and box_size (3,): the
+    box of all points in that frame. Raises ValueError for a wrong shape, no
+    points, NaN or inf, negative weights or a zero weight sum.
+    """
+def quat_angle(a: typing.Any, b: typing.Any) -> typing.Any:
+    """
+    Angle of the rotation between a and b: the angle of a^-1 b, in [0, pi].
+    
+    a, b: (..., 4) [w, x, y, z], normalized first; q and -q give the same answer.
+    Computed as 2 atan2(|vec|, |w|) of a* b (exact near 0 and pi; no acos).
+    Returns (...) float64.
+    """
+def quat_between(v0: typing.Any, v1: typing.Any) -> typing.Any:
+    """
+    Shortest-arc rotation taking direction v0 to direction v1.
+    
+    v0, v1: (..., 3), any non-zero length (normalized first; zero raises); leading
+    shapes broadcast. Returns (..., 4) float64 [w, x, y, z], unit, with
+    R v0/|v0| = v1/|v1| to rounding. Angle from atan2(|u0 x u1|, u0 . u1); near
+    antiparallel the axis is the cross product made exactly perpendicular to v0;
+    exactly antiparallel gives a half turn about v0 x e, e the basis axis least
+    aligned with v0.
+    """
+def quat_conj(q: typing.Any) -> typing.Any:
+    """
+    Conjugate [w, -x, -y, -z]: the inverse rotation of a unit quaternion.
+    
+    q: (..., 4) [w, x, y, z]. Returns (..., 4) float64. Not normalized.
+    """
+def quat_continuity(q: typing.Any) -> typing.Any:
+    """
+    Flip signs along a sequence so that neighbours have a non-negative dot product.
+    
+    q: (..., N, 4) [w, x, y, z]; each sequence runs along axis -2 (leading axes are
+    independent sequences). q[..., 0, :] is kept; values are not normalized.
+    Returns a new (..., N, 4) float64 array (same rotations).
+    """
+def quat_exp(p: typing.Any) -> typing.Any:
+    """
+    Quaternion exponential: e^a (cos|u|, sin(|u|) u / |u|) for p = [a, u].
+    
+    p: (..., 4) [w, x, y, z] (a pure quaternion [0, u] gives the unit rotation by
+    2|u| about u). Series near |u| = 0. Returns (..., 4) float64.
+    """
+def quat_from_axis_angle(axis: typing.Any, angle: typing.Any) -> typing.Any:
+    """
+    Rotation by angle (radians, right-hand rule) about axis.
+    
+    axis: (..., 3), normalized first (zero length raises); angle: (...) radians.
+    Leading shapes broadcast. Returns (..., 4) float64 [w, x, y, z], unit.
+    """
+def quat_from_euler(angles: typing.Any, order: str = 'XYZ') -> typing.Any:
+    """
+    Quaternion of Euler angles, with exactly Blender's rotation orders.
+    
+    angles: (..., 3) radians, always [x, y, z] (the angle about each axis, like
+    mathutils.Euler, whatever the order); order: 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY'
+    or 'ZYX', the axis applied first leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+    Returns (..., 4) float64 [w, x, y, z], unit (matches
+    mathutils.Euler(angles, order).to_quaternion() up to sign).
+    """
+def quat_from_matrix(M: typing.Any) -> typing.Any:
+    """
+    Quaternion of a rotation matrix, robust for every rotation (Shepperd's method).
+    
+    M: (..., 3, 3) or (..., 4, 4) row-major (numpy / mathutils layout). A 4x4 must be
+    affine (last row [0, 0, 0, 1]); its translation is ignored. Scale and slight
+    non-orthogonality are removed: a matrix more than 1e-10 from orthonormal
+    (max |M^T M - I|) is replaced by its nearest rotation (the orthonormal polar
+    factor, which also strips uniform and non-uniform scale). Raises ValueError for
+    a reflection (det < 0) or a (nearly) singular matrix. Returns (..., 4) float64
+    [w, x, y, z], unit, w >= 0.
+    """
+def quat_log(q: typing.Any) -> typing.Any:
+    """
+    Quaternion logarithm: (ln|q|, atan2(|v|, w) v / |v|).
+    
+    q: (..., 4) [w, x, y, z], any non-zero quaternion (not normalized, not
+    canonicalized: log(-q) != log(q)). For a unit q the result is
+    [0, (angle / 2) axis]. A negative real q gives [ln|w|, pi, 0, 0].
+    Returns (..., 4) float64; quat_exp(quat_log(q)) == q to rounding.
+    """
+def quat_mul(a: typing.Any, b: typing.Any) -> typing.Any:
+    """
+    Hamilton product a * b (applies b first, then a).
+    
+    a, b: (..., 4) quaternions [w, x, y, z]; leading shapes broadcast.
+    Returns (..., 4) float64. Not normalized (it is plain algebra).
+    """
+def quat_nlerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+    """
+    Normalized linear interpolation on the short path: normalize((1 - t) a + t b').
+    
+    a, b: (..., 4) [w, x, y, z], normalized first; b' = +-b with a . b' >= 0;
+    t: (...) scalars; shapes broadcast as in quat_slerp. Returns (..., 4) float64.
+    """
+def quat_rotate(q: typing.Any, v: typing.Any) -> typing.Any:
+    """
+    Rotate vectors: v' = R(q) v (active rotation, column vectors).
+    
+    q: (..., 4) [w, x, y, z], normalized first (a zero quaternion raises);
+    v: (..., 3). Leading shapes broadcast. Returns (..., 3) float64.
+    """
+def quat_slerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+    """
+    Spherical linear interpolation on the short path.
+    
+    a, b: (..., 4) [w, x, y, z], normalized first (zero raises); t: (...) scalars.
+    All three leading shapes broadcast like numpy (the Batches rule in
+    docs/conventions.md): for N pairs at M times pass a[:, None], b[:, None] and
+    t of shape (M,) to get (N, M, 4). b is replaced by -b when a . b < 0. Exactly a
+    at t = 0 and +-b (the short-path sign) at t = 1; t outside [0, 1] extrapolates.
+    Stable for nearly equal and nearly opposite inputs (atan2 angle, series
+    weights). Returns (..., 4) float64, unit.
+    """
+def screw_from_dq(dq: typing.Any) -> tuple:
+    """
+    Screw parameters of a rigid transform: rotate by angle about a line, slide along it.
+    
+    dq: (..., 8), dq_normalize'd first and taken with real w >= 0. Returns
+    (axis (..., 3) unit direction, point (..., 3) the point of the axis nearest the
+    origin, angle (...) in [0, pi], displacement (...) along axis), float64.
+    Computed from atan2(|v|, w) and the translation split along / across the axis
+    (no division by sin or tan of a tiny angle). A pure translation (sin(angle/2)
+    <= 1e-12) gives angle 0, point 0, axis t/|t| ([0, 0, 1] for the identity) and
+    displacement |t|.
+    """
+def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, level: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+    """
+    Uniform Catmull-Clark subdivision (OpenSubdiv).
+    
+    vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
+    face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
+    polygon loop layout); level: 0..8. Boundaries interpolate edges, like Blender's
+    Subdivision Surface modifier with Boundary Smooth = All. Returns (vertices (m, 3)
+    float64, quads (q, 4) int32). Raises ValueError for bad topology or input.
+    """
+def swing_twist(q: typing.Any, axis: typing.Any) -> tuple:
+    """
+    Split q into swing * twist, twist a rotation about axis (applied first).
+    
+    q: (..., 4) [w, x, y, z], normalized first; axis: (..., 3), normalized first.
+    Returns (swing (..., 4), twist (..., 4)) float64 with q/|q| = swing * twist;
+    twist = normalize([w, (v . a) a]) keeps the sign of q, swing turns about an
+    axis perpendicular to `axis`. If q is a half turn about an axis perpendicular
+    to `axis`, twist is the identity.
+    """
+def tangent_frame_lines(points: typing.Any, tangents: typing.Any, bitangent_signs: typing.Any, normals: typing.Any, size: typing.Any = 0.1, colors: typing.Any = None, left_colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    Tangent frames as line segments (Blender's MikkTSpace data).
+    
+    points, tangents, normals: (..., 3); bitangent_signs: (...,), all the same
+    leading shape (e.g. per face corner from Mesh.calc_tangents()). Per frame the
+    segments along unit(tangent), sign * unit(cross(normal, tangent)) (Blender's
+    bitangent) and unit(normal), each size long (scalar or (...,)). Frames with
+    sign < 0 (left-handed, mirrored UVs) are drawn in left_colors (default orange,
+    cyan, pale blue) instead of colors (default red, green, blue), both (3, 4).
+    Returns (positions (6N, 3), colors (6N, 4)) float32.
+    """
+def transform_from_dq(dq: typing.Any) -> tuple:
+    """
+    Rotation and translation of a dual quaternion (dq_normalize'd first).
+    
+    dq: (..., 8) [rw, rx, ry, rz, dw, dx, dy, dz]. Returns (q (..., 4) [w, x, y, z]
+    with the sign of the real part, t (..., 3)), float64.
+    """
+def triad_lines(matrices: typing.Any, size: typing.Any = 1.0, normalize: bool = True, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    Orientation triads as line segments, from 4x4 transforms.
+    
+    matrices: (..., 4, 4) row-major affine matrices (mathutils.Matrix layout):
+    origin = column 3, local X/Y/Z = columns 0/1/2. size: scalar or (...,).
+    normalize: True draws each axis size world units long; False draws size
+    times the matrix's own (scaled) column. colors: optional (3, 4) RGBA for X, Y, Z
+    (default red, green, blue). Returns (positions (6N, 3), colors (6N, 4)) float32,
+    N = number of matrices: per frame the segments origin->X, origin->Y, origin->Z.
+    """
+def triad_lines_from_quats(origins: typing.Any, quaternions: typing.Any, size: typing.Any = 1.0, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    Orientation triads as line segments, from positions and rotations.
+    
+    origins: (..., 3); quaternions: (..., 4) [w, x, y, z] (normalized here), same
+    leading shape; size: scalar or (...,) world units; colors: optional (3, 4).
+    Returns (positions (6N, 3), colors (6N, 4)) float32, as triad_lines. Raises
+    ValueError naming the element for a zero quaternion.
+    """
+DEFAULT_AXIS_COLORS: numpy.ndarray
+DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
+OPENSUBDIV_VERSION: str = 'v3_5_0'
