@@ -22,7 +22,9 @@ def test_committed_stubs_are_up_to_date(tmp_path):
     )
 
 
-def test_stubs_list_every_public_name():
+def test_stubs_list_every_public_native_name():
+    from rotkit import _native
+
     text = (ROOT / "native" / "python" / "rotkit" / "_native.pyi").read_text()
-    for name in rotkit.__all__:
+    for name in [n for n in rotkit.__all__ if hasattr(_native, n)]:
         assert f"def {name}(" in text or f"class {name}" in text or f"{name}:" in text, name
