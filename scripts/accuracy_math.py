@@ -160,7 +160,7 @@ def main():
         refc = np.array(
             [
                 list(mathutils.Quaternion(x).to_euler(order, mathutils.Euler(p, order)))
-                for x, p in zip(qe, prev)
+                for x, p in zip(qe, prev, strict=False)
             ]
         )
         record(
@@ -175,13 +175,13 @@ def main():
     mm = np.array([list(mathutils.Matrix(x).to_quaternion()) for x in M])
     record("quat_from_matrix", "mathutils", N, qdist(rotkit.quat_from_matrix(M), mm).max())
     ms = np.array(
-        [list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(q, b, t)]
+        [list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(q, b, t, strict=False)]
     )
     record("quat_slerp", "mathutils", N, qdist(rotkit.quat_slerp(q, b, t), ms).max())
     # --- pytransform3d
     tr = 3 * rng.normal(size=(N, 3))
     a = rotkit.dq_from_transform(q, tr)
-    ref = np.array([pt.dual_quaternion_from_pq(np.r_[x, y]) for x, y in zip(tr, q)])
+    ref = np.array([pt.dual_quaternion_from_pq(np.r_[x, y]) for x, y in zip(tr, q, strict=False)])
     record("dq_from_transform", "pytransform3d", N, np.abs(a - ref).max())
     bq = b.copy()
     bdq = rotkit.dq_from_transform(
@@ -200,11 +200,11 @@ def main():
             # screw path from pytransform3d's screw parameters, built both ways.
             n_pi += 1
             rel = pt.concatenate_dual_quaternions(pt.dq_q_conj(a[i]), bb[i])
-            p0, l, h, th = pt.screw_parameters_from_dual_quaternion(rel)
+            p0, ax, h, th = pt.screw_parameters_from_dual_quaternion(rel)
             A = rotkit.matrix_from_dq(a[i])
             G = rotkit.matrix_from_dq(got[i])
             e = min(
-                np.abs(G - A @ screw_matrix(sgn * l, p0, t[i] * th, sgn * t[i] * h * th)).max()
+                np.abs(G - A @ screw_matrix(sgn * ax, p0, t[i] * th, sgn * t[i] * h * th)).max()
                 for sgn in (1, -1)
             )
             worst_pi = max(worst_pi, e)

@@ -10,7 +10,8 @@ the same data times:
     has no DLB, so dq_blend is compared with a vectorized numpy DLB,
   * diagonalize against numpy.linalg.eigh on the same batch of symmetric 3x3,
   * the Python batch path against a plain C++ loop over the same core functions.
-Times are the best of --repeat interleaved rounds (the machine may be shared); throughput in million elements per second.
+Times are the best of --repeat interleaved rounds (the machine may be shared);
+throughput in million elements per second.
 """
 
 import argparse

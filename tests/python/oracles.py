@@ -42,10 +42,10 @@ def hamilton(a, b):
 def screw_matrix(axis, point, angle, displacement):
     """4x4 of rotating by angle about the line point + s axis, then sliding along it (numpy/SciPy only)."""
     axis = np.asarray(axis, dtype=float)
-    l = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
-    R = Rotation.from_rotvec(l * np.asarray(angle)[..., None]).as_matrix()
+    u = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
+    R = Rotation.from_rotvec(u * np.asarray(angle)[..., None]).as_matrix()
     p = np.asarray(point, dtype=float)
-    t = p - np.einsum("...ij,...j->...i", R, p) + np.asarray(displacement)[..., None] * l
+    t = p - np.einsum("...ij,...j->...i", R, p) + np.asarray(displacement)[..., None] * u
     M = np.zeros(R.shape[:-2] + (4, 4))
     M[..., :3, :3] = R
     M[..., :3, 3] = t

@@ -55,7 +55,7 @@ def test_single_batched_broadcast_and_float32(name, args, cores):
     # every argument batched to (2, 3): same values, batch shape in front
     batched = [np.broadcast_to(np.asarray(a, dtype=float), (2, 3) + np.shape(a)) for a in args]
     out = _outs(fn(*batched))
-    for o, s, c in zip(out, single, cores):
+    for o, s, c in zip(out, single, cores, strict=False):
         assert o.shape == (2, 3) + c
         assert np.allclose(o, s)
     # first argument batched (2, 1), the others (3,): broadcast to (2, 3)
@@ -63,11 +63,11 @@ def test_single_batched_broadcast_and_float32(name, args, cores):
         np.broadcast_to(np.asarray(a, float), (3,) + np.shape(a)) for a in args[1:]
     ]
     if len(args) > 1:
-        for o, c in zip(_outs(fn(*mixed)), cores):
+        for o, c in zip(_outs(fn(*mixed)), cores, strict=False):
             assert o.shape == (2, 3) + c
     # float32 in, float64 out, same result to float32 precision of the inputs
     out32 = _outs(fn(*[np.asarray(a, dtype=np.float32) for a in args]))
-    for o, s in zip(out32, single):
+    for o, s in zip(out32, single, strict=False):
         assert np.asarray(o).dtype == np.float64 and np.allclose(o, s, atol=1e-6)
 
 

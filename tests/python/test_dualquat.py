@@ -11,7 +11,7 @@ def test_layout_matches_pytransform3d(rng):
     # dual = 1/2 t real: the same layout as rotkit, checked here rather than assumed.
     q, t = random_quats(rng, 2000), rng.normal(size=(2000, 3))
     got = rotkit.dq_from_transform(q, t)
-    ref = np.array([pt.dual_quaternion_from_pq(np.r_[tt, qq]) for tt, qq in zip(t, q)])
+    ref = np.array([pt.dual_quaternion_from_pq(np.r_[tt, qq]) for tt, qq in zip(t, q, strict=False)])
     assert np.max(np.abs(got - ref)) < 1e-15 * 4
     q2, t2 = rotkit.transform_from_dq(got)
     assert np.max(np.abs(q2 - q)) < 1e-15 and np.max(np.abs(t2 - t)) < 1e-14

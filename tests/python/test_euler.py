@@ -25,7 +25,7 @@ def _axis(axis, angle):
 @pytest.mark.parametrize("order", ORDERS)
 def test_order_means_first_letter_applied_first(order):
     e = np.array([0.3, -0.7, 1.1])
-    ang = dict(zip("XYZ", e))
+    ang = dict(zip("XYZ", e, strict=False))
     R = _axis(order[2], ang[order[2]]) @ _axis(order[1], ang[order[1]]) @ _axis(order[0], ang[order[0]])
     got = rotkit.matrix_from_quat(rotkit.quat_from_euler(e, order))
     assert np.allclose(got, R, atol=1e-15)
@@ -60,7 +60,10 @@ def test_compatible_matches_mathutils(rng, order):
     prev = e + rng.normal(scale=0.2, size=e.shape) + 2 * np.pi * rng.integers(-3, 4, size=e.shape)
     got = rotkit.euler_from_quat(q, order, compatible=prev)
     ref = np.array(
-        [list(mathutils.Quaternion(x).to_euler(order, mathutils.Euler(p, order))) for x, p in zip(q, prev)]
+        [
+            list(mathutils.Quaternion(x).to_euler(order, mathutils.Euler(p, order)))
+            for x, p in zip(q, prev, strict=True)
+        ]
     )
     # float32 mathutils: compare where the middle angle is well-conditioned
     mid = {"XYZ": 1, "XZY": 2, "YXZ": 0, "YZX": 2, "ZXY": 0, "ZYX": 1}[order]

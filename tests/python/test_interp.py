@@ -10,7 +10,7 @@ import rotkit
 
 def _scipy_slerp(a, b, t):
     out = []
-    for qa, qb, tt in zip(a, b, t):
+    for qa, qb, tt in zip(a, b, t, strict=False):
         s = Slerp([0.0, 1.0], Rotation.concatenate([scipy_rot(qa), scipy_rot(qb)]))
         out.append(wxyz(s([tt]))[0])
     return np.array(out)
@@ -22,7 +22,7 @@ def test_slerp_matches_scipy_and_mathutils(rng):
     got = rotkit.quat_slerp(a, b, t)
     assert np.max(quat_dist(got, _scipy_slerp(a, b, t))) < 1e-14
     ref = np.array(
-        [list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(a, b, t)]
+        [list(mathutils.Quaternion(x).slerp(mathutils.Quaternion(y), z)) for x, y, z in zip(a, b, t, strict=False)]
     )
     assert np.max(quat_dist(got, ref)) < 1e-6  # float32 oracle
 

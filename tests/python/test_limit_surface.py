@@ -3,8 +3,9 @@ OpenSubdiv limit positions; positions against Far's uniform refinement."""
 
 import numpy as np
 import pytest
-import rotkit
 from scipy.spatial import cKDTree
+
+import rotkit
 
 CUBE_V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float) * [
     1.0,

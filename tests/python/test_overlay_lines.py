@@ -2,8 +2,9 @@
 
 import numpy as np
 import pytest
-import rotkit
 from scipy.spatial.transform import Rotation
+
+import rotkit
 
 RGB = np.array([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], dtype=np.float32)
 

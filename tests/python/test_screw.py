@@ -142,7 +142,7 @@ def test_blend_matches_a_numpy_dlb_and_stays_rigid(rng):
     dqs *= rng.choice([-1.0, 1.0], size=(1000, 4, 1))  # mixed hemispheres
     w = rng.dirichlet(np.ones(4), size=1000)
     got = rotkit.dq_blend(dqs, w)
-    ref = np.array([_dlb_oracle(d, ww) for d, ww in zip(dqs, w)])
+    ref = np.array([_dlb_oracle(d, ww) for d, ww in zip(dqs, w, strict=False)])
     assert np.max(np.abs(got - ref)) < 1e-14
     assert np.max(np.abs(np.sum(got[:, :4] * got[:, 4:], axis=1))) < 1e-15 * 4
     # one weight 1: that transform, exactly up to sign
