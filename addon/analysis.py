@@ -75,10 +75,13 @@ def report(threshold_deg: float = 5.0) -> dict:
             if action_api.find_fcurve(ob, sampling.channel_path(owner_path, path), 0) is None:
                 continue
             finding = {"rotation_mode": owner.rotation_mode}
-            if owner.rotation_mode in sampling.EULER_ORDERS:
-                finding["gimbal_lock_frames"] = gimbal_frames(ob, owner, owner_path, frames, threshold_deg)
-            elif owner.rotation_mode == "QUATERNION":
-                finding["antipodal_key_pairs"] = antipodal_keys(ob, owner, owner_path)
+            try:
+                if owner.rotation_mode in sampling.EULER_ORDERS:
+                    finding["gimbal_lock_frames"] = gimbal_frames(ob, owner, owner_path, frames, threshold_deg)
+                elif owner.rotation_mode == "QUATERNION":
+                    finding["antipodal_key_pairs"] = antipodal_keys(ob, owner, owner_path)
+            except ValueError as err:  # e.g. a NaN key: a finding, not a failure of the file
+                finding["error"] = f"{ob.name}{'/' + owner.name if owner_path else ''}: {err}"
             targets[owner_path or "object"] = finding
         if targets:
             entry["rotation_animation"] = targets

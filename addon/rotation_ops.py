@@ -19,9 +19,10 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     mode: EnumProperty(name="Mode", items=_MODE_ITEMS, default="QUATERNION")
-    keys: EnumProperty(name="Keys", default="SOURCE", items=(
-        ("SOURCE", "Source Keys", "Keys where the source channels had keys (Bezier)"),
+    keys: EnumProperty(name="Keys", default="EVERY", items=(
         ("EVERY", "Every Frame", "A key on every frame (exact at every frame)"),
+        ("SOURCE", "Source Keys", "Keys where the source channels had keys (Bezier between them: "
+                                  "fewer keys, but the motion in between changes)"),
         ("STEP", "Every Nth Frame", "A key every Step frames, and on the source keys"),
     ))
     step: IntProperty(name="Step", default=2, min=1)
@@ -42,8 +43,10 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
             self.report({"ERROR"}, "Nothing was changed")
             return {"CANCELLED"}
         worst = max(fidelity.values(), default=0.0)
-        self.report({"INFO"}, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
-                              f"largest difference from the original motion {np.degrees(worst):.3g} deg")
+        level = {"WARNING"} if np.degrees(worst) > 0.01 else {"INFO"}
+        self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
+                           f"largest difference from the original motion {np.degrees(worst):.3g} deg"
+                           + (" (use Keys: Every Frame to keep the motion exactly)" if level == {"WARNING"} else ""))
         return {"FINISHED"}
 
 

@@ -3,7 +3,7 @@
 Run through scripts/demo (which sets up and builds first). Installs
 dist/rotation_toolkit-*.zip into a fresh Blender user directory under
 out/demo/, builds the sample scene, runs the toolkit's operators on it, prints
-a summary and writes out/demo/sample.blend and out/demo/summary.json.
+a summary and writes out/demo/principal_axes.blend and out/demo/summary.json.
 """
 
 import json
@@ -64,7 +64,7 @@ def main() -> None:
             f"{f'({p.box_size[0]:.3f}, {p.box_size[1]:.3f}, {p.box_size[2]:.3f})':<24} "
             + ", ".join(f"{v:.4f}" for v in p.variances)
         )
-    blend = OUT / "sample.blend"
+    blend = OUT / "principal_axes.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=2))
     print(f"\nwrote {blend.relative_to(ROOT)} (with a principal-axes box empty per object) "

@@ -6,6 +6,7 @@
 """
 
 import argparse
+import os
 import sys
 
 from .tasks import TASKS
@@ -15,7 +16,7 @@ _handle = None
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="rotation_toolkit",
+        prog=os.environ.get("ROTKIT_PROG", "blender -b --command rotation_toolkit"),
         description="Run a Rotation Toolkit task over many .blend files (each in a worker process).",
     )
     sub = parser.add_subparsers(dest="task", required=True, metavar="SUBCOMMAND")
@@ -23,10 +24,12 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(task.name, help=task.help, description=task.help)
         p.add_argument("inputs", nargs="+", help=".blend files, folders (searched recursively) or globs")
         p.add_argument("-o", "--output", default="rotkit-out",
-                       help="folder for outputs and logs (default ./rotkit-out); inputs are never modified")
+                       help="folder for outputs, records and logs (default ./rotkit-out); files inside it are "
+                            "never taken as inputs")
         if task.writes_blend:
             p.add_argument("--in-place", action="store_true",
-                           help="overwrite the inputs (a .rotkit-backup.blend copy is made first)")
+                           help="overwrite the inputs instead of writing copies to --output (a "
+                                "<name>.rotkit-backup.blend copy is made first and kept)")
         p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes (default 1)")
         p.add_argument("--force", action="store_true", help="redo files whose outputs are up to date")
         p.add_argument("--timeout", type=float, default=None, metavar="S", help="give up on a file after S seconds")

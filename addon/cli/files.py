@@ -7,38 +7,65 @@ import tempfile
 from pathlib import Path
 
 TMP_MARK = ".rotkit-tmp-"
+BACKUP_SUFFIX = ".rotkit-backup.blend"
 
 
-def discover(inputs) -> list[tuple[Path, Path]]:
-    """(file, root) for every .blend named by files, folders (recursive) or globs.
+def _ours(f: Path) -> bool:
+    """Files this tool writes itself (temporaries, --in-place backups): never inputs."""
+    return TMP_MARK in f.name or f.name.endswith(BACKUP_SUFFIX)
 
-    root is the folder the file's output path is made relative to.
-    Raises FileNotFoundError naming an input that matches nothing.
+
+def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path]], list[str]]:
+    """(file, root) for every .blend named by files, folders (recursive) or globs, and the
+    inputs that matched nothing.
+
+    root is the folder the file's output path is made relative to. Files under
+    `exclude` (the output folder) and the tool's own backups and temporaries are
+    left out, so outputs are never read back as inputs.
     """
-    found = {}
+    found, missing = {}, []
+    exclude = exclude.resolve() if exclude is not None else None
+
+    def add(f: Path, root: Path):
+        r = f.resolve()
+        if _ours(r) or (exclude is not None and (r == exclude or exclude in r.parents)):
+            return
+        found.setdefault(r, (r, root.resolve()))
+
     for item in inputs:
         p = Path(item)
         if p.is_dir():
             for f in sorted(p.rglob("*.blend")):
-                found.setdefault(f.resolve(), (f, p))
+                add(f, p)
         elif p.is_file():
-            found.setdefault(p.resolve(), (p, p.parent))
+            add(p, p.parent)
         else:
             hits = sorted(glob.glob(item, recursive=True))
             if not hits:
-                raise FileNotFoundError(f"no such file, folder or match: {item}")
+                missing.append(item)
             for h in hits:
                 hp = Path(h)
                 if hp.is_file():
-                    found.setdefault(hp.resolve(), (hp, hp.parent))
-    return [(f.resolve(), root.resolve()) for f, root in found.values() if TMP_MARK not in f.name]
+                    add(hp, hp.parent)
+    return list(found.values()), missing
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def temp_path_for(final: Path, suffix: str = "") -> Path:
-    """A new, unique, empty file beside final, named so that remove_temporaries finds it."""
+    """A new, unique, empty file beside final, named so that remove_temporaries finds it.
+
+    Its permissions are those of an ordinarily created file (mkstemp's are 0600),
+    so the renamed output is readable like any other file.
+    """
     final.parent.mkdir(parents=True, exist_ok=True)
     fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}", suffix=suffix, dir=final.parent)
     os.close(fd)
+    os.chmod(name, 0o666 & ~_umask())
     return Path(name)
 
 
@@ -69,7 +96,7 @@ def atomic_save_blend(final: Path) -> None:
 
 def backup_once(path: Path) -> Path:
     """Copy path to path.rotkit-backup.blend (kept if it already exists)."""
-    backup = path.with_name(path.stem + ".rotkit-backup.blend")
+    backup = path.with_name(path.stem + BACKUP_SUFFIX)
     if not backup.exists():
         tmp = temp_path_for(backup)
         try:

@@ -87,10 +87,16 @@ class Worker:
         self.proc = None
 
 
-def _plan(task, args, out_dir: Path) -> list[dict]:
+def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]:
+    """Jobs for every input file, and (input, error) for inputs that cannot be jobs."""
     options = task.options(args)
     jobs = []
-    for src, root in files.discover(args.inputs):
+    found, missing = files.discover(args.inputs, exclude=out_dir)
+    bad = [(m, "no such file, folder or match") for m in missing]
+    for src, root in found:
+        if src.suffix.lower() != ".blend":
+            bad.append((str(src), "not a .blend file"))
+            continue
         rel = src.relative_to(root)
         record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
         outputs = {"json": str(record)}
@@ -103,7 +109,7 @@ def _plan(task, args, out_dir: Path) -> list[dict]:
                "options": options, "outputs": outputs}
         job["skip"] = not args.force and _up_to_date(job, args.in_place)
         jobs.append(job)
-    return jobs
+    return jobs, bad
 
 
 def _up_to_date(job: dict, in_place: bool) -> bool:
@@ -145,9 +151,11 @@ def run(task, args) -> int:
         probe.unlink()
     except OSError as err:
         raise ValueError(f"cannot create the output folder {out_dir} or write in it: {err.strerror or err}") from err
-    jobs = _plan(task, args, out_dir)
+    jobs, bad = _plan(task, args, out_dir)
+    if not jobs and not bad:
+        raise ValueError(f"no .blend files found in {', '.join(map(str, args.inputs))}")
     log_path = out_dir / "rotkit-batch.jsonl"
-    progress = Progress(len(jobs), args.quiet)
+    progress = Progress(len(jobs) + len(bad), args.quiet)
     results = []
     lock = threading.Lock()
 
@@ -167,6 +175,8 @@ def run(task, args) -> int:
                 status = "ok" if reply["ok"] else f"FAILED: {reply['error']}"
             progress.step(job["rel"], status, entry["seconds"])
 
+    for name, why in bad:  # recorded like any failing file; the others go on
+        record({"input": name, "rel": name}, {"ok": False, "error": why})
     pending = queue.Queue()
     for job in jobs:
         if job["skip"]:

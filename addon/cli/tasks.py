@@ -56,32 +56,51 @@ class ReportTask(Task):
             for o in result["objects"].values()
             for t in o.get("rotation_animation", {}).values()
         )
+        errors = [t["error"] for o in result["objects"].values()
+                  for t in o.get("rotation_animation", {}).values() if "error" in t]
         modes = ", ".join(f"{k} {v}" for k, v in result["rotation_modes"].items())
-        return (f"modes: {modes}; gimbal-lock ranges {gimbal}; antipodal key pairs {antipodal}; "
+        line = (f"modes: {modes}; gimbal-lock ranges {gimbal}; antipodal key pairs {antipodal}; "
                 f"open rigid bodies {len(result['open_meshes_with_rigid_body'])}")
+        return line + (f"; problems: {'; '.join(errors)}" if errors else "")
 
 
 TASKS = {t.name: t for t in (ReportTask(),)}
 
 
+def _names(value: str) -> list[str]:
+    """--objects takes a comma-separated list (so it cannot swallow the input paths)."""
+    return [n.strip() for n in value.split(",") if n.strip()]
+
+
 def _targets(names):
-    """Objects (and their pose bones) to work on: all, or those named."""
+    """(targets, skipped): objects (and their pose bones) with animation, all or those named.
+
+    Linked (library) objects cannot be changed: they are skipped and listed, and the
+    file's local objects are still processed.
+    """
     import bpy
 
     from ..screw_bake import Target
 
-    obs = [bpy.data.objects[n] for n in names if n in bpy.data.objects] if names else list(bpy.data.objects)
     missing = [n for n in names or () if n not in bpy.data.objects]
     if missing:
-        raise ValueError(f"no object named {', '.join(missing)}")
-    out = []
+        raise ValueError(f"no object named {', '.join(missing)} in this file")
+    obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
+    out, skipped = [], []
     for ob in obs:
         if ob.animation_data is None or ob.animation_data.action is None:
+            continue
+        if ob.library is not None or ob.animation_data.action.library is not None:
+            skipped.append(f"{ob.name} (linked from {ob.library.filepath if ob.library else 'a library'})")
             continue
         out.append(Target(ob, ob, ""))
         if ob.type == "ARMATURE":
             out += [Target(ob, pb, f'pose.bones["{pb.name}"]') for pb in ob.pose.bones]
-    return out
+    return out, skipped
+
+
+def _upper(value: str) -> str:
+    return value.upper()
 
 
 class ConvertRotationTask(Task):
@@ -92,29 +111,43 @@ class ConvertRotationTask(Task):
     def add_arguments(self, parser):
         from ..rotation_convert import MODES
 
-        parser.add_argument("--to", required=True, choices=MODES, help="the new rotation mode")
-        parser.add_argument("--keys", default="source", choices=("source", "every", "step"),
-                            help="where to put keys: where the source had keys (default), every frame, "
-                                 "or every --step frames")
-        parser.add_argument("--step", type=int, default=1)
-        parser.add_argument("--objects", nargs="*", default=None, help="only these objects (default: all)")
+        parser.add_argument("--to", required=True, type=_upper, choices=MODES, metavar="MODE",
+                            help=f"the new rotation mode: {', '.join(MODES)} (any case)")
+        parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
+                            help="where the new keys go: every frame (default; exact at every frame), where "
+                                 "the source had keys (Bezier between them), or every --step frames")
+        parser.add_argument("--step", type=int, default=2, help="with --keys step: frames between keys (default 2)")
+        parser.add_argument("--tolerance", type=float, default=0.01, metavar="DEG",
+                            help="fail a file whose converted motion differs from the original by more than "
+                                 "DEG degrees on any frame (default 0.01); nothing is written for it")
+        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+                            help="only these objects, comma-separated (default: every animated object)")
 
     def options(self, args):
-        return {"to": args.to, "keys": args.keys, "step": args.step, "objects": args.objects}
+        return {"to": args.to, "keys": args.keys, "step": args.step, "objects": args.objects,
+                "tolerance_deg": args.tolerance}
 
     def run(self, job):
         from .. import rotation_convert
 
         o = job["options"]
-        fidelity, errors = rotation_convert.convert_targets(_targets(o["objects"]), o["to"], o["keys"], o["step"])
+        targets, skipped = _targets(o["objects"])
+        fidelity, errors = rotation_convert.convert_targets(targets, o["to"], o["keys"], o["step"])
         if errors:
             raise ValueError("; ".join(errors))
         worst = max(fidelity.values(), default=0.0)
-        return {"converted": len(fidelity), "to": o["to"], "max_angle_error_rad": worst,
-                "max_angle_error_deg": float(np.degrees(worst)), "per_target_rad": fidelity}
+        if np.degrees(worst) > o["tolerance_deg"]:
+            label = max(fidelity, key=fidelity.get)
+            raise ValueError(f"{label}: the converted motion differs by {np.degrees(worst):.3g} deg (more than "
+                             f"--tolerance {o['tolerance_deg']:g}); try --keys every. Nothing was written")
+        return {"converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
+                "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
+                "per_target_rad": fidelity, "skipped_linked": skipped}
 
     def summary(self, r):
-        return f"{r['converted']} target(s) -> {r['to']}; fidelity {r['max_angle_error_deg']:.2e} deg max"
+        extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
+        return (f"{r['converted']} animated target(s) -> {r['to']} (+{r['mode_only']} unanimated, mode only); "
+                f"fidelity {r['max_angle_error_deg']:.2e} deg max{extra}")
 
 
 class BakeScrewTask(Task):
@@ -123,36 +156,52 @@ class BakeScrewTask(Task):
     writes_blend = True
 
     def add_arguments(self, parser):
-        parser.add_argument("--objects", nargs="*", default=None, help="only these objects (default: all animated)")
-        parser.add_argument("--keys", default="EVERY", choices=("EVERY", "STEP", "ADAPTIVE"))
-        parser.add_argument("--step", type=int, default=2)
-        parser.add_argument("--space", default="LOCAL", choices=("LOCAL", "WORLD"))
+        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+                            help="only these objects, comma-separated (default: every animated object; "
+                                 "armatures bake their pose bones)")
+        parser.add_argument("--keys", default="EVERY", type=_upper, choices=("EVERY", "STEP", "ADAPTIVE"),
+                            help="EVERY frame (default), every --step frames, or ADAPTIVE: the fewest keys within "
+                                 "--angle-tolerance and --distance-tolerance of the screw path")
+        parser.add_argument("--step", type=int, default=2, help="with --keys step: frames between keys (default 2)")
+        parser.add_argument("--angle-tolerance", type=float, default=0.05, metavar="DEG",
+                            help="with --keys adaptive (default 0.05 degrees)")
+        parser.add_argument("--distance-tolerance", type=float, default=1e-4, metavar="D",
+                            help="with --keys adaptive, in scene units (default 0.0001)")
+        parser.add_argument("--space", default="LOCAL", type=_upper, choices=("LOCAL", "WORLD"),
+                            help="LOCAL: the channels' own space (default); WORLD: world-space screws for "
+                                 "parented objects")
         parser.add_argument("--ease", action="store_true", help="keep each segment's original easing")
 
     def options(self, args):
         return {"objects": args.objects, "keys": args.keys, "step": args.step, "space": args.space,
-                "ease": args.ease}
+                "ease": args.ease, "angle_tolerance_deg": args.angle_tolerance,
+                "distance_tolerance": args.distance_tolerance}
 
     def run(self, job):
         from .. import screw_bake
 
         o = job["options"]
-        opts = screw_bake.BakeOptions(space=o["space"], keys=o["keys"], step=o["step"], ease=o["ease"])
-        targets = []
-        for t in _targets(o["objects"]):
+        opts = screw_bake.BakeOptions(space=o["space"], keys=o["keys"], step=o["step"], ease=o["ease"],
+                                      angle_tolerance=float(np.radians(o["angle_tolerance_deg"])),
+                                      distance_tolerance=o["distance_tolerance"])
+        targets, skipped = _targets(o["objects"])
+        chosen = []
+        for t in targets:
             # Armature objects: bake the bones; objects: the object itself (if it has transform keys).
             if t.ob.type == "ARMATURE" and not t.path:
                 continue
             paths = {screw_bake.sampling.channel_path(t.path, p) for p, _ in screw_bake.channel_props(t.owner)}
             if len(screw_bake.sampling.key_frames(t.ob, paths)) >= 2:
-                targets.append(t)
-        plans, errors = screw_bake.bake(targets, opts)
+                chosen.append(t)
+        plans, errors = screw_bake.bake(chosen, opts)
         if errors:
             raise ValueError("; ".join(errors))
-        return {"baked": [p.target.label for p in plans], "keys": int(sum(len(p.frames) for p in plans))}
+        return {"baked": [p.target.label for p in plans], "keys": int(sum(len(p.frames) for p in plans)),
+                "skipped_linked": skipped}
 
     def summary(self, r):
-        return f"{len(r['baked'])} target(s) baked, {r['keys']} keys per channel"
+        extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
+        return f"{len(r['baked'])} target(s) baked, {r['keys']} keys per channel{extra}"
 
 
 TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})

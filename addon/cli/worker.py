@@ -32,7 +32,10 @@ def run_job(job: dict) -> dict:
 
     task = TASKS[job["task"]]
     source = Path(job["input"])
-    bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
+    try:
+        bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
+    except RuntimeError as err:
+        raise RuntimeError(f"cannot open: {str(err).removeprefix('Error: ').strip()}") from None
     missing = _missing_libraries()
     if missing:
         raise RuntimeError(f"missing library file(s): {', '.join(missing)}")
@@ -65,7 +68,9 @@ def serve() -> int:
             result = run_job(job)
             reply = {"ok": True, "result": result}
         except Exception as err:  # reported per file; the batch goes on
-            reply = {"ok": False, "error": f"{type(err).__name__}: {err}".strip(),
+            # Our own errors read as sentences; others keep their type for the log.
+            text = str(err) if isinstance(err, (ValueError, RuntimeError)) else f"{type(err).__name__}: {err}"
+            reply = {"ok": False, "error": text.strip(),
                      "trace": traceback.format_exc(limit=4)}
         reply["seconds"] = time.perf_counter() - t0
         reply["input"] = job["input"]

@@ -7,7 +7,9 @@ runs as `scripts/batch` subprocesses with their own Blender user directory.
 import hashlib
 import json
 import os
+import shutil
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -70,6 +72,8 @@ def test_report_over_a_folder_matches_blender_evaluation(sample_dir, batch_env, 
         'pose.bones["Bone0"]', 'pose.bones["Bone1"]', 'pose.bones["Bone2"]'}
     log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
     assert len(log) == 4 and all(e["ok"] for e in log)
+    for p in (tmp_path / "out").glob("*.json"):  # records are readable like any other file
+        assert stat.S_IMODE(p.stat().st_mode) & 0o044 == 0o044, p
 
     # A second run skips what is up to date; --force redoes it.
     again = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out")
@@ -95,8 +99,18 @@ def test_a_corrupt_file_is_recorded_and_the_batch_goes_on(sample_dir, batch_env,
 
 
 def test_missing_input_and_unwritable_output_are_clear_errors(sample_dir, batch_env, tmp_path):
-    r = batch(batch_env, "report", tmp_path / "nope*.blend", "-o", tmp_path / "out")
-    assert r.returncode == 2 and "no such file, folder or match" in r.stderr
+    # A missing input is a recorded failure; the good input is still processed.
+    r = batch(batch_env, "report", tmp_path / "nope*.blend", sample_dir / "armature.blend", "-o", tmp_path / "o1")
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "no such file, folder or match" in r.stdout and "1 done" in r.stdout
+    (tmp_path / "notes.txt").write_text("hello")
+    r = batch(batch_env, "report", tmp_path / "notes.txt", "-o", tmp_path / "o2")
+    assert r.returncode == 1 and "not a .blend file" in r.stdout
+    (tmp_path / "emptydir").mkdir()
+    r = batch(batch_env, "report", tmp_path / "emptydir", "-o", tmp_path / "o3")
+    assert r.returncode == 2 and "no .blend files found" in r.stderr
+    for p in (tmp_path / "o1", tmp_path / "o2", tmp_path / "o3"):
+        shutil.rmtree(p, ignore_errors=True)
     ro = tmp_path / "readonly"
     ro.mkdir()
     ro.chmod(0o500)
@@ -215,3 +229,57 @@ def test_killed_blend_writers_leave_inputs_and_no_partial_blends(sample_dir, bat
     assert not [p for p in out.rglob("*") if ".rotkit-tmp-" in p.name]
     for blend in out.glob("*.blend"):  # whatever was written is a whole file Blender opens
         bpy.ops.wm.open_mainfile(filepath=str(blend))
+
+
+def test_outputs_and_backups_are_never_read_back_as_inputs(sample_dir, batch_env, tmp_path):
+    nest = tmp_path / "nest"
+    nest.mkdir()
+    (nest / "rig.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    for _ in range(2):
+        r = batch(batch_env, "convert-rotation", nest, "--to", "xyz", "-o", nest / "conv", "--force")
+        assert r.returncode == 0 and "1 file(s)" in r.stdout, r.stdout + r.stderr
+    assert not (nest / "conv" / "conv").exists()
+    shutil.rmtree(nest / "conv")
+    for _ in range(2):
+        r = batch(batch_env, "convert-rotation", nest / "rig.blend", "--to", "QUATERNION", "--in-place", "--force",
+                  "-o", tmp_path / "rec")
+        assert r.returncode == 0, r.stdout + r.stderr
+    r = batch(batch_env, "convert-rotation", nest, "--to", "QUATERNION", "--in-place", "--force",
+              "-o", tmp_path / "rec")
+    assert "1 file(s)" in r.stdout  # the backup is not an input
+    assert sorted(p.name for p in nest.glob("*.blend")) == ["rig.blend", "rig.rotkit-backup.blend"]
+    assert hashlib.sha256((nest / "rig.rotkit-backup.blend").read_bytes()).hexdigest() == hashlib.sha256(
+        (sample_dir / "armature.blend").read_bytes()).hexdigest()
+
+
+def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_env, tmp_path):
+    # Sparse keys change the motion: over --tolerance the file fails and nothing is written.
+    r = batch(batch_env, "convert-rotation", sample_dir / "armature.blend", "--to", "QUATERNION", "--keys", "source",
+              "-o", tmp_path / "sparse")
+    assert r.returncode == 1 and "more than --tolerance 0.01" in r.stdout
+    assert not (tmp_path / "sparse" / "armature.blend").exists()
+    # --objects is comma-separated, and options are case-insensitive.
+    r = batch(batch_env, "bake-screw", "--objects", "Gimbal,Spinner", sample_dir / "objects_euler.blend",
+              "--keys", "adaptive", "--angle-tolerance", "0.5", "-o", tmp_path / "bake")
+    assert r.returncode == 0, r.stdout + r.stderr
+    baked = json.loads((tmp_path / "bake" / "objects_euler.blend.bake-screw.json").read_text())["result"]["baked"]
+    assert sorted(baked) == ["Gimbal", "Spinner"]
+    # A linked object is skipped (and named); the local one is converted. A NaN key is a finding in report.
+    lib = tmp_path / "lib.blend"
+    bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "quaternion_keys.blend"))
+    bpy.data.libraries.write(str(lib), {bpy.data.objects["Flipper"]})
+    bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "objects_euler.blend"))
+    with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
+        dst.objects = ["Flipper"]
+    bpy.context.scene.collection.objects.link(bpy.data.objects["Flipper"])
+    bpy.data.objects["Spinner"].animation_data.action.fcurves.find("rotation_euler", index=0) \
+        .keyframe_points[1].co.y = float("nan")
+    shot = tmp_path / "shot" / "shot.blend"
+    shot.parent.mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(shot), check_existing=False)
+    r = batch(batch_env, "report", shot, "-o", tmp_path / "rep")
+    assert r.returncode == 0 and "Spinner: rotation_euler[0] has a NaN or inf key" in r.stdout, r.stdout
+    r = batch(batch_env, "convert-rotation", shot, "--to", "QUATERNION", "--objects", "Gimbal,Flipper",
+              "-o", tmp_path / "conv")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "skipped linked: Flipper" in r.stdout
