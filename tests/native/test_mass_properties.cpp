@@ -1,0 +1,301 @@
+#include "rotkit/geometry/mass_properties.hpp"
+
+#include <random>
+#include <string>
+
+#include "meshes.hpp"
+#include "rotkit/geometry/convex_hull.hpp"
+#include "rotkit/math/quat.hpp"
+#include "testing.hpp"
+
+namespace rotkit {
+namespace {
+
+using testing::kPi;
+using testing::Mesh;
+
+MassProperties props(const Mesh& m, MassMode mode = MassMode::exact, double density = 1.0) {
+  return mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt(), density, mode);
+}
+
+mat3 diag(double a, double b, double c) {
+  mat3 D(0.0);
+  D[0][0] = a;
+  D[1][1] = b;
+  D[2][2] = c;
+  return D;
+}
+
+// Relative error of an inertia tensor against the truth.
+double rel(const mat3& got, const mat3& want) {
+  return testing::max_abs_diff(got, want) / testing::max_abs_diff(want, mat3(0.0));
+}
+
+Mesh transformed(Mesh m, const mat3& R, const vec3& t) {
+  for (std::size_t i = 0; i < m.nv(); ++i) {
+    const vec3 p = R * vec3_from(&m.V[3 * i]) + t;
+    vec3_to(p, &m.V[3 * i]);
+  }
+  return m;
+}
+
+std::string error_of(const Mesh& m, MassMode mode) {
+  try {
+    props(m, mode);
+  } catch (const MeshError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MassProperties, BoxIsExact) {
+  const double a = 3.0, b = 2.0, c = 0.5, rho = 7.8;
+  const MassProperties r = props(testing::grid_box(a, b, c, 3), MassMode::exact, rho);
+  const double m = rho * a * b * c;
+  EXPECT_NEAR(r.volume, a * b * c, 1e-14);
+  EXPECT_NEAR(r.area, 2 * (a * b + b * c + c * a), 1e-13);
+  EXPECT_NEAR(r.mass, m, 1e-13);
+  EXPECT_LE(glm::length(r.center_of_mass - vec3(a, b, c) / 2.0), 1e-14);
+  EXPECT_LE(rel(r.inertia, diag(m / 12 * (b * b + c * c), m / 12 * (a * a + c * c), m / 12 * (a * a + b * b))), 1e-14);
+  // The equivalent box of a box is the box: sides along the principal axes,
+  // shortest side with the largest moment.
+  EXPECT_NEAR(r.box_size[0], c, 1e-13);
+  EXPECT_NEAR(r.box_size[1], b, 1e-13);
+  EXPECT_NEAR(r.box_size[2], a, 1e-13);
+  EXPECT_FALSE(r.box_clamped);
+  const mat3 R = matrix_from_quat(r.principal_orientation);
+  EXPECT_NEAR(std::abs(R[0].z), 1.0, 1e-12);  // largest moment (about z) first: shortest side c
+  EXPECT_TRUE(r.diagnostics.closed && r.diagnostics.consistently_oriented && !r.diagnostics.inverted);
+  EXPECT_EQ(r.diagnostics.degenerate_triangles, 0u);
+}
+
+TEST(MassProperties, RotatedTranslatedCopyTransformsAsRIRt) {
+  std::mt19937_64 rng(42);
+  const Mesh base = testing::torus(2.0, 0.5, 48, 24);
+  const MassProperties r0 = props(base);
+  for (int trial = 0; trial < 20; ++trial) {
+    const mat3 R = matrix_from_quat(testing::random_quat(rng));
+    std::uniform_real_distribution<double> u(-50.0, 50.0);
+    const vec3 t(u(rng), u(rng), u(rng));
+    const MassProperties r = props(transformed(base, R, t));
+    EXPECT_NEAR(r.mass, r0.mass, 1e-12 * r0.mass);
+    EXPECT_LE(glm::length(r.center_of_mass - (R * r0.center_of_mass + t)), 1e-12);
+    EXPECT_LE(rel(r.inertia, R * r0.inertia * glm::transpose(R)), 1e-12);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.principal_moments[i], r0.principal_moments[i], 1e-12 * r0.principal_moments[0]);
+  }
+}
+
+TEST(MassProperties, FarFromOriginKeepsPrecision) {
+  // A 1 x 2 x 3 box, rotated, 1e6 away: the truth is the box's own tensor
+  // rotated, independent of the offset.
+  const mat3 R = matrix_from_quat(glm::normalize(quat(0.9, 0.2, -0.3, 0.1)));
+  const vec3 t(1e6, -2e6, 1.5e6);
+  Mesh m = testing::grid_box(1.0, 2.0, 3.0, 4);
+  for (std::size_t i = 0; i < m.nv(); ++i) {  // center it first, then move
+    vec3 p = vec3_from(&m.V[3 * i]) - vec3(0.5, 1.0, 1.5);
+    vec3_to(R * p + t, &m.V[3 * i]);
+  }
+  const MassProperties r = props(m);
+  const double mass = 6.0;
+  const mat3 want = R * diag(mass / 12 * 13, mass / 12 * 10, mass / 12 * 5) * glm::transpose(R);
+  EXPECT_NEAR(r.volume, 6.0, 1e-8);  // inputs themselves carry 1e6 * 1e-16 absolute rounding
+  EXPECT_LE(glm::length(r.center_of_mass - t), 1e-9);
+  EXPECT_LE(rel(r.inertia, want), 1e-8);
+}
+
+TEST(MassProperties, ManyTrianglesSummationStaysAccurate) {
+  // 12 * 400^2 = 1.92e6 triangles of a 1 x 1 x 1 box offset by 1000.
+  Mesh m = testing::grid_box(1.0, 1.0, 1.0, 400);
+  for (std::size_t i = 0; i < m.nv(); ++i) m.V[3 * i] += 1000.0;
+  const MassProperties r = props(m);
+  EXPECT_NEAR(r.volume, 1.0, 1e-11);
+  EXPECT_NEAR(r.area, 6.0, 1e-11);
+  EXPECT_LE(glm::length(r.center_of_mass - vec3(1000.5, 0.5, 0.5)), 1e-11);
+  EXPECT_LE(rel(r.inertia, diag(1.0 / 6, 1.0 / 6, 1.0 / 6)), 1e-10);
+}
+
+// Errors at resolution M and 2M shrink by ~4 (inscribed polyhedra: O(h^2)).
+template <class F>
+void expect_second_order(F err_at, int M) {
+  const double e1 = err_at(M), e2 = err_at(2 * M), e3 = err_at(4 * M);
+  EXPECT_GT(e1, 0.0);
+  EXPECT_NEAR(e1 / e2, 4.0, 0.2) << e1 << " " << e2;
+  EXPECT_NEAR(e2 / e3, 4.0, 0.1) << e2 << " " << e3;
+  EXPECT_LT(e3, 1e-3);
+}
+
+TEST(MassProperties, SphereConverges) {
+  const double R = 1.5, V = 4.0 / 3.0 * kPi * R * R * R, I = 0.4 * V * R * R;
+  auto err = [&](int M) {
+    const MassProperties r = props(testing::uv_sphere(R, M));
+    EXPECT_LE(glm::length(r.center_of_mass), 1e-12);
+    return std::max(std::abs(r.volume - V) / V, rel(r.inertia, diag(I, I, I)));
+  };
+  expect_second_order(err, 64);
+  // The polyhedron's volume is below the sphere's (inscribed).
+  EXPECT_LT(props(testing::uv_sphere(R, 64)).volume, V);
+}
+
+TEST(MassProperties, CylinderPrismIsExactAndConverges) {
+  const double r = 0.7, h = 2.5;
+  for (int M : {6, 17, 100}) {  // the inscribed M-gon prism: area M/2 r^2 sin(2 pi / M)
+    const MassProperties p = props(testing::cylinder(r, h, M));
+    EXPECT_NEAR(p.volume, 0.5 * M * r * r * std::sin(2 * kPi / M) * h, 1e-13);
+    EXPECT_NEAR(p.center_of_mass.z, h / 2, 1e-13);
+  }
+  const double V = kPi * r * r * h;
+  const mat3 I = diag(V * (3 * r * r + h * h) / 12, V * (3 * r * r + h * h) / 12, V * r * r / 2);
+  expect_second_order([&](int M) { return rel(props(testing::cylinder(r, h, M)).inertia, I); }, 64);
+}
+
+TEST(MassProperties, ConeConverges) {
+  const double r = 1.2, h = 3.0, V = kPi * r * r * h / 3;
+  const double Ix = V * (3.0 / 20 * r * r + 3.0 / 80 * h * h), Iz = V * 0.3 * r * r;
+  auto err = [&](int M) {
+    const MassProperties p = props(testing::cone(r, h, M));
+    EXPECT_NEAR(p.center_of_mass.z, h / 4, 1e-12);
+    return std::max(std::abs(p.volume - V) / V, rel(p.inertia, diag(Ix, Ix, Iz)));
+  };
+  expect_second_order(err, 64);
+}
+
+TEST(MassProperties, TorusConverges) {
+  const double R = 2.0, r = 0.6, V = 2 * kPi * kPi * R * r * r;
+  const double Iz = V * (R * R + 0.75 * r * r), Ix = V * (0.5 * R * R + 0.625 * r * r);
+  auto err = [&](int M) {
+    const MassProperties p = props(testing::torus(R, r, M, M / 2));
+    return std::max(std::abs(p.volume - V) / V, rel(p.inertia, diag(Ix, Ix, Iz)));
+  };
+  expect_second_order(err, 64);
+}
+
+TEST(MassProperties, ShellOfSphereAndBox) {
+  // Thin spherical shell: I = 2/3 m R^2; area 4 pi R^2 (to O(h^2)).
+  const double R = 2.0, A = 4 * kPi * R * R;
+  const MassProperties s = props(testing::uv_sphere(R, 512), MassMode::shell, 3.0);
+  EXPECT_NEAR(s.area, A, 1e-4 * A);
+  EXPECT_NEAR(s.mass, 3.0 * s.area, 1e-12 * s.mass);
+  EXPECT_LE(rel(s.inertia, diag(1, 1, 1) * (2.0 / 3 * s.mass * R * R)), 1e-4);
+  EXPECT_NEAR(s.volume, 4.0 / 3 * kPi * R * R * R, 1e-4 * s.volume);  // closed: enclosed volume reported
+  // Box surface a x b x c: exact, sum of six plates.
+  const double a = 1, b = 2, c = 3;
+  const MassProperties bx = props(testing::grid_box(a, b, c, 2), MassMode::shell);
+  EXPECT_NEAR(bx.area, 22.0, 1e-13);
+  // Ixx of the surface: plates normal to x (area bc, at x = +-a/2: contributes (b^2+c^2)/12 each),
+  // normal to y (area ac: a^2 is not in Ixx; y = +-b/2 -> b^2/4 + c^2/12), normal to z likewise.
+  auto Iaxis = [](double p, double q, double r) {  // moment about axis of extent p (p, q, r sides)
+    return 2 * q * r * (q * q + r * r) / 12 + 2 * p * r * (q * q / 4 + r * r / 12) +
+           2 * p * q * (r * r / 4 + q * q / 12);
+  };
+  EXPECT_LE(rel(bx.inertia, diag(Iaxis(a, b, c), Iaxis(b, c, a), Iaxis(c, a, b))), 1e-13);
+}
+
+TEST(MassProperties, OpenMeshIsAnErrorInExactButNotInShellOrConvex) {
+  Mesh m = testing::uv_sphere(1.0, 32);
+  m.T.resize(m.T.size() - 3 * 5);  // five holes' worth of triangles gone
+  const std::string e = error_of(m, MassMode::exact);
+  EXPECT_NE(e.find("open"), std::string::npos) << e;
+  EXPECT_NE(e.find("shell"), std::string::npos) << e;
+  EXPECT_NE(e.find("convex"), std::string::npos) << e;
+  const MeshDiagnostics d = mesh_diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
+  EXPECT_FALSE(d.closed);
+  EXPECT_TRUE(d.consistently_oriented);
+  EXPECT_GT(d.boundary_edges, 0u);
+  EXPECT_GT(props(m, MassMode::shell).area, 0.0);
+  EXPECT_TRUE(std::isnan(props(m, MassMode::shell).volume));
+  // The hull of the sphere's vertices is the closed sphere.
+  EXPECT_NEAR(props(m, MassMode::convex).volume, props(testing::uv_sphere(1.0, 32)).volume, 1e-12);
+}
+
+TEST(MassProperties, MisorientedAndNonManifoldAreErrors) {
+  Mesh m = testing::cylinder(1.0, 1.0, 16);
+  std::swap(m.T[4], m.T[5]);  // one triangle flipped
+  const std::string e = error_of(m, MassMode::exact);
+  EXPECT_NE(e.find("not consistently oriented (3 edges"), std::string::npos) << e;
+  Mesh n = testing::grid_box(1, 1, 1, 1);
+  n.V.insert(n.V.end(), {0.5, 0.5, 3.0});
+  n.T.insert(n.T.end(), {n.T[0], n.T[1], static_cast<std::int32_t>(n.nv() - 1)});  // a fin on edge 0-1
+  const std::string e2 = error_of(n, MassMode::exact);
+  EXPECT_NE(e2.find("non-manifold (1 edges"), std::string::npos) << e2;
+}
+
+TEST(MassProperties, InvertedMeshIsReportedAndFlipped) {
+  Mesh m = testing::torus(2.0, 0.5, 32, 16);
+  const MassProperties good = props(m);
+  for (std::size_t t = 0; t < m.nt(); ++t) std::swap(m.T[3 * t + 1], m.T[3 * t + 2]);
+  const MassProperties r = props(m);
+  EXPECT_TRUE(r.diagnostics.inverted);
+  EXPECT_LT(r.diagnostics.signed_volume, 0.0);
+  EXPECT_NEAR(r.volume, good.volume, 1e-13);
+  EXPECT_LE(rel(r.inertia, good.inertia), 1e-13);
+}
+
+TEST(MassProperties, DegenerateInputs) {
+  const Mesh tri{{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}};
+  EXPECT_NE(error_of(tri, MassMode::exact).find("open (3 boundary"), std::string::npos);
+  const MassProperties s = props(tri, MassMode::shell);
+  EXPECT_NEAR(s.area, 0.5, 1e-15);
+  EXPECT_LE(glm::length(s.center_of_mass - vec3(1.0 / 3, 1.0 / 3, 0)), 1e-15);
+  EXPECT_FALSE(s.box_clamped);  // a flat plate sits on the triangle inequality, within rounding
+  EXPECT_NE(error_of(tri, MassMode::convex).find("at least 4 points"), std::string::npos);
+  const Mesh quad{{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, {0, 1, 2}};
+  EXPECT_NE(error_of(quad, MassMode::convex).find("coplanar"), std::string::npos);
+  // Two back-to-back triangles: closed, zero volume.
+  const Mesh flat{{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 0, 2, 1}};
+  EXPECT_NE(error_of(flat, MassMode::exact).find("zero volume"), std::string::npos);
+  // Collinear triangle counted as degenerate.
+  const Mesh line{{0, 0, 0, 1, 0, 0, 2, 0, 0}, {0, 1, 2}};
+  EXPECT_EQ(mesh_diagnostics(line.V.data(), 3, line.T.data(), 1).degenerate_triangles, 1u);
+  EXPECT_NE(error_of(line, MassMode::shell).find("zero surface area"), std::string::npos);
+  // Index out of range and empty input.
+  const Mesh bad{{0, 0, 0}, {0, 0, 1}};
+  EXPECT_THROW(props(bad), std::invalid_argument);
+  EXPECT_THROW(props(Mesh{{0, 0, 0}, {}}), MeshError);
+}
+
+TEST(InertiaBox, ClampsImpossibleMoments) {
+  bool clamped = false;
+  const vec3 s = inertia_box_size(1.0, vec3(10.0, 1.0, 1.0), &clamped);  // 10 > 1 + 1
+  EXPECT_TRUE(clamped);
+  EXPECT_EQ(s[0], 0.0);
+  EXPECT_NEAR(s[1], std::sqrt(6.0 * 10.0), 1e-12);
+}
+
+TEST(ConvexHull, RandomPointsAreAllInsideAndHullIsConvex) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::size_t n = 50 + 500 * trial;
+    std::vector<double> P(3 * n);
+    for (auto& x : P) x = g(rng) + (trial % 2 ? 1e5 : 0.0);
+    const std::vector<std::int32_t> H = convex_hull(P.data(), n);
+    const std::size_t nh = H.size() / 3;
+    const MeshDiagnostics d = mesh_diagnostics(P.data(), n, H.data(), nh);
+    EXPECT_TRUE(d.closed) << trial;
+    EXPECT_GT(d.signed_volume, 0.0);
+    // Every point is below (or on) every hull face's plane.
+    double worst = -1e300;
+    for (std::size_t f = 0; f < nh; ++f) {
+      const vec3 a = vec3_from(&P[3 * H[3 * f]]), b = vec3_from(&P[3 * H[3 * f + 1]]),
+                 c = vec3_from(&P[3 * H[3 * f + 2]]);
+      const vec3 nrm = glm::normalize(glm::cross(b - a, c - a));
+      for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, glm::dot(nrm, vec3_from(&P[3 * i]) - a));
+    }
+    EXPECT_LT(worst, 1e-9) << trial;
+  }
+}
+
+TEST(ConvexHull, CoplanarPointsOnACube) {
+  // A 5 x 5 x 5 lattice: many coplanar and collinear points; the hull is the cube.
+  std::vector<double> P;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) P.insert(P.end(), {i * 0.25, j * 0.25, k * 0.25});
+  const std::vector<std::int32_t> H = convex_hull(P.data(), P.size() / 3);
+  const MassProperties r = mass_properties(P.data(), P.size() / 3, H.data(), H.size() / 3);
+  EXPECT_NEAR(r.volume, 1.0, 1e-14);
+  EXPECT_NEAR(r.area, 6.0, 1e-13);
+}
+
+}  // namespace
+}  // namespace rotkit
