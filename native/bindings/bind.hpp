@@ -7,4 +7,5 @@ namespace rotkit::bind {
 void bind_math(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_subdiv(pybind11::module_& m);
+void bind_inertia(pybind11::module_& m);
 }  // namespace rotkit::bind

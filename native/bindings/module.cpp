@@ -7,4 +7,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_math(m);
   rotkit::bind::bind_geometry(m);
   rotkit::bind::bind_subdiv(m);
+  rotkit::bind::bind_inertia(m);
 }

@@ -14,6 +14,14 @@ from rotkit._native import (
     principal_axes,
     subdivide,
 )
+from rotkit._native import (
+    MassProperties,
+    MeshDiagnostics,
+    MeshError,
+    convex_hull,
+    mass_properties,
+    mesh_diagnostics,
+)
 
 __version__ = "0.1.0"
 
@@ -23,4 +31,10 @@ __all__ = [
     "diagonalize",
     "principal_axes",
     "subdivide",
+    "MassProperties",
+    "MeshDiagnostics",
+    "MeshError",
+    "convex_hull",
+    "mass_properties",
+    "mesh_diagnostics",
 ]

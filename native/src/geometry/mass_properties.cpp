@@ -4,7 +4,9 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <thread>
+#include <type_traits>
 
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/math/diagonalize.hpp"
@@ -80,14 +82,12 @@ Sums integrate(const double* V, const I* T, std::size_t nt, const vec3& ref) {
 
 template <class I>
 void check_indices(const I* T, std::size_t nt, std::size_t nv) {
-  // A branch-free min/max pass first; the slow search only on failure.
-  I lo = 0, hi = 0;
-  if (nt) lo = hi = T[0];
-  for (std::size_t i = 0; i < 3 * nt; ++i) {
-    lo = std::min(lo, T[i]);
-    hi = std::max(hi, T[i]);
-  }
-  if (nt && lo >= 0 && static_cast<std::size_t>(hi) < nv) return;
+  // One vectorizable max over the indices as unsigned (negatives become huge);
+  // the slow search for the culprit only on failure.
+  using U = std::make_unsigned_t<I>;
+  U hi = 0;
+  for (std::size_t i = 0; i < 3 * nt; ++i) hi = std::max(hi, static_cast<U>(T[i]));
+  if (static_cast<std::uint64_t>(hi) < nv) return;
   for (std::size_t i = 0; i < 3 * nt; ++i)
     if (T[i] < 0 || static_cast<std::size_t>(T[i]) >= nv)
       throw std::invalid_argument("triangle " + std::to_string(i / 3) + " has vertex index " +
@@ -100,54 +100,69 @@ void check_indices(const I* T, std::size_t nt, std::size_t nv) {
 // small sort inside every vertex's bucket: O(#T), no hash table.
 template <class I>
 void edge_topology(const I* T, std::size_t nt, std::size_t nv, MeshDiagnostics& d) {
-  if (3 * nt >= std::numeric_limits<std::uint32_t>::max())
-    throw std::invalid_argument("too many triangles for the edge check");
+  if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
+    throw std::invalid_argument("too many triangles or vertices for the edge check");
   std::vector<std::uint32_t> start(nv + 1, 0);
-  auto repeated = [](const I* t) { return t[0] == t[1] || t[1] == t[2] || t[2] == t[0]; };
   for (std::size_t t = 0; t < nt; ++t) {
-    const I* tri = T + 3 * t;
-    if (repeated(tri)) continue;
-    for (int k = 0; k < 3; ++k) ++start[static_cast<std::size_t>(std::min(tri[k], tri[(k + 1) % 3])) + 1];
+    const I a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
+    if (a == b || b == c || c == a) continue;  // degenerate: no edges
+    ++start[static_cast<std::size_t>(std::min(a, b)) + 1];
+    ++start[static_cast<std::size_t>(std::min(b, c)) + 1];
+    ++start[static_cast<std::size_t>(std::min(c, a)) + 1];
   }
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   // entry = (larger vertex << 1) | (1 if the edge runs larger -> smaller)
-  std::vector<std::uint64_t> entries(start[nv]);
+  std::unique_ptr<std::uint32_t[]> entries(new std::uint32_t[start[nv]]);
+  auto put = [&](I a, I b) {
+    const bool back = a > b;
+    const auto lo = static_cast<std::size_t>(back ? b : a);
+    entries[start[lo]++] = (static_cast<std::uint32_t>(back ? a : b) << 1) | static_cast<std::uint32_t>(back);
+  };
   for (std::size_t t = 0; t < nt; ++t) {
-    const I* tri = T + 3 * t;
-    if (repeated(tri)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint64_t>(tri[k]), b = static_cast<std::uint64_t>(tri[(k + 1) % 3]);
-      const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
-      entries[start[lo]++] = (hi << 1) | static_cast<std::uint64_t>(a > b);
-    }
+    const I a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
+    if (a == b || b == c || c == a) continue;
+    put(a, b);
+    put(b, c);
+    put(c, a);
   }
   // After the scatter, start[v] is the end of bucket v (and the start of v + 1).
+  std::size_t boundary = 0, nonmanifold = 0, misoriented = 0;
   std::uint32_t begin = 0;
   for (std::size_t v = 0; v < nv; ++v) {
-    std::uint64_t* first = entries.data() + begin;
-    std::uint64_t* last = entries.data() + start[v];
+    std::uint32_t* first = entries.get() + begin;
+    std::uint32_t* last = entries.get() + start[v];
     begin = start[v];
-    const std::ptrdiff_t len = last - first;
-    if (len <= 16) {
-      for (std::uint64_t* p = first + 1; p < last; ++p)  // insertion sort: buckets are small
-        for (std::uint64_t* q = p; q > first && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);
+    if (last - first <= 32) {
+      for (std::uint32_t* p = first + 1; p < last; ++p) {  // insertion sort: buckets are small
+        const std::uint32_t x = *p;
+        std::uint32_t* q = p;
+        for (; q > first && q[-1] > x; --q) *q = q[-1];
+        *q = x;
+      }
     } else {
-      std::sort(first, last);
+      std::sort(first, last);  // a high-valence vertex (fan apex)
     }
-    for (std::uint64_t* p = first; p < last;) {
-      std::uint64_t* q = p;
-      std::size_t backward = 0;
-      while (q < last && (*q >> 1) == (*p >> 1)) backward += *q++ & 1u;
-      const std::size_t uses = static_cast<std::size_t>(q - p);
-      if (uses == 1)
-        ++d.boundary_edges;
-      else if (uses > 2)
-        ++d.nonmanifold_edges;
-      else if (backward != 1)
-        ++d.misoriented_edges;
-      p = q;
+    for (std::uint32_t* p = first; p < last;) {
+      const std::uint32_t key = *p >> 1;
+      if (p + 1 < last && (p[1] >> 1) == key) {
+        if (p + 2 < last && (p[2] >> 1) == key) {  // three or more uses
+          std::uint32_t* q = p + 3;
+          while (q < last && (*q >> 1) == key) ++q;
+          ++nonmanifold;
+          p = q;
+          continue;
+        }
+        misoriented += (p[0] & 1u) == (p[1] & 1u);  // twice, same direction
+        p += 2;
+      } else {
+        ++boundary;
+        ++p;
+      }
     }
   }
+  d.boundary_edges = boundary;
+  d.nonmanifold_edges = nonmanifold;
+  d.misoriented_edges = misoriented;
 }
 
 void bounding_box(const double* V, std::size_t nv, vec3& lo, vec3& hi) {
