@@ -98,7 +98,9 @@ def test_icosphere_converges_at_second_order(levels):
     for level in levels:
         m = trimesh.creation.icosphere(subdivisions=level, radius=radius)
         r = rotkit.mass_properties(m.vertices, m.faces)
-        errs.append(max(abs(r.volume - V_true) / V_true, abs(r.principal_moments[0] - 0.4 * V_true) / (0.4 * V_true)))
+        errs.append(
+            max(abs(r.volume - V_true) / V_true, abs(r.principal_moments[0] - 0.4 * V_true) / (0.4 * V_true))
+        )
     assert 3.7 < errs[0] / errs[1] < 4.3 and 3.7 < errs[1] / errs[2] < 4.3, errs
 
 
@@ -185,7 +187,12 @@ def test_misoriented_mesh_is_an_error_and_inverted_is_flipped():
 def test_index_types_and_float32_agree():
     m = trimesh.creation.icosphere(subdivisions=2)
     ref = rotkit.mass_properties(m.vertices, m.faces)
-    for F in (m.faces.astype(np.int32), m.faces.astype(np.uint32), m.faces.astype(np.int16), m.faces.tolist()):
+    for F in (
+        m.faces.astype(np.int32),
+        m.faces.astype(np.uint32),
+        m.faces.astype(np.int16),
+        m.faces.tolist(),
+    ):
         assert np.array_equal(rotkit.mass_properties(m.vertices, F).inertia, ref.inertia)
     r32 = rotkit.mass_properties(m.vertices.astype(np.float32), m.faces)
     assert np.allclose(r32.inertia, ref.inertia, rtol=1e-6)
@@ -207,7 +214,12 @@ def test_index_types_and_float32_agree():
         (np.eye(3), [[0, 1, 2]], {"density": 0.0}, "'density' must be positive"),
         (np.eye(3), [[0, 1, 2]], {"density": np.nan}, "'density' must be positive"),
         (np.eye(3), [[0, 1, 2]], {"mode": "convex"}, "at least 4 points"),
-        (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]]), [[0, 1, 2]], {"mode": "convex"}, "coplanar"),
+        (
+            np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]]),
+            [[0, 1, 2]],
+            {"mode": "convex"},
+            "coplanar",
+        ),
         (np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0.0]]), [[0, 1, 2]], {"mode": "shell"}, "zero surface area"),
         (np.eye(3), [[0, 1, 2], [0, 2, 1]], {}, "zero volume"),
     ],
