@@ -1,9 +1,10 @@
 """Rotation Toolkit: Blender extension (registration only; see the submodules)."""
 
 from . import operators, panels, properties
+from . import inertia_ops, inertia_panel, inertia_props
 
 # Order matters: properties before the operators and panels that use them.
-_modules = (properties, operators, panels)
+_modules = (inertia_props, properties, operators, panels, inertia_ops, inertia_panel)
 
 
 def register():

@@ -3,6 +3,8 @@
 import bpy
 from bpy.props import BoolProperty, FloatVectorProperty, PointerProperty
 
+from .inertia_props import ROTKIT_PG_mass_properties
+
 
 class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
     """Principal axes of an object's vertices, from Compute Principal Axes."""
@@ -21,6 +23,7 @@ class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
 
 class ROTKIT_PG_object(bpy.types.PropertyGroup):
     principal: PointerProperty(type=ROTKIT_PG_principal_axes)
+    mass: PointerProperty(type=ROTKIT_PG_mass_properties)
 
 
 _classes = (ROTKIT_PG_principal_axes, ROTKIT_PG_object)

@@ -1,0 +1,473 @@
+"""Inertia operators: compute mass properties, add the inertia box, align to the
+principal axes, set the rigid-body mass, export JSON / URDF / MJCF.
+
+Blender data goes through convert.py only; the mathematics is rotkit's.
+Densities are in mass per cubic scene unit (shell: per square unit); the
+scene's unit scale is not applied.
+"""
+
+import json
+import math
+import time
+
+import bpy
+import numpy as np
+import rotkit
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+from bpy_extras.io_utils import ExportHelper
+from mathutils import Matrix, Quaternion, Vector
+
+from . import convert
+from .inertia_props import MODES
+
+SPACES = (
+    ("WORLD", "World", "Vertices in world space (object transform applied, scale included)"),
+    ("LOCAL", "Object", "The mesh's own coordinates (object transform ignored)"),
+)
+
+# Copy-out and compute times of the last Compute Mass Properties run, per object (seconds).
+LAST_TIMINGS = {}
+
+
+def _mesh_objects(context):
+    return [ob for ob in context.selected_objects if ob.type == "MESH"]
+
+
+def _with_results(context):
+    return [ob for ob in _mesh_objects(context) if ob.rotkit.mass.valid]
+
+
+def _linked(ob):
+    """Why ob cannot be changed (linked from a library), or ''."""
+    if ob.library is not None:
+        return f"is linked from library '{ob.library.filepath}' and cannot be changed"
+    return ""
+
+
+def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0):
+    """rotkit.mass_properties of ob's evaluated mesh; returns (result, copy_seconds, compute_seconds).
+
+    Raises ValueError naming the problem (empty mesh, NaN, open mesh in exact mode, ...).
+    """
+    t0 = time.perf_counter()
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        points = convert.mesh_positions(mesh)
+        triangles = convert.mesh_triangles(mesh, points)
+    finally:
+        evaluated.to_mesh_clear()
+    if len(points) == 0:
+        raise ValueError("the mesh has no vertices")
+    if len(triangles) == 0 and mode != "CONVEX":
+        raise ValueError("the mesh has no faces")
+    if space == "WORLD":
+        points = convert.transform_points(ob.matrix_world, points)
+    t1 = time.perf_counter()
+    result = rotkit.mass_properties(points, triangles, density=density, mode=mode.lower())
+    return result, t1 - t0, time.perf_counter() - t1
+
+
+def summary(d):
+    parts = ["closed" if d.closed else f"open ({d.boundary_edges} boundary edges)"]
+    if d.misoriented_edges:
+        parts.append(f"{d.misoriented_edges} misoriented edges")
+    if d.nonmanifold_edges:
+        parts.append(f"{d.nonmanifold_edges} non-manifold edges")
+    if d.inverted:
+        parts.append("inverted (normals inward; flipped)")
+    if d.degenerate_triangles:
+        parts.append(f"{d.degenerate_triangles} degenerate triangles")
+    return ", ".join(parts)
+
+
+def store(ob, r, mode, world_space, scale=1.0):
+    """Write a result into ob.rotkit.mass; scale multiplies mass and inertia (total-mass input)."""
+    p = ob.rotkit.mass
+    p.valid = True
+    p.world_space = world_space
+    p.mode = mode
+    p.density = scale
+    p.volume = r.volume if math.isfinite(r.volume) else 0.0
+    p.area = r.area
+    p.mass = r.mass * scale
+    p.center_of_mass = r.center_of_mass
+    p.inertia = (np.asarray(r.inertia) * scale).ravel()  # row-major, as rotkit returns it
+    p.principal_moments = np.asarray(r.principal_moments) * scale
+    p.principal_orientation = r.principal_orientation  # [w, x, y, z] both sides
+    p.box_size = r.box_size
+    p.box_clamped = r.box_clamped
+    p.closed = r.diagnostics.closed
+    p.inverted = r.diagnostics.inverted
+    p.summary = summary(r.diagnostics)
+
+
+def principal_frame_world(ob):
+    """World matrix of the stored principal frame (translation = center of mass, no scale)."""
+    p = ob.rotkit.mass
+    frame = (
+        Matrix.Translation(Vector(p.center_of_mass))
+        @ Quaternion(p.principal_orientation).to_matrix().to_4x4()
+    )
+    return frame if p.world_space else ob.matrix_world @ frame
+
+
+class ROTKIT_OT_mass_properties(bpy.types.Operator):
+    """Compute mass, center of mass, inertia tensor and principal frame of the selected meshes (modifiers applied)"""
+
+    bl_idname = "object.rotkit_mass_properties"
+    bl_label = "Compute Mass Properties"
+    bl_options = {"REGISTER", "UNDO"}
+
+    mode: EnumProperty(name="Mode", items=MODES, default="EXACT")
+    space: EnumProperty(name="Space", items=SPACES, default="WORLD")
+    use_total_mass: BoolProperty(
+        name="Total Mass", default=False, description="Give each object's total mass instead of a density"
+    )
+    density: FloatProperty(
+        name="Density", default=1000.0, min=1e-12, description="Mass per cubic unit (shell: per square unit)"
+    )
+    total_mass: FloatProperty(name="Mass", default=1.0, min=1e-12, description="Total mass of each object")
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        if not _mesh_objects(context):
+            cls.poll_message_set("Select at least one mesh object")
+            return False
+        return True
+
+    def execute(self, context):
+        depsgraph = context.evaluated_depsgraph_get()
+        done, failed = [], []
+        LAST_TIMINGS.clear()
+        for ob in _mesh_objects(context):
+            reason = _linked(ob)
+            if reason:
+                failed.append(f"{ob.name}: {reason}")
+                continue
+            density = 1.0 if self.use_total_mass else self.density
+            try:
+                r, t_copy, t_compute = compute(ob, depsgraph, self.mode, self.space, density)
+            except ValueError as err:
+                failed.append(f"{ob.name}: {err}")
+                continue
+            # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
+            scale = self.total_mass / r.mass if self.use_total_mass else 1.0
+            store(ob, r, self.mode, self.space == "WORLD", scale)
+            ob.rotkit.mass.density = scale if self.use_total_mass else self.density
+            LAST_TIMINGS[ob.name] = (t_copy, t_compute)
+            done.append((ob, t_copy, t_compute))
+        for message in failed:
+            self.report({"ERROR"}, message)
+        if not done:
+            return {"CANCELLED"}
+        for ob, t_copy, t_compute in done:
+            p = ob.rotkit.mass
+            m = p.principal_moments
+            self.report(
+                {"INFO"},
+                f"{ob.name}: mass {p.mass:.6g}, principal moments {m[0]:.4g} / {m[1]:.4g} / {m[2]:.4g}, "
+                f"{p.summary} (copy-out {1e3 * t_copy:.1f} ms, compute {1e3 * t_compute:.1f} ms)",
+            )
+        return {"FINISHED"}
+
+
+class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
+    """Add a cube empty at each selected object's principal frame, sized to its equivalent inertia box"""
+
+    bl_idname = "object.rotkit_add_inertia_box"
+    bl_label = "Add Inertia Box"
+    bl_options = {"REGISTER", "UNDO"}
+
+    parent: BoolProperty(
+        name="Parent", default=True, description="Parent the box to its object (keeping its pose)"
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        if not _with_results(context):
+            cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
+            return False
+        return True
+
+    def execute(self, context):
+        added = []
+        for ob in _with_results(context):
+            p = ob.rotkit.mass
+            empty = bpy.data.objects.new(f"{ob.name}_inertia_box", None)
+            empty.empty_display_type = "CUBE"
+            empty.empty_display_size = 1.0
+            empty.rotation_mode = "QUATERNION"
+            # A cube empty spans [-1, 1]: scale by half the sides (tiny floor keeps the matrix invertible).
+            half = Matrix.Diagonal([max(0.5 * s, 1e-6) for s in p.box_size] + [1.0])
+            context.collection.objects.link(empty)
+            if self.parent:
+                empty.parent = ob
+            empty.matrix_world = principal_frame_world(ob) @ half
+            added.append(empty.name)
+            if p.box_clamped:
+                self.report({"WARNING"}, f"{ob.name}: the moments fit no solid box; a side was clamped to 0")
+        self.report({"INFO"}, "Added " + ", ".join(added))
+        return {"FINISHED"}
+
+
+class ROTKIT_OT_align_principal(bpy.types.Operator):
+    """Move each selected object's origin to its center of mass and turn its axes onto the principal frame, without moving the mesh in the world"""
+
+    bl_idname = "object.rotkit_align_principal"
+    bl_label = "Align to Principal Axes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    mode: EnumProperty(name="Mode", items=MODES, default="EXACT")
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        if not _mesh_objects(context):
+            cls.poll_message_set("Select at least one mesh object")
+            return False
+        return True
+
+    def execute(self, context):
+        depsgraph = context.evaluated_depsgraph_get()
+        plans, failed = [], []
+        for ob in _mesh_objects(context):
+            reason = _linked(ob) or (
+                f"its mesh '{ob.data.name}' is linked from a library" if ob.data.library is not None else ""
+            )
+            if not reason and ob.data.users > 1:
+                reason = f"its mesh '{ob.data.name}' is shared by {ob.data.users} users (make it single-user first)"
+            if not reason and ob.matrix_world.determinant() <= 0.0:
+                reason = "its transform is mirrored or singular (negative or zero scale)"
+            if reason:
+                failed.append(f"{ob.name}: {reason}")
+                continue
+            density = ob.rotkit.mass.density if ob.rotkit.mass.valid and ob.rotkit.mass.density > 0 else 1.0
+            try:
+                r, _, _ = compute(ob, depsgraph, self.mode, "WORLD", density)
+            except ValueError as err:
+                failed.append(f"{ob.name}: {err}")
+                continue
+            plans.append((ob, r))
+        for message in failed:
+            self.report({"ERROR"}, message)
+        if not plans:
+            return {"CANCELLED"}
+        for ob, r in plans:
+            old = ob.matrix_world.copy()
+            _, _, scale = old.decompose()
+            uniform = max(scale) - min(scale) <= 1e-6 * max(abs(s) for s in scale)
+            keep = list(scale) if uniform else [1.0, 1.0, 1.0]  # non-uniform scale goes into the mesh
+            new = (
+                Matrix.Translation(convert.vec_to_blender(r.center_of_mass))
+                @ convert.quat_to_blender(r.principal_orientation).to_matrix().to_4x4()
+                @ Matrix.Diagonal(keep + [1.0])
+            )
+            children = [(c, c.matrix_world.copy()) for c in ob.children]
+            ob.data.transform(new.inverted() @ old, shape_keys=True)
+            ob.matrix_world = new
+            for child, world in children:
+                child.matrix_world = world
+            store(ob, r, self.mode, True)
+            ob.rotkit.mass.density = r.mass / (r.area if self.mode == "SHELL" else r.volume)
+            if ob.modifiers:
+                self.report(
+                    {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"
+                )
+            self.report({"INFO"}, f"{ob.name}: origin at the center of mass, axes on the principal frame")
+        return {"FINISHED"}
+
+
+class ROTKIT_OT_set_rigid_body_mass(bpy.types.Operator):
+    """Set each selected object's rigid-body mass from its computed mass (adds a rigid body if needed)"""
+
+    bl_idname = "object.rotkit_set_rigid_body_mass"
+    bl_label = "Set Rigid Body Mass"
+    bl_options = {"REGISTER", "UNDO"}
+
+    add_rigid_body: BoolProperty(
+        name="Add Rigid Body", default=True, description="Add one where there is none"
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        if not _with_results(context):
+            cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
+            return False
+        return True
+
+    def execute(self, context):
+        done = 0
+        for ob in _with_results(context):
+            reason = _linked(ob)
+            if not reason and ob.rigid_body is None and not self.add_rigid_body:
+                reason = "has no rigid body (enable Add Rigid Body)"
+            if reason:
+                self.report({"ERROR"}, f"{ob.name}: {reason}")
+                continue
+            if ob.rigid_body is None:
+                with context.temp_override(object=ob, active_object=ob, selected_objects=[ob]):
+                    bpy.ops.rigidbody.object_add()
+            mass = ob.rotkit.mass.mass
+            ob.rigid_body.mass = mass
+            if abs(ob.rigid_body.mass - mass) > 1e-6 * mass:
+                self.report({"WARNING"}, f"{ob.name}: Blender limits the mass to {ob.rigid_body.mass:.6g}")
+            self.report({"INFO"}, f"{ob.name}: rigid body mass {ob.rigid_body.mass:.6g}")
+            done += 1
+        return {"FINISHED"} if done else {"CANCELLED"}
+
+
+def object_frame_inertial(ob):
+    """(pos (3,), quat [w, x, y, z], mass, principal moments) in ob's frame without scale."""
+    p = ob.rotkit.mass
+    loc, rot, _ = ob.matrix_world.decompose()
+    if p.world_space:  # world result -> the object's (unscaled) frame
+        pos = rot.inverted() @ (Vector(p.center_of_mass) - loc)
+        q = rot.inverted() @ Quaternion(p.principal_orientation)
+    else:
+        pos, q = Vector(p.center_of_mass), Quaternion(p.principal_orientation)
+    q.normalize()
+    if q.w < 0.0:
+        q.negate()
+    return list(pos), list(q), p.mass, list(p.principal_moments)
+
+
+def export_json(objects):
+    out = {}
+    for ob in objects:
+        p = ob.rotkit.mass
+        pos, q, _, moments = object_frame_inertial(ob)
+        out[ob.name] = {
+            "mode": p.mode.lower(),
+            "space": "world" if p.world_space else "object",
+            "density": p.density,
+            "volume": p.volume,
+            "area": p.area,
+            "mass": p.mass,
+            "center_of_mass": list(p.center_of_mass),
+            "inertia": np.asarray(p.inertia).reshape(3, 3).tolist(),
+            "principal_moments": moments,
+            "principal_orientation_wxyz": list(p.principal_orientation),
+            "box_size": list(p.box_size),
+            "box_clamped": p.box_clamped,
+            "diagnostics": p.summary,
+            "object_frame": {"pos": pos, "quat_wxyz": q},
+        }
+    return json.dumps(out, indent=2)
+
+
+def _f(x):
+    return f"{x:.10g}"
+
+
+def export_urdf(objects):
+    lines = ['<?xml version="1.0"?>', '<robot name="rotation_toolkit_inertials">']
+    for ob in objects:
+        pos, q, mass, I = object_frame_inertial(ob)
+        # URDF rpy: fixed-axis roll (x), pitch (y), yaw (z): R = Rz(yaw) Ry(pitch) Rx(roll),
+        # which is Blender's 'XYZ' Euler order.
+        rpy = Quaternion(q).to_euler("XYZ")
+        lines += [
+            f'  <link name="{ob.name}">',
+            "    <inertial>",
+            f'      <origin xyz="{" ".join(map(_f, pos))}" rpy="{" ".join(map(_f, rpy))}"/>',
+            f'      <mass value="{_f(mass)}"/>',
+            f'      <inertia ixx="{_f(I[0])}" ixy="0" ixz="0" iyy="{_f(I[1])}" iyz="0" izz="{_f(I[2])}"/>',
+            "    </inertial>",
+            "  </link>",
+        ]
+    return "\n".join(lines + ["</robot>", ""])
+
+
+def export_mjcf(objects):
+    lines = ['<mujoco model="rotation_toolkit_inertials">', "  <worldbody>"]
+    for ob in objects:
+        pos, q, mass, I = object_frame_inertial(ob)
+        lines += [
+            f'    <body name="{ob.name}">',
+            (
+                f'      <inertial pos="{" ".join(map(_f, pos))}" quat="{" ".join(map(_f, q))}" mass="{_f(mass)}" '
+                f'diaginertia="{" ".join(map(_f, I))}"/>'
+            ),  # MJCF quat is w-first, like rotkit
+            "    </body>",
+        ]
+    return "\n".join(lines + ["  </worldbody>", "</mujoco>", ""])
+
+
+EXPORTERS = {"JSON": (export_json, ".json"), "URDF": (export_urdf, ".urdf"), "MJCF": (export_mjcf, ".xml")}
+
+
+class ROTKIT_OT_export_inertia(bpy.types.Operator, ExportHelper):
+    """Export the selected objects' mass properties: JSON, or the <inertial> blocks of URDF or MJCF (object frames)"""
+
+    bl_idname = "export_scene.rotkit_inertia"
+    bl_label = "Export Inertia"
+    bl_options = {"REGISTER"}
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json;*.urdf;*.xml", options={"HIDDEN"})
+    format: EnumProperty(
+        name="Format",
+        items=(
+            ("JSON", "JSON", "Everything, per object"),
+            (
+                "URDF",
+                "URDF",
+                "<inertial> per link: origin xyz + rpy of the principal frame, diagonal inertia",
+            ),
+            ("MJCF", "MJCF", "<inertial> per body: pos, quat (w first), mass, diaginertia"),
+        ),
+        default="JSON",
+    )
+
+    @classmethod
+    def poll(cls, context):
+        if not _with_results(context):
+            cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
+            return False
+        return True
+
+    def execute(self, context):
+        objects = _with_results(context)
+        writer, _ = EXPORTERS[self.format]
+        text = writer(objects)
+        try:
+            with open(self.filepath, "w", encoding="utf-8") as f:
+                f.write(text)
+        except OSError as err:
+            self.report({"ERROR"}, f"cannot write {self.filepath}: {err.strerror}")
+            return {"CANCELLED"}
+        self.report(
+            {"INFO"}, f"Wrote {self.format} for {', '.join(ob.name for ob in objects)} to {self.filepath}"
+        )
+        return {"FINISHED"}
+
+
+_classes = (
+    ROTKIT_OT_mass_properties,
+    ROTKIT_OT_add_inertia_box,
+    ROTKIT_OT_align_principal,
+    ROTKIT_OT_set_rigid_body_mass,
+    ROTKIT_OT_export_inertia,
+)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,313 @@
+"""Inertia tools in headless Blender, on the installed extension. Oracles: analytic
+solids, trimesh and SciPy's qhull on Blender's own vertex data, mathutils."""
+
+import json
+import math
+import xml.etree.ElementTree as ET
+
+import bpy
+import numpy as np
+import pytest
+import trimesh
+from conftest import operator_reports
+from mathutils import Euler, Matrix, Quaternion
+from scipy.spatial import ConvexHull
+from scipy.spatial.transform import Rotation
+
+
+def _select_only(ob):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    ob.select_set(True)
+    bpy.context.view_layer.objects.active = ob
+
+
+def _add(op, **kwargs):
+    op(**kwargs)
+    ob = bpy.context.active_object
+    _select_only(ob)
+    return ob
+
+
+def _world_arrays(ob):
+    """Independent copy-out: mathutils per vertex, Blender's loop triangles."""
+    mesh = ob.data
+    mesh.calc_loop_triangles()
+    V = np.array([tuple(ob.matrix_world @ v.co) for v in mesh.vertices])
+    F = np.array([tuple(t.vertices) for t in mesh.loop_triangles])
+    return V, F
+
+
+def _compute(**kwargs):
+    result, out = operator_reports(bpy.ops.object.rotkit_mass_properties, **kwargs)
+    return result, out
+
+
+def _inertia(p):
+    return np.array(p.inertia).reshape(3, 3)
+
+
+def test_registered():
+    for op in (
+        "rotkit_mass_properties",
+        "rotkit_add_inertia_box",
+        "rotkit_align_principal",
+        "rotkit_set_rigid_body_mass",
+    ):
+        assert getattr(bpy.ops.object, op).get_rna_type() is not None
+    assert bpy.ops.export_scene.rotkit_inertia.get_rna_type() is not None
+    assert hasattr(bpy.types, "ROTKIT_PT_inertia")
+    assert "mass" in bpy.types.Object.bl_rna.properties["rotkit"].fixed_type.properties
+
+
+def test_cube_is_exact(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0, location=(3, -2, 5), rotation=(0.3, 0.2, 0.1))
+    result, out = _compute(density=2.0)
+    assert result == {"FINISHED"} and "Cube: mass 16" in out and "copy-out" in out
+    p = ob.rotkit.mass
+    assert p.valid and p.world_space and p.closed
+    assert p.volume == pytest.approx(8.0, rel=1e-6) and p.mass == pytest.approx(16.0, rel=1e-6)
+    assert np.allclose(p.center_of_mass, (3, -2, 5), atol=1e-5)
+    assert np.allclose(_inertia(p), np.eye(3) * 16.0 * 8 / 12, atol=1e-4)
+    assert np.allclose(p.box_size, 2.0, atol=1e-5)
+
+
+def test_uv_and_ico_sphere_against_trimesh_and_analytic(scene):
+    for op, kw in (
+        (bpy.ops.mesh.primitive_uv_sphere_add, {"segments": 64, "ring_count": 32}),
+        (bpy.ops.mesh.primitive_ico_sphere_add, {"subdivisions": 5}),
+    ):
+        ob = _add(op, radius=1.5, location=(10, 0, 0), **kw)
+        assert _compute()[0] == {"FINISHED"}
+        p = ob.rotkit.mass
+        V, F = _world_arrays(ob)
+        truth = trimesh.triangles.mass_properties(V[F], density=1000.0)
+        assert p.mass == pytest.approx(truth.mass, rel=1e-6)
+        assert np.allclose(p.center_of_mass, truth.center_mass, atol=1e-5)
+        assert np.allclose(_inertia(p), truth.inertia, atol=1e-6 * np.abs(truth.inertia).max())
+        sphere = 4 / 3 * math.pi * 1.5**3
+        assert p.volume == pytest.approx(sphere, rel=5e-3)  # inscribed polyhedron, O(h^2)
+        bpy.data.objects.remove(ob)
+
+
+def test_cylinder_prism_is_exact(scene):
+    # Blender's cylinder has n-gon caps (through loop_triangles): the inscribed prism is exact.
+    ob = _add(bpy.ops.mesh.primitive_cylinder_add, vertices=32, radius=1.0, depth=2.0)
+    assert _compute(density=1.0)[0] == {"FINISHED"}
+    p = ob.rotkit.mass
+    assert p.volume == pytest.approx(0.5 * 32 * math.sin(2 * math.pi / 32) * 2.0, rel=1e-6)
+    V, F = _world_arrays(ob)
+    truth = trimesh.triangles.mass_properties(V[F])
+    assert np.allclose(_inertia(p), truth.inertia, atol=1e-6)
+    # Principal frame: the cylinder axis (z) has the smallest moment here (I_z = m r^2/2 < I_x).
+    R = Quaternion(p.principal_orientation).to_matrix()
+    assert abs(abs(R.col[2].z) - 1.0) < 1e-6
+
+
+def test_suzanne_is_open(scene):
+    ob = _add(bpy.ops.mesh.primitive_monkey_add)
+    n = len(bpy.data.objects)
+    result, out = _compute(mode="EXACT")
+    assert result == {"ERROR"} and "Suzanne: mass_properties: mode 'exact' needs a closed" in out
+    assert "open (" in out and "mode='shell'" in out and not ob.rotkit.mass.valid
+    assert len(bpy.data.objects) == n
+    assert _compute(mode="SHELL", density=3.0)[0] == {"FINISHED"}
+    V, F = _world_arrays(ob)
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+    assert ob.rotkit.mass.area == pytest.approx(area, rel=1e-6)
+    assert ob.rotkit.mass.mass == pytest.approx(3.0 * area, rel=1e-6)
+    assert _compute(mode="CONVEX", density=1.0)[0] == {"FINISHED"}
+    assert ob.rotkit.mass.volume == pytest.approx(ConvexHull(V).volume, rel=1e-6)
+
+
+def test_total_mass_and_object_space(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(5, 5, 5))
+    ob.scale = (2.0, 1.0, 1.0)
+    bpy.context.view_layer.update()
+    assert _compute(use_total_mass=True, total_mass=10.0, space="LOCAL")[0] == {"FINISHED"}
+    p = ob.rotkit.mass
+    assert not p.world_space and p.mass == pytest.approx(10.0)
+    assert np.allclose(p.center_of_mass, 0.0, atol=1e-6) and p.density == pytest.approx(10.0)
+    assert np.allclose(_inertia(p), np.eye(3) * 10 / 6, atol=1e-5)
+    assert _compute(use_total_mass=True, total_mass=10.0, space="WORLD")[0] == {"FINISHED"}
+    assert np.allclose(np.diag(_inertia(p)), [10 / 12 * 2, 10 / 12 * 5, 10 / 12 * 5], atol=1e-5)
+
+
+def test_modifiers_are_applied(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
+    ob.modifiers.new("arr", "ARRAY").count = 2  # two closed cubes side by side
+    result, out = _compute(density=1.0)
+    assert result == {"FINISHED"}, out
+    assert ob.rotkit.mass.volume == pytest.approx(16.0, rel=1e-6)
+    assert np.allclose(ob.rotkit.mass.center_of_mass, (1, 0, 0), atol=1e-6)
+    # Merged, the two inner faces share their edges with four faces: non-manifold.
+    ob.modifiers["arr"].use_merge_vertices = True
+    result, out = _compute(density=1.0)
+    assert result == {"ERROR"} and "Cube:" in out and "non-manifold (4 edges" in out, out
+
+
+def _nan_mesh(scene):
+    mesh = bpy.data.meshes.new("nan")
+    mesh.from_pydata(
+        [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [], [(0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)]
+    )
+    mesh.vertices[3].co = (float("nan"), 0, 1)
+    ob = bpy.data.objects.new("NaNMesh", mesh)
+    scene.collection.objects.link(ob)
+    return ob
+
+
+def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
+    empty = bpy.data.objects.new("EmptyMesh", bpy.data.meshes.new("e"))
+    scene.collection.objects.link(empty)
+    _select_only(empty)
+    result, out = _compute()
+    assert result == {"ERROR"} and "EmptyMesh: the mesh has no vertices" in out
+    nan = _nan_mesh(scene)
+    _select_only(nan)
+    result, out = _compute()
+    assert result == {"ERROR"} and "NaNMesh: mass_properties: argument 'vertices' contains NaN" in out
+    tri = bpy.data.meshes.new("tri")
+    tri.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [], [(0, 1, 2)])
+    one = bpy.data.objects.new("OneTriangle", tri)
+    scene.collection.objects.link(one)
+    _select_only(one)
+    result, out = _compute()
+    assert result == {"ERROR"} and "OneTriangle:" in out and "open (3 boundary edges" in out
+    assert not any(o.rotkit.mass.valid for o in (empty, nan, one))
+
+    # A linked (library) object: nothing may be written to it.
+    bpy.ops.mesh.primitive_cube_add()
+    bpy.context.active_object.name = "LibCube"
+    lib = tmp_path / "lib.blend"
+    bpy.data.libraries.write(str(lib), {bpy.context.active_object})
+    bpy.data.objects.remove(bpy.data.objects["LibCube"])
+    with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
+        dst.objects = ["LibCube"]
+    linked = dst.objects[0]
+    scene.collection.objects.link(linked)
+    _select_only(linked)
+    n = len(bpy.data.objects)
+    result, out = _compute()
+    assert result == {"ERROR"} and "LibCube: is linked from library" in out
+    assert len(bpy.data.objects) == n and not linked.rotkit.mass.valid
+
+
+def test_add_inertia_box(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(1, 2, 3))
+    ob.scale = (3.0, 2.0, 1.0)
+    ob.rotation_euler = (0.4, -0.2, 0.7)
+    bpy.context.view_layer.update()
+    assert not bpy.ops.object.rotkit_add_inertia_box.poll()  # nothing computed yet
+    assert _compute()[0] == {"FINISHED"}
+    result, out = operator_reports(bpy.ops.object.rotkit_add_inertia_box, parent=True)
+    assert result == {"FINISHED"} and "Cube_inertia_box" in out
+    box = bpy.data.objects["Cube_inertia_box"]
+    assert box.parent is ob and box.empty_display_type == "CUBE"
+    bpy.context.view_layer.update()
+    # The empty's world matrix maps the [-1, 1] cube onto the object's (box-shaped) mesh.
+    ours = np.array(box.matrix_world)
+    corners = np.array([[sx, sy, sz, 1] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) @ ours.T
+    cube = np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices])
+    assert np.allclose(np.sort(corners[:, :3], axis=0), np.sort(cube, axis=0), atol=1e-5)
+    # Moving the object carries the parented box.
+    ob.location.x += 1
+    bpy.context.view_layer.update()
+    assert box.matrix_world.translation.x == pytest.approx(2.0, abs=1e-5)
+
+
+def test_align_to_principal_axes_keeps_the_mesh_in_place(scene):
+    mesh = trimesh.creation.box(extents=[3.0, 2.0, 1.0])
+    R = Rotation.from_euler("xyz", [0.5, 0.2, -0.4]).as_matrix()
+    verts = np.asarray(mesh.vertices) @ R.T + [0.5, -0.25, 0.1]
+    me = bpy.data.meshes.new("slab")
+    me.from_pydata(verts.tolist(), [], mesh.faces.tolist())
+    ob = bpy.data.objects.new("Slab", me)
+    scene.collection.objects.link(ob)
+    ob.location = (4, 0, 0)
+    child = bpy.data.objects.new("Child", None)
+    scene.collection.objects.link(child)
+    child.parent = ob
+    child.location = (0, 1, 0)
+    _select_only(ob)
+    bpy.context.view_layer.update()
+    before = np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices])
+    child_before = child.matrix_world.copy()
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"FINISHED"} and "Slab: origin at the center of mass" in out
+    bpy.context.view_layer.update()
+    after = np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices])
+    assert np.allclose(before, after, atol=1e-5)
+    assert np.allclose(np.array(child.matrix_world), np.array(child_before), atol=1e-5)
+    assert np.allclose(ob.matrix_world.translation, verts.mean(axis=0) + [4, 0, 0], atol=1e-5)
+    # Local axes: longest side (smallest moment) is the third principal axis = local Z.
+    local = np.array([tuple(v.co) for v in ob.data.vertices])
+    assert np.allclose(np.ptp(local, axis=0), [1.0, 2.0, 3.0], atol=1e-5)
+    # A shared mesh is refused, nothing moves.
+    other = bpy.data.objects.new("Twin", ob.data)
+    scene.collection.objects.link(other)
+    m = ob.matrix_world.copy()
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"ERROR"} and "Slab: its mesh 'slab' is shared by 2 users" in out
+    assert ob.matrix_world == m
+
+
+def test_set_rigid_body_mass(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
+    assert not bpy.ops.object.rotkit_set_rigid_body_mass.poll()
+    assert _compute(density=250.0)[0] == {"FINISHED"}
+    result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass)
+    assert result == {"FINISHED"} and "Cube: rigid body mass 2000" in out
+    assert ob.rigid_body is not None and ob.rigid_body.mass == pytest.approx(2000.0)
+
+
+def test_export_json_urdf_mjcf(scene, tmp_path):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(1, 2, 3), rotation=(0.3, 0.5, -0.2))
+    ob.scale = (3.0, 2.0, 1.0)
+    bpy.context.view_layer.update()
+    assert _compute(density=1.0)[0] == {"FINISHED"}
+    p = ob.rotkit.mass
+    # Truth in the object's frame: a 3 x 2 x 1 box centered at the origin, axis-aligned.
+    I_local = np.diag([(4 + 1) / 2, (9 + 1) / 2, (9 + 4) / 2])  # m = 6: m/12 (b^2 + c^2) ...
+    for fmt, name in (("JSON", "i.json"), ("URDF", "i.urdf"), ("MJCF", "i.xml")):
+        path = tmp_path / name
+        result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(path), format=fmt)
+        assert result == {"FINISHED"} and "Cube" in out
+        if fmt == "JSON":
+            data = json.loads(path.read_text())["Cube"]
+            assert data["mass"] == pytest.approx(6.0, rel=1e-6)
+            assert np.allclose(data["inertia"], _inertia(p))
+            pos, q = data["object_frame"]["pos"], data["object_frame"]["quat_wxyz"]
+            moments = data["principal_moments"]
+        elif fmt == "URDF":
+            inertial = ET.parse(path).getroot().find("link/inertial")
+            origin = inertial.find("origin")
+            pos = [float(x) for x in origin.get("xyz").split()]
+            rpy = [float(x) for x in origin.get("rpy").split()]
+            q = list(Euler(rpy, "XYZ").to_quaternion())
+            # URDF's rpy: R = Rz(y) Ry(p) Rx(r), i.e. extrinsic x-y-z.
+            assert np.allclose(
+                Rotation.from_euler("xyz", rpy).as_matrix(), np.array(Quaternion(q).to_matrix())
+            )
+            it = inertial.find("inertia")
+            moments = [float(it.get(k)) for k in ("ixx", "iyy", "izz")]
+            assert float(inertial.find("mass").get("value")) == pytest.approx(6.0, rel=1e-6)
+        else:
+            el = ET.parse(path).getroot().find("worldbody/body/inertial")
+            pos = [float(x) for x in el.get("pos").split()]
+            q = [float(x) for x in el.get("quat").split()]  # w first
+            moments = [float(x) for x in el.get("diaginertia").split()]
+        Rq = np.array(Quaternion(q).to_matrix())
+        assert np.allclose(pos, 0.0, atol=1e-5), fmt
+        assert np.allclose(Rq @ np.diag(moments) @ Rq.T, I_local, atol=1e-4), fmt
+    bad = tmp_path / "missing" / "x.json"
+    result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(bad), format="JSON")
+    assert result == {"ERROR"} and "cannot write" in out
+
+
+def test_unit_matrix_helpers_agree_with_mathutils():
+    from importlib import import_module
+
+    convert = import_module("bl_ext.user_default.rotation_toolkit.convert")
+    m = Matrix.Rotation(0.3, 3, "X") @ Matrix.Rotation(0.7, 3, "Z")
+    assert convert.array_to_matrix(convert.matrix_to_array(m)) == m
