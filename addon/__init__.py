@@ -2,6 +2,9 @@
 
 from . import (
     cli,
+    inertia_ops,
+    inertia_panel,
+    inertia_props,
     operators,
     overlay_bake,
     overlay_cache,
@@ -15,17 +18,21 @@ from . import (
     screw_panel,
 )
 
-# Order matters: properties before the operators and panels that use them.
+# Order matters: property groups before the operators and panels that use them
+# (inertia_props before properties, whose Object.rotkit group points at it).
 _modules = (
+    inertia_props,
     properties,
     overlay_props,
     overlay_cache,
     overlay_draw,
     operators,
+    inertia_ops,
     screw_ops,
     rotation_ops,
     overlay_bake,
     panels,
+    inertia_panel,
     screw_panel,
     overlay_panel,
     cli,

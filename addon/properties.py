@@ -3,6 +3,8 @@
 import bpy
 from bpy.props import BoolProperty, CollectionProperty, FloatProperty, FloatVectorProperty, PointerProperty
 
+from .inertia_props import ROTKIT_PG_mass_properties
+
 
 class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
     """Principal axes of an object's vertices, from Compute Principal Axes."""
@@ -44,6 +46,7 @@ class ROTKIT_PG_screw_blend(bpy.types.PropertyGroup):
 class ROTKIT_PG_object(bpy.types.PropertyGroup):
     principal: PointerProperty(type=ROTKIT_PG_principal_axes)
     screw_blend: PointerProperty(type=ROTKIT_PG_screw_blend)
+    mass: PointerProperty(type=ROTKIT_PG_mass_properties)
 
 
 _classes = (ROTKIT_PG_principal_axes, ROTKIT_PG_screw_blend_target, ROTKIT_PG_screw_blend, ROTKIT_PG_object)

@@ -16,4 +16,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_anim(m);
   rotkit::bind::bind_sequence(m);
   rotkit::bind::bind_overlay(m);
+  rotkit::bind::bind_inertia(m);
 }

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'matrix_from_dq', 'matrix_from_quat', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -37,6 +37,135 @@ class PrincipalAxes:
         """
         (3,) covariance eigenvalues along those axes, descending (length^2)
         """
+class MeshError(ValueError):
+    pass
+class MeshDiagnostics:
+    """
+    Topology and geometry checks of a triangle mesh.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def boundary_edges(self) -> int:
+        """
+        edges used by one triangle only
+        """
+    @property
+    def closed(self) -> bool:
+        """
+        every edge used exactly twice, in opposite directions
+        """
+    @property
+    def consistently_oriented(self) -> bool:
+        """
+        manifold and no edge used twice in the same direction
+        """
+    @property
+    def degenerate_triangles(self) -> int:
+        """
+        triangles with a repeated index or |e1 x e2| <= 1e-12 |e1||e2|
+        """
+    @property
+    def inverted(self) -> bool:
+        """
+        closed and consistent but the signed volume is negative
+        """
+    @property
+    def misoriented_edges(self) -> int:
+        """
+        edges used twice in the same direction
+        """
+    @property
+    def nonmanifold_edges(self) -> int:
+        """
+        edges used by three or more triangles
+        """
+    @property
+    def num_triangles(self) -> int:
+        """
+        #T
+        """
+    @property
+    def num_vertices(self) -> int:
+        """
+        #V
+        """
+    @property
+    def signed_volume(self) -> float:
+        """
+        divergence-theorem volume with the triangles as oriented
+        """
+class MassProperties:
+    """
+    Result of mass_properties: mass, center of mass, inertia, principal frame, box.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def area(self) -> float:
+        """
+        surface area (convex: of the hull)
+        """
+    @property
+    def box_center(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) the box's center (= center_of_mass)
+        """
+    @property
+    def box_clamped(self) -> bool:
+        """
+        True if some s_i^2 was negative (no solid box has these moments) and was set to 0
+        """
+    @property
+    def box_size(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) full sides of the solid box with the same mass and moments, along the principal axes: s_i^2 = 6/m (I_j + I_k - I_i)
+        """
+    @property
+    def center_of_mass(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) in the vertices' coordinates
+        """
+    @property
+    def diagnostics(self) -> MeshDiagnostics:
+        """
+        MeshDiagnostics of the input triangles
+        """
+    @property
+    def hull_triangles(self) -> int:
+        """
+        convex mode: triangles of the hull
+        """
+    @property
+    def inertia(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3, 3) row-major inertia tensor about the center of mass: integral of (|r|^2 E - r r^T) dm
+        """
+    @property
+    def mass(self) -> float:
+        """
+        density * volume (shell: density * area)
+        """
+    @property
+    def mode(self) -> str:
+        """
+        'exact', 'shell' or 'convex'
+        """
+    @property
+    def principal_moments(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) eigenvalues of inertia, descending
+        """
+    @property
+    def principal_orientation(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (4,) [w, x, y, z], w >= 0: columns of R are the axes of principal_moments
+        """
+    @property
+    def volume(self) -> float:
+        """
+        solid volume (convex: of the hull); shell: enclosed volume if closed, else nan
+        """
 def angular_velocity_lines(origins: typing.Any, before: typing.Any, after: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, color: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Angular velocity arrows by finite differences of two rotations.
@@ -64,6 +193,12 @@ def box_lines(centers: typing.Any, quaternions: typing.Any, sizes: typing.Any, c
     side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
     edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
     (24N, 3), colors (24N, 4)) float32.
+    """
+def convex_hull(points: typing.Any) -> numpy.typing.NDArray[numpy.int32]:
+    """
+    Convex hull of (n, 3) points by Quickhull: (h, 3) int32 outward-oriented triangles
+    indexing points, closed and consistently oriented (coplanar facets come out
+    triangulated). Raises MeshError for coincident, collinear or coplanar points.
     """
 def diagonalize(S: typing.Any) -> tuple:
     """
@@ -222,6 +357,24 @@ def line_tubes(positions: typing.Any, radius: typing.SupportsFloat | typing.Supp
     float32, quads (sides * S, 4) int32): per segment a ring of `sides` vertices
     at its start, then one at its end, and `sides` outward-facing side quads.
     """
+def mass_properties(vertices: typing.Any, triangles: typing.Any, density: typing.SupportsFloat | typing.SupportsIndex = 1.0, mode: str = 'exact') -> MassProperties:
+    """
+    Mass properties of a triangle mesh, integrated exactly (divergence theorem).
+    
+    vertices: (V, 3) positions; triangles: (T, 3) integer vertex indices (int32 and
+    int64 used in place); density: mass per volume (per area in 'shell' mode), > 0;
+    mode: 'exact' (closed, consistently oriented solid), 'shell' (uniform thin
+    surface) or 'convex' (solid convex hull of all vertices; triangles may be empty).
+    Integrates about the bounding-box center with compensated sums. A closed mesh
+    whose normals all point inwards is integrated flipped and reported in
+    diagnostics.inverted. Returns MassProperties (volume, area, mass,
+    center_of_mass (3,), inertia (3, 3) about the center of mass, principal_moments
+    (3,) descending, principal_orientation (4,) [w, x, y, z], box_size (3,),
+    box_center (3,), box_clamped, diagnostics). Raises MeshError (a ValueError) when
+    the mode does not fit the mesh (open, misoriented, non-manifold, zero volume),
+    naming the problem; ValueError for wrong shapes, NaN/inf, indices out of range,
+    empty input or a bad density/mode.
+    """
 def matrix_from_dq(dq: typing.Any) -> typing.Any:
     """
     4x4 rigid transform of a dual quaternion (dq_normalize'd first).
@@ -234,6 +387,12 @@ def matrix_from_quat(q: typing.Any, size: typing.SupportsInt | typing.SupportsIn
     
     q: (..., 4) [w, x, y, z]; size: 3 or 4. Returns (..., 3, 3) or (..., 4, 4) float64,
     row-major; the 4x4 has zero translation. Columns are the rotated basis axes.
+    """
+def mesh_diagnostics(vertices: typing.Any, triangles: typing.Any) -> MeshDiagnostics:
+    """
+    The checks mass_properties runs, alone: closed, consistently oriented, inverted,
+    boundary / non-manifold / misoriented edge counts, degenerate triangles, signed volume.
+    vertices (V, 3), triangles (T, 3) integers. Returns MeshDiagnostics.
     """
 def principal_axes(points: typing.Any, weights: typing.Any = None) -> PrincipalAxes:
     """
