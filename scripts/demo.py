@@ -64,10 +64,26 @@ def main() -> None:
             f"{f'({p.box_size[0]:.3f}, {p.box_size[1]:.3f}, {p.box_size[2]:.3f})':<24} "
             + ", ".join(f"{v:.4f}" for v in p.variances)
         )
+    # Mass properties of the closed meshes (Suzanne is open: exact mode refuses it, shell works),
+    # and an inertia box for each: the solid box with the same mass and principal moments.
+    print(f"\n{'object':<10} {'mode':<6} {'mass':>10}  principal moments            inertia box")
+    for ob, mode in ((objs[0], "EXACT"), (objs[2], "EXACT"), (objs[1], "SHELL")):
+        bpy.ops.object.select_all(action="DESELECT")
+        ob.select_set(True)
+        bpy.context.view_layer.objects.active = ob
+        bpy.ops.object.rotkit_mass_properties(mode=mode, density=1000.0)
+        bpy.ops.object.rotkit_add_inertia_box()
+        m = ob.rotkit.mass
+        summary["objects"][ob.name]["mass_properties"] = {
+            "mode": mode.lower(), "mass": m.mass, "principal_moments": list(m.principal_moments),
+            "box_size": list(m.box_size), "diagnostics": m.summary}
+        print(f"{ob.name:<10} {mode.lower():<6} {m.mass:>10.4g}  "
+              f"{', '.join(f'{v:.4g}' for v in m.principal_moments):<28} "
+              f"({', '.join(f'{v:.3f}' for v in m.box_size)})")
     blend = OUT / "principal_axes.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=2))
-    print(f"\nwrote {blend.relative_to(ROOT)} (with a principal-axes box empty per object) "
+    print(f"\nwrote {blend.relative_to(ROOT)} (principal-axes and inertia boxes) "
           f"and {(OUT / 'summary.json').relative_to(ROOT)}")
 
 

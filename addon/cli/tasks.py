@@ -205,3 +205,78 @@ class BakeScrewTask(Task):
 
 
 TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})
+
+
+class InertiaTask(Task):
+    name = "inertia"
+    help = "mass properties of every mesh object (evaluated, modifiers applied) -> JSON and CSV (URDF/MJCF too)"
+
+    def add_arguments(self, parser):
+        parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
+                            help="EXACT: closed solid (default); SHELL: thin surface; CONVEX: solid convex hull")
+        parser.add_argument("--density", type=float, default=1000.0,
+                            help="mass per cubic unit (SHELL: per square unit); default 1000")
+        parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"))
+        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+                            help="only these objects, comma-separated (default: every mesh object)")
+        parser.add_argument("--urdf", action="store_true", help="also write <name>.inertia.urdf (<inertial> blocks)")
+        parser.add_argument("--mjcf", action="store_true", help="also write <name>.inertia.xml (MJCF <inertial>)")
+
+    def options(self, args):
+        return {"mode": args.mode, "density": args.density, "space": args.space, "objects": args.objects,
+                "urdf": args.urdf, "mjcf": args.mjcf}
+
+    def run(self, job):
+        import csv
+        import io
+        from pathlib import Path
+
+        import bpy
+
+        from .. import inertia_ops
+        from . import files
+
+        o = job["options"]
+        names = o["objects"]
+        missing = [n for n in names or () if n not in bpy.data.objects]
+        if missing:
+            raise ValueError(f"no object named {', '.join(missing)} in this file")
+        obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
+        obs = [ob for ob in obs if ob.type == "MESH"]
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        done, errors = [], {}
+        for ob in obs:
+            try:
+                r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"], o["density"])
+            except ValueError as err:
+                errors[ob.name] = str(err)
+                continue
+            inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
+            ob.rotkit.mass.density = o["density"]
+            done.append(ob)
+        base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia
+        per_object = __import__("json").loads(inertia_ops.export_json(done)) if done else {}
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(["object", "mode", "mass", "volume", "area", "com_x", "com_y", "com_z", "I1", "I2", "I3",
+                    "q_w", "q_x", "q_y", "q_z", "box_x", "box_y", "box_z", "diagnostics", "error"])
+        for name, d in per_object.items():
+            w.writerow([name, d["mode"], d["mass"], d["volume"], d["area"], *d["center_of_mass"],
+                        *d["principal_moments"], *d["principal_orientation_wxyz"], *d["box_size"],
+                        d["diagnostics"], ""])
+        for name, err in errors.items():
+            w.writerow([name, o["mode"].lower()] + [""] * 17 + [err])
+        files.atomic_write_text(Path(str(base) + ".csv"), buf.getvalue())
+        if o["urdf"] and done:
+            files.atomic_write_text(Path(str(base) + ".urdf"), inertia_ops.export_urdf(done))
+        if o["mjcf"] and done:
+            files.atomic_write_text(Path(str(base) + ".xml"), inertia_ops.export_mjcf(done))
+        return {"objects": per_object, "errors": errors}
+
+    def summary(self, r):
+        errs = "; ".join(f"{k}: {v}" for k, v in r["errors"].items())
+        masses = ", ".join(f"{k} {v['mass']:.4g}" for k, v in r["objects"].items())
+        return f"{len(r['objects'])} mesh(es): {masses or '-'}" + (f"; not computed: {errs}" if errs else "")
+
+
+TASKS[InertiaTask.name] = InertiaTask()

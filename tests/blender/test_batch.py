@@ -283,3 +283,35 @@ def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_en
               "-o", tmp_path / "conv")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "skipped linked: Flipper" in r.stdout
+
+
+def test_inertia_reports_every_mesh_against_analytic_and_trimesh(sample_dir, batch_env, tmp_path):
+    import csv
+
+    import trimesh
+
+    r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "-o", tmp_path / "exact", "--urdf", "--mjcf")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads((tmp_path / "exact" / "rigid_bodies.blend.inertia.json").read_text())["result"]
+    cube = rec["objects"]["Cube"]  # the default 2 x 2 x 2 cube at density 1000
+    assert abs(cube["mass"] - 8000.0) < 1e-2
+    assert np.allclose(cube["principal_moments"], 8000.0 * (4 + 4) / 12, rtol=1e-6)
+    assert "open" in rec["errors"]["Suzanne"] and "shell" in rec["errors"]["Suzanne"]
+    with (tmp_path / "exact" / "rigid_bodies.blend.inertia.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert {row["object"] for row in rows} == {"Cube", "Suzanne"}
+    assert "<inertia ixx=" in (tmp_path / "exact" / "rigid_bodies.blend.inertia.urdf").read_text()
+    assert 'quat="1 0 0 0"' in (tmp_path / "exact" / "rigid_bodies.blend.inertia.xml").read_text()
+
+    r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "-o", tmp_path / "convex", "--mode", "convex",
+              "--objects", "Suzanne")
+    assert r.returncode == 0, r.stdout + r.stderr
+    got = json.loads((tmp_path / "convex" / "rigid_bodies.blend.inertia.json").read_text())["result"]["objects"]
+    bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "rigid_bodies.blend"))
+    ob = bpy.data.objects["Suzanne"]
+    pts = np.array([ob.matrix_world @ v.co for v in ob.data.vertices])
+    hull = trimesh.convex.convex_hull(pts)
+    hull.density = 1000.0
+    assert abs(got["Suzanne"]["mass"] - hull.mass) < 1e-4 * hull.mass
+    want = np.sort(np.linalg.eigvalsh(hull.moment_inertia))[::-1]
+    assert np.allclose(got["Suzanne"]["principal_moments"], want, rtol=1e-4)
