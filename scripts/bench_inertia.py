@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""Benchmark of rotkit.mass_properties (issue 4), one run, peers on the same arrays.
+
+  .venv/bin/python scripts/bench_inertia.py        (after scripts/build)
+
+1. A closed 10^6-triangle torus (numpy arrays): rotkit.mass_properties against
+   trimesh's mass_properties on the same arrays and against a plain read of the
+   same arrays (numpy sums over them), best of several repeats.
+2. The Blender operator Compute Mass Properties end to end on the 10^6-triangle
+   torus (the same arrays as 1, as a Blender mesh), in headless Blender with the built extension installed into a
+   temporary user dir, split into copy-out (evaluated mesh -> arrays) and compute.
+Writes out/bench/inertia.json and prints it.
+"""
+
+import inspect
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+REPEATS = 7
+
+
+def _import_rotkit(tmp):
+    wheel = sorted((ROOT / "dist").glob("rotkit-*.whl"))
+    if not wheel:
+        sys.exit("bench_inertia: no dist/rotkit-*.whl; run scripts/build first")
+    with zipfile.ZipFile(wheel[-1]) as z:
+        z.extractall(tmp)
+    sys.path.insert(0, tmp)
+    import rotkit
+
+    return rotkit
+
+
+def torus(M=1000, N=500, R=2.0, r=0.5):
+    """Closed, outward-oriented torus grid: 2 M N triangles."""
+    th = 2 * np.pi * np.arange(M) / M
+    ph = 2 * np.pi * np.arange(N) / N
+    T, P = np.meshgrid(th, ph, indexing="ij")
+    V = np.stack(
+        [(R + r * np.cos(P)) * np.cos(T), (R + r * np.cos(P)) * np.sin(T), r * np.sin(P)], -1
+    ).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(M), np.arange(N), indexing="ij")
+    a = i * N + j
+    b = ((i + 1) % M) * N + j
+    c = ((i + 1) % M) * N + (j + 1) % N
+    d = i * N + (j + 1) % N
+    F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    return V, F
+
+
+def best(fn, repeats=REPEATS):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+BLENDER_SCRIPT = r"""
+import contextlib, io, json, os, sys, time
+import bpy
+zip_path = sys.argv[1]
+buf = io.StringIO()
+with contextlib.redirect_stdout(buf):
+    bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
+ops = sys.modules["bl_ext.user_default.rotation_toolkit.inertia_ops"]
+import numpy as np
+bpy.ops.wm.read_homefile(use_empty=True)
+V, F = torus()  # Blender's primitives stop at 256 segments (and its 1024 x 512 UV sphere is not closed)
+me = bpy.data.meshes.new("Torus")
+me.vertices.add(len(V))
+me.vertices.foreach_set("co", V.ravel().astype(np.float32))
+me.loops.add(F.size)
+me.loops.foreach_set("vertex_index", F.ravel().astype(np.int32))
+me.polygons.add(len(F))
+me.polygons.foreach_set("loop_start", np.arange(0, F.size, 3, dtype=np.int32))
+me.update(calc_edges=True)
+ob = bpy.data.objects.new("Torus", me)
+bpy.context.scene.collection.objects.link(ob)
+bpy.context.view_layer.objects.active = ob
+ob.select_set(True)
+ob.data.calc_loop_triangles()
+n = len(ob.data.loop_triangles)
+runs = []
+for _ in range(3):
+    t = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):
+        result = bpy.ops.object.rotkit_mass_properties(density=1.0)
+    total = time.perf_counter() - t
+    copy, compute = ops.LAST_TIMINGS[ob.name]
+    runs.append({"total_s": total, "copy_out_s": copy, "compute_s": compute, "result": sorted(result)})
+print("BENCH" + json.dumps({"triangles": n, "runs": runs, "volume": ob.rotkit.mass.volume}))
+"""
+
+
+def blender_operator():
+    zips = sorted((ROOT / "dist").glob("rotation_toolkit-*.zip"))
+    if not zips:
+        return {"skipped": "no dist/rotation_toolkit-*.zip"}
+    with tempfile.TemporaryDirectory(prefix="rotkit-bench-user-") as user:
+        env = dict(os.environ, BLENDER_USER_RESOURCES=user)
+        proc = subprocess.run(
+            [sys.executable, "-c", inspect.getsource(torus) + BLENDER_SCRIPT, str(zips[-1])],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+            stdin=subprocess.DEVNULL,
+        )
+    line = [ln for ln in proc.stdout.splitlines() if ln.startswith("BENCH")]
+    if proc.returncode or not line:
+        return {"failed": proc.stderr[-2000:]}
+    data = json.loads(line[0][5:])
+    fastest = min(data["runs"], key=lambda r: r["total_s"])
+    data["best"] = fastest
+    data["target_total_s"] = 0.5
+    return data
+
+
+def main():
+    with tempfile.TemporaryDirectory(prefix="rotkit-bench-") as tmp:
+        rotkit = _import_rotkit(tmp)
+        import trimesh
+
+        V, F = torus()
+        F32 = F.astype(np.int32)
+        out = {"machine": platform.machine(), "cpus": os.cpu_count(), "triangles": len(F), "vertices": len(V)}
+        r = rotkit.mass_properties(V, F)
+        ref = trimesh.triangles.mass_properties(V[F])
+        out["agreement"] = {
+            "volume_rel": abs(r.volume - ref.volume) / ref.volume,
+            "inertia_rel": float(np.abs(r.inertia - ref.inertia).max() / np.abs(ref.inertia).max()),
+        }
+        t = {
+            "rotkit_int64_s": best(lambda: rotkit.mass_properties(V, F)),
+            "rotkit_int32_s": best(lambda: rotkit.mass_properties(V, F32)),
+            "rotkit_shell_s": best(lambda: rotkit.mass_properties(V, F, mode="shell")),
+            "trimesh_s": best(lambda: trimesh.triangles.mass_properties(V[F]), 3),
+            "read_sum_s": best(lambda: (V.sum(), F.sum())),
+            "read_gather_sum_s": best(lambda: V[F].sum()),
+        }
+        tri = V[F]
+        t["trimesh_no_gather_s"] = best(lambda: trimesh.triangles.mass_properties(tri), 3)
+        out["times"] = t
+        out["ratios"] = {
+            "trimesh_over_rotkit": t["trimesh_s"] / t["rotkit_int64_s"],
+            "trimesh_no_gather_over_rotkit": t["trimesh_no_gather_s"] / t["rotkit_int64_s"],
+            "rotkit_over_read_sum": t["rotkit_int64_s"] / t["read_sum_s"],
+            "rotkit_over_read_gather_sum": t["rotkit_int64_s"] / t["read_gather_sum_s"],
+            "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
+        }
+    out["blender_operator"] = blender_operator()
+    dest = ROOT / "out" / "bench"
+    dest.mkdir(parents=True, exist_ok=True)
+    (dest / "inertia.json").write_text(json.dumps(out, indent=2))
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    main()
