@@ -311,3 +311,42 @@ def test_unit_matrix_helpers_agree_with_mathutils():
     convert = import_module("bl_ext.user_default.rotation_toolkit.convert")
     m = Matrix.Rotation(0.3, 3, "X") @ Matrix.Rotation(0.7, 3, "Z")
     assert convert.array_to_matrix(convert.matrix_to_array(m)) == m
+
+
+class _Layout:
+    """Records what a panel draws (headless Blender has no UI to draw into)."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def column(self, align=False):
+        return self
+
+    def operator(self, idname, **kwargs):
+        self.log.append(("operator", idname))
+
+    def label(self, text="", icon="NONE"):
+        self.log.append(("label", text))
+
+    def prop(self, data, name, **kwargs):
+        getattr(data, name)  # the property must exist
+        self.log.append(("prop", name))
+
+
+def _draw_panel():
+    log = []
+    panel = type("P", (), {"layout": _Layout(log)})()
+    bpy.types.ROTKIT_PT_inertia.draw(panel, bpy.context)
+    return log
+
+
+def test_panel_shows_tools_and_stored_results(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
+    log = _draw_panel()
+    assert ("operator", "object.rotkit_mass_properties") in log and ("label", "Not computed yet") in log
+    assert ("operator", "export_scene.rotkit_inertia") in log
+    assert _compute(mode="SHELL")[0] == {"FINISHED"}
+    log = _draw_panel()
+    assert ("label", "Shell, world space") in log and ("label", "closed") in log
+    assert {("prop", n) for n in ("mass", "center_of_mass", "principal_moments", "box_size")} <= set(log)
+    assert ob.rotkit.mass.area == pytest.approx(24.0, rel=1e-6)
