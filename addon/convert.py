@@ -99,3 +99,20 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
 def array_to_matrix(a) -> Matrix:
     """(n, n) row-major array -> mathutils.Matrix; both row-major, no transpose."""
     return Matrix([[float(x) for x in row] for row in np.asarray(a)])
+
+
+def mesh_polygons(mesh):
+    """(face_sizes (F,) int32, face_indices (sum of sizes,) int32): the polygons in Blender's loop layout."""
+    n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
+    start = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
+    sizes = np.diff(np.append(start, n_loops)).astype(np.int32)
+    corner = np.empty(n_loops, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner)
+    return sizes, corner
+
+
+def quads_to_triangles(quads) -> np.ndarray:
+    """(Q, 4) quads -> (2Q, 3) triangles, corners 0-1-2 and 0-2-3 (winding kept)."""
+    quads = np.asarray(quads)
+    return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])

@@ -13,7 +13,7 @@ import time
 import bpy
 import numpy as np
 import rotkit
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 from mathutils import Matrix, Quaternion, Vector
 
@@ -44,8 +44,11 @@ def _linked(ob):
     return ""
 
 
-def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0):
+def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     """rotkit.mass_properties of ob's evaluated mesh; returns (result, copy_seconds, compute_seconds).
+
+    levels > 0: the evaluated mesh is first refined by uniform Catmull-Clark
+    subdivision (rotkit.subdivide, OpenSubdiv) to that level.
 
     Raises ValueError naming the problem (empty mesh, NaN, open mesh in exact mode, ...).
     """
@@ -54,11 +57,19 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0):
     mesh = evaluated.to_mesh()
     try:
         points = convert.mesh_positions(mesh)
-        triangles = convert.mesh_triangles(mesh, points)
+        if levels > 0:
+            sizes, indices = convert.mesh_polygons(mesh)
+        else:
+            triangles = convert.mesh_triangles(mesh, points)
     finally:
         evaluated.to_mesh_clear()
     if len(points) == 0:
         raise ValueError("the mesh has no vertices")
+    if levels > 0:
+        if len(sizes) == 0:
+            raise ValueError("the mesh has no faces to subdivide")
+        points, quads = rotkit.subdivide(points, sizes, indices, levels)
+        triangles = convert.quads_to_triangles(quads)
     if len(triangles) == 0 and mode != "CONVEX":
         raise ValueError("the mesh has no faces")
     if space == "WORLD":
@@ -128,6 +139,13 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
         name="Density", default=1000.0, min=1e-12, description="Mass per cubic unit (shell: per square unit)"
     )
     total_mass: FloatProperty(name="Mass", default=1.0, min=1e-12, description="Total mass of each object")
+    subdivision_levels: IntProperty(
+        name="Subdivision Levels",
+        default=0,
+        min=0,
+        max=6,
+        description="Refine the evaluated mesh by Catmull-Clark subdivision (OpenSubdiv) to this level first",
+    )
 
     @classmethod
     def poll(cls, context):
@@ -150,7 +168,9 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 continue
             density = 1.0 if self.use_total_mass else self.density
             try:
-                r, t_copy, t_compute = compute(ob, depsgraph, self.mode, self.space, density)
+                r, t_copy, t_compute = compute(
+                    ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
+                )
             except ValueError as err:
                 failed.append(f"{ob.name}: {err}")
                 continue

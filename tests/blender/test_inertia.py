@@ -350,3 +350,29 @@ def test_panel_shows_tools_and_stored_results(scene):
     assert ("label", "Shell, world space") in log and ("label", "closed") in log
     assert {("prop", n) for n in ("mass", "center_of_mass", "principal_moments", "box_size")} <= set(log)
     assert ob.rotkit.mass.area == pytest.approx(24.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("primitive", ["cube", "torus", "monkey"])
+def test_subdivision_matches_blenders_subsurf_modifier(scene, primitive):
+    # The same cage, refined by rotkit (OpenSubdiv) inside the operator and by Blender's
+    # Subdivision Surface modifier (not pushed to the limit surface) at the same level.
+    op = getattr(bpy.ops.mesh, f"primitive_{primitive}_add")
+    ours = _add(op)
+    mode = "SHELL" if primitive == "monkey" else "EXACT"  # Suzanne is open
+    assert _compute(mode=mode, subdivision_levels=2)[0] == {"FINISHED"}
+    theirs = _add(op)
+    mod = theirs.modifiers.new("sub", "SUBSURF")
+    mod.levels = 2
+    mod.use_limit_surface = False
+    mod.boundary_smooth = "ALL"
+    assert _compute(mode=mode)[0] == {"FINISHED"}
+    a, b = ours.rotkit.mass, theirs.rotkit.mass
+    assert a.mass == pytest.approx(b.mass, rel=1e-6)  # float32 positions in Blender
+    assert a.area == pytest.approx(b.area, rel=1e-6)
+    assert np.allclose(a.center_of_mass, b.center_of_mass, atol=1e-5)
+    assert np.allclose(_inertia(a), _inertia(b), atol=1e-5 * np.abs(_inertia(b)).max())
+    # And subdivision changes the result (the test can tell the two apart).
+    subdivided_area = a.area
+    _select_only(ours)
+    assert _compute(mode=mode)[0] == {"FINISHED"}
+    assert ours.rotkit.mass.area != pytest.approx(subdivided_area, rel=1e-3)
