@@ -182,7 +182,7 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     lib = tmp_path / "lib.blend"
     bpy.data.libraries.write(str(lib), {bpy.context.active_object})
     bpy.data.objects.remove(bpy.data.objects["LibCube"])
-    with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
+    with bpy.data.libraries.load(str(lib), link=True) as (_src, dst):
         dst.objects = ["LibCube"]
     linked = dst.objects[0]
     scene.collection.objects.link(linked)
