@@ -189,6 +189,7 @@ class Quickhull {
         faces_[g].visible = true;
         visible_.push_back(g);
         const int j = edge_index(faces_[g], f.v[(i + 1) % 3], f.v[i]);
+        if (j < 0) fail();
         stack.push_back({g, j, 1});  // k = 1: the edge after the one we came through
       } else {
         horizon_.push_back({fr.face, i});
@@ -203,6 +204,7 @@ class Quickhull {
       const int nf = make_face(u, w, eye);
       faces_[nf].nb[0] = g;
       const int j = edge_index(faces_[g], w, u);
+      if (j < 0) fail();
       faces_[g].nb[j] = nf;
       if (!start_of_.emplace(u, nf).second) fail();
       new_faces_.push_back(nf);
