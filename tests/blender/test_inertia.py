@@ -182,7 +182,7 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     lib = tmp_path / "lib.blend"
     bpy.data.libraries.write(str(lib), {bpy.context.active_object})
     bpy.data.objects.remove(bpy.data.objects["LibCube"])
-    with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
+    with bpy.data.libraries.load(str(lib), link=True) as (_src, dst):
         dst.objects = ["LibCube"]
     linked = dst.objects[0]
     scene.collection.objects.link(linked)
@@ -311,3 +311,68 @@ def test_unit_matrix_helpers_agree_with_mathutils():
     convert = import_module("bl_ext.user_default.rotation_toolkit.convert")
     m = Matrix.Rotation(0.3, 3, "X") @ Matrix.Rotation(0.7, 3, "Z")
     assert convert.array_to_matrix(convert.matrix_to_array(m)) == m
+
+
+class _Layout:
+    """Records what a panel draws (headless Blender has no UI to draw into)."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def column(self, align=False):
+        return self
+
+    def operator(self, idname, **kwargs):
+        self.log.append(("operator", idname))
+
+    def label(self, text="", icon="NONE"):
+        self.log.append(("label", text))
+
+    def prop(self, data, name, **kwargs):
+        getattr(data, name)  # the property must exist
+        self.log.append(("prop", name))
+
+
+def _draw_panel():
+    log = []
+    panel = type("P", (), {"layout": _Layout(log)})()
+    bpy.types.ROTKIT_PT_inertia.draw(panel, bpy.context)
+    return log
+
+
+def test_panel_shows_tools_and_stored_results(scene):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
+    log = _draw_panel()
+    assert ("operator", "object.rotkit_mass_properties") in log and ("label", "Not computed yet") in log
+    assert ("operator", "export_scene.rotkit_inertia") in log
+    assert _compute(mode="SHELL")[0] == {"FINISHED"}
+    log = _draw_panel()
+    assert ("label", "Shell, world space") in log and ("label", "closed") in log
+    assert {("prop", n) for n in ("mass", "center_of_mass", "principal_moments", "box_size")} <= set(log)
+    assert ob.rotkit.mass.area == pytest.approx(24.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("primitive", ["cube", "torus", "monkey"])
+def test_subdivision_matches_blenders_subsurf_modifier(scene, primitive):
+    # The same cage, refined by rotkit (OpenSubdiv) inside the operator and by Blender's
+    # Subdivision Surface modifier (not pushed to the limit surface) at the same level.
+    op = getattr(bpy.ops.mesh, f"primitive_{primitive}_add")
+    ours = _add(op)
+    mode = "SHELL" if primitive == "monkey" else "EXACT"  # Suzanne is open
+    assert _compute(mode=mode, subdivision_levels=2)[0] == {"FINISHED"}
+    theirs = _add(op)
+    mod = theirs.modifiers.new("sub", "SUBSURF")
+    mod.levels = 2
+    mod.use_limit_surface = False
+    mod.boundary_smooth = "ALL"
+    assert _compute(mode=mode)[0] == {"FINISHED"}
+    a, b = ours.rotkit.mass, theirs.rotkit.mass
+    assert a.mass == pytest.approx(b.mass, rel=1e-6)  # float32 positions in Blender
+    assert a.area == pytest.approx(b.area, rel=1e-6)
+    assert np.allclose(a.center_of_mass, b.center_of_mass, atol=1e-5)
+    assert np.allclose(_inertia(a), _inertia(b), atol=1e-5 * np.abs(_inertia(b)).max())
+    # And subdivision changes the result (the test can tell the two apart).
+    subdivided_area = a.area
+    _select_only(ours)
+    assert _compute(mode=mode)[0] == {"FINISHED"}
+    assert ours.rotkit.mass.area != pytest.approx(subdivided_area, rel=1e-3)
