@@ -383,3 +383,22 @@ def quads_to_triangles(quads) -> np.ndarray:
     """(Q, 4) quads -> (2Q, 3) triangles, corners 0-1-2 and 0-2-3 (winding kept)."""
     quads = np.asarray(quads)
     return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+
+
+def mesh_creases(mesh):
+    """Creased edges of a Mesh: ((C, 2) int32 vertex pairs, (C,) crease values 0..1), or (None, None).
+
+    Blender 4.x keeps edge creases in the float EDGE attribute "crease_edge".
+    """
+    attr = mesh.attributes.get("crease_edge")
+    if attr is None or attr.domain != "EDGE" or len(mesh.edges) == 0:
+        return None, None
+    values = np.empty(len(mesh.edges), dtype=np.float32)
+    attr.data.foreach_get("value", values)
+    keep = values > 0.0
+    if not keep.any():
+        return None, None
+    pairs = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    mesh.edges.foreach_get("vertices", pairs)
+    return pairs.reshape(-1, 2)[keep], values[keep].astype(np.float64)
+

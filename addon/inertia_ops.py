@@ -80,6 +80,38 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     return result, t1 - t0, time.perf_counter() - t1
 
 
+def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, max_level=7):
+    """Mass properties of the Catmull-Clark limit surface of ob's cage, to a stated accuracy.
+
+    The cage is the object's own mesh (its modifiers not applied) with its edge
+    creases. Levels 2, 3, ... are refined with every vertex moved onto the limit
+    surface (watertight, exactly on the surface); the error falls by about 4 per
+    level (second order), so |m_L - m_(L-1)| / 3 estimates the error of level L.
+    Stops when that is below tolerance * mass. Returns (result, level,
+    estimated relative error). Raises ValueError naming the problem.
+    """
+    mesh = ob.data
+    points = convert.mesh_positions(mesh)
+    if len(points) == 0:
+        raise ValueError("the mesh has no vertices")
+    sizes, indices = convert.mesh_polygons(mesh)
+    if len(sizes) == 0:
+        raise ValueError("the mesh has no faces to subdivide")
+    edges, creases = convert.mesh_creases(mesh)
+    if space == "WORLD":
+        points = convert.transform_points(ob.matrix_world, points)
+    prev, est = None, float("inf")
+    for level in range(2, max_level + 1):
+        v, quads = rotkit.subdivide(points, sizes, indices, level, crease_edges=edges, creases=creases, limit=True)
+        r = rotkit.mass_properties(v, convert.quads_to_triangles(quads), density=density, mode=mode.lower())
+        if prev is not None:
+            est = abs(r.mass - prev.mass) / 3.0 / max(abs(r.mass), 1e-300)
+            if est <= tolerance:
+                return r, level, est
+        prev = r
+    return r, max_level, est
+
+
 def summary(d):
     parts = ["closed" if d.closed else f"open ({d.boundary_edges} boundary edges)"]
     if d.misoriented_edges:
@@ -147,6 +179,15 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
         max=6,
         description="Refine the evaluated mesh by Catmull-Clark subdivision (OpenSubdiv) to this level first",
     )
+    limit_surface: BoolProperty(
+        name="Limit Surface",
+        default=False,
+        description="Integrate the Catmull-Clark limit surface of the object's own mesh (with its creases), "
+        "refining until the estimated error is below the tolerance",
+    )
+    tolerance: FloatProperty(
+        name="Tolerance", default=1e-4, min=1e-9, max=0.1, description="Relative accuracy of the mass (limit surface)"
+    )
 
     @classmethod
     def poll(cls, context):
@@ -168,16 +209,26 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 failed.append(f"{ob.name}: {reason}")
                 continue
             density = 1.0 if self.use_total_mass else self.density
+            note = ""
             try:
-                r, t_copy, t_compute = compute(
-                    ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
-                )
+                if self.limit_surface:
+                    t0 = time.perf_counter()
+                    r, level, est = compute_limit(ob, self.mode, self.space, density, self.tolerance)
+                    t_copy, t_compute = 0.0, time.perf_counter() - t0
+                    note = f"; limit surface at level {level}, estimated error {est:.1e}"
+                    if est > self.tolerance:
+                        note += f" (tolerance {self.tolerance:g} not reached)"
+                else:
+                    r, t_copy, t_compute = compute(
+                        ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
+                    )
             except ValueError as err:
                 failed.append(f"{ob.name}: {err}")
                 continue
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
             scale = self.total_mass / r.mass if self.use_total_mass else 1.0
             store(ob, r, self.mode, self.space == "WORLD", scale)
+            ob.rotkit.mass.summary += note
             ob.rotkit.mass.density = scale if self.use_total_mass else self.density
             LAST_TIMINGS[ob.name] = (t_copy, t_compute)
             done.append((ob, t_copy, t_compute))

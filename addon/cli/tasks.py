@@ -219,12 +219,17 @@ class InertiaTask(Task):
         parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"))
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every mesh object)")
+        parser.add_argument("--limit-surface", action="store_true",
+                            help="integrate the Catmull-Clark limit surface of each object's own mesh (with its "
+                                 "creases), refined until the estimated relative error is below --tolerance")
+        parser.add_argument("--tolerance", type=float, default=1e-4, help="with --limit-surface (default 1e-4)")
         parser.add_argument("--urdf", action="store_true", help="also write <name>.inertia.urdf (<inertial> blocks)")
         parser.add_argument("--mjcf", action="store_true", help="also write <name>.inertia.xml (MJCF <inertial>)")
 
     def options(self, args):
         return {"mode": args.mode, "density": args.density, "space": args.space, "objects": args.objects,
-                "urdf": args.urdf, "mjcf": args.mjcf}
+                "urdf": args.urdf, "mjcf": args.mjcf, "limit_surface": args.limit_surface,
+                "tolerance": args.tolerance}
 
     def run(self, job):
         import csv
@@ -244,10 +249,16 @@ class InertiaTask(Task):
         obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
         obs = [ob for ob in obs if ob.type == "MESH"]
         depsgraph = bpy.context.evaluated_depsgraph_get()
-        done, errors = [], {}
+        done, errors, accuracy = [], {}, {}
         for ob in obs:
             try:
-                r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"], o["density"])
+                if o["limit_surface"]:
+                    r, level, est = inertia_ops.compute_limit(ob, o["mode"], o["space"], o["density"],
+                                                              o["tolerance"])
+                    accuracy[ob.name] = {"level": level, "estimated_relative_error": est}
+                else:
+                    r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"],
+                                                                 o["density"])
             except ValueError as err:
                 errors[ob.name] = str(err)
                 continue
@@ -271,7 +282,7 @@ class InertiaTask(Task):
             files.atomic_write_text(Path(str(base) + ".urdf"), inertia_ops.export_urdf(done))
         if o["mjcf"] and done:
             files.atomic_write_text(Path(str(base) + ".xml"), inertia_ops.export_mjcf(done))
-        return {"objects": per_object, "errors": errors}
+        return {"objects": per_object, "errors": errors, "limit_surface": accuracy}
 
     def summary(self, r):
         errs = "; ".join(f"{k}: {v}" for k, v in r["errors"].items())

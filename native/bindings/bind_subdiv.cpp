@@ -24,8 +24,16 @@ IntArray take_int(py::handle obj, const char* fn, const char* name) {
 struct CageArgs {
   Arg vertices;
   IntArray sizes, indices;
+  IntArray crease_edges;
+  py::array_t<float, py::array::c_style | py::array::forcecast> crease_sharpness;
+  std::size_t num_creases = 0;
   PolyMesh mesh() const {
     PolyMesh m;
+    if (num_creases) {
+      m.crease_edges = crease_edges.data();
+      m.crease_sharpness = crease_sharpness.data();
+      m.num_creases = num_creases;
+    }
     m.vertices = vertices.data();
     m.num_vertices = static_cast<std::size_t>(vertices.core[0]);
     m.face_sizes = sizes.data();
@@ -99,14 +107,37 @@ py::tuple limit_surface_evaluate_py(py::handle vertices_obj, py::handle sizes_ob
   return py::make_tuple(P, Du, Dv);
 }
 
-py::tuple subdivide_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj, int level) {
+// Optional creases: crease_edges (C, 2) vertex pairs and crease (C,) Blender crease values 0..1.
+void take_creases(const char* fn, CageArgs& c, py::handle edges_obj, py::handle crease_obj) {
+  if (edges_obj.is_none() && crease_obj.is_none()) return;
+  if (edges_obj.is_none() || crease_obj.is_none())
+    throw py::value_error(std::string(fn) + ": give both 'crease_edges' and 'creases', or neither");
+  py::array edges = py::array::ensure(edges_obj);
+  if (!edges || (edges.dtype().kind() != 'i' && edges.dtype().kind() != 'u') || edges.ndim() != 2 ||
+      edges.shape(1) != 2)
+    throw py::value_error(std::string(fn) + ": argument 'crease_edges' must be a (c, 2) integer array");
+  c.crease_edges = IntArray::ensure(edges);
+  Arg w = take(crease_obj, fn, "creases", {-1});
+  if (!w.batch.empty() || w.core[0] != edges.shape(0))
+    throw py::value_error(std::string(fn) + ": argument 'creases' must have shape (" +
+                          std::to_string(edges.shape(0)) + ",) to match 'crease_edges'");
+  c.num_creases = static_cast<std::size_t>(edges.shape(0));
+  c.crease_sharpness = py::array_t<float, py::array::c_style | py::array::forcecast>(
+      static_cast<py::ssize_t>(c.num_creases));
+  float* s = c.crease_sharpness.mutable_data();
+  for (std::size_t i = 0; i < c.num_creases; ++i) s[i] = crease_to_sharpness(static_cast<float>(w.data()[i]));
+}
+
+py::tuple subdivide_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj, int level,
+                       py::handle crease_edges_obj, py::handle creases_obj, bool limit) {
   const char* fn = "subdivide";
-  const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
+  CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
+  take_creases(fn, cage, crease_edges_obj, creases_obj);
   const PolyMesh mesh = cage.mesh();
   QuadMesh out;
   try {
     py::gil_scoped_release nogil;
-    out = subdivide_uniform(mesh, level);
+    out = subdivide_uniform(mesh, level, limit);
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string(fn) + ": " + e.what());
   }
@@ -123,14 +154,20 @@ py::tuple subdivide_py(py::handle vertices_obj, py::handle sizes_obj, py::handle
 
 void bind_subdiv(py::module_& m) {
   m.def("subdivide", &subdivide_py, py::arg("vertices"), py::arg("face_sizes"), py::arg("face_indices"),
-        py::arg("level"),
+        py::arg("level"), py::arg("crease_edges") = py::none(), py::arg("creases") = py::none(),
+        py::arg("limit") = false,
         R"doc(Uniform Catmull-Clark subdivision (OpenSubdiv).
 
 vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
 face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
 polygon loop layout); level: 0..8. Boundaries interpolate edges, like Blender's
-Subdivision Surface modifier with Boundary Smooth = All. Returns (vertices (m, 3)
-float64, quads (q, 4) int32). Raises ValueError for bad topology or input.)doc");
+Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
+(c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
+(the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the
+last level's vertices onto the limit surface (the modifier's Use Limit Surface,
+on by default): a watertight mesh whose vertices lie on the limit surface.
+Returns (vertices (m, 3) float64, quads (q, 4) int32). Raises ValueError for bad
+topology or input.)doc");
   m.def("limit_surface_frames", &limit_surface_frames_py, py::arg("vertices"), py::arg("face_sizes"),
         py::arg("face_indices"), py::arg("density") = 2, py::arg("approx_level") = kDefaultLimitApproxLevel,
         R"doc(Frames on the Catmull-Clark limit surface (OpenSubdiv Bfr).

@@ -529,15 +529,20 @@ def screw_from_dq(dq: typing.Any) -> tuple:
     <= 1e-12) gives angle 0, point 0, axis t/|t| ([0, 0, 1] for the identity) and
     displacement |t|.
     """
-def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, level: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: typing.Any = None, creases: typing.Any = None, limit: bool = False) -> tuple:
     """
     Uniform Catmull-Clark subdivision (OpenSubdiv).
     
     vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
     face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
     polygon loop layout); level: 0..8. Boundaries interpolate edges, like Blender's
-    Subdivision Surface modifier with Boundary Smooth = All. Returns (vertices (m, 3)
-    float64, quads (q, 4) int32). Raises ValueError for bad topology or input.
+    Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
+    (c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
+    (the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the
+    last level's vertices onto the limit surface (the modifier's Use Limit Surface,
+    on by default): a watertight mesh whose vertices lie on the limit surface.
+    Returns (vertices (m, 3) float64, quads (q, 4) int32). Raises ValueError for bad
+    topology or input.
     """
 def swing_twist(q: typing.Any, axis: typing.Any) -> tuple:
     """

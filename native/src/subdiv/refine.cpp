@@ -26,12 +26,14 @@ struct Point {
 
 }  // namespace
 
-QuadMesh subdivide_uniform(const PolyMesh& mesh, int level) {
+QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   if (level < 0 || level > 8)
     throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
   detail::validate_poly_mesh(mesh);
   std::unique_ptr<Far::TopologyRefiner> refiner = detail::create_refiner(mesh);
-  refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
+  Far::TopologyRefiner::UniformOptions options(level);
+  options.fullTopologyInLastLevel = limit;  // PrimvarRefiner::Limit needs the last level's full topology
+  refiner->RefineUniform(options);
 
   std::vector<Point> verts(refiner->GetNumVerticesTotal());
   for (std::size_t i = 0; i < mesh.num_vertices; ++i)
@@ -45,6 +47,13 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level) {
   }
 
   const Far::TopologyLevel& last = refiner->GetLevel(level);
+  std::vector<Point> on_limit;
+  if (limit) {
+    on_limit.resize(static_cast<std::size_t>(last.GetNumVertices()));
+    Point* dst = on_limit.data();
+    primvar.Limit(src, dst);
+    src = on_limit.data();
+  }
   QuadMesh out;
   out.vertices.resize(3 * static_cast<std::size_t>(last.GetNumVertices()));
   for (int i = 0; i < last.GetNumVertices(); ++i)

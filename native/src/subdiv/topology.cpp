@@ -28,6 +28,14 @@ void validate_poly_mesh(const PolyMesh& m) {
       throw std::invalid_argument("face index " + std::to_string(m.face_indices[i]) + " at position " +
                                   std::to_string(i) + " is out of range for " +
                                   std::to_string(m.num_vertices) + " vertices");
+  for (std::size_t i = 0; i < 2 * m.num_creases; ++i)
+    if (m.crease_edges[i] < 0 || static_cast<std::size_t>(m.crease_edges[i]) >= m.num_vertices)
+      throw std::invalid_argument("crease edge " + std::to_string(i / 2) + " names vertex " +
+                                  std::to_string(m.crease_edges[i]) + ", out of range for " +
+                                  std::to_string(m.num_vertices) + " vertices");
+  for (std::size_t i = 0; i < m.num_creases; ++i)
+    if (!(m.crease_sharpness[i] >= 0.0f))
+      throw std::invalid_argument("crease " + std::to_string(i) + " has a negative or NaN sharpness");
 }
 
 std::unique_ptr<Far::TopologyRefiner> create_refiner(const PolyMesh& mesh) {
@@ -37,6 +45,9 @@ std::unique_ptr<Far::TopologyRefiner> create_refiner(const PolyMesh& mesh) {
   desc.numFaces = static_cast<int>(mesh.num_faces);
   desc.numVertsPerFace = mesh.face_sizes;
   desc.vertIndicesPerFace = mesh.face_indices;
+  desc.numCreases = static_cast<int>(mesh.num_creases);
+  desc.creaseVertexIndexPairs = mesh.crease_edges;
+  desc.creaseWeights = mesh.crease_sharpness;
   Sdc::Options sdc;
   sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
   std::unique_ptr<Far::TopologyRefiner> refiner(

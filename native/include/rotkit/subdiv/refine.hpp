@@ -15,7 +15,16 @@ struct PolyMesh {
   std::size_t num_faces = 0;
   const int* face_indices = nullptr;  // sum(face_sizes) vertex indices, faces in order
   std::size_t num_indices = 0;
+  const int* crease_edges = nullptr;         // #C by 2 vertex index pairs of creased edges
+  const float* crease_sharpness = nullptr;   // #C OpenSubdiv sharpness (0 smooth .. 10 infinitely sharp)
+  std::size_t num_creases = 0;
 };
+
+// Blender's edge crease (0..1, the "crease_edge" attribute) as OpenSubdiv sharpness: c^2 * 10.
+inline float crease_to_sharpness(float crease) {
+  const float c = crease < 0.0f ? 0.0f : (crease > 1.0f ? 1.0f : crease);
+  return c * c * 10.0f;
+}
 
 struct QuadMesh {
   std::vector<double> vertices;  // #V' by 3, row-major
@@ -24,9 +33,14 @@ struct QuadMesh {
 
 // Uniform Catmull-Clark refinement to `level` (0 returns the cage's vertices
 // and, for quads only, its faces). Boundaries interpolate edges
-// (like Blender's Subdivision Surface modifier with Boundary Smooth = All).
-// Throws std::invalid_argument for bad topology (sizes, index ranges).
-QuadMesh subdivide_uniform(const PolyMesh& mesh, int level);
+// (like Blender's Subdivision Surface modifier with Boundary Smooth = All);
+// creased edges follow their sharpness. limit = true moves every vertex of the
+// last level onto the limit surface (like the modifier's Use Limit Surface,
+// on by default in Blender): a watertight mesh whose vertices lie on the limit
+// surface (exactly, except next to creases still sharper than the levels
+// refined, where the crease rule places them). Throws std::invalid_argument
+// for bad topology.
+QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit = false);
 
 // The OpenSubdiv version this build links, e.g. "v3_5_0".
 const char* opensubdiv_version();
