@@ -105,7 +105,29 @@ class ROTKIT_OT_principal_axes(bpy.types.Operator):
         context.collection.objects.link(empty)
 
 
-_classes = (ROTKIT_OT_principal_axes,)
+class ROTKIT_OT_add_oriented_box(bpy.types.Operator):
+    """Add an oriented bounding box (a cube empty) from the principal axes of each selected mesh's vertices"""
+
+    bl_idname = "object.rotkit_add_oriented_box"
+    bl_label = "Add Oriented Bounding Box"
+    bl_options = {"REGISTER", "UNDO"}
+
+    space: EnumProperty(
+        name="Space",
+        items=(("WORLD", "World", "A free empty in world space"), ("LOCAL", "Local", "Parented to the object")),
+        default="WORLD",
+    )
+
+    @classmethod
+    def poll(cls, context):
+        return ROTKIT_OT_principal_axes.poll(context)
+
+    def execute(self, context):
+        # The same computation as Compute Principal Axes (a geometric frame, not a mass frame).
+        return bpy.ops.object.rotkit_principal_axes(space=self.space, add_empty=True)
+
+
+_classes = (ROTKIT_OT_principal_axes, ROTKIT_OT_add_oriented_box)
 
 
 def register():

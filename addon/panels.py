@@ -13,6 +13,7 @@ class ROTKIT_PT_principal_axes(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         layout.operator("object.rotkit_principal_axes")
+        layout.operator("object.rotkit_add_oriented_box")
         ob = context.active_object
         if ob is None or ob.type != "MESH":
             layout.label(text="Select a mesh object", icon="INFO")

@@ -125,3 +125,20 @@ def test_disable_leaves_nothing_behind():
         addon_utils.enable(MODULE, default_set=True)
     assert MODULE in bpy.context.preferences.addons
     assert hasattr(bpy.types.Object, "rotkit")
+
+
+def test_add_oriented_box_is_the_principal_box(scene):
+    rng = np.random.default_rng(9)
+    mesh = bpy.data.meshes.new("pts")
+    mesh.from_pydata((rng.normal(size=(300, 3)) * [2.0, 0.7, 0.2]).tolist(), [], [])
+    ob = bpy.data.objects.new("Pts", mesh)
+    scene.collection.objects.link(ob)
+    ob.select_set(True)
+    bpy.context.view_layer.objects.active = ob
+    assert operator_reports(bpy.ops.object.rotkit_add_oriented_box)[0] == {"FINISHED"}
+    box = bpy.data.objects["Pts_principal_axes"]
+    verts = np.array([v.co for v in mesh.vertices])
+    # Every vertex lies inside the box (its local coordinates within [-1, 1]), and touches each face pair.
+    local = (np.array(box.matrix_world.inverted()) @ np.c_[verts, np.ones(len(verts))].T).T[:, :3]
+    assert np.abs(local).max() < 1 + 1e-5
+    assert np.allclose(np.abs(local).max(axis=0), 1.0, atol=1e-5)

@@ -227,3 +227,25 @@ def test_index_types_and_float32_agree():
 def test_bad_input(vertices, triangles, kwargs, message):
     with pytest.raises(ValueError, match=message):
         rotkit.mass_properties(vertices, triangles, **kwargs)
+
+
+def test_mass_properties_releases_the_gil():
+    """While one thread integrates a large mesh, Python code in another keeps running."""
+    import threading
+
+    m = trimesh.creation.icosphere(subdivisions=7)  # 327,680 triangles
+    v, f = np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces)
+    done = threading.Event()
+
+    def work():
+        for _ in range(5):
+            rotkit.mass_properties(v, f)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+    t.join()
+    assert ticks > 1000
