@@ -176,8 +176,21 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
 
 
 def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
-    """Replace all of fc's keys with LINEAR keys at (frames, values), in bulk."""
-    write_keys(fc, linear_keys(frames, values))
+    """Replace all of fc's keys with LINEAR keys at (frames, values), in bulk (frames ascending).
+
+    Only what LINEAR keys use is written (positions and interpolation): new keys
+    already have the preferences' handle type and AUTO easing, and their handles
+    are recomputed by any later update.
+    """
+    kp = fc.keyframe_points
+    kp.clear()
+    n = len(frames)
+    kp.add(n)
+    co = np.empty((n, 2), dtype=np.float32)
+    co[:, 0] = frames
+    co[:, 1] = values
+    kp.foreach_set("co", co.ravel())
+    kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
 
 
 # --- Overlay inputs (bulk foreach_get; world-space conversions) -------------

@@ -50,15 +50,16 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     if action_api.find_fcurve(ob, sampling.channel_path(path, "rotation_mode"), 0) is not None:
         raise ConvertError(f"{target.label}: rotation_mode itself is animated; remove those keys first")
     src_prop, k = sampling.rotation_path(owner)
-    src_path = sampling.channel_path(path, src_prop)
-    keys = sampling.key_frames(ob, {src_path})
-    if len(keys) == 0:
-        return None
     ad = ob.animation_data
     if ad is not None and any(d.data_path in _rotation_paths(path) for d in ad.drivers):
         raise ConvertError(f"{target.label}: its rotation is driven; remove the driver first")
-    every = np.union1d(np.arange(np.ceil(keys[0]), np.floor(keys[-1]) + 1.0), keys)
-    src = sampling.sample_property(ob, owner, path, src_prop, k, every)
+
+    def every_frame(keys):
+        return np.union1d(np.arange(np.ceil(keys[0]), np.floor(keys[-1]) + 1.0), keys)
+
+    keys, every, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, every_frame)
+    if len(keys) == 0:
+        return None
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
     quats = rotation_channels.quats_from_channels(src, owner.rotation_mode)
@@ -90,6 +91,9 @@ def apply(p: ConvertPlan) -> float:
     group = rotation_channels.group_name(path, owner)
     for i, row in enumerate(p.values):
         fc = action_api.ensure_fcurve(ob, sampling.channel_path(path, new_prop), i, group=group)
+        if p.interpolation == "LINEAR":
+            convert.write_linear_keys(fc, p.frames, row)
+            continue
         keys = convert.linear_keys(p.frames, row)
         if p.interpolation == "BEZIER":
             auto = convert.handle_type_value("AUTO_CLAMPED")  # smooth, no overshoot at extremes

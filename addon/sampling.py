@@ -31,13 +31,14 @@ def channel_path(owner_path: str, prop: str) -> str:
     return f"{owner_path}.{prop}" if owner_path else prop
 
 
-def sample_curves(curves, frames: np.ndarray) -> np.ndarray:
-    """(C, M) values of C F-curves at M frames."""
+def sample_curves(curves, frames: np.ndarray, arrays=None) -> np.ndarray:
+    """(C, M) values of C F-curves at M frames (arrays: their fcurve_key_arrays, if already read)."""
     frames = np.asarray(frames, dtype=np.float64)
     out = np.empty((len(curves), len(frames)))
     if not curves:
         return out
-    arrays = convert.fcurve_key_arrays(curves)
+    if arrays is None:
+        arrays = convert.fcurve_key_arrays(curves)
     starts = np.r_[0, np.cumsum(arrays["key_counts"])]
     native = [i for i, fc in enumerate(curves)
               if convert.fcurve_native_ok(fc, arrays["interpolation"][starts[i]:starts[i + 1]])]
@@ -72,6 +73,33 @@ def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frame
     if curves:
         out[rows] = sample_curves(curves, frames)
     return out
+
+
+def sample_over_keys(id_data, owner, owner_path: str, prop: str, size: int, make_frames):
+    """(keys, frames, values (size, M)) for owner.prop: its key frames (all components),
+    frames = make_frames(keys), and its values there. The keyframes are read once."""
+    path = channel_path(owner_path, prop)
+    curves, rows = [], []
+    for i in range(size):
+        fc = action_api.find_fcurve(id_data, path, i)
+        if fc is not None and len(fc.keyframe_points) and not fc.mute:
+            curves.append(fc)
+            rows.append(i)
+    if not curves:
+        return np.empty(0), np.empty(0), np.empty((size, 0))
+    arrays = convert.fcurve_key_arrays(curves)
+    x = arrays["co"][:, 0]
+    counts = arrays["key_counts"]
+    n0 = int(counts[0])
+    if np.all(counts == n0) and np.array_equal(x.reshape(len(counts), n0), np.broadcast_to(x[:n0], (len(counts), n0))):
+        keys = x[:n0].copy()  # the usual case: every component keyed on the same frames (sorted already)
+    else:
+        keys = np.unique(x)
+    frames = np.asarray(make_frames(keys), dtype=np.float64)
+    current = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
+    out = np.repeat(current[:, None], len(frames), axis=1)
+    out[rows] = sample_curves(curves, frames, arrays)
+    return keys, frames, out
 
 
 def key_frames(id_data, paths) -> np.ndarray:

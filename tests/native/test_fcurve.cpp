@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 namespace rotkit {
@@ -65,6 +66,37 @@ TEST(FCurve, SupportedModes) {
   EXPECT_FALSE(fcurve_supported(c.keys()));
   c.ip = {2, 12};  // on the last key it only affects extrapolation
   EXPECT_TRUE(fcurve_supported(c.keys()));
+}
+
+}  // namespace
+}  // namespace rotkit
+
+namespace rotkit {
+namespace {
+
+TEST(FCurve, SampleWalksSegmentsLikeEvaluate) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Curve c;
+    double x = -10.0;
+    const int n = 2 + trial % 9;
+    for (int i = 0; i < n; ++i) {
+      x += 0.5 + std::abs(u(rng));
+      const double y = u(rng);
+      c.co.insert(c.co.end(), {x, y});
+      c.hl.insert(c.hl.end(), {x - 0.3, y + u(rng)});
+      c.hr.insert(c.hr.end(), {x + 0.4, y + u(rng)});
+      c.ip.push_back(trial % 3);
+    }
+    std::vector<double> frames;
+    for (double f = -15.0; f < x + 5.0; f += 0.173) frames.push_back(f);
+    for (int i = 0; i < n; ++i) frames.push_back(c.co[2 * i]);  // key frames, then out of order
+    std::vector<double> out(frames.size());
+    const FCurveKeys k = c.keys(trial % 2 ? Extrapolation::Linear : Extrapolation::Constant);
+    fcurve_sample(k, frames.data(), frames.size(), out.data());
+    for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(out[i], fcurve_evaluate(k, frames[i])) << trial;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rotkit {
 namespace {
@@ -60,6 +61,9 @@ double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
 
 }  // namespace
 
+// Value at `frame` inside segment [lo, lo + 1] (a.x <= frame < b.x).
+double evaluate_segment(const FCurveKeys& k, std::size_t lo, double frame);
+
 bool fcurve_supported(const FCurveKeys& k) {
   for (std::size_t i = 0; i + 1 < k.count; ++i)
     if (k.interpolation[i] < 0 || k.interpolation[i] > 2) return false;
@@ -112,6 +116,10 @@ double fcurve_evaluate(const FCurveKeys& k, double frame) {
     const std::size_t mid = (lo + hi) / 2;
     if (k.co[2 * mid] <= frame) lo = mid; else hi = mid;
   }
+  return evaluate_segment(k, lo, frame);
+}
+
+double evaluate_segment(const FCurveKeys& k, std::size_t lo, double frame) {
   const P2 a = at(k.co, lo), b = at(k.co, lo + 1);
   if (frame == a.x) return a.y;
   switch (static_cast<Interp>(k.interpolation[lo])) {
@@ -126,7 +134,23 @@ double fcurve_evaluate(const FCurveKeys& k, double frame) {
 }
 
 void fcurve_sample(const FCurveKeys& keys, const double* frames, std::size_t m, double* out) {
-  for (std::size_t i = 0; i < m; ++i) out[i] = fcurve_evaluate(keys, frames[i]);
+  // Ascending frames inside the keyed range walk the segments once (O(m + k))
+  // instead of searching for each frame; anything else goes through fcurve_evaluate.
+  const std::size_t n = keys.count;
+  std::size_t seg = 0;
+  double prev = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m; ++i) {
+    const double f = frames[i];
+    if (n < 2 || !(f > keys.co[0] && f < keys.co[2 * (n - 1)]) || f < prev) {
+      out[i] = fcurve_evaluate(keys, f);
+      seg = 0;
+      prev = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    while (seg + 2 < n && keys.co[2 * (seg + 1)] <= f) ++seg;
+    out[i] = evaluate_segment(keys, seg, f);
+    prev = f;
+  }
 }
 
 }  // namespace rotkit
