@@ -14,6 +14,7 @@ from . import (
     panels,
     properties,
     rotation_ops,
+    screw_blend,
     screw_ops,
     screw_panel,
 )
@@ -28,6 +29,7 @@ _modules = (
     overlay_draw,
     operators,
     inertia_ops,
+    screw_blend,
     screw_ops,
     rotation_ops,
     overlay_bake,

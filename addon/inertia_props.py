@@ -48,11 +48,4 @@ class ROTKIT_PG_mass_properties(bpy.types.PropertyGroup):
 _classes = (ROTKIT_PG_mass_properties,)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -130,11 +130,4 @@ class ROTKIT_OT_add_oriented_box(bpy.types.Operator):
 _classes = (ROTKIT_OT_principal_axes, ROTKIT_OT_add_oriented_box)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

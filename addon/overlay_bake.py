@@ -93,11 +93,4 @@ class ROTKIT_OT_bake_overlay(bpy.types.Operator):
 _classes = (ROTKIT_OT_bake_overlay,)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

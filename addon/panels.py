@@ -33,11 +33,4 @@ class ROTKIT_PT_principal_axes(bpy.types.Panel):
 _classes = (ROTKIT_PT_principal_axes,)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

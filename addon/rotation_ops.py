@@ -53,11 +53,4 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 _classes = (ROTKIT_OT_convert_rotation,)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -156,17 +156,4 @@ class ROTKIT_OT_screw_blend_bake(bpy.types.Operator):
 _classes = (ROTKIT_OT_bake_screw, ROTKIT_OT_screw_blend_setup, ROTKIT_OT_screw_blend_bake)
 
 
-def register():
-    from . import screw_blend
-
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-    screw_blend.register()
-
-
-def unregister():
-    from . import screw_blend
-
-    screw_blend.unregister()
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)
