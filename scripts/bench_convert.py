@@ -102,6 +102,30 @@ def files_per_minute(jobs):
         return {"files": n, "seconds": round(dt, 3), "files_per_minute": round(60 * n / dt, 1)}
 
 
+def batch_per_file(rig_builder, bones, frames):
+    """Seconds per file that scripts/batch convert-rotation's worker reports (open, convert, save),
+    Euler -> quaternion, then that output back to Euler."""
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, frames
+        rig_builder("Rig", bones, frames)
+        src = tmp / "in" / "rig.blend"
+        src.parent.mkdir()
+        bpy.ops.wm.save_as_mainfile(filepath=str(src), check_existing=False)
+        env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp / "user"))
+        out = {}
+        for step, (inp, mode, dest) in enumerate(((src, "QUATERNION", tmp / "q"), (tmp / "q" / "rig.blend", "XYZ",
+                                                                                     tmp / "e"))):
+            r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(inp), "--to", mode, "-o",
+                                str(dest), "-q"], env=env, capture_output=True, text=True)
+            assert r.returncode == 0, r.stdout + r.stderr
+            log = [json.loads(line) for line in (dest / "rotkit-batch.jsonl").read_text().splitlines()]
+            out[f"{'to_quaternion' if step == 0 else 'back_to_euler'}_s"] = round(log[-1]["seconds"], 3)
+        out["round_trip_s"] = round(sum(out.values()), 3)
+        return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bones", type=int, default=100)
@@ -153,6 +177,7 @@ def main():
         f"nla_bake_round_trip_s (scaled from {pf} frames)": round(nla, 3),
         "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),
         "target": ">= 20x faster than the faster peer, < 2 s per file",
+        "batch_per_file (worker: open, convert, save)": batch_per_file(make_rig, args.bones, args.frames),
         "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
         "blender": bpy.app.version_string,
     }
