@@ -132,7 +132,7 @@ def write_keys(fc, keys: dict) -> None:
     kp.clear()
     n = len(keys["co"])
     kp.add(n)
-    default_handle = handle_type_value(bpy.context.preferences.edit.keyframe_new_handle_type)
+    default_handle = handle_type_value("AUTO_CLAMPED")  # what keyframe_points.add() makes, whatever the preferences
     all_linear = n > 0 and bool(np.all(keys["interpolation"] == INTERPOLATION_LINEAR))
     for name, _width, dtype in _KEY_ATTRS:
         if name == "easing" and not np.any(keys[name]):
@@ -170,6 +170,24 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
     f = old["co"][:, 0] if len(old["co"]) else np.empty(0)
     keep = (f < frames[0] - 1e-4) | (f > frames[-1] + 1e-4)
     new = linear_keys(frames, values)
+    # The motion outside the range stays as it was: the kept keys' handles are frozen
+    # (automatic handles would move with their new neighbours), and where an old key
+    # sat on a range end, its outer handle and outgoing interpolation carry over.
+    free = handle_type_value("FREE")
+    for side in ("handle_left_type", "handle_right_type"):
+        auto = np.isin(old[side], [handle_type_value("AUTO"), handle_type_value("AUTO_CLAMPED")])
+        old[side] = np.where(auto, free, old[side])
+    start_hit = np.flatnonzero(np.abs(f - frames[0]) <= 1e-4)
+    end_hit = np.flatnonzero(np.abs(f - frames[-1]) <= 1e-4)
+    if len(start_hit):
+        i = start_hit[0]
+        new["handle_left"][0] = old["handle_left"][i]
+        new["handle_left_type"][0] = free
+    if len(end_hit):
+        i = end_hit[0]
+        new["handle_right"][-1] = old["handle_right"][i]
+        new["handle_right_type"][-1] = free
+        new["interpolation"][-1] = old["interpolation"][i]
     merged = {k: np.concatenate([old[k][keep], new[k]]) for k in new}
     order = np.argsort(merged["co"][:, 0], kind="stable")
     write_keys(fc, {k: v[order] for k, v in merged.items()})

@@ -51,6 +51,13 @@ def channels_from_quats(q: np.ndarray, mode: str, start=None) -> np.ndarray:
         s = np.linalg.norm(vec, axis=1)
         angle = 2.0 * np.arctan2(s, q[:, 0])
         axis = np.where(s[:, None] > 0, vec / np.where(s > 0, s, 1.0)[:, None], [0.0, 1.0, 0.0])
+        if start is not None:
+            # Meet the given first value: (angle, axis) and (-angle, -axis) are one rotation,
+            # and so are angles 2 pi apart.
+            st = np.asarray(start, dtype=np.float64)
+            if np.dot(axis[0], st[1:]) < 0:
+                angle, axis = -angle, -axis
+            angle = angle + 2.0 * np.pi * np.round((st[0] - angle[0]) / (2.0 * np.pi))
         return np.column_stack([angle, axis]).T.copy()
     # Euler: each frame's solution closest to the previous frame's (native, sequential).
     start = None if start is None else np.asarray(start, dtype=np.float64)

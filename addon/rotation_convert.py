@@ -10,6 +10,7 @@ angle between the original and the converted rotation over all frames.
 
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 import rotkit
@@ -45,7 +46,8 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     if mode not in MODES:
         raise ConvertError(f"{target.label}: unknown rotation mode {mode!r}")
     ob, owner, path = target.ob, target.owner, target.path
-    if ob.library is not None:
+    action = action_api.action_of(ob)
+    if ob.library is not None or (action is not None and action.library is not None):
         raise ConvertError(f"{target.label}: linked library data cannot be changed")
     if action_api.find_fcurve(ob, sampling.channel_path(path, "rotation_mode"), 0) is not None:
         raise ConvertError(f"{target.label}: rotation_mode itself is animated; remove those keys first")
@@ -56,6 +58,24 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
 
     def every_frame(keys):
         return np.union1d(np.arange(np.ceil(keys[0]), np.floor(keys[-1]) + 1.0), keys)
+
+    src_curves = [action_api.find_fcurve(ob, sampling.channel_path(path, src_prop), i) for i in range(k)]
+    src_curves = [fc for fc in src_curves if fc is not None]
+    if any(len(fc.modifiers) for fc in src_curves):
+        raise ConvertError(f"{target.label}: its rotation F-curves have modifiers (e.g. Cycles or Noise), which a "
+                           "conversion cannot carry over; apply or remove them first")
+    linear = any(fc.extrapolation == "LINEAR" for fc in src_curves)
+    if linear:
+        # Linear extrapolation of one mode's channels is not that of another's: the motion
+        # beyond the keys is sampled too, out to the scene's frame range.
+        if density != "every":
+            raise ConvertError(f"{target.label}: its rotation curves extrapolate linearly; convert them with "
+                               "keys on every frame (the extrapolated motion is then keyed out to the scene range)")
+        scene = bpy.context.scene
+
+        def every_frame(keys):  # noqa: F811 (the extended range)
+            lo, hi = min(np.ceil(keys[0]), scene.frame_start), max(np.floor(keys[-1]), scene.frame_end)
+            return np.union1d(np.arange(lo, hi + 1.0), keys)
 
     keys, every, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, every_frame)
     if len(keys) == 0:
@@ -68,7 +88,8 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     elif density == "source":
         frames, interp = keys, "BEZIER"
     else:
-        grid = every[(every - every[0]) % max(1, step) == 0]
+        first = np.ceil(keys[0])
+        grid = every[(every == np.round(every)) & ((every - first) % max(1, step) == 0)]
         frames, interp = np.union1d(grid, keys), ("LINEAR" if step == 1 else "BEZIER")
     sel = slice(None) if frames is every else np.isin(every, frames)
     if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode:
@@ -91,6 +112,7 @@ def apply(p: ConvertPlan) -> float:
     group = rotation_channels.group_name(path, owner)
     for i, row in enumerate(p.values):
         fc = action_api.ensure_fcurve(ob, sampling.channel_path(path, new_prop), i, group=group)
+        fc.extrapolation = "CONSTANT"
         if p.interpolation == "LINEAR":
             convert.write_linear_keys(fc, p.frames, row)
             continue

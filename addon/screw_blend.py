@@ -80,21 +80,24 @@ def bake(follower, frame_start: int, frame_end: int) -> int:
     """Key the follower's location, rotation and scale with the blend on every frame; returns keys per channel."""
     scene = bpy.context.scene
     keep = scene.frame_current
+    sb = follower.rotkit.screw_blend
+    prop = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(
+        follower.rotation_mode, "rotation_euler")
     poses = []
     try:
         for f in range(frame_start, frame_end + 1):
+            sb.enabled = True
             scene.frame_set(f)
-            poses.append((f, blend_matrix(follower)))
+            m = blend_matrix(follower)
+            sb.enabled = False  # the keys take over; the live handler must not move it now
+            # At frame f, so an animated parent turns the world pose into the right local channels.
+            follower.matrix_world = m
+            follower.keyframe_insert("location", frame=f)
+            follower.keyframe_insert(prop, frame=f)
+            poses.append(f)
     finally:
+        sb.enabled = False
         scene.frame_set(keep)
-    sb = follower.rotkit.screw_blend
-    sb.enabled = False  # the keys take over
-    for f, m in poses:
-        follower.matrix_world = m
-        follower.keyframe_insert("location", frame=f)
-        prop = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(
-            follower.rotation_mode, "rotation_euler")
-        follower.keyframe_insert(prop, frame=f)
     return len(poses)
 
 

@@ -65,5 +65,15 @@ def plan_world(target, keys, frames, opts, plan_cls):
         scale.append(ls)
     mode = target.owner.rotation_mode
     prop, _ = sampling.rotation_path(target.owner)
-    rot = rotation_channels.channels_from_quats(np.array(quat), mode, start=rot_k[:, 0])
-    return plan_cls(target, keys, frames, np.array(loc).T, rot, np.array(scale).T, prop, ["world space"])
+    quat = np.array(quat)
+    rot = rotation_channels.channels_from_quats(quat, mode, start=rot_k[:, 0])
+    loc, scale = np.array(loc).T, np.array(scale).T
+    notes = ["world space"]
+    if opts.keys == "ADAPTIVE":
+        from .screw_bake import _adaptive_frames
+
+        chosen = _adaptive_frames(keys, frames, rotation_channels.quats_from_channels(rot, mode), loc, scale, mode,
+                                  rot, opts)
+        frames, loc, rot, scale = frames[chosen], loc[:, chosen], rot[:, chosen], scale[:, chosen]
+        notes.append(f"{len(frames)} adaptive keys")
+    return plan_cls(target, keys, frames, loc, rot, scale, prop, notes)

@@ -16,21 +16,30 @@ def _ours(f: Path) -> bool:
 
 
 def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path]], list[str]]:
-    """(file, root) for every .blend named by files, folders (recursive) or globs, and the
-    inputs that matched nothing.
+    """(file, relative output path) for every .blend named by files, folders (recursive)
+    or globs, and the inputs that matched nothing.
 
-    root is the folder the file's output path is made relative to. Files under
-    `exclude` (the output folder) and the tool's own backups and temporaries are
-    left out, so outputs are never read back as inputs.
+    Files found in a folder keep their path below it; loose files and glob hits keep
+    their path below the common folder of all of them, so same-named files from
+    different folders never share an output. Files under `exclude` (the output
+    folder) and the tool's own backups and temporaries are left out, so outputs
+    are never read back as inputs. Symbolic links are followed for reading but
+    named as found.
     """
-    found, missing = {}, []
+    found, missing, loose = {}, [], []
     exclude = exclude.resolve() if exclude is not None else None
 
-    def add(f: Path, root: Path):
+    def add(f: Path, root: Path | None):
         r = f.resolve()
         if _ours(r) or (exclude is not None and (r == exclude or exclude in r.parents)):
             return
-        found.setdefault(r, (r, root.resolve()))
+        if r in found:
+            return
+        if root is None:
+            loose.append((r, f.absolute()))
+            found[r] = None
+        else:
+            found[r] = f.absolute().relative_to(root.absolute())
 
     for item in inputs:
         p = Path(item)
@@ -38,7 +47,7 @@ def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path
             for f in sorted(p.rglob("*.blend")):
                 add(f, p)
         elif p.is_file():
-            add(p, p.parent)
+            add(p, None)
         else:
             hits = sorted(glob.glob(item, recursive=True))
             if not hits:
@@ -46,8 +55,12 @@ def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path
             for h in hits:
                 hp = Path(h)
                 if hp.is_file():
-                    add(hp, hp.parent)
-    return list(found.values()), missing
+                    add(hp, None)
+    if loose:
+        base = Path(os.path.commonpath([str(a.parent) for _, a in loose]))
+        for r, a in loose:
+            found[r] = a.relative_to(base)
+    return list(found.items()), missing
 
 
 def _umask() -> int:

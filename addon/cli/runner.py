@@ -60,7 +60,13 @@ class Worker:
     def process(self, job: dict, timeout: float | None) -> dict:
         if self.proc is None or self.proc.poll() is not None:
             self._start()
-        timer = threading.Timer(timeout, self.proc.kill) if timeout else None
+        timed_out = threading.Event()
+
+        def kill():
+            timed_out.set()
+            self.proc.kill()
+
+        timer = threading.Timer(timeout, kill) if timeout else None
         try:
             if timer:
                 timer.start()
@@ -77,7 +83,7 @@ class Worker:
                 timer.cancel()
         code = self.proc.wait()
         self.proc = None
-        why = f"timed out after {timeout:g} s" if timeout and code < 0 else f"exited with code {code}"
+        why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
         return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"]}
 
     def stop(self):
@@ -93,11 +99,15 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]
     jobs = []
     found, missing = files.discover(args.inputs, exclude=out_dir)
     bad = [(m, "no such file, folder or match") for m in missing]
-    for src, root in found:
+    taken = {}
+    for src, rel in found:
         if src.suffix.lower() != ".blend":
             bad.append((str(src), "not a .blend file"))
             continue
-        rel = src.relative_to(root)
+        if rel in taken:  # two inputs would write the same outputs
+            bad.append((str(src), f"its outputs would overwrite those of {taken[rel]}"))
+            continue
+        taken[rel] = src
         record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
         outputs = {"json": str(record)}
         if task.writes_blend:

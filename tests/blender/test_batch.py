@@ -315,3 +315,18 @@ def test_inertia_reports_every_mesh_against_analytic_and_trimesh(sample_dir, bat
     assert abs(got["Suzanne"]["mass"] - hull.mass) < 1e-4 * hull.mass
     want = np.sort(np.linalg.eigvalsh(hull.moment_inertia))[::-1]
     assert np.allclose(got["Suzanne"]["principal_moments"], want, rtol=1e-4)
+
+
+def test_same_named_inputs_keep_separate_outputs_and_symlinks_work(sample_dir, batch_env, tmp_path):
+    for sub in ("a", "b"):
+        (tmp_path / "shots" / sub).mkdir(parents=True)
+        (tmp_path / "shots" / sub / "scene.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    (tmp_path / "links").mkdir()
+    (tmp_path / "links" / "linked.blend").symlink_to(tmp_path / "shots" / "a" / "scene.blend")
+    r = batch(batch_env, "convert-rotation", "--to", "QUATERNION", "-o", tmp_path / "out", "-j", "2",
+              str(tmp_path / "shots") + "/**/*.blend")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "out" / "a" / "scene.blend").is_file() and (tmp_path / "out" / "b" / "scene.blend").is_file()
+    r = batch(batch_env, "report", tmp_path / "links", "-o", tmp_path / "rep")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "rep" / "linked.blend.report.json").is_file()

@@ -61,6 +61,9 @@ double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
 
 }  // namespace
 
+// Blender's binary search treats a frame this close to a key as that key.
+constexpr double kKeyThreshold = 1e-4;
+
 // Value at `frame` inside segment [lo, lo + 1] (a.x <= frame < b.x).
 double evaluate_segment(const FCurveKeys& k, std::size_t lo, double frame);
 
@@ -121,7 +124,9 @@ double fcurve_evaluate(const FCurveKeys& k, double frame) {
 
 double evaluate_segment(const FCurveKeys& k, std::size_t lo, double frame) {
   const P2 a = at(k.co, lo), b = at(k.co, lo + 1);
-  if (frame == a.x) return a.y;
+  // Like Blender, a frame within 1e-4 of a key takes that key's value.
+  if (std::abs(frame - a.x) < kKeyThreshold) return a.y;
+  if (std::abs(b.x - frame) < kKeyThreshold) return b.y;
   switch (static_cast<Interp>(k.interpolation[lo])) {
     case Interp::Constant:
       return a.y;
