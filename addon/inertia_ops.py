@@ -18,7 +18,7 @@ from mathutils import Matrix, Quaternion, Vector
 
 import rotkit
 
-from . import convert
+from . import convert, polls
 from .inertia_props import MODES
 
 SPACES = (
@@ -28,6 +28,9 @@ SPACES = (
 
 # Copy-out and compute times of the last Compute Mass Properties run, per object (seconds).
 LAST_TIMINGS = {}
+
+
+NEEDS_RESULTS = "Select a mesh with computed mass properties (Compute Mass Properties)"
 
 
 def _mesh_objects(context):
@@ -191,13 +194,7 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not _mesh_objects(context):
-            cls.poll_message_set("Select at least one mesh object")
-            return False
-        return True
+        return polls.object_mode_with(cls, context, _mesh_objects(context), "Select at least one mesh object")
 
     def execute(self, context):
         depsgraph = context.evaluated_depsgraph_get()
@@ -260,13 +257,7 @@ class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not _with_results(context):
-            cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
-            return False
-        return True
+        return polls.object_mode_with(cls, context, _with_results(context), NEEDS_RESULTS)
 
     def execute(self, context):
         added = []
@@ -300,13 +291,7 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not _mesh_objects(context):
-            cls.poll_message_set("Select at least one mesh object")
-            return False
-        return True
+        return polls.object_mode_with(cls, context, _mesh_objects(context), "Select at least one mesh object")
 
     def execute(self, context):
         depsgraph = context.evaluated_depsgraph_get()
@@ -371,13 +356,7 @@ class ROTKIT_OT_set_rigid_body_mass(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not _with_results(context):
-            cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
-            return False
-        return True
+        return polls.object_mode_with(cls, context, _with_results(context), NEEDS_RESULTS)
 
     def execute(self, context):
         done = 0

@@ -5,7 +5,7 @@ from bpy.props import BoolProperty, EnumProperty
 
 import rotkit
 
-from . import convert
+from . import convert, polls
 
 
 def _mesh_objects(context):
@@ -32,13 +32,7 @@ class ROTKIT_OT_principal_axes(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not _mesh_objects(context):
-            cls.poll_message_set("Select at least one mesh object")
-            return False
-        return True
+        return polls.object_mode_with(cls, context, _mesh_objects(context), "Select at least one mesh object")
 
     def execute(self, context):
         depsgraph = context.evaluated_depsgraph_get()
