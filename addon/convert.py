@@ -168,22 +168,27 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
     """LINEAR keys at (frames, values); keys outside [frames[0], frames[-1]] keep all their attributes."""
     old = read_keys(fc)
     f = old["co"][:, 0] if len(old["co"]) else np.empty(0)
-    keep = (f < frames[0] - 1e-4) | (f > frames[-1] + 1e-4)
+    before, after = f < frames[0] - 1e-4, f > frames[-1] + 1e-4
+    if not (before.any() or after.any()):  # the range covers every key: a plain replacement
+        write_linear_keys(fc, frames, values)
+        return
+    keep = before | after
     new = linear_keys(frames, values)
     # The motion outside the range stays as it was: the kept keys' handles are frozen
     # (automatic handles would move with their new neighbours), and where an old key
-    # sat on a range end, its outer handle and outgoing interpolation carry over.
+    # sat on a range end next to kept keys, its outer handle and outgoing interpolation
+    # carry over.
     free = handle_type_value("FREE")
+    automatic = [handle_type_value("AUTO"), handle_type_value("AUTO_CLAMPED")]
     for side in ("handle_left_type", "handle_right_type"):
-        auto = np.isin(old[side], [handle_type_value("AUTO"), handle_type_value("AUTO_CLAMPED")])
-        old[side] = np.where(auto, free, old[side])
+        old[side] = np.where(np.isin(old[side], automatic), free, old[side])
     start_hit = np.flatnonzero(np.abs(f - frames[0]) <= 1e-4)
     end_hit = np.flatnonzero(np.abs(f - frames[-1]) <= 1e-4)
-    if len(start_hit):
+    if before.any() and len(start_hit):
         i = start_hit[0]
         new["handle_left"][0] = old["handle_left"][i]
         new["handle_left_type"][0] = free
-    if len(end_hit):
+    if after.any() and len(end_hit):
         i = end_hit[0]
         new["handle_right"][-1] = old["handle_right"][i]
         new["handle_right_type"][-1] = free

@@ -48,16 +48,6 @@ def make_rig(name, bones, frames, seed=3):
     return rig
 
 
-def pose_select(rig):
-    for ob in bpy.context.view_layer.objects:
-        ob.select_set(False)
-    rig.select_set(True)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="POSE")
-    for pb in rig.pose.bones:
-        pb.bone.select = True
-
-
 def frame_by_frame(rig, frames, mode):
     """Rigify-style: evaluate every frame, read each bone's matrix, key it in the new mode."""
     scene = bpy.context.scene
@@ -138,7 +128,7 @@ def main():
     scene.frame_start, scene.frame_end = 1, args.frames
 
     rig = make_rig("Ours", args.bones, args.frames)
-    pose_select(rig)
+    blender_session.select_pose_bones(rig)
     t0 = time.perf_counter()
     assert bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION", keys="EVERY") == {"FINISHED"}
     to_quat = time.perf_counter() - t0
@@ -158,7 +148,7 @@ def main():
     frame_by_frame(peer_rig, pf, "XYZ")
     fbf = (time.perf_counter() - t0) * scale
     bake_rig = make_rig("NlaBake", args.bones, pf)
-    pose_select(bake_rig)
+    blender_session.select_pose_bones(bake_rig)
     t0 = time.perf_counter()
     for mode in ("QUATERNION", "XYZ"):
         for pb in bake_rig.pose.bones:

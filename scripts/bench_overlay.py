@@ -13,42 +13,22 @@ and writes out/bench/overlay.json. A redraw itself needs a GPU, which
 background Blender does not have, so the draw call is not timed here.
 """
 
-import contextlib
-import glob
-import io
 import json
 import os
 import platform
-import shutil
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "out" / "bench"
-USER_DIR = OUT / "blender-user"
-shutil.rmtree(USER_DIR, ignore_errors=True)
-USER_DIR.mkdir(parents=True)
-os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
+sys.path.insert(0, str(ROOT / "scripts"))
+import blender_session  # noqa: E402
 
-import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
+bpy, _addon = blender_session.start(OUT / "blender-user")
+MODULE = blender_session.MODULE
 import numpy as np  # noqa: E402
 from mathutils import Matrix, Vector  # noqa: E402
-
-MODULE = "bl_ext.user_default.rotation_toolkit"
-
-
-def install() -> None:
-    zips = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
-    if not zips:
-        sys.exit("bench_overlay: no extension zip in dist/: run scripts/build")
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        bpy.ops.extensions.package_install_files(
-            filepath=zips[-1], repo="user_default", enable_on_install=True
-        )
-    if MODULE not in bpy.context.preferences.addons:
-        sys.exit(f"bench_overlay: installing {zips[-1]} failed:\n{buf.getvalue()}")
 
 
 def best(fn, repeat):
@@ -209,7 +189,6 @@ def warm_redraw_cpu(scene):
 
 
 def main() -> None:
-    install()
     import rotkit
 
     rng = np.random.default_rng(6)

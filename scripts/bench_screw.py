@@ -45,16 +45,6 @@ def make_rig(name, bones, frames, seed=1):
     return rig
 
 
-def select_pose(rig):
-    for ob in bpy.context.view_layer.objects:
-        ob.select_set(False)
-    rig.select_set(True)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="POSE")
-    for pb in rig.pose.bones:
-        pb.bone.select = True
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bones", type=int, default=100)
@@ -66,7 +56,7 @@ def main():
     ours_rig = make_rig("Ours", args.bones, args.frames)
     peer_rig = make_rig("Peer", args.bones, args.frames)
 
-    select_pose(ours_rig)
+    blender_session.select_pose_bones(ours_rig)
     t0 = time.perf_counter()
     result = bpy.ops.anim.rotkit_bake_screw(keys="EVERY")
     ours = time.perf_counter() - t0
@@ -75,7 +65,7 @@ def main():
     fc = ours_rig.animation_data.action.fcurves.find('pose.bones["B000"].location', index=0)
     assert len(fc.keyframe_points) == args.frames
 
-    select_pose(peer_rig)
+    blender_session.select_pose_bones(peer_rig)
     t0 = time.perf_counter()
     bpy.ops.nla.bake(frame_start=1, frame_end=args.frames, only_selected=True, visual_keying=True,
                      use_current_action=True, bake_types={"POSE"})

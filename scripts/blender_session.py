@@ -41,3 +41,16 @@ def start(user_dir, fresh: bool = True):
     import importlib
 
     return bpy, importlib.import_module(MODULE)
+
+
+def select_pose_bones(rig) -> None:
+    """Make rig the only selected, active object, in Pose Mode with all its bones selected."""
+    import bpy
+
+    for ob in bpy.context.view_layer.objects:
+        ob.select_set(False)
+    rig.select_set(True)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="POSE")
+    for pb in rig.pose.bones:
+        pb.bone.select = True

@@ -12,40 +12,21 @@ overlays.blend into out/render/.
 """
 
 import contextlib
-import glob
 import io
 import math
-import os
-import shutil
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "out" / "render"
-USER_DIR = OUT / "blender-user"
-shutil.rmtree(USER_DIR, ignore_errors=True)
-USER_DIR.mkdir(parents=True)
-os.environ["BLENDER_USER_RESOURCES"] = str(USER_DIR)
+sys.path.insert(0, str(ROOT / "scripts"))
+import blender_session  # noqa: E402
 
-import bpy  # noqa: E402  (after BLENDER_USER_RESOURCES)
+bpy, _addon = blender_session.start(OUT / "blender-user")
 
-MODULE = "bl_ext.user_default.rotation_toolkit"
 RESOLUTION = (480, 320)
 SAMPLES = 12
-
-
-def install() -> None:
-    zips = sorted(glob.glob(str(ROOT / "dist" / "rotation_toolkit-*.zip")))
-    if not zips:
-        sys.exit("render_overlays: no extension zip in dist/: run scripts/build")
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        bpy.ops.extensions.package_install_files(
-            filepath=zips[-1], repo="user_default", enable_on_install=True
-        )
-    if MODULE not in bpy.context.preferences.addons:
-        sys.exit(f"render_overlays: installing {zips[-1]} failed:\n{buf.getvalue()}")
 
 
 def gray_material():
@@ -218,7 +199,6 @@ def render(cam, name):
 
 def main() -> None:
     start = time.time()
-    install()
     groups = build_sample()
     bake(
         groups["triads"],
