@@ -11,6 +11,8 @@
 #include <pybind11/pybind11.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +37,18 @@ inline std::string core_str(const Shape& core) {
   std::string out = "(...";
   for (auto d : core) out += ", " + (d < 0 ? std::string("n") : std::to_string(d));
   return out + ")";
+}
+
+// True when none of p[0..n-1] is NaN or inf: a branch-free test of the exponent
+// bits (all ones <=> not finite) that the compiler vectorizes.
+inline bool all_finite(const double* p, std::size_t n) {
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    bad |= (bits & 0x7FF0000000000000ull) + 0x0010000000000000ull;  // bit 63 set iff exponent all ones
+  }
+  return (bad >> 63) == 0;
 }
 
 // One validated argument: a float64 C-contiguous array and its batch shape.
@@ -79,15 +93,17 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
   if (require_finite) {
     const double* p = a.data();
     const py::ssize_t n = a.array.size();
-    for (py::ssize_t i = 0; i < n; ++i)
-      if (!std::isfinite(p[i])) {
-        // Report the batch position and the component of the first bad value.
-        std::string where = a.core_size ? ("element " + std::to_string(i / static_cast<py::ssize_t>(a.core_size)) +
-                                           ", component " + std::to_string(i % static_cast<py::ssize_t>(a.core_size)))
-                                        : std::to_string(i);
-        throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
-                              (std::isnan(p[i]) ? "NaN" : "inf") + " at " + where);
-      }
+    if (!all_finite(p, static_cast<std::size_t>(n)))  // the fast test first; the search only on failure
+      for (py::ssize_t i = 0; i < n; ++i)
+        if (!std::isfinite(p[i])) {
+          // Report the batch position and the component of the first bad value.
+          std::string where =
+              a.core_size ? ("element " + std::to_string(i / static_cast<py::ssize_t>(a.core_size)) +
+                             ", component " + std::to_string(i % static_cast<py::ssize_t>(a.core_size)))
+                          : std::to_string(i);
+          throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
+                                (std::isnan(p[i]) ? "NaN" : "inf") + " at " + where);
+        }
   }
   return a;
 }

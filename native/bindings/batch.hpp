@@ -21,18 +21,6 @@ struct Fail {
 };
 inline constexpr Fail kOk{};
 
-// True when none of p[0..n-1] is NaN or inf: a branch-free test of the exponent
-// bits (all ones <=> not finite) that the compiler vectorizes.
-inline bool all_finite(const double* p, std::size_t n) {
-  std::uint64_t bad = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t bits;
-    std::memcpy(&bits, p + i, sizeof bits);
-    bad |= (bits & 0x7FF0000000000000ull) + 0x0010000000000000ull;  // bit 63 set iff exponent all ones
-  }
-  return (bad >> 63) == 0;
-}
-
 inline std::string index_str(const Shape& shape, std::size_t flat) {
   if (shape.empty()) return "";
   Shape idx(shape.size());

@@ -5,3 +5,5 @@ add_executable(rotkit_tests ${ROTKIT_TEST_SOURCES})
 target_link_libraries(rotkit_tests PRIVATE rotkit_core GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(rotkit_tests DISCOVERY_TIMEOUT 60)
+# test_mass_kernel.cpp calls the per-instruction-set kernels of src/geometry directly.
+target_include_directories(rotkit_tests PRIVATE ${PROJECT_SOURCE_DIR}/native/src)

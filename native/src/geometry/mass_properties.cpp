@@ -10,6 +10,7 @@
 
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/math/diagonalize.hpp"
+#include "mass_kernel.hpp"
 
 namespace rotkit {
 namespace {
@@ -25,10 +26,7 @@ struct Neumaier {
   double value() const { return sum + comp; }
 };
 
-// Triangles per block of plain additions; each block total goes into a
-// Neumaier sum, so the error is that of a 256-term sum whatever #T is.
-constexpr std::size_t kBlock = 256;
-// Above this many triangles the edge checks run on a second thread.
+// Above this many triangles the work is split between two threads.
 constexpr std::size_t kThreadedTriangles = 1 << 16;
 
 // The integrals against the reference point r (positions x = p - r):
@@ -37,103 +35,199 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 //   [4..9]   weight * (aa + bb + cc + ss) for xx, yy, zz, xy, yz, zx (s = a + b + c)
 //   [10]     the other measure: 2 A (solid) or 6 V (shell)
 // with weight = det(a, b, c) (solid) or |(b - a) x (c - a)| (shell).
+// The reference point is the first corner of the first triangle: a point of
+// the mesh, so |x| stays within the mesh's extent however far the mesh is
+// from the origin (DESIGN trap 7).
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
+  vec3 ref{0.0};
+  double extent = 0.0;  // max |x_i| over all corners
 };
 
-template <bool kShell, class I>
-Sums integrate(const double* V, const I* T, std::size_t nt, const vec3& ref) {
-  Neumaier total[11];
-  Sums out;
-  for (std::size_t b0 = 0; b0 < nt; b0 += kBlock) {
-    double acc[11] = {};
-    const std::size_t b1 = std::min(nt, b0 + kBlock);
-    for (std::size_t t = b0; t < b1; ++t) {
-      const I* tri = T + 3 * t;
-      const vec3 a = vec3_from(V + 3 * tri[0]) - ref;
-      const vec3 b = vec3_from(V + 3 * tri[1]) - ref;
-      const vec3 c = vec3_from(V + 3 * tri[2]) - ref;
-      const vec3 e1 = b - a, e2 = c - a;
-      const vec3 cr = glm::cross(e1, e2);
-      const double cr2 = glm::dot(cr, cr);
-      out.degenerate += cr2 <= 1e-24 * glm::dot(e1, e1) * glm::dot(e2, e2);
-      const double area2 = std::sqrt(cr2);
-      const double det = glm::dot(a, cr);  // = det(a, b, c)
-      const double w = kShell ? area2 : det;
-      const vec3 s = a + b + c;
-      acc[0] += w;
-      acc[1] += w * s.x;
-      acc[2] += w * s.y;
-      acc[3] += w * s.z;
-      acc[4] += w * (a.x * a.x + b.x * b.x + c.x * c.x + s.x * s.x);
-      acc[5] += w * (a.y * a.y + b.y * b.y + c.y * c.y + s.y * s.y);
-      acc[6] += w * (a.z * a.z + b.z * b.z + c.z * c.z + s.z * s.z);
-      acc[7] += w * (a.x * a.y + b.x * b.y + c.x * c.y + s.x * s.y);
-      acc[8] += w * (a.y * a.z + b.y * b.z + c.y * c.z + s.y * s.z);
-      acc[9] += w * (a.z * a.x + b.z * b.x + c.z * c.x + s.z * s.x);
-      acc[10] += kShell ? det : area2;
-    }
-    for (int k = 0; k < 11; ++k) total[k].add(acc[k]);
+// Runs f(0) here and f(1) on a second thread when threaded, else f(0) alone.
+template <class F>
+void run_parts(bool threaded, F&& f) {
+  if (!threaded) {
+    f(0);
+    return;
   }
-  for (int k = 0; k < 11; ++k) out.m[k] = total[k].value();
-  return out;
+  std::exception_ptr err;
+  std::thread other([&] {
+    try {
+      f(1);
+    } catch (...) {
+      err = std::current_exception();
+    }
+  });
+  try {
+    f(0);
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (err) std::rethrow_exception(err);
 }
 
 template <class I>
-void check_indices(const I* T, std::size_t nt, std::size_t nv) {
-  // One vectorizable max over the indices as unsigned (negatives become huge);
-  // the slow search for the culprit only on failure.
-  using U = std::make_unsigned_t<I>;
-  U hi = 0;
-  for (std::size_t i = 0; i < 3 * nt; ++i) hi = std::max(hi, static_cast<U>(T[i]));
-  if (static_cast<std::uint64_t>(hi) < nv) return;
+[[noreturn]] void bad_index(const I* T, std::size_t nt, std::size_t nv) {
   for (std::size_t i = 0; i < 3 * nt; ++i)
     if (T[i] < 0 || static_cast<std::size_t>(T[i]) >= nv)
       throw std::invalid_argument("triangle " + std::to_string(i / 3) + " has vertex index " +
                                   std::to_string(static_cast<long long>(T[i])) + " (corner " +
                                   std::to_string(i % 3) + "), out of range for " + std::to_string(nv) +
                                   " vertices");
+  throw std::logic_error("bad_index: no index out of range");
 }
 
-// Edge use counts by a counting sort on each edge's smaller vertex, then a
-// small sort inside every vertex's bucket: O(#T), no hash table.
+// One part's share of the sweep: triangles [t0, t1).
+struct Part {
+  std::size_t t0 = 0, t1 = 0;
+  Neumaier total[11];
+  double extent = 0.0;
+  std::size_t degenerate = 0;
+  bool bad_index = false;
+  // Edge use counts per smaller vertex, later this part's write cursor per bucket.
+  std::unique_ptr<std::uint32_t[]> cursor;
+};
+
+// The sweep over one part, block by block: the index range check, the
+// integrals (the SIMD kernel on a structure-of-arrays copy of the block) and
+// the edge counts per smaller vertex. The triangles are read
+// once, while the block is in cache.
 template <class I>
-void edge_topology(const I* T, std::size_t nt, std::size_t nv, MeshDiagnostics& d) {
-  if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
-    throw std::invalid_argument("too many triangles or vertices for the edge check");
-  std::vector<std::uint32_t> start(nv + 1, 0);
-  for (std::size_t t = 0; t < nt; ++t) {
-    const I a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
-    if (a == b || b == c || c == a) continue;  // degenerate: no edges
-    ++start[static_cast<std::size_t>(std::min(a, b)) + 1];
-    ++start[static_cast<std::size_t>(std::min(b, c)) + 1];
-    ++start[static_cast<std::size_t>(std::min(c, a)) + 1];
+void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, Part& p) {
+  using U = std::make_unsigned_t<I>;
+  const detail::MassKernel kernel = detail::mass_kernel();
+  auto in = std::make_unique<detail::MassBlockIn>();
+  in->ref[0] = ref.x;
+  in->ref[1] = ref.y;
+  in->ref[2] = ref.z;
+  std::uint32_t* cnt = p.cursor.get();
+  for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
+    const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
+    const I* tb = T + 3 * b0;
+    U hi = 0;  // one vectorizable max over the indices as unsigned (negatives become huge)
+    for (std::size_t i = 0; i < 3 * n; ++i) hi = std::max(hi, static_cast<U>(tb[i]));
+    if (static_cast<std::uint64_t>(hi) >= nv) {
+      p.bad_index = true;
+      return;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const double* a = V + 3 * static_cast<std::size_t>(tb[3 * k]);
+      const double* b = V + 3 * static_cast<std::size_t>(tb[3 * k + 1]);
+      const double* c = V + 3 * static_cast<std::size_t>(tb[3 * k + 2]);
+      for (int j = 0; j < 3; ++j) {
+        in->soa[j][k] = a[j];
+        in->soa[3 + j][k] = b[j];
+        in->soa[6 + j][k] = c[j];
+      }
+    }
+    const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
+    for (std::size_t k = n; k < padded; ++k)
+      for (int j = 0; j < 9; ++j) in->soa[j][k] = in->ref[j % 3];
+    in->n = n;
+    detail::MassBlockOut out;
+    kernel(*in, shell, out);
+    for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
+    p.extent = std::max(p.extent, out.extent);
+    p.degenerate += out.degenerate;
+    for (std::size_t k = 0; k < n; ++k) {
+        const I a = tb[3 * k], b = tb[3 * k + 1], c = tb[3 * k + 2];
+        if (a == b || b == c || c == a) continue;  // degenerate: no edges
+        ++cnt[static_cast<std::size_t>(std::min(a, b))];
+        ++cnt[static_cast<std::size_t>(std::min(b, c))];
+        ++cnt[static_cast<std::size_t>(std::min(c, a))];
+      }
   }
-  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  // entry = (larger vertex << 1) | (1 if the edge runs larger -> smaller)
-  std::unique_ptr<std::uint32_t[]> entries(new std::uint32_t[start[nv]]);
+}
+
+// Edge entries of one part, at its cursors: entry = (larger vertex << 1) | (1
+// if the edge runs larger -> smaller), in the bucket of the smaller vertex.
+template <class I>
+void scatter(const I* T, Part& p, std::uint32_t* entries) {
+  std::uint32_t* cur = p.cursor.get();
   auto put = [&](I a, I b) {
     const bool back = a > b;
     const auto lo = static_cast<std::size_t>(back ? b : a);
-    entries[start[lo]++] = (static_cast<std::uint32_t>(back ? a : b) << 1) | static_cast<std::uint32_t>(back);
+    entries[cur[lo]++] = (static_cast<std::uint32_t>(back ? a : b) << 1) | static_cast<std::uint32_t>(back);
   };
-  for (std::size_t t = 0; t < nt; ++t) {
+  for (std::size_t t = p.t0; t < p.t1; ++t) {
     const I a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
     if (a == b || b == c || c == a) continue;
     put(a, b);
     put(b, c);
     put(c, a);
   }
-  // After the scatter, start[v] is the end of bucket v (and the start of v + 1).
+}
+
+struct EdgeCounts {
   std::size_t boundary = 0, nonmanifold = 0, misoriented = 0;
-  std::uint32_t begin = 0;
-  for (std::size_t v = 0; v < nv; ++v) {
-    std::uint32_t* first = entries.get() + begin;
-    std::uint32_t* last = entries.get() + start[v];
-    begin = start[v];
-    if (last - first <= 32) {
-      for (std::uint32_t* p = first + 1; p < last; ++p) {  // insertion sort: buckets are small
+};
+
+// Adds the uses of the edges of one sorted bucket: equal neighbours are one edge.
+void tally(const std::uint32_t* first, const std::uint32_t* last, EdgeCounts& e) {
+  for (const std::uint32_t* p = first; p < last;) {
+    const std::uint32_t key = *p >> 1;
+    if (p + 1 < last && (p[1] >> 1) == key) {
+      if (p + 2 < last && (p[2] >> 1) == key) {  // three or more uses
+        const std::uint32_t* q = p + 3;
+        while (q < last && (*q >> 1) == key) ++q;
+        ++e.nonmanifold;
+        p = q;
+        continue;
+      }
+      e.misoriented += (p[0] & 1u) == (p[1] & 1u);  // twice, same direction
+      p += 2;
+    } else {
+      ++e.boundary;
+      ++p;
+    }
+  }
+}
+
+inline void compare_exchange(std::uint32_t& a, std::uint32_t& b) {
+  const std::uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+  a = lo;
+  b = hi;
+}
+
+// The uses of every edge of the buckets of vertices [v0, v1). A bucket of up
+// to 8 entries (the usual case) is sorted by a branch-free network (Batcher's,
+// 19 compare-exchanges) and tested branch-free for the valid pattern: pairs
+// (u, forward), (u, backward) with u increasing. Only buckets that fail, and
+// larger ones, are tallied one edge at a time.
+EdgeCounts count_uses(std::uint32_t* entries, const std::uint32_t* end, std::size_t v0, std::size_t v1) {
+  EdgeCounts e;
+  std::uint32_t begin = v0 ? end[v0 - 1] : 0;
+  for (std::size_t v = v0; v < v1; ++v) {
+    std::uint32_t* first = entries + begin;
+    const std::size_t k = end[v] - begin;
+    begin = end[v];
+    if (k <= 8) {
+      // Padding sorts last: every entry is below 2^32 - 1 (vertices < 2^31).
+      std::uint32_t x[8];
+      for (std::size_t i = 0; i < 8; ++i) x[i] = i < k ? first[i] : 0xFFFFFFFFu;
+      compare_exchange(x[0], x[1]), compare_exchange(x[2], x[3]), compare_exchange(x[4], x[5]);
+      compare_exchange(x[6], x[7]), compare_exchange(x[0], x[2]), compare_exchange(x[1], x[3]);
+      compare_exchange(x[4], x[6]), compare_exchange(x[5], x[7]), compare_exchange(x[1], x[2]);
+      compare_exchange(x[5], x[6]), compare_exchange(x[0], x[4]), compare_exchange(x[1], x[5]);
+      compare_exchange(x[2], x[6]), compare_exchange(x[3], x[7]), compare_exchange(x[2], x[4]);
+      compare_exchange(x[3], x[5]), compare_exchange(x[1], x[2]), compare_exchange(x[3], x[4]);
+      compare_exchange(x[5], x[6]);
+      unsigned bad = static_cast<unsigned>(k & 1);
+      for (std::size_t i = 0; i + 1 < 8; i += 2) {
+        const unsigned live = i < k;
+        bad |= live & ((x[i] ^ x[i + 1]) != 1u);  // (u << 1, u << 1 | 1): both directions
+        if (i + 2 < 8) bad |= live & (i + 2 < k) & ((x[i + 1] >> 1) == (x[i + 2] >> 1));  // a third use
+      }
+      if (bad) tally(x, x + k, e);
+      continue;
+    }
+    std::uint32_t* last = first + k;
+    if (k <= 32) {
+      for (std::uint32_t* p = first + 1; p < last; ++p) {  // insertion sort: still small
         const std::uint32_t x = *p;
         std::uint32_t* q = p;
         for (; q > first && q[-1] > x; --q) *q = q[-1];
@@ -142,37 +236,9 @@ void edge_topology(const I* T, std::size_t nt, std::size_t nv, MeshDiagnostics& 
     } else {
       std::sort(first, last);  // a high-valence vertex (fan apex)
     }
-    for (std::uint32_t* p = first; p < last;) {
-      const std::uint32_t key = *p >> 1;
-      if (p + 1 < last && (p[1] >> 1) == key) {
-        if (p + 2 < last && (p[2] >> 1) == key) {  // three or more uses
-          std::uint32_t* q = p + 3;
-          while (q < last && (*q >> 1) == key) ++q;
-          ++nonmanifold;
-          p = q;
-          continue;
-        }
-        misoriented += (p[0] & 1u) == (p[1] & 1u);  // twice, same direction
-        p += 2;
-      } else {
-        ++boundary;
-        ++p;
-      }
-    }
+    tally(first, last, e);
   }
-  d.boundary_edges = boundary;
-  d.nonmanifold_edges = nonmanifold;
-  d.misoriented_edges = misoriented;
-}
-
-void bounding_box(const double* V, std::size_t nv, vec3& lo, vec3& hi) {
-  lo = vec3(std::numeric_limits<double>::infinity());
-  hi = vec3(-std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < nv; ++i) {
-    const vec3 p = vec3_from(V + 3 * i);
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
+  return e;
 }
 
 void finish_topology(MeshDiagnostics& d) {
@@ -181,31 +247,84 @@ void finish_topology(MeshDiagnostics& d) {
   d.closed = d.consistently_oriented && d.boundary_edges == 0 && d.num_triangles > d.degenerate_triangles;
 }
 
-// Diagnostics and integrals of one triangle set; the edge checks run on a
-// second thread for large meshes.
-template <bool kShell, class I>
-Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, const vec3& ref, MeshDiagnostics& d) {
+// Diagnostics and integrals of one triangle set. Edge uses come from a
+// counting sort on each edge's smaller vertex (counted during the integration
+// sweep), then a small sort inside every bucket: O(#T), no hash table. Large
+// meshes split every phase between two threads: triangles for the sweep and
+// the scatter, vertices for the offsets and the final count.
+template <class I>
+Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell, MeshDiagnostics& d) {
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
-  if (nt >= kThreadedTriangles) {
-    std::exception_ptr err;
-    std::thread topo([&] {
-      try {
-        edge_topology(T, nt, nv, d);
-      } catch (...) {
-        err = std::current_exception();
-      }
-    });
-    s = integrate<kShell>(V, T, nt, ref);
-    topo.join();
-    if (err) std::rethrow_exception(err);
-  } else {
-    edge_topology(T, nt, nv, d);
-    s = integrate<kShell>(V, T, nt, ref);
+  if (nt == 0) return s;
+  if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
+    throw std::invalid_argument("too many triangles or vertices for the edge check");
+  if (T[0] < 0 || static_cast<std::size_t>(T[0]) >= nv) bad_index(T, nt, nv);
+  s.ref = vec3_from(V + 3 * static_cast<std::size_t>(T[0]));
+
+  const bool threaded = nt >= kThreadedTriangles;
+  const int np = threaded ? 2 : 1;
+  Part parts[2];
+  for (int k = 0; k < np; ++k) {
+    parts[k].t0 = nt * k / np;
+    parts[k].t1 = nt * (k + 1) / np;
   }
+  run_parts(threaded, [&](int k) {
+    parts[k].cursor.reset(new std::uint32_t[nv]());
+    sweep(V, nv, T, s.ref, shell, parts[k]);
+  });
+  for (int k = 0; k < np; ++k)
+    if (parts[k].bad_index) bad_index(T, nt, nv);
+  for (int j = 0; j < 11; ++j) {
+    Neumaier t = parts[0].total[j];
+    if (threaded) t.add(parts[1].total[j].value());
+    s.m[j] = t.value();
+  }
+  s.extent = std::max(parts[0].extent, parts[np - 1].extent);
+  s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
+
+  // Counts -> cursors: bucket v holds part 0's entries, then part 1's. The
+  // vertex range is split in two: totals per half first, then offsets.
+  const std::size_t half = threaded ? nv / 2 : nv;
+  std::uint64_t half_total[2] = {0, 0};
+  run_parts(threaded, [&](int h) {
+    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
+    std::uint64_t sum = 0;
+    for (int k = 0; k < np; ++k) {
+      const std::uint32_t* c = parts[k].cursor.get();
+      for (std::size_t v = v0; v < v1; ++v) sum += c[v];
+    }
+    half_total[h] = sum;
+  });
+  run_parts(threaded, [&](int h) {
+    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
+    auto pos = static_cast<std::uint32_t>(h ? half_total[0] : 0);
+    std::uint32_t* c0 = parts[0].cursor.get();
+    std::uint32_t* c1 = parts[np - 1].cursor.get();
+    for (std::size_t v = v0; v < v1; ++v) {
+      const std::uint32_t n0 = c0[v];
+      c0[v] = pos;
+      pos += n0;
+      if (threaded) {
+        const std::uint32_t n1 = c1[v];
+        c1[v] = pos;
+        pos += n1;
+      }
+    }
+  });
+  std::unique_ptr<std::uint32_t[]> entries(new std::uint32_t[half_total[0] + half_total[1] + 1]);
+  run_parts(threaded, [&](int k) { scatter(T, parts[k], entries.get()); });
+  // After the scatter the last part's cursor at v is the end of bucket v.
+  const std::uint32_t* end = parts[np - 1].cursor.get();
+  EdgeCounts e[2];
+  run_parts(threaded, [&](int h) { e[h] = count_uses(entries.get(), end, h ? half : 0, h ? nv : half); });
+  d.boundary_edges = e[0].boundary + e[1].boundary;
+  d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
+  d.misoriented_edges = e[0].misoriented + e[1].misoriented;
+
   d.degenerate_triangles = s.degenerate;
-  d.signed_volume = (kShell ? s.m[10] : s.m[0]) / 6.0;
+  d.signed_volume = (shell ? s.m[10] : s.m[0]) / 6.0;
   finish_topology(d);
   d.inverted = d.closed && d.signed_volume < 0.0;
   return s;
@@ -269,30 +388,25 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
     throw std::invalid_argument("density must be positive and finite, got " + std::to_string(density));
   if (nv == 0) throw std::invalid_argument("the mesh has no vertices");
   if (nt == 0 && mode != MassMode::convex) throw MeshError("the mesh has no triangles");
-  check_indices(T, nt, nv);
-  vec3 lo, hi;
-  bounding_box(V, nv, lo, hi);
-  const vec3 ref = 0.5 * (lo + hi);
-  const double diag = glm::length(hi - lo);
-
   MeshDiagnostics d;
   MassProperties r;
   if (mode == MassMode::shell) {
-    const Sums s = analyse<true>(V, nv, T, nt, ref, d);
+    const Sums s = analyse(V, nv, T, nt, true, d);
     if (!(s.m[0] > 0.0)) throw MeshError("the mesh has zero surface area (all triangles degenerate)");
-    r = finish(s, true, ref, density);
+    r = finish(s, true, s.ref, density);
     r.volume = d.closed ? std::abs(d.signed_volume) : std::numeric_limits<double>::quiet_NaN();
   } else if (mode == MassMode::exact) {
-    Sums s = analyse<false>(V, nv, T, nt, ref, d);
+    Sums s = analyse(V, nv, T, nt, false, d);
     if (!d.closed) throw MeshError(suggest(d));
     const double area = s.m[10] / 2.0;
-    if (!(std::abs(d.signed_volume) > 1e-12 * area * diag))
+    const double size = 2.0 * s.extent;  // the mesh's extent: every corner is within s.extent of s.ref
+    if (!(std::abs(d.signed_volume) > 1e-12 * area * size))
       throw MeshError("the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
     if (d.inverted)  // every normal points inwards: integrate the flipped mesh
       for (int k = 0; k < 10; ++k) s.m[k] = -s.m[k];
-    r = finish(s, false, ref, density);
+    r = finish(s, false, s.ref, density);
   } else {
-    if (nt) analyse<false>(V, nv, T, nt, ref, d);
+    analyse(V, nv, T, nt, false, d);
     d.num_vertices = nv;
     std::vector<std::int32_t> hull;
     try {
@@ -302,10 +416,10 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
     }
     MeshDiagnostics hd;
     const std::size_t nh = hull.size() / 3;
-    const Sums s = analyse<false>(V, nv, hull.data(), nh, ref, hd);
+    const Sums s = analyse(V, nv, hull.data(), nh, false, hd);
     if (!hd.closed || !(hd.signed_volume > 0.0))
       throw MeshError("mode 'convex': the hull came out invalid (numerical breakdown)");
-    r = finish(s, false, ref, density);
+    r = finish(s, false, s.ref, density);
     r.hull_triangles = nh;
   }
   r.mode = mode;
@@ -316,11 +430,8 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
 template <class I>
 MeshDiagnostics mesh_diagnostics_impl(const double* V, std::size_t nv, const I* T, std::size_t nt) {
   if (nv == 0) throw std::invalid_argument("the mesh has no vertices");
-  check_indices(T, nt, nv);
-  vec3 lo, hi;
-  bounding_box(V, nv, lo, hi);
   MeshDiagnostics d;
-  analyse<false>(V, nv, T, nt, 0.5 * (lo + hi), d);
+  analyse(V, nv, T, nt, false, d);
   return d;
 }
 

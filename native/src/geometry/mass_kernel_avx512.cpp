@@ -1,0 +1,36 @@
+// The mass kernel for AVX-512 F + DQ (eight lanes); this file alone is compiled
+// with -mavx512f -mavx512dq -mfma (native/CMakeLists.txt) and runs only where the CPU has them.
+#if defined(__x86_64__)
+#include <immintrin.h>
+
+#include "mass_kernel_body.hpp"
+
+namespace rotkit {
+namespace detail {
+namespace {
+
+struct OpsAvx512 {
+  using V = __m512d;
+  static constexpr std::size_t width = 8;
+  static V set1(double x) { return _mm512_set1_pd(x); }
+  static V load(const double* p) { return _mm512_load_pd(p); }
+  static void store(double* p, V v) { _mm512_store_pd(p, v); }
+  static V sqrt(V v) { return _mm512_sqrt_pd(v); }
+  static V max(V a, V b) { return _mm512_max_pd(a, b); }
+  static V abs(V v) { return _mm512_abs_pd(v); }
+  static std::size_t count_le(V a, V b) {
+    return static_cast<std::size_t>(__builtin_popcount(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)));
+  }
+  static double sum(V v) { return lanes_sum<OpsAvx512>(v); }
+  static double hmax(V v) { return lanes_max<OpsAvx512>(v); }
+};
+
+}  // namespace
+
+void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) {
+  mass_block<OpsAvx512>(in, shell, out);
+}
+
+}  // namespace detail
+}  // namespace rotkit
+#endif

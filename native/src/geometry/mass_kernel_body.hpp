@@ -1,0 +1,88 @@
+// The body of the mass kernel, included by each mass_kernel_<isa>.cpp with
+// its own Ops (vector type, width and the few operations without operators;
+// +, -, * are GCC's vector-extension operators). Internal linkage only: every
+// file gets its own copy compiled for its instruction set.
+#pragma once
+
+#include <cstddef>
+
+#include "mass_kernel.hpp"
+
+namespace rotkit {
+namespace detail {
+namespace {
+
+template <class Ops, bool kShell>
+void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
+  using V = typename Ops::V;
+  constexpr std::size_t W = Ops::width;
+  const V rx = Ops::set1(in.ref[0]), ry = Ops::set1(in.ref[1]), rz = Ops::set1(in.ref[2]);
+  const V tiny = Ops::set1(1e-24);
+  V acc[11];
+  for (auto& a : acc) a = Ops::set1(0.0);
+  V ext = Ops::set1(0.0);
+  std::size_t degenerate = 0;
+  const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes are copies of ref: zero contributions
+  for (std::size_t k = 0; k < n; k += W) {
+    const V ax = Ops::load(in.soa[0] + k) - rx, ay = Ops::load(in.soa[1] + k) - ry, az = Ops::load(in.soa[2] + k) - rz;
+    const V bx = Ops::load(in.soa[3] + k) - rx, by = Ops::load(in.soa[4] + k) - ry, bz = Ops::load(in.soa[5] + k) - rz;
+    const V cx = Ops::load(in.soa[6] + k) - rx, cy = Ops::load(in.soa[7] + k) - ry, cz = Ops::load(in.soa[8] + k) - rz;
+    const V e1x = bx - ax, e1y = by - ay, e1z = bz - az;
+    const V e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
+    const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+    const V cr2 = nx * nx + ny * ny + nz * nz;
+    const V l1 = e1x * e1x + e1y * e1y + e1z * e1z, l2 = e2x * e2x + e2y * e2y + e2z * e2z;
+    degenerate += Ops::count_le(cr2, tiny * l1 * l2);
+    const V area2 = Ops::sqrt(cr2);
+    const V det = ax * nx + ay * ny + az * nz;
+    const V w = kShell ? area2 : det;
+    const V sx = ax + bx + cx, sy = ay + by + cy, sz = az + bz + cz;
+    acc[0] += w;
+    acc[1] += w * sx;
+    acc[2] += w * sy;
+    acc[3] += w * sz;
+    acc[4] += w * (ax * ax + bx * bx + cx * cx + sx * sx);
+    acc[5] += w * (ay * ay + by * by + cy * cy + sy * sy);
+    acc[6] += w * (az * az + bz * bz + cz * cz + sz * sz);
+    acc[7] += w * (ax * ay + bx * by + cx * cy + sx * sy);
+    acc[8] += w * (ay * az + by * bz + cy * cz + sy * sz);
+    acc[9] += w * (az * ax + bz * bx + cz * cx + sz * sx);
+    acc[10] += kShell ? det : area2;
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(ax), Ops::abs(ay)), Ops::abs(az)));
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(bx), Ops::abs(by)), Ops::abs(bz)));
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(cx), Ops::abs(cy)), Ops::abs(cz)));
+  }
+  for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
+  out.extent = Ops::hmax(ext);
+  out.degenerate = degenerate - (n - in.n);  // padding lanes are zero triangles: all counted degenerate
+}
+
+template <class Ops>
+void mass_block(const MassBlockIn& in, bool shell, MassBlockOut& out) {
+  if (shell)
+    mass_block_body<Ops, true>(in, out);
+  else
+    mass_block_body<Ops, false>(in, out);
+}
+
+// Lane reductions shared by the Ops (through a store to memory).
+template <class Ops>
+double lanes_sum(typename Ops::V v) {
+  alignas(64) double x[Ops::width];
+  Ops::store(x, v);
+  double s = 0.0;
+  for (std::size_t i = 0; i < Ops::width; ++i) s += x[i];
+  return s;
+}
+template <class Ops>
+double lanes_max(typename Ops::V v) {
+  alignas(64) double x[Ops::width];
+  Ops::store(x, v);
+  double m = x[0];
+  for (std::size_t i = 1; i < Ops::width; ++i) m = m < x[i] ? x[i] : m;
+  return m;
+}
+
+}  // namespace
+}  // namespace detail
+}  // namespace rotkit
