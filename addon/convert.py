@@ -5,6 +5,8 @@ mathutils.Matrix is row-major, the same as rotkit's arrays, so nothing is
 reordered; each conversion says so on its line.
 """
 
+import ctypes
+
 import bpy
 import numpy as np
 from mathutils import Euler, Matrix, Quaternion, Vector
@@ -52,6 +54,87 @@ INTERPOLATION_CONSTANT, INTERPOLATION_LINEAR, INTERPOLATION_BEZIER = 0, 1, 2
 EXTRAPOLATION = {"CONSTANT": 0, "LINEAR": 1}
 
 
+# Keyframes in bulk -------------------------------------------------------------
+#
+# keyframe_points.foreach_get/foreach_set go through RNA one value at a time
+# (about 20 ns a value: `co` has accessor functions and `interpolation` is an
+# enum), which is most of the time of converting 10^6 keys. An F-curve's keys
+# are one contiguous array of DNA BezTriple structs (72 bytes: vec[3][3] float
+# = handle_left, co, handle_right as (frame, value, 0); then tilt, weight,
+# radius; then ipo, the interpolation, at byte 48). Where that layout checks
+# out on the curve at hand (the pointers of its keys, and its first and last
+# key compared through RNA), keys are read and written there in
+# bulk; otherwise, and for every other attribute, through foreach_get/set.
+
+_BEZT_SIZE = 72
+_BEZT = np.dtype({"names": ["vec", "ipo"], "formats": [("<f4", (3, 3)), "u1"], "offsets": [0, 48],
+                  "itemsize": _BEZT_SIZE})
+_INTERPOLATION_VALUES = {}
+
+
+def _interpolation_value(name: str) -> int:
+    if not _INTERPOLATION_VALUES:
+        for item in bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items:
+            _INTERPOLATION_VALUES[item.identifier] = item.value
+    return _INTERPOLATION_VALUES[name]
+
+
+def _bezt_view(kp, n: int):
+    """The n keys of a keyframe_points collection as a writable numpy view of their
+    BezTriple array, or None when they are not one array with the expected stride."""
+    if n < 2:
+        return None
+    base = kp[0].as_pointer()
+    if not base or kp[1].as_pointer() - base != _BEZT_SIZE or kp[n - 1].as_pointer() != base + (n - 1) * _BEZT_SIZE:
+        return None
+    return np.frombuffer((ctypes.c_ubyte * (n * _BEZT_SIZE)).from_address(base), dtype=_BEZT)
+
+
+def _probe_keys(n: int):
+    return (0, n - 1) if n > 1 else (0,)
+
+
+def _matches_rna(kp, view, keys=None) -> bool:
+    """The view agrees with RNA on the probed keys (all of co, both handles, interpolation)."""
+    for i in keys if keys is not None else _probe_keys(len(view)):
+        k = kp[i]
+        raw = view[i]
+        for row, attr in ((0, k.handle_left), (1, k.co), (2, k.handle_right)):
+            if raw["vec"][row][0] != np.float32(attr[0]) or raw["vec"][row][1] != np.float32(attr[1]):
+                return False
+        if int(raw["ipo"]) != _interpolation_value(k.interpolation):
+            return False
+    return True
+
+
+def _read_raw(fc, n: int, out: dict, span: slice) -> bool:
+    """Keys from memory into out[...][span] (co, handle_left, handle_right, interpolation); False if not.
+
+    Handles are read only where they matter (see _uses_handles); elsewhere they are set to co.
+    """
+    kp = fc.keyframe_points
+    view = _bezt_view(kp, n)
+    if view is None or not _matches_rna(kp, view):
+        return False
+    vec = view["vec"]
+    interp = out["interpolation"][span]
+    interp[:] = view["ipo"]
+    out["co"][span] = vec[:, 1, :2]
+    if _uses_handles(fc, interp):
+        out["handle_left"][span] = vec[:, 0, :2]
+        out["handle_right"][span] = vec[:, 2, :2]
+    else:
+        out["handle_left"][span] = out["handle_right"][span] = out["co"][span]
+    return True
+
+
+def _uses_handles(fc, interp) -> bool:
+    """Handles matter for Bezier segments, and for linear extrapolation past an end key
+    that is not LINEAR/CONSTANT."""
+    return bool(np.any(interp[:-1] == INTERPOLATION_BEZIER)) or (
+        fc.extrapolation == "LINEAR" and interp[-1] > INTERPOLATION_LINEAR)
+
+
 def fcurve_key_arrays(fcurves):
     """Concatenated keyframe arrays of several F-curves, for rotkit.fcurves_sample.
 
@@ -61,33 +144,29 @@ def fcurve_key_arrays(fcurves):
     counts = np.array([len(fc.keyframe_points) for fc in fcurves], dtype=np.int32)
     total = int(counts.sum())
     out = {
-        "co": np.empty(2 * total, dtype=np.float64),
-        "handle_left": np.empty(2 * total, dtype=np.float64),
-        "handle_right": np.empty(2 * total, dtype=np.float64),
+        "co": np.empty((total, 2), dtype=np.float64),
+        "handle_left": np.empty((total, 2), dtype=np.float64),
+        "handle_right": np.empty((total, 2), dtype=np.float64),
         "interpolation": np.empty(total, dtype=np.int32),
     }
     start = 0
     for fc, n in zip(fcurves, counts, strict=True):
         kp = fc.keyframe_points
-        interp = out["interpolation"][start : start + n]
+        span = slice(start, start + n)
+        if _read_raw(fc, n, out, span):
+            start += n
+            continue
+        interp = out["interpolation"][span]
         kp.foreach_get("interpolation", interp)
-        names = ("co", "handle_left", "handle_right")
-        # Handles matter for Bezier segments, and for linear extrapolation past an end
-        # key that is not LINEAR/CONSTANT; otherwise skip reading them.
-        uses_handles = np.any(interp[:-1] == INTERPOLATION_BEZIER) or (
-            fc.extrapolation == "LINEAR" and interp[-1] > INTERPOLATION_LINEAR)
-        if not uses_handles:
-            names = ("co",)
+        names = ("co", "handle_left", "handle_right") if _uses_handles(fc, interp) else ("co",)
         for name in names:
             buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender
             kp.foreach_get(name, buf)
-            out[name][2 * start : 2 * (start + n)] = buf
+            out[name][span] = buf.reshape(-1, 2)
         if len(names) == 1:
-            out["handle_left"][2 * start : 2 * (start + n)] = out["co"][2 * start : 2 * (start + n)]
-            out["handle_right"][2 * start : 2 * (start + n)] = out["co"][2 * start : 2 * (start + n)]
+            out["handle_left"][span] = out["co"][span]
+            out["handle_right"][span] = out["co"][span]
         start += n
-    for name in ("co", "handle_left", "handle_right"):
-        out[name] = out[name].reshape(-1, 2)
     out["key_counts"] = counts
     out["extrapolation"] = np.array([EXTRAPOLATION[fc.extrapolation] for fc in fcurves], dtype=np.int32)
     return out
@@ -201,9 +280,9 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
 def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
     """Replace all of fc's keys with LINEAR keys at (frames, values), in bulk (frames ascending).
 
-    Only what LINEAR keys use is written (positions and interpolation): new keys
-    already have the preferences' handle type and AUTO easing, and their handles
-    are recomputed by any later update.
+    Written: positions, interpolation and (in memory, when the layout checks
+    out) handles on the keys. New keys already have AUTO_CLAMPED handles and
+    AUTO easing; their handles are recomputed by any later update.
     """
     kp = fc.keyframe_points
     kp.clear()
@@ -212,6 +291,13 @@ def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
     co = np.empty((n, 2), dtype=np.float32)
     co[:, 0] = frames
     co[:, 1] = values
+    view = _bezt_view(kp, n)
+    if view is not None and _matches_rna(kp, view):  # the fresh keys, before writing: the layout holds
+        view["vec"][:, :, :2] = co[:, None, :]  # handles on the key: left, co, right
+        view["ipo"] = INTERPOLATION_LINEAR
+        if all(tuple(kp[i].co) == (float(co[i, 0]), float(co[i, 1])) and kp[i].interpolation == "LINEAR"
+               for i in _probe_keys(n)):  # ... and RNA sees what was written
+            return
     kp.foreach_set("co", co.ravel())
     kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
 

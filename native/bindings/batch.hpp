@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "array.hpp"
 
@@ -42,6 +43,9 @@ inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& co
 // A 0-d result becomes a numpy float64 scalar; others stay arrays.
 inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
 
+// From this many elements on, the simple layout runs on two threads.
+inline constexpr std::size_t kThreadedBatch = 1 << 12;
+
 // Inputs `args` (named `names`, taken with arg()) broadcast over their leading
 // shapes; outputs have the broadcast shape + out_cores[o]. Each element of each
 // input is checked for NaN / inf, then body(in, out) gets pointers to one
@@ -74,51 +78,79 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
   }
   std::array<std::size_t, NI> check{};  // values per element of each input
   for (std::size_t a = 0; a < NI; ++a) check[a] = args[a]->core_size;
-  std::size_t bad = b.size;
-  Fail fail;
-  std::size_t bad_component = 0;
-  bool not_finite = false;
-  auto finite = [&](const std::array<const double*, NI>& in) {
+  // The first failure of a range of elements: its index (or the range's end),
+  // what failed, and for NaN / inf the component.
+  struct Failure {
+    std::size_t at;
+    Fail fail;
+    std::size_t component = 0;
+    bool not_finite = false;
+  };
+  auto finite = [&](const std::array<const double*, NI>& in, Failure& f) {
     for (std::size_t a = 0; a < NI; ++a) {
       if (all_finite(in[a], check[a])) continue;
       for (std::size_t c = 0; c < check[a]; ++c)
         if (!std::isfinite(in[a][c])) {
-          bad_component = c;
-          not_finite = true;
+          f.component = c;
+          f.not_finite = true;
           return Fail{static_cast<int>(a), std::isnan(in[a][c]) ? "contains NaN" : "contains inf"};
         }
     }
     return kOk;
   };
-  {
-    py::gil_scoped_release nogil;
+  // Elements [i0, i1) of the simple layout (every input full size or single).
+  auto run_simple = [&](std::size_t i0, std::size_t i1) {
+    Failure f{i1, kOk};
     std::array<const double*, NI> in{};
     std::array<double*, NO> out{};
-    if (simple) {
-      for (std::size_t i = 0; i < b.size; ++i) {
-        for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
-        for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = finite(in);
-        if (fail.arg < 0) fail = body(in, out);
-        if (fail.arg >= 0) {
-          bad = i;
-          break;
-        }
+    for (std::size_t i = i0; i < i1; ++i) {
+      for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
+      for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
+      Fail fail = finite(in, f);
+      if (fail.arg < 0) fail = body(in, out);
+      if (fail.arg >= 0) {
+        f.at = i;
+        f.fail = fail;
+        return f;
       }
+    }
+    return f;
+  };
+  Failure first{b.size, kOk};
+  {
+    py::gil_scoped_release nogil;
+    if (simple && b.size >= kThreadedBatch) {
+      // Two halves on two threads (every body is a pure function of its element);
+      // the lower half's failure, if any, is the first.
+      const std::size_t mid = b.size / 2;
+      Failure upper{b.size, kOk};
+      std::thread other([&] { upper = run_simple(mid, b.size); });
+      first = run_simple(0, mid);
+      other.join();
+      if (first.at == mid) first = upper;
+    } else if (simple) {
+      first = run_simple(0, b.size);
     } else {
+      std::array<const double*, NI> in{};
+      std::array<double*, NO> out{};
       BatchCursor cur(b);
       for (std::size_t i = 0; i < b.size; ++i, cur.next()) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + cur.offset(a) * args[a]->core_size;
         for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        fail = finite(in);
+        Fail fail = finite(in, first);
         if (fail.arg < 0) fail = body(in, out);
         if (fail.arg >= 0) {
-          bad = i;
+          first.at = i;
+          first.fail = fail;
           break;
         }
       }
     }
   }
+  const std::size_t bad = first.at;
+  const Fail fail = first.fail;
+  const bool not_finite = first.not_finite;
+  const std::size_t bad_component = first.component;
   if (bad < b.size) {
     std::string msg = std::string(fn) + ": argument '" + names[fail.arg] + "' " + fail.what + index_str(b.shape, bad);
     if (not_finite && args[fail.arg]->core_size > 1)

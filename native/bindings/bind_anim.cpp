@@ -1,8 +1,10 @@
 // Animation bindings: conversion and wiring only.
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include "array.hpp"
+#include "parallel.hpp"
 #include "bind.hpp"
 #include "rotkit/anim/fcurve.hpp"
 
@@ -73,7 +75,11 @@ Array fcurves_sample_py(py::handle co_obj, py::handle hl_obj, py::handle hr_obj,
   double* o = out.mutable_data();
   {
     py::gil_scoped_release nogil;
-    for (std::size_t i = 0; i < curves.size(); ++i) fcurve_sample(curves[i], frames.data(), m, o + i * m);
+    // Frames split between two threads; each evaluates every curve on its half.
+    split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t f0, std::size_t f1) {
+      for (std::size_t i = 0; i < curves.size(); ++i)
+        fcurve_sample(curves[i], frames.data() + f0, f1 - f0, o + i * m + f0);
+    });
   }
   return out;
 }

@@ -89,9 +89,10 @@ py::object dq_blend_py(py::handle d_obj, py::handle w_obj) {
   if (w.core[0] != k)
     throw py::value_error(std::string(fn) + ": argument 'weights' must have " + std::to_string(k) +
                           " entries in its last axis to match 'dqs', got " + std::to_string(w.core[0]));
-  std::vector<DualQuat> buf(static_cast<std::size_t>(k));
   const std::size_t n = static_cast<std::size_t>(k);
-  auto out = run_batch<2, 1>(fn, {"dqs", "weights"}, {&d, &w}, {Shape{8}}, [&buf, n](const In2& in, const Out1& o) {
+  auto out = run_batch<2, 1>(fn, {"dqs", "weights"}, {&d, &w}, {Shape{8}}, [n](const In2& in, const Out1& o) {
+    thread_local std::vector<DualQuat> buf;  // scratch per thread: run_batch may use two
+    buf.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       buf[i] = dq_from_array(in[0] + 8 * i);
       if (!quat_is_nonzero(buf[i].real)) return Fail{0, kZeroReal};

@@ -1,13 +1,18 @@
 // Sequence bindings (values that depend on the previous element): wiring only.
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "array.hpp"
+#include "parallel.hpp"
 #include "bind.hpp"
 #include "rotkit/math/euler.hpp"
 
 namespace rotkit::bind {
 
 namespace {
+
+double l1(const vec3& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); }
 
 Array euler_sequence_from_quat_py(py::handle q_obj, const std::string& order_name, py::handle start_obj) {
   const char* fn = "euler_sequence_from_quat";
@@ -39,17 +44,28 @@ Array euler_sequence_from_quat_py(py::handle q_obj, const std::string& order_nam
   const double* sp = has_start ? start.data() : nullptr;
   {
     py::gil_scoped_release nogil;
+    // The two solutions of every element (the costly part) on two threads, then
+    // the choice in order along each sequence.
+    const std::size_t total = sequences * n;
+    std::vector<double> second(3 * total);
+    split_in_two(total, kParallelItems, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        vec3 e2;
+        vec3_to(euler_solutions_from_quat(quat_from_wxyz(qp + 4 * i), order, &e2), o + 3 * i);
+        vec3_to(e2, second.data() + 3 * i);
+      }
+    });
     for (std::size_t s = 0; s < sequences; ++s) {
-      const double* qs = qp + 4 * n * s;
       double* os = o + 3 * n * s;
+      const double* ss = second.data() + 3 * n * s;
       vec3 prev;
       for (std::size_t i = 0; i < n; ++i) {
-        const quat qi = quat_from_wxyz(qs + 4 * i);
+        const vec3 e1 = vec3_from(os + 3 * i), e2 = vec3_from(ss + 3 * i);
         vec3 e;
         if (i == 0 && !sp)
-          e = euler_from_quat(qi, order);
+          e = l1(e1) > l1(e2) ? e2 : e1;  // as euler_from_quat
         else
-          e = euler_from_quat_compatible(qi, order, i == 0 ? vec3_from(sp + 3 * s) : prev);
+          e = euler_pick_compatible(e1, e2, i == 0 ? vec3_from(sp + 3 * s) : prev);
         vec3_to(e, os + 3 * i);
         prev = e;
       }

@@ -90,3 +90,66 @@ def test_write_linear_keys_round_trips(scene):
     assert all(k.interpolation == "LINEAR" for k in fc.keyframe_points)
     mid = [fc.evaluate(f + 0.5) for f in frames[:-1]]
     assert np.allclose(mid, 0.5 * (values[:-1] + values[1:]), rtol=0, atol=1e-6)
+
+
+def _foreach(fc, name, width, dtype):
+    buf = np.empty(len(fc.keyframe_points) * width, dtype=dtype)
+    fc.keyframe_points.foreach_get(name, buf)
+    return buf.reshape(-1, width) if width > 1 else buf
+
+
+def test_keys_read_from_memory_equal_foreach_get(scene):
+    """fcurve_key_arrays reads keys straight from Blender's BezTriple array when the
+    layout checks out: it must agree with RNA's foreach_get on every key."""
+    convert = addon_module("convert")
+    rng = np.random.default_rng(23)
+    ob = bpy.data.objects.new("Raw", None)
+    scene.collection.objects.link(ob)
+    curves = [_random_curve(ob, i, rng, ["CONSTANT", "LINEAR", "BEZIER"]) for i in range(3)]
+    big = ob.animation_data.action.fcurves.new("rotation_euler", index=0)
+    big.keyframe_points.add(5000)
+    big.keyframe_points.foreach_set("co", np.column_stack([np.arange(5000), rng.normal(size=5000)]).ravel())
+    big.keyframe_points.foreach_set("interpolation", rng.integers(0, 3, 5000).astype(np.int32))
+    big.update()
+    curves.append(big)
+    assert all(convert._bezt_view(fc.keyframe_points, len(fc.keyframe_points)) is not None
+               for fc in curves if len(fc.keyframe_points) > 1), "the in-memory path is not taken on this Blender"
+    arrays = convert.fcurve_key_arrays(curves)
+    want = {name: [] for name in ("co", "handle_left", "handle_right", "interpolation")}
+    for fc in curves:
+        co, interp = _foreach(fc, "co", 2, np.float32), _foreach(fc, "interpolation", 1, np.int32)
+        # Handles are only read where they shape the curve: Bezier segments, or linear
+        # extrapolation past a Bezier (or eased) last key. Elsewhere they are the key itself.
+        used = np.any(interp[:-1] == 2) or (fc.extrapolation == "LINEAR" and interp[-1] > 1)
+        want["co"].append(co)
+        want["interpolation"].append(interp)
+        for side in ("handle_left", "handle_right"):
+            want[side].append(_foreach(fc, side, 2, np.float32) if used else co)
+    want = {name: np.concatenate(parts) for name, parts in want.items()}
+    assert any(np.any(_foreach(fc, "interpolation", 1, np.int32)[:-1] == 2) for fc in curves)
+    for name, value in want.items():
+        np.testing.assert_array_equal(arrays[name], value.astype(arrays[name].dtype), err_msg=name)
+
+
+def test_linear_keys_written_to_memory_read_back_through_rna(scene):
+    convert = addon_module("convert")
+    rng = np.random.default_rng(29)
+    ob = bpy.data.objects.new("RawWrite", None)
+    scene.collection.objects.link(ob)
+    ob.animation_data_create().action = bpy.data.actions.new("W")
+    fc = ob.animation_data.action.fcurves.new("location", index=1)
+    fc.keyframe_points.add(3)  # replaced
+    frames = np.arange(1, 4001, dtype=np.float64)
+    values = rng.normal(size=4000)
+    convert.write_linear_keys(fc, frames, values)
+    assert convert._bezt_view(fc.keyframe_points, len(frames)) is not None
+    co = _foreach(fc, "co", 2, np.float32)
+    np.testing.assert_array_equal(co[:, 0], frames.astype(np.float32))
+    np.testing.assert_array_equal(co[:, 1], values.astype(np.float32))
+    assert np.all(_foreach(fc, "interpolation", 1, np.int32) == convert.INTERPOLATION_LINEAR)
+    np.testing.assert_array_equal(_foreach(fc, "handle_left", 2, np.float32), co)
+    np.testing.assert_array_equal(_foreach(fc, "handle_right", 2, np.float32), co)
+    # Blender evaluates the written curve as the straight lines between them.
+    probe = np.array([1.0, 17.5, 1234.25, 3999.75, 4000.0])
+    got = np.array([fc.evaluate(f) for f in probe])
+    np.testing.assert_allclose(got, np.interp(probe, frames, values.astype(np.float32)), rtol=0, atol=1e-5)

@@ -35,9 +35,10 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 //   [4..9]   weight * (aa + bb + cc + ss) for xx, yy, zz, xy, yz, zx (s = a + b + c)
 //   [10]     the other measure: 2 A (solid) or 6 V (shell)
 // with weight = det(a, b, c) (solid) or |(b - a) x (c - a)| (shell).
-// The reference point is the first corner of the first triangle: a point of
-// the mesh, so |x| stays within the mesh's extent however far the mesh is
-// from the origin (DESIGN trap 7).
+// The reference point is the center of the vertices' bounding box, so |x|
+// stays within the mesh's extent however far the mesh is from the origin
+// (DESIGN trap 7), and a symmetric mesh gets exactly symmetric sums (a cube's
+// tensor comes out diagonal, its principal frame the identity).
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
@@ -247,6 +248,43 @@ void finish_topology(MeshDiagnostics& d) {
   d.closed = d.consistently_oriented && d.boundary_edges == 0 && d.num_triangles > d.degenerate_triangles;
 }
 
+// The center of the vertices' bounding box: two vertices (six doubles) per
+// step, so the minima and maxima vectorize; halves on two threads when large.
+vec3 box_center(const double* V, std::size_t nv) {
+  double lo[2][6], hi[2][6];
+  const bool threaded = nv >= (std::size_t(1) << 16);
+  const std::size_t half = threaded ? nv / 2 : nv;
+  run_parts(threaded, [&](int h) {
+    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
+    double* l = lo[h];
+    double* u = hi[h];
+    for (int j = 0; j < 6; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
+    std::size_t v = v0;
+    for (; v + 2 <= v1; v += 2) {
+      const double* p = V + 3 * v;
+      for (int j = 0; j < 6; ++j) {
+        l[j] = p[j] < l[j] ? p[j] : l[j];
+        u[j] = p[j] > u[j] ? p[j] : u[j];
+      }
+    }
+    for (; v < v1; ++v)
+      for (int j = 0; j < 3; ++j) {
+        l[j] = std::min(l[j], V[3 * v + j]);
+        u[j] = std::max(u[j], V[3 * v + j]);
+      }
+  });
+  vec3 c;
+  for (int j = 0; j < 3; ++j) {
+    double l = std::min(lo[0][j], lo[0][j + 3]), u = std::max(hi[0][j], hi[0][j + 3]);
+    if (threaded) {
+      l = std::min(l, std::min(lo[1][j], lo[1][j + 3]));
+      u = std::max(u, std::max(hi[1][j], hi[1][j + 3]));
+    }
+    c[j] = 0.5 * (l + u);
+  }
+  return c;
+}
+
 // Diagnostics and integrals of one triangle set. Edge uses come from a
 // counting sort on each edge's smaller vertex (counted during the integration
 // sweep), then a small sort inside every bucket: O(#T), no hash table. Large
@@ -260,8 +298,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   if (nt == 0) return s;
   if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
     throw std::invalid_argument("too many triangles or vertices for the edge check");
-  if (T[0] < 0 || static_cast<std::size_t>(T[0]) >= nv) bad_index(T, nt, nv);
-  s.ref = vec3_from(V + 3 * static_cast<std::size_t>(T[0]));
+  s.ref = box_center(V, nv);
 
   const bool threaded = nt >= kThreadedTriangles;
   const int np = threaded ? 2 : 1;

@@ -124,8 +124,18 @@ vec3 euler_from_quat(const quat& q, EulerOrder o) {
 }
 
 vec3 euler_from_quat_compatible(const quat& q, EulerOrder o, const vec3& previous) {
-  vec3 e1, e2;
-  two_solutions(matrix_from_quat(q), o, &e1, &e2);
+  vec3 e2;
+  const vec3 e1 = euler_solutions_from_quat(q, o, &e2);
+  return euler_pick_compatible(e1, e2, previous);
+}
+
+vec3 euler_solutions_from_quat(const quat& q, EulerOrder o, vec3* second) {
+  vec3 e1;
+  two_solutions(matrix_from_quat(q), o, &e1, second);
+  return e1;
+}
+
+vec3 euler_pick_compatible(vec3 e1, vec3 e2, const vec3& previous) {
   make_compatible(e1, previous);
   make_compatible(e2, previous);
   return l1(e1 - previous) > l1(e2 - previous) ? e2 : e1;

@@ -3,9 +3,9 @@
 // Conventions: rotkit/conventions.hpp.
 //
 // Integration is exact for the polyhedron (signed tetrahedra against a
-// reference point, i.e. the divergence theorem), done about a point of the
-// mesh (the first corner of the first triangle), never the world origin, so a
-// mesh far away loses no precision (DESIGN trap 7). Sums run in blocks of plain additions folded into
+// reference point, i.e. the divergence theorem), done about the center of the
+// vertices' bounding box, never the world origin, so a mesh far away loses no
+// precision (DESIGN trap 7). Sums run in blocks of plain additions folded into
 // Neumaier-compensated totals: the rounding error does not grow with the
 // triangle count.
 //

@@ -34,4 +34,11 @@ vec3 euler_from_quat(const quat& q, EulerOrder order);
 // mathutils' to_euler(order, compatible) (mathutils' compatible_eul rules).
 vec3 euler_from_quat_compatible(const quat& q, EulerOrder order, const vec3& previous);
 
+// euler_from_quat_compatible in two halves, so a long sequence can compute the
+// (costly) solutions in parallel and pick them in order:
+// the two Euler solutions of q (second: the middle angle mirrored), and
+vec3 euler_solutions_from_quat(const quat& q, EulerOrder order, vec3* second);
+// of two solutions, the one closer to `previous` after each is moved toward it.
+vec3 euler_pick_compatible(vec3 first, vec3 second, const vec3& previous);
+
 }  // namespace rotkit
