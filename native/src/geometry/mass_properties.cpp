@@ -82,8 +82,9 @@ template <class I>
   throw std::logic_error("bad_index: no index out of range");
 }
 
-// One part's share of the sweep: triangles [t0, t1).
-struct Part {
+// One part's share of the sweep: triangles [t0, t1). Aligned so two parts
+// updated by two threads never share a cache line.
+struct alignas(64) Part {
   std::size_t t0 = 0, t1 = 0;
   Neumaier total[11];
   double extent = 0.0;
@@ -256,8 +257,7 @@ vec3 box_center(const double* V, std::size_t nv) {
   const std::size_t half = threaded ? nv / 2 : nv;
   run_parts(threaded, [&](int h) {
     const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
-    double* l = lo[h];
-    double* u = hi[h];
+    double l[6], u[6];  // local: the two threads' results would share a cache line
     for (int j = 0; j < 6; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
     std::size_t v = v0;
     for (; v + 2 <= v1; v += 2) {
@@ -272,6 +272,10 @@ vec3 box_center(const double* V, std::size_t nv) {
         l[j] = std::min(l[j], V[3 * v + j]);
         u[j] = std::max(u[j], V[3 * v + j]);
       }
+    for (int j = 0; j < 6; ++j) {
+      lo[h][j] = l[j];
+      hi[h][j] = u[j];
+    }
   });
   vec3 c;
   for (int j = 0; j < 3; ++j) {
