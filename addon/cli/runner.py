@@ -173,6 +173,8 @@ def run(task, args) -> int:
         entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "task": task.name, "input": job["input"],
                  "ok": reply["ok"], "skipped": reply.get("skipped", False),
                  "seconds": round(reply.get("seconds", 0.0), 4)}
+        if reply.get("phases"):
+            entry["phases"] = reply["phases"]  # seconds of open, task, save, record
         if not reply["ok"]:
             entry["error"] = reply["error"]
         with lock:

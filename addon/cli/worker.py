@@ -27,11 +27,14 @@ def _missing_libraries():
     ]
 
 
-def run_job(job: dict) -> dict:
+def run_job(job: dict, phases: dict | None = None) -> dict:
+    """Open, run the task, save; phases (if given) gets the seconds of open, task, save, record."""
     import bpy
 
+    phases = {} if phases is None else phases
     task = TASKS[job["task"]]
     source = Path(job["input"])
+    t = time.perf_counter()
     try:
         bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
     except RuntimeError as err:
@@ -39,9 +42,15 @@ def run_job(job: dict) -> dict:
     missing = _missing_libraries()
     if missing:
         raise RuntimeError(f"missing library file(s): {', '.join(missing)}")
+    phases["open"] = time.perf_counter() - t
+    t = time.perf_counter()
     result = task.run(job)
+    phases["task"] = time.perf_counter() - t
+    t = time.perf_counter()
     if task.writes_blend:
         files.atomic_save_blend(Path(job["outputs"]["blend"]))
+        phases["save"] = time.perf_counter() - t
+    t = time.perf_counter()
     record = {
         "tool": "rotation_toolkit",
         "task": task.name,
@@ -55,6 +64,7 @@ def run_job(job: dict) -> dict:
         st = Path(job["outputs"]["blend"]).stat()
         record["written"] = {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
     files.atomic_write_text(Path(job["outputs"]["json"]), json.dumps(record, indent=1, default=float))
+    phases["record"] = time.perf_counter() - t
     return result
 
 
@@ -64,8 +74,9 @@ def serve() -> int:
             continue
         job = json.loads(line)
         t0 = time.perf_counter()
+        phases = {}
         try:
-            result = run_job(job)
+            result = run_job(job, phases)
             reply = {"ok": True, "result": result}
         except Exception as err:  # reported per file; the batch goes on
             # Our own errors read as sentences; others keep their type for the log.
@@ -73,6 +84,7 @@ def serve() -> int:
             reply = {"ok": False, "error": text.strip(),
                      "trace": traceback.format_exc(limit=4)}
         reply["seconds"] = time.perf_counter() - t0
+        reply["phases"] = {k: round(v, 4) for k, v in phases.items()}
         reply["input"] = job["input"]
         sys.stdout.write(REPLY + json.dumps(reply, default=float) + "\n")
         sys.stdout.flush()

@@ -72,6 +72,9 @@ def test_report_over_a_folder_matches_blender_evaluation(sample_dir, batch_env, 
         'pose.bones["Bone0"]', 'pose.bones["Bone1"]', 'pose.bones["Bone2"]'}
     log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
     assert len(log) == 4 and all(e["ok"] for e in log)
+    for e in log:  # per-file timing, split into phases (a report writes no .blend: no save)
+        assert set(e["phases"]) == {"open", "task", "record"}, e
+        assert 0 < sum(e["phases"].values()) <= e["seconds"], e
     for p in (tmp_path / "out").glob("*.json"):  # records are readable like any other file
         assert stat.S_IMODE(p.stat().st_mode) & 0o044 == 0o044, p
 
