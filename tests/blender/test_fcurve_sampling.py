@@ -153,3 +153,24 @@ def test_linear_keys_written_to_memory_read_back_through_rna(scene):
     probe = np.array([1.0, 17.5, 1234.25, 3999.75, 4000.0])
     got = np.array([fc.evaluate(f) for f in probe])
     np.testing.assert_allclose(got, np.interp(probe, frames, values.astype(np.float32)), rtol=0, atol=1e-5)
+
+
+def test_without_the_in_memory_path_keys_go_through_rna(scene, monkeypatch):
+    """Where the BezTriple layout does not check out, both directions fall back to
+    foreach_get/foreach_set with the same results."""
+    convert = addon_module("convert")
+    rng = np.random.default_rng(31)
+    ob = bpy.data.objects.new("Fallback", None)
+    scene.collection.objects.link(ob)
+    curves = [_random_curve(ob, i, rng, ["LINEAR", "BEZIER"]) for i in range(3)]
+    fast = convert.fcurve_key_arrays(curves)
+    monkeypatch.setattr(convert, "_bezt_view", lambda kp, n: None)
+    slow = convert.fcurve_key_arrays(curves)
+    for name in fast:
+        np.testing.assert_array_equal(fast[name], slow[name], err_msg=name)
+    fc = curves[0]
+    frames, values = np.arange(10, 60, dtype=np.float64), rng.normal(size=50)
+    convert.write_linear_keys(fc, frames, values)
+    co = _foreach(fc, "co", 2, np.float32)
+    np.testing.assert_array_equal(co, np.column_stack([frames, values]).astype(np.float32))
+    assert np.all(_foreach(fc, "interpolation", 1, np.int32) == convert.INTERPOLATION_LINEAR)
