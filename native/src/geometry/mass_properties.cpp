@@ -94,10 +94,10 @@ struct alignas(64) Part {
   std::unique_ptr<std::uint32_t[]> cursor;
 };
 
-// The sweep over one part, block by block: the index range check, the
-// integrals (the SIMD kernel on a structure-of-arrays copy of the block) and
-// the edge counts per smaller vertex. The triangles are read
-// once, while the block is in cache.
+// The sweep over one part, block by block: the index range check and the
+// edge counts per smaller vertex while gathering the block into a
+// structure-of-arrays copy, then the integrals (the SIMD kernel) on it. The
+// triangles are read once, while the block is in cache.
 template <class I>
 void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, Part& p) {
   using U = std::make_unsigned_t<I>;
@@ -110,21 +110,31 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
   for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
     const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
     const I* tb = T + 3 * b0;
-    U hi = 0;  // one vectorizable max over the indices as unsigned (negatives become huge)
-    for (std::size_t i = 0; i < 3 * n; ++i) hi = std::max(hi, static_cast<U>(tb[i]));
-    if (static_cast<std::uint64_t>(hi) >= nv) {
+    // Gather the block's corners and count its edges in one pass over its indices.
+    // Indices are checked as unsigned (negatives become huge) but used clamped, so
+    // nothing is read or written out of range before the block is rejected.
+    const U last = static_cast<U>(nv - 1);
+    bool bad = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
+      bad |= (ua > last) | (ub > last) | (uc > last);
+      const std::size_t a = std::min(ua, last), b = std::min(ub, last), c = std::min(uc, last);
+      const double* pa = V + 3 * a;
+      const double* pb = V + 3 * b;
+      const double* pc = V + 3 * c;
+      for (int j = 0; j < 3; ++j) {
+        in->soa[j][k] = pa[j];
+        in->soa[3 + j][k] = pb[j];
+        in->soa[6 + j][k] = pc[j];
+      }
+      const std::uint32_t edges = (a != b) & (b != c) & (c != a);  // a repeated index: degenerate, no edges
+      cnt[std::min(a, b)] += edges;
+      cnt[std::min(b, c)] += edges;
+      cnt[std::min(c, a)] += edges;
+    }
+    if (bad) {
       p.bad_index = true;
       return;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const double* a = V + 3 * static_cast<std::size_t>(tb[3 * k]);
-      const double* b = V + 3 * static_cast<std::size_t>(tb[3 * k + 1]);
-      const double* c = V + 3 * static_cast<std::size_t>(tb[3 * k + 2]);
-      for (int j = 0; j < 3; ++j) {
-        in->soa[j][k] = a[j];
-        in->soa[3 + j][k] = b[j];
-        in->soa[6 + j][k] = c[j];
-      }
     }
     const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
     for (std::size_t k = n; k < padded; ++k)
@@ -135,13 +145,6 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
     for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
     p.extent = std::max(p.extent, out.extent);
     p.degenerate += out.degenerate;
-    for (std::size_t k = 0; k < n; ++k) {
-        const I a = tb[3 * k], b = tb[3 * k + 1], c = tb[3 * k + 2];
-        if (a == b || b == c || c == a) continue;  // degenerate: no edges
-        ++cnt[static_cast<std::size_t>(std::min(a, b))];
-        ++cnt[static_cast<std::size_t>(std::min(b, c))];
-        ++cnt[static_cast<std::size_t>(std::min(c, a))];
-      }
   }
 }
 
