@@ -82,6 +82,7 @@ def _interpolation_value(name: str) -> int:
 def _bezt_view(kp, n: int):
     """The n keys of a keyframe_points collection as a writable numpy view of their
     BezTriple array, or None when they are not one array with the expected stride."""
+    n = int(n)  # a numpy integer would make the pointer arithmetic below overflow (numpy >= 2)
     if n < 2:
         return None
     base = kp[0].as_pointer()
@@ -150,7 +151,7 @@ def fcurve_key_arrays(fcurves):
         "interpolation": np.empty(total, dtype=np.int32),
     }
     start = 0
-    for fc, n in zip(fcurves, counts, strict=True):
+    for fc, n in zip(fcurves, counts.tolist(), strict=True):
         kp = fc.keyframe_points
         span = slice(start, start + n)
         if _read_raw(fc, n, out, span):
@@ -292,14 +293,28 @@ def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
     co[:, 0] = frames
     co[:, 1] = values
     view = _bezt_view(kp, n)
-    if view is not None and _matches_rna(kp, view):  # the fresh keys, before writing: the layout holds
+    if view is not None and _layout_holds(kp, view):
         view["vec"][:, :, :2] = co[:, None, :]  # handles on the key: left, co, right
         view["ipo"] = INTERPOLATION_LINEAR
         if all(tuple(kp[i].co) == (float(co[i, 0]), float(co[i, 1])) and kp[i].interpolation == "LINEAR"
                for i in _probe_keys(n)):  # ... and RNA sees what was written
             return
-    kp.foreach_set("co", co.ravel())
+    flat = co.ravel()
+    for name in ("co", "handle_left", "handle_right"):  # as the in-memory path: handles on the key
+        kp.foreach_set(name, flat)
     kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
+
+
+def _layout_holds(kp, view) -> bool:
+    """Before writing fresh keys in memory: give the probed keys distinct values through
+    RNA (every field that is written) and find them in the view where the layout says."""
+    for j, i in enumerate(_probe_keys(len(view))):
+        k = kp[i]
+        k.handle_left = (j - 0.25, 3.5 + j)
+        k.co = (j + 0.5, -1.75 - j)
+        k.handle_right = (j + 1.125, 7.0 + j)
+        k.interpolation = ("CONSTANT", "LINEAR")[j % 2]
+    return _matches_rna(kp, view)
 
 
 # --- Overlay inputs (bulk foreach_get; world-space conversions) -------------

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
-#include <thread>
 
 #include "array.hpp"
+#include "parallel.hpp"
 
 namespace rotkit::bind {
 
@@ -124,9 +124,12 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       // the lower half's failure, if any, is the first.
       const std::size_t mid = b.size / 2;
       Failure upper{b.size, kOk};
-      std::thread other([&] { upper = run_simple(mid, b.size); });
-      first = run_simple(0, mid);
-      other.join();
+      split_in_two(2, 2, [&](std::size_t h, std::size_t) {
+        if (h)
+          upper = run_simple(mid, b.size);
+        else
+          first = run_simple(0, mid);
+      });
       if (first.at == mid) first = upper;
     } else if (simple) {
       first = run_simple(0, b.size);

@@ -91,7 +91,10 @@ py::object dq_blend_py(py::handle d_obj, py::handle w_obj) {
                           " entries in its last axis to match 'dqs', got " + std::to_string(w.core[0]));
   const std::size_t n = static_cast<std::size_t>(k);
   auto out = run_batch<2, 1>(fn, {"dqs", "weights"}, {&d, &w}, {Shape{8}}, [n](const In2& in, const Out1& o) {
-    thread_local std::vector<DualQuat> buf;  // scratch per thread: run_batch may use two
+    // Scratch per thread (run_batch may use two); kept between elements only when small.
+    thread_local std::vector<DualQuat> kept;
+    std::vector<DualQuat> big;
+    std::vector<DualQuat>& buf = n <= 4096 ? kept : big;
     buf.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       buf[i] = dq_from_array(in[0] + 8 * i);

@@ -12,7 +12,8 @@ namespace rotkit::bind {
 inline constexpr std::size_t kParallelItems = 1 << 12;
 
 // Runs f(0, n) here, or when n >= min_items f(0, n / 2) here and f(n / 2, n)
-// on a second thread; an exception from either is rethrown after both finish.
+// on a second thread; an exception from either is rethrown after both finish
+// (the first half's first). split_in_two(2, 2, f) runs f(0, 1) and f(1, 2).
 template <class F>
 void split_in_two(std::size_t n, std::size_t min_items, F&& f) {
   if (n < min_items || n < 2) {

@@ -112,7 +112,7 @@ def test_keys_read_from_memory_equal_foreach_get(scene):
     big.keyframe_points.foreach_set("interpolation", rng.integers(0, 3, 5000).astype(np.int32))
     big.update()
     curves.append(big)
-    assert all(convert._bezt_view(fc.keyframe_points, len(fc.keyframe_points)) is not None
+    assert all(convert._bezt_view(fc.keyframe_points, np.int32(len(fc.keyframe_points))) is not None
                for fc in curves if len(fc.keyframe_points) > 1), "the in-memory path is not taken on this Blender"
     arrays = convert.fcurve_key_arrays(curves)
     want = {name: [] for name in ("co", "handle_left", "handle_right", "interpolation")}
@@ -174,3 +174,5 @@ def test_without_the_in_memory_path_keys_go_through_rna(scene, monkeypatch):
     co = _foreach(fc, "co", 2, np.float32)
     np.testing.assert_array_equal(co, np.column_stack([frames, values]).astype(np.float32))
     assert np.all(_foreach(fc, "interpolation", 1, np.int32) == convert.INTERPOLATION_LINEAR)
+    np.testing.assert_array_equal(_foreach(fc, "handle_left", 2, np.float32), co)  # as the in-memory path
+    np.testing.assert_array_equal(_foreach(fc, "handle_right", 2, np.float32), co)

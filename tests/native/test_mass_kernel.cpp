@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <map>
 #include <random>
 #include <utility>
@@ -178,6 +180,29 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("triangle " + std::to_string(far.nt() - 3)), std::string::npos) << e.what();
   }
+}
+
+TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {
+  // Finite, but their products overflow; the box center alone would overflow as (l + u) / 2.
+  const std::vector<double> V = {1e308, 0, 0, 1.7e308, 0, 0, 1e308, 1, 0, -1.7e308, 0, 1};
+  const std::vector<std::int32_t> T = {0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2};
+  for (MassMode mode : {MassMode::exact, MassMode::shell}) {
+    try {
+      mass_properties(V.data(), 4, T.data(), 4, 1.0, mode);
+      ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
+    }
+  }
+  // A padded block whose lanes are not finite still counts only its own triangles.
+  MassBlockIn in;
+  in.n = 3;
+  for (int j = 0; j < 3; ++j) in.ref[j] = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < 8; ++k)
+    for (int j = 0; j < 9; ++j) in.soa[j][k] = in.ref[j % 3];
+  MassBlockOut out;
+  detail::mass_kernel()(in, false, out);
+  EXPECT_LE(out.degenerate, 3u);
 }
 
 }  // namespace

@@ -18,9 +18,7 @@ struct OpsAvx2 {
   static V sqrt(V v) { return _mm256_sqrt_pd(v); }
   static V max(V a, V b) { return _mm256_max_pd(a, b); }
   static V abs(V v) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), v); }
-  static std::size_t count_le(V a, V b) {
-    return static_cast<std::size_t>(__builtin_popcount(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))));
-  }
+  static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))); }
   static double sum(V v) { return lanes_sum<OpsAvx2>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx2>(v); }
 };

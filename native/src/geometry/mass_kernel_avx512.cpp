@@ -18,9 +18,7 @@ struct OpsAvx512 {
   static V sqrt(V v) { return _mm512_sqrt_pd(v); }
   static V max(V a, V b) { return _mm512_max_pd(a, b); }
   static V abs(V v) { return _mm512_abs_pd(v); }
-  static std::size_t count_le(V a, V b) {
-    return static_cast<std::size_t>(__builtin_popcount(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)));
-  }
+  static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)); }
   static double sum(V v) { return lanes_sum<OpsAvx512>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx512>(v); }
 };

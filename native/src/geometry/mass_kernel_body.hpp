@@ -32,7 +32,10 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
     const V cr2 = nx * nx + ny * ny + nz * nz;
     const V l1 = e1x * e1x + e1y * e1y + e1z * e1z, l2 = e2x * e2x + e2y * e2y + e2z * e2z;
-    degenerate += Ops::count_le(cr2, tiny * l1 * l2);
+    // Only live lanes count: padding is zero triangles only while ref - ref is 0
+    // (not for coordinates so large that it overflows).
+    const unsigned live = k + W <= in.n ? (1u << W) - 1u : (1u << (in.n - k)) - 1u;
+    degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, tiny * l1 * l2) & live));
     const V area2 = Ops::sqrt(cr2);
     const V det = ax * nx + ay * ny + az * nz;
     const V w = kShell ? area2 : det;
@@ -54,7 +57,7 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   }
   for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
   out.extent = Ops::hmax(ext);
-  out.degenerate = degenerate - (n - in.n);  // padding lanes are zero triangles: all counted degenerate
+  out.degenerate = degenerate;
 }
 
 template <class Ops>

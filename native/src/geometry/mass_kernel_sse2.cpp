@@ -22,9 +22,7 @@ struct OpsSse2 {
   static V sqrt(V v) { return _mm_sqrt_pd(v); }
   static V max(V a, V b) { return _mm_max_pd(a, b); }
   static V abs(V v) { return _mm_andnot_pd(_mm_set1_pd(-0.0), v); }
-  static std::size_t count_le(V a, V b) {
-    return static_cast<std::size_t>(__builtin_popcount(_mm_movemask_pd(_mm_cmple_pd(a, b))));
-  }
+  static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b))); }
   static double sum(V v) { return lanes_sum<OpsSse2>(v); }
   static double hmax(V v) { return lanes_max<OpsSse2>(v); }
 };
@@ -39,7 +37,7 @@ struct OpsScalar {
   static V sqrt(V v) { return std::sqrt(v); }
   static V max(V a, V b) { return a < b ? b : a; }
   static V abs(V v) { return std::abs(v); }
-  static std::size_t count_le(V a, V b) { return a <= b; }
+  static unsigned mask_le(V a, V b) { return a <= b; }
   static double sum(V v) { return v; }
   static double hmax(V v) { return v; }
 };

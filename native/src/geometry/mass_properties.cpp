@@ -37,8 +37,10 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 // with weight = det(a, b, c) (solid) or |(b - a) x (c - a)| (shell).
 // The reference point is the center of the vertices' bounding box, so |x|
 // stays within the mesh's extent however far the mesh is from the origin
-// (DESIGN trap 7), and a symmetric mesh gets exactly symmetric sums (a cube's
-// tensor comes out diagonal, its principal frame the identity).
+// (DESIGN trap 7), and a mesh symmetric about that center gets sums symmetric
+// to rounding (an axis-aligned box's tensor comes out exactly diagonal, its
+// principal frame the identity). The AVX2 and AVX-512 kernels use FMA, so the
+// last bits can differ between CPUs.
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
@@ -287,7 +289,7 @@ vec3 box_center(const double* V, std::size_t nv) {
       l = std::min(l, std::min(lo[1][j], lo[1][j + 3]));
       u = std::max(u, std::max(hi[1][j], hi[1][j + 3]));
     }
-    c[j] = 0.5 * (l + u);
+    c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
   }
   return c;
 }
@@ -367,6 +369,9 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
   d.misoriented_edges = e[0].misoriented + e[1].misoriented;
 
+  for (double m : s.m)
+    if (!std::isfinite(m))
+      throw std::invalid_argument("the vertex coordinates are too large to integrate (the sums overflow)");
   d.degenerate_triangles = s.degenerate;
   d.signed_volume = (shell ? s.m[10] : s.m[0]) / 6.0;
   finish_topology(d);
