@@ -14,6 +14,7 @@ Writes out/bench/convert.json.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -92,9 +93,10 @@ def files_per_minute(jobs):
         return {"files": n, "seconds": round(dt, 3), "files_per_minute": round(60 * n / dt, 1)}
 
 
-def batch_per_file(rig_builder, bones, frames):
+def batch_per_file(rig_builder, bones, frames, runs=3):
     """Seconds per file that scripts/batch convert-rotation's worker reports (open, convert, save),
-    Euler -> quaternion, then that output back to Euler."""
+    Euler -> quaternion, then that output back to Euler; each direction `runs` times (fresh
+    output folders), with the phases of every run and the median."""
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         bpy.ops.wm.read_homefile(use_empty=True)
@@ -105,14 +107,22 @@ def batch_per_file(rig_builder, bones, frames):
         bpy.ops.wm.save_as_mainfile(filepath=str(src), check_existing=False)
         env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp / "user"))
         out = {}
-        for step, (inp, mode, dest) in enumerate(((src, "QUATERNION", tmp / "q"), (tmp / "q" / "rig.blend", "XYZ",
-                                                                                     tmp / "e"))):
-            r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(inp), "--to", mode, "-o",
-                                str(dest), "-q"], env=env, capture_output=True, text=True)
-            assert r.returncode == 0, r.stdout + r.stderr
-            log = [json.loads(line) for line in (dest / "rotkit-batch.jsonl").read_text().splitlines()]
-            out[f"{'to_quaternion' if step == 0 else 'back_to_euler'}_s"] = round(log[-1]["seconds"], 3)
-        out["round_trip_s"] = round(sum(out.values()), 3)
+        for step, mode in enumerate(("QUATERNION", "XYZ")):
+            name = "to_quaternion" if step == 0 else "back_to_euler"
+            samples = []
+            for run in range(runs):
+                inp = src if step == 0 else tmp / "q0" / "rig.blend"
+                dest = tmp / f"{'q' if step == 0 else 'e'}{run}"
+                r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(inp), "--to", mode, "-o",
+                                    str(dest), "-q"], env=env, capture_output=True, text=True)
+                assert r.returncode == 0, r.stdout + r.stderr
+                log = [json.loads(line) for line in (dest / "rotkit-batch.jsonl").read_text().splitlines()]
+                samples.append({"seconds": round(log[-1]["seconds"], 3), "phases": log[-1].get("phases")})
+            for run in range(1, runs):  # keep the disk from filling; q0 is the next step's input
+                shutil.rmtree(tmp / f"{'q' if step == 0 else 'e'}{run}", ignore_errors=True)
+            secs = sorted(x["seconds"] for x in samples)
+            out[name] = {"median_s": secs[len(secs) // 2], "min_s": secs[0], "max_s": secs[-1], "runs": samples}
+        out["round_trip_median_s"] = round(out["to_quaternion"]["median_s"] + out["back_to_euler"]["median_s"], 3)
         return out
 
 
@@ -167,7 +177,8 @@ def main():
         f"nla_bake_round_trip_s (scaled from {pf} frames)": round(nla, 3),
         "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),
         "target": ">= 20x faster than the faster peer, < 2 s per file",
-        "batch_per_file (worker: open, convert, save)": batch_per_file(make_rig, args.bones, args.frames),
+        "batch_per_file (worker: open, convert, save; phases in seconds)": batch_per_file(make_rig, args.bones,
+                                                                                          args.frames),
         "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
         "blender": bpy.app.version_string,
     }

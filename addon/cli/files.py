@@ -97,7 +97,9 @@ def atomic_save_blend(final: Path) -> None:
 
     tmp = temp_path_for(final, suffix=".blend")
     try:
-        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, compress=False)
+        # No `compress` argument: Blender keeps the opened file's own setting, so a
+        # compressed input gives a compressed output and an uncompressed one stays so.
+        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
         if not tmp.is_file() or tmp.stat().st_size == 0:
             raise RuntimeError(f"Blender did not write {tmp}")
         os.replace(tmp, final)

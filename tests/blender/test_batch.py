@@ -333,3 +333,20 @@ def test_same_named_inputs_keep_separate_outputs_and_symlinks_work(sample_dir, b
     r = batch(batch_env, "report", tmp_path / "links", "-o", tmp_path / "rep")
     assert r.returncode == 0, r.stdout + r.stderr
     assert (tmp_path / "rep" / "linked.blend.report.json").is_file()
+
+
+def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
+    """A converted file is saved as its input was: zstd-compressed or plain."""
+    inputs = tmp_path / "in"
+    inputs.mkdir()
+    bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "objects_euler.blend"))
+    bpy.ops.wm.save_as_mainfile(filepath=str(inputs / "packed.blend"), copy=True, compress=True)
+    bpy.ops.wm.save_as_mainfile(filepath=str(inputs / "plain.blend"), copy=True, compress=False)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    zstd, plain = b"\x28\xb5\x2f\xfd", b"BLENDER"
+    assert (inputs / "packed.blend").read_bytes()[:4] == zstd
+    assert (inputs / "plain.blend").read_bytes()[:7] == plain
+    r = batch(batch_env, "convert-rotation", inputs, "--to", "QUATERNION", "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "out" / "packed.blend").read_bytes()[:4] == zstd
+    assert (tmp_path / "out" / "plain.blend").read_bytes()[:7] == plain
