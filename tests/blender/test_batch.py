@@ -74,7 +74,7 @@ def test_report_over_a_folder_matches_blender_evaluation(sample_dir, batch_env, 
     assert len(log) == 4 and all(e["ok"] for e in log)
     for e in log:  # per-file timing, split into phases (a report writes no .blend: no save)
         assert set(e["phases"]) == {"open", "task", "record"}, e
-        assert 0 < sum(e["phases"].values()) <= e["seconds"], e
+        assert 0 < sum(e["phases"].values()) <= e["seconds"] + 5e-4, e  # each rounded to 1e-4 s
     for p in (tmp_path / "out").glob("*.json"):  # records are readable like any other file
         assert stat.S_IMODE(p.stat().st_mode) & 0o044 == 0o044, p
 
