@@ -98,21 +98,24 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
     }
     return kOk;
   };
+  // Element i with inputs `in`: checked, then computed; false (and f filled in) if it fails.
+  auto step = [&](std::size_t i, const std::array<const double*, NI>& in, Failure& f) {
+    std::array<double*, NO> out{};
+    for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
+    Fail fail = finite(in, f);
+    if (fail.arg < 0) fail = body(in, out);
+    if (fail.arg < 0) return true;
+    f.at = i;
+    f.fail = fail;
+    return false;
+  };
   // Elements [i0, i1) of the simple layout (every input full size or single).
   auto run_simple = [&](std::size_t i0, std::size_t i1) {
     Failure f{i1, kOk};
     std::array<const double*, NI> in{};
-    std::array<double*, NO> out{};
     for (std::size_t i = i0; i < i1; ++i) {
       for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + i * in_size[a];
-      for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-      Fail fail = finite(in, f);
-      if (fail.arg < 0) fail = body(in, out);
-      if (fail.arg >= 0) {
-        f.at = i;
-        f.fail = fail;
-        return f;
-      }
+      if (!step(i, in, f)) break;
     }
     return f;
   };
@@ -135,18 +138,10 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
       first = run_simple(0, b.size);
     } else {
       std::array<const double*, NI> in{};
-      std::array<double*, NO> out{};
       BatchCursor cur(b);
       for (std::size_t i = 0; i < b.size; ++i, cur.next()) {
         for (std::size_t a = 0; a < NI; ++a) in[a] = in_base[a] + cur.offset(a) * args[a]->core_size;
-        for (std::size_t o = 0; o < NO; ++o) out[o] = out_base[o] + i * out_size[o];
-        Fail fail = finite(in, first);
-        if (fail.arg < 0) fail = body(in, out);
-        if (fail.arg >= 0) {
-          first.at = i;
-          first.fail = fail;
-          break;
-        }
+        if (!step(i, in, first)) break;
       }
     }
   }
