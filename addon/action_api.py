@@ -20,6 +20,45 @@ def action_of(id_data):
     return ad.action if ad is not None else None
 
 
+def sharing_objects(id_data) -> list:
+    """Other objects animated by the same F-curves as id_data: the same action (on 4.4+,
+    through the same slot). Rewriting id_data's curves would change their motion too."""
+    ad = getattr(id_data, "animation_data", None)
+    action = ad.action if ad is not None else None
+    if action is None or action.users < 2:
+        return []
+    slot = getattr(ad, "action_slot", None) if LAYERED else None
+    out = []
+    for ob in bpy.data.objects:
+        other = ob.animation_data
+        if ob == id_data or other is None or other.action != action:
+            continue
+        if LAYERED and slot is not None and other.action_slot is not None and \
+                other.action_slot.identifier != slot.identifier:
+            continue  # another slot of the same action: other curves
+        out.append(ob)
+    return out
+
+
+def shared_action_errors(targets, label=lambda ob: ob.name) -> list:
+    """One message per target object whose F-curves also animate an object outside `targets`
+    (objects whose .ob is in the list count as inside)."""
+    inside = {t.ob.name for t in targets}
+    errors, seen = [], set()
+    for t in targets:
+        ob = t.ob
+        if ob.name in seen:
+            continue
+        seen.add(ob.name)
+        outside = sorted(o.name for o in sharing_objects(ob) if o.name not in inside)
+        if outside:
+            errors.append(f"{label(ob)}: its action '{ob.animation_data.action.name}' also animates "
+                          f"{', '.join(outside)}, which would change too; include them, or give "
+                          f"{ob.name} its own action first (Object > Relations > Make Single User > "
+                          "Object Animation)")
+    return errors
+
+
 def _channelbag(id_data, create=False):
     ad = id_data.animation_data
     action, slot = ad.action, ad.action_slot

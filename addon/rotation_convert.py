@@ -140,7 +140,10 @@ def fidelity(p: ConvertPlan) -> float:
 
 def convert_targets(targets, mode, density="source", step=1):
     """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
-    plans, errors = [], []
+    errors = action_api.shared_action_errors(targets)
+    if errors:
+        return {}, errors
+    plans = []
     for t in targets:
         try:
             p = plan(t, mode, density, step)

@@ -209,7 +209,10 @@ def apply(p: BakePlan) -> None:
 
 def bake(targets, opts: BakeOptions):
     """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails."""
-    plans, errors = [], []
+    errors = action_api.shared_action_errors(targets)
+    if errors:
+        return [], errors
+    plans = []
     for t in targets:
         try:
             plans.append(plan(t, opts))

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 from . import files
-from .worker import REPLY
+from .worker import READY, REPLY
 
 _BOOT = (
     "import os, sys, bpy, addon_utils, importlib\n"
@@ -49,17 +49,28 @@ class Worker:
         self.log_path = log_dir / f"worker-{index}.log"
         self.proc = None
 
-    def _start(self):
+    def _start(self) -> str | None:
+        """Start the worker process and wait until it is ready (bpy imported, add-on enabled);
+        None, or why it could not start. Start-up does not count against --timeout."""
         env = dict(os.environ, ROTKIT_ADDON_MODULE=addon_module())
         self.log = open(self.log_path, "a")
         self.proc = subprocess.Popen(
             worker_command(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log,
             text=True, bufsize=1, env=env, start_new_session=True,
         )
+        for line in self.proc.stdout:
+            if line.strip() == READY:
+                return None
+            self.log.write(line)
+        code = self.proc.wait()
+        self.proc = None
+        return f"the worker process could not start (exit code {code}; see {self.log_path.name})"
 
     def process(self, job: dict, timeout: float | None) -> dict:
         if self.proc is None or self.proc.poll() is not None:
-            self._start()
+            why = self._start()
+            if why is not None:
+                return {"ok": False, "error": why, "input": job["input"]}
         timed_out = threading.Event()
 
         def kill():
@@ -67,6 +78,7 @@ class Worker:
             self.proc.kill()
 
         timer = threading.Timer(timeout, kill) if timeout else None
+        t0 = time.perf_counter()
         try:
             if timer:
                 timer.start()
@@ -84,7 +96,8 @@ class Worker:
         code = self.proc.wait()
         self.proc = None
         why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
-        return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"]}
+        return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"],
+                "seconds": time.perf_counter() - t0}
 
     def stop(self):
         if self.proc is not None and self.proc.poll() is None:

@@ -15,6 +15,7 @@ from . import files
 from .tasks import TASKS
 
 REPLY = "@@rotkit-reply@@ "
+READY = "@@rotkit-ready@@"  # printed once bpy and the add-on are loaded, before the first job
 
 
 def _missing_libraries():
@@ -69,6 +70,8 @@ def run_job(job: dict, phases: dict | None = None) -> dict:
 
 
 def serve() -> int:
+    sys.stdout.write(READY + "\n")
+    sys.stdout.flush()
     for line in sys.stdin:
         if not line.strip():
             continue

@@ -134,14 +134,22 @@ def test_missing_input_and_unwritable_output_are_clear_errors(sample_dir, batch_
 
 def test_a_worker_killed_mid_file_leaves_no_partial_output(sample_dir, batch_env, tmp_path):
     # A timeout far below the time to open a file makes the watchdog kill the worker mid-file.
-    r = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out", "--timeout", "0.05")
+    r = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out", "--timeout", "0.001")
     assert r.returncode == 1
-    assert "worker timed out after 0.05 s while processing this file" in r.stdout
+    assert "worker timed out after 0.001 s while processing this file" in r.stdout
     out = tmp_path / "out"
     leftovers = [p for p in out.rglob("*") if ".rotkit-tmp-" in p.name]
     assert leftovers == []
     for p in out.glob("*.report.json"):
         json.loads(p.read_text())  # whatever exists is complete
+
+
+def test_the_timeout_counts_the_file_not_the_worker_start(sample_dir, batch_env, tmp_path):
+    # Starting a worker (importing bpy, enabling the add-on) takes longer than this; a
+    # report on a sample file takes a few milliseconds.
+    r = batch(batch_env, "report", sample_dir, "-o", tmp_path / "out", "--timeout", "0.4", "-j", "2")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "4 done, 0 up to date, 0 failed" in r.stdout
 
 
 def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
@@ -225,7 +233,7 @@ def test_in_place_keeps_a_backup_and_is_atomic(sample_dir, batch_env, tmp_path):
 def test_killed_blend_writers_leave_inputs_and_no_partial_blends(sample_dir, batch_env, tmp_path):
     before = digest(sample_dir)
     r = batch(batch_env, "convert-rotation", sample_dir, "--to", "ZYX", "--keys", "every", "-o", tmp_path / "out",
-              "--timeout", "0.05")
+              "--timeout", "0.001")
     assert r.returncode == 1
     assert digest(sample_dir) == before
     out = tmp_path / "out"

@@ -192,3 +192,36 @@ def test_write_keys_keeps_handle_types_whatever_the_preferences(scene):
         assert abs(fc.evaluate(5) - value) < 1e-6
     finally:
         prefs.keyframe_new_handle_type = keep
+
+
+def test_a_shared_action_is_not_rewritten_for_one_of_its_users(scene):
+    """Converting or baking one object whose action also animates another would change
+    the other's motion: refused, naming both, with nothing changed; both together work."""
+    a, b = empty(scene, "A"), empty(scene, "B")
+    for f, z in ((1, 0.0), (20, 1.5)):
+        a.rotation_euler.z = z
+        a.keyframe_insert("rotation_euler", frame=f)
+    b.animation_data_create().action = a.animation_data.action
+    if hasattr(b.animation_data, "action_slot"):
+        b.animation_data.action_slot = a.animation_data.action_slot
+    scene.frame_set(20)
+    assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-6  # B really moves with the shared curves
+    rc, sb = addon_module("rotation_convert"), addon_module("screw_bake")
+    curves_before = len(a.animation_data.action.fcurves)
+    fidelity, errors = rc.convert_targets([sb.Target(a, a, "")], "QUATERNION", "every")
+    assert not fidelity and len(errors) == 1
+    assert "A: its action" in errors[0] and "also animates B" in errors[0], errors
+    plans, errors = sb.bake([sb.Target(a, a, "")], sb.BakeOptions())
+    assert not plans and "also animates B" in errors[0], errors
+    select_only(a)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
+    assert result == {"ERROR"} and "also animates B" in out
+    assert a.rotation_mode == b.rotation_mode == "XYZ"
+    assert len(a.animation_data.action.fcurves) == curves_before
+    scene.frame_set(20)
+    assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-6
+    # Both users at once: converted together.
+    fidelity, errors = rc.convert_targets([sb.Target(a, a, ""), sb.Target(b, b, "")], "QUATERNION", "every")
+    assert not errors and a.rotation_mode == b.rotation_mode == "QUATERNION"
+    scene.frame_set(20)
+    assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-5
