@@ -185,23 +185,33 @@ class BakeScrewTask(Task):
                                       angle_tolerance=float(np.radians(o["angle_tolerance_deg"])),
                                       distance_tolerance=o["distance_tolerance"])
         targets, skipped = _targets(o["objects"])
-        chosen = []
+        chosen, single = [], []
         for t in targets:
             # Armature objects: bake the bones; objects: the object itself (if it has transform keys).
             if t.ob.type == "ARMATURE" and not t.path:
                 continue
             paths = {screw_bake.sampling.channel_path(t.path, p) for p, _ in screw_bake.channel_props(t.owner)}
-            if len(screw_bake.sampling.key_frames(t.ob, paths)) >= 2:
+            n = len(screw_bake.sampling.key_frames(t.ob, paths))
+            if n >= 2:
                 chosen.append(t)
+            elif n == 1:
+                single.append(t.label)  # nothing to interpolate between
         plans, errors = screw_bake.bake(chosen, opts)
         if errors:
             raise ValueError("; ".join(errors))
-        return {"baked": [p.target.label for p in plans], "keys": int(sum(len(p.frames) for p in plans)),
+        per_target = {p.target.label: len(p.frames) for p in plans}
+        return {"baked": list(per_target), "keys_per_target": per_target,
+                "keys_total": int(sum(per_target.values())), "skipped_single_key": single,
                 "skipped_linked": skipped}
 
     def summary(self, r):
+        counts = sorted(set(r["keys_per_target"].values()))
+        keys = "no keys" if not counts else (f"{counts[0]} keys per channel" if len(counts) == 1 else
+                                             f"{counts[0]}-{counts[-1]} keys per channel")
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
-        return f"{len(r['baked'])} target(s) baked, {r['keys']} keys per channel{extra}"
+        if r["skipped_single_key"]:
+            extra += f"; skipped (a single key): {', '.join(r['skipped_single_key'])}"
+        return f"{len(r['baked'])} target(s) baked, {keys}{extra}"
 
 
 TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})

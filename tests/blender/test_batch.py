@@ -275,6 +275,18 @@ def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_en
     assert r.returncode == 0, r.stdout + r.stderr
     baked = json.loads((tmp_path / "bake" / "objects_euler.blend.bake-screw.json").read_text())["result"]["baked"]
     assert sorted(baked) == ["Gimbal", "Spinner"]
+    # The keys reported per target are those its F-curves have in the written file.
+    r = batch(batch_env, "bake-screw", sample_dir / "armature.blend", "-o", tmp_path / "bake-arm")
+    assert r.returncode == 0, r.stdout + r.stderr
+    res = json.loads((tmp_path / "bake-arm" / "armature.blend.bake-screw.json").read_text())["result"]
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "bake-arm" / "armature.blend"))
+    curves = bpy.data.objects["Rig"].animation_data.action.fcurves
+    for label, n in res["keys_per_target"].items():
+        bone = label.split(":", 1)[1]  # "Rig:Bone0"
+        mine = [fc for fc in curves if f'"{bone}"' in fc.data_path]
+        assert mine and all(len(fc.keyframe_points) == n for fc in mine), (label, n)
+    assert res["keys_total"] == sum(res["keys_per_target"].values())
+    assert f"{next(iter(res['keys_per_target'].values()))} keys per channel" in r.stdout
     # A linked object is skipped (and named); the local one is converted. A NaN key is a finding in report.
     lib = tmp_path / "lib.blend"
     bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "quaternion_keys.blend"))
