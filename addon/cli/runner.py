@@ -71,20 +71,21 @@ class Worker:
             why = self._start()
             if why is not None:
                 return {"ok": False, "error": why, "input": job["input"]}
+        proc = self.proc  # stop() may clear self.proc from another thread (Ctrl-C)
         timed_out = threading.Event()
 
         def kill():
             timed_out.set()
-            self.proc.kill()
+            proc.kill()
 
         timer = threading.Timer(timeout, kill) if timeout else None
         t0 = time.perf_counter()
         try:
             if timer:
                 timer.start()
-            self.proc.stdin.write(json.dumps(job) + "\n")
-            self.proc.stdin.flush()
-            for line in self.proc.stdout:
+            proc.stdin.write(json.dumps(job) + "\n")
+            proc.stdin.flush()
+            for line in proc.stdout:
                 if line.startswith(REPLY):
                     return json.loads(line[len(REPLY):])
                 self.log.write(line)
@@ -93,11 +94,12 @@ class Worker:
         finally:
             if timer:
                 timer.cancel()
-        code = self.proc.wait()
-        self.proc = None
+        code = proc.wait()
+        if self.proc is proc:
+            self.proc = None
         why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
         return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"],
-                "seconds": time.perf_counter() - t0}
+                "seconds": time.perf_counter() - t0, "worker_died": True}
 
     def stop(self):
         if self.proc is not None and self.proc.poll() is None:
@@ -182,7 +184,12 @@ def run(task, args) -> int:
     results = []
     lock = threading.Lock()
 
+    interrupted = threading.Event()
+
     def record(job, reply):
+        if interrupted.is_set() and reply.get("worker_died"):  # stopped by Ctrl-C, not a failure of the file
+            reply = dict(reply, interrupted=True,
+                         error="interrupted (Ctrl-C) while processing this file; no output was written for it")
         entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "task": task.name, "input": job["input"],
                  "ok": reply["ok"], "skipped": reply.get("skipped", False),
                  "seconds": round(reply.get("seconds", 0.0), 4)}
@@ -190,12 +197,16 @@ def run(task, args) -> int:
             entry["phases"] = reply["phases"]  # seconds of open, task, save, record
         if not reply["ok"]:
             entry["error"] = reply["error"]
+        if reply.get("interrupted"):
+            entry["interrupted"] = True
         with lock:
             results.append((job, reply))
             with open(log_path, "a") as log:
                 log.write(json.dumps(entry) + "\n")
             if entry["skipped"]:
                 status = "skipped (up to date)"
+            elif reply.get("interrupted"):
+                status = "interrupted"
             else:
                 status = "ok" if reply["ok"] else f"FAILED: {reply['error']}"
             progress.step(job["rel"], status, entry["seconds"])
@@ -213,31 +224,41 @@ def run(task, args) -> int:
 
     workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
 
-    def drain(worker):
-        while True:
-            try:
-                job = pending.get_nowait()
-            except queue.Empty:
-                return
-            record(job, worker.process({k: v for k, v in job.items() if k != "skip"}, args.timeout))
+    done = [threading.Event() for _ in workers]  # not Thread.join: a join cut by Ctrl-C can return early
 
-    threads = [threading.Thread(target=drain, args=(w,), daemon=True) for w in workers]
+    def drain(i, worker):
+        try:
+            while True:
+                try:
+                    job = pending.get_nowait()
+                except queue.Empty:
+                    return
+                record(job, worker.process({k: v for k, v in job.items() if k != "skip"}, args.timeout))
+        finally:
+            done[i].set()
+
+    threads = [threading.Thread(target=drain, args=(i, w), daemon=True) for i, w in enumerate(workers)]
     t0 = time.perf_counter()
     try:
         for t in threads:
             t.start()
-        while any(t.is_alive() for t in threads):
-            for t in threads:
-                t.join(timeout=0.1)
+        while not all(d.is_set() for d in done):
+            time.sleep(0.05)
     except KeyboardInterrupt:
+        interrupted.set()
+        not_started = 0
         while not pending.empty():
             pending.get_nowait()
+            not_started += 1
         for w in workers:
             w.stop()
+        for d in done:  # each thread records its file in progress as interrupted
+            d.wait(timeout=10)
         removed = files.remove_temporaries(out_dir)
         if args.in_place:
             for job in jobs:
                 files.remove_temporaries(Path(job["input"]).parent)
+        _summarize(task, results, out_dir, time.perf_counter() - t0, args.quiet, not_started=not_started)
         sys.stderr.write(f"interrupted: workers stopped, {removed} temporary file(s) removed; "
                          f"finished files are complete, the others untouched\n")
         return 130
@@ -248,12 +269,16 @@ def run(task, args) -> int:
     return _summarize(task, results, out_dir, elapsed, args.quiet)
 
 
-def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool) -> int:
+def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool, not_started: int | None = None) -> int:
+    """Write summary-<task>.json and print the summary; not_started is set after Ctrl-C."""
     ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
     skipped = [r for r in results if r[1].get("skipped")]
-    failed = [r for r in results if not r[1]["ok"]]
+    stopped = [r for r in results if r[1].get("interrupted")]
+    failed = [r for r in results if not r[1]["ok"] and not r[1].get("interrupted")]
     summary = {
         "task": task.name, "files": len(results), "ok": len(ok), "skipped": len(skipped), "failed": len(failed),
+        "interrupted": None if not_started is None else {"in_progress": [job["input"] for job, _ in stopped],
+                                                          "not_started": not_started},
         "seconds": round(elapsed, 3),
         "files_per_minute": round(60.0 * len(ok) / elapsed, 2) if elapsed > 0 and ok else None,
         "failures": {job["input"]: reply["error"] for job, reply in failed},
@@ -268,4 +293,6 @@ def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool) -> int
                 print(f"  {job['rel']}: {line}")
         for job, reply in failed:
             print(f"  FAILED {job['rel']}: {reply['error']}")
+        if not_started is not None:
+            print(f"  INTERRUPTED: {len(stopped)} file(s) in progress (no output), {not_started} not started")
     return 0 if not failed else 1

@@ -173,6 +173,14 @@ def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     for p in written:
         json.loads(p.read_text())
     assert not [p for p in (tmp_path / "out").rglob("*") if ".rotkit-tmp-" in p.name]
+    # The summary is written and says what was cut short; a file in progress is not a failure.
+    summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
+    assert summary["failed"] == 0 and summary["ok"] == len(written)
+    stopped = summary["interrupted"]
+    assert len(stopped["in_progress"]) + stopped["not_started"] + len(written) == 12, summary
+    log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
+    assert all(e["ok"] or e.get("interrupted") for e in log), log
+    assert "FAILED" not in out and "INTERRUPTED" in out
     time.sleep(0.2)
     # No worker process survives the interrupt.
     ps = subprocess.run(["pgrep", "-f", "cli.worker"], capture_output=True, text=True).stdout.split()
