@@ -79,8 +79,20 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     if space == "WORLD":
         points = convert.transform_points(ob.matrix_world, points)
     t1 = time.perf_counter()
-    result = rotkit.mass_properties(points, triangles, density=density, mode=mode.lower())
+    result = _mass(points, triangles, density, mode, levels)
     return result, t1 - t0, time.perf_counter() - t1
+
+
+def _mass(points, triangles, density, mode, level):
+    """rotkit.mass_properties; a mesh error of a subdivided mesh says so (its edge counts are
+    the refined mesh's, not the cage's)."""
+    try:
+        return rotkit.mass_properties(points, triangles, density=density, mode=mode.lower())
+    except rotkit.MeshError as err:
+        if level > 0:
+            raise rotkit.MeshError(f"after subdividing to level {level} (counts are of the refined mesh): {err}") \
+                from None
+        raise
 
 
 def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, max_level=7):
@@ -106,7 +118,7 @@ def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, 
     prev, est = None, float("inf")
     for level in range(2, max_level + 1):
         v, quads = rotkit.subdivide(points, sizes, indices, level, crease_edges=edges, creases=creases, limit=True)
-        r = rotkit.mass_properties(v, convert.quads_to_triangles(quads), density=density, mode=mode.lower())
+        r = _mass(v, convert.quads_to_triangles(quads), density, mode, level)
         if prev is not None:
             est = abs(r.mass - prev.mass) / 3.0 / max(abs(r.mass), 1e-300)
             if est <= tolerance:

@@ -15,9 +15,11 @@ def _ours(f: Path) -> bool:
     return TMP_MARK in f.name or f.name.endswith(BACKUP_SUFFIX)
 
 
-def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path]], list[str]]:
-    """(file, relative output path) for every .blend named by files, folders (recursive)
-    or globs, and the inputs that matched nothing.
+def discover(inputs, exclude: Path | None = None):
+    """(found, missing, refused): (file, relative output path) for every .blend named by
+    files, folders (recursive) or globs; the inputs that matched nothing; and
+    (file, why) for files named explicitly that are the tool's own (a backup, a
+    temporary, or inside the output folder), which are never processed.
 
     Files found in a folder keep their path below it; loose files and glob hits keep
     their path below the common folder of all of them, so same-named files from
@@ -26,12 +28,18 @@ def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path
     are never read back as inputs. Symbolic links are followed for reading but
     named as found.
     """
-    found, missing, loose = {}, [], []
+    found, missing, loose, refused = {}, [], [], []
     exclude = exclude.resolve() if exclude is not None else None
 
-    def add(f: Path, root: Path | None):
+    def add(f: Path, root: Path | None, explicit=False):
         r = f.resolve()
-        if _ours(r) or (exclude is not None and (r == exclude or exclude in r.parents)):
+        inside = exclude is not None and (r == exclude or exclude in r.parents)
+        if _ours(r) or inside:
+            if explicit:
+                why = ("is inside the output folder" if inside else
+                       "is a backup made by --in-place (copy it to another name to process it)"
+                       if r.name.endswith(BACKUP_SUFFIX) else "is a temporary file of this tool")
+                refused.append((str(f), why))
             return
         if r in found:
             return
@@ -47,7 +55,7 @@ def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path
             for f in sorted(p.rglob("*.blend")):
                 add(f, p)
         elif p.is_file():
-            add(p, None)
+            add(p, None, explicit=True)
         else:
             hits = sorted(glob.glob(item, recursive=True))
             if not hits:
@@ -60,7 +68,7 @@ def discover(inputs, exclude: Path | None = None) -> tuple[list[tuple[Path, Path
         base = Path(os.path.commonpath([str(a.parent) for _, a in loose]))
         for r, a in loose:
             found[r] = a.relative_to(base)
-    return list(found.items()), missing
+    return list(found.items()), missing, refused
 
 
 def _umask() -> int:

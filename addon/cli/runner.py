@@ -112,8 +112,8 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]
     """Jobs for every input file, and (input, error) for inputs that cannot be jobs."""
     options = task.options(args)
     jobs = []
-    found, missing = files.discover(args.inputs, exclude=out_dir)
-    bad = [(m, "no such file, folder or match") for m in missing]
+    found, missing, refused = files.discover(args.inputs, exclude=out_dir)
+    bad = [(m, "no such file, folder or match") for m in missing] + refused
     taken = {}
     for src, rel in found:
         if src.suffix.lower() != ".blend":

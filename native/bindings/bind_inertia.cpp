@@ -31,6 +31,13 @@ Shape shape_of(const py::array& a) { return Shape(a.shape(), a.shape() + a.ndim(
 
 // Vertices: (V, 3) real, finite, at least one.
 Arg take_vertices(py::handle obj, const char* fn, const char* name) {
+  // One mesh, no batch: say (n, 3) for any wrong shape (take() would say (..., n, 3)).
+  if (!obj.is_none()) {
+    py::array probe = py::array::ensure(obj);
+    if (probe && probe.size() > 0 && !(probe.ndim() == 2 && probe.shape(1) == 3))
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3) (one mesh), got " +
+                            shape_str(shape_of(probe)));
+  }
   Arg v = take(obj, fn, name, {-1, 3});
   if (!v.batch.empty())
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3), got " +

@@ -269,6 +269,10 @@ def test_outputs_and_backups_are_never_read_back_as_inputs(sample_dir, batch_env
     assert sorted(p.name for p in nest.glob("*.blend")) == ["rig.blend", "rig.rotkit-backup.blend"]
     assert hashlib.sha256((nest / "rig.rotkit-backup.blend").read_bytes()).hexdigest() == hashlib.sha256(
         (sample_dir / "armature.blend").read_bytes()).hexdigest()
+    # A backup named explicitly is refused out loud, not dropped without a word.
+    r = batch(batch_env, "report", nest / "rig.rotkit-backup.blend", nest / "rig.blend", "-o", tmp_path / "rep")
+    assert r.returncode == 1 and "1 done, 0 up to date, 1 failed" in r.stdout, r.stdout
+    assert "is a backup made by --in-place" in r.stdout
 
 
 def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_env, tmp_path):

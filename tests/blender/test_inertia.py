@@ -174,6 +174,10 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     _select_only(one)
     result, out = _compute()
     assert result == {"ERROR"} and "OneTriangle:" in out and "open (3 boundary edges" in out
+    # On a subdivided or limit mesh the edge counts are the refined mesh's, and the report says so.
+    for kwargs in ({"subdivision_levels": 2}, {"limit_surface": True}):
+        result, out = _compute(**kwargs)
+        assert result == {"ERROR"} and "OneTriangle: after subdividing to level 2" in out, (kwargs, out)
     assert not any(o.rotkit.mass.valid for o in (empty, nan, one))
 
     # A linked (library) object: nothing may be written to it.
