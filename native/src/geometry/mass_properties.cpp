@@ -316,10 +316,10 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     parts[k].t0 = nt * k / np;
     parts[k].t1 = nt * (k + 1) / np;
   }
-  run_parts(threaded, [&](int k) {
-    parts[k].cursor.reset(new std::uint32_t[nv]());
-    sweep(V, nv, T, s.ref, shell, parts[k]);
-  });
+  // Scratch is allocated here, on the calling thread (one malloc arena), so
+  // repeated calls reuse the same memory instead of faulting in fresh pages.
+  for (int k = 0; k < np; ++k) parts[k].cursor.reset(new std::uint32_t[nv]());
+  run_parts(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
   for (int k = 0; k < np; ++k)
     if (parts[k].bad_index) bad_index(T, nt, nv);
   for (int j = 0; j < 11; ++j) {
