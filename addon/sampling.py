@@ -58,11 +58,8 @@ def sample_curves(curves, frames: np.ndarray, arrays=None) -> np.ndarray:
     return out
 
 
-def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frames) -> np.ndarray:
-    """(size, M) values of owner.prop at frames; unanimated components hold their current value."""
-    frames = np.asarray(frames, dtype=np.float64)
-    current = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
-    out = np.repeat(current[:, None], len(frames), axis=1)
+def _animated_curves(id_data, owner_path: str, prop: str, size: int):
+    """(curves, rows): the unmuted F-curves with keys of owner.prop's components, and which components."""
     path = channel_path(owner_path, prop)
     curves, rows = [], []
     for i in range(size):
@@ -70,6 +67,20 @@ def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frame
         if fc is not None and len(fc.keyframe_points) and not fc.mute:
             curves.append(fc)
             rows.append(i)
+    return curves, rows
+
+
+def _held(owner, prop: str, size: int, m: int) -> np.ndarray:
+    """(size, m): owner.prop's current value at every one of m frames."""
+    current = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
+    return np.repeat(current[:, None], m, axis=1)
+
+
+def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frames) -> np.ndarray:
+    """(size, M) values of owner.prop at frames; unanimated components hold their current value."""
+    frames = np.asarray(frames, dtype=np.float64)
+    out = _held(owner, prop, size, len(frames))
+    curves, rows = _animated_curves(id_data, owner_path, prop, size)
     if curves:
         out[rows] = sample_curves(curves, frames)
     return out
@@ -78,13 +89,7 @@ def sample_property(id_data, owner, owner_path: str, prop: str, size: int, frame
 def sample_over_keys(id_data, owner, owner_path: str, prop: str, size: int, make_frames):
     """(keys, frames, values (size, M)) for owner.prop: its key frames (all components),
     frames = make_frames(keys), and its values there. The keyframes are read once."""
-    path = channel_path(owner_path, prop)
-    curves, rows = [], []
-    for i in range(size):
-        fc = action_api.find_fcurve(id_data, path, i)
-        if fc is not None and len(fc.keyframe_points) and not fc.mute:
-            curves.append(fc)
-            rows.append(i)
+    curves, rows = _animated_curves(id_data, owner_path, prop, size)
     if not curves:
         return np.empty(0), np.empty(0), np.empty((size, 0))
     arrays = convert.fcurve_key_arrays(curves)
@@ -96,8 +101,7 @@ def sample_over_keys(id_data, owner, owner_path: str, prop: str, size: int, make
     else:
         keys = np.unique(x)
     frames = np.asarray(make_frames(keys), dtype=np.float64)
-    current = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
-    out = np.repeat(current[:, None], len(frames), axis=1)
+    out = _held(owner, prop, size, len(frames))
     out[rows] = sample_curves(curves, frames, arrays)
     return keys, frames, out
 

@@ -23,15 +23,8 @@ from mathutils import Quaternion  # noqa: E402
 
 
 def make_rig(name, bones, frames, seed=1):
-    arm = bpy.data.armatures.new(name)
-    rig = bpy.data.objects.new(name, arm)
-    bpy.context.scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-    for i in range(bones):
-        eb = arm.edit_bones.new(f"B{i:03d}")
-        eb.head, eb.tail = (i * 0.1, 0, 0), (i * 0.1, 0, 1)
-    bpy.ops.object.mode_set(mode="OBJECT")
+    rig = blender_session.add_armature(bpy.context.scene, name,
+                                       [(f"B{i:03d}", (i * 0.1, 0, 0), (i * 0.1, 0, 1)) for i in range(bones)])
     rng = np.random.default_rng(seed)
     key_frames = np.unique(np.r_[np.arange(1, frames, 50), frames])
     for pb in rig.pose.bones:

@@ -5,7 +5,8 @@
 
 Sets BLENDER_USER_RESOURCES to a fresh folder *before* importing bpy,
 installs dist/rotation_toolkit-*.zip with Blender's own extension installer
-and enables it. Used by the demo and the benchmarks.
+and enables it. Used by the demo and the benchmarks; add_armature builds the
+test rigs of the samples, the benchmarks and the Blender tests.
 """
 
 import contextlib
@@ -54,3 +55,27 @@ def select_pose_bones(rig) -> None:
     bpy.ops.object.mode_set(mode="POSE")
     for pb in rig.pose.bones:
         pb.bone.select = True
+
+
+def add_armature(scene, name, bones, data_name=None, chain=False, connect=False):
+    """An armature object `name` (data `data_name`, default `name`) linked to scene and made
+    active, with one edit bone per (bone name, head, tail), in order. chain: each bone is
+    the child of the one before (connect: and connected to it). Returns in Object Mode."""
+    import bpy
+
+    arm = bpy.data.armatures.new(data_name or name)
+    ob = bpy.data.objects.new(name, arm)
+    scene.collection.objects.link(ob)
+    bpy.context.view_layer.objects.active = ob
+    bpy.ops.object.mode_set(mode="EDIT")
+    parent = None
+    for bone, head, tail in bones:
+        eb = arm.edit_bones.new(bone)
+        eb.head, eb.tail = head, tail
+        if chain:
+            eb.parent = parent
+            if connect:
+                eb.use_connect = parent is not None
+            parent = eb
+    bpy.ops.object.mode_set(mode="OBJECT")
+    return ob

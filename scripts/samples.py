@@ -11,6 +11,7 @@ write_samples(folder) writes:
 import math
 from pathlib import Path
 
+import blender_session
 import bpy
 
 
@@ -73,20 +74,8 @@ def quaternion_keys(folder: Path) -> Path:
 
 def armature(folder: Path) -> Path:
     scene = _new_scene()
-    arm = bpy.data.armatures.new("Chain")
-    ob = bpy.data.objects.new("Rig", arm)
-    scene.collection.objects.link(ob)
-    bpy.context.view_layer.objects.active = ob
-    bpy.ops.object.mode_set(mode="EDIT")
-    parent = None
-    for i in range(3):
-        eb = arm.edit_bones.new(f"Bone{i}")
-        eb.head = (0, 0, i)
-        eb.tail = (0, 0, i + 1)
-        eb.parent = parent
-        eb.use_connect = parent is not None
-        parent = eb
-    bpy.ops.object.mode_set(mode="OBJECT")
+    ob = blender_session.add_armature(scene, "Rig", [(f"Bone{i}", (0, 0, i), (0, 0, i + 1)) for i in range(3)],
+                                      data_name="Chain", chain=True, connect=True)
     r = math.radians
     pb = ob.pose.bones
     _key_euler(ob, [(1, (0, 0, 0)), (24, (r(40), r(-25), r(70))), (48, (r(-10), r(85), r(-30)))], "XYZ", pb["Bone0"])

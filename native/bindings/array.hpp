@@ -51,6 +51,17 @@ inline bool all_finite(const double* p, std::size_t n) {
   return (bad >> 63) == 0;
 }
 
+// An int array, C-contiguous (converted once if it is not).
+using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+// Argument `name` of `fn` as a 1-D int array; ValueError unless it is a 1-D integer array.
+inline IntArray take_ints(py::handle obj, const char* fn, const char* name) {
+  py::array any = py::array::ensure(obj);
+  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != 1)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a 1-D integer array");
+  return IntArray::ensure(any);
+}
+
 // One validated argument: a float64 C-contiguous array and its batch shape.
 struct Arg {
   Array array;

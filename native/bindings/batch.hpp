@@ -43,8 +43,14 @@ inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& co
 // A 0-d result becomes a numpy float64 scalar; others stay arrays.
 inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
 
-// From this many elements on, the simple layout runs on two threads.
-inline constexpr std::size_t kThreadedBatch = 1 << 12;
+// Element pointers handed to run_batch bodies: NI inputs, NO outputs.
+using In1 = std::array<const double*, 1>;
+using In2 = std::array<const double*, 2>;
+using In3 = std::array<const double*, 3>;
+using In4 = std::array<const double*, 4>;
+using Out1 = std::array<double*, 1>;
+using Out2 = std::array<double*, 2>;
+using Out4 = std::array<double*, 4>;
 
 // Inputs `args` (named `names`, taken with arg()) broadcast over their leading
 // shapes; outputs have the broadcast shape + out_cores[o]. Each element of each
@@ -122,13 +128,13 @@ std::array<Array, NO> run_batch(const char* fn, const std::array<const char*, NI
   Failure first{b.size, kOk};
   {
     py::gil_scoped_release nogil;
-    if (simple && b.size >= kThreadedBatch) {
+    if (simple && b.size >= kParallelItems) {  // from this many elements on: two threads
       // Two halves on two threads (every body is a pure function of its element);
       // the lower half's failure, if any, is the first.
       const std::size_t mid = b.size / 2;
       Failure upper{b.size, kOk};
-      split_in_two(2, 2, [&](std::size_t h, std::size_t) {
-        if (h)
+      run_two(true, [&](int part) {
+        if (part)
           upper = run_simple(mid, b.size);
         else
           first = run_simple(0, mid);

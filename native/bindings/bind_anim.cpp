@@ -12,15 +12,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
-
-IntArray take_ints(py::handle obj, const char* fn, const char* name) {
-  py::array any = py::array::ensure(obj);
-  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != 1)
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a 1-D integer array");
-  return IntArray::ensure(any);
-}
-
 Array fcurves_sample_py(py::handle co_obj, py::handle hl_obj, py::handle hr_obj, py::handle interp_obj,
                         py::handle counts_obj, py::handle extrap_obj, py::handle frames_obj) {
   const char* fn = "fcurves_sample";

@@ -9,10 +9,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In2 = std::array<const double*, 2>;
-using Out1 = std::array<double*, 1>;
-using Out2 = std::array<double*, 2>;
-
 py::object quat_between_py(py::handle v0_obj, py::handle v1_obj) {
   const char* fn = "quat_between";
   Arg v0 = arg(v0_obj, fn, "v0", {3}), v1 = arg(v1_obj, fn, "v1", {3});

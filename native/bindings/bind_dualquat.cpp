@@ -12,11 +12,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In1 = std::array<const double*, 1>;
-using In2 = std::array<const double*, 2>;
-using Out1 = std::array<double*, 1>;
-using Out2 = std::array<double*, 2>;
-
 py::object dq_from_transform_py(py::handle q_obj, py::handle t_obj) {
   const char* fn = "dq_from_transform";
   Arg q = arg(q_obj, fn, "q", {4}), t = arg(t_obj, fn, "t", {3});

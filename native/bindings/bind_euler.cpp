@@ -11,10 +11,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In1 = std::array<const double*, 1>;
-using In2 = std::array<const double*, 2>;
-using Out1 = std::array<double*, 1>;
-
 EulerOrder take_order(const char* fn, const std::string& name) {
   EulerOrder o;
   if (!parse_euler_order(name, &o))

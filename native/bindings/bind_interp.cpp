@@ -12,9 +12,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In3 = std::array<const double*, 3>;
-using Out1 = std::array<double*, 1>;
-
 template <quat (*F)(const quat&, const quat&, double)>
 py::object interp_py(const char* fn, py::handle a_obj, py::handle b_obj, py::handle t_obj) {
   Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4}), t = arg(t_obj, fn, "t", {});

@@ -13,11 +13,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In1 = std::array<const double*, 1>;
-using In2 = std::array<const double*, 2>;
-using Out1 = std::array<double*, 1>;
-using Out2 = std::array<double*, 2>;
-
 py::object quat_mul_py(py::handle a_obj, py::handle b_obj) {
   const char* fn = "quat_mul";
   Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4});

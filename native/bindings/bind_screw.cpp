@@ -14,13 +14,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using In1 = std::array<const double*, 1>;
-using In2 = std::array<const double*, 2>;
-using In3 = std::array<const double*, 3>;
-using In4 = std::array<const double*, 4>;
-using Out1 = std::array<double*, 1>;
-using Out4 = std::array<double*, 4>;
-
 py::tuple screw_from_dq_py(py::handle d_obj) {
   const char* fn = "screw_from_dq";
   Arg d = arg(d_obj, fn, "dq", {8});

@@ -11,15 +11,6 @@ namespace rotkit::bind {
 
 namespace {
 
-using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
-
-IntArray take_int(py::handle obj, const char* fn, const char* name) {
-  py::array any = py::array::ensure(obj);
-  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != 1)
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a 1-D integer array");
-  return IntArray::ensure(any);
-}
-
 // A cage from the three arrays; the arrays keep the data alive.
 struct CageArgs {
   Arg vertices;
@@ -49,8 +40,8 @@ CageArgs take_cage(const char* fn, py::handle vertices_obj, py::handle sizes_obj
   c.vertices = take(vertices_obj, fn, "vertices", {-1, 3});
   if (!c.vertices.batch.empty())
     throw py::value_error(std::string(fn) + ": argument 'vertices' must have shape (n, 3)");
-  c.sizes = take_int(sizes_obj, fn, "face_sizes");
-  c.indices = take_int(indices_obj, fn, "face_indices");
+  c.sizes = take_ints(sizes_obj, fn, "face_sizes");
+  c.indices = take_ints(indices_obj, fn, "face_indices");
   return c;
 }
 
@@ -87,7 +78,7 @@ py::tuple limit_surface_evaluate_py(py::handle vertices_obj, py::handle sizes_ob
                                     py::handle faces_obj, py::handle uv_obj, int approx_level) {
   const char* fn = "limit_surface_evaluate";
   const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
-  IntArray faces = take_int(faces_obj, fn, "faces");
+  IntArray faces = take_ints(faces_obj, fn, "faces");
   Arg uv = take(uv_obj, fn, "uv", {-1, 2});
   if (!uv.batch.empty() || uv.core[0] != faces.size())
     throw py::value_error(std::string(fn) + ": argument 'uv' must have shape (" + std::to_string(faces.size()) +

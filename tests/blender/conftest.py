@@ -27,6 +27,7 @@ import bpy  # noqa: E402, I001  (must come after the environment is set)
 import addon_utils  # noqa: E402  (importable once bpy is)
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))  # blender_session.add_armature, samples
 REPO = "user_default"
 MODULE = f"bl_ext.{REPO}.rotation_toolkit"
 

@@ -8,6 +8,7 @@ import math
 import sys
 
 import addon_utils
+import blender_session
 import bmesh
 import bpy
 import numpy as np
@@ -139,19 +140,8 @@ def test_object_triads_follow_transforms(scene, overlay):
 
 
 def _armature(scene, n_bones):
-    arm = bpy.data.armatures.new("Rig")
-    ob = bpy.data.objects.new("Rig", arm)
-    scene.collection.objects.link(ob)
-    bpy.context.view_layer.objects.active = ob
-    bpy.ops.object.mode_set(mode="EDIT")
-    parent = None
-    for i in range(n_bones):
-        eb = arm.edit_bones.new(f"B{i}")
-        eb.head = (0, 0, i)
-        eb.tail = (0.3 * math.sin(i), 0.2, i + 1)
-        eb.parent = parent
-        parent = eb
-    bpy.ops.object.mode_set(mode="OBJECT")
+    ob = blender_session.add_armature(
+        scene, "Rig", [(f"B{i}", (0, 0, i), (0.3 * math.sin(i), 0.2, i + 1)) for i in range(n_bones)], chain=True)
     ob.location, ob.rotation_euler = (2, -1, 0.5), (0.2, 0.1, -0.4)
     for i, pb in enumerate(ob.pose.bones):
         pb.rotation_mode = "XYZ"

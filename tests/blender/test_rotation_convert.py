@@ -3,6 +3,7 @@
 import json
 import subprocess
 
+import blender_session
 import bpy
 import numpy as np
 import pytest
@@ -91,13 +92,7 @@ def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
 
 
 def test_pose_bones_and_axis_angle(scene):
-    arm = bpy.data.armatures.new("A")
-    rig = bpy.data.objects.new("Rig", arm)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-    arm.edit_bones.new("Bone").tail = (0, 0, 1)
-    bpy.ops.object.mode_set(mode="OBJECT")
+    rig = blender_session.add_armature(scene, "Rig", [("Bone", (0, 0, 0), (0, 0, 1))], data_name="A")
     pb = rig.pose.bones["Bone"]
     pb.rotation_mode = "QUATERNION"
     for f, q in [(1, Quaternion()), (30, Quaternion((1, 1, 0), 2.5)), (50, Quaternion((0, 1, 1), -3.0))]:

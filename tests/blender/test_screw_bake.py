@@ -7,6 +7,7 @@ Blender evaluates the baked result (scene.frame_set, matrix_world/matrix_basis).
 
 import math
 
+import blender_session
 import bpy
 import numpy as np
 import pytest
@@ -156,18 +157,8 @@ def test_world_space_under_an_animated_parent(scene):
 
 
 def make_chain(scene):
-    arm = bpy.data.armatures.new("Chain")
-    rig = bpy.data.objects.new("Rig", arm)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-    parent = None
-    for i in range(3):
-        eb = arm.edit_bones.new(f"B{i}")
-        eb.head, eb.tail = (0, 0, i), (0, 0.2, i + 1)
-        eb.parent = parent
-        parent = eb
-    bpy.ops.object.mode_set(mode="OBJECT")
+    rig = blender_session.add_armature(scene, "Rig", [(f"B{i}", (0, 0, i), (0, 0.2, i + 1)) for i in range(3)],
+                                       data_name="Chain", chain=True)
     rng = np.random.default_rng(4)
     for pb in rig.pose.bones:
         pb.rotation_mode = "QUATERNION"

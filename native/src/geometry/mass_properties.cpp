@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <memory>
-#include <thread>
 #include <type_traits>
 
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/math/diagonalize.hpp"
+#include "rotkit/parallel.hpp"
 #include "mass_kernel.hpp"
 
 namespace rotkit {
@@ -48,30 +47,6 @@ struct Sums {
   double extent = 0.0;  // max |x_i| over all corners
 };
 
-// Runs f(0) here and f(1) on a second thread when threaded, else f(0) alone.
-template <class F>
-void run_parts(bool threaded, F&& f) {
-  if (!threaded) {
-    f(0);
-    return;
-  }
-  std::exception_ptr err;
-  std::thread other([&] {
-    try {
-      f(1);
-    } catch (...) {
-      err = std::current_exception();
-    }
-  });
-  try {
-    f(0);
-  } catch (...) {
-    other.join();
-    throw;
-  }
-  other.join();
-  if (err) std::rethrow_exception(err);
-}
 
 template <class I>
 [[noreturn]] void bad_index(const I* T, std::size_t nt, std::size_t nv) {
@@ -260,7 +235,7 @@ vec3 box_center(const double* V, std::size_t nv) {
   double lo[2][6], hi[2][6];
   const bool threaded = nv >= (std::size_t(1) << 16);
   const std::size_t half = threaded ? nv / 2 : nv;
-  run_parts(threaded, [&](int h) {
+  run_two(threaded, [&](int h) {
     const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
     double l[6], u[6];  // local: the two threads' results would share a cache line
     for (int j = 0; j < 6; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
@@ -319,7 +294,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   // Scratch is allocated here, on the calling thread (one malloc arena), so
   // repeated calls reuse the same memory instead of faulting in fresh pages.
   for (int k = 0; k < np; ++k) parts[k].cursor.reset(new std::uint32_t[nv]());
-  run_parts(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
+  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
   for (int k = 0; k < np; ++k)
     if (parts[k].bad_index) bad_index(T, nt, nv);
   for (int j = 0; j < 11; ++j) {
@@ -334,7 +309,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   // vertex range is split in two: totals per half first, then offsets.
   const std::size_t half = threaded ? nv / 2 : nv;
   std::uint64_t half_total[2] = {0, 0};
-  run_parts(threaded, [&](int h) {
+  run_two(threaded, [&](int h) {
     const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
     std::uint64_t sum = 0;
     for (int k = 0; k < np; ++k) {
@@ -343,7 +318,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     }
     half_total[h] = sum;
   });
-  run_parts(threaded, [&](int h) {
+  run_two(threaded, [&](int h) {
     const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
     auto pos = static_cast<std::uint32_t>(h ? half_total[0] : 0);
     std::uint32_t* c0 = parts[0].cursor.get();
@@ -360,11 +335,11 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     }
   });
   std::unique_ptr<std::uint32_t[]> entries(new std::uint32_t[half_total[0] + half_total[1] + 1]);
-  run_parts(threaded, [&](int k) { scatter(T, parts[k], entries.get()); });
+  run_two(threaded, [&](int k) { scatter(T, parts[k], entries.get()); });
   // After the scatter the last part's cursor at v is the end of bucket v.
   const std::uint32_t* end = parts[np - 1].cursor.get();
   EdgeCounts e[2];
-  run_parts(threaded, [&](int h) { e[h] = count_uses(entries.get(), end, h ? half : 0, h ? nv : half); });
+  run_two(threaded, [&](int h) { e[h] = count_uses(entries.get(), end, h ? half : 0, h ? nv : half); });
   d.boundary_edges = e[0].boundary + e[1].boundary;
   d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
   d.misoriented_edges = e[0].misoriented + e[1].misoriented;
