@@ -95,9 +95,9 @@ def _probe_keys(n: int):
     return (0, n - 1) if n > 1 else (0,)
 
 
-def _matches_rna(kp, view, keys=None) -> bool:
+def _matches_rna(kp, view) -> bool:
     """The view agrees with RNA on the probed keys (all of co, both handles, interpolation)."""
-    for i in keys if keys is not None else _probe_keys(len(view)):
+    for i in _probe_keys(len(view)):
         k = kp[i]
         raw = view[i]
         for row, attr in ((0, k.handle_left), (1, k.co), (2, k.handle_right)):

@@ -28,11 +28,10 @@ def _missing_libraries():
     ]
 
 
-def run_job(job: dict, phases: dict | None = None) -> dict:
-    """Open, run the task, save; phases (if given) gets the seconds of open, task, save, record."""
+def run_job(job: dict, phases: dict) -> dict:
+    """Open, run the task, save; phases gets the seconds of open, task, save, record."""
     import bpy
 
-    phases = {} if phases is None else phases
     task = TASKS[job["task"]]
     source = Path(job["input"])
     t = time.perf_counter()
