@@ -117,6 +117,27 @@ def atomic_save_blend(final: Path) -> None:
             stray.unlink(missing_ok=True)
 
 
+def drop_cached(path: Path) -> None:
+    """Tell the kernel that path's cached pages will not be read again (posix_fadvise
+    DONTNEED; a hint, errors ignored). Clean pages are released at once; dirty ones start
+    writing back and are released by a later call, once written. The file is unchanged.
+
+    Why: a batch reads each input and writes each output once. Cached, they would fill
+    memory, and every new page the kernel has to find costs time (on the VMs this was
+    built on, ~11 us for a page the host has taken back: 0.8 s for a 289 MB save).
+    """
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.posix_fadvise(fd, 0, 0, os.POSIX_FADV_DONTNEED)
+    except (OSError, AttributeError):
+        pass
+    finally:
+        os.close(fd)
+
+
 def backup_once(path: Path) -> Path:
     """Copy path to path.rotkit-backup.blend (kept if it already exists)."""
     backup = path.with_name(path.stem + BACKUP_SUFFIX)

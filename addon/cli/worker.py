@@ -28,6 +28,11 @@ def _missing_libraries():
     ]
 
 
+# The last outputs this worker wrote: their cached pages are released once written back
+# (files.drop_cached), so a run over a library does not fill memory with files it never reads.
+_written: list[Path] = []
+
+
 def run_job(job: dict, phases: dict) -> dict:
     """Open, run the task, save; phases gets the seconds of open, task, save, record."""
     import bpy
@@ -42,13 +47,19 @@ def run_job(job: dict, phases: dict) -> dict:
     missing = _missing_libraries()
     if missing:
         raise RuntimeError(f"missing library file(s): {', '.join(missing)}")
+    files.drop_cached(source)  # read once: Blender holds its own copy now
     phases["open"] = time.perf_counter() - t
     t = time.perf_counter()
     result = task.run(job)
     phases["task"] = time.perf_counter() - t
     t = time.perf_counter()
     if task.writes_blend:
-        files.atomic_save_blend(Path(job["outputs"]["blend"]))
+        for earlier in _written:  # written back by now, mostly: their pages are freed for this save
+            files.drop_cached(earlier)
+        out = Path(job["outputs"]["blend"])
+        files.atomic_save_blend(out)
+        files.drop_cached(out)  # starts writing it back
+        _written[:] = [*_written[-3:], out]
         phases["save"] = time.perf_counter() - t
     t = time.perf_counter()
     record = {

@@ -5,7 +5,9 @@ runs as `scripts/batch` subprocesses with their own Blender user directory.
 """
 
 import hashlib
+import importlib
 import json
+import mmap
 import os
 import shutil
 import signal
@@ -382,3 +384,46 @@ def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert (tmp_path / "out" / "packed.blend").read_bytes()[:4] == zstd
     assert (tmp_path / "out" / "plain.blend").read_bytes()[:7] == plain
+
+
+def _resident_pages(path: Path) -> int:
+    """Pages of path in the page cache (mincore on a shared read-only mapping)."""
+    import ctypes
+    import mmap
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.mmap.restype = ctypes.c_void_p
+    libc.mmap.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_long]
+    libc.munmap.argtypes = [ctypes.c_void_p, ctypes.c_size_t]
+    libc.mincore.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_char_p]
+    size = path.stat().st_size
+    pages = (size + mmap.PAGESIZE - 1) // mmap.PAGESIZE
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        addr = libc.mmap(None, size, mmap.PROT_READ, mmap.MAP_SHARED, fd, 0)
+        assert addr not in (None, ctypes.c_void_p(-1).value), os.strerror(ctypes.get_errno())
+        vec = ctypes.create_string_buffer(pages)
+        try:
+            assert libc.mincore(addr, size, vec) == 0, os.strerror(ctypes.get_errno())
+        finally:
+            libc.munmap(addr, size)
+    finally:
+        os.close(fd)
+    return sum(b & 1 for b in vec.raw)
+
+
+def test_drop_cached_releases_a_files_pages_and_keeps_its_content(tmp_path):
+    """The batch's page-cache hint (files.drop_cached): written-back pages leave memory, data stays."""
+    files = importlib.import_module(f"{MODULE}.cli.files")
+    path = tmp_path / "big.bin"
+    data = np.random.default_rng(5).bytes(16 << 20)
+    with open(path, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
+    total = (len(data) + mmap.PAGESIZE - 1) // mmap.PAGESIZE
+    assert _resident_pages(path) > total // 2  # just written: cached
+    files.drop_cached(path)
+    assert _resident_pages(path) < total // 20
+    assert hashlib.sha256(path.read_bytes()).digest() == hashlib.sha256(data).digest()
+    files.drop_cached(tmp_path / "missing.bin")  # a hint: a missing file is no error
