@@ -7,7 +7,10 @@ converting with mathutils and keying (Rigify's converter's approach), and
 (b) bpy.ops.nla.bake with visual keying. Every approach does the same round
 trip (Euler -> quaternion -> Euler); the slow peers run on the first 1000
 frames of the same kind of rig and are scaled linearly (they are per frame).
-Also: files per minute of `scripts/batch report` over the sample set with -j 1 and -j 2.
+Also: seconds per file in one batch over 4 copies of the rig file (both directions), files per
+minute of `scripts/batch report` over the sample set with -j 1 and -j 2, and what this machine
+charges per fresh memory page (a VM whose host takes freed memory back charges ~10 us a page,
+which shows in every new key and every saved byte).
 Writes out/bench/convert.json.
 """
 
@@ -86,37 +89,58 @@ def files_per_minute(jobs):
         return {"files": n, "seconds": round(dt, 3), "files_per_minute": round(60 * n / dt, 1)}
 
 
-def batch_per_file(rig_builder, bones, frames, runs=3):
-    """Seconds per file that scripts/batch convert-rotation's worker reports (open, convert, save),
-    Euler -> quaternion, then that output back to Euler; each direction `runs` times (fresh
-    output folders), with the phases of every run and the median."""
+def batch_per_file(rig_builder, bones, frames, files=4):
+    """Seconds per file that scripts/batch convert-rotation's worker reports (open, convert, save)
+    in one batch over `files` copies of the rig (-j 1: one worker, bpy imported once):
+    Euler -> quaternion, then those outputs back to Euler. Every file's phases, the median and the
+    slowest."""
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         bpy.ops.wm.read_homefile(use_empty=True)
         bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, frames
         rig_builder("Rig", bones, frames)
-        src = tmp / "in" / "rig.blend"
-        src.parent.mkdir()
-        bpy.ops.wm.save_as_mainfile(filepath=str(src), check_existing=False)
+        (tmp / "in").mkdir()
+        bpy.ops.wm.save_as_mainfile(filepath=str(tmp / "in" / "rig0.blend"), check_existing=False)
+        bpy.ops.wm.read_homefile(use_empty=True)
+        for i in range(1, files):
+            shutil.copy(tmp / "in" / "rig0.blend", tmp / "in" / f"rig{i}.blend")
         env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp / "user"))
-        out = {}
-        for step, mode in enumerate(("QUATERNION", "XYZ")):
-            name = "to_quaternion" if step == 0 else "back_to_euler"
-            samples = []
-            for run in range(runs):
-                inp = src if step == 0 else tmp / "q0" / "rig.blend"
-                dest = tmp / f"{'q' if step == 0 else 'e'}{run}"
-                r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(inp), "--to", mode, "-o",
-                                    str(dest), "-q"], env=env, capture_output=True, text=True)
-                assert r.returncode == 0, r.stdout + r.stderr
-                log = [json.loads(line) for line in (dest / "rotkit-batch.jsonl").read_text().splitlines()]
-                samples.append({"seconds": round(log[-1]["seconds"], 3), "phases": log[-1].get("phases")})
-            for run in range(1, runs):  # keep the disk from filling; q0 is the next step's input
-                shutil.rmtree(tmp / f"{'q' if step == 0 else 'e'}{run}", ignore_errors=True)
-            secs = sorted(x["seconds"] for x in samples)
-            out[name] = {"median_s": secs[len(secs) // 2], "min_s": secs[0], "max_s": secs[-1], "runs": samples}
+        out = {"files": files}
+        for name, mode, src, dest in (("to_quaternion", "QUATERNION", "in", "quat"), ("back_to_euler", "XYZ", "quat",
+                                                                                     "euler")):
+            t0 = time.perf_counter()
+            r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(tmp / src), "--to", mode, "-o",
+                                str(tmp / dest), "-j", "1", "-q"], env=env, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            assert r.returncode == 0, r.stdout + r.stderr
+            log = [json.loads(line) for line in (tmp / dest / "rotkit-batch.jsonl").read_text().splitlines()]
+            runs = [{"file": Path(e["input"]).name, "seconds": round(e["seconds"], 3), "phases": e.get("phases"),
+                     "mb_written": round((tmp / dest / Path(e["input"]).name).stat().st_size / 2**20)}
+                    for e in log if "phases" in e]
+            assert len(runs) == files, log
+            secs = sorted(x["seconds"] for x in runs)
+            out[name] = {"median_s": secs[len(secs) // 2], "min_s": secs[0], "max_s": secs[-1],
+                         "batch_wall_s (worker start included)": round(wall, 3), "runs": runs}
         out["round_trip_median_s"] = round(out["to_quaternion"]["median_s"] + out["back_to_euler"]["median_s"], 3)
         return out
+
+
+_PAGE_PROBE = """
+import time, numpy as np
+n = 256 << 20
+out = []
+for _ in range(2):
+    t = time.perf_counter(); a = np.ones(n // 8); out.append((time.perf_counter() - t) / (n / 4096) * 1e6); del a
+print(out[0], out[1])
+"""
+
+
+def page_cost():
+    """Microseconds per 4 KiB page a fresh process pays to touch 256 MiB: first (pages the kernel
+    must find, and on this VM often the host must supply) and again after freeing them (reused)."""
+    r = subprocess.run([sys.executable, "-c", _PAGE_PROBE], capture_output=True, text=True, check=True)
+    first, again = (float(x) for x in r.stdout.split())
+    return {"first_touch_us_per_page": round(first, 2), "reused_us_per_page": round(again, 2)}
 
 
 def main():
@@ -170,8 +194,10 @@ def main():
         f"nla_bake_round_trip_s (scaled from {pf} frames)": round(nla, 3),
         "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),
         "target": ">= 20x faster than the faster peer, < 2 s per file",
+        "memory_page_cost_before": page_cost(),
         "batch_per_file (worker: open, convert, save; phases in seconds)": batch_per_file(make_rig, args.bones,
                                                                                           args.frames),
+        "memory_page_cost_after": page_cost(),
         "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
         "blender": bpy.app.version_string,
     }

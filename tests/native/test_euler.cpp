@@ -53,5 +53,33 @@ TEST(Euler, CompatibleStaysNearThePreviousSet) {
   EXPECT_QUAT_NEAR(quat_from_euler(got, EulerOrder::XYZ), q, 1e-14);
 }
 
+TEST(Euler, BothSolutionsAreTheRotationAndDifferByTheHalfTurnIdentity) {
+  // The second set is derived from the first (a + pi, pi - b, c + pi); it must be the same
+  // rotation as the first, and, away from lock, the other branch of the middle angle.
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-3.1, 3.1);
+  const double pi = 3.14159265358979323846;
+  for (int o = 0; o < 6; ++o) {
+    const int mid = kNames[o][1] - 'X';
+    for (int n = 0; n < 3000; ++n) {
+      vec3 e(u(rng), u(rng), u(rng));
+      if (n % 3 == 1) e[mid] = 0.5 * pi - std::pow(10.0, -std::uniform_real_distribution<double>(1, 15)(rng));
+      if (n % 3 == 2) e[mid] = (n % 2 ? 0.0 : -0.0);  // the signed-zero branches of atan2
+      if (n % 7 == 3) e[(mid + 1) % 3] = 0.0;
+      const quat q = quat_from_euler(e, kOrders[o]);
+      vec3 e2;
+      const vec3 e1 = euler_solutions_from_quat(q, kOrders[o], &e2);
+      EXPECT_QUAT_NEAR(quat_from_euler(e1, kOrders[o]), q, 1e-15 * 4) << kNames[o];
+      EXPECT_QUAT_NEAR(quat_from_euler(e2, kOrders[o]), q, 1e-15 * 4) << kNames[o];
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_LE(std::abs(e1[c]), pi) << kNames[o];
+        EXPECT_LE(std::abs(e2[c]), pi) << kNames[o];
+      }
+      // Middle angles: b and pi - b (mod 2 pi), so their sum is +-pi.
+      EXPECT_NEAR(std::abs(e1[mid] + e2[mid]), pi, 1e-12) << kNames[o];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rotkit

@@ -52,21 +52,29 @@ void two_solutions(const mat3& R, EulerOrder o, vec3* e1, vec3* e2) {
   const double cb = safe_norm(r(i, i), r(j, i), 0.0);
   const bool locked = !(cb > 1e-300);
   // The third angle from the first (Day's method), not from its own atan2, so
-  // the angles reproduce R to rounding even next to gimbal lock.
-  auto third = [&](double first) {
-    const double s1 = std::sin(first), c1 = std::cos(first);
+  // the angles reproduce R to rounding even next to gimbal lock. The first
+  // angle's sine and cosine are those of the pair it is the atan2 of: the pair
+  // scaled to unit length (no trig), or, locked or tiny, std::sin/std::cos.
+  auto third = [&](double s1, double c1) {
     return std::atan2(s1 * r(i, k) - c1 * r(i, j), c1 * r(j, j) - s1 * r(j, k));
   };
   vec3 a, b;
   a[i] = locked ? std::atan2(-r(j, k), r(j, j)) : std::atan2(r(k, j), r(k, k));
   a[j] = std::atan2(-r(k, i), cb);
-  a[k] = third(a[i]);
+  const double h = locked ? 0.0 : std::sqrt(r(k, j) * r(k, j) + r(k, k) * r(k, k));  // entries are within [-1, 1]
+  if (h > 1e-150)
+    a[k] = third(r(k, j) / h, r(k, k) / h);
+  else
+    a[k] = third(std::sin(a[i]), std::cos(a[i]));
   if (locked) {
     b = a;
   } else {
-    b[i] = std::atan2(-r(k, j), -r(k, k));
-    b[j] = std::atan2(-r(k, i), -cb);
-    b[k] = third(b[i]);
+    // The other solution, (a_i + pi, pi - a_j, a_k + pi) up to whole turns, as the
+    // atan2 of the negated pairs gives it: atan2(-y, -x) = atan2(y, x) - copysign(pi, atan2(y, x)),
+    // and atan2(y, -x) = copysign(pi, y) - atan2(y, x) for x > 0.
+    b[i] = a[i] - std::copysign(kPi, a[i]);
+    b[j] = std::copysign(kPi, -r(k, i)) - a[j];
+    b[k] = a[k] - std::copysign(kPi, a[k]);
   }
   if (f.odd) {
     a = -a;
