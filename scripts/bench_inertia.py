@@ -5,7 +5,8 @@
 
 1. A closed 10^6-triangle torus (numpy arrays): rotkit.mass_properties against
    trimesh's mass_properties on the same arrays and against a plain read of the
-   same arrays (numpy sums over them), best of several repeats.
+   same arrays (numpy sums over them): 9 interleaved rounds (trimesh in the first 5), each
+   ratio taken within a round and its median reported, with the best time of each.
 2. The Blender operator Compute Mass Properties end to end on the 10^6-triangle
    torus (the same arrays as 1, as a Blender mesh), in headless Blender with the built extension installed into a
    temporary user dir, split into copy-out (evaluated mesh -> arrays) and compute.
@@ -26,7 +27,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-REPEATS = 7
+REPEATS = 9
+SLOW_ROUNDS = 5  # trimesh takes ~0.5 s a call
 
 
 def _import_rotkit(tmp):
@@ -142,22 +144,41 @@ def main():
             "volume_rel": abs(r.volume - ref.volume) / ref.volume,
             "inertia_rel": float(np.abs(r.inertia - ref.inertia).max() / np.abs(ref.inertia).max()),
         }
-        t = {
-            "rotkit_int64_s": best(lambda: rotkit.mass_properties(V, F)),
-            "rotkit_int32_s": best(lambda: rotkit.mass_properties(V, F32)),
-            "rotkit_shell_s": best(lambda: rotkit.mass_properties(V, F, mode="shell")),
-            "trimesh_s": best(lambda: trimesh.triangles.mass_properties(V[F]), 3),
-            "read_sum_s": best(lambda: (V.sum(), F.sum())),
-            "read_gather_sum_s": best(lambda: V[F].sum()),
+        cases = {
+            "rotkit_int64_s": lambda: rotkit.mass_properties(V, F),
+            "rotkit_int32_s": lambda: rotkit.mass_properties(V, F32),
+            "rotkit_shell_s": lambda: rotkit.mass_properties(V, F, mode="shell"),
+            "read_sum_s": lambda: (V.sum(), F.sum()),
+            "read_gather_sum_s": lambda: V[F].sum(),
         }
         tri = V[F]
-        t["trimesh_no_gather_s"] = best(lambda: trimesh.triangles.mass_properties(tri), 3)
+        slow = {
+            "trimesh_s": lambda: trimesh.triangles.mass_properties(V[F]),
+            "trimesh_no_gather_s": lambda: trimesh.triangles.mass_properties(tri),
+        }
+        # Interleaved rounds: every case once per round, so a slow spell of this shared machine
+        # hits all of them alike; each ratio is taken within a round, and the median reported.
+        for fn in cases.values():  # warm-up: first-call allocations are not what is measured
+            fn()
+        rounds = []
+        for k in range(REPEATS):
+            rnd = {name: best(fn, 1) for name, fn in cases.items()}
+            if k < SLOW_ROUNDS:
+                rnd.update({name: best(fn, 1) for name, fn in slow.items()})
+            rounds.append(rnd)
+        t = {name: min(r[name] for r in rounds if name in r) for name in {**cases, **slow}}
         out["times"] = t
+
+        def per_round(num, den):
+            vals = sorted(r[num] / r[den] for r in rounds if num in r and den in r)
+            return {"median": vals[len(vals) // 2], "range": [vals[0], vals[-1]], "rounds": len(vals)}
+
         out["ratios"] = {
-            "trimesh_over_rotkit": t["trimesh_s"] / t["rotkit_int64_s"],
-            "trimesh_no_gather_over_rotkit": t["trimesh_no_gather_s"] / t["rotkit_int64_s"],
-            "rotkit_over_read_sum": t["rotkit_int64_s"] / t["read_sum_s"],
-            "rotkit_over_read_gather_sum": t["rotkit_int64_s"] / t["read_gather_sum_s"],
+            "trimesh_over_rotkit": per_round("trimesh_s", "rotkit_int64_s"),
+            "trimesh_no_gather_over_rotkit": per_round("trimesh_no_gather_s", "rotkit_int64_s"),
+            "rotkit_over_read_sum": per_round("rotkit_int64_s", "read_sum_s"),
+            "rotkit_int32_over_read_sum": per_round("rotkit_int32_s", "read_sum_s"),
+            "rotkit_over_read_gather_sum": per_round("rotkit_int64_s", "read_gather_sum_s"),
             "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
         }
     out["blender_operator"] = blender_operator()
