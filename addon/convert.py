@@ -108,25 +108,30 @@ def _matches_rna(kp, view) -> bool:
     return True
 
 
-def _read_raw(fc, n: int, out: dict, span: slice) -> bool:
-    """Keys from memory into out[...][span] (co, handle_left, handle_right, interpolation); False if not.
-
-    Handles are read only where they matter (see _uses_handles); elsewhere they are set to co.
-    """
+def _read_raw(fc, n: int, out: dict, span: slice):
+    """Keys from memory into out[...][span] (co, interpolation, and handles where they matter,
+    see _uses_handles); None if the memory layout does not check out, else whether handles were read."""
     kp = fc.keyframe_points
     view = _bezt_view(kp, n)
     if view is None or not _matches_rna(kp, view):
-        return False
+        return None
     vec = view["vec"]
     interp = out["interpolation"][span]
     interp[:] = view["ipo"]
     out["co"][span] = vec[:, 1, :2]
-    if _uses_handles(fc, interp):
-        out["handle_left"][span] = vec[:, 0, :2]
-        out["handle_right"][span] = vec[:, 2, :2]
-    else:
-        out["handle_left"][span] = out["handle_right"][span] = out["co"][span]
+    if not _uses_handles(fc, interp):
+        return False
+    left, right = _handle_arrays(out)
+    left[span] = vec[:, 0, :2]
+    right[span] = vec[:, 2, :2]
     return True
+
+
+def _handle_arrays(out: dict):
+    if "handle_left" not in out:
+        out["handle_left"] = np.empty_like(out["co"])
+        out["handle_right"] = np.empty_like(out["co"])
+    return out["handle_left"], out["handle_right"]
 
 
 def _uses_handles(fc, interp) -> bool:
@@ -140,34 +145,39 @@ def fcurve_key_arrays(fcurves):
     """Concatenated keyframe arrays of several F-curves, for rotkit.fcurves_sample.
 
     Returns dict co, handle_left, handle_right (K, 2) float64 as (frame, value),
-    interpolation (K,) int32, key_counts (C,), extrapolation (C,).
+    interpolation (K,) int32, key_counts (C,), extrapolation (C,). Where handles
+    do not matter (see _uses_handles) they equal co; when they matter for no
+    curve, handle_left and handle_right are co itself (one read-only array).
     """
     counts = np.array([len(fc.keyframe_points) for fc in fcurves], dtype=np.int32)
     total = int(counts.sum())
-    out = {
-        "co": np.empty((total, 2), dtype=np.float64),
-        "handle_left": np.empty((total, 2), dtype=np.float64),
-        "handle_right": np.empty((total, 2), dtype=np.float64),
-        "interpolation": np.empty(total, dtype=np.int32),
-    }
+    out = {"co": np.empty((total, 2), dtype=np.float64), "interpolation": np.empty(total, dtype=np.int32)}
+    plain = []  # spans whose handles are their keys
     start = 0
     for fc, n in zip(fcurves, counts.tolist(), strict=True):
-        kp = fc.keyframe_points
         span = slice(start, start + n)
-        if _read_raw(fc, n, out, span):
-            start += n
-            continue
-        interp = out["interpolation"][span]
-        kp.foreach_get("interpolation", interp)
-        names = ("co", "handle_left", "handle_right") if _uses_handles(fc, interp) else ("co",)
-        for name in names:
-            buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender
-            kp.foreach_get(name, buf)
-            out[name][span] = buf.reshape(-1, 2)
-        if len(names) == 1:
+        start += n
+        used = _read_raw(fc, n, out, span)
+        if used is None:  # through RNA
+            kp = fc.keyframe_points
+            interp = out["interpolation"][span]
+            kp.foreach_get("interpolation", interp)
+            used = _uses_handles(fc, interp)
+            names = ("co", "handle_left", "handle_right") if used else ("co",)
+            for name in names:
+                buf = np.empty(2 * n, dtype=np.float32)  # stored as float32 in Blender
+                kp.foreach_get(name, buf)
+                target = out["co"] if name == "co" else _handle_arrays(out)[name == "handle_right"]
+                target[span] = buf.reshape(-1, 2)
+        if not used:
+            plain.append(span)
+    if "handle_left" in out:
+        for span in plain:
             out["handle_left"][span] = out["co"][span]
             out["handle_right"][span] = out["co"][span]
-        start += n
+    else:
+        out["co"].flags.writeable = False
+        out["handle_left"] = out["handle_right"] = out["co"]
     out["key_counts"] = counts
     out["extrapolation"] = np.array([EXTRAPOLATION[fc.extrapolation] for fc in fcurves], dtype=np.int32)
     return out
