@@ -7,7 +7,8 @@ converting with mathutils and keying (Rigify's converter's approach), and
 (b) bpy.ops.nla.bake with visual keying. Every approach does the same round
 trip (Euler -> quaternion -> Euler); the slow peers run on the first 1000
 frames of the same kind of rig and are scaled linearly (they are per frame).
-Also: seconds per file in one batch over 4 copies of the rig file (both directions), files per
+Also: seconds per file in one batch over 4 copies of the rig file (both directions; as saved, and
+with --compress zstd), files per
 minute of `scripts/batch report` over the sample set with -j 1 and -j 2, and what this machine
 charges per fresh memory page (a VM whose host takes freed memory back charges ~10 us a page,
 which shows in every new key and every saved byte).
@@ -89,7 +90,7 @@ def files_per_minute(jobs):
         return {"files": n, "seconds": round(dt, 3), "files_per_minute": round(60 * n / dt, 1)}
 
 
-def batch_per_file(rig_builder, bones, frames, files=4):
+def batch_per_file(rig_builder, bones, frames, files=4, compress="keep"):
     """Seconds per file that scripts/batch convert-rotation's worker reports (open, convert, save)
     in one batch over `files` copies of the rig (-j 1: one worker, bpy imported once):
     Euler -> quaternion, then those outputs back to Euler. Every file's phases, the median and the
@@ -105,12 +106,13 @@ def batch_per_file(rig_builder, bones, frames, files=4):
         for i in range(1, files):
             shutil.copy(tmp / "in" / "rig0.blend", tmp / "in" / f"rig{i}.blend")
         env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp / "user"))
-        out = {"files": files}
+        out = {"files": files, "compress": compress}
         for name, mode, src, dest in (("to_quaternion", "QUATERNION", "in", "quat"), ("back_to_euler", "XYZ", "quat",
                                                                                      "euler")):
             t0 = time.perf_counter()
             r = subprocess.run([str(ROOT / "scripts" / "batch"), "convert-rotation", str(tmp / src), "--to", mode, "-o",
-                                str(tmp / dest), "-j", "1", "-q"], env=env, capture_output=True, text=True)
+                                str(tmp / dest), "-j", "1", "-q", "--compress", compress], env=env,
+                               capture_output=True, text=True)
             wall = time.perf_counter() - t0
             assert r.returncode == 0, r.stdout + r.stderr
             log = [json.loads(line) for line in (tmp / dest / "rotkit-batch.jsonl").read_text().splitlines()]
@@ -197,6 +199,7 @@ def main():
         "memory_page_cost_before": page_cost(),
         "batch_per_file (worker: open, convert, save; phases in seconds)": batch_per_file(make_rig, args.bones,
                                                                                           args.frames),
+        "batch_per_file, --compress zstd": batch_per_file(make_rig, args.bones, args.frames, compress="zstd"),
         "memory_page_cost_after": page_cost(),
         "batch_report_j1": files_per_minute(1), "batch_report_j2": files_per_minute(2),
         "blender": bpy.app.version_string,

@@ -30,6 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--in-place", action="store_true",
                            help="overwrite the inputs instead of writing copies to --output (a "
                                 "<name>.rotkit-backup.blend copy is made first and kept)")
+            p.add_argument("--compress", default="keep", type=str.lower, choices=("keep", "zstd", "none"),
+                           help="how written .blend files are compressed: as their input (default), zstd "
+                                "(about 10x smaller with a key on every frame) or not at all")
         p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes (default 1)")
         p.add_argument("--force", action="store_true", help="redo files whose outputs are up to date")
         p.add_argument("--timeout", type=float, default=None, metavar="S", help="give up on a file after S seconds")

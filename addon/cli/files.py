@@ -99,15 +99,19 @@ def atomic_write_text(final: Path, text: str) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def atomic_save_blend(final: Path) -> None:
-    """Save the open file as a copy at final, via a temporary file and a rename."""
+def atomic_save_blend(final: Path, compress: str = "keep") -> None:
+    """Save the open file as a copy at final, via a temporary file and a rename.
+
+    compress: "keep" (as the opened file was), "zstd" or "none".
+    """
     import bpy
 
     tmp = temp_path_for(final, suffix=".blend")
     try:
-        # No `compress` argument: Blender keeps the opened file's own setting, so a
+        # Without a `compress` argument Blender keeps the opened file's own setting, so a
         # compressed input gives a compressed output and an uncompressed one stays so.
-        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
+        extra = {} if compress == "keep" else {"compress": compress == "zstd"}
+        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, **extra)
         if not tmp.is_file() or tmp.stat().st_size == 0:
             raise RuntimeError(f"Blender did not write {tmp}")
         os.replace(tmp, final)

@@ -111,6 +111,8 @@ class Worker:
 def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]:
     """Jobs for every input file, and (input, error) for inputs that cannot be jobs."""
     options = task.options(args)
+    if task.writes_blend:
+        options["compress"] = args.compress  # in the options: a changed setting makes outputs out of date
     jobs = []
     found, missing, refused = files.discover(args.inputs, exclude=out_dir)
     bad = [(m, "no such file, folder or match") for m in missing] + refused

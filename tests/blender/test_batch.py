@@ -385,6 +385,31 @@ def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
     assert (tmp_path / "out" / "packed.blend").read_bytes()[:4] == zstd
     assert (tmp_path / "out" / "plain.blend").read_bytes()[:7] == plain
 
+    # --compress overrides the input's setting, and a changed setting makes the output out of date.
+    again = batch(batch_env, "convert-rotation", inputs, "--to", "QUATERNION", "-o", tmp_path / "out",
+                  "--compress", "zstd")
+    assert again.returncode == 0 and "2 done, 0 up to date" in again.stdout, again.stdout + again.stderr
+    assert (tmp_path / "out" / "plain.blend").read_bytes()[:4] == zstd
+    none = batch(batch_env, "convert-rotation", inputs, "--to", "QUATERNION", "-o", tmp_path / "none",
+                 "--compress", "none")
+    assert none.returncode == 0, none.stdout + none.stderr
+    assert (tmp_path / "none" / "packed.blend").read_bytes()[:7] == plain
+    # Compressed or not, the converted motion is the same.
+    action_api = importlib.import_module(f"{MODULE}.action_api")
+    curves = {}
+    for path in (tmp_path / "out" / "plain.blend", tmp_path / "none" / "packed.blend"):
+        bpy.ops.wm.open_mainfile(filepath=str(path))
+        rows = []
+        for ob in bpy.data.objects:
+            for fc in action_api.fcurves(ob) or ():
+                co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+                fc.keyframe_points.foreach_get("co", co)
+                rows.append((ob.name, fc.data_path, fc.array_index, co.tobytes()))
+        curves[path] = sorted(rows)
+        bpy.ops.wm.read_homefile(use_empty=True)
+    a, b = curves.values()
+    assert a and a == b
+
 
 def _resident_pages(path: Path) -> int:
     """Pages of path in the page cache (mincore on a shared read-only mapping)."""
