@@ -32,13 +32,36 @@ class ConvertPlan:
     frames: np.ndarray  # frames that get keys
     values: np.ndarray  # (k, M) channel values in the new mode
     check_frames: np.ndarray  # every frame of the range, for the fidelity report
-    original: np.ndarray  # (F, 4) original rotations at check_frames
+    original: np.ndarray  # (F, 4) original rotations at check_frames, delta rotation included
     interpolation: str  # LINEAR (every frame) or BEZIER (sparser keys)
+    delta: np.ndarray  # (4,) the delta rotation Blender applies in the new mode
 
 
 def _rotation_paths(owner_path):
     return {sampling.channel_path(owner_path, p) for p in ("rotation_quaternion", "rotation_axis_angle",
                                                             "rotation_euler")}
+
+
+_DELTA_PATHS = ("delta_rotation_euler", "delta_rotation_quaternion")
+
+
+def delta_quat(target: Target, mode: str) -> np.ndarray:
+    """The delta rotation Blender applies to target's rotation in `mode`, as [w, x, y, z].
+
+    Objects only (pose bones have none): Blender uses delta_rotation_quaternion in
+    QUATERNION mode, delta_rotation_euler (in the mode's own order) in Euler modes, and
+    an identity delta in AXIS_ANGLE mode; the rotation is then delta @ rotation.
+    """
+    if target.path:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    ob = target.owner
+    if mode == "QUATERNION":
+        q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)  # [w, x, y, z], as stored
+        n = np.linalg.norm(q)
+        return q / n if n > 0 else np.array([1.0, 0.0, 0.0, 0.0])  # Blender normalizes it (zero: none)
+    if mode == "AXIS_ANGLE":
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    return rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), mode)
 
 
 def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertPlan | None:
@@ -51,6 +74,10 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         raise ConvertError(f"{target.label}: linked library data cannot be changed")
     if action_api.find_fcurve(ob, sampling.channel_path(path, "rotation_mode"), 0) is not None:
         raise ConvertError(f"{target.label}: rotation_mode itself is animated; remove those keys first")
+    if not path and any(action_api.find_fcurve(ob, d, i) is not None for d in _DELTA_PATHS for i in range(4)):
+        raise ConvertError(f"{target.label}: its delta rotation is animated, which a conversion cannot carry over "
+                           "(Blender applies delta_rotation_quaternion only in quaternion mode and "
+                           "delta_rotation_euler only in Euler modes); remove those keys first")
     src_prop, k = sampling.rotation_path(owner)
     ad = ob.animation_data
     if ad is not None and any(d.data_path in _rotation_paths(path) for d in ad.drivers):
@@ -83,6 +110,12 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
     quats = rotation_channels.quats_from_channels(src, owner.rotation_mode)
+    # Blender rotates by delta @ rotation, and which delta it uses depends on the mode:
+    # the new channels carry the old delta, less the new one, so the motion stays.
+    d_src, d_dst = delta_quat(target, owner.rotation_mode), delta_quat(target, mode)
+    same_delta = np.array_equal(d_src, d_dst) or np.array_equal(d_src, -d_dst)
+    if not np.array_equal(d_src, [1.0, 0.0, 0.0, 0.0]):
+        quats = rotkit.quat_mul(d_src, quats)
     if density == "every":
         frames, interp = every, "LINEAR"
     elif density == "source":
@@ -92,11 +125,13 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         grid = every[(every == np.round(every)) & ((every - first) % max(1, step) == 0)]
         frames, interp = np.union1d(grid, keys), ("LINEAR" if step == 1 else "BEZIER")
     sel = slice(None) if frames is every else np.isin(every, frames)
-    if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode:
+    if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode and same_delta:
         values = src[:, sel]  # the same Euler order: the sampled angles as they are
     else:
-        values = rotation_channels.channels_from_quats(quats, mode)[:, sel]
-    return ConvertPlan(target, mode, frames, values, every, quats, interp)
+        channel_quats = quats if np.array_equal(d_dst, [1.0, 0.0, 0.0, 0.0]) else rotkit.quat_mul(
+            rotkit.quat_conj(d_dst), quats)
+        values = rotation_channels.channels_from_quats(channel_quats, mode)[:, sel]
+    return ConvertPlan(target, mode, frames, values, every, quats, interp, d_dst)
 
 
 def apply(p: ConvertPlan) -> float:
@@ -135,6 +170,8 @@ def fidelity(p: ConvertPlan) -> float:
     else:
         now = sampling.sample_property(ob, owner, path, prop, k, p.check_frames)
     q_now = rotation_channels.quats_from_channels(now, owner.rotation_mode)
+    if not np.array_equal(p.delta, [1.0, 0.0, 0.0, 0.0]):
+        q_now = rotkit.quat_mul(p.delta, q_now)
     return float(np.max(rotkit.quat_angle(q_now, p.original)))
 
 

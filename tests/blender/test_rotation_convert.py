@@ -149,3 +149,77 @@ def test_convert_refuses_driven_rotation(scene):
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
     assert result == {"ERROR"} and "DrivenRot: its rotation is driven" in out
     assert ob.rotation_mode == "XYZ"
+
+
+@pytest.mark.parametrize("src_mode, dst_mode", [("QUATERNION", "XYZ"), ("XYZ", "QUATERNION"), ("XYZ", "ZYX"),
+                                                ("ZXY", "AXIS_ANGLE"), ("AXIS_ANGLE", "YZX")])
+def test_delta_rotations_are_carried_over(scene, src_mode, dst_mode):
+    """Blender rotates an object by delta @ rotation and takes the delta from delta_rotation_quaternion
+    in quaternion mode, from delta_rotation_euler (in the mode's order) in Euler modes, and none in
+    axis-angle mode: the converted motion, delta included, is the original's, by Blender's evaluation."""
+    ob = bpy.data.objects.new("Delta", None)
+    scene.collection.objects.link(ob)
+    ob.delta_rotation_euler = (0.3, -0.5, 1.2)
+    ob.delta_rotation_quaternion = Quaternion((0.8, 0.1, -0.4, 0.3)).normalized()
+    ob.rotation_mode = src_mode
+    keys = [(1, Quaternion((1, 0, 0, 0))), (10, Quaternion((0.2, 0.3, 0.9, -0.1)).normalized()),
+            (25, Quaternion((0.6, -0.7, 0.1, 0.4)).normalized())]
+    for f, q in keys:
+        if src_mode == "QUATERNION":
+            ob.rotation_quaternion = q
+            ob.keyframe_insert("rotation_quaternion", frame=f)
+        elif src_mode == "AXIS_ANGLE":
+            axis, angle = q.to_axis_angle()
+            ob.rotation_axis_angle = (angle, *axis)
+            ob.keyframe_insert("rotation_axis_angle", frame=f)
+        else:
+            ob.rotation_euler = q.to_euler(src_mode)
+            ob.keyframe_insert("rotation_euler", frame=f)
+    frames = range(1, 26)
+
+    def world():
+        out = []
+        for f in frames:
+            scene.frame_set(f)
+            out.append(ob.matrix_world.to_quaternion())
+        return out
+
+    before = world()
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=dst_mode, keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    assert ob.rotation_mode == dst_mode
+    after = world()
+    worst = max(angle_between(a, b) for a, b in zip(before, after, strict=True))
+    assert worst < 1e-5, worst
+    # The fidelity the operator reports is of the whole rotation, delta included.
+    reported = float(reports.split("largest difference from the original motion")[1].split("deg")[0])
+    assert reported < 1e-3
+
+
+def test_an_animated_delta_rotation_is_refused(scene):
+    ob = euler_object(scene, "XYZ", name="AnimatedDelta")
+    ob.delta_rotation_euler = (0.1, 0, 0)
+    ob.keyframe_insert("delta_rotation_euler", frame=1)
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"ERROR"}, reports
+    assert "AnimatedDelta" in reports and "delta rotation is animated" in reports
+    assert ob.rotation_mode == "XYZ"
+
+
+def test_an_unanimated_object_with_deltas_keeps_its_rotation(scene):
+    ob = bpy.data.objects.new("StillDelta", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = "XYZ"
+    ob.rotation_euler = (0.4, 0.2, -0.9)
+    ob.delta_rotation_euler = (0.3, -0.5, 1.2)
+    ob.delta_rotation_quaternion = Quaternion((0.8, 0.1, -0.4, 0.3)).normalized()
+    scene.frame_set(1)
+    before = ob.matrix_world.to_quaternion()
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
+    assert result == {"FINISHED"}, reports
+    scene.frame_set(1)
+    assert ob.rotation_mode == "QUATERNION"
+    assert angle_between(before, ob.matrix_world.to_quaternion()) < 1e-6
