@@ -256,6 +256,26 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
         return {"FINISHED"}
 
 
+def _skewed(m) -> bool:
+    """The 3x3 part of m has axes that are not perpendicular (beyond float32 rounding)."""
+    cols = [m.col[i].xyz.normalized() for i in range(3)]
+    return max(abs(cols[0].dot(cols[1])), abs(cols[0].dot(cols[2])), abs(cols[1].dot(cols[2]))) > 1e-5
+
+
+def _parent_local(ob, p, half):
+    """(matrix_parent_inverse, matrix_basis) that put a child of ob at the inertia box, or None.
+
+    Object-space results are a frame in ob's own space: identity inverse, the frame as
+    basis. World-space ones: ob's inverse world matrix, then the world frame.
+    """
+    if not p.world_space:
+        frame = Matrix.Translation(Vector(p.center_of_mass)) @ Quaternion(p.principal_orientation).to_matrix().to_4x4()
+        return Matrix.Identity(4), frame @ half
+    if abs(ob.matrix_world.determinant()) < 1e-30:
+        return None
+    return ob.matrix_world.inverted(), principal_frame_world(ob) @ half
+
+
 class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
     """Add a cube empty at each selected object's principal frame, sized to its equivalent inertia box"""
 
@@ -282,9 +302,23 @@ class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
             # A cube empty spans [-1, 1]: scale by half the sides (tiny floor keeps the matrix invertible).
             half = Matrix.Diagonal([max(0.5 * s, 1e-6) for s in p.box_size] + [1.0])
             context.collection.objects.link(empty)
+            world = principal_frame_world(ob) @ half
             if self.parent:
-                empty.parent = ob
-            empty.matrix_world = principal_frame_world(ob) @ half
+                # Keep the pose exactly, whatever the object's scale: through the parent
+                # inverse, as Blender's Keep Transform does. (Setting matrix_world under a
+                # non-uniformly scaled parent would lose the shear it takes, and skew the box.)
+                local = _parent_local(ob, p, half)
+                if local is None:
+                    self.report({"WARNING"}, f"{ob.name}: its matrix is singular; the box is not parented")
+                    empty.matrix_world = world
+                else:
+                    empty.parent = ob
+                    empty.matrix_parent_inverse, empty.matrix_basis = local
+            else:
+                empty.matrix_world = world
+                if _skewed(world):
+                    self.report({"WARNING"}, f"{ob.name}: its non-uniform scale skews the object-space box, which an "
+                                             "unparented empty cannot show; parent it, or compute in world space")
             added.append(empty.name)
             if p.box_clamped:
                 self.report({"WARNING"}, f"{ob.name}: the moments fit no solid box; a side was clamped to 0")

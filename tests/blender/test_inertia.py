@@ -220,6 +220,40 @@ def test_add_inertia_box(scene):
     assert box.matrix_world.translation.x == pytest.approx(2.0, abs=1e-5)
 
 
+
+@pytest.mark.parametrize("space", ["WORLD", "LOCAL"])
+def test_a_parented_inertia_box_keeps_its_pose_under_non_uniform_scale(scene, space):
+    """A box rotated inside a non-uniformly scaled object: parented, it must still be the unsheared box
+    the result gives (world space), or exactly the object-space frame carried by the object (object space)."""
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0)
+    ob.data.transform(Matrix.Rotation(0.5, 4, "Z") @ Matrix.Diagonal((2.0, 1.0, 0.5, 1.0)))
+    ob.scale = (1.0, 3.0, 1.0)
+    ob.rotation_euler = (0.2, 0.0, 0.3)
+    ob.location = (1.0, -2.0, 0.5)
+    bpy.context.view_layer.update()
+    assert _compute(space=space)[0] == {"FINISHED"}
+    p = ob.rotkit.mass
+    half = np.diag([*(0.5 * np.array(p.box_size)), 1.0])
+    frame = np.eye(4)
+    frame[:3, :3] = Quaternion(p.principal_orientation).to_matrix()
+    frame[:3, 3] = p.center_of_mass
+    want = frame @ half if space == "WORLD" else np.array(ob.matrix_world) @ frame @ half
+    for parent in (True, False):
+        result, out = operator_reports(bpy.ops.object.rotkit_add_inertia_box, parent=parent)
+        assert result == {"FINISHED"}, out
+        box = bpy.data.objects[sorted(o.name for o in bpy.data.objects if o.name.startswith("Cube_inertia"))[-1]]
+        assert (box.parent is ob) == parent
+        bpy.context.view_layer.update()
+        if space == "LOCAL" and not parent:  # a skewed box: no unparented empty can take it, and it says so
+            assert "skews the object-space box" in out
+            continue
+        assert "skews" not in out
+        assert np.allclose(np.array(box.matrix_world), want, atol=1e-5), (parent, np.array(box.matrix_world), want)
+    if space == "WORLD":
+        axes = want[:3, :3] / np.linalg.norm(want[:3, :3], axis=0)
+        assert np.allclose(axes.T @ axes, np.eye(3), atol=1e-6)  # a box, not a parallelepiped
+
+
 def test_align_to_principal_axes_keeps_the_mesh_in_place(scene):
     mesh = trimesh.creation.box(extents=[3.0, 2.0, 1.0])
     R = Rotation.from_euler("xyz", [0.5, 0.2, -0.4]).as_matrix()
