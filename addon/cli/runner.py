@@ -111,8 +111,10 @@ class Worker:
 def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]:
     """Jobs for every input file, and (input, error) for inputs that cannot be jobs."""
     options = task.options(args)
-    if task.writes_blend:
-        options["compress"] = args.compress  # in the options: a changed setting makes outputs out of date
+    if task.writes_blend and args.compress != "keep":
+        # In the options, so changing it makes outputs out of date; the default is left out,
+        # so records written before the option existed stay up to date.
+        options["compress"] = args.compress
     jobs = []
     found, missing, refused = files.discover(args.inputs, exclude=out_dir)
     bad = [(m, "no such file, folder or match") for m in missing] + refused
