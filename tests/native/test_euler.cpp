@@ -81,5 +81,47 @@ TEST(Euler, BothSolutionsAreTheRotationAndDifferByTheHalfTurnIdentity) {
   }
 }
 
+TEST(Euler, SecondSolutionMatchesTheNegatedPairsOnExactRotations) {
+  // Half turns, quarter turns and axis rotations have exact zeros (of either sign) and +-1 in
+  // their matrices: where atan2's branch cuts and copysign decide. The derived second solution
+  // must equal, modulo 2 pi, the atan2 of the negated pairs it replaces (written out here).
+  const double c[] = {0.0, -0.0, 0.5, -0.5, 0.7071067811865476, -0.7071067811865476, 1.0, -1.0};
+  const double pi = 3.14159265358979323846;
+  auto wrap = [pi](double a) { return std::remainder(a, 2.0 * pi); };
+  int checked = 0;
+  for (int o = 0; o < 6; ++o) {
+    const int i = kNames[o][0] - 'X', j = kNames[o][1] - 'X', k = kNames[o][2] - 'X';
+    const bool odd = (o == 1 || o == 2 || o == 5);
+    for (double w : c)
+      for (double x : c)
+        for (double y : c)
+          for (double z : c) {
+            const double n = std::sqrt(w * w + x * x + y * y + z * z);
+            if (n == 0.0) continue;
+            const quat q(w / n, x / n, y / n, z / n);
+            const mat3 R = matrix_from_quat(q);
+            auto r = [&](int row, int col) { return R[col][row]; };
+            const double cb = std::sqrt(r(i, i) * r(i, i) + r(j, i) * r(j, i));
+            if (!(cb > 1e-300)) continue;  // locked: one solution
+            vec3 e2;
+            euler_solutions_from_quat(q, kOrders[o], &e2);
+            vec3 want;
+            want[i] = std::atan2(-r(k, j), -r(k, k));
+            want[j] = std::atan2(-r(k, i), -cb);
+            const double s1 = std::sin(want[i]), c1 = std::cos(want[i]);
+            want[k] = std::atan2(s1 * r(i, k) - c1 * r(i, j), c1 * r(j, j) - s1 * r(j, k));
+            if (odd) want = -want;
+            for (int a = 0; a < 3; ++a) {
+              EXPECT_NEAR(wrap(e2[a] - want[a]), 0.0, 1e-12) << kNames[o] << " q " << w << " " << x << " " << y
+                                                            << " " << z << " angle " << a;
+              EXPECT_LE(std::abs(e2[a]), pi) << kNames[o];
+            }
+            EXPECT_QUAT_NEAR(quat_from_euler(e2, kOrders[o]), q, 1e-15 * 4) << kNames[o];
+            ++checked;
+          }
+  }
+  EXPECT_GT(checked, 6 * 1000);
+}
+
 }  // namespace
 }  // namespace rotkit
