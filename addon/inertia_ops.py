@@ -6,6 +6,7 @@ Densities are in mass per cubic scene unit (shell: per square unit); the
 scene's unit scale is not applied.
 """
 
+import hashlib
 import json
 import math
 import time
@@ -78,9 +79,40 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
         raise ValueError("the mesh has no faces")
     if space == "WORLD":
         points = convert.transform_points(ob.matrix_world, points)
+        triangles = _unmirrored(ob, triangles)
     t1 = time.perf_counter()
     result = _mass(points, triangles, density, mode, levels)
     return result, t1 - t0, time.perf_counter() - t1
+
+
+def _unmirrored(ob, triangles):
+    """A mirroring transform (negative determinant) turns the mesh inside out in world space:
+    the winding is reversed with it, so 'inverted' still describes the mesh's own normals."""
+    return triangles[:, ::-1] if ob.matrix_world.determinant() < 0.0 else triangles
+
+
+def source_fingerprint(ob, depsgraph, world_space: bool) -> str:
+    """What a stored result was computed from: the evaluated mesh's positions and face layout,
+    and in world space the object's transform (see stale_reason)."""
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        h = hashlib.blake2b(convert.mesh_positions(mesh).tobytes(), digest_size=16)
+        h.update(np.array([len(mesh.polygons), len(mesh.loops)], dtype=np.int64).tobytes())
+    finally:
+        evaluated.to_mesh_clear()
+    if world_space:
+        h.update(np.array(ob.matrix_world, dtype=np.float64).tobytes())
+    return h.hexdigest()
+
+
+def stale_reason(ob, depsgraph) -> str:
+    """Why ob's stored result no longer fits it, or '' (also when it has no fingerprint)."""
+    p = ob.rotkit.mass
+    if not p.source or source_fingerprint(ob, depsgraph, p.world_space) == p.source:
+        return ""
+    what = "mesh or transform" if p.world_space else "mesh"
+    return f"its {what} changed since Compute Mass Properties; compute again"
 
 
 def _mass(points, triangles, density, mode, level):
@@ -118,7 +150,8 @@ def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, 
     prev, est = None, float("inf")
     for level in range(2, max_level + 1):
         v, quads = rotkit.subdivide(points, sizes, indices, level, crease_edges=edges, creases=creases, limit=True)
-        r = _mass(v, convert.quads_to_triangles(quads), density, mode, level)
+        triangles = convert.quads_to_triangles(quads)
+        r = _mass(v, _unmirrored(ob, triangles) if space == "WORLD" else triangles, density, mode, level)
         if prev is not None:
             est = abs(r.mass - prev.mass) / 3.0 / max(abs(r.mass), 1e-300)
             if est <= tolerance:
@@ -237,6 +270,7 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
             scale = self.total_mass / r.mass if self.use_total_mass else 1.0
             store(ob, r, self.mode, self.space == "WORLD", scale)
+            ob.rotkit.mass.source = source_fingerprint(ob, depsgraph, self.space == "WORLD")
             ob.rotkit.mass.summary += note
             ob.rotkit.mass.density = scale if self.use_total_mass else self.density
             LAST_TIMINGS[ob.name] = (t_copy, t_compute)
@@ -293,8 +327,12 @@ class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
 
     def execute(self, context):
         added = []
+        depsgraph = context.evaluated_depsgraph_get()
         for ob in _with_results(context):
             p = ob.rotkit.mass
+            stale = stale_reason(ob, depsgraph)
+            if stale:
+                self.report({"WARNING"}, f"{ob.name}: {stale} (the box is of the stored result)")
             empty = bpy.data.objects.new(f"{ob.name}_inertia_box", None)
             empty.empty_display_type = "CUBE"
             empty.empty_display_size = 1.0
@@ -380,12 +418,17 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             for child, world in children:
                 child.matrix_world = world
             store(ob, r, self.mode, True)
+            ob.rotkit.mass.source = ""  # set below, once the moved mesh is evaluated
             ob.rotkit.mass.density = r.mass / (r.area if self.mode == "SHELL" else r.volume)
             if ob.modifiers:
                 self.report(
                     {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"
                 )
             self.report({"INFO"}, f"{ob.name}: origin at the center of mass, axes on the principal frame")
+        context.view_layer.update()
+        depsgraph = context.evaluated_depsgraph_get()
+        for ob, _r in plans:
+            ob.rotkit.mass.source = source_fingerprint(ob, depsgraph, True)
         return {"FINISHED"}
 
 
@@ -406,8 +449,9 @@ class ROTKIT_OT_set_rigid_body_mass(bpy.types.Operator):
 
     def execute(self, context):
         done = 0
+        depsgraph = context.evaluated_depsgraph_get()
         for ob in _with_results(context):
-            reason = _linked(ob)
+            reason = _linked(ob) or stale_reason(ob, depsgraph)
             if not reason and ob.rigid_body is None and not self.add_rigid_body:
                 reason = "has no rigid body (enable Add Rigid Body)"
             if reason:
@@ -538,6 +582,11 @@ class ROTKIT_OT_export_inertia(bpy.types.Operator, ExportHelper):
 
     def execute(self, context):
         objects = _with_results(context)
+        depsgraph = context.evaluated_depsgraph_get()
+        for ob in objects:
+            stale = stale_reason(ob, depsgraph)
+            if stale:
+                self.report({"WARNING"}, f"{ob.name}: {stale} (exported as stored)")
         writer, _ = EXPORTERS[self.format]
         text = writer(objects)
         try:

@@ -43,6 +43,9 @@ class ROTKIT_PG_mass_properties(bpy.types.PropertyGroup):
     closed: BoolProperty(name="Closed")
     inverted: BoolProperty(name="Inverted", description="Normals pointed inwards; integrated flipped")
     summary: StringProperty(name="Diagnostics")
+    source: StringProperty(
+        name="Source", description="Fingerprint of the evaluated mesh (and, in world space, the transform) it is of"
+    )
 
 
 _classes = (ROTKIT_PG_mass_properties,)

@@ -36,7 +36,7 @@ class ReportTask(Task):
     help = "rotation modes, animated channels, gimbal-lock frames, antipodal quaternion keys, open rigid bodies"
 
     def add_arguments(self, parser):
-        parser.add_argument("--gimbal-threshold", type=float, default=5.0, metavar="DEG",
+        parser.add_argument("--gimbal-threshold", type=_positive, default=5.0, metavar="DEG",
                             help="report frames whose middle Euler angle is within DEG of +-90 degrees (default 5)")
 
     def options(self, args):
@@ -103,6 +103,32 @@ def _upper(value: str) -> str:
     return value.upper()
 
 
+def _positive(value: str) -> float:
+    """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
+    import argparse
+    import math
+
+    try:
+        x = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{value!r} is not a number") from None
+    if not (x > 0 and math.isfinite(x)):
+        raise argparse.ArgumentTypeError(f"must be positive and finite, got {value}")
+    return x
+
+
+def _positive_int(value: str) -> int:
+    import argparse
+
+    try:
+        n = int(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{value!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return n
+
+
 class ConvertRotationTask(Task):
     name = "convert-rotation"
     help = "convert animated objects and pose bones to another rotation mode by sampling the whole motion"
@@ -116,8 +142,9 @@ class ConvertRotationTask(Task):
         parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
                             help="where the new keys go: every frame (default; exact at every frame), where "
                                  "the source had keys (Bezier between them), or every --step frames")
-        parser.add_argument("--step", type=int, default=2, help="with --keys step: frames between keys (default 2)")
-        parser.add_argument("--tolerance", type=float, default=0.01, metavar="DEG",
+        parser.add_argument("--step", type=_positive_int, default=2,
+                            help="with --keys step: frames between keys (default 2)")
+        parser.add_argument("--tolerance", type=_positive, default=0.01, metavar="DEG",
                             help="fail a file whose converted motion differs from the original by more than "
                                  "DEG degrees on any frame (default 0.01); nothing is written for it")
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
@@ -162,10 +189,11 @@ class BakeScrewTask(Task):
         parser.add_argument("--keys", default="EVERY", type=_upper, choices=("EVERY", "STEP", "ADAPTIVE"),
                             help="EVERY frame (default), every --step frames, or ADAPTIVE: the fewest keys within "
                                  "--angle-tolerance and --distance-tolerance of the screw path")
-        parser.add_argument("--step", type=int, default=2, help="with --keys step: frames between keys (default 2)")
-        parser.add_argument("--angle-tolerance", type=float, default=0.05, metavar="DEG",
+        parser.add_argument("--step", type=_positive_int, default=2,
+                            help="with --keys step: frames between keys (default 2)")
+        parser.add_argument("--angle-tolerance", type=_positive, default=0.05, metavar="DEG",
                             help="with --keys adaptive (default 0.05 degrees)")
-        parser.add_argument("--distance-tolerance", type=float, default=1e-4, metavar="D",
+        parser.add_argument("--distance-tolerance", type=_positive, default=1e-4, metavar="D",
                             help="with --keys adaptive, in scene units (default 0.0001)")
         parser.add_argument("--space", default="LOCAL", type=_upper, choices=("LOCAL", "WORLD"),
                             help="LOCAL: the channels' own space (default); WORLD: world-space screws for "
@@ -224,7 +252,7 @@ class InertiaTask(Task):
     def add_arguments(self, parser):
         parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
                             help="EXACT: closed solid (default); SHELL: thin surface; CONVEX: solid convex hull")
-        parser.add_argument("--density", type=float, default=1000.0,
+        parser.add_argument("--density", type=_positive, default=1000.0,
                             help="mass per cubic unit (SHELL: per square unit); default 1000")
         parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"))
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
@@ -232,7 +260,8 @@ class InertiaTask(Task):
         parser.add_argument("--limit-surface", action="store_true",
                             help="integrate the Catmull-Clark limit surface of each object's own mesh (with its "
                                  "creases), refined until the estimated relative error is below --tolerance")
-        parser.add_argument("--tolerance", type=float, default=1e-4, help="with --limit-surface (default 1e-4)")
+        parser.add_argument("--tolerance", type=_positive, default=1e-4,
+                            help="with --limit-surface: relative accuracy of the mass (default 1e-4)")
         parser.add_argument("--urdf", action="store_true", help="also write <name>.inertia.urdf (<inertial> blocks)")
         parser.add_argument("--mjcf", action="store_true", help="also write <name>.inertia.xml (MJCF <inertial>)")
 
@@ -265,7 +294,8 @@ class InertiaTask(Task):
                 if o["limit_surface"]:
                     r, level, est = inertia_ops.compute_limit(ob, o["mode"], o["space"], o["density"],
                                                               o["tolerance"])
-                    accuracy[ob.name] = {"level": level, "estimated_relative_error": est}
+                    accuracy[ob.name] = {"level": level, "estimated_relative_error": est,
+                                         "tolerance_reached": bool(est <= o["tolerance"])}
                 else:
                     r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"],
                                                                  o["density"])
@@ -273,6 +303,7 @@ class InertiaTask(Task):
                 errors[ob.name] = str(err)
                 continue
             inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
+            ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, depsgraph, o["space"] == "WORLD")
             ob.rotkit.mass.density = o["density"]
             done.append(ob)
         base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia

@@ -460,3 +460,30 @@ def test_drop_cached_releases_a_files_pages_and_keeps_its_content(tmp_path):
     assert _resident_pages(path) < total // 20
     assert hashlib.sha256(path.read_bytes()).digest() == hashlib.sha256(data).digest()
     files.drop_cached(tmp_path / "missing.bin")  # a hint: a missing file is no error
+
+
+@pytest.mark.parametrize("args", [
+    ("inertia", "--density", "-5"), ("inertia", "--density", "nan"), ("inertia", "--limit-surface", "--tolerance", "0"),
+    ("convert-rotation", "--to", "XYZ", "--step", "0"), ("convert-rotation", "--to", "XYZ", "--tolerance", "-1"),
+    ("bake-screw", "--angle-tolerance", "0"), ("report", "-j", "0"), ("report", "--timeout", "-2"),
+])
+def test_invalid_option_values_are_usage_errors(sample_dir, batch_env, tmp_path, args):
+    """A value no file could use stops the run before any file (exit code 2), naming the option."""
+    task, *rest = args
+    r = batch(batch_env, task, sample_dir, "-o", tmp_path / "out", *rest)
+    assert r.returncode == 2, r.stdout + r.stderr
+    option = rest[-2]  # the flag whose value is bad
+    assert f"argument {option}" in r.stderr or f"/{option}" in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_inertia_records_whether_the_limit_surface_tolerance_was_reached(sample_dir, batch_env, tmp_path):
+    r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "--mode", "shell", "--limit-surface",
+              "--tolerance", "1e-12", "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stdout + r.stderr
+    record = json.loads(next((tmp_path / "out").glob("*.inertia.json")).read_text())
+    accuracy = record["result"]["limit_surface"]
+    assert accuracy, record["result"]
+    for entry in accuracy.values():
+        assert entry["tolerance_reached"] is (entry["estimated_relative_error"] <= 1e-12)
+        assert entry["tolerance_reached"] is False  # 1e-12 is out of reach by level 7

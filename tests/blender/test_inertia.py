@@ -414,3 +414,57 @@ def test_subdivision_matches_blenders_subsurf_modifier(scene, primitive):
     _select_only(ours)
     assert _compute(mode=mode)[0] == {"FINISHED"}
     assert ours.rotkit.mass.area != pytest.approx(subdivided_area, rel=1e-3)
+
+
+def test_a_stored_result_that_no_longer_fits_is_not_used_silently(scene):
+    """Scaling the object (or editing its mesh) after Compute Mass Properties: Set Rigid Body Mass
+    refuses, naming the object; Add Inertia Box and Export warn; computing again clears it."""
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0)
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+    assert ob.rotkit.mass.mass == pytest.approx(1000.0, rel=1e-6)
+    ob.scale = (2.0, 2.0, 2.0)
+    bpy.context.view_layer.update()
+    result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass, add_rigid_body=True)
+    assert result == {"ERROR"} and "Cube: its mesh or transform changed since Compute Mass Properties" in out
+    assert ob.rigid_body is None  # nothing changed
+    result, out = operator_reports(bpy.ops.object.rotkit_add_inertia_box)
+    assert result == {"FINISHED"} and "changed since Compute Mass Properties" in out
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+    result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass, add_rigid_body=True)
+    assert result == {"FINISHED"}, out
+    assert ob.rigid_body.mass == pytest.approx(8000.0, rel=1e-6)
+    # A mesh edit is caught too, also for object-space results.
+    assert _compute(density=1000.0, space="LOCAL")[0] == {"FINISHED"}
+    ob.data.vertices[0].co.x += 0.25
+    ob.data.update()
+    bpy.context.view_layer.update()
+    result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass)
+    assert result == {"ERROR"} and "its mesh changed since" in out
+
+
+def test_a_mirrored_object_is_not_reported_inverted(scene):
+    """Negative scale turns the world-space mesh inside out; the diagnostics are of the mesh's own
+    normals (here correct), and the mass is the mirrored solid's."""
+    plain = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(0, 0, 0))
+    plain.scale = (2.0, 1.0, 1.0)
+    mirrored = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(4, 0, 0))
+    mirrored.scale = (-2.0, 1.0, 1.0)
+    flipped = _add(bpy.ops.mesh.primitive_cube_add, size=1.0, location=(8, 0, 0))
+    flipped.scale = (-2.0, 1.0, 1.0)
+    import bmesh
+
+    bm = bmesh.new()
+    bm.from_mesh(flipped.data)
+    bmesh.ops.reverse_faces(bm, faces=bm.faces)
+    bm.to_mesh(flipped.data)
+    bm.free()
+    bpy.context.view_layer.update()
+    for ob in (plain, mirrored, flipped):
+        _select_only(ob)
+        assert _compute(density=1.0)[0] == {"FINISHED"}
+    assert not plain.rotkit.mass.inverted and not mirrored.rotkit.mass.inverted
+    assert "inverted" not in mirrored.rotkit.mass.summary
+    assert flipped.rotkit.mass.inverted  # its own normals point inward
+    for ob in (mirrored, flipped):
+        assert ob.rotkit.mass.volume == pytest.approx(2.0, rel=1e-6)
+        assert np.allclose(ob.rotkit.mass.principal_moments, plain.rotkit.mass.principal_moments, rtol=1e-6)
