@@ -123,3 +123,9 @@ def ensure_fcurve(id_data, data_path, index, group=""):
 
 def remove_fcurve(id_data, fcurve):
     fcurves(id_data).remove(fcurve)
+
+
+def locked_fcurves(id_data, paths) -> list[str]:
+    """'path[index]' of the F-curves of id_data's action on `paths` that are locked (Graph Editor's lock)."""
+    curves = fcurves(id_data)
+    return [f"{fc.data_path}[{fc.array_index}]" for fc in (curves or ()) if fc.data_path in paths and fc.lock]

@@ -78,6 +78,9 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         raise ConvertError(f"{target.label}: its delta rotation is animated, which a conversion cannot carry over "
                            "(Blender applies delta_rotation_quaternion only in quaternion mode and "
                            "delta_rotation_euler only in Euler modes); remove those keys first")
+    locked = action_api.locked_fcurves(ob, _rotation_paths(path))
+    if locked:
+        raise ConvertError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to convert")
     src_prop, k = sampling.rotation_path(owner)
     ad = ob.animation_data
     if ad is not None and any(d.data_path in _rotation_paths(path) for d in ad.drivers):

@@ -84,6 +84,9 @@ def _check(target: Target, opts: BakeOptions) -> None:
         locks.append("rotation")
     if locks:
         raise BakeError(f"{target.label}: locked {', '.join(locks)} channels; unlock them to bake")
+    locked = action_api.locked_fcurves(ob, paths)
+    if locked:
+        raise BakeError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to bake")
     if opts.space == "WORLD" and path:
         raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
 

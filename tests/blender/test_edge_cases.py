@@ -4,6 +4,7 @@ import math
 
 import bpy
 import numpy as np
+import pytest
 from conftest import addon_module, operator_reports
 
 
@@ -225,3 +226,33 @@ def test_a_shared_action_is_not_rewritten_for_one_of_its_users(scene):
     assert not errors and a.rotation_mode == b.rotation_mode == "QUATERNION"
     scene.frame_set(20)
     assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-5
+
+
+@pytest.mark.parametrize("which", ["bake", "convert"])
+def test_a_locked_fcurve_is_not_rewritten(scene, which):
+    """The Graph Editor's F-curve lock: baking or converting refuses, names the curve, changes nothing."""
+    ob = bpy.data.objects.new("Locked", None)
+    scene.collection.objects.link(ob)
+    for f, x in ((1, 0.0), (10, 1.0)):
+        ob.location.x = x
+        ob.rotation_euler.z = x
+        ob.keyframe_insert("location", frame=f)
+        ob.keyframe_insert("rotation_euler", frame=f)
+    action = ob.animation_data.action
+    path = "location" if which == "bake" else "rotation_euler"
+    fc = next(c for c in addon_module("convert").action_fcurves(ob) if c.data_path == path and c.array_index == 0)
+    fc.lock = True
+
+    def counts():
+        curves = addon_module("convert").action_fcurves(ob)
+        return {(c.data_path, c.array_index): len(c.keyframe_points) for c in curves}
+
+    before = counts()
+    select_only(ob)
+    op = bpy.ops.anim.rotkit_bake_screw if which == "bake" else bpy.ops.anim.rotkit_convert_rotation
+    kwargs = {} if which == "bake" else {"mode": "QUATERNION", "keys": "EVERY"}
+    result, out = operator_reports(op, **kwargs)
+    assert result == {"ERROR"}, out
+    assert f"{path}[0]" in out and "locked" in out and "Locked" in out
+    assert counts() == before
+    assert ob.rotation_mode == "XYZ" and ob.animation_data.action == action
