@@ -107,13 +107,20 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
     if (!all_finite(p, static_cast<std::size_t>(n)))  // the fast test first; the search only on failure
       for (py::ssize_t i = 0; i < n; ++i)
         if (!std::isfinite(p[i])) {
-          // Report the batch position and the component of the first bad value.
-          std::string where =
-              a.core_size ? ("element " + std::to_string(i / static_cast<py::ssize_t>(a.core_size)) +
-                             ", component " + std::to_string(i % static_cast<py::ssize_t>(a.core_size)))
-                          : std::to_string(i);
+          // The numpy index of the first bad value in the argument as given: (vertex, axis) for a
+          // mesh's (n, 3) vertices, (sequence, element, component) for a batch of sequences.
+          std::vector<py::ssize_t> full(a.batch);
+          full.insert(full.end(), a.core.begin(), a.core.end());
+          std::string where;
+          py::ssize_t rest = i;
+          for (std::size_t d = full.size(); d-- > 0;) {
+            const py::ssize_t len = full[d] > 0 ? full[d] : 1;
+            where = std::to_string(rest % len) + (where.empty() ? "" : ", " + where);
+            rest /= len;
+          }
+          if (full.size() == 1) where += ",";
           throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
-                                (std::isnan(p[i]) ? "NaN" : "inf") + " at " + where);
+                                (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" + where + ")");
         }
   }
   return a;

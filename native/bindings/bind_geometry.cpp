@@ -21,6 +21,12 @@ Array vec_out(const vec3& v) {
 
 PrincipalAxesPy principal_axes_py(py::handle points_obj, py::handle weights_obj) {
   const char* fn = "principal_axes";
+  if (!points_obj.is_none()) {  // one point set: say (n, 3) for any wrong shape (take() would say (..., n, 3))
+    py::array probe = py::array::ensure(points_obj);
+    if (probe && probe.size() > 0 && !(probe.ndim() == 2 && probe.shape(1) == 3))
+      throw py::value_error(std::string(fn) + ": argument 'points' must have shape (n, 3), got " +
+                            shape_str(Shape(probe.shape(), probe.shape() + probe.ndim())));
+  }
   Arg pts = take(points_obj, fn, "points", {-1, 3});
   if (!pts.batch.empty())
     throw py::value_error(std::string(fn) + ": argument 'points' must have shape (n, 3), got " +

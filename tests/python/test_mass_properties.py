@@ -208,7 +208,7 @@ def test_index_types_and_float32_agree():
         (np.zeros((2, 3, 3)), [[0, 1, 2]], {}, r"'vertices' must have shape \(n, 3\) \(one mesh\), got \(2, 3, 3\)"),
         (np.eye(3), [[0, 1, 2, 0]], {}, r"'triangles' must have shape \(n, 3\), got \(1, 4\)"),
         (np.eye(3), [[0.0, 1.0, 2.0]], {}, "'triangles' must be an integer array"),
-        (np.array([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]]), [[0, 1, 2]], {}, "contains NaN at element 0"),
+        (np.array([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]]), [[0, 1, 2]], {}, r"contains NaN at index \(0, 2\)"),
         (np.eye(3), [[0, 1, 3]], {}, "triangle 0 has vertex index 3 .corner 2., out of range for 3"),
         (np.eye(3), [[0, -1, 2]], {}, "vertex index -1"),
         (np.eye(3), [[0, 1, 2]], {"mode": "solid"}, "'mode' must be 'exact', 'shell' or 'convex'"),
@@ -250,3 +250,21 @@ def test_mass_properties_releases_the_gil():
         ticks += 1
     t.join()
     assert ticks > 1000
+
+
+def test_nan_is_located_by_its_index_in_the_array_given():
+    """The first NaN is named by its numpy index: (vertex, axis) for a mesh, (sequence, element,
+    component) for a batch of sequences, so a user can look it up directly."""
+    import re
+
+    V, F = np.eye(4, 3), np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]])
+    V = V.copy()
+    V[3, 0] = np.nan
+    with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
+        rotkit.mass_properties(V, F)
+    q = np.tile([1.0, 0.0, 0.0, 0.0], (2, 5, 1))
+    q[1, 3, 2] = np.inf
+    with pytest.raises(ValueError, match=re.escape("'q' contains inf at index (1, 3, 2)")):
+        rotkit.quat_continuity(q)
+    with pytest.raises(ValueError, match=re.escape("contains NaN at index (4, 0)")):
+        rotkit.convex_hull(np.r_[np.eye(3), [[0, 0, 0], [np.nan, 0, 0]]])

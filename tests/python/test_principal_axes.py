@@ -42,9 +42,9 @@ def test_weights_equal_repeated_points(rng):
     "points, weights, message",
     [
         (np.zeros((0, 3)), None, "'points' is empty"),
-        (np.zeros((4, 2)), None, r"'points' must have shape \(\.\.\., n, 3\), got \(4, 2\)"),
+        (np.zeros((4, 2)), None, r"'points' must have shape \(n, 3\), got \(4, 2\)"),
         (np.zeros((2, 4, 3)), None, r"'points' must have shape \(n, 3\)"),
-        (np.array([[0, 0, np.nan]]), None, "'points' contains NaN at element 0, component 2"),
+        (np.array([[0, 0, np.nan]]), None, r"'points' contains NaN at index \(0, 2\)"),
         (np.zeros((3, 3)), np.zeros(2), r"'weights' must have shape \(3,\)"),
         (np.zeros((3, 3)), np.array([1.0, -1.0, 1.0]), "negative value at 1"),
         (np.zeros((3, 3)), np.zeros(3), "sums to zero"),
