@@ -115,6 +115,14 @@ def stale_reason(ob, depsgraph) -> str:
     return f"its {what} changed since Compute Mass Properties; compute again"
 
 
+def reworded(message: str, style: str) -> str:
+    """rotkit's advice in the words of where it is read: the UI's Mode menu ("ui") or the
+    batch tool's --mode option ("cli"); rotkit itself says mode='shell'."""
+    for mode in ("shell", "convex", "exact"):
+        message = message.replace(f"mode='{mode}'", f"Mode: {mode.title()}" if style == "ui" else f"--mode {mode}")
+    return message
+
+
 def _mass(points, triangles, density, mode, level):
     """rotkit.mass_properties; a mesh error of a subdivided mesh says so (its edge counts are
     the refined mesh's, not the cage's)."""
@@ -265,7 +273,7 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                         ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
                     )
             except ValueError as err:
-                failed.append(f"{ob.name}: {err}")
+                failed.append(f"{ob.name}: {reworded(str(err), 'ui')}")
                 continue
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
             scale = self.total_mass / r.mass if self.use_total_mass else 1.0

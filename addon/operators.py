@@ -38,6 +38,9 @@ class ROTKIT_OT_principal_axes(bpy.types.Operator):
         depsgraph = context.evaluated_depsgraph_get()
         done, failed = [], []
         for ob in _mesh_objects(context):
+            if ob.library is not None:  # its stored result could not be saved with this file
+                failed.append(f"{ob.name}: is linked from library '{ob.library.filepath}' and cannot be changed")
+                continue
             try:
                 result = self._compute(ob, depsgraph)
             except ValueError as err:

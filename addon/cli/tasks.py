@@ -300,7 +300,7 @@ class InertiaTask(Task):
                     r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"],
                                                                  o["density"])
             except ValueError as err:
-                errors[ob.name] = str(err)
+                errors[ob.name] = inertia_ops.reworded(str(err), "cli")
                 continue
             inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
             ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, depsgraph, o["space"] == "WORLD")

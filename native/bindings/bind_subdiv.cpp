@@ -116,7 +116,13 @@ void take_creases(const char* fn, CageArgs& c, py::handle edges_obj, py::handle 
   c.crease_sharpness = py::array_t<float, py::array::c_style | py::array::forcecast>(
       static_cast<py::ssize_t>(c.num_creases));
   float* s = c.crease_sharpness.mutable_data();
-  for (std::size_t i = 0; i < c.num_creases; ++i) s[i] = crease_to_sharpness(static_cast<float>(w.data()[i]));
+  for (std::size_t i = 0; i < c.num_creases; ++i) {
+    const double v = w.data()[i];
+    if (!(v >= 0.0 && v <= 1.0))
+      throw py::value_error(std::string(fn) + ": argument 'creases' must be within [0, 1] (Blender's edge crease), got " +
+                            std::to_string(v) + " at index " + std::to_string(i));
+    s[i] = crease_to_sharpness(static_cast<float>(v));
+  }
 }
 
 py::tuple subdivide_py(py::handle vertices_obj, py::handle sizes_obj, py::handle indices_obj, int level,

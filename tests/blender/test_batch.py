@@ -333,7 +333,7 @@ def test_inertia_reports_every_mesh_against_analytic_and_trimesh(sample_dir, bat
     cube = rec["objects"]["Cube"]  # the default 2 x 2 x 2 cube at density 1000
     assert abs(cube["mass"] - 8000.0) < 1e-2
     assert np.allclose(cube["principal_moments"], 8000.0 * (4 + 4) / 12, rtol=1e-6)
-    assert "open" in rec["errors"]["Suzanne"] and "shell" in rec["errors"]["Suzanne"]
+    assert "open" in rec["errors"]["Suzanne"] and "--mode shell" in rec["errors"]["Suzanne"]
     with (tmp_path / "exact" / "rigid_bodies.blend.inertia.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert {row["object"] for row in rows} == {"Cube", "Suzanne"}

@@ -109,7 +109,7 @@ def test_suzanne_is_open(scene):
     n = len(bpy.data.objects)
     result, out = _compute(mode="EXACT")
     assert result == {"ERROR"} and "Suzanne: mass_properties: mode 'exact' needs a closed" in out
-    assert "open (" in out and "mode='shell'" in out and not ob.rotkit.mass.valid
+    assert "open (" in out and "Mode: Shell" in out and "mode='" not in out and not ob.rotkit.mass.valid
     assert len(bpy.data.objects) == n
     assert _compute(mode="SHELL", density=3.0)[0] == {"FINISHED"}
     V, F = _world_arrays(ob)
@@ -195,6 +195,9 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     result, out = _compute()
     assert result == {"ERROR"} and "LibCube: is linked from library" in out
     assert len(bpy.data.objects) == n and not linked.rotkit.mass.valid
+    result, out = operator_reports(bpy.ops.object.rotkit_principal_axes, add_empty=True)
+    assert result == {"ERROR"} and "LibCube: is linked from library" in out
+    assert len(bpy.data.objects) == n and not linked.rotkit.principal.valid
 
 
 def test_add_inertia_box(scene):

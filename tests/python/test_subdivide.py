@@ -36,3 +36,14 @@ def test_bad_topology_is_reported():
         rotkit.subdivide(CUBE_V, [2], [0, 1], 1)
     with pytest.raises(ValueError, match="level must be in 0..8"):
         rotkit.subdivide(CUBE_V, [4], [0, 1, 3, 2], 9)
+
+
+def test_crease_values_outside_blenders_range_are_refused():
+    edges = np.array([[0, 1], [1, 3]])
+    for bad, message in (([2.0, 0.5], r"must be within \[0, 1\].*got 2.0+ at index 0"),
+                         ([0.5, -0.1], r"must be within \[0, 1\].*at index 1"),
+                         ([np.nan, 0.5], r"'creases' contains NaN at index \(0,\)")):
+        with pytest.raises(ValueError, match=message):
+            rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 1, crease_edges=edges, creases=bad)
+    v, _ = rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 1, crease_edges=edges, creases=[0.0, 1.0])
+    assert np.all(np.isfinite(v))
