@@ -256,3 +256,13 @@ def test_a_locked_fcurve_is_not_rewritten(scene, which):
     assert f"{path}[0]" in out and "locked" in out and "Locked" in out
     assert counts() == before
     assert ob.rotation_mode == "XYZ" and ob.animation_data.action == action
+
+
+def test_every_operator_that_changes_the_scene_is_undoable():
+    """Undo itself needs a window (bpy.ops.ed.undo does not poll headless), so pin the flag: every
+    operator of the add-on registers an undo step, except the exporter, which only writes a file."""
+    ops = {cls.bl_idname: set(getattr(cls, "bl_options", set())) for cls in bpy.types.Operator.__subclasses__()
+           if "rotation_toolkit" in cls.__module__}
+    assert len(ops) >= 12, sorted(ops)
+    not_undoable = sorted(name for name, flags in ops.items() if "UNDO" not in flags)
+    assert not_undoable == ["export_scene.rotkit_inertia"]
