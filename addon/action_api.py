@@ -129,3 +129,36 @@ def locked_fcurves(id_data, paths) -> list[str]:
     """'path[index]' of the F-curves of id_data's action on `paths` that are locked (Graph Editor's lock)."""
     curves = fcurves(id_data)
     return [f"{fc.data_path}[{fc.array_index}]" for fc in (curves or ()) if fc.data_path in paths and fc.lock]
+
+
+def _strip_fcurves(strip):
+    """The F-curves an NLA strip plays: its action's (on 4.4+, those of the strip's slot)."""
+    action = strip.action
+    if action is None:
+        return []
+    if not LAYERED:
+        return list(action.fcurves)
+    slot = getattr(strip, "action_slot", None)
+    out = []
+    for layer in action.layers:
+        for s in layer.strips:
+            bags = [s.channelbag(slot)] if slot is not None else list(getattr(s, "channelbags", []))
+            for bag in bags:
+                if bag is not None:
+                    out.extend(bag.fcurves)
+    return out
+
+
+def nla_strips_on(id_data, paths) -> list[str]:
+    """'track/strip' names of id_data's unmuted NLA strips whose action animates any of `paths`."""
+    ad = getattr(id_data, "animation_data", None)
+    if ad is None:
+        return []
+    found = []
+    for track in ad.nla_tracks:
+        if track.mute:
+            continue
+        for strip in track.strips:
+            if not strip.mute and any(fc.data_path in paths for fc in _strip_fcurves(strip)):
+                found.append(f"{track.name}/{strip.name}")
+    return found

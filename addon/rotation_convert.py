@@ -181,6 +181,12 @@ def fidelity(p: ConvertPlan) -> float:
 def convert_targets(targets, mode, density="source", step=1):
     """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
     errors = action_api.shared_action_errors(targets)
+    for t in targets:
+        strips = action_api.nla_strips_on(t.ob, _rotation_paths(t.path))
+        if strips:
+            errors.append(f"{t.label}: its rotation is also animated by NLA strips ({', '.join(strips)}), whose "
+                          "curves a mode change would silence; bake the NLA into one action first (Object > "
+                          "Animation > Bake Action), or remove the strips")
     if errors:
         return {}, errors
     plans = []

@@ -223,3 +223,26 @@ def test_an_unanimated_object_with_deltas_keeps_its_rotation(scene):
     scene.frame_set(1)
     assert ob.rotation_mode == "QUATERNION"
     assert angle_between(before, ob.matrix_world.to_quaternion()) < 1e-6
+
+
+@pytest.mark.parametrize("active", [False, True])
+def test_rotation_animated_by_nla_strips_is_refused(scene, active):
+    """A mode change silences NLA strips' curves of the old mode: refused, named, nothing changed
+    (also when the object has no active action and would otherwise be converted 'mode only')."""
+    ob = euler_object(scene, "XYZ", name="Strips")
+    ad = ob.animation_data
+    track = ad.nla_tracks.new()
+    track.name = "Base"
+    track.strips.new("Walk", 1, ad.action)
+    ad.action = None
+    if active:  # an active action on top, keying only location
+        ob.location.x = 1.0
+        ob.keyframe_insert("location", index=0, frame=1)
+    frames = range(1, 61)
+    before = motion(scene, ob, frames)
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"ERROR"}, reports
+    assert "Strips: its rotation is also animated by NLA strips (Base/Walk)" in reports
+    assert ob.rotation_mode == "XYZ"
+    assert max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True)) < 1e-6
