@@ -10,6 +10,7 @@ import hashlib
 import json
 import math
 import time
+from xml.sax.saxutils import quoteattr
 
 import bpy
 import numpy as np
@@ -477,6 +478,17 @@ class ROTKIT_OT_set_rigid_body_mass(bpy.types.Operator):
         return {"FINISHED"} if done else {"CANCELLED"}
 
 
+def unscaled_note(ob) -> str:
+    """'' unless ob's stored result is in object space while ob is scaled: then its values are
+    the unscaled mesh's, not the solid the object shows (URDF/MJCF would carry them as they are)."""
+    p = ob.rotkit.mass
+    _, _, scale = ob.matrix_world.decompose()
+    if p.world_space or all(abs(s - 1.0) <= 1e-6 for s in scale):
+        return ""
+    return (f"computed in object space, so the values are of the unscaled mesh; the object's scale "
+            f"({', '.join(f'{s:.4g}' for s in scale)}) is not in them (compute in world space for the scaled solid)")
+
+
 def object_frame_inertial(ob):
     """(pos (3,), quat [w, x, y, z], mass, principal moments) in ob's frame without scale."""
     p = ob.rotkit.mass
@@ -528,7 +540,7 @@ def export_urdf(objects):
         # which is Blender's 'XYZ' Euler order.
         rpy = Quaternion(q).to_euler("XYZ")
         lines += [
-            f'  <link name="{ob.name}">',
+            f"  <link name={quoteattr(ob.name)}>",
             "    <inertial>",
             f'      <origin xyz="{" ".join(map(_f, pos))}" rpy="{" ".join(map(_f, rpy))}"/>',
             f'      <mass value="{_f(mass)}"/>',
@@ -545,7 +557,7 @@ def export_mjcf(objects):
     for ob in objects:
         pos, q, mass, moments = object_frame_inertial(ob)
         lines += [
-            f'    <body name="{ob.name}">',
+            f"    <body name={quoteattr(ob.name)}>",
             (
                 f'      <inertial pos="{" ".join(map(_f, pos))}" quat="{" ".join(map(_f, q))}" mass="{_f(mass)}" '
                 f'diaginertia="{" ".join(map(_f, moments))}"/>'
@@ -595,6 +607,9 @@ class ROTKIT_OT_export_inertia(bpy.types.Operator, ExportHelper):
             stale = stale_reason(ob, depsgraph)
             if stale:
                 self.report({"WARNING"}, f"{ob.name}: {stale} (exported as stored)")
+            why = unscaled_note(ob)
+            if why and self.format != "JSON":
+                self.report({"WARNING"}, f"{ob.name}: {why}")
         writer, _ = EXPORTERS[self.format]
         text = writer(objects)
         try:

@@ -323,12 +323,14 @@ class InertiaTask(Task):
             files.atomic_write_text(Path(str(base) + ".urdf"), inertia_ops.export_urdf(done))
         if o["mjcf"] and done:
             files.atomic_write_text(Path(str(base) + ".xml"), inertia_ops.export_mjcf(done))
-        return {"objects": per_object, "errors": errors, "limit_surface": accuracy}
+        notes = {ob.name: note for ob in done if (note := inertia_ops.unscaled_note(ob))}
+        return {"objects": per_object, "errors": errors, "limit_surface": accuracy, "notes": notes}
 
     def summary(self, r):
         errs = "; ".join(f"{k}: {v}" for k, v in r["errors"].items())
         masses = ", ".join(f"{k} {v['mass']:.4g}" for k, v in r["objects"].items())
-        return f"{len(r['objects'])} mesh(es): {masses or '-'}" + (f"; not computed: {errs}" if errs else "")
+        notes = "".join(f"; note: {k} {v}" for k, v in r.get("notes", {}).items())
+        return f"{len(r['objects'])} mesh(es): {masses or '-'}" + (f"; not computed: {errs}" if errs else "") + notes
 
 
 TASKS[InertiaTask.name] = InertiaTask()

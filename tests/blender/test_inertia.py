@@ -471,3 +471,24 @@ def test_a_mirrored_object_is_not_reported_inverted(scene):
     for ob in (mirrored, flipped):
         assert ob.rotkit.mass.volume == pytest.approx(2.0, rel=1e-6)
         assert np.allclose(ob.rotkit.mass.principal_moments, plain.rotkit.mass.principal_moments, rtol=1e-6)
+
+
+def test_urdf_and_mjcf_escape_names_and_warn_about_unscaled_object_space_results(scene, tmp_path):
+    import xml.etree.ElementTree as ET
+
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0)
+    ob.name = 'A&B "q" <1>'
+    assert _compute()[0] == {"FINISHED"}
+    for fmt, ext, tag in (("URDF", ".urdf", "link"), ("MJCF", ".xml", "body")):
+        path = tmp_path / f"out{ext}"
+        result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(path), format=fmt)
+        assert result == {"FINISHED"}, out
+        names = [e.get("name") for e in ET.parse(path).getroot().iter(tag)]
+        assert names == ['A&B "q" <1>']
+        assert "object space" not in out
+    ob.scale = (2.0, 1.0, 1.0)
+    bpy.context.view_layer.update()
+    assert _compute(space="LOCAL")[0] == {"FINISHED"}
+    result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(tmp_path / "s.urdf"),
+                                   format="URDF")
+    assert result == {"FINISHED"} and "computed in object space, so the values are of the unscaled mesh" in out
