@@ -87,6 +87,17 @@ def _check(target: Target, opts: BakeOptions) -> None:
     locked = action_api.locked_fcurves(ob, paths)
     if locked:
         raise BakeError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to bake")
+    for fc in action_api.fcurves(ob) or ():
+        if fc.data_path not in paths:
+            continue
+        name = f"{fc.data_path}[{fc.array_index}]"
+        kinds = sorted({m.type for m in fc.modifiers if m.type != "CYCLES"})
+        if kinds:  # the bake samples through them and they would stay on the baked keys: applied twice
+            raise BakeError(f"{target.label}: {name} has F-curve modifiers ({', '.join(kinds)}); apply or remove "
+                            "them first (a Cycles modifier is fine)")
+        if fc.extrapolation == "LINEAR":  # past the last key the baked keys would extrapolate another slope
+            raise BakeError(f"{target.label}: {name} extrapolates linearly; set its extrapolation to constant "
+                            "first (Channel > Extrapolation Mode)")
     if opts.space == "WORLD" and path:
         raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
 

@@ -266,3 +266,34 @@ def test_every_operator_that_changes_the_scene_is_undoable():
     assert len(ops) >= 12, sorted(ops)
     not_undoable = sorted(name for name, flags in ops.items() if "UNDO" not in flags)
     assert not_undoable == ["export_scene.rotkit_inertia"]
+
+
+@pytest.mark.parametrize("case", ["noise", "linear"])
+def test_bake_screw_refuses_modifiers_and_linear_extrapolation(scene, case):
+    """Baking samples through F-curve modifiers (which would then apply twice) and cannot keep a
+    linear extrapolation's slope: both are refused, named, with nothing changed."""
+    ob = bpy.data.objects.new("Extra", None)
+    scene.collection.objects.link(ob)
+    for f, x in ((1, 0.0), (10, 1.0), (20, -0.5)):
+        ob.location = (x, 0, 0)
+        ob.rotation_euler = (0, 0, x)
+        ob.keyframe_insert("location", frame=f)
+        ob.keyframe_insert("rotation_euler", frame=f)
+    curves = addon_module("convert").action_fcurves(ob)
+    fc = next(c for c in curves if c.data_path == "location" and c.array_index == 0)
+    if case == "noise":
+        fc.modifiers.new("NOISE")
+    else:
+        fc.extrapolation = "LINEAR"
+    before = [(c.data_path, c.array_index, len(c.keyframe_points)) for c in curves]
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"}, out
+    assert "Extra: location[0]" in out and ("NOISE" in out if case == "noise" else "extrapolates linearly" in out)
+    assert [(c.data_path, c.array_index, len(c.keyframe_points)) for c in curves] == before
+    # A Cycles modifier alone is fine.
+    if case == "noise":
+        fc.modifiers.remove(fc.modifiers[0])
+        fc.modifiers.new("CYCLES")
+        result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+        assert result == {"FINISHED"}, out
