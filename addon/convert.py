@@ -254,8 +254,13 @@ def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:
             "easing": np.zeros(n, dtype=np.int32)}
 
 
-def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
-    """LINEAR keys at (frames, values); keys outside [frames[0], frames[-1]] keep all their attributes."""
+def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray, tail=None) -> None:
+    """LINEAR keys at (frames, values); keys outside [frames[0], frames[-1]] keep all their attributes.
+
+    tail: None, or (a, b): the keys after the range (and the outgoing handle carried over at
+    its end) get their values mapped v -> a v + b, for an Euler channel whose new end sits on
+    another branch of the same rotation (see rotation_channels.write_channel).
+    """
     old = read_keys(fc)
     f = old["co"][:, 0] if len(old["co"]) else np.empty(0)
     before, after = f < frames[0] - 1e-4, f > frames[-1] + 1e-4
@@ -274,14 +279,24 @@ def replace_keys_in_range(fc, frames: np.ndarray, values: np.ndarray) -> None:
         old[side] = np.where(np.isin(old[side], automatic), free, old[side])
     start_hit = np.flatnonzero(np.abs(f - frames[0]) <= 1e-4)
     end_hit = np.flatnonzero(np.abs(f - frames[-1]) <= 1e-4)
+    # Both handles of such an end key are FREE: an automatic handle on its baked (LINEAR) side
+    # would turn the carried-over one with it.
     if before.any() and len(start_hit):
         i = start_hit[0]
         new["handle_left"][0] = old["handle_left"][i]
         new["handle_left_type"][0] = free
+        new["handle_right_type"][0] = free
+    if tail is not None and after.any():
+        a, b = tail
+        for name in ("co", "handle_left", "handle_right"):
+            old[name][after, 1] = a * old[name][after, 1] + b
+        for i in end_hit:
+            old["handle_right"][i, 1] = a * old["handle_right"][i, 1] + b
     if after.any() and len(end_hit):
         i = end_hit[0]
         new["handle_right"][-1] = old["handle_right"][i]
         new["handle_right_type"][-1] = free
+        new["handle_left_type"][-1] = free
         new["interpolation"][-1] = old["interpolation"][i]
     merged = {k: np.concatenate([old[k][keep], new[k]]) for k in new}
     order = np.argsort(merged["co"][:, 0], kind="stable")

@@ -76,6 +76,43 @@ def write_channel(id_data, owner, owner_path: str, prop: str, frames: np.ndarray
     from . import convert
 
     path = sampling.channel_path(owner_path, prop)
+    tails = [None] * values.shape[0]
+    if prop == "rotation_euler" and owner.rotation_mode in sampling.EULER_ORDERS and len(frames):
+        tails = _euler_tail_maps(id_data, owner, path, frames[-1], values[:, -1])
     for i in range(values.shape[0]):
         fc = action_api.ensure_fcurve(id_data, path, i, group=group_name(owner_path, owner))
-        convert.replace_keys_in_range(fc, frames, values[i])
+        convert.replace_keys_in_range(fc, frames, values[i], tails[i])
+
+
+def _euler_tail_maps(id_data, owner, path, end, new_end):
+    """Per channel (a, b) or None: how to map the Euler keys after `end` so that they continue
+    from the new value at `end` without changing the motion.
+
+    New Euler values at a range end may be another set for the same rotation than the old:
+    whole turns apart, or on the other branch (i + pi, pi - j, k + pi). Either map holds for
+    every set of angles, so applied to the keys after the range (values and handles) it keeps
+    their motion exactly and keeps the curves continuous at the end.
+    """
+    curves = [action_api.find_fcurve(id_data, path, i) for i in range(3)]
+    if not any(fc is not None and len(fc.keyframe_points) and
+               fc.keyframe_points[-1].co[0] > end + 1e-4 for fc in curves):  # keys are kept sorted by frame
+        return [None] * 3
+    current = list(owner.rotation_euler)
+    old_end = np.array([fc.evaluate(end) if fc is not None and len(fc.keyframe_points) else current[i]
+                        for i, fc in enumerate(curves)])
+    order = owner.rotation_mode
+    i, j, k = ("XYZ".index(order[0]), "XYZ".index(order[1]), "XYZ".index(order[2]))
+    for flip in (False, True):
+        a, b = np.ones(3), np.zeros(3)
+        if flip:
+            a[j] = -1.0
+            b[[i, j, k]] = np.pi
+        mapped = a * old_end + b
+        turns = np.round((np.asarray(new_end) - mapped) / (2.0 * np.pi))
+        if np.allclose(mapped + 2.0 * np.pi * turns, new_end, atol=1e-3):
+            b = b + 2.0 * np.pi * turns
+            if not flip and not turns.any():
+                return [None] * 3
+            return [(float(a[c]), float(b[c])) for c in range(3)]
+    return [None] * 3  # not the same rotation at the end: leave the keys after it as they are
+

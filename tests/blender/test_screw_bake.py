@@ -308,3 +308,37 @@ def test_linked_library_object_is_refused(scene, tmp_path):
     select_only(linked)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"ERROR"} and "LibMover: linked library data cannot be changed" in out
+
+
+@pytest.mark.parametrize("order", ["XYZ", "ZXY", "YZX", "XZY"])
+@pytest.mark.parametrize("scene_range, kept", [((1, 15), range(10, 21)), ((5, 20), range(1, 11))])
+def test_frame_range_bake_keeps_the_euler_motion_outside_the_range(scene, order, scene_range, kept):
+    """Baking only the keys in the scene range (of keys 1, 10, 20): the new Euler set at the range end
+    may be another set for the same rotation; the keys after it are carried onto that set, and the
+    kept segment's handles stay, so the motion outside the range is Blender's evaluation as before."""
+    from mathutils import Euler
+
+    ob = bpy.data.objects.new("Ranged", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = order
+    for f, e in ((1, (-0.161, -3.045, 0.517)), (10, (2.9, 0.4, -2.2)), (20, (0.3, -1.1, 2.6))):
+        ob.rotation_euler = e
+        ob.keyframe_insert("rotation_euler", frame=f)
+    scene.frame_start, scene.frame_end = scene_range
+
+    def rotations(frames):
+        out = []
+        for f in frames:
+            scene.frame_set(f)
+            out.append(Euler(tuple(ob.rotation_euler), order).to_quaternion())
+        return out
+
+    before = rotations(kept)
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o == ob)
+    bpy.context.view_layer.objects.active = ob
+    result = bpy.ops.anim.rotkit_bake_screw(use_frame_range=True)
+    assert result == {"FINISHED"}
+    after = rotations(kept)
+    worst = max(a.rotation_difference(b).angle for a, b in zip(before, after, strict=True))
+    assert min(worst, 2 * np.pi - worst) < 1e-3, np.degrees(worst)
