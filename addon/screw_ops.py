@@ -120,6 +120,10 @@ class ROTKIT_OT_screw_blend_setup(bpy.types.Operator):
             item.weight = 1.0 / len(targets)
         sb.enabled = True
         screw_blend.update_all(context.scene)
+        mirrored = [t.name for t in targets if t.matrix_world.determinant() < 0.0]
+        if mirrored:  # a reflection is no rotation: decomposing it gives a rotation and a negative scale
+            self.report({"WARNING"}, f"{', '.join(mirrored)}: mirrored (negative scale); the blend uses the rotation "
+                                     "its matrix decomposes into, so the follower's axes are not mirrored with it")
         self.report({"INFO"}, f"{ob.name} follows the screw blend of {', '.join(t.name for t in targets)}")
         return {"FINISHED"}
 

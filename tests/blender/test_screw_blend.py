@@ -149,3 +149,15 @@ def test_screw_parameters_between_keys_match_pytransform3d(scene):
     bpy.types.ROTKIT_PT_screw_motion.draw(SimpleNamespace(layout=Layout(labels)), ctx)
     assert any(t.startswith(f"Angle {math.degrees(theta):.2f}") for t in labels), labels
     assert any(t.startswith("Pitch ") for t in labels)
+
+
+def test_a_mirrored_source_is_named_in_a_warning(scene):
+    a = empty(scene, "Plain", (1, 0, 0), (0.3, 0, 0))
+    m = empty(scene, "Mirror", (0, 1, 0), (0, 0, 0))
+    m.scale = (-1.0, 1.0, 1.0)
+    f = empty(scene, "Follower", (0, 0, 0), (0, 0, 0))
+    bpy.context.view_layer.update()
+    select(f, a, m)
+    result, out = operator_reports(bpy.ops.object.rotkit_screw_blend_setup)
+    assert result == {"FINISHED"}
+    assert "Mirror: mirrored (negative scale)" in out and "Plain: mirrored" not in out
