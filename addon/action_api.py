@@ -125,10 +125,19 @@ def remove_fcurve(id_data, fcurve):
     fcurves(id_data).remove(fcurve)
 
 
+def curves_on(id_data, paths, size: int = 4) -> list:
+    """The F-curves of id_data's action on `paths` (indices 0..size-1), found by path: a bone's few
+    curves without walking an armature's whole action."""
+    curves = fcurves(id_data)
+    if curves is None:
+        return []
+    found = (curves.find(p, index=i) for p in sorted(paths) for i in range(size))
+    return [fc for fc in found if fc is not None]
+
+
 def locked_fcurves(id_data, paths) -> list[str]:
     """'path[index]' of the F-curves of id_data's action on `paths` that are locked (Graph Editor's lock)."""
-    curves = fcurves(id_data)
-    return [f"{fc.data_path}[{fc.array_index}]" for fc in (curves or ()) if fc.data_path in paths and fc.lock]
+    return [f"{fc.data_path}[{fc.array_index}]" for fc in curves_on(id_data, paths) if fc.lock]
 
 
 def _strip_fcurves(strip):

@@ -87,9 +87,7 @@ def _check(target: Target, opts: BakeOptions) -> None:
     locked = action_api.locked_fcurves(ob, paths)
     if locked:
         raise BakeError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to bake")
-    for fc in action_api.fcurves(ob) or ():
-        if fc.data_path not in paths:
-            continue
+    for fc in action_api.curves_on(ob, paths):
         name = f"{fc.data_path}[{fc.array_index}]"
         kinds = sorted({m.type for m in fc.modifiers if m.type != "CYCLES"})
         if kinds:  # the bake samples through them and they would stay on the baked keys: applied twice
