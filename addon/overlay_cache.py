@@ -99,7 +99,15 @@ def _capped_message(frames, total, what):
     return f"{what}: showing {frames} of {total} (Max Frames)" if frames < total else ""
 
 
+def _out_of_budget(what):
+    """The entry of a one-frame layer (an object's triad, its box) once Max Frames is used up:
+    nothing drawn, counted as capped, with a notice."""
+    return Entry(*_empty(), 0, 1, _capped_message(0, 1, what))
+
+
 def _object_triads(ob, ob_eval, s, budget):
+    if budget < 1:
+        return _out_of_budget("object triad")
     m = convert.object_matrices([ob_eval])
     relative = s.size_mode == "RELATIVE"
     pos, col = rotkit.triad_lines(m, size=s.size, normalize=not relative, colors=_axis_colors(s))
@@ -199,6 +207,8 @@ def _principal_boxes(ob, ob_eval, s, budget):
     p = getattr(ob, "rotkit", None)
     if p is None or not p.principal.valid:
         return None
+    if budget < 1:
+        return _out_of_budget("principal box")
     p = p.principal
     q = np.array(p.orientation, dtype=np.float64)  # [w, x, y, z] as stored
     size = np.array(p.box_size, dtype=np.float64)

@@ -370,6 +370,21 @@ def test_cap_thins_out_and_says_so(scene, overlay):
     assert cache_module().CACHE.capped
 
 
+
+def test_the_cap_counts_object_triads_too(scene, overlay):
+    """Max Frames is a budget over every object: one triad per object counts against it as well."""
+    for i in range(12):
+        ob = bpy.data.objects.new(f"E{i:02d}", None)
+        scene.collection.objects.link(ob)
+        ob.location.x = i
+    overlay.object_triads = True
+    overlay.max_count = 5
+    bpy.context.view_layer.update()
+    cache = cache_module().CACHE
+    assert (cache.frames, cache.total) == (5, 12) and cache.capped
+    names = {o.session_uid: o.name for o in scene.objects}
+    assert len(cache.notes(names)) == 7 and all("showing 0 of 1" in n for n in cache.notes(names))
+
 def test_bad_input_raises_nothing(scene, overlay):
     def non_manifold(bm):
         v = [bm.verts.new(c) for c in ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1))]
