@@ -54,10 +54,11 @@ def modifier_vertices(ob, level, limit):
     "limit, level, creases",
     [
         (False, 3, (1.0, 0.7, 0.35)),
-        # On the limit surface, vertices next to creases differ from Blender's patch evaluation
-        # (up to 1.6e-2 at level 3 here) until the level passes the sharpness (10 c^2 = 4.9
-        # for c = 0.7); without creases they agree at any level.
         (True, 3, (0.0, 0.0, 0.0)),
+        # Limit points next to semi-sharp creases (sharpness 10 c^2 = 4.9 for c = 0.7) match also at
+        # levels below the sharpness (before the fix they were up to 1.6e-2 off at level 3).
+        (True, 1, (1.0, 0.7, 0.35)),
+        (True, 3, (1.0, 0.7, 0.35)),
         (True, 6, (1.0, 0.7, 0.35)),
     ],
 )

@@ -47,3 +47,27 @@ def test_crease_values_outside_blenders_range_are_refused():
             rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 1, crease_edges=edges, creases=bad)
     v, _ = rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 1, crease_edges=edges, creases=[0.0, 1.0])
     assert np.all(np.isfinite(v))
+
+
+@pytest.mark.parametrize("crease", [0.5, 0.6, 0.8])
+def test_limit_points_with_semi_sharp_creases_lie_on_the_surface(crease):
+    """limit=True puts every vertex on the limit surface also where a semi-sharp crease (Blender crease
+    < 1: OpenSubdiv sharpness 10 c^2) has not decayed by the requested level. Reference: plain
+    (not limit) refinement to level 8, which converges to the surface (level 7 is within 3e-3 of it
+    at crease 0.8; an unfixed limit was 0.08-0.16 off)."""
+    from scipy.spatial import cKDTree
+
+    edges = np.array(sorted({tuple(sorted((f[k], f[(k + 1) % 4]))) for f in CUBE_F for k in range(4)}))
+    creases = np.full(len(edges), crease)
+    sizes = np.full(6, 4)
+    fine, _ = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), 8, crease_edges=edges, creases=creases)
+    tree = cKDTree(fine)
+    for level in (1, 2, 3):
+        v, q = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), level, crease_edges=edges, creases=creases, limit=True)
+        assert len(v) == 2 + 6 * 4**level and q.shape == (6 * 4**level, 4)
+        dist, _ = tree.query(v)
+        assert dist.max() < 2e-3, (level, dist.max())
+    # The same faces as without limit: only positions move.
+    _, q_plain = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), 2, crease_edges=edges, creases=creases)
+    _, q_limit = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), 2, crease_edges=edges, creases=creases, limit=True)
+    assert np.array_equal(q_plain, q_limit)

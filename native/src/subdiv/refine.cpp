@@ -1,5 +1,7 @@
 #include "rotkit/subdiv/refine.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -26,12 +28,39 @@ struct Point {
 
 }  // namespace
 
+// The level at which the limit of level `level`'s vertices is taken. PrimvarRefiner::Limit is exact
+// only where no semi-sharp crease is left, and a crease's sharpness falls by one per level: with
+// sharpness s it is gone at level ceil(s), and its neighbourhood is smooth one level later (at
+// ceil(s) the limit is still ~1e-3 off; from ceil(s) + 1 on it matches Blender's modifier to 2e-7). A vertex's limit point is that of its child vertex, and in
+// uniform refinement (child vertices of vertices first) level l's vertex i is vertex i of every
+// later level: so refine on to that level, take the limit there, and keep the first vertices.
+// Capped at level 8 and at about 2^25 faces; past either, points near the sharpest semi-sharp
+// creases stay slightly off the surface (the tests measure how little).
+int limit_level(const PolyMesh& mesh, int level) {
+  float semi = 0.0f;
+  for (std::size_t i = 0; i < mesh.num_creases; ++i) {
+    const float s = mesh.crease_sharpness[i];
+    if (s > 0.0f && s < Sdc::Crease::SHARPNESS_INFINITE && s > semi) semi = s;
+  }
+  int target = std::max(level, static_cast<int>(std::ceil(semi)) + 1);
+  double faces = 0.0;
+  for (std::size_t f = 0; f < mesh.num_faces; ++f) faces += mesh.face_sizes[f] == 4 ? 1.0 : mesh.face_sizes[f];
+  for (int l = 1; l <= level; ++l) faces *= 4.0;
+  int reached = level;
+  while (reached < target && reached < 8 && faces * 4.0 <= 33554432.0) {
+    faces *= 4.0;
+    ++reached;
+  }
+  return reached;
+}
+
 QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   if (level < 0 || level > 8)
     throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
   detail::validate_poly_mesh(mesh);
   std::unique_ptr<Far::TopologyRefiner> refiner = detail::create_refiner(mesh);
-  Far::TopologyRefiner::UniformOptions options(level);
+  const int deepest = limit ? limit_level(mesh, level) : level;
+  Far::TopologyRefiner::UniformOptions options(deepest);
   options.fullTopologyInLastLevel = limit;  // PrimvarRefiner::Limit needs the last level's full topology
   refiner->RefineUniform(options);
 
@@ -40,7 +69,7 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
     for (int c = 0; c < 3; ++c) verts[i].p[c] = mesh.vertices[3 * i + c];
   Far::PrimvarRefiner primvar(*refiner);
   Point* src = verts.data();
-  for (int l = 1; l <= level; ++l) {
+  for (int l = 1; l <= deepest; ++l) {
     Point* dst = src + refiner->GetLevel(l - 1).GetNumVertices();
     primvar.Interpolate(l, src, dst);
     src = dst;
@@ -49,10 +78,10 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   const Far::TopologyLevel& last = refiner->GetLevel(level);
   std::vector<Point> on_limit;
   if (limit) {
-    on_limit.resize(static_cast<std::size_t>(last.GetNumVertices()));
+    on_limit.resize(static_cast<std::size_t>(refiner->GetLevel(deepest).GetNumVertices()));
     Point* dst = on_limit.data();
     primvar.Limit(src, dst);
-    src = on_limit.data();
+    src = on_limit.data();  // its first last.GetNumVertices() points are level `level`'s vertices
   }
   QuadMesh out;
   out.vertices.resize(3 * static_cast<std::size_t>(last.GetNumVertices()));
