@@ -86,8 +86,8 @@ def report(threshold_deg: float = 5.0) -> dict:
         if targets:
             entry["rotation_animation"] = targets
         if ob.type == "MESH" and ob.rigid_body is not None and not mesh_is_closed(ob.data):
-            open_rigid.append(ob.name)
-        objects[ob.name] = entry
+            open_rigid.append(ob.name_full)
+        objects[ob.name_full] = entry
     return {
         "frame_range": [scene.frame_start, scene.frame_end],
         "rotation_modes": dict(sorted(modes.items())),

@@ -509,7 +509,7 @@ def export_json(objects):
     for ob in objects:
         p = ob.rotkit.mass
         pos, q, _, moments = object_frame_inertial(ob)
-        out[ob.name] = {
+        out[ob.name_full] = {  # with ' [library]' for a linked object: names stay unique
             "mode": p.mode.lower(),
             "space": "world" if p.world_space else "object",
             "density": p.density,
@@ -540,7 +540,7 @@ def export_urdf(objects):
         # which is Blender's 'XYZ' Euler order.
         rpy = Quaternion(q).to_euler("XYZ")
         lines += [
-            f"  <link name={quoteattr(ob.name)}>",
+            f"  <link name={quoteattr(ob.name_full)}>",
             "    <inertial>",
             f'      <origin xyz="{" ".join(map(_f, pos))}" rpy="{" ".join(map(_f, rpy))}"/>',
             f'      <mass value="{_f(mass)}"/>',
@@ -557,7 +557,7 @@ def export_mjcf(objects):
     for ob in objects:
         pos, q, mass, moments = object_frame_inertial(ob)
         lines += [
-            f"    <body name={quoteattr(ob.name)}>",
+            f"    <body name={quoteattr(ob.name_full)}>",
             (
                 f'      <inertial pos="{" ".join(map(_f, pos))}" quat="{" ".join(map(_f, q))}" mass="{_f(mass)}" '
                 f'diaginertia="{" ".join(map(_f, moments))}"/>'

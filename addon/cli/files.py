@@ -1,8 +1,11 @@
 """Input discovery and atomic, never-half-written outputs."""
 
+import filecmp
 import glob
 import os
+import re
 import shutil
+import stat
 import tempfile
 from pathlib import Path
 
@@ -10,9 +13,22 @@ TMP_MARK = ".rotkit-tmp-"
 BACKUP_SUFFIX = ".rotkit-backup.blend"
 
 
+_BACKUP = re.compile(r"\.rotkit-backup(-\d+)?\.blend$")
+BLENDER_PATH_MAX = 1023  # bytes: Blender cuts longer paths (FILE_MAX), and would open or write another file
+
+
+def _is_backup(name: str) -> bool:
+    return _BACKUP.search(name) is not None
+
+
 def _ours(f: Path) -> bool:
     """Files this tool writes itself (temporaries, --in-place backups): never inputs."""
-    return TMP_MARK in f.name or f.name.endswith(BACKUP_SUFFIX)
+    return TMP_MARK in f.name or _is_backup(f.name)
+
+
+def too_long(path: Path, margin: int = 0) -> bool:
+    """path (plus `margin` bytes for a temporary name) is longer than Blender can take."""
+    return len(os.fsencode(str(path))) + margin > BLENDER_PATH_MAX
 
 
 def discover(inputs, exclude: Path | None = None):
@@ -38,7 +54,7 @@ def discover(inputs, exclude: Path | None = None):
             if explicit:
                 why = ("is inside the output folder" if inside else
                        "is a backup made by --in-place (copy it to another name to process it)"
-                       if r.name.endswith(BACKUP_SUFFIX) else "is a temporary file of this tool")
+                       if _is_backup(r.name) else "is a temporary file of this tool")
                 refused.append((str(f), why))
             return
         if r in found:
@@ -114,6 +130,8 @@ def atomic_save_blend(final: Path, compress: str = "keep") -> None:
         bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, **extra)
         if not tmp.is_file() or tmp.stat().st_size == 0:
             raise RuntimeError(f"Blender did not write {tmp}")
+        if final.exists():  # in place: the file keeps its permissions
+            os.chmod(tmp, stat.S_IMODE(final.stat().st_mode))
         os.replace(tmp, final)
     finally:
         tmp.unlink(missing_ok=True)
@@ -143,16 +161,24 @@ def drop_cached(path: Path) -> None:
 
 
 def backup_once(path: Path) -> Path:
-    """Copy path to path.rotkit-backup.blend (kept if it already exists)."""
-    backup = path.with_name(path.stem + BACKUP_SUFFIX)
-    if not backup.exists():
+    """A backup of path as it is now: path.rotkit-backup.blend, or, when that holds an earlier
+    state (a later --in-place run on a changed file), the next free .rotkit-backup-N.blend. An
+    identical backup is reused. Every earlier state is kept."""
+    first = path.with_name(path.stem + BACKUP_SUFFIX)
+    candidates = [first] + [path.with_name(f"{path.stem}.rotkit-backup-{n}.blend") for n in range(2, 10000)]
+    for backup in candidates:
+        if backup.exists():
+            if filecmp.cmp(path, backup, shallow=False):
+                return backup
+            continue
         tmp = temp_path_for(backup)
         try:
             shutil.copy2(path, tmp)
             os.replace(tmp, backup)
         finally:
             tmp.unlink(missing_ok=True)
-    return backup
+        return backup
+    raise RuntimeError(f"{path}: 9999 backups exist already")
 
 
 def remove_temporaries(folder: Path) -> int:

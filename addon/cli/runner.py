@@ -86,8 +86,11 @@ class Worker:
             proc.stdin.write(json.dumps(job) + "\n")
             proc.stdin.flush()
             for line in proc.stdout:
-                if line.startswith(REPLY):
-                    return json.loads(line[len(REPLY):])
+                at = line.find(REPLY)  # Blender may have left a line unfinished before it
+                if at >= 0:
+                    if at:
+                        self.log.write(line[:at] + "\n")
+                    return json.loads(line[at + len(REPLY):])
                 self.log.write(line)
         except (BrokenPipeError, OSError):
             pass
@@ -127,6 +130,12 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]
             bad.append((str(src), f"its outputs would overwrite those of {taken[rel]}"))
             continue
         taken[rel] = src
+        if files.too_long(src):
+            bad.append((str(src), f"its path is longer than Blender's limit of {files.BLENDER_PATH_MAX} bytes"))
+            continue
+        if args.in_place and task.writes_blend and not (src.stat().st_mode & 0o222):
+            bad.append((str(src), "is read-only; --in-place leaves it alone (make it writable, or use -o)"))
+            continue
         record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
         outputs = {"json": str(record)}
         if task.writes_blend:
@@ -134,11 +143,27 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]
             if blend.resolve() == src and not args.in_place:
                 raise ValueError(f"output {blend} would overwrite its input; use another --output or --in-place")
             outputs["blend"] = str(blend)
+            if files.too_long(blend, margin=40):  # room for the temporary name Blender writes first
+                bad.append((str(src), f"its output path {blend} is longer than Blender's limit of "
+                                      f"{files.BLENDER_PATH_MAX} bytes (with a temporary name); use a shorter -o"))
+                continue
         job = {"task": task.name, "input": str(src), "rel": str(rel), "source": _stat(src),
                "options": options, "outputs": outputs}
         job["skip"] = not args.force and _up_to_date(job, args.in_place)
         jobs.append(job)
     return jobs, bad
+
+
+def _is_our_last_output(job: dict) -> bool:
+    """The input is exactly the file this tool wrote there last (its record says so): nothing in it
+    that a backup does not already hold, together with the record."""
+    try:
+        record = json.loads(Path(job["outputs"]["json"]).read_text())
+    except (OSError, ValueError):
+        return False
+    return record.get("written") == job["source"] and any(
+        Path(job["input"]).with_name(Path(job["input"]).stem + suffix).exists()
+        for suffix in (files.BACKUP_SUFFIX, ".rotkit-backup-2.blend"))
 
 
 def _up_to_date(job: dict, in_place: bool) -> bool:
@@ -183,7 +208,8 @@ def run(task, args) -> int:
     jobs, bad = _plan(task, args, out_dir)
     if not jobs and not bad:
         raise ValueError(f"no .blend files found in {', '.join(map(str, args.inputs))}")
-    log_path = out_dir / "rotkit-batch.jsonl"
+    log_path = out_dir / "rotkit-batch.jsonl"  # appended to by every run; "run" tells the runs apart
+    run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
     progress = Progress(len(jobs) + len(bad), args.quiet)
     results = []
     lock = threading.Lock()
@@ -194,8 +220,10 @@ def run(task, args) -> int:
         if interrupted.is_set() and reply.get("worker_died"):  # stopped by Ctrl-C, not a failure of the file
             reply = dict(reply, interrupted=True,
                          error="interrupted (Ctrl-C) while processing this file; no output was written for it")
-        entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "task": task.name, "input": job["input"],
-                 "ok": reply["ok"], "skipped": reply.get("skipped", False),
+        status = ("skipped" if reply.get("skipped") else "interrupted" if reply.get("interrupted")
+                  else "ok" if reply["ok"] else "failed")
+        entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "run": run_id, "task": task.name,
+                 "input": job["input"], "status": status, "ok": reply["ok"], "skipped": reply.get("skipped", False),
                  "seconds": round(reply.get("seconds", 0.0), 4)}
         if reply.get("phases"):
             entry["phases"] = reply["phases"]  # seconds of open, task, save, record
@@ -222,8 +250,8 @@ def run(task, args) -> int:
         if job["skip"]:
             record(job, {"ok": True, "skipped": True})
         else:
-            if args.in_place and task.writes_blend:
-                files.backup_once(Path(job["input"]))
+            if args.in_place and task.writes_blend and not _is_our_last_output(job):
+                files.backup_once(Path(job["input"]))  # also keeps what was edited since an earlier run
             pending.put(job)
 
     workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
@@ -262,7 +290,8 @@ def run(task, args) -> int:
         if args.in_place:
             for job in jobs:
                 files.remove_temporaries(Path(job["input"]).parent)
-        _summarize(task, results, out_dir, time.perf_counter() - t0, args.quiet, not_started=not_started)
+        _summarize(task, results, out_dir, time.perf_counter() - t0, args.quiet, not_started=not_started,
+                   run_id=run_id)
         sys.stderr.write(f"interrupted: workers stopped, {removed} temporary file(s) removed; "
                          f"finished files are complete, the others untouched\n")
         return 130
@@ -270,17 +299,20 @@ def run(task, args) -> int:
         for w in workers:
             w.stop()
     elapsed = time.perf_counter() - t0
-    return _summarize(task, results, out_dir, elapsed, args.quiet)
+    return _summarize(task, results, out_dir, elapsed, args.quiet, run_id=run_id)
 
 
-def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool, not_started: int | None = None) -> int:
+def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool, not_started: int | None = None,
+               run_id: str = "") -> int:
     """Write summary-<task>.json and print the summary; not_started is set after Ctrl-C."""
     ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
     skipped = [r for r in results if r[1].get("skipped")]
     stopped = [r for r in results if r[1].get("interrupted")]
     failed = [r for r in results if not r[1]["ok"] and not r[1].get("interrupted")]
     summary = {
-        "task": task.name, "files": len(results), "ok": len(ok), "skipped": len(skipped), "failed": len(failed),
+        "task": task.name, "run": run_id, "files": len(results), "ok": len(ok), "skipped": len(skipped),
+        "failed": len(failed), "done_files": sorted(job["input"] for job, _ in ok),
+        "skipped_files": sorted(job["input"] for job, _ in skipped),
         "interrupted": None if not_started is None else {"in_progress": [job["input"] for job, _ in stopped],
                                                           "not_started": not_started},
         "seconds": round(elapsed, 3),

@@ -91,7 +91,13 @@ def _targets(names):
         if ob.animation_data is None or ob.animation_data.action is None:
             continue
         if ob.library is not None or ob.animation_data.action.library is not None:
-            skipped.append(f"{ob.name} (linked from {ob.library.filepath if ob.library else 'a library'})")
+            if ob.library is not None:
+                why = f"linked from {ob.library.filepath}"
+            elif ob.override_library is not None:
+                why = "a library override whose action is linked"
+            else:
+                why = f"its action is linked from {ob.animation_data.action.library.filepath}"
+            skipped.append(f"{ob.name_full} ({why})")
             continue
         out.append(Target(ob, ob, ""))
         if ob.type == "ARMATURE":
@@ -294,13 +300,13 @@ class InertiaTask(Task):
                 if o["limit_surface"]:
                     r, level, est = inertia_ops.compute_limit(ob, o["mode"], o["space"], o["density"],
                                                               o["tolerance"])
-                    accuracy[ob.name] = {"level": level, "estimated_relative_error": est,
+                    accuracy[ob.name_full] = {"level": level, "estimated_relative_error": est,
                                          "tolerance_reached": bool(est <= o["tolerance"])}
                 else:
                     r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"],
                                                                  o["density"])
             except ValueError as err:
-                errors[ob.name] = inertia_ops.reworded(str(err), "cli")
+                errors[ob.name_full] = inertia_ops.reworded(str(err), "cli")
                 continue
             inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
             ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, depsgraph, o["space"] == "WORLD")
@@ -323,7 +329,7 @@ class InertiaTask(Task):
             files.atomic_write_text(Path(str(base) + ".urdf"), inertia_ops.export_urdf(done))
         if o["mjcf"] and done:
             files.atomic_write_text(Path(str(base) + ".xml"), inertia_ops.export_mjcf(done))
-        notes = {ob.name: note for ob in done if (note := inertia_ops.unscaled_note(ob))}
+        notes = {ob.name_full: note for ob in done if (note := inertia_ops.unscaled_note(ob))}
         return {"objects": per_object, "errors": errors, "limit_surface": accuracy, "notes": notes}
 
     def summary(self, r):

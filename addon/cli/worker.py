@@ -99,6 +99,6 @@ def serve() -> int:
         reply["seconds"] = time.perf_counter() - t0
         reply["phases"] = {k: round(v, 4) for k, v in phases.items()}
         reply["input"] = job["input"]
-        sys.stdout.write(REPLY + json.dumps(reply, default=float) + "\n")
+        sys.stdout.write("\n" + REPLY + json.dumps(reply, default=float) + "\n")  # on a line of its own
         sys.stdout.flush()
     return 0

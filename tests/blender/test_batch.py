@@ -487,3 +487,84 @@ def test_inertia_records_whether_the_limit_surface_tolerance_was_reached(sample_
     for entry in accuracy.values():
         assert entry["tolerance_reached"] is (entry["estimated_relative_error"] <= 1e-12)
         assert entry["tolerance_reached"] is False  # 1e-12 is out of reach by level 7
+
+
+def test_in_place_keeps_every_earlier_state_and_spares_read_only_files(sample_dir, batch_env, tmp_path):
+    """A second --in-place run on a file edited since the first backs the edited state up too
+    (rig.rotkit-backup-2.blend), keeping the first backup; a read-only file is refused, unchanged."""
+    nest = tmp_path / "nest"
+    nest.mkdir()
+    rig = nest / "rig.blend"
+    rig.write_bytes((sample_dir / "armature.blend").read_bytes())
+    original = rig.read_bytes()
+    r = batch(batch_env, "convert-rotation", rig, "--to", "QUATERNION", "--in-place", "-o", tmp_path / "rec")
+    assert r.returncode == 0, r.stdout + r.stderr
+    bpy.ops.wm.open_mainfile(filepath=str(rig))  # the user edits the converted file
+    bpy.data.objects[0].location.x += 1.0
+    bpy.ops.wm.save_mainfile()
+    bpy.ops.wm.read_homefile(use_empty=True)
+    edited = rig.read_bytes()
+    r = batch(batch_env, "convert-rotation", rig, "--to", "XYZ", "--in-place", "-o", tmp_path / "rec")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (nest / "rig.rotkit-backup.blend").read_bytes() == original
+    assert (nest / "rig.rotkit-backup-2.blend").read_bytes() == edited
+    ro = nest / "ro.blend"
+    ro.write_bytes(original)
+    ro.chmod(0o444)
+    r = batch(batch_env, "convert-rotation", ro, "--to", "XYZ", "--in-place", "-o", tmp_path / "rec2")
+    assert r.returncode == 1 and "is read-only; --in-place leaves it alone" in r.stdout, r.stdout
+    assert ro.read_bytes() == original and stat.S_IMODE(ro.stat().st_mode) == 0o444
+    assert not (nest / "ro.rotkit-backup.blend").exists()
+
+
+def test_paths_blender_would_cut_are_refused(sample_dir, batch_env, tmp_path):
+    deep = tmp_path
+    while len(os.fsencode(str(deep))) < 1040:
+        deep = deep / ("d" * 60)
+    deep.mkdir(parents=True)
+    (deep / "x.blend").write_bytes((sample_dir / "objects_euler.blend").read_bytes())
+    r = batch(batch_env, "report", deep / "x.blend", "-o", tmp_path / "out")
+    assert r.returncode == 1 and "longer than Blender's limit of 1023 bytes" in r.stdout, r.stdout
+    assert not any((tmp_path / "out").rglob("*.blend"))
+
+
+def test_the_log_says_each_files_status_and_run(sample_dir, batch_env, tmp_path):
+    out = tmp_path / "out"
+    for _ in range(2):
+        r = batch(batch_env, "report", sample_dir, "-o", out)
+        assert r.returncode == 0, r.stdout + r.stderr
+    lines = [json.loads(x) for x in (out / "rotkit-batch.jsonl").read_text().splitlines()]
+    runs = sorted({x["run"] for x in lines})
+    assert len(runs) == 2 and len(lines) == 8
+    assert [x["status"] for x in lines if x["run"] == runs[0]] == ["ok"] * 4
+    assert [x["status"] for x in lines if x["run"] == runs[1]] == ["skipped"] * 4
+    summary = json.loads((out / "summary-report.json").read_text())
+    assert summary["run"] == runs[1] and len(summary["skipped_files"]) == 4 and summary["done_files"] == []
+
+
+def test_a_linked_object_and_a_local_one_of_the_same_name_are_both_measured(sample_dir, batch_env, tmp_path):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_cube_add(size=1.0)
+    bpy.context.active_object.name = "Crate"
+    lib = tmp_path / "lib.blend"
+    bpy.data.libraries.write(str(lib), {bpy.context.active_object})
+    bpy.data.objects.remove(bpy.data.objects["Crate"])
+    with bpy.data.libraries.load(str(lib), link=True) as (_src, dst):
+        dst.objects = ["Crate"]
+    bpy.context.scene.collection.objects.link(dst.objects[0])
+    bpy.ops.mesh.primitive_cube_add(size=2.0, location=(5, 0, 0))
+    bpy.context.active_object.name = "Crate"
+    (tmp_path / "in").mkdir()
+    shot = tmp_path / "in" / "shot.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(shot))
+    bpy.ops.wm.read_homefile(use_empty=True)
+    r = batch(batch_env, "inertia", shot, "-o", tmp_path / "out", "--density", "1", "--urdf")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads(next((tmp_path / "out").glob("*.inertia.json")).read_text())
+    masses = {k: v["mass"] for k, v in rec["result"]["objects"].items()}
+    assert len(masses) == 2 and masses["Crate"] == pytest.approx(8.0, rel=1e-6)
+    assert [m for k, m in masses.items() if k != "Crate"] == [pytest.approx(1.0, rel=1e-6)]
+    import xml.etree.ElementTree as ET
+
+    names = [e.get("name") for e in ET.parse(next((tmp_path / "out").glob("*.urdf"))).getroot().iter("link")]
+    assert len(set(names)) == 2
