@@ -5,7 +5,7 @@ from collections import Counter
 import bpy
 import numpy as np
 
-from . import action_api, sampling
+from . import action_api, sampling, scenes
 
 
 def _ranges(frames) -> list:
@@ -57,12 +57,14 @@ def report(threshold_deg: float = 5.0) -> dict:
     Rotation modes, animated channels, gimbal lock, antipodal keys, open rigid bodies.
     """
     scene = bpy.context.scene
-    frames = np.arange(scene.frame_start, scene.frame_end + 1, dtype=np.float64)
     modes = Counter()
     objects = {}
     open_rigid = []
     for ob in bpy.data.objects:
-        entry = {"type": ob.type, "rotation_mode": ob.rotation_mode}
+        start, end = scenes.frame_range(ob)  # the scenes it is in: each has its own range
+        frames = np.arange(start, end + 1, dtype=np.float64)
+        entry = {"type": ob.type, "rotation_mode": ob.rotation_mode, "frame_range": [start, end],
+                 "scenes": sorted(s.name for s in ob.users_scene)}
         curves = action_api.fcurves(ob)
         if curves is not None:
             entry["animated_channels"] = sorted({f"{fc.data_path}[{fc.array_index}]" for fc in curves})
@@ -89,7 +91,7 @@ def report(threshold_deg: float = 5.0) -> dict:
             open_rigid.append(ob.name_full)
         objects[ob.name_full] = entry
     return {
-        "frame_range": [scene.frame_start, scene.frame_end],
+        "frame_range": [scene.frame_start, scene.frame_end],  # the active scene's; each object has its own
         "rotation_modes": dict(sorted(modes.items())),
         "objects": objects,
         "open_meshes_with_rigid_body": sorted(open_rigid),

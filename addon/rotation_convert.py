@@ -10,12 +10,11 @@ angle between the original and the converted rotation over all frames.
 
 from dataclasses import dataclass
 
-import bpy
 import numpy as np
 
 import rotkit
 
-from . import action_api, convert, rotation_channels, sampling
+from . import action_api, convert, rotation_channels, sampling, scenes
 from .screw_bake import Target
 
 MODES = ("QUATERNION", "AXIS_ANGLE", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
@@ -101,10 +100,10 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         if density != "every":
             raise ConvertError(f"{target.label}: its rotation curves extrapolate linearly; convert them with "
                                "keys on every frame (the extrapolated motion is then keyed out to the scene range)")
-        scene = bpy.context.scene
+        start, end = scenes.frame_range(ob)  # over the scenes the object is in, not only the active one
 
         def every_frame(keys):  # noqa: F811 (the extended range)
-            lo, hi = min(np.ceil(keys[0]), scene.frame_start), max(np.floor(keys[-1]), scene.frame_end)
+            lo, hi = min(np.ceil(keys[0]), start), max(np.floor(keys[-1]), end)
             return np.union1d(np.arange(lo, hi + 1.0), keys)
 
     keys, every, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, every_frame)

@@ -283,7 +283,7 @@ class InertiaTask(Task):
 
         import bpy
 
-        from .. import inertia_ops
+        from .. import inertia_ops, scenes
         from . import files
 
         o = job["options"]
@@ -303,13 +303,15 @@ class InertiaTask(Task):
                     accuracy[ob.name_full] = {"level": level, "estimated_relative_error": est,
                                          "tolerance_reached": bool(est <= o["tolerance"])}
                 else:
-                    r, _t_copy, _t_compute = inertia_ops.compute(ob, depsgraph, o["mode"], o["space"],
-                                                                 o["density"])
+                    # evaluated in a scene it is in (its modifiers apply there, maybe not in the active one)
+                    r, _t_copy, _t_compute = inertia_ops.compute(ob, scenes.depsgraph_for(ob, depsgraph), o["mode"],
+                                                                 o["space"], o["density"])
             except ValueError as err:
                 errors[ob.name_full] = inertia_ops.reworded(str(err), "cli")
                 continue
             inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
-            ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, depsgraph, o["space"] == "WORLD")
+            ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, scenes.depsgraph_for(ob, depsgraph),
+                                                                    o["space"] == "WORLD")
             ob.rotkit.mass.density = o["density"]
             done.append(ob)
         base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia

@@ -21,6 +21,7 @@ import bpy
 import numpy as np
 import pytest
 from conftest import MODULE, ROOT
+from mathutils import Euler, Quaternion
 
 sys.path.insert(0, str(ROOT / "scripts"))
 import samples  # noqa: E402
@@ -416,6 +417,10 @@ def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
     assert a and a == b
 
 
+def addon_fcurves(ob):
+    return importlib.import_module(f"{MODULE}.action_api").fcurves(ob)
+
+
 def _resident_pages(path: Path) -> int:
     """Pages of path in the page cache (mincore on a shared read-only mapping)."""
     import ctypes
@@ -568,3 +573,54 @@ def test_a_linked_object_and_a_local_one_of_the_same_name_are_both_measured(samp
 
     names = [e.get("name") for e in ET.parse(next((tmp_path / "out").glob("*.urdf"))).getroot().iter("link")]
     assert len(set(names)) == 2
+
+
+def test_objects_outside_the_active_scene_use_their_own_scene(sample_dir, batch_env, tmp_path):
+    """A file with two scenes: an object only in the second (frames 1-200, the active one has 1-48) is
+    converted out to its own scene's end, reported over its range, and measured with its modifiers."""
+    import bmesh
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    a = bpy.context.scene
+    a.frame_start, a.frame_end = 1, 48
+    b = bpy.data.scenes.new("SceneB")
+    b.frame_start, b.frame_end = 1, 200
+    spin = bpy.data.objects.new("OnlyB", None)
+    b.collection.objects.link(spin)
+    for f, z in ((1, 0.0), (20, 1.0)):
+        spin.rotation_euler = (0.2, 0.1, z)
+        spin.keyframe_insert("rotation_euler", frame=f)
+    for fc in addon_fcurves(spin):
+        fc.extrapolation = "LINEAR"
+    me = bpy.data.meshes.new("cube")
+    bm = bmesh.new()
+    bmesh.ops.create_cube(bm, size=1.0)
+    bm.to_mesh(me)
+    bm.free()
+    arr = bpy.data.objects.new("OnlyBArray", me)
+    b.collection.objects.link(arr)
+    arr.modifiers.new("arr", "ARRAY").count = 3
+    (tmp_path / "in").mkdir()
+    path = tmp_path / "in" / "scenes.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    expected = Euler((0.2, 0.1, 1.0 + 180 / 19), "XYZ").to_quaternion()  # linear: +1/19 rad a frame
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+    r = batch(batch_env, "convert-rotation", path, "--to", "QUATERNION", "-o", tmp_path / "conv")
+    assert r.returncode == 0, r.stdout + r.stderr
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "conv" / "scenes.blend"))
+    curves = {fc.array_index: fc for fc in addon_fcurves(bpy.data.objects["OnlyB"])
+              if fc.data_path == "rotation_quaternion"}
+    got = Quaternion([curves[i].evaluate(200.0) for i in range(4)]).normalized()  # Blender's curve evaluation
+    assert got.rotation_difference(expected).angle < 1e-4, (got, expected)
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+    r = batch(batch_env, "report", path, "-o", tmp_path / "rep")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads(next((tmp_path / "rep").glob("*.report.json")).read_text())["result"]
+    assert rec["objects"]["OnlyB"]["frame_range"] == [1, 200] and rec["objects"]["OnlyB"]["scenes"] == ["SceneB"]
+
+    r = batch(batch_env, "inertia", path, "-o", tmp_path / "mass", "--density", "1000")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads(next((tmp_path / "mass").glob("*.inertia.json")).read_text())["result"]
+    assert rec["objects"]["OnlyBArray"]["mass"] == pytest.approx(3000.0, rel=1e-6)
