@@ -57,6 +57,7 @@ class BakePlan:
     scale: np.ndarray  # (3, M)
     rotation_prop: str
     notes: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
 
 
 def channel_props(owner) -> list[tuple[str, int]]:
@@ -188,6 +189,7 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     if len(keys) < 2:
         raise BakeError(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
     loc_k, q_k, scale_k, rot_k = _sample(target, keys)
+    turns = _long_turns(target, keys, rot_k)
     first, last = keys[0], keys[-1]
     grid = np.arange(np.ceil(first), np.floor(last) + 1.0)
     if opts.keys == "STEP":
@@ -197,7 +199,9 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     if opts.space == "WORLD" and target.ob.parent is not None:
         from . import screw_world
 
-        return screw_world.plan_world(target, keys, frames, opts, BakePlan)
+        p = screw_world.plan_world(target, keys, frames, opts, BakePlan)
+        p.warnings += turns
+        return p
     dq_k = rotkit.dq_from_transform(q_k, loc_k.T)
     seg, u = _segment_params(target, keys, frames, opts.ease)
     q, t, s = _interpolate(dq_k, scale_k, seg, u)
@@ -208,7 +212,26 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
         chosen = _adaptive_frames(keys, frames, q, t, s, mode, rot, opts)
         frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
         notes.append(f"{len(frames)} adaptive keys")
-    return BakePlan(target, keys, frames, t, rot, s, prop, notes)
+    return BakePlan(target, keys, frames, t, rot, s, prop, notes, turns)
+
+
+def _long_turns(target: Target, keys, rot_k) -> list[str]:
+    """Key pairs between which the keyed channels turn half a turn or more: a screw between two
+    poses takes the shorter way (a 0 -> 360 degree spin bakes to no motion), so say so."""
+    mode = target.owner.rotation_mode
+    if mode in sampling.EULER_ORDERS:
+        step = np.abs(np.diff(rot_k, axis=1)).max(axis=0) if rot_k.shape[1] > 1 else np.zeros(0)
+        long = np.flatnonzero(step >= np.pi - 1e-9)
+    elif mode == "QUATERNION":  # antipodal neighbours: the keyed curves go the long way round
+        q = rot_k.T
+        long = np.flatnonzero(np.sum(q[:-1] * q[1:], axis=1) < 0.0)
+    else:
+        long = np.flatnonzero(np.abs(np.diff(rot_k[0])) >= np.pi - 1e-9) if rot_k.shape[1] > 1 else np.zeros(0, int)
+    if len(long) == 0:
+        return []
+    pairs = ", ".join(f"{keys[i]:g}-{keys[i + 1]:g}" for i in long[:5]) + (" ..." if len(long) > 5 else "")
+    return [f"{target.label}: between keys {pairs} the keys turn half a turn or more; the screw takes the shorter "
+            "way there (add keys in between to keep the long turn)"]
 
 
 def apply(p: BakePlan) -> None:

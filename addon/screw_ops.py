@@ -81,6 +81,9 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
         if errors:
             self.report({"ERROR"}, "Nothing was changed")
             return {"CANCELLED"}
+        for p in plans:
+            for w in p.warnings:
+                self.report({"WARNING"}, w)
         keys = sum(len(p.frames) for p in plans)
         self.report({"INFO"}, f"Baked screw motion for {len(plans)} target(s): {keys} keys per channel in total")
         return {"FINISHED"}

@@ -236,7 +236,7 @@ class BakeScrewTask(Task):
         per_target = {p.target.label: len(p.frames) for p in plans}
         return {"baked": list(per_target), "keys_per_target": per_target,
                 "keys_total": int(sum(per_target.values())), "skipped_single_key": single,
-                "skipped_linked": skipped}
+                "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings]}
 
     def summary(self, r):
         counts = sorted(set(r["keys_per_target"].values()))
@@ -245,6 +245,7 @@ class BakeScrewTask(Task):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
         if r["skipped_single_key"]:
             extra += f"; skipped (a single key): {', '.join(r['skipped_single_key'])}"
+        extra += "".join(f"; warning: {w}" for w in r.get("warnings", []))
         return f"{len(r['baked'])} target(s) baked, {keys}{extra}"
 
 

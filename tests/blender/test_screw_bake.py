@@ -342,3 +342,25 @@ def test_frame_range_bake_keeps_the_euler_motion_outside_the_range(scene, order,
     after = rotations(kept)
     worst = max(a.rotation_difference(b).angle for a, b in zip(before, after, strict=True))
     assert min(worst, 2 * np.pi - worst) < 1e-3, np.degrees(worst)
+
+
+@pytest.mark.parametrize("mode", ["XYZ", "QUATERNION"])
+def test_a_half_turn_or_more_between_keys_is_warned_about(scene, mode):
+    """A screw between two poses takes the shorter way: a keyed 0 -> 360 degree spin (Euler) or an
+    antipodal quaternion pair bakes to another motion, and the bake says so, naming the keys."""
+    ob = bpy.data.objects.new("Wheel", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = mode
+    for f, z in ((1, 0.0), (24, 2 * math.pi), (48, 2 * math.pi + 0.5)):
+        if mode == "XYZ":
+            ob.rotation_euler = (0, 0, z)
+            ob.keyframe_insert("rotation_euler", frame=f)
+        else:  # 1 -> 24 antipodal neighbours (dot < 0), 24 -> 48 not
+            q = Quaternion((1, 0, 0, 0)) if f == 1 else -Quaternion((0, 0, 1), 0.3 if f == 24 else 0.8)
+            ob.rotation_quaternion = q
+            ob.keyframe_insert("rotation_quaternion", frame=f)
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"FINISHED"}, out
+    assert "Wheel: between keys 1-24 the keys turn half a turn or more" in out
+    assert "24-48" not in out
