@@ -79,9 +79,45 @@ def write_channel(id_data, owner, owner_path: str, prop: str, frames: np.ndarray
     tails = [None] * values.shape[0]
     if prop == "rotation_euler" and owner.rotation_mode in sampling.EULER_ORDERS and len(frames):
         tails = _euler_tail_maps(id_data, owner, path, frames[-1], values[:, -1])
+    elif prop in ("rotation_quaternion", "rotation_axis_angle") and len(frames):
+        tails = _sign_tail_maps(id_data, owner, path, prop, frames[-1], values[:, -1])
     for i in range(values.shape[0]):
         fc = action_api.ensure_fcurve(id_data, path, i, group=group_name(owner_path, owner))
         convert.replace_keys_in_range(fc, frames, values[i], tails[i])
+
+
+def _keys_after(id_data, path, end, size):
+    curves = [action_api.find_fcurve(id_data, path, i) for i in range(size)]
+    later = any(fc is not None and len(fc.keyframe_points) and fc.keyframe_points[-1].co[0] > end + 1e-4
+                for fc in curves)  # keys are kept sorted by frame
+    return curves, later
+
+
+def _old_end(curves, current, end):
+    return np.array([fc.evaluate(end) if fc is not None and len(fc.keyframe_points) else current[i]
+                     for i, fc in enumerate(curves)])
+
+
+def _sign_tail_maps(id_data, owner, path, prop, end, new_end):
+    """As _euler_tail_maps, for quaternion (q and -q) and axis-angle ((a, v) and (-a, -v), and
+    angles whole turns apart) channels: the map of the keys after the range onto the new end's set."""
+    curves, later = _keys_after(id_data, path, end, 4)
+    if not later:
+        return [None] * 4
+    old_end = _old_end(curves, list(getattr(owner, prop)), end)
+    new_end = np.asarray(new_end, dtype=np.float64)
+    for sign in (1.0, -1.0):
+        a = np.full(4, sign)
+        b = np.zeros(4)
+        if prop == "rotation_axis_angle":
+            b[0] = 2.0 * np.pi * np.round((new_end[0] - sign * old_end[0]) / (2.0 * np.pi))
+        elif sign > 0:
+            continue  # the same quaternion: nothing to map (an Euler-free curve needs no turns)
+        if np.allclose(a * old_end + b, new_end, atol=1e-3):
+            if sign > 0 and not b.any():
+                return [None] * 4
+            return [(float(a[c]), float(b[c])) for c in range(4)]
+    return [None] * 4
 
 
 def _euler_tail_maps(id_data, owner, path, end, new_end):
@@ -93,13 +129,10 @@ def _euler_tail_maps(id_data, owner, path, end, new_end):
     every set of angles, so applied to the keys after the range (values and handles) it keeps
     their motion exactly and keeps the curves continuous at the end.
     """
-    curves = [action_api.find_fcurve(id_data, path, i) for i in range(3)]
-    if not any(fc is not None and len(fc.keyframe_points) and
-               fc.keyframe_points[-1].co[0] > end + 1e-4 for fc in curves):  # keys are kept sorted by frame
+    curves, later = _keys_after(id_data, path, end, 3)
+    if not later:
         return [None] * 3
-    current = list(owner.rotation_euler)
-    old_end = np.array([fc.evaluate(end) if fc is not None and len(fc.keyframe_points) else current[i]
-                        for i, fc in enumerate(curves)])
+    old_end = _old_end(curves, list(owner.rotation_euler), end)
     order = owner.rotation_mode
     i, j, k = ("XYZ".index(order[0]), "XYZ".index(order[1]), "XYZ".index(order[2]))
     for flip in (False, True):

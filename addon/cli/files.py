@@ -165,20 +165,25 @@ def backup_once(path: Path) -> Path:
     state (a later --in-place run on a changed file), the next free .rotkit-backup-N.blend. An
     identical backup is reused. Every earlier state is kept."""
     first = path.with_name(path.stem + BACKUP_SUFFIX)
-    candidates = [first] + [path.with_name(f"{path.stem}.rotkit-backup-{n}.blend") for n in range(2, 10000)]
-    for backup in candidates:
-        if backup.exists():
-            if filecmp.cmp(path, backup, shallow=False):
-                return backup
-            continue
-        tmp = temp_path_for(backup)
-        try:
-            shutil.copy2(path, tmp)
-            os.replace(tmp, backup)
-        finally:
-            tmp.unlink(missing_ok=True)
-        return backup
-    raise RuntimeError(f"{path}: 9999 backups exist already")
+    numbered = {}
+    for p in path.parent.glob(f"{glob.escape(path.stem)}.rotkit-backup-*.blend"):
+        tail = p.name[len(path.stem) + len(".rotkit-backup-"):-len(".blend")]
+        if tail.isdigit():
+            numbered[int(tail)] = p
+    existing = ([first] if first.exists() else []) + [numbered[n] for n in sorted(numbered)]
+    size = path.stat().st_size
+    for backup in reversed(existing):  # the newest first: the likeliest to be the same
+        if backup.stat().st_size == size and filecmp.cmp(path, backup, shallow=False):
+            return backup
+    backup = first if not existing else path.with_name(
+        f"{path.stem}.rotkit-backup-{max(numbered, default=1) + 1}.blend")  # after the highest: in order
+    tmp = temp_path_for(backup)
+    try:
+        shutil.copy2(path, tmp)
+        os.replace(tmp, backup)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return backup
 
 
 def remove_temporaries(folder: Path) -> int:

@@ -158,21 +158,22 @@ def test_the_timeout_counts_the_file_not_the_worker_start(sample_dir, batch_env,
 def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     many = tmp_path / "many"
     many.mkdir()
-    for i in range(12):
+    n = 60  # enough that Ctrl-C lands mid-run even when this machine is busy
+    for i in range(n):
         (many / f"f{i:02d}.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
     before = digest(many)
     proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", str(many), "-o", str(tmp_path / "out")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=batch_env)
     # Wait for the first finished file, then interrupt.
     first = proc.stderr.readline()
-    assert "1/12" in first, first
+    assert f"1/{n}" in first, first
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, (out, err)
     assert "interrupted: workers stopped" in err
     assert digest(many) == before
     written = list((tmp_path / "out").glob("*.report.json"))
-    assert 1 <= len(written) < 12
+    assert 1 <= len(written) < n
     for p in written:
         json.loads(p.read_text())
     assert not [p for p in (tmp_path / "out").rglob("*") if ".rotkit-tmp-" in p.name]
@@ -180,7 +181,7 @@ def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
     assert summary["failed"] == 0 and summary["ok"] == len(written)
     stopped = summary["interrupted"]
-    assert len(stopped["in_progress"]) + stopped["not_started"] + len(written) == 12, summary
+    assert len(stopped["in_progress"]) + stopped["not_started"] + len(written) == n, summary
     log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
     assert all(e["ok"] or e.get("interrupted") for e in log), log
     assert "FAILED" not in out and "INTERRUPTED" in out

@@ -364,3 +364,38 @@ def test_a_half_turn_or_more_between_keys_is_warned_about(scene, mode):
     assert result == {"FINISHED"}, out
     assert "Wheel: between keys 1-24 the keys turn half a turn or more" in out
     assert "24-48" not in out
+
+
+@pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE"])
+def test_frame_range_bake_keeps_quaternion_and_axis_angle_motion_after_the_range(scene, mode):
+    """The range end may come out as the other sign of the same rotation (q and -q; (a, v) and (-a, -v))
+    or a whole turn away: the keys after the range are carried onto it, so their motion stays."""
+    ob = bpy.data.objects.new("RangedQ", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = mode
+    keys = ((1, Quaternion((1, 0, 0, 0))), (10, -Quaternion((0, 0, 1), math.radians(200))),
+            (20, Quaternion((0, 0, 1), math.radians(250))))
+    for f, q in keys:
+        if mode == "QUATERNION":
+            ob.rotation_quaternion = q
+            ob.keyframe_insert("rotation_quaternion", frame=f)
+        else:
+            axis, angle = q.to_axis_angle()
+            ob.rotation_axis_angle = (angle if f != 10 else -angle, *(axis if f != 10 else -axis))
+            ob.keyframe_insert("rotation_axis_angle", frame=f)
+    scene.frame_start, scene.frame_end = 1, 15
+
+    def rotations(frames):
+        out = []
+        for f in frames:
+            scene.frame_set(f)
+            out.append(ob.matrix_basis.to_quaternion())
+        return out
+
+    kept = range(10, 21)
+    before = rotations(kept)
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, use_frame_range=True)
+    assert result == {"FINISHED"}, out
+    worst = max(a.rotation_difference(b).angle for a, b in zip(before, rotations(kept), strict=True))
+    assert min(worst, 2 * math.pi - worst) < 1e-3, math.degrees(worst)

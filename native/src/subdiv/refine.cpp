@@ -31,23 +31,28 @@ struct Point {
 // The level at which the limit of level `level`'s vertices is taken. PrimvarRefiner::Limit is exact
 // only where no semi-sharp crease is left, and a crease's sharpness falls by one per level: with
 // sharpness s it is gone at level ceil(s), and its neighbourhood is smooth one level later (at
-// ceil(s) the limit is still ~1e-3 off; from ceil(s) + 1 on it matches Blender's modifier to 2e-7). A vertex's limit point is that of its child vertex, and in
-// uniform refinement (child vertices of vertices first) level l's vertex i is vertex i of every
-// later level: so refine on to that level, take the limit there, and keep the first vertices.
-// Capped at level 8 and at about 2^25 faces; past either, points near the sharpest semi-sharp
-// creases stay slightly off the surface (the tests measure how little).
+// ceil(s) the limit is still ~1e-3 off; from ceil(s) + 1 on it matches Blender's modifier to 2e-7).
+// A vertex's limit point is that of its child vertex, and in uniform refinement (child vertices of
+// vertices first) level l's vertex i is vertex i of every later level: so refine on to that level,
+// take the limit there, and keep the first vertices. The extra refinement stops at 2^20 faces (or
+// level 8): past that, points next to the sharpest semi-sharp creases stay off the surface, less
+// the further it got. A mesh already over 2^20 faces at `level` gets no extra refinement.
+constexpr double kLimitFaceBudget = 1048576.0;
+
 int limit_level(const PolyMesh& mesh, int level) {
   float semi = 0.0f;
   for (std::size_t i = 0; i < mesh.num_creases; ++i) {
     const float s = mesh.crease_sharpness[i];
     if (s > 0.0f && s < Sdc::Crease::SHARPNESS_INFINITE && s > semi) semi = s;
   }
-  int target = std::max(level, static_cast<int>(std::ceil(semi)) + 1);
+  const int target = std::max(level, static_cast<int>(std::ceil(semi)) + 1);
+  // Faces at `level`: a quad gives 4^level, an n-gon n 4^(level - 1).
   double faces = 0.0;
-  for (std::size_t f = 0; f < mesh.num_faces; ++f) faces += mesh.face_sizes[f] == 4 ? 1.0 : mesh.face_sizes[f];
-  for (int l = 1; l <= level; ++l) faces *= 4.0;
+  for (std::size_t f = 0; f < mesh.num_faces; ++f)
+    faces += mesh.face_sizes[f] == 4 ? std::pow(4.0, level)
+                                     : (level == 0 ? 1.0 : mesh.face_sizes[f] * std::pow(4.0, level - 1));
   int reached = level;
-  while (reached < target && reached < 8 && faces * 4.0 <= 33554432.0) {
+  while (reached < target && reached < 8 && faces * 4.0 <= kLimitFaceBudget) {
     faces *= 4.0;
     ++reached;
   }
