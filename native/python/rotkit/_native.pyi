@@ -542,8 +542,9 @@ def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing
     last level's vertices onto the limit surface (the modifier's Use Limit Surface,
     on by default): a watertight mesh whose vertices lie on the limit surface. Next to
     semi-sharp creases (0 < c < 1) the limit is taken past the level where they have
-    decayed (refining internally to level ceil(10 c^2) + 1, at most 8 and about 2^25
-    faces), so it matches the modifier at any level. Two differences from the modifier:
+    decayed (refining internally to level ceil(10 c^2) + 1, as long as that stays within
+    level 8 and 2^20 faces), and then matches the modifier at any level; past that
+    budget, points next to those creases stay slightly off the surface. Two differences from the modifier:
     at a boundary corner that belongs to one face only, the modifier's limit point is
     off the surface by ~1e-3 of the mesh size (ours is on it), and vertex creases are
     not taken. Vertices are in OpenSubdiv's order (not Blender's): compare positions,
