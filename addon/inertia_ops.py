@@ -51,7 +51,8 @@ def _linked(ob):
 
 
 def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
-    """rotkit.mass_properties of ob's evaluated mesh; returns (result, copy_seconds, compute_seconds).
+    """rotkit.mass_properties of ob's evaluated mesh; returns (result, copy_seconds, compute_seconds,
+    source): source is the mesh's fingerprint (source_fingerprint), from the positions read here.
 
     levels > 0: the evaluated mesh is first refined by uniform Catmull-Clark
     subdivision (rotkit.subdivide, OpenSubdiv) to that level.
@@ -63,6 +64,7 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     mesh = evaluated.to_mesh()
     try:
         points = convert.mesh_positions(mesh)
+        source = _fingerprint(ob, mesh, points, space == "WORLD")
         if levels > 0:
             sizes, indices = convert.mesh_polygons(mesh)
         else:
@@ -83,7 +85,7 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
         triangles = _unmirrored(ob, triangles)
     t1 = time.perf_counter()
     result = _mass(points, triangles, density, mode, levels)
-    return result, t1 - t0, time.perf_counter() - t1
+    return result, t1 - t0, time.perf_counter() - t1, source
 
 
 def _unmirrored(ob, triangles):
@@ -98,10 +100,14 @@ def source_fingerprint(ob, depsgraph, world_space: bool) -> str:
     evaluated = ob.evaluated_get(depsgraph)
     mesh = evaluated.to_mesh()
     try:
-        h = hashlib.blake2b(convert.mesh_positions(mesh).tobytes(), digest_size=16)
-        h.update(np.array([len(mesh.polygons), len(mesh.loops)], dtype=np.int64).tobytes())
+        return _fingerprint(ob, mesh, convert.mesh_positions(mesh), world_space)
     finally:
         evaluated.to_mesh_clear()
+
+
+def _fingerprint(ob, mesh, positions, world_space: bool) -> str:
+    h = hashlib.blake2b(positions.tobytes(), digest_size=16)
+    h.update(np.array([len(mesh.polygons), len(mesh.loops)], dtype=np.int64).tobytes())
     if world_space:
         h.update(np.array(ob.matrix_world, dtype=np.float64).tobytes())
     return h.hexdigest()
@@ -203,14 +209,15 @@ def store(ob, r, mode, world_space, scale=1.0):
     p.summary = summary(r.diagnostics)
 
 
+def principal_frame(p):
+    """The stored principal frame in the result's own space (translation = center of mass, no scale)."""
+    return Matrix.Translation(Vector(p.center_of_mass)) @ Quaternion(p.principal_orientation).to_matrix().to_4x4()
+
+
 def principal_frame_world(ob):
     """World matrix of the stored principal frame (translation = center of mass, no scale)."""
     p = ob.rotkit.mass
-    frame = (
-        Matrix.Translation(Vector(p.center_of_mass))
-        @ Quaternion(p.principal_orientation).to_matrix().to_4x4()
-    )
-    return frame if p.world_space else ob.matrix_world @ frame
+    return principal_frame(p) if p.world_space else ob.matrix_world @ principal_frame(p)
 
 
 class ROTKIT_OT_mass_properties(bpy.types.Operator):
@@ -266,11 +273,12 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                     t0 = time.perf_counter()
                     r, level, est = compute_limit(ob, self.mode, self.space, density, self.tolerance)
                     t_copy, t_compute = 0.0, time.perf_counter() - t0
+                    source = source_fingerprint(ob, depsgraph, self.space == "WORLD")
                     note = f"; limit surface at level {level}, estimated error {est:.1e}"
                     if est > self.tolerance:
                         note += f" (tolerance {self.tolerance:g} not reached)"
                 else:
-                    r, t_copy, t_compute = compute(
+                    r, t_copy, t_compute, source = compute(
                         ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
                     )
             except ValueError as err:
@@ -279,7 +287,7 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
             scale = self.total_mass / r.mass if self.use_total_mass else 1.0
             store(ob, r, self.mode, self.space == "WORLD", scale)
-            ob.rotkit.mass.source = source_fingerprint(ob, depsgraph, self.space == "WORLD")
+            ob.rotkit.mass.source = source
             ob.rotkit.mass.summary += note
             ob.rotkit.mass.density = scale if self.use_total_mass else self.density
             LAST_TIMINGS[ob.name] = (t_copy, t_compute)
@@ -312,8 +320,7 @@ def _parent_local(ob, p, half):
     basis. World-space ones: ob's inverse world matrix, then the world frame.
     """
     if not p.world_space:
-        frame = Matrix.Translation(Vector(p.center_of_mass)) @ Quaternion(p.principal_orientation).to_matrix().to_4x4()
-        return Matrix.Identity(4), frame @ half
+        return Matrix.Identity(4), principal_frame(p) @ half
     if abs(ob.matrix_world.determinant()) < 1e-30:
         return None
     return ob.matrix_world.inverted(), principal_frame_world(ob) @ half
@@ -402,7 +409,7 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
                 continue
             density = ob.rotkit.mass.density if ob.rotkit.mass.valid and ob.rotkit.mass.density > 0 else 1.0
             try:
-                r, _, _ = compute(ob, depsgraph, self.mode, "WORLD", density)
+                r, _, _, _ = compute(ob, depsgraph, self.mode, "WORLD", density)
             except ValueError as err:
                 failed.append(f"{ob.name}: {err}")
                 continue

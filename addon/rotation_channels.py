@@ -76,76 +76,58 @@ def write_channel(id_data, owner, owner_path: str, prop: str, frames: np.ndarray
     from . import convert
 
     path = sampling.channel_path(owner_path, prop)
-    tails = [None] * values.shape[0]
-    if prop == "rotation_euler" and owner.rotation_mode in sampling.EULER_ORDERS and len(frames):
-        tails = _euler_tail_maps(id_data, owner, path, frames[-1], values[:, -1])
-    elif prop in ("rotation_quaternion", "rotation_axis_angle") and len(frames):
-        tails = _sign_tail_maps(id_data, owner, path, prop, frames[-1], values[:, -1])
+    tails = _tail_maps(id_data, owner, path, prop, frames[-1], values[:, -1]) if len(frames) else None
     for i in range(values.shape[0]):
         fc = action_api.ensure_fcurve(id_data, path, i, group=group_name(owner_path, owner))
-        convert.replace_keys_in_range(fc, frames, values[i], tails[i])
+        convert.replace_keys_in_range(fc, frames, values[i], tails[i] if tails else None)
 
 
-def _keys_after(id_data, path, end, size):
-    curves = [action_api.find_fcurve(id_data, path, i) for i in range(size)]
-    later = any(fc is not None and len(fc.keyframe_points) and fc.keyframe_points[-1].co[0] > end + 1e-4
-                for fc in curves)  # keys are kept sorted by frame
-    return curves, later
+def _same_rotation_maps(prop: str, mode: str, size: int):
+    """(a, b, turnable) per candidate: the maps v -> a v + b of a rotation's channels that keep
+    the rotation for every value, with whole turns (2 pi) allowed on the `turnable` channels.
 
-
-def _old_end(curves, current, end):
-    return np.array([fc.evaluate(end) if fc is not None and len(fc.keyframe_points) else current[i]
-                     for i, fc in enumerate(curves)])
-
-
-def _sign_tail_maps(id_data, owner, path, prop, end, new_end):
-    """As _euler_tail_maps, for quaternion (q and -q) and axis-angle ((a, v) and (-a, -v), and
-    angles whole turns apart) channels: the map of the keys after the range onto the new end's set."""
-    curves, later = _keys_after(id_data, path, end, 4)
-    if not later:
-        return [None] * 4
-    old_end = _old_end(curves, list(getattr(owner, prop)), end)
-    new_end = np.asarray(new_end, dtype=np.float64)
-    for sign in (1.0, -1.0):
-        a = np.full(4, sign)
-        b = np.zeros(4)
-        if prop == "rotation_axis_angle":
-            b[0] = 2.0 * np.pi * np.round((new_end[0] - sign * old_end[0]) / (2.0 * np.pi))
-        elif sign > 0:
-            continue  # the same quaternion: nothing to map (an Euler-free curve needs no turns)
-        if np.allclose(a * old_end + b, new_end, atol=1e-3):
-            if sign > 0 and not b.any():
-                return [None] * 4
-            return [(float(a[c]), float(b[c])) for c in range(4)]
-    return [None] * 4
-
-
-def _euler_tail_maps(id_data, owner, path, end, new_end):
-    """Per channel (a, b) or None: how to map the Euler keys after `end` so that they continue
-    from the new value at `end` without changing the motion.
-
-    New Euler values at a range end may be another set for the same rotation than the old:
-    whole turns apart, or on the other branch (i + pi, pi - j, k + pi). Either map holds for
-    every set of angles, so applied to the keys after the range (values and handles) it keeps
-    their motion exactly and keeps the curves continuous at the end.
+    Euler: whole turns per angle, and the other branch (i + pi, pi - j, k + pi) of the mode's
+    axes; quaternion: q and -q; axis-angle: (a, v) and (-a, -v), whole turns of the angle.
     """
-    curves, later = _keys_after(id_data, path, end, 3)
-    if not later:
-        return [None] * 3
-    old_end = _old_end(curves, list(owner.rotation_euler), end)
-    order = owner.rotation_mode
-    i, j, k = ("XYZ".index(order[0]), "XYZ".index(order[1]), "XYZ".index(order[2]))
-    for flip in (False, True):
-        a, b = np.ones(3), np.zeros(3)
-        if flip:
-            a[j] = -1.0
-            b[[i, j, k]] = np.pi
+    ones, zeros = np.ones(size), np.zeros(size)
+    if prop == "rotation_euler":
+        i, j, k = ("XYZ".index(mode[0]), "XYZ".index(mode[1]), "XYZ".index(mode[2]))
+        a, b = ones.copy(), zeros.copy()
+        a[j] = -1.0
+        b[[i, j, k]] = np.pi
+        return [(ones, zeros, ones), (a, b, ones)]
+    turnable = zeros.copy()
+    if prop == "rotation_axis_angle":
+        turnable[0] = 1.0
+    return [(ones, zeros, turnable), (-ones, zeros, turnable)]
+
+
+def _tail_maps(id_data, owner, path, prop, end, new_end):
+    """Per channel (a, b) or None: how to map the keys after `end` so that they continue from the
+    new value at `end` without changing the motion.
+
+    The new values at a range end may be another set for the same rotation than the old (see
+    _same_rotation_maps). Such a map holds for every value, so applied to the keys after the
+    range (values and handles) it keeps their motion exactly and the curves continuous at the end.
+    """
+    size = len(new_end)
+    if prop not in ("rotation_euler", "rotation_quaternion", "rotation_axis_angle") or (
+            prop == "rotation_euler" and owner.rotation_mode not in sampling.EULER_ORDERS):
+        return None
+    curves = [action_api.find_fcurve(id_data, path, i) for i in range(size)]
+    if not any(fc is not None and len(fc.keyframe_points) and fc.keyframe_points[-1].co[0] > end + 1e-4
+               for fc in curves):  # no keys after the range (keys are kept sorted by frame)
+        return None
+    current = list(getattr(owner, prop))
+    old_end = np.array([fc.evaluate(end) if fc is not None and len(fc.keyframe_points) else current[i]
+                        for i, fc in enumerate(curves)])
+    new_end = np.asarray(new_end, dtype=np.float64)
+    for a, b, turnable in _same_rotation_maps(prop, owner.rotation_mode, size):
         mapped = a * old_end + b
-        turns = np.round((np.asarray(new_end) - mapped) / (2.0 * np.pi))
+        turns = turnable * np.round((new_end - mapped) / (2.0 * np.pi))
         if np.allclose(mapped + 2.0 * np.pi * turns, new_end, atol=1e-3):
             b = b + 2.0 * np.pi * turns
-            if not flip and not turns.any():
-                return [None] * 3
-            return [(float(a[c]), float(b[c])) for c in range(3)]
-    return [None] * 3  # not the same rotation at the end: leave the keys after it as they are
-
+            if np.all(a == 1.0) and not b.any():
+                return None  # the same values: nothing to map
+            return [(float(a[c]), float(b[c])) for c in range(size)]
+    return None  # not the same rotation at the end: leave the keys after it as they are

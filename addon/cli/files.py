@@ -13,7 +13,7 @@ TMP_MARK = ".rotkit-tmp-"
 BACKUP_SUFFIX = ".rotkit-backup.blend"
 
 
-_BACKUP = re.compile(r"\.rotkit-backup(-\d+)?\.blend$")
+_BACKUP = re.compile(r"\.rotkit-backup(?:-(\d+))?\.blend$")  # name.rotkit-backup[-N].blend
 BLENDER_PATH_MAX = 1023  # bytes: Blender cuts longer paths (FILE_MAX), and would open or write another file
 
 
@@ -167,9 +167,9 @@ def backup_once(path: Path) -> Path:
     first = path.with_name(path.stem + BACKUP_SUFFIX)
     numbered = {}
     for p in path.parent.glob(f"{glob.escape(path.stem)}.rotkit-backup-*.blend"):
-        tail = p.name[len(path.stem) + len(".rotkit-backup-"):-len(".blend")]
-        if tail.isdigit():
-            numbered[int(tail)] = p
+        m = _BACKUP.search(p.name)
+        if m and m.group(1) and p.name[:m.start()] == path.stem:
+            numbered[int(m.group(1))] = p
     existing = ([first] if first.exists() else []) + [numbered[n] for n in sorted(numbered)]
     size = path.stat().st_size
     for backup in reversed(existing):  # the newest first: the likeliest to be the same

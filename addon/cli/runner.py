@@ -161,9 +161,8 @@ def _is_our_last_output(job: dict) -> bool:
         record = json.loads(Path(job["outputs"]["json"]).read_text())
     except (OSError, ValueError):
         return False
-    return record.get("written") == job["source"] and any(
-        Path(job["input"]).with_name(Path(job["input"]).stem + suffix).exists()
-        for suffix in (files.BACKUP_SUFFIX, ".rotkit-backup-2.blend"))
+    src = Path(job["input"])
+    return record.get("written") == job["source"] and src.with_name(src.stem + files.BACKUP_SUFFIX).exists()
 
 
 def _up_to_date(job: dict, in_place: bool) -> bool:

@@ -6,6 +6,9 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 .blend itself, both atomically.
 """
 
+import argparse
+import math
+
 import numpy as np
 
 from .. import analysis
@@ -111,9 +114,6 @@ def _upper(value: str) -> str:
 
 def _positive(value: str) -> float:
     """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
-    import argparse
-    import math
-
     try:
         x = float(value)
     except ValueError:
@@ -124,8 +124,6 @@ def _positive(value: str) -> float:
 
 
 def _positive_int(value: str) -> int:
-    import argparse
-
     try:
         n = int(value)
     except ValueError:
@@ -296,23 +294,23 @@ class InertiaTask(Task):
         obs = [ob for ob in obs if ob.type == "MESH"]
         depsgraph = bpy.context.evaluated_depsgraph_get()
         done, errors, accuracy = [], {}, {}
+        world = o["space"] == "WORLD"
         for ob in obs:
+            dg = scenes.depsgraph_for(ob, depsgraph)  # a scene it is in: its modifiers apply there
             try:
                 if o["limit_surface"]:
                     r, level, est = inertia_ops.compute_limit(ob, o["mode"], o["space"], o["density"],
                                                               o["tolerance"])
                     accuracy[ob.name_full] = {"level": level, "estimated_relative_error": est,
-                                         "tolerance_reached": bool(est <= o["tolerance"])}
+                                              "tolerance_reached": bool(est <= o["tolerance"])}
+                    source = inertia_ops.source_fingerprint(ob, dg, world)
                 else:
-                    # evaluated in a scene it is in (its modifiers apply there, maybe not in the active one)
-                    r, _t_copy, _t_compute = inertia_ops.compute(ob, scenes.depsgraph_for(ob, depsgraph), o["mode"],
-                                                                 o["space"], o["density"])
+                    r, _t_copy, _t_compute, source = inertia_ops.compute(ob, dg, o["mode"], o["space"], o["density"])
             except ValueError as err:
                 errors[ob.name_full] = inertia_ops.reworded(str(err), "cli")
                 continue
-            inertia_ops.store(ob, r, o["mode"], o["space"] == "WORLD")
-            ob.rotkit.mass.source = inertia_ops.source_fingerprint(ob, scenes.depsgraph_for(ob, depsgraph),
-                                                                    o["space"] == "WORLD")
+            inertia_ops.store(ob, r, o["mode"], world)
+            ob.rotkit.mass.source = source
             ob.rotkit.mass.density = o["density"]
             done.append(ob)
         base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia

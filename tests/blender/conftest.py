@@ -113,3 +113,16 @@ def addon_module(name: str):
     import importlib
 
     return importlib.import_module(f"{MODULE}.{name}")
+
+
+def relink_from_library(scene, ob, lib_path):
+    """Move ob into a library file at lib_path and link it back into scene: a linked object."""
+    import bpy
+
+    name = ob.name
+    bpy.data.libraries.write(str(lib_path), {ob})
+    bpy.data.objects.remove(ob)
+    with bpy.data.libraries.load(str(lib_path), link=True) as (_src, dst):
+        dst.objects = [name]
+    scene.collection.objects.link(dst.objects[0])
+    return dst.objects[0]

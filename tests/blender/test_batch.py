@@ -20,7 +20,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from conftest import MODULE, ROOT
+from conftest import MODULE, ROOT, relink_from_library
 from mathutils import Euler, Quaternion
 
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -552,12 +552,7 @@ def test_a_linked_object_and_a_local_one_of_the_same_name_are_both_measured(samp
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.ops.mesh.primitive_cube_add(size=1.0)
     bpy.context.active_object.name = "Crate"
-    lib = tmp_path / "lib.blend"
-    bpy.data.libraries.write(str(lib), {bpy.context.active_object})
-    bpy.data.objects.remove(bpy.data.objects["Crate"])
-    with bpy.data.libraries.load(str(lib), link=True) as (_src, dst):
-        dst.objects = ["Crate"]
-    bpy.context.scene.collection.objects.link(dst.objects[0])
+    relink_from_library(bpy.context.scene, bpy.context.active_object, tmp_path / "lib.blend")
     bpy.ops.mesh.primitive_cube_add(size=2.0, location=(5, 0, 0))
     bpy.context.active_object.name = "Crate"
     (tmp_path / "in").mkdir()

@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 import pytest
 import trimesh
-from conftest import operator_reports
+from conftest import operator_reports, relink_from_library
 from mathutils import Euler, Matrix, Quaternion
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
@@ -183,13 +183,7 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     # A linked (library) object: nothing may be written to it.
     bpy.ops.mesh.primitive_cube_add()
     bpy.context.active_object.name = "LibCube"
-    lib = tmp_path / "lib.blend"
-    bpy.data.libraries.write(str(lib), {bpy.context.active_object})
-    bpy.data.objects.remove(bpy.data.objects["LibCube"])
-    with bpy.data.libraries.load(str(lib), link=True) as (_src, dst):
-        dst.objects = ["LibCube"]
-    linked = dst.objects[0]
-    scene.collection.objects.link(linked)
+    linked = relink_from_library(scene, bpy.context.active_object, tmp_path / "lib.blend")
     _select_only(linked)
     n = len(bpy.data.objects)
     result, out = _compute()
