@@ -1,6 +1,7 @@
-// The mass kernel of every instruction set this CPU runs, against the
-// integrals written out plainly in long double; and the two-thread path of
-// mass_properties (meshes above 2^16 triangles) against a brute-force edge count.
+// The mass and edge kernels of every instruction set this CPU runs, against
+// the integrals written out plainly in long double and a plain check of each
+// vertex's edge entries; and the two-thread path of mass_properties (meshes
+// above 2^16 triangles) against a brute-force edge count.
 #include "geometry/mass_kernel.hpp"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <string>
 #include <map>
 #include <random>
+#include <vector>
 #include <utility>
 
 #include "meshes.hpp"
@@ -180,6 +182,115 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("triangle " + std::to_string(far.nt() - 3)), std::string::npos) << e.what();
   }
+}
+
+// Each edge used once in each direction: sorted, the entries are pairs
+// (u << 1, u << 1 | 1) with u distinct.
+bool valid_entries(std::vector<std::uint32_t> e) {
+  std::sort(e.begin(), e.end());
+  if (e.size() % 2) return false;
+  for (std::size_t i = 0; i < e.size(); i += 2) {
+    if ((e[i] & 1u) || e[i + 1] != (e[i] | 1u)) return false;
+    if (i + 2 < e.size() && (e[i + 2] >> 1) == (e[i] >> 1)) return false;
+  }
+  return true;
+}
+
+TEST(EdgeKernel, EveryInstructionSetPassesExactlyTheValidVertices) {
+  std::vector<std::pair<const char*, detail::EdgeKernel>> kernels = {{"sse2", detail::edge_check_sse2}};
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    kernels.push_back({"avx2", detail::edge_check_avx2});
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    kernels.push_back({"avx512", detail::edge_check_avx512});
+#endif
+  constexpr std::size_t K = detail::kEdgeSlots;
+  std::mt19937_64 rng(5);
+  const std::size_t nv = 3001;
+  for (int parts : {1, 2}) {
+    std::vector<std::uint32_t> slots(2 * K * nv, 0xDEADBEEFu), count0(nv), count1(nv);
+    std::vector<std::vector<std::uint32_t>> all(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      // Mostly valid vertices (0 to 5 edges, each used both ways), the rest with
+      // one defect: a third use, a use missing, a direction repeated, or too many.
+      std::vector<std::uint32_t> e;
+      const int edges = static_cast<int>(rng() % 6), defect = static_cast<int>(rng() % 10);
+      for (int i = 0; i < edges; ++i) {
+        const std::uint32_t u = static_cast<std::uint32_t>(v + 1 + rng() % 50 + 50 * i);  // distinct, > v
+        e.push_back(u << 1);
+        e.push_back(u << 1 | 1u);
+      }
+      if (defect == 0 && !e.empty()) e.push_back(e[0] ^ static_cast<std::uint32_t>(rng() % 2));
+      if (defect == 1 && !e.empty()) e.pop_back();
+      if (defect == 2 && !e.empty()) e.back() ^= 1u;
+      if (defect == 3)
+        for (std::uint32_t u = 0; u < 5; ++u) e.insert(e.end(), {(50000 + u) << 1, (50000 + u) << 1 | 1u});
+      std::shuffle(e.begin(), e.end(), rng);
+      // Split between the parts (at most K each in the slots; the kernel flags more anyway).
+      const std::size_t first = parts == 1 ? e.size() : std::min<std::size_t>(rng() % (e.size() + 1), K);
+      count0[v] = static_cast<std::uint32_t>(first);
+      count1[v] = static_cast<std::uint32_t>(e.size() - first);
+      for (std::size_t i = 0; i < std::min(first, K); ++i) slots[K * v + i] = e[i];
+      for (std::size_t i = first; i < std::min(e.size(), first + K); ++i) slots[K * nv + K * v + i - first] = e[i];
+      all[v] = e;
+    }
+    for (std::size_t v0 : {std::size_t(0), std::size_t(7)}) {
+      detail::EdgeCheckIn in;
+      in.slots = slots.data();
+      in.stride = K * nv;
+      in.count0 = count0.data();
+      in.count1 = parts == 2 ? count1.data() : nullptr;
+      in.v0 = v0;
+      in.v1 = nv;
+      for (const auto& [name, kernel] : kernels) {
+        std::vector<std::uint32_t> flagged(nv);
+        const std::size_t nf = kernel(in, flagged.data());
+        std::vector<bool> is_flagged(nv);
+        for (std::size_t f = 0; f < nf; ++f) {
+          ASSERT_GE(flagged[f], v0);
+          ASSERT_LT(flagged[f], nv);
+          is_flagged[flagged[f]] = true;
+        }
+        std::size_t passed = 0;
+        for (std::size_t v = v0; v < nv; ++v) {
+          const bool good = all[v].size() <= K && valid_entries(all[v]);
+          if (!good) EXPECT_TRUE(is_flagged[v]) << name << " parts=" << parts << " v=" << v << ": a problem let through";
+          passed += !is_flagged[v];
+          // Only the few at the end that no full vector reaches may be flagged when good.
+          if (good && is_flagged[v]) EXPECT_GE(v + 16, nv) << name << " v=" << v << ": a good vertex flagged";
+        }
+        EXPECT_GT(passed, nv / 3) << name;
+      }
+    }
+  }
+}
+
+TEST(MassProperties, VerticesWithManyEdgesSpillAndAreCountedExactly) {
+  // A cone of 40000 segments: 80000 triangles (two threads). Its base centre is
+  // vertex 0, the smaller vertex of its 40000 edges: 80000 entries, far past the
+  // slots; the triangles are shuffled so that both halves spill.
+  const Mesh cone = testing::cone(1.0, 1.0, 40000);
+  ASSERT_GE(cone.nt(), std::size_t(1) << 16);
+  std::mt19937_64 rng(3);
+  std::vector<std::size_t> order(cone.nt());
+  for (std::size_t t = 0; t < order.size(); ++t) order[t] = t;
+  std::shuffle(order.begin(), order.end(), rng);
+  Mesh m = cone;
+  for (std::size_t t = 0; t < order.size(); ++t)
+    std::copy(&cone.T[3 * order[t]], &cone.T[3 * order[t]] + 3, &m.T[3 * t]);
+  const MassProperties r = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+  EXPECT_TRUE(r.diagnostics.closed);
+  EXPECT_NEAR(r.volume, testing::kPi / 3.0, 1e-6);  // r^2 h pi / 3, less the polygon's shortfall
+  Mesh bad = m;
+  for (std::size_t t = 3; t < bad.nt(); t += 10007) std::swap(bad.T[3 * t + 1], bad.T[3 * t + 2]);
+  bad.T.insert(bad.T.end(), {bad.T[0], bad.T[1], bad.T[2]});  // a third use of three edges
+  const MeshDiagnostics want = brute_force(bad);
+  const MeshDiagnostics got = mesh_diagnostics(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
+  ASSERT_GT(want.nonmanifold_edges, 0u);
+  ASSERT_GT(want.misoriented_edges, 0u);
+  EXPECT_EQ(got.boundary_edges, want.boundary_edges);
+  EXPECT_EQ(got.nonmanifold_edges, want.nonmanifold_edges);
+  EXPECT_EQ(got.misoriented_edges, want.misoriented_edges);
 }
 
 TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {

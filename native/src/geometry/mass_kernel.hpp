@@ -1,10 +1,11 @@
-// The inner loop of mass_properties: the integrals of one block of triangles,
-// written once over a SIMD width and compiled per instruction set
-// (mass_kernel_*.cpp), chosen at run time by mass_kernel(). Private to
-// src/geometry.
+// The inner loops of mass_properties: the integrals of one block of triangles
+// and the edge check of a run of vertices, written once over a SIMD width and
+// compiled per instruction set (mass_kernel_*.cpp), chosen at run time by
+// mass_kernel() and edge_kernel(). Private to src/geometry.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace rotkit {
 namespace detail {
@@ -35,15 +36,43 @@ struct MassBlockOut {
 
 using MassKernel = void (*)(const MassBlockIn& in, bool shell, MassBlockOut& out);
 
-// The widest kernel this CPU runs (SSE2, AVX2 + FMA or AVX-512).
+// Edge entries kept per vertex and part in the sweep's slot tables; a vertex's
+// entries past these go to the part's overflow list.
+constexpr std::size_t kEdgeSlots = 8;
+
+// A run of vertices [v0, v1) for the edge check. An edge entry is
+// (larger vertex << 1) | (1 if the edge runs larger -> smaller), filed under
+// its smaller vertex v: part 0's at slots[8 v + i], part 1's at
+// slots[stride + 8 v + i], for i below that part's count at v (at most
+// kEdgeSlots of them). count1 is null when there is one part.
+struct EdgeCheckIn {
+  const std::uint32_t* slots = nullptr;
+  std::size_t stride = 0;  // kEdgeSlots * (number of vertices); 2 * stride < 2^31
+  const std::uint32_t* count0 = nullptr;
+  const std::uint32_t* count1 = nullptr;
+  std::size_t v0 = 0, v1 = 0;
+};
+
+// Writes to flagged (room for v1 - v0) every vertex of the run whose entries
+// are not exactly pairs (u << 1, u << 1 | 1) with u distinct -- each edge used
+// once in each direction -- or which has more than kEdgeSlots entries, or which
+// the vector part did not reach; returns how many. Unflagged vertices are known
+// good; flagged ones are tallied one edge at a time by the caller.
+using EdgeKernel = std::size_t (*)(const EdgeCheckIn& in, std::uint32_t* flagged);
+
+// The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512).
 MassKernel mass_kernel();
-// Its name, for benchmarks: "sse2", "avx2" or "avx512".
+EdgeKernel edge_kernel();
+// Their name, for benchmarks: "sse2", "avx2" or "avx512".
 const char* mass_kernel_name();
 
 // Per instruction set (defined in mass_kernel_<isa>.cpp).
 void mass_block_sse2(const MassBlockIn& in, bool shell, MassBlockOut& out);
 void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out);
 void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out);
+std::size_t edge_check_sse2(const EdgeCheckIn& in, std::uint32_t* flagged);
+std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged);
+std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged);
 
 }  // namespace detail
 }  // namespace rotkit

@@ -1,4 +1,4 @@
-// The mass kernel for AVX2 + FMA (four lanes); this file alone is compiled
+// The mass and edge kernels for AVX2 + FMA (four double lanes, eight 32-bit); this file alone is compiled
 // with -mavx2 -mfma (native/CMakeLists.txt) and runs only where the CPU has them.
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -21,11 +21,25 @@ struct OpsAvx2 {
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))); }
   static double sum(V v) { return lanes_sum<OpsAvx2>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx2>(v); }
+  typedef std::uint32_t U __attribute__((vector_size(32)));
+  typedef std::int32_t S __attribute__((vector_size(32)));
+  static constexpr std::size_t lanes32 = 8;
+  static U gather32(const std::uint32_t* base, U idx, S live) {
+    return reinterpret_cast<U>(_mm256_mask_i32gather_epi32(_mm256_set1_epi32(-1), reinterpret_cast<const int*>(base),
+                                                           reinterpret_cast<__m256i>(idx),
+                                                           reinterpret_cast<__m256i>(live), 4));
+  }
+  static unsigned mask32(S m) {
+    return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(reinterpret_cast<__m256i>(m))));
+  }
 };
 
 }  // namespace
 
 void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsAvx2>(in, shell, out); }
+std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) {
+  return edge_check_body<OpsAvx2>(in, flagged);
+}
 
 }  // namespace detail
 }  // namespace rotkit

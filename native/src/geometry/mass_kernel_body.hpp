@@ -1,10 +1,12 @@
-// The body of the mass kernel, included by each mass_kernel_<isa>.cpp with
-// its own Ops (vector type, width and the few operations without operators;
-// +, -, * are GCC's vector-extension operators). Internal linkage only: every
-// file gets its own copy compiled for its instruction set.
+// The bodies of the mass and edge kernels, included by each mass_kernel_<isa>.cpp
+// with its own Ops (vector types, widths and the few operations without
+// operators; +, -, *, comparisons and ?: are GCC's vector-extension
+// operators). Internal linkage only: every file gets its own copy compiled for
+// its instruction set.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 #include "mass_kernel.hpp"
 
@@ -66,6 +68,68 @@ void mass_block(const MassBlockIn& in, bool shell, MassBlockOut& out) {
     mass_block_body<Ops, true>(in, out);
   else
     mass_block_body<Ops, false>(in, out);
+}
+
+// The edge check over Ops::lanes32 vertices at a time, each vertex in one lane:
+// its up to 8 entries gathered from the slot tables (part 0's, then part 1's;
+// missing ones 0xFFFFFFFF, which sort last), sorted by a branch-free network
+// (Batcher's, 19 compare-exchanges) and tested for the valid pattern: pairs
+// (u << 1, u << 1 | 1) with u increasing.
+template <class Ops>
+std::size_t edge_check_body(const EdgeCheckIn& in, std::uint32_t* flagged) {
+  using U = typename Ops::U;  // std::uint32_t lanes
+  using S = typename Ops::S;  // the matching signed lanes: comparison results
+  constexpr std::size_t L = Ops::lanes32;
+  const auto all = [](std::uint32_t x) { return U{} + x; };
+  U lane;
+  for (std::size_t i = 0; i < L; ++i) lane[i] = static_cast<std::uint32_t>(i);
+  const U stride = all(static_cast<std::uint32_t>(in.stride));
+  const auto cx = [](U& a, U& b) {
+    const S lt = a < b;
+    const U lo = lt ? a : b, hi = lt ? b : a;
+    a = lo;
+    b = hi;
+  };
+  std::size_t nf = 0, v = in.v0;
+  for (; v + L <= in.v1; v += L) {
+    U k0, k1 = U{};
+    __builtin_memcpy(&k0, in.count0 + v, sizeof k0);
+    if (in.count1) __builtin_memcpy(&k1, in.count1 + v, sizeof k1);
+    const U k = k0 + k1;
+    const U base = (lane + static_cast<std::uint32_t>(v)) * 8u;
+    U x[8];
+    for (std::uint32_t j = 0; j < 8; ++j) {
+      const U jj = all(j);
+      const U idx = jj < k0 ? base + jj : base + stride + jj - k0;
+      x[j] = Ops::gather32(in.slots, idx, jj < k);
+    }
+    cx(x[0], x[1]), cx(x[2], x[3]), cx(x[4], x[5]), cx(x[6], x[7]);
+    cx(x[0], x[2]), cx(x[1], x[3]), cx(x[4], x[6]), cx(x[5], x[7]);
+    cx(x[1], x[2]), cx(x[5], x[6]), cx(x[0], x[4]), cx(x[1], x[5]);
+    cx(x[2], x[6]), cx(x[3], x[7]), cx(x[2], x[4]), cx(x[3], x[5]);
+    cx(x[1], x[2]), cx(x[3], x[4]), cx(x[5], x[6]);
+    // Sorted, each live pair must be (u << 1, u << 1 | 1); then no u repeats: a
+    // pair after (2u, 2u + 1) starting at 2u + 1 would need 2u next, out of order.
+    S bad = ((k & 1u) != 0u) | (k > 8u);
+    for (std::uint32_t i = 0; i < 8; i += 2) bad |= (k > all(i)) & ((x[i] ^ x[i + 1]) != 1u);
+    for (unsigned m = Ops::mask32(bad); m; m &= m - 1) flagged[nf++] = static_cast<std::uint32_t>(v + __builtin_ctz(m));
+  }
+  for (; v < in.v1; ++v) flagged[nf++] = static_cast<std::uint32_t>(v);
+  return nf;
+}
+
+// The gather and the lane mask without vector instructions for them.
+template <class Ops>
+typename Ops::U gather32_lanes(const std::uint32_t* base, typename Ops::U idx, typename Ops::S live) {
+  typename Ops::U r;
+  for (std::size_t i = 0; i < Ops::lanes32; ++i) r[i] = live[i] ? base[idx[i]] : 0xFFFFFFFFu;
+  return r;
+}
+template <class Ops>
+unsigned mask32_lanes(typename Ops::S m) {
+  unsigned r = 0;
+  for (std::size_t i = 0; i < Ops::lanes32; ++i) r |= static_cast<unsigned>(m[i] != 0) << i;
+  return r;
 }
 
 // Lane reductions shared by the Ops (through a store to memory).

@@ -1,5 +1,5 @@
-// The mass kernel for the x86-64 baseline (SSE2, two lanes), plus the run-time
-// choice of kernel. Elsewhere: one lane, plain doubles.
+// The mass and edge kernels for the x86-64 baseline (SSE2, two double lanes,
+// four 32-bit), plus the run-time choice of kernels. Elsewhere: one lane, plain doubles.
 #include <cmath>
 
 #include "mass_kernel_body.hpp"
@@ -25,6 +25,13 @@ struct OpsSse2 {
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b))); }
   static double sum(V v) { return lanes_sum<OpsSse2>(v); }
   static double hmax(V v) { return lanes_max<OpsSse2>(v); }
+  typedef std::uint32_t U __attribute__((vector_size(16)));
+  typedef std::int32_t S __attribute__((vector_size(16)));
+  static constexpr std::size_t lanes32 = 4;
+  static U gather32(const std::uint32_t* base, U idx, S live) { return gather32_lanes<OpsSse2>(base, idx, live); }
+  static unsigned mask32(S m) {
+    return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(reinterpret_cast<__m128i>(m))));
+  }
 };
 using OpsBase = OpsSse2;
 #else
@@ -40,36 +47,59 @@ struct OpsScalar {
   static unsigned mask_le(V a, V b) { return a <= b; }
   static double sum(V v) { return v; }
   static double hmax(V v) { return v; }
+  typedef std::uint32_t U __attribute__((vector_size(16)));  // GCC's generic vectors
+  typedef std::int32_t S __attribute__((vector_size(16)));
+  static constexpr std::size_t lanes32 = 4;
+  static U gather32(const std::uint32_t* base, U idx, S live) { return gather32_lanes<OpsScalar>(base, idx, live); }
+  static unsigned mask32(S m) { return mask32_lanes<OpsScalar>(m); }
 };
 using OpsBase = OpsScalar;
 #endif
 
-MassKernel choose() {
+enum class Isa { sse2, avx2, avx512 };
+
+Isa choose() {
 #if defined(__x86_64__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return mass_block_avx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return mass_block_avx2;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Isa::avx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
 #endif
-  return mass_block_sse2;
+  return Isa::sse2;
+}
+
+Isa isa() {
+  static const Isa i = choose();
+  return i;
 }
 
 }  // namespace
 
 void mass_block_sse2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsBase>(in, shell, out); }
 
+std::size_t edge_check_sse2(const EdgeCheckIn& in, std::uint32_t* flagged) {
+  return edge_check_body<OpsBase>(in, flagged);
+}
+
 MassKernel mass_kernel() {
-  static const MassKernel k = choose();
-  return k;
+  const Isa i = isa();
+  return i == Isa::avx512 ? mass_block_avx512 : i == Isa::avx2 ? mass_block_avx2 : mass_block_sse2;
+}
+
+EdgeKernel edge_kernel() {
+  const Isa i = isa();
+  return i == Isa::avx512 ? edge_check_avx512 : i == Isa::avx2 ? edge_check_avx2 : edge_check_sse2;
 }
 
 const char* mass_kernel_name() {
-  const MassKernel k = mass_kernel();
-  return k == mass_block_avx512 ? "avx512" : k == mass_block_avx2 ? "avx2" : "sse2";
+  const Isa i = isa();
+  return i == Isa::avx512 ? "avx512" : i == Isa::avx2 ? "avx2" : "sse2";
 }
 
 #if !defined(__x86_64__)
 void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
 void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
+std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
+std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
 #endif
 
 }  // namespace detail

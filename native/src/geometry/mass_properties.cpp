@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <type_traits>
+#include <vector>
 
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/math/diagonalize.hpp"
@@ -67,27 +68,42 @@ struct alignas(64) Part {
   double extent = 0.0;
   std::size_t degenerate = 0;
   bool bad_index = false;
-  // Edge use counts per smaller vertex, later this part's write cursor per bucket.
-  std::unique_ptr<std::uint32_t[]> cursor;
+  // The part's edge entries filed under their smaller vertex v: the first
+  // kEdgeSlots at slots[kEdgeSlots v ..], the rest in overflow as (v << 32) | entry.
+  std::unique_ptr<std::uint32_t[]> count;  // entries per vertex
+  std::uint32_t* slots = nullptr;
+  std::vector<std::uint64_t> overflow;
 };
 
 // The sweep over one part, block by block: the index range check and the
-// edge counts per smaller vertex while gathering the block into a
+// filing of the block's edge entries while gathering it into a
 // structure-of-arrays copy, then the integrals (the SIMD kernel) on it. The
 // triangles are read once, while the block is in cache.
 template <class I>
 void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, Part& p) {
   using U = std::make_unsigned_t<I>;
+  constexpr std::size_t K = detail::kEdgeSlots;
   const detail::MassKernel kernel = detail::mass_kernel();
   auto in = std::make_unique<detail::MassBlockIn>();
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
-  std::uint32_t* cnt = p.cursor.get();
+  std::uint32_t* cnt = p.count.get();
+  std::uint32_t* slots = p.slots;
+  auto file = [&](std::size_t x, std::size_t y) {
+    const bool back = x > y;
+    const std::size_t lo = back ? y : x;
+    const std::uint32_t entry = (static_cast<std::uint32_t>(back ? x : y) << 1) | static_cast<std::uint32_t>(back);
+    const std::uint32_t r = cnt[lo]++;
+    if (r < K)
+      slots[K * lo + r] = entry;
+    else
+      p.overflow.push_back((static_cast<std::uint64_t>(lo) << 32) | entry);
+  };
   for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
     const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
     const I* tb = T + 3 * b0;
-    // Gather the block's corners and count its edges in one pass over its indices.
+    // Gather the block's corners and file its edges in one pass over its indices.
     // Indices are checked as unsigned (negatives become huge) but used clamped, so
     // nothing is read or written out of range before the block is rejected.
     const U last = static_cast<U>(nv - 1);
@@ -104,10 +120,11 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
         in->soa[3 + j][k] = pb[j];
         in->soa[6 + j][k] = pc[j];
       }
-      const std::uint32_t edges = (a != b) & (b != c) & (c != a);  // a repeated index: degenerate, no edges
-      cnt[std::min(a, b)] += edges;
-      cnt[std::min(b, c)] += edges;
-      cnt[std::min(c, a)] += edges;
+      if (a != b && b != c && c != a) {  // a repeated index: degenerate, no edges
+        file(a, b);
+        file(b, c);
+        file(c, a);
+      }
     }
     if (bad) {
       p.bad_index = true;
@@ -122,25 +139,6 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
     for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
     p.extent = std::max(p.extent, out.extent);
     p.degenerate += out.degenerate;
-  }
-}
-
-// Edge entries of one part, at its cursors: entry = (larger vertex << 1) | (1
-// if the edge runs larger -> smaller), in the bucket of the smaller vertex.
-template <class I>
-void scatter(const I* T, Part& p, std::uint32_t* entries) {
-  std::uint32_t* cur = p.cursor.get();
-  auto put = [&](I a, I b) {
-    const bool back = a > b;
-    const auto lo = static_cast<std::size_t>(back ? b : a);
-    entries[cur[lo]++] = (static_cast<std::uint32_t>(back ? a : b) << 1) | static_cast<std::uint32_t>(back);
-  };
-  for (std::size_t t = p.t0; t < p.t1; ++t) {
-    const I a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
-    if (a == b || b == c || c == a) continue;
-    put(a, b);
-    put(b, c);
-    put(c, a);
   }
 }
 
@@ -169,56 +167,45 @@ void tally(const std::uint32_t* first, const std::uint32_t* last, EdgeCounts& e)
   }
 }
 
-inline void compare_exchange(std::uint32_t& a, std::uint32_t& b) {
-  const std::uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
-  a = lo;
-  b = hi;
-}
-
-// The uses of every edge of the buckets of vertices [v0, v1). A bucket of up
-// to 8 entries (the usual case) is sorted by a branch-free network (Batcher's,
-// 19 compare-exchanges) and tested branch-free for the valid pattern: pairs
-// (u, forward), (u, backward) with u increasing. Only buckets that fail, and
-// larger ones, are tallied one edge at a time.
-EdgeCounts count_uses(std::uint32_t* entries, const std::uint32_t* end, std::size_t v0, std::size_t v1) {
+// The uses of every edge filed under vertices [v0, v1): the edge kernel
+// passes the vertices whose entries are valid (the usual case), and the
+// rest -- problems, vertices with more than kEdgeSlots entries, a few left at
+// the end of the run -- are tallied here one edge at a time, from both parts'
+// slots and overflow (sorted).
+EdgeCounts count_uses(const Part* parts, int np, std::size_t nv, std::size_t v0, std::size_t v1) {
+  constexpr std::size_t K = detail::kEdgeSlots, kRun = 4096;
   EdgeCounts e;
-  std::uint32_t begin = v0 ? end[v0 - 1] : 0;
-  for (std::size_t v = v0; v < v1; ++v) {
-    std::uint32_t* first = entries + begin;
-    const std::size_t k = end[v] - begin;
-    begin = end[v];
-    if (k <= 8) {
-      // Padding sorts last: every entry is below 2^32 - 1 (vertices < 2^31).
-      std::uint32_t x[8];
-      for (std::size_t i = 0; i < 8; ++i) x[i] = i < k ? first[i] : 0xFFFFFFFFu;
-      compare_exchange(x[0], x[1]), compare_exchange(x[2], x[3]), compare_exchange(x[4], x[5]);
-      compare_exchange(x[6], x[7]), compare_exchange(x[0], x[2]), compare_exchange(x[1], x[3]);
-      compare_exchange(x[4], x[6]), compare_exchange(x[5], x[7]), compare_exchange(x[1], x[2]);
-      compare_exchange(x[5], x[6]), compare_exchange(x[0], x[4]), compare_exchange(x[1], x[5]);
-      compare_exchange(x[2], x[6]), compare_exchange(x[3], x[7]), compare_exchange(x[2], x[4]);
-      compare_exchange(x[3], x[5]), compare_exchange(x[1], x[2]), compare_exchange(x[3], x[4]);
-      compare_exchange(x[5], x[6]);
-      unsigned bad = static_cast<unsigned>(k & 1);
-      for (std::size_t i = 0; i + 1 < 8; i += 2) {
-        const unsigned live = i < k;
-        bad |= live & ((x[i] ^ x[i + 1]) != 1u);  // (u << 1, u << 1 | 1): both directions
-        if (i + 2 < 8) bad |= live & (i + 2 < k) & ((x[i + 1] >> 1) == (x[i + 2] >> 1));  // a third use
+  const std::size_t stride = K * nv;
+  detail::EdgeCheckIn in;
+  in.slots = parts[0].slots;
+  in.stride = stride;
+  in.count0 = parts[0].count.get();
+  in.count1 = np > 1 ? parts[1].count.get() : nullptr;
+  // The vector gather takes 32-bit indices; past them every vertex is tallied.
+  const detail::EdgeKernel kernel = 2 * stride < (std::size_t(1) << 31) ? detail::edge_kernel() : nullptr;
+  std::vector<std::uint32_t> flagged(kRun), entries;
+  for (std::size_t r0 = v0; r0 < v1; r0 += kRun) {
+    in.v0 = r0;
+    in.v1 = std::min(v1, r0 + kRun);
+    std::size_t nf = 0;
+    if (kernel)
+      nf = kernel(in, flagged.data());
+    else
+      for (std::size_t v = in.v0; v < in.v1; ++v) flagged[nf++] = static_cast<std::uint32_t>(v);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::size_t v = flagged[f];
+      entries.clear();
+      for (int k = 0; k < np; ++k) {
+        const Part& p = parts[k];
+        const std::uint32_t n = p.count[v];
+        entries.insert(entries.end(), p.slots + K * v, p.slots + K * v + std::min<std::size_t>(n, K));
+        if (n <= K) continue;
+        auto q = std::lower_bound(p.overflow.begin(), p.overflow.end(), static_cast<std::uint64_t>(v) << 32);
+        for (; q != p.overflow.end() && (*q >> 32) == v; ++q) entries.push_back(static_cast<std::uint32_t>(*q));
       }
-      if (bad) tally(x, x + k, e);
-      continue;
+      std::sort(entries.begin(), entries.end());
+      tally(entries.data(), entries.data() + entries.size(), e);
     }
-    std::uint32_t* last = first + k;
-    if (k <= 32) {
-      for (std::uint32_t* p = first + 1; p < last; ++p) {  // insertion sort: still small
-        const std::uint32_t x = *p;
-        std::uint32_t* q = p;
-        for (; q > first && q[-1] > x; --q) *q = q[-1];
-        *q = x;
-      }
-    } else {
-      std::sort(first, last);  // a high-valence vertex (fan apex)
-    }
-    tally(first, last, e);
   }
   return e;
 }
@@ -269,11 +256,12 @@ vec3 box_center(const double* V, std::size_t nv) {
   return c;
 }
 
-// Diagnostics and integrals of one triangle set. Edge uses come from a
-// counting sort on each edge's smaller vertex (counted during the integration
-// sweep), then a small sort inside every bucket: O(#T), no hash table. Large
-// meshes split every phase between two threads: triangles for the sweep and
-// the scatter, vertices for the offsets and the final count.
+// Diagnostics and integrals of one triangle set. Edge uses: the sweep files
+// each edge entry under the edge's smaller vertex (a table of kEdgeSlots slots
+// per vertex and part, spilling to a list), then every vertex's few entries
+// are sorted and checked: O(#T), no hash table, no second pass over the
+// triangles. Large meshes split the work between two threads: triangles for
+// the sweep, vertices for the check.
 template <class I>
 Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell, MeshDiagnostics& d) {
   d.num_vertices = nv;
@@ -293,7 +281,13 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   }
   // Scratch is allocated here, on the calling thread (one malloc arena), so
   // repeated calls reuse the same memory instead of faulting in fresh pages.
-  for (int k = 0; k < np; ++k) parts[k].cursor.reset(new std::uint32_t[nv]());
+  // The slots need no clearing: only the counted ones are read.
+  const std::size_t stride = detail::kEdgeSlots * nv;
+  std::unique_ptr<std::uint32_t[]> slots(new std::uint32_t[np * stride]);
+  for (int k = 0; k < np; ++k) {
+    parts[k].count.reset(new std::uint32_t[nv]());
+    parts[k].slots = slots.get() + k * stride;
+  }
   run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
   for (int k = 0; k < np; ++k)
     if (parts[k].bad_index) bad_index(T, nt, nv);
@@ -305,41 +299,10 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   s.extent = std::max(parts[0].extent, parts[np - 1].extent);
   s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
-  // Counts -> cursors: bucket v holds part 0's entries, then part 1's. The
-  // vertex range is split in two: totals per half first, then offsets.
+  run_two(threaded, [&](int k) { std::sort(parts[k].overflow.begin(), parts[k].overflow.end()); });
   const std::size_t half = threaded ? nv / 2 : nv;
-  std::uint64_t half_total[2] = {0, 0};
-  run_two(threaded, [&](int h) {
-    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
-    std::uint64_t sum = 0;
-    for (int k = 0; k < np; ++k) {
-      const std::uint32_t* c = parts[k].cursor.get();
-      for (std::size_t v = v0; v < v1; ++v) sum += c[v];
-    }
-    half_total[h] = sum;
-  });
-  run_two(threaded, [&](int h) {
-    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
-    auto pos = static_cast<std::uint32_t>(h ? half_total[0] : 0);
-    std::uint32_t* c0 = parts[0].cursor.get();
-    std::uint32_t* c1 = parts[np - 1].cursor.get();
-    for (std::size_t v = v0; v < v1; ++v) {
-      const std::uint32_t n0 = c0[v];
-      c0[v] = pos;
-      pos += n0;
-      if (threaded) {
-        const std::uint32_t n1 = c1[v];
-        c1[v] = pos;
-        pos += n1;
-      }
-    }
-  });
-  std::unique_ptr<std::uint32_t[]> entries(new std::uint32_t[half_total[0] + half_total[1] + 1]);
-  run_two(threaded, [&](int k) { scatter(T, parts[k], entries.get()); });
-  // After the scatter the last part's cursor at v is the end of bucket v.
-  const std::uint32_t* end = parts[np - 1].cursor.get();
   EdgeCounts e[2];
-  run_two(threaded, [&](int h) { e[h] = count_uses(entries.get(), end, h ? half : 0, h ? nv : half); });
+  run_two(threaded, [&](int h) { e[h] = count_uses(parts, np, nv, h ? half : 0, h ? nv : half); });
   d.boundary_edges = e[0].boundary + e[1].boundary;
   d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
   d.misoriented_edges = e[0].misoriented + e[1].misoriented;
