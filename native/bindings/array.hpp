@@ -71,6 +71,30 @@ struct Arg {
   const double* data() const { return array.data(); }
 };
 
+// Raises ValueError naming the first NaN or inf of an argument by its numpy index.
+inline void require_all_finite(const Arg& a, const char* fn, const char* name) {
+  const double* p = a.data();
+  const py::ssize_t n = a.array.size();
+  if (!all_finite(p, static_cast<std::size_t>(n)))  // the fast test first; the search only on failure
+    for (py::ssize_t i = 0; i < n; ++i)
+      if (!std::isfinite(p[i])) {
+        // The numpy index of the first bad value in the argument as given: (vertex, axis) for a
+        // mesh's (n, 3) vertices, (sequence, element, component) for a batch of sequences.
+        std::vector<py::ssize_t> full(a.batch);
+        full.insert(full.end(), a.core.begin(), a.core.end());
+        std::string where;
+        py::ssize_t rest = i;
+        for (std::size_t d = full.size(); d-- > 0;) {
+          const py::ssize_t len = full[d] > 0 ? full[d] : 1;
+          where = std::to_string(rest % len) + (where.empty() ? "" : ", " + where);
+          rest /= len;
+        }
+        if (full.size() == 1) where += ",";
+        throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
+                              (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" + where + ")");
+      }
+}
+
 // Takes argument `name` of function `fn` with trailing dimensions `core`
 // (-1 = any length). Raises ValueError naming the argument and the problem.
 inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& core,
@@ -101,28 +125,7 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
   a.batch.assign(shape.begin(), shape.end() - nc);
   a.core.assign(shape.end() - nc, shape.end());
   for (auto d : a.core) a.core_size *= static_cast<std::size_t>(d);
-  if (require_finite) {
-    const double* p = a.data();
-    const py::ssize_t n = a.array.size();
-    if (!all_finite(p, static_cast<std::size_t>(n)))  // the fast test first; the search only on failure
-      for (py::ssize_t i = 0; i < n; ++i)
-        if (!std::isfinite(p[i])) {
-          // The numpy index of the first bad value in the argument as given: (vertex, axis) for a
-          // mesh's (n, 3) vertices, (sequence, element, component) for a batch of sequences.
-          std::vector<py::ssize_t> full(a.batch);
-          full.insert(full.end(), a.core.begin(), a.core.end());
-          std::string where;
-          py::ssize_t rest = i;
-          for (std::size_t d = full.size(); d-- > 0;) {
-            const py::ssize_t len = full[d] > 0 ? full[d] : 1;
-            where = std::to_string(rest % len) + (where.empty() ? "" : ", " + where);
-            rest /= len;
-          }
-          if (full.size() == 1) where += ",";
-          throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
-                                (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" + where + ")");
-        }
-  }
+  if (require_finite) require_all_finite(a, fn, name);
   return a;
 }
 

@@ -29,8 +29,8 @@ Array vec_out(const vec3& v) {
 
 Shape shape_of(const py::array& a) { return Shape(a.shape(), a.shape() + a.ndim()); }
 
-// Vertices: (V, 3) real, finite, at least one.
-Arg take_vertices(py::handle obj, const char* fn, const char* name) {
+// Vertices: (V, 3) real, at least one; finite unless the core checks that itself.
+Arg take_vertices(py::handle obj, const char* fn, const char* name, bool require_finite = true) {
   // One mesh, no batch: say (n, 3) for any wrong shape (take() would say (..., n, 3)).
   if (!obj.is_none()) {
     py::array probe = py::array::ensure(obj);
@@ -38,7 +38,7 @@ Arg take_vertices(py::handle obj, const char* fn, const char* name) {
       throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3) (one mesh), got " +
                             shape_str(shape_of(probe)));
   }
-  Arg v = take(obj, fn, name, {-1, 3});
+  Arg v = take(obj, fn, name, {-1, 3}, require_finite);
   if (!v.batch.empty())
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3), got " +
                           shape_str(shape_of(v.array)));
@@ -92,7 +92,8 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
   if (!(density > 0.0) || !std::isfinite(density))
     throw py::value_error(std::string(fn) + ": argument 'density' must be positive and finite, got " +
                           std::string(py::repr(py::float_(density))));
-  Arg v = take_vertices(vertices_obj, fn, "vertices");
+  // Finiteness is checked by the core in a pass it makes anyway; named here on failure.
+  Arg v = take_vertices(vertices_obj, fn, "vertices", false);
   Triangles t = take_triangles(triangles_obj, fn);
   if (t.count == 0 && mode != MassMode::convex)
     throw py::value_error(std::string(fn) + ": argument 'triangles' is empty (mode '" + mode_name +
@@ -107,6 +108,9 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
       r = mass_properties(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count, density, mode);
   } catch (const MeshError& e) {
     throw MeshError(std::string(fn) + ": " + e.what());
+  } catch (const NonFiniteError&) {
+    require_all_finite(v, fn, "vertices");
+    throw;
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string(fn) + ": " + e.what());
   }
@@ -131,13 +135,16 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
 
 MeshDiagnostics mesh_diagnostics_py(py::handle vertices_obj, py::handle triangles_obj) {
   const char* fn = "mesh_diagnostics";
-  Arg v = take_vertices(vertices_obj, fn, "vertices");
+  Arg v = take_vertices(vertices_obj, fn, "vertices", false);
   Triangles t = take_triangles(triangles_obj, fn);
   const std::size_t nv = static_cast<std::size_t>(v.core[0]);
   try {
     py::gil_scoped_release nogil;
     if (t.is32) return mesh_diagnostics(v.data(), nv, static_cast<const std::int32_t*>(t.array.data()), t.count);
     return mesh_diagnostics(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count);
+  } catch (const NonFiniteError&) {
+    require_all_finite(v, fn, "vertices");
+    throw;
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string(fn) + ": " + e.what());
   }

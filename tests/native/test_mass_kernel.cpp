@@ -10,6 +10,7 @@
 #include <string>
 #include <map>
 #include <random>
+#include <thread>
 #include <vector>
 #include <utility>
 
@@ -291,6 +292,26 @@ TEST(MassProperties, VerticesWithManyEdgesSpillAndAreCountedExactly) {
   EXPECT_EQ(got.boundary_edges, want.boundary_edges);
   EXPECT_EQ(got.nonmanifold_edges, want.nonmanifold_edges);
   EXPECT_EQ(got.misoriented_edges, want.misoriented_edges);
+}
+
+TEST(MassProperties, ConcurrentCallsOfDifferentSizesShareNoScratch) {
+  // The kept scratch block goes to one call at a time: calls on two threads at
+  // once, large and small, in both orders, give what they give alone.
+  const Mesh large = testing::torus(2.0, 0.5, 300, 150), small = testing::torus(1.0, 0.25, 40, 20);
+  const MassProperties want_large = mass_properties(large.V.data(), large.nv(), large.T.data(), large.nt());
+  const MassProperties want_small = mass_properties(small.V.data(), small.nv(), small.T.data(), small.nt());
+  auto run = [](const Mesh& m, const MassProperties& want, int times, int* mismatches) {
+    for (int i = 0; i < times; ++i) {
+      const MassProperties r = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+      *mismatches += r.volume != want.volume || r.inertia != want.inertia || !r.diagnostics.closed;
+    }
+  };
+  int bad_large = 0, bad_small = 0;
+  std::thread other(run, std::cref(small), std::cref(want_small), 200, &bad_small);
+  run(large, want_large, 20, &bad_large);
+  other.join();
+  EXPECT_EQ(bad_large, 0);
+  EXPECT_EQ(bad_small, 0);
 }
 
 TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {

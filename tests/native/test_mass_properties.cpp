@@ -1,5 +1,6 @@
 #include "rotkit/geometry/mass_properties.hpp"
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -251,6 +252,27 @@ TEST(MassProperties, DegenerateInputs) {
   const Mesh bad{{0, 0, 0}, {0, 0, 1}};
   EXPECT_THROW(props(bad), std::invalid_argument);
   EXPECT_THROW(props(Mesh{{0, 0, 0}, {}}), MeshError);
+}
+
+TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
+  const Mesh m = testing::grid_box(1.0, 2.0, 3.0, 2);
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    for (std::size_t i : {std::size_t(0), std::size_t(7), m.V.size() - 1}) {
+      Mesh b = m;
+      b.V[i] = bad;
+      const std::string want = "vertex " + std::to_string(i / 3) + " has " + (std::isnan(bad) ? "NaN" : "inf") +
+                               " as coordinate " + std::to_string(i % 3);
+      for (MassMode mode : {MassMode::exact, MassMode::shell, MassMode::convex}) {
+        try {
+          mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt(), 1.0, mode);
+          ADD_FAILURE() << "no error for " << want;
+        } catch (const NonFiniteError& e) {
+          EXPECT_EQ(std::string(e.what()), want);
+        }
+      }
+      EXPECT_THROW(mesh_diagnostics(b.V.data(), b.nv(), b.T.data(), b.nt()), NonFiniteError);
+    }
+  }
 }
 
 TEST(InertiaBox, ClampsImpossibleMoments) {

@@ -260,8 +260,17 @@ def test_nan_is_located_by_its_index_in_the_array_given():
     V, F = np.eye(4, 3), np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]])
     V = V.copy()
     V[3, 0] = np.nan
+    for mode in ("exact", "shell", "convex"):
+        with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
+            rotkit.mass_properties(V, F, mode=mode)
     with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
-        rotkit.mass_properties(V, F)
+        rotkit.mesh_diagnostics(V, F)
+    with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
+        rotkit.mass_properties(V, np.zeros((0, 3), int), mode="convex")  # no triangles: still checked
+    big = np.tile(np.eye(4, 3), (20000, 1))  # both threads' halves of the check
+    big[-1, 2] = -np.inf
+    with pytest.raises(ValueError, match=re.escape("'vertices' contains inf at index (79999, 2)")):
+        rotkit.mass_properties(big, F)
     q = np.tile([1.0, 0.0, 0.0, 0.0], (2, 5, 1))
     q[1, 3, 2] = np.inf
     with pytest.raises(ValueError, match=re.escape("'q' contains inf at index (1, 3, 2)")):

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <type_traits>
 #include <vector>
 
@@ -11,6 +13,10 @@
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/parallel.hpp"
 #include "mass_kernel.hpp"
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace rotkit {
 namespace {
@@ -70,7 +76,7 @@ struct alignas(64) Part {
   bool bad_index = false;
   // The part's edge entries filed under their smaller vertex v: the first
   // kEdgeSlots at slots[kEdgeSlots v ..], the rest in overflow as (v << 32) | entry.
-  std::unique_ptr<std::uint32_t[]> count;  // entries per vertex
+  std::uint32_t* count = nullptr;  // entries per vertex
   std::uint32_t* slots = nullptr;
   std::vector<std::uint64_t> overflow;
 };
@@ -88,7 +94,7 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
-  std::uint32_t* cnt = p.count.get();
+  std::uint32_t* cnt = p.count;
   std::uint32_t* slots = p.slots;
   auto file = [&](std::size_t x, std::size_t y) {
     const bool back = x > y;
@@ -179,8 +185,8 @@ EdgeCounts count_uses(const Part* parts, int np, std::size_t nv, std::size_t v0,
   detail::EdgeCheckIn in;
   in.slots = parts[0].slots;
   in.stride = stride;
-  in.count0 = parts[0].count.get();
-  in.count1 = np > 1 ? parts[1].count.get() : nullptr;
+  in.count0 = parts[0].count;
+  in.count1 = np > 1 ? parts[1].count : nullptr;
   // The vector gather takes 32-bit indices; past them every vertex is tallied.
   const detail::EdgeKernel kernel = 2 * stride < (std::size_t(1) << 31) ? detail::edge_kernel() : nullptr;
   std::vector<std::uint32_t> flagged(kRun), entries;
@@ -216,15 +222,26 @@ void finish_topology(MeshDiagnostics& d) {
   d.closed = d.consistently_oriented && d.boundary_edges == 0 && d.num_triangles > d.degenerate_triangles;
 }
 
-// The center of the vertices' bounding box: two vertices (six doubles) per
-// step, so the minima and maxima vectorize; halves on two threads when large.
+[[noreturn]] void non_finite(const double* V, std::size_t nv) {
+  for (std::size_t i = 0; i < 3 * nv; ++i)
+    if (!std::isfinite(V[i]))
+      throw NonFiniteError("vertex " + std::to_string(i / 3) + " has " + (std::isnan(V[i]) ? "NaN" : "inf") +
+                           " as coordinate " + std::to_string(i % 3));
+  throw std::logic_error("non_finite: every coordinate is finite");
+}
+
+// The center of the vertices' bounding box, and the check that every
+// coordinate is finite (x - x is 0 for a finite x, NaN otherwise) in the same
+// pass: two vertices (six doubles) per step, so it vectorizes; halves on two
+// threads when large.
 vec3 box_center(const double* V, std::size_t nv) {
   double lo[2][6], hi[2][6];
+  bool finite[2] = {true, true};
   const bool threaded = nv >= (std::size_t(1) << 16);
   const std::size_t half = threaded ? nv / 2 : nv;
   run_two(threaded, [&](int h) {
     const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
-    double l[6], u[6];  // local: the two threads' results would share a cache line
+    double l[6], u[6], z[6] = {};  // local: the two threads' results would share a cache line
     for (int j = 0; j < 6; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
     std::size_t v = v0;
     for (; v + 2 <= v1; v += 2) {
@@ -232,18 +249,24 @@ vec3 box_center(const double* V, std::size_t nv) {
       for (int j = 0; j < 6; ++j) {
         l[j] = p[j] < l[j] ? p[j] : l[j];
         u[j] = p[j] > u[j] ? p[j] : u[j];
+        z[j] += p[j] - p[j];
       }
     }
     for (; v < v1; ++v)
       for (int j = 0; j < 3; ++j) {
         l[j] = std::min(l[j], V[3 * v + j]);
         u[j] = std::max(u[j], V[3 * v + j]);
+        z[j] += V[3 * v + j] - V[3 * v + j];
       }
+    bool f = true;
     for (int j = 0; j < 6; ++j) {
       lo[h][j] = l[j];
       hi[h][j] = u[j];
+      f = f && z[j] == 0.0;
     }
+    finite[h] = f;
   });
+  if (!finite[0] || !finite[1]) non_finite(V, nv);
   vec3 c;
   for (int j = 0; j < 3; ++j) {
     double l = std::min(lo[0][j], lo[0][j + 3]), u = std::max(hi[0][j], hi[0][j + 3]);
@@ -256,6 +279,63 @@ vec3 box_center(const double* V, std::size_t nv) {
   return c;
 }
 
+// Scratch memory for the edge tables, which the sweep writes at scattered
+// places: 2 MiB-aligned and, on Linux, advised for transparent huge pages
+// (under a hypervisor a TLB miss is a two-level page walk). One block of up
+// to kKeptScratch bytes is kept for the next call, since pages faulted in
+// afresh cost more than the work here; a call that finds it taken (another
+// thread) or too small allocates its own.
+class Scratch {
+ public:
+  explicit Scratch(std::size_t bytes) {
+    bytes = (bytes + kAlign - 1) / kAlign * kAlign;
+    {
+      std::lock_guard<std::mutex> lock(mutex());
+      Block& kept = kept_block();
+      if (kept.data && kept.bytes >= bytes) {
+        block_ = kept;
+        kept = Block{};
+        return;
+      }
+    }
+    block_.data = std::aligned_alloc(kAlign, bytes);
+    if (!block_.data) throw std::bad_alloc();
+    block_.bytes = bytes;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(block_.data, bytes, MADV_HUGEPAGE);  // advice only: a failure changes nothing
+#endif
+  }
+  ~Scratch() {
+    Block drop = block_;
+    if (block_.bytes <= kKeptScratch) {
+      std::lock_guard<std::mutex> lock(mutex());
+      Block& kept = kept_block();
+      if (!kept.data || kept.bytes < block_.bytes) std::swap(drop, kept);  // keep the larger
+    }
+    std::free(drop.data);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  std::uint32_t* words() const { return static_cast<std::uint32_t*>(block_.data); }
+
+ private:
+  static constexpr std::size_t kAlign = std::size_t(2) << 20;
+  static constexpr std::size_t kKeptScratch = std::size_t(128) << 20;  // 1.7 M vertices, two threads
+  struct Block {
+    void* data = nullptr;
+    std::size_t bytes = 0;
+  };
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static Block& kept_block() {
+    static Block b;
+    return b;
+  }
+  Block block_;
+};
+
 // Diagnostics and integrals of one triangle set. Edge uses: the sweep files
 // each edge entry under the edge's smaller vertex (a table of kEdgeSlots slots
 // per vertex and part, spilling to a list), then every vertex's few entries
@@ -267,10 +347,10 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
+  s.ref = box_center(V, nv);  // also the finiteness check, triangles or not
   if (nt == 0) return s;
   if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
     throw std::invalid_argument("too many triangles or vertices for the edge check");
-  s.ref = box_center(V, nv);
 
   const bool threaded = nt >= kThreadedTriangles;
   const int np = threaded ? 2 : 1;
@@ -279,14 +359,13 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     parts[k].t0 = nt * k / np;
     parts[k].t1 = nt * (k + 1) / np;
   }
-  // Scratch is allocated here, on the calling thread (one malloc arena), so
-  // repeated calls reuse the same memory instead of faulting in fresh pages.
   // The slots need no clearing: only the counted ones are read.
   const std::size_t stride = detail::kEdgeSlots * nv;
-  std::unique_ptr<std::uint32_t[]> slots(new std::uint32_t[np * stride]);
+  Scratch scratch(np * (stride + nv) * sizeof(std::uint32_t));
   for (int k = 0; k < np; ++k) {
-    parts[k].count.reset(new std::uint32_t[nv]());
-    parts[k].slots = slots.get() + k * stride;
+    parts[k].slots = scratch.words() + k * stride;
+    parts[k].count = scratch.words() + np * stride + k * nv;
+    std::fill(parts[k].count, parts[k].count + nv, 0u);
   }
   run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
   for (int k = 0; k < np; ++k)

@@ -39,6 +39,12 @@ class MeshError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A vertex coordinate that is NaN or infinite; what() names the first one.
+class NonFiniteError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 // Topology and geometry checks of a triangle mesh. Triangles that repeat a
 // vertex index are counted as degenerate and left out of the edge counts.
 struct MeshDiagnostics {
@@ -71,7 +77,7 @@ struct MassProperties {
   MeshDiagnostics diagnostics;     // of the input triangles
 };
 
-// vertices   #V by 3 row-major positions (finite: checked by the caller)
+// vertices   #V by 3 row-major positions (checked here: NonFiniteError for NaN or inf)
 // triangles  #T by 3 row-major vertex indices (checked here: std::invalid_argument when out of range)
 // density    mass per unit volume (shell: per unit area), > 0
 // Throws MeshError when the mode cannot be applied to this mesh.
