@@ -85,14 +85,22 @@ MassBlockIn random_block(std::mt19937_64& rng, std::size_t n) {
   return in;
 }
 
-TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
-  std::vector<std::pair<const char*, detail::MassKernel>> kernels = {{"sse2", detail::mass_block_sse2}};
+// The kernels of the instruction sets this CPU runs, by name.
+template <class Kernel>
+std::vector<std::pair<const char*, Kernel>> this_cpu(Kernel sse2, Kernel avx2, Kernel avx512) {
+  std::vector<std::pair<const char*, Kernel>> kernels = {{"sse2", sse2}};
 #if defined(__x86_64__)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    kernels.push_back({"avx2", detail::mass_block_avx2});
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
-    kernels.push_back({"avx512", detail::mass_block_avx512});
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) kernels.push_back({"avx2", avx2});
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) kernels.push_back({"avx512", avx512});
+#else
+  (void)avx2;
+  (void)avx512;
 #endif
+  return kernels;
+}
+
+TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
+  const auto kernels = this_cpu(detail::mass_block_sse2, detail::mass_block_avx2, detail::mass_block_avx512);
   std::mt19937_64 rng(7);
   for (std::size_t n : {std::size_t(1), std::size_t(5), std::size_t(8), std::size_t(131), detail::kMassBlock}) {
     const MassBlockIn in = random_block(rng, n);
@@ -112,6 +120,18 @@ TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
     }
   }
   EXPECT_STRNE(detail::mass_kernel_name(), "");
+}
+
+// The same mesh with its triangles in a random order.
+Mesh shuffled_triangles(const Mesh& m, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::size_t> order(m.nt());
+  for (std::size_t t = 0; t < order.size(); ++t) order[t] = t;
+  std::shuffle(order.begin(), order.end(), rng);
+  Mesh s = m;
+  for (std::size_t t = 0; t < order.size(); ++t)
+    std::copy(&m.T[3 * order[t]], &m.T[3 * order[t]] + 3, &s.T[3 * t]);
+  return s;
 }
 
 // Edge uses counted one edge at a time in a std::map.
@@ -140,13 +160,7 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   // 2 * 300 * 150 = 90000 triangles (above the 2^16 threshold), shuffled so both
   // threads see every part of the vertex range.
   Mesh m = testing::torus(2.0, 0.5, 300, 150);
-  std::mt19937_64 rng(11);
-  std::vector<std::size_t> order(m.nt());
-  for (std::size_t t = 0; t < order.size(); ++t) order[t] = t;
-  std::shuffle(order.begin(), order.end(), rng);
-  Mesh s = m;
-  for (std::size_t t = 0; t < order.size(); ++t)
-    std::copy(&m.T[3 * order[t]], &m.T[3 * order[t]] + 3, &s.T[3 * t]);
+  Mesh s = shuffled_triangles(m, 11);
   const MassProperties whole = mass_properties(s.V.data(), s.nv(), s.T.data(), s.nt());
   EXPECT_TRUE(whole.diagnostics.closed);
   const MassProperties ordered = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
@@ -198,13 +212,7 @@ bool valid_entries(std::vector<std::uint32_t> e) {
 }
 
 TEST(EdgeKernel, EveryInstructionSetPassesExactlyTheValidVertices) {
-  std::vector<std::pair<const char*, detail::EdgeKernel>> kernels = {{"sse2", detail::edge_check_sse2}};
-#if defined(__x86_64__)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    kernels.push_back({"avx2", detail::edge_check_avx2});
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
-    kernels.push_back({"avx512", detail::edge_check_avx512});
-#endif
+  const auto kernels = this_cpu(detail::edge_check_sse2, detail::edge_check_avx2, detail::edge_check_avx512);
   constexpr std::size_t K = detail::kEdgeSlots;
   std::mt19937_64 rng(5);
   const std::size_t nv = 3001;
@@ -272,13 +280,7 @@ TEST(MassProperties, VerticesWithManyEdgesSpillAndAreCountedExactly) {
   // slots; the triangles are shuffled so that both halves spill.
   const Mesh cone = testing::cone(1.0, 1.0, 40000);
   ASSERT_GE(cone.nt(), std::size_t(1) << 16);
-  std::mt19937_64 rng(3);
-  std::vector<std::size_t> order(cone.nt());
-  for (std::size_t t = 0; t < order.size(); ++t) order[t] = t;
-  std::shuffle(order.begin(), order.end(), rng);
-  Mesh m = cone;
-  for (std::size_t t = 0; t < order.size(); ++t)
-    std::copy(&cone.T[3 * order[t]], &cone.T[3 * order[t]] + 3, &m.T[3 * t]);
+  Mesh m = shuffled_triangles(cone, 3);
   const MassProperties r = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
   EXPECT_TRUE(r.diagnostics.closed);
   EXPECT_NEAR(r.volume, testing::kPi / 3.0, 1e-6);  // r^2 h pi / 3, less the polygon's shortfall
