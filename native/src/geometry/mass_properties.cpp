@@ -127,9 +127,24 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
         in->soa[6 + j][k] = pc[j];
       }
       if (a != b && b != c && c != a) {  // a repeated index: degenerate, no edges
-        file(a, b);
-        file(b, c);
-        file(c, a);
+        // Turned so that m, the smallest, comes first (same cycle): m -> x and
+        // y -> m are both filed under m, in one update of its count.
+        std::size_t m = a, x = b, y = c;
+        if (b < a && b < c) {
+          m = b, x = c, y = a;
+        } else if (c < a && c < b) {
+          m = c, x = a, y = b;
+        }
+        const std::uint32_t r = cnt[m];
+        if (r + 2 <= K) {
+          cnt[m] = r + 2;
+          slots[K * m + r] = static_cast<std::uint32_t>(x) << 1;             // m -> x, forward
+          slots[K * m + r + 1] = (static_cast<std::uint32_t>(y) << 1) | 1u;  // y -> m, backward
+        } else {
+          file(m, x);
+          file(y, m);
+        }
+        file(x, y);
       }
     }
     if (bad) {
