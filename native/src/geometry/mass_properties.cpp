@@ -95,6 +95,7 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
   in->ref[2] = ref.z;
   std::uint32_t* cnt = p.count;
   std::uint32_t* slots = p.slots;
+  std::fill(cnt, cnt + nv, 0u);  // here, on the part's own thread
   auto file = [&](std::size_t x, std::size_t y) {
     const bool back = x > y;
     const std::size_t lo = back ? y : x;
@@ -380,7 +381,6 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   for (int k = 0; k < np; ++k) {
     parts[k].slots = scratch.words() + k * stride;
     parts[k].count = scratch.words() + np * stride + k * nv;
-    std::fill(parts[k].count, parts[k].count + nv, 0u);
   }
   run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
   for (int k = 0; k < np; ++k)
