@@ -5,7 +5,9 @@
 
 1. A closed 10^6-triangle torus (numpy arrays): rotkit.mass_properties against
    trimesh's mass_properties on the same arrays and against a plain read of the
-   same arrays (numpy sums over them): 9 interleaved rounds (trimesh in the first 5), each
+   same arrays (numpy sums over them); also on the same triangles in quad order
+   (each quad's two triangles together, as Blender gives them), for information:
+   9 interleaved rounds (trimesh in the first 5), each
    ratio taken within a round and its median reported, with the best time of each.
 2. The Blender operator Compute Mass Properties end to end on the 10^6-triangle
    torus (the same arrays as 1, as a Blender mesh), in headless Blender with the built extension installed into a
@@ -137,6 +139,10 @@ def main():
 
         V, F = torus()
         F32 = F.astype(np.int32)
+        # The same triangles in the order Blender's loop triangles (and most exporters) give them:
+        # each quad's two triangles together, where torus() lists all first halves, then all second.
+        half = len(F) // 2
+        F_quads = np.stack([F[:half], F[half:]], 1).reshape(-1, 3)
         out = {"machine": platform.machine(), "cpus": os.cpu_count(), "triangles": len(F), "vertices": len(V)}
         r = rotkit.mass_properties(V, F)
         ref = trimesh.triangles.mass_properties(V[F])
@@ -148,6 +154,7 @@ def main():
             "rotkit_int64_s": lambda: rotkit.mass_properties(V, F),
             "rotkit_int32_s": lambda: rotkit.mass_properties(V, F32),
             "rotkit_shell_s": lambda: rotkit.mass_properties(V, F, mode="shell"),
+            "rotkit_quad_order_s": lambda: rotkit.mass_properties(V, F_quads),
             "read_sum_s": lambda: (V.sum(), F.sum()),
             "read_gather_sum_s": lambda: V[F].sum(),
         }
@@ -178,6 +185,7 @@ def main():
             "trimesh_no_gather_over_rotkit": per_round("trimesh_no_gather_s", "rotkit_int64_s"),
             "rotkit_over_read_sum": per_round("rotkit_int64_s", "read_sum_s"),
             "rotkit_int32_over_read_sum": per_round("rotkit_int32_s", "read_sum_s"),
+            "rotkit_quad_order_over_read_sum": per_round("rotkit_quad_order_s", "read_sum_s"),
             "rotkit_over_read_gather_sum": per_round("rotkit_int64_s", "read_gather_sum_s"),
             "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
         }
