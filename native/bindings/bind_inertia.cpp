@@ -78,6 +78,20 @@ Triangles take_triangles(py::handle obj, const char* fn) {
   return t;
 }
 
+// The triangles of vertices taken without the finiteness check: a NaN among
+// them is still named before any problem of the triangles.
+Triangles take_triangles_after(const Arg& vertices, py::handle obj, const char* fn) {
+  try {
+    return take_triangles(obj, fn);
+  } catch (const py::error_already_set&) {
+    require_all_finite(vertices, fn, "vertices");
+    throw;
+  } catch (const py::value_error&) {
+    require_all_finite(vertices, fn, "vertices");
+    throw;
+  }
+}
+
 MassMode parse_mode(const std::string& mode, const char* fn) {
   if (mode == "exact") return MassMode::exact;
   if (mode == "shell") return MassMode::shell;
@@ -92,12 +106,15 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
   if (!(density > 0.0) || !std::isfinite(density))
     throw py::value_error(std::string(fn) + ": argument 'density' must be positive and finite, got " +
                           std::string(py::repr(py::float_(density))));
-  // Finiteness is checked by the core in a pass it makes anyway; named here on failure.
+  // Finiteness is checked by the core in a pass it makes anyway, and named
+  // here on failure; also here before any complaint about the triangles.
   Arg v = take_vertices(vertices_obj, fn, "vertices", false);
-  Triangles t = take_triangles(triangles_obj, fn);
-  if (t.count == 0 && mode != MassMode::convex)
+  Triangles t = take_triangles_after(v, triangles_obj, fn);
+  if (t.count == 0 && mode != MassMode::convex) {
+    require_all_finite(v, fn, "vertices");
     throw py::value_error(std::string(fn) + ": argument 'triangles' is empty (mode '" + mode_name +
                           "' needs triangles)");
+  }
   const std::size_t nv = static_cast<std::size_t>(v.core[0]);
   MassProperties r;
   try {
@@ -108,9 +125,10 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
       r = mass_properties(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count, density, mode);
   } catch (const MeshError& e) {
     throw MeshError(std::string(fn) + ": " + e.what());
-  } catch (const NonFiniteError&) {
+  } catch (const NonFiniteError& e) {
     require_all_finite(v, fn, "vertices");
-    throw;
+    // (Found nothing: the array changed under us.)
+    throw py::value_error(std::string(fn) + ": argument 'vertices': " + e.what());
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string(fn) + ": " + e.what());
   }
@@ -136,15 +154,16 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
 MeshDiagnostics mesh_diagnostics_py(py::handle vertices_obj, py::handle triangles_obj) {
   const char* fn = "mesh_diagnostics";
   Arg v = take_vertices(vertices_obj, fn, "vertices", false);
-  Triangles t = take_triangles(triangles_obj, fn);
+  Triangles t = take_triangles_after(v, triangles_obj, fn);
   const std::size_t nv = static_cast<std::size_t>(v.core[0]);
   try {
     py::gil_scoped_release nogil;
     if (t.is32) return mesh_diagnostics(v.data(), nv, static_cast<const std::int32_t*>(t.array.data()), t.count);
     return mesh_diagnostics(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count);
-  } catch (const NonFiniteError&) {
+  } catch (const NonFiniteError& e) {
     require_all_finite(v, fn, "vertices");
-    throw;
+    // (Found nothing: the array changed under us.)
+    throw py::value_error(std::string(fn) + ": argument 'vertices': " + e.what());
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string(fn) + ": " + e.what());
   }

@@ -27,6 +27,7 @@ using testing::Mesh;
 
 struct Reference {
   long double m[11] = {};
+  long double extent = 0;
   std::size_t degenerate = 0;
 };
 
@@ -35,7 +36,10 @@ Reference reference(const MassBlockIn& in, bool shell) {
   for (std::size_t k = 0; k < in.n; ++k) {
     long double p[3][3];
     for (int c = 0; c < 3; ++c)
-      for (int j = 0; j < 3; ++j) p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
+      for (int j = 0; j < 3; ++j) {
+        p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
+        r.extent = std::max(r.extent, std::fabs(p[c][j]));
+      }
     long double e1[3], e2[3], n[3];
     for (int j = 0; j < 3; ++j) {
       e1[j] = p[1][j] - p[0][j];
@@ -110,6 +114,7 @@ TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
           EXPECT_NEAR(got.m[j], static_cast<double>(want.m[j]), 1e-13 * static_cast<double>(n))
               << name << " n=" << n << " shell=" << shell << " m[" << j << "]";
         }
+        EXPECT_EQ(got.extent, static_cast<double>(want.extent)) << name << " n=" << n;
         EXPECT_EQ(got.degenerate, want.degenerate) << name << " n=" << n;
       }
     }

@@ -254,6 +254,17 @@ TEST(MassProperties, DegenerateInputs) {
   EXPECT_THROW(props(Mesh{{0, 0, 0}, {}}), MeshError);
 }
 
+TEST(MassProperties, UnusedFarVerticesDoNotMakeAClosedMeshFlat) {
+  // The zero-volume test measures the triangles' corners, not every vertex.
+  Mesh m = testing::grid_box(1.0, 1.0, 1.0, 1);
+  for (double far : {1e6, 1e12}) {
+    Mesh b = m;
+    b.V.insert(b.V.end(), {0.5, far, 0.5, 0.5, -far, 0.5});
+    const MassProperties r = mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt());
+    EXPECT_NEAR(r.volume, 1.0, 1e-12) << far;
+  }
+}
+
 TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
   const Mesh m = testing::grid_box(1.0, 2.0, 3.0, 2);
   for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
@@ -271,6 +282,7 @@ TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
         }
       }
       EXPECT_THROW(mesh_diagnostics(b.V.data(), b.nv(), b.T.data(), b.nt()), NonFiniteError);
+      EXPECT_THROW(mass_properties(b.V.data(), b.nv(), b.T.data(), 0), NonFiniteError);  // before "no triangles"
     }
   }
 }

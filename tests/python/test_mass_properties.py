@@ -265,8 +265,12 @@ def test_nan_is_located_by_its_index_in_the_array_given():
             rotkit.mass_properties(V, F, mode=mode)
     with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
         rotkit.mesh_diagnostics(V, F)
+    for tris, kw in [(np.zeros((0, 3), int), {"mode": "convex"}), (np.zeros((0, 3), int), {}), (F.astype(float), {})]:
+        # the NaN first, whatever else is wrong with the triangles
+        with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
+            rotkit.mass_properties(V, tris, **kw)
     with pytest.raises(ValueError, match=re.escape("'vertices' contains NaN at index (3, 0)")):
-        rotkit.mass_properties(V, np.zeros((0, 3), int), mode="convex")  # no triangles: still checked
+        rotkit.mesh_diagnostics(V, F.astype(float))
     big = np.tile(np.eye(4, 3), (20000, 1))  # both threads' halves of the check
     big[-1, 2] = -np.inf
     with pytest.raises(ValueError, match=re.escape("'vertices' contains inf at index (79999, 2)")):

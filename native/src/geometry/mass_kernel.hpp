@@ -26,9 +26,11 @@ struct MassBlockIn {
 // The block's sums about ref (x = p - ref), see mass_properties.cpp:
 //   m[0] weight, m[1..3] weight * s, m[4..9] second moments, m[10] the other
 //   measure, with weight = det(a, b, c) (solid) or 2 * area (shell);
-// degenerate: triangles with |e1 x e2| <= 1e-12 |e1| |e2| (among the n).
+// extent: max |x_i| over all corners; degenerate: triangles with
+// |e1 x e2| <= 1e-12 |e1| |e2| (among the n).
 struct MassBlockOut {
   double m[11];
+  double extent;
   std::size_t degenerate;
 };
 
@@ -45,7 +47,7 @@ constexpr std::size_t kEdgeSlots = 8;
 // kEdgeSlots of them). count1 is null when there is one part.
 struct EdgeCheckIn {
   const std::uint32_t* slots = nullptr;
-  std::size_t stride = 0;  // kEdgeSlots * (number of vertices); 2 * stride < 2^31
+  std::size_t stride = 0;  // kEdgeSlots * (number of vertices); the highest index read < 2^31
   const std::uint32_t* count0 = nullptr;
   const std::uint32_t* count1 = nullptr;
   std::size_t v0 = 0, v1 = 0;

@@ -22,6 +22,7 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   const V tiny = Ops::set1(1e-24);
   V acc[11];
   for (auto& a : acc) a = Ops::set1(0.0);
+  V ext = Ops::set1(0.0);
   std::size_t degenerate = 0;
   const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes are copies of ref: zero contributions
   for (std::size_t k = 0; k < n; k += W) {
@@ -52,8 +53,12 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     acc[8] += w * (ay * az + by * bz + cy * cz + sy * sz);
     acc[9] += w * (az * ax + bz * bx + cz * cx + sz * sx);
     acc[10] += kShell ? det : area2;
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(ax), Ops::abs(ay)), Ops::abs(az)));
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(bx), Ops::abs(by)), Ops::abs(bz)));
+    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(cx), Ops::abs(cy)), Ops::abs(cz)));
   }
   for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
+  out.extent = Ops::hmax(ext);
   out.degenerate = degenerate;
 }
 
@@ -135,6 +140,14 @@ double lanes_sum(typename Ops::V v) {
   double s = 0.0;
   for (std::size_t i = 0; i < Ops::width; ++i) s += x[i];
   return s;
+}
+template <class Ops>
+double lanes_max(typename Ops::V v) {
+  alignas(64) double x[Ops::width];
+  Ops::store(x, v);
+  double m = x[0];
+  for (std::size_t i = 1; i < Ops::width; ++i) m = m < x[i] ? x[i] : m;
+  return m;
 }
 
 }  // namespace

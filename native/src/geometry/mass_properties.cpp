@@ -51,7 +51,7 @@ struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
   vec3 ref{0.0};
-  double extent = 0.0;  // max |x_i| over all vertices (each coordinate)
+  double extent = 0.0;  // max |x_i| over all corners
 };
 
 
@@ -71,6 +71,7 @@ template <class I>
 struct alignas(64) Part {
   std::size_t t0 = 0, t1 = 0;
   Neumaier total[11];
+  double extent = 0.0;
   std::size_t degenerate = 0;
   bool bad_index = false;
   // The part's edge entries filed under their smaller vertex v: the first
@@ -158,6 +159,7 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool sh
     detail::MassBlockOut out;
     kernel(*in, shell, out);
     for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
+    p.extent = std::max(p.extent, out.extent);
     p.degenerate += out.degenerate;
   }
 }
@@ -202,7 +204,7 @@ EdgeCounts count_uses(const Part* parts, int np, std::size_t nv, std::size_t v0,
   in.count0 = parts[0].count;
   in.count1 = np > 1 ? parts[1].count : nullptr;
   // The vector gather takes 32-bit indices; past them every vertex is tallied.
-  const detail::EdgeKernel kernel = 2 * stride < (std::size_t(1) << 31) ? detail::edge_kernel() : nullptr;
+  const detail::EdgeKernel kernel = np * stride < (std::size_t(1) << 31) ? detail::edge_kernel() : nullptr;
   std::vector<std::uint32_t> flagged(kRun), entries;
   for (std::size_t r0 = v0; r0 < v1; r0 += kRun) {
     in.v0 = r0;
@@ -244,12 +246,11 @@ void finish_topology(MeshDiagnostics& d) {
   throw std::logic_error("non_finite: every coordinate is finite");
 }
 
-// The center of the vertices' bounding box and its half-extent (the largest
-// half side), and the check that every
+// The center of the vertices' bounding box, and the check that every
 // coordinate is finite (x - x is 0 for a finite x, NaN otherwise) in the same
 // pass: two vertices (six doubles) per step, so it vectorizes; halves on two
 // threads when large.
-vec3 box_center(const double* V, std::size_t nv, double* half_extent) {
+vec3 box_center(const double* V, std::size_t nv) {
   double lo[2][6], hi[2][6];
   bool finite[2] = {true, true};
   const bool threaded = nv >= (std::size_t(1) << 16);
@@ -290,7 +291,6 @@ vec3 box_center(const double* V, std::size_t nv, double* half_extent) {
       u = std::max(u, std::max(hi[1][j], hi[1][j + 3]));
     }
     c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
-    *half_extent = std::max(j ? *half_extent : 0.0, 0.5 * u - 0.5 * l);
   }
   return c;
 }
@@ -336,7 +336,7 @@ class Scratch {
 
  private:
   static constexpr std::size_t kAlign = std::size_t(2) << 20;
-  static constexpr std::size_t kKeptScratch = std::size_t(128) << 20;  // 1.7 M vertices, two threads
+  static constexpr std::size_t kKeptScratch = std::size_t(64) << 20;  // 0.9 M vertices at 72 bytes
   struct Block {
     void* data = nullptr;
     std::size_t bytes = 0;
@@ -363,7 +363,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
-  s.ref = box_center(V, nv, &s.extent);  // also the finiteness check, triangles or not
+  s.ref = box_center(V, nv);  // also the finiteness check, triangles or not
   if (nt == 0) return s;
   if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
     throw std::invalid_argument("too many triangles or vertices for the edge check");
@@ -390,13 +390,16 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     if (threaded) t.add(parts[1].total[j].value());
     s.m[j] = t.value();
   }
+  s.extent = std::max(parts[0].extent, parts[np - 1].extent);
   s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
   // (A second thread costs ~50 us to start: only for long lists.)
-  const bool long_lists = parts[0].overflow.size() + parts[np - 1].overflow.size() >= (std::size_t(1) << 16);
+  std::size_t spilled = 0;
+  for (int k = 0; k < np; ++k) spilled += parts[k].overflow.size();
+  const bool long_lists = spilled >= (std::size_t(1) << 16);
   run_two(threaded && long_lists, [&](int h) {
     for (int k = 0; k < np; ++k)
-      if (!long_lists || k == h) std::sort(parts[k].overflow.begin(), parts[k].overflow.end());
+      if (!(threaded && long_lists) || k == h) std::sort(parts[k].overflow.begin(), parts[k].overflow.end());
   });
   const std::size_t half = threaded ? nv / 2 : nv;
   EdgeCounts e[2];
@@ -472,7 +475,10 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
   if (!(density > 0.0) || !std::isfinite(density))
     throw std::invalid_argument("density must be positive and finite, got " + std::to_string(density));
   if (nv == 0) throw std::invalid_argument("the mesh has no vertices");
-  if (nt == 0 && mode != MassMode::convex) throw MeshError("the mesh has no triangles");
+  if (nt == 0 && mode != MassMode::convex) {
+    box_center(V, nv);  // a NaN is named before the missing triangles
+    throw MeshError("the mesh has no triangles");
+  }
   MeshDiagnostics d;
   MassProperties r;
   if (mode == MassMode::shell) {
@@ -484,7 +490,7 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
     Sums s = analyse(V, nv, T, nt, false, d);
     if (!d.closed) throw MeshError(suggest(d));
     const double area = s.m[10] / 2.0;
-    const double size = 2.0 * s.extent;  // the bounding box's largest side
+    const double size = 2.0 * s.extent;  // the mesh's extent: every corner is within s.extent of s.ref
     if (!(std::abs(d.signed_volume) > 1e-12 * area * size))
       throw MeshError("the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
     if (d.inverted)  // every normal points inwards: integrate the flipped mesh
