@@ -188,13 +188,16 @@ def summary(d):
     return ", ".join(parts)
 
 
-def store(ob, r, mode, world_space, scale=1.0):
-    """Write a result into ob.rotkit.mass; scale multiplies mass and inertia (total-mass input)."""
+def store(ob, r, mode, world_space, density, source, scale=1.0):
+    """Write a result into ob.rotkit.mass: computed at `density` (stored as is), from `source`
+    (its fingerprint, see source_fingerprint; '' for none); scale multiplies mass and inertia
+    (total-mass input)."""
     p = ob.rotkit.mass
     p.valid = True
     p.world_space = world_space
     p.mode = mode
-    p.density = scale
+    p.density = density
+    p.source = source
     p.volume = r.volume if math.isfinite(r.volume) else 0.0
     p.area = r.area
     p.mass = r.mass * scale
@@ -286,10 +289,9 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 continue
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
             scale = self.total_mass / r.mass if self.use_total_mass else 1.0
-            store(ob, r, self.mode, self.space == "WORLD", scale)
-            ob.rotkit.mass.source = source
+            stored_density = scale if self.use_total_mass else self.density
+            store(ob, r, self.mode, self.space == "WORLD", stored_density, source, scale)
             ob.rotkit.mass.summary += note
-            ob.rotkit.mass.density = scale if self.use_total_mass else self.density
             LAST_TIMINGS[ob.name] = (t_copy, t_compute)
             done.append((ob, t_copy, t_compute))
         for message in failed:
@@ -433,9 +435,8 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             ob.matrix_world = new
             for child, world in children:
                 child.matrix_world = world
-            store(ob, r, self.mode, True)
-            ob.rotkit.mass.source = ""  # set below, once the moved mesh is evaluated
-            ob.rotkit.mass.density = r.mass / (r.area if self.mode == "SHELL" else r.volume)
+            # (the source is set below, once the moved mesh is evaluated)
+            store(ob, r, self.mode, True, r.mass / (r.area if self.mode == "SHELL" else r.volume), "")
             if ob.modifiers:
                 self.report(
                     {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"

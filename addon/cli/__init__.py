@@ -9,7 +9,7 @@ import argparse
 import os
 import sys
 
-from .tasks import TASKS, _positive, _positive_int
+from .tasks import TASKS, positive, positive_int
 
 _handle = None
 
@@ -33,9 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--compress", default="keep", type=str.lower, choices=("keep", "zstd", "none"),
                            help="how written .blend files are compressed: as their input (default), zstd "
                                 "(about 10x smaller with a key on every frame) or not at all")
-        p.add_argument("-j", "--jobs", type=_positive_int, default=1, help="worker processes (default 1)")
+        p.add_argument("-j", "--jobs", type=positive_int, default=1, help="worker processes (default 1)")
         p.add_argument("--force", action="store_true", help="redo files whose outputs are up to date")
-        p.add_argument("--timeout", type=_positive, default=None, metavar="S", help="give up on a file after S seconds")
+        p.add_argument("--timeout", type=positive, default=None, metavar="S", help="give up on a file after S seconds")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary output")
         task.add_arguments(p)
     return parser

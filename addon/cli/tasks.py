@@ -7,6 +7,7 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 """
 
 import argparse
+import json
 import math
 
 import numpy as np
@@ -39,7 +40,7 @@ class ReportTask(Task):
     help = "rotation modes, animated channels, gimbal-lock frames, antipodal quaternion keys, open rigid bodies"
 
     def add_arguments(self, parser):
-        parser.add_argument("--gimbal-threshold", type=_positive, default=5.0, metavar="DEG",
+        parser.add_argument("--gimbal-threshold", type=positive, default=5.0, metavar="DEG",
                             help="report frames whose middle Euler angle is within DEG of +-90 degrees (default 5)")
 
     def options(self, args):
@@ -112,7 +113,7 @@ def _upper(value: str) -> str:
     return value.upper()
 
 
-def _positive(value: str) -> float:
+def positive(value: str) -> float:
     """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
     try:
         x = float(value)
@@ -123,7 +124,7 @@ def _positive(value: str) -> float:
     return x
 
 
-def _positive_int(value: str) -> int:
+def positive_int(value: str) -> int:
     try:
         n = int(value)
     except ValueError:
@@ -146,9 +147,9 @@ class ConvertRotationTask(Task):
         parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
                             help="where the new keys go: every frame (default; exact at every frame), where "
                                  "the source had keys (Bezier between them), or every --step frames")
-        parser.add_argument("--step", type=_positive_int, default=2,
+        parser.add_argument("--step", type=positive_int, default=2,
                             help="with --keys step: frames between keys (default 2)")
-        parser.add_argument("--tolerance", type=_positive, default=0.01, metavar="DEG",
+        parser.add_argument("--tolerance", type=positive, default=0.01, metavar="DEG",
                             help="fail a file whose converted motion differs from the original by more than "
                                  "DEG degrees on any frame (default 0.01); nothing is written for it")
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
@@ -193,11 +194,11 @@ class BakeScrewTask(Task):
         parser.add_argument("--keys", default="EVERY", type=_upper, choices=("EVERY", "STEP", "ADAPTIVE"),
                             help="EVERY frame (default), every --step frames, or ADAPTIVE: the fewest keys within "
                                  "--angle-tolerance and --distance-tolerance of the screw path")
-        parser.add_argument("--step", type=_positive_int, default=2,
+        parser.add_argument("--step", type=positive_int, default=2,
                             help="with --keys step: frames between keys (default 2)")
-        parser.add_argument("--angle-tolerance", type=_positive, default=0.05, metavar="DEG",
+        parser.add_argument("--angle-tolerance", type=positive, default=0.05, metavar="DEG",
                             help="with --keys adaptive (default 0.05 degrees)")
-        parser.add_argument("--distance-tolerance", type=_positive, default=1e-4, metavar="D",
+        parser.add_argument("--distance-tolerance", type=positive, default=1e-4, metavar="D",
                             help="with --keys adaptive, in scene units (default 0.0001)")
         parser.add_argument("--space", default="LOCAL", type=_upper, choices=("LOCAL", "WORLD"),
                             help="LOCAL: the channels' own space (default); WORLD: world-space screws for "
@@ -257,7 +258,7 @@ class InertiaTask(Task):
     def add_arguments(self, parser):
         parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
                             help="EXACT: closed solid (default); SHELL: thin surface; CONVEX: solid convex hull")
-        parser.add_argument("--density", type=_positive, default=1000.0,
+        parser.add_argument("--density", type=positive, default=1000.0,
                             help="mass per cubic unit (SHELL: per square unit); default 1000")
         parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"))
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
@@ -265,7 +266,7 @@ class InertiaTask(Task):
         parser.add_argument("--limit-surface", action="store_true",
                             help="integrate the Catmull-Clark limit surface of each object's own mesh (with its "
                                  "creases), refined until the estimated relative error is below --tolerance")
-        parser.add_argument("--tolerance", type=_positive, default=1e-4,
+        parser.add_argument("--tolerance", type=positive, default=1e-4,
                             help="with --limit-surface: relative accuracy of the mass (default 1e-4)")
         parser.add_argument("--urdf", action="store_true", help="also write <name>.inertia.urdf (<inertial> blocks)")
         parser.add_argument("--mjcf", action="store_true", help="also write <name>.inertia.xml (MJCF <inertial>)")
@@ -309,12 +310,10 @@ class InertiaTask(Task):
             except ValueError as err:
                 errors[ob.name_full] = inertia_ops.reworded(str(err), "cli")
                 continue
-            inertia_ops.store(ob, r, o["mode"], world)
-            ob.rotkit.mass.source = source
-            ob.rotkit.mass.density = o["density"]
+            inertia_ops.store(ob, r, o["mode"], world, o["density"], source)
             done.append(ob)
         base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia
-        per_object = __import__("json").loads(inertia_ops.export_json(done)) if done else {}
+        per_object = json.loads(inertia_ops.export_json(done)) if done else {}
         buf = io.StringIO()
         w = csv.writer(buf)
         w.writerow(["object", "mode", "mass", "volume", "area", "com_x", "com_y", "com_z", "I1", "I2", "I3",

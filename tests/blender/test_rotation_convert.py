@@ -25,12 +25,13 @@ def euler_object(scene, order, name="E"):
     return ob
 
 
-def motion(scene, ob, frames):
-    """Rotation at each frame, by Blender's own evaluation (as mathutils quaternions)."""
+def motion(scene, ob, frames, matrix="matrix_basis"):
+    """Rotation at each frame, by Blender's own evaluation (as mathutils quaternions), of an
+    object's or pose bone's `matrix` (matrix_basis, or an object's matrix_world)."""
     out = []
     for f in frames:
         scene.frame_set(f)
-        out.append(ob.matrix_basis.to_quaternion())
+        out.append(getattr(ob, matrix).to_quaternion())
     return out
 
 
@@ -100,14 +101,7 @@ def test_pose_bones_and_axis_angle(scene):
         pb.keyframe_insert("rotation_quaternion", frame=f)
     frames = range(1, 51)
 
-    def bone_motion():
-        out = []
-        for f in frames:
-            scene.frame_set(f)
-            out.append(pb.matrix_basis.to_quaternion())
-        return out
-
-    before = bone_motion()
+    before = motion(scene, pb, frames)
     select_only(rig)
     bpy.ops.object.mode_set(mode="POSE")
     pb.bone.select = True
@@ -115,7 +109,7 @@ def test_pose_bones_and_axis_angle(scene):
     bpy.ops.object.mode_set(mode="OBJECT")
     assert result == {"FINISHED"}, out
     assert pb.rotation_mode == "AXIS_ANGLE"
-    worst = max(angle_between(a, b) for a, b in zip(before, bone_motion(), strict=True))
+    worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, pb, frames), strict=True))
     assert worst < 1e-5
 
 
@@ -177,19 +171,12 @@ def test_delta_rotations_are_carried_over(scene, src_mode, dst_mode):
             ob.keyframe_insert("rotation_euler", frame=f)
     frames = range(1, 26)
 
-    def world():
-        out = []
-        for f in frames:
-            scene.frame_set(f)
-            out.append(ob.matrix_world.to_quaternion())
-        return out
-
-    before = world()
+    before = motion(scene, ob, frames, "matrix_world")
     select_only(ob)
     result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=dst_mode, keys="EVERY")
     assert result == {"FINISHED"}, reports
     assert ob.rotation_mode == dst_mode
-    after = world()
+    after = motion(scene, ob, frames, "matrix_world")
     worst = max(angle_between(a, b) for a, b in zip(before, after, strict=True))
     assert worst < 1e-5, worst
     # The fidelity the operator reports is of the whole rotation, delta included.
