@@ -6,7 +6,8 @@
 1. A closed 10^6-triangle torus (numpy arrays): rotkit.mass_properties against
    trimesh's mass_properties on the same arrays and against a plain read of the
    same arrays (numpy sums over them); also on the same triangles in quad order
-   (each quad's two triangles together, as Blender gives them), for information:
+   (each quad's two triangles together, as Blender gives them) and in quad order
+   with each triangle starting at a random corner, for information:
    9 interleaved rounds (trimesh in the first 5), each
    ratio taken within a round and its median reported, with the best time of each.
 2. The Blender operator Compute Mass Properties end to end on the 10^6-triangle
@@ -143,6 +144,11 @@ def main():
         # each quad's two triangles together, where torus() lists all first halves, then all second.
         half = len(F) // 2
         F_quads = np.stack([F[:half], F[half:]], 1).reshape(-1, 3)
+        # And each of those turned to start at a random corner (the same triangles, the same
+        # orientation), as meshes built face by face have them: torus() always starts at the
+        # quad's first corner, so which corner is the smallest hardly varies.
+        turn = np.random.default_rng(0).integers(0, 3, len(F_quads))
+        F_turned = np.take_along_axis(F_quads, (np.arange(3)[None, :] + turn[:, None]) % 3, 1)
         out = {"machine": platform.machine(), "cpus": os.cpu_count(), "triangles": len(F), "vertices": len(V)}
         r = rotkit.mass_properties(V, F)
         ref = trimesh.triangles.mass_properties(V[F])
@@ -155,6 +161,7 @@ def main():
             "rotkit_int32_s": lambda: rotkit.mass_properties(V, F32),
             "rotkit_shell_s": lambda: rotkit.mass_properties(V, F, mode="shell"),
             "rotkit_quad_order_s": lambda: rotkit.mass_properties(V, F_quads),
+            "rotkit_turned_corners_s": lambda: rotkit.mass_properties(V, F_turned),
             "read_sum_s": lambda: (V.sum(), F.sum()),
             "read_gather_sum_s": lambda: V[F].sum(),
         }
@@ -186,6 +193,7 @@ def main():
             "rotkit_over_read_sum": per_round("rotkit_int64_s", "read_sum_s"),
             "rotkit_int32_over_read_sum": per_round("rotkit_int32_s", "read_sum_s"),
             "rotkit_quad_order_over_read_sum": per_round("rotkit_quad_order_s", "read_sum_s"),
+            "rotkit_turned_corners_over_read_sum": per_round("rotkit_turned_corners_s", "read_sum_s"),
             "rotkit_over_read_gather_sum": per_round("rotkit_int64_s", "read_gather_sum_s"),
             "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
         }

@@ -199,6 +199,32 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   }
 }
 
+TEST(MassProperties, EveryCornerOrderFilesTheSameEdges) {
+  // The sweep sorts each triangle's corners and files its edges by the parity
+  // of the sort: every triangle turned to start at a random corner (all three
+  // rotations, so every sort case) must give the same volume and diagnostics,
+  // and a reversed triangle (an odd order) must count as misoriented. Both the
+  // one-thread (small) and the two-thread (large) paths.
+  for (const auto& [M, N] : {std::pair<int, int>{40, 20}, std::pair<int, int>{300, 150}}) {
+    const Mesh m = testing::torus(2.0, 0.5, M, N);
+    Mesh r = shuffled_triangles(m, 17);
+    std::mt19937_64 rng(23);
+    for (std::size_t t = 0; t < r.nt(); ++t) std::rotate(&r.T[3 * t], &r.T[3 * t] + rng() % 3, &r.T[3 * t] + 3);
+    const MassProperties ordered = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+    const MassProperties turned = mass_properties(r.V.data(), r.nv(), r.T.data(), r.nt());
+    EXPECT_TRUE(turned.diagnostics.closed) << M;
+    EXPECT_NEAR(turned.volume, ordered.volume, 1e-12 * ordered.volume) << M;
+    Mesh bad = r;
+    for (std::size_t t = 5; t < bad.nt(); t += 997) std::swap(bad.T[3 * t], bad.T[3 * t + 1 + rng() % 2]);
+    const MeshDiagnostics want = brute_force(bad);
+    const MeshDiagnostics got = mesh_diagnostics(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
+    ASSERT_GT(want.misoriented_edges, 0u);
+    EXPECT_EQ(got.misoriented_edges, want.misoriented_edges) << M;
+    EXPECT_EQ(got.boundary_edges, want.boundary_edges) << M;
+    EXPECT_EQ(got.nonmanifold_edges, want.nonmanifold_edges) << M;
+  }
+}
+
 // Each edge used once in each direction: sorted, the entries are pairs
 // (u << 1, u << 1 | 1) with u distinct.
 bool valid_entries(std::vector<std::uint32_t> e) {

@@ -81,74 +81,92 @@ struct alignas(64) Part {
   std::vector<std::uint64_t> overflow;
 };
 
-// The sweep over one part, block by block: the index range check and the
-// filing of the block's edge entries while gathering it into a
-// structure-of-arrays copy, then the integrals (the SIMD kernel) on it. The
+// Files entry e under vertex v (the edge's smaller one) when v's slots may be
+// full: out of line, so the sweep's loop keeps its registers.
+[[gnu::noinline]] void file_slow(Part& p, std::size_t v, std::uint32_t e) {
+  const std::uint32_t r = p.count[v]++;
+  if (r < detail::kEdgeSlots)
+    p.slots[detail::kEdgeSlots * v + r] = e;
+  else
+    p.overflow.push_back((static_cast<std::uint64_t>(v) << 32) | e);
+}
+
+// One block of n triangles tb: gathers their corners into soa and files their
+// edge entries in one pass over the indices. Each triangle's indices are
+// sorted first (lo < mi < hi, as unsigned: a negative one becomes huge), which
+// gives the range check (hi) before anything is read, and its edges: with par
+// the parity of the sort (0 if (a, b, c) is a turn of (lo, mi, hi), 1 if of
+// (lo, hi, mi)), the entries (mi << 1 | par) and (hi << 1 | !par) go under lo,
+// (hi << 1 | par) under mi. The sort is branch-free: which corner is the
+// smallest varies from triangle to triangle in most meshes (branches on it cost
+// a quarter more time where it does). Returns false, with nothing filed past
+// the triangle, at an index out of range.
+template <class I>
+bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __restrict tb, std::size_t n,
+                     double (*__restrict soa)[detail::kMassBlock], Part& p) {
+  using U = std::make_unsigned_t<I>;
+  constexpr std::size_t K = detail::kEdgeSlots;
+  std::uint32_t* __restrict cnt = p.count;
+  std::uint32_t* __restrict slots = p.slots;
+  const U last = static_cast<U>(nv - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
+    const bool s1 = ua > ub;
+    U lo = s1 ? ub : ua, mi = s1 ? ua : ub;
+    const bool s2 = mi > uc;
+    const U hi = s2 ? mi : uc;
+    mi = s2 ? uc : mi;
+    const bool s3 = lo > mi;
+    const U t = s3 ? mi : lo;
+    mi = s3 ? lo : mi;
+    lo = t;
+    if (__builtin_expect(hi > last, 0)) return false;
+    const double* pa = V + 3 * static_cast<std::size_t>(ua);
+    const double* pb = V + 3 * static_cast<std::size_t>(ub);
+    const double* pc = V + 3 * static_cast<std::size_t>(uc);
+    for (int j = 0; j < 3; ++j) {
+      soa[j][k] = pa[j];
+      soa[3 + j][k] = pb[j];
+      soa[6 + j][k] = pc[j];
+    }
+    if (__builtin_expect(lo == mi || mi == hi, 0)) continue;  // a repeated index: degenerate, no edges
+    const std::uint32_t par = static_cast<std::uint32_t>(s1 ^ s2 ^ s3);
+    const std::uint32_t m2 = static_cast<std::uint32_t>(mi) << 1, h2 = static_cast<std::uint32_t>(hi) << 1;
+    const std::uint32_t r = cnt[lo];
+    if (__builtin_expect(r + 2 <= K, 1)) {
+      cnt[lo] = r + 2;
+      slots[K * lo + r] = m2 | par;
+      slots[K * lo + r + 1] = h2 | (par ^ 1u);
+    } else {
+      file_slow(p, lo, m2 | par);
+      file_slow(p, lo, h2 | (par ^ 1u));
+    }
+    const std::uint32_t r2 = cnt[mi];
+    if (__builtin_expect(r2 < K, 1)) {
+      cnt[mi] = r2 + 1;
+      slots[K * mi + r2] = h2 | par;
+    } else {
+      file_slow(p, mi, h2 | par);
+    }
+  }
+  return true;
+}
+
+// The sweep over one part, block by block: the range check, the gather of the
+// block into a structure-of-arrays copy and the filing of its edge entries
+// (gather_and_file), then the integrals (the SIMD kernel) on it. The
 // triangles are read once, while the block is in cache.
 template <class I>
 void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, Part& p) {
-  using U = std::make_unsigned_t<I>;
-  constexpr std::size_t K = detail::kEdgeSlots;
   const detail::MassKernel kernel = detail::mass_kernel();
   auto in = std::make_unique<detail::MassBlockIn>();
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
-  std::uint32_t* cnt = p.count;
-  std::uint32_t* slots = p.slots;
-  std::fill(cnt, cnt + nv, 0u);  // here, on the part's own thread
-  auto file = [&](std::size_t x, std::size_t y) {
-    const bool back = x > y;
-    const std::size_t lo = back ? y : x;
-    const std::uint32_t entry = (static_cast<std::uint32_t>(back ? x : y) << 1) | static_cast<std::uint32_t>(back);
-    const std::uint32_t r = cnt[lo]++;
-    if (r < K)
-      slots[K * lo + r] = entry;
-    else
-      p.overflow.push_back((static_cast<std::uint64_t>(lo) << 32) | entry);
-  };
+  std::fill(p.count, p.count + nv, 0u);  // here, on the part's own thread
   for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
     const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
-    const I* tb = T + 3 * b0;
-    // Gather the block's corners and file its edges in one pass over its indices.
-    // Indices are checked as unsigned (negatives become huge) but used clamped, so
-    // nothing is read or written out of range before the block is rejected.
-    const U last = static_cast<U>(nv - 1);
-    bool bad = false;
-    for (std::size_t k = 0; k < n; ++k) {
-      const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
-      bad |= (ua > last) | (ub > last) | (uc > last);
-      const std::size_t a = std::min(ua, last), b = std::min(ub, last), c = std::min(uc, last);
-      const double* pa = V + 3 * a;
-      const double* pb = V + 3 * b;
-      const double* pc = V + 3 * c;
-      for (int j = 0; j < 3; ++j) {
-        in->soa[j][k] = pa[j];
-        in->soa[3 + j][k] = pb[j];
-        in->soa[6 + j][k] = pc[j];
-      }
-      if (a != b && b != c && c != a) {  // a repeated index: degenerate, no edges
-        // Turned so that m, the smallest, comes first (same cycle): m -> x and
-        // y -> m are both filed under m, in one update of its count.
-        std::size_t m = a, x = b, y = c;
-        if (b < a && b < c) {
-          m = b, x = c, y = a;
-        } else if (c < a && c < b) {
-          m = c, x = a, y = b;
-        }
-        const std::uint32_t r = cnt[m];
-        if (r + 2 <= K) {
-          cnt[m] = r + 2;
-          slots[K * m + r] = static_cast<std::uint32_t>(x) << 1;             // m -> x, forward
-          slots[K * m + r + 1] = (static_cast<std::uint32_t>(y) << 1) | 1u;  // y -> m, backward
-        } else {
-          file(m, x);
-          file(y, m);
-        }
-        file(x, y);
-      }
-    }
-    if (bad) {
+    if (!gather_and_file(V, nv, T + 3 * b0, n, in->soa, p)) {
       p.bad_index = true;
       return;
     }
