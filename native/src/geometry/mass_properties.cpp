@@ -81,16 +81,20 @@ struct alignas(64) Part {
   std::vector<std::uint64_t> overflow;
 };
 
-// Files entry e under vertex v (the edge's smaller one) when v's slots may be
-// full: out of line, so the sweep's loop keeps its registers.
-// (Given the sweep's own pointers: what it changes is seen through them.)
-[[gnu::noinline]] void file_slow(std::uint32_t* cnt, std::uint32_t* slots, std::vector<std::uint64_t>& overflow,
-                                 std::size_t v, std::uint32_t e) {
+// Files entry e under vertex v (the edge's smaller one): in v's next slot, or
+// past kEdgeSlots in the overflow list (out of line, so the sweep's loop keeps
+// its registers). Given the sweep's own pointers: what it changes is seen
+// through them.
+[[gnu::noinline]] void spill(std::vector<std::uint64_t>& overflow, std::size_t v, std::uint32_t e) {
+  overflow.push_back((static_cast<std::uint64_t>(v) << 32) | e);
+}
+inline void file(std::uint32_t* cnt, std::uint32_t* slots, std::vector<std::uint64_t>& overflow, std::size_t v,
+                 std::uint32_t e) {
   const std::uint32_t r = cnt[v]++;
-  if (r < detail::kEdgeSlots)
+  if (__builtin_expect(r < detail::kEdgeSlots, 1))
     slots[detail::kEdgeSlots * v + r] = e;
   else
-    overflow.push_back((static_cast<std::uint64_t>(v) << 32) | e);
+    spill(overflow, v, e);
 }
 
 // One block of n triangles tb: gathers their corners into soa and files their
@@ -140,16 +144,10 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
       slots[K * lo + r] = m2 | par;
       slots[K * lo + r + 1] = h2 | (par ^ 1u);
     } else {
-      file_slow(cnt, slots, p.overflow, lo, m2 | par);
-      file_slow(cnt, slots, p.overflow, lo, h2 | (par ^ 1u));
+      file(cnt, slots, p.overflow, lo, m2 | par);
+      file(cnt, slots, p.overflow, lo, h2 | (par ^ 1u));
     }
-    const std::uint32_t r2 = cnt[mi];
-    if (__builtin_expect(r2 < K, 1)) {
-      cnt[mi] = r2 + 1;
-      slots[K * mi + r2] = h2 | par;
-    } else {
-      file_slow(cnt, slots, p.overflow, mi, h2 | par);
-    }
+    file(cnt, slots, p.overflow, mi, h2 | par);
   }
   return true;
 }
