@@ -100,7 +100,10 @@ def write_samples(folder) -> list[Path]:
 
 
 if __name__ == "__main__":
-    import sys
+    import argparse
 
-    for p in write_samples(sys.argv[1] if len(sys.argv) > 1 else "out/samples"):
+    ap = argparse.ArgumentParser(description="Write the sample .blend files (run with a Python that has bpy: "
+                                             ".venv/bin/python scripts/samples.py [FOLDER]).")
+    ap.add_argument("folder", nargs="?", default="out/samples", help="where to write them (default out/samples)")
+    for p in write_samples(ap.parse_args().folder):
         print(p)

@@ -20,8 +20,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run a Rotation Toolkit task over many .blend files (each in a worker process).",
     )
     sub = parser.add_subparsers(dest="task", required=True, metavar="SUBCOMMAND")
+    parser.task_parsers = {}
     for task in TASKS.values():
         p = sub.add_parser(task.name, help=task.help, description=task.help)
+        parser.task_parsers[task.name] = p
         p.add_argument("inputs", nargs="+", help=".blend files, folders (searched recursively) or globs")
         p.add_argument("-o", "--output", default="rotkit-out",
                        help="folder for outputs, records and logs (default ./rotkit-out); files inside it are "
@@ -34,7 +36,9 @@ def build_parser() -> argparse.ArgumentParser:
                            help="how written .blend files are compressed: as their input (default), zstd "
                                 "(about 10x smaller with a key on every frame) or not at all")
         p.add_argument("-j", "--jobs", type=positive_int, default=1, help="worker processes (default 1)")
-        p.add_argument("--force", action="store_true", help="redo files whose outputs are up to date")
+        p.add_argument("--force", action="store_true",
+                       help="redo files whose outputs are up to date, and replace outputs this task did not write "
+                            "last (another task's, or changed since)")
         p.add_argument("--timeout", type=positive, default=None, metavar="S", help="give up on a file after S seconds")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary output")
         task.add_arguments(p)
@@ -47,13 +51,18 @@ def main(argv) -> int:
         from . import worker
 
         return worker.serve()
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     if not hasattr(args, "in_place"):
         args.in_place = False
+    task = TASKS[args.task]
+    why = task.validate(args)
+    if why:
+        parser.task_parsers[args.task].error(why)  # a usage error: exit code 2
     from . import runner
 
     try:
-        return runner.run(TASKS[args.task], args)
+        return runner.run(task, args)
     except (FileNotFoundError, ValueError) as err:
         print(f"rotation_toolkit: error: {err}", file=sys.stderr)
         return 2

@@ -65,20 +65,28 @@ def discover(inputs, exclude: Path | None = None):
         else:
             found[r] = f.absolute().relative_to(root.absolute())
 
+    def dangling(f: Path) -> bool:
+        """f is a symbolic link to nothing: recorded as refused (a failing input, not a crash)."""
+        if f.is_symlink() and not f.exists():
+            refused.append((str(f), f"is a symbolic link to {os.readlink(f)}, which does not exist"))
+            return True
+        return False
+
     for item in inputs:
         p = Path(item)
         if p.is_dir():
             for f in sorted(p.rglob("*.blend")):
-                add(f, p)
+                if not dangling(f) and f.is_file():  # a folder named *.blend is searched, not taken
+                    add(f, p)
         elif p.is_file():
             add(p, None, explicit=True)
-        else:
+        elif not dangling(p):
             hits = sorted(glob.glob(item, recursive=True))
             if not hits:
                 missing.append(item)
             for h in hits:
                 hp = Path(h)
-                if hp.is_file():
+                if not dangling(hp) and hp.is_file():
                     add(hp, None)
     if loose:
         base = Path(os.path.commonpath([str(a.parent) for _, a in loose]))
@@ -115,10 +123,26 @@ def atomic_write_text(final: Path, text: str) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def atomic_save_blend(final: Path, compress: str = "keep") -> None:
+def save_error(folder: Path, blender_says: str, input_size: int = 0) -> str:
+    """The message for a failed save. Blender's own names a stale error (a full disk comes out
+    as "File exists" or "Success"), so a device left with less free space than the input's
+    size (or 1 MiB) is named as what it most likely is."""
+    text = blender_says.removeprefix("Error: ").strip()
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        free = None
+    if free is not None and free < max(1 << 20, input_size):
+        return (f"cannot write the output: no space left on the device ({free / 2**20:.1f} MiB free in {folder}, "
+                f"the input alone is {input_size / 2**20:.1f} MiB); nothing was written (Blender said: {text})")
+    return f"cannot write the output in {folder}: {text}; nothing was written"
+
+
+def atomic_save_blend(final: Path, compress: str = "keep", input_size: int = 0) -> None:
     """Save the open file as a copy at final, via a temporary file and a rename.
 
-    compress: "keep" (as the opened file was), "zstd" or "none".
+    compress: "keep" (as the opened file was), "zstd" or "none". input_size: the input's
+    bytes, for the message when the device is full.
     """
     import bpy
 
@@ -127,7 +151,10 @@ def atomic_save_blend(final: Path, compress: str = "keep") -> None:
         # Without a `compress` argument Blender keeps the opened file's own setting, so a
         # compressed input gives a compressed output and an uncompressed one stays so.
         extra = {} if compress == "keep" else {"compress": compress == "zstd"}
-        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, **extra)
+        try:
+            bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, **extra)
+        except RuntimeError as err:
+            raise RuntimeError(save_error(final.parent, str(err), input_size)) from None
         if not tmp.is_file() or tmp.stat().st_size == 0:
             raise RuntimeError(f"Blender did not write {tmp}")
         if final.exists():  # in place: the file keeps its permissions

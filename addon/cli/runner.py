@@ -9,6 +9,7 @@ Ctrl-C stops the workers and removes their temporary files.
 import json
 import os
 import queue
+import signal
 import subprocess
 import sys
 import threading
@@ -102,7 +103,7 @@ class Worker:
             self.proc = None
         why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
         return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"],
-                "seconds": time.perf_counter() - t0, "worker_died": True}
+                "seconds": time.perf_counter() - t0, "worker_died": True, "exit_code": code}
 
     def stop(self):
         if self.proc is not None and self.proc.poll() is None:
@@ -111,8 +112,9 @@ class Worker:
         self.proc = None
 
 
-def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]:
-    """Jobs for every input file, and (input, error) for inputs that cannot be jobs."""
+def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str, str]], list[str]]:
+    """Jobs for every input file; (input, name shown, error) for inputs that cannot be jobs;
+    and the inputs that named nothing at all."""
     options = task.options(args)
     if task.writes_blend and args.compress != "keep":
         # In the options, so changing it makes outputs out of date; the default is left out,
@@ -120,38 +122,64 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str]]]
         options["compress"] = args.compress
     jobs = []
     found, missing, refused = files.discover(args.inputs, exclude=out_dir)
-    bad = [(m, "no such file, folder or match") for m in missing] + refused
+    bad = [(m, m, "no such file, folder or match") for m in missing] + [(f, f, why) for f, why in refused]
     taken = {}
     for src, rel in found:
-        if src.suffix.lower() != ".blend":
-            bad.append((str(src), "not a .blend file"))
-            continue
-        if rel in taken:  # two inputs would write the same outputs
-            bad.append((str(src), f"its outputs would overwrite those of {taken[rel]}"))
-            continue
-        taken[rel] = src
-        if files.too_long(src):
-            bad.append((str(src), f"its path is longer than Blender's limit of {files.BLENDER_PATH_MAX} bytes"))
-            continue
-        if args.in_place and task.writes_blend and not (src.stat().st_mode & 0o222):
-            bad.append((str(src), "is read-only; --in-place leaves it alone (make it writable, or use -o)"))
-            continue
-        record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
-        outputs = {"json": str(record)}
-        if task.writes_blend:
-            blend = src if args.in_place else out_dir / rel
-            if blend.resolve() == src and not args.in_place:
-                raise ValueError(f"output {blend} would overwrite its input; use another --output or --in-place")
-            outputs["blend"] = str(blend)
-            if files.too_long(blend, margin=40):  # room for the temporary name Blender writes first
-                bad.append((str(src), f"its output path {blend} is longer than Blender's limit of "
-                                      f"{files.BLENDER_PATH_MAX} bytes (with a temporary name); use a shorter -o"))
-                continue
-        job = {"task": task.name, "input": str(src), "rel": str(rel), "source": _stat(src),
-               "options": options, "outputs": outputs}
-        job["skip"] = not args.force and _up_to_date(job, args.in_place)
-        jobs.append(job)
-    return jobs, bad
+        try:
+            job, why = _job(task, args, out_dir, options, src, rel, taken)
+        except OSError as err:  # e.g. a file removed or made unreadable while the batch starts
+            job, why = None, f"cannot be read: {err.strerror or err}"
+        if job is None:
+            bad.append((str(src), str(rel), why))
+        else:
+            jobs.append(job)
+    return jobs, bad, missing
+
+
+def _job(task, args, out_dir: Path, options: dict, src: Path, rel: Path, taken: dict):
+    """(job, None) for one input file, or (None, why it cannot be one)."""
+    if src.suffix.lower() != ".blend":
+        return None, "not a .blend file"
+    if rel in taken:  # two inputs would write the same outputs
+        return None, f"its outputs would overwrite those of {taken[rel]}"
+    taken[rel] = src
+    if files.too_long(src):
+        return None, f"its path is longer than Blender's limit of {files.BLENDER_PATH_MAX} bytes"
+    if args.in_place and task.writes_blend and not (src.stat().st_mode & 0o222):
+        return None, "is read-only; --in-place leaves it alone (make it writable, or use -o)"
+    record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
+    outputs = {"json": str(record)}
+    outputs.update({k: str(v) for k, v in task.extra_outputs(record, options).items()})
+    if task.writes_blend:
+        blend = src if args.in_place else out_dir / rel
+        if blend.resolve() == src and not args.in_place:
+            raise ValueError(f"output {blend} would overwrite its input; use another --output or --in-place")
+        outputs["blend"] = str(blend)
+        if files.too_long(blend, margin=40):  # room for the temporary name Blender writes first
+            return None, (f"its output path {blend} is longer than Blender's limit of "
+                          f"{files.BLENDER_PATH_MAX} bytes (with a temporary name); use a shorter -o")
+        if not args.in_place and not args.force and blend.exists() and not _ours(record, blend):
+            return None, (f"its output {blend} exists and is not the file {task.name} last wrote there (another "
+                          "task's output, or changed since); nothing was replaced. Use another -o, or --force to "
+                          "replace it")
+    job = {"task": task.name, "input": str(src), "rel": str(rel), "source": _stat(src),
+           "options": options, "outputs": outputs}
+    job["skip"] = not args.force and _up_to_date(job, args.in_place)
+    return job, None
+
+
+def _read_record(path: Path) -> dict | None:
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return record if isinstance(record, dict) else None
+
+
+def _ours(record_path: Path, blend: Path) -> bool:
+    """blend is, byte count and time, the file this task's record says it wrote."""
+    record = _read_record(record_path)
+    return record is not None and record.get("written") == _stat(blend)
 
 
 def _is_our_last_output(job: dict) -> bool:
@@ -166,24 +194,46 @@ def _is_our_last_output(job: dict) -> bool:
 
 
 def _up_to_date(job: dict, in_place: bool) -> bool:
-    record_path = Path(job["outputs"]["json"])
-    try:
-        record = json.loads(record_path.read_text())
-    except (OSError, ValueError):
+    """The record says this task ran with these options on the input as it is now, and every
+    output is there; a written .blend must be exactly the one the record says was written."""
+    record = _read_record(Path(job["outputs"]["json"]))
+    if record is None or record.get("options") != job["options"] or record.get("task") != job["task"]:
         return False
-    if record.get("options") != job["options"] or record.get("task") != job["task"]:
-        return False
-    if "blend" in job["outputs"] and not Path(job["outputs"]["blend"]).is_file():
+    if any(not Path(p).is_file() for k, p in job["outputs"].items() if k != "json"):
         return False
     current = job["source"]
-    # In place, the input is the output: it is up to date if it is what we wrote.
-    return record.get("source") == current or (in_place and record.get("written") == current)
+    if in_place:  # the input is the output: up to date if it is what we wrote
+        return record.get("written") == current
+    if "blend" in job["outputs"] and record.get("written") != _stat(Path(job["outputs"]["blend"])):
+        return False
+    return record.get("source") == current
 
 
-class Progress:
+class Console:
+    """Progress lines (stderr) and the summary (stdout). When the reader goes away (a closed
+    pipe, as with `| head`), `closed` is set and nothing more is written: the batch stops
+    like on Ctrl-C, and the log and summary files still say what happened."""
+
     def __init__(self, total: int, quiet: bool):
         self.total, self.done, self.quiet = total, 0, quiet
-        self.tty = sys.stderr.isatty()
+        self.closed = threading.Event()
+
+    def _write(self, stream, text: str):
+        if self.closed.is_set():
+            return
+        try:
+            stream.write(text)
+            stream.flush()
+        except (BrokenPipeError, OSError):
+            self.closed.set()
+            # Python's own flush at exit would fail again on the closed stream.
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            for fd in (1, 2):
+                try:
+                    os.dup2(devnull, fd)
+                except OSError:
+                    pass
+            os.close(devnull)
 
     def step(self, rel: str, status: str, seconds: float):
         self.done += 1
@@ -192,8 +242,25 @@ class Progress:
         width = 24
         filled = int(width * self.done / max(self.total, 1))
         bar = "#" * filled + "-" * (width - filled)
-        sys.stderr.write(f"[{bar}] {self.done}/{self.total} {rel}  {seconds:.2f}s  {status}\n")
-        sys.stderr.flush()
+        self._write(sys.stderr, f"[{bar}] {self.done}/{self.total} {rel}  {seconds:.2f}s  {status}\n")
+
+    def out(self, text: str):
+        self._write(sys.stdout, text + "\n")
+
+    def err(self, text: str):
+        self._write(sys.stderr, text + "\n")
+
+
+class _Stop(Exception):
+    """The batch was told to stop: Ctrl-C, SIGTERM or a closed console."""
+
+    def __init__(self, reason: str, code: int):
+        super().__init__(reason)
+        self.reason, self.code = reason, code
+
+
+def _on_sigterm(signum, frame):
+    raise _Stop("SIGTERM", 128 + signal.SIGTERM)
 
 
 def run(task, args) -> int:
@@ -204,21 +271,26 @@ def run(task, args) -> int:
         probe.unlink()
     except OSError as err:
         raise ValueError(f"cannot create the output folder {out_dir} or write in it: {err.strerror or err}") from err
-    jobs, bad = _plan(task, args, out_dir)
+    jobs, bad, missing = _plan(task, args, out_dir)
     if not jobs and not bad:
         raise ValueError(f"no .blend files found in {', '.join(map(str, args.inputs))}")
+    if not jobs and len(missing) == len(bad):
+        raise ValueError(f"no such file, folder or match: {', '.join(missing)}")
     log_path = out_dir / "rotkit-batch.jsonl"  # appended to by every run; "run" tells the runs apart
     run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
-    progress = Progress(len(jobs) + len(bad), args.quiet)
+    console = Console(len(jobs) + len(bad), args.quiet)
     results = []
     lock = threading.Lock()
-
-    interrupted = threading.Event()
+    stop_reason = []  # set once the batch is told to stop
+    stopping = threading.Event()  # ... and this with it
 
     def record(job, reply):
-        if interrupted.is_set() and reply.get("worker_died"):  # stopped by Ctrl-C, not a failure of the file
+        if reply.get("worker_died") and reply.get("exit_code") in (-signal.SIGTERM, -signal.SIGINT):
+            stopping.wait(0.5)  # the same signal for the whole batch (e.g. its process group): let it arrive
+        if stop_reason and reply.get("worker_died"):  # stopped by us, not a failure of the file
             reply = dict(reply, interrupted=True,
-                         error="interrupted (Ctrl-C) while processing this file; no output was written for it")
+                         error=f"interrupted ({stop_reason[0]}) while processing this file; no output was written "
+                               "for it")
         status = ("skipped" if reply.get("skipped") else "interrupted" if reply.get("interrupted")
                   else "ok" if reply["ok"] else "failed")
         entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "run": run_id, "task": task.name,
@@ -240,17 +312,15 @@ def run(task, args) -> int:
                 status = "interrupted"
             else:
                 status = "ok" if reply["ok"] else f"FAILED: {reply['error']}"
-            progress.step(job["rel"], status, entry["seconds"])
+            console.step(job["rel"], status, entry["seconds"])
 
-    for name, why in bad:  # recorded like any failing file; the others go on
-        record({"input": name, "rel": name}, {"ok": False, "error": why})
+    for name, shown, why in bad:  # recorded like any failing file; the others go on
+        record({"input": name, "rel": shown}, {"ok": False, "error": why})
     pending = queue.Queue()
     for job in jobs:
         if job["skip"]:
             record(job, {"ok": True, "skipped": True})
         else:
-            if args.in_place and task.writes_blend and not _is_our_last_output(job):
-                files.backup_once(Path(job["input"]))  # also keeps what was edited since an earlier run
             pending.put(job)
 
     workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
@@ -259,24 +329,41 @@ def run(task, args) -> int:
 
     def drain(i, worker):
         try:
-            while True:
+            while not stop_reason:
                 try:
                     job = pending.get_nowait()
                 except queue.Empty:
                     return
+                if args.in_place and task.writes_blend and not _is_our_last_output(job):
+                    # Just before the file is worked on: a stopped run leaves no backups of files it never
+                    # started. Also keeps what was edited since an earlier run.
+                    try:
+                        files.backup_once(Path(job["input"]))
+                    except OSError as err:
+                        record(job, {"ok": False, "error": f"cannot make its backup copy, so it was left alone: "
+                                                           f"{err.strerror or err}"})
+                        continue
                 record(job, worker.process({k: v for k, v in job.items() if k != "skip"}, args.timeout))
         finally:
             done[i].set()
 
     threads = [threading.Thread(target=drain, args=(i, w), daemon=True) for i, w in enumerate(workers)]
+    main_thread = threading.current_thread() is threading.main_thread()
+    old_term = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
     t0 = time.perf_counter()
     try:
         for t in threads:
             t.start()
         while not all(d.is_set() for d in done):
+            if console.closed.is_set():
+                raise _Stop("the console output was closed", 128 + signal.SIGPIPE)
             time.sleep(0.05)
-    except KeyboardInterrupt:
-        interrupted.set()
+    except (KeyboardInterrupt, _Stop) as why:
+        if main_thread:
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)  # one stop: the clean-up is not cut short
+        stop = why if isinstance(why, _Stop) else _Stop("Ctrl-C", 130)
+        stop_reason.append(stop.reason)
+        stopping.set()
         not_started = 0
         while not pending.empty():
             pending.get_nowait()
@@ -289,45 +376,50 @@ def run(task, args) -> int:
         if args.in_place:
             for job in jobs:
                 files.remove_temporaries(Path(job["input"]).parent)
-        _summarize(task, results, out_dir, time.perf_counter() - t0, args.quiet, not_started=not_started,
-                   run_id=run_id)
-        sys.stderr.write(f"interrupted: workers stopped, {removed} temporary file(s) removed; "
-                         f"finished files are complete, the others untouched\n")
-        return 130
+        _summarize(task, results, out_dir, time.perf_counter() - t0, console, not_started=not_started,
+                   run_id=run_id, reason=stop.reason)
+        console.err(f"interrupted ({stop.reason}): workers stopped, {removed} temporary file(s) removed; "
+                    "finished files are complete, the others untouched")
+        return stop.code
     finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, old_term)
         for w in workers:
             w.stop()
     elapsed = time.perf_counter() - t0
-    return _summarize(task, results, out_dir, elapsed, args.quiet, run_id=run_id)
+    return _summarize(task, results, out_dir, elapsed, console, run_id=run_id)
 
 
-def _summarize(task, results, out_dir: Path, elapsed: float, quiet: bool, not_started: int | None = None,
-               run_id: str = "") -> int:
-    """Write summary-<task>.json and print the summary; not_started is set after Ctrl-C."""
+def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, not_started: int | None = None,
+               run_id: str = "", reason: str = "") -> int:
+    """Write summary-<task>.json and print the summary; not_started is set when the run was stopped."""
     ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
     skipped = [r for r in results if r[1].get("skipped")]
     stopped = [r for r in results if r[1].get("interrupted")]
     failed = [r for r in results if not r[1]["ok"] and not r[1].get("interrupted")]
+    total = len(results) + (not_started or 0)
     summary = {
-        "task": task.name, "run": run_id, "files": len(results), "ok": len(ok), "skipped": len(skipped),
+        "task": task.name, "run": run_id, "files": total, "ok": len(ok), "skipped": len(skipped),
         "failed": len(failed), "done_files": sorted(job["input"] for job, _ in ok),
         "skipped_files": sorted(job["input"] for job, _ in skipped),
-        "interrupted": None if not_started is None else {"in_progress": [job["input"] for job, _ in stopped],
+        "interrupted": None if not_started is None else {"reason": reason,
+                                                          "in_progress": [job["input"] for job, _ in stopped],
                                                           "not_started": not_started},
         "seconds": round(elapsed, 3),
         "files_per_minute": round(60.0 * len(ok) / elapsed, 2) if elapsed > 0 and ok else None,
         "failures": {job["input"]: reply["error"] for job, reply in failed},
     }
     files.atomic_write_text(out_dir / f"summary-{task.name}.json", json.dumps(summary, indent=1))
-    if not quiet:
-        print(f"\n{task.name}: {len(results)} file(s): {len(ok)} done, {len(skipped)} up to date, "
-              f"{len(failed)} failed, {elapsed:.1f} s  (outputs in {out_dir})")
+    if not console.quiet:
+        console.out(f"\n{task.name}: {total} file(s): {len(ok)} done, {len(skipped)} up to date, "
+                    f"{len(failed)} failed, {elapsed:.1f} s  (outputs in {out_dir})")
         for job, reply in sorted(ok, key=lambda r: r[0]["rel"]):
             line = task.summary(reply["result"])
             if line:
-                print(f"  {job['rel']}: {line}")
+                console.out(f"  {job['rel']}: {line}")
         for job, reply in failed:
-            print(f"  FAILED {job['rel']}: {reply['error']}")
+            console.out(f"  FAILED {job['rel']}: {reply['error']}")
         if not_started is not None:
-            print(f"  INTERRUPTED: {len(stopped)} file(s) in progress (no output), {not_started} not started")
+            console.out(f"  INTERRUPTED ({reason}): {len(stopped)} file(s) in progress (no output), "
+                        f"{not_started} not started")
     return 0 if not failed else 1

@@ -9,6 +9,7 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 import argparse
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -27,6 +28,14 @@ class Task:
         """The options that decide this task's output (used for up-to-date checks)."""
         return {}
 
+    def validate(self, args) -> str | None:
+        """Why these option values do not go together (a usage error), or None."""
+        return None
+
+    def extra_outputs(self, record: Path, options: dict) -> dict:
+        """Files the task writes besides its record and the .blend, by name (job["outputs"])."""
+        return {}
+
     def run(self, job) -> dict:
         raise NotImplementedError
 
@@ -42,6 +51,12 @@ class ReportTask(Task):
     def add_arguments(self, parser):
         parser.add_argument("--gimbal-threshold", type=positive, default=5.0, metavar="DEG",
                             help="report frames whose middle Euler angle is within DEG of +-90 degrees (default 5)")
+
+    def validate(self, args):
+        if args.gimbal_threshold >= 90:
+            return (f"--gimbal-threshold must be below 90 degrees (got {args.gimbal_threshold:g}: every frame "
+                    "would be within it of +-90)")
+        return None
 
     def options(self, args):
         return {"gimbal_threshold": args.gimbal_threshold}
@@ -73,7 +88,17 @@ TASKS = {t.name: t for t in (ReportTask(),)}
 
 def _names(value: str) -> list[str]:
     """--objects takes a comma-separated list (so it cannot swallow the input paths)."""
-    return [n.strip() for n in value.split(",") if n.strip()]
+    names = [n.strip() for n in value.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"needs at least one object name, got {value!r} (leave --objects out "
+                                         "for every object)")
+    return names
+
+
+def _step_needs_keys_step(args) -> str | None:
+    if args.step is not None and args.keys.lower() != "step":
+        return f"--step applies only with --keys step (got --keys {args.keys.lower()})"
+    return None
 
 
 def _targets(names):
@@ -88,7 +113,7 @@ def _targets(names):
 
     missing = [n for n in names or () if n not in bpy.data.objects]
     if missing:
-        raise ValueError(f"no object named {', '.join(missing)} in this file")
+        raise ValueError(_no_such_objects(missing))
     obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
     out, skipped = [], []
     for ob in obs:
@@ -107,6 +132,10 @@ def _targets(names):
         if ob.type == "ARMATURE":
             out += [Target(ob, pb, f'pose.bones["{pb.name}"]') for pb in ob.pose.bones]
     return out, skipped
+
+
+def _no_such_objects(names) -> str:
+    return f"no object{'s' if len(names) > 1 else ''} named {', '.join(names)} in this file"
 
 
 def _upper(value: str) -> str:
@@ -147,7 +176,7 @@ class ConvertRotationTask(Task):
         parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
                             help="where the new keys go: every frame (default; exact at every frame), where "
                                  "the source had keys (Bezier between them), or every --step frames")
-        parser.add_argument("--step", type=positive_int, default=2,
+        parser.add_argument("--step", type=positive_int, default=None,
                             help="with --keys step: frames between keys (default 2)")
         parser.add_argument("--tolerance", type=positive, default=0.01, metavar="DEG",
                             help="fail a file whose converted motion differs from the original by more than "
@@ -155,8 +184,11 @@ class ConvertRotationTask(Task):
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every animated object)")
 
+    def validate(self, args):
+        return _step_needs_keys_step(args)
+
     def options(self, args):
-        return {"to": args.to, "keys": args.keys, "step": args.step, "objects": args.objects,
+        return {"to": args.to, "keys": args.keys, "step": args.step or 2, "objects": args.objects,
                 "tolerance_deg": args.tolerance}
 
     def run(self, job):
@@ -170,8 +202,11 @@ class ConvertRotationTask(Task):
         worst = max(fidelity.values(), default=0.0)
         if np.degrees(worst) > o["tolerance_deg"]:
             label = max(fidelity, key=fidelity.get)
+            hint = ("try --keys every" if o["keys"] != "every" else
+                    "with a key on every frame the difference is the float32 precision of Blender's keys "
+                    "(about 1e-5 deg); raise --tolerance")
             raise ValueError(f"{label}: the converted motion differs by {np.degrees(worst):.3g} deg (more than "
-                             f"--tolerance {o['tolerance_deg']:g}); try --keys every. Nothing was written")
+                             f"--tolerance {o['tolerance_deg']:g}); {hint}. Nothing was written")
         return {"converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
                 "per_target_rad": fidelity, "skipped_linked": skipped}
@@ -192,21 +227,26 @@ class BakeScrewTask(Task):
                             help="only these objects, comma-separated (default: every animated object; "
                                  "armatures bake their pose bones)")
         parser.add_argument("--keys", default="EVERY", type=_upper, choices=("EVERY", "STEP", "ADAPTIVE"),
-                            help="EVERY frame (default), every --step frames, or ADAPTIVE: the fewest keys within "
-                                 "--angle-tolerance and --distance-tolerance of the screw path")
-        parser.add_argument("--step", type=positive_int, default=2,
+                            metavar="{every,step,adaptive}",
+                            help="every frame (default), every --step frames, or adaptive: the fewest keys within "
+                                 "--angle-tolerance and --distance-tolerance of the screw path (any case)")
+        parser.add_argument("--step", type=positive_int, default=None,
                             help="with --keys step: frames between keys (default 2)")
         parser.add_argument("--angle-tolerance", type=positive, default=0.05, metavar="DEG",
                             help="with --keys adaptive (default 0.05 degrees)")
         parser.add_argument("--distance-tolerance", type=positive, default=1e-4, metavar="D",
                             help="with --keys adaptive, in scene units (default 0.0001)")
         parser.add_argument("--space", default="LOCAL", type=_upper, choices=("LOCAL", "WORLD"),
-                            help="LOCAL: the channels' own space (default); WORLD: world-space screws for "
-                                 "parented objects")
+                            metavar="{local,world}",
+                            help="local: the channels' own space (default); world: world-space screws for "
+                                 "parented objects (any case)")
         parser.add_argument("--ease", action="store_true", help="keep each segment's original easing")
 
+    def validate(self, args):
+        return _step_needs_keys_step(args)
+
     def options(self, args):
-        return {"objects": args.objects, "keys": args.keys, "step": args.step, "space": args.space,
+        return {"objects": args.objects, "keys": args.keys, "step": args.step or 2, "space": args.space,
                 "ease": args.ease, "angle_tolerance_deg": args.angle_tolerance,
                 "distance_tolerance": args.distance_tolerance}
 
@@ -257,10 +297,15 @@ class InertiaTask(Task):
 
     def add_arguments(self, parser):
         parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
-                            help="EXACT: closed solid (default); SHELL: thin surface; CONVEX: solid convex hull")
+                            metavar="{exact,shell,convex}",
+                            help="exact: closed solid (default); shell: thin surface; convex: solid convex hull "
+                                 "(any case)")
         parser.add_argument("--density", type=positive, default=1000.0,
                             help="mass per cubic unit (SHELL: per square unit); default 1000")
-        parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"))
+        parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"),
+                            metavar="{world,local}",
+                            help="world: about world axes, with the object's transform (default); local: in the "
+                                 "object's own space (any case)")
         parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every mesh object)")
         parser.add_argument("--limit-surface", action="store_true",
@@ -276,10 +321,18 @@ class InertiaTask(Task):
                 "urdf": args.urdf, "mjcf": args.mjcf, "limit_surface": args.limit_surface,
                 "tolerance": args.tolerance}
 
+    def extra_outputs(self, record, options):
+        base = str(record.with_suffix(""))  # <name>.blend.inertia
+        out = {"csv": Path(base + ".csv")}
+        if options["urdf"]:
+            out["urdf"] = Path(base + ".urdf")
+        if options["mjcf"]:
+            out["mjcf"] = Path(base + ".xml")
+        return out
+
     def run(self, job):
         import csv
         import io
-        from pathlib import Path
 
         import bpy
 
@@ -290,7 +343,7 @@ class InertiaTask(Task):
         names = o["objects"]
         missing = [n for n in names or () if n not in bpy.data.objects]
         if missing:
-            raise ValueError(f"no object named {', '.join(missing)} in this file")
+            raise ValueError(_no_such_objects(missing))
         obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
         obs = [ob for ob in obs if ob.type == "MESH"]
         depsgraph = bpy.context.evaluated_depsgraph_get()
@@ -312,7 +365,6 @@ class InertiaTask(Task):
                 continue
             inertia_ops.store(ob, r, o["mode"], world, o["density"], source)
             done.append(ob)
-        base = Path(job["outputs"]["json"]).with_suffix("")  # <name>.blend.inertia
         per_object = json.loads(inertia_ops.export_json(done)) if done else {}
         buf = io.StringIO()
         w = csv.writer(buf)
@@ -324,11 +376,12 @@ class InertiaTask(Task):
                         d["diagnostics"], ""])
         for name, err in errors.items():
             w.writerow([name, o["mode"].lower()] + [""] * 17 + [err])
-        files.atomic_write_text(Path(str(base) + ".csv"), buf.getvalue())
-        if o["urdf"] and done:
-            files.atomic_write_text(Path(str(base) + ".urdf"), inertia_ops.export_urdf(done))
-        if o["mjcf"] and done:
-            files.atomic_write_text(Path(str(base) + ".xml"), inertia_ops.export_mjcf(done))
+        outputs = job["outputs"]
+        files.atomic_write_text(Path(outputs["csv"]), buf.getvalue())
+        if "urdf" in outputs:  # also with no mesh measured: every output a run names is there after it
+            files.atomic_write_text(Path(outputs["urdf"]), inertia_ops.export_urdf(done))
+        if "mjcf" in outputs:
+            files.atomic_write_text(Path(outputs["mjcf"]), inertia_ops.export_mjcf(done))
         notes = {ob.name_full: note for ob in done if (note := inertia_ops.unscaled_note(ob))}
         return {"objects": per_object, "errors": errors, "limit_surface": accuracy, "notes": notes}
 

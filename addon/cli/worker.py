@@ -57,7 +57,7 @@ def run_job(job: dict, phases: dict) -> dict:
         for earlier in _written:  # written back by now, mostly: their pages are freed for this save
             files.drop_cached(earlier)
         out = Path(job["outputs"]["blend"])
-        files.atomic_save_blend(out, job["options"].get("compress", "keep"))
+        files.atomic_save_blend(out, job["options"].get("compress", "keep"), job["source"]["size"])
         files.drop_cached(out)  # starts writing it back
         _written[:] = [*_written[-3:], out]
         phases["save"] = time.perf_counter() - t

@@ -115,6 +115,12 @@ def test_missing_input_and_unwritable_output_are_clear_errors(sample_dir, batch_
     (tmp_path / "emptydir").mkdir()
     r = batch(batch_env, "report", tmp_path / "emptydir", "-o", tmp_path / "o3")
     assert r.returncode == 2 and "no .blend files found" in r.stderr
+    # No input found at all (a missing path, a glob matching nothing): a usage error, nothing run.
+    for missing in (tmp_path / "nothing_here", tmp_path / "emptydir" / "*.blend"):
+        r = batch(batch_env, "report", missing, "-o", tmp_path / "o4")
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert f"no such file, folder or match: {missing}" in r.stderr and not r.stdout
+        assert not (tmp_path / "o4" / "summary-report.json").exists()
     for p in (tmp_path / "o1", tmp_path / "o2", tmp_path / "o3"):
         shutil.rmtree(p, ignore_errors=True)
     ro = tmp_path / "readonly"
@@ -155,7 +161,8 @@ def test_the_timeout_counts_the_file_not_the_worker_start(sample_dir, batch_env,
     assert "4 done, 0 up to date, 0 failed" in r.stdout
 
 
-def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
+@pytest.mark.parametrize("sig, code, reason", [(signal.SIGINT, 130, "Ctrl-C"), (signal.SIGTERM, 143, "SIGTERM")])
+def test_ctrl_c_and_sigterm_stop_cleanly(sample_dir, batch_env, tmp_path, sig, code, reason):
     many = tmp_path / "many"
     many.mkdir()
     n = 60  # enough that Ctrl-C lands mid-run even when this machine is busy
@@ -167,10 +174,10 @@ def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     # Wait for the first finished file, then interrupt.
     first = proc.stderr.readline()
     assert f"1/{n}" in first, first
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)  # to the batch process only, as `timeout` and job schedulers do
     out, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, (out, err)
-    assert "interrupted: workers stopped" in err
+    assert proc.returncode == code, (out, err)
+    assert f"interrupted ({reason}): workers stopped" in err
     assert digest(many) == before
     written = list((tmp_path / "out").glob("*.report.json"))
     assert 1 <= len(written) < n
@@ -182,6 +189,8 @@ def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     assert summary["failed"] == 0 and summary["ok"] == len(written)
     stopped = summary["interrupted"]
     assert len(stopped["in_progress"]) + stopped["not_started"] + len(written) == n, summary
+    assert summary["files"] == n and stopped["reason"] == reason, summary
+    assert f"report: {n} file(s)" in out and f"INTERRUPTED ({reason})" in out
     log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
     assert all(e["ok"] or e.get("interrupted") for e in log), log
     assert "FAILED" not in out and "INTERRUPTED" in out
@@ -189,6 +198,98 @@ def test_ctrl_c_stops_cleanly(sample_dir, batch_env, tmp_path):
     # No worker process survives the interrupt.
     ps = subprocess.run(["pgrep", "-f", "cli.worker"], capture_output=True, text=True).stdout.split()
     assert not [pid for pid in ps if int(pid) != os.getpid()]
+
+
+def test_a_closed_console_stops_the_batch_and_the_summary_says_so(sample_dir, batch_env, tmp_path):
+    # `scripts/batch ... 2>&1 | head -1`: the reader goes away after the first line.
+    many = tmp_path / "many"
+    many.mkdir()
+    n = 40
+    for i in range(n):
+        (many / f"f{i:02d}.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", str(many), "-o", str(tmp_path / "out")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=batch_env)
+    assert b"1/" in proc.stderr.readline()
+    proc.stderr.close()
+    proc.stdout.close()
+    assert proc.wait(timeout=120) == 141  # 128 + SIGPIPE, as a tool killed by the closed pipe
+    summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
+    stopped = summary["interrupted"]
+    assert summary["files"] == n and stopped["reason"] == "the console output was closed", summary
+    written = list((tmp_path / "out" / "").glob("*.report.json"))
+    assert summary["ok"] == len(written) and len(stopped["in_progress"]) + stopped["not_started"] + len(written) == n
+    log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
+    assert len(log) == summary["ok"] + len(stopped["in_progress"])
+    assert not [p for p in (tmp_path / "out").rglob("*") if ".rotkit-tmp-" in p.name]
+
+
+def test_a_full_disk_is_named_as_such_and_leaves_nothing(sample_dir, batch_env, tmp_path):
+    full = tmp_path / "full"
+    full.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=700k", "tmpfs", str(full)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here (needs root)")
+    try:
+        r = batch(batch_env, "convert-rotation", sample_dir, "--to", "QUATERNION", "--compress", "none",
+                  "-o", full / "out")
+        assert r.returncode == 1, r.stdout + r.stderr
+        failed = [line for line in r.stdout.splitlines() if "FAILED" in line]
+        assert failed and all("no space left on the device" in line for line in failed), r.stdout
+        leftovers = [p.name for p in (full / "out").iterdir() if p.suffix == ".blend" or ".rotkit-tmp-" in p.name]
+        written = [p.name for p in (full / "out").glob("*.convert-rotation.json")]
+        # Every .blend there is complete (a record says it was written), no temporary is left.
+        assert sorted(leftovers) == sorted(n.removesuffix(".convert-rotation.json") for n in written), leftovers
+    finally:
+        subprocess.run(["umount", str(full)], check=True)
+
+
+def test_broken_links_and_folders_named_blend(sample_dir, batch_env, tmp_path):
+    inputs = tmp_path / "in"
+    (inputs / "dir.blend").mkdir(parents=True)
+    (inputs / "dir.blend" / "inner.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    (inputs / "dangling.blend").symlink_to(tmp_path / "gone.blend")
+    r = batch(batch_env, "report", inputs, "-o", tmp_path / "out")
+    # The broken link is one failing input; the folder named .blend is searched, not taken as a file.
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "2 file(s): 1 done, 0 up to date, 1 failed" in r.stdout, r.stdout
+    assert f"dangling.blend: is a symbolic link to {tmp_path / 'gone.blend'}, which does not exist" in r.stdout
+    assert "FAILED dir.blend" not in r.stdout
+    assert (tmp_path / "out" / "dir.blend" / "inner.blend.report.json").is_file()
+    # Named directly, alone: the same clear failure, not a crash.
+    r = batch(batch_env, "report", inputs / "dangling.blend", "-o", tmp_path / "out2")
+    assert r.returncode == 1 and "which does not exist" in r.stdout, r.stdout + r.stderr
+
+
+def test_outputs_another_task_wrote_or_that_changed_are_never_replaced(sample_dir, batch_env, tmp_path):
+    src = sample_dir / "objects_euler.blend"
+    out = tmp_path / "mix"
+    r = batch(batch_env, "convert-rotation", src, "--to", "QUATERNION", "-o", out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    converted = out / "objects_euler.blend"
+    mine = hashlib.sha256(converted.read_bytes()).hexdigest()
+    # Another task into the same folder would replace the converted file: refused, file kept.
+    r = batch(batch_env, "bake-screw", src, "-o", out)
+    assert r.returncode == 1 and "is not the file bake-screw last wrote there" in r.stdout, r.stdout + r.stderr
+    assert hashlib.sha256(converted.read_bytes()).hexdigest() == mine
+    # An output changed since it was written (here: bytes appended) is neither up to date nor replaced.
+    with open(converted, "ab") as f:
+        f.write(b"edited")
+    edited = hashlib.sha256(converted.read_bytes()).hexdigest()
+    r = batch(batch_env, "convert-rotation", src, "--to", "QUATERNION", "-o", out)
+    assert r.returncode == 1 and "0 up to date" in r.stdout and "changed since" in r.stdout, r.stdout
+    assert hashlib.sha256(converted.read_bytes()).hexdigest() == edited
+    # --force replaces it; then the output is what the record says, and a re-run is up to date.
+    r = batch(batch_env, "convert-rotation", src, "--to", "QUATERNION", "-o", out, "--force")
+    assert r.returncode == 0 and "1 done" in r.stdout, r.stdout + r.stderr
+    r = batch(batch_env, "convert-rotation", src, "--to", "QUATERNION", "-o", out)
+    assert r.returncode == 0 and "0 done, 1 up to date" in r.stdout, r.stdout
+    # A missing extra output (inertia's CSV) makes the record out of date too.
+    r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "-o", tmp_path / "in1", "--mode", "convex")
+    assert r.returncode == 0, r.stdout + r.stderr
+    (tmp_path / "in1" / "rigid_bodies.blend.inertia.csv").unlink()
+    r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "-o", tmp_path / "in1", "--mode", "convex")
+    assert r.returncode == 0 and "1 done, 0 up to date" in r.stdout, r.stdout
+    assert (tmp_path / "in1" / "rigid_bodies.blend.inertia.csv").is_file()
 
 
 def test_cli_command_is_registered_with_blender():
@@ -481,6 +582,23 @@ def test_invalid_option_values_are_usage_errors(sample_dir, batch_env, tmp_path,
     option = rest[-2]  # the flag whose value is bad
     assert f"argument {option}" in r.stderr or f"/{option}" in r.stderr, r.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("args, says", [
+    (("convert-rotation", "--to", "XYZ", "--step", "3"), "--step applies only with --keys step (got --keys every)"),
+    (("bake-screw", "--keys", "adaptive", "--step", "3"), "--step applies only with --keys step (got --keys adaptive)"),
+    (("report", "--gimbal-threshold", "100"), "--gimbal-threshold must be below 90 degrees"),
+    (("convert-rotation", "--to", "XYZ", "--objects", " , "), "needs at least one object name"),
+])
+def test_options_that_do_not_go_together_are_usage_errors(sample_dir, batch_env, tmp_path, args, says):
+    """Not silently ignored: the run stops before any file (exit code 2) and says why."""
+    task, *rest = args
+    r = batch(batch_env, task, sample_dir, "-o", tmp_path / "out", *rest)
+    assert r.returncode == 2 and says in r.stderr, r.stdout + r.stderr
+    assert not (tmp_path / "out").exists()
+    ok = batch(batch_env, "convert-rotation", sample_dir / "armature.blend", "--to", "XYZ", "--keys", "step",
+               "--step", "3", "--tolerance", "10", "-o", tmp_path / "ok") if task == "convert-rotation" else None
+    assert ok is None or ok.returncode == 0, ok.stdout + ok.stderr
 
 
 def test_inertia_records_whether_the_limit_surface_tolerance_was_reached(sample_dir, batch_env, tmp_path):

@@ -21,6 +21,8 @@ def test_zip_bundles_a_self_contained_wheel():
     assert wheels[0].endswith("-cp311-cp311-manylinux_2_36_x86_64.whl")
     assert any(n.startswith("rotkit.libs/libosdCPU-") for n in names), names
     assert any(n.startswith("rotkit/_native.") and n.endswith(".so") for n in names)
+    # Typed (PEP 561): type checkers read rotkit/_native.pyi once the wheel is installed.
+    assert {"rotkit/py.typed", "rotkit/_native.pyi"} <= set(names)
 
 
 def test_installed_and_enabled_in_isolated_user_dir():
