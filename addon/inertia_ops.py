@@ -188,28 +188,107 @@ def summary(d):
     return ", ".join(parts)
 
 
-def store(ob, r, mode, world_space, density, source, scale=1.0):
-    """Write a result into ob.rotkit.mass: computed at `density` (stored as is), from `source`
-    (its fingerprint, see source_fingerprint; '' for none); scale multiplies mass and inertia
-    (total-mass input)."""
+# The stored result at full precision: rotkit's doubles beside the float32 PropertyGroup
+# ob.rotkit.mass (which the UI shows and the other operators read). An ID property of the
+# object, saved with the .blend file; its leading '_' hides it in the Custom Properties panel.
+# The exports read it through stored_values, which uses it only while it is the stored result's.
+DOUBLES = "_rotkit_mass"
+_SCALARS = ("density", "volume", "area", "mass")
+_VECTORS = ("center_of_mass", "inertia", "principal_moments", "principal_orientation", "box_size")
+_FLT_MAX = float(np.finfo(np.float32).max)
+_FLT_MIN = float(np.finfo(np.float32).tiny)
+
+
+def store(ob, r, mode, world_space, density, source, total_mass=None):
+    """Write a result into ob.rotkit.mass (float32) and its full-precision copy ob["_rotkit_mass"]
+    (doubles): computed at `density` (stored as is), from `source` (its fingerprint, see
+    source_fingerprint; '' for none). total_mass: scale mass and inertia to that mass (total-mass
+    input; r computed at any density), the stored mass being exactly total_mass."""
+    scale = 1.0 if total_mass is None else total_mass / r.mass
+    values = {
+        "density": float(density),
+        "volume": float(r.volume) if math.isfinite(r.volume) else 0.0,
+        "area": float(r.area),
+        "mass": float(r.mass if total_mass is None else total_mass),
+        "center_of_mass": np.asarray(r.center_of_mass, dtype=np.float64).tolist(),
+        # row-major, as rotkit returns it
+        "inertia": (np.asarray(r.inertia, dtype=np.float64) * scale).ravel().tolist(),
+        "principal_moments": (np.asarray(r.principal_moments, dtype=np.float64) * scale).tolist(),
+        # [w, x, y, z] both sides
+        "principal_orientation": np.asarray(r.principal_orientation, dtype=np.float64).tolist(),
+        "box_size": np.asarray(r.box_size, dtype=np.float64).tolist(),
+    }
     p = ob.rotkit.mass
     p.valid = True
     p.world_space = world_space
     p.mode = mode
-    p.density = density
     p.source = source
-    p.volume = r.volume if math.isfinite(r.volume) else 0.0
-    p.area = r.area
-    p.mass = r.mass * scale
-    p.center_of_mass = r.center_of_mass
-    p.inertia = (np.asarray(r.inertia) * scale).ravel()  # row-major, as rotkit returns it
-    p.principal_moments = np.asarray(r.principal_moments) * scale
-    p.principal_orientation = r.principal_orientation  # [w, x, y, z] both sides
-    p.box_size = r.box_size
+    for key, value in values.items():
+        setattr(p, key, value)
     p.box_clamped = r.box_clamped
     p.closed = r.diagnostics.closed
     p.inverted = r.diagnostics.inverted
     p.summary = summary(r.diagnostics)
+    record = {"source": source, "world_space": bool(world_space), "mode": mode, **values}
+    record["digest"] = _digest(record)
+    ob[DOUBLES] = record
+
+
+def _digest(record) -> str:
+    """Checksum of a full-precision record (all but its digest): a copy edited by hand fails it."""
+    text = json.dumps({k: v for k, v in record.items() if k != "digest"}, sort_keys=True)
+    return hashlib.blake2b(text.encode(), digest_size=16).hexdigest()
+
+
+def _rounds_to(stored, double) -> bool:
+    """The float32 value(s) `stored` are `double` put into a FloatProperty (clamped to the float
+    range, rounded: at most half a float32 step apart; subnormals within the smallest normal)."""
+    want = np.clip(np.asarray(double, dtype=np.float64), -_FLT_MAX, _FLT_MAX)
+    got = np.asarray(stored, dtype=np.float64)
+    return got.shape == want.shape and bool(np.all(np.abs(got - want) <= 2.0**-23 * np.abs(want) + _FLT_MIN))
+
+
+def full_precision(ob):
+    """ob's full-precision record (a dict), if it is of the result ob.rotkit.mass holds, else None.
+
+    None when it is missing or malformed, of another result (its source fingerprint, space or mode
+    is not the stored one's), edited (its digest fails), or when the PropertyGroup was changed
+    since (e.g. typed into the panel: its values are no longer the record's to float32 rounding).
+    """
+    group = ob.get(DOUBLES)
+    if not hasattr(group, "to_dict"):
+        return None
+    p = ob.rotkit.mass
+    record = group.to_dict()
+    try:
+        if not p.valid or (record["source"], record["world_space"], record["mode"]) != (
+            p.source, p.world_space, p.mode
+        ):
+            return None
+        if record["digest"] != _digest(record):
+            return None
+        for key in _SCALARS:
+            if not isinstance(record[key], float) or not _rounds_to(getattr(p, key), record[key]):
+                return None
+        for key in _VECTORS:
+            if not _rounds_to(getattr(p, key), np.asarray(record[key], dtype=np.float64)):
+                return None
+    except (KeyError, TypeError, ValueError):
+        return None
+    return record
+
+
+def stored_values(ob):
+    """The numbers of ob's stored result: {name: float (mass, volume, area, density) or float64
+    array}, names as in the PropertyGroup. From the full-precision record when it is this
+    result's (full_precision), else the PropertyGroup's float32 values."""
+    source = full_precision(ob)
+    if source is None:
+        p = ob.rotkit.mass
+        source = {key: getattr(p, key) for key in _SCALARS + _VECTORS}
+    values = {key: float(source[key]) for key in _SCALARS}
+    values.update((key, np.array(source[key], dtype=np.float64)) for key in _VECTORS)
+    return values
 
 
 def principal_frame(p):
@@ -288,9 +367,10 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 failed.append(f"{ob.name}: {reworded(str(err), 'ui')}")
                 continue
             # With a total mass: integrate at density 1, then scale (mass and inertia are linear in it).
-            scale = self.total_mass / r.mass if self.use_total_mass else 1.0
-            stored_density = scale if self.use_total_mass else self.density
-            store(ob, r, self.mode, self.space == "WORLD", stored_density, source, scale)
+            if self.use_total_mass:
+                store(ob, r, self.mode, self.space == "WORLD", self.total_mass / r.mass, source, self.total_mass)
+            else:
+                store(ob, r, self.mode, self.space == "WORLD", self.density, source)
             ob.rotkit.mass.summary += note
             LAST_TIMINGS[ob.name] = (t_copy, t_compute)
             done.append((ob, t_copy, t_compute))
@@ -435,8 +515,6 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             ob.matrix_world = new
             for child, world in children:
                 child.matrix_world = world
-            # (the source is set below, once the moved mesh is evaluated)
-            store(ob, r, self.mode, True, r.mass / (r.area if self.mode == "SHELL" else r.volume), "")
             if ob.modifiers:
                 self.report(
                     {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"
@@ -444,8 +522,9 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             self.report({"INFO"}, f"{ob.name}: origin at the center of mass, axes on the principal frame")
         context.view_layer.update()
         depsgraph = context.evaluated_depsgraph_get()
-        for ob, _r in plans:
-            ob.rotkit.mass.source = source_fingerprint(ob, depsgraph, True)
+        for ob, r in plans:  # stored once the moved mesh is evaluated: its fingerprint is the source
+            density = r.mass / (r.area if self.mode == "SHELL" else r.volume)
+            store(ob, r, self.mode, True, density, source_fingerprint(ob, depsgraph, True))
         return {"FINISHED"}
 
 
@@ -497,38 +576,86 @@ def unscaled_note(ob) -> str:
             f"({', '.join(f'{s:.4g}' for s in scale)}) is not in them (compute in world space for the scaled solid)")
 
 
-def object_frame_inertial(ob):
-    """(pos (3,), quat [w, x, y, z], mass, principal moments) in ob's frame without scale."""
+def _quat_from_matrix(m):
+    """Blender's mat3_normalized_to_quat_fast in doubles: [w, x, y, z] (w >= 0) of the 3x3 m
+    (rows, columns; unit columns, not mirrored), normalized. Each branch has t >= 1."""
+    if m[2, 2] < 0.0:
+        if m[0, 0] > m[1, 1]:
+            s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+            s = -s if m[2, 1] < m[1, 2] else s
+            q = ((m[2, 1] - m[1, 2]) / s, 0.25 * s, (m[1, 0] + m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s)
+        else:
+            s = 2.0 * math.sqrt(1.0 - m[0, 0] + m[1, 1] - m[2, 2])
+            s = -s if m[0, 2] < m[2, 0] else s
+            q = ((m[0, 2] - m[2, 0]) / s, (m[1, 0] + m[0, 1]) / s, 0.25 * s, (m[2, 1] + m[1, 2]) / s)
+    elif m[0, 0] < -m[1, 1]:
+        s = 2.0 * math.sqrt(1.0 - m[0, 0] - m[1, 1] + m[2, 2])
+        s = -s if m[1, 0] < m[0, 1] else s
+        q = ((m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] + m[1, 2]) / s, 0.25 * s)
+    else:  # also a zero matrix (zero scale): no rotation
+        s = 2.0 * math.sqrt(1.0 + m[0, 0] + m[1, 1] + m[2, 2])
+        q = (0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s)
+    q = np.array(q, dtype=np.float64)
+    return q / np.linalg.norm(q)
+
+
+def _loc_rot(matrix):
+    """matrix.decompose()'s location and rotation [w, x, y, z] in doubles (mathutils' are float32):
+    the 3x3 part's columns normalized, all negated if that leaves a mirror, to a quaternion as
+    Blender does it. (Not rotkit.quat_from_matrix: for a sheared matrix, e.g. under a rotated,
+    non-uniformly scaled parent, its nearest rotation is another frame than Blender's.)"""
+    m = np.array(matrix, dtype=np.float64)
+    axes = m[:3, :3].copy()
+    lengths = np.linalg.norm(axes, axis=0)
+    axes = np.where(lengths > 1e-35, axes / np.where(lengths > 1e-35, lengths, 1.0), 0.0)
+    if np.linalg.det(axes) < 0.0:
+        axes = -axes
+    return m[:3, 3].copy(), _quat_from_matrix(axes)
+
+
+def object_frame_inertial(ob, values=None):
+    """(pos (3,), quat [w, x, y, z], mass, principal moments) in ob's frame without scale, in
+    doubles; of stored_values(ob) (or the given values)."""
     p = ob.rotkit.mass
-    loc, rot, _ = ob.matrix_world.decompose()
+    v = stored_values(ob) if values is None else values
+    pos, q = v["center_of_mass"], v["principal_orientation"]
     if p.world_space:  # world result -> the object's (unscaled) frame
-        pos = rot.inverted() @ (Vector(p.center_of_mass) - loc)
-        q = rot.inverted() @ Quaternion(p.principal_orientation)
-    else:
-        pos, q = Vector(p.center_of_mass), Quaternion(p.principal_orientation)
-    q.normalize()
-    if q.w < 0.0:
-        q.negate()
-    return list(pos), list(q), p.mass, list(p.principal_moments)
+        loc, rot = _loc_rot(ob.matrix_world)
+        back = rotkit.quat_conj(rot)  # rot is a unit quaternion: its inverse
+        pos = rotkit.quat_rotate(back, pos - loc)
+        q = rotkit.quat_mul(back, q)
+    q = q / np.linalg.norm(q)
+    if q[0] < 0.0:
+        q = -q
+    return _plain(pos), _plain(q), _plain(v["mass"]), _plain(v["principal_moments"])
+
+
+def _plain(x):
+    """Python float(s) for output; zero as 0.0, never -0.0."""
+    if np.ndim(x):
+        return [_plain(e) for e in x]
+    x = float(x)
+    return 0.0 if x == 0.0 else x
 
 
 def export_json(objects):
     out = {}
     for ob in objects:
         p = ob.rotkit.mass
-        pos, q, _, moments = object_frame_inertial(ob)
+        v = stored_values(ob)
+        pos, q, mass, moments = object_frame_inertial(ob, v)
         out[ob.name_full] = {  # with ' [library]' for a linked object: names stay unique
             "mode": p.mode.lower(),
             "space": "world" if p.world_space else "object",
-            "density": p.density,
-            "volume": p.volume,
-            "area": p.area,
-            "mass": p.mass,
-            "center_of_mass": list(p.center_of_mass),
-            "inertia": np.asarray(p.inertia).reshape(3, 3).tolist(),
+            "density": _plain(v["density"]),
+            "volume": _plain(v["volume"]),
+            "area": _plain(v["area"]),
+            "mass": mass,
+            "center_of_mass": _plain(v["center_of_mass"]),
+            "inertia": _plain(v["inertia"].reshape(3, 3)),
             "principal_moments": moments,
-            "principal_orientation_wxyz": list(p.principal_orientation),
-            "box_size": list(p.box_size),
+            "principal_orientation_wxyz": _plain(v["principal_orientation"]),
+            "box_size": _plain(v["box_size"]),
             "box_clamped": p.box_clamped,
             "diagnostics": p.summary,
             "object_frame": {"pos": pos, "quat_wxyz": q},
@@ -537,7 +664,8 @@ def export_json(objects):
 
 
 def _f(x):
-    return f"{x:.10g}"
+    """A number for URDF / MJCF: 10 significant digits; zero is 0, never -0."""
+    return f"{_plain(x):.10g}"
 
 
 def export_urdf(objects):
@@ -546,7 +674,7 @@ def export_urdf(objects):
         pos, q, mass, moments = object_frame_inertial(ob)
         # URDF rpy: fixed-axis roll (x), pitch (y), yaw (z): R = Rz(yaw) Ry(pitch) Rx(roll),
         # which is Blender's 'XYZ' Euler order.
-        rpy = Quaternion(q).to_euler("XYZ")
+        rpy = rotkit.euler_from_quat(np.asarray(q), "XYZ")
         lines += [
             f"  <link name={quoteattr(ob.name_full)}>",
             "    <inertial>",

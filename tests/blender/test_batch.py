@@ -434,14 +434,27 @@ def test_inertia_reports_every_mesh_against_analytic_and_trimesh(sample_dir, bat
     assert r.returncode == 0, r.stdout + r.stderr
     rec = json.loads((tmp_path / "exact" / "rigid_bodies.blend.inertia.json").read_text())["result"]
     cube = rec["objects"]["Cube"]  # the default 2 x 2 x 2 cube at density 1000
-    assert abs(cube["mass"] - 8000.0) < 1e-2
-    assert np.allclose(cube["principal_moments"], 8000.0 * (4 + 4) / 12, rtol=1e-6)
+    moment = 8000.0 * (4 + 4) / 12  # m (a^2 + b^2) / 12
+    # Full precision (not the float32 the object's PropertyGroup keeps: 5333.33349609375).
+    assert cube["mass"] == 8000.0 and cube["volume"] == 8.0
+    assert np.allclose(cube["principal_moments"], moment, rtol=1e-9, atol=0)
+    assert np.allclose(cube["inertia"], np.eye(3) * moment, rtol=0, atol=1e-9 * moment)
     assert "open" in rec["errors"]["Suzanne"] and "--mode shell" in rec["errors"]["Suzanne"]
     with (tmp_path / "exact" / "rigid_bodies.blend.inertia.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert {row["object"] for row in rows} == {"Cube", "Suzanne"}
-    assert "<inertia ixx=" in (tmp_path / "exact" / "rigid_bodies.blend.inertia.urdf").read_text()
-    assert 'quat="1 0 0 0"' in (tmp_path / "exact" / "rigid_bodies.blend.inertia.xml").read_text()
+    row = next(row for row in rows if row["object"] == "Cube")
+    assert float(row["mass"]) == 8000.0
+    assert np.allclose([float(row[k]) for k in ("I1", "I2", "I3")], moment, rtol=1e-9, atol=0)
+    import xml.etree.ElementTree as ET
+
+    urdf = ET.parse(tmp_path / "exact" / "rigid_bodies.blend.inertia.urdf").getroot().find("link/inertial")
+    assert float(urdf.find("mass").get("value")) == 8000.0
+    assert np.allclose([float(urdf.find("inertia").get(k)) for k in ("ixx", "iyy", "izz")], moment, rtol=1e-9, atol=0)
+    assert urdf.find("origin").get("rpy") == "0 0 0"  # zero, never -0
+    mjcf = ET.parse(tmp_path / "exact" / "rigid_bodies.blend.inertia.xml").getroot().find("worldbody/body/inertial")
+    assert mjcf.get("quat") == "1 0 0 0" and float(mjcf.get("mass")) == 8000.0
+    assert np.allclose([float(x) for x in mjcf.get("diaginertia").split()], moment, rtol=1e-9, atol=0)
 
     r = batch(batch_env, "inertia", sample_dir / "rigid_bodies.blend", "-o", tmp_path / "convex", "--mode", "convex",
               "--objects", "Suzanne")

@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 import pytest
 import trimesh
-from conftest import operator_reports, relink_from_library
+from conftest import addon_module, operator_reports, relink_from_library
 from mathutils import Euler, Matrix, Quaternion
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
@@ -313,6 +313,7 @@ def test_export_json_urdf_mjcf(scene, tmp_path):
             assert data["mass"] == pytest.approx(6.0, rel=1e-6)
             assert np.allclose(data["inertia"], _inertia(p))
             pos, q = data["object_frame"]["pos"], data["object_frame"]["quat_wxyz"]
+            json_q = q
             moments = data["principal_moments"]
         elif fmt == "URDF":
             inertial = ET.parse(path).getroot().find("link/inertial")
@@ -320,10 +321,12 @@ def test_export_json_urdf_mjcf(scene, tmp_path):
             pos = [float(x) for x in origin.get("xyz").split()]
             rpy = [float(x) for x in origin.get("rpy").split()]
             q = list(Euler(rpy, "XYZ").to_quaternion())
-            # URDF's rpy: R = Rz(y) Ry(p) Rx(r), i.e. extrinsic x-y-z.
-            assert np.allclose(
-                Rotation.from_euler("xyz", rpy).as_matrix(), np.array(Quaternion(q).to_matrix())
-            )
+            # URDF's rpy: R = Rz(y) Ry(p) Rx(r), i.e. extrinsic x-y-z (to mathutils' float32: this
+            # frame is at gimbal lock, pitch -90 degrees, where float32 angles are off by ~1e-7) ...
+            R_rpy = Rotation.from_euler("xyz", rpy).as_matrix()
+            assert np.allclose(R_rpy, np.array(Quaternion(q).to_matrix()), atol=1e-6)
+            # ... and in doubles the frame JSON gives, to the 10 digits written.
+            assert np.allclose(R_rpy, Rotation.from_quat(json_q, scalar_first=True).as_matrix(), rtol=0, atol=1e-9)
             it = inertial.find("inertia")
             moments = [float(it.get(k)) for k in ("ixx", "iyy", "izz")]
             assert float(inertial.find("mass").get("value")) == pytest.approx(6.0, rel=1e-6)
@@ -346,6 +349,29 @@ def test_unit_matrix_helpers_agree_with_mathutils():
     convert = import_module("bl_ext.user_default.rotation_toolkit.convert")
     m = Matrix.Rotation(0.3, 3, "X") @ Matrix.Rotation(0.7, 3, "Z")
     assert convert.array_to_matrix(convert.matrix_to_array(m)) == m
+
+
+def test_the_exports_double_precision_decompose_is_blenders():
+    """The exports take the object's frame apart in doubles: the location and rotation of
+    mathutils' Matrix.decompose() (float32), to its precision, also for sheared and mirrored matrices."""
+    io = addon_module("inertia_ops")
+    rng = np.random.default_rng(7)
+
+    def unit_quat():
+        return Quaternion(rng.normal(size=4)).normalized()
+
+    matrices = [Matrix.Identity(4), Matrix.Diagonal((0.0, 0.0, 0.0, 1.0)), Matrix.Diagonal((-1.0, 1.0, 1.0, 1.0))]
+    matrices += [Matrix.Rotation(math.pi, 4, axis) for axis in "XYZ"]
+    for i in range(300):
+        m = Matrix.LocRotScale(rng.normal(size=3) * 5, unit_quat(), rng.uniform(0.2, 3.0, 3) * rng.choice([-1, 1], 3))
+        if i % 3 == 0:  # under a rotated, non-uniformly scaled parent: sheared
+            m = Matrix.LocRotScale((0, 0, 0), unit_quat(), rng.uniform(0.2, 3.0, 3)) @ m
+        matrices.append(m)
+    for m in matrices:
+        loc, rot, _ = m.decompose()
+        our_loc, our_rot = io._loc_rot(m)
+        assert np.array_equal(our_loc, np.array(loc)) and our_rot[0] >= 0.0
+        assert min(np.linalg.norm(our_rot - rot), np.linalg.norm(our_rot + rot)) < 2e-6, (m, our_rot, rot)
 
 
 class _Layout:
@@ -486,3 +512,123 @@ def test_urdf_and_mjcf_escape_names_and_warn_about_unscaled_object_space_results
     result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(tmp_path / "s.urdf"),
                                    format="URDF")
     assert result == {"FINISHED"} and "computed in object space, so the values are of the unscaled mesh" in out
+
+
+CUBE_MASS = 1000.0 * 2.0**3  # Blender's primitive cube (size 2) at density 1000
+CUBE_MOMENT = CUBE_MASS * (2.0**2 + 2.0**2) / 12  # m (a^2 + b^2) / 12 about every axis
+
+
+def _exports(tmp_path, name="full"):
+    """The Export operator's JSON, URDF and MJCF for the selected cube, parsed:
+    {format: (mass, principal moments, text)} (JSON adds the record itself)."""
+    got = {}
+    for fmt, ext in (("JSON", ".json"), ("URDF", ".urdf"), ("MJCF", ".xml")):
+        path = tmp_path / f"{name}{ext}"
+        result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(path), format=fmt)
+        assert result == {"FINISHED"}, out
+        text = path.read_text()
+        if fmt == "JSON":
+            d = json.loads(text)["Cube"]
+            got[fmt] = (d["mass"], d["principal_moments"], text, d)
+        elif fmt == "URDF":
+            inertial = ET.fromstring(text).find("link/inertial")
+            it = inertial.find("inertia")
+            got[fmt] = (float(inertial.find("mass").get("value")),
+                        [float(it.get(k)) for k in ("ixx", "iyy", "izz")], text, inertial)
+        else:
+            el = ET.fromstring(text).find("worldbody/body/inertial")
+            got[fmt] = (float(el.get("mass")), [float(x) for x in el.get("diaginertia").split()], text, el)
+    return got
+
+
+def _assert_full_precision(got):
+    for fmt, (mass, moments, _text, _el) in got.items():
+        assert mass == CUBE_MASS, fmt
+        assert np.allclose(moments, CUBE_MOMENT, rtol=1e-9, atol=0), (fmt, moments)
+
+
+def _assert_float32(got):
+    """What the PropertyGroup holds: the moments to float32 rounding, not to 1e-9."""
+    for fmt, (_mass, moments, _text, _el) in got.items():
+        assert np.allclose(moments, CUBE_MOMENT, rtol=1e-7, atol=0), (fmt, moments)
+        assert not np.allclose(moments, CUBE_MOMENT, rtol=1e-9, atol=0), (fmt, moments)
+
+
+def _negative_zeros(value):
+    if isinstance(value, dict):
+        return sum(_negative_zeros(v) for v in value.values())
+    if isinstance(value, list):
+        return sum(_negative_zeros(v) for v in value)
+    return int(isinstance(value, float) and value == 0.0 and math.copysign(1.0, value) < 0.0)
+
+
+def test_exports_carry_the_full_precision_result_and_no_negative_zero(scene, tmp_path):
+    """rotkit's doubles reach JSON, URDF and MJCF (the PropertyGroup holds float32: 5333.33349609375)."""
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0, location=(1, 2, 3))
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+    got = _exports(tmp_path)
+    _assert_full_precision(got)
+    d = got["JSON"][3]
+    assert d["volume"] == 8.0 and d["area"] == 24.0 and d["density"] == 1000.0
+    assert d["center_of_mass"] == [1.0, 2.0, 3.0]
+    assert np.allclose(d["inertia"], np.eye(3) * CUBE_MOMENT, rtol=0, atol=1e-9 * CUBE_MOMENT)
+    assert np.allclose(d["box_size"], 2.0, rtol=1e-12, atol=0)
+    assert d["object_frame"] == {"pos": [0.0, 0.0, 0.0], "quat_wxyz": [1.0, 0.0, 0.0, 0.0]}
+    # Zero is written 0, never -0 (URDF's rpy came out "0 -0 0").
+    assert _negative_zeros(json.loads(got["JSON"][2])) == 0
+    origin = got["URDF"][3].find("origin")
+    assert origin.get("xyz") == "0 0 0" and origin.get("rpy") == "0 0 0"
+    assert got["MJCF"][3].get("pos") == "0 0 0" and got["MJCF"][3].get("quat") == "1 0 0 0"
+    # The copy is an ID property of doubles, hidden from the Custom Properties panel (leading '_').
+    assert ob["_rotkit_mass"]["principal_moments"].typecode == "d"
+    assert set(ob.keys()) == {"rotkit", "_rotkit_mass"}  # "rotkit": the add-on's registered properties
+
+
+def test_full_precision_survives_save_and_reload_and_a_stale_copy_is_not_used(scene, tmp_path):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0, location=(1, 2, 3))
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+    path = tmp_path / "cube.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    ob = bpy.data.objects["Cube"]
+    _select_only(ob)
+    _assert_full_precision(_exports(tmp_path, "reloaded"))
+
+    # A copy whose stamp is not the stored result's: the PropertyGroup's values are exported.
+    ob["_rotkit_mass"]["source"] = "0" * 32
+    _assert_float32(_exports(tmp_path, "stale"))
+    assert _compute(density=1000.0)[0] == {"FINISHED"}  # computing again writes a fresh copy
+    _assert_full_precision(_exports(tmp_path, "again"))
+
+    # A value edited in the copy, even within float32 rounding of the stored one: not used.
+    ob["_rotkit_mass"]["principal_moments"] = [CUBE_MOMENT * (1 + 1e-9)] * 3
+    _assert_float32(_exports(tmp_path, "edited_copy"))
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+
+    # A value edited in the panel (the PropertyGroup): the export follows it, not the copy.
+    ob.rotkit.mass.mass = 9000.0
+    for fmt, (mass, _moments, _text, _el) in _exports(tmp_path, "edited_panel").items():
+        assert mass == 9000.0, fmt
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+
+    # Computing in another mode (the same mesh, the same fingerprint) replaces the copy too.
+    assert _compute(mode="SHELL", density=1.0)[0] == {"FINISHED"}
+    for fmt, (mass, moments, _text, _el) in _exports(tmp_path, "shell").items():
+        assert mass == 24.0, fmt  # area 24 at 1 per unit area
+        # A shell cube of side a and mass m: I = 5 m a^2 / 18 about every axis.
+        assert np.allclose(moments, 5 * 24.0 * 4.0 / 18, rtol=1e-9, atol=0), (fmt, moments)
+
+
+def test_total_mass_exports_exactly_that_mass(scene, tmp_path):
+    ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
+    ob.scale = (1.5, 1.0, 0.5)  # 3 x 2 x 1
+    bpy.context.view_layer.update()
+    assert _compute(use_total_mass=True, total_mass=7.0)[0] == {"FINISHED"}
+    path = tmp_path / "m.json"
+    result, out = operator_reports(bpy.ops.export_scene.rotkit_inertia, filepath=str(path), format="JSON")
+    assert result == {"FINISHED"}, out
+    d = json.loads(path.read_text())["Cube"]
+    assert d["mass"] == 7.0 and d["density"] == pytest.approx(7.0 / 6.0, rel=1e-12)
+    want = [7.0 / 12 * s for s in (3**2 + 2**2, 3**2 + 1**2, 2**2 + 1**2)]  # m (b^2 + c^2) / 12, descending
+    assert np.allclose(d["principal_moments"], want, rtol=1e-9, atol=0)
