@@ -577,8 +577,9 @@ def unscaled_note(ob) -> str:
 
 
 def _quat_from_matrix(m):
-    """Blender's mat3_normalized_to_quat_fast in doubles: [w, x, y, z] (w >= 0) of the 3x3 m
-    (rows, columns; unit columns, not mirrored), normalized. Each branch has t >= 1."""
+    """[w, x, y, z] of the 3x3 m (unit columns, not mirrored), normalized, in doubles: the
+    classic branch on the largest of w, x, y, z (Shepperd's method, which Blender's decompose
+    also uses, so the frame is the one Blender shows); each branch takes a square root >= 1."""
     if m[2, 2] < 0.0:
         if m[0, 0] > m[1, 1]:
             s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
