@@ -334,16 +334,13 @@ def run(task, args) -> int:
                     job = pending.get_nowait()
                 except queue.Empty:
                     return
-                if args.in_place and task.writes_blend and not _is_our_last_output(job):
-                    # Just before the file is worked on: a stopped run leaves no backups of files it never
-                    # started. Also keeps what was edited since an earlier run.
-                    try:
-                        files.backup_once(Path(job["input"]))
-                    except OSError as err:
-                        record(job, {"ok": False, "error": f"cannot make its backup copy, so it was left alone: "
-                                                           f"{err.strerror or err}"})
-                        continue
-                record(job, worker.process({k: v for k, v in job.items() if k != "skip"}, args.timeout))
+                work = {k: v for k, v in job.items() if k != "skip"}
+                if args.in_place and task.writes_blend:
+                    # The worker backs the file up just before it replaces it: a stopped run leaves no
+                    # backups of files it never started, an unchanged file gets none. Also keeps what
+                    # was edited since an earlier run.
+                    work.update(in_place=True, backup=not _is_our_last_output(job))
+                record(job, worker.process(work, args.timeout))
         finally:
             done[i].set()
 
@@ -415,6 +412,8 @@ def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, n
                     f"{len(failed)} failed, {elapsed:.1f} s  (outputs in {out_dir})")
         for job, reply in sorted(ok, key=lambda r: r[0]["rel"]):
             line = task.summary(reply["result"])
+            if reply["result"].get("not_rewritten"):
+                line += "; nothing changed: the file was left as it was (no backup)"
             if line:
                 console.out(f"  {job['rel']}: {line}")
         for job, reply in failed:

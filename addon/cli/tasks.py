@@ -196,6 +196,7 @@ class ConvertRotationTask(Task):
 
         o = job["options"]
         targets, skipped = _targets(o["objects"])
+        modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
         fidelity, errors = rotation_convert.convert_targets(targets, o["to"], o["keys"], o["step"])
         if errors:
             raise ValueError("; ".join(errors))
@@ -207,7 +208,8 @@ class ConvertRotationTask(Task):
                     "(about 1e-5 deg); raise --tolerance")
             raise ValueError(f"{label}: the converted motion differs by {np.degrees(worst):.3g} deg (more than "
                              f"--tolerance {o['tolerance_deg']:g}); {hint}. Nothing was written")
-        return {"converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
+        return {"changed": bool(fidelity) or modes_change,  # animated targets are resampled, even in their mode
+                "converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
                 "per_target_rad": fidelity, "skipped_linked": skipped}
 
@@ -273,7 +275,7 @@ class BakeScrewTask(Task):
         if errors:
             raise ValueError("; ".join(errors))
         per_target = {p.target.label: len(p.frames) for p in plans}
-        return {"baked": list(per_target), "keys_per_target": per_target,
+        return {"changed": bool(per_target), "baked": list(per_target), "keys_per_target": per_target,
                 "keys_total": int(sum(per_target.values())), "skipped_single_key": single,
                 "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings]}
 

@@ -53,14 +53,20 @@ def run_job(job: dict, phases: dict) -> dict:
     result = task.run(job)
     phases["task"] = time.perf_counter() - t
     t = time.perf_counter()
-    if task.writes_blend:
+    # In place, a file the task did not change is left as it is: not rewritten, no backup.
+    unchanged_in_place = job.get("in_place") and not result.get("changed", True)
+    if task.writes_blend and not unchanged_in_place:
         for earlier in _written:  # written back by now, mostly: their pages are freed for this save
             files.drop_cached(earlier)
+        if job.get("backup"):  # in place: the input as it is, kept before it is replaced
+            files.backup_once(source)
         out = Path(job["outputs"]["blend"])
         files.atomic_save_blend(out, job["options"].get("compress", "keep"), job["source"]["size"])
         files.drop_cached(out)  # starts writing it back
         _written[:] = [*_written[-3:], out]
         phases["save"] = time.perf_counter() - t
+    elif unchanged_in_place:
+        result = dict(result, not_rewritten=True)
     t = time.perf_counter()
     record = {
         "tool": "rotation_toolkit",

@@ -343,6 +343,25 @@ def test_in_place_keeps_a_backup_and_is_atomic(sample_dir, batch_env, tmp_path):
     assert "0 done, 1 up to date" in again.stdout
 
 
+def test_in_place_leaves_a_file_it_does_not_change_alone(sample_dir, batch_env, tmp_path):
+    # rigid_bodies.blend has no animation: converting it changes nothing, so it is not rewritten
+    # and gets no backup; the animated file next to it is converted and backed up.
+    work = tmp_path / "work"
+    work.mkdir()
+    for name in ("rigid_bodies.blend", "objects_euler.blend"):
+        shutil.copy2(sample_dir / name, work / name)
+    still = work / "rigid_bodies.blend"
+    before = (hashlib.sha256(still.read_bytes()).hexdigest(), still.stat().st_mtime_ns)
+    r = batch(batch_env, "convert-rotation", work, "--to", "QUATERNION", "--in-place", "-o", tmp_path / "rec")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "rigid_bodies.blend: 0 animated target(s)" in r.stdout and "left as it was (no backup)" in r.stdout
+    assert (hashlib.sha256(still.read_bytes()).hexdigest(), still.stat().st_mtime_ns) == before
+    assert sorted(p.name for p in work.glob("*.rotkit-backup*.blend")) == ["objects_euler.rotkit-backup.blend"]
+    # ... and a re-run finds both up to date.
+    again = batch(batch_env, "convert-rotation", work, "--to", "QUATERNION", "--in-place", "-o", tmp_path / "rec")
+    assert "0 done, 2 up to date" in again.stdout, again.stdout
+
+
 def test_killed_blend_writers_leave_inputs_and_no_partial_blends(sample_dir, batch_env, tmp_path):
     before = digest(sample_dir)
     r = batch(batch_env, "convert-rotation", sample_dir, "--to", "ZYX", "--keys", "every", "-o", tmp_path / "out",
