@@ -260,10 +260,13 @@ class BakeScrewTask(Task):
                                       angle_tolerance=float(np.radians(o["angle_tolerance_deg"])),
                                       distance_tolerance=o["distance_tolerance"])
         targets, skipped = _targets(o["objects"])
-        chosen, single = [], []
+        chosen, single, bones_local_only = [], [], []
         for t in targets:
             # Armature objects: bake the bones; objects: the object itself (if it has transform keys).
             if t.ob.type == "ARMATURE" and not t.path:
+                continue
+            if t.path and o["space"] == "WORLD":  # world-space screws are for objects: bones are named, left
+                bones_local_only.append(t.label)
                 continue
             paths = {screw_bake.sampling.channel_path(t.path, p) for p, _ in screw_bake.channel_props(t.owner)}
             n = len(screw_bake.sampling.key_frames(t.ob, paths))
@@ -277,6 +280,7 @@ class BakeScrewTask(Task):
         per_target = {p.target.label: len(p.frames) for p in plans}
         return {"changed": bool(per_target), "baked": list(per_target), "keys_per_target": per_target,
                 "keys_total": int(sum(per_target.values())), "skipped_single_key": single,
+                "skipped_bones_world_space": bones_local_only,
                 "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings]}
 
     def summary(self, r):
@@ -286,6 +290,9 @@ class BakeScrewTask(Task):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
         if r["skipped_single_key"]:
             extra += f"; skipped (a single key): {', '.join(r['skipped_single_key'])}"
+        if r.get("skipped_bones_world_space"):
+            extra += (f"; skipped {len(r['skipped_bones_world_space'])} pose bone(s) (world space is for objects; "
+                      "bake bones with --space local)")
         extra += "".join(f"; warning: {w}" for w in r.get("warnings", []))
         return f"{len(r['baked'])} target(s) baked, {keys}{extra}"
 

@@ -412,6 +412,11 @@ def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_en
     baked = json.loads((tmp_path / "bake" / "objects_euler.blend.bake-screw.json").read_text())["result"]["baked"]
     assert sorted(baked) == ["Gimbal", "Spinner"]
     # The keys reported per target are those its F-curves have in the written file.
+    # World space is for objects: an armature's bones are skipped and counted, the file is not failed.
+    r = batch(batch_env, "bake-screw", sample_dir / "armature.blend", "--space", "world", "-o", tmp_path / "bake-w")
+    assert r.returncode == 0 and "0 target(s) baked" in r.stdout, r.stdout + r.stderr
+    res = json.loads((tmp_path / "bake-w" / "armature.blend.bake-screw.json").read_text())["result"]
+    assert len(res["skipped_bones_world_space"]) == 3 and "skipped 3 pose bone(s)" in r.stdout, res
     r = batch(batch_env, "bake-screw", sample_dir / "armature.blend", "-o", tmp_path / "bake-arm")
     assert r.returncode == 0, r.stdout + r.stderr
     res = json.loads((tmp_path / "bake-arm" / "armature.blend.bake-screw.json").read_text())["result"]
