@@ -20,7 +20,7 @@ from mathutils import Matrix, Quaternion, Vector
 
 import rotkit
 
-from . import convert, polls
+from . import action_api, convert, polls
 from .inertia_props import MODES
 
 SPACES = (
@@ -176,7 +176,10 @@ def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, 
 
 
 def summary(d):
-    parts = ["closed" if d.closed else f"open ({d.boundary_edges} boundary edges)"]
+    if d.num_triangles == 0:
+        return "no faces"
+    parts = ["closed" if d.closed else f"open ({d.boundary_edges} boundary edges)" if d.boundary_edges
+             else "no boundary edges"]
     if d.misoriented_edges:
         parts.append(f"{d.misoriented_edges} misoriented edges")
     if d.nonmanifold_edges:
@@ -359,6 +362,9 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                     note = f"; limit surface at level {level}, estimated error {est:.1e}"
                     if est > self.tolerance:
                         note += f" (tolerance {self.tolerance:g} not reached)"
+                        self.report({"WARNING"}, f"{ob.name}: the limit surface's estimated relative error "
+                                                 f"{est:.1e} is above the tolerance {self.tolerance:g} at the "
+                                                 f"finest level ({level}); the result is stored with that error")
                 else:
                     r, t_copy, t_compute, source = compute(
                         ob, depsgraph, self.mode, self.space, density, self.subdivision_levels
@@ -462,6 +468,24 @@ class ROTKIT_OT_add_inertia_box(bpy.types.Operator):
         return {"FINISHED"}
 
 
+_TRANSFORM_PATHS = ("location", "rotation_euler", "rotation_quaternion", "rotation_axis_angle", "scale",
+                    "delta_location", "delta_rotation_euler", "delta_rotation_quaternion", "delta_scale")
+
+
+def _animated_transform(ob) -> str:
+    """Why ob's transform cannot be re-based (keys, drivers or NLA strips on it), or ''."""
+    curves = action_api.curves_on(ob, _TRANSFORM_PATHS)
+    ad = ob.animation_data
+    driven = sorted({d.data_path for d in ad.drivers if d.data_path in _TRANSFORM_PATHS}) if ad else []
+    strips = action_api.nla_strips_on(ob, _TRANSFORM_PATHS)
+    what = sorted({fc.data_path for fc in curves}) + driven
+    if not (what or strips):
+        return ""
+    return (f"its transform is animated ({', '.join(what) if what else 'NLA strips ' + ', '.join(strips)}): the "
+            "animation would undo the new origin at the next frame; align an unanimated copy, or parent the "
+            "object to an animated empty")
+
+
 class ROTKIT_OT_align_principal(bpy.types.Operator):
     """Move each selected object's origin to its center of mass and turn its axes onto the principal frame, without moving the mesh in the world"""  # noqa: E501 (the tooltip)
 
@@ -486,6 +510,8 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
                 reason = f"its mesh '{ob.data.name}' is shared by {ob.data.users} users (make it single-user first)"
             if not reason and ob.matrix_world.determinant() <= 0.0:
                 reason = "its transform is mirrored or singular (negative or zero scale)"
+            if not reason:
+                reason = _animated_transform(ob)
             if reason:
                 failed.append(f"{ob.name}: {reason}")
                 continue
@@ -493,7 +519,7 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             try:
                 r, _, _, _ = compute(ob, depsgraph, self.mode, "WORLD", density)
             except ValueError as err:
-                failed.append(f"{ob.name}: {err}")
+                failed.append(f"{ob.name}: {reworded(str(err), 'ui')}")
                 continue
             plans.append((ob, r))
         for message in failed:
@@ -510,11 +536,14 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
                 @ convert.quat_to_blender(r.principal_orientation).to_matrix().to_4x4()
                 @ Matrix.Diagonal(keep + [1.0])
             )
-            children = [(c, c.matrix_world.copy()) for c in ob.children]
             ob.data.transform(new.inverted() @ old, shape_keys=True)
             ob.matrix_world = new
-            for child, world in children:
-                child.matrix_world = world
+            # Children parented to the object follow its matrix: their parent inverse takes the change
+            # (exact also where their world matrix could not be set through their own channels, e.g.
+            # under non-uniform scale). Vertex parents follow the vertices, which stay where they were.
+            for child in ob.children:
+                if child.parent_type == "OBJECT":
+                    child.matrix_parent_inverse = ob.matrix_world.inverted() @ old @ child.matrix_parent_inverse
             if ob.modifiers:
                 self.report(
                     {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"
@@ -736,6 +765,11 @@ class ROTKIT_OT_export_inertia(bpy.types.Operator, ExportHelper):
             cls.poll_message_set("Select a mesh with computed mass properties (Compute Mass Properties)")
             return False
         return True
+
+    def check(self, context):
+        # The file browser's extension follows the format (.json, .urdf, .xml).
+        self.filename_ext = EXPORTERS[self.format][1]
+        return ExportHelper.check(self, context)
 
     def execute(self, context):
         objects = _with_results(context)

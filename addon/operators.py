@@ -35,71 +35,80 @@ class ROTKIT_OT_principal_axes(bpy.types.Operator):
         return polls.object_mode_with(cls, context, _mesh_objects(context), "Select at least one mesh object")
 
     def execute(self, context):
-        depsgraph = context.evaluated_depsgraph_get()
-        done, failed = [], []
-        for ob in _mesh_objects(context):
-            if ob.library is not None:  # its stored result could not be saved with this file
-                failed.append(f"{ob.name}: is linked from library '{ob.library.filepath}' and cannot be changed")
-                continue
-            try:
-                result = self._compute(ob, depsgraph)
-            except ValueError as err:
-                failed.append(f"{ob.name}: {err}")
-                continue
-            self._store(ob, result)
-            if self.add_empty:
-                self._add_empty(context, ob, result)
-            done.append((ob, result))
+        return _principal_axes(self, context, self.space, self.add_empty)
 
-        for message in failed:
-            self.report({"ERROR"}, message)
-        if not done:
-            return {"CANCELLED"}
-        for ob, r in done:
-            axis = convert.quat_to_blender(r.orientation).to_matrix().col[0]
-            self.report(
-                {"INFO"},
-                f"{ob.name}: long axis ({axis.x:.3f}, {axis.y:.3f}, {axis.z:.3f}), "
-                f"variances {r.variances[0]:.4g} / {r.variances[1]:.4g} / {r.variances[2]:.4g}",
-            )
-        return {"FINISHED"}
 
-    def _compute(self, ob, depsgraph):
-        evaluated = ob.evaluated_get(depsgraph)
-        mesh = evaluated.to_mesh()
+def _principal_axes(op, context, space, add_empty):
+    """Compute Principal Axes for the selected meshes (and add their box empties): the one
+    implementation of both operators; reports through op."""
+    depsgraph = context.evaluated_depsgraph_get()
+    done, failed = [], []
+    for ob in _mesh_objects(context):
+        if ob.library is not None:  # its stored result could not be saved with this file
+            failed.append(f"{ob.name}: is linked from library '{ob.library.filepath}' and cannot be changed")
+            continue
         try:
-            points = convert.mesh_vertices(mesh)
-        finally:
-            evaluated.to_mesh_clear()
-        if len(points) == 0:
-            raise ValueError("the mesh has no vertices")
-        if self.space == "WORLD":
-            points = convert.transform_points(ob.matrix_world, points)
-        return rotkit.principal_axes(points)
+            result = _compute(ob, depsgraph, space)
+        except ValueError as err:
+            failed.append(f"{ob.name}: {err}")
+            continue
+        _store(ob, result, space)
+        if add_empty:
+            _add_empty(context, ob, result, space)
+        done.append((ob, result))
 
-    def _store(self, ob, r):
-        p = ob.rotkit.principal
-        p.valid = True
-        p.world_space = self.space == "WORLD"
-        p.center = r.center
-        p.orientation = r.orientation
-        p.variances = r.variances
-        p.box_center = r.box_center
-        p.box_size = r.box_size
+    for message in failed:
+        op.report({"ERROR"}, message)
+    if not done:
+        return {"CANCELLED"}
+    for ob, r in done:
+        axis = convert.quat_to_blender(r.orientation).to_matrix().col[0]
+        op.report(
+            {"INFO"},
+            f"{ob.name}: long axis ({axis.x:.3f}, {axis.y:.3f}, {axis.z:.3f}), "
+            f"variances {r.variances[0]:.4g} / {r.variances[1]:.4g} / {r.variances[2]:.4g}",
+        )
+    return {"FINISHED"}
 
-    def _add_empty(self, context, ob, r):
-        empty = bpy.data.objects.new(f"{ob.name}_principal_axes", None)
-        empty.empty_display_type = "CUBE"
-        empty.empty_display_size = 1.0
-        empty.rotation_mode = "QUATERNION"
-        empty.rotation_quaternion = convert.quat_to_blender(r.orientation)
-        empty.location = convert.vec_to_blender(r.box_center)
-        # A cube empty spans [-1, 1]: scale by half the box size (tiny floor so
-        # a flat cloud still gives an invertible matrix).
-        empty.scale = [max(0.5 * s, 1e-6) for s in r.box_size]
-        if self.space == "LOCAL":
-            empty.parent = ob
-        context.collection.objects.link(empty)
+
+def _compute(ob, depsgraph, space):
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        points = convert.mesh_vertices(mesh)
+    finally:
+        evaluated.to_mesh_clear()
+    if len(points) == 0:
+        raise ValueError("the mesh has no vertices")
+    if space == "WORLD":
+        points = convert.transform_points(ob.matrix_world, points)
+    return rotkit.principal_axes(points)
+
+
+def _store(ob, r, space):
+    p = ob.rotkit.principal
+    p.valid = True
+    p.world_space = space == "WORLD"
+    p.center = r.center
+    p.orientation = r.orientation
+    p.variances = r.variances
+    p.box_center = r.box_center
+    p.box_size = r.box_size
+
+
+def _add_empty(context, ob, r, space):
+    empty = bpy.data.objects.new(f"{ob.name}_principal_axes", None)
+    empty.empty_display_type = "CUBE"
+    empty.empty_display_size = 1.0
+    empty.rotation_mode = "QUATERNION"
+    empty.rotation_quaternion = convert.quat_to_blender(r.orientation)
+    empty.location = convert.vec_to_blender(r.box_center)
+    # A cube empty spans [-1, 1]: scale by half the box size (tiny floor so
+    # a flat cloud still gives an invertible matrix).
+    empty.scale = [max(0.5 * s, 1e-6) for s in r.box_size]
+    if space == "LOCAL":
+        empty.parent = ob
+    context.collection.objects.link(empty)
 
 
 class ROTKIT_OT_add_oriented_box(bpy.types.Operator):
@@ -120,8 +129,9 @@ class ROTKIT_OT_add_oriented_box(bpy.types.Operator):
         return ROTKIT_OT_principal_axes.poll(context)
 
     def execute(self, context):
-        # The same computation as Compute Principal Axes (a geometric frame, not a mass frame).
-        return bpy.ops.object.rotkit_principal_axes(space=self.space, add_empty=True)
+        # The same computation as Compute Principal Axes (a geometric frame, not a mass frame), run
+        # here rather than as a nested operator, so a failure is reported once, without a traceback.
+        return _principal_axes(self, context, self.space, True)
 
 
 _classes = (ROTKIT_OT_principal_axes, ROTKIT_OT_add_oriented_box)

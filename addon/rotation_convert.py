@@ -77,6 +77,10 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         raise ConvertError(f"{target.label}: its delta rotation is animated, which a conversion cannot carry over "
                            "(Blender applies delta_rotation_quaternion only in quaternion mode and "
                            "delta_rotation_euler only in Euler modes); remove those keys first")
+    if any(owner.lock_rotation) or owner.lock_rotation_w:
+        # A lock is per channel: in another mode it would hold other channels than it does now.
+        raise ConvertError(f"{target.label}: its rotation channels are locked (the lock buttons beside them); "
+                           "in another mode a lock holds other channels, so unlock them to convert")
     locked = action_api.locked_fcurves(ob, _rotation_paths(path))
     if locked:
         raise ConvertError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to convert")

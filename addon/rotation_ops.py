@@ -29,6 +29,9 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
+        if context.mode not in ("OBJECT", "POSE"):
+            cls.poll_message_set("Switch to Object Mode, or Pose Mode for pose bones")
+            return False
         if not targets_from_context(context):
             cls.poll_message_set("Select objects, or pose bones in Pose Mode")
             return False

@@ -287,6 +287,87 @@ def test_align_to_principal_axes_keeps_the_mesh_in_place(scene):
     assert ob.matrix_world == m
 
 
+def test_align_keeps_children_of_a_non_uniformly_scaled_object_and_refuses_animated_ones(scene):
+    bpy.ops.mesh.primitive_cube_add(location=(3, 0, 0))
+    body = bpy.context.object
+    body.rotation_euler = (0.1, 0.2, 0.3)
+    body.scale = (1.2, 0.8, 1.5)
+    child = bpy.data.objects.new("Kid", None)
+    scene.collection.objects.link(child)
+    bpy.context.view_layer.update()
+    child.parent = body
+    child.matrix_world = Matrix.Translation((4, 1, 1))  # rotation identity, scale 1 in the world
+    bpy.context.view_layer.update()
+    kid_before = np.array(child.matrix_world)
+    _select_only(body)
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"FINISHED"}, out
+    bpy.context.view_layer.update()
+    # The child's world matrix is unchanged: turn, scale and place (not only its location).
+    assert np.allclose(np.array(child.matrix_world), kid_before, atol=2e-6), np.array(child.matrix_world)
+    # An object whose transform is keyed would be put back by its keys: refused, nothing changes.
+    body.keyframe_insert("location", frame=1)
+    world, mesh = np.array(body.matrix_world), [tuple(v.co) for v in body.data.vertices]
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"ERROR"} and f"{body.name}: its transform is animated (location)" in out, out
+    assert np.array_equal(np.array(body.matrix_world), world) and [tuple(v.co) for v in body.data.vertices] == mesh
+    # An open mesh: the UI's words for the advice.
+    bpy.ops.mesh.primitive_monkey_add()
+    _select_only(bpy.context.object)
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"ERROR"} and "Mode: Shell" in out and "mode='" not in out, out
+
+
+def test_diagnostics_summary_wording(scene):
+    # One face flipped: no boundary edges, but misoriented (not "open (0 boundary edges)").
+    bpy.ops.mesh.primitive_cube_add()
+    cube = bpy.context.object
+    cube.data.polygons[0].flip()
+    cube.data.update()
+    _select_only(cube)
+    assert _compute(mode="SHELL")[0] == {"FINISHED"}
+    assert cube.rotkit.mass.summary.startswith("no boundary edges, 4 misoriented edges"), cube.rotkit.mass.summary
+    # Vertices only (a convex hull of points): no faces.
+    me = bpy.data.meshes.new("pts")
+    me.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [], [])
+    pts = bpy.data.objects.new("Pts", me)
+    scene.collection.objects.link(pts)
+    _select_only(pts)
+    assert _compute(mode="CONVEX")[0] == {"FINISHED"}
+    assert pts.rotkit.mass.summary.startswith("no faces"), pts.rotkit.mass.summary
+    assert abs(pts.rotkit.mass.volume - 1 / 6) < 1e-6
+
+
+def test_an_unmet_limit_surface_tolerance_is_a_warning(scene):
+    bpy.ops.mesh.primitive_cube_add()
+    _select_only(bpy.context.object)
+    result, out = _compute(limit_surface=True, tolerance=1e-9)
+    assert result == {"FINISHED"} and "Warning:" in out and "is above the tolerance 1e-09" in out, (result, out)
+
+
+def test_export_file_name_follows_the_format():
+    from types import SimpleNamespace
+
+    op = addon_module("inertia_ops").ROTKIT_OT_export_inertia
+    for fmt, ext in (("URDF", ".urdf"), ("MJCF", ".xml"), ("JSON", ".json")):
+        f = SimpleNamespace(filepath="/tmp/robot.json" if fmt != "JSON" else "/tmp/robot.urdf", format=fmt,
+                            check_extension=True, filename_ext=op.filename_ext)
+        op.check(f, None)
+        assert f.filepath == "/tmp/robot" + ext, (fmt, f.filepath)
+
+
+def test_oriented_box_on_bad_input_reports_once_without_a_traceback(scene):
+    me = bpy.data.meshes.new("empty")
+    ob = bpy.data.objects.new("Hollow", me)
+    scene.collection.objects.link(ob)
+    _select_only(ob)
+    n = len(bpy.data.objects)
+    result, out = operator_reports(bpy.ops.object.rotkit_add_oriented_box)
+    assert result == {"ERROR"} and "Hollow: the mesh has no vertices" in out, out
+    assert "Traceback" not in out and "Python:" not in out, out
+    assert len(bpy.data.objects) == n
+
+
 def test_set_rigid_body_mass(scene):
     ob = _add(bpy.ops.mesh.primitive_cube_add, size=2.0)
     assert not bpy.ops.object.rotkit_set_rigid_body_mass.poll()

@@ -233,3 +233,34 @@ def test_rotation_animated_by_nla_strips_is_refused(scene, active):
     assert "Strips: its rotation is also animated by NLA strips (Base/Walk)" in reports
     assert ob.rotation_mode == "XYZ"
     assert max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True)) < 1e-6
+
+
+@pytest.mark.parametrize("lock", ["lock_rotation", "lock_rotation_w"])
+def test_locked_rotation_channels_are_refused(scene, lock):
+    # A lock holds one channel; in another mode it would hold another one (Euler Z -> quaternion z).
+    ob = euler_object(scene, "XYZ", name="Locked")
+    if lock == "lock_rotation":
+        ob.lock_rotation[2] = True
+    else:
+        ob.lock_rotation_w = True
+    keys = [tuple(k.co) for fc in ob.animation_data.action.fcurves for k in fc.keyframe_points]
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
+    assert result == {"ERROR"} and "Locked: its rotation channels are locked" in out, out
+    assert ob.rotation_mode == "XYZ"
+    assert [tuple(k.co) for fc in ob.animation_data.action.fcurves for k in fc.keyframe_points] == keys
+
+
+def test_convert_needs_object_or_pose_mode(scene):
+    bpy.ops.mesh.primitive_cube_add()
+    cube = bpy.context.object
+    cube.keyframe_insert("rotation_euler", frame=1)
+    select_only(cube)
+    bpy.ops.object.mode_set(mode="EDIT")
+    try:
+        assert not bpy.ops.anim.rotkit_convert_rotation.poll()
+        with pytest.raises(RuntimeError, match="Switch to Object Mode, or Pose Mode"):
+            bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION")
+    finally:
+        bpy.ops.object.mode_set(mode="OBJECT")
+    assert cube.rotation_mode == "XYZ"
