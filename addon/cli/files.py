@@ -101,14 +101,22 @@ def _umask() -> int:
     return mask
 
 
+RUN_ENV = "ROTKIT_BATCH_RUN"  # the run's id, "<time>-<pid of the batch>": in every temporary's name
+
+
+def run_id() -> str:
+    return os.environ.get(RUN_ENV, f"solo-{os.getpid()}")
+
+
 def temp_path_for(final: Path, suffix: str = "") -> Path:
-    """A new, unique, empty file beside final, named so that remove_temporaries finds it.
+    """A new, unique, empty file beside final, named so that remove_temporaries finds it:
+    .<final's name>.rotkit-tmp-<run id>-<random><suffix>, so a run removes only its own.
 
     Its permissions are those of an ordinarily created file (mkstemp's are 0600),
     so the renamed output is readable like any other file.
     """
     final.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}", suffix=suffix, dir=final.parent)
+    fd, name = tempfile.mkstemp(prefix=f".{final.name}{TMP_MARK}{run_id()}-", suffix=suffix, dir=final.parent)
     os.close(fd)
     os.chmod(name, 0o666 & ~_umask())
     return Path(name)
@@ -123,10 +131,14 @@ def atomic_write_text(final: Path, text: str) -> None:
         tmp.unlink(missing_ok=True)
 
 
+# Blender's save error names errno as it is after its clean-up, not the write's: a full disk
+# comes out as one of these.
+_STALE_ERRORS = ("File exists", "Success")
+
+
 def save_error(folder: Path, blender_says: str, input_size: int = 0) -> str:
-    """The message for a failed save. Blender's own names a stale error (a full disk comes out
-    as "File exists" or "Success"), so a device left with less free space than the input's
-    size (or 1 MiB) is named as what it most likely is."""
+    """The message for a failed save: a device with less free space than the input (or 1 MiB),
+    or one Blender's stale message points to, is named as probably full, with its free space."""
     text = blender_says.removeprefix("Error: ").strip()
     try:
         free = shutil.disk_usage(folder).free
@@ -135,35 +147,56 @@ def save_error(folder: Path, blender_says: str, input_size: int = 0) -> str:
     if free is not None and free < max(1 << 20, input_size):
         return (f"cannot write the output: no space left on the device ({free / 2**20:.1f} MiB free in {folder}, "
                 f"the input alone is {input_size / 2**20:.1f} MiB); nothing was written (Blender said: {text})")
+    if free is not None and text in _STALE_ERRORS:
+        return (f"cannot write the output in {folder}: probably no space left on the device ({free / 2**20:.1f} MiB "
+                f"free after the failed write; the output may be much larger than the input); nothing was "
+                f"written (Blender said: {text})")
     return f"cannot write the output in {folder}: {text}; nothing was written"
 
 
-def atomic_save_blend(final: Path, compress: str = "keep", input_size: int = 0) -> None:
-    """Save the open file as a copy at final, via a temporary file and a rename.
+class PendingBlend:
+    """The open file saved beside final under a temporary name: commit() renames it into place,
+    discard() removes it. Saved first, so everything that needs space is written before any
+    output is replaced."""
 
-    compress: "keep" (as the opened file was), "zstd" or "none". input_size: the input's
-    bytes, for the message when the device is full.
-    """
-    import bpy
+    def __init__(self, final: Path, compress: str = "keep", input_size: int = 0):
+        import bpy
 
-    tmp = temp_path_for(final, suffix=".blend")
-    try:
-        # Without a `compress` argument Blender keeps the opened file's own setting, so a
-        # compressed input gives a compressed output and an uncompressed one stays so.
-        extra = {} if compress == "keep" else {"compress": compress == "zstd"}
+        self.final = final
+        self.tmp = temp_path_for(final, suffix=".blend")
         try:
-            bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False, **extra)
-        except RuntimeError as err:
-            raise RuntimeError(save_error(final.parent, str(err), input_size)) from None
-        if not tmp.is_file() or tmp.stat().st_size == 0:
-            raise RuntimeError(f"Blender did not write {tmp}")
-        if final.exists():  # in place: the file keeps its permissions
-            os.chmod(tmp, stat.S_IMODE(final.stat().st_mode))
-        os.replace(tmp, final)
-    finally:
-        tmp.unlink(missing_ok=True)
-        for stray in tmp.parent.glob(tmp.name + "*"):  # Blender's own .blend1 / @ files
-            stray.unlink(missing_ok=True)
+            # Without a `compress` argument Blender keeps the opened file's own setting, so a
+            # compressed input gives a compressed output and an uncompressed one stays so.
+            extra = {} if compress == "keep" else {"compress": compress == "zstd"}
+            try:
+                bpy.ops.wm.save_as_mainfile(filepath=str(self.tmp), copy=True, check_existing=False, **extra)
+            except RuntimeError as err:
+                raise RuntimeError(save_error(final.parent, str(err), input_size)) from None
+            if not self.tmp.is_file() or self.tmp.stat().st_size == 0:
+                raise RuntimeError(f"Blender did not write {self.tmp}")
+            if final.exists():  # in place: the file keeps its permissions
+                os.chmod(self.tmp, stat.S_IMODE(final.stat().st_mode))
+        except BaseException:
+            self.discard()
+            raise
+        finally:
+            for stray in self.tmp.parent.glob(glob.escape(self.tmp.name) + "?*"):  # Blender's .blend1 / @ files
+                stray.unlink(missing_ok=True)
+        st = self.tmp.stat()
+        self.stat = {"mtime_ns": st.st_mtime_ns, "size": st.st_size}  # kept by the rename
+
+    def commit(self) -> None:
+        os.replace(self.tmp, self.final)
+
+    def discard(self) -> None:
+        self.tmp.unlink(missing_ok=True)
+
+
+def atomic_save_blend(final: Path, compress: str = "keep", input_size: int = 0) -> dict:
+    """Save the open file as a copy at final, via a temporary file and a rename; its stat."""
+    pending = PendingBlend(final, compress, input_size)
+    pending.commit()
+    return pending.stat
 
 
 def drop_cached(path: Path) -> None:
@@ -213,11 +246,32 @@ def backup_once(path: Path) -> Path:
     return backup
 
 
-def remove_temporaries(folder: Path) -> int:
-    """Delete temporary files a killed worker may have left under folder."""
+_TMP_RUN = re.compile(re.escape(TMP_MARK) + r"([0-9T]+)-(\d+)-")  # run id "<time>-<pid>"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # someone else's: alive
+        return True
+    return True
+
+
+def remove_temporaries(folder: Path, run: str | None = None, recursive: bool = True) -> int:
+    """Delete the temporary files of run (a run id) under folder, or, with run None, those of
+    runs whose batch process is gone (left by a killed batch); never another live run's."""
     n = 0
-    if folder.is_dir():
-        for p in folder.rglob(f"*{TMP_MARK}*"):
+    if not folder.is_dir():
+        return n
+    for p in (folder.rglob if recursive else folder.glob)(f"*{TMP_MARK}*"):
+        m = _TMP_RUN.search(p.name)
+        if run is not None:
+            mine = TMP_MARK + run + "-" in p.name
+        else:
+            mine = m is not None and not _alive(int(m.group(2)))
+        if mine and p.is_file():
             p.unlink(missing_ok=True)
             n += 1
     return n

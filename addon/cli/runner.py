@@ -6,6 +6,7 @@ that dies mid-file costs that file only (it is recorded, the worker restarted);
 Ctrl-C stops the workers and removes their temporary files.
 """
 
+import errno
 import json
 import os
 import queue
@@ -45,34 +46,50 @@ def _stat(path: Path) -> dict:
 
 
 class Worker:
+    """One worker process, fed jobs by one drain thread; stop() may come from the main thread at
+    any moment: the process handle is only changed under the lock, and a stopped worker never
+    starts again."""
+
     def __init__(self, index: int, log_dir: Path):
         self.index = index
         self.log_path = log_dir / f"worker-{index}.log"
         self.proc = None
+        self.log = None
+        self.stopped = False
+        self.lock = threading.Lock()
 
-    def _start(self) -> str | None:
-        """Start the worker process and wait until it is ready (bpy imported, add-on enabled);
-        None, or why it could not start. Start-up does not count against --timeout."""
-        env = dict(os.environ, ROTKIT_ADDON_MODULE=addon_module())
-        self.log = open(self.log_path, "a")
-        self.proc = subprocess.Popen(
-            worker_command(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log,
-            text=True, bufsize=1, env=env, start_new_session=True,
-        )
-        for line in self.proc.stdout:
-            if line.strip() == READY:
-                return None
-            self.log.write(line)
-        code = self.proc.wait()
-        self.proc = None
-        return f"the worker process could not start (exit code {code}; see {self.log_path.name})"
+    def _died(self, job, error: str, t0: float, code=None) -> dict:
+        return {"ok": False, "error": error, "input": job["input"], "seconds": time.perf_counter() - t0,
+                "worker_died": True, "exit_code": code}
 
     def process(self, job: dict, timeout: float | None) -> dict:
-        if self.proc is None or self.proc.poll() is not None:
-            why = self._start()
-            if why is not None:
-                return {"ok": False, "error": why, "input": job["input"]}
-        proc = self.proc  # stop() may clear self.proc from another thread (Ctrl-C)
+        t0 = time.perf_counter()
+        with self.lock:
+            if self.stopped:
+                return self._died(job, "the batch was stopping", t0)
+            proc = self.proc
+            fresh = proc is None or proc.poll() is not None
+            if fresh:
+                env = dict(os.environ, ROTKIT_ADDON_MODULE=addon_module())
+                if self.log is None:
+                    self.log = open(self.log_path, "a")
+                proc = self.proc = subprocess.Popen(
+                    worker_command(), stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log,
+                    text=True, bufsize=1, env=env, start_new_session=True,
+                )
+        if fresh:  # wait until it is ready (bpy imported, add-on enabled): not counted against --timeout
+            try:
+                for line in proc.stdout:
+                    if line.strip() == READY:
+                        break
+                    self.log.write(line)
+                else:
+                    raise EOFError
+            except (EOFError, OSError, ValueError):
+                code = proc.wait()
+                self._forget(proc)
+                return self._died(job, f"the worker process could not start (exit code {code}; see "
+                                       f"{self.log_path.name})", t0, code)
         timed_out = threading.Event()
 
         def kill():
@@ -91,25 +108,38 @@ class Worker:
                 if at >= 0:
                     if at:
                         self.log.write(line[:at] + "\n")
-                    return json.loads(line[at + len(REPLY):])
+                    try:
+                        return json.loads(line[at + len(REPLY):])
+                    except ValueError:
+                        break  # a reply cut short: the worker is in no state to go on
                 self.log.write(line)
-        except (BrokenPipeError, OSError):
+        except (BrokenPipeError, OSError, ValueError):
             pass
         finally:
             if timer:
                 timer.cancel()
+        if proc.poll() is None:
+            proc.kill()
         code = proc.wait()
-        if self.proc is proc:
-            self.proc = None
+        self._forget(proc)
         why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
-        return {"ok": False, "error": f"worker {why} while processing this file", "input": job["input"],
-                "seconds": time.perf_counter() - t0, "worker_died": True, "exit_code": code}
+        return self._died(job, f"worker {why} while processing this file", t0, code)
+
+    def _forget(self, proc):
+        with self.lock:
+            if self.proc is proc:
+                self.proc = None
 
     def stop(self):
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait()
-        self.proc = None
+        with self.lock:
+            self.stopped = True
+            proc, self.proc = self.proc, None
+        if proc is not None and proc.poll() is None:
+            proc.kill()
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
 
 
 def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str, str]], list[str]]:
@@ -183,11 +213,10 @@ def _ours(record_path: Path, blend: Path) -> bool:
 
 
 def _is_our_last_output(job: dict) -> bool:
-    """The input is exactly the file this tool wrote there last (its record says so): nothing in it
-    that a backup does not already hold, together with the record."""
-    try:
-        record = json.loads(Path(job["outputs"]["json"]).read_text())
-    except (OSError, ValueError):
+    """The input is exactly the file this tool wrote there last (its record says it wrote it,
+    not that it left it as it was): nothing in it that a backup does not already hold."""
+    record = _read_record(Path(job["outputs"]["json"]))
+    if record is None or record.get("input") != job["input"]:
         return False
     src = Path(job["input"])
     return record.get("written") == job["source"] and src.with_name(src.stem + files.BACKUP_SUFFIX).exists()
@@ -199,11 +228,13 @@ def _up_to_date(job: dict, in_place: bool) -> bool:
     record = _read_record(Path(job["outputs"]["json"]))
     if record is None or record.get("options") != job["options"] or record.get("task") != job["task"]:
         return False
+    if record.get("input") != job["input"]:  # the same relative path from another folder
+        return False
     if any(not Path(p).is_file() for k, p in job["outputs"].items() if k != "json"):
         return False
     current = job["source"]
-    if in_place:  # the input is the output: up to date if it is what we wrote
-        return record.get("written") == current
+    if in_place:  # the input is the output: up to date if it is what we wrote, or left as it was
+        return current in (record.get("written"), record.get("left_as_is"))
     if "blend" in job["outputs"] and record.get("written") != _stat(Path(job["outputs"]["blend"])):
         return False
     return record.get("source") == current
@@ -212,19 +243,24 @@ def _up_to_date(job: dict, in_place: bool) -> bool:
 class Console:
     """Progress lines (stderr) and the summary (stdout). When the reader goes away (a closed
     pipe, as with `| head`), `closed` is set and nothing more is written: the batch stops
-    like on Ctrl-C, and the log and summary files still say what happened."""
+    like on Ctrl-C, and the log and summary files still say what happened. Other write errors
+    (a full disk under a redirected log) only end the console output."""
 
     def __init__(self, total: int, quiet: bool):
         self.total, self.done, self.quiet = total, 0, quiet
         self.closed = threading.Event()
+        self.dead = False
 
     def _write(self, stream, text: str):
-        if self.closed.is_set():
+        if self.closed.is_set() or self.dead:
             return
         try:
             stream.write(text)
             stream.flush()
-        except (BrokenPipeError, OSError):
+        except OSError as err:
+            if not isinstance(err, BrokenPipeError) and err.errno not in (errno.EPIPE, errno.EIO):
+                self.dead = True
+                return
             self.closed.set()
             # Python's own flush at exit would fail again on the closed stream.
             devnull = os.open(os.devnull, os.O_WRONLY)
@@ -251,33 +287,74 @@ class Console:
         self._write(sys.stderr, text + "\n")
 
 
-class _Stop(Exception):
-    """The batch was told to stop: Ctrl-C, SIGTERM or a closed console."""
+class _Stop(BaseException):  # like KeyboardInterrupt: not caught by `except Exception`
+    """The batch was told to stop: Ctrl-C, SIGTERM, SIGHUP or a closed console."""
 
     def __init__(self, reason: str, code: int):
         super().__init__(reason)
         self.reason, self.code = reason, code
 
 
-def _on_sigterm(signum, frame):
-    raise _Stop("SIGTERM", 128 + signal.SIGTERM)
+_STOP_SIGNALS = {signal.SIGINT: "Ctrl-C", signal.SIGTERM: "SIGTERM", signal.SIGHUP: "SIGHUP"}
+
+
+def _on_signal(signum, frame):
+    raise _Stop(_STOP_SIGNALS[signum], 128 + signum)
+
+
+class _Signals:
+    """While the batch runs (main thread only): Ctrl-C, SIGTERM and SIGHUP raise _Stop, also where
+    Blender owns SIGINT (desktop `--command`); a closed pipe is an error, not death by SIGPIPE.
+    hold() ignores them all during the clean-up, so it is never cut short."""
+
+    def __init__(self):
+        self.saved = {}
+        self.active = threading.current_thread() is threading.main_thread()
+
+    def __enter__(self):
+        if self.active:
+            for sig in (*_STOP_SIGNALS, signal.SIGPIPE):
+                self.saved[sig] = signal.signal(sig, signal.SIG_IGN if sig == signal.SIGPIPE else _on_signal)
+        return self
+
+    def hold(self):
+        if self.active:
+            for sig in _STOP_SIGNALS:
+                signal.signal(sig, signal.SIG_IGN)
+
+    def __exit__(self, *exc):
+        for sig, old in self.saved.items():
+            # None: a handler installed from C (Blender's own): the default is the nearest we can give back.
+            signal.signal(sig, old if old is not None else signal.SIG_DFL)
+        return False
 
 
 def run(task, args) -> int:
+    with _Signals() as signals:
+        try:
+            return _run(task, args, signals)
+        except _Stop as stop:  # before any file was started: nothing to clean up
+            sys.stderr.write(f"interrupted ({stop.reason}) before any file was started; nothing was written\n")
+            return stop.code
+
+
+def _run(task, args, signals) -> int:
     out_dir = Path(args.output).resolve()
+    jobs, bad, missing = _plan(task, args, out_dir)
+    if not jobs and not bad:
+        raise ValueError(f"no .blend files found in {', '.join(map(str, args.inputs))}")
+    if not jobs and len(missing) == len(bad):
+        raise ValueError(f"no such file, folder or match: {', '.join(missing)}")
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         probe = files.temp_path_for(out_dir / "probe")
         probe.unlink()
     except OSError as err:
         raise ValueError(f"cannot create the output folder {out_dir} or write in it: {err.strerror or err}") from err
-    jobs, bad, missing = _plan(task, args, out_dir)
-    if not jobs and not bad:
-        raise ValueError(f"no .blend files found in {', '.join(map(str, args.inputs))}")
-    if not jobs and len(missing) == len(bad):
-        raise ValueError(f"no such file, folder or match: {', '.join(missing)}")
-    log_path = out_dir / "rotkit-batch.jsonl"  # appended to by every run; "run" tells the runs apart
     run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
+    os.environ[files.RUN_ENV] = run_id  # the workers' temporaries carry it; a stop removes only those
+    files.remove_temporaries(out_dir)  # left by batches that were killed outright
+    log_path = out_dir / "rotkit-batch.jsonl"  # appended to by every run; "run" tells the runs apart
     console = Console(len(jobs) + len(bad), args.quiet)
     results = []
     lock = threading.Lock()
@@ -285,8 +362,8 @@ def run(task, args) -> int:
     stopping = threading.Event()  # ... and this with it
 
     def record(job, reply):
-        if reply.get("worker_died") and reply.get("exit_code") in (-signal.SIGTERM, -signal.SIGINT):
-            stopping.wait(0.5)  # the same signal for the whole batch (e.g. its process group): let it arrive
+        if reply.get("worker_died") and reply.get("exit_code") in (-signal.SIGTERM, -signal.SIGINT, -signal.SIGHUP):
+            stopping.wait(2.0)  # the same signal for the whole batch (e.g. its process group): let it arrive
         if stop_reason and reply.get("worker_died"):  # stopped by us, not a failure of the file
             reply = dict(reply, interrupted=True,
                          error=f"interrupted ({stop_reason[0]}) while processing this file; no output was written "
@@ -304,8 +381,11 @@ def run(task, args) -> int:
             entry["interrupted"] = True
         with lock:
             results.append((job, reply))
-            with open(log_path, "a") as log:
-                log.write(json.dumps(entry) + "\n")
+            try:
+                with open(log_path, "a") as log:
+                    log.write(json.dumps(entry) + "\n")
+            except OSError as err:
+                console.err(f"cannot append to {log_path}: {err.strerror or err}")
             if entry["skipped"]:
                 status = "skipped (up to date)"
             elif reply.get("interrupted"):
@@ -317,11 +397,13 @@ def run(task, args) -> int:
     for name, shown, why in bad:  # recorded like any failing file; the others go on
         record({"input": name, "rel": shown}, {"ok": False, "error": why})
     pending = queue.Queue()
+    to_run = []
     for job in jobs:
         if job["skip"]:
             record(job, {"ok": True, "skipped": True})
         else:
             pending.put(job)
+            to_run.append(job)
 
     workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
 
@@ -340,13 +422,15 @@ def run(task, args) -> int:
                     # backups of files it never started, an unchanged file gets none. Also keeps what
                     # was edited since an earlier run.
                     work.update(in_place=True, backup=not _is_our_last_output(job))
-                record(job, worker.process(work, args.timeout))
+                try:
+                    reply = worker.process(work, args.timeout)
+                except Exception as err:  # a bug here must not lose the file from the summary
+                    reply = {"ok": False, "error": f"internal error: {type(err).__name__}: {err}"}
+                record(job, reply)
         finally:
             done[i].set()
 
     threads = [threading.Thread(target=drain, args=(i, w), daemon=True) for i, w in enumerate(workers)]
-    main_thread = threading.current_thread() is threading.main_thread()
-    old_term = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
     t0 = time.perf_counter()
     try:
         for t in threads:
@@ -356,8 +440,7 @@ def run(task, args) -> int:
                 raise _Stop("the console output was closed", 128 + signal.SIGPIPE)
             time.sleep(0.05)
     except (KeyboardInterrupt, _Stop) as why:
-        if main_thread:
-            signal.signal(signal.SIGTERM, signal.SIG_IGN)  # one stop: the clean-up is not cut short
+        signals.hold()  # one stop: the clean-up is not cut short
         stop = why if isinstance(why, _Stop) else _Stop("Ctrl-C", 130)
         stop_reason.append(stop.reason)
         stopping.set()
@@ -367,24 +450,36 @@ def run(task, args) -> int:
             not_started += 1
         for w in workers:
             w.stop()
-        for d in done:  # each thread records its file in progress as interrupted
-            d.wait(timeout=10)
-        removed = files.remove_temporaries(out_dir)
+        deadline = time.monotonic() + 15
+        for d, t in zip(done, threads, strict=True):  # each thread records its file in progress as interrupted
+            if t.ident is not None:
+                d.wait(timeout=max(0.0, deadline - time.monotonic()))
+        removed = files.remove_temporaries(out_dir, run_id)
         if args.in_place:
-            for job in jobs:
-                files.remove_temporaries(Path(job["input"]).parent)
+            for folder in {Path(job["input"]).parent for job in to_run}:
+                removed += files.remove_temporaries(folder, run_id, recursive=False)
+        _account(to_run, results, pending_names=not_started, record=record)
         _summarize(task, results, out_dir, time.perf_counter() - t0, console, not_started=not_started,
                    run_id=run_id, reason=stop.reason)
         console.err(f"interrupted ({stop.reason}): workers stopped, {removed} temporary file(s) removed; "
                     "finished files are complete, the others untouched")
         return stop.code
     finally:
-        if main_thread:
-            signal.signal(signal.SIGTERM, old_term)
         for w in workers:
             w.stop()
+    signals.hold()  # finished: the summary is written whatever arrives now
+    _account(to_run, results, pending_names=0, record=record)
     elapsed = time.perf_counter() - t0
     return _summarize(task, results, out_dir, elapsed, console, run_id=run_id)
+
+
+def _account(to_run, results, pending_names: int, record) -> None:
+    """Every file given to the workers is in the results: one a drain thread lost (it should not
+    happen) is recorded as failed, so the summary and the exit code say so."""
+    seen = {id(job) for job, _ in results}
+    lost = [job for job in to_run if id(job) not in seen]
+    for job in lost[:len(lost) - pending_names]:  # the last ones are those never started
+        record(job, {"ok": False, "error": "internal error: the file was not processed (see worker logs)"})
 
 
 def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, not_started: int | None = None,

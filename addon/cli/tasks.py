@@ -328,7 +328,7 @@ class InertiaTask(Task):
     def options(self, args):
         return {"mode": args.mode, "density": args.density, "space": args.space, "objects": args.objects,
                 "urdf": args.urdf, "mjcf": args.mjcf, "limit_surface": args.limit_surface,
-                "tolerance": args.tolerance}
+                "tolerance": args.tolerance if args.limit_surface else None}  # only then does it matter
 
     def extra_outputs(self, record, options):
         base = str(record.with_suffix(""))  # <name>.blend.inertia

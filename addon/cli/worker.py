@@ -6,6 +6,7 @@ written atomically, so a worker killed mid-file leaves none half-written.
 """
 
 import json
+import os
 import sys
 import time
 import traceback
@@ -33,13 +34,34 @@ def _missing_libraries():
 _written: list[Path] = []
 
 
+def _stat(path: Path) -> dict:
+    st = path.stat()
+    return {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
+
+
+def _unchanged_since_planned(source: Path, job: dict, when: str) -> None:
+    """The input is still the file the batch planned for (whether it needs a backup was decided
+    from that): else nothing is written for it."""
+    if _stat(source) != job["source"]:
+        raise RuntimeError(f"it changed {when}; nothing was written for it (run the batch again)")
+
+
 def run_job(job: dict, phases: dict) -> dict:
-    """Open, run the task, save; phases gets the seconds of open, task, save, record."""
+    """Open, run the task, save; phases gets the seconds of open, task, save, record.
+
+    Order: everything that takes space is written under temporary names first (the .blend,
+    then its record), then renamed into place, the .blend first. In place, the input must still
+    be the file the batch planned for, when opened and again just before it is replaced, and
+    its backup is made just before that.
+    """
     import bpy
 
     task = TASKS[job["task"]]
     source = Path(job["input"])
+    in_place = bool(job.get("in_place"))
     t = time.perf_counter()
+    if in_place:
+        _unchanged_since_planned(source, job, "since the batch started")
     try:
         bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
     except RuntimeError as err:
@@ -53,21 +75,6 @@ def run_job(job: dict, phases: dict) -> dict:
     result = task.run(job)
     phases["task"] = time.perf_counter() - t
     t = time.perf_counter()
-    # In place, a file the task did not change is left as it is: not rewritten, no backup.
-    unchanged_in_place = job.get("in_place") and not result.get("changed", True)
-    if task.writes_blend and not unchanged_in_place:
-        for earlier in _written:  # written back by now, mostly: their pages are freed for this save
-            files.drop_cached(earlier)
-        if job.get("backup"):  # in place: the input as it is, kept before it is replaced
-            files.backup_once(source)
-        out = Path(job["outputs"]["blend"])
-        files.atomic_save_blend(out, job["options"].get("compress", "keep"), job["source"]["size"])
-        files.drop_cached(out)  # starts writing it back
-        _written[:] = [*_written[-3:], out]
-        phases["save"] = time.perf_counter() - t
-    elif unchanged_in_place:
-        result = dict(result, not_rewritten=True)
-    t = time.perf_counter()
     record = {
         "tool": "rotation_toolkit",
         "task": task.name,
@@ -75,17 +82,61 @@ def run_job(job: dict, phases: dict) -> dict:
         "source": job["source"],
         "options": job["options"],
         "outputs": job["outputs"],
-        "result": result,
     }
-    if task.writes_blend:
-        st = Path(job["outputs"]["blend"]).stat()
-        record["written"] = {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
-    files.atomic_write_text(Path(job["outputs"]["json"]), json.dumps(record, indent=1, default=float))
+    pending = None
+    compress = job["options"].get("compress", "keep")
+    # In place, a file the task did not change is left as it is (not rewritten, no backup), unless
+    # its compression is to change. The record says so: it is then not a file this tool wrote.
+    if task.writes_blend and in_place and not result.get("changed", True) and compress == "keep":
+        result = dict(result, not_rewritten=True)
+        record["left_as_is"] = job["source"]
+    elif task.writes_blend:
+        for earlier in _written:  # written back by now, mostly: their pages are freed for this save
+            files.drop_cached(earlier)
+        out = Path(job["outputs"]["blend"])
+        pending = files.PendingBlend(out, compress, job["source"]["size"])
+        record["written"] = pending.stat
+        phases["save"] = time.perf_counter() - t
+        t = time.perf_counter()
+    record["result"] = result
+    record_path = Path(job["outputs"]["json"])
+    record_tmp = files.temp_path_for(record_path)
+    try:
+        record_tmp.write_text(json.dumps(record, indent=1, default=float))
+        if pending is not None:
+            if in_place:
+                _unchanged_since_planned(source, job, "while it was being converted")
+                if job.get("backup"):  # the input as it is, kept before it is replaced
+                    files.backup_once(source)
+            pending.commit()
+            files.drop_cached(pending.final)  # starts writing it back
+            _written[:] = [*_written[-3:], pending.final]
+        os.replace(record_tmp, record_path)
+    finally:
+        record_tmp.unlink(missing_ok=True)
+        if pending is not None:
+            pending.discard()  # nothing left of a save that was not committed
     phases["record"] = time.perf_counter() - t
     return result
 
 
+def _die_with_the_batch() -> None:
+    """Linux: this worker gets SIGTERM when the batch process that started it ends, however it
+    ends (a batch killed outright leaves no worker running on its own)."""
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def serve() -> int:
+    _die_with_the_batch()
+    if os.getppid() == 1:  # the batch is already gone
+        return 0
     sys.stdout.write(READY + "\n")
     sys.stdout.flush()
     for line in sys.stdin:

@@ -161,8 +161,22 @@ def test_the_timeout_counts_the_file_not_the_worker_start(sample_dir, batch_env,
     assert "4 done, 0 up to date, 0 failed" in r.stdout
 
 
-@pytest.mark.parametrize("sig, code, reason", [(signal.SIGINT, 130, "Ctrl-C"), (signal.SIGTERM, 143, "SIGTERM")])
-def test_ctrl_c_and_sigterm_stop_cleanly(sample_dir, batch_env, tmp_path, sig, code, reason):
+def children(pid: int) -> list[int]:
+    r = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True)
+    return [int(x) for x in r.stdout.split()]
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return not Path(f"/proc/{pid}/stat").read_text().split(") ")[-1].startswith("Z")
+
+
+@pytest.mark.parametrize("sig, code, reason", [(signal.SIGINT, 130, "Ctrl-C"), (signal.SIGTERM, 143, "SIGTERM"),
+                                               (signal.SIGHUP, 129, "SIGHUP")])
+def test_ctrl_c_sigterm_and_sighup_stop_cleanly(sample_dir, batch_env, tmp_path, sig, code, reason):
     many = tmp_path / "many"
     many.mkdir()
     n = 60  # enough that Ctrl-C lands mid-run even when this machine is busy
@@ -174,6 +188,8 @@ def test_ctrl_c_and_sigterm_stop_cleanly(sample_dir, batch_env, tmp_path, sig, c
     # Wait for the first finished file, then interrupt.
     first = proc.stderr.readline()
     assert f"1/{n}" in first, first
+    workers = children(proc.pid)
+    assert workers
     proc.send_signal(sig)  # to the batch process only, as `timeout` and job schedulers do
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == code, (out, err)
@@ -195,9 +211,40 @@ def test_ctrl_c_and_sigterm_stop_cleanly(sample_dir, batch_env, tmp_path, sig, c
     assert all(e["ok"] or e.get("interrupted") for e in log), log
     assert "FAILED" not in out and "INTERRUPTED" in out
     time.sleep(0.2)
-    # No worker process survives the interrupt.
-    ps = subprocess.run(["pgrep", "-f", "cli.worker"], capture_output=True, text=True).stdout.split()
-    assert not [pid for pid in ps if int(pid) != os.getpid()]
+    # No worker process of this batch survives the interrupt.
+    assert not [pid for pid in workers if alive(pid)]
+
+
+def test_a_stop_while_the_workers_start_is_an_interruption_not_a_failure(sample_dir, batch_env, tmp_path):
+    many = tmp_path / "many"
+    many.mkdir()
+    for i in range(6):
+        (many / f"f{i}.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    # A missing input is recorded at once, before any worker is ready: the moment to stop.
+    proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", str(many), str(tmp_path / "nope.blend"),
+                             "-o", str(tmp_path / "out"), "-j", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=batch_env)
+    assert "nope.blend" in proc.stderr.readline()
+    time.sleep(0.3)  # the workers are importing bpy
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, (out, err)
+    summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
+    assert summary["files"] == 7 and list(summary["failures"]) == [str(tmp_path / "nope.blend")], summary
+    assert "could not start" not in out + err
+
+
+def test_temporaries_of_other_live_runs_are_kept_and_those_of_dead_runs_removed(sample_dir, batch_env, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    live = out / f".x.blend.rotkit-tmp-20260101T000000-{os.getpid()}-abc.blend"  # this test process: alive
+    dead_pid = 4_000_000  # above any pid_max: no such process
+    dead = out / f".y.blend.rotkit-tmp-20260101T000000-{dead_pid}-abc.blend"
+    live.write_bytes(b"partial")
+    dead.write_bytes(b"partial")
+    r = batch(batch_env, "report", sample_dir / "armature.blend", "-o", out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert live.exists() and not dead.exists()
 
 
 def test_a_closed_console_stops_the_batch_and_the_summary_says_so(sample_dir, batch_env, tmp_path):
@@ -360,6 +407,21 @@ def test_in_place_leaves_a_file_it_does_not_change_alone(sample_dir, batch_env, 
     # ... and a re-run finds both up to date.
     again = batch(batch_env, "convert-rotation", work, "--to", "QUATERNION", "--in-place", "-o", tmp_path / "rec")
     assert "0 done, 2 up to date" in again.stdout, again.stdout
+    # Left as it was is not written by the tool: the file edited since gets its backup before a
+    # later run replaces it.
+    bpy.ops.wm.open_mainfile(filepath=str(still))
+    bpy.data.objects[0].location.x += 1.0
+    bpy.ops.wm.save_as_mainfile(filepath=str(still), check_existing=False)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    edited = hashlib.sha256(still.read_bytes()).hexdigest()
+    r = batch(batch_env, "convert-rotation", still, "--to", "QUATERNION", "--in-place", "-o", tmp_path / "rec")
+    assert "left as it was" in r.stdout, r.stdout  # still nothing animated
+    r = batch(batch_env, "convert-rotation", still, "--to", "QUATERNION", "--in-place", "--compress", "zstd",
+              "-o", tmp_path / "rec")
+    assert r.returncode == 0 and "left as it was" not in r.stdout, r.stdout  # a new compression is a change
+    assert still.read_bytes()[:4] == b"\x28\xb5\x2f\xfd"
+    backups = [hashlib.sha256(p.read_bytes()).hexdigest() for p in work.glob("rigid_bodies.rotkit-backup*.blend")]
+    assert edited in backups, backups
 
 
 def test_killed_blend_writers_leave_inputs_and_no_partial_blends(sample_dir, batch_env, tmp_path):
