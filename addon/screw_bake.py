@@ -6,9 +6,11 @@ translation together, as a dual quaternion) follows rotkit.dq_sclerp and the
 scale is interpolated log-linearly. New LINEAR keys are written in the
 target's own rotation mode, every frame, every Nth frame, or adaptively (the
 fewest keys whose linear interpolation stays within the angle and distance
-tolerances of the screw path at every frame). Everything is computed first
-(plan) and written only when every target is valid (apply), so a bad target
-changes nothing.
+tolerances of the screw path at every frame). An object's (static) delta
+transforms are part of its key poses, as Blender composes them; the channels
+are written so that, with the deltas on top, the object follows the screw (an
+animated delta is refused). Everything is computed first (plan) and written
+only when every target is valid (apply), so a bad target changes nothing.
 """
 
 from dataclasses import dataclass, field
@@ -64,6 +66,55 @@ def channel_props(owner) -> list[tuple[str, int]]:
     return [("location", 3), sampling.rotation_path(owner), ("scale", 3)]
 
 
+@dataclass
+class Deltas:
+    """An object's delta transforms as Blender applies them on top of its channels:
+    matrix_basis = T(location + delta location) R(delta rotation) R(rotation) S(scale * delta scale)."""
+
+    location: np.ndarray  # (3,)
+    rotation: np.ndarray  # (4,) [w, x, y, z], unit
+    scale: np.ndarray  # (3,)
+
+
+_IDENTITY_Q = np.array([1.0, 0.0, 0.0, 0.0])
+
+
+def delta_rotation_prop(owner) -> str | None:
+    """The delta rotation property Blender applies in owner's rotation mode: delta_rotation_quaternion
+    in QUATERNION mode, delta_rotation_euler (in the mode's own order) in Euler modes, none in AXIS_ANGLE."""
+    if owner.rotation_mode == "QUATERNION":
+        return "delta_rotation_quaternion"
+    return "delta_rotation_euler" if owner.rotation_mode in sampling.EULER_ORDERS else None
+
+
+def delta_props(owner) -> list[tuple[str, int]]:
+    """The delta properties that change owner's transform in its rotation mode, with their sizes."""
+    rot = delta_rotation_prop(owner)
+    return [("delta_location", 3)] + ([(rot, 4 if rot == "delta_rotation_quaternion" else 3)] if rot else []) + [
+        ("delta_scale", 3)]
+
+
+def deltas(target: Target) -> Deltas | None:
+    """The target's delta transforms at their current values, or None (pose bones, or all identity)."""
+    if target.path:
+        return None  # pose bones have no deltas
+    ob = target.owner
+    loc = np.array(ob.delta_location, dtype=np.float64)
+    scale = np.array(ob.delta_scale, dtype=np.float64)
+    prop = delta_rotation_prop(ob)
+    if prop == "delta_rotation_quaternion":
+        q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)
+        n = np.linalg.norm(q)
+        q = q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])  # Blender's normalize_qt turns a zero one into this
+    elif prop == "delta_rotation_euler":
+        q = rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), ob.rotation_mode)
+    else:
+        q = _IDENTITY_Q
+    if not np.any(loc) and np.all(scale == 1.0) and np.array_equal(q, _IDENTITY_Q):
+        return None
+    return Deltas(loc, q, scale)
+
+
 def _check(target: Target, opts: BakeOptions) -> None:
     ob, owner, path = target.ob, target.owner, target.path
     action = action_api.action_of(ob)
@@ -99,6 +150,30 @@ def _check(target: Target, opts: BakeOptions) -> None:
                             "first (Channel > Extrapolation Mode)")
     if opts.space == "WORLD" and path:
         raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
+    if not path:
+        _check_static_deltas(target)
+
+
+def _check_static_deltas(target: Target) -> None:
+    """Refuse an animated delta transform: the baked channels are written under the deltas as they
+    are now, and a delta that moves on its own would move the object off the screw."""
+    ob = target.ob
+    props = delta_props(target.owner)
+    paths = {p for p, _ in props}
+    ad = ob.animation_data
+    if ad is not None:
+        for d in ad.drivers:
+            if d.data_path in paths:
+                raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; a delta transform must "
+                                "stay still to bake under it (remove the driver first)")
+    for fc in action_api.curves_on(ob, paths):
+        if len(fc.keyframe_points) and not fc.mute:
+            raise BakeError(f"{target.label}: {fc.data_path}[{fc.array_index}] is animated; a delta transform must "
+                            "stay still to bake under it (remove its keys first)")
+    strips = action_api.nla_strips_on(ob, paths)
+    if strips:
+        raise BakeError(f"{target.label}: NLA strip(s) {', '.join(strips)} animate its delta transform, which the "
+                        "bake cannot carry over; remove those channels first")
 
 
 def _range_keys(target: Target, opts: BakeOptions) -> np.ndarray:
@@ -147,12 +222,35 @@ def _segment_params(target: Target, keys, frames, ease: bool):
 def _interpolate(dq_keys, scale_keys, seg, u):
     dq = rotkit.dq_sclerp(dq_keys[seg], dq_keys[seg + 1], u)
     q, t = rotkit.transform_from_dq(dq)
+    return q, t.T, _interpolate_scale(scale_keys, seg, u)
+
+
+def _interpolate_scale(scale_keys, seg, u):
+    """Log-linear between positive key scales, linear otherwise: (3, M)."""
     s0, s1 = scale_keys[:, seg], scale_keys[:, seg + 1]
     positive = (s0 > 0) & (s1 > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         loglin = np.exp((1 - u) * np.log(np.where(positive, s0, 1)) + u * np.log(np.where(positive, s1, 1)))
-    scale = np.where(positive, loglin, (1 - u) * s0 + u * s1)
-    return q, t.T, scale
+    return np.where(positive, loglin, (1 - u) * s0 + u * s1)
+
+
+def with_deltas(d: Deltas | None, loc, q, scale):
+    """Channel values (loc (3, M), quats (M, 4), scale (3, M)) -> the transform Blender composes with the deltas."""
+    if d is None:
+        return loc, q, scale
+    return loc + d.location[:, None], rotkit.quat_mul(d.rotation, q), scale * d.scale[:, None]
+
+
+def without_deltas(d: Deltas | None, loc, q, scale, channel_scale):
+    """The inverse of with_deltas: the channel values that, with the deltas on top, give (loc, q, scale).
+    channel_scale: the channels' own scale at the same frames, for axes whose delta scale is zero
+    (the composed scale is zero there whatever the channel holds)."""
+    if d is None:
+        return loc, q, scale
+    zero = d.scale == 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(zero[:, None], channel_scale, scale / np.where(zero, 1.0, d.scale)[:, None])
+    return loc - d.location[:, None], rotkit.quat_mul(rotkit.quat_conj(d.rotation), q), s
 
 
 def _adaptive_frames(keys, frames, q_true, t_true, s_true, mode, rot_true, opts):
@@ -202,9 +300,14 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
         p = screw_world.plan_world(target, keys, frames, opts, BakePlan)
         p.warnings += turns
         return p
-    dq_k = rotkit.dq_from_transform(q_k, loc_k.T)
+    # The screw between the key poses as Blender composes them (the object's deltas included) ...
+    d = deltas(target)
+    loc_e, q_e, scale_e = with_deltas(d, loc_k, q_k, scale_k)
+    dq_k = rotkit.dq_from_transform(q_e, loc_e.T)
     seg, u = _segment_params(target, keys, frames, opts.ease)
-    q, t, s = _interpolate(dq_k, scale_k, seg, u)
+    q, t, s = _interpolate(dq_k, scale_e, seg, u)
+    # ... and the channels under those deltas.
+    t, q, s = without_deltas(d, t, q, s, _interpolate_scale(scale_k, seg, u) if d is not None else None)
     mode = target.owner.rotation_mode
     prop, _ = sampling.rotation_path(target.owner)
     rot = rotation_channels.channels_from_quats(q, mode, start=rot_k[:, 0])

@@ -1,10 +1,11 @@
 """World-space screw bake for parented objects (the parent may be animated).
 
 The poses at the keys are taken in world space (parent world matrix @
-parent inverse @ channels), the world motion follows the screw between them,
-and each frame's world pose is brought back into the channels through that
-frame's parent matrix. Reading an animated parent needs the scene evaluated
-per frame (scene.frame_set), so this path is slower than the local one.
+parent inverse @ channels, with the object's deltas on top), the world motion
+follows the screw between them, and each frame's world pose is brought back
+into the channels (under the deltas) through that frame's parent matrix.
+Reading an animated parent needs the scene evaluated per frame
+(scene.frame_set), so this path is slower than the local one.
 """
 
 import math
@@ -38,16 +39,19 @@ def _decompose(m: Matrix):
 
 
 def plan_world(target, keys, frames, opts, plan_cls):
+    from . import screw_bake
     from .screw_bake import BakeError, _interpolate, _sample, _segment_params
 
     ob = target.ob
     if ob.parent_type != "OBJECT":
         raise BakeError(f"{target.label}: world space needs an object parent (parent type is {ob.parent_type})")
     loc_k, q_k, scale_k, rot_k = _sample(target, keys)
+    d = screw_bake.deltas(target)  # the basis is the channels with the object's deltas on top
+    loc_e, q_e, scale_e = screw_bake.with_deltas(d, loc_k, q_k, scale_k)
     p_keys = _parent_matrices(ob, keys)
     world = []
     for i, P in enumerate(p_keys):
-        basis = Matrix.LocRotScale(Vector(loc_k[:, i]), Quaternion(q_k[i]), Vector(scale_k[:, i]))
+        basis = Matrix.LocRotScale(Vector(loc_e[:, i]), Quaternion(q_e[i]), Vector(scale_e[:, i]))
         world.append(_decompose(P @ basis))
     wt = np.array([w[0] for w in world])
     wq = np.array([w[1] for w in world])
@@ -63,11 +67,11 @@ def plan_world(target, keys, frames, opts, plan_cls):
         loc.append(lt)
         quat.append(lq)
         scale.append(ls)
+    channel_scale = screw_bake._interpolate_scale(scale_k, seg, u) if d is not None else None
+    loc, quat, scale = screw_bake.without_deltas(d, np.array(loc).T, np.array(quat), np.array(scale).T, channel_scale)
     mode = target.owner.rotation_mode
     prop, _ = sampling.rotation_path(target.owner)
-    quat = np.array(quat)
     rot = rotation_channels.channels_from_quats(quat, mode, start=rot_k[:, 0])
-    loc, scale = np.array(loc).T, np.array(scale).T
     notes = ["world space"]
     if opts.keys == "ADAPTIVE":
         from .screw_bake import _adaptive_frames

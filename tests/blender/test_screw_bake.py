@@ -399,3 +399,163 @@ def test_frame_range_bake_keeps_quaternion_and_axis_angle_motion_after_the_range
     assert result == {"FINISHED"}, out
     worst = max(a.rotation_difference(b).angle for a, b in zip(before, rotations(kept), strict=True))
     assert min(worst, 2 * math.pi - worst) < 1e-3, math.degrees(worst)
+
+
+def expm_screw(W0: np.ndarray, W1: np.ndarray, u: float) -> np.ndarray:
+    """The rigid motion from W0's pose toward W1's at u, by scipy's matrix exponential and logarithm of the
+    relative 4x4 motion (no dual quaternions, no mathutils decomposition): exp(u log(R1 R0^-1)) R0."""
+    from scipy.linalg import expm, logm
+
+    def rigid(W):  # no shear here: unit columns leave the rotation and the translation
+        R = W.copy()
+        R[:3, :3] /= np.linalg.norm(W[:3, :3], axis=0)
+        return R
+
+    R0, R1 = rigid(W0), rigid(W1)
+    return expm(u * logm(R1 @ np.linalg.inv(R0)).real) @ R0
+
+
+def delta_mover(scene, mode, dloc=(0, 0, 0), drot=(0, 0, 0), dscale=(1, 1, 1), parent=None):
+    """The report's object: (0, 0, 0) unrotated at frame 1 -> (1, 0, 0) turned 2 rad about Z at 21 (scale
+    1 -> 1.5, 0.8, 2 when dscale is given), under static deltas (drot: an Euler XYZ rotation; in quaternion
+    mode its quaternion goes to delta_rotation_quaternion; axis-angle has no delta rotation)."""
+    ob = bpy.data.objects.new("Delta", None)
+    scene.collection.objects.link(ob)
+    ob.parent = parent
+    ob.rotation_mode = mode
+    prop = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(mode, "rotation_euler")
+    for frame, loc, angle, scale in ((1, (0, 0, 0), 0.0, (1, 1, 1)), (21, (1, 0, 0), 2.0, (1.5, 0.8, 2.0))):
+        q = Quaternion((0, 0, 1), angle)
+        ob.location = loc
+        if mode == "QUATERNION":
+            ob.rotation_quaternion = q
+        elif mode == "AXIS_ANGLE":
+            ob.rotation_axis_angle = (angle, 0, 0, 1)
+        else:
+            ob.rotation_euler = q.to_euler(mode)
+        ob.keyframe_insert("location", frame=frame)
+        ob.keyframe_insert(prop, frame=frame)
+        if dscale != (1, 1, 1):
+            ob.scale = scale
+            ob.keyframe_insert("scale", frame=frame)
+    ob.delta_location = dloc
+    ob.delta_scale = dscale
+    if mode == "QUATERNION":
+        ob.delta_rotation_quaternion = Euler(drot).to_quaternion()
+    else:
+        ob.delta_rotation_euler = drot
+    return ob
+
+
+DELTAS = {
+    "rotation": {"drot": (0.8, 0, 0)},  # the report
+    "location": {"dloc": (0.3, -1.0, 2.0)},
+    "all": {"dloc": (0.3, -1.0, 2.0), "drot": (0.8, 0.2, -0.5), "dscale": (2.0, 0.5, 1.5)},
+}
+
+
+@pytest.mark.parametrize("which", DELTAS)
+@pytest.mark.parametrize("mode", ["XYZ", "ZXY", "QUATERNION", "AXIS_ANGLE"])
+def test_delta_transforms_are_part_of_the_screw(scene, mode, which):
+    """Blender's object transform is T(location + delta_location) R(delta) R(rotation) S(scale delta_scale):
+    the screw runs between the key poses as Blender composes them, and the baked channels under the
+    (unchanged) deltas follow it. Scale follows the composed scale log-linearly."""
+    ob = delta_mover(scene, mode, **DELTAS[which])
+    deltas_before = [tuple(getattr(ob, p)) for p in ("delta_location", "delta_rotation_euler",
+                                                     "delta_rotation_quaternion", "delta_scale")]
+    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"FINISHED"}, out
+    worst = worst_scale = 0.0
+    s0, s1 = (np.linalg.norm(keys[f][:3, :3], axis=0) for f in (1, 21))
+    for f in range(1, 22):
+        u = (f - 1) / 20
+        got = np.array(world_at(scene, ob, f))
+        want = expm_screw(keys[1], keys[21], u)
+        scale = np.linalg.norm(got[:3, :3], axis=0)
+        got[:3, :3] /= scale
+        worst = max(worst, np.abs(got - want).max())
+        worst_scale = max(worst_scale, np.abs(scale - s0 ** (1 - u) * s1**u).max())
+    print(f"{mode} {which}: worst |world - expm screw| = {worst:.2e}, scale {worst_scale:.2e}")
+    assert worst < TOL, worst
+    assert worst_scale < TOL, worst_scale
+    assert [tuple(getattr(ob, p)) for p in ("delta_location", "delta_rotation_euler", "delta_rotation_quaternion",
+                                             "delta_scale")] == deltas_before
+
+
+@pytest.mark.parametrize("mode", ["XYZ", "QUATERNION"])
+def test_delta_transforms_in_world_space_under_an_animated_parent(scene, mode):
+    parent = bpy.data.objects.new("Carrier", None)
+    scene.collection.objects.link(parent)
+    for f, angle in ((1, 0.0), (21, 1.2)):
+        parent.location = (f * 0.1, 2, 0)
+        parent.rotation_euler = (0.3, 0, angle)
+        parent.keyframe_insert("location", frame=f)
+        parent.keyframe_insert("rotation_euler", frame=f)
+    ob = delta_mover(scene, mode, parent=parent, **DELTAS["all"])
+    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, space="WORLD")
+    assert result == {"FINISHED"}, out
+    worst = 0.0
+    for f in range(1, 22):
+        got = np.array(world_at(scene, ob, f))
+        got[:3, :3] /= np.linalg.norm(got[:3, :3], axis=0)
+        worst = max(worst, np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max())
+    print(f"{mode} world space: worst |world - expm screw| = {worst:.2e}")
+    assert worst < TOL, worst
+
+
+@pytest.mark.parametrize("mode, prop, index", [
+    ("XYZ", "delta_location", 1),
+    ("XYZ", "delta_rotation_euler", 0),
+    ("QUATERNION", "delta_rotation_quaternion", 2),
+    ("QUATERNION", "delta_scale", 2),
+])
+def test_an_animated_delta_is_refused_and_nothing_changes(scene, mode, prop, index):
+    ob = delta_mover(scene, mode, **DELTAS["all"])
+    if prop == "delta_rotation_quaternion":
+        ob.delta_rotation_quaternion = Quaternion((0, 0, 1), 0.4)
+    ob.keyframe_insert(prop, index=index, frame=1)
+    getattr(ob, prop)[index] += 0.5
+    ob.keyframe_insert(prop, index=index, frame=21)
+    keys_before = snapshot(ob)
+    worlds_before = [np.array(world_at(scene, ob, f)) for f in range(1, 22)]
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"}, out
+    assert f"Delta: {prop}[{index}] is animated" in out, out
+    assert snapshot(ob) == keys_before
+    worlds_after = [np.array(world_at(scene, ob, f)) for f in range(1, 22)]
+    assert max(np.abs(a - b).max() for a, b in zip(worlds_before, worlds_after, strict=True)) == 0.0
+
+
+def test_a_delta_rotation_the_mode_does_not_use_may_be_animated(scene):
+    """Blender applies delta_rotation_quaternion only in quaternion mode: keys on it do not move an
+    Euler-mode object, so they do not stop its bake."""
+    ob = delta_mover(scene, "XYZ", **DELTAS["rotation"])
+    for f, angle in ((1, 0.0), (21, 1.0)):
+        ob.delta_rotation_quaternion = Quaternion((0, 1, 0), angle)
+        ob.keyframe_insert("delta_rotation_quaternion", frame=f)
+    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"FINISHED"}, out
+    for f in range(1, 22):
+        got = np.array(world_at(scene, ob, f))
+        assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
+
+
+def test_a_zero_delta_quaternion_is_taken_as_blender_takes_it(scene):
+    """Blender normalizes a zero delta_rotation_quaternion to (0, 1, 0, 0), half a turn about X."""
+    ob = delta_mover(scene, "QUATERNION", dloc=(0.5, 0, 0))
+    ob.delta_rotation_quaternion = (0, 0, 0, 0)
+    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    assert np.allclose(keys[1][:3, :3], np.diag([1, -1, -1]), atol=1e-6)  # what Blender does with it
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"FINISHED"}, out
+    for f in range(1, 22):
+        got = np.array(world_at(scene, ob, f))
+        assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
