@@ -559,3 +559,31 @@ def test_a_zero_delta_quaternion_is_taken_as_blender_takes_it(scene):
     for f in range(1, 22):
         got = np.array(world_at(scene, ob, f))
         assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
+
+
+def test_a_driven_or_nla_animated_delta_is_refused(scene):
+    ob = delta_mover(scene, "XYZ", **DELTAS["rotation"])
+    fc = ob.driver_add("delta_rotation_euler", 2)
+    fc.driver.expression = "frame / 100"
+    select_only(ob)
+    before = snapshot(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "Delta: delta_rotation_euler[2] is driven" in out, out
+    assert snapshot(ob) == before
+    ob.driver_remove("delta_rotation_euler", 2)
+
+    # The delta keys in an NLA strip of another action, the channels' keys in the active action.
+    donor = bpy.data.objects.new("Donor", None)
+    scene.collection.objects.link(donor)
+    for f in (1, 21):
+        donor.delta_location = (0, 0, f * 0.1)
+        donor.keyframe_insert("delta_location", frame=f)
+    strip_action = donor.animation_data.action
+    track = ob.animation_data.nla_tracks.new()
+    track.name = "Deltas"
+    strip = track.strips.new("Lift", 1, strip_action)
+    if hasattr(strip, "action_slot") and strip.action_slot is None and strip_action.slots:
+        strip.action_slot = strip_action.slots[0]
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "Delta: NLA strip(s) Deltas/Lift animate its delta transform" in out, out
+    assert snapshot(ob) == before
