@@ -30,14 +30,15 @@ LAYERS = (
 class Entry:
     """Lines of one layer of one object: positions (V, 3) and colors (V, 4) float32."""
 
-    __slots__ = ("colors", "frames", "message", "positions", "total")
+    __slots__ = ("colors", "frames", "message", "owner", "positions", "total")
 
-    def __init__(self, positions, colors, frames, total, message=""):
+    def __init__(self, positions, colors, frames, total, message="", owner=""):
         self.positions = positions
         self.colors = colors
         self.frames = frames  # frames (triads, tangent frames, boxes) drawn
         self.total = total  # frames there are before the Max Frames cap
         self.message = message  # why less (or nothing) is drawn, "" if all is drawn
+        self.owner = owner  # screw axes: the pose bone drawn for ("" for the object itself)
 
 
 class Cache:
@@ -272,9 +273,25 @@ def _angular_velocity(ob, ob_eval, s, budget):
 SCREW_PATH_SAMPLES = 48
 
 
+def screw_owner(ob) -> str:
+    """Whose screw the layer draws for the active object ob: its active pose bone's name in Pose Mode,
+    else "" (the object itself)."""
+    if ob.type == "ARMATURE" and ob.mode == "POSE" and ob.data.bones.active is not None:
+        return ob.data.bones.active.name
+    return ""
+
+
 def _screw_axes(ob, ob_eval, s, budget):
     """The screw between the keys around the current frame, for the active object or pose bone:
     its axis line and the helical path of the origin, in world space."""
+    bone = screw_owner(ob)
+    entry = _screw_axes_entry(ob, ob_eval, s, bone)
+    if entry is not None:
+        entry.owner = bone  # refresh rebuilds the entry when the active bone is another
+    return entry
+
+
+def _screw_axes_entry(ob, ob_eval, s, bone):
     from . import screw_bake, screw_params
 
     view_layer = bpy.context.view_layer
@@ -282,8 +299,8 @@ def _screw_axes(ob, ob_eval, s, budget):
         return None
     target = screw_bake.Target(ob, ob, "")
     parent_space = ob_eval.matrix_world @ ob_eval.matrix_basis.inverted_safe()
-    if ob.type == "ARMATURE" and ob.mode == "POSE" and ob.data.bones.active is not None:
-        pb = ob.pose.bones[ob.data.bones.active.name]
+    if bone:
+        pb = ob.pose.bones[bone]
         pb_eval = ob_eval.pose.bones[pb.name]
         target = screw_bake.Target(ob, pb, f'pose.bones["{pb.name}"]')
         parent_space = ob_eval.matrix_world @ pb_eval.matrix @ pb_eval.matrix_basis.inverted_safe()
@@ -356,6 +373,8 @@ def refresh(scene, depsgraph):
         return
     budget = s.max_count
     keep = {}
+    active = depsgraph.view_layer.objects.active
+    active_uid = active.session_uid if active is not None else None
     for ob in shown_objects(scene, depsgraph.view_layer):
         uid = ob.session_uid
         stale = CACHE.all_dirty or uid in CACHE.dirty
@@ -364,7 +383,13 @@ def refresh(scene, depsgraph):
             if not getattr(s, layer):
                 continue
             key = (uid, layer)
+            if layer == "screw_axes" and uid != active_uid:
+                # Drawn for the active object only. Making another object active touches neither
+                # object in the depsgraph, so a former active object's entry is dropped here.
+                continue
             entry = None if stale else CACHE.entries.get(key)
+            if entry is not None and layer == "screw_axes" and entry.owner != screw_owner(ob):
+                entry = None  # another active pose bone, or in or out of Pose Mode
             if entry is None:
                 if ob_eval is None:
                     ob_eval = ob.evaluated_get(depsgraph)

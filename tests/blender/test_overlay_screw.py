@@ -1,12 +1,13 @@
 """The overlay's screw-axes layer: axis line and helical path, checked against
 pytransform3d's screw parameters and Blender's own evaluated world matrices."""
 
+import blender_session
 import bpy
 import numpy as np
 import pytest
 import pytransform3d.transformations as pt
 from conftest import addon_module
-from mathutils import Matrix
+from mathutils import Matrix, Quaternion
 
 
 @pytest.fixture
@@ -77,3 +78,78 @@ def test_only_the_active_object_and_reasons(scene, overlay):
     bpy.context.view_layer.objects.active = one
     bpy.context.view_layer.update()
     assert cache.entries[(one.session_uid, "screw_axes")].message == "screw axes: needs two keys"
+
+
+def make_active(ob):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    ob.select_set(True)
+    bpy.context.view_layer.objects.active = ob
+
+
+def screw_entries():
+    return {uid: e for (uid, layer), e in addon_module("overlay_cache").CACHE.entries.items() if layer == "screw_axes"}
+
+
+def spinner(scene, name, x):
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.location = (x, 0, 0)
+    ob.keyframe_insert("rotation_euler", frame=1)
+    ob.rotation_euler.z = 3
+    ob.keyframe_insert("rotation_euler", frame=31)
+    return ob
+
+
+def test_the_previous_active_objects_screw_goes_when_another_becomes_active(scene, overlay):
+    """Changing the active object touches neither object in the depsgraph; the entry of the one that is
+    no longer active must still go on the next refresh (the layer is drawn for the active object only)."""
+    cache = addon_module("overlay_cache")
+    a, b = spinner(scene, "A", 0), spinner(scene, "B", 5)
+    scene.frame_set(10)
+    make_active(a)
+    bpy.context.view_layer.update()
+    assert set(screw_entries()) == {a.session_uid}
+    make_active(b)
+    bpy.context.view_layer.update()
+    cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
+    assert set(screw_entries()) == {b.session_uid}
+    axis = screw_entries()[b.session_uid].positions[:2].astype(np.float64)
+    assert np.allclose(axis[:, :2], [5, 0], atol=1e-5)  # B's screw: about Z through B's origin
+    # Kept while nothing changes: another refresh neither rebuilds it nor brings A's back.
+    built, entry = cache.CACHE.rebuilds, screw_entries()[b.session_uid]
+    cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
+    assert cache.CACHE.rebuilds == built and screw_entries() == {b.session_uid: entry}
+    make_active(a)
+    cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
+    assert set(screw_entries()) == {a.session_uid}
+
+
+def test_the_active_pose_bones_screw_follows_the_active_bone_and_object(scene, overlay):
+    cache = addon_module("overlay_cache")
+    rig = blender_session.add_armature(scene, "Rig", [("B0", (0, 0, 0), (0, 0, 1)), ("B1", (3, 0, 0), (3, 0, 1))])
+    make_active(rig)
+    bpy.ops.object.mode_set(mode="POSE")
+    for pb, z in zip(rig.pose.bones, (1.0, -2.0), strict=True):
+        pb.keyframe_insert("rotation_quaternion", frame=1)
+        pb.rotation_quaternion = Quaternion((0, 1, 0), z)  # about the bone's own Y (world Z: the bones stand up)
+        pb.keyframe_insert("rotation_quaternion", frame=31)
+    scene.frame_set(10)
+
+    def axis_through():
+        e = screw_entries()[rig.session_uid]
+        assert e.message == ""
+        return e.positions[:2, :2].astype(np.float64)
+
+    rig.data.bones.active = rig.data.bones["B0"]
+    bpy.context.view_layer.update()
+    assert np.allclose(axis_through(), [0, 0], atol=1e-5)
+    rig.data.bones.active = rig.data.bones["B1"]  # whatever the depsgraph is told, the next refresh follows it
+    cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
+    assert np.allclose(axis_through(), [3, 0], atol=1e-5)
+    # Another object becomes active while the rig stays in Pose Mode: the bone's screw goes.
+    other = spinner(scene, "Other", -4)
+    bpy.context.view_layer.update()
+    bpy.context.view_layer.objects.active = other
+    cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
+    assert rig.mode == "POSE" and set(screw_entries()) == {other.session_uid}
