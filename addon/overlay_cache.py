@@ -313,7 +313,7 @@ def _screw_axes_entry(ob, ob_eval, s, bone):
     if p is None:
         return Entry(*_empty(), 0, 0, "screw axes: needs two keys")
     keys = np.array([p.frame_a, p.frame_b])
-    loc, q, _scale, _rot = screw_bake._sample(target, keys)
+    loc, q, _scale = screw_bake.key_poses(target, keys)  # matrix_basis at the keys, the deltas included
     dq = rotkit.dq_from_transform(q, loc.T)
     u = np.linspace(0.0, 1.0, SCREW_PATH_SAMPLES)
     _q, path = rotkit.transform_from_dq(rotkit.dq_sclerp(dq[0], dq[1], u))

@@ -197,6 +197,13 @@ def _sample(target: Target, frames):
     return loc, rotation_channels.quats_from_channels(rot, owner.rotation_mode), scale, rot
 
 
+def key_poses(target: Target, frames):
+    """(loc (3, M), quats (M, 4), scale (3, M)): the target's transform at frames as Blender composes it
+    from the channels and (objects) the deltas, in the channels' space (matrix_basis)."""
+    loc, q, scale, _rot = _sample(target, frames)
+    return with_deltas(deltas(target), loc, q, scale)
+
+
 def _segment_params(target: Target, keys, frames, ease: bool):
     """Segment index and screw parameter u in [0, 1] (eased if asked) for each frame."""
     seg = np.clip(np.searchsorted(keys, frames, side="right") - 1, 0, len(keys) - 2)

@@ -6,7 +6,7 @@ import numpy as np
 
 import rotkit
 
-from .screw_bake import BakeOptions, Target, _range_keys, _sample
+from .screw_bake import BakeOptions, Target, _range_keys, key_poses
 
 
 @dataclass
@@ -32,7 +32,7 @@ def screw_between_keys(target: Target, frame: float) -> ScrewParams | None:
         return None
     i = int(np.clip(np.searchsorted(keys, frame, side="right") - 1, 0, len(keys) - 2))
     fa, fb = keys[i], keys[i + 1]
-    loc, q, _scale, _rot = _sample(target, np.array([fa, fb]))
+    loc, q, _scale = key_poses(target, np.array([fa, fb]))  # the object's deltas included
     dq = rotkit.dq_from_transform(q, loc.T)
     # B = D A: the motion D = B A^-1, expressed in the channels' space.
     d = rotkit.dq_mul(dq[1], rotkit.dq_conj(dq[0]))

@@ -33,11 +33,14 @@ def keyed(scene, parent=None):
     return ob
 
 
-def test_axis_and_helix_in_world_space(scene, overlay):
+@pytest.mark.parametrize("deltas", [False, True])
+def test_axis_and_helix_in_world_space(scene, overlay, deltas):
     parent = bpy.data.objects.new("Base", None)
     scene.collection.objects.link(parent)
     parent.location, parent.rotation_euler = (3, -1, 2), (0.5, 0.2, -0.4)
     ob = keyed(scene, parent)
+    if deltas:  # Blender moves the object by T(location + delta) R(delta) R(rotation): so does its screw
+        ob.delta_location, ob.delta_rotation_euler, ob.delta_scale = (0.4, -0.3, 1.0), (0.8, 0.1, -0.6), (2, 1, 1)
     scene.frame_set(5)
     w = {}
     for fr in (1, 21):
@@ -153,3 +156,20 @@ def test_the_active_pose_bones_screw_follows_the_active_bone_and_object(scene, o
     bpy.context.view_layer.objects.active = other
     cache.refresh(scene, bpy.context.evaluated_depsgraph_get())
     assert rig.mode == "POSE" and set(screw_entries()) == {other.session_uid}
+
+
+def test_screw_parameters_include_the_delta_transforms(scene):
+    """The Screw Motion panel's parameters (parent space) are those of matrix_basis, which Blender
+    composes from the channels and the deltas."""
+    ob = keyed(scene)
+    ob.delta_location, ob.delta_rotation_euler = (0.4, -0.3, 1.0), (0.8, 0.1, -0.6)
+    basis = {}
+    for fr in (1, 21):
+        scene.frame_set(fr)
+        basis[fr] = np.array(ob.matrix_basis)
+    p = addon_module("screw_params").screw_between_keys(addon_module("screw_bake").Target(ob, ob, ""), 5)
+    q, s_axis, h, theta = pt.screw_parameters_from_dual_quaternion(
+        pt.dual_quaternion_from_transform(basis[21] @ np.linalg.inv(basis[1])))
+    assert abs(abs(p.axis @ s_axis) - 1.0) < 1e-6
+    assert np.linalg.norm(np.cross(p.point - q, s_axis)) < 1e-5
+    assert abs(p.angle - theta) < 1e-6 and abs(abs(p.displacement) - abs(h * theta)) < 1e-5
