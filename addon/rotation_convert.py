@@ -57,7 +57,7 @@ def delta_quat(target: Target, mode: str) -> np.ndarray:
     if mode == "QUATERNION":
         q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)  # [w, x, y, z], as stored
         n = np.linalg.norm(q)
-        return q / n if n > 0 else np.array([1.0, 0.0, 0.0, 0.0])  # Blender normalizes it (zero: none)
+        return q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])  # Blender normalizes it; a zero one: a half turn about X
     if mode == "AXIS_ANGLE":
         return np.array([1.0, 0.0, 0.0, 0.0])
     return rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), mode)

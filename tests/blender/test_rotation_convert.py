@@ -264,3 +264,22 @@ def test_convert_needs_object_or_pose_mode(scene):
     finally:
         bpy.ops.object.mode_set(mode="OBJECT")
     assert cube.rotation_mode == "XYZ"
+
+
+@pytest.mark.parametrize("dst_mode", ["XYZ", "AXIS_ANGLE"])
+def test_a_zero_delta_quaternion_is_blenders_half_turn(scene, dst_mode):
+    # Blender normalizes a zero delta_rotation_quaternion to (0, 1, 0, 0): a half turn about X.
+    ob = bpy.data.objects.new("ZeroDelta", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = "QUATERNION"
+    ob.delta_rotation_quaternion = (0.0, 0.0, 0.0, 0.0)
+    for f, q in [(1, Quaternion((1, 0, 0, 0))), (12, Quaternion((0.5, 0.5, -0.5, 0.5)))]:
+        ob.rotation_quaternion = q
+        ob.keyframe_insert("rotation_quaternion", frame=f)
+    frames = range(1, 13)
+    before = motion(scene, ob, frames, "matrix_world")
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=dst_mode, keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    after = motion(scene, ob, frames, "matrix_world")
+    assert max(angle_between(a, b) for a, b in zip(before, after, strict=True)) < 1e-5
