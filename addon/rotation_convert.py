@@ -57,7 +57,8 @@ def delta_quat(target: Target, mode: str) -> np.ndarray:
     if mode == "QUATERNION":
         q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)  # [w, x, y, z], as stored
         n = np.linalg.norm(q)
-        return q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])  # Blender normalizes it; a zero one: a half turn about X
+        # Blender normalizes it, and a zero one becomes (0, 1, 0, 0): a half turn about X.
+        return q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])
     if mode == "AXIS_ANGLE":
         return np.array([1.0, 0.0, 0.0, 0.0])
     return rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), mode)
