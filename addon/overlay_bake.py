@@ -86,7 +86,8 @@ class ROTKIT_OT_bake_overlay(bpy.types.Operator):
             collection.objects.link(ob)
             made.append(ob.name)
             segments += len(colors)
-        self.report({"INFO"}, f"Baked {segments} overlay lines into {len(made)} objects: {', '.join(made)}")
+        self.report({"INFO"}, f"Baked {segments} overlay line{'s' if segments != 1 else ''} into {len(made)} "
+                              f"object{'s' if len(made) != 1 else ''}: {', '.join(made)}")
         return {"FINISHED"}
 
 
