@@ -49,6 +49,18 @@ def angle_between(a, b) -> float:
     return min(x, 2 * np.pi - x)
 
 
+def converted_world_error(scene, ob, frames, mode):
+    """Convert ob to `mode` (keys every frame): (the largest angle between its world rotation
+    before and after, over frames, by Blender's evaluation; the operator's reports)."""
+    before = motion(scene, ob, frames, "matrix_world")
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=mode, keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    assert ob.rotation_mode == mode
+    after = motion(scene, ob, frames, "matrix_world")
+    return max(angle_between(a, b) for a, b in zip(before, after, strict=True)), reports
+
+
 def select_only(ob):
     for o in bpy.context.view_layer.objects:
         o.select_set(False)
@@ -171,13 +183,7 @@ def test_delta_rotations_are_carried_over(scene, src_mode, dst_mode):
             ob.keyframe_insert("rotation_euler", frame=f)
     frames = range(1, 26)
 
-    before = motion(scene, ob, frames, "matrix_world")
-    select_only(ob)
-    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=dst_mode, keys="EVERY")
-    assert result == {"FINISHED"}, reports
-    assert ob.rotation_mode == dst_mode
-    after = motion(scene, ob, frames, "matrix_world")
-    worst = max(angle_between(a, b) for a, b in zip(before, after, strict=True))
+    worst, reports = converted_world_error(scene, ob, frames, dst_mode)
     assert worst < 1e-5, worst
     # The fidelity the operator reports is of the whole rotation, delta included.
     reported = float(reports.split("largest difference from the original motion")[1].split("deg")[0])
@@ -276,10 +282,4 @@ def test_a_zero_delta_quaternion_is_blenders_half_turn(scene, dst_mode):
     for f, q in [(1, Quaternion((1, 0, 0, 0))), (12, Quaternion((0.5, 0.5, -0.5, 0.5)))]:
         ob.rotation_quaternion = q
         ob.keyframe_insert("rotation_quaternion", frame=f)
-    frames = range(1, 13)
-    before = motion(scene, ob, frames, "matrix_world")
-    select_only(ob)
-    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=dst_mode, keys="EVERY")
-    assert result == {"FINISHED"}, reports
-    after = motion(scene, ob, frames, "matrix_world")
-    assert max(angle_between(a, b) for a, b in zip(before, after, strict=True)) < 1e-5
+    assert converted_world_error(scene, ob, range(1, 13), dst_mode)[0] < 1e-5

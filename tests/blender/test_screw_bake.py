@@ -531,6 +531,16 @@ def test_an_animated_delta_is_refused_and_nothing_changes(scene, mode, prop, ind
     assert max(np.abs(a - b).max() for a, b in zip(worlds_before, worlds_after, strict=True)) == 0.0
 
 
+def bakes_to_the_screw(scene, ob, keys):
+    """Bake ob (keyed at frames 1 and 21, world matrices `keys`): it then follows their screw."""
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"FINISHED"}, out
+    for f in range(1, 22):
+        got = np.array(world_at(scene, ob, f))
+        assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
+
+
 def test_a_delta_rotation_the_mode_does_not_use_may_be_animated(scene):
     """Blender applies delta_rotation_quaternion only in quaternion mode: keys on it do not move an
     Euler-mode object, so they do not stop its bake."""
@@ -539,12 +549,7 @@ def test_a_delta_rotation_the_mode_does_not_use_may_be_animated(scene):
         ob.delta_rotation_quaternion = Quaternion((0, 1, 0), angle)
         ob.keyframe_insert("delta_rotation_quaternion", frame=f)
     keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
-    select_only(ob)
-    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"FINISHED"}, out
-    for f in range(1, 22):
-        got = np.array(world_at(scene, ob, f))
-        assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
+    bakes_to_the_screw(scene, ob, keys)
 
 
 def test_a_zero_delta_quaternion_is_taken_as_blender_takes_it(scene):
@@ -553,12 +558,7 @@ def test_a_zero_delta_quaternion_is_taken_as_blender_takes_it(scene):
     ob.delta_rotation_quaternion = (0, 0, 0, 0)
     keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
     assert np.allclose(keys[1][:3, :3], np.diag([1, -1, -1]), atol=1e-6)  # what Blender does with it
-    select_only(ob)
-    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"FINISHED"}, out
-    for f in range(1, 22):
-        got = np.array(world_at(scene, ob, f))
-        assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
+    bakes_to_the_screw(scene, ob, keys)
 
 
 def test_a_driven_or_nla_animated_delta_is_refused(scene):
