@@ -472,9 +472,21 @@ _TRANSFORM_PATHS = ("location", "rotation_euler", "rotation_quaternion", "rotati
                     "delta_location", "delta_rotation_euler", "delta_rotation_quaternion", "delta_scale")
 
 
+def _not_settable(ob) -> str:
+    """Why setting ob's world matrix would not put it there (constraints, a non-object parent), or ''."""
+    active = [c.name for c in ob.constraints if getattr(c, "enabled", not getattr(c, "mute", False))]
+    if active:
+        return (f"its constraints ({', '.join(active)}) act on its transform, so the new origin would not stay "
+                "where it is set; disable them first")
+    if ob.parent is not None and ob.parent_type in ("VERTEX", "VERTEX_3"):
+        return (f"it is parented to vertices of {ob.parent.name}, whose frame is only known once evaluated; "
+                "align it unparented")
+    return ""
+
+
 def _animated_transform(ob) -> str:
     """Why ob's transform cannot be re-based (keys, drivers or NLA strips on it), or ''."""
-    curves = action_api.curves_on(ob, _TRANSFORM_PATHS)
+    curves = [fc for fc in action_api.curves_on(ob, _TRANSFORM_PATHS) if not fc.mute and not fc.is_empty]
     ad = ob.animation_data
     driven = sorted({d.data_path for d in ad.drivers if d.data_path in _TRANSFORM_PATHS}) if ad else []
     strips = action_api.nla_strips_on(ob, _TRANSFORM_PATHS)
@@ -511,22 +523,18 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
             if not reason and ob.matrix_world.determinant() <= 0.0:
                 reason = "its transform is mirrored or singular (negative or zero scale)"
             if not reason:
-                reason = _animated_transform(ob)
+                reason = _animated_transform(ob) or _not_settable(ob)
             if reason:
                 failed.append(f"{ob.name}: {reason}")
                 continue
-            density = ob.rotkit.mass.density if ob.rotkit.mass.valid and ob.rotkit.mass.density > 0 else 1.0
+            # The stored density at full precision (a total mass stays exactly that mass).
+            stored = stored_values(ob)["density"] if ob.rotkit.mass.valid else 0.0
+            density = stored if stored > 0 else 1.0
             try:
                 r, _, _, _ = compute(ob, depsgraph, self.mode, "WORLD", density)
             except ValueError as err:
                 failed.append(f"{ob.name}: {reworded(str(err), 'ui')}")
                 continue
-            plans.append((ob, r))
-        for message in failed:
-            self.report({"ERROR"}, message)
-        if not plans:
-            return {"CANCELLED"}
-        for ob, r in plans:
             old = ob.matrix_world.copy()
             _, _, scale = old.decompose()
             uniform = max(scale) - min(scale) <= 1e-6 * max(abs(s) for s in scale)
@@ -536,23 +544,36 @@ class ROTKIT_OT_align_principal(bpy.types.Operator):
                 @ convert.quat_to_blender(r.principal_orientation).to_matrix().to_4x4()
                 @ Matrix.Diagonal(keep + [1.0])
             )
+            if ob.parent is not None and _skewed((ob.parent.matrix_world @ ob.matrix_parent_inverse).inverted() @ new):
+                failed.append(f"{ob.name}: its parent's non-uniform scale would shear it on the principal axes "
+                              "(its channels cannot hold that); align it unparented, or under an unscaled parent")
+                continue
+            plans.append((ob, r, old, new, density))
+        for message in failed:
+            self.report({"ERROR"}, message)
+        if not plans:
+            return {"CANCELLED"}
+        # Children keep their world matrix, whatever their parent type: each one's parent inverse takes
+        # the change (mpi' = mpi B W1^-1 W0 B^-1, W0 / W1 its world matrix before / after, B its basis).
+        children = [(c, c.matrix_world.copy()) for ob, *_ in plans for c in ob.children]
+        for ob, _r, old, new, _density in plans:
             ob.data.transform(new.inverted() @ old, shape_keys=True)
             ob.matrix_world = new
-            # Children parented to the object follow its matrix: their parent inverse takes the change
-            # (exact also where their world matrix could not be set through their own channels, e.g.
-            # under non-uniform scale). Vertex parents follow the vertices, which stay where they were.
-            for child in ob.children:
-                if child.parent_type == "OBJECT":
-                    child.matrix_parent_inverse = ob.matrix_world.inverted() @ old @ child.matrix_parent_inverse
             if ob.modifiers:
                 self.report(
                     {"WARNING"}, f"{ob.name}: has modifiers; those that use the origin now act differently"
                 )
             self.report({"INFO"}, f"{ob.name}: origin at the center of mass, axes on the principal frame")
         context.view_layer.update()
+        for child, w0 in children:
+            basis = child.matrix_basis
+            w1 = child.matrix_world
+            if abs(basis.determinant()) > 0.0 and abs(w1.determinant()) > 0.0:
+                child.matrix_parent_inverse = (child.matrix_parent_inverse @ basis @ w1.inverted() @ w0
+                                               @ basis.inverted())
+        context.view_layer.update()
         depsgraph = context.evaluated_depsgraph_get()
-        for ob, r in plans:  # stored once the moved mesh is evaluated: its fingerprint is the source
-            density = r.mass / (r.area if self.mode == "SHELL" else r.volume)
+        for ob, r, _old, _new, density in plans:  # stored once the moved mesh is evaluated (its fingerprint)
             store(ob, r, self.mode, True, density, source_fingerprint(ob, depsgraph, True))
         return {"FINISHED"}
 

@@ -78,10 +78,6 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         raise ConvertError(f"{target.label}: its delta rotation is animated, which a conversion cannot carry over "
                            "(Blender applies delta_rotation_quaternion only in quaternion mode and "
                            "delta_rotation_euler only in Euler modes); remove those keys first")
-    if any(owner.lock_rotation) or owner.lock_rotation_w:
-        # A lock is per channel: in another mode it would hold other channels than it does now.
-        raise ConvertError(f"{target.label}: its rotation channels are locked (the lock buttons beside them); "
-                           "in another mode a lock holds other channels, so unlock them to convert")
     locked = action_api.locked_fcurves(ob, _rotation_paths(path))
     if locked:
         raise ConvertError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to convert")
@@ -180,6 +176,20 @@ def fidelity(p: ConvertPlan) -> float:
     if not np.array_equal(p.delta, [1.0, 0.0, 0.0, 0.0]):
         q_now = rotkit.quat_mul(p.delta, q_now)
     return float(np.max(rotkit.quat_angle(q_now, p.original)))
+
+
+def lock_notes(targets, mode) -> list[str]:
+    """Targets whose rotation locks (the lock buttons of the transform tools, which do not change
+    the animation) will hold other channels once in `mode`: one note each, to be shown as a warning."""
+    def used(owner, m):
+        locks = list(owner.lock_rotation)
+        if m in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotations_4d:
+            locks.append(owner.lock_rotation_w)
+        return any(locks)
+
+    return [f"{t.label}: its rotation locks now hold channels of {mode} (a lock is per channel, not per "
+            "motion); check them" for t in targets
+            if t.owner.rotation_mode != mode and (used(t.owner, t.owner.rotation_mode) or used(t.owner, mode))]
 
 
 def convert_targets(targets, mode, density="source", step=1):

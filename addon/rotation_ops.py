@@ -39,6 +39,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
     def execute(self, context):
         targets = targets_from_context(context)
+        notes = rotation_convert.lock_notes(targets, self.mode)
         fidelity, errors = rotation_convert.convert_targets(targets, self.mode, self.keys.lower(), self.step)
         for e in errors:
             self.report({"ERROR"}, e)
@@ -50,6 +51,8 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
                            f"largest difference from the original motion {np.degrees(worst):.3g} deg"
                            + (" (use Keys: Every Frame to keep the motion exactly)" if level == {"WARNING"} else ""))
+        for note in notes:
+            self.report({"WARNING"}, note)
         return {"FINISHED"}
 
 

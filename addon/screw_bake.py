@@ -167,7 +167,7 @@ def _check_static_deltas(target: Target) -> None:
                 raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; a delta transform must "
                                 "stay still to bake under it (remove the driver first)")
     for fc in action_api.curves_on(ob, paths):
-        if len(fc.keyframe_points) and not fc.mute:
+        if not fc.is_empty and not fc.mute:  # keys, or a modifier (e.g. Generator) that moves it
             raise BakeError(f"{target.label}: {fc.data_path}[{fc.array_index}] is animated; a delta transform must "
                             "stay still to bake under it (remove its keys first)")
     strips = action_api.nla_strips_on(ob, paths)
@@ -199,9 +199,31 @@ def _sample(target: Target, frames):
 
 def key_poses(target: Target, frames):
     """(loc (3, M), quats (M, 4), scale (3, M)): the target's transform at frames as Blender composes it
-    from the channels and (objects) the deltas, in the channels' space (matrix_basis)."""
+    from the channels and (objects) the deltas, in the channels' space (matrix_basis). Animated deltas
+    (which the bake refuses, but the panel and the overlay show) are taken at each frame."""
     loc, q, scale, _rot = _sample(target, frames)
-    return with_deltas(deltas(target), loc, q, scale)
+    if target.path or not _deltas_animated(target):
+        return with_deltas(deltas(target), loc, q, scale)
+    ob = target.owner
+    dl = sampling.sample_property(ob, ob, "", "delta_location", 3, frames)
+    ds = sampling.sample_property(ob, ob, "", "delta_scale", 3, frames)
+    prop = delta_rotation_prop(ob)
+    if prop == "delta_rotation_quaternion":
+        dq = sampling.sample_property(ob, ob, "", prop, 4, frames).T
+        n = np.linalg.norm(dq, axis=1, keepdims=True)
+        dq = np.where(n > 0, dq / np.where(n > 0, n, 1.0), [0.0, 1.0, 0.0, 0.0])  # Blender's zero: (0, 1, 0, 0)
+    elif prop == "delta_rotation_euler":
+        dq = rotkit.quat_from_euler(sampling.sample_property(ob, ob, "", prop, 3, frames).T, ob.rotation_mode)
+    else:
+        dq = np.tile(_IDENTITY_Q, (len(np.atleast_1d(frames)), 1))
+    return loc + dl, rotkit.quat_mul(dq, q), scale * ds
+
+
+def _deltas_animated(target: Target) -> bool:
+    paths = {p for p, _ in delta_props(target.owner)}
+    ad = target.ob.animation_data
+    return bool(action_api.curves_on(target.ob, paths) or action_api.nla_strips_on(target.ob, paths)
+                or (ad is not None and any(d.data_path in paths for d in ad.drivers)))
 
 
 def _segment_params(target: Target, keys, frames, ease: bool):
@@ -233,12 +255,14 @@ def _interpolate(dq_keys, scale_keys, seg, u):
 
 
 def _interpolate_scale(scale_keys, seg, u):
-    """Log-linear between positive key scales, linear otherwise: (3, M)."""
+    """Log-linear between key scales of the same sign (a mirrored axis keeps its sign), linear
+    where the sign changes or a scale is zero: (3, M)."""
     s0, s1 = scale_keys[:, seg], scale_keys[:, seg + 1]
-    positive = (s0 > 0) & (s1 > 0)
+    same = s0 * s1 > 0
     with np.errstate(divide="ignore", invalid="ignore"):
-        loglin = np.exp((1 - u) * np.log(np.where(positive, s0, 1)) + u * np.log(np.where(positive, s1, 1)))
-    return np.where(positive, loglin, (1 - u) * s0 + u * s1)
+        loglin = np.sign(s0) * np.exp((1 - u) * np.log(np.where(same, np.abs(s0), 1))
+                                      + u * np.log(np.where(same, np.abs(s1), 1)))
+    return np.where(same, loglin, (1 - u) * s0 + u * s1)
 
 
 def with_deltas(d: Deltas | None, loc, q, scale):

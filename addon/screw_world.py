@@ -48,6 +48,11 @@ def plan_world(target, keys, frames, opts, plan_cls):
     loc_k, q_k, scale_k, rot_k = _sample(target, keys)
     d = screw_bake.deltas(target)  # the basis is the channels with the object's deltas on top
     loc_e, q_e, scale_e = screw_bake.with_deltas(d, loc_k, q_k, scale_k)
+    if np.any(scale_e <= 0.0):
+        # A zero scale has no rotation to decompose, and a mirror decomposes into other channels
+        # (all axes flipped and a half turn): the keys outside the bake would no longer match.
+        raise BakeError(f"{target.label}: world space needs a positive scale on every axis at the keys (its "
+                        "scale, times its delta scale, is zero or negative); bake it in local space")
     p_keys = _parent_matrices(ob, keys)
     world = []
     for i, P in enumerate(p_keys):

@@ -197,6 +197,7 @@ class ConvertRotationTask(Task):
         o = job["options"]
         targets, skipped = _targets(o["objects"])
         modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
+        notes = rotation_convert.lock_notes(targets, o["to"])
         fidelity, errors = rotation_convert.convert_targets(targets, o["to"], o["keys"], o["step"])
         if errors:
             raise ValueError("; ".join(errors))
@@ -211,10 +212,12 @@ class ConvertRotationTask(Task):
         return {"changed": bool(fidelity) or modes_change,  # animated targets are resampled, even in their mode
                 "converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
-                "per_target_rad": fidelity, "skipped_linked": skipped}
+                "per_target_rad": fidelity, "skipped_linked": skipped, "lock_notes": notes}
 
     def summary(self, r):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
+        if r.get("lock_notes"):
+            extra += f"; {len(r['lock_notes'])} target(s) with rotation locks, now on other channels (see the record)"
         return (f"{r['converted']} animated target(s) -> {r['to']} (+{r['mode_only']} unanimated, mode only); "
                 f"fidelity {r['max_angle_error_deg']:.2e} deg max{extra}")
 

@@ -318,6 +318,47 @@ def test_align_keeps_children_of_a_non_uniformly_scaled_object_and_refuses_anima
     assert result == {"ERROR"} and "Mode: Shell" in out and "mode='" not in out, out
 
 
+def test_align_keeps_vertex_parented_children_and_the_total_mass_and_refuses_what_it_cannot_place(scene):
+    bpy.ops.mesh.primitive_cube_add(size=2.0)
+    body = bpy.context.object
+    tilt = Matrix.Rotation(0.5, 4, (1 / math.sqrt(2), 1 / math.sqrt(2), 0))
+    body.data.transform(tilt @ Matrix.Diagonal((2, 0.7, 1.3, 1)))
+    body.rotation_euler = (0.2, 0.3, 0.4)
+    body.scale = (1, 2.5, 0.6)
+    kid = bpy.data.objects.new("Kid3", None)
+    scene.collection.objects.link(kid)
+    kid.parent = body
+    kid.parent_type = "VERTEX_3"
+    kid.parent_vertices = (0, 3, 5)
+    bpy.context.view_layer.update()
+    kid_before = np.array(kid.matrix_world)
+    _select_only(body)
+    assert _compute(use_total_mass=True, total_mass=7.0)[0] == {"FINISHED"}
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"FINISHED"}, out
+    bpy.context.view_layer.update()
+    assert np.allclose(np.array(kid.matrix_world), kid_before, atol=1e-5), np.array(kid.matrix_world) - kid_before
+    assert abs(addon_module("inertia_ops").stored_values(body)["mass"] - 7.0) < 1e-12
+    # What Align cannot place is refused, nothing moved: an active constraint, a skewing parent.
+    con = body.constraints.new("LIMIT_ROTATION")
+    con.use_limit_x, con.max_x = True, 0.25
+    world = np.array(body.matrix_world)
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"ERROR"} and "its constraints (Limit Rotation) act on its transform" in out, out
+    body.constraints.remove(con)
+    parent = bpy.data.objects.new("Stretch", None)
+    scene.collection.objects.link(parent)
+    parent.rotation_euler = (0.4, 0.0, 0.3)
+    parent.scale = (1, 3, 0.5)
+    bpy.context.view_layer.update()
+    body.parent = parent  # no parent inverse: the parent's stretch acts on the body's rotated axes
+    bpy.context.view_layer.update()
+    world = np.array(body.matrix_world)
+    result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
+    assert result == {"ERROR"} and "non-uniform scale would shear it" in out, out
+    assert np.array_equal(np.array(body.matrix_world), world)
+
+
 def test_diagnostics_summary_wording(scene):
     # One face flipped: no boundary edges, but misoriented (not "open (0 boundary edges)").
     bpy.ops.mesh.primitive_cube_add()

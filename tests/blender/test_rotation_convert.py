@@ -241,20 +241,29 @@ def test_rotation_animated_by_nla_strips_is_refused(scene, active):
     assert max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True)) < 1e-6
 
 
-@pytest.mark.parametrize("lock", ["lock_rotation", "lock_rotation_w"])
-def test_locked_rotation_channels_are_refused(scene, lock):
-    # A lock holds one channel; in another mode it would hold another one (Euler Z -> quaternion z).
+def test_rotation_locks_do_not_stop_a_conversion_and_are_named(scene):
+    # Locks only hold the interactive transform tools; the animation converts as usual. A lock is per
+    # channel, so where it applies (an animated or unanimated target) the operator warns.
     ob = euler_object(scene, "XYZ", name="Locked")
-    if lock == "lock_rotation":
-        ob.lock_rotation[2] = True
-    else:
-        ob.lock_rotation_w = True
-    keys = [tuple(k.co) for fc in ob.animation_data.action.fcurves for k in fc.keyframe_points]
-    select_only(ob)
-    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
-    assert result == {"ERROR"} and "Locked: its rotation channels are locked" in out, out
-    assert ob.rotation_mode == "XYZ"
-    assert [tuple(k.co) for fc in ob.animation_data.action.fcurves for k in fc.keyframe_points] == keys
+    ob.lock_rotation[2] = True
+    idle = bpy.data.objects.new("IdleLocked", None)  # no animation: a mode change only
+    scene.collection.objects.link(idle)
+    idle.lock_rotation[0] = True
+    w_only = bpy.data.objects.new("WOnly", None)  # lock_rotation_w holds nothing in Euler or here
+    scene.collection.objects.link(w_only)
+    w_only.lock_rotation_w = True
+    w_only.lock_rotations_4d = False  # W then holds nothing in any mode (the tools lock as Eulers)
+    frames = range(1, 61)
+    before = motion(scene, ob, frames)
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o in (ob, idle, w_only))
+    bpy.context.view_layer.objects.active = ob
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, out
+    assert {ob.rotation_mode, idle.rotation_mode, w_only.rotation_mode} == {"QUATERNION"}
+    assert max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True)) < 1e-5
+    assert "Locked: its rotation locks now hold channels of QUATERNION" in out
+    assert "IdleLocked: its rotation locks" in out and "WOnly" not in out, out
 
 
 def test_convert_needs_object_or_pose_mode(scene):

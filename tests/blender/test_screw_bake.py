@@ -587,3 +587,62 @@ def test_a_driven_or_nla_animated_delta_is_refused(scene):
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"ERROR"} and "Delta: NLA strip(s) Deltas/Lift animate its delta transform" in out, out
     assert snapshot(ob) == before
+
+
+@pytest.mark.parametrize("dscale", [(0.0, 1.0, 1.0), (-1.0, 1.0, 1.0)])
+def test_world_space_refuses_a_zero_or_mirroring_scale(scene, dscale):
+    # A zero scale has no rotation to decompose; a mirror decomposes into other channels.
+    parent = bpy.data.objects.new("P", None)
+    scene.collection.objects.link(parent)
+    parent.rotation_euler = (0.3, 0.0, 0.5)
+    ob = delta_mover(scene, "XYZ", dscale=dscale, parent=parent)
+    select_only(ob)
+    before = snapshot(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, space="WORLD")
+    assert result == {"ERROR"} and "world space needs a positive scale" in out, out
+    assert snapshot(ob) == before
+
+
+def test_a_delta_moved_by_an_fcurve_modifier_is_refused(scene):
+    ob = delta_mover(scene, "XYZ")
+    fc = ob.animation_data.action.fcurves.new("delta_location", index=0)
+    fc.modifiers.new("GENERATOR").coefficients = (0.0, 0.1)  # delta_location.x = 0.1 frame, no keys
+    select_only(ob)
+    before = snapshot(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "delta_location[0] is animated" in out, out
+    assert snapshot(ob) == before
+
+
+def test_a_mirrored_scale_is_interpolated_log_linearly_like_a_positive_one(scene):
+    for sign in (1.0, -1.0):
+        ob = bpy.data.objects.new(f"S{sign:+.0f}", None)
+        scene.collection.objects.link(ob)
+        for f, s in ((1, 1.0), (21, 4.0)):
+            ob.scale = (s, 1, 1)
+            ob.keyframe_insert("scale", frame=f)
+            ob.keyframe_insert("location", frame=f)
+        ob.delta_scale = (sign, 1, 1)
+        select_only(ob)
+        assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
+        scene.frame_set(11)
+        assert abs(ob.scale.x - 2.0) < 1e-6, (sign, ob.scale.x)  # sqrt(1 * 4): halfway in log scale
+
+
+def test_key_poses_take_animated_deltas_at_each_key(scene):
+    # The panel and the overlay show the screw between the poses Blender shows at the keys.
+    ob = bpy.data.objects.new("A", None)
+    scene.collection.objects.link(ob)
+    for f, a, dx in ((1, 0.0, 0.0), (21, 1.5, 2.0)):
+        ob.rotation_euler = (0, 0, a)
+        ob.keyframe_insert("rotation_euler", frame=f)
+        ob.delta_location = (dx, 0, 0)
+        ob.keyframe_insert("delta_location", frame=f)
+    sb = addon_module("screw_bake")
+    loc, q, _scale = sb.key_poses(sb.Target(ob, ob, ""), np.array([1.0, 21.0]))
+    for i, f in enumerate((1, 21)):
+        scene.frame_set(f)
+        basis = ob.matrix_basis
+        assert np.allclose(loc[:, i], basis.translation, atol=1e-6)
+        got = Quaternion(q[i])
+        assert got.rotation_difference(basis.to_quaternion()).angle < 1e-6
