@@ -14,7 +14,7 @@ import numpy as np
 
 import rotkit
 
-from . import action_api, convert, rotation_channels, sampling, scenes
+from . import action_api, convert, rotation_channels, sampling, scenes, screw_bake
 from .screw_bake import Target
 
 MODES = ("QUATERNION", "AXIS_ANGLE", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
@@ -53,15 +53,7 @@ def delta_quat(target: Target, mode: str) -> np.ndarray:
     """
     if target.path:
         return np.array([1.0, 0.0, 0.0, 0.0])
-    ob = target.owner
-    if mode == "QUATERNION":
-        q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)  # [w, x, y, z], as stored
-        n = np.linalg.norm(q)
-        # Blender normalizes it, and a zero one becomes (0, 1, 0, 0): a half turn about X.
-        return q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])
-    if mode == "AXIS_ANGLE":
-        return np.array([1.0, 0.0, 0.0, 0.0])
-    return rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), mode)
+    return screw_bake.delta_quat(target.owner, mode)
 
 
 def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertPlan | None:

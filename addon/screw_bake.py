@@ -79,19 +79,35 @@ class Deltas:
 _IDENTITY_Q = np.array([1.0, 0.0, 0.0, 0.0])
 
 
-def delta_rotation_prop(owner) -> str | None:
-    """The delta rotation property Blender applies in owner's rotation mode: delta_rotation_quaternion
+def delta_rotation_prop(mode: str) -> str | None:
+    """The delta rotation property Blender applies in rotation mode `mode`: delta_rotation_quaternion
     in QUATERNION mode, delta_rotation_euler (in the mode's own order) in Euler modes, none in AXIS_ANGLE."""
-    if owner.rotation_mode == "QUATERNION":
+    if mode == "QUATERNION":
         return "delta_rotation_quaternion"
-    return "delta_rotation_euler" if owner.rotation_mode in sampling.EULER_ORDERS else None
+    return "delta_rotation_euler" if mode in sampling.EULER_ORDERS else None
 
 
 def delta_props(owner) -> list[tuple[str, int]]:
     """The delta properties that change owner's transform in its rotation mode, with their sizes."""
-    rot = delta_rotation_prop(owner)
+    rot = delta_rotation_prop(owner.rotation_mode)
     return [("delta_location", 3)] + ([(rot, 4 if rot == "delta_rotation_quaternion" else 3)] if rot else []) + [
         ("delta_scale", 3)]
+
+
+def delta_quat(ob, mode: str, value=None) -> np.ndarray:
+    """The delta rotation Blender applies to object ob in rotation mode `mode`, [w, x, y, z]: its
+    delta_rotation_quaternion normalized (a zero one is what Blender's normalize_qt makes of it,
+    (0, 1, 0, 0), a half turn about X), its delta_rotation_euler in the mode's order, or none in
+    AXIS_ANGLE. value: that property's value, or values (M, k) for (M, 4); default its current one."""
+    prop = delta_rotation_prop(mode)
+    if prop is None:
+        shape = np.shape(value)[:-1] if value is not None else ()
+        return np.broadcast_to(_IDENTITY_Q, (*shape, 4)).copy()
+    v = np.asarray(getattr(ob, prop) if value is None else value, dtype=np.float64)
+    if prop == "delta_rotation_euler":
+        return rotkit.quat_from_euler(v, mode)
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.where(n > 0, v / np.where(n > 0, n, 1.0), [0.0, 1.0, 0.0, 0.0])
 
 
 def deltas(target: Target) -> Deltas | None:
@@ -101,15 +117,7 @@ def deltas(target: Target) -> Deltas | None:
     ob = target.owner
     loc = np.array(ob.delta_location, dtype=np.float64)
     scale = np.array(ob.delta_scale, dtype=np.float64)
-    prop = delta_rotation_prop(ob)
-    if prop == "delta_rotation_quaternion":
-        q = np.array(ob.delta_rotation_quaternion, dtype=np.float64)
-        n = np.linalg.norm(q)
-        q = q / n if n > 0 else np.array([0.0, 1.0, 0.0, 0.0])  # Blender's normalize_qt turns a zero one into this
-    elif prop == "delta_rotation_euler":
-        q = rotkit.quat_from_euler(np.array(ob.delta_rotation_euler, dtype=np.float64), ob.rotation_mode)
-    else:
-        q = _IDENTITY_Q
+    q = delta_quat(ob, ob.rotation_mode)
     if not np.any(loc) and np.all(scale == 1.0) and np.array_equal(q, _IDENTITY_Q):
         return None
     return Deltas(loc, q, scale)
@@ -157,23 +165,30 @@ def _check(target: Target, opts: BakeOptions) -> None:
 def _check_static_deltas(target: Target) -> None:
     """Refuse an animated delta transform: the baked channels are written under the deltas as they
     are now, and a delta that moves on its own would move the object off the screw."""
+    why = _delta_animation(target)
+    if why:
+        raise BakeError(f"{target.label}: {why}")
+
+
+def _delta_animation(target: Target) -> str:
+    """What animates the target's delta transform (a driver, live F-curve or NLA strip), or ''."""
     ob = target.ob
-    props = delta_props(target.owner)
-    paths = {p for p, _ in props}
+    paths = {p for p, _ in delta_props(target.owner)}
     ad = ob.animation_data
     if ad is not None:
         for d in ad.drivers:
             if d.data_path in paths:
-                raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; a delta transform must "
-                                "stay still to bake under it (remove the driver first)")
+                return (f"{d.data_path}[{d.array_index}] is driven; a delta transform must stay still to bake "
+                        "under it (remove the driver first)")
     for fc in action_api.curves_on(ob, paths):
         if not fc.is_empty and not fc.mute:  # keys, or a modifier (e.g. Generator) that moves it
-            raise BakeError(f"{target.label}: {fc.data_path}[{fc.array_index}] is animated; a delta transform must "
-                            "stay still to bake under it (remove its keys first)")
+            return (f"{fc.data_path}[{fc.array_index}] is animated; a delta transform must stay still to bake "
+                    "under it (remove its keys first)")
     strips = action_api.nla_strips_on(ob, paths)
     if strips:
-        raise BakeError(f"{target.label}: NLA strip(s) {', '.join(strips)} animate its delta transform, which the "
-                        "bake cannot carry over; remove those channels first")
+        return (f"NLA strip(s) {', '.join(strips)} animate its delta transform, which the bake cannot carry "
+                "over; remove those channels first")
+    return ""
 
 
 def _range_keys(target: Target, opts: BakeOptions) -> np.ndarray:
@@ -202,28 +217,15 @@ def key_poses(target: Target, frames):
     from the channels and (objects) the deltas, in the channels' space (matrix_basis). Animated deltas
     (which the bake refuses, but the panel and the overlay show) are taken at each frame."""
     loc, q, scale, _rot = _sample(target, frames)
-    if target.path or not _deltas_animated(target):
+    if target.path or not _delta_animation(target):
         return with_deltas(deltas(target), loc, q, scale)
     ob = target.owner
     dl = sampling.sample_property(ob, ob, "", "delta_location", 3, frames)
     ds = sampling.sample_property(ob, ob, "", "delta_scale", 3, frames)
-    prop = delta_rotation_prop(ob)
-    if prop == "delta_rotation_quaternion":
-        dq = sampling.sample_property(ob, ob, "", prop, 4, frames).T
-        n = np.linalg.norm(dq, axis=1, keepdims=True)
-        dq = np.where(n > 0, dq / np.where(n > 0, n, 1.0), [0.0, 1.0, 0.0, 0.0])  # Blender's zero: (0, 1, 0, 0)
-    elif prop == "delta_rotation_euler":
-        dq = rotkit.quat_from_euler(sampling.sample_property(ob, ob, "", prop, 3, frames).T, ob.rotation_mode)
-    else:
-        dq = np.tile(_IDENTITY_Q, (len(np.atleast_1d(frames)), 1))
-    return loc + dl, rotkit.quat_mul(dq, q), scale * ds
-
-
-def _deltas_animated(target: Target) -> bool:
-    paths = {p for p, _ in delta_props(target.owner)}
-    ad = target.ob.animation_data
-    return bool(action_api.curves_on(target.ob, paths) or action_api.nla_strips_on(target.ob, paths)
-                or (ad is not None and any(d.data_path in paths for d in ad.drivers)))
+    prop = delta_rotation_prop(ob.rotation_mode)
+    k = 4 if prop == "delta_rotation_quaternion" else 3
+    values = sampling.sample_property(ob, ob, "", prop, k, frames).T if prop else np.zeros((len(loc[0]), 3))
+    return loc + dl, rotkit.quat_mul(delta_quat(ob, ob.rotation_mode, values), q), scale * ds
 
 
 def _segment_params(target: Target, keys, frames, ease: bool):

@@ -101,6 +101,12 @@ def _umask() -> int:
     return mask
 
 
+def stat_of(path: Path) -> dict:
+    """The size and modification time by which records know a file."""
+    st = path.stat()
+    return {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
+
+
 RUN_ENV = "ROTKIT_BATCH_RUN"  # the run's id, "<time>-<pid of the batch>": in every temporary's name
 
 
@@ -182,21 +188,13 @@ class PendingBlend:
         finally:
             for stray in self.tmp.parent.glob(glob.escape(self.tmp.name) + "?*"):  # Blender's .blend1 / @ files
                 stray.unlink(missing_ok=True)
-        st = self.tmp.stat()
-        self.stat = {"mtime_ns": st.st_mtime_ns, "size": st.st_size}  # kept by the rename
+        self.stat = stat_of(self.tmp)  # kept by the rename
 
     def commit(self) -> None:
         os.replace(self.tmp, self.final)
 
     def discard(self) -> None:
         self.tmp.unlink(missing_ok=True)
-
-
-def atomic_save_blend(final: Path, compress: str = "keep", input_size: int = 0) -> dict:
-    """Save the open file as a copy at final, via a temporary file and a rename; its stat."""
-    pending = PendingBlend(final, compress, input_size)
-    pending.commit()
-    return pending.stat
 
 
 def drop_cached(path: Path) -> None:

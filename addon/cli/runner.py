@@ -40,11 +40,6 @@ def worker_command() -> list[str]:
     return [sys.executable, "-c", _BOOT]  # the bpy module
 
 
-def _stat(path: Path) -> dict:
-    st = path.stat()
-    return {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
-
-
 class Worker:
     """One worker process, fed jobs by one drain thread; stop() may come from the main thread at
     any moment: the process handle is only changed under the lock, and a stopped worker never
@@ -178,6 +173,7 @@ def _job(task, args, out_dir: Path, options: dict, src: Path, rel: Path, taken: 
     if args.in_place and task.writes_blend and not (src.stat().st_mode & 0o222):
         return None, "is read-only; --in-place leaves it alone (make it writable, or use -o)"
     record = out_dir / rel.with_name(rel.name + f".{task.name}.json")
+    last = _read_record(record)  # what this task's last run on this output recorded, or None
     outputs = {"json": str(record)}
     outputs.update({k: str(v) for k, v in task.extra_outputs(record, options).items()})
     if task.writes_blend:
@@ -188,13 +184,16 @@ def _job(task, args, out_dir: Path, options: dict, src: Path, rel: Path, taken: 
         if files.too_long(blend, margin=40):  # room for the temporary name Blender writes first
             return None, (f"its output path {blend} is longer than Blender's limit of "
                           f"{files.BLENDER_PATH_MAX} bytes (with a temporary name); use a shorter -o")
-        if not args.in_place and not args.force and blend.exists() and not _ours(record, blend):
+        if not args.in_place and not args.force and blend.exists() and not _ours(last, blend):
             return None, (f"its output {blend} exists and is not the file {task.name} last wrote there (another "
                           "task's output, or changed since); nothing was replaced. Use another -o, or --force to "
                           "replace it")
-    job = {"task": task.name, "input": str(src), "rel": str(rel), "source": _stat(src),
+    job = {"task": task.name, "input": str(src), "rel": str(rel), "source": files.stat_of(src),
            "options": options, "outputs": outputs}
-    job["skip"] = not args.force and _up_to_date(job, args.in_place)
+    job["skip"] = not args.force and _up_to_date(job, last, args.in_place)
+    if args.in_place and task.writes_blend:
+        # The worker backs the file up just before it replaces it, unless it is what this tool wrote last.
+        job["backup"] = not _is_our_last_output(job, last)
     return job, None
 
 
@@ -206,26 +205,23 @@ def _read_record(path: Path) -> dict | None:
     return record if isinstance(record, dict) else None
 
 
-def _ours(record_path: Path, blend: Path) -> bool:
+def _ours(record: dict | None, blend: Path) -> bool:
     """blend is, byte count and time, the file this task's record says it wrote."""
-    record = _read_record(record_path)
-    return record is not None and record.get("written") == _stat(blend)
+    return record is not None and record.get("written") == files.stat_of(blend)
 
 
-def _is_our_last_output(job: dict) -> bool:
+def _is_our_last_output(job: dict, record: dict | None) -> bool:
     """The input is exactly the file this tool wrote there last (its record says it wrote it,
     not that it left it as it was): nothing in it that a backup does not already hold."""
-    record = _read_record(Path(job["outputs"]["json"]))
     if record is None or record.get("input") != job["input"]:
         return False
     src = Path(job["input"])
     return record.get("written") == job["source"] and src.with_name(src.stem + files.BACKUP_SUFFIX).exists()
 
 
-def _up_to_date(job: dict, in_place: bool) -> bool:
+def _up_to_date(job: dict, record: dict | None, in_place: bool) -> bool:
     """The record says this task ran with these options on the input as it is now, and every
     output is there; a written .blend must be exactly the one the record says was written."""
-    record = _read_record(Path(job["outputs"]["json"]))
     if record is None or record.get("options") != job["options"] or record.get("task") != job["task"]:
         return False
     if record.get("input") != job["input"]:  # the same relative path from another folder
@@ -235,7 +231,7 @@ def _up_to_date(job: dict, in_place: bool) -> bool:
     current = job["source"]
     if in_place:  # the input is the output: up to date if it is what we wrote, or left as it was
         return current in (record.get("written"), record.get("left_as_is"))
-    if "blend" in job["outputs"] and record.get("written") != _stat(Path(job["outputs"]["blend"])):
+    if "blend" in job["outputs"] and record.get("written") != files.stat_of(Path(job["outputs"]["blend"])):
         return False
     return record.get("source") == current
 
@@ -418,10 +414,9 @@ def _run(task, args, signals) -> int:
                     return
                 work = {k: v for k, v in job.items() if k != "skip"}
                 if args.in_place and task.writes_blend:
-                    # The worker backs the file up just before it replaces it: a stopped run leaves no
-                    # backups of files it never started, an unchanged file gets none. Also keeps what
-                    # was edited since an earlier run.
-                    work.update(in_place=True, backup=not _is_our_last_output(job))
+                    # The worker makes the backup (job["backup"]) just before the save: a stopped run
+                    # leaves none of files it never started, an unchanged file gets none.
+                    work["in_place"] = True
                 try:
                     reply = worker.process(work, args.timeout)
                 except Exception as err:  # a bug here must not lose the file from the summary

@@ -34,15 +34,10 @@ def _missing_libraries():
 _written: list[Path] = []
 
 
-def _stat(path: Path) -> dict:
-    st = path.stat()
-    return {"mtime_ns": st.st_mtime_ns, "size": st.st_size}
-
-
 def _unchanged_since_planned(source: Path, job: dict, when: str) -> None:
     """The input is still the file the batch planned for (whether it needs a backup was decided
     from that): else nothing is written for it."""
-    if _stat(source) != job["source"]:
+    if files.stat_of(source) != job["source"]:
         raise RuntimeError(f"it changed {when}; nothing was written for it (run the batch again)")
 
 
