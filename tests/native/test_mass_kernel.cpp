@@ -27,18 +27,23 @@ using testing::Mesh;
 
 struct Reference {
   long double m[11] = {};
-  long double extent = 0;
+  double lo[3], hi[3];  // the corners' bounding box
   std::size_t degenerate = 0;
 };
 
 Reference reference(const MassBlockIn& in, bool shell) {
   Reference r;
+  for (int j = 0; j < 3; ++j) {
+    r.lo[j] = std::numeric_limits<double>::infinity();
+    r.hi[j] = -r.lo[j];
+  }
   for (std::size_t k = 0; k < in.n; ++k) {
     long double p[3][3];
     for (int c = 0; c < 3; ++c)
       for (int j = 0; j < 3; ++j) {
         p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
-        r.extent = std::max(r.extent, std::fabs(p[c][j]));
+        r.lo[j] = std::min(r.lo[j], in.soa[3 * c + j][k]);
+        r.hi[j] = std::max(r.hi[j], in.soa[3 * c + j][k]);
       }
     long double e1[3], e2[3], n[3];
     for (int j = 0; j < 3; ++j) {
@@ -68,7 +73,8 @@ Reference reference(const MassBlockIn& in, bool shell) {
   return r;
 }
 
-// n random triangles (one in eight collinear) around ref, padded as the kernel expects.
+// n random triangles (one in eight collinear) around ref, padded as the kernel
+// expects (triangles whose corners are all the first corner).
 MassBlockIn random_block(std::mt19937_64& rng, std::size_t n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   MassBlockIn in;
@@ -81,7 +87,7 @@ MassBlockIn random_block(std::mt19937_64& rng, std::size_t n) {
   for (std::size_t k = 0; k < n; k += 8)  // c = 2 b - a: collinear
     for (int j = 0; j < 3; ++j) in.soa[6 + j][k] = 2 * in.soa[3 + j][k] - in.soa[j][k];
   for (std::size_t k = n; k < std::min(detail::kMassBlock, (n + 7) / 8 * 8); ++k)
-    for (int j = 0; j < 9; ++j) in.soa[j][k] = in.ref[j % 3];
+    for (int j = 0; j < 9; ++j) in.soa[j][k] = in.soa[j % 3][0];
   return in;
 }
 
@@ -114,7 +120,10 @@ TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
           EXPECT_NEAR(got.m[j], static_cast<double>(want.m[j]), 1e-13 * static_cast<double>(n))
               << name << " n=" << n << " shell=" << shell << " m[" << j << "]";
         }
-        EXPECT_EQ(got.extent, static_cast<double>(want.extent)) << name << " n=" << n;
+        for (int j = 0; j < 3; ++j) {
+          EXPECT_EQ(got.lo[j], want.lo[j]) << name << " n=" << n << " axis " << j;
+          EXPECT_EQ(got.hi[j], want.hi[j]) << name << " n=" << n << " axis " << j;
+        }
         EXPECT_EQ(got.degenerate, want.degenerate) << name << " n=" << n;
       }
     }

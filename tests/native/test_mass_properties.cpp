@@ -265,6 +265,30 @@ TEST(MassProperties, UnusedFarVerticesDoNotMakeAClosedMeshFlat) {
   }
 }
 
+TEST(MassProperties, LooseVerticesFarAwayCostNoPrecision) {
+  // A vertex no triangle uses, far off to one side, must not move the point
+  // the integrals are taken about (it did: the tensor was 70% off at 10^6).
+  const double a = 3.0, b = 2.0, c = 0.5, rho = 7.8, m = rho * a * b * c;
+  const mat3 solid = diag(m / 12 * (b * b + c * c), m / 12 * (a * a + c * c), m / 12 * (a * a + b * b));
+  auto plates = [](double p, double q, double r) {  // the box surface's moment about the axis of extent p
+    return 2 * q * r * (q * q + r * r) / 12 + 2 * p * r * (q * q / 4 + r * r / 12) +
+           2 * p * q * (r * r / 4 + q * q / 12);
+  };
+  const mat3 surface = diag(plates(a, b, c), plates(b, c, a), plates(c, a, b)) * rho;
+  for (double far : {0.0, 1e3, 1e6, 1e9, 1e12}) {
+    Mesh box = testing::grid_box(a, b, c, 3);
+    if (far > 0.0) box.V.insert(box.V.end(), {far, -far / 3, far / 7});
+    const MassProperties r = props(box, MassMode::exact, rho);
+    EXPECT_NEAR(r.volume, a * b * c, 1e-14) << far;
+    EXPECT_LE(glm::length(r.center_of_mass - vec3(a, b, c) / 2.0), 1e-14) << far;
+    EXPECT_LE(rel(r.inertia, solid), 1e-14) << far;
+    EXPECT_NEAR(std::abs(matrix_from_quat(r.principal_orientation)[0].z), 1.0, 1e-12) << far;
+    const MassProperties sh = props(box, MassMode::shell, rho);
+    EXPECT_NEAR(sh.area, 2 * (a * b + b * c + c * a), 1e-13) << far;
+    EXPECT_LE(rel(sh.inertia, surface), 1e-13) << far;
+  }
+}
+
 TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
   const Mesh m = testing::grid_box(1.0, 2.0, 3.0, 2);
   for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {

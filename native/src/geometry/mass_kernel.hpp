@@ -15,8 +15,9 @@ constexpr std::size_t kMassBlock = 256;
 
 // One block in structure-of-arrays form: soa[j][k] is coordinate j of
 // triangle k, j = a.x a.y a.z b.x b.y b.z c.x c.y c.z (absolute positions),
-// n triangles, padded with copies of ref up to a multiple of 8 (the padding
-// adds nothing to the sums and is not counted degenerate).
+// n >= 1 triangles, padded up to a multiple of 8 with triangles whose three
+// corners are all the first triangle's first corner (the padding adds nothing
+// to the sums or the bounding box and is not counted degenerate).
 struct MassBlockIn {
   alignas(64) double soa[9][kMassBlock];
   std::size_t n = 0;
@@ -26,11 +27,11 @@ struct MassBlockIn {
 // The block's sums about ref (x = p - ref), see mass_properties.cpp:
 //   m[0] weight, m[1..3] weight * s, m[4..9] second moments, m[10] the other
 //   measure, with weight = det(a, b, c) (solid) or 2 * area (shell);
-// extent: max |x_i| over all corners; degenerate: triangles with
-// |e1 x e2| <= 1e-12 |e1| |e2| (among the n).
+// lo, hi: the bounding box of the corners (absolute positions); degenerate:
+// triangles with |e1 x e2| <= 1e-12 |e1| |e2| (among the n).
 struct MassBlockOut {
   double m[11];
-  double extent;
+  double lo[3], hi[3];
   std::size_t degenerate;
 };
 

@@ -16,10 +16,11 @@ struct OpsAvx2 {
   static V load(const double* p) { return _mm256_load_pd(p); }
   static void store(double* p, V v) { _mm256_store_pd(p, v); }
   static V sqrt(V v) { return _mm256_sqrt_pd(v); }
+  static V min(V a, V b) { return _mm256_min_pd(a, b); }
   static V max(V a, V b) { return _mm256_max_pd(a, b); }
-  static V abs(V v) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), v); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))); }
   static double sum(V v) { return lanes_sum<OpsAvx2>(v); }
+  static double hmin(V v) { return lanes_min<OpsAvx2>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx2>(v); }
   typedef std::uint32_t U __attribute__((vector_size(32)));
   typedef std::int32_t S __attribute__((vector_size(32)));

@@ -16,10 +16,11 @@ struct OpsAvx512 {
   static V load(const double* p) { return _mm512_load_pd(p); }
   static void store(double* p, V v) { _mm512_store_pd(p, v); }
   static V sqrt(V v) { return _mm512_sqrt_pd(v); }
+  static V min(V a, V b) { return _mm512_min_pd(a, b); }
   static V max(V a, V b) { return _mm512_max_pd(a, b); }
-  static V abs(V v) { return _mm512_abs_pd(v); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)); }
   static double sum(V v) { return lanes_sum<OpsAvx512>(v); }
+  static double hmin(V v) { return lanes_min<OpsAvx512>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx512>(v); }
   typedef std::uint32_t U __attribute__((vector_size(64)));
   typedef std::int32_t S __attribute__((vector_size(64)));

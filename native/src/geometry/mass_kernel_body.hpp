@@ -22,13 +22,20 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   const V tiny = Ops::set1(1e-24);
   V acc[11];
   for (auto& a : acc) a = Ops::set1(0.0);
-  V ext = Ops::set1(0.0);
+  V lo[3], hi[3];
+  for (int j = 0; j < 3; ++j) lo[j] = hi[j] = Ops::set1(in.soa[j][0]);
   std::size_t degenerate = 0;
-  const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes are copies of ref: zero contributions
+  const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes: a corner thrice, zero contributions
   for (std::size_t k = 0; k < n; k += W) {
-    const V ax = Ops::load(in.soa[0] + k) - rx, ay = Ops::load(in.soa[1] + k) - ry, az = Ops::load(in.soa[2] + k) - rz;
-    const V bx = Ops::load(in.soa[3] + k) - rx, by = Ops::load(in.soa[4] + k) - ry, bz = Ops::load(in.soa[5] + k) - rz;
-    const V cx = Ops::load(in.soa[6] + k) - rx, cy = Ops::load(in.soa[7] + k) - ry, cz = Ops::load(in.soa[8] + k) - rz;
+    V p[9];
+    for (int j = 0; j < 9; ++j) p[j] = Ops::load(in.soa[j] + k);
+    for (int j = 0; j < 3; ++j) {
+      lo[j] = Ops::min(lo[j], Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
+      hi[j] = Ops::max(hi[j], Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
+    }
+    const V ax = p[0] - rx, ay = p[1] - ry, az = p[2] - rz;
+    const V bx = p[3] - rx, by = p[4] - ry, bz = p[5] - rz;
+    const V cx = p[6] - rx, cy = p[7] - ry, cz = p[8] - rz;
     const V e1x = bx - ax, e1y = by - ay, e1z = bz - az;
     const V e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
     const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
@@ -53,12 +60,12 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     acc[8] += w * (ay * az + by * bz + cy * cz + sy * sz);
     acc[9] += w * (az * ax + bz * bx + cz * cx + sz * sx);
     acc[10] += kShell ? det : area2;
-    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(ax), Ops::abs(ay)), Ops::abs(az)));
-    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(bx), Ops::abs(by)), Ops::abs(bz)));
-    ext = Ops::max(ext, Ops::max(Ops::max(Ops::abs(cx), Ops::abs(cy)), Ops::abs(cz)));
   }
   for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
-  out.extent = Ops::hmax(ext);
+  for (int j = 0; j < 3; ++j) {
+    out.lo[j] = Ops::hmin(lo[j]);
+    out.hi[j] = Ops::hmax(hi[j]);
+  }
   out.degenerate = degenerate;
 }
 
@@ -140,6 +147,14 @@ double lanes_sum(typename Ops::V v) {
   double s = 0.0;
   for (std::size_t i = 0; i < Ops::width; ++i) s += x[i];
   return s;
+}
+template <class Ops>
+double lanes_min(typename Ops::V v) {
+  alignas(64) double x[Ops::width];
+  Ops::store(x, v);
+  double m = x[0];
+  for (std::size_t i = 1; i < Ops::width; ++i) m = x[i] < m ? x[i] : m;
+  return m;
 }
 template <class Ops>
 double lanes_max(typename Ops::V v) {

@@ -20,10 +20,11 @@ struct OpsSse2 {
   static V load(const double* p) { return _mm_load_pd(p); }
   static void store(double* p, V v) { _mm_store_pd(p, v); }
   static V sqrt(V v) { return _mm_sqrt_pd(v); }
+  static V min(V a, V b) { return _mm_min_pd(a, b); }
   static V max(V a, V b) { return _mm_max_pd(a, b); }
-  static V abs(V v) { return _mm_andnot_pd(_mm_set1_pd(-0.0), v); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b))); }
   static double sum(V v) { return lanes_sum<OpsSse2>(v); }
+  static double hmin(V v) { return lanes_min<OpsSse2>(v); }
   static double hmax(V v) { return lanes_max<OpsSse2>(v); }
   typedef std::uint32_t U __attribute__((vector_size(16)));
   typedef std::int32_t S __attribute__((vector_size(16)));
@@ -42,10 +43,11 @@ struct OpsScalar {
   static V load(const double* p) { return *p; }
   static void store(double* p, V v) { *p = v; }
   static V sqrt(V v) { return std::sqrt(v); }
+  static V min(V a, V b) { return b < a ? b : a; }
   static V max(V a, V b) { return a < b ? b : a; }
-  static V abs(V v) { return std::abs(v); }
   static unsigned mask_le(V a, V b) { return a <= b; }
   static double sum(V v) { return v; }
+  static double hmin(V v) { return v; }
   static double hmax(V v) { return v; }
   typedef std::uint32_t U __attribute__((vector_size(16)));  // GCC's generic vectors
   typedef std::int32_t S __attribute__((vector_size(16)));

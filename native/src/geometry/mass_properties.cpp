@@ -41,17 +41,22 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 //   [4..9]   weight * (aa + bb + cc + ss) for xx, yy, zz, xy, yz, zx (s = a + b + c)
 //   [10]     the other measure: 2 A (solid) or 6 V (shell)
 // with weight = det(a, b, c) (solid) or |(b - a) x (c - a)| (shell).
-// The reference point is the center of the vertices' bounding box, so |x|
-// stays within the mesh's extent however far the mesh is from the origin
-// (DESIGN trap 7), and a mesh symmetric about that center gets sums symmetric
-// to rounding (an axis-aligned box's tensor comes out exactly diagonal, its
-// principal frame the identity). The AVX2 and AVX-512 kernels use FMA, so the
-// last bits can differ between CPUs.
+// The reference point is the center of the bounding box of the triangles'
+// corners, so |x| stays within the mesh's extent however far the mesh is from
+// the origin (DESIGN trap 7), and a mesh symmetric about that center gets sums
+// symmetric to rounding (an axis-aligned box's tensor comes out exactly
+// diagonal, its principal frame the identity). It is found without a pass of
+// its own: the integrals are taken about the center of all the vertices' box
+// (one pass over the vertices, which also checks them finite), and again about
+// the corners' box center only where the two differ -- where loose vertices lie
+// outside the triangles' box, and could lie far away. The AVX2 and AVX-512
+// kernels use FMA, so the last bits can differ between CPUs.
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
   vec3 ref{0.0};
   double extent = 0.0;  // max |x_i| over all corners
+  vec3 lo{0.0}, hi{0.0};  // the corners' bounding box
 };
 
 
@@ -71,7 +76,7 @@ template <class I>
 struct alignas(64) Part {
   std::size_t t0 = 0, t1 = 0;
   Neumaier total[11];
-  double extent = 0.0;
+  double lo[3], hi[3];  // the corners' bounding box
   std::size_t degenerate = 0;
   bool bad_index = false;
   // The part's edge entries filed under their smaller vertex v: the first
@@ -106,8 +111,9 @@ inline void file(std::uint32_t* cnt, std::uint32_t* slots, std::vector<std::uint
 // (hi << 1 | par) under mi. The sort is branch-free: which corner is the
 // smallest varies from triangle to triangle in most meshes (branches on it cost
 // a quarter more time where it does). Returns false, with nothing filed past
-// the triangle, at an index out of range.
-template <class I>
+// the triangle, at an index out of range. Without kFile, only the gather (and
+// the range check).
+template <bool kFile, class I>
 bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __restrict tb, std::size_t n,
                      double (*__restrict soa)[detail::kMassBlock], Part& p) {
   using U = std::make_unsigned_t<I>;
@@ -135,7 +141,7 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
       soa[3 + j][k] = pb[j];
       soa[6 + j][k] = pc[j];
     }
-    if (__builtin_expect(lo == mi || mi == hi, 0)) continue;  // a repeated index: degenerate, no edges
+    if (!kFile || __builtin_expect(lo == mi || mi == hi, 0)) continue;  // a repeated index: degenerate, no edges
     const std::uint32_t par = static_cast<std::uint32_t>(s1 ^ s2 ^ s3);
     const std::uint32_t m2 = static_cast<std::uint32_t>(mi) << 1, h2 = static_cast<std::uint32_t>(hi) << 1;
     const std::uint32_t r = cnt[lo];
@@ -153,31 +159,41 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
 }
 
 // The sweep over one part, block by block: the range check, the gather of the
-// block into a structure-of-arrays copy and the filing of its edge entries
-// (gather_and_file), then the integrals (the SIMD kernel) on it. The
-// triangles are read once, while the block is in cache.
+// block into a structure-of-arrays copy and (with file_edges) the filing of
+// its edge entries (gather_and_file), then the integrals (the SIMD kernel) on
+// it. The triangles are read once, while the block is in cache.
 template <class I>
-void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, Part& p) {
+void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, bool file_edges, Part& p) {
   const detail::MassKernel kernel = detail::mass_kernel();
   auto in = std::make_unique<detail::MassBlockIn>();
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
-  std::fill(p.count, p.count + nv, 0u);  // here, on the part's own thread
+  for (auto& t : p.total) t = Neumaier{};
+  p.degenerate = 0;
+  for (int j = 0; j < 3; ++j) {
+    p.lo[j] = std::numeric_limits<double>::infinity();
+    p.hi[j] = -std::numeric_limits<double>::infinity();
+  }
+  if (file_edges) std::fill(p.count, p.count + nv, 0u);  // here, on the part's own thread
   for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
     const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
-    if (!gather_and_file(V, nv, T + 3 * b0, n, in->soa, p)) {
+    if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * b0, n, in->soa, p)
+                     : gather_and_file<false>(V, nv, T + 3 * b0, n, in->soa, p))) {
       p.bad_index = true;
       return;
     }
     const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
     for (std::size_t k = n; k < padded; ++k)
-      for (int j = 0; j < 9; ++j) in->soa[j][k] = in->ref[j % 3];
+      for (int j = 0; j < 9; ++j) in->soa[j][k] = in->soa[j % 3][0];
     in->n = n;
     detail::MassBlockOut out;
     kernel(*in, shell, out);
     for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
-    p.extent = std::max(p.extent, out.extent);
+    for (int j = 0; j < 3; ++j) {
+      p.lo[j] = std::min(p.lo[j], out.lo[j]);
+      p.hi[j] = std::max(p.hi[j], out.hi[j]);
+    }
     p.degenerate += out.degenerate;
   }
 }
@@ -400,15 +416,27 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     parts[k].slots = scratch.words() + k * stride;
     parts[k].count = scratch.words() + np * stride + k * nv;
   }
-  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, parts[k]); });
+  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, true, parts[k]); });
   for (int k = 0; k < np; ++k)
     if (parts[k].bad_index) bad_index(T, nt, nv);
+  for (int j = 0; j < 3; ++j) {
+    s.lo[j] = std::min(parts[0].lo[j], parts[np - 1].lo[j]);
+    s.hi[j] = std::max(parts[0].hi[j], parts[np - 1].hi[j]);
+  }
+  // Vertices outside the triangles' box moved the center: the integrals again,
+  // about the corners' box center (the same formula, so equal boxes give equal
+  // centers and no second pass).
+  const vec3 center = 0.5 * s.lo + 0.5 * s.hi;
+  if (center != s.ref) {
+    s.ref = center;
+    run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, false, parts[k]); });
+  }
   for (int j = 0; j < 11; ++j) {
     Neumaier t = parts[0].total[j];
     if (threaded) t.add(parts[1].total[j].value());
     s.m[j] = t.value();
   }
-  s.extent = std::max(parts[0].extent, parts[np - 1].extent);
+  for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
   s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
   // (A second thread costs ~50 us to start: only for long lists.)
