@@ -7,6 +7,7 @@
 #include "parallel.hpp"
 #include "bind.hpp"
 #include "rotkit/math/euler.hpp"
+#include "rotkit/math/quat.hpp"
 
 namespace rotkit::bind {
 
@@ -26,20 +27,29 @@ Array euler_sequence_from_quat_py(py::handle q_obj, const std::string& order_nam
   for (auto d : q.batch) sequences *= static_cast<std::size_t>(d);
   Arg start;
   const bool has_start = !start_obj.is_none();
+  if (has_start) start = take(start_obj, fn, "start", {3});
+  // The sequences' leading shape and start's broadcast together; out_q[s] and
+  // out_start[s] are output sequence s's sequence of q and row of start.
+  Shape batch = q.batch;
+  std::vector<std::size_t> out_q, out_start;
   if (has_start) {
-    start = take(start_obj, fn, "start", {3});
-    if (start.batch != q.batch)
-      throw py::value_error(std::string(fn) + ": argument 'start' must have shape " + shape_str(q.batch) +
-                            " + (3,) to match 'q', got " + shape_str(start.batch) + " + (3,)");
+    const Broadcast b = broadcast(fn, {{"q", &q}, {"start", &start}});
+    batch = b.shape;
+    BatchCursor cur(b);
+    for (std::size_t s = 0; s < b.size; ++s, cur.next()) {
+      out_q.push_back(cur.offset(0));
+      out_start.push_back(cur.offset(1));
+    }
+  } else {
+    for (std::size_t s = 0; s < sequences; ++s) out_q.push_back(s);
   }
   const double* qp = q.data();
-  for (std::size_t i = 0; i < sequences * n; ++i) {
-    const double* e = qp + 4 * i;
-    if (e[0] == 0.0 && e[1] == 0.0 && e[2] == 0.0 && e[3] == 0.0)
-      throw py::value_error(std::string(fn) + ": argument 'q' has a zero quaternion at element " + std::to_string(i));
-  }
+  for (std::size_t i = 0; i < sequences * n; ++i)
+    if (!quat_is_nonzero(quat_from_wxyz(qp + 4 * i)))
+      throw py::value_error(std::string(fn) + ": argument 'q' has a zero quaternion (norm 0), which is no rotation, " +
+                            "at element " + std::to_string(i));
   Shape core{static_cast<py::ssize_t>(n), 3};
-  Array out = make_out(q.batch, core);
+  Array out = make_out(batch, core);
   double* o = out.mutable_data();
   const double* sp = has_start ? start.data() : nullptr;
   {
@@ -47,25 +57,26 @@ Array euler_sequence_from_quat_py(py::handle q_obj, const std::string& order_nam
     // The two solutions of every element (the costly part) on two threads, then
     // the choice in order along each sequence.
     const std::size_t total = sequences * n;
-    std::vector<double> second(3 * total);
+    std::vector<double> first(3 * total), second(3 * total);
     split_in_two(total, kParallelItems, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         vec3 e2;
-        vec3_to(euler_solutions_from_quat(quat_from_wxyz(qp + 4 * i), order, &e2), o + 3 * i);
+        vec3_to(euler_solutions_from_quat(quat_from_wxyz(qp + 4 * i), order, &e2), first.data() + 3 * i);
         vec3_to(e2, second.data() + 3 * i);
       }
     });
-    for (std::size_t s = 0; s < sequences; ++s) {
+    for (std::size_t s = 0; s < out_q.size(); ++s) {
       double* os = o + 3 * n * s;
-      const double* ss = second.data() + 3 * n * s;
+      const double* fs = first.data() + 3 * n * out_q[s];
+      const double* ss = second.data() + 3 * n * out_q[s];
       vec3 prev;
       for (std::size_t i = 0; i < n; ++i) {
-        const vec3 e1 = vec3_from(os + 3 * i), e2 = vec3_from(ss + 3 * i);
+        const vec3 e1 = vec3_from(fs + 3 * i), e2 = vec3_from(ss + 3 * i);
         vec3 e;
         if (i == 0 && !sp)
           e = l1(e1) > l1(e2) ? e2 : e1;  // as euler_from_quat
         else
-          e = euler_pick_compatible(e1, e2, i == 0 ? vec3_from(sp + 3 * s) : prev);
+          e = euler_pick_compatible(e1, e2, i == 0 ? vec3_from(sp + 3 * out_start[s]) : prev);
         vec3_to(e, os + 3 * i);
         prev = e;
       }
@@ -84,7 +95,8 @@ void bind_sequence(py::module_& m) {
 q: (..., n, 4) [w, x, y, z] (normalized first); each sequence runs along axis -2.
 order as in quat_from_euler. Element i is euler_from_quat(q[i], order,
 compatible=result[i - 1]); the first uses `start` ((..., 3), e.g. the original
-angles) as its compatible set, or none. No 360-degree jumps and no branch flips
+angles; its leading shape broadcasts with q's sequences) as its compatible set,
+or none. No 360-degree jumps and no branch flips
 between neighbours: what an F-curve needs. Returns (..., n, 3) float64.)doc");
 }
 

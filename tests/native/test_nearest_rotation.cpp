@@ -33,5 +33,29 @@ TEST(NearestRotation, RejectsReflectionsAndSingular) {
   EXPECT_EQ(orthonormality_error(mat3(1.0)), 0.0);
 }
 
+TEST(NearestRotation, ConditioningNotDeterminantDecides) {
+  // M = R (Q^T diag(s) Q): polar factor R. One large scale (det(M / |M|_F) =
+  // 1e-14) was refused as singular; det +1e-20 was called a reflection.
+  std::mt19937_64 rng(9);
+  const mat3 R = matrix_from_quat(testing::random_quat(rng)), Q = matrix_from_quat(testing::random_quat(rng));
+  const struct {
+    vec3 s;
+    MatrixIssue want;
+    double tol;
+  } cases[] = {
+      {{1e7, 1, 1}, MatrixIssue::ok, 1e-8},        {{1, 1e-10, 1e-10}, MatrixIssue::ok, 1e-5},
+      {{1e200, 1e200, 2e200}, MatrixIssue::ok, 1e-14}, {{1e-170, 1e-170, 3e-170}, MatrixIssue::ok, 1e-14},
+      {{1, 1e-10, -1e-10}, MatrixIssue::reflection, 0}, {{1e7, 1, -1}, MatrixIssue::reflection, 0},
+      {{1, 1, 1e-15}, MatrixIssue::singular, 0},      {{1, 1e-15, -1e-15}, MatrixIssue::singular, 0},
+  };
+  for (const auto& c : cases) {
+    mat3 S(0.0);
+    for (int i = 0; i < 3; ++i) S[i][i] = c.s[i];
+    mat3 got(0.0);
+    EXPECT_EQ(nearest_rotation(R * (glm::transpose(Q) * S * Q), &got), c.want) << c.s.x << " " << c.s.y << " " << c.s.z;
+    if (c.want == MatrixIssue::ok) EXPECT_LE(testing::max_abs_diff(got, R), c.tol) << c.s.x << " " << c.s.y;
+  }
+}
+
 }  // namespace
 }  // namespace rotkit

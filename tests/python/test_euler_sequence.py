@@ -55,5 +55,35 @@ def test_bad_input():
         rotkit.euler_sequence_from_quat(np.zeros((3, 4)), "XYZ")
     with pytest.raises(ValueError, match="argument 'order'"):
         rotkit.euler_sequence_from_quat(np.array([[1.0, 0, 0, 0]]), "XYX")
-    with pytest.raises(ValueError, match="argument 'start'"):
-        rotkit.euler_sequence_from_quat(np.array([[1.0, 0, 0, 0]]), "XYZ", start=np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="leading shapes do not broadcast"):
+        rotkit.euler_sequence_from_quat(np.zeros((3, 5, 4)) + [1.0, 0, 0, 0], "XYZ", start=np.zeros((2, 3)))
+    # Below |q| ~ 1.5e-154 a quaternion is zero, as everywhere else (it was silently NaN).
+    with pytest.raises(ValueError, match="zero quaternion .* at element 1"):
+        rotkit.euler_sequence_from_quat(np.array([[1.0, 0, 0, 0], [1e-170, 1e-170, 0, 0]]), "XYZ")
+
+
+@pytest.mark.parametrize("scale", [1e-150, 1e150, 1e170, 1e300])
+def test_any_finite_magnitude_reads_the_rotation(scale):
+    # A 90-degree turn about X at any magnitude: 1e170 gave the identity.
+    q = np.array([[1.0, 1.0, 0, 0], [1.0, 0.9, 0.1, 0]]) * scale
+    want = Rotation.from_quat(q[:, [1, 2, 3, 0]] / scale).as_euler("xyz")
+    assert np.max(np.abs(rotkit.euler_sequence_from_quat(q, "XYZ") - want)) < 1e-15
+
+
+def test_start_broadcasts_with_the_sequences():
+    # One start row for every sequence, or one sequence for every start row (numpy rules).
+    q = rotkit.quat_from_euler(np.array([[[3.0, 0.1, 0.2], [3.1, 0.1, 0.2]]] * 2), "XYZ")  # (2, 2, 4)
+    start = np.array([-3.2, 0.1, 0.2])
+    got = rotkit.euler_sequence_from_quat(q, "XYZ", start=start)
+    assert got.shape == (2, 2, 3)
+    for s in range(2):  # each as the one-sequence call with its own start row
+        one = rotkit.euler_sequence_from_quat(q[s], "XYZ", start=start)
+        assert np.array_equal(got[s], one)
+    starts = np.array([[-3.2, 0.1, 0.2], [3.0, 0.1, 0.2], [3.0 + 2 * np.pi, 0.1, 0.2]])
+    fan = rotkit.euler_sequence_from_quat(q[0], "XYZ", start=starts)  # (2, 4) with (3, 3): (3, 2, 3)
+    assert fan.shape == (3, 2, 3)
+    # The first frame is the solution nearest its own start: the 2 pi shifts follow the start.
+    assert np.allclose(fan[:, 0, 0], [3.0 - 2 * np.pi, 3.0, 3.0 + 2 * np.pi])
+    for k in range(3):  # each a rotation of the input
+        back = rotkit.quat_from_euler(fan[k], "XYZ")
+        assert np.max(np.abs(np.abs(np.sum(back * q[0], axis=-1)) - 1)) < 1e-15

@@ -59,13 +59,13 @@ def test_slerp_tiny_angles_float32_and_float64():
     for angle in (1e-5, 1e-9, 1e-14):
         b = rotkit.quat_from_axis_angle([0, 0, 1], angle)
         q = rotkit.quat_slerp(a, b, 0.25)
-        assert rotkit.quat_angle(a, q) == pytest.approx(0.25 * angle, rel=1e-8)
+        assert rotkit.quat_angle(a, q) == pytest.approx(0.25 * angle, rel=1e-8, abs=0)
     a32 = np.array([1, 0, 0, 0], dtype=np.float32)
     b32 = np.array([1, 1e-6, 0, 0], dtype=np.float32)
     q = rotkit.quat_slerp(a32, b32, 0.5)
     assert q.dtype == np.float64
     ref = 0.5 * rotkit.quat_angle(a32.astype(float), b32.astype(float))
-    assert rotkit.quat_angle(a32.astype(float), q) == pytest.approx(ref, rel=1e-9)
+    assert rotkit.quat_angle(a32.astype(float), q) == pytest.approx(ref, rel=1e-9, abs=0)
 
 
 def test_slerp_non_unit_inputs_are_normalized(rng):

@@ -3,7 +3,7 @@ import pytest
 import pytransform3d.transformations as pt
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from oracles import quat_dist, random_transforms, screw_matrix
+from oracles import quat_dist, random_quats, random_transforms, screw_matrix
 
 import rotkit
 
@@ -155,6 +155,14 @@ def test_blend_matches_a_numpy_dlb_and_stays_rigid(rng):
     )
     mid = rotkit.dq_blend(np.stack([a, close], axis=1), [0.5, 0.5])
     assert np.max(quat_dist(mid, rotkit.dq_sclerp(a, close, 0.5))) < 1e-8
+
+
+@pytest.mark.parametrize("scale", [1e-160, 1e-300, 1e150, 1e300])
+def test_blend_does_not_depend_on_the_weights_scale(rng, scale):
+    # Tiny weights were refused as "weights cancel"; the blend of w and c w is the same for any c > 0.
+    dqs = rotkit.dq_from_transform(random_quats(rng, 3), rng.normal(size=(3, 3)))
+    w = np.array([0.2, 0.5, 0.3])
+    assert np.max(np.abs(rotkit.dq_blend(dqs, w * scale) - rotkit.dq_blend(dqs, w))) < 1e-15
 
 
 def test_blend_rejects_cancelling_weights():

@@ -310,7 +310,8 @@ def euler_sequence_from_quat(q: typing.Any, order: str = 'XYZ', start: typing.An
     q: (..., n, 4) [w, x, y, z] (normalized first); each sequence runs along axis -2.
     order as in quat_from_euler. Element i is euler_from_quat(q[i], order,
     compatible=result[i - 1]); the first uses `start` ((..., 3), e.g. the original
-    angles) as its compatible set, or none. No 360-degree jumps and no branch flips
+    angles; its leading shape broadcasts with q's sequences) as its compatible set,
+    or none. No 360-degree jumps and no branch flips
     between neighbours: what an F-curve needs. Returns (..., n, 3) float64.
     """
 def fcurves_sample(co: typing.Any, handle_left: typing.Any, handle_right: typing.Any, interpolation: typing.Any, key_counts: typing.Any, extrapolation: typing.Any, frames: typing.Any) -> numpy.typing.NDArray[numpy.float64]:

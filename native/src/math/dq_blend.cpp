@@ -1,5 +1,6 @@
 #include "rotkit/math/dq_blend.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rotkit/math/quat.hpp"
@@ -9,13 +10,21 @@ namespace rotkit {
 bool dq_blend(const DualQuat* dqs, const double* w, std::size_t n, DualQuat* out) {
   if (n == 0) return false;
   std::size_t pivot = 0;
-  for (std::size_t i = 1; i < n; ++i)
+  double top = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
     if (w[i] > w[pivot]) pivot = i;
+    top = std::max(top, std::abs(w[i]));
+  }
+  if (!(top > 0.0)) return false;
+  // The blend does not depend on the weights' scale: bring them near 1 by a
+  // power of two (exact, so ordinary weights give the same bits), so tiny or
+  // huge ones neither underflow nor overflow the sums.
+  const int e = std::ilogb(top);
   const quat pr = quat_normalize(dqs[pivot].real);
   quat r(0.0, 0.0, 0.0, 0.0), du(0.0, 0.0, 0.0, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv = 1.0 / std::sqrt(glm::dot(dqs[i].real, dqs[i].real));
-    const double s = glm::dot(pr, dqs[i].real) < 0.0 ? -w[i] * inv : w[i] * inv;
+    const double wi = std::ldexp(w[i], -e) / quat_norm(dqs[i].real);
+    const double s = glm::dot(pr, dqs[i].real) < 0.0 ? -wi : wi;
     r += s * dqs[i].real;
     du += s * dqs[i].dual;
   }

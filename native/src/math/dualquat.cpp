@@ -18,9 +18,9 @@ DualQuat dq_normalize(const DualQuat& d) {
   // Unit to rounding already: keep it bit for bit (exact ScLERP endpoints).
   if (std::abs(n2 - 1.0) <= 4.0 * DBL_EPSILON && std::abs(rd) <= 4.0 * DBL_EPSILON * std::sqrt(glm::dot(d.dual, d.dual)))
     return d;
-  const double inv = 1.0 / std::sqrt(n2);
-  const quat r = d.real * inv;
-  quat du = d.dual * inv;
+  const double n = n2 <= DBL_MAX ? std::sqrt(n2) : quat_norm(d.real);
+  const quat r = d.real / n;
+  quat du = d.dual / n;
   du -= glm::dot(r, du) * r;
   return {r, du};
 }

@@ -23,17 +23,68 @@ double orthonormality_error(const mat3& M) {
   return e;
 }
 
+namespace {
+
+// The numerical rank and the sign of det X (|X|_F = 1): a QR factorization
+// with column pivoting (Gram-Schmidt, each projection taken twice), det X =
+// sign * r11 r22 r33. |r33| is within a small factor of the smallest singular
+// value and known to a few ulps of r11, so its sign is reliable while |r33| is
+// well above that. (The determinant from cofactors carries an error of a few
+// ulps of |X|^3 = 1, so a threshold on it must sit far above 1e-16, and then
+// rejects well-conditioned matrices with one large scale: diag(1e7, 1, 1)
+// scaled to |X|_F = 1 has det X = 1e-14.)
+MatrixIssue rank_and_sign(const mat3& X, double* det) {
+  vec3 c[3] = {X[0], X[1], X[2]};
+  bool flip = false;
+  auto pivot = [&](int from) {
+    int best = from;
+    for (int j = from + 1; j < 3; ++j)
+      if (glm::dot(c[j], c[j]) > glm::dot(c[best], c[best])) best = j;
+    if (best != from) {
+      std::swap(c[from], c[best]);
+      flip = !flip;
+    }
+  };
+  pivot(0);
+  const double r11 = glm::length(c[0]);
+  if (!(r11 > 0.0)) return MatrixIssue::singular;
+  const vec3 q1 = c[0] / r11;
+  for (int j = 1; j < 3; ++j)
+    for (int pass = 0; pass < 2; ++pass) c[j] -= glm::dot(q1, c[j]) * q1;
+  pivot(1);
+  const double r22 = glm::length(c[1]);
+  if (!(r22 > 1e-13 * r11)) return MatrixIssue::singular;
+  const vec3 q2 = c[1] / r22;
+  for (int pass = 0; pass < 2; ++pass) c[2] -= glm::dot(q2, c[2]) * q2 + glm::dot(q1, c[2]) * q1;
+  const double r33 = glm::dot(glm::cross(q1, q2), c[2]);
+  // Rank below 3 to working precision (cond >~ 1e13): the sign is noise.
+  if (!(std::abs(r33) > 1e-13 * r11)) return MatrixIssue::singular;
+  *det = (flip ? -1.0 : 1.0) * r11 * r22 * r33;
+  return *det < 0.0 ? MatrixIssue::reflection : MatrixIssue::ok;
+}
+
+// det(X) X^-T, column by column.
+mat3 cofactors(const mat3& X) { return mat3(glm::cross(X[1], X[2]), glm::cross(X[2], X[0]), glm::cross(X[0], X[1])); }
+
+}  // namespace
+
 MatrixIssue nearest_rotation(const mat3& M, mat3* R) {
-  const double scale = frobenius(M);
-  if (!(scale > 0.0)) return MatrixIssue::singular;
-  mat3 X = M / scale;
-  const double det = glm::determinant(X);
-  if (det < 0.0) return MatrixIssue::reflection;
-  // det of the scaled matrix vs the product of its singular values: a rank
-  // deficient M has det ~ 0 relative to |M|^3.
-  if (!(det > 1e-12)) return MatrixIssue::singular;
+  // Scaled by the largest entry first: |M|_F itself overflows past ~1e154
+  // and underflows below ~1e-154.
+  double top = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) top = std::max(top, std::abs(M[c][r]));
+  if (!(top > 0.0) || !std::isfinite(top)) return MatrixIssue::singular;
+  mat3 X = M / top;
+  X /= frobenius(X);
+  double det = 0.0;
+  const MatrixIssue issue = rank_and_sign(X, &det);
+  if (issue != MatrixIssue::ok) return issue;
   for (int it = 0; it < 40; ++it) {
-    const mat3 Xit = glm::transpose(glm::inverse(X));
+    // The first step with the determinant whose sign is known (the cofactor
+    // one can have the wrong sign when X is ill-conditioned); after it the
+    // iterates are well-conditioned.
+    const mat3 Xit = it == 0 ? cofactors(X) / det : glm::transpose(glm::inverse(X));
     const double g = std::sqrt(frobenius(Xit) / frobenius(X));
     const mat3 next = 0.5 * (g * X + Xit / g);
     double change = 0.0;

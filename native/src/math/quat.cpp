@@ -6,9 +6,21 @@
 
 namespace rotkit {
 
-bool quat_is_nonzero(const quat& q) {
+double quat_norm(const quat& q) {
   const double n2 = glm::dot(q, q);
-  return n2 > DBL_MIN && std::isfinite(n2);
+  if (n2 >= DBL_MIN && n2 <= DBL_MAX) return std::sqrt(n2);
+  // |q|^2 under- or overflows: scale by a power of two near the largest
+  // component (exact), take the norm, scale back.
+  const double m = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
+  if (!(m > 0.0) || !std::isfinite(m)) return m;  // 0, inf or NaN
+  const int e = std::ilogb(m);
+  const quat t = quat(std::ldexp(q.w, -e), std::ldexp(q.x, -e), std::ldexp(q.y, -e), std::ldexp(q.z, -e));
+  return std::ldexp(std::sqrt(glm::dot(t, t)), e);
+}
+
+bool quat_is_nonzero(const quat& q) {
+  const double n = quat_norm(q);
+  return n * n > DBL_MIN && n <= DBL_MAX;
 }
 
 double safe_norm(double x, double y, double z) {
@@ -27,8 +39,12 @@ vec3 vec_normalize(const vec3& v) {
 quat quat_normalize(const quat& q) {
   const double n2 = glm::dot(q, q);
   if (std::abs(n2 - 1.0) <= 4.0 * DBL_EPSILON) return q;  // unit to rounding: keep it bit for bit
-  const double inv = 1.0 / std::sqrt(n2);
-  return quat(q.w * inv, q.x * inv, q.y * inv, q.z * inv);
+  if (n2 <= DBL_MAX) {
+    const double inv = 1.0 / std::sqrt(n2);
+    return quat(q.w * inv, q.x * inv, q.y * inv, q.z * inv);
+  }
+  const double n = quat_norm(q);  // |q|^2 overflows: 1 / |q| could underflow
+  return quat(q.w / n, q.x / n, q.y / n, q.z / n);
 }
 
 vec3 quat_rotate(const quat& q_in, const vec3& v) {
@@ -90,9 +106,16 @@ void axis_angle_from_quat(const quat& q_in, vec3* axis, double* angle) {
   *axis = s > 0.0 ? v / s : vec3(1.0, 0.0, 0.0);
 }
 
-double quat_angle(const quat& a, const quat& b) {
-  const quat d = glm::conjugate(quat_normalize(a)) * quat_normalize(b);
-  return 2.0 * std::atan2(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), std::abs(d.w));
+double quat_angle(const quat& a_in, const quat& b_in) {
+  // From the chord between the two unit quaternions (same hemisphere):
+  // |a - b| = 2 sin(angle / 4), |a + b| = 2 cos(angle / 4). The differences of
+  // nearby components are exact, so a small angle keeps its relative
+  // precision; the vector part of a^-1 b carries rounding of ~1e-16 absolute.
+  const quat a = quat_normalize(a_in);
+  quat b = quat_normalize(b_in);
+  if (glm::dot(a, b) < 0.0) b = -b;
+  const quat d = a - b, s = a + b;
+  return 4.0 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
 }
 
 }  // namespace rotkit

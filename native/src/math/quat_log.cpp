@@ -17,7 +17,7 @@ quat quat_log(const quat& q) {
 }
 
 quat quat_exp(const quat& p) {
-  const double s = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+  const double s = safe_norm(p.x, p.y, p.z);  // no overflow for huge vector parts
   const double e = std::exp(p.w);
   const double f = e * sinc(s);
   return quat(e * std::cos(s), f * p.x, f * p.y, f * p.z);

@@ -13,9 +13,13 @@ double orthonormality_error(const mat3& M);
 
 // R = the orthonormal polar factor of M (M = R P, P symmetric positive
 // definite): the rotation nearest to M in the Frobenius norm. Removes uniform
-// and non-uniform scale and shear. Returns singular when M is (nearly) rank
-// deficient (det(M / |M|_F) <= 1e-12) and reflection when det M < 0; R is then
-// left unchanged. Scaled Newton iteration (Higham), at most 40 steps.
+// and non-uniform scale and shear, at any magnitude. Returns singular when M
+// is rank deficient to working precision (its smallest singular value below
+// ~1e-13 of its largest, as a pivoted QR measures it) and reflection when
+// det M < 0 (the sign is reliable above that rank test); R is then left
+// unchanged. Scaled Newton iteration (Higham), at most 40 steps; the result is
+// as accurate as M determines it (to about 1e-16 |M| / (s2 + s3), with s2, s3
+// the two smaller singular values).
 MatrixIssue nearest_rotation(const mat3& M, mat3* R);
 
 }  // namespace rotkit

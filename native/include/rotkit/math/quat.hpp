@@ -22,11 +22,15 @@ double safe_norm(double x, double y, double z);
 // v / |v| without under/overflow (scaled by its largest component); v != 0.
 vec3 vec_normalize(const vec3& v);
 
+// |q| without under/overflow (any finite q).
+double quat_norm(const quat& q);
+
 // q / |q|; q itself when |q|^2 is 1 to within 4 ulp (so unit inputs pass
-// through bit for bit). |q| must be > 0 (squared norm above DBL_MIN).
+// through bit for bit). |q| must be > 0 (squared norm above DBL_MIN); any
+// finite q above that, however large.
 quat quat_normalize(const quat& q);
 
-// True when q has a usable norm (squared norm above DBL_MIN, finite).
+// True when q has a usable norm: |q|^2 above DBL_MIN (|q| > ~1.5e-154), finite.
 bool quat_is_nonzero(const quat& q);
 
 // q with w >= 0 (the same rotation: q and -q are one rotation).
