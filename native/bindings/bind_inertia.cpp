@@ -201,7 +201,7 @@ void bind_inertia(py::module_& m) {
       .def_readonly("closed", &MeshDiagnostics::closed, "every edge used exactly twice, in opposite directions")
       .def_readonly("consistently_oriented", &MeshDiagnostics::consistently_oriented,
                     "manifold and no edge used twice in the same direction")
-      .def_readonly("inverted", &MeshDiagnostics::inverted, "closed and consistent but the signed volume is negative")
+      .def_readonly("inverted", &MeshDiagnostics::inverted, "closed and consistent but the total signed volume is negative (inside out)")
       .def_readonly("signed_volume", &MeshDiagnostics::signed_volume,
                     "divergence-theorem volume with the triangles as oriented")
       .def("__repr__", [](const MeshDiagnostics& d) {

@@ -27,7 +27,7 @@ using testing::Mesh;
 
 struct Reference {
   long double m[11] = {};
-  double lo[3], hi[3];  // the corners' bounding box
+  double lo[3], hi[3];  // the box of the non-degenerate triangles' corners
   std::size_t degenerate = 0;
 };
 
@@ -40,11 +40,7 @@ Reference reference(const MassBlockIn& in, bool shell) {
   for (std::size_t k = 0; k < in.n; ++k) {
     long double p[3][3];
     for (int c = 0; c < 3; ++c)
-      for (int j = 0; j < 3; ++j) {
-        p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
-        r.lo[j] = std::min(r.lo[j], in.soa[3 * c + j][k]);
-        r.hi[j] = std::max(r.hi[j], in.soa[3 * c + j][k]);
-      }
+      for (int j = 0; j < 3; ++j) p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
     long double e1[3], e2[3], n[3];
     for (int j = 0; j < 3; ++j) {
       e1[j] = p[1][j] - p[0][j];
@@ -56,7 +52,13 @@ Reference reference(const MassBlockIn& in, bool shell) {
     const long double n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
     const long double l1 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
     const long double l2 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-    r.degenerate += n2 <= 1e-24L * l1 * l2;
+    const bool flat = n2 <= 1e-24L * l1 * l2;
+    r.degenerate += flat;
+    for (int c = 0; c < 3 && !flat; ++c)  // the box leaves the degenerate triangles out
+      for (int j = 0; j < 3; ++j) {
+        r.lo[j] = std::min(r.lo[j], in.soa[3 * c + j][k]);
+        r.hi[j] = std::max(r.hi[j], in.soa[3 * c + j][k]);
+      }
     const long double area2 = std::sqrt(n2), det = p[0][0] * n[0] + p[0][1] * n[1] + p[0][2] * n[2];
     const long double w = shell ? area2 : det;
     long double s[3];

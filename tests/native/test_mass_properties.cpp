@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "meshes.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
@@ -287,6 +288,74 @@ TEST(MassProperties, LooseVerticesFarAwayCostNoPrecision) {
     EXPECT_NEAR(sh.area, 2 * (a * b + b * c + c * a), 1e-13) << far;
     EXPECT_LE(rel(sh.inertia, surface), 1e-13) << far;
   }
+}
+
+TEST(MassProperties, FarDegenerateTrianglesAndSmallFarPiecesCostNoPrecision) {
+  // A triangle with a repeated index reaching a far vertex adds nothing, but
+  // its corner stretched the box the integrals were taken about (the tensor
+  // was 27x off at 10^6); a tiny closed piece far away (85% off at 10^6).
+  const double a = 3.0, b = 2.0, c = 0.5;
+  const mat3 solid = diag((b * b + c * c) / 12, (a * a + c * c) / 12, (a * a + b * b) / 12) * (a * b * c);
+  for (double far : {1e3, 1e6, 1e9, 1e12}) {
+    Mesh m = testing::grid_box(a, b, c, 2);
+    const int v = static_cast<int>(m.nv());
+    m.V.insert(m.V.end(), {far, -far / 3, far / 7});
+    m.T.insert(m.T.end(), {0, 0, v});
+    const MassProperties r = props(m);
+    EXPECT_LE(rel(r.inertia, solid), 1e-14) << far;
+    EXPECT_LE(glm::length(r.center_of_mass - vec3(a, b, c) / 2.0), 1e-14) << far;
+    EXPECT_EQ(r.diagnostics.degenerate_triangles, 1u);
+  }
+  // A cube of side s at distance d: the sum of two boxes by the parallel-axis
+  // theorem, each about its own center. What is left is the floor of one
+  // reference point: the far cube's terms cancel by ~d / s each.
+  for (const auto [d, side, tol] : {std::tuple{1e3, 1e-3, 1e-12}, {1e6, 1e-6, 1e-8}, {1e6, 1e-2, 1e-7}}) {
+    Mesh m = testing::grid_box(a, b, c, 2);
+    Mesh speck = transformed(testing::grid_box(side, side, side, 1), mat3(1.0), vec3(d, 0.3 * d, 0.0));
+    const int off = static_cast<int>(m.nv());
+    m.V.insert(m.V.end(), speck.V.begin(), speck.V.end());
+    for (int i : speck.T) m.T.push_back(i + off);
+    const double m1 = a * b * c, m2 = side * side * side;
+    const vec3 c1 = vec3(a, b, c) / 2.0, c2 = vec3(d, 0.3 * d, 0.0) + vec3(side / 2);
+    const vec3 com = (m1 * c1 + m2 * c2) / (m1 + m2);
+    auto shifted = [&](const mat3& I, double mass, const vec3& at) {  // about com
+      const vec3 r = at - com;
+      return I + mass * (mat3(glm::dot(r, r)) - glm::outerProduct(r, r));
+    };
+    const mat3 want = shifted(solid, m1, c1) + shifted(mat3(m2 * side * side / 6), m2, c2);
+    const MassProperties r = props(m);
+    EXPECT_LE(rel(r.inertia, want), tol) << d << " " << side;
+    EXPECT_LE(glm::length(r.center_of_mass - com), tol) << d << " " << side;
+    EXPECT_NEAR(r.volume, m1 + m2, 1e-13) << d;
+  }
+}
+
+TEST(MassProperties, SmallMomentsOfLongObjectsKeepTheirDigits) {
+  // Two unit cubes at +-d on the x axis: Ixx is two cubes' own 1/6 whatever d;
+  // tr(C) - C_xx lost it to the 2 d^2 in C_xx (4.9e-4 off at 10^6).
+  for (double d : {1e3, 1e6}) {
+    Mesh m = transformed(testing::grid_box(1, 1, 1, 1), mat3(1.0), vec3(d - 0.5, -0.5, -0.5));
+    const Mesh other = transformed(testing::grid_box(1, 1, 1, 1), mat3(1.0), vec3(-d - 0.5, -0.5, -0.5));
+    const int off = static_cast<int>(m.nv());
+    m.V.insert(m.V.end(), other.V.begin(), other.V.end());
+    for (int i : other.T) m.T.push_back(i + off);
+    const MassProperties r = props(m);
+    // (Each cube's terms about the center between them cancel by ~d: 1e-16 d.)
+    EXPECT_NEAR(r.inertia[0][0], 2.0 / 6.0, 1e-15 * d) << d;
+    EXPECT_NEAR(r.inertia[1][1], 2.0 / 6.0 + 2 * d * d, 1e-10 * d * d) << d;
+  }
+}
+
+TEST(MassProperties, DensityThatOverflowsTheInertiaIsAnError) {
+  // A 1e5 cube at density 1e290: mass 1e305 fits, the inertia does not (it was NaN, silently).
+  const Mesh m = testing::grid_box(1e5, 1e5, 1e5, 1);
+  try {
+    props(m, MassMode::exact, 1e290);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("overflows at density"), std::string::npos) << e.what();
+  }
+  EXPECT_NEAR(props(m, MassMode::exact, 1e280).mass, 1e295, 1e281);
 }
 
 TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {

@@ -68,7 +68,7 @@ class MeshDiagnostics:
     @property
     def inverted(self) -> bool:
         """
-        closed and consistent but the signed volume is negative
+        closed and consistent but the total signed volume is negative (inside out)
         """
     @property
     def misoriented_edges(self) -> int:

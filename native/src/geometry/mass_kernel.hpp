@@ -27,7 +27,8 @@ struct MassBlockIn {
 // The block's sums about ref (x = p - ref), see mass_properties.cpp:
 //   m[0] weight, m[1..3] weight * s, m[4..9] second moments, m[10] the other
 //   measure, with weight = det(a, b, c) (solid) or 2 * area (shell);
-// lo, hi: the bounding box of the corners (absolute positions); degenerate:
+// lo, hi: the bounding box of the corners of the triangles that are not
+// degenerate (absolute positions; lo = +inf, hi = -inf if none); degenerate:
 // triangles with |e1 x e2| <= 1e-12 |e1| |e2| (among the n).
 struct MassBlockOut {
   double m[11];

@@ -19,6 +19,7 @@ struct OpsAvx2 {
   static V min(V a, V b) { return _mm256_min_pd(a, b); }
   static V max(V a, V b) { return _mm256_max_pd(a, b); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))); }
+  static V select_le(V a, V b, V x, V y) { return _mm256_blendv_pd(y, x, _mm256_cmp_pd(a, b, _CMP_LE_OQ)); }
   static double sum(V v) { return lanes_sum<OpsAvx2>(v); }
   static double hmin(V v) { return lanes_min<OpsAvx2>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx2>(v); }

@@ -19,6 +19,7 @@ struct OpsAvx512 {
   static V min(V a, V b) { return _mm512_min_pd(a, b); }
   static V max(V a, V b) { return _mm512_max_pd(a, b); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ)); }
+  static V select_le(V a, V b, V x, V y) { return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(a, b, _CMP_LE_OQ), y, x); }
   static double sum(V v) { return lanes_sum<OpsAvx512>(v); }
   static double hmin(V v) { return lanes_min<OpsAvx512>(v); }
   static double hmax(V v) { return lanes_max<OpsAvx512>(v); }

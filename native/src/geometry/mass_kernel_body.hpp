@@ -22,17 +22,13 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   const V tiny = Ops::set1(1e-24);
   V acc[11];
   for (auto& a : acc) a = Ops::set1(0.0);
-  V lo[3], hi[3];
-  for (int j = 0; j < 3; ++j) lo[j] = hi[j] = Ops::set1(in.soa[j][0]);
+  const V inf = Ops::set1(__builtin_inf()), minus_inf = Ops::set1(-__builtin_inf());
+  V lo[3] = {inf, inf, inf}, hi[3] = {minus_inf, minus_inf, minus_inf};
   std::size_t degenerate = 0;
   const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes: a corner thrice, zero contributions
   for (std::size_t k = 0; k < n; k += W) {
     V p[9];
     for (int j = 0; j < 9; ++j) p[j] = Ops::load(in.soa[j] + k);
-    for (int j = 0; j < 3; ++j) {
-      lo[j] = Ops::min(lo[j], Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
-      hi[j] = Ops::max(hi[j], Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
-    }
     const V ax = p[0] - rx, ay = p[1] - ry, az = p[2] - rz;
     const V bx = p[3] - rx, by = p[4] - ry, bz = p[5] - rz;
     const V cx = p[6] - rx, cy = p[7] - ry, cz = p[8] - rz;
@@ -44,7 +40,15 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     // Only live lanes count: padding is zero triangles only while ref - ref is 0
     // (not for coordinates so large that it overflows).
     const unsigned live = k + W <= in.n ? (1u << W) - 1u : (1u << (in.n - k)) - 1u;
-    degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, tiny * l1 * l2) & live));
+    const V flat_at = tiny * l1 * l2;
+    degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, flat_at) & live));
+    // The box of the corners of the non-degenerate triangles (the padding is
+    // degenerate): a degenerate one adds nothing to the sums, and its corners
+    // may be anywhere (a repeated index with one far vertex).
+    for (int j = 0; j < 3; ++j) {
+      lo[j] = Ops::min(lo[j], Ops::select_le(cr2, flat_at, inf, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j])));
+      hi[j] = Ops::max(hi[j], Ops::select_le(cr2, flat_at, minus_inf, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j])));
+    }
     const V area2 = Ops::sqrt(cr2);
     const V det = ax * nx + ay * ny + az * nz;
     const V w = kShell ? area2 : det;

@@ -23,6 +23,10 @@ struct OpsSse2 {
   static V min(V a, V b) { return _mm_min_pd(a, b); }
   static V max(V a, V b) { return _mm_max_pd(a, b); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b))); }
+  static V select_le(V a, V b, V x, V y) {
+    const V m = _mm_cmple_pd(a, b);
+    return _mm_or_pd(_mm_and_pd(m, x), _mm_andnot_pd(m, y));
+  }
   static double sum(V v) { return lanes_sum<OpsSse2>(v); }
   static double hmin(V v) { return lanes_min<OpsSse2>(v); }
   static double hmax(V v) { return lanes_max<OpsSse2>(v); }
@@ -46,6 +50,7 @@ struct OpsScalar {
   static V min(V a, V b) { return b < a ? b : a; }
   static V max(V a, V b) { return a < b ? b : a; }
   static unsigned mask_le(V a, V b) { return a <= b; }
+  static V select_le(V a, V b, V x, V y) { return a <= b ? x : y; }
   static double sum(V v) { return v; }
   static double hmin(V v) { return v; }
   static double hmax(V v) { return v; }

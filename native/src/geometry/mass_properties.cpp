@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <type_traits>
 #include <vector>
 
@@ -56,7 +57,7 @@ struct Sums {
   std::size_t degenerate = 0;
   vec3 ref{0.0};
   double extent = 0.0;  // max |x_i| over all corners
-  vec3 lo{0.0}, hi{0.0};  // the corners' bounding box
+  vec3 lo{0.0}, hi{0.0};  // the bounding box of the non-degenerate triangles' corners
 };
 
 
@@ -76,7 +77,7 @@ template <class I>
 struct alignas(64) Part {
   std::size_t t0 = 0, t1 = 0;
   Neumaier total[11];
-  double lo[3], hi[3];  // the corners' bounding box
+  double lo[3], hi[3];  // the non-degenerate triangles' corners' box (lo > hi: none)
   std::size_t degenerate = 0;
   bool bad_index = false;
   // The part's edge entries filed under their smaller vertex v: the first
@@ -423,20 +424,44 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     s.lo[j] = std::min(parts[0].lo[j], parts[np - 1].lo[j]);
     s.hi[j] = std::max(parts[0].hi[j], parts[np - 1].hi[j]);
   }
-  // Vertices outside the triangles' box moved the center: the integrals again,
-  // about the corners' box center (the same formula, so equal boxes give equal
-  // centers and no second pass).
+  // Vertices outside the box of the (non-degenerate) triangles' corners moved
+  // the center: the integrals again, about that box's center (the same
+  // formula, so equal boxes give equal centers and no second pass). No such
+  // triangle at all: nothing to integrate, ref stays.
   const vec3 center = 0.5 * s.lo + 0.5 * s.hi;
-  if (center != s.ref) {
+  const bool any = s.lo.x <= s.hi.x;
+  if (!any) s.lo = s.hi = s.ref;
+  if (any && center != s.ref) {
     s.ref = center;
     run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, false, parts[k]); });
   }
-  for (int j = 0; j < 11; ++j) {
-    Neumaier t = parts[0].total[j];
-    if (threaded) t.add(parts[1].total[j].value());
-    s.m[j] = t.value();
+  auto collect = [&] {
+    for (int j = 0; j < 11; ++j) {
+      Neumaier t = parts[0].total[j];
+      if (threaded) t.add(parts[1].total[j].value());
+      s.m[j] = t.value();
+    }
+    s.extent = 0.0;
+    for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
+  };
+  collect();
+  // The second moments about ref carry rounding of about eps * extent^2 per
+  // unit of mass, the inertia about the center of mass is mass * rho^2 (rho the
+  // radius of gyration). Where a small piece far from the rest (beyond 100 rho)
+  // stretches the box, ref sits far from the mass: once more about the center
+  // of mass found. Ordinary meshes have extent / rho of 1.5 to 4; rho^2 found
+  // zero or negative is all digits lost, the same case.
+  const double first = shell ? 1.0 / 6.0 : 1.0 / 24.0, second = shell ? 1.0 / 24.0 : 1.0 / 120.0;
+  const double measure = s.m[0] * (shell ? 0.5 : 1.0 / 6.0);
+  if (measure != 0.0 && std::isfinite(measure)) {
+    const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first / measure);
+    const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
+    if (!(rho2 > 1e-4 * s.extent * s.extent) && std::isfinite(glm::dot(c, c))) {
+      s.ref += c;
+      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, false, parts[k]); });
+      collect();
+    }
   }
-  for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
   s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
   // (A second thread costs ~50 us to start: only for long lists.)
@@ -505,8 +530,10 @@ MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density
   C[2][1] = C[1][2] = k * s.m[8];
   C[0][2] = C[2][0] = k * s.m[9];
   C -= r.mass * glm::outerProduct(c, c);
-  const double tr = C[0][0] + C[1][1] + C[2][2];
-  r.inertia = mat3(tr) - C;
+  // I = tr(C) E - C, its diagonal summed from the other two (tr(C) - C_xx
+  // would cancel the large term of a long object).
+  r.inertia = -C;
+  for (int i = 0; i < 3; ++i) r.inertia[i][i] = C[(i + 1) % 3][(i + 1) % 3] + C[(i + 2) % 3][(i + 2) % 3];
   const Eigen3 e = diagonalize(r.inertia);
   r.principal_moments = e.values;
   r.principal_orientation = e.orientation;
@@ -558,6 +585,14 @@ MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T,
       throw MeshError("mode 'convex': the hull came out invalid (numerical breakdown)");
     r = finish(s, false, s.ref, density);
     r.hull_triangles = nh;
+  }
+  bool finite = std::isfinite(r.mass);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(r.inertia[i][j]);
+  if (!finite) {
+    std::ostringstream msg;
+    msg << "the mass or inertia overflows at density " << density << " (density * size^5 is beyond the double range)";
+    throw std::invalid_argument(msg.str());
   }
   r.mode = mode;
   r.diagnostics = d;

@@ -56,7 +56,7 @@ struct MeshDiagnostics {
   std::size_t misoriented_edges = 0;     // edges used twice in the same direction
   bool closed = false;                   // every edge used exactly twice, in opposite directions
   bool consistently_oriented = false;    // no edge used twice in the same direction (and manifold)
-  bool inverted = false;                 // closed and consistent, but the signed volume is negative
+  bool inverted = false;                 // closed and consistent, but the total signed volume is negative
   double signed_volume = 0.0;            // divergence-theorem volume as the triangles are oriented
 };
 
