@@ -71,3 +71,78 @@ def test_limit_points_with_semi_sharp_creases_lie_on_the_surface(crease):
     _, q_plain = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), 2, crease_edges=edges, creases=creases)
     _, q_limit = rotkit.subdivide(CUBE_V, sizes, CUBE_F.ravel(), 2, crease_edges=edges, creases=creases, limit=True)
     assert np.array_equal(q_plain, q_limit)
+
+
+# A square pyramid: one quad and four triangles (valence-3 base corners, a valence-4 apex), outward.
+PYRAMID_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1]], dtype=float)
+PYRAMID_F = [[0, 3, 2, 1], [0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]
+
+
+def _catmull_clark(V, faces):
+    """One level of Catmull-Clark in float64, written out from the rules (closed manifold cage):
+    face points are the faces' centroids; an edge point is the mean of the edge's ends and its two
+    face points; a vertex of valence n moves to (F + 2 R + (n - 3) V) / n (F: mean of its face
+    points, R: mean of its edges' midpoints). Returns (points, quads (corner, edge, face, edge))."""
+    V = np.asarray(V, dtype=float)
+    face_pts = np.array([V[f].mean(axis=0) for f in faces])
+    edge_faces = {}
+    for fi, f in enumerate(faces):
+        for a, b in zip(f, f[1:] + f[:1], strict=True):
+            edge_faces.setdefault((min(a, b), max(a, b)), []).append(fi)
+    edge_id = {e: i for i, e in enumerate(edge_faces)}
+    edge_pts = np.array([(V[a] + V[b] + face_pts[fs].sum(axis=0)) / 4 for (a, b), fs in edge_faces.items()])
+    around_f = [[] for _ in V]
+    mids = [[] for _ in V]
+    for fi, f in enumerate(faces):
+        for a in f:
+            around_f[a].append(fi)
+    for a, b in edge_faces:
+        mids[a].append((V[a] + V[b]) / 2)
+        mids[b].append((V[a] + V[b]) / 2)
+    moved = np.array([(face_pts[fs].mean(axis=0) + 2 * np.mean(m, axis=0) + (len(m) - 3) * V[i]) / len(m)
+                      for i, (fs, m) in enumerate(zip(around_f, mids, strict=True))])
+    nv, nf = len(V), len(faces)
+    edge = {e: nv + nf + i for e, i in edge_id.items()}
+    quads = [[a, edge[min(a, b), max(a, b)], nv + fi, edge[min(p, a), max(p, a)]]
+             for fi, f in enumerate(faces) for p, a, b in zip(f[-1:] + f[:-1], f, f[1:] + f[:1], strict=True)]
+    return np.vstack([moved, face_pts, edge_pts]), quads
+
+
+def _limit_points(V, quads):
+    """Catmull-Clark limit positions of the vertices of a closed, consistently oriented quad mesh:
+    (n^2 V + 4 sum(edge neighbours) + sum(diagonal neighbours)) / (n (n + 5)) at valence n."""
+    q = np.asarray(quads)
+    n = np.bincount(q.ravel(), minlength=len(V))[:, None].astype(float)
+    edges, diagonals = np.zeros_like(V), np.zeros_like(V)
+    np.add.at(edges, q, V[np.roll(q, -1, axis=1)])  # each directed edge once: each neighbour once
+    np.add.at(diagonals, q, V[np.roll(q, -2, axis=1)])
+    return (n * n * V + 4 * edges + diagonals) / (n * (n + 5))
+
+
+def _canonical(quads):
+    """Quads as a set, each rotated to start at its smallest index (orientation kept)."""
+    return {tuple(np.roll(q, -int(np.argmin(q)))) for q in np.asarray(quads)}
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e4, 1e6])
+@pytest.mark.parametrize("limit", [False, True])
+def test_positions_are_double_accurate_far_from_the_origin(offset, limit):
+    """Against a float64 Catmull-Clark written out here (and its limit masks for limit=True):
+    the same points to double rounding of the coordinates (a few 1e-16 relative), the same quads.
+    Float weights in the refinement were ~4e-8 of the distance from the origin off (0.04 at 10^6)."""
+    from scipy.spatial import cKDTree
+
+    for V, faces in ((CUBE_V / 2, CUBE_F.tolist()), (PYRAMID_V, PYRAMID_F)):
+        V = V + offset
+        sizes, indices = [len(f) for f in faces], np.concatenate(faces)
+        ref, ref_faces = V, faces
+        for level in (1, 2, 3):
+            ref, ref_faces = _catmull_clark(ref, ref_faces)
+            expected = _limit_points(ref, ref_faces) if limit else ref
+            got, quads = rotkit.subdivide(V, sizes, indices, level, limit=limit)
+            assert got.shape == expected.shape
+            dist, nearest = cKDTree(expected).query(got)
+            assert dist.max() <= 4e-15 * (1.0 + offset), (level, dist.max())
+            assert len(set(nearest)) == len(expected)  # one to one
+            assert _canonical(nearest[quads]) == _canonical(ref_faces), level
+

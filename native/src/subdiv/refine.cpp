@@ -15,11 +15,15 @@ namespace {
 
 using namespace OpenSubdiv;
 
-// Point type for Far::PrimvarRefiner (it needs Clear and AddWithWeight).
+// Point type for Far::PrimvarRefinerReal<double> (it needs Clear and AddWithWeight). The weights are
+// doubles too: Far::PrimvarRefiner is the float variant, and float weights (~6e-8 relative) put the
+// points off by up to ~4e-8 of their distance from the origin (0.037 for a unit cube 10^6 away).
+using PrimvarRefiner = Far::PrimvarRefinerReal<double>;
+
 struct Point {
   double p[3];
   void Clear() { p[0] = p[1] = p[2] = 0.0; }
-  void AddWithWeight(const Point& s, float w) {
+  void AddWithWeight(const Point& s, double w) {
     p[0] += w * s.p[0];
     p[1] += w * s.p[1];
     p[2] += w * s.p[2];
@@ -72,7 +76,7 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   std::vector<Point> verts(refiner->GetNumVerticesTotal());
   for (std::size_t i = 0; i < mesh.num_vertices; ++i)
     for (int c = 0; c < 3; ++c) verts[i].p[c] = mesh.vertices[3 * i + c];
-  Far::PrimvarRefiner primvar(*refiner);
+  const PrimvarRefiner primvar(*refiner);
   Point* src = verts.data();
   for (int l = 1; l <= deepest; ++l) {
     Point* dst = src + refiner->GetLevel(l - 1).GetNumVertices();

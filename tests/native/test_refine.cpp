@@ -1,0 +1,89 @@
+// Uniform Catmull-Clark refinement: positions against the points of a cube
+// derived by hand from the Catmull-Clark rules.
+#include "rotkit/subdiv/refine.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "testing.hpp"
+
+namespace rotkit {
+namespace {
+
+struct Cage {
+  std::vector<double> v;
+  std::vector<int> sizes, idx;
+  PolyMesh mesh() const {
+    PolyMesh m;
+    m.vertices = v.data();
+    m.num_vertices = v.size() / 3;
+    m.face_sizes = sizes.data();
+    m.num_faces = sizes.size();
+    m.face_indices = idx.data();
+    m.num_indices = idx.size();
+    return m;
+  }
+};
+
+// The cube [-1, 1]^3 moved to `center`, outward quads (vertex index 4x + 2y + z with 0/1 coordinates).
+Cage cube(const vec3& center) {
+  Cage c;
+  for (int x = 0; x < 2; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int z = 0; z < 2; ++z) {
+        const vec3 p = center + vec3(2 * x - 1, 2 * y - 1, 2 * z - 1);
+        c.v.insert(c.v.end(), {p.x, p.y, p.z});
+      }
+  c.idx = {0, 1, 3, 2, 4, 6, 7, 5, 0, 4, 5, 1, 2, 3, 7, 6, 0, 2, 6, 4, 1, 5, 7, 3};
+  c.sizes.assign(6, 4);
+  return c;
+}
+
+// The cube's 26 level-1 points are center + s_k d for the 26 nonzero d in {-1, 0, 1}^3, k = the
+// nonzero count of d: face points (k = 1), edge points (k = 2), moved corners (k = 3). By hand,
+// from the Catmull-Clark rules (all corners valence 3, level-1 points off the corners valence 4):
+//   refined: s_1 = 1, s_2 = 3/4, s_3 = (F + 2R + (n - 3) V) / n = (1/3 + 2 * 2/3) / 3 = 5/9;
+//   limit:   s_3 = (n^2 V + 4 sum(edge nbrs) + sum(diagonals)) / (n (n + 5)) = (9 + 4 - 1) / 24 = 1/2
+//            on the cage; valence 4 on level 1: (16 V + 4 sum(edge nbrs) + sum(diagonals)) / 36,
+//            s_1 = (16 + 4 * 4 * 3/4 + 4 * 5/9) / 36 = 68/81, s_2 = (12 + 4 * 19/9 + 3/2) / 36 = 395/648.
+// Worst distance from a refined vertex to its nearest expected point, and from an expected point to
+// its nearest vertex (so that every point is there).
+double worst_distance_to_cube_points(const QuadMesh& q, const vec3& center, const double s[4]) {
+  std::vector<vec3> expected;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z) {
+        const int k = (x != 0) + (y != 0) + (z != 0);
+        if (k > 0) expected.push_back(center + s[k] * vec3(x, y, z));
+      }
+  auto nearest = [](const vec3& p, const std::vector<vec3>& set) {
+    double best = 1e300;
+    for (const vec3& e : set) best = std::min(best, glm::length(p - e));
+    return best;
+  };
+  std::vector<vec3> got;
+  for (std::size_t i = 0; i < q.vertices.size() / 3; ++i) got.push_back(vec3_from(&q.vertices[3 * i]));
+  EXPECT_EQ(got.size(), expected.size());
+  double worst = 0.0;
+  for (const vec3& p : got) worst = std::max(worst, nearest(p, expected));
+  for (const vec3& e : expected) worst = std::max(worst, nearest(e, got));
+  return worst;
+}
+
+TEST(Refine, CubePointsAreDoubleAccurateFarFromTheOrigin) {
+  // Far from the origin the rounding of the weights is multiplied by the coordinates: float weights
+  // (~6e-8 relative) put these points ~0.05 off; double rounding of 3e6 is ~5e-10.
+  for (const vec3& center : {vec3(0.0), vec3(1e6, -2e6, 3e6)}) {
+    const Cage c = cube(center);
+    const double refined[4] = {0.0, 1.0, 3.0 / 4.0, 5.0 / 9.0};
+    EXPECT_LT(worst_distance_to_cube_points(subdivide_uniform(c.mesh(), 1), center, refined), 5e-9)
+        << center.x;
+    const double limit[4] = {0.0, 68.0 / 81.0, 395.0 / 648.0, 0.5};
+    EXPECT_LT(worst_distance_to_cube_points(subdivide_uniform(c.mesh(), 1, true), center, limit), 5e-9)
+        << center.x;
+  }
+}
+
+}  // namespace
+}  // namespace rotkit
