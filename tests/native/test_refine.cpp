@@ -1,5 +1,5 @@
 // Uniform Catmull-Clark refinement: positions against the points of a cube
-// derived by hand from the Catmull-Clark rules.
+// derived by hand from the Catmull-Clark rules; level 0 against the cage.
 #include "rotkit/subdiv/refine.hpp"
 
 #include <algorithm>
@@ -83,6 +83,23 @@ TEST(Refine, CubePointsAreDoubleAccurateFarFromTheOrigin) {
     EXPECT_LT(worst_distance_to_cube_points(subdivide_uniform(c.mesh(), 1, true), center, limit), 5e-9)
         << center.x;
   }
+}
+
+TEST(Refine, LevelZeroIsTheCageAndRefusesFacesThatAreNotQuads) {
+  // All quads: the cage itself, vertices and faces as given.
+  const Cage c = cube(vec3(0.0));
+  const QuadMesh q = subdivide_uniform(c.mesh(), 0);
+  EXPECT_EQ(q.vertices, c.v);
+  EXPECT_EQ(q.quads, c.idx);
+  // A triangle cannot be returned as a quad; dropping it would leave a hole.
+  Cage pyramid;  // one quad and four triangles
+  pyramid.v = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 1};
+  pyramid.sizes = {4, 3, 3, 3, 3};
+  pyramid.idx = {0, 3, 2, 1, 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
+  EXPECT_THROW(subdivide_uniform(pyramid.mesh(), 0), std::invalid_argument);
+  EXPECT_THROW(subdivide_uniform(pyramid.mesh(), 0, true), std::invalid_argument);
+  // From level 1 on every face is refined into quads: 4 + 4 * 3 of them.
+  EXPECT_EQ(subdivide_uniform(pyramid.mesh(), 1).quads.size(), std::size_t(4 * 16));
 }
 
 }  // namespace

@@ -146,3 +146,19 @@ def test_positions_are_double_accurate_far_from_the_origin(offset, limit):
             assert len(set(nearest)) == len(expected)  # one to one
             assert _canonical(nearest[quads]) == _canonical(ref_faces), level
 
+
+def test_level_zero_is_the_cage_and_refuses_faces_that_are_not_quads():
+    """Level 0 returns the cage itself, which the quads-only result can hold only if every face is a
+    quad; it used to drop the other faces silently (a pyramid kept 1 of its 5, a tetrahedron none)."""
+    v, q = rotkit.subdivide(CUBE_V, np.full(6, 4), CUBE_F.ravel(), 0)
+    assert np.array_equal(v, CUBE_V) and np.array_equal(q, CUBE_F)
+    sizes, indices = [len(f) for f in PYRAMID_F], np.concatenate(PYRAMID_F)
+    for limit in (False, True):
+        with pytest.raises(ValueError, match=r"level 0 returns the cage's faces as quads, but face 1 has 3 corners"):
+            rotkit.subdivide(PYRAMID_V, sizes, indices, 0, limit=limit)
+    tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    with pytest.raises(ValueError, match=r"face 0 has 3 corners; use level >= 1"):
+        rotkit.subdivide(tetrahedron, np.full(4, 3), [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3], 0)
+    # Level 1 refines every face into quads: 4 of the base quad, 3 of each triangle.
+    _, q = rotkit.subdivide(PYRAMID_V, sizes, indices, 1)
+    assert q.shape == (4 + 4 * 3, 4)

@@ -67,6 +67,14 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   if (level < 0 || level > 8)
     throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
   detail::validate_poly_mesh(mesh);
+  // Level 0 is the cage itself, and the result holds quads only: a cage with another face cannot be
+  // returned whole, and dropping that face would leave a hole (an open mesh for mass_properties).
+  if (level == 0)
+    for (std::size_t f = 0; f < mesh.num_faces; ++f)
+      if (mesh.face_sizes[f] != 4)
+        throw std::invalid_argument("level 0 returns the cage's faces as quads, but face " +
+                                    std::to_string(f) + " has " + std::to_string(mesh.face_sizes[f]) +
+                                    " corners; use level >= 1 (it splits an n-gon into n quads)");
   std::unique_ptr<Far::TopologyRefiner> refiner = detail::create_refiner(mesh);
   const int deepest = limit ? limit_level(mesh, level) : level;
   Far::TopologyRefiner::UniformOptions options(deepest);
@@ -98,10 +106,7 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
     for (int c = 0; c < 3; ++c) out.vertices[3 * i + c] = src[i].p[c];
   for (int f = 0; f < last.GetNumFaces(); ++f) {
     Far::ConstIndexArray fv = last.GetFaceVertices(f);
-    if (fv.size() != 4) {
-      if (level == 0) continue;  // level 0 keeps only the cage's quads
-      throw std::logic_error("Catmull-Clark produced a non-quad face");
-    }
+    if (fv.size() != 4) throw std::logic_error("Catmull-Clark produced a non-quad face");
     for (int c = 0; c < 4; ++c) out.quads.push_back(fv[c]);
   }
   return out;

@@ -31,15 +31,15 @@ struct QuadMesh {
   std::vector<int> quads;        // #Q by 4 vertex indices
 };
 
-// Uniform Catmull-Clark refinement to `level` (0 returns the cage's vertices
-// and, for quads only, its faces). Boundaries interpolate edges
+// Uniform Catmull-Clark refinement to `level` (0 returns the cage itself, which
+// must then be all quads). Boundaries interpolate edges
 // (like Blender's Subdivision Surface modifier with Boundary Smooth = All);
 // creased edges follow their sharpness. limit = true moves every vertex of the
 // last level onto the limit surface (like the modifier's Use Limit Surface,
 // on by default in Blender): a watertight mesh whose vertices lie on the limit
 // surface (exactly, except next to creases still sharper than the levels
 // refined, where the crease rule places them). Throws std::invalid_argument
-// for bad topology.
+// for bad topology, and at level 0 for a cage with a face that is not a quad.
 QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit = false);
 
 // The OpenSubdiv version this build links, e.g. "v3_5_0".
