@@ -157,7 +157,8 @@ void bind_subdiv(py::module_& m) {
 
 vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
 face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
-polygon loop layout); level: 0..8. Boundaries interpolate edges, like Blender's
+polygon loop layout); level: 0..8 (0 returns the cage itself, so every face must
+be a quad; ValueError otherwise). Boundaries interpolate edges, like Blender's
 Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
 (c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
 (the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the
