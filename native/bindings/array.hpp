@@ -4,16 +4,20 @@
 // numpy turns into a real array) with a fixed trailing "core" shape and any
 // leading batch shape. Leading shapes broadcast against each other like numpy.
 // float64 C-contiguous inputs are used in place (no copy); others are
-// converted once. Results are float64.
+// converted once (long double rounded to float64 like float16 and float32
+// are widened). Results are float64.
 #pragma once
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -51,14 +55,45 @@ inline bool all_finite(const double* p, std::size_t n) {
   return (bad >> 63) == 0;
 }
 
+// Flat index i of an array of shape `full` as its numpy index: "2, 1", or "4," in one dimension.
+inline std::string numpy_index(const Shape& full, py::ssize_t i) {
+  std::string where;
+  for (std::size_t d = full.size(); d-- > 0;) {
+    const py::ssize_t len = full[d] > 0 ? full[d] : 1;
+    where = std::to_string(i % len) + (where.empty() ? "" : ", " + where);
+    i /= len;
+  }
+  if (full.size() == 1) where += ",";
+  return where;
+}
+
 // An int array, C-contiguous (converted once if it is not).
 using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
 
-// Argument `name` of `fn` as a 1-D int array; ValueError unless it is a 1-D integer array.
+// The first value of 1-D `a` (read as integers of type T) that does not fit an int: ValueError naming it.
+template <class T>
+void require_ints_fit(const py::array& a, const char* fn, const char* name) {
+  const auto w = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  const T* p = w.data();
+  for (py::ssize_t i = 0; i < w.size(); ++i) {
+    bool fits = p[i] <= static_cast<T>(INT_MAX);
+    if constexpr (std::is_signed_v<T>) fits = fits && p[i] >= INT_MIN;
+    if (!fits)
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' has " + std::to_string(p[i]) +
+                            " at index (" + std::to_string(i) + ",), outside the 32-bit int range");
+  }
+}
+
+// Argument `name` of `fn` as a 1-D int array; ValueError unless it is a 1-D integer array
+// whose values all fit an int (a cast would wrap them: 2**32 + 1 would read as 1).
 inline IntArray take_ints(py::handle obj, const char* fn, const char* name) {
   py::array any = py::array::ensure(obj);
   if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != 1)
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a 1-D integer array");
+  if (any.dtype().kind() == 'u' && any.itemsize() >= static_cast<py::ssize_t>(sizeof(int)))
+    require_ints_fit<std::uint64_t>(any, fn, name);
+  else if (any.itemsize() > static_cast<py::ssize_t>(sizeof(int)))
+    require_ints_fit<std::int64_t>(any, fn, name);
   return IntArray::ensure(any);
 }
 
@@ -80,19 +115,36 @@ inline void require_all_finite(const Arg& a, const char* fn, const char* name) {
       if (!std::isfinite(p[i])) {
         // The numpy index of the first bad value in the argument as given: (vertex, axis) for a
         // mesh's (n, 3) vertices, (sequence, element, component) for a batch of sequences.
-        std::vector<py::ssize_t> full(a.batch);
+        Shape full(a.batch);
         full.insert(full.end(), a.core.begin(), a.core.end());
-        std::string where;
-        py::ssize_t rest = i;
-        for (std::size_t d = full.size(); d-- > 0;) {
-          const py::ssize_t len = full[d] > 0 ? full[d] : 1;
-          where = std::to_string(rest % len) + (where.empty() ? "" : ", " + where);
-          rest /= len;
-        }
-        if (full.size() == 1) where += ",";
         throw py::value_error(std::string(fn) + ": argument '" + name + "' contains " +
-                              (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" + where + ")");
+                              (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" + numpy_index(full, i) + ")");
       }
+}
+
+// A long double array (numpy's longdouble, 80-bit extended on x86-64) read as
+// float64, each value rounded to nearest as numpy's cast does. A finite value
+// beyond float64's range (it would read as inf) raises ValueError naming it;
+// NaN and inf stay what they are, for the finiteness check.
+inline Array from_long_double(const py::array& any, const char* fn, const char* name) {
+  const auto src = py::array_t<long double, py::array::c_style | py::array::forcecast>::ensure(any);
+  if (!src)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' (dtype " + std::string(py::str(any.dtype())) +
+                          ") could not be read as float64");
+  const Shape shape(any.shape(), any.shape() + any.ndim());
+  Array out(shape);
+  const long double* p = src.data();
+  double* o = out.mutable_data();
+  for (py::ssize_t i = 0; i < src.size(); ++i) {
+    o[i] = static_cast<double>(p[i]);
+    if (std::isinf(o[i]) && std::isfinite(p[i])) {
+      char value[64];
+      std::snprintf(value, sizeof value, "%.6Lg", p[i]);
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' has " + value + " at index (" +
+                            numpy_index(shape, i) + "), too large for float64 (at most 1.8e308)");
+    }
+  }
+  return out;
 }
 
 // Takes argument `name` of function `fn` with trailing dimensions `core`
@@ -120,8 +172,13 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape " + core_str(core) +
                           ", got " + shape_str(shape));
   Arg a;
-  a.array = Array::ensure(any);
-  if (!a.array) throw py::error_already_set();
+  // numpy refuses the long double -> float64 cast as unsafe; it is done here instead.
+  const bool long_double = kind == 'f' && any.itemsize() == static_cast<py::ssize_t>(sizeof(long double)) &&
+                           any.dtype().num() == py::dtype::of<long double>().num();
+  a.array = long_double ? from_long_double(any, fn, name) : Array::ensure(any);
+  if (!a.array)  // (ensure() cleared numpy's error)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' (dtype " + std::string(py::str(any.dtype())) +
+                          ") could not be read as float64");
   a.batch.assign(shape.begin(), shape.end() - nc);
   a.core.assign(shape.end() - nc, shape.end());
   for (auto d : a.core) a.core_size *= static_cast<std::size_t>(d);

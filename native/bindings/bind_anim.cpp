@@ -36,7 +36,10 @@ Array fcurves_sample_py(py::handle co_obj, py::handle hl_obj, py::handle hr_obj,
   py::ssize_t offset = 0;
   for (py::ssize_t i = 0; i < c; ++i) {
     const int n = counts.data()[i];
-    if (n < 1) throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) + " has no keyframes");
+    if (n < 1)
+      throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) +
+                            (n == 0 ? std::string(" has no keyframes")
+                                    : " has a negative key count (" + std::to_string(n) + " in 'key_counts')"));
     if (offset + n > k)
       throw py::value_error(std::string(fn) + ": 'key_counts' sum past the " + std::to_string(k) + " keys");
     FCurveKeys& fc = curves[static_cast<std::size_t>(i)];

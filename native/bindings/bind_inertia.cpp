@@ -54,7 +54,22 @@ struct Triangles {
   std::size_t count = 0;
 };
 
-Triangles take_triangles(py::handle obj, const char* fn) {
+// uint64 indices above INT64_MAX would read as negative int64 (2**64 - 1 as -1):
+// the first index out of range for nv vertices is named here when it is one of
+// those, in the words of the core's check (which names it otherwise).
+void require_uint64_indices_fit(const py::array& any, std::size_t nv, const char* fn) {
+  const auto u = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(any);
+  const std::uint64_t* p = u.data();
+  for (py::ssize_t i = 0; i < u.size(); ++i)
+    if (p[i] >= nv) {
+      if (p[i] <= static_cast<std::uint64_t>(INT64_MAX)) return;
+      throw py::value_error(std::string(fn) + ": triangle " + std::to_string(i / 3) + " has vertex index " +
+                            std::to_string(p[i]) + " (corner " + std::to_string(i % 3) + "), out of range for " +
+                            std::to_string(nv) + " vertices");
+    }
+}
+
+Triangles take_triangles(py::handle obj, const char* fn, std::size_t nv) {
   if (obj.is_none()) throw py::value_error(std::string(fn) + ": argument 'triangles' is None; expected shape (n, 3)");
   py::array any = py::array::ensure(obj);
   if (!any) throw py::value_error(std::string(fn) + ": argument 'triangles' is not convertible to an array");
@@ -72,9 +87,12 @@ Triangles take_triangles(py::handle obj, const char* fn) {
     t.array = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(any);
     t.is32 = true;
   } else {
+    if (kind == 'u' && any.itemsize() >= 8) require_uint64_indices_fit(any, nv, fn);
     t.array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
   }
-  if (!t.array) throw py::error_already_set();
+  if (!t.array)  // (ensure() cleared numpy's error)
+    throw py::value_error(std::string(fn) + ": argument 'triangles' (dtype " + std::string(py::str(any.dtype())) +
+                          ") could not be read as int64");
   return t;
 }
 
@@ -82,7 +100,7 @@ Triangles take_triangles(py::handle obj, const char* fn) {
 // them is still named before any problem of the triangles.
 Triangles take_triangles_after(const Arg& vertices, py::handle obj, const char* fn) {
   try {
-    return take_triangles(obj, fn);
+    return take_triangles(obj, fn, static_cast<std::size_t>(vertices.core[0]));
   } catch (const py::error_already_set&) {
     require_all_finite(vertices, fn, "vertices");
     throw;
