@@ -12,6 +12,29 @@
 namespace rotkit {
 namespace {
 
+// e with max(v) < 2^e (0 for a zero vector); v >= 0 and finite.
+int binary_exponent(const vec3& v) {
+  int e = 0;
+  std::frexp(std::max({v.x, v.y, v.z}), &e);
+  return e;
+}
+
+// Multiplication by 2^k, k in [-1074, 2046]: exact unless the result under-
+// or overflows. 2^k is one factor or, beyond the largest double, two (two
+// multiplications are cheaper than std::ldexp in the passes over the points).
+struct Pow2 {
+  double a = 1.0, b = 1.0;
+  explicit Pow2(int k) {
+    if (k > 1023) {
+      a = std::ldexp(1.0, k / 2);
+      b = std::ldexp(1.0, k - k / 2);
+    } else {
+      a = std::ldexp(1.0, k);
+    }
+  }
+  vec3 operator()(const vec3& v) const { return v * a * b; }
+};
+
 // One hull triangle. Edge i runs v[i] -> v[(i + 1) % 3]; nb[i] is the face on
 // the other side of it (which holds the same edge reversed).
 struct Face {
@@ -31,17 +54,25 @@ class Quickhull {
   Quickhull(const double* points, std::size_t n) : n_(n) {
     if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
       throw std::invalid_argument("convex hull: too many points");
-    // Work relative to the bounding-box center (precision far from the origin).
+    // Work relative to the bounding-box center (precision far from the origin)
+    // and at unit size: the predicates multiply up to four coordinates (a
+    // normal's length squared), which underflowed below ~1e-80 and overflowed
+    // above ~1e77, so the hull depended on the scale of the points. The scale
+    // is a power of two: exact, it commutes with every operation below, so the
+    // hull is the one the raw coordinates gave, bit for bit, wherever they
+    // neither under- nor overflowed. Halves first, so that neither the center
+    // nor the extent can overflow (nor the differences to the center).
     vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < n; ++i) {
       const vec3 p = vec3_from(points + 3 * i);
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
-    const vec3 center = 0.5 * (lo + hi);
+    const vec3 center = 0.5 * lo + 0.5 * hi;
+    const Pow2 unit(n ? -binary_exponent(glm::max(hi - center, center - lo)) : 0);
     P_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) P_[i] = vec3_from(points + 3 * i) - center;
-    diag_ = n ? glm::length(hi - lo) : 0.0;
+    for (std::size_t i = 0; i < n; ++i) P_[i] = unit(vec3_from(points + 3 * i) - center);
+    diag_ = n ? 2.0 * glm::length(unit(0.5 * hi - 0.5 * lo)) : 0.0;
     tol_ = 1e-11 * diag_;
   }
 

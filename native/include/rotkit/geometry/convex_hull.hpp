@@ -13,7 +13,9 @@ namespace rotkit {
 // triangle), oriented outwards (counter-clockwise seen from outside), closed
 // and consistently oriented. Coplanar hull facets come out as several
 // triangles. Points closer to the hull than the tolerance (1e-11 of the
-// bounding-box diagonal) may be left out of it.
+// bounding-box diagonal) may be left out of it. The result does not depend on
+// the scale or position of the points: they are taken about their bounding-box
+// center and brought to unit size by a power of two (exact) first.
 // Throws std::invalid_argument when the points are (nearly) coincident,
 // collinear or coplanar (the hull has no volume), or when the construction
 // breaks down numerically (a non-simple horizon).
