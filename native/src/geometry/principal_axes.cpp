@@ -1,49 +1,152 @@
 #include "rotkit/geometry/principal_axes.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/math/quat.hpp"
 
 namespace rotkit {
+namespace {
+
+// Neumaier's compensated sum (Kahan-Babuska).
+struct Neumaier {
+  double sum = 0.0, comp = 0.0;
+  void add(double x) {
+    const double t = sum + x;
+    comp += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+    sum = t;
+  }
+  double value() const { return sum + comp; }
+};
+
+// K sums over the points, terms(i, t) adding point i's terms to t[0..K): plain
+// sums over blocks of kBlock points (cheap), compensated across the blocks, so
+// the rounding error is that of kBlock additions however many points there are.
+constexpr std::size_t kBlock = 64;
+
+template <int K, class Terms>
+std::array<double, K> block_sums(std::size_t n, const Terms& terms) {
+  Neumaier total[K];
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    double t[K] = {};
+    const std::size_t end = std::min(n, start + kBlock);
+    for (std::size_t i = start; i < end; ++i) terms(i, t);
+    for (int k = 0; k < K; ++k) total[k].add(t[k]);
+  }
+  std::array<double, K> out;
+  for (int k = 0; k < K; ++k) out[k] = total[k].value();
+  return out;
+}
+
+// e with max(v) < 2^e (0 for a zero vector); v >= 0 and finite.
+int binary_exponent(const vec3& v) {
+  int e = 0;
+  std::frexp(std::max({v.x, v.y, v.z}), &e);
+  return e;
+}
+
+// Multiplication by 2^k, k in [-1074, 2046]: exact unless the result under-
+// or overflows. 2^k is one factor or, beyond the largest double, two (two
+// multiplications are cheaper than std::ldexp in the passes over the points).
+struct Pow2 {
+  double a = 1.0, b = 1.0;
+  explicit Pow2(int k) {
+    if (k > 1023) {
+      a = std::ldexp(1.0, k / 2);
+      b = std::ldexp(1.0, k - k / 2);
+    } else {
+      a = std::ldexp(1.0, k);
+    }
+  }
+  double operator()(double x) const { return x * a * b; }
+  vec3 operator()(const vec3& v) const { return v * a * b; }
+};
+
+}  // namespace
 
 PrincipalAxes principal_axes(const double* points, const double* weights, std::size_t n) {
   PrincipalAxes out;
-  // Two passes: the mean first, then the covariance of centred points, so a
-  // cloud far from the origin keeps its precision.
-  double wsum = 0.0;
-  vec3 sum(0.0);
+  // Deviations from a provisional center, the bounding-box center, at unit
+  // size: a plain sum of raw coordinates far from the origin loses the digits
+  // of the spread (1e5 points at 1e8 put the mean 70 ulp off), and products of
+  // raw deviations overflow for a spread above ~1e154 (underflow below
+  // ~1e-154), which made the orientation NaN though it does not depend on the
+  // scale. The scale is a power of two, so exact; halves first, so that the
+  // center cannot overflow (nor the deviations from it). The weights get a
+  // power of two of their own (only their ratios matter).
+  vec3 lo(std::numeric_limits<double>::infinity());
+  vec3 hi(-std::numeric_limits<double>::infinity());
+  double wmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double w = weights ? weights[i] : 1.0;
-    sum += w * vec3_from(points + 3 * i);
-    wsum += w;
+    const vec3 p = vec3_from(points + 3 * i);
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+    if (weights) wmax = std::max(wmax, weights[i]);
   }
-  out.center = sum / wsum;
+  const vec3 ref = 0.5 * lo + 0.5 * hi;
+  const int e = binary_exponent(glm::max(hi - ref, ref - lo));
+  const Pow2 unit(-e), back(e);
+  int ew = 0;
+  if (weights) std::frexp(wmax, &ew);
+  const Pow2 ws(-ew);
+  // Deviation of point i from ref, at unit size (|d| < 1 per axis).
+  const auto dev = [&](std::size_t i) { return unit(vec3_from(points + 3 * i) - ref); };
+  const auto weight = [&](std::size_t i) { return weights ? ws(weights[i]) : 1.0; };
 
-  mat3 cov(0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double w = weights ? weights[i] : 1.0;
-    const vec3 d = vec3_from(points + 3 * i) - out.center;
-    cov += w * glm::outerProduct(d, d);
-  }
-  cov /= wsum;
+  // The mean deviation first, then the covariance about it (not
+  // E[d d^T] - m m^T, which cancels).
+  const std::array<double, 4> m = block_sums<4>(n, [&](std::size_t i, double* t) {
+    const double w = weight(i);
+    const vec3 d = dev(i);
+    t[0] += w;
+    t[1] += w * d.x;
+    t[2] += w * d.y;
+    t[3] += w * d.z;
+  });
+  const double W = m[0];
+  const vec3 mean = vec3(m[1], m[2], m[3]) / W;
+  out.center = ref + back(mean);
+
+  const std::array<double, 6> c = block_sums<6>(n, [&](std::size_t i, double* t) {
+    const double w = weight(i);
+    const vec3 d = dev(i) - mean;
+    const vec3 wd = w * d;
+    t[0] += wd.x * d.x;
+    t[1] += wd.y * d.y;
+    t[2] += wd.z * d.z;
+    t[3] += wd.x * d.y;
+    t[4] += wd.y * d.z;
+    t[5] += wd.z * d.x;
+  });
+  mat3 cov;
+  cov[0][0] = c[0] / W;
+  cov[1][1] = c[1] / W;
+  cov[2][2] = c[2] / W;
+  cov[0][1] = cov[1][0] = c[3] / W;
+  cov[1][2] = cov[2][1] = c[4] / W;
+  cov[2][0] = cov[0][2] = c[5] / W;
 
   const Eigen3 eig = diagonalize(cov);
   out.orientation = eig.orientation;
-  out.variances = eig.values;
+  // Back to length^2: inf where the variance itself is beyond the doubles.
+  out.variances = vec3(std::ldexp(eig.values.x, 2 * e), std::ldexp(eig.values.y, 2 * e),
+                       std::ldexp(eig.values.z, 2 * e));
 
+  // The box of all points (whatever their weight), about ref.
   const mat3 R = matrix_from_quat(eig.orientation);
   const mat3 Rt = glm::transpose(R);
-  vec3 lo(std::numeric_limits<double>::infinity());
-  vec3 hi(-std::numeric_limits<double>::infinity());
+  vec3 blo(std::numeric_limits<double>::infinity());
+  vec3 bhi(-std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < n; ++i) {
-    const vec3 local = Rt * (vec3_from(points + 3 * i) - out.center);
-    lo = glm::min(lo, local);
-    hi = glm::max(hi, local);
+    const vec3 local = Rt * dev(i);
+    blo = glm::min(blo, local);
+    bhi = glm::max(bhi, local);
   }
-  out.box_size = hi - lo;
-  out.box_center = out.center + R * (0.5 * (lo + hi));
+  out.box_size = back(bhi - blo);
+  out.box_center = ref + back(R * (0.5 * (blo + bhi)));
   return out;
 }
 

@@ -20,6 +20,10 @@ struct PrincipalAxes {
 // points   #N by 3, row-major (x, y, z per point)
 // weights  #N non-negative weights, or nullptr for all ones
 // Requires N >= 1 and a positive weight sum (checked by the caller).
+// Sums run over deviations from the bounding-box center, compensated and at
+// unit size (a power of two), so the center is within about an ulp however
+// far the cloud is from the origin, and the orientation and box do not depend
+// on its scale; a variance beyond the largest double comes out inf.
 PrincipalAxes principal_axes(const double* points, const double* weights, std::size_t n);
 
 }  // namespace rotkit
