@@ -40,7 +40,7 @@ Reference reference(const MassBlockIn& in, bool shell) {
   for (std::size_t k = 0; k < in.n; ++k) {
     long double p[3][3];
     for (int c = 0; c < 3; ++c)
-      for (int j = 0; j < 3; ++j) p[c][j] = static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j];
+      for (int j = 0; j < 3; ++j) p[c][j] = (static_cast<long double>(in.soa[3 * c + j][k]) - in.ref[j]) * in.scale;
     long double e1[3], e2[3], n[3];
     for (int j = 0; j < 3; ++j) {
       e1[j] = p[1][j] - p[0][j];
@@ -111,15 +111,17 @@ TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
   const auto kernels = this_cpu(detail::mass_block_sse2, detail::mass_block_avx2, detail::mass_block_avx512);
   std::mt19937_64 rng(7);
   for (std::size_t n : {std::size_t(1), std::size_t(5), std::size_t(8), std::size_t(131), detail::kMassBlock}) {
-    const MassBlockIn in = random_block(rng, n);
-    for (bool shell : {false, true}) {
+    MassBlockIn in = random_block(rng, n);
+    for (const auto [shell, scale] : {std::pair{false, 1.0}, {true, 1.0}, {false, 0.125}, {true, 8.0}}) {
+      in.scale = scale;  // the sums of a mesh 1/scale times as large (its terms scale, not their size)
       const Reference want = reference(in, shell);
       for (const auto& [name, kernel] : kernels) {
         MassBlockOut got;
         kernel(in, shell, got);
         for (int j = 0; j < 11; ++j) {
           // Each term is O(1); the sum's rounding is a few ulps per term.
-          EXPECT_NEAR(got.m[j], static_cast<double>(want.m[j]), 1e-13 * static_cast<double>(n))
+          const double size = std::pow(scale, j == 0 || j == 10 ? 3 : j < 4 ? 4 : 5);  // a bound on a term
+          EXPECT_NEAR(got.m[j], static_cast<double>(want.m[j]), 1e-13 * size * static_cast<double>(n))
               << name << " n=" << n << " shell=" << shell << " m[" << j << "]";
         }
         for (int j = 0; j < 3; ++j) {

@@ -358,6 +358,36 @@ TEST(MassProperties, DensityThatOverflowsTheInertiaIsAnError) {
   EXPECT_NEAR(props(m, MassMode::exact, 1e280).mass, 1e295, 1e281);
 }
 
+TEST(MassProperties, TinyAndHugeMeshesAreMeasuredNotCalledDegenerate) {
+  // The integrals take the coordinates at unit size (a power of two): below
+  // ~1e-82 every triangle was degenerate (|e1 x e2|^2 underflowed), so a
+  // closed box was an error; from ~1e62 the diagnostics refused a mesh whose
+  // volume fits, for second moments they never report.
+  const double a = 3.0, b = 2.0, c = 0.5;
+  const Mesh unit = testing::grid_box(a, b, c, 2);
+  for (double s : {1e-100, 1e-82, 1e-40, 1e40, 1e62, 1e100}) {
+    const Mesh m = transformed(unit, mat3(s), vec3(0.0));
+    const MeshDiagnostics d = mesh_diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
+    EXPECT_TRUE(d.closed) << s;
+    EXPECT_EQ(d.degenerate_triangles, 0u) << s;
+    EXPECT_NEAR(d.signed_volume / (s * s * s), a * b * c, 1e-13) << s;
+    const double s5 = s * s * s * s * s;  // the inertia's scale: representable from ~1e-61 to ~1e61
+    if (std::abs(s) > 1e61 || std::abs(s) < 1e-61) {
+      if (std::abs(s) > 1e61) EXPECT_THROW(props(m), std::invalid_argument) << s;  // "too large to integrate"
+      else EXPECT_NEAR(props(m).volume / (s * s * s), a * b * c, 1e-13) << s;
+      continue;
+    }
+    for (MassMode mode : {MassMode::exact, MassMode::convex}) {
+      const MassProperties r = props(m, mode);
+      EXPECT_NEAR(r.volume / (s * s * s), a * b * c, 1e-13) << s;
+      EXPECT_LE(glm::length(r.center_of_mass / s - vec3(a, b, c) / 2.0), 1e-14) << s;
+      const mat3 want = diag((b * b + c * c) / 12, (a * a + c * c) / 12, (a * a + b * b) / 12) * (a * b * c);
+      EXPECT_LE(rel(r.inertia / s5, want), 1e-13) << s;
+    }
+    EXPECT_NEAR(props(m, MassMode::shell).area / (s * s), 2 * (a * b + b * c + c * a), 1e-12) << s;
+  }
+}
+
 TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
   const Mesh m = testing::grid_box(1.0, 2.0, 3.0, 2);
   for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {

@@ -22,9 +22,10 @@ struct MassBlockIn {
   alignas(64) double soa[9][kMassBlock];
   std::size_t n = 0;
   double ref[3] = {0.0, 0.0, 0.0};
+  double scale = 1.0;  // a power of two: x = (p - ref) * scale, so tiny or huge meshes neither under- nor overflow
 };
 
-// The block's sums about ref (x = p - ref), see mass_properties.cpp:
+// The block's sums about ref (x = (p - ref) * scale), see mass_properties.cpp:
 //   m[0] weight, m[1..3] weight * s, m[4..9] second moments, m[10] the other
 //   measure, with weight = det(a, b, c) (solid) or 2 * area (shell);
 // lo, hi: the bounding box of the corners of the triangles that are not

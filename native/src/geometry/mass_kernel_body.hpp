@@ -14,11 +14,11 @@ namespace rotkit {
 namespace detail {
 namespace {
 
-template <class Ops, bool kShell>
+template <class Ops, bool kShell, bool kScaled>
 void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   using V = typename Ops::V;
   constexpr std::size_t W = Ops::width;
-  const V rx = Ops::set1(in.ref[0]), ry = Ops::set1(in.ref[1]), rz = Ops::set1(in.ref[2]);
+  const V rx = Ops::set1(in.ref[0]), ry = Ops::set1(in.ref[1]), rz = Ops::set1(in.ref[2]), ks = Ops::set1(in.scale);
   const V tiny = Ops::set1(1e-24);
   V acc[11];
   for (auto& a : acc) a = Ops::set1(0.0);
@@ -29,9 +29,14 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   for (std::size_t k = 0; k < n; k += W) {
     V p[9];
     for (int j = 0; j < 9; ++j) p[j] = Ops::load(in.soa[j] + k);
-    const V ax = p[0] - rx, ay = p[1] - ry, az = p[2] - rz;
-    const V bx = p[3] - rx, by = p[4] - ry, bz = p[5] - rz;
-    const V cx = p[6] - rx, cy = p[7] - ry, cz = p[8] - rz;
+    V x[9];  // about ref, at unit size where scaled
+    for (int j = 0; j < 9; ++j) {
+      x[j] = p[j] - (j % 3 == 0 ? rx : j % 3 == 1 ? ry : rz);
+      if (kScaled) x[j] *= ks;
+    }
+    const V ax = x[0], ay = x[1], az = x[2];
+    const V bx = x[3], by = x[4], bz = x[5];
+    const V cx = x[6], cy = x[7], cz = x[8];
     const V e1x = bx - ax, e1y = by - ay, e1z = bz - az;
     const V e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
     const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
@@ -76,9 +81,9 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
 template <class Ops>
 void mass_block(const MassBlockIn& in, bool shell, MassBlockOut& out) {
   if (shell)
-    mass_block_body<Ops, true>(in, out);
+    in.scale == 1.0 ? mass_block_body<Ops, true, false>(in, out) : mass_block_body<Ops, true, true>(in, out);
   else
-    mass_block_body<Ops, false>(in, out);
+    in.scale == 1.0 ? mass_block_body<Ops, false, false>(in, out) : mass_block_body<Ops, false, true>(in, out);
 }
 
 // The edge check over Ops::lanes32 vertices at a time, each vertex in one lane:

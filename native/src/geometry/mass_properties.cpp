@@ -164,12 +164,14 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
 // its edge entries (gather_and_file), then the integrals (the SIMD kernel) on
 // it. The triangles are read once, while the block is in cache.
 template <class I>
-void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, bool shell, bool file_edges, Part& p) {
+void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, bool shell, bool file_edges,
+           Part& p) {
   const detail::MassKernel kernel = detail::mass_kernel();
   auto in = std::make_unique<detail::MassBlockIn>();
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
+  in->scale = std::ldexp(1.0, -e);
   for (auto& t : p.total) t = Neumaier{};
   p.degenerate = 0;
   for (int j = 0; j < 3; ++j) {
@@ -273,6 +275,10 @@ void finish_topology(MeshDiagnostics& d) {
   d.closed = d.consistently_oriented && d.boundary_edges == 0 && d.num_triangles > d.degenerate_triangles;
 }
 
+[[noreturn]] void too_large() {
+  throw std::invalid_argument("the vertex coordinates are too large to integrate (the sums overflow)");
+}
+
 [[noreturn]] void non_finite(const double* V, std::size_t nv) {
   for (std::size_t i = 0; i < 3 * nv; ++i)
     if (!std::isfinite(V[i]))
@@ -285,7 +291,7 @@ void finish_topology(MeshDiagnostics& d) {
 // coordinate is finite (x - x is 0 for a finite x, NaN otherwise) in the same
 // pass: two vertices (six doubles) per step, so it vectorizes; halves on two
 // threads when large.
-vec3 box_center(const double* V, std::size_t nv) {
+vec3 box_center(const double* V, std::size_t nv, vec3* half_size = nullptr) {
   double lo[2][6], hi[2][6];
   bool finite[2] = {true, true};
   const bool threaded = nv >= (std::size_t(1) << 16);
@@ -318,7 +324,7 @@ vec3 box_center(const double* V, std::size_t nv) {
     finite[h] = f;
   });
   if (!finite[0] || !finite[1]) non_finite(V, nv);
-  vec3 c;
+  vec3 c, size;
   for (int j = 0; j < 3; ++j) {
     double l = std::min(lo[0][j], lo[0][j + 3]), u = std::max(hi[0][j], hi[0][j + 3]);
     if (threaded) {
@@ -326,8 +332,28 @@ vec3 box_center(const double* V, std::size_t nv) {
       u = std::max(u, std::max(hi[1][j], hi[1][j + 3]));
     }
     c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
+    size[j] = 0.5 * u - 0.5 * l;
   }
+  if (half_size) *half_size = size;
   return c;
+}
+
+// The power of two 2^-e by which the integrals take the coordinates, chosen
+// from the box's half sizes: its largest brought near 1, so the products of up
+// to five coordinates of a tiny or huge mesh neither under- nor overflow --
+// but never so far that its smallest (non-zero) one falls below 2^-200, where
+// its digits would start to go (a box of 1e308 by 1: then the sums overflow and
+// say so). Exact, and not used between 2^-100 and 2^100, where nothing
+// under- or overflows.
+int unit_exponent(const vec3& half) {
+  double top = 0.0, low = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < 3; ++j) {
+    top = std::max(top, half[j]);
+    if (half[j] > 0.0) low = std::min(low, half[j]);
+  }
+  if (!(top > 0.0) || !std::isfinite(top)) return 0;
+  const int e = std::min(std::ilogb(top), std::ilogb(low) + 200);
+  return e >= -100 && e <= 100 ? 0 : e;  // ordinary sizes: no scaling at all (the kernel's faster path)
 }
 
 // Scratch memory for the edge tables, which the sweep writes at scattered
@@ -398,8 +424,10 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
-  s.ref = box_center(V, nv);  // also the finiteness check, triangles or not
+  vec3 box_half(0.0);
+  s.ref = box_center(V, nv, &box_half);  // also the finiteness check, triangles or not
   if (nt == 0) return s;
+  int scale_exp = unit_exponent(box_half);
   if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
     throw std::invalid_argument("too many triangles or vertices for the edge check");
 
@@ -417,7 +445,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     parts[k].slots = scratch.words() + k * stride;
     parts[k].count = scratch.words() + np * stride + k * nv;
   }
-  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, true, parts[k]); });
+  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, true, parts[k]); });
   for (int k = 0; k < np; ++k)
     if (parts[k].bad_index) bad_index(T, nt, nv);
   for (int j = 0; j < 3; ++j) {
@@ -433,13 +461,17 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   if (!any) s.lo = s.hi = s.ref;
   if (any && center != s.ref) {
     s.ref = center;
-    run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, false, parts[k]); });
+    scale_exp = unit_exponent(0.5 * s.hi - 0.5 * s.lo);
+    run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
   }
+  // The sums back at the mesh's scale: each is of some degree in x.
+  static constexpr int kSolidDegree[11] = {3, 4, 4, 4, 5, 5, 5, 5, 5, 5, 2};
+  static constexpr int kShellDegree[11] = {2, 3, 3, 3, 4, 4, 4, 4, 4, 4, 3};
   auto collect = [&] {
     for (int j = 0; j < 11; ++j) {
       Neumaier t = parts[0].total[j];
       if (threaded) t.add(parts[1].total[j].value());
-      s.m[j] = t.value();
+      s.m[j] = std::ldexp(t.value(), (shell ? kShellDegree[j] : kSolidDegree[j]) * scale_exp);
     }
     s.extent = 0.0;
     for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
@@ -458,7 +490,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
     if (!(rho2 > 1e-4 * s.extent * s.extent) && std::isfinite(glm::dot(c, c))) {
       s.ref += c;
-      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, shell, false, parts[k]); });
+      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
       collect();
     }
   }
@@ -479,9 +511,9 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
   d.misoriented_edges = e[0].misoriented + e[1].misoriented;
 
-  for (double m : s.m)
-    if (!std::isfinite(m))
-      throw std::invalid_argument("the vertex coordinates are too large to integrate (the sums overflow)");
+  // The diagnostics need the volume and the area only; the other sums are
+  // checked where they are used (finish).
+  if (!std::isfinite(s.m[0]) || !std::isfinite(s.m[10])) too_large();
   d.degenerate_triangles = s.degenerate;
   d.signed_volume = (shell ? s.m[10] : s.m[0]) / 6.0;
   finish_topology(d);
@@ -506,6 +538,8 @@ std::string suggest(const MeshDiagnostics& d) {
 
 // Mass properties from the sums about ref; volume_like = V (solid) or A (shell).
 MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density) {
+  for (double m : s.m)
+    if (!std::isfinite(m)) too_large();
   MassProperties r;
   const double measure = shell ? s.m[0] / 2.0 : s.m[0] / 6.0;
   const double first_scale = shell ? 1.0 / 6.0 : 1.0 / 24.0;    // integral of x = weight-sum * scale
