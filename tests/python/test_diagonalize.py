@@ -28,6 +28,20 @@ def test_eigenvalues_match_numpy_eigh(rng):
     assert np.allclose(np.linalg.det(R), 1.0)
 
 
+@pytest.mark.parametrize("scale", [2.0**1020, 2.0**-1000, 1e300])
+def test_entries_near_the_double_range(rng, scale):
+    # S + S^T and a - d overflowed: [[0, 9e307], [9e307, 0]] gave eigenvalues [0, 0, 0].
+    S = _random_symmetric(rng, 200)
+    S /= np.abs(S).max(axis=(1, 2), keepdims=True)  # entries up to 1, so S * scale stays finite
+    q, lam = rotkit.diagonalize(S * scale)
+    ref = np.linalg.eigh(S)[0][:, ::-1]  # numpy at unit size, scaled
+    assert np.all(np.isfinite(lam)) and np.max(np.abs(lam / scale - ref)) < 1e-13
+    R = _matrices(q)
+    assert np.max(np.abs(R @ (ref[:, :, None] * np.swapaxes(R, -1, -2)) - S)) < 1e-12
+    q2, lam2 = rotkit.diagonalize(np.array([[0, 9e307, 0], [9e307, 0, 0], [0, 0, 0.0]]))
+    assert np.allclose(lam2, [9e307, 0, -9e307], rtol=1e-15)
+
+
 def test_batch_shapes_and_dtypes(rng):
     S = _random_symmetric(rng, 12).reshape(3, 4, 3, 3)
     q, lam = rotkit.diagonalize(S)

@@ -35,7 +35,17 @@ quat permutation_quat(const int order[3]) {
 }  // namespace
 
 Eigen3 diagonalize(const mat3& S_in) {
-  const mat3 S = 0.5 * (S_in + glm::transpose(S_in));
+  // Taken at unit size by a power of two (exact: no bits change), so entries
+  // near the double range neither overflow in S + S^T and a - d nor lose the
+  // eigenvalues; scaled back at the end.
+  double top = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) top = std::max(top, std::abs(S_in[c][r]));
+  const int e = top > 0.0 && std::isfinite(top) ? std::ilogb(top) : 0;
+  mat3 U;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) U[c][r] = std::ldexp(S_in[c][r], -e);
+  const mat3 S = 0.5 * (U + glm::transpose(U));
   double scale = 0.0;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) scale = std::max(scale, std::abs(S[c][r]));
@@ -103,7 +113,7 @@ Eigen3 diagonalize(const mat3& S_in) {
   int order[3] = {0, 1, 2};
   std::sort(order, order + 3, [&](int i, int j) { return d[i][i] > d[j][j]; });
   out.orientation = quat_canonical(quat_normalize(q * permutation_quat(order)));
-  out.values = vec3(d[order[0]][order[0]], d[order[1]][order[1]], d[order[2]][order[2]]);
+  for (int i = 0; i < 3; ++i) out.values[i] = std::ldexp(d[order[i]][order[i]], e);
   out.sweeps = rotations;
   return out;
 }
