@@ -107,7 +107,9 @@ void take_creases(const char* fn, CageArgs& c, py::handle edges_obj, py::handle 
   if (!edges || (edges.dtype().kind() != 'i' && edges.dtype().kind() != 'u') || edges.ndim() != 2 ||
       edges.shape(1) != 2)
     throw py::value_error(std::string(fn) + ": argument 'crease_edges' must be a (c, 2) integer array");
-  c.crease_edges = IntArray::ensure(edges);
+  // Through take_ints (raveled, C order): an int64 index past the int range
+  // would wrap into a valid-looking one.
+  c.crease_edges = take_ints(edges.attr("reshape")(-1), fn, "crease_edges");
   Arg w = take(crease_obj, fn, "creases", {-1});
   if (!w.batch.empty() || w.core[0] != edges.shape(0))
     throw py::value_error(std::string(fn) + ": argument 'creases' must have shape (" +
