@@ -6,25 +6,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cage.hpp"
 #include "testing.hpp"
 
 namespace rotkit {
 namespace {
 
-struct Cage {
-  std::vector<double> v;
-  std::vector<int> sizes, idx;
-  PolyMesh mesh() const {
-    PolyMesh m;
-    m.vertices = v.data();
-    m.num_vertices = v.size() / 3;
-    m.face_sizes = sizes.data();
-    m.num_faces = sizes.size();
-    m.face_indices = idx.data();
-    m.num_indices = idx.size();
-    return m;
-  }
-};
+using testing::Cage;
 
 // A cube squashed along z, all valence-3 (extraordinary) corners.
 Cage cube() {

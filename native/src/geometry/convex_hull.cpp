@@ -8,32 +8,13 @@
 #include <unordered_map>
 
 #include "rotkit/conventions.hpp"
+#include "numeric.hpp"
 
 namespace rotkit {
 namespace {
 
-// e with max(v) < 2^e (0 for a zero vector); v >= 0 and finite.
-int binary_exponent(const vec3& v) {
-  int e = 0;
-  std::frexp(std::max({v.x, v.y, v.z}), &e);
-  return e;
-}
-
-// Multiplication by 2^k, k in [-1074, 2046]: exact unless the result under-
-// or overflows. 2^k is one factor or, beyond the largest double, two (two
-// multiplications are cheaper than std::ldexp in the passes over the points).
-struct Pow2 {
-  double a = 1.0, b = 1.0;
-  explicit Pow2(int k) {
-    if (k > 1023) {
-      a = std::ldexp(1.0, k / 2);
-      b = std::ldexp(1.0, k - k / 2);
-    } else {
-      a = std::ldexp(1.0, k);
-    }
-  }
-  vec3 operator()(const vec3& v) const { return v * a * b; }
-};
+using detail::binary_exponent;
+using detail::Pow2;
 
 // One hull triangle. Edge i runs v[i] -> v[(i + 1) % 3]; nb[i] is the face on
 // the other side of it (which holds the same edge reversed).

@@ -14,6 +14,7 @@
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/parallel.hpp"
 #include "mass_kernel.hpp"
+#include "numeric.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -22,16 +23,7 @@
 namespace rotkit {
 namespace {
 
-// Neumaier's compensated sum (Kahan-Babuska).
-struct Neumaier {
-  double sum = 0.0, comp = 0.0;
-  void add(double x) {
-    const double t = sum + x;
-    comp += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
-    sum = t;
-  }
-  double value() const { return sum + comp; }
-};
+using detail::Neumaier;
 
 // Above this many triangles the work is split between two threads.
 constexpr std::size_t kThreadedTriangles = 1 << 16;
