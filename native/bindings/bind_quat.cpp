@@ -201,7 +201,8 @@ and angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.)doc")
         R"doc(Angle of the rotation between a and b: the angle of a^-1 b, in [0, pi].
 
 a, b: (..., 4) [w, x, y, z], normalized first; q and -q give the same answer.
-Computed as 2 atan2(|vec|, |w|) of a* b (exact near 0 and pi; no acos).
+Computed from the chord between the unit quaternions (same hemisphere):
+4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no acos.
 Returns (...) float64.)doc");
   m.def("quat_log", &quat_log_py, py::arg("q"),
         R"doc(Quaternion logarithm: (ln|q|, atan2(|v|, w) v / |v|).

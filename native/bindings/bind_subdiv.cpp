@@ -1,5 +1,6 @@
 // Subdivision bindings: conversion and wiring only.
 #include <stdexcept>
+#include <climits>
 #include <string>
 
 #include "array.hpp"
@@ -109,7 +110,23 @@ void take_creases(const char* fn, CageArgs& c, py::handle edges_obj, py::handle 
     throw py::value_error(std::string(fn) + ": argument 'crease_edges' must be a (c, 2) integer array");
   // Through take_ints (raveled, C order): an int64 index past the int range
   // would wrap into a valid-looking one.
-  c.crease_edges = take_ints(edges.attr("reshape")(-1), fn, "crease_edges");
+  try {
+    c.crease_edges = take_ints(edges.attr("reshape")(-1), fn, "crease_edges");
+  } catch (const py::value_error&) {  // name the value by its (c, 2) index, not the raveled one
+    const auto all = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(edges);
+    const bool is_unsigned = edges.dtype().kind() == 'u';
+    const auto u = py::array_t<unsigned long long, py::array::c_style | py::array::forcecast>::ensure(edges);
+    for (py::ssize_t i = 0; i < 2 * edges.shape(0); ++i) {
+      const bool fits = is_unsigned ? u.data()[i] <= static_cast<unsigned long long>(INT_MAX)
+                                    : all.data()[i] >= INT_MIN && all.data()[i] <= INT_MAX;
+      if (!fits)
+        throw py::value_error(std::string(fn) + ": argument 'crease_edges' has " +
+                              (is_unsigned ? std::to_string(u.data()[i]) : std::to_string(all.data()[i])) +
+                              " at index (" + std::to_string(i / 2) + ", " + std::to_string(i % 2) +
+                              "), outside the 32-bit int range");
+    }
+    throw;
+  }
   Arg w = take(crease_obj, fn, "creases", {-1});
   if (!w.batch.empty() || w.core[0] != edges.shape(0))
     throw py::value_error(std::string(fn) + ": argument 'creases' must have shape (" +
@@ -159,8 +176,9 @@ void bind_subdiv(py::module_& m) {
 
 vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
 face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
-polygon loop layout); level: 0..8 (0 returns the cage itself, so every face must
-be a quad; ValueError otherwise). Boundaries interpolate edges, like Blender's
+polygon loop layout); level: 0..8 (0 returns the cage's own faces, so every face
+must be a quad; ValueError otherwise; with limit its points are moved onto the
+limit surface). Boundaries interpolate edges, like Blender's
 Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
 (c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
 (the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the

@@ -164,7 +164,7 @@ def test_crease_edge_indices_past_the_int_range_are_named():
     sizes = np.full(6, 4)
     faces = np.array([0, 1, 3, 2, 4, 6, 7, 5, 0, 4, 5, 1, 2, 3, 7, 6, 0, 2, 6, 4, 1, 5, 7, 3])
     edges = np.array([[0, 2**32 + 1]], np.int64)
-    message = r"^subdivide: argument 'crease_edges' has 4294967297 at index \(1,\), outside"
+    message = r"^subdivide: argument 'crease_edges' has 4294967297 at index \(0, 1\), outside"
     with pytest.raises(ValueError, match=message):
         rotkit.subdivide(cube_v, sizes, faces, 1, crease_edges=edges, creases=[1.0])
     rotkit.subdivide(cube_v, sizes, faces, 1, crease_edges=np.array([[0, 1]], np.int64), creases=[1.0])

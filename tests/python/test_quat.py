@@ -172,17 +172,18 @@ def test_quat_angle_uses_atan2(rng):
 
 @pytest.mark.parametrize("small", [1e-8, 1e-10, 1e-12, 1e-14])
 def test_quat_angle_keeps_relative_precision_of_small_angles(small):
-    # The exact angle between the two double quaternions, in long double (chord formula); the vector part
-    # of a^-1 b carries ~1e-16 absolute rounding: 2.6e-5 relative at 1e-12 before.
+    # The angle between the two double quaternions, from a* b in long double (11 more bits than the
+    # double product, whose vector part carries ~1e-16 absolute rounding: 2.6e-5 relative at 1e-12 before).
     a = rotkit.quat_from_axis_angle([1, 2, 3], 0.7)
     b = rotkit.quat_mul(a, rotkit.quat_from_axis_angle([0, 0, 1], small))
     al, bl = a.astype(np.longdouble), b.astype(np.longdouble)
     al, bl = al / np.sqrt((al * al).sum()), bl / np.sqrt((bl * bl).sum())
-    exact = float(4 * np.arctan2(np.sqrt(((al - bl) ** 2).sum()), np.sqrt(((al + bl) ** 2).sum())))
+    d = hamilton(al * [1, -1, -1, -1], bl)
+    exact = float(2 * np.arctan2(np.sqrt((d[1:] ** 2).sum()), abs(d[0])))
     assert rotkit.quat_angle(a, b) == pytest.approx(exact, rel=1e-6 * 1e-12 / small + 1e-12, abs=0)
 
 
-@pytest.mark.parametrize("scale", [1e154, 1e160, 1e300])
+@pytest.mark.parametrize("scale", [1e154, 1e160, 1e300, 1.7e308])  # (|q| itself past DBL_MAX at 1.7e308)
 def test_huge_quaternions_are_rotations_not_zero(scale):
     # |q|^2 overflows; the rotation is the same. ("a zero quaternion (norm 0)" before.)
     q = np.array([1.0, 1.0, 0.0, 0.0])

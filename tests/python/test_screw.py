@@ -165,6 +165,16 @@ def test_blend_does_not_depend_on_the_weights_scale(rng, scale):
     assert np.max(np.abs(rotkit.dq_blend(dqs, w * scale) - rotkit.dq_blend(dqs, w))) < 1e-15
 
 
+def test_dual_quaternions_of_any_magnitude_are_the_same_transform(rng):
+    # A dual quaternion scaled past |real| = DBL_MAX (its squared norm overflowed: a zero real part, or NaN).
+    dqs = rotkit.dq_from_transform(random_quats(rng, 3), rng.normal(size=(3, 3)))
+    p = rng.normal(size=3)
+    for scale in (1e160, 1.7e308 / 2):
+        assert np.max(np.abs(rotkit.dq_apply(dqs * scale, p) - rotkit.dq_apply(dqs, p))) < 1e-14
+        w = [0.2, 0.5, 0.3]
+        assert np.max(np.abs(rotkit.dq_blend(dqs * scale, w) - rotkit.dq_blend(dqs, w))) < 1e-15
+
+
 def test_blend_rejects_cancelling_weights():
     dq = rotkit.dq_from_transform([1, 0, 0, 0], [1, 2, 3])
     with pytest.raises(ValueError, match="argument 'weights' blend to a zero real part"):

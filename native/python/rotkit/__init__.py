@@ -3,8 +3,8 @@
 Conventions (docs/conventions.md): Hamilton quaternions [w, x, y, z], active
 rotations of column vectors (v' = R v), right-handed, radians; dual quaternions
 [rw, rx, ry, rz, dw, dx, dy, dz] with dual = 1/2 (0, t) real; matrices row-major.
-Every function takes float32 or float64 arrays with any leading batch shape
-and returns float64.
+Every function takes float or integer arrays (read as float64) with any
+leading batch shape and returns float64.
 """
 
 from rotkit._native import (

@@ -412,7 +412,8 @@ def quat_angle(a: typing.Any, b: typing.Any) -> typing.Any:
     Angle of the rotation between a and b: the angle of a^-1 b, in [0, pi].
     
     a, b: (..., 4) [w, x, y, z], normalized first; q and -q give the same answer.
-    Computed as 2 atan2(|vec|, |w|) of a* b (exact near 0 and pi; no acos).
+    Computed from the chord between the unit quaternions (same hemisphere):
+    4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no acos.
     Returns (...) float64.
     """
 def quat_between(v0: typing.Any, v1: typing.Any) -> typing.Any:
@@ -536,8 +537,9 @@ def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing
     
     vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
     face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
-    polygon loop layout); level: 0..8 (0 returns the cage itself, so every face must
-    be a quad; ValueError otherwise). Boundaries interpolate edges, like Blender's
+    polygon loop layout); level: 0..8 (0 returns the cage's own faces, so every face
+    must be a quad; ValueError otherwise; with limit its points are moved onto the
+    limit surface). Boundaries interpolate edges, like Blender's
     Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
     (c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
     (the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the

@@ -41,14 +41,15 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 // diagonal, its principal frame the identity). It is found without a pass of
 // its own: the integrals are taken about the center of all the vertices' box
 // (one pass over the vertices, which also checks them finite), and again about
-// the corners' box center only where the two differ -- where loose vertices lie
-// outside the triangles' box, and could lie far away. The AVX2 and AVX-512
+// the corners' box center only where the two differ by more than a quarter of
+// the corners' half size -- where loose vertices lie well outside the
+// triangles' box, and could lie far away. The AVX2 and AVX-512
 // kernels use FMA, so the last bits can differ between CPUs.
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
   vec3 ref{0.0};
-  double extent = 0.0;  // max |x_i| over all corners
+  double extent = 0.0;  // max |p - ref| per axis over the non-degenerate triangles' corners
   vec3 lo{0.0}, hi{0.0};  // the bounding box of the non-degenerate triangles' corners
 };
 
@@ -345,7 +346,8 @@ int unit_exponent(const vec3& half) {
   }
   if (!(top > 0.0) || !std::isfinite(top)) return 0;
   const int e = std::min(std::ilogb(top), std::ilogb(low) + 200);
-  return e >= -100 && e <= 100 ? 0 : e;  // ordinary sizes: no scaling at all (the kernel's faster path)
+  if (e >= -100 && e <= 100) return 0;  // ordinary sizes: no scaling at all (the kernel's faster path)
+  return std::max(e, -1000);  // a subnormal box: 2^-e stays a finite double
 }
 
 // Scratch memory for the edge tables, which the sweep writes at scattered
@@ -448,12 +450,15 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   // the center: the integrals again, about that box's center (the same
   // formula, so equal boxes give equal centers and no second pass). No such
   // triangle at all: nothing to integrate, ref stays.
-  const vec3 center = 0.5 * s.lo + 0.5 * s.hi;
+  const vec3 center = 0.5 * s.lo + 0.5 * s.hi, corner_half = 0.5 * s.hi - 0.5 * s.lo;
   const bool any = s.lo.x <= s.hi.x;
   if (!any) s.lo = s.hi = s.ref;
-  if (any && center != s.ref) {
+  // Only where it matters: ref off the corners' center by more than a quarter
+  // of their half size costs at most (1.25)^2 in the rounding of the moments.
+  const double off = std::max({std::abs(center.x - s.ref.x), std::abs(center.y - s.ref.y), std::abs(center.z - s.ref.z)});
+  if (any && off > 0.25 * std::max({corner_half.x, corner_half.y, corner_half.z})) {
     s.ref = center;
-    scale_exp = unit_exponent(0.5 * s.hi - 0.5 * s.lo);
+    scale_exp = unit_exponent(corner_half);
     run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
   }
   // The sums back at the mesh's scale: each is of some degree in x.
@@ -469,23 +474,6 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
     for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
   };
   collect();
-  // The second moments about ref carry rounding of about eps * extent^2 per
-  // unit of mass, the inertia about the center of mass is mass * rho^2 (rho the
-  // radius of gyration). Where a small piece far from the rest (beyond 100 rho)
-  // stretches the box, ref sits far from the mass: once more about the center
-  // of mass found. Ordinary meshes have extent / rho of 1.5 to 4; rho^2 found
-  // zero or negative is all digits lost, the same case.
-  const double first = shell ? 1.0 / 6.0 : 1.0 / 24.0, second = shell ? 1.0 / 24.0 : 1.0 / 120.0;
-  const double measure = s.m[0] * (shell ? 0.5 : 1.0 / 6.0);
-  if (measure != 0.0 && std::isfinite(measure)) {
-    const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first / measure);
-    const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
-    if (!(rho2 > 1e-4 * s.extent * s.extent) && std::isfinite(glm::dot(c, c))) {
-      s.ref += c;
-      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
-      collect();
-    }
-  }
   s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
   // (A second thread costs ~50 us to start: only for long lists.)
@@ -502,6 +490,32 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   d.boundary_edges = e[0].boundary + e[1].boundary;
   d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
   d.misoriented_edges = e[0].misoriented + e[1].misoriented;
+
+  // The second moments about ref carry rounding of about eps * extent^2 per
+  // unit of mass, the inertia about the center of mass is mass * rho^2 (rho the
+  // radius of gyration). Where a small piece far from the rest (beyond 100 rho)
+  // stretches the box, ref sits far from the mass: once more about the center
+  // of mass found. Ordinary meshes have extent / rho of 1.5 to 4; rho^2 found
+  // zero or negative is all digits lost, the same case. Only where the center
+  // means something: a closed solid of more than rounding's volume (or a
+  // surface), the center inside the corners' box.
+  const double first = shell ? 1.0 / 6.0 : 1.0 / 24.0, second = shell ? 1.0 / 24.0 : 1.0 / 120.0;
+  const double measure = s.m[0] * (shell ? 0.5 : 1.0 / 6.0);
+  const bool closed = d.nonmanifold_edges == 0 && d.misoriented_edges == 0 && d.boundary_edges == 0 &&
+                      s.degenerate < nt;
+  const bool meaningful = shell ? measure > 0.0 : closed && std::abs(measure) > 1e-12 * (s.m[10] / 2.0) * 2.0 * s.extent;
+  if (meaningful && std::isfinite(measure)) {
+    const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first / measure);
+    const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
+    const vec3 at = s.ref + c;
+    const bool inside = glm::all(glm::greaterThanEqual(at, s.lo)) && glm::all(glm::lessThanEqual(at, s.hi));
+    if (!(rho2 > 1e-4 * s.extent * s.extent) && inside) {
+      s.ref = at;
+      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
+      collect();
+      s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
+    }
+  }
 
   // The diagnostics need the volume and the area only; the other sums are
   // checked where they are used (finish).

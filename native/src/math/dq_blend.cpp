@@ -23,10 +23,15 @@ bool dq_blend(const DualQuat* dqs, const double* w, std::size_t n, DualQuat* out
   const quat pr = quat_normalize(dqs[pivot].real);
   quat r(0.0, 0.0, 0.0, 0.0), du(0.0, 0.0, 0.0, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double wi = std::ldexp(w[i], -e) / quat_norm(dqs[i].real);
-    const double s = glm::dot(pr, dqs[i].real) < 0.0 ? -wi : wi;
-    r += s * dqs[i].real;
-    du += s * dqs[i].dual;
+    // dq_i at unit size (real part scaled by the power of two of its largest component; the
+    // dual by the same), then weighted by w_i / |real|: the same terms, however large dq_i.
+    int ei = 0;
+    const quat t = quat_unit_scaled(dqs[i].real, &ei);
+    const quat u = dqs[i].dual * std::ldexp(1.0, -ei);
+    const double wi = std::ldexp(w[i], -e) / std::sqrt(glm::dot(t, t));
+    const double s = glm::dot(pr, t) < 0.0 ? -wi : wi;
+    r += s * t;
+    du += s * u;
   }
   const DualQuat sum{r, du};
   if (!quat_is_nonzero(r)) return false;

@@ -18,7 +18,12 @@ DualQuat dq_normalize(const DualQuat& d) {
   // Unit to rounding already: keep it bit for bit (exact ScLERP endpoints).
   if (std::abs(n2 - 1.0) <= 4.0 * DBL_EPSILON && std::abs(rd) <= 4.0 * DBL_EPSILON * std::sqrt(glm::dot(d.dual, d.dual)))
     return d;
-  const double n = n2 <= DBL_MAX ? std::sqrt(n2) : quat_norm(d.real);
+  if (!(n2 <= DBL_MAX)) {  // |real|^2 overflows: the same transform at unit size
+    int e = 0;
+    quat_unit_scaled(d.real, &e);
+    return dq_normalize({d.real * std::ldexp(1.0, -e), d.dual * std::ldexp(1.0, -e)});
+  }
+  const double n = std::sqrt(n2);
   const quat r = d.real / n;
   quat du = d.dual / n;
   du -= glm::dot(r, du) * r;

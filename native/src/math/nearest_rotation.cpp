@@ -83,7 +83,8 @@ MatrixIssue nearest_rotation(const mat3& M, mat3* R) {
   for (int it = 0; it < 40; ++it) {
     // The first step with the determinant whose sign is known (the cofactor
     // one can have the wrong sign when X is ill-conditioned); after it the
-    // iterates are well-conditioned.
+    // condition number is about sqrt(cond X) / 2 and falls each step, and the
+    // cofactor determinant is reliable.
     const mat3 Xit = it == 0 ? cofactors(X) / det : glm::transpose(glm::inverse(X));
     const double g = std::sqrt(frobenius(Xit) / frobenius(X));
     const mat3 next = 0.5 * (g * X + Xit / g);

@@ -6,21 +6,25 @@
 
 namespace rotkit {
 
+quat quat_unit_scaled(const quat& q, int* e) {
+  const double m = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
+  *e = m > 0.0 && std::isfinite(m) ? std::ilogb(m) : 0;
+  return quat(std::ldexp(q.w, -*e), std::ldexp(q.x, -*e), std::ldexp(q.y, -*e), std::ldexp(q.z, -*e));
+}
+
 double quat_norm(const quat& q) {
   const double n2 = glm::dot(q, q);
   if (n2 >= DBL_MIN && n2 <= DBL_MAX) return std::sqrt(n2);
-  // |q|^2 under- or overflows: scale by a power of two near the largest
-  // component (exact), take the norm, scale back.
-  const double m = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
-  if (!(m > 0.0) || !std::isfinite(m)) return m;  // 0, inf or NaN
-  const int e = std::ilogb(m);
-  const quat t = quat(std::ldexp(q.w, -e), std::ldexp(q.x, -e), std::ldexp(q.y, -e), std::ldexp(q.z, -e));
+  // |q|^2 under- or overflows: the norm at unit size, scaled back (inf past DBL_MAX).
+  int e = 0;
+  const quat t = quat_unit_scaled(q, &e);
   return std::ldexp(std::sqrt(glm::dot(t, t)), e);
 }
 
 bool quat_is_nonzero(const quat& q) {
-  const double n = quat_norm(q);
-  return n * n > DBL_MIN && n <= DBL_MAX;
+  // |q|^2 overflowing (to inf) is a huge but usable quaternion; NaN or inf components are not.
+  return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
+         glm::dot(q, q) > DBL_MIN;
 }
 
 double safe_norm(double x, double y, double z) {
@@ -43,8 +47,10 @@ quat quat_normalize(const quat& q) {
     const double inv = 1.0 / std::sqrt(n2);
     return quat(q.w * inv, q.x * inv, q.y * inv, q.z * inv);
   }
-  const double n = quat_norm(q);  // |q|^2 overflows: 1 / |q| could underflow
-  return quat(q.w / n, q.x / n, q.y / n, q.z / n);
+  int e = 0;  // |q|^2 overflows (|q| itself may too): normalize at unit size
+  const quat t = quat_unit_scaled(q, &e);
+  const double inv = 1.0 / std::sqrt(glm::dot(t, t));
+  return quat(t.w * inv, t.x * inv, t.y * inv, t.z * inv);
 }
 
 vec3 quat_rotate(const quat& q_in, const vec3& v) {

@@ -22,8 +22,12 @@ double safe_norm(double x, double y, double z);
 // v / |v| without under/overflow (scaled by its largest component); v != 0.
 vec3 vec_normalize(const vec3& v);
 
-// |q| without under/overflow (any finite q).
+// |q| without under/overflow (any finite q; inf only past DBL_MAX).
 double quat_norm(const quat& q);
+
+// q * 2^-e with e the exponent of q's largest |component| (exact; e = 0 for
+// a zero or non-finite q): q at unit size, whatever its magnitude.
+quat quat_unit_scaled(const quat& q, int* e);
 
 // q / |q|; q itself when |q|^2 is 1 to within 4 ulp (so unit inputs pass
 // through bit for bit). |q| must be > 0 (squared norm above DBL_MIN); any
