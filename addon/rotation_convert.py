@@ -10,6 +10,7 @@ angle between the original and the converted rotation over all frames.
 
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 import rotkit
@@ -104,6 +105,14 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         return None
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
+    # The motion Blender shows is the curves' values as its float32 properties hold them: at
+    # large angles (a wheel at 5000 rad) that differs from the curve by more than the fidelity.
+    src = src.astype(np.float32).astype(np.float64)
+    if owner.rotation_mode == "QUATERNION" and np.any(~np.any(src, axis=0)):
+        frame = every[np.flatnonzero(~np.any(src, axis=0))[0]]
+        raise ConvertError(f"{target.label}: its quaternion is zero at frame {frame:g} (neighbouring keys q and -q "
+                           "interpolate through zero, which Blender shows as a half turn); give neighbouring "
+                           "keys the same sign first")
     quats = rotation_channels.quats_from_channels(src, owner.rotation_mode)
     # Blender rotates by delta @ rotation, and which delta it uses depends on the mode:
     # the new channels carry the old delta, less the new one, so the motion stays.
@@ -132,7 +141,9 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
 def apply(p: ConvertPlan) -> float:
     """Write the plan; returns the fidelity (largest angle, radians) over all frames."""
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
-    for prop in ("rotation_quaternion", "rotation_axis_angle", "rotation_euler"):
+    # The old channels go, and any old curves of the new ones (they are replaced); curves of a
+    # third mode, which neither mode plays, stay as they are.
+    for prop in {sampling.rotation_path(owner)[0], sampling.ROTATION_PATHS[p.mode][0]}:
         for i in range(4):
             fc = action_api.find_fcurve(ob, sampling.channel_path(path, prop), i)
             if fc is not None:
@@ -187,6 +198,8 @@ def lock_notes(targets, mode) -> list[str]:
 def convert_targets(targets, mode, density="source", step=1):
     """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
     errors = action_api.shared_action_errors(targets)
+    errors += _played_elsewhere(targets)
+    twins = _same_curves(targets, mode, errors)
     for t in targets:
         strips = action_api.nla_strips_on(t.ob, _rotation_paths(t.path))
         if strips:
@@ -197,6 +210,8 @@ def convert_targets(targets, mode, density="source", step=1):
         return {}, errors
     plans = []
     for t in targets:
+        if id(t) in twins:
+            continue  # its curves are another target's: converted once, with that one
         try:
             p = plan(t, mode, density, step)
         except ValueError as err:
@@ -206,10 +221,98 @@ def convert_targets(targets, mode, density="source", step=1):
             plans.append(p)
     if errors:
         return {}, errors
-    unanimated = [t for t in targets if not any(p.target is t for p in plans)]
+    unanimated = [t for t in targets if id(t) not in twins and not any(p.target is t for p in plans)]
+    for t in unanimated:
+        stale = _curves_of(t, sampling.ROTATION_PATHS[mode][0])
+        if t.owner.rotation_mode != mode and stale:
+            errors.append(f"{t.label}: it has F-curves of {stale} that its mode ({t.owner.rotation_mode}) ignores; in "
+                          f"{mode} they would play instead of its rotation: remove them first")
+    if errors:
+        return {}, errors
     for t in unanimated:  # no rotation keys: just the mode, with the current rotation kept
         if t.owner.rotation_mode != mode:
-            m = t.owner.matrix_basis.copy()
+            _convert_static(t, mode)
+    fidelity = {p.target.label: apply(p) for p in plans}
+    for t in targets:  # the same curves as another target, converted with it: the mode follows
+        first = twins.get(id(t))
+        if first is not None:
             t.owner.rotation_mode = mode
-            t.owner.matrix_basis = m
-    return {p.target.label: apply(p) for p in plans}, []
+            if first.label in fidelity:
+                fidelity[t.label] = fidelity[first.label]
+    return fidelity, []
+
+
+def _curves_of(t: Target, prop: str) -> str:
+    """'prop[i], ...' of t's F-curves of `prop` (empty when it has none)."""
+    found = [i for i in range(4) if action_api.find_fcurve(t.ob, sampling.channel_path(t.path, prop), i) is not None]
+    return ", ".join(f"{prop}[{i}]" for i in found)
+
+
+def _convert_static(t: Target, mode: str) -> None:
+    """The current rotation in the new mode, from the channels (not matrix_basis: with a negative
+    scale Blender would split the mirror into another scale and a half turn)."""
+    owner = t.owner
+    prop, k = sampling.rotation_path(owner)
+    values = np.array(getattr(owner, prop), dtype=np.float64).reshape(k, 1)
+    q = rotation_channels.quats_from_channels(values, owner.rotation_mode)
+    d_src, d_dst = delta_quat(t, owner.rotation_mode), delta_quat(t, mode)
+    q = rotkit.quat_mul(rotkit.quat_conj(d_dst), rotkit.quat_mul(d_src, q))
+    new = rotation_channels.channels_from_quats(q, mode)[:, 0]
+    owner.rotation_mode = mode
+    new_prop, _ = sampling.rotation_path(owner)
+    setattr(owner, new_prop, new)
+
+
+def _same_curves(targets, mode, errors) -> dict:
+    """{id(target): the target it shares its rotation F-curves with}, for targets after the first of
+    each group animated by the same curves (objects sharing an action and slot, the same bone):
+    one conversion serves them all if they read the curves alike (the same mode and delta);
+    otherwise an error each, since one set of curves cannot hold two conversions."""
+    twins, first = {}, {}
+    for t in targets:
+        ad = t.ob.animation_data
+        if ad is None or ad.action is None:
+            continue
+        slot = getattr(ad, "action_slot", None)
+        key = (ad.action.name, slot.identifier if slot is not None else "", t.path)
+        f = first.setdefault(key, t)
+        if f is t:
+            continue
+        if t.owner.rotation_mode != f.owner.rotation_mode:
+            differs = f"rotation mode {t.owner.rotation_mode}, not {f.owner.rotation_mode}"
+        elif not (np.array_equal(delta_quat(t, t.owner.rotation_mode), delta_quat(f, t.owner.rotation_mode))
+                  and np.array_equal(delta_quat(t, mode), delta_quat(f, mode))):
+            differs = "another delta rotation"
+        else:
+            twins[id(t)] = f
+            continue
+        errors.append(f"{t.label}: it shares its action '{ad.action.name}' with {f.label} but reads it differently "
+                      f"({differs}), so one conversion of the shared curves cannot serve both; give it its own "
+                      "action first (Object > Relations > Make Single User > Object Animation)")
+    return twins
+
+
+def _same_slot(slot, strip) -> bool:
+    """(4.4+) Whether an NLA strip plays the action through `slot`: another slot is other curves."""
+    other = getattr(strip, "action_slot", None)
+    return slot is None or other is None or other.identifier == slot.identifier
+
+
+def _played_elsewhere(targets) -> list:
+    """One message per target action that an NLA strip of any object also plays: converting the
+    action's curves would change that strip's motion too."""
+    errors, seen = [], set()
+    for t in targets:
+        action = action_api.action_of(t.ob)
+        if action is None or action.name in seen:
+            continue
+        seen.add(action.name)
+        slot = getattr(t.ob.animation_data, "action_slot", None)
+        users = [f"{ob.name} ({track.name}/{strip.name})" for ob in bpy.data.objects
+                 if ob.animation_data is not None for track in ob.animation_data.nla_tracks
+                 for strip in track.strips
+                 if strip.action == action and _same_slot(slot, strip) and not (track.mute or strip.mute)]
+        if users:
+            errors.append(f"{t.label}: its action '{action.name}' is also played by the NLA strip(s) of "
+                          f"{', '.join(users)}, which would change too; give it its own action first")
+    return errors

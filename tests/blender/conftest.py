@@ -96,6 +96,20 @@ def scene():
     bpy.ops.wm.read_homefile(use_empty=True)
 
 
+
+def rotation_angle(a, b) -> float:
+    """Angle in [0, pi] between two rotations given as quaternions (mathutils or [w, x, y, z]), in
+    float64 from their components. (mathutils' rotation_difference().angle works in float32 and
+    reads every difference below ~5e-4 rad as 0: a test against it cannot fail there.)"""
+    import numpy as np
+
+    p, q = np.array(list(a), dtype=np.float64), np.array(list(b), dtype=np.float64)
+    p, q = p / np.linalg.norm(p), q / np.linalg.norm(q)
+    if np.dot(p, q) < 0:
+        q = -q
+    return float(4 * np.arctan2(np.linalg.norm(p - q), np.linalg.norm(p + q)))
+
+
 def operator_reports(op, **kwargs):
     """Run an operator and return (result, printed report lines)."""
     buf = io.StringIO()

@@ -20,7 +20,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from conftest import MODULE, ROOT, relink_from_library
+from conftest import MODULE, ROOT, relink_from_library, rotation_angle
 from mathutils import Euler, Quaternion
 
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -825,7 +825,7 @@ def test_objects_outside_the_active_scene_use_their_own_scene(sample_dir, batch_
     curves = {fc.array_index: fc for fc in addon_fcurves(bpy.data.objects["OnlyB"])
               if fc.data_path == "rotation_quaternion"}
     got = Quaternion([curves[i].evaluate(200.0) for i in range(4)]).normalized()  # Blender's curve evaluation
-    assert got.rotation_difference(expected).angle < 1e-4, (got, expected)
+    assert rotation_angle(got, expected) < 1e-4, (got, expected)
     bpy.ops.wm.read_homefile(use_empty=True)
 
     r = batch(batch_env, "report", path, "-o", tmp_path / "rep")

@@ -1,6 +1,7 @@
 """Pins rotkit's array conventions against mathutils (Blender's own math)."""
 
 import numpy as np
+from conftest import rotation_angle
 from mathutils import Euler, Matrix, Quaternion, Vector
 
 import rotkit
@@ -54,5 +55,5 @@ def test_euler_sequence_matches_mathutils_compatible_chain():
             # Each step picks the solution mathutils picks from the same previous set.
             prev = Euler((angles[0] if i == 0 else got[i - 1]).tolist(), order)
             assert np.abs(np.array(q.to_euler(order, prev)) - got[i]).max() < 2e-3, (order, i)
-            assert Euler(got[i].tolist(), order).to_quaternion().rotation_difference(q).angle < 1e-5
+            assert rotation_angle(Euler(got[i].tolist(), order).to_quaternion(), q) < 1e-5
         assert np.abs(np.diff(got, axis=0)).max() < 0.5

@@ -1,11 +1,10 @@
 """Regressions from a review: each case once broke (wrong result or lost data)."""
 
-import math
 
 import bpy
 import numpy as np
 import pytest
-from conftest import addon_module, operator_reports
+from conftest import addon_module, operator_reports, rotation_angle
 
 
 def empty(scene, name="E"):
@@ -27,8 +26,7 @@ def world_q(scene, ob, f):
 
 
 def angle(a, b):
-    x = a.rotation_difference(b).angle
-    return min(x, 2 * math.pi - x)
+    return rotation_angle(a, b)
 
 
 def test_frame_range_bake_keeps_the_motion_outside_the_range(scene):

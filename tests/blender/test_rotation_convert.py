@@ -7,7 +7,7 @@ import blender_session
 import bpy
 import numpy as np
 import pytest
-from conftest import ROOT, operator_reports
+from conftest import ROOT, operator_reports, rotation_angle
 from mathutils import Quaternion
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
@@ -44,9 +44,8 @@ def channel_values(scene, ob, prop, frames):
 
 
 def angle_between(a, b) -> float:
-    """Rotation angle between two mathutils quaternions, in [0, pi] (q and -q alike)."""
-    x = a.rotation_difference(b).angle
-    return min(x, 2 * np.pi - x)
+    """Rotation angle between two mathutils quaternions, in [0, pi] (q and -q alike), in float64."""
+    return rotation_angle(a, b)
 
 
 def converted_world_error(scene, ob, frames, mode):
@@ -292,3 +291,145 @@ def test_a_zero_delta_quaternion_is_blenders_half_turn(scene, dst_mode):
         ob.rotation_quaternion = q
         ob.keyframe_insert("rotation_quaternion", frame=f)
     assert converted_world_error(scene, ob, range(1, 13), dst_mode)[0] < 1e-5
+
+
+def _shared(scene, name, mode, action):
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = mode
+    ob.animation_data_create()
+    ob.animation_data.action = action
+    if hasattr(ob.animation_data, "action_slot"):
+        ob.animation_data.action_slot = action.slots[0]
+    return ob
+
+
+def _select(obs):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o in obs)
+    bpy.context.view_layer.objects.active = obs[0]
+
+
+@pytest.mark.parametrize("b_mode, b_delta", [("ZYX", None), ("XYZ", (0.5, 0.0, 1.0)), ("XYZ", None)])
+def test_objects_sharing_an_action_convert_once_or_are_refused(scene, b_mode, b_delta):
+    # One set of curves for two objects: converted once when both read it alike, refused when not.
+    # (Before, each object's conversion rewrote the same curves and the last one won: 179 deg off.)
+    a = euler_object(scene, "XYZ", "A")
+    b = _shared(scene, "B", b_mode, a.animation_data.action)
+    if b_delta:
+        b.delta_rotation_euler = b_delta
+    frames = range(0, 62)
+    before = {o.name: motion(scene, o, frames, "matrix_world") for o in (a, b)}
+    _select([a, b])
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    if b_mode == "XYZ" and b_delta is None:
+        assert result == {"FINISHED"}, reports
+        assert a.rotation_mode == b.rotation_mode == "QUATERNION"
+        for o in (a, b):
+            after = motion(scene, o, frames, "matrix_world")
+            assert max(angle_between(x, y) for x, y in zip(before[o.name], after, strict=True)) < 1e-5
+    else:
+        assert result == {"ERROR"}, reports
+        want = "rotation mode ZYX, not XYZ" if b_mode == "ZYX" else "another delta rotation"
+        assert "B: it shares its action" in reports and want in reports, reports
+        assert a.rotation_mode == "XYZ" and b.rotation_mode == b_mode  # nothing changed
+        assert a.animation_data.action.fcurves.find("rotation_euler", index=0) is not None
+
+
+def test_an_action_another_object_plays_in_the_nla_is_refused(scene):
+    a = euler_object(scene, "XYZ", "A")
+    b = bpy.data.objects.new("B", None)
+    scene.collection.objects.link(b)
+    b.animation_data_create()
+    track = b.animation_data.nla_tracks.new()
+    track.strips.new("S", 1, a.animation_data.action)
+    select_only(a)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"ERROR"}, reports
+    assert "is also played by the NLA strip(s) of B" in reports, reports
+    assert a.rotation_mode == "XYZ"
+
+
+def test_curves_of_a_mode_not_in_use(scene):
+    # An object in XYZ whose quaternion curves are left over from an earlier mode: a conversion to
+    # QUATERNION would let them play instead of its rotation (114 deg off), so it is refused; a
+    # conversion of animated Euler curves to quaternions replaces them; axis-angle ones are kept.
+    ob = bpy.data.objects.new("Stale", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = "QUATERNION"
+    for f, q in [(1, (1, 0, 0, 0)), (20, (0.5, 0.5, 0.5, 0.5))]:
+        ob.rotation_quaternion = q
+        ob.keyframe_insert("rotation_quaternion", frame=f)
+    ob.rotation_mode = "XYZ"
+    ob.rotation_euler = (0.3, 0.2, 0.1)
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"ERROR"}, reports
+    assert "rotation_quaternion[0]" in reports and "ignores" in reports, reports
+    assert ob.rotation_mode == "XYZ"
+    # Animated Euler plus stale quaternion and axis-angle curves.
+    for f, e in [(1, (0, 0, 0)), (30, (1.0, -0.5, 2.0))]:
+        ob.rotation_euler = e
+        ob.keyframe_insert("rotation_euler", frame=f)
+    ob.rotation_mode = "AXIS_ANGLE"
+    ob.keyframe_insert("rotation_axis_angle", frame=1)
+    ob.rotation_mode = "XYZ"
+    frames = range(0, 35)
+    before = motion(scene, ob, frames)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    after = motion(scene, ob, frames)
+    assert max(angle_between(x, y) for x, y in zip(before, after, strict=True)) < 1e-5
+    curves = ob.animation_data.action.fcurves
+    assert curves.find("rotation_axis_angle", index=0) is not None  # a third mode's curves: kept
+    assert curves.find("rotation_euler", index=0) is None
+
+
+def test_an_unanimated_rotation_under_an_animated_mirror_keeps_its_matrix(scene):
+    # The rotation was set through matrix_basis, which splits a mirror into another scale and a
+    # half turn; the scale curves then put the old scale back: the object turned 180 deg.
+    ob = bpy.data.objects.new("Mirror", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_euler = (0.5, 0.2, 0.1)
+    for f, s in [(1, (-1, 1, 1)), (40, (-2, 1, 1))]:
+        ob.scale = s
+        ob.keyframe_insert("scale", frame=f)
+    frames = range(0, 42)
+    before = [np.array(m) for m in (scene.frame_set(f) or ob.matrix_basis.copy() for f in frames)]
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    after = [np.array(m) for m in (scene.frame_set(f) or ob.matrix_basis.copy() for f in frames)]
+    assert ob.rotation_mode == "QUATERNION"
+    assert max(np.abs(x - y).max() for x, y in zip(before, after, strict=True)) < 1e-6
+
+
+def test_a_quaternion_through_zero_is_named_with_its_frame(scene):
+    ob = bpy.data.objects.new("Flip", None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = "QUATERNION"
+    for f, q in [(1, (0.8, 0, 0.6, 0)), (3, (-0.8, 0, -0.6, 0))]:
+        ob.rotation_quaternion = q
+        ob.keyframe_insert("rotation_quaternion", frame=f)
+    for fc in ob.animation_data.action.fcurves:
+        for k in fc.keyframe_points:
+            k.interpolation = "LINEAR"
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="XYZ", keys="EVERY")
+    assert result == {"ERROR"}, reports
+    assert "quaternion is zero at frame 2" in reports, reports
+
+
+def test_large_angles_are_converted_as_blender_plays_them(scene):
+    # A wheel turning to 5000 rad: Blender holds the angle as a float32 property, 2.4e-4 rad from the
+    # curve's double value; the conversion (and its fidelity report) now start from what it plays.
+    ob = bpy.data.objects.new("Wheel", None)
+    scene.collection.objects.link(ob)
+    for f, x in [(1, 0.0), (250, 5000.0)]:
+        ob.rotation_euler = (x, 0.3, 0)
+        ob.keyframe_insert("rotation_euler", frame=f)
+    for fc in ob.animation_data.action.fcurves:
+        for k in fc.keyframe_points:
+            k.interpolation = "LINEAR"
+    err, reports = converted_world_error(scene, ob, range(1, 251), "QUATERNION")
+    assert err < 2e-6, (err, reports)  # 2.4e-4 rad before

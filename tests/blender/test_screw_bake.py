@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 import pytest
 import pytransform3d.transformations as pt
-from conftest import addon_module, operator_reports
+from conftest import addon_module, operator_reports, rotation_angle
 from mathutils import Euler, Matrix, Quaternion
 
 TOL = 1e-6  # the bound; keys are float32 in Blender (worst seen ~3.5e-7)
@@ -340,8 +340,8 @@ def test_frame_range_bake_keeps_the_euler_motion_outside_the_range(scene, order,
     result = bpy.ops.anim.rotkit_bake_screw(use_frame_range=True)
     assert result == {"FINISHED"}
     after = rotations(kept)
-    worst = max(a.rotation_difference(b).angle for a, b in zip(before, after, strict=True))
-    assert min(worst, 2 * np.pi - worst) < 1e-3, np.degrees(worst)
+    worst = max(rotation_angle(a, b) for a, b in zip(before, after, strict=True))
+    assert worst < 1e-3, np.degrees(worst)
 
 
 @pytest.mark.parametrize("mode", ["XYZ", "QUATERNION"])
@@ -397,8 +397,8 @@ def test_frame_range_bake_keeps_quaternion_and_axis_angle_motion_after_the_range
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, use_frame_range=True)
     assert result == {"FINISHED"}, out
-    worst = max(a.rotation_difference(b).angle for a, b in zip(before, rotations(kept), strict=True))
-    assert min(worst, 2 * math.pi - worst) < 1e-3, math.degrees(worst)
+    worst = max(rotation_angle(a, b) for a, b in zip(before, rotations(kept), strict=True))
+    assert worst < 1e-3, math.degrees(worst)
 
 
 def expm_screw(W0: np.ndarray, W1: np.ndarray, u: float) -> np.ndarray:
@@ -645,4 +645,4 @@ def test_key_poses_take_animated_deltas_at_each_key(scene):
         basis = ob.matrix_basis
         assert np.allclose(loc[:, i], basis.translation, atol=1e-6)
         got = Quaternion(q[i])
-        assert got.rotation_difference(basis.to_quaternion()).angle < 1e-6
+        assert rotation_angle(got, basis.to_quaternion()) < 1e-6
