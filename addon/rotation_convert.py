@@ -33,7 +33,7 @@ class ConvertPlan:
     values: np.ndarray  # (k, M) channel values in the new mode
     check_frames: np.ndarray  # every frame of the range, for the fidelity report
     original: np.ndarray  # (F, 4) original rotations at check_frames, delta rotation included
-    interpolation: str  # LINEAR (every frame) or BEZIER (sparser keys)
+    interpolation: str  # LINEAR (every frame), BEZIER (sparser keys) or CONSTANT (stepped source)
     delta: np.ndarray  # (4,) the delta rotation Blender applies in the new mode
 
 
@@ -88,6 +88,8 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         raise ConvertError(f"{target.label}: its rotation F-curves have modifiers (e.g. Cycles or Noise), which a "
                            "conversion cannot carry over; apply or remove them first")
     linear = any(fc.extrapolation == "LINEAR" for fc in src_curves)
+    # Stepped (CONSTANT) keys stay stepped: the held value between frames, as the source holds it.
+    stepped = bool(src_curves) and all(_all_constant(fc) for fc in src_curves)
     if linear:
         # Linear extrapolation of one mode's channels is not that of another's: the motion
         # beyond the keys is sampled too, out to the scene's frame range.
@@ -128,6 +130,8 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
         first = np.ceil(keys[0])
         grid = every[(every == np.round(every)) & ((every - first) % max(1, step) == 0)]
         frames, interp = np.union1d(grid, keys), ("LINEAR" if step == 1 else "BEZIER")
+    if stepped:
+        interp = "CONSTANT"
     sel = slice(None) if frames is every else np.isin(every, frames)
     if mode in sampling.EULER_ORDERS and owner.rotation_mode == mode and same_delta:
         values = src[:, sel]  # the same Euler order: the sampled angles as they are
@@ -158,6 +162,8 @@ def apply(p: ConvertPlan) -> float:
             convert.write_linear_keys(fc, p.frames, row)
             continue
         keys = convert.linear_keys(p.frames, row)
+        if p.interpolation == "CONSTANT":
+            keys["interpolation"][:] = convert.INTERPOLATION_CONSTANT
         if p.interpolation == "BEZIER":
             auto = convert.handle_type_value("AUTO_CLAMPED")  # smooth, no overshoot at extremes
             keys["interpolation"][:] = convert.INTERPOLATION_BEZIER
@@ -165,6 +171,13 @@ def apply(p: ConvertPlan) -> float:
             keys["handle_right_type"][:] = auto
         convert.write_keys(fc, keys)
     return fidelity(p)
+
+
+def _all_constant(fc) -> bool:
+    n = len(fc.keyframe_points)
+    interp = np.empty(n, dtype=np.int32)
+    fc.keyframe_points.foreach_get("interpolation", interp)
+    return n > 0 and bool(np.all(interp == convert.INTERPOLATION_CONSTANT))
 
 
 def fidelity(p: ConvertPlan) -> float:
@@ -193,6 +206,42 @@ def lock_notes(targets, mode) -> list[str]:
     return [f"{t.label}: its rotation locks now hold channels of {mode} (a lock is per channel, not per "
             "motion); check them" for t in targets
             if t.owner.rotation_mode != mode and (used(t.owner, t.owner.rotation_mode) or used(t.owner, mode))]
+
+
+_ORDER_PROPS = {"LIMIT_ROTATION": ("euler_order",), "COPY_ROTATION": ("euler_order",),
+                "TRANSFORM": ("from_rotation_mode", "to_euler_order")}
+
+
+def order_notes(targets, mode) -> list[str]:
+    """Targets whose rotation something reads in the target's own rotation order (an Euler order
+    'Default'/'Auto' of its constraints, a driver's Transform Channel in Auto Euler, a driver reading
+    the rotation channels themselves): a conversion keeps the motion but changes what those read.
+    One note each, to be shown as a warning."""
+    notes = []
+    for t in targets:
+        if t.owner.rotation_mode == mode:
+            continue
+        readers = [f"constraint '{c.name}'" for c in getattr(t.owner, "constraints", ())
+                   if not c.mute and any(getattr(c, a, None) == "AUTO" for a in _ORDER_PROPS.get(c.type, ()))]
+        prefix = sampling.channel_path(t.path, "rotation_")
+        bone = t.owner.name if t.path else ""
+        for idb in (*bpy.data.objects, *bpy.data.shape_keys, *bpy.data.materials, *bpy.data.meshes):
+            ad = getattr(idb, "animation_data", None)
+            for drv in (ad.drivers if ad is not None else ()):
+                for var in drv.driver.variables:
+                    for tg in var.targets:
+                        if tg.id != t.ob:
+                            continue
+                        if var.type == "TRANSFORMS" and tg.transform_type.startswith("ROT") and \
+                                tg.rotation_mode == "AUTO" and (tg.bone_target or "") == bone:
+                            readers.append(f"driver {idb.name}:{drv.data_path}")
+                        elif var.type == "SINGLE_PROP" and tg.data_path.startswith(prefix):
+                            readers.append(f"driver {idb.name}:{drv.data_path}")
+        if readers:
+            notes.append(f"{t.label}: {', '.join(sorted(set(readers)))} read(s) its rotation in its own rotation "
+                         f"order or channels, which become {mode}'s: the motion is kept, what they read is not; "
+                         "check them")
+    return notes
 
 
 def convert_targets(targets, mode, density="source", step=1):

@@ -39,7 +39,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
     def execute(self, context):
         targets = targets_from_context(context)
-        notes = rotation_convert.lock_notes(targets, self.mode)
+        notes = rotation_convert.lock_notes(targets, self.mode) + rotation_convert.order_notes(targets, self.mode)
         fidelity, errors = rotation_convert.convert_targets(targets, self.mode, self.keys.lower(), self.step)
         for e in errors:
             self.report({"ERROR"}, e)

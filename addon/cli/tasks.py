@@ -198,6 +198,7 @@ class ConvertRotationTask(Task):
         targets, skipped = _targets(o["objects"])
         modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
         notes = rotation_convert.lock_notes(targets, o["to"])
+        order_notes = rotation_convert.order_notes(targets, o["to"])
         fidelity, errors = rotation_convert.convert_targets(targets, o["to"], o["keys"], o["step"])
         if errors:
             raise ValueError("; ".join(errors))
@@ -212,12 +213,16 @@ class ConvertRotationTask(Task):
         return {"changed": bool(fidelity) or modes_change,  # animated targets are resampled, even in their mode
                 "converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
-                "per_target_rad": fidelity, "skipped_linked": skipped, "lock_notes": notes}
+                "per_target_rad": fidelity, "skipped_linked": skipped, "lock_notes": notes,
+                "order_notes": order_notes}
 
     def summary(self, r):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
         if r.get("lock_notes"):
             extra += f"; {len(r['lock_notes'])} target(s) with rotation locks, now on other channels (see the record)"
+        if r.get("order_notes"):
+            extra += (f"; {len(r['order_notes'])} target(s) whose rotation order or channels constraints or drivers "
+                      "read (see the record)")
         return (f"{r['converted']} animated target(s) -> {r['to']} (+{r['mode_only']} unanimated, mode only); "
                 f"fidelity {r['max_angle_error_deg']:.2e} deg max{extra}")
 

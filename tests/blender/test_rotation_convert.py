@@ -433,3 +433,53 @@ def test_large_angles_are_converted_as_blender_plays_them(scene):
             k.interpolation = "LINEAR"
     err, reports = converted_world_error(scene, ob, range(1, 251), "QUATERNION")
     assert err < 2e-6, (err, reports)  # 2.4e-4 rad before
+
+
+def test_stepped_keys_stay_stepped_between_frames(scene):
+    # CONSTANT keys became LINEAR keys on every frame: whole frames held, half frames blended (77 deg).
+    ob = bpy.data.objects.new("Step", None)
+    scene.collection.objects.link(ob)
+    for f, e in [(1, (0, 0, 0)), (10, (2.0, -1.0, 0.5)), (20, (-1.0, 0.3, 2.5))]:
+        ob.rotation_euler = e
+        ob.keyframe_insert("rotation_euler", frame=f)
+    for fc in ob.animation_data.action.fcurves:
+        for k in fc.keyframe_points:
+            k.interpolation = "CONSTANT"
+
+    def at_subframes():
+        out = []
+        for f in range(1, 21):
+            for sub in (0.0, 0.25, 0.5, 0.75):
+                scene.frame_set(f, subframe=sub)
+                out.append(ob.matrix_basis.to_quaternion())
+        return out
+
+    before = at_subframes()
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    assert max(rotation_angle(a, b) for a, b in zip(before, at_subframes(), strict=True)) < 1e-6
+    keys = ob.animation_data.action.fcurves.find("rotation_quaternion", index=0).keyframe_points
+    assert {k.interpolation for k in keys} == {"CONSTANT"}
+
+
+def test_what_reads_the_rotation_order_is_named(scene):
+    # Converting keeps matrix_basis, but a Limit Rotation in the owner's order ("Default") and a driver
+    # reading a rotation channel in Auto Euler now read another order: warned (they were silent).
+    ob = euler_object(scene, "XYZ", "Src")
+    c = ob.constraints.new("LIMIT_ROTATION")
+    c.name, c.euler_order, c.use_limit_x = "Limit", "AUTO", True
+    follower = bpy.data.objects.new("Follower", None)
+    scene.collection.objects.link(follower)
+    fc = follower.driver_add("location", 0)
+    var = fc.driver.variables.new()
+    var.type = "TRANSFORMS"
+    var.targets[0].id = ob
+    var.targets[0].transform_type = "ROT_Z"
+    var.targets[0].rotation_mode = "AUTO"
+    fc.driver.expression = var.name
+    select_only(ob)
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZYX", keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    assert "constraint 'Limit'" in reports and "driver Follower:location" in reports, reports
+    assert "read(s) its rotation in its own rotation order" in reports, reports
