@@ -57,13 +57,17 @@ PrincipalAxes principal_axes(const double* points, const double* weights, std::s
     if (weights) wmax = std::max(wmax, weights[i]);
   }
   const vec3 ref = 0.5 * lo + 0.5 * hi;
-  const int e = binary_exponent(glm::max(hi - ref, ref - lo));
+  int e = binary_exponent(glm::max(hi - ref, ref - lo));
+  if (e >= -100 && e <= 100) e = 0;  // ordinary sizes: nothing under- or overflows; no multiplications
   const Pow2 unit(-e), back(e);
   int ew = 0;
   if (weights) std::frexp(wmax, &ew);
   const Pow2 ws(-ew);
   // Deviation of point i from ref, at unit size (|d| < 1 per axis).
-  const auto dev = [&](std::size_t i) { return unit(vec3_from(points + 3 * i) - ref); };
+  const auto dev = [&](std::size_t i) {
+    const vec3 d = vec3_from(points + 3 * i) - ref;
+    return e ? unit(d) : d;
+  };
   const auto weight = [&](std::size_t i) { return weights ? ws(weights[i]) : 1.0; };
 
   // The mean deviation first, then the covariance about it (not
