@@ -218,6 +218,11 @@ def order_notes(targets, mode) -> list[str]:
     the rotation channels themselves): a conversion keeps the motion but changes what those read.
     One note each, to be shown as a warning."""
     notes = []
+    # Every driver variable target in the file, once: (where, variable type, target).
+    reads = [(f"driver {idb.name}:{drv.data_path}", var.type, tg)
+             for idb in (*bpy.data.objects, *bpy.data.shape_keys, *bpy.data.materials, *bpy.data.meshes)
+             if getattr(idb, "animation_data", None) is not None for drv in idb.animation_data.drivers
+             for var in drv.driver.variables for tg in var.targets if tg.id is not None]
     for t in targets:
         if t.owner.rotation_mode == mode:
             continue
@@ -225,18 +230,14 @@ def order_notes(targets, mode) -> list[str]:
                    if not c.mute and any(getattr(c, a, None) == "AUTO" for a in _ORDER_PROPS.get(c.type, ()))]
         prefix = sampling.channel_path(t.path, "rotation_")
         bone = t.owner.name if t.path else ""
-        for idb in (*bpy.data.objects, *bpy.data.shape_keys, *bpy.data.materials, *bpy.data.meshes):
-            ad = getattr(idb, "animation_data", None)
-            for drv in (ad.drivers if ad is not None else ()):
-                for var in drv.driver.variables:
-                    for tg in var.targets:
-                        if tg.id != t.ob:
-                            continue
-                        if var.type == "TRANSFORMS" and tg.transform_type.startswith("ROT") and \
-                                tg.rotation_mode == "AUTO" and (tg.bone_target or "") == bone:
-                            readers.append(f"driver {idb.name}:{drv.data_path}")
-                        elif var.type == "SINGLE_PROP" and tg.data_path.startswith(prefix):
-                            readers.append(f"driver {idb.name}:{drv.data_path}")
+        for where, kind, tg in reads:
+            if tg.id != t.ob:
+                continue
+            if kind == "TRANSFORMS" and tg.transform_type.startswith("ROT") and tg.rotation_mode == "AUTO" and \
+                    (tg.bone_target or "") == bone:
+                readers.append(where)
+            elif kind == "SINGLE_PROP" and tg.data_path.startswith(prefix):
+                readers.append(where)
         if readers:
             notes.append(f"{t.label}: {', '.join(sorted(set(readers)))} read(s) its rotation in its own rotation "
                          f"order or channels, which become {mode}'s: the motion is kept, what they read is not; "
@@ -270,7 +271,10 @@ def convert_targets(targets, mode, density="source", step=1):
             plans.append(p)
     if errors:
         return {}, errors
-    unanimated = [t for t in targets if id(t) not in twins and not any(p.target is t for p in plans)]
+    planned = {id(p.target) for p in plans}
+    for key in [k for k, first in twins.items() if id(first) not in planned]:
+        del twins[key]  # the shared curves hold no rotation: each keeps its own static rotation
+    unanimated = [t for t in targets if id(t) not in twins and id(t) not in planned]
     for t in unanimated:
         stale = _curves_of(t, sampling.ROTATION_PATHS[mode][0])
         if t.owner.rotation_mode != mode and stale:
@@ -278,9 +282,11 @@ def convert_targets(targets, mode, density="source", step=1):
                           f"{mode} they would play instead of its rotation: remove them first")
     if errors:
         return {}, errors
-    for t in unanimated:  # no rotation keys: just the mode, with the current rotation kept
-        if t.owner.rotation_mode != mode:
-            _convert_static(t, mode)
+    # No rotation keys: just the mode, with the current rotation kept (all worked out before any is set).
+    static = [(t, _static_channels(t, mode)) for t in unanimated if t.owner.rotation_mode != mode]
+    for t, new in static:
+        t.owner.rotation_mode = mode
+        setattr(t.owner, sampling.rotation_path(t.owner)[0], new)
     fidelity = {p.target.label: apply(p) for p in plans}
     for t in targets:  # the same curves as another target, converted with it: the mode follows
         first = twins.get(id(t))
@@ -297,19 +303,18 @@ def _curves_of(t: Target, prop: str) -> str:
     return ", ".join(f"{prop}[{i}]" for i in found)
 
 
-def _convert_static(t: Target, mode: str) -> None:
-    """The current rotation in the new mode, from the channels (not matrix_basis: with a negative
-    scale Blender would split the mirror into another scale and a half turn)."""
+def _static_channels(t: Target, mode: str) -> np.ndarray:
+    """The current rotation's channels in the new mode, from the channels (not matrix_basis: with a
+    negative scale Blender would split the mirror into another scale and a half turn)."""
     owner = t.owner
     prop, k = sampling.rotation_path(owner)
     values = np.array(getattr(owner, prop), dtype=np.float64).reshape(k, 1)
+    if owner.rotation_mode == "QUATERNION" and not np.any(values):
+        values[1] = 1.0  # Blender shows a zero quaternion as a half turn about X
     q = rotation_channels.quats_from_channels(values, owner.rotation_mode)
     d_src, d_dst = delta_quat(t, owner.rotation_mode), delta_quat(t, mode)
     q = rotkit.quat_mul(rotkit.quat_conj(d_dst), rotkit.quat_mul(d_src, q))
-    new = rotation_channels.channels_from_quats(q, mode)[:, 0]
-    owner.rotation_mode = mode
-    new_prop, _ = sampling.rotation_path(owner)
-    setattr(owner, new_prop, new)
+    return rotation_channels.channels_from_quats(q, mode)[:, 0]
 
 
 def _same_curves(targets, mode, errors) -> dict:

@@ -305,8 +305,10 @@ def _shared(scene, name, mode, action):
 
 
 def _select(obs):
+    bpy.context.view_layer.update()  # objects linked since the last update get their bases here
+    names = {o.name for o in obs}
     for o in bpy.context.view_layer.objects:
-        o.select_set(o in obs)
+        o.select_set(o.name in names)
     bpy.context.view_layer.objects.active = obs[0]
 
 
@@ -483,3 +485,23 @@ def test_what_reads_the_rotation_order_is_named(scene):
     assert result == {"FINISHED"}, reports
     assert "constraint 'Limit'" in reports and "driver Follower:location" in reports, reports
     assert "read(s) its rotation in its own rotation order" in reports, reports
+
+
+def test_objects_sharing_an_action_without_rotation_keys_keep_their_own_rotations(scene):
+    # The shared action animates location only: each object's static rotation is its own.
+    a = bpy.data.objects.new("A", None)
+    scene.collection.objects.link(a)
+    a.keyframe_insert("location", frame=1)
+    b = _shared(scene, "B", "XYZ", a.animation_data.action)
+    a.rotation_euler, b.rotation_euler = (0.3, 0.2, 0.1), (-1.0, 0.5, 2.0)
+    c = bpy.data.objects.new("C", None)  # and a zero quaternion, which Blender shows as a half turn about X
+    scene.collection.objects.link(c)
+    c.rotation_mode, c.rotation_quaternion = "QUATERNION", (0, 0, 0, 0)
+    before = {o.name: o.matrix_basis.to_quaternion() for o in (a, b, c)}
+    _select([a, b, c])
+    result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZYX", keys="EVERY")
+    assert result == {"FINISHED"}, reports
+    bpy.context.view_layer.update()
+    for o in (a, b, c):
+        assert o.rotation_mode == "ZYX"
+        assert rotation_angle(before[o.name], o.matrix_basis.to_quaternion()) < 1e-6, o.name
