@@ -361,9 +361,14 @@ def _run(task, args, signals) -> int:
         if reply.get("worker_died") and reply.get("exit_code") in (-signal.SIGTERM, -signal.SIGINT, -signal.SIGHUP):
             stopping.wait(2.0)  # the same signal for the whole batch (e.g. its process group): let it arrive
         if stop_reason and reply.get("worker_died"):  # stopped by us, not a failure of the file
-            reply = dict(reply, interrupted=True,
-                         error=f"interrupted ({stop_reason[0]}) while processing this file; no output was written "
-                               "for it")
+            done_record = _committed_by(run_id, job)
+            if done_record is not None:  # it finished (its record renamed in) just before the stop reached it
+                reply = {"ok": True, "input": job["input"], "seconds": reply.get("seconds", 0.0),
+                         "result": done_record.get("result"), "finished_at_stop": True}
+            else:
+                reply = dict(reply, interrupted=True,
+                             error=f"interrupted ({stop_reason[0]}) while processing this file; no output was "
+                                   "written for it")
         status = ("skipped" if reply.get("skipped") else "interrupted" if reply.get("interrupted")
                   else "ok" if reply["ok"] else "failed")
         entry = {"time": time.strftime("%Y-%m-%dT%H:%M:%S"), "run": run_id, "task": task.name,
@@ -466,6 +471,16 @@ def _run(task, args, signals) -> int:
     _account(to_run, results, pending_names=0, record=record)
     elapsed = time.perf_counter() - t0
     return _summarize(task, results, out_dir, elapsed, console, run_id=run_id)
+
+
+def _committed_by(run_id: str, job: dict) -> dict | None:
+    """The job's record if this run wrote it: the worker renames the record in last, after every
+    other output, so the file was finished (complete) although its reply never came."""
+    try:
+        rec = json.loads(Path(job["outputs"]["json"]).read_text())
+    except (OSError, ValueError, KeyError):
+        return None
+    return rec if isinstance(rec, dict) and rec.get("run") == run_id and rec.get("input") == job["input"] else None
 
 
 def _account(to_run, results, pending_names: int, record) -> None:

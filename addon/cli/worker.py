@@ -77,6 +77,7 @@ def run_job(job: dict, phases: dict) -> dict:
         "source": job["source"],
         "options": job["options"],
         "outputs": job["outputs"],
+        "run": os.environ.get(files.RUN_ENV, ""),  # which batch wrote it: a stop tells a file just finished
     }
     pending = None
     compress = job["options"].get("compress", "keep")

@@ -837,3 +837,20 @@ def test_objects_outside_the_active_scene_use_their_own_scene(sample_dir, batch_
     assert r.returncode == 0, r.stdout + r.stderr
     rec = json.loads(next((tmp_path / "mass").glob("*.inertia.json")).read_text())["result"]
     assert rec["objects"]["OnlyBArray"]["mass"] == pytest.approx(3000.0, rel=1e-6)
+
+
+def test_a_file_finished_just_before_a_stop_counts_as_done(tmp_path):
+    # The worker renames the record in last; a stop that kills it before its reply arrives found a
+    # complete file recorded as "interrupted, no output was written" (the summary said 1 done, 2 written).
+    runner = importlib.import_module(f"{MODULE}.cli.runner")
+    out = tmp_path / "a.blend.report.json"
+    job = {"input": str(tmp_path / "a.blend"), "outputs": {"json": str(out)}}
+    assert runner._committed_by("run-1", job) is None  # no record
+    out.write_text(json.dumps({"input": job["input"], "run": "run-0", "result": {}}))
+    assert runner._committed_by("run-1", job) is None  # an earlier run's
+    out.write_text(json.dumps({"input": job["input"], "run": "run-1", "result": {"objects": 3}}))
+    assert runner._committed_by("run-1", job)["result"] == {"objects": 3}
+    out.write_text(json.dumps({"input": str(tmp_path / "b.blend"), "run": "run-1"}))
+    assert runner._committed_by("run-1", job) is None  # another input's
+    out.write_text("{not json")
+    assert runner._committed_by("run-1", job) is None
