@@ -159,7 +159,8 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
     throw py::value_error(std::string(fn) + ": argument '" + name + "' is not convertible to an array");
   const char kind = any.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a real-valued array (a float or integer dtype), got dtype " +
+    throw py::value_error(std::string(fn) + ": argument '" + name +
+                          "' must be a real-valued array (a float or integer dtype), got dtype " +
                           std::string(py::str(any.dtype())));
   Shape shape(any.shape(), any.shape() + any.ndim());
   const std::size_t nc = core.size();

@@ -42,8 +42,8 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
     const V cr2 = nx * nx + ny * ny + nz * nz;
     const V l1 = e1x * e1x + e1y * e1y + e1z * e1z, l2 = e2x * e2x + e2y * e2y + e2z * e2z;
-    // Only live lanes count: padding is zero triangles only while ref - ref is 0
-    // (not for coordinates so large that it overflows).
+    // Only live lanes count: padding (a corner thrice) is a zero triangle only
+    // while that corner minus ref is finite (not where it overflows).
     const unsigned live = k + W <= in.n ? (1u << W) - 1u : (1u << (in.n - k)) - 1u;
     const V flat_at = tiny * l1 * l2;
     degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, flat_at) & live));

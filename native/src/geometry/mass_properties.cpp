@@ -448,14 +448,15 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   }
   // Vertices outside the box of the (non-degenerate) triangles' corners moved
   // the center: the integrals again, about that box's center (the same
-  // formula, so equal boxes give equal centers and no second pass). No such
+  // formula as box_center, so equal boxes give equal centers). No such
   // triangle at all: nothing to integrate, ref stays.
   const vec3 center = 0.5 * s.lo + 0.5 * s.hi, corner_half = 0.5 * s.hi - 0.5 * s.lo;
   const bool any = s.lo.x <= s.hi.x;
   if (!any) s.lo = s.hi = s.ref;
   // Only where it matters: ref off the corners' center by more than a quarter
   // of their half size costs at most (1.25)^2 in the rounding of the moments.
-  const double off = std::max({std::abs(center.x - s.ref.x), std::abs(center.y - s.ref.y), std::abs(center.z - s.ref.z)});
+  const vec3 shift = glm::abs(center - s.ref);
+  const double off = std::max({shift.x, shift.y, shift.z});
   if (any && off > 0.25 * std::max({corner_half.x, corner_half.y, corner_half.z})) {
     s.ref = center;
     scale_exp = unit_exponent(corner_half);
@@ -503,7 +504,8 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   const double measure = s.m[0] * (shell ? 0.5 : 1.0 / 6.0);
   const bool closed = d.nonmanifold_edges == 0 && d.misoriented_edges == 0 && d.boundary_edges == 0 &&
                       s.degenerate < nt;
-  const bool meaningful = shell ? measure > 0.0 : closed && std::abs(measure) > 1e-12 * (s.m[10] / 2.0) * 2.0 * s.extent;
+  const bool meaningful =
+      shell ? measure > 0.0 : closed && std::abs(measure) > 1e-12 * (s.m[10] / 2.0) * 2.0 * s.extent;
   if (meaningful && std::isfinite(measure)) {
     const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first / measure);
     const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
