@@ -59,6 +59,32 @@ def shared_action_errors(targets, label=lambda ob: ob.name) -> list:
     return errors
 
 
+def _same_slot(slot, strip) -> bool:
+    """(4.4+) Whether an NLA strip plays the action through `slot`: another slot is other curves."""
+    other = getattr(strip, "action_slot", None)
+    return slot is None or other is None or other.identifier == slot.identifier
+
+
+def played_by_nla_errors(targets) -> list:
+    """One message per target action that an NLA strip of any object also plays: rewriting the
+    action's curves (a conversion, a bake) would change that strip's motion too."""
+    errors, seen = [], set()
+    for t in targets:
+        action = action_of(t.ob)
+        if action is None or action.name in seen:
+            continue
+        seen.add(action.name)
+        slot = getattr(t.ob.animation_data, "action_slot", None)
+        users = [f"{ob.name} ({track.name}/{strip.name})" for ob in bpy.data.objects
+                 if ob.animation_data is not None for track in ob.animation_data.nla_tracks
+                 for strip in track.strips
+                 if strip.action == action and _same_slot(slot, strip) and not (track.mute or strip.mute)]
+        if users:
+            errors.append(f"{t.label}: its action '{action.name}' is also played by the NLA strip(s) of "
+                          f"{', '.join(users)}, which would change too; give it its own action first")
+    return errors
+
+
 def _channelbag(id_data, create=False):
     ad = id_data.animation_data
     action, slot = ad.action, ad.action_slot

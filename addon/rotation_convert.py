@@ -248,7 +248,7 @@ def order_notes(targets, mode) -> list[str]:
 def convert_targets(targets, mode, density="source", step=1):
     """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
     errors = action_api.shared_action_errors(targets)
-    errors += _played_elsewhere(targets)
+    errors += action_api.played_by_nla_errors(targets)
     twins = _same_curves(targets, mode, errors)
     for t in targets:
         strips = action_api.nla_strips_on(t.ob, _rotation_paths(t.path))
@@ -344,29 +344,3 @@ def _same_curves(targets, mode, errors) -> dict:
                       f"({differs}), so one conversion of the shared curves cannot serve both; give it its own "
                       "action first (Object > Relations > Make Single User > Object Animation)")
     return twins
-
-
-def _same_slot(slot, strip) -> bool:
-    """(4.4+) Whether an NLA strip plays the action through `slot`: another slot is other curves."""
-    other = getattr(strip, "action_slot", None)
-    return slot is None or other is None or other.identifier == slot.identifier
-
-
-def _played_elsewhere(targets) -> list:
-    """One message per target action that an NLA strip of any object also plays: converting the
-    action's curves would change that strip's motion too."""
-    errors, seen = [], set()
-    for t in targets:
-        action = action_api.action_of(t.ob)
-        if action is None or action.name in seen:
-            continue
-        seen.add(action.name)
-        slot = getattr(t.ob.animation_data, "action_slot", None)
-        users = [f"{ob.name} ({track.name}/{strip.name})" for ob in bpy.data.objects
-                 if ob.animation_data is not None for track in ob.animation_data.nla_tracks
-                 for strip in track.strips
-                 if strip.action == action and _same_slot(slot, strip) and not (track.mute or strip.mute)]
-        if users:
-            errors.append(f"{t.label}: its action '{action.name}' is also played by the NLA strip(s) of "
-                          f"{', '.join(users)}, which would change too; give it its own action first")
-    return errors

@@ -380,7 +380,7 @@ def apply(p: BakePlan) -> None:
 
 def bake(targets, opts: BakeOptions):
     """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails."""
-    errors = action_api.shared_action_errors(targets)
+    errors = action_api.shared_action_errors(targets) + action_api.played_by_nla_errors(targets)
     if errors:
         return [], errors
     plans = []
@@ -391,8 +391,28 @@ def bake(targets, opts: BakeOptions):
             errors.append(str(err))
         except ValueError as err:  # rotkit's own validation (e.g. a zero quaternion key)
             errors.append(f"{t.label}: {err}")
+    errors += _shared_curve_conflicts(plans)
     if errors:
         return [], errors
     for p in plans:
         apply(p)
     return plans, []
+
+
+def _shared_curve_conflicts(plans) -> list:
+    """Targets animated by the same curves (objects sharing an action and slot, the same bone) must
+    bake to the same keys: one set of curves cannot hold two (world space under different parents,
+    different delta transforms). One message per target that differs from the first."""
+    first, errors = {}, []
+    for p in plans:
+        ad = p.target.ob.animation_data
+        slot = getattr(ad, "action_slot", None)
+        key = (ad.action.name, slot.identifier if slot is not None else "", p.target.path)
+        f = first.setdefault(key, p)
+        if f is not p and not all(np.array_equal(getattr(f, a), getattr(p, a))
+                                  for a in ("frames", "location", "rotation", "scale")):
+            errors.append(f"{p.target.label}: it shares its action '{ad.action.name}' with {f.target.label}, but its "
+                          "baked motion differs (world space, or other delta transforms), and one set of curves "
+                          "cannot hold both; give it its own action first (Object > Relations > Make Single User > "
+                          "Object Animation)")
+    return errors

@@ -646,3 +646,51 @@ def test_key_poses_take_animated_deltas_at_each_key(scene):
         assert np.allclose(loc[:, i], basis.translation, atol=1e-6)
         got = Quaternion(q[i])
         assert rotation_angle(got, basis.to_quaternion()) < 1e-6
+
+
+def _sharing(scene, name, action):
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = "QUATERNION"
+    ob.animation_data_create()
+    ob.animation_data.action = action
+    if hasattr(ob.animation_data, "action_slot"):
+        ob.animation_data.action_slot = action.slots[0]
+    bpy.context.view_layer.update()
+    return ob
+
+
+@pytest.mark.parametrize("space, parent_b", [("LOCAL", False), ("WORLD", False), ("WORLD", True)])
+def test_objects_sharing_an_action_bake_alike_or_are_refused(scene, space, parent_b):
+    # One set of curves for two objects: baked when both bake to the same keys, refused when not
+    # (world space under another parent: the last plan written won, the other object moved).
+    a = key_object(scene, "A", "QUATERNION", POSES)
+    b = _sharing(scene, "B", a.animation_data.action)
+    if parent_b:
+        p = bpy.data.objects.new("P", None)
+        scene.collection.objects.link(p)
+        p.rotation_euler = (0.4, 0.0, 1.0)
+        b.parent = p
+    bpy.context.view_layer.update()
+    select_only(a, b)
+    before = snapshot(a)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, space=space)
+    if parent_b:
+        assert result == {"ERROR"} and "B: it shares its action" in out and "baked motion differs" in out, out
+        assert snapshot(a) == before
+    else:
+        assert result == {"FINISHED"}, out
+
+
+def test_an_action_another_object_plays_in_the_nla_is_not_baked(scene):
+    a = key_object(scene, "A", "QUATERNION", POSES)
+    b = bpy.data.objects.new("B", None)
+    scene.collection.objects.link(b)
+    b.animation_data_create()
+    b.animation_data.nla_tracks.new().strips.new("S", 1, a.animation_data.action)
+    bpy.context.view_layer.update()
+    select_only(a)
+    before = snapshot(a)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "is also played by the NLA strip(s) of B" in out, out
+    assert snapshot(a) == before
