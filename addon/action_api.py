@@ -59,6 +59,16 @@ def shared_action_errors(targets, label=lambda ob: ob.name) -> list:
     return errors
 
 
+def curves_key(target) -> tuple | None:
+    """What identifies the F-curves that animate a target (a Target: .ob, .path): its action, the
+    slot (4.4+) and the owner's path. Targets with the same key are moved by the same curves."""
+    ad = target.ob.animation_data
+    if ad is None or ad.action is None:
+        return None
+    slot = getattr(ad, "action_slot", None)
+    return ad.action.name, slot.identifier if slot is not None else "", target.path
+
+
 def _same_slot(slot, strip) -> bool:
     """(4.4+) Whether an NLA strip plays the action through `slot`: another slot is other curves."""
     other = getattr(strip, "action_slot", None)

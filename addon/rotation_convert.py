@@ -324,11 +324,9 @@ def _same_curves(targets, mode, errors) -> dict:
     otherwise an error each, since one set of curves cannot hold two conversions."""
     twins, first = {}, {}
     for t in targets:
-        ad = t.ob.animation_data
-        if ad is None or ad.action is None:
+        key = action_api.curves_key(t)
+        if key is None:
             continue
-        slot = getattr(ad, "action_slot", None)
-        key = (ad.action.name, slot.identifier if slot is not None else "", t.path)
         f = first.setdefault(key, t)
         if f is t:
             continue
@@ -340,7 +338,7 @@ def _same_curves(targets, mode, errors) -> dict:
         else:
             twins[id(t)] = f
             continue
-        errors.append(f"{t.label}: it shares its action '{ad.action.name}' with {f.label} but reads it differently "
+        errors.append(f"{t.label}: it shares its action '{key[0]}' with {f.label} but reads it differently "
                       f"({differs}), so one conversion of the shared curves cannot serve both; give it its own "
                       "action first (Object > Relations > Make Single User > Object Animation)")
     return twins

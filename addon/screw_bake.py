@@ -405,13 +405,13 @@ def _shared_curve_conflicts(plans) -> list:
     different delta transforms). One message per target that differs from the first."""
     first, errors = {}, []
     for p in plans:
-        ad = p.target.ob.animation_data
-        slot = getattr(ad, "action_slot", None)
-        key = (ad.action.name, slot.identifier if slot is not None else "", p.target.path)
+        key = action_api.curves_key(p.target)
+        if key is None:
+            continue
         f = first.setdefault(key, p)
         if f is not p and not all(np.array_equal(getattr(f, a), getattr(p, a))
                                   for a in ("frames", "location", "rotation", "scale")):
-            errors.append(f"{p.target.label}: it shares its action '{ad.action.name}' with {f.target.label}, but its "
+            errors.append(f"{p.target.label}: it shares its action '{key[0]}' with {f.target.label}, but its "
                           "baked motion differs (world space, or other delta transforms), and one set of curves "
                           "cannot hold both; give it its own action first (Object > Relations > Make Single User > "
                           "Object Animation)")

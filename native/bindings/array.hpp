@@ -70,26 +70,30 @@ inline std::string numpy_index(const Shape& full, py::ssize_t i) {
 // An int array, C-contiguous (converted once if it is not).
 using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
 
-// The first value of 1-D `a` (read as integers of type T) that does not fit an int: ValueError naming it.
+// The first value of `a` (read as integers of type T) that does not fit an int: ValueError
+// naming it by its numpy index.
 template <class T>
 void require_ints_fit(const py::array& a, const char* fn, const char* name) {
   const auto w = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
   const T* p = w.data();
+  const Shape shape(a.shape(), a.shape() + a.ndim());
   for (py::ssize_t i = 0; i < w.size(); ++i) {
     bool fits = p[i] <= static_cast<T>(INT_MAX);
     if constexpr (std::is_signed_v<T>) fits = fits && p[i] >= INT_MIN;
     if (!fits)
       throw py::value_error(std::string(fn) + ": argument '" + name + "' has " + std::to_string(p[i]) +
-                            " at index (" + std::to_string(i) + ",), outside the 32-bit int range");
+                            " at index (" + numpy_index(shape, i) + "), outside the 32-bit int range");
   }
 }
 
-// Argument `name` of `fn` as a 1-D int array; ValueError unless it is a 1-D integer array
-// whose values all fit an int (a cast would wrap them: 2**32 + 1 would read as 1).
-inline IntArray take_ints(py::handle obj, const char* fn, const char* name) {
+// Argument `name` of `fn` as an int array of `ndim` dimensions (C order); ValueError unless it
+// is such an integer array whose values all fit an int (a cast would wrap them: 2**32 + 1 would
+// read as 1).
+inline IntArray take_ints(py::handle obj, const char* fn, const char* name, int ndim = 1) {
   py::array any = py::array::ensure(obj);
-  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != 1)
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a 1-D integer array");
+  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != ndim)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a " + std::to_string(ndim) +
+                          "-D integer array");
   if (any.dtype().kind() == 'u' && any.itemsize() >= static_cast<py::ssize_t>(sizeof(int)))
     require_ints_fit<std::uint64_t>(any, fn, name);
   else if (any.itemsize() > static_cast<py::ssize_t>(sizeof(int)))

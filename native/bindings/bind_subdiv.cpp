@@ -1,6 +1,5 @@
 // Subdivision bindings: conversion and wiring only.
 #include <stdexcept>
-#include <climits>
 #include <string>
 
 #include "array.hpp"
@@ -108,25 +107,8 @@ void take_creases(const char* fn, CageArgs& c, py::handle edges_obj, py::handle 
   if (!edges || (edges.dtype().kind() != 'i' && edges.dtype().kind() != 'u') || edges.ndim() != 2 ||
       edges.shape(1) != 2)
     throw py::value_error(std::string(fn) + ": argument 'crease_edges' must be a (c, 2) integer array");
-  // Through take_ints (raveled, C order): an int64 index past the int range
-  // would wrap into a valid-looking one.
-  try {
-    c.crease_edges = take_ints(edges.attr("reshape")(-1), fn, "crease_edges");
-  } catch (const py::value_error&) {  // name the value by its (c, 2) index, not the raveled one
-    const auto all = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(edges);
-    const bool is_unsigned = edges.dtype().kind() == 'u';
-    const auto u = py::array_t<unsigned long long, py::array::c_style | py::array::forcecast>::ensure(edges);
-    for (py::ssize_t i = 0; i < 2 * edges.shape(0); ++i) {
-      const bool fits = is_unsigned ? u.data()[i] <= static_cast<unsigned long long>(INT_MAX)
-                                    : all.data()[i] >= INT_MIN && all.data()[i] <= INT_MAX;
-      if (!fits)
-        throw py::value_error(std::string(fn) + ": argument 'crease_edges' has " +
-                              (is_unsigned ? std::to_string(u.data()[i]) : std::to_string(all.data()[i])) +
-                              " at index (" + std::to_string(i / 2) + ", " + std::to_string(i % 2) +
-                              "), outside the 32-bit int range");
-    }
-    throw;
-  }
+  // Through take_ints: an int64 index past the int range would wrap into a valid-looking one.
+  c.crease_edges = take_ints(edges, fn, "crease_edges", 2);
   Arg w = take(crease_obj, fn, "creases", {-1});
   if (!w.batch.empty() || w.core[0] != edges.shape(0))
     throw py::value_error(std::string(fn) + ": argument 'creases' must have shape (" +

@@ -97,6 +97,31 @@ def scene():
 
 
 
+def select_only(*obs):
+    """Select exactly these objects, the first active. (The view layer is updated first: objects
+    linked since its last update get their bases then, and selecting before that does nothing.)"""
+    import bpy
+
+    bpy.context.view_layer.update()
+    names = {o.name for o in obs}
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o.name in names)
+    bpy.context.view_layer.objects.active = obs[0]
+
+
+def share_action(scene, name, mode, action):
+    """A new empty in rotation mode `mode` animated by `action` (through its first slot on 4.4+)."""
+    import bpy
+
+    ob = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(ob)
+    ob.rotation_mode = mode
+    ob.animation_data_create()
+    ob.animation_data.action = action
+    if hasattr(ob.animation_data, "action_slot"):
+        ob.animation_data.action_slot = action.slots[0]
+    return ob
+
 def rotation_angle(a, b) -> float:
     """Angle in [0, pi] between two rotations given as quaternions (mathutils or [w, x, y, z]), in
     float64 from their components. (mathutils' rotation_difference().angle works in float32 and

@@ -4,20 +4,13 @@
 import bpy
 import numpy as np
 import pytest
-from conftest import addon_module, operator_reports, rotation_angle
+from conftest import addon_module, operator_reports, rotation_angle, select_only
 
 
 def empty(scene, name="E"):
     ob = bpy.data.objects.new(name, None)
     scene.collection.objects.link(ob)
     return ob
-
-
-def select_only(ob):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    ob.select_set(True)
-    bpy.context.view_layer.objects.active = ob
 
 
 def world_q(scene, ob, f):

@@ -9,23 +9,16 @@ import bpy
 import numpy as np
 import pytest
 import trimesh
-from conftest import addon_module, operator_reports, relink_from_library
+from conftest import addon_module, operator_reports, relink_from_library, select_only
 from mathutils import Euler, Matrix, Quaternion
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
 
-def _select_only(ob):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    ob.select_set(True)
-    bpy.context.view_layer.objects.active = ob
-
-
 def _add(op, **kwargs):
     op(**kwargs)
     ob = bpy.context.active_object
-    _select_only(ob)
+    select_only(ob)
     return ob
 
 
@@ -160,18 +153,18 @@ def _nan_mesh(scene):
 def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     empty = bpy.data.objects.new("EmptyMesh", bpy.data.meshes.new("e"))
     scene.collection.objects.link(empty)
-    _select_only(empty)
+    select_only(empty)
     result, out = _compute()
     assert result == {"ERROR"} and "EmptyMesh: the mesh has no vertices" in out
     nan = _nan_mesh(scene)
-    _select_only(nan)
+    select_only(nan)
     result, out = _compute()
     assert result == {"ERROR"} and "NaNMesh: mass_properties: argument 'vertices' contains NaN" in out
     tri = bpy.data.meshes.new("tri")
     tri.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [], [(0, 1, 2)])
     one = bpy.data.objects.new("OneTriangle", tri)
     scene.collection.objects.link(one)
-    _select_only(one)
+    select_only(one)
     result, out = _compute()
     assert result == {"ERROR"} and "OneTriangle:" in out and "open (3 boundary edges" in out
     # On a subdivided or limit mesh the edge counts are the refined mesh's, and the report says so.
@@ -184,7 +177,7 @@ def test_bad_input_reports_and_changes_nothing(scene, tmp_path):
     bpy.ops.mesh.primitive_cube_add()
     bpy.context.active_object.name = "LibCube"
     linked = relink_from_library(scene, bpy.context.active_object, tmp_path / "lib.blend")
-    _select_only(linked)
+    select_only(linked)
     n = len(bpy.data.objects)
     result, out = _compute()
     assert result == {"ERROR"} and "LibCube: is linked from library" in out
@@ -264,7 +257,7 @@ def test_align_to_principal_axes_keeps_the_mesh_in_place(scene):
     scene.collection.objects.link(child)
     child.parent = ob
     child.location = (0, 1, 0)
-    _select_only(ob)
+    select_only(ob)
     bpy.context.view_layer.update()
     before = np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices])
     child_before = child.matrix_world.copy()
@@ -299,7 +292,7 @@ def test_align_keeps_children_of_a_non_uniformly_scaled_object_and_refuses_anima
     child.matrix_world = Matrix.Translation((4, 1, 1))  # rotation identity, scale 1 in the world
     bpy.context.view_layer.update()
     kid_before = np.array(child.matrix_world)
-    _select_only(body)
+    select_only(body)
     result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
     assert result == {"FINISHED"}, out
     bpy.context.view_layer.update()
@@ -313,7 +306,7 @@ def test_align_keeps_children_of_a_non_uniformly_scaled_object_and_refuses_anima
     assert np.array_equal(np.array(body.matrix_world), world) and [tuple(v.co) for v in body.data.vertices] == mesh
     # An open mesh: the UI's words for the advice.
     bpy.ops.mesh.primitive_monkey_add()
-    _select_only(bpy.context.object)
+    select_only(bpy.context.object)
     result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
     assert result == {"ERROR"} and "Mode: Shell" in out and "mode='" not in out, out
 
@@ -332,7 +325,7 @@ def test_align_keeps_vertex_parented_children_and_the_total_mass_and_refuses_wha
     kid.parent_vertices = (0, 3, 5)
     bpy.context.view_layer.update()
     kid_before = np.array(kid.matrix_world)
-    _select_only(body)
+    select_only(body)
     assert _compute(use_total_mass=True, total_mass=7.0)[0] == {"FINISHED"}
     result, out = operator_reports(bpy.ops.object.rotkit_align_principal)
     assert result == {"FINISHED"}, out
@@ -365,7 +358,7 @@ def test_diagnostics_summary_wording(scene):
     cube = bpy.context.object
     cube.data.polygons[0].flip()
     cube.data.update()
-    _select_only(cube)
+    select_only(cube)
     assert _compute(mode="SHELL")[0] == {"FINISHED"}
     assert cube.rotkit.mass.summary.startswith("no boundary edges, 4 misoriented edges"), cube.rotkit.mass.summary
     # Vertices only (a convex hull of points): no faces.
@@ -373,7 +366,7 @@ def test_diagnostics_summary_wording(scene):
     me.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [], [])
     pts = bpy.data.objects.new("Pts", me)
     scene.collection.objects.link(pts)
-    _select_only(pts)
+    select_only(pts)
     assert _compute(mode="CONVEX")[0] == {"FINISHED"}
     assert pts.rotkit.mass.summary.startswith("no faces"), pts.rotkit.mass.summary
     assert abs(pts.rotkit.mass.volume - 1 / 6) < 1e-6
@@ -381,7 +374,7 @@ def test_diagnostics_summary_wording(scene):
 
 def test_an_unmet_limit_surface_tolerance_is_a_warning(scene):
     bpy.ops.mesh.primitive_cube_add()
-    _select_only(bpy.context.object)
+    select_only(bpy.context.object)
     result, out = _compute(limit_surface=True, tolerance=1e-9)
     assert result == {"FINISHED"} and "Warning:" in out and "is above the tolerance 1e-09" in out, (result, out)
 
@@ -401,7 +394,7 @@ def test_oriented_box_on_bad_input_reports_once_without_a_traceback(scene):
     me = bpy.data.meshes.new("empty")
     ob = bpy.data.objects.new("Hollow", me)
     scene.collection.objects.link(ob)
-    _select_only(ob)
+    select_only(ob)
     n = len(bpy.data.objects)
     result, out = operator_reports(bpy.ops.object.rotkit_add_oriented_box)
     assert result == {"ERROR"} and "Hollow: the mesh has no vertices" in out, out
@@ -556,7 +549,7 @@ def test_subdivision_matches_blenders_subsurf_modifier(scene, primitive):
     assert np.allclose(_inertia(a), _inertia(b), atol=1e-5 * np.abs(_inertia(b)).max())
     # And subdivision changes the result (the test can tell the two apart).
     subdivided_area = a.area
-    _select_only(ours)
+    select_only(ours)
     assert _compute(mode=mode)[0] == {"FINISHED"}
     assert ours.rotkit.mass.area != pytest.approx(subdivided_area, rel=1e-3)
 
@@ -605,7 +598,7 @@ def test_a_mirrored_object_is_not_reported_inverted(scene):
     bm.free()
     bpy.context.view_layer.update()
     for ob in (plain, mirrored, flipped):
-        _select_only(ob)
+        select_only(ob)
         assert _compute(density=1.0)[0] == {"FINISHED"}
     assert not plain.rotkit.mass.inverted and not mirrored.rotkit.mass.inverted
     assert "inverted" not in mirrored.rotkit.mass.summary
@@ -714,7 +707,7 @@ def test_full_precision_survives_save_and_reload_and_a_stale_copy_is_not_used(sc
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.ops.wm.open_mainfile(filepath=str(path))
     ob = bpy.data.objects["Cube"]
-    _select_only(ob)
+    select_only(ob)
     _assert_full_precision(_exports(tmp_path, "reloaded"))
 
     # A copy whose stamp is not the stored result's: the PropertyGroup's values are exported.

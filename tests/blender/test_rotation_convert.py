@@ -7,7 +7,7 @@ import blender_session
 import bpy
 import numpy as np
 import pytest
-from conftest import ROOT, operator_reports, rotation_angle
+from conftest import ROOT, operator_reports, rotation_angle, select_only, share_action
 from mathutils import Quaternion
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
@@ -58,13 +58,6 @@ def converted_world_error(scene, ob, frames, mode):
     assert ob.rotation_mode == mode
     after = motion(scene, ob, frames, "matrix_world")
     return max(angle_between(a, b) for a, b in zip(before, after, strict=True)), reports
-
-
-def select_only(ob):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    ob.select_set(True)
-    bpy.context.view_layer.objects.active = ob
 
 
 @pytest.mark.parametrize("order", ORDERS)
@@ -293,36 +286,17 @@ def test_a_zero_delta_quaternion_is_blenders_half_turn(scene, dst_mode):
     assert converted_world_error(scene, ob, range(1, 13), dst_mode)[0] < 1e-5
 
 
-def _shared(scene, name, mode, action):
-    ob = bpy.data.objects.new(name, None)
-    scene.collection.objects.link(ob)
-    ob.rotation_mode = mode
-    ob.animation_data_create()
-    ob.animation_data.action = action
-    if hasattr(ob.animation_data, "action_slot"):
-        ob.animation_data.action_slot = action.slots[0]
-    return ob
-
-
-def _select(obs):
-    bpy.context.view_layer.update()  # objects linked since the last update get their bases here
-    names = {o.name for o in obs}
-    for o in bpy.context.view_layer.objects:
-        o.select_set(o.name in names)
-    bpy.context.view_layer.objects.active = obs[0]
-
-
 @pytest.mark.parametrize("b_mode, b_delta", [("ZYX", None), ("XYZ", (0.5, 0.0, 1.0)), ("XYZ", None)])
 def test_objects_sharing_an_action_convert_once_or_are_refused(scene, b_mode, b_delta):
     # One set of curves for two objects: converted once when both read it alike, refused when not.
     # (Before, each object's conversion rewrote the same curves and the last one won: 179 deg off.)
     a = euler_object(scene, "XYZ", "A")
-    b = _shared(scene, "B", b_mode, a.animation_data.action)
+    b = share_action(scene, "B", b_mode, a.animation_data.action)
     if b_delta:
         b.delta_rotation_euler = b_delta
     frames = range(0, 62)
     before = {o.name: motion(scene, o, frames, "matrix_world") for o in (a, b)}
-    _select([a, b])
+    select_only(a, b)
     result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
     if b_mode == "XYZ" and b_delta is None:
         assert result == {"FINISHED"}, reports
@@ -492,13 +466,13 @@ def test_objects_sharing_an_action_without_rotation_keys_keep_their_own_rotation
     a = bpy.data.objects.new("A", None)
     scene.collection.objects.link(a)
     a.keyframe_insert("location", frame=1)
-    b = _shared(scene, "B", "XYZ", a.animation_data.action)
+    b = share_action(scene, "B", "XYZ", a.animation_data.action)
     a.rotation_euler, b.rotation_euler = (0.3, 0.2, 0.1), (-1.0, 0.5, 2.0)
     c = bpy.data.objects.new("C", None)  # and a zero quaternion, which Blender shows as a half turn about X
     scene.collection.objects.link(c)
     c.rotation_mode, c.rotation_quaternion = "QUATERNION", (0, 0, 0, 0)
     before = {o.name: o.matrix_basis.to_quaternion() for o in (a, b, c)}
-    _select([a, b, c])
+    select_only(a, b, c)
     result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZYX", keys="EVERY")
     assert result == {"FINISHED"}, reports
     bpy.context.view_layer.update()

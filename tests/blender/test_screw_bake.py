@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 import pytest
 import pytransform3d.transformations as pt
-from conftest import addon_module, operator_reports, rotation_angle
+from conftest import addon_module, operator_reports, rotation_angle, select_only, share_action
 from mathutils import Euler, Matrix, Quaternion
 
 TOL = 1e-6  # the bound; keys are float32 in Blender (worst seen ~3.5e-7)
@@ -59,14 +59,6 @@ def key_object(scene, name, mode, poses, parent=None):
 def world_at(scene, ob, frame) -> Matrix:
     scene.frame_set(frame)
     return ob.matrix_world.copy()
-
-
-def select_only(*obs):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    for o in obs:
-        o.select_set(True)
-    bpy.context.view_layer.objects.active = obs[0]
 
 
 POSES = [
@@ -648,24 +640,12 @@ def test_key_poses_take_animated_deltas_at_each_key(scene):
         assert rotation_angle(got, basis.to_quaternion()) < 1e-6
 
 
-def _sharing(scene, name, action):
-    ob = bpy.data.objects.new(name, None)
-    scene.collection.objects.link(ob)
-    ob.rotation_mode = "QUATERNION"
-    ob.animation_data_create()
-    ob.animation_data.action = action
-    if hasattr(ob.animation_data, "action_slot"):
-        ob.animation_data.action_slot = action.slots[0]
-    bpy.context.view_layer.update()
-    return ob
-
-
 @pytest.mark.parametrize("space, parent_b", [("LOCAL", False), ("WORLD", False), ("WORLD", True)])
 def test_objects_sharing_an_action_bake_alike_or_are_refused(scene, space, parent_b):
     # One set of curves for two objects: baked when both bake to the same keys, refused when not
     # (world space under another parent: the last plan written won, the other object moved).
     a = key_object(scene, "A", "QUATERNION", POSES)
-    b = _sharing(scene, "B", a.animation_data.action)
+    b = share_action(scene, "B", "QUATERNION", a.animation_data.action)
     if parent_b:
         p = bpy.data.objects.new("P", None)
         scene.collection.objects.link(p)

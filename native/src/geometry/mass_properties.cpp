@@ -45,6 +45,15 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 // the corners' half size -- where loose vertices lie well outside the
 // triangles' box, and could lie far away. The AVX2 and AVX-512
 // kernels use FMA, so the last bits can differ between CPUs.
+// From the sums to the integrals: measure (V or A) = m[0] / divisor, integral of
+// x = m[1..3] * first, integral of x x^T = m[4..9] * second.
+struct MomentScales {
+  double divisor, first, second;
+};
+constexpr MomentScales moment_scales(bool shell) {
+  return shell ? MomentScales{2.0, 1.0 / 6.0, 1.0 / 24.0} : MomentScales{6.0, 1.0 / 24.0, 1.0 / 120.0};
+}
+
 struct Sums {
   double m[11] = {};
   std::size_t degenerate = 0;
@@ -500,15 +509,15 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   // zero or negative is all digits lost, the same case. Only where the center
   // means something: a closed solid of more than rounding's volume (or a
   // surface), the center inside the corners' box.
-  const double first = shell ? 1.0 / 6.0 : 1.0 / 24.0, second = shell ? 1.0 / 24.0 : 1.0 / 120.0;
-  const double measure = s.m[0] * (shell ? 0.5 : 1.0 / 6.0);
+  const MomentScales ms = moment_scales(shell);
+  const double measure = s.m[0] / ms.divisor;
   const bool closed = d.nonmanifold_edges == 0 && d.misoriented_edges == 0 && d.boundary_edges == 0 &&
                       s.degenerate < nt;
   const bool meaningful =
       shell ? measure > 0.0 : closed && std::abs(measure) > 1e-12 * (s.m[10] / 2.0) * 2.0 * s.extent;
   if (meaningful && std::isfinite(measure)) {
-    const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first / measure);
-    const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * second) / measure - glm::dot(c, c);
+    const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (ms.first / measure);
+    const double rho2 = ((s.m[4] + s.m[5] + s.m[6]) * ms.second) / measure - glm::dot(c, c);
     const vec3 at = s.ref + c;
     const bool inside = glm::all(glm::greaterThanEqual(at, s.lo)) && glm::all(glm::lessThanEqual(at, s.hi));
     if (!(rho2 > 1e-4 * s.extent * s.extent) && inside) {
@@ -549,9 +558,8 @@ MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density
   for (double m : s.m)
     if (!std::isfinite(m)) too_large();
   MassProperties r;
-  const double measure = shell ? s.m[0] / 2.0 : s.m[0] / 6.0;
-  const double first_scale = shell ? 1.0 / 6.0 : 1.0 / 24.0;    // integral of x = weight-sum * scale
-  const double second_scale = shell ? 1.0 / 24.0 : 1.0 / 120.0;  // integral of x x^T likewise
+  const MomentScales ms = moment_scales(shell);
+  const double measure = s.m[0] / ms.divisor;
   if (shell) {
     r.area = measure;
   } else {
@@ -559,11 +567,11 @@ MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density
     r.area = s.m[10] / 2.0;
   }
   r.mass = density * measure;
-  const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (first_scale / measure);  // relative to ref
+  const vec3 c = vec3(s.m[1], s.m[2], s.m[3]) * (ms.first / measure);  // relative to ref
   r.center_of_mass = ref + c;
   // Second moments C = density * integral of x x^T about ref, moved to the
   // center of mass (C_com = C - m c c^T), then I = tr(C) E - C.
-  const double k = density * second_scale;
+  const double k = density * ms.second;
   mat3 C;
   C[0][0] = k * s.m[4];
   C[1][1] = k * s.m[5];
