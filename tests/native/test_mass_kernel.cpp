@@ -9,8 +9,10 @@
 #include <limits>
 #include <string>
 #include <map>
+#include <memory>
 #include <random>
 #include <thread>
+#include <type_traits>
 #include <vector>
 #include <utility>
 
@@ -133,6 +135,142 @@ TEST(MassKernel, EveryInstructionSetMatchesThePlainIntegrals) {
     }
   }
   EXPECT_STRNE(detail::mass_kernel_name(), "");
+}
+
+// The sweep's edge entries of one triangle written out plainly: sorted, and
+// the parity by whether (a, b, c) is a turn of (lo, mi, hi).
+struct Entries {
+  std::uint32_t lo, mi, e0, e1, e2;
+};
+template <class I>
+Entries plain_entries(const I* t) {
+  std::uint64_t v[3];
+  for (int j = 0; j < 3; ++j) v[j] = static_cast<std::make_unsigned_t<I>>(t[j]);
+  std::uint64_t s[3] = {v[0], v[1], v[2]};
+  std::sort(s, s + 3);
+  if (s[0] == s[1] || s[1] == s[2]) return {0xFFFFFFFFu, 0, 0, 0, 0};
+  bool turn = false;
+  for (int r = 0; r < 3; ++r) turn = turn || (v[r] == s[0] && v[(r + 1) % 3] == s[1] && v[(r + 2) % 3] == s[2]);
+  const std::uint32_t par = turn ? 0u : 1u, mi = static_cast<std::uint32_t>(s[1]), hi = static_cast<std::uint32_t>(s[2]);
+  return {static_cast<std::uint32_t>(s[0]), mi, mi << 1 | par, hi << 1 | (par ^ 1u), hi << 1 | par};
+}
+
+template <class I>
+void check_fused_kernel() {
+  const detail::FusedKernel<I> fused = detail::fused_kernel(static_cast<const I*>(nullptr));
+  ASSERT_NE(fused, nullptr);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t nv = 400;
+  std::vector<double> V(3 * nv);
+  const double ref[3] = {100.0, -50.0, 7.0};
+  for (std::size_t i = 0; i < 3 * nv; ++i) V[i] = ref[i % 3] + u(rng);
+  for (int j = 0; j < 3; ++j) V[3 * 2 + j] = 2 * V[3 * 1 + j] - V[j];  // vertices 0, 1, 2 collinear
+  for (std::size_t n : {std::size_t(8), std::size_t(96), detail::kMassBlock}) {
+    std::vector<I> T(3 * n);
+    for (auto& x : T) x = static_cast<I>(rng() % nv);
+    for (std::size_t k = 0; k < n; k += 7) T[3 * k + 1] = T[3 * k];          // a repeated index
+    for (std::size_t k = 3; k < n; k += 11) T[3 * k + 2] = T[3 * k + 1];     // another
+    for (std::size_t k = 5; k < n; k += 13) T[3 * k] = 2, T[3 * k + 1] = 0, T[3 * k + 2] = 1;  // collinear
+    // The copy the other path makes, for the plain integrals.
+    MassBlockIn in;
+    in.n = n;
+    for (int j = 0; j < 3; ++j) in.ref[j] = ref[j];
+    for (std::size_t k = 0; k < n; ++k)
+      for (int j = 0; j < 9; ++j) in.soa[j][k] = V[3 * static_cast<std::size_t>(T[3 * k + j / 3]) + j % 3];
+    for (const auto [shell, scale] : {std::pair{false, 1.0}, {true, 1.0}, {false, 0.125}, {true, 8.0}}) {
+      in.scale = scale;
+      const Reference want = reference(in, shell);
+      for (bool with_entries : {true, false}) {
+        auto ent = std::make_unique<detail::EdgeEntries>();
+        MassBlockOut got;
+        ASSERT_TRUE(fused(V.data(), nv, T.data(), n, in, shell, got, with_entries ? ent.get() : nullptr));
+        for (int j = 0; j < 11; ++j) {
+          const double size = std::pow(scale, j == 0 || j == 10 ? 3 : j < 4 ? 4 : 5);
+          EXPECT_NEAR(got.m[j], static_cast<double>(want.m[j]), 1e-13 * size * static_cast<double>(n))
+              << "n=" << n << " shell=" << shell << " m[" << j << "]";
+        }
+        for (int j = 0; j < 3; ++j) {
+          EXPECT_EQ(got.lo[j], want.lo[j]) << "n=" << n << " axis " << j;
+          EXPECT_EQ(got.hi[j], want.hi[j]) << "n=" << n << " axis " << j;
+        }
+        EXPECT_EQ(got.degenerate, want.degenerate) << "n=" << n;
+        if (!with_entries) continue;
+        std::size_t repeated = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+          const Entries e = plain_entries(&T[3 * k]);
+          ASSERT_EQ(ent->lo[k], e.lo) << "triangle " << k;
+          if (e.lo == 0xFFFFFFFFu) {
+            ++repeated;
+            continue;
+          }
+          EXPECT_EQ(ent->mi[k], e.mi) << "triangle " << k;
+          EXPECT_EQ(ent->e01[k], std::uint64_t(e.e1) << 32 | e.e0) << "triangle " << k;
+          EXPECT_EQ(ent->e2[k], e.e2) << "triangle " << k;
+        }
+        EXPECT_GE(repeated, n / 7);
+      }
+    }
+    // An index out of range, past the end or negative, in any lane and corner.
+    for (std::size_t at : {std::size_t(0), 3 * n - 1, 3 * (n / 2) + 1})
+      for (I bad : {static_cast<I>(nv), static_cast<I>(-1)}) {
+        std::vector<I> B = T;
+        B[at] = bad;
+        MassBlockOut got;
+        auto ent = std::make_unique<detail::EdgeEntries>();
+        EXPECT_FALSE(fused(V.data(), nv, B.data(), n, in, false, got, ent.get())) << "index " << at << " = " << bad;
+      }
+  }
+}
+
+TEST(FusedKernel, MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
+  if (!detail::fused_kernel(static_cast<const std::int64_t*>(nullptr)))
+    GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
+  check_fused_kernel<std::int32_t>();
+  check_fused_kernel<std::int64_t>();
+}
+
+TEST(BoxKernel, EveryInstructionSetFindsTheBoxAndEveryNonFiniteCoordinate) {
+  const auto kernels = this_cpu(detail::box_scan_sse2, detail::box_scan_avx2, detail::box_scan_avx512);
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  const std::size_t nv = 203;
+  std::vector<double> V(3 * nv);
+  for (auto& x : V) x = u(rng);
+  for (const auto& [v0, v1] : {std::pair<std::size_t, std::size_t>{0, 1}, {0, 7}, {3, 20}, {0, nv}, {5, nv}}) {
+    double want_lo[3], want_hi[3];
+    for (int j = 0; j < 3; ++j) {
+      want_lo[j] = want_hi[j] = V[3 * v0 + j];
+      for (std::size_t v = v0; v < v1; ++v) {
+        want_lo[j] = std::min(want_lo[j], V[3 * v + j]);
+        want_hi[j] = std::max(want_hi[j], V[3 * v + j]);
+      }
+    }
+    for (const auto& [name, scan] : kernels) {
+      double lo[3], hi[3];
+      bool finite = false;
+      scan(V.data(), v0, v1, lo, hi, &finite);
+      EXPECT_TRUE(finite) << name;
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_EQ(lo[j], want_lo[j]) << name << " [" << v0 << ", " << v1 << ") axis " << j;
+        EXPECT_EQ(hi[j], want_hi[j]) << name << " [" << v0 << ", " << v1 << ") axis " << j;
+      }
+      // One coordinate NaN or infinite, anywhere in the range: found; outside it: not.
+      for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
+        for (std::size_t i : {3 * v0, 3 * v1 - 1, 3 * ((v0 + v1) / 2) + 1}) {
+          std::vector<double> W = V;
+          W[i] = bad;
+          scan(W.data(), v0, v1, lo, hi, &finite);
+          EXPECT_FALSE(finite) << name << " coordinate " << i << " = " << bad;
+          if (v1 < nv) {
+            W = V;
+            W[3 * v1] = bad;
+            scan(W.data(), v0, v1, lo, hi, &finite);
+            EXPECT_TRUE(finite) << name << ": a coordinate past the range";
+          }
+        }
+    }
+  }
 }
 
 // The same mesh with its triangles in a random order.
@@ -376,6 +514,50 @@ TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {
   MassBlockOut out;
   detail::mass_kernel()(in, false, out);
   EXPECT_LE(out.degenerate, 3u);
+}
+
+TEST(MassProperties, FusedAndCopyingSweepsGiveTheSameResults) {
+  if (!detail::fused_kernel(static_cast<const std::int64_t*>(nullptr)))
+    GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
+  // Two threads, parts whose blocks end off a multiple of 8 (a few triangles
+  // cut), with defects (holes, flips, repeated indices) and a vertex whose
+  // entries spill; int32 and int64 indices.
+  Mesh m = shuffled_triangles(testing::torus(2.0, 0.5, 300, 150), 5);
+  m.T.erase(m.T.begin() + 3 * 1000, m.T.begin() + 3 * 1005);
+  for (std::size_t t = 7; t < m.nt(); t += 4999) std::swap(m.T[3 * t + 1], m.T[3 * t + 2]);
+  for (std::size_t t = 0; t < m.nt(); t += 12345) m.T[3 * t + 2] = m.T[3 * t];
+  for (std::size_t t = 0; t < 40; ++t) m.T.insert(m.T.end(), {0, static_cast<std::int32_t>(100 + t), 5});
+  const Mesh closed = shuffled_triangles(testing::torus(1.0, 0.25, 400, 90), 9);
+  for (const Mesh* mesh : {static_cast<const Mesh*>(&m), &closed}) {
+    std::vector<std::int64_t> T64(mesh->T.begin(), mesh->T.end());
+    MeshDiagnostics d[2][2];
+    MassProperties r[2];
+    for (int fused = 0; fused < 2; ++fused) {
+      detail::set_fused_kernels(fused == 1);
+      d[fused][0] = mesh_diagnostics(mesh->V.data(), mesh->nv(), mesh->T.data(), mesh->nt());
+      d[fused][1] = mesh_diagnostics(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
+      if (mesh == &closed) r[fused] = mass_properties(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
+    }
+    detail::set_fused_kernels(true);
+    const MeshDiagnostics want = brute_force(*mesh);
+    for (const auto& by_type : d)
+      for (const MeshDiagnostics& g : by_type) {
+        EXPECT_EQ(g.boundary_edges, want.boundary_edges);
+        EXPECT_EQ(g.nonmanifold_edges, want.nonmanifold_edges);
+        EXPECT_EQ(g.misoriented_edges, want.misoriented_edges);
+        EXPECT_EQ(g.degenerate_triangles, d[0][0].degenerate_triangles);
+        EXPECT_EQ(g.signed_volume, g.signed_volume);  // not NaN
+        EXPECT_NEAR(g.signed_volume, d[0][0].signed_volume, 1e-13 * std::abs(d[0][0].signed_volume) + 1e-15);
+      }
+    if (mesh == &m) {
+      EXPECT_GT(want.boundary_edges + want.misoriented_edges + want.nonmanifold_edges, 0u);
+    } else {
+      ASSERT_TRUE(r[0].diagnostics.closed);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          EXPECT_NEAR(r[1].inertia[i][j], r[0].inertia[i][j], 1e-12 * r[0].inertia[0][0]) << i << j;
+    }
+  }
 }
 
 }  // namespace

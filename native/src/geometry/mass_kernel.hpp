@@ -63,9 +63,47 @@ struct EdgeCheckIn {
 // good; flagged ones are tallied one edge at a time by the caller.
 using EdgeKernel = std::size_t (*)(const EdgeCheckIn& in, std::uint32_t* flagged);
 
+// The sweep's edge entries of a block of triangles, as a fused kernel gives
+// them (see mass_properties.cpp's gather_and_file for what each entry is): for
+// triangle k, lo[k] and mi[k] its smallest and middle vertex index (lo[k] =
+// 0xFFFFFFFF: an index repeats, no edges), e01[k] the two entries filed under
+// lo (the low word first), e2[k] the one filed under mi.
+struct EdgeEntries {
+  alignas(64) std::uint32_t lo[kMassBlock], mi[kMassBlock], e2[kMassBlock];
+  alignas(64) std::uint64_t e01[kMassBlock];
+};
+
+// A fused kernel: n triangles tb (n a multiple of 8, at most kMassBlock) read
+// straight from the index and vertex arrays, with no copy between: the range
+// check of every index (false at one out of range, the outputs then
+// unspecified), the block's sums about in.ref at in.scale (in.soa and in.n
+// unused) and, with ent, its edge entries.
+template <class I>
+using FusedKernel = bool (*)(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in,
+                             bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_avx512(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                        bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_avx512(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                        bool shell, MassBlockOut& out, EdgeEntries* ent);
+
+// The box of vertices [v0, v1) (v0 < v1) and whether all their coordinates are finite.
+using BoxKernel = void (*)(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
+void box_scan_sse2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
+void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
+void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
+
 // The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512).
 MassKernel mass_kernel();
 EdgeKernel edge_kernel();
+BoxKernel box_kernel();
+// The fused kernel for this index type, or null where there is none (no
+// AVX-512, or turned off): then the sweep copies each block (gather_and_file)
+// for mass_kernel().
+FusedKernel<std::int32_t> fused_kernel(const std::int32_t*);
+FusedKernel<std::int64_t> fused_kernel(const std::int64_t*);
+// Tests: whether the sweep may use the fused kernels (default true), to run
+// the copying path on a CPU that has them. Not for concurrent use.
+void set_fused_kernels(bool enabled);
 // Their name, for benchmarks: "sse2", "avx2" or "avx512".
 const char* mass_kernel_name();
 

@@ -19,6 +19,9 @@ struct OpsAvx2 {
   static V min(V a, V b) { return _mm256_min_pd(a, b); }
   static V max(V a, V b) { return _mm256_max_pd(a, b); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))); }
+  // min(m, a <= b ? inf : v) and max(m, a <= b ? -inf : v)
+  static V min_unless_le(V m, V a, V b, V v) { return _mm256_min_pd(m, select_le(a, b, _mm256_set1_pd(__builtin_inf()), v)); }
+  static V max_unless_le(V m, V a, V b, V v) { return _mm256_max_pd(m, select_le(a, b, _mm256_set1_pd(-__builtin_inf()), v)); }
   static V select_le(V a, V b, V x, V y) { return _mm256_blendv_pd(y, x, _mm256_cmp_pd(a, b, _CMP_LE_OQ)); }
   static double sum(V v) { return lanes_sum<OpsAvx2>(v); }
   static double hmin(V v) { return lanes_min<OpsAvx2>(v); }
@@ -39,6 +42,9 @@ struct OpsAvx2 {
 }  // namespace
 
 void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsAvx2>(in, shell, out); }
+void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
+  box_scan_body<4>(V, v0, v1, lo, hi, finite);  // twelve doubles: three AVX2 registers a value
+}
 std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) {
   return edge_check_body<OpsAvx2>(in, flagged);
 }

@@ -14,68 +14,130 @@ namespace rotkit {
 namespace detail {
 namespace {
 
+// The running sums of a kernel over its blocks of Ops::width triangles, in
+// lanes (reduced at the end by finish).
+template <class Ops>
+struct LaneSums {
+  using V = typename Ops::V;
+  V acc[11];
+  V lo[3], hi[3];
+  std::size_t degenerate = 0;
+  LaneSums() {
+    for (auto& a : acc) a = Ops::set1(0.0);
+    for (int j = 0; j < 3; ++j) {
+      lo[j] = Ops::set1(__builtin_inf());
+      hi[j] = Ops::set1(-__builtin_inf());
+    }
+  }
+  void finish(MassBlockOut& out) const {
+    for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
+    for (int j = 0; j < 3; ++j) {
+      out.lo[j] = Ops::hmin(lo[j]);
+      out.hi[j] = Ops::hmax(hi[j]);
+    }
+    out.degenerate = degenerate;
+  }
+};
+
+// Adds Ops::width triangles to s: p[3 c + j] is coordinate j of corner c
+// (absolute), one triangle per lane; live marks the lanes that count
+// (padding lanes, a corner thrice, add zero but are not counted degenerate).
+template <class Ops, bool kShell, bool kScaled>
+[[gnu::always_inline]] inline void add_triangles(const typename Ops::V* p, unsigned live, const double* ref,
+                                                 double scale, LaneSums<Ops>& s) {
+  using V = typename Ops::V;
+  V x[9];  // about ref, at unit size where scaled
+  for (int j = 0; j < 9; ++j) {
+    x[j] = p[j] - Ops::set1(ref[j % 3]);
+    if (kScaled) x[j] *= Ops::set1(scale);
+  }
+  const V ax = x[0], ay = x[1], az = x[2];
+  const V bx = x[3], by = x[4], bz = x[5];
+  const V cx = x[6], cy = x[7], cz = x[8];
+  const V e1x = bx - ax, e1y = by - ay, e1z = bz - az;
+  const V e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
+  const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+  const V cr2 = nx * nx + ny * ny + nz * nz;
+  const V l1 = e1x * e1x + e1y * e1y + e1z * e1z, l2 = e2x * e2x + e2y * e2y + e2z * e2z;
+  // Only live lanes count: padding (a corner thrice) is a zero triangle only
+  // while that corner minus ref is finite (not where it overflows).
+  const V flat_at = Ops::set1(1e-24) * l1 * l2;
+  s.degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, flat_at) & live));
+  // The box of the corners of the non-degenerate triangles (the padding is
+  // degenerate): a degenerate one adds nothing to the sums, and its corners
+  // may be anywhere (a repeated index with one far vertex).
+  for (int j = 0; j < 3; ++j) {
+    s.lo[j] = Ops::min_unless_le(s.lo[j], cr2, flat_at, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
+    s.hi[j] = Ops::max_unless_le(s.hi[j], cr2, flat_at, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
+  }
+  const V area2 = Ops::sqrt(cr2);
+  const V det = ax * nx + ay * ny + az * nz;
+  const V w = kShell ? area2 : det;
+  const V sx = ax + bx + cx, sy = ay + by + cy, sz = az + bz + cz;
+  s.acc[0] += w;
+  s.acc[1] += w * sx;
+  s.acc[2] += w * sy;
+  s.acc[3] += w * sz;
+  s.acc[4] += w * (ax * ax + bx * bx + cx * cx + sx * sx);
+  s.acc[5] += w * (ay * ay + by * by + cy * cy + sy * sy);
+  s.acc[6] += w * (az * az + bz * bz + cz * cz + sz * sz);
+  s.acc[7] += w * (ax * ay + bx * by + cx * cy + sx * sy);
+  s.acc[8] += w * (ay * az + by * bz + cy * cz + sy * sz);
+  s.acc[9] += w * (az * ax + bz * bx + cz * cx + sz * sx);
+  s.acc[10] += kShell ? det : area2;
+}
+
 template <class Ops, bool kShell, bool kScaled>
 void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   using V = typename Ops::V;
   constexpr std::size_t W = Ops::width;
-  const V rx = Ops::set1(in.ref[0]), ry = Ops::set1(in.ref[1]), rz = Ops::set1(in.ref[2]), ks = Ops::set1(in.scale);
-  const V tiny = Ops::set1(1e-24);
-  V acc[11];
-  for (auto& a : acc) a = Ops::set1(0.0);
-  const V inf = Ops::set1(__builtin_inf()), minus_inf = Ops::set1(-__builtin_inf());
-  V lo[3] = {inf, inf, inf}, hi[3] = {minus_inf, minus_inf, minus_inf};
-  std::size_t degenerate = 0;
+  LaneSums<Ops> s;
   const std::size_t n = (in.n + W - 1) / W * W;  // padding lanes: a corner thrice, zero contributions
   for (std::size_t k = 0; k < n; k += W) {
     V p[9];
     for (int j = 0; j < 9; ++j) p[j] = Ops::load(in.soa[j] + k);
-    V x[9];  // about ref, at unit size where scaled
-    for (int j = 0; j < 9; ++j) {
-      x[j] = p[j] - (j % 3 == 0 ? rx : j % 3 == 1 ? ry : rz);
-      if (kScaled) x[j] *= ks;
-    }
-    const V ax = x[0], ay = x[1], az = x[2];
-    const V bx = x[3], by = x[4], bz = x[5];
-    const V cx = x[6], cy = x[7], cz = x[8];
-    const V e1x = bx - ax, e1y = by - ay, e1z = bz - az;
-    const V e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
-    const V nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
-    const V cr2 = nx * nx + ny * ny + nz * nz;
-    const V l1 = e1x * e1x + e1y * e1y + e1z * e1z, l2 = e2x * e2x + e2y * e2y + e2z * e2z;
-    // Only live lanes count: padding (a corner thrice) is a zero triangle only
-    // while that corner minus ref is finite (not where it overflows).
     const unsigned live = k + W <= in.n ? (1u << W) - 1u : (1u << (in.n - k)) - 1u;
-    const V flat_at = tiny * l1 * l2;
-    degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, flat_at) & live));
-    // The box of the corners of the non-degenerate triangles (the padding is
-    // degenerate): a degenerate one adds nothing to the sums, and its corners
-    // may be anywhere (a repeated index with one far vertex).
-    for (int j = 0; j < 3; ++j) {
-      lo[j] = Ops::min(lo[j], Ops::select_le(cr2, flat_at, inf, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j])));
-      hi[j] = Ops::max(hi[j], Ops::select_le(cr2, flat_at, minus_inf, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j])));
+    add_triangles<Ops, kShell, kScaled>(p, live, in.ref, in.scale, s);
+  }
+  s.finish(out);
+}
+
+// The vertices' bounding box over [v0, v1) (v0 < v1) and whether every
+// coordinate is finite (x - x is 0 for a finite x, NaN otherwise), kStep
+// vertices a step, each coordinate of them in its own running value so the
+// loop vectorizes and the chains of min, max and sum run side by side.
+template <int kStep>
+void box_scan_body(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
+  constexpr int n = 3 * kStep;
+  double l[n], u[n], z[n] = {};
+  for (int j = 0; j < n; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
+  std::size_t v = v0;
+  for (; v + kStep <= v1; v += kStep) {
+    const double* p = V + 3 * v;
+    for (int j = 0; j < n; ++j) {
+      l[j] = p[j] < l[j] ? p[j] : l[j];
+      u[j] = p[j] > u[j] ? p[j] : u[j];
+      z[j] += p[j] - p[j];
     }
-    const V area2 = Ops::sqrt(cr2);
-    const V det = ax * nx + ay * ny + az * nz;
-    const V w = kShell ? area2 : det;
-    const V sx = ax + bx + cx, sy = ay + by + cy, sz = az + bz + cz;
-    acc[0] += w;
-    acc[1] += w * sx;
-    acc[2] += w * sy;
-    acc[3] += w * sz;
-    acc[4] += w * (ax * ax + bx * bx + cx * cx + sx * sx);
-    acc[5] += w * (ay * ay + by * by + cy * cy + sy * sy);
-    acc[6] += w * (az * az + bz * bz + cz * cz + sz * sz);
-    acc[7] += w * (ax * ay + bx * by + cx * cy + sx * sy);
-    acc[8] += w * (ay * az + by * bz + cy * cz + sy * sz);
-    acc[9] += w * (az * ax + bz * bx + cz * cx + sz * sx);
-    acc[10] += kShell ? det : area2;
   }
-  for (int j = 0; j < 11; ++j) out.m[j] = Ops::sum(acc[j]);
+  for (; v < v1; ++v)
+    for (int j = 0; j < 3; ++j) {
+      const double x = V[3 * v + j];
+      l[j] = x < l[j] ? x : l[j];
+      u[j] = x > u[j] ? x : u[j];
+      z[j] += x - x;
+    }
+  bool f = true;
   for (int j = 0; j < 3; ++j) {
-    out.lo[j] = Ops::hmin(lo[j]);
-    out.hi[j] = Ops::hmax(hi[j]);
+    lo[j] = l[j];
+    hi[j] = u[j];
   }
-  out.degenerate = degenerate;
+  for (int j = 0; j < n; ++j) {
+    lo[j % 3] = l[j] < lo[j % 3] ? l[j] : lo[j % 3];
+    hi[j % 3] = u[j] > hi[j % 3] ? u[j] : hi[j % 3];
+    f = f && z[j] == 0.0;
+  }
+  *finite = f;
 }
 
 template <class Ops>

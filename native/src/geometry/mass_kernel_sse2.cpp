@@ -1,5 +1,6 @@
 // The mass and edge kernels for the x86-64 baseline (SSE2, two double lanes,
 // four 32-bit), plus the run-time choice of kernels. Elsewhere: one lane, plain doubles.
+#include <atomic>
 #include <cmath>
 
 #include "mass_kernel_body.hpp"
@@ -23,6 +24,9 @@ struct OpsSse2 {
   static V min(V a, V b) { return _mm_min_pd(a, b); }
   static V max(V a, V b) { return _mm_max_pd(a, b); }
   static unsigned mask_le(V a, V b) { return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(a, b))); }
+  // min(m, a <= b ? inf : v) and max(m, a <= b ? -inf : v)
+  static V min_unless_le(V m, V a, V b, V v) { return _mm_min_pd(m, select_le(a, b, _mm_set1_pd(__builtin_inf()), v)); }
+  static V max_unless_le(V m, V a, V b, V v) { return _mm_max_pd(m, select_le(a, b, _mm_set1_pd(-__builtin_inf()), v)); }
   static V select_le(V a, V b, V x, V y) {
     const V m = _mm_cmple_pd(a, b);
     return _mm_or_pd(_mm_and_pd(m, x), _mm_andnot_pd(m, y));
@@ -50,7 +54,8 @@ struct OpsScalar {
   static V min(V a, V b) { return b < a ? b : a; }
   static V max(V a, V b) { return a < b ? b : a; }
   static unsigned mask_le(V a, V b) { return a <= b; }
-  static V select_le(V a, V b, V x, V y) { return a <= b ? x : y; }
+  static V min_unless_le(V m, V a, V b, V v) { return a <= b ? m : min(m, v); }
+  static V max_unless_le(V m, V a, V b, V v) { return a <= b ? m : max(m, v); }
   static double sum(V v) { return v; }
   static double hmin(V v) { return v; }
   static double hmax(V v) { return v; }
@@ -68,7 +73,8 @@ enum class Isa { sse2, avx2, avx512 };
 Isa choose() {
 #if defined(__x86_64__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return Isa::avx512;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+    return Isa::avx512;
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
 #endif
   return Isa::sse2;
@@ -87,6 +93,10 @@ std::size_t edge_check_sse2(const EdgeCheckIn& in, std::uint32_t* flagged) {
   return edge_check_body<OpsBase>(in, flagged);
 }
 
+void box_scan_sse2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
+  box_scan_body<2>(V, v0, v1, lo, hi, finite);  // six doubles: three SSE2 registers a value
+}
+
 MassKernel mass_kernel() {
   const Isa i = isa();
   return i == Isa::avx512 ? mass_block_avx512 : i == Isa::avx2 ? mass_block_avx2 : mass_block_sse2;
@@ -95,6 +105,31 @@ MassKernel mass_kernel() {
 EdgeKernel edge_kernel() {
   const Isa i = isa();
   return i == Isa::avx512 ? edge_check_avx512 : i == Isa::avx2 ? edge_check_avx2 : edge_check_sse2;
+}
+
+BoxKernel box_kernel() {
+  const Isa i = isa();
+  return i == Isa::avx512 ? box_scan_avx512 : i == Isa::avx2 ? box_scan_avx2 : box_scan_sse2;
+}
+
+namespace {
+std::atomic<bool> fused_enabled{true};
+}  // namespace
+
+void set_fused_kernels(bool enabled) { fused_enabled = enabled; }
+
+FusedKernel<std::int32_t> fused_kernel(const std::int32_t*) {
+#if defined(__x86_64__)
+  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;
+#endif
+  return nullptr;
+}
+
+FusedKernel<std::int64_t> fused_kernel(const std::int64_t*) {
+#if defined(__x86_64__)
+  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;
+#endif
+  return nullptr;
 }
 
 const char* mass_kernel_name() {
@@ -107,6 +142,12 @@ void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mas
 void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
 std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
 std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
+void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
+  box_scan_sse2(V, v0, v1, lo, hi, finite);
+}
+void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
+  box_scan_sse2(V, v0, v1, lo, hi, finite);
+}
 #endif
 
 }  // namespace detail

@@ -161,15 +161,54 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
   return true;
 }
 
-// The sweep over one part, block by block: the range check, the gather of the
-// block into a structure-of-arrays copy and (with file_edges) the filing of
-// its edge entries (gather_and_file), then the integrals (the SIMD kernel) on
-// it. The triangles are read once, while the block is in cache.
+// Files a fused kernel's entries of triangles [k, n) while each triangle's
+// fit its vertices' slots; returns the first triangle whose do not (or n),
+// with nothing of it filed. Out of line and without calls, so the loop keeps
+// its pointers in registers.
+[[gnu::noinline]] std::size_t file_fast(const detail::EdgeEntries& ent, std::size_t k, std::size_t n,
+                                        std::uint32_t* __restrict cnt, std::uint32_t* __restrict slots) {
+  constexpr std::uint32_t K = detail::kEdgeSlots;
+  for (; k < n; ++k) {
+    const std::uint32_t lo = ent.lo[k];
+    if (__builtin_expect(lo == 0xFFFFFFFFu, 0)) continue;  // a repeated index: no edges
+    const std::uint32_t mi = ent.mi[k];
+    const std::uint32_t r = cnt[lo], q = cnt[mi];  // lo != mi
+    if (__builtin_expect(r + 2 > K || q >= K, 0)) return k;
+    cnt[lo] = r + 2;
+    cnt[mi] = q + 1;
+    __builtin_memcpy(slots + K * lo + r, &ent.e01[k], sizeof(std::uint64_t));  // r + 2 <= K: within lo's slots
+    slots[K * mi + q] = ent.e2[k];
+  }
+  return n;
+}
+
+// Files a fused kernel's entries of n triangles: file_fast, and past the slots
+// one entry at a time.
+void file_entries(const detail::EdgeEntries& ent, std::size_t n, Part& p) {
+  std::size_t k = 0;
+  while ((k = file_fast(ent, k, n, p.count, p.slots)) < n) {
+    file(p.count, p.slots, p.overflow, ent.lo[k], static_cast<std::uint32_t>(ent.e01[k]));
+    file(p.count, p.slots, p.overflow, ent.lo[k], static_cast<std::uint32_t>(ent.e01[k] >> 32));
+    file(p.count, p.slots, p.overflow, ent.mi[k], ent.e2[k]);
+    ++k;
+  }
+}
+
+// The sweep over one part, block by block. With a fused kernel (AVX-512):
+// the block's leading multiple of 8 triangles straight from the arrays, its
+// edge entries filed after (file_entries). Otherwise, and for the rest of a
+// block: the range check, the gather of the block into a structure-of-arrays
+// copy and (with file_edges) the filing of its edge entries
+// (gather_and_file), then the integrals (the SIMD kernel) on it. Either way
+// the triangles are read once, while the block is in cache.
 template <class I>
 void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, bool shell, bool file_edges,
            Part& p) {
   const detail::MassKernel kernel = detail::mass_kernel();
+  const detail::FusedKernel<I> fused = detail::fused_kernel(T);
   auto in = std::make_unique<detail::MassBlockIn>();
+  std::unique_ptr<detail::EdgeEntries> entries;
+  if (fused && file_edges) entries = std::make_unique<detail::EdgeEntries>();
   in->ref[0] = ref.x;
   in->ref[1] = ref.y;
   in->ref[2] = ref.z;
@@ -181,10 +220,32 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, 
     p.hi[j] = -std::numeric_limits<double>::infinity();
   }
   if (file_edges) std::fill(p.count, p.count + nv, 0u);  // here, on the part's own thread
+  const auto add = [&p](const detail::MassBlockOut& out) {
+    for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
+    for (int j = 0; j < 3; ++j) {
+      p.lo[j] = std::min(p.lo[j], out.lo[j]);
+      p.hi[j] = std::max(p.hi[j], out.hi[j]);
+    }
+    p.degenerate += out.degenerate;
+  };
   for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
-    const std::size_t n = std::min(detail::kMassBlock, p.t1 - b0);
-    if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * b0, n, in->soa, p)
-                     : gather_and_file<false>(V, nv, T + 3 * b0, n, in->soa, p))) {
+    const std::size_t end = std::min(b0 + detail::kMassBlock, p.t1);
+    std::size_t k0 = b0;  // the copying path from here
+    if (fused && end - b0 >= 8) {
+      const std::size_t n = (end - b0) / 8 * 8;
+      detail::MassBlockOut out;
+      if (!fused(V, nv, T + 3 * b0, n, *in, shell, out, entries.get())) {
+        p.bad_index = true;
+        return;
+      }
+      if (file_edges) file_entries(*entries, n, p);
+      add(out);
+      k0 = b0 + n;
+    }
+    if (k0 == end) continue;
+    const std::size_t n = end - k0;
+    if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * k0, n, in->soa, p)
+                     : gather_and_file<false>(V, nv, T + 3 * k0, n, in->soa, p))) {
       p.bad_index = true;
       return;
     }
@@ -194,12 +255,7 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, 
     in->n = n;
     detail::MassBlockOut out;
     kernel(*in, shell, out);
-    for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
-    for (int j = 0; j < 3; ++j) {
-      p.lo[j] = std::min(p.lo[j], out.lo[j]);
-      p.hi[j] = std::max(p.hi[j], out.hi[j]);
-    }
-    p.degenerate += out.degenerate;
+    add(out);
   }
 }
 
@@ -290,48 +346,31 @@ void finish_topology(MeshDiagnostics& d) {
 }
 
 // The center of the vertices' bounding box, and the check that every
-// coordinate is finite (x - x is 0 for a finite x, NaN otherwise) in the same
-// pass: two vertices (six doubles) per step, so it vectorizes; halves on two
-// threads when large.
+// coordinate is finite, in one pass (box_kernel); halves on two threads when
+// large.
 vec3 box_center(const double* V, std::size_t nv, vec3* half_size = nullptr) {
-  double lo[2][6], hi[2][6];
+  double lo[2][3], hi[2][3];
   bool finite[2] = {true, true};
   const bool threaded = nv >= (std::size_t(1) << 16);
   const std::size_t half = threaded ? nv / 2 : nv;
+  const detail::BoxKernel scan = detail::box_kernel();
   run_two(threaded, [&](int h) {
-    const std::size_t v0 = h ? half : 0, v1 = h ? nv : half;
-    double l[6], u[6], z[6] = {};  // local: the two threads' results would share a cache line
-    for (int j = 0; j < 6; ++j) l[j] = u[j] = V[3 * v0 + j % 3];
-    std::size_t v = v0;
-    for (; v + 2 <= v1; v += 2) {
-      const double* p = V + 3 * v;
-      for (int j = 0; j < 6; ++j) {
-        l[j] = p[j] < l[j] ? p[j] : l[j];
-        u[j] = p[j] > u[j] ? p[j] : u[j];
-        z[j] += p[j] - p[j];
-      }
-    }
-    for (; v < v1; ++v)
-      for (int j = 0; j < 3; ++j) {
-        l[j] = std::min(l[j], V[3 * v + j]);
-        u[j] = std::max(u[j], V[3 * v + j]);
-        z[j] += V[3 * v + j] - V[3 * v + j];
-      }
-    bool f = true;
-    for (int j = 0; j < 6; ++j) {
+    double l[3], u[3];  // local: the two threads' results would share a cache line
+    bool f;
+    scan(V, h ? half : 0, h ? nv : half, l, u, &f);
+    for (int j = 0; j < 3; ++j) {
       lo[h][j] = l[j];
       hi[h][j] = u[j];
-      f = f && z[j] == 0.0;
     }
     finite[h] = f;
   });
   if (!finite[0] || !finite[1]) non_finite(V, nv);
   vec3 c, size;
   for (int j = 0; j < 3; ++j) {
-    double l = std::min(lo[0][j], lo[0][j + 3]), u = std::max(hi[0][j], hi[0][j + 3]);
+    double l = lo[0][j], u = hi[0][j];
     if (threaded) {
-      l = std::min(l, std::min(lo[1][j], lo[1][j + 3]));
-      u = std::max(u, std::max(hi[1][j], hi[1][j + 3]));
+      l = std::min(l, lo[1][j]);
+      u = std::max(u, hi[1][j]);
     }
     c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
     size[j] = 0.5 * u - 0.5 * l;
