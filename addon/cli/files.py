@@ -257,6 +257,26 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def remove_job_temporaries(job: dict, run: str | None = None) -> int:
+    """Delete the temporary files run (this one by default) left for job's outputs: those of a
+    worker that died mid-file (timed out or crashed). Every temporary is named after the output
+    it becomes (temp_path_for), in place also a backup of the input, so other files' are kept."""
+    mark = TMP_MARK + (run or run_id()) + "-"
+    starts: dict[Path, list[str]] = {}
+    for final in map(Path, job["outputs"].values()):
+        starts.setdefault(final.parent, []).append(f".{final.name}{mark}")  # also Blender's .blend1 beside it
+    if job.get("in_place"):
+        src = Path(job["input"])
+        starts.setdefault(src.parent, []).append(f".{src.stem}{BACKUP_SUFFIX.removesuffix('.blend')}")
+    n = 0
+    for folder, names in starts.items():
+        for p in folder.glob(f".*{glob.escape(mark)}*"):
+            if any(p.name.startswith(name) for name in names) and p.is_file():
+                p.unlink(missing_ok=True)
+                n += 1
+    return n
+
+
 def remove_temporaries(folder: Path, run: str | None = None, recursive: bool = True) -> int:
     """Delete the temporary files of run (a run id) under folder, or, with run None, those of
     runs whose batch process is gone (left by a killed batch); never another live run's."""

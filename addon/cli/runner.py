@@ -117,13 +117,21 @@ class Worker:
             proc.kill()
         code = proc.wait()
         self._forget(proc)
+        files.remove_job_temporaries(job)  # what it had begun to write, now that it writes no more
         why = f"timed out after {timeout:g} s" if timed_out.is_set() else f"exited with code {code}"
         return self._died(job, f"worker {why} while processing this file", t0, code)
 
     def _forget(self, proc):
+        """Drop an ended worker process, and close its pipes (a long batch with many killed workers
+        would otherwise run out of file descriptors)."""
         with self.lock:
             if self.proc is proc:
                 self.proc = None
+        for pipe in (proc.stdin, proc.stdout):
+            try:
+                pipe.close()
+            except (OSError, ValueError):  # a flush into the dead process's pipe
+                pass
 
     def stop(self):
         with self.lock:

@@ -854,3 +854,56 @@ def test_a_file_finished_just_before_a_stop_counts_as_done(tmp_path):
     assert runner._committed_by("run-1", job) is None  # another input's
     out.write_text("{not json")
     assert runner._committed_by("run-1", job) is None
+
+
+FAKE_WORKER = r"""
+import json, os, sys, time
+from pathlib import Path
+print(sys.argv[1], flush=True)  # ready
+job = json.loads(sys.stdin.readline())
+run = os.environ["ROTKIT_BATCH_RUN"]
+made = []
+for final in map(Path, job["outputs"].values()):  # begun, never renamed in: as a worker killed mid-save
+    tmp = final.parent / f".{final.name}.rotkit-tmp-{run}-x1y2"
+    made += [tmp, tmp.with_name(tmp.name + ".blend1")]
+src = Path(job["input"])
+made.append(src.parent / f".{src.stem}.rotkit-backup.blend.rotkit-tmp-{run}-b3c4")
+for p in made:
+    p.write_text("partial")
+print("made", len(made), flush=True)
+time.sleep(60)
+"""
+
+
+def test_a_worker_that_dies_mid_file_leaves_none_of_its_temporaries(tmp_path, monkeypatch):
+    # The watchdog killed a worker that had begun its outputs; their temporaries stayed (seen once
+    # in test_a_worker_killed_mid_file_leaves_no_partial_output, where the kill usually comes first).
+    # A stand-in worker makes them and hangs; the batch's own Worker kills it at the timeout.
+    runner = importlib.import_module(f"{MODULE}.cli.runner")
+    worker_mod = importlib.import_module(f"{MODULE}.cli.worker")
+    monkeypatch.setattr(runner, "worker_command", lambda: [sys.executable, "-c", FAKE_WORKER, worker_mod.READY])
+    monkeypatch.setenv("ROTKIT_BATCH_RUN", "20261216T000000-1")
+    src, out = tmp_path / "in" / "walk.blend", tmp_path / "out"
+    src.parent.mkdir()
+    src.write_text("input")
+    out.mkdir()
+    job = {"input": str(src), "in_place": True,
+           "outputs": {"json": str(out / "walk.blend.report.json"), "blend": str(src)}}
+    # Others' temporaries: another file's, another run's, and a finished output: all kept.
+    kept = [out / ".other.blend.report.json.rotkit-tmp-20261216T000000-1-zz",
+            out / ".walk.blend.report.json.rotkit-tmp-20261215T000000-2-zz",
+            src.parent / ".other.rotkit-backup.blend.rotkit-tmp-20261216T000000-1-zz",
+            out / "done.blend.report.json"]
+    for p in kept:
+        p.write_text("keep")
+    worker = runner.Worker(0, tmp_path)
+    try:
+        reply = worker.process(job, 3.0)
+    finally:
+        worker.stop()
+        if worker.log:
+            worker.log.close()
+    assert reply["ok"] is False and "timed out after 3 s" in reply["error"]
+    assert "made 5" in (tmp_path / "worker-0.log").read_text()  # it did make them before the kill
+    left = sorted(p.name for p in tmp_path.rglob("*") if p.is_file() and p.name != "worker-0.log")
+    assert left == sorted([src.name] + [p.name for p in kept])
