@@ -161,10 +161,10 @@ bool gather_and_file(const double* __restrict V, std::size_t nv, const I* __rest
   return true;
 }
 
-// Files a fused kernel's entries of triangles [k, n) while each triangle's
-// fit its vertices' slots; returns the first triangle whose do not (or n),
-// with nothing of it filed. Out of line and without calls, so the loop keeps
-// its pointers in registers.
+// Files a fused kernel's entries of triangles [k, n) as long as each
+// triangle's three fit in its vertices' slots; returns the first triangle
+// whose entries do not fit (or n), with none of them filed. Out of line and
+// without calls, so the loop keeps its pointers in registers.
 [[gnu::noinline]] std::size_t file_fast(const detail::EdgeEntries& ent, std::size_t k, std::size_t n,
                                         std::uint32_t* __restrict cnt, std::uint32_t* __restrict slots) {
   constexpr std::uint32_t K = detail::kEdgeSlots;
