@@ -77,7 +77,8 @@ struct EdgeEntries {
 // straight from the index and vertex arrays, with no copy between: the range
 // check of every index (false at one out of range, the outputs then
 // unspecified), the block's sums about in.ref at in.scale (in.soa and in.n
-// unused) and, with ent, its edge entries.
+// unused) and, with ent, its edge entries. Needs 1 <= nv < 2^31 (as analyse
+// ensures): the check compares the indices, as unsigned, with nv - 1.
 template <class I>
 using FusedKernel = bool (*)(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in,
                              bool shell, MassBlockOut& out, EdgeEntries* ent);
