@@ -157,7 +157,7 @@ Entries plain_entries(const I* t) {
 
 template <class I>
 void check_fused_kernel() {
-  const detail::FusedKernel<I> fused = detail::fused_kernel(static_cast<const I*>(nullptr));
+  const detail::FusedKernel<I> fused = detail::fused_kernel<I>();
   ASSERT_NE(fused, nullptr);
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -224,7 +224,7 @@ void check_fused_kernel() {
 }
 
 TEST(FusedKernel, MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
-  if (!detail::fused_kernel(static_cast<const std::int64_t*>(nullptr)))
+  if (!detail::fused_kernel<std::int64_t>())
     GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
   check_fused_kernel<std::int32_t>();
   check_fused_kernel<std::int64_t>();
@@ -517,7 +517,7 @@ TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {
 }
 
 TEST(MassProperties, FusedAndCopyingSweepsGiveTheSameResults) {
-  if (!detail::fused_kernel(static_cast<const std::int64_t*>(nullptr)))
+  if (!detail::fused_kernel<std::int64_t>())
     GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
   // Two threads, parts whose blocks end off a multiple of 8 (a few triangles
   // cut), with defects (holes, flips, repeated indices) and a vertex whose

@@ -100,8 +100,8 @@ BoxKernel box_kernel();
 // The fused kernel for this index type, or null where there is none (no
 // AVX-512, or turned off): then the sweep copies each block (gather_and_file)
 // for mass_kernel().
-FusedKernel<std::int32_t> fused_kernel(const std::int32_t*);
-FusedKernel<std::int64_t> fused_kernel(const std::int64_t*);
+template <class I>
+FusedKernel<I> fused_kernel();  // for std::int32_t and std::int64_t
 // Tests: whether the sweep may use the fused kernels (default true), to run
 // the copying path on a CPU that has them. Not for concurrent use.
 void set_fused_kernels(bool enabled);

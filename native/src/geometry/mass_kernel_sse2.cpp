@@ -118,19 +118,15 @@ std::atomic<bool> fused_enabled{true};
 
 void set_fused_kernels(bool enabled) { fused_enabled = enabled; }
 
-FusedKernel<std::int32_t> fused_kernel(const std::int32_t*) {
+template <class I>
+FusedKernel<I> fused_kernel() {
 #if defined(__x86_64__)
-  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;
+  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;  // the overload for I
 #endif
   return nullptr;
 }
-
-FusedKernel<std::int64_t> fused_kernel(const std::int64_t*) {
-#if defined(__x86_64__)
-  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;
-#endif
-  return nullptr;
-}
+template FusedKernel<std::int32_t> fused_kernel<std::int32_t>();
+template FusedKernel<std::int64_t> fused_kernel<std::int64_t>();
 
 const char* mass_kernel_name() {
   const Isa i = isa();

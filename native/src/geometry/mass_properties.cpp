@@ -205,7 +205,7 @@ template <class I>
 void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, bool shell, bool file_edges,
            Part& p) {
   const detail::MassKernel kernel = detail::mass_kernel();
-  const detail::FusedKernel<I> fused = detail::fused_kernel(T);
+  const detail::FusedKernel<I> fused = detail::fused_kernel<I>();
   auto in = std::make_unique<detail::MassBlockIn>();
   std::unique_ptr<detail::EdgeEntries> entries;
   if (fused && file_edges) entries = std::make_unique<detail::EdgeEntries>();
