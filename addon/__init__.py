@@ -1,51 +1,28 @@
-"""Rotation Toolkit: Blender extension (registration only; see the submodules)."""
+"""Rotation Toolkit: Blender extension (registration only).
 
-from . import (
-    cli,
-    inertia_ops,
-    inertia_panel,
-    inertia_props,
-    operators,
-    overlay_bake,
-    overlay_cache,
-    overlay_draw,
-    overlay_panel,
-    overlay_props,
-    panels,
-    properties,
-    rotation_ops,
-    screw_blend,
-    screw_ops,
-    screw_panel,
-)
+Layers (docs/development.md, "Add-on layout"):
+- core/: no Blender (numpy and rotkit only): the logic, tested without Blender;
+- blender/: the Blender boundary, the only code that moves Blender data into arrays and back;
+- features/<feature>/: each feature's operators, panel and properties (never another feature's);
+- ui/: UI helpers the features share; cli/: the batch tool, calling the features' functions.
+Nothing is imported until register(), so core/ imports without Blender.
+"""
 
-# Order matters: property groups before the operators and panels that use them
-# (inertia_props before properties, whose Object.rotkit group points at it).
-_modules = (
-    inertia_props,
-    properties,
-    overlay_props,
-    overlay_cache,
-    overlay_draw,
-    operators,
-    inertia_ops,
-    screw_blend,
-    screw_ops,
-    rotation_ops,
-    overlay_bake,
-    panels,
-    inertia_panel,
-    screw_panel,
-    overlay_panel,
-    cli,
-)
+
+def _modules():
+    from . import cli, properties
+    from .features import inertia, overlay, principal_axes, rotation_convert, screw_bake, screw_blend
+
+    # Each feature registers its own property groups, operators and panels; Object.rotkit (properties)
+    # holds three features' groups, so it follows them; the Screw Blend panel sits in Screw Motion's.
+    return (principal_axes, inertia, screw_bake, screw_blend, properties, rotation_convert, overlay, cli)
 
 
 def register():
-    for module in _modules:
+    for module in _modules():
         module.register()
 
 
 def unregister():
-    for module in reversed(_modules):
+    for module in reversed(_modules()):
         module.unregister()

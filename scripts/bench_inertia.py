@@ -79,7 +79,7 @@ zip_path = sys.argv[1]
 buf = io.StringIO()
 with contextlib.redirect_stdout(buf):
     bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
-ops = sys.modules["bl_ext.user_default.rotation_toolkit.inertia_ops"]
+ops = sys.modules["bl_ext.user_default.rotation_toolkit.features.inertia.operators"]
 import numpy as np
 bpy.ops.wm.read_homefile(use_empty=True)
 V, F = torus()  # Blender's primitives stop at 256 segments (and its 1024 x 512 UV sphere is not closed)

@@ -126,7 +126,7 @@ def bench_tangents(rng, rotkit):
 
 
 def bench_warm_refresh():
-    cache = sys.modules[f"{MODULE}.overlay_cache"]
+    cache = sys.modules[f"{MODULE}.features.overlay.cache"]
     bpy.ops.wm.read_homefile(use_empty=True)
     arm = bpy.data.armatures.new("Rig")
     ob = bpy.data.objects.new("Rig", arm)
@@ -174,7 +174,7 @@ def warm_redraw_cpu(scene):
     """CPU time of one redraw with warm caches, GPU work stubbed out (background Blender has no GPU)."""
     from types import SimpleNamespace
 
-    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    draw = sys.modules[f"{MODULE}.features.overlay.draw"]
     saved = draw.gpu, draw._make_batch, draw._shader
     draw.gpu, draw._shader = _StandInGpu(), None
     draw._make_batch = lambda shader, entry: SimpleNamespace(draw=lambda s: None)

@@ -54,7 +54,10 @@ def select_pose_bones(rig) -> None:
     bpy.context.view_layer.objects.active = rig
     bpy.ops.object.mode_set(mode="POSE")
     for pb in rig.pose.bones:
-        pb.bone.select = True
+        if hasattr(pb, "select"):  # 5.0+: PoseBone.select (Bone.select is gone)
+            pb.select = True
+        else:
+            pb.bone.select = True
 
 
 def add_armature(scene, name, bones, data_name=None, chain=False, connect=False):

@@ -12,6 +12,7 @@ overlays.blend into out/render/.
 """
 
 import contextlib
+import importlib
 import io
 import math
 import sys
@@ -141,15 +142,7 @@ def bake(objects, layers, radius=0.012, **settings):
     s = bpy.context.scene.rotkit_overlay
     s.enabled = True
     s.selected_only = True
-    for layer in (
-        "object_triads",
-        "bone_triads",
-        "tangent_frames",
-        "limit_frames",
-        "principal_boxes",
-        "angular_velocity",
-        "screw_axes",
-    ):
+    for layer in importlib.import_module(blender_session.MODULE + ".core.overlay").LAYERS:
         setattr(s, layer, layer in layers)
     for key, value in settings.items():
         setattr(s, key, value)

@@ -4,6 +4,10 @@ processes, logs every file (JSON lines), prints progress and a summary.
 Nothing is ever half-written: workers write through files.atomic_*; a worker
 that dies mid-file costs that file only (it is recorded, the worker restarted);
 Ctrl-C stops the workers and removes their temporary files.
+
+One piece (over 400 lines) on purpose: the run's state (the queue, the workers, the log, the
+signal handling and the summary) is shared by every step of a stop, and a stop must see all of it
+at once to leave each output complete or absent.
 """
 
 import errno

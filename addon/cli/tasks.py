@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import analysis
+from ..features.report import findings
 
 
 class Task:
@@ -62,7 +62,7 @@ class ReportTask(Task):
         return {"gimbal_threshold": args.gimbal_threshold}
 
     def run(self, job):
-        return analysis.report(job["options"]["gimbal_threshold"])
+        return findings.report(job["options"]["gimbal_threshold"])
 
     def summary(self, result):
         gimbal = sum(
@@ -109,7 +109,7 @@ def _targets(names):
     """
     import bpy
 
-    from ..screw_bake import Target
+    from ..core.targets import Target
 
     missing = [n for n in names or () if n not in bpy.data.objects]
     if missing:
@@ -169,7 +169,7 @@ class ConvertRotationTask(Task):
     writes_blend = True
 
     def add_arguments(self, parser):
-        from ..rotation_convert import MODES
+        from ..core.conversion import MODES
 
         parser.add_argument("--to", required=True, type=_upper, choices=MODES, metavar="MODE",
                             help=f"the new rotation mode: {', '.join(MODES)} (any case)")
@@ -192,7 +192,7 @@ class ConvertRotationTask(Task):
                 "tolerance_deg": args.tolerance}
 
     def run(self, job):
-        from .. import rotation_convert
+        from ..features.rotation_convert import convert as rotation_convert
 
         o = job["options"]
         targets, skipped = _targets(o["objects"])
@@ -261,7 +261,9 @@ class BakeScrewTask(Task):
                 "distance_tolerance": args.distance_tolerance}
 
     def run(self, job):
-        from .. import screw_bake
+        from ..blender import poses, sampling
+        from ..core.rotation_modes import channel_path
+        from ..features.screw_bake import bake as screw_bake
 
         o = job["options"]
         opts = screw_bake.BakeOptions(space=o["space"], keys=o["keys"], step=o["step"], ease=o["ease"],
@@ -276,8 +278,8 @@ class BakeScrewTask(Task):
             if t.path and o["space"] == "WORLD":  # world-space screws are for objects: bones are named, left
                 bones_local_only.append(t.label)
                 continue
-            paths = {screw_bake.sampling.channel_path(t.path, p) for p, _ in screw_bake.channel_props(t.owner)}
-            n = len(screw_bake.sampling.key_frames(t.ob, paths))
+            paths = {channel_path(t.path, p) for p, _ in poses.channel_props(t.owner)}
+            n = len(sampling.key_frames(t.ob, paths))
             if n >= 2:
                 chosen.append(t)
             elif n == 1:
@@ -348,12 +350,11 @@ class InertiaTask(Task):
         return out
 
     def run(self, job):
-        import csv
-        import io
-
         import bpy
 
-        from .. import inertia_ops, scenes
+        from ..blender import scenes
+        from ..core import exporters, inertia
+        from ..features.inertia import measure, store
         from . import files
 
         o = job["options"]
@@ -365,41 +366,27 @@ class InertiaTask(Task):
         obs = [ob for ob in obs if ob.type == "MESH"]
         depsgraph = bpy.context.evaluated_depsgraph_get()
         done, errors, accuracy = [], {}, {}
-        world = o["space"] == "WORLD"
         for ob in obs:
             dg = scenes.depsgraph_for(ob, depsgraph)  # a scene it is in: its modifiers apply there
             try:
-                if o["limit_surface"]:
-                    r, level, est = inertia_ops.compute_limit(ob, o["mode"], o["space"], o["density"],
-                                                              o["tolerance"])
-                    accuracy[ob.name_full] = {"level": level, "estimated_relative_error": est,
-                                              "tolerance_reached": bool(est <= o["tolerance"])}
-                    source = inertia_ops.source_fingerprint(ob, dg, world)
-                else:
-                    r, _t_copy, _t_compute, source = inertia_ops.compute(ob, dg, o["mode"], o["space"], o["density"])
+                m = measure.measure_and_store(ob, dg, o["mode"], o["space"], o["density"],
+                                              limit_tolerance=o["tolerance"] if o["limit_surface"] else None)
             except ValueError as err:
-                errors[ob.name_full] = inertia_ops.reworded(str(err), "cli")
+                errors[ob.name_full] = inertia.reworded(str(err), "cli")
                 continue
-            inertia_ops.store(ob, r, o["mode"], world, o["density"], source)
+            if m.level is not None:
+                accuracy[ob.name_full] = {"level": m.level, "estimated_relative_error": m.estimate,
+                                          "tolerance_reached": bool(m.estimate <= o["tolerance"])}
             done.append(ob)
-        per_object = json.loads(inertia_ops.export_json(done)) if done else {}
-        buf = io.StringIO()
-        w = csv.writer(buf)
-        w.writerow(["object", "mode", "mass", "volume", "area", "com_x", "com_y", "com_z", "I1", "I2", "I3",
-                    "q_w", "q_x", "q_y", "q_z", "box_x", "box_y", "box_z", "diagnostics", "error"])
-        for name, d in per_object.items():
-            w.writerow([name, d["mode"], d["mass"], d["volume"], d["area"], *d["center_of_mass"],
-                        *d["principal_moments"], *d["principal_orientation_wxyz"], *d["box_size"],
-                        d["diagnostics"], ""])
-        for name, err in errors.items():
-            w.writerow([name, o["mode"].lower()] + [""] * 17 + [err])
+        entries = store.export_entries(done)
+        per_object = json.loads(exporters.export_json(entries)) if done else {}
         outputs = job["outputs"]
-        files.atomic_write_text(Path(outputs["csv"]), buf.getvalue())
+        files.atomic_write_text(Path(outputs["csv"]), exporters.export_csv(per_object, errors, o["mode"]))
         if "urdf" in outputs:  # also with no mesh measured: every output a run names is there after it
-            files.atomic_write_text(Path(outputs["urdf"]), inertia_ops.export_urdf(done))
+            files.atomic_write_text(Path(outputs["urdf"]), exporters.export_urdf(entries))
         if "mjcf" in outputs:
-            files.atomic_write_text(Path(outputs["mjcf"]), inertia_ops.export_mjcf(done))
-        notes = {ob.name_full: note for ob in done if (note := inertia_ops.unscaled_note(ob))}
+            files.atomic_write_text(Path(outputs["mjcf"]), exporters.export_mjcf(entries))
+        notes = {ob.name_full: note for ob in done if (note := store.unscaled_note(ob))}
         return {"objects": per_object, "errors": errors, "limit_surface": accuracy, "notes": notes}
 
     def summary(self, r):

@@ -147,8 +147,27 @@ def operator_reports(op, **kwargs):
     return result, buf.getvalue()
 
 
+def select_bone(pb, state: bool = True) -> None:
+    """Select a pose bone: PoseBone.select on 5.0+, Bone.select before (removed in 5.0)."""
+    if hasattr(pb, "select"):
+        pb.select = state
+    else:
+        pb.bone.select = state
+
+
+def fcurves(ob):
+    """The F-curves animating ob, through the add-on's action API (Action.fcurves is gone in 5.0;
+    on 4.4+ they are the channelbag of ob's slot)."""
+    return addon_module("blender.action_api").fcurves(ob)
+
+
+def new_fcurve(ob, data_path: str, index: int = 0):
+    """ob's F-curve for (data_path, index), made (with its action, and slot on 4.4+) when missing."""
+    return addon_module("blender.action_api").ensure_fcurve(ob, data_path, index)
+
+
 def addon_module(name: str):
-    """A submodule of the installed add-on, e.g. addon_module("convert")."""
+    """A submodule of the installed add-on, e.g. addon_module("blender.keys")."""
     import importlib
 
     return importlib.import_module(f"{MODULE}.{name}")

@@ -20,7 +20,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from conftest import MODULE, ROOT, relink_from_library, rotation_angle
+from conftest import MODULE, ROOT, fcurves, relink_from_library, rotation_angle
 from mathutils import Euler, Quaternion
 
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -61,7 +61,7 @@ def test_report_over_a_folder_matches_blender_evaluation(sample_dir, batch_env, 
     # Independent check: Blender's own F-curve evaluation of the middle (Y) angle, frame by frame.
     bpy.ops.wm.open_mainfile(filepath=str(sample_dir / "objects_euler.blend"))
     ob = bpy.data.objects["Gimbal"]
-    fc = ob.animation_data.action.fcurves.find("rotation_euler", index=1)
+    fc = fcurves(ob).find("rotation_euler", index=1)
     frames = [f for f in range(1, 49) if abs(np.cos(fc.evaluate(f))) < np.sin(np.radians(5.0))]
     got = rec["objects"]["Gimbal"]["rotation_animation"]["object"]["gimbal_lock_frames"]
     assert [f for a, b in got for f in range(a, b + 1)] == frames and frames
@@ -483,7 +483,7 @@ def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_en
     assert r.returncode == 0, r.stdout + r.stderr
     res = json.loads((tmp_path / "bake-arm" / "armature.blend.bake-screw.json").read_text())["result"]
     bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "bake-arm" / "armature.blend"))
-    curves = bpy.data.objects["Rig"].animation_data.action.fcurves
+    curves = fcurves(bpy.data.objects["Rig"])
     for label, n in res["keys_per_target"].items():
         bone = label.split(":", 1)[1]  # "Rig:Bone0"
         mine = [fc for fc in curves if f'"{bone}"' in fc.data_path]
@@ -498,7 +498,7 @@ def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_en
     with bpy.data.libraries.load(str(lib), link=True) as (src, dst):
         dst.objects = ["Flipper"]
     bpy.context.scene.collection.objects.link(bpy.data.objects["Flipper"])
-    bpy.data.objects["Spinner"].animation_data.action.fcurves.find("rotation_euler", index=0) \
+    fcurves(bpy.data.objects["Spinner"]).find("rotation_euler", index=0) \
         .keyframe_points[1].co.y = float("nan")
     shot = tmp_path / "shot" / "shot.blend"
     shot.parent.mkdir()
@@ -602,7 +602,7 @@ def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
     assert none.returncode == 0, none.stdout + none.stderr
     assert (tmp_path / "none" / "packed.blend").read_bytes()[:7] == plain
     # Compressed or not, the converted motion is the same.
-    action_api = importlib.import_module(f"{MODULE}.action_api")
+    action_api = importlib.import_module(f"{MODULE}.blender.action_api")
     curves = {}
     for path in (tmp_path / "out" / "plain.blend", tmp_path / "none" / "packed.blend"):
         bpy.ops.wm.open_mainfile(filepath=str(path))
@@ -619,7 +619,7 @@ def test_outputs_keep_the_inputs_compression(sample_dir, batch_env, tmp_path):
 
 
 def addon_fcurves(ob):
-    return importlib.import_module(f"{MODULE}.action_api").fcurves(ob)
+    return importlib.import_module(f"{MODULE}.blender.action_api").fcurves(ob)
 
 
 def _resident_pages(path: Path) -> int:

@@ -4,7 +4,7 @@
 import bpy
 import numpy as np
 import pytest
-from conftest import addon_module, operator_reports, rotation_angle, select_only
+from conftest import addon_module, fcurves, new_fcurve, operator_reports, rotation_angle, select_only
 
 
 def empty(scene, name="E"):
@@ -23,7 +23,7 @@ def angle(a, b):
 
 
 def test_frame_range_bake_keeps_the_motion_outside_the_range(scene):
-    sb = addon_module("screw_bake")
+    sb = addon_module("features.screw_bake.bake")
     ob = empty(scene)
     for f, x in ((0, 0), (10, 1), (20, 4), (30, 0)):
         ob.location.x = x
@@ -39,7 +39,7 @@ def test_frame_range_bake_keeps_the_motion_outside_the_range(scene):
 
 
 def test_axis_angle_frame_range_bake_keeps_the_axis_of_kept_keys(scene):
-    sb = addon_module("screw_bake")
+    sb = addon_module("features.screw_bake.bake")
     ob = empty(scene)
     ob.rotation_mode = "AXIS_ANGLE"
     for f, a in ((0, -0.2), (10, -1.0), (20, -2.0)):
@@ -53,7 +53,7 @@ def test_axis_angle_frame_range_bake_keeps_the_axis_of_kept_keys(scene):
 
 
 def test_world_space_adaptive_keys_are_adaptive(scene):
-    sb = addon_module("screw_bake")
+    sb = addon_module("features.screw_bake.bake")
     parent = empty(scene, "P")
     child = empty(scene, "C")
     child.parent = parent
@@ -73,7 +73,7 @@ def test_convert_keeps_linear_extrapolation_and_refuses_modifiers(scene):
     for f, z in ((1, 0.0), (11, 1.0)):
         ob.rotation_euler.z = z
         ob.keyframe_insert("rotation_euler", frame=f)
-    for fc in ob.animation_data.action.fcurves:
+    for fc in fcurves(ob):
         fc.extrapolation = "LINEAR"
     scene.frame_start, scene.frame_end = 1, 40
     before = [world_q(scene, ob, f) for f in range(1, 41)]
@@ -87,7 +87,7 @@ def test_convert_keeps_linear_extrapolation_and_refuses_modifiers(scene):
     for f, z in ((1, 0.0), (11, 1.0)):
         noisy.rotation_euler.z = z
         noisy.keyframe_insert("rotation_euler", frame=f)
-    noisy.animation_data.action.fcurves.find("rotation_euler", index=2).modifiers.new("NOISE")
+    fcurves(noisy).find("rotation_euler", index=2).modifiers.new("NOISE")
     select_only(noisy)
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
     assert result == {"ERROR"} and "Noisy: its rotation F-curves have modifiers" in out
@@ -95,8 +95,8 @@ def test_convert_keeps_linear_extrapolation_and_refuses_modifiers(scene):
 
 
 def test_convert_step_keys_with_a_fractional_first_key(scene):
-    rc = addon_module("rotation_convert")
-    sb = addon_module("screw_bake")
+    rc = addon_module("features.rotation_convert.convert")
+    sb = addon_module("features.screw_bake.bake")
     ob = empty(scene)
     for f, z in ((1.5, 0.0), (11, 1.0), (21, 0.3)):
         ob.rotation_euler.z = z
@@ -151,12 +151,12 @@ def test_screw_blend_bake_under_an_animated_parent(scene):
 
 
 def test_a_key_a_hair_off_the_frame_is_that_key(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     import rotkit
 
     ob = empty(scene)
     ob.animation_data_create().action = bpy.data.actions.new("A")
-    fc = ob.animation_data.action.fcurves.new("location", index=0)
+    fc = new_fcurve(ob, "location", index=0)
     fc.keyframe_points.add(3)
     for kp, (f, v) in zip(fc.keyframe_points, ((0.0, 0.0), (10.00003, 5.0), (20.0, 1.0)), strict=True):
         kp.co = (f, v)
@@ -167,7 +167,7 @@ def test_a_key_a_hair_off_the_frame_is_that_key(scene):
 
 
 def test_write_keys_keeps_handle_types_whatever_the_preferences(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     prefs = bpy.context.preferences.edit
     keep = prefs.keyframe_new_handle_type
     try:
@@ -176,7 +176,7 @@ def test_write_keys_keeps_handle_types_whatever_the_preferences(scene):
         for f, x in ((0, 0), (10, 3), (20, 1)):
             ob.location.x = x
             ob.keyframe_insert("location", index=0, frame=f)
-        fc = ob.animation_data.action.fcurves.find("location", index=0)
+        fc = fcurves(ob).find("location", index=0)
         types = [k.handle_left_type for k in fc.keyframe_points]
         value = fc.evaluate(5)
         convert.write_keys(fc, convert.read_keys(fc))
@@ -198,8 +198,8 @@ def test_a_shared_action_is_not_rewritten_for_one_of_its_users(scene):
         b.animation_data.action_slot = a.animation_data.action_slot
     scene.frame_set(20)
     assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-6  # B really moves with the shared curves
-    rc, sb = addon_module("rotation_convert"), addon_module("screw_bake")
-    curves_before = len(a.animation_data.action.fcurves)
+    rc, sb = addon_module("features.rotation_convert.convert"), addon_module("features.screw_bake.bake")
+    curves_before = len(fcurves(a))
     fidelity, errors = rc.convert_targets([sb.Target(a, a, "")], "QUATERNION", "every")
     assert not fidelity and len(errors) == 1
     assert "A: its action" in errors[0] and "also animates B" in errors[0], errors
@@ -209,7 +209,7 @@ def test_a_shared_action_is_not_rewritten_for_one_of_its_users(scene):
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
     assert result == {"ERROR"} and "also animates B" in out
     assert a.rotation_mode == b.rotation_mode == "XYZ"
-    assert len(a.animation_data.action.fcurves) == curves_before
+    assert len(fcurves(a)) == curves_before
     scene.frame_set(20)
     assert abs(b.matrix_world.to_euler().z - 1.5) < 1e-6
     # Both users at once: converted together.
@@ -231,11 +231,11 @@ def test_a_locked_fcurve_is_not_rewritten(scene, which):
         ob.keyframe_insert("rotation_euler", frame=f)
     action = ob.animation_data.action
     path = "location" if which == "bake" else "rotation_euler"
-    fc = next(c for c in addon_module("convert").action_fcurves(ob) if c.data_path == path and c.array_index == 0)
+    fc = next(c for c in fcurves(ob) if c.data_path == path and c.array_index == 0)
     fc.lock = True
 
     def counts():
-        curves = addon_module("convert").action_fcurves(ob)
+        curves = addon_module("blender.sampling").action_fcurves(ob)
         return {(c.data_path, c.array_index): len(c.keyframe_points) for c in curves}
 
     before = counts()
@@ -270,7 +270,7 @@ def test_bake_screw_refuses_modifiers_and_linear_extrapolation(scene, case):
         ob.rotation_euler = (0, 0, x)
         ob.keyframe_insert("location", frame=f)
         ob.keyframe_insert("rotation_euler", frame=f)
-    curves = addon_module("convert").action_fcurves(ob)
+    curves = addon_module("blender.sampling").action_fcurves(ob)
     fc = next(c for c in curves if c.data_path == "location" and c.array_index == 0)
     if case == "noise":
         fc.modifiers.new("NOISE")

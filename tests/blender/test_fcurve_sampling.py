@@ -3,7 +3,7 @@
 import bpy
 import numpy as np
 import pytest
-from conftest import addon_module
+from conftest import addon_module, new_fcurve
 
 import rotkit
 
@@ -11,10 +11,10 @@ HANDLE_TYPES = ["AUTO", "AUTO_CLAMPED", "VECTOR", "ALIGNED", "FREE"]
 
 
 def _random_curve(ob, index, rng, interpolations):
-    fc = ob.animation_data.action.fcurves.new("location", index=index) if ob.animation_data else None
+    fc = new_fcurve(ob, "location", index=index) if ob.animation_data else None
     if fc is None:
         ob.animation_data_create().action = bpy.data.actions.new("A")
-        fc = ob.animation_data.action.fcurves.new("location", index=index)
+        fc = new_fcurve(ob, "location", index=index)
     n = int(rng.integers(1, 9))
     frames = np.sort(rng.choice(np.arange(-20, 120), size=n, replace=False)).astype(float)
     fc.keyframe_points.add(n)
@@ -39,7 +39,7 @@ def _random_curve(ob, index, rng, interpolations):
 
 
 def test_matches_fcurve_evaluate_on_random_curves(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     rng = np.random.default_rng(17)
     worst = 0.0
     for trial in range(60):
@@ -60,7 +60,7 @@ def test_matches_fcurve_evaluate_on_random_curves(scene):
 
 
 def test_unsupported_modes_are_refused_and_detected(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     ob = bpy.data.objects.new("E", None)
     scene.collection.objects.link(ob)
     fc = _random_curve(ob, 0, np.random.default_rng(1), ["SINE"])
@@ -78,11 +78,11 @@ def test_unsupported_modes_are_refused_and_detected(scene):
 
 
 def test_write_linear_keys_round_trips(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     ob = bpy.data.objects.new("E", None)
     scene.collection.objects.link(ob)
     ob.animation_data_create().action = bpy.data.actions.new("A")
-    fc = ob.animation_data.action.fcurves.new("location", index=2)
+    fc = new_fcurve(ob, "location", index=2)
     frames = np.arange(1.0, 101.0)
     values = np.sin(frames / 7.0)
     convert.write_linear_keys(fc, frames, values)
@@ -101,12 +101,12 @@ def _foreach(fc, name, width, dtype):
 def test_keys_read_from_memory_equal_foreach_get(scene):
     """fcurve_key_arrays reads keys straight from Blender's BezTriple array when the
     layout checks out: it must agree with RNA's foreach_get on every key."""
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     rng = np.random.default_rng(23)
     ob = bpy.data.objects.new("Raw", None)
     scene.collection.objects.link(ob)
     curves = [_random_curve(ob, i, rng, ["CONSTANT", "LINEAR", "BEZIER"]) for i in range(3)]
-    big = ob.animation_data.action.fcurves.new("rotation_euler", index=0)
+    big = new_fcurve(ob, "rotation_euler", index=0)
     big.keyframe_points.add(5000)
     big.keyframe_points.foreach_set("co", np.column_stack([np.arange(5000), rng.normal(size=5000)]).ravel())
     big.keyframe_points.foreach_set("interpolation", rng.integers(0, 3, 5000).astype(np.int32))
@@ -132,12 +132,12 @@ def test_keys_read_from_memory_equal_foreach_get(scene):
 
 
 def test_linear_keys_written_to_memory_read_back_through_rna(scene):
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     rng = np.random.default_rng(29)
     ob = bpy.data.objects.new("RawWrite", None)
     scene.collection.objects.link(ob)
     ob.animation_data_create().action = bpy.data.actions.new("W")
-    fc = ob.animation_data.action.fcurves.new("location", index=1)
+    fc = new_fcurve(ob, "location", index=1)
     fc.keyframe_points.add(3)  # replaced
     frames = np.arange(1, 4001, dtype=np.float64)
     values = rng.normal(size=4000)
@@ -158,7 +158,7 @@ def test_linear_keys_written_to_memory_read_back_through_rna(scene):
 def test_without_the_in_memory_path_keys_go_through_rna(scene, monkeypatch):
     """Where the BezTriple layout does not check out, both directions fall back to
     foreach_get/foreach_set with the same results."""
-    convert = addon_module("convert")
+    convert = addon_module("blender.keys")
     rng = np.random.default_rng(31)
     ob = bpy.data.objects.new("Fallback", None)
     scene.collection.objects.link(ob)

@@ -331,7 +331,7 @@ def test_align_keeps_vertex_parented_children_and_the_total_mass_and_refuses_wha
     assert result == {"FINISHED"}, out
     bpy.context.view_layer.update()
     assert np.allclose(np.array(kid.matrix_world), kid_before, atol=1e-5), np.array(kid.matrix_world) - kid_before
-    assert abs(addon_module("inertia_ops").stored_values(body)["mass"] - 7.0) < 1e-12
+    assert abs(addon_module("features.inertia.store").stored_values(body)["mass"] - 7.0) < 1e-12
     # What Align cannot place is refused, nothing moved: an active constraint, a skewing parent.
     con = body.constraints.new("LIMIT_ROTATION")
     con.use_limit_x, con.max_x = True, 0.25
@@ -382,7 +382,7 @@ def test_an_unmet_limit_surface_tolerance_is_a_warning(scene):
 def test_export_file_name_follows_the_format():
     from types import SimpleNamespace
 
-    op = addon_module("inertia_ops").ROTKIT_OT_export_inertia
+    op = addon_module("features.inertia.export").ROTKIT_OT_export_inertia
     for fmt, ext in (("URDF", ".urdf"), ("MJCF", ".xml"), ("JSON", ".json")):
         f = SimpleNamespace(filepath="/tmp/robot.json" if fmt != "JSON" else "/tmp/robot.urdf", format=fmt,
                             check_extension=True, filename_ext=op.filename_ext)
@@ -461,7 +461,7 @@ def test_export_json_urdf_mjcf(scene, tmp_path):
 def test_unit_matrix_helpers_agree_with_mathutils():
     from importlib import import_module
 
-    convert = import_module("bl_ext.user_default.rotation_toolkit.convert")
+    convert = import_module("bl_ext.user_default.rotation_toolkit.blender.transforms")
     m = Matrix.Rotation(0.3, 3, "X") @ Matrix.Rotation(0.7, 3, "Z")
     assert convert.array_to_matrix(convert.matrix_to_array(m)) == m
 
@@ -469,7 +469,7 @@ def test_unit_matrix_helpers_agree_with_mathutils():
 def test_the_exports_double_precision_decompose_is_blenders():
     """The exports take the object's frame apart in doubles: the location and rotation of
     mathutils' Matrix.decompose() (float32), to its precision, also for sheared and mirrored matrices."""
-    io = addon_module("inertia_ops")
+    io = addon_module("core.inertia")
     rng = np.random.default_rng(7)
 
     def unit_quat():
@@ -484,7 +484,7 @@ def test_the_exports_double_precision_decompose_is_blenders():
         matrices.append(m)
     for m in matrices:
         loc, rot, _ = m.decompose()
-        our_loc, our_rot = io._loc_rot(m)
+        our_loc, our_rot = io.loc_rot(m)
         assert np.array_equal(our_loc, np.array(loc)) and our_rot[0] >= 0.0
         assert min(np.linalg.norm(our_rot - rot), np.linalg.norm(our_rot + rot)) < 2e-6, (m, our_rot, rot)
 
@@ -696,7 +696,8 @@ def test_exports_carry_the_full_precision_result_and_no_negative_zero(scene, tmp
     assert got["MJCF"][3].get("pos") == "0 0 0" and got["MJCF"][3].get("quat") == "1 0 0 0"
     # The copy is an ID property of doubles, hidden from the Custom Properties panel (leading '_').
     assert ob["_rotkit_mass"]["principal_moments"].typecode == "d"
-    assert set(ob.keys()) == {"rotkit", "_rotkit_mass"}  # "rotkit": the add-on's registered properties
+    # (before 5.0 the add-on's registered group shows up among them as "rotkit"; from 5.0 it does not)
+    assert set(ob.keys()) - {"rotkit"} == {"_rotkit_mass"}
 
 
 def test_full_precision_survives_save_and_reload_and_a_stale_copy_is_not_used(scene, tmp_path):

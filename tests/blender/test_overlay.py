@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 
 
 def cache_module():
-    return sys.modules[f"{MODULE}.overlay_cache"]
+    return sys.modules[f"{MODULE}.features.overlay.cache"]
 
 
 def entries(layer):
@@ -77,7 +77,7 @@ def test_registered_with_handlers_and_draw_handler():
     assert mod.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post
     assert mod.on_frame_change in bpy.app.handlers.frame_change_post
     assert mod.on_load in bpy.app.handlers.load_post
-    assert sys.modules[f"{MODULE}.overlay_draw"]._handle is not None
+    assert sys.modules[f"{MODULE}.features.overlay.draw"]._handle is not None
 
 
 def _popover_draw_funcs():
@@ -85,19 +85,19 @@ def _popover_draw_funcs():
 
 
 def test_disable_removes_overlay_handlers_and_settings():
-    assert f"{MODULE}.overlay_panel" in _popover_draw_funcs()
+    assert f"{MODULE}.features.overlay.panel" in _popover_draw_funcs()
     try:
         addon_utils.disable(MODULE, default_set=True)
         assert not any(m.startswith(MODULE) for m in _popover_draw_funcs())
         assert not hasattr(bpy.types.Scene, "rotkit_overlay")
         assert not hasattr(bpy.types, "ROTKIT_PT_overlay")
         assert not hasattr(bpy.types, "ROTKIT_PG_overlay")
-        assert sys.modules[f"{MODULE}.overlay_draw"]._handle is None
+        assert sys.modules[f"{MODULE}.features.overlay.draw"]._handle is None
         assert handler_snapshot() == Installed.handlers_before
     finally:
         addon_utils.enable(MODULE, default_set=True)
     assert hasattr(bpy.types.Scene, "rotkit_overlay")
-    assert sys.modules[f"{MODULE}.overlay_draw"]._handle is not None
+    assert sys.modules[f"{MODULE}.features.overlay.draw"]._handle is not None
 
 
 def test_object_triads_follow_transforms(scene, overlay):
@@ -490,7 +490,7 @@ class _Recorder:
 def test_draw_callback_builds_batches_once_per_cache_entry(scene, overlay, monkeypatch):
     from types import SimpleNamespace
 
-    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    draw = sys.modules[f"{MODULE}.features.overlay.draw"]
     fake = _Recorder()
     made = []
     monkeypatch.setattr(draw, "gpu", fake)
@@ -537,7 +537,7 @@ def test_entries_belong_to_one_scene(scene, overlay, monkeypatch):
     cache.refresh(other, other.view_layers[0].depsgraph)
     assert set(cache.CACHE.entries) == {(b.session_uid, "object_triads")}
     # Drawing the first scene now draws nothing rather than the other scene's lines.
-    draw = sys.modules[f"{MODULE}.overlay_draw"]
+    draw = sys.modules[f"{MODULE}.features.overlay.draw"]
     made = []
     monkeypatch.setattr(draw, "gpu", _Recorder())
     monkeypatch.setattr(
@@ -581,7 +581,7 @@ def test_overlay_popover_entry_draws(scene, overlay):
     from types import SimpleNamespace
 
     labels = []
-    sys.modules[f"{MODULE}.overlay_panel"].draw_popover(SimpleNamespace(layout=_Layout(labels)), bpy.context)
+    sys.modules[f"{MODULE}.features.overlay.panel"].draw_popover(SimpleNamespace(layout=_Layout(labels)), bpy.context)
     assert labels == ["Rotation"]
 
 

@@ -14,7 +14,7 @@ from mathutils import Matrix, Quaternion
 def overlay(scene):
     s = scene.rotkit_overlay
     s.enabled = True
-    for layer in addon_module("overlay_cache").LAYERS:
+    for layer in addon_module("features.overlay.cache").LAYERS:
         setattr(s, layer, False)
     s.screw_axes = True
     yield s
@@ -49,7 +49,7 @@ def test_axis_and_helix_in_world_space(scene, overlay, deltas):
         w[fr] = np.array(Matrix.LocRotScale(t, q, None))
     scene.frame_set(5)
     bpy.context.view_layer.update()
-    e = addon_module("overlay_cache").CACHE.entries.get((ob.session_uid, "screw_axes"))
+    e = addon_module("features.overlay.cache").CACHE.entries.get((ob.session_uid, "screw_axes"))
     assert e is not None and e.message == ""
     pos = e.positions.astype(np.float64)
     axis_a, axis_b = pos[0], pos[1]
@@ -73,7 +73,7 @@ def test_only_the_active_object_and_reasons(scene, overlay):
     scene.collection.objects.link(other)
     bpy.context.view_layer.objects.active = other
     bpy.context.view_layer.update()
-    cache = addon_module("overlay_cache").CACHE
+    cache = addon_module("features.overlay.cache").CACHE
     assert (ob.session_uid, "screw_axes") not in cache.entries
     one = bpy.data.objects.new("OneKey", None)
     scene.collection.objects.link(one)
@@ -91,7 +91,8 @@ def make_active(ob):
 
 
 def screw_entries():
-    return {uid: e for (uid, layer), e in addon_module("overlay_cache").CACHE.entries.items() if layer == "screw_axes"}
+    entries = addon_module("features.overlay.cache").CACHE.entries
+    return {uid: e for (uid, layer), e in entries.items() if layer == "screw_axes"}
 
 
 def spinner(scene, name, x):
@@ -107,7 +108,7 @@ def spinner(scene, name, x):
 def test_the_previous_active_objects_screw_goes_when_another_becomes_active(scene, overlay):
     """Changing the active object touches neither object in the depsgraph; the entry of the one that is
     no longer active must still go on the next refresh (the layer is drawn for the active object only)."""
-    cache = addon_module("overlay_cache")
+    cache = addon_module("features.overlay.cache")
     a, b = spinner(scene, "A", 0), spinner(scene, "B", 5)
     scene.frame_set(10)
     make_active(a)
@@ -129,7 +130,7 @@ def test_the_previous_active_objects_screw_goes_when_another_becomes_active(scen
 
 
 def test_the_active_pose_bones_screw_follows_the_active_bone_and_object(scene, overlay):
-    cache = addon_module("overlay_cache")
+    cache = addon_module("features.overlay.cache")
     rig = blender_session.add_armature(scene, "Rig", [("B0", (0, 0, 0), (0, 0, 1)), ("B1", (3, 0, 0), (3, 0, 1))])
     make_active(rig)
     bpy.ops.object.mode_set(mode="POSE")
@@ -167,7 +168,7 @@ def test_screw_parameters_include_the_delta_transforms(scene):
     for fr in (1, 21):
         scene.frame_set(fr)
         basis[fr] = np.array(ob.matrix_basis)
-    p = addon_module("screw_params").screw_between_keys(addon_module("screw_bake").Target(ob, ob, ""), 5)
+    p = addon_module("blender.poses").screw_between_keys(addon_module("features.screw_bake.bake").Target(ob, ob, ""), 5)
     q, s_axis, h, theta = pt.screw_parameters_from_dual_quaternion(
         pt.dual_quaternion_from_transform(basis[21] @ np.linalg.inv(basis[1])))
     assert abs(abs(p.axis @ s_axis) - 1.0) < 1e-6

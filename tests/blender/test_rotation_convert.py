@@ -7,7 +7,7 @@ import blender_session
 import bpy
 import numpy as np
 import pytest
-from conftest import ROOT, operator_reports, rotation_angle, select_only, share_action
+from conftest import ROOT, fcurves, operator_reports, rotation_angle, select_bone, select_only, share_action
 from mathutils import Quaternion
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
@@ -70,7 +70,7 @@ def test_euler_quaternion_euler_round_trip_every_frame(scene, order):
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
     assert result == {"FINISHED"}, out
     assert ob.rotation_mode == "QUATERNION"
-    assert ob.animation_data.action.fcurves.find("rotation_euler") is None
+    assert fcurves(ob).find("rotation_euler") is None
     quats = channel_values(scene, ob, "rotation_quaternion", frames)
     assert np.all(np.sum(quats[1:] * quats[:-1], axis=1) > 0)  # hemisphere continuity
     # Fidelity: compared with mathutils, independently of our report.
@@ -90,7 +90,7 @@ def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZXY", keys="SOURCE")
     assert result == {"FINISHED"}
-    assert [k.co.x for k in ob.animation_data.action.fcurves.find("rotation_euler").keyframe_points] == [1, 20, 45, 60]
+    assert [k.co.x for k in fcurves(ob).find("rotation_euler").keyframe_points] == [1, 20, 45, 60]
     worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
     reported = float(out.split("largest difference from the original motion ")[1].split(" deg")[0])
     assert abs(np.degrees(worst) - reported) < 1e-2 * max(1.0, reported)
@@ -108,7 +108,7 @@ def test_pose_bones_and_axis_angle(scene):
     before = motion(scene, pb, frames)
     select_only(rig)
     bpy.ops.object.mode_set(mode="POSE")
-    pb.bone.select = True
+    select_bone(pb)
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="AXIS_ANGLE", keys="EVERY")
     bpy.ops.object.mode_set(mode="OBJECT")
     assert result == {"FINISHED"}, out
@@ -141,7 +141,7 @@ def test_batch_convert_rotation_writes_a_converted_copy(scene, tmp_path):
 
 def test_convert_refuses_driven_rotation(scene):
     ob = euler_object(scene, "XYZ", name="DrivenRot")
-    ob.animation_data.action.fcurves.remove(ob.animation_data.action.fcurves.find("rotation_euler", index=2))
+    fcurves(ob).remove(fcurves(ob).find("rotation_euler", index=2))
     ob.driver_add("rotation_euler", 2).driver.expression = "0.5"
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION")
@@ -309,7 +309,7 @@ def test_objects_sharing_an_action_convert_once_or_are_refused(scene, b_mode, b_
         want = "rotation mode ZYX, not XYZ" if b_mode == "ZYX" else "another delta rotation"
         assert "B: it shares its action" in reports and want in reports, reports
         assert a.rotation_mode == "XYZ" and b.rotation_mode == b_mode  # nothing changed
-        assert a.animation_data.action.fcurves.find("rotation_euler", index=0) is not None
+        assert fcurves(a).find("rotation_euler", index=0) is not None
 
 
 def test_an_action_another_object_plays_in_the_nla_is_refused(scene):
@@ -356,7 +356,7 @@ def test_curves_of_a_mode_not_in_use(scene):
     assert result == {"FINISHED"}, reports
     after = motion(scene, ob, frames)
     assert max(angle_between(x, y) for x, y in zip(before, after, strict=True)) < 1e-5
-    curves = ob.animation_data.action.fcurves
+    curves = fcurves(ob)
     assert curves.find("rotation_axis_angle", index=0) is not None  # a third mode's curves: kept
     assert curves.find("rotation_euler", index=0) is None
 
@@ -387,7 +387,7 @@ def test_a_quaternion_through_zero_is_named_with_its_frame(scene):
     for f, q in [(1, (0.8, 0, 0.6, 0)), (3, (-0.8, 0, -0.6, 0))]:
         ob.rotation_quaternion = q
         ob.keyframe_insert("rotation_quaternion", frame=f)
-    for fc in ob.animation_data.action.fcurves:
+    for fc in fcurves(ob):
         for k in fc.keyframe_points:
             k.interpolation = "LINEAR"
     select_only(ob)
@@ -404,7 +404,7 @@ def test_large_angles_are_converted_as_blender_plays_them(scene):
     for f, x in [(1, 0.0), (250, 5000.0)]:
         ob.rotation_euler = (x, 0.3, 0)
         ob.keyframe_insert("rotation_euler", frame=f)
-    for fc in ob.animation_data.action.fcurves:
+    for fc in fcurves(ob):
         for k in fc.keyframe_points:
             k.interpolation = "LINEAR"
     err, reports = converted_world_error(scene, ob, range(1, 251), "QUATERNION")
@@ -418,7 +418,7 @@ def test_stepped_keys_stay_stepped_between_frames(scene):
     for f, e in [(1, (0, 0, 0)), (10, (2.0, -1.0, 0.5)), (20, (-1.0, 0.3, 2.5))]:
         ob.rotation_euler = e
         ob.keyframe_insert("rotation_euler", frame=f)
-    for fc in ob.animation_data.action.fcurves:
+    for fc in fcurves(ob):
         for k in fc.keyframe_points:
             k.interpolation = "CONSTANT"
 
@@ -435,7 +435,7 @@ def test_stepped_keys_stay_stepped_between_frames(scene):
     result, reports = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
     assert result == {"FINISHED"}, reports
     assert max(rotation_angle(a, b) for a, b in zip(before, at_subframes(), strict=True)) < 1e-6
-    keys = ob.animation_data.action.fcurves.find("rotation_quaternion", index=0).keyframe_points
+    keys = fcurves(ob).find("rotation_quaternion", index=0).keyframe_points
     assert {k.interpolation for k in keys} == {"CONSTANT"}
 
 

@@ -12,7 +12,16 @@ import bpy
 import numpy as np
 import pytest
 import pytransform3d.transformations as pt
-from conftest import addon_module, operator_reports, rotation_angle, select_only, share_action
+from conftest import (
+    addon_module,
+    fcurves,
+    new_fcurve,
+    operator_reports,
+    rotation_angle,
+    select_bone,
+    select_only,
+    share_action,
+)
 from mathutils import Euler, Matrix, Quaternion
 
 TOL = 1e-6  # the bound; keys are float32 in Blender (worst seen ~3.5e-7)
@@ -171,7 +180,7 @@ def test_pose_bones_in_a_chain(scene):
     select_only(rig)
     bpy.ops.object.mode_set(mode="POSE")
     for pb in rig.pose.bones:
-        pb.bone.select = True
+        select_bone(pb)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     bpy.ops.object.mode_set(mode="OBJECT")
     assert result == {"FINISHED"}, out
@@ -196,7 +205,7 @@ def test_adaptive_keys_stay_within_tolerance_at_every_frame(scene):
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, keys="ADAPTIVE",
                                    angle_tolerance=angle_tol, distance_tolerance=dist_tol)
     assert result == {"FINISHED"}, out
-    n_keys = len(ob.animation_data.action.fcurves.find("location", index=0).keyframe_points)
+    n_keys = len(fcurves(ob).find("location", index=0).keyframe_points)
     assert 3 < n_keys < 41  # fewer than every frame, more than the original keys
     for (f0, _, _), (f1, _, _) in zip(POSES[:-1], POSES[1:], strict=True):
         for f in range(f0, f1 + 1):
@@ -210,7 +219,7 @@ def test_adaptive_keys_stay_within_tolerance_at_every_frame(scene):
 
 def test_ease_follows_the_original_timing(scene):
     ob = key_object(scene, "Eased", "QUATERNION", POSES[:2])
-    fc = ob.animation_data.action.fcurves.find("location", index=0)  # the most-changing channel (0 -> 3)
+    fc = fcurves(ob).find("location", index=0)  # the most-changing channel (0 -> 3)
     orig = {f: fc.evaluate(f) for f in range(1, 22)}
     keys = {f: world_at(scene, ob, f) for f in (1, 21)}
     select_only(ob)
@@ -223,7 +232,7 @@ def test_ease_follows_the_original_timing(scene):
 
 def snapshot(ob):
     return [(fc.data_path, fc.array_index, [tuple(k.co) for k in fc.keyframe_points])
-            for fc in ob.animation_data.action.fcurves]
+            for fc in fcurves(ob)]
 
 
 def test_bad_input_reports_and_changes_nothing(scene):
@@ -249,7 +258,7 @@ def test_bad_input_reports_and_changes_nothing(scene):
     assert result == {"ERROR"} and "is driven" in out
 
     nan = key_object(scene, "NaNKeys", "QUATERNION", POSES)
-    nan.animation_data.action.fcurves.find("location", index=1).keyframe_points[1].co.y = float("nan")
+    fcurves(nan).find("location", index=1).keyframe_points[1].co.y = float("nan")
     select_only(nan)
     before = snapshot(nan)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
@@ -271,12 +280,12 @@ def test_identical_keys_stay_put_and_other_channels_are_untouched(scene):
     ref = world_at(scene, ob, 1)
     for f in range(1, 12):
         assert np.abs(np.array(world_at(scene, ob, f)) - np.array(ref)).max() < 1e-6
-    hv = ob.animation_data.action.fcurves.find("hide_viewport")
+    hv = fcurves(ob).find("hide_viewport")
     assert [k.co.x for k in hv.keyframe_points] == [5.0]
 
 
 def test_legacy_action_api_path_gives_the_same_keys(scene, monkeypatch):
-    action_api = addon_module("action_api")
+    action_api = addon_module("blender.action_api")
     results = []
     for layered in (True, False):
         monkeypatch.setattr(action_api, "LAYERED", layered)
@@ -597,7 +606,7 @@ def test_world_space_refuses_a_zero_or_mirroring_scale(scene, dscale):
 
 def test_a_delta_moved_by_an_fcurve_modifier_is_refused(scene):
     ob = delta_mover(scene, "XYZ")
-    fc = ob.animation_data.action.fcurves.new("delta_location", index=0)
+    fc = new_fcurve(ob, "delta_location", index=0)
     fc.modifiers.new("GENERATOR").coefficients = (0.0, 0.1)  # delta_location.x = 0.1 frame, no keys
     select_only(ob)
     before = snapshot(ob)
@@ -630,8 +639,8 @@ def test_key_poses_take_animated_deltas_at_each_key(scene):
         ob.keyframe_insert("rotation_euler", frame=f)
         ob.delta_location = (dx, 0, 0)
         ob.keyframe_insert("delta_location", frame=f)
-    sb = addon_module("screw_bake")
-    loc, q, _scale = sb.key_poses(sb.Target(ob, ob, ""), np.array([1.0, 21.0]))
+    poses = addon_module("blender.poses")
+    loc, q, _scale = poses.key_poses(poses.Target(ob, ob, ""), np.array([1.0, 21.0]))
     for i, f in enumerate((1, 21)):
         scene.frame_set(f)
         basis = ob.matrix_basis

@@ -113,8 +113,8 @@ def test_blend_errors_are_reported(scene):
 
 
 def test_screw_parameters_between_keys_match_pytransform3d(scene):
-    screw_params = addon_module("screw_params")
-    screw_bake = addon_module("screw_bake")
+    screw_params = addon_module("blender.poses")
+    screw_bake = addon_module("features.screw_bake.bake")
     ob = empty(scene, "Mover", (0, 0, 0), (0, 0, 0))
     poses = [(1, (0, 0, 0), (0, 0, 0)), (21, (1, 2, 0.5), (0.4, -0.2, 1.3))]
     for fr, loc, rot in poses:

@@ -1,0 +1,171 @@
+"""Meshes in and out of Blender, in bulk: positions, triangles, polygons, tangents, creases.
+
+Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not.
+"""
+
+import bpy
+import numpy as np
+
+from ..core import findings
+
+
+def mesh_vertices(mesh) -> np.ndarray:
+    """(V, 3) float64 vertex positions of a bpy.types.Mesh, in its own space."""
+    return mesh_positions(mesh).astype(np.float64)  # float32 in Blender, widened here
+
+
+def mesh_positions(mesh) -> np.ndarray:
+    """(V, 3) float32 vertex positions, read through the 'position' attribute (no widening: fast)."""
+    flat = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    if "position" in mesh.attributes:
+        mesh.attributes["position"].data.foreach_get("vector", flat)
+    else:
+        mesh.vertices.foreach_get("co", flat)
+    return flat.reshape(-1, 3)
+
+
+def mesh_corner_tangents(mesh) -> dict:
+    """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
+
+    Calls mesh.calc_tangents() (MikkTSpace). Returns points (L, 3), tangents
+    (L, 3), bitangent_signs (L,), normals (L, 3), float64, and vertex_indices
+    (L,) int32 (each corner's vertex), or raises ValueError
+    when the mesh has no UV map or has n-gons (MikkTSpace takes tris and quads).
+    """
+    if len(mesh.uv_layers) == 0:
+        raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    if np.any(sizes > 4):
+        raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
+    mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
+    n = len(mesh.loops)
+    vidx = np.empty(n, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", vidx)
+    tangents = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("tangent", tangents)
+    signs = np.empty(n, dtype=np.float32)
+    mesh.loops.foreach_get("bitangent_sign", signs)
+    normals = np.empty(n * 3, dtype=np.float32)
+    mesh.loops.foreach_get("normal", normals)
+    mesh.free_tangents()
+    return {
+        "points": mesh_vertices(mesh)[vidx],
+        "tangents": tangents.reshape(-1, 3).astype(np.float64),
+        "bitangent_signs": signs.astype(np.float64),
+        "normals": normals.reshape(-1, 3).astype(np.float64),
+        "vertex_indices": vidx,
+    }
+
+
+def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A Mesh as rotkit's cage: vertices (V, 3), face_sizes (F,), face_indices (sum,), object space.
+
+    Face corners follow Blender's polygon loop order (loops are stored face after face).
+    """
+    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    indices = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", indices)
+    return mesh_vertices(mesh), sizes, indices
+
+
+def mesh_from_quads(name: str, vertices: np.ndarray, quads: np.ndarray, material_indices: np.ndarray):
+    """A new bpy.types.Mesh from (V, 3) vertices, (Q, 4) quads and (Q,) material slots (bulk foreach_set)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(vertices))
+    mesh.vertices.foreach_set("co", np.ascontiguousarray(vertices, dtype=np.float32).ravel())
+    mesh.loops.add(4 * len(quads))
+    mesh.loops.foreach_set("vertex_index", np.ascontiguousarray(quads, dtype=np.int32).ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, 4 * len(quads), 4, dtype=np.int32))
+    mesh.polygons.foreach_set("material_index", np.ascontiguousarray(material_indices, dtype=np.int32))
+    mesh.update()
+    mesh.validate()
+    return mesh
+
+
+def mesh_triangles(mesh, vertices=None) -> np.ndarray:
+    """(T, 3) int32 vertex indices of a bpy.types.Mesh's triangles, as Blender's loop triangles.
+
+    Triangles and quads are split here in bulk the way Blender's tessellation
+    does: quad corners 0-1-2 / 0-2-3, or 0-1-3 / 1-2-3 where that first split
+    folds over (is_quad_flip_v3_first_third_fast). A mesh with n-gons goes
+    through mesh.loop_triangles. vertices: the mesh's (V, 3) positions if
+    already read (used for the quad test).
+    """
+    n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
+    if n_faces == 0:
+        return np.zeros((0, 3), dtype=np.int32)
+    start = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
+    total = np.diff(np.append(start, n_loops))
+    if total.max() > 4:
+        mesh.calc_loop_triangles()
+        flat = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+        mesh.loop_triangles.foreach_get("vertices", flat)  # int32 in Blender, copied as is
+        return flat.reshape(-1, 3)
+    corner = np.empty(n_loops, dtype=np.int32)
+    if ".corner_vert" in mesh.attributes:  # the loop -> vertex map as a plain attribute (fast)
+        mesh.attributes[".corner_vert"].data.foreach_get("value", corner)
+    else:
+        mesh.loops.foreach_get("vertex_index", corner)
+    per_face = np.where(total == 4, 2, 1)
+    first = np.cumsum(per_face) - per_face
+    idx = np.empty((int(per_face.sum()), 3), dtype=np.int32)
+    idx[first] = start[:, None] + np.array([0, 1, 2], dtype=np.int32)
+    quads = np.flatnonzero(total == 4)
+    if len(quads):
+        if vertices is None:
+            vertices = mesh_positions(mesh)
+        pos = np.asarray(vertices, dtype=np.float32).T  # (3, V): Blender tests in float
+        q = corner[start[quads, None] + np.arange(4, dtype=np.int32)].T
+        (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = (pos[:, q[k]] for k in range(4))
+        ax, ay, az = x1 - x0, y1 - y0, z1 - z0  # d12
+        bx, by, bz = x2 - x0, y2 - y0, z2 - z0  # d13
+        cx, cy, cz = x3 - x0, y3 - y0, z3 - z0  # d14
+        flip = (ay * bz - az * by) * (cy * bz - cz * by) + (az * bx - ax * bz) * (cz * bx - cx * bz) + (
+            ax * by - ay * bx
+        ) * (cx * by - cy * bx) > 0  # dot(d12 x d13, d14 x d13) > 0
+        a, b = first[quads], first[quads] + 1
+        s = start[quads, None]
+        idx[b] = s + np.array([0, 2, 3], dtype=np.int32)
+        idx[a[flip]] = s[flip] + np.array([0, 1, 3], dtype=np.int32)
+        idx[b[flip]] = s[flip] + np.array([1, 2, 3], dtype=np.int32)
+    return corner[idx]
+
+
+def mesh_polygons(mesh):
+    """(face_sizes (F,) int32, face_indices (sum of sizes,) int32): the polygons in Blender's loop layout."""
+    n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
+    start = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
+    sizes = np.diff(np.append(start, n_loops)).astype(np.int32)
+    corner = np.empty(n_loops, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner)
+    return sizes, corner
+
+
+def mesh_creases(mesh):
+    """Creased edges of a Mesh: ((C, 2) int32 vertex pairs, (C,) crease values 0..1), or (None, None).
+
+    Blender 4.x keeps edge creases in the float EDGE attribute "crease_edge".
+    """
+    attr = mesh.attributes.get("crease_edge")
+    if attr is None or attr.domain != "EDGE" or len(mesh.edges) == 0:
+        return None, None
+    values = np.empty(len(mesh.edges), dtype=np.float32)
+    attr.data.foreach_get("value", values)
+    keep = values > 0.0
+    if not keep.any():
+        return None, None
+    pairs = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    mesh.edges.foreach_get("vertices", pairs)
+    return pairs.reshape(-1, 2)[keep], values[keep].astype(np.float64)
+
+
+def mesh_is_closed(mesh) -> bool:
+    """Every edge is used by exactly two faces (core.findings.closed)."""
+    edge_index = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("edge_index", edge_index)
+    return findings.closed(edge_index, len(mesh.edges), len(mesh.polygons))

@@ -1,0 +1,167 @@
+"""Measuring a mesh object's mass properties: its evaluated mesh (optionally subdivided, or its
+limit surface) into rotkit.mass_properties, with the mesh's fingerprint; and the one policy the
+operator and the batch tool share for computing and storing a result."""
+
+import hashlib
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+import rotkit
+
+from ...blender import meshes, transforms
+from ...core.meshes import quads_to_triangles
+from . import store
+
+
+def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
+    """rotkit.mass_properties of ob's evaluated mesh; returns (result, copy_seconds, compute_seconds,
+    source): source is the mesh's fingerprint (source_fingerprint), from the positions read here.
+
+    levels > 0: the evaluated mesh is first refined by uniform Catmull-Clark
+    subdivision (rotkit.subdivide, OpenSubdiv) to that level.
+
+    Raises ValueError naming the problem (empty mesh, NaN, open mesh in exact mode, ...).
+    """
+    t0 = time.perf_counter()
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        points = meshes.mesh_positions(mesh)
+        source = _fingerprint(ob, mesh, points, space == "WORLD")
+        if levels > 0:
+            sizes, indices = meshes.mesh_polygons(mesh)
+        else:
+            triangles = meshes.mesh_triangles(mesh, points)
+    finally:
+        evaluated.to_mesh_clear()
+    if len(points) == 0:
+        raise ValueError("the mesh has no vertices")
+    if levels > 0:
+        if len(sizes) == 0:
+            raise ValueError("the mesh has no faces to subdivide")
+        points, quads = rotkit.subdivide(points, sizes, indices, levels)
+        triangles = quads_to_triangles(quads)
+    if len(triangles) == 0 and mode != "CONVEX":
+        raise ValueError("the mesh has no faces")
+    if space == "WORLD":
+        points = transforms.transform_points(ob.matrix_world, points)
+        triangles = _unmirrored(ob, triangles)
+    t1 = time.perf_counter()
+    result = _mass(points, triangles, density, mode, levels)
+    return result, t1 - t0, time.perf_counter() - t1, source
+
+
+def _unmirrored(ob, triangles):
+    """A mirroring transform (negative determinant) turns the mesh inside out in world space:
+    the winding is reversed with it, so 'inverted' still describes the mesh's own normals."""
+    return triangles[:, ::-1] if ob.matrix_world.determinant() < 0.0 else triangles
+
+
+def source_fingerprint(ob, depsgraph, world_space: bool) -> str:
+    """What a stored result was computed from: the evaluated mesh's positions and face layout,
+    and in world space the object's transform (see stale_reason)."""
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        return _fingerprint(ob, mesh, meshes.mesh_positions(mesh), world_space)
+    finally:
+        evaluated.to_mesh_clear()
+
+
+def _fingerprint(ob, mesh, positions, world_space: bool) -> str:
+    h = hashlib.blake2b(positions.tobytes(), digest_size=16)
+    h.update(np.array([len(mesh.polygons), len(mesh.loops)], dtype=np.int64).tobytes())
+    if world_space:
+        h.update(transforms.matrix_to_array(ob.matrix_world).tobytes())
+    return h.hexdigest()
+
+
+def stale_reason(ob, depsgraph) -> str:
+    """Why ob's stored result no longer fits it, or '' (also when it has no fingerprint)."""
+    p = ob.rotkit.mass
+    if not p.source or source_fingerprint(ob, depsgraph, p.world_space) == p.source:
+        return ""
+    what = "mesh or transform" if p.world_space else "mesh"
+    return f"its {what} changed since Compute Mass Properties; compute again"
+
+
+def _mass(points, triangles, density, mode, level):
+    """rotkit.mass_properties; a mesh error of a subdivided mesh says so (its edge counts are
+    the refined mesh's, not the cage's)."""
+    try:
+        return rotkit.mass_properties(points, triangles, density=density, mode=mode.lower())
+    except rotkit.MeshError as err:
+        if level > 0:
+            raise rotkit.MeshError(f"after subdividing to level {level} (counts are of the refined mesh): {err}") \
+                from None
+        raise
+
+
+def compute_limit(ob, mode="EXACT", space="WORLD", density=1.0, tolerance=1e-4, max_level=7):
+    """Mass properties of the Catmull-Clark limit surface of ob's cage, to a stated accuracy.
+
+    The cage is the object's own mesh (its modifiers not applied) with its edge
+    creases. Levels 2, 3, ... are refined with every vertex moved onto the limit
+    surface (watertight, exactly on the surface); the error falls by about 4 per
+    level (second order), so |m_L - m_(L-1)| / 3 estimates the error of level L.
+    Stops when that is below tolerance * mass. Returns (result, level,
+    estimated relative error). Raises ValueError naming the problem.
+    """
+    mesh = ob.data
+    points = meshes.mesh_positions(mesh)
+    if len(points) == 0:
+        raise ValueError("the mesh has no vertices")
+    sizes, indices = meshes.mesh_polygons(mesh)
+    if len(sizes) == 0:
+        raise ValueError("the mesh has no faces to subdivide")
+    edges, creases = meshes.mesh_creases(mesh)
+    if space == "WORLD":
+        points = transforms.transform_points(ob.matrix_world, points)
+    prev, est = None, float("inf")
+    for level in range(2, max_level + 1):
+        v, quads = rotkit.subdivide(points, sizes, indices, level, crease_edges=edges, creases=creases, limit=True)
+        triangles = quads_to_triangles(quads)
+        r = _mass(v, _unmirrored(ob, triangles) if space == "WORLD" else triangles, density, mode, level)
+        if prev is not None:
+            est = abs(r.mass - prev.mass) / 3.0 / max(abs(r.mass), 1e-300)
+            if est <= tolerance:
+                return r, level, est
+        prev = r
+    return r, max_level, est
+
+
+@dataclass
+class Measured:
+    result: object  # rotkit.mass_properties' result
+    source: str  # the fingerprint of what it was computed from (source_fingerprint)
+    copy_seconds: float  # Blender -> arrays
+    compute_seconds: float
+    level: int | None = None  # limit surface: the level reached
+    estimate: float | None = None  # limit surface: the estimated relative error of the mass
+
+
+def measure(ob, depsgraph, mode, space, density, levels=0, limit_tolerance=None) -> Measured:
+    """ob's mass properties: of its evaluated mesh (refined to `levels`), or with limit_tolerance of
+    its cage's limit surface to that relative accuracy. Raises ValueError naming the problem."""
+    if limit_tolerance is None:
+        r, t_copy, t_compute, source = compute(ob, depsgraph, mode, space, density, levels)
+        return Measured(r, source, t_copy, t_compute)
+    t0 = time.perf_counter()
+    r, level, est = compute_limit(ob, mode, space, density, limit_tolerance)
+    t_compute = time.perf_counter() - t0
+    return Measured(r, source_fingerprint(ob, depsgraph, space == "WORLD"), 0.0, t_compute, level, est)
+
+
+def measure_and_store(ob, depsgraph, mode, space, density=1.0, total_mass=None, levels=0,
+                      limit_tolerance=None) -> Measured:
+    """measure, then store the result on ob (Compute Mass Properties and the batch tool's `inertia`).
+    With a total mass: integrated at density 1, then scaled (mass and inertia are linear in it)."""
+    m = measure(ob, depsgraph, mode, space, 1.0 if total_mass is not None else density, levels, limit_tolerance)
+    world = space == "WORLD"
+    if total_mass is not None:
+        store.store(ob, m.result, mode, world, total_mass / m.result.mass, m.source, total_mass)
+    else:
+        store.store(ob, m.result, mode, world, density, m.source)
+    return m

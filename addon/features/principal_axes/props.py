@@ -1,0 +1,25 @@
+"""Principal axes stored per object in the .blend file (Object.rotkit.principal)."""
+
+import bpy
+from bpy.props import BoolProperty, FloatVectorProperty
+
+
+class ROTKIT_PG_principal_axes(bpy.types.PropertyGroup):
+    """Principal axes of an object's vertices, from Compute Principal Axes."""
+
+    valid: BoolProperty(name="Valid", default=False, description="Computed at least once")
+    world_space: BoolProperty(name="World Space", default=True)
+    center: FloatVectorProperty(name="Center", size=3, subtype="TRANSLATION", description="Mean of the vertices")
+    orientation: FloatVectorProperty(
+        name="Orientation", size=4, subtype="QUATERNION", default=(1.0, 0.0, 0.0, 0.0),
+        description="[w, x, y, z]; local X, Y, Z = long, medium, short axis",
+    )
+    variances: FloatVectorProperty(name="Variances", size=3, description="Along the long, medium, short axes")
+    box_center: FloatVectorProperty(name="Box Center", size=3, subtype="TRANSLATION")
+    box_size: FloatVectorProperty(name="Box Size", size=3, subtype="XYZ_LENGTH")
+
+
+_classes = (ROTKIT_PG_principal_axes,)
+
+
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -1,0 +1,1 @@
+"""Findings about a .blend file (the batch tool's report); no UI."""

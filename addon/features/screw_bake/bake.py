@@ -1,0 +1,175 @@
+"""Bake Screw Interpolation: key-to-key motion resampled along the screw.
+
+For each target (an object or a pose bone) the poses at its keys are read
+from its F-curves; between consecutive keys the rigid part (rotation and
+translation together, as a dual quaternion) follows rotkit.dq_sclerp and the
+scale is interpolated log-linearly. New LINEAR keys are written in the
+target's own rotation mode, every frame, every Nth frame, or adaptively (the
+fewest keys whose linear interpolation stays within the angle and distance
+tolerances of the screw path at every frame). An object's (static) delta
+transforms are part of its key poses, as Blender composes them; the channels
+are written so that, with the deltas on top, the object follows the screw (an
+animated delta is refused). Everything is computed first (plan) and written
+only when every target is valid (apply), so a bad target changes nothing.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import rotkit
+
+from ...blender import action_api, channels, poses
+from ...core import rotation_modes, screw
+from ...core.screw import BakeError, BakeOptions
+from ...core.targets import Target
+from . import world
+
+__all__ = ["BakeError", "BakeOptions", "BakePlan", "Target", "bake", "plan"]
+
+
+@dataclass
+class BakePlan:
+    target: Target
+    key_frames: np.ndarray
+    frames: np.ndarray
+    location: np.ndarray  # (3, M)
+    rotation: np.ndarray  # (k, M) in the owner's rotation mode
+    scale: np.ndarray  # (3, M)
+    rotation_prop: str
+    notes: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+
+
+def _check(target: Target, opts: BakeOptions) -> None:
+    ob, owner, path = target.ob, target.owner, target.path
+    action = action_api.action_of(ob)
+    if ob.library is not None or (action is not None and action.library is not None):
+        raise BakeError(f"{target.label}: linked library data cannot be changed")
+    if ob.override_library is not None and action is not None and action.library is not None:
+        raise BakeError(f"{target.label}: the action comes from a library override")
+    paths = {rotation_modes.channel_path(path, p) for p, _ in poses.channel_props(owner)}
+    ad = ob.animation_data
+    if ad is not None:
+        for d in ad.drivers:
+            if d.data_path in paths:
+                raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; remove the driver first")
+    locks = []
+    for prop, attr in (("location", "lock_location"), ("scale", "lock_scale")):
+        if any(getattr(owner, attr)):
+            locks.append(prop)
+    if any(owner.lock_rotation) or (owner.rotation_mode in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotation_w):
+        locks.append("rotation")
+    if locks:
+        raise BakeError(f"{target.label}: locked {', '.join(locks)} channels; unlock them to bake")
+    locked = action_api.locked_fcurves(ob, paths)
+    if locked:
+        raise BakeError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to bake")
+    for fc in action_api.curves_on(ob, paths):
+        name = f"{fc.data_path}[{fc.array_index}]"
+        kinds = sorted({m.type for m in fc.modifiers if m.type != "CYCLES"})
+        if kinds:  # the bake samples through them and they would stay on the baked keys: applied twice
+            raise BakeError(f"{target.label}: {name} has F-curve modifiers ({', '.join(kinds)}); apply or remove "
+                            "them first (a Cycles modifier is fine)")
+        if fc.extrapolation == "LINEAR":  # past the last key the baked keys would extrapolate another slope
+            raise BakeError(f"{target.label}: {name} extrapolates linearly; set its extrapolation to constant "
+                            "first (Channel > Extrapolation Mode)")
+    if opts.space == "WORLD" and path:
+        raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
+    if not path:
+        _check_static_deltas(target)
+
+
+def _check_static_deltas(target: Target) -> None:
+    """Refuse an animated delta transform: the baked channels are written under the deltas as they
+    are now, and a delta that moves on its own would move the object off the screw."""
+    why = poses.delta_animation(target)
+    if why:
+        raise BakeError(f"{target.label}: {why}")
+
+
+def segment_params(target: Target, keys, frames, ease: bool):
+    """Segment index and screw parameter u for each frame (screw.segment_params), eased by the target's
+    original channels if asked."""
+    eased = (poses.sample_channels(target, frames), poses.sample_channels(target, keys)) if ease else None
+    return screw.segment_params(keys, frames, eased)
+
+
+def plan(target: Target, opts: BakeOptions) -> BakePlan:
+    """Compute the baked channels of one target; raises BakeError, changes nothing."""
+    _check(target, opts)
+    keys = poses.range_keys(target, opts)
+    if len(keys) < 2:
+        raise BakeError(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
+    loc_k, q_k, scale_k, rot_k = poses.sample(target, keys)
+    mode = target.owner.rotation_mode
+    turns = screw.long_turns(target.label, mode, keys, rot_k)
+    frames = screw.bake_frames(keys, opts)
+    seg, u = segment_params(target, keys, frames, opts.ease)
+    if opts.space == "WORLD" and target.ob.parent is not None:
+        p = world.plan_world(target, keys, frames, opts, seg, u, BakePlan)
+        p.warnings += turns
+        return p
+    # The screw between the key poses as Blender composes them (the object's deltas included) ...
+    d = poses.deltas(target)
+    loc_e, q_e, scale_e = screw.with_deltas(d, loc_k, q_k, scale_k)
+    dq_k = rotkit.dq_from_transform(q_e, loc_e.T)
+    q, t, s = screw.interpolate(dq_k, scale_e, seg, u)
+    # ... and the channels under those deltas.
+    t, q, s = screw.without_deltas(d, t, q, s, screw.interpolate_scale(scale_k, seg, u) if d is not None else None)
+    prop, _ = rotation_modes.rotation_path(mode)
+    rot = rotation_modes.channels_from_quats(q, mode, start=rot_k[:, 0])
+    notes = []
+    if opts.keys == "ADAPTIVE":
+        chosen = screw.adaptive_frames(keys, frames, q, t, s, mode, rot, opts)
+        frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
+        notes.append(f"{len(frames)} adaptive keys")
+    return BakePlan(target, keys, frames, t, rot, s, prop, notes, turns)
+
+
+def apply(p: BakePlan) -> None:
+    """Write a plan's keys (only after every plan of an operation succeeded)."""
+    tg = p.target
+    channels.write_channel(tg.ob, tg.owner, tg.path, "location", p.frames, p.location)
+    channels.write_channel(tg.ob, tg.owner, tg.path, p.rotation_prop, p.frames, p.rotation)
+    channels.write_channel(tg.ob, tg.owner, tg.path, "scale", p.frames, p.scale)
+
+
+def bake(targets, opts: BakeOptions):
+    """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails."""
+    errors = action_api.shared_action_errors(targets) + action_api.played_by_nla_errors(targets)
+    if errors:
+        return [], errors
+    plans = []
+    for t in targets:
+        try:
+            plans.append(plan(t, opts))
+        except BakeError as err:
+            errors.append(str(err))
+        except ValueError as err:  # rotkit's own validation (e.g. a zero quaternion key)
+            errors.append(f"{t.label}: {err}")
+    errors += _shared_curve_conflicts(plans)
+    if errors:
+        return [], errors
+    for p in plans:
+        apply(p)
+    return plans, []
+
+
+def _shared_curve_conflicts(plans) -> list:
+    """Targets animated by the same curves (objects sharing an action and slot, the same bone) must
+    bake to the same keys: one set of curves cannot hold two (world space under different parents,
+    different delta transforms). One message per target that differs from the first."""
+    first, errors = {}, []
+    for p in plans:
+        key = action_api.curves_key(p.target)
+        if key is None:
+            continue
+        f = first.setdefault(key, p)
+        if f is not p and not all(np.array_equal(getattr(f, a), getattr(p, a))
+                                  for a in ("frames", "location", "rotation", "scale")):
+            errors.append(f"{p.target.label}: it shares its action '{key[0]}' with {f.target.label}, but its "
+                          "baked motion differs (world space, or other delta transforms), and one set of curves "
+                          "cannot hold both; give it its own action first (Object > Relations > Make Single User > "
+                          "Object Animation)")
+    return errors

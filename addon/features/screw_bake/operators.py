@@ -1,0 +1,89 @@
+"""Operator: Bake Screw Interpolation."""
+
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
+
+from ...blender import action_api
+from ...blender.selection import targets_from_context
+from . import bake
+
+
+class ROTKIT_OT_bake_screw(bpy.types.Operator):
+    """Resample the motion between consecutive keys as screw motions (rotation and translation together)"""
+
+    bl_idname = "anim.rotkit_bake_screw"
+    bl_label = "Bake Screw Interpolation"
+    bl_options = {"REGISTER", "UNDO"}
+
+    space: EnumProperty(name="Space", default="LOCAL", items=(
+        ("LOCAL", "Local", "Interpolate the channels' own (parent or bone) space"),
+        ("WORLD", "World", "Interpolate the world-space motion (objects only; evaluates animated parents)"),
+    ))
+    keys: EnumProperty(name="Keys", default="EVERY", items=(
+        ("EVERY", "Every Frame", "A key on every frame"),
+        ("STEP", "Every Nth Frame", "A key every Step frames (and on the original keys)"),
+        ("ADAPTIVE", "Adaptive", "The fewest keys whose linear interpolation stays within the tolerances"),
+    ))
+    step: IntProperty(name="Step", default=2, min=1, soft_max=24)
+    angle_tolerance: FloatProperty(name="Angle Tolerance", subtype="ANGLE", default=np.radians(0.05),
+                                   min=1e-7, soft_max=np.radians(5))
+    distance_tolerance: FloatProperty(name="Distance Tolerance", subtype="DISTANCE", default=1e-4,
+                                      min=1e-8, soft_max=0.1)
+    ease: BoolProperty(name="Keep Ease", default=False,
+                       description="Map each segment's original easing onto the screw parameter "
+                                   "(off: constant screw speed within a segment)")
+    use_frame_range: BoolProperty(name="Frame Range", default=False,
+                                  description="Only bake keys within the scene's frame range")
+
+    @classmethod
+    def poll(cls, context):
+        targets = targets_from_context(context)
+        if not targets:
+            cls.poll_message_set("Select an animated object, or pose bones in Pose Mode")
+            return False
+        if not any(action_api.fcurves(t.ob) for t in targets):
+            cls.poll_message_set("The selection has no animation (keyframes) to bake")
+            return False
+        return True
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "space")
+        layout.prop(self, "keys")
+        if self.keys == "STEP":
+            layout.prop(self, "step")
+        if self.keys == "ADAPTIVE":
+            layout.prop(self, "angle_tolerance")
+            layout.prop(self, "distance_tolerance")
+        layout.prop(self, "ease")
+        layout.prop(self, "use_frame_range")
+
+    def execute(self, context):
+        scene = context.scene
+        opts = bake.BakeOptions(
+            space=self.space, keys=self.keys, step=self.step, angle_tolerance=self.angle_tolerance,
+            distance_tolerance=self.distance_tolerance, ease=self.ease,
+            frame_start=scene.frame_start if self.use_frame_range else None,
+            frame_end=scene.frame_end if self.use_frame_range else None,
+        )
+        targets = [t for t in targets_from_context(context) if action_api.fcurves(t.ob) is not None]
+        plans, errors = bake.bake(targets, opts)
+        for e in errors:
+            self.report({"ERROR"}, e)
+        if errors:
+            self.report({"ERROR"}, "Nothing was changed")
+            return {"CANCELLED"}
+        for p in plans:
+            for w in p.warnings:
+                self.report({"WARNING"}, w)
+        keys = sum(len(p.frames) for p in plans)
+        self.report({"INFO"}, f"Baked screw motion for {len(plans)} target(s): {keys} keys per channel in total")
+        return {"FINISHED"}
+
+
+_classes = (ROTKIT_OT_bake_screw,)
+
+
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -1,0 +1,51 @@
+"""World-space screw bake for parented objects (the parent may be animated).
+
+The poses at the keys are taken in world space (parent world matrix @
+parent inverse @ channels, with the object's deltas on top), the world motion
+follows the screw between them, and each frame's world pose is brought back
+into the channels (under the deltas) through that frame's parent matrix.
+Reading an animated parent needs the scene evaluated per frame
+(scene.frame_set), so this path is slower than the local one.
+"""
+
+import numpy as np
+
+import rotkit
+
+from ...blender import poses, transforms
+from ...core import rotation_modes, screw
+from ...core.screw import BakeError
+
+
+def plan_world(target, keys, frames, opts, seg, u, plan_cls):
+    """The bake plan of a parented object in world space; seg, u: each frame's screw segment and
+    parameter (screw.segment_params)."""
+    ob = target.ob
+    if ob.parent_type != "OBJECT":
+        raise BakeError(f"{target.label}: world space needs an object parent (parent type is {ob.parent_type})")
+    loc_k, q_k, scale_k, rot_k = poses.sample(target, keys)
+    d = poses.deltas(target)  # the basis is the channels with the object's deltas on top
+    loc_e, q_e, scale_e = screw.with_deltas(d, loc_k, q_k, scale_k)
+    if np.any(scale_e <= 0.0):
+        # A zero scale has no rotation to decompose, and a mirror decomposes into other channels
+        # (all axes flipped and a half turn): the keys outside the bake would no longer match.
+        raise BakeError(f"{target.label}: world space needs a positive scale on every axis at the keys (its "
+                        "scale, times its delta scale, is zero or negative); bake it in local space")
+    p_keys = transforms.parent_matrices(ob, keys)
+    wt, wq, ws = transforms.compose_decompose(p_keys, loc_e, q_e, scale_e)
+    dq_k = rotkit.dq_from_transform(wq, wt.T)
+    q, t, s = screw.interpolate(dq_k, ws, seg, u)
+    p_frames = transforms.parent_matrices(ob, frames)
+    loc, quat, scale = transforms.compose_decompose([P.inverted() for P in p_frames], t, q, s)
+    channel_scale = screw.interpolate_scale(scale_k, seg, u) if d is not None else None
+    loc, quat, scale = screw.without_deltas(d, loc, quat, scale, channel_scale)
+    mode = target.owner.rotation_mode
+    prop, _ = rotation_modes.rotation_path(mode)
+    rot = rotation_modes.channels_from_quats(quat, mode, start=rot_k[:, 0])
+    notes = ["world space"]
+    if opts.keys == "ADAPTIVE":
+        chosen = screw.adaptive_frames(keys, frames, rotation_modes.quats_from_channels(rot, mode), loc, scale, mode,
+                                       rot, opts)
+        frames, loc, rot, scale = frames[chosen], loc[:, chosen], rot[:, chosen], scale[:, chosen]
+        notes.append(f"{len(frames)} adaptive keys")
+    return plan_cls(target, keys, frames, loc, rot, scale, prop, notes)
