@@ -1,7 +1,10 @@
 """The add-on's three layers hold (docs/development.md, "Add-on layout"), checked on its source:
 each check also runs on a copy with a planted violation, so it is shown to be able to fail."""
 
+import os
 import shutil
+import subprocess
+import sys
 
 import pytest
 from conftest import ADDON
@@ -25,12 +28,14 @@ def test_long_modules_say_why():
 
 
 def test_core_imports_without_blender():
-    import importlib
-    import sys
-
-    for path in sorted((ADDON / "core").glob("*.py")):
-        importlib.import_module(f"addon.core.{path.stem}" if path.stem != "__init__" else "addon.core")
-    assert "bpy" not in sys.modules and "mathutils" not in sys.modules
+    # In a fresh interpreter: every core/ module imports, and neither bpy nor mathutils comes with it.
+    names = [f"addon.core.{p.stem}" for p in sorted((ADDON / "core").glob("*.py")) if p.stem != "__init__"]
+    code = ("import importlib, sys\n"
+            f"for n in {names!r}: importlib.import_module(n)\n"
+            "print(sorted(m for m in ('bpy', 'mathutils', 'gpu', 'bpy_extras') if m in sys.modules))")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ADDON.parent), *sys.path])}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert len(names) >= 8 and out.stdout.strip() == "[]", out.stdout + out.stderr
 
 
 @pytest.fixture
