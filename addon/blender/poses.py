@@ -61,9 +61,11 @@ def delta_animation(target: Target) -> str:
     return ""
 
 
-def range_keys(target: Target, opts: BakeOptions) -> np.ndarray:
-    """The target's key frames (over its transform channels) within the options' frame range."""
-    paths = {rotation_modes.channel_path(target.path, p) for p, _ in channel_props(target.owner)}
+def range_keys(target: Target, opts: BakeOptions, props=None) -> np.ndarray:
+    """The target's key frames (over its transform channels, or the properties `props`) within the
+    options' frame range."""
+    props = props if props is not None else [p for p, _ in channel_props(target.owner)]
+    paths = {rotation_modes.channel_path(target.path, p) for p in props}
     keys = sampling.key_frames(target.ob, paths)
     lo = -np.inf if opts.frame_start is None else opts.frame_start
     hi = np.inf if opts.frame_end is None else opts.frame_end

@@ -284,13 +284,16 @@ class BakeScrewTask(Task):
                 chosen.append(t)
             elif n == 1:
                 single.append(t.label)  # nothing to interpolate between
-        plans, errors = screw_bake.bake(chosen, opts)
+        nothing = []
+        plans, errors = screw_bake.bake(chosen, opts, nothing) if chosen else ([], [])
         if errors:
             raise ValueError("; ".join(errors))
         per_target = {p.target.label: len(p.frames) for p in plans}
         return {"changed": bool(per_target), "baked": list(per_target), "keys_per_target": per_target,
                 "keys_total": int(sum(per_target.values())), "skipped_single_key": single,
                 "skipped_bones_world_space": bones_local_only,
+                "skipped_nothing_to_bake": dict(nothing),  # e.g. every channel locked, or keys only on locked ones
+                "partial": {p.target.label: p.partial for p in plans if p.partial},  # e.g. rotation only
                 "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings]}
 
     def summary(self, r):
@@ -300,6 +303,11 @@ class BakeScrewTask(Task):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
         if r["skipped_single_key"]:
             extra += f"; skipped (a single key): {', '.join(r['skipped_single_key'])}"
+        if r.get("partial"):
+            kinds = sorted(set(r["partial"].values()))
+            extra += f"; {len(r['partial'])} baked partly ({'; '.join(kinds)})"
+        if r.get("skipped_nothing_to_bake"):
+            extra += f"; skipped {len(r['skipped_nothing_to_bake'])} with nothing to bake (see the record)"
         if r.get("skipped_bones_world_space"):
             extra += (f"; skipped {len(r['skipped_bones_world_space'])} pose bone(s) (world space is for objects; "
                       "bake bones with --space local)")

@@ -238,17 +238,30 @@ def snapshot(ob):
 def test_bad_input_reports_and_changes_nothing(scene):
     good = key_object(scene, "Good", "QUATERNION", POSES)
     single = key_object(scene, "Single", "QUATERNION", POSES[:1])
+    # Alone, a target with a single key is refused (nothing to bake) and nothing changes ...
+    select_only(single)
+    before = snapshot(single)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
+    assert result == {"ERROR"} and "nothing to bake" in out and "Single: needs at least two keys" in out, out
+    assert snapshot(single) == before
+    # ... beside an animated one it is skipped and counted, and the other is baked.
     select_only(good, single)
     before = snapshot(good), snapshot(single)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"ERROR"} and "Single: needs at least two keys" in out
-    assert (snapshot(good), snapshot(single)) == before
+    assert result == {"FINISHED"} and "Skipped 1 target(s) with nothing to bake" in out and "Single" in out, out
+    assert snapshot(single) == before[1] and snapshot(good) != before[0]
 
+    # A locked rotation channel is left as it is: the location is baked (a straight line between keys).
     locked = key_object(scene, "Locked", "XYZ", POSES)
     locked.lock_rotation[1] = True
     select_only(locked)
+    rot_before = [c for c in snapshot(locked) if c[0] == "rotation_euler"]
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"ERROR"} and "Locked: locked rotation channels" in out
+    assert result == {"FINISHED"} and "Baked location only (rotation locked, scale not animated): Locked" in out, out
+    assert [c for c in snapshot(locked) if c[0] == "rotation_euler"] == rot_before
+    assert not [c for c in snapshot(locked) if c[0] == "scale"]  # unanimated: not keyed
+    scene.frame_set(11)  # halfway between the keys at 1 and 21: a straight line
+    assert np.allclose(locked.location, (1.5, 0.5, -1.0), rtol=0, atol=1e-6), locked.location
 
     driven = key_object(scene, "Driven", "XYZ", POSES)
     d = driven.driver_add("location", 2)

@@ -25,6 +25,8 @@ from ...core.screw import BakeError, BakeOptions
 from ...core.targets import Target
 from . import world
 
+CHANNELS = ("location", "rotation", "scale")
+
 __all__ = ["BakeError", "BakeOptions", "BakePlan", "Target", "bake", "plan"]
 
 
@@ -39,29 +41,64 @@ class BakePlan:
     rotation_prop: str
     notes: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
+    written: tuple = CHANNELS  # the channels the bake keys (locked or unanimated ones are left as they are)
+
+    left: dict = field(default_factory=dict)  # {channel: why it is not keyed ("locked", "not animated")}
+
+    @property
+    def partial(self) -> str:
+        """'' when every channel is baked, else e.g. 'rotation only (location locked)'."""
+        if not self.left:
+            return ""
+        why = ", ".join(f"{c} {w}" for c, w in self.left.items())
+        return f"{' and '.join(self.written)} only ({why})"
 
 
-def _check(target: Target, opts: BakeOptions) -> None:
+class Skipped(Exception):
+    """A target with nothing to bake (fewer than two keys, or every channel locked): counted, not an error."""
+
+
+def locked_channels(owner) -> set:
+    """The transform channels whose lock buttons are on (any component): Rigify locks an FK control's
+    location, for instance. A bake leaves them as they are."""
+    locked = {prop for prop, attr in (("location", "lock_location"), ("scale", "lock_scale"))
+              if any(getattr(owner, attr))}
+    if any(owner.lock_rotation) or (owner.rotation_mode in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotation_w):
+        locked.add("rotation")
+    return locked
+
+
+def _left_channels(target: Target) -> dict:
+    """{channel: why}: the transform channels a bake leaves as they are, 'locked' (their lock buttons:
+    Rigify locks an FK control's location, for instance) or 'not animated' (no keys: a bone keyed only
+    on its rotation is baked rotation only, about its pivot)."""
+    left = {c: "locked" for c in CHANNELS if c in locked_channels(target.owner)}
+    for c, (prop, size) in zip(CHANNELS, poses.channel_props(target.owner), strict=True):
+        path = rotation_modes.channel_path(target.path, prop)
+        if c not in left and not any(len(fc.keyframe_points) and not fc.mute
+                                     for fc in action_api.curves_on(target.ob, {path}, size)):
+            left[c] = "not animated"
+    return left
+
+
+def _props(owner, written) -> list[tuple[str, int]]:
+    """(property, size) of the written channels."""
+    return [pk for c, pk in zip(CHANNELS, poses.channel_props(owner), strict=True) if c in written]
+
+
+def _check(target: Target, opts: BakeOptions, written) -> None:
     ob, owner, path = target.ob, target.owner, target.path
     action = action_api.action_of(ob)
     if ob.library is not None or (action is not None and action.library is not None):
         raise BakeError(f"{target.label}: linked library data cannot be changed")
     if ob.override_library is not None and action is not None and action.library is not None:
         raise BakeError(f"{target.label}: the action comes from a library override")
-    paths = {rotation_modes.channel_path(path, p) for p, _ in poses.channel_props(owner)}
+    paths = {rotation_modes.channel_path(path, p) for p, _ in _props(owner, written)}
     ad = ob.animation_data
     if ad is not None:
         for d in ad.drivers:
             if d.data_path in paths:
                 raise BakeError(f"{target.label}: {d.data_path}[{d.array_index}] is driven; remove the driver first")
-    locks = []
-    for prop, attr in (("location", "lock_location"), ("scale", "lock_scale")):
-        if any(getattr(owner, attr)):
-            locks.append(prop)
-    if any(owner.lock_rotation) or (owner.rotation_mode in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotation_w):
-        locks.append("rotation")
-    if locks:
-        raise BakeError(f"{target.label}: locked {', '.join(locks)} channels; unlock them to bake")
     locked = action_api.locked_fcurves(ob, paths)
     if locked:
         raise BakeError(f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to bake")
@@ -76,6 +113,9 @@ def _check(target: Target, opts: BakeOptions) -> None:
                             "first (Channel > Extrapolation Mode)")
     if opts.space == "WORLD" and path:
         raise BakeError(f"{target.label}: world space is for objects; bake bones in local space")
+    if opts.space == "WORLD" and ob.parent is not None and written != CHANNELS:
+        raise BakeError(f"{target.label}: its {', '.join(c for c in CHANNELS if c not in written)} channels are "
+                        "locked, and a world-space screw keys every channel; bake it in local space")
     if not path:
         _check_static_deltas(target)
 
@@ -96,12 +136,28 @@ def segment_params(target: Target, keys, frames, ease: bool):
 
 
 def plan(target: Target, opts: BakeOptions) -> BakePlan:
-    """Compute the baked channels of one target; raises BakeError, changes nothing."""
-    _check(target, opts)
-    keys = poses.range_keys(target, opts)
+    """Compute the baked channels of one target; raises BakeError (or Skipped), changes nothing.
+
+    Locked channels are neither keyed nor part of the screw: with the location locked the motion is
+    a pure rotation about the pivot (the screw without translation, a slerp), with the rotation locked
+    a pure translation."""
+    left = _left_channels(target)
+    if opts.space == "WORLD" and target.ob.parent is not None:  # a world-space screw keys every channel
+        left = {c: why for c, why in left.items() if why == "locked"}
+    written = tuple(c for c in CHANNELS if c not in left)
+    if not written:
+        why = "every transform channel is locked" if set(left.values()) == {"locked"} else \
+            "no unlocked transform channel is animated"
+        raise Skipped(f"{target.label}: {why}")
+    _check(target, opts, written)
+    keys = poses.range_keys(target, opts, [p for p, _ in _props(target.owner, written)])
     if len(keys) < 2:
-        raise BakeError(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
+        raise Skipped(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
     loc_k, q_k, scale_k, rot_k = poses.sample(target, keys)
+    if "location" not in written:
+        loc_k = np.zeros_like(loc_k)  # no translation: the screw is a rotation about the pivot
+    if "rotation" not in written:
+        q_k = np.tile(rotation_modes.IDENTITY_Q, (len(keys), 1))  # no rotation: a straight translation
     mode = target.owner.rotation_mode
     turns = screw.long_turns(target.label, mode, keys, rot_k)
     frames = screw.bake_frames(keys, opts)
@@ -110,6 +166,8 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
         p = world.plan_world(target, keys, frames, opts, seg, u, BakePlan)
         p.warnings += turns
         return p
+    if "rotation" not in written:
+        turns = []
     # The screw between the key poses as Blender composes them (the object's deltas included) ...
     d = poses.deltas(target)
     loc_e, q_e, scale_e = screw.with_deltas(d, loc_k, q_k, scale_k)
@@ -124,33 +182,52 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
         chosen = screw.adaptive_frames(keys, frames, q, t, s, mode, rot, opts)
         frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
         notes.append(f"{len(frames)} adaptive keys")
-    return BakePlan(target, keys, frames, t, rot, s, prop, notes, turns)
+    p = BakePlan(target, keys, frames, t, rot, s, prop, notes, turns, written, left)
+    if p.partial:
+        p.notes.append(p.partial)
+    return p
 
 
 def apply(p: BakePlan) -> None:
     """Write a plan's keys (only after every plan of an operation succeeded)."""
     tg = p.target
-    channels.write_channel(tg.ob, tg.owner, tg.path, "location", p.frames, p.location)
-    channels.write_channel(tg.ob, tg.owner, tg.path, p.rotation_prop, p.frames, p.rotation)
-    channels.write_channel(tg.ob, tg.owner, tg.path, "scale", p.frames, p.scale)
+    values = {"location": ("location", p.location), "rotation": (p.rotation_prop, p.rotation),
+              "scale": ("scale", p.scale)}
+    for c in p.written:
+        prop, v = values[c]
+        channels.write_channel(tg.ob, tg.owner, tg.path, prop, p.frames, v)
 
 
-def bake(targets, opts: BakeOptions):
-    """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails."""
+def bake(targets, opts: BakeOptions, skipped=None):
+    """Plan every target, then apply all; returns (plans, errors). Nothing is written if any fails.
+
+    skipped: a list that collects the targets with nothing to bake (Skipped: fewer than two keys in
+    the range, or every channel locked) as (label, reason); a selection with nothing to bake at all is
+    an error. Without it (None) such a target is an error, as any other."""
     errors = action_api.shared_action_errors(targets) + action_api.played_by_nla_errors(targets)
     if errors:
         return [], errors
-    plans = []
+    plans, passed = [], []
     for t in targets:
         try:
             plans.append(plan(t, opts))
+        except Skipped as why:
+            if skipped is None:
+                errors.append(str(why))
+            else:
+                passed.append((t.label, str(why)))
         except BakeError as err:
             errors.append(str(err))
         except ValueError as err:  # rotkit's own validation (e.g. a zero quaternion key)
             errors.append(f"{t.label}: {err}")
     errors += _shared_curve_conflicts(plans)
+    if not plans and passed and not errors:
+        errors.append(f"nothing to bake: none of the {len(passed)} target(s) has two keys in the frame range and "
+                      f"an unlocked channel (e.g. {passed[0][1]})")
     if errors:
         return [], errors
+    if skipped is not None:
+        skipped += passed
     for p in plans:
         apply(p)
     return plans, []

@@ -69,7 +69,8 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
             frame_end=scene.frame_end if self.use_frame_range else None,
         )
         targets = [t for t in targets_from_context(context) if action_api.fcurves(t.ob) is not None]
-        plans, errors = bake.bake(targets, opts)
+        skipped = []
+        plans, errors = bake.bake(targets, opts, skipped)
         for e in errors:
             self.report({"ERROR"}, e)
         if errors:
@@ -79,8 +80,24 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
             for w in p.warnings:
                 self.report({"WARNING"}, w)
         keys = sum(len(p.frames) for p in plans)
-        self.report({"INFO"}, f"Baked screw motion for {len(plans)} target(s): {keys} keys per channel in total")
+        partial = {}
+        for p in plans:
+            if p.partial:
+                partial.setdefault(p.partial, []).append(p.target.owner.name)
+        for what, names in sorted(partial.items()):
+            self.report({"INFO"}, f"Baked {what}: {_names(names)}")
+        if skipped:
+            self.report({"INFO"}, f"Skipped {len(skipped)} target(s) with nothing to bake (fewer than two keys, or "
+                                  f"every channel locked): {_names(label for label, _ in skipped)}")
+        self.report({"INFO"}, f"Baked screw motion for {len(plans)} target(s): {keys} keys per channel in total"
+                              + (f"; skipped {len(skipped)} with nothing to bake" if skipped else ""))
         return {"FINISHED"}
+
+
+def _names(names, most=8) -> str:
+    """'a, b, c' or 'a, b, ... (+12 more)'."""
+    names = list(names)
+    return ", ".join(names[:most]) + (f", ... (+{len(names) - most} more)" if len(names) > most else "")
 
 
 _classes = (ROTKIT_OT_bake_screw,)
