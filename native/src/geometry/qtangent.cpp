@@ -1,0 +1,191 @@
+#include "rotkit/geometry/qtangent.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rotkit/math/quat.hpp"
+
+namespace rotkit::geometry {
+
+namespace {
+
+bool usable(const vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0);
+}
+
+// +1 for x >= 0 (and -0.0), -1 below: the octahedral fold's sign.
+double sign_not_zero(double x) { return x < 0.0 ? -1.0 : 1.0; }
+
+// Round to nearest, halves up, of `scale` (c + 1) / 2 for c clamped to [-1, 1]: a unorm code.
+unsigned unorm(double c, double scale) {
+  const double x = std::floor(scale * (0.5 * std::clamp(c, -1.0, 1.0) + 0.5) + 0.5);
+  return static_cast<unsigned>(std::clamp(x, 0.0, scale));
+}
+
+// The inverse of unorm: 2 code / scale - 1.
+double from_unorm(unsigned code, double scale) { return 2.0 * static_cast<double>(code) / scale - 1.0; }
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+}  // namespace
+
+vec3 perpendicular_unit(const vec3& n) {
+  // Duff et al. 2017, "Building an orthonormal basis, revisited": the first
+  // basis vector of their branchless frame (unit and perpendicular to n).
+  const double s = std::copysign(1.0, n.z);
+  const double a = -1.0 / (s + n.z);
+  const double b = n.x * n.y * a;
+  return vec_normalize(vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x));
+}
+
+unsigned orthonormal_tangent_frame(const vec3& tangent, const vec3& normal, vec3* t, vec3* n) {
+  unsigned flags = kFallbackNone;
+  if (usable(normal)) {
+    *n = vec_normalize(normal);
+  } else {
+    *n = vec3(0.0, 0.0, 1.0);
+    flags |= kFallbackNormal;
+  }
+  if (usable(tangent)) {
+    const vec3 u = vec_normalize(tangent);
+    const vec3 p = u - glm::dot(u, *n) * *n;
+    const double len = glm::length(p);
+    if (len > kTangentParallelSine) {
+      // A second Gram-Schmidt pass removes the N part the first one left by rounding.
+      const vec3 p1 = p / len;
+      const vec3 p2 = p1 - glm::dot(p1, *n) * *n;
+      *t = p2 / glm::length(p2);
+      return flags;
+    }
+  }
+  *t = perpendicular_unit(*n);
+  return flags | kFallbackTangent;
+}
+
+quat qtangent_with_sign(const quat& q, double sign) {
+  quat r = quat_canonical(quat_normalize(q));
+  if (!(r.w >= kQTangentBias)) {
+    // Raise w to the bias and shrink the vector part to keep |r| = 1 (it is
+    // non-zero: |v|^2 = 1 - w^2 > 1 - bias^2).
+    const double v2 = r.x * r.x + r.y * r.y + r.z * r.z;
+    const double s = std::sqrt((1.0 - kQTangentBias * kQTangentBias) / v2);
+    r = quat(kQTangentBias, r.x * s, r.y * s, r.z * s);
+  }
+  return sign < 0.0 ? -r : r;
+}
+
+unsigned qtangent_encode(const vec3& tangent, const vec3& normal, double sign, quat* q) {
+  vec3 t, n;
+  const unsigned flags = orthonormal_tangent_frame(tangent, normal, &t, &n);
+  // Columns (T, N x T, N): a proper rotation for either handedness; the sign goes into w.
+  const mat3 R(t, glm::cross(n, t), n);
+  *q = qtangent_with_sign(quat_from_matrix(R), sign);
+  return flags;
+}
+
+TangentFrame qtangent_decode(const quat& q) {
+  const mat3 R = matrix_from_quat(q);
+  return TangentFrame{R[0], R[2], q.w < 0.0 ? -1.0 : 1.0};
+}
+
+void qtangent_to_int16(const quat& q, std::int16_t code[4]) {
+  const quat u = quat_normalize(q);
+  const double c[4] = {u.w, u.x, u.y, u.z};
+  for (int i = 0; i < 4; ++i) code[i] = static_cast<std::int16_t>(std::lround(std::clamp(c[i], -1.0, 1.0) * 32767.0));
+}
+
+quat qtangent_from_int16(const std::int16_t code[4]) {
+  double c[4];
+  for (int i = 0; i < 4; ++i) c[i] = std::max(static_cast<double>(code[i]) / 32767.0, -1.0);
+  return quat_normalize(quat(c[0], c[1], c[2], c[3]));
+}
+
+void qtangent_to_rgba8(const quat& q, std::uint8_t code[4]) {
+  const quat u = quat_normalize(q);
+  const double c[4] = {u.w, u.x, u.y, u.z};
+  for (int i = 0; i < 4; ++i) code[i] = static_cast<std::uint8_t>(unorm(c[i], 255.0));
+}
+
+quat qtangent_from_rgba8(const std::uint8_t code[4]) {
+  double c[4];
+  for (int i = 0; i < 4; ++i) c[i] = from_unorm(code[i], 255.0);
+  return quat_normalize(quat(c[0], c[1], c[2], c[3]));
+}
+
+std::uint32_t qtangent_to_smallest3(const quat& q) {
+  const quat u = quat_normalize(q);
+  double c[4] = {u.w, u.x, u.y, u.z};
+  int big = 0;
+  for (int i = 1; i < 4; ++i)
+    if (std::abs(c[i]) > std::abs(c[big])) big = i;
+  const double flip = c[big] < 0.0 ? -1.0 : 1.0;  // q or -q: the dropped component positive
+  std::uint32_t code = static_cast<std::uint32_t>(big) << 30;
+  int slot = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (i == big) continue;
+    code |= static_cast<std::uint32_t>(unorm(flip * c[i] * kSqrt2, 1023.0)) << (10 * slot);
+    ++slot;
+  }
+  return code;
+}
+
+quat qtangent_from_smallest3(std::uint32_t code, double sign) {
+  const int big = static_cast<int>(code >> 30);
+  double c[4];
+  double sum = 0.0;
+  int slot = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (i == big) continue;
+    c[i] = from_unorm((code >> (10 * slot)) & 1023u, 1023.0) / kSqrt2;
+    sum += c[i] * c[i];
+    ++slot;
+  }
+  c[big] = std::sqrt(std::max(0.0, 1.0 - sum));
+  return qtangent_with_sign(quat(c[0], c[1], c[2], c[3]), sign);
+}
+
+void octahedral_from_unit(const vec3& v, double* u, double* w) {
+  const double l1 = std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+  double x = v.x / l1, y = v.y / l1;
+  if (v.z < 0.0) {  // fold the lower half over the diagonals
+    const double fx = (1.0 - std::abs(y)) * sign_not_zero(x);
+    y = (1.0 - std::abs(x)) * sign_not_zero(y);
+    x = fx;
+  }
+  *u = x;
+  *w = y;
+}
+
+vec3 unit_from_octahedral(double u, double w) {
+  vec3 p(u, w, 1.0 - std::abs(u) - std::abs(w));
+  if (p.z < 0.0) {  // unfold (|p|_1 stays 1)
+    const double x = (1.0 - std::abs(p.y)) * sign_not_zero(p.x);
+    p.y = (1.0 - std::abs(p.x)) * sign_not_zero(p.y);
+    p.x = x;
+  }
+  return p / glm::length(p);
+}
+
+unsigned octahedral_frame_encode(const vec3& tangent, const vec3& normal, double sign, int bits,
+                                 std::uint16_t code[4]) {
+  vec3 t, n;
+  const unsigned flags = orthonormal_tangent_frame(tangent, normal, &t, &n);
+  const double scale = std::ldexp(1.0, bits) - 1.0;
+  double c[4];
+  octahedral_from_unit(n, &c[0], &c[1]);
+  octahedral_from_unit(t, &c[2], &c[3]);
+  for (int i = 0; i < 4; ++i) code[i] = static_cast<std::uint16_t>(unorm(c[i], scale));
+  if (sign < 0.0) code[3] = static_cast<std::uint16_t>(code[3] | 0x8000u);
+  return flags;
+}
+
+TangentFrame octahedral_frame_decode(const std::uint16_t code[4], int bits) {
+  const double scale = std::ldexp(1.0, bits) - 1.0;
+  const unsigned mask = (1u << bits) - 1u;
+  double c[4];
+  for (int i = 0; i < 4; ++i) c[i] = from_unorm(code[i] & mask, scale);
+  return TangentFrame{unit_from_octahedral(c[2], c[3]), unit_from_octahedral(c[0], c[1]),
+                      (code[3] & 0x8000u) ? -1.0 : 1.0};
+}
+
+}  // namespace rotkit::geometry
