@@ -30,6 +30,7 @@ except ImportError:
     sys.path.insert(0, str(ROOT / "build" / "wheel-unpacked"))
     import rotkit
 
+import bpy  # noqa: F401  (mathutils comes with the bpy module)
 import mathutils
 import numpy as np
 from scipy.spatial.transform import Rotation

@@ -32,7 +32,8 @@ Format take_format(const std::string& name, const char* fn) {
 
 int take_bits(int bits, const char* fn) {
   if (bits < 2 || bits > geo::kOctahedralMaxBits)
-    throw py::value_error(std::string(fn) + ": argument 'bits' must be in 2..15, got " + std::to_string(bits));
+    throw py::value_error(std::string(fn) + ": argument 'bits' must be in 2..15, got " +
+                          std::to_string(bits));
   return bits;
 }
 
@@ -64,25 +65,47 @@ void write_frame(const geo::TangentFrame& f, const Out3& o) {
   *o[2] = f.sign;
 }
 
+// Runs encode(T, N, sign, out) -> FrameFallback bits over the broadcast frames:
+// the codes, and the fallback mask as uint8 when asked for (else not even stored).
+template <class Encode>
+py::object encode_frames(const char* fn, py::handle t_obj, py::handle n_obj, py::handle s_obj,
+                         bool return_degenerate, const char* dtype, Encode encode) {
+  Arg t = arg(t_obj, fn, "tangents", {3});
+  Arg n = arg(n_obj, fn, "normals", {3});
+  Arg s = arg(s_obj, fn, "signs", {});
+  const std::array<const char*, 3> names = {"tangents", "normals", "signs"};
+  const std::array<const Arg*, 3> args = {&t, &n, &s};
+  if (!return_degenerate) {
+    auto out = run_batch<3, 1>(fn, names, args, {Shape{4}}, [&encode](const In3& in, const Out1& o) {
+      if (!is_sign(*in[2])) return Fail{2, kNotSign};
+      encode(vec3_from(in[0]), vec3_from(in[1]), *in[2], o[0]);
+      return kOk;
+    });
+    return dtype ? as_codes(out[0], dtype) : result(out[0]);
+  }
+  auto out = run_batch<3, 2>(fn, names, args, {Shape{4}, Shape{}}, [&encode](const In3& in, const Out2& o) {
+    if (!is_sign(*in[2])) return Fail{2, kNotSign};
+    *o[1] = encode(vec3_from(in[0]), vec3_from(in[1]), *in[2], o[0]);
+    return kOk;
+  });
+  return py::make_tuple(dtype ? as_codes(out[0], dtype) : result(out[0]), as_codes(out[1], "uint8"));
+}
+
 py::object qtangent_encode_py(py::handle t_obj, py::handle n_obj, py::handle s_obj, bool return_degenerate) {
-  const char* fn = "qtangent_encode";
-  Arg t = arg(t_obj, fn, "tangents", {3}), n = arg(n_obj, fn, "normals", {3}), s = arg(s_obj, fn, "signs", {});
-  auto out = run_batch<3, 2>(fn, {"tangents", "normals", "signs"}, {&t, &n, &s}, {Shape{4}, Shape{}},
-                             [](const In3& in, const Out2& o) {
-                               if (!is_sign(*in[2])) return Fail{2, kNotSign};
-                               quat q;
-                               *o[1] = geo::qtangent_encode(vec3_from(in[0]), vec3_from(in[1]), *in[2], &q);
-                               quat_to_wxyz(q, o[0]);
-                               return kOk;
-                             });
-  if (!return_degenerate) return result(out[0]);
-  return py::make_tuple(result(out[0]), as_codes(out[1], "uint8"));
+  return encode_frames("qtangent_encode", t_obj, n_obj, s_obj, return_degenerate, nullptr,
+                       [](const vec3& t, const vec3& n, double sign, double* out) {
+                         quat q;
+                         const unsigned flags = geo::qtangent_encode(t, n, sign, &q);
+                         quat_to_wxyz(q, out);
+                         return flags;
+                       });
 }
 
 py::tuple qtangent_decode_py(py::handle q_obj) {
   const char* fn = "qtangent_decode";
   Arg q = arg(q_obj, fn, "q", {4});
-  auto out = run_batch<1, 3>(fn, {"q"}, {&q}, {Shape{3}, Shape{3}, Shape{}}, [](const In1& in, const Out3& o) {
+  const std::array<Shape, 3> cores = {Shape{3}, Shape{3}, Shape{}};
+  auto out = run_batch<1, 3>(fn, {"q"}, {&q}, cores, [](const In1& in, const Out3& o) {
     const quat qq = quat_from_wxyz(in[0]);
     if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
     write_frame(geo::qtangent_decode(qq), o);
@@ -122,20 +145,20 @@ py::object qtangent_dequantize_py(py::handle codes_obj, const std::string& forma
   if (f == Format::smallest3) {
     if (signs_obj.is_none())
       throw py::value_error(std::string(fn) +
-                            ": argument 'signs' is required for format 'smallest3_1010102', which does not store "
-                            "the handedness (pass the bitangent signs, or 1 for right-handed frames)");
+                            ": argument 'signs' is required for format 'smallest3_1010102', which does not "
+                            "store the handedness (pass the bitangent signs, or 1 for right-handed frames)");
     Arg c = arg(codes_obj, fn, "codes", {}), s = arg(signs_obj, fn, "signs", {});
-    auto out = run_batch<2, 1>(fn, {"codes", "signs"}, {&c, &s}, {Shape{4}}, [](const In2& in, const Out1& o) {
+    auto body = [](const In2& in, const Out1& o) {
       if (!in_range(in[0], 1, 0.0, 4294967295.0)) return Fail{0, "has a code outside 0..2**32 - 1"};
       if (!is_sign(*in[1])) return Fail{1, kNotSign};
       quat_to_wxyz(geo::qtangent_from_smallest3(static_cast<std::uint32_t>(*in[0]), *in[1]), o[0]);
       return kOk;
-    });
-    return result(out[0]);
+    };
+    return result(run_batch<2, 1>(fn, {"codes", "signs"}, {&c, &s}, {Shape{4}}, body)[0]);
   }
   if (!signs_obj.is_none())
-    throw py::value_error(std::string(fn) + ": argument 'signs' is only for format 'smallest3_1010102'; '" + format +
-                          "' stores the handedness in the sign of w");
+    throw py::value_error(std::string(fn) + ": argument 'signs' is only for format 'smallest3_1010102'; '" +
+                          format + "' stores the handedness in the sign of w");
   Arg c = arg(codes_obj, fn, "codes", {4});
   auto out = run_batch<1, 1>(fn, {"codes"}, {&c}, {Shape{4}}, [f](const In1& in, const Out1& o) {
     if (f == Format::int16) {
@@ -159,18 +182,13 @@ py::object octahedral_encode_py(py::handle t_obj, py::handle n_obj, py::handle s
                                 bool return_degenerate) {
   const char* fn = "octahedral_encode";
   take_bits(bits, fn);
-  Arg t = arg(t_obj, fn, "tangents", {3}), n = arg(n_obj, fn, "normals", {3}), s = arg(s_obj, fn, "signs", {});
-  auto out = run_batch<3, 2>(fn, {"tangents", "normals", "signs"}, {&t, &n, &s}, {Shape{4}, Shape{}},
-                             [bits](const In3& in, const Out2& o) {
-                               if (!is_sign(*in[2])) return Fail{2, kNotSign};
-                               std::uint16_t c[4];
-                               *o[1] = geo::octahedral_frame_encode(vec3_from(in[0]), vec3_from(in[1]), *in[2],
-                                                                    bits, c);
-                               for (int i = 0; i < 4; ++i) o[0][i] = c[i];
-                               return kOk;
-                             });
-  if (!return_degenerate) return as_codes(out[0], "uint16");
-  return py::make_tuple(as_codes(out[0], "uint16"), as_codes(out[1], "uint8"));
+  return encode_frames(fn, t_obj, n_obj, s_obj, return_degenerate, "uint16",
+                       [bits](const vec3& t, const vec3& n, double sign, double* out) {
+                         std::uint16_t c[4];
+                         const unsigned flags = geo::octahedral_frame_encode(t, n, sign, bits, c);
+                         for (int i = 0; i < 4; ++i) out[i] = c[i];
+                         return flags;
+                       });
 }
 
 py::tuple octahedral_decode_py(py::handle codes_obj, int bits) {
@@ -179,14 +197,13 @@ py::tuple octahedral_decode_py(py::handle codes_obj, int bits) {
   require_integer_dtype(codes_obj, fn, "codes");
   Arg c = arg(codes_obj, fn, "codes", {4});
   const double top = static_cast<double>((1u << bits) - 1u);
-  auto out = run_batch<1, 3>(fn, {"codes"}, {&c}, {Shape{3}, Shape{3}, Shape{}}, [bits, top](const In1& in,
-                                                                                              const Out3& o) {
-    if (!in_range(in[0], 3, 0.0, top) || !in_range(in[0] + 3, 1, 0.0, 65535.0))
-      return Fail{0, "has a code outside 0..2**bits - 1 (the last word: plus the sign bit 15)"};
+  constexpr const char* kOutside = "has a code outside 0..2**bits - 1 (the last word: plus the sign bit 15)";
+  const std::array<Shape, 3> cores = {Shape{3}, Shape{3}, Shape{}};
+  auto out = run_batch<1, 3>(fn, {"codes"}, {&c}, cores, [bits, top](const In1& in, const Out3& o) {
+    if (!in_range(in[0], 3, 0.0, top) || !in_range(in[0] + 3, 1, 0.0, 65535.0)) return Fail{0, kOutside};
     const std::uint16_t c16[4] = {static_cast<std::uint16_t>(in[0][0]), static_cast<std::uint16_t>(in[0][1]),
                                   static_cast<std::uint16_t>(in[0][2]), static_cast<std::uint16_t>(in[0][3])};
-    if ((c16[3] & 0x7FFFu) > static_cast<unsigned>(top))
-      return Fail{0, "has a code outside 0..2**bits - 1 (the last word: plus the sign bit 15)"};
+    if ((c16[3] & 0x7FFFu) > static_cast<unsigned>(top)) return Fail{0, kOutside};
     write_frame(geo::octahedral_frame_decode(c16, bits), o);
     return kOk;
   });

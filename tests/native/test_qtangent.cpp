@@ -10,7 +10,9 @@ namespace rotkit::geometry {
 namespace {
 
 // Angle between two vectors, atan2 form (exact near 0).
-double angle(const vec3& a, const vec3& b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); }
+double angle(const vec3& a, const vec3& b) {
+  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
 
 // A random right-handed orthonormal frame from an axis-angle rotation (Rodrigues,
 // written out in testing.hpp independently of rotkit) and that rotation's

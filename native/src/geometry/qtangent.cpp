@@ -9,8 +9,34 @@ namespace rotkit::geometry {
 
 namespace {
 
+// Finite and not zero.
 bool usable(const vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0);
+  const bool finite = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  return finite && (v.x != 0.0 || v.y != 0.0 || v.z != 0.0);
+}
+
+// Quaternion (any sign, unit to rounding) of an orthonormal R with det +1, by
+// Shepperd's method with selects instead of quat_from_matrix's 4-way branch
+// (random frames mispredict it every other time; this is the encoder's inner
+// loop, about a third faster so): with d = (4w^2, 4x^2, 4y^2, 4z^2) from the
+// diagonal, row k of the symmetric table below is 4 q_k q, and the largest
+// d_k gives q = row_k / (2 sqrt(d_k)) with no small divisor.
+quat shepperd(const mat3& R) {
+  auto r = [&](int i, int j) { return R[j][i]; };  // row i, column j
+  const double d0 = 1.0 + r(0, 0) + r(1, 1) + r(2, 2), d1 = 1.0 + r(0, 0) - r(1, 1) - r(2, 2);
+  const double d2 = 1.0 - r(0, 0) + r(1, 1) - r(2, 2), d3 = 1.0 - r(0, 0) - r(1, 1) + r(2, 2);
+  const double wx = r(2, 1) - r(1, 2), wy = r(0, 2) - r(2, 0), wz = r(1, 0) - r(0, 1);  // 4wx, 4wy, 4wz
+  const double xy = r(0, 1) + r(1, 0), xz = r(0, 2) + r(2, 0), yz = r(1, 2) + r(2, 1);  // 4xy, 4xz, 4yz
+  // Rows (d0, wx, wy, wz), (wx, d1, xy, xz), (wy, xy, d2, yz), (wz, xz, yz, d3): pick the
+  // largest diagonal's by selects.
+  const bool a1 = d1 > d0, b3 = d3 > d2;
+  const double da = a1 ? d1 : d0, db = b3 ? d3 : d2;
+  const bool hi = db > da;
+  const double dk = hi ? db : da;
+  const double ra0 = a1 ? wx : d0, ra1 = a1 ? d1 : wx, ra2 = a1 ? xy : wy, ra3 = a1 ? xz : wz;
+  const double rb0 = b3 ? wz : wy, rb1 = b3 ? xz : xy, rb2 = b3 ? yz : d2, rb3 = b3 ? d3 : yz;
+  const double h = 0.5 / std::sqrt(dk);
+  return quat((hi ? rb0 : ra0) * h, (hi ? rb1 : ra1) * h, (hi ? rb2 : ra2) * h, (hi ? rb3 : ra3) * h);
 }
 
 // +1 for x >= 0 (and -0.0), -1 below: the octahedral fold's sign.
@@ -40,21 +66,36 @@ vec3 perpendicular_unit(const vec3& n) {
 
 unsigned orthonormal_tangent_frame(const vec3& tangent, const vec3& normal, vec3* t, vec3* n) {
   unsigned flags = kFallbackNone;
-  if (usable(normal)) {
-    *n = vec_normalize(normal);
-  } else {
-    *n = vec3(0.0, 0.0, 1.0);
+  vec3 nv = normal;
+  if (!usable(nv)) {
+    nv = vec3(0.0, 0.0, 1.0);
     flags |= kFallbackNormal;
   }
+  double n2 = glm::dot(nv, nv);
+  if (!(n2 >= 1e-100 && n2 <= 1e100)) {  // far from 1: to unit length first (no under/overflow below)
+    nv = vec_normalize(nv);
+    n2 = glm::dot(nv, nv);
+  }
+  *n = nv * (1.0 / std::sqrt(n2));
   if (usable(tangent)) {
-    const vec3 u = vec_normalize(tangent);
-    const vec3 p = u - glm::dot(u, *n) * *n;
-    const double len = glm::length(p);
-    if (len > kTangentParallelSine) {
-      // A second Gram-Schmidt pass removes the N part the first one left by rounding.
-      const vec3 p1 = p / len;
-      const vec3 p2 = p1 - glm::dot(p1, *n) * *n;
-      *t = p2 / glm::length(p2);
+    vec3 u = tangent;
+    double u2 = glm::dot(u, u);
+    if (!(u2 >= 1e-100 && u2 <= 1e100)) {
+      u = vec_normalize(u);
+      u2 = glm::dot(u, u);
+    }
+    // T minus its N part, times |N|^2 (no division): p = T |N|^2 - (T . N) N.
+    const vec3 p = u * n2 - glm::dot(u, nv) * nv;
+    const double p2 = glm::dot(p, p), scale2 = u2 * n2 * n2;  // |p|^2 = sin^2(T, N) scale2
+    if (p2 > kTangentParallelSine * kTangentParallelSine * scale2) {
+      const vec3 p1 = p * (1.0 / std::sqrt(p2));
+      if (p2 >= 0.25 * scale2) {
+        *t = p1;  // the N part left by rounding is a few ulp
+        return flags;
+      }
+      // T was near N: a second Gram-Schmidt pass removes the N part the first left (~ulp / sin).
+      const vec3 p3 = p1 - glm::dot(p1, *n) * *n;
+      *t = p3 * (1.0 / std::sqrt(glm::dot(p3, p3)));
       return flags;
     }
   }
@@ -71,7 +112,7 @@ quat qtangent_with_sign(const quat& q, double sign) {
     const double s = std::sqrt((1.0 - kQTangentBias * kQTangentBias) / v2);
     r = quat(kQTangentBias, r.x * s, r.y * s, r.z * s);
   }
-  return sign < 0.0 ? -r : r;
+  return r * (sign < 0.0 ? -1.0 : 1.0);
 }
 
 unsigned qtangent_encode(const vec3& tangent, const vec3& normal, double sign, quat* q) {
@@ -79,7 +120,10 @@ unsigned qtangent_encode(const vec3& tangent, const vec3& normal, double sign, q
   const unsigned flags = orthonormal_tangent_frame(tangent, normal, &t, &n);
   // Columns (T, N x T, N): a proper rotation for either handedness; the sign goes into w.
   const mat3 R(t, glm::cross(n, t), n);
-  *q = qtangent_with_sign(quat_from_matrix(R), sign);
+  quat r = shepperd(R);  // unit to a few ulp: one Newton step for 1 / |r| (no sqrt, no division)
+  r = r * ((1.5 - 0.5 * glm::dot(r, r)) * std::copysign(1.0, r.w));  // and w >= 0 by a multiply
+  if (!(r.w >= kQTangentBias)) r = qtangent_with_sign(r, 1.0);
+  *q = r * (sign < 0.0 ? -1.0 : 1.0);
   return flags;
 }
 
@@ -91,7 +135,8 @@ TangentFrame qtangent_decode(const quat& q) {
 void qtangent_to_int16(const quat& q, std::int16_t code[4]) {
   const quat u = quat_normalize(q);
   const double c[4] = {u.w, u.x, u.y, u.z};
-  for (int i = 0; i < 4; ++i) code[i] = static_cast<std::int16_t>(std::lround(std::clamp(c[i], -1.0, 1.0) * 32767.0));
+  for (int i = 0; i < 4; ++i)
+    code[i] = static_cast<std::int16_t>(std::lround(std::clamp(c[i], -1.0, 1.0) * 32767.0));
 }
 
 quat qtangent_from_int16(const std::int16_t code[4]) {
