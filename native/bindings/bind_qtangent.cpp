@@ -8,6 +8,7 @@
 #include "batch.hpp"
 #include "bind.hpp"
 #include "checks.hpp"
+#include "parallel.hpp"
 #include "rotkit/geometry/qtangent.hpp"
 
 namespace rotkit::bind {
@@ -67,12 +68,18 @@ void write_frame(const geo::TangentFrame& f, const Out3& o) {
 
 // Runs encode(T, N, sign, out) -> FrameFallback bits over the broadcast frames:
 // the codes, and the fallback mask as uint8 when asked for (else not even stored).
+struct FrameArgs {
+  Arg t, n, s;
+  FrameArgs(const char* fn, py::handle t_obj, py::handle n_obj, py::handle s_obj)
+      : t(arg(t_obj, fn, "tangents", {3})),
+        n(arg(n_obj, fn, "normals", {3})),
+        s(arg(s_obj, fn, "signs", {})) {}
+};
+
 template <class Encode>
-py::object encode_frames(const char* fn, py::handle t_obj, py::handle n_obj, py::handle s_obj,
-                         bool return_degenerate, const char* dtype, Encode encode) {
-  Arg t = arg(t_obj, fn, "tangents", {3});
-  Arg n = arg(n_obj, fn, "normals", {3});
-  Arg s = arg(s_obj, fn, "signs", {});
+py::object encode_frames(const char* fn, const FrameArgs& a, bool return_degenerate, const char* dtype,
+                         Encode encode) {
+  const Arg &t = a.t, &n = a.n, &s = a.s;
   const std::array<const char*, 3> names = {"tangents", "normals", "signs"};
   const std::array<const Arg*, 3> args = {&t, &n, &s};
   if (!return_degenerate) {
@@ -91,14 +98,48 @@ py::object encode_frames(const char* fn, py::handle t_obj, py::handle n_obj, py:
   return py::make_tuple(dtype ? as_codes(out[0], dtype) : result(out[0]), as_codes(out[1], "uint8"));
 }
 
+// The fast path of qtangent_encode: tangents, normals and signs of one batch
+// shape (no broadcasting), all finite, every sign +-1 (checked here in one
+// pass); the core's two-lane job then runs on two threads. Returns None when
+// these do not hold, so the caller takes run_batch, which names the problem.
+// The fast path of qtangent_encode: tangents, normals and signs of one batch
+// shape (no broadcasting), all finite, every sign +-1 (checked here in one
+// pass); the core's two-lane job then runs on two threads. Returns None when
+// these do not hold, and the caller takes run_batch, which names the problem.
+py::object qtangent_encode_job(const FrameArgs& a, bool return_degenerate) {
+  if (a.t.batch != a.n.batch || a.t.batch != a.s.batch) return py::none();
+  const std::size_t count = static_cast<std::size_t>(a.s.array.size());
+  const double *tp = a.t.data(), *np = a.n.data(), *sp = a.s.data();
+  bool valid = all_finite(tp, 3 * count) && all_finite(np, 3 * count);
+  for (std::size_t i = 0; valid && i < count; ++i) valid = is_sign(sp[i]);
+  if (!valid) return py::none();
+  Array q = make_out(a.s.batch, {4});
+  py::array_t<std::uint8_t> flags;
+  if (return_degenerate) flags = py::array_t<std::uint8_t>(a.s.batch);
+  double* qp = q.mutable_data();
+  std::uint8_t* fp = return_degenerate ? flags.mutable_data() : nullptr;
+  {
+    py::gil_scoped_release nogil;
+    split_in_two(count, kParallelItems, [&](std::size_t i0, std::size_t i1) {
+      geo::qtangent_encode_n(tp + 3 * i0, np + 3 * i0, sp + i0, i1 - i0, qp + 4 * i0, fp ? fp + i0 : nullptr);
+    });
+  }
+  if (!return_degenerate) return result(q);
+  return py::make_tuple(result(q), flags.ndim() == 0 ? py::object(flags[py::tuple()]) : py::object(flags));
+}
+
 py::object qtangent_encode_py(py::handle t_obj, py::handle n_obj, py::handle s_obj, bool return_degenerate) {
-  return encode_frames("qtangent_encode", t_obj, n_obj, s_obj, return_degenerate, nullptr,
-                       [](const vec3& t, const vec3& n, double sign, double* out) {
-                         quat q;
-                         const unsigned flags = geo::qtangent_encode(t, n, sign, &q);
-                         quat_to_wxyz(q, out);
-                         return flags;
-                       });
+  const char* fn = "qtangent_encode";
+  const FrameArgs a(fn, t_obj, n_obj, s_obj);
+  py::object fast = qtangent_encode_job(a, return_degenerate);
+  if (!fast.is_none()) return fast;
+  auto encode = [](const vec3& t, const vec3& n, double sign, double* out) {
+    quat q;
+    const unsigned flags = geo::qtangent_encode(t, n, sign, &q);
+    quat_to_wxyz(q, out);
+    return flags;
+  };
+  return encode_frames(fn, a, return_degenerate, nullptr, encode);
 }
 
 py::tuple qtangent_decode_py(py::handle q_obj) {
@@ -182,7 +223,7 @@ py::object octahedral_encode_py(py::handle t_obj, py::handle n_obj, py::handle s
                                 bool return_degenerate) {
   const char* fn = "octahedral_encode";
   take_bits(bits, fn);
-  return encode_frames(fn, t_obj, n_obj, s_obj, return_degenerate, "uint16",
+  return encode_frames(fn, FrameArgs(fn, t_obj, n_obj, s_obj), return_degenerate, "uint16",
                        [bits](const vec3& t, const vec3& n, double sign, double* out) {
                          std::uint16_t c[4];
                          const unsigned flags = geo::octahedral_frame_encode(t, n, sign, bits, c);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "testing.hpp"
 
@@ -142,6 +143,49 @@ TEST(QTangent, FallbackTangentIsAUnitPerpendicular) {
     EXPECT_NEAR(glm::dot(p, n), 0.0, 1e-15);
   }
   EXPECT_EQ(perpendicular_unit(vec3(0.0, 0.0, 1.0)), vec3(1.0, 0.0, 0.0));
+}
+
+TEST(QTangent, BatchJobIsBitForBitThePerFrameEncoder) {
+  // Random non-unit, non-perpendicular frames mixed with the special ones (fallbacks,
+  // half turns that get the bias, huge and tiny vectors), in an odd count.
+  std::mt19937_64 rng(2205);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> t, n, s;
+  auto add = [&](const vec3& a, const vec3& b, double sign) {
+    t.insert(t.end(), {a.x, a.y, a.z});
+    n.insert(n.end(), {b.x, b.y, b.z});
+    s.push_back(sign);
+  };
+  for (int i = 0; i < 20001; ++i) {
+    const vec3 a = testing::random_vec(rng), b = testing::random_vec(rng);
+    switch (i % 10) {
+      case 3: add(vec3(0.0), b, 1.0); break;
+      case 5: add(b * 3.0, b, -1.0); break;
+      case 6: add(a, vec3(nan, 0.0, 0.0), 1.0); break;
+      case 7: {
+        const mat3 R = testing::rodrigues(a, M_PI);
+        add(R[0], R[2], -1.0);
+        break;
+      }
+      case 8: add(a * 1e-160, b * 1e170, 1.0); break;
+      default: add(a, b, random_sign(rng));
+    }
+  }
+  const std::size_t count = s.size();
+  std::vector<double> q(4 * count);
+  std::vector<std::uint8_t> flags(count, 255);
+  qtangent_encode_n(t.data(), n.data(), s.data(), count, q.data(), flags.data());
+  for (std::size_t i = 0; i < count; ++i) {
+    quat want;
+    const unsigned f = qtangent_encode(vec3_from(&t[3 * i]), vec3_from(&n[3 * i]), s[i], &want);
+    ASSERT_EQ(flags[i], f) << i;
+    const double w[4] = {want.w, want.x, want.y, want.z};
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(q[4 * i + k], w[k]) << i << " " << k;  // exactly
+  }
+  // and without the fallback output
+  std::vector<double> q2(4 * count);
+  qtangent_encode_n(t.data(), n.data(), s.data(), count, q2.data(), nullptr);
+  EXPECT_EQ(q, q2);
 }
 
 // --- Quantizers: each within the bound its bits allow (docs/qtangent.md derives them).

@@ -297,3 +297,16 @@ def test_shapes_broadcast_and_single_values():
 def test_bad_input_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_batch_job_and_broadcast_paths_agree_bit_for_bit(rng):
+    # Same batch shape everywhere: the two-lane job; a (1,)-shaped sign broadcast: one frame at a time.
+    t, n = rng.normal(size=(20001, 3)), rng.normal(size=(20001, 3))
+    t[::7] = 0  # fallbacks mixed in
+    R = Rotation.from_rotvec(np.pi * n[::11] / np.linalg.norm(n[::11], axis=-1, keepdims=True)).as_matrix()
+    t[::11], n[::11] = R[:, :, 0], R[:, :, 2]  # half turns: the bias
+    for sign in (1.0, -1.0):
+        fast, bad_fast = rotkit.qtangent_encode(t, n, np.full(len(t), sign), return_degenerate=True)
+        slow, bad_slow = rotkit.qtangent_encode(t, n, [sign], return_degenerate=True)
+        assert np.array_equal(fast, slow) and np.array_equal(bad_fast, bad_slow)
+        assert np.array_equal(rotkit.qtangent_encode(t, n, np.full(len(t), sign)), fast)

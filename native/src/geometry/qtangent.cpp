@@ -3,11 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "rotkit/math/quat.hpp"
 
 namespace rotkit::geometry {
 
 namespace {
+
+// Dot products written out, so the two-lane path below does the same operations in the same order.
+double dot3(const vec3& a, const vec3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+double dot4(const quat& a) { return (a.w * a.w + a.x * a.x) + (a.y * a.y + a.z * a.z); }
 
 // Finite and not zero.
 bool usable(const vec3& v) {
@@ -71,22 +79,22 @@ unsigned orthonormal_tangent_frame(const vec3& tangent, const vec3& normal, vec3
     nv = vec3(0.0, 0.0, 1.0);
     flags |= kFallbackNormal;
   }
-  double n2 = glm::dot(nv, nv);
+  double n2 = dot3(nv, nv);
   if (!(n2 >= 1e-100 && n2 <= 1e100)) {  // far from 1: to unit length first (no under/overflow below)
     nv = vec_normalize(nv);
-    n2 = glm::dot(nv, nv);
+    n2 = dot3(nv, nv);
   }
   *n = nv * (1.0 / std::sqrt(n2));
   if (usable(tangent)) {
     vec3 u = tangent;
-    double u2 = glm::dot(u, u);
+    double u2 = dot3(u, u);
     if (!(u2 >= 1e-100 && u2 <= 1e100)) {
       u = vec_normalize(u);
-      u2 = glm::dot(u, u);
+      u2 = dot3(u, u);
     }
     // T minus its N part, times |N|^2 (no division): p = T |N|^2 - (T . N) N.
-    const vec3 p = u * n2 - glm::dot(u, nv) * nv;
-    const double p2 = glm::dot(p, p), scale2 = u2 * n2 * n2;  // |p|^2 = sin^2(T, N) scale2
+    const vec3 p = u * n2 - dot3(u, nv) * nv;
+    const double p2 = dot3(p, p), scale2 = u2 * n2 * n2;  // |p|^2 = sin^2(T, N) scale2
     if (p2 > kTangentParallelSine * kTangentParallelSine * scale2) {
       const vec3 p1 = p * (1.0 / std::sqrt(p2));
       if (p2 >= 0.25 * scale2) {
@@ -94,8 +102,8 @@ unsigned orthonormal_tangent_frame(const vec3& tangent, const vec3& normal, vec3
         return flags;
       }
       // T was near N: a second Gram-Schmidt pass removes the N part the first left (~ulp / sin).
-      const vec3 p3 = p1 - glm::dot(p1, *n) * *n;
-      *t = p3 * (1.0 / std::sqrt(glm::dot(p3, p3)));
+      const vec3 p3 = p1 - dot3(p1, *n) * *n;
+      *t = p3 * (1.0 / std::sqrt(dot3(p3, p3)));
       return flags;
     }
   }
@@ -121,10 +129,107 @@ unsigned qtangent_encode(const vec3& tangent, const vec3& normal, double sign, q
   // Columns (T, N x T, N): a proper rotation for either handedness; the sign goes into w.
   const mat3 R(t, glm::cross(n, t), n);
   quat r = shepperd(R);  // unit to a few ulp: one Newton step for 1 / |r| (no sqrt, no division)
-  r = r * ((1.5 - 0.5 * glm::dot(r, r)) * std::copysign(1.0, r.w));  // and w >= 0 by a multiply
+  r = r * ((1.5 - 0.5 * dot4(r)) * std::copysign(1.0, r.w));  // and w >= 0 by a multiply
   if (!(r.w >= kQTangentBias)) r = qtangent_with_sign(r, 1.0);
   *q = r * (sign < 0.0 ? -1.0 : 1.0);
   return flags;
+}
+
+#if defined(__SSE2__)
+namespace {
+
+// m ? a : b per lane (m all ones or all zeros).
+inline __m128d select(__m128d m, __m128d a, __m128d b) {
+  return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
+}
+
+// Lane k of (a, b, c) loaded from three consecutive vec3 of two frames: x, y, z of frames 0 and 1.
+inline void load_xyz(const double* p, __m128d* x, __m128d* y, __m128d* z) {
+  const __m128d a = _mm_loadu_pd(p), b = _mm_loadu_pd(p + 2), c = _mm_loadu_pd(p + 4);
+  *x = _mm_shuffle_pd(a, b, 2);
+  *y = _mm_shuffle_pd(a, c, 1);
+  *z = _mm_shuffle_pd(b, c, 2);
+}
+
+// Frames i and i + 1 by qtangent_encode's regular path, operation for operation
+// (so bit for bit the same); false in a lane whose frame needs a fallback or the bias.
+inline int encode_two(const double* t, const double* n, const double* s, double* q) {
+  __m128d tx, ty, tz, nx, ny, nz;
+  load_xyz(t, &tx, &ty, &tz);
+  load_xyz(n, &nx, &ny, &nz);
+  const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+  const __m128d lo = _mm_set1_pd(1e-100), hi = _mm_set1_pd(1e100);
+  auto dot = [](__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, __m128d bz) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
+  };
+  const __m128d n2 = dot(nx, ny, nz, nx, ny, nz), u2 = dot(tx, ty, tz, tx, ty, tz);
+  const __m128d tn = dot(tx, ty, tz, nx, ny, nz);
+  const __m128d px = _mm_sub_pd(_mm_mul_pd(tx, n2), _mm_mul_pd(tn, nx));
+  const __m128d py = _mm_sub_pd(_mm_mul_pd(ty, n2), _mm_mul_pd(tn, ny));
+  const __m128d pz = _mm_sub_pd(_mm_mul_pd(tz, n2), _mm_mul_pd(tn, nz));
+  const __m128d p2 = dot(px, py, pz, px, py, pz), scale2 = _mm_mul_pd(_mm_mul_pd(u2, n2), n2);
+  __m128d ok = _mm_and_pd(_mm_and_pd(_mm_cmpge_pd(n2, lo), _mm_cmple_pd(n2, hi)),
+                          _mm_and_pd(_mm_cmpge_pd(u2, lo), _mm_cmple_pd(u2, hi)));
+  ok = _mm_and_pd(ok, _mm_cmpge_pd(p2, _mm_mul_pd(_mm_set1_pd(0.25), scale2)));
+  const __m128d inv_n = _mm_div_pd(one, _mm_sqrt_pd(n2)), inv_p = _mm_div_pd(one, _mm_sqrt_pd(p2));
+  nx = _mm_mul_pd(nx, inv_n), ny = _mm_mul_pd(ny, inv_n), nz = _mm_mul_pd(nz, inv_n);
+  tx = _mm_mul_pd(px, inv_p), ty = _mm_mul_pd(py, inv_p), tz = _mm_mul_pd(pz, inv_p);
+  // B = N x T; Shepperd on the columns (T, B, N) as shepperd() does.
+  const __m128d bx = _mm_sub_pd(_mm_mul_pd(ny, tz), _mm_mul_pd(ty, nz));
+  const __m128d by = _mm_sub_pd(_mm_mul_pd(nz, tx), _mm_mul_pd(tz, nx));
+  const __m128d bz = _mm_sub_pd(_mm_mul_pd(nx, ty), _mm_mul_pd(tx, ny));
+  const __m128d d0 = _mm_add_pd(_mm_add_pd(_mm_add_pd(one, tx), by), nz);
+  const __m128d d1 = _mm_sub_pd(_mm_sub_pd(_mm_add_pd(one, tx), by), nz);
+  const __m128d d2 = _mm_sub_pd(_mm_add_pd(_mm_sub_pd(one, tx), by), nz);
+  const __m128d d3 = _mm_add_pd(_mm_sub_pd(_mm_sub_pd(one, tx), by), nz);
+  const __m128d wx = _mm_sub_pd(bz, ny), wy = _mm_sub_pd(nx, tz), wz = _mm_sub_pd(ty, bx);
+  const __m128d xy = _mm_add_pd(bx, ty), xz = _mm_add_pd(nx, tz), yz = _mm_add_pd(ny, bz);
+  const __m128d a1 = _mm_cmpgt_pd(d1, d0), b3 = _mm_cmpgt_pd(d3, d2);
+  const __m128d da = select(a1, d1, d0), db = select(b3, d3, d2);
+  const __m128d up = _mm_cmpgt_pd(db, da);
+  const __m128d h = _mm_div_pd(half, _mm_sqrt_pd(select(up, db, da)));
+  __m128d qw = _mm_mul_pd(select(up, select(b3, wz, wy), select(a1, wx, d0)), h);
+  __m128d qx = _mm_mul_pd(select(up, select(b3, xz, xy), select(a1, d1, wx)), h);
+  __m128d qy = _mm_mul_pd(select(up, select(b3, yz, d2), select(a1, xy, wy)), h);
+  __m128d qz = _mm_mul_pd(select(up, select(b3, d3, yz), select(a1, xz, wz)), h);
+  // One Newton step for 1 / |q|, times copysign(1, w); then the handedness.
+  const __m128d q2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(qw, qw), _mm_mul_pd(qx, qx)),
+                                _mm_add_pd(_mm_mul_pd(qy, qy), _mm_mul_pd(qz, qz)));
+  const __m128d sign_bit = _mm_set1_pd(-0.0);
+  const __m128d f = _mm_mul_pd(_mm_sub_pd(_mm_set1_pd(1.5), _mm_mul_pd(half, q2)),
+                               _mm_or_pd(_mm_and_pd(qw, sign_bit), one));
+  qw = _mm_mul_pd(qw, f), qx = _mm_mul_pd(qx, f), qy = _mm_mul_pd(qy, f), qz = _mm_mul_pd(qz, f);
+  ok = _mm_and_pd(ok, _mm_cmpge_pd(qw, _mm_set1_pd(kQTangentBias)));
+  const __m128d g = select(_mm_cmplt_pd(_mm_loadu_pd(s), _mm_setzero_pd()), _mm_set1_pd(-1.0), one);
+  qw = _mm_mul_pd(qw, g), qx = _mm_mul_pd(qx, g), qy = _mm_mul_pd(qy, g), qz = _mm_mul_pd(qz, g);
+  _mm_storeu_pd(q, _mm_unpacklo_pd(qw, qx));
+  _mm_storeu_pd(q + 2, _mm_unpacklo_pd(qy, qz));
+  _mm_storeu_pd(q + 4, _mm_unpackhi_pd(qw, qx));
+  _mm_storeu_pd(q + 6, _mm_unpackhi_pd(qy, qz));
+  return _mm_movemask_pd(ok);
+}
+
+}  // namespace
+#endif
+
+void qtangent_encode_n(const double* t, const double* n, const double* s, std::size_t count, double* q,
+                       std::uint8_t* fallback) {
+  auto one = [&](std::size_t i) {
+    quat r;
+    const unsigned f = qtangent_encode(vec3_from(t + 3 * i), vec3_from(n + 3 * i), s[i], &r);
+    quat_to_wxyz(r, q + 4 * i);
+    if (fallback) fallback[i] = static_cast<std::uint8_t>(f);
+  };
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i + 2 <= count; i += 2) {
+    const int ok = encode_two(t + 3 * i, n + 3 * i, s + i, q + 4 * i);
+    if (fallback) fallback[i] = fallback[i + 1] = kFallbackNone;
+    if (!(ok & 1)) one(i);  // rare: a fallback frame or the bias
+    if (!(ok & 2)) one(i + 1);
+  }
+#endif
+  for (; i < count; ++i) one(i);
 }
 
 TangentFrame qtangent_decode(const quat& q) {

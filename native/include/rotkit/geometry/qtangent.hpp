@@ -16,6 +16,7 @@
 //    columns 0 and 2 of R(q); B = sign (N x T).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "rotkit/conventions.hpp"
@@ -63,6 +64,14 @@ quat qtangent_with_sign(const quat& q, double sign);
 // orthonormal_tangent_frame), sign < 0 mirrored, else right-handed.
 // Writes the unit q [w, x, y, z] and returns the FrameFallback bits.
 unsigned qtangent_encode(const vec3& tangent, const vec3& normal, double sign, quat* q);
+
+// qtangent_encode over `count` frames in flat arrays (the job the bindings run):
+//   tangents, normals  #count by 3;  signs  #count (each +1 or -1)
+//   q  #count by 4 [w, x, y, z] out;  fallback  #count FrameFallback bits out (or nullptr)
+// Two frames at a time in SSE2 lanes where they take the regular path (the
+// rest one by one); the results are those of qtangent_encode, bit for bit.
+void qtangent_encode_n(const double* tangents, const double* normals, const double* signs, std::size_t count,
+                       double* q, std::uint8_t* fallback);
 
 // The frame of a QTangent q (any non-zero length): T, N columns 0 and 2 of
 // R(q / |q|), sign -1 if q.w < 0 else +1.
