@@ -82,19 +82,25 @@ def angle(a, b):
     return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.einsum("ij,ij->i", a, b))
 
 
-def bounds():
-    """The worst angle of T and N each format allows (derivations: docs/qtangent.md)."""
+def quantization_bounds():
+    """The worst angle of T and N each format allows from the frame of the encoded q (derivations:
+    docs/qtangent.md); the octahedral pair has no QTangent step, so its bound is the whole one."""
     e3 = 1 / (1023 * math.sqrt(2))
     r = math.sqrt(0.75) + math.sqrt(3) * e3
     b = {
-        "float64 (encode only)": BIAS_ANGLE,
-        "int16": BIAS_ANGLE + 2 * math.asin(1 / 32767),
-        "rgba8": BIAS_ANGLE + 2 * math.asin(2 / 255),
-        "smallest3_1010102": 2 * BIAS_ANGLE + 2 * math.sqrt(3) * e3 / math.sqrt(1 - r * r),
+        "float64 (encode only)": 0.0,
+        "int16": 2 * math.asin(1 / 32767),
+        "rgba8": 2 * math.asin(2 / 255),
+        "smallest3_1010102": BIAS_ANGLE + 2 * math.sqrt(3) * e3 / math.sqrt(1 - r * r),  # + the bias again
     }
     for bits in (15, 10, 8):
         b[f"octahedral {bits}"] = math.asin(3 * math.sqrt(2) / (2**bits - 1))
     return b
+
+
+def bounds():
+    """... and from the input frame: plus the bias of the encoding (QTangent formats)."""
+    return {k: v + (0.0 if k.startswith("octahedral") else BIAS_ANGLE) for k, v in quantization_bounds().items()}
 
 
 BUDGET = {
@@ -112,6 +118,7 @@ def error_table(rng, n):
     R = Rotation.random(n, random_state=rng).as_matrix()
     t, nn, s = R[:, :, 0], R[:, :, 2], np.where(rng.random(n) < 0.5, -1.0, 1.0)
     q = rotkit.qtangent_encode(t, nn, s)
+    t_enc, n_enc, _ = rotkit.qtangent_decode(q)  # the frame of the encoded q, before quantization
     decoded = {"float64 (encode only)": rotkit.qtangent_decode(q)}
     for fmt in ("int16", "rgba8", "smallest3_1010102"):
         codes = rotkit.qtangent_quantize(q, fmt)
@@ -120,10 +127,12 @@ def error_table(rng, n):
         decoded[fmt] = rotkit.qtangent_decode(back)
     for bits in (15, 10, 8):
         decoded[f"octahedral {bits}"] = rotkit.octahedral_decode(rotkit.octahedral_encode(t, nn, s, bits), bits)
-    b = bounds()
+    b, bq = bounds(), quantization_bounds()
     rows = []
     for name, (tt, nd, ss) in decoded.items():
         wt, wn = float(angle(tt, t).max()), float(angle(nd, nn).max())
+        ref_t, ref_n = (t, nn) if name.startswith("octahedral") else (t_enc, n_enc)
+        wq = max(float(angle(tt, ref_t).max()), float(angle(nd, ref_n).max()))
         bits, carrier = BUDGET[name]
         rows.append(
             {
@@ -135,6 +144,8 @@ def error_table(rng, n):
                 "worst_T_rad": wt,
                 "worst_N_rad": wn,
                 "worst_over_bound": max(wt, wn) / b[name],
+                "quantization_bound_rad": bq[name],
+                "worst_from_encoded_rad": wq,
                 "max_abs_T_dot_N": float(np.abs(np.einsum("ij,ij->i", tt, nd)).max()),
             }
         )
@@ -186,12 +197,15 @@ def main():
     print(f"qtangent_encode, {args.n} corners: {ours_s * 1e3:.1f} ms; mathutils loop {peer_scaled:.2f} s "
           f"(scaled from {m}): {peer_scaled / ours_s:.0f}x; max |diff| {agree:.1e}")
     print(f"\nError table over {args.frames} random frames (half mirrored), angles in rad:\n")
-    print("| encoding | bits | handedness | kept | bound | worst T | worst N | worst / bound |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| encoding | bits | handedness | kept | bound | worst T | worst N | worst / bound"
+          " | quantization bound | worst from encoded q | max abs T.N |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in table:
         kept = "yes" if r["handedness_kept_in_all_frames"] else "NO"
         print(f"| {r['encoding']} | {r['bits']} | {r['handedness']} | {kept} | {r['bound_rad']:.3e}"
-              f" | {r['worst_T_rad']:.3e} | {r['worst_N_rad']:.3e} | {r['worst_over_bound']:.2f} |")
+              f" | {r['worst_T_rad']:.3e} | {r['worst_N_rad']:.3e} | {r['worst_over_bound']:.2f}"
+              f" | {r['quantization_bound_rad']:.3e} | {r['worst_from_encoded_rad']:.3e}"
+              f" | {r['max_abs_T_dot_N']:.1e} |")
     print(f"\nwrote {path}")
 
 
