@@ -66,8 +66,7 @@ void write_frame(const geo::TangentFrame& f, const Out3& o) {
   *o[2] = f.sign;
 }
 
-// Runs encode(T, N, sign, out) -> FrameFallback bits over the broadcast frames:
-// the codes, and the fallback mask as uint8 when asked for (else not even stored).
+// The three frame arguments, taken (shape and dtype checked) once.
 struct FrameArgs {
   Arg t, n, s;
   FrameArgs(const char* fn, py::handle t_obj, py::handle n_obj, py::handle s_obj)
@@ -76,6 +75,8 @@ struct FrameArgs {
         s(arg(s_obj, fn, "signs", {})) {}
 };
 
+// Runs encode(T, N, sign, out) -> FrameFallback bits over the broadcast frames:
+// the codes, and the fallback mask as uint8 when asked for (else not even stored).
 template <class Encode>
 py::object encode_frames(const char* fn, const FrameArgs& a, bool return_degenerate, const char* dtype,
                          Encode encode) {
@@ -98,10 +99,6 @@ py::object encode_frames(const char* fn, const FrameArgs& a, bool return_degener
   return py::make_tuple(dtype ? as_codes(out[0], dtype) : result(out[0]), as_codes(out[1], "uint8"));
 }
 
-// The fast path of qtangent_encode: tangents, normals and signs of one batch
-// shape (no broadcasting), all finite, every sign +-1 (checked here in one
-// pass); the core's two-lane job then runs on two threads. Returns None when
-// these do not hold, so the caller takes run_batch, which names the problem.
 // The fast path of qtangent_encode: tangents, normals and signs of one batch
 // shape (no broadcasting), all finite, every sign +-1 (checked here in one
 // pass); the core's two-lane job then runs on two threads. Returns None when
