@@ -207,3 +207,58 @@ def nla_strips_on(id_data, paths) -> list[str]:
             if not strip.mute and any(fc.data_path in paths for fc in _strip_fcurves(strip)):
                 found.append(f"{track.name}/{strip.name}")
     return found
+
+
+def playback_state(ob):
+    """What plays on ob (its active action and slot, its NLA tracks' mute states), to put back later."""
+    ad = ob.animation_data
+    if ad is None:
+        return ob, None, None, []
+    return ob, ad.action, getattr(ad, "action_slot", None), [(track, track.mute) for track in ad.nla_tracks]
+
+
+def restore_playback(state) -> None:
+    ob, action, slot, tracks = state
+    ad = ob.animation_data
+    if ad is None:
+        return
+    ad.action = action
+    if LAYERED and slot is not None and ad.action_slot != slot:
+        ad.action_slot = slot
+    for track, mute in tracks:
+        track.mute = mute
+
+
+def actions_played(objects) -> list:
+    """[(action, [(object, slot or None)])]: every action the objects play, the active one or in an NLA
+    strip (muted or not), in order of first use, with the slot each object plays it through (4.4+)."""
+    out = {}
+    for ob in objects:
+        ad = ob.animation_data
+        if ad is None:
+            continue
+        found = [(ad.action, getattr(ad, "action_slot", None))] if ad.action is not None else []
+        found += [(strip.action, getattr(strip, "action_slot", None)) for track in ad.nla_tracks
+                  for strip in track.strips if strip.action is not None]
+        for action, slot in found:
+            users = out.setdefault(action.name, (action, []))[1]
+            if all(o != ob for o, _ in users):
+                users.append((ob, slot))
+    return list(out.values())
+
+
+def mute_nla(objects) -> None:
+    """Mute every NLA track of the objects (restore_playback undoes it)."""
+    for ob in objects:
+        if ob.animation_data is not None:
+            for track in ob.animation_data.nla_tracks:
+                track.mute = True
+
+
+def assign(users, action) -> None:
+    """Make `action` the active action of each (object, slot) of users, through that slot on 4.4+."""
+    for ob, slot in users:
+        ad = ob.animation_data
+        ad.action = action
+        if LAYERED and slot is not None and ad.action_slot != slot:
+            ad.action_slot = slot

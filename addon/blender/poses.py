@@ -117,3 +117,22 @@ def screw_between_keys(target: Target, frame: float) -> screw.ScrewParams | None
     loc, q, _scale = key_poses(target, frames)  # the object's deltas included
     space = "bone space" if target.path else ("parent space" if target.ob.parent else "world space")
     return screw.screw_params(frames, loc, q, space)
+
+
+def target_size(target: Target) -> float:
+    """A length that says how big the target is, in the units of its channels, for relative
+    tolerances: an armature's rest extent (the diagonal of its bones' bounding box, armature space);
+    an object's own size (the diagonal of its dimensions, unscaled) or, if larger, the span of its
+    location keys; 1.0 when there is nothing to measure."""
+    ob = target.ob
+    if target.path and ob.type == "ARMATURE" and len(ob.data.bones):
+        ends = np.array([p for b in ob.data.bones for p in (b.head_local, b.tail_local)], dtype=np.float64)
+        return float(np.linalg.norm(ends.max(axis=0) - ends.min(axis=0))) or 1.0
+    scale = np.abs(np.array(ob.scale, dtype=np.float64))
+    own = float(np.linalg.norm(np.array(ob.dimensions, dtype=np.float64) / np.where(scale > 0, scale, 1.0)))
+    keys = sampling.key_frames(ob, {rotation_modes.channel_path(target.path, "location")})
+    span = 0.0
+    if len(keys):
+        loc = sampling.sample_property(ob, target.owner, target.path, "location", 3, keys)
+        span = float(np.linalg.norm(loc.max(axis=1) - loc.min(axis=1)))
+    return max(own, span) or 1.0

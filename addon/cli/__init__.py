@@ -9,7 +9,8 @@ import argparse
 import os
 import sys
 
-from .tasks import TASKS, positive, positive_int
+from .options import positive, positive_int
+from .tasks import TASKS
 
 _handle = None
 

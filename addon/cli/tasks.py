@@ -6,14 +6,22 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 .blend itself, both atomically.
 """
 
-import argparse
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
 from ..features.report import findings
+from .options import (
+    bone_arguments,
+    names,
+    no_such_objects,
+    positive,
+    positive_int,
+    select_targets,
+    step_needs_keys_step,
+    upper,
+)
 
 
 class Task:
@@ -86,83 +94,6 @@ class ReportTask(Task):
 TASKS = {t.name: t for t in (ReportTask(),)}
 
 
-def _names(value: str) -> list[str]:
-    """--objects takes a comma-separated list (so it cannot swallow the input paths)."""
-    names = [n.strip() for n in value.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"needs at least one object name, got {value!r} (leave --objects out "
-                                         "for every object)")
-    return names
-
-
-def _step_needs_keys_step(args) -> str | None:
-    if args.step is not None and args.keys.lower() != "step":
-        return f"--step applies only with --keys step (got --keys {args.keys.lower()})"
-    return None
-
-
-def _targets(names):
-    """(targets, skipped): objects (and their pose bones) with animation, all or those named.
-
-    Linked (library) objects cannot be changed: they are skipped and listed, and the
-    file's local objects are still processed.
-    """
-    import bpy
-
-    from ..core.targets import Target
-
-    missing = [n for n in names or () if n not in bpy.data.objects]
-    if missing:
-        raise ValueError(_no_such_objects(missing))
-    obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
-    out, skipped = [], []
-    for ob in obs:
-        if ob.animation_data is None or ob.animation_data.action is None:
-            continue
-        if ob.library is not None or ob.animation_data.action.library is not None:
-            if ob.library is not None:
-                why = f"linked from {ob.library.filepath}"
-            elif ob.override_library is not None:
-                why = "a library override whose action is linked"
-            else:
-                why = f"its action is linked from {ob.animation_data.action.library.filepath}"
-            skipped.append(f"{ob.name_full} ({why})")
-            continue
-        out.append(Target(ob, ob, ""))
-        if ob.type == "ARMATURE":
-            out += [Target(ob, pb, f'pose.bones["{pb.name}"]') for pb in ob.pose.bones]
-    return out, skipped
-
-
-def _no_such_objects(names) -> str:
-    return f"no object{'s' if len(names) > 1 else ''} named {', '.join(names)} in this file"
-
-
-def _upper(value: str) -> str:
-    return value.upper()
-
-
-def positive(value: str) -> float:
-    """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
-    try:
-        x = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a number") from None
-    if not (x > 0 and math.isfinite(x)):
-        raise argparse.ArgumentTypeError(f"must be positive and finite, got {value}")
-    return x
-
-
-def positive_int(value: str) -> int:
-    try:
-        n = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return n
-
-
 class ConvertRotationTask(Task):
     name = "convert-rotation"
     help = "convert animated objects and pose bones to another rotation mode by sampling the whole motion"
@@ -171,7 +102,7 @@ class ConvertRotationTask(Task):
     def add_arguments(self, parser):
         from ..core.conversion import MODES
 
-        parser.add_argument("--to", required=True, type=_upper, choices=MODES, metavar="MODE",
+        parser.add_argument("--to", required=True, type=upper, choices=MODES, metavar="MODE",
                             help=f"the new rotation mode: {', '.join(MODES)} (any case)")
         parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
                             help="where the new keys go: every frame (default; exact at every frame), where "
@@ -181,25 +112,37 @@ class ConvertRotationTask(Task):
         parser.add_argument("--tolerance", type=positive, default=0.01, metavar="DEG",
                             help="fail a file whose converted motion differs from the original by more than "
                                  "DEG degrees on any frame (default 0.01); nothing is written for it")
-        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+        parser.add_argument("--objects", type=names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every animated object)")
+        bone_arguments(parser)
+        parser.add_argument("--all-actions", action="store_true",
+                            help="convert every action the objects play (the active one and those of their NLA "
+                                 "strips), not only the active one")
+        parser.add_argument("--driven", default="skip", type=str.lower, choices=("skip", "fail"),
+                            help="targets whose rotation a driver sets (Rigify's helper bones): skip them and list "
+                                 "them in the record (default), or fail the file")
 
     def validate(self, args):
-        return _step_needs_keys_step(args)
+        return step_needs_keys_step(args)
 
     def options(self, args):
         return {"to": args.to, "keys": args.keys, "step": args.step or 2, "objects": args.objects,
-                "tolerance_deg": args.tolerance}
+                "tolerance_deg": args.tolerance, "bones": args.bones, "driven": args.driven,
+                "all_actions": args.all_actions}
 
     def run(self, job):
         from ..features.rotation_convert import convert as rotation_convert
 
         o = job["options"]
-        targets, skipped = _targets(o["objects"])
+        targets, skipped = select_targets(o["objects"], o.get("bones"))
+        driven = {}
+        if o.get("driven", "skip") == "skip":
+            targets, driven = rotation_convert.split_driven(targets)
         modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
         notes = rotation_convert.lock_notes(targets, o["to"])
         order_notes = rotation_convert.order_notes(targets, o["to"])
-        fidelity, errors = rotation_convert.convert_targets(targets, o["to"], o["keys"], o["step"])
+        convert = rotation_convert.convert_all_actions if o.get("all_actions") else rotation_convert.convert_targets
+        fidelity, errors = convert(targets, o["to"], o["keys"], o["step"])
         if errors:
             raise ValueError("; ".join(errors))
         worst = max(fidelity.values(), default=0.0)
@@ -213,11 +156,13 @@ class ConvertRotationTask(Task):
         return {"changed": bool(fidelity) or modes_change,  # animated targets are resampled, even in their mode
                 "converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
-                "per_target_rad": fidelity, "skipped_linked": skipped, "lock_notes": notes,
-                "order_notes": order_notes}
+                "per_target_rad": fidelity, "skipped_linked": skipped, "skipped_driven": driven,
+                "lock_notes": notes, "order_notes": order_notes}
 
     def summary(self, r):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
+        if r.get("skipped_driven"):
+            extra += f"; skipped {len(r['skipped_driven'])} target(s) whose rotation is driven (see the record)"
         if r.get("lock_notes"):
             extra += f"; {len(r['lock_notes'])} target(s) with rotation locks, now on other channels (see the record)"
         if r.get("order_notes"):
@@ -233,10 +178,11 @@ class BakeScrewTask(Task):
     writes_blend = True
 
     def add_arguments(self, parser):
-        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+        parser.add_argument("--objects", type=names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every animated object; "
                                  "armatures bake their pose bones)")
-        parser.add_argument("--keys", default="EVERY", type=_upper, choices=("EVERY", "STEP", "ADAPTIVE"),
+        bone_arguments(parser)
+        parser.add_argument("--keys", default="EVERY", type=upper, choices=("EVERY", "STEP", "ADAPTIVE"),
                             metavar="{every,step,adaptive}",
                             help="every frame (default), every --step frames, or adaptive: the fewest keys within "
                                  "--angle-tolerance and --distance-tolerance of the screw path (any case)")
@@ -244,21 +190,26 @@ class BakeScrewTask(Task):
                             help="with --keys step: frames between keys (default 2)")
         parser.add_argument("--angle-tolerance", type=positive, default=0.05, metavar="DEG",
                             help="with --keys adaptive (default 0.05 degrees)")
-        parser.add_argument("--distance-tolerance", type=positive, default=1e-4, metavar="D",
-                            help="with --keys adaptive, in scene units (default 0.0001)")
-        parser.add_argument("--space", default="LOCAL", type=_upper, choices=("LOCAL", "WORLD"),
+        parser.add_argument("--distance-tolerance", type=positive, default=None, metavar="D",
+                            help="with --keys adaptive, in scene units (default: --relative-tolerance of each "
+                                 "target's size)")
+        parser.add_argument("--relative-tolerance", type=positive, default=1e-4, metavar="R",
+                            help="with --keys adaptive: the distance tolerance as a fraction of each target's size "
+                                 "(a rig's rest extent, an object's size or motion), and the scale's (default 0.0001)")
+        parser.add_argument("--space", default="LOCAL", type=upper, choices=("LOCAL", "WORLD"),
                             metavar="{local,world}",
                             help="local: the channels' own space (default); world: world-space screws for "
                                  "parented objects (any case)")
         parser.add_argument("--ease", action="store_true", help="keep each segment's original easing")
 
     def validate(self, args):
-        return _step_needs_keys_step(args)
+        return step_needs_keys_step(args)
 
     def options(self, args):
-        return {"objects": args.objects, "keys": args.keys, "step": args.step or 2, "space": args.space,
+        return {"objects": args.objects, "bones": args.bones, "keys": args.keys, "step": args.step or 2,
+                "space": args.space,
                 "ease": args.ease, "angle_tolerance_deg": args.angle_tolerance,
-                "distance_tolerance": args.distance_tolerance}
+                "distance_tolerance": args.distance_tolerance, "relative_tolerance": args.relative_tolerance}
 
     def run(self, job):
         from ..blender import poses, sampling
@@ -268,8 +219,9 @@ class BakeScrewTask(Task):
         o = job["options"]
         opts = screw_bake.BakeOptions(space=o["space"], keys=o["keys"], step=o["step"], ease=o["ease"],
                                       angle_tolerance=float(np.radians(o["angle_tolerance_deg"])),
-                                      distance_tolerance=o["distance_tolerance"])
-        targets, skipped = _targets(o["objects"])
+                                      distance_tolerance=o["distance_tolerance"],
+                                      relative_tolerance=o.get("relative_tolerance", 1e-4))
+        targets, skipped = select_targets(o["objects"], o.get("bones"))
         chosen, single, bones_local_only = [], [], []
         for t in targets:
             # Armature objects: bake the bones; objects: the object itself (if it has transform keys).
@@ -323,17 +275,17 @@ class InertiaTask(Task):
     help = "mass properties of every mesh object (evaluated, modifiers applied) -> JSON and CSV (URDF/MJCF too)"
 
     def add_arguments(self, parser):
-        parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
+        parser.add_argument("--mode", default="EXACT", type=upper, choices=("EXACT", "SHELL", "CONVEX"),
                             metavar="{exact,shell,convex}",
                             help="exact: closed solid (default); shell: thin surface; convex: solid convex hull "
                                  "(any case)")
         parser.add_argument("--density", type=positive, default=1000.0,
                             help="mass per cubic unit (SHELL: per square unit); default 1000")
-        parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"),
+        parser.add_argument("--space", default="WORLD", type=upper, choices=("WORLD", "LOCAL"),
                             metavar="{world,local}",
                             help="world: about world axes, with the object's transform (default); local: in the "
                                  "object's own space (any case)")
-        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
+        parser.add_argument("--objects", type=names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every mesh object)")
         parser.add_argument("--limit-surface", action="store_true",
                             help="integrate the Catmull-Clark limit surface of each object's own mesh (with its "
@@ -369,7 +321,7 @@ class InertiaTask(Task):
         names = o["objects"]
         missing = [n for n in names or () if n not in bpy.data.objects]
         if missing:
-            raise ValueError(_no_such_objects(missing))
+            raise ValueError(no_such_objects(missing))
         obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
         obs = [ob for ob in obs if ob.type == "MESH"]
         depsgraph = bpy.context.evaluated_depsgraph_get()

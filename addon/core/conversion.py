@@ -57,10 +57,17 @@ def convert_channels(src, src_mode: str, mode: str, d_src, d_dst, sel):
 def fidelity(now, mode: str, delta, original) -> float:
     """The largest angle (radians) between the original rotations (F, 4) and the new channels now (k, F)
     in `mode` with its delta rotation on top."""
+    return worst(now, mode, delta, original)[0]
+
+
+def worst(now, mode: str, delta, original) -> tuple[float, int]:
+    """(the largest angle, radians, and the index of its frame) of fidelity."""
     q_now = rotation_modes.quats_from_channels(now, mode)
     if not np.array_equal(delta, rotation_modes.IDENTITY_Q):
         q_now = rotkit.quat_mul(delta, q_now)
-    return float(np.max(rotkit.quat_angle(q_now, original)))
+    angles = rotkit.quat_angle(q_now, original)
+    i = int(np.argmax(angles))
+    return float(angles[i]), i
 
 
 def static_channels(values, src_mode: str, mode: str, d_src, d_dst) -> np.ndarray:

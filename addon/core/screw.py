@@ -24,7 +24,8 @@ class BakeOptions:
     keys: str = "EVERY"  # EVERY, STEP, ADAPTIVE
     step: int = 1
     angle_tolerance: float = np.radians(0.05)  # ADAPTIVE: radians
-    distance_tolerance: float = 1e-4  # ADAPTIVE: scene units (also relative scale)
+    distance_tolerance: float | None = None  # ADAPTIVE: scene units; None: relative_tolerance of the size
+    relative_tolerance: float = 1e-4  # ADAPTIVE: of the target's size (distance), and of the scale itself
     ease: bool = False  # map each segment's original ease onto the screw parameter
     frame_start: float | None = None
     frame_end: float | None = None
@@ -117,10 +118,22 @@ def interpolate_scale(scale_keys, seg, u):
     return np.where(same, loglin, (1 - u) * s0 + u * s1)
 
 
-def adaptive_frames(keys, frames, q_true, t_true, s_true, mode, rot_true, opts: BakeOptions):
-    """The fewest frames (keys always included) whose LINEAR keys stay within tolerance: a boolean
-    mask over frames."""
-    chosen = np.isin(frames, keys)
+def distance_tolerance(opts: BakeOptions, size: float) -> float:
+    """The adaptive bake's distance tolerance in scene units: the absolute one if given, else the
+    relative one times the target's size (a rig in centimetres gets a tolerance in centimetres)."""
+    if opts.distance_tolerance is not None:
+        return opts.distance_tolerance
+    return opts.relative_tolerance * max(float(size), 1e-12)
+
+
+def adaptive_frames(keys, frames, q_true, t_true, s_true, mode, rot_true, opts: BakeOptions, size: float = 1.0):
+    """The fewest frames (the first and last key always included) whose LINEAR keys stay within tolerance
+    (angle, distance: distance_tolerance(opts, size), scale: relative_tolerance): a boolean mask over frames."""
+    dist_tol = distance_tolerance(opts, size)
+    scale_tol = opts.relative_tolerance
+    # The first and last key always; the keys in between only where the tolerance needs them (mocap keys
+    # every frame: keeping them all would keep every frame).
+    chosen = np.isin(frames, [keys[0], keys[-1]])
     for _ in range(64):
         f_sel = frames[chosen]
         approx_rot = np.vstack([np.interp(frames, f_sel, r[chosen]) for r in rot_true])
@@ -130,12 +143,11 @@ def adaptive_frames(keys, frames, q_true, t_true, s_true, mode, rot_true, opts: 
         dist = np.linalg.norm(loc - t_true, axis=0)
         sc = np.vstack([np.interp(frames, f_sel, r[chosen]) for r in s_true])
         serr = np.max(np.abs(sc - s_true) / np.maximum(np.abs(s_true), 1e-12), axis=0)
-        bad = (ang > opts.angle_tolerance) | (dist > opts.distance_tolerance) | (serr > opts.distance_tolerance)
+        bad = (ang > opts.angle_tolerance) | (dist > dist_tol) | (serr > scale_tol)
         if not bad.any():
             break
         # Per gap between chosen frames, add its worst frame.
-        score = np.maximum.reduce([ang / opts.angle_tolerance, dist / opts.distance_tolerance,
-                                   serr / opts.distance_tolerance])
+        score = np.maximum.reduce([ang / opts.angle_tolerance, dist / dist_tol, serr / scale_tol])
         gap = np.cumsum(chosen) - 1
         for g in np.unique(gap[bad]):
             m = (gap == g) & ~chosen

@@ -94,6 +94,10 @@ def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
     worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
     reported = float(out.split("largest difference from the original motion ")[1].split(" deg")[0])
     assert abs(np.degrees(worst) - reported) < 1e-2 * max(1.0, reported)
+    # ... and names where, with the fix: the frame is the one Blender's own evaluation puts it at.
+    at = list(frames)[int(np.argmax([angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames),
+                                                                          strict=True)]))]
+    assert f"({ob.name}, frame {at})" in out and "use Keys: Every Frame to keep the motion exactly" in out, out
 
 
 def test_pose_bones_and_axis_angle(scene):
@@ -254,8 +258,8 @@ def test_rotation_locks_do_not_stop_a_conversion_and_are_named(scene):
     assert result == {"FINISHED"}, out
     assert {ob.rotation_mode, idle.rotation_mode, w_only.rotation_mode} == {"QUATERNION"}
     assert max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True)) < 1e-5
-    assert "Locked: its rotation locks now hold channels of QUATERNION" in out
-    assert "IdleLocked: its rotation locks" in out and "WOnly" not in out, out
+    assert "Locked: its rotation lock buttons (" in out and "lock the Quaternion channels from now on" in out, out
+    assert "IdleLocked: its rotation lock buttons" in out and "WOnly" not in out, out
 
 
 def test_convert_needs_object_or_pose_mode(scene):
@@ -479,3 +483,43 @@ def test_objects_sharing_an_action_without_rotation_keys_keep_their_own_rotation
     for o in (a, b, c):
         assert o.rotation_mode == "ZYX"
         assert rotation_angle(before[o.name], o.matrix_basis.to_quaternion()) < 1e-6, o.name
+
+
+def test_all_actions_converts_the_active_one_and_those_of_nla_strips(scene):
+    # An object with a walk (active) and a run (in an NLA strip), both in XYZ Euler.
+    ob = euler_object(scene, "XYZ", "Hero")
+    walk = ob.animation_data.action
+    walk.name = "walk"
+    frames = range(1, 61)
+    motions = {"walk": motion(scene, ob, frames)}
+    ob.animation_data.action = None
+    r = np.radians
+    for f, a in [(1, (r(10), 0, 0)), (30, (r(-70), r(120), r(40))), (60, (r(300), r(-80), r(5)))]:
+        ob.rotation_euler = a
+        ob.keyframe_insert("rotation_euler", frame=f)
+    run = ob.animation_data.action
+    run.name = "run"
+    motions["run"] = motion(scene, ob, frames)
+    ob.animation_data.action = None
+    track = ob.animation_data.nla_tracks.new()
+    track.strips.new("run", 1, run)
+    track.mute = True  # (muted or not: every action the object plays is converted)
+    ob.animation_data.action = walk
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY",
+                                   all_actions=True)
+    assert result == {"FINISHED"}, out
+    assert ob.rotation_mode == "QUATERNION" and ob.animation_data.action == walk and track.mute
+    for name, before in motions.items():
+        ob.animation_data.action = bpy.data.actions[name]
+        paths = {fc.data_path for fc in fcurves(ob)}
+        assert paths == {"rotation_quaternion"}, (name, paths)
+        worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
+        assert worst < 1e-5, (name, worst)
+    # Without the option the strip's action is refused as before (its curves would go silent).
+    other = euler_object(scene, "ZXY", "Other")
+    track = other.animation_data.nla_tracks.new()
+    track.strips.new("run2", 1, run.copy())
+    select_only(other)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"ERROR"} and "convert all its actions (All Actions" in out, out

@@ -202,8 +202,8 @@ def test_adaptive_keys_stay_within_tolerance_at_every_frame(scene):
     keys = {f: world_at(scene, ob, f) for f, _, _ in POSES}
     select_only(ob)
     angle_tol, dist_tol = math.radians(0.5), 0.05
-    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, keys="ADAPTIVE",
-                                   angle_tolerance=angle_tol, distance_tolerance=dist_tol)
+    result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, keys="ADAPTIVE", angle_tolerance=angle_tol,
+                                   relative_distance=False, distance_tolerance=dist_tol)
     assert result == {"FINISHED"}, out
     n_keys = len(fcurves(ob).find("location", index=0).keyframe_points)
     assert 3 < n_keys < 41  # fewer than every frame, more than the original keys
@@ -257,18 +257,21 @@ def test_bad_input_reports_and_changes_nothing(scene):
     select_only(locked)
     rot_before = [c for c in snapshot(locked) if c[0] == "rotation_euler"]
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"FINISHED"} and "Baked location only (rotation locked, scale not animated): Locked" in out, out
+    assert result == {"FINISHED"} and "Baked location only (rotation locked): Locked" in out, out
     assert [c for c in snapshot(locked) if c[0] == "rotation_euler"] == rot_before
     assert not [c for c in snapshot(locked) if c[0] == "scale"]  # unanimated: not keyed
     scene.frame_set(11)  # halfway between the keys at 1 and 21: a straight line
     assert np.allclose(locked.location, (1.5, 0.5, -1.0), rtol=0, atol=1e-6), locked.location
 
+    # A driven channel is left to its driver (keys on it would do nothing): the rest is baked.
     driven = key_object(scene, "Driven", "XYZ", POSES)
     d = driven.driver_add("location", 2)
     d.driver.expression = "1.0"
     select_only(driven)
+    loc_before = [c for c in snapshot(driven) if c[0] == "location"]
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
-    assert result == {"ERROR"} and "is driven" in out
+    assert result == {"FINISHED"} and "Baked rotation only (location driven): Driven" in out, out
+    assert [c for c in snapshot(driven) if c[0] == "location"] == loc_before
 
     nan = key_object(scene, "NaNKeys", "QUATERNION", POSES)
     fcurves(nan).find("location", index=1).keyframe_points[1].co.y = float("nan")

@@ -19,7 +19,8 @@ from ...core.conversion import MODES, ConvertError
 from ...core.rotation_modes import channel_path, rotation_channel_paths
 from ...core.targets import Target
 
-__all__ = ["MODES", "ConvertError", "ConvertPlan", "convert_targets", "lock_notes", "order_notes", "plan"]
+__all__ = ["MODES", "ConvertError", "ConvertPlan", "convert_all_actions", "convert_targets", "lock_notes",
+           "order_notes", "plan", "split_driven"]
 
 
 @dataclass
@@ -32,6 +33,7 @@ class ConvertPlan:
     original: np.ndarray  # (F, 4) original rotations at check_frames, delta rotation included
     interpolation: str  # LINEAR (every frame), BEZIER (sparser keys) or CONSTANT (stepped source)
     delta: np.ndarray  # (4,) the delta rotation Blender applies in the new mode
+    worst_frame: float | None = None  # where the fidelity (the largest angle) is, once applied
 
 
 _DELTA_PATHS = ("delta_rotation_euler", "delta_rotation_quaternion")
@@ -137,21 +139,33 @@ def fidelity(p: ConvertPlan) -> float:
         now = p.values.astype(np.float32).astype(np.float64)
     else:
         now = sampling.sample_property(ob, owner, path, prop, k, p.check_frames)
-    return conversion.fidelity(now, owner.rotation_mode, p.delta, p.original)
+    angle, i = conversion.worst(now, owner.rotation_mode, p.delta, p.original)
+    p.worst_frame = float(p.check_frames[i])
+    return angle
 
 
 def lock_notes(targets, mode) -> list[str]:
     """Targets whose rotation locks (the lock buttons of the transform tools, which do not change
     the animation) will hold other channels once in `mode`: one note each, to be shown as a warning."""
     def used(owner, m):
-        locks = list(owner.lock_rotation)
-        if m in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotations_4d:
-            locks.append(owner.lock_rotation_w)
-        return any(locks)
+        locks = [a for a, on in zip("XYZ", owner.lock_rotation, strict=True) if on]
+        if m in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotations_4d and owner.lock_rotation_w:
+            locks.insert(0, "W")
+        return locks
 
-    return [f"{t.label}: its rotation locks now hold channels of {mode} (a lock is per channel, not per "
-            "motion); check them" for t in targets
-            if t.owner.rotation_mode != mode and (used(t.owner, t.owner.rotation_mode) or used(t.owner, mode))]
+    notes = []
+    for t in targets:
+        old, new = used(t.owner, t.owner.rotation_mode), used(t.owner, mode)
+        if t.owner.rotation_mode == mode or not (old or new):
+            continue
+        notes.append(f"{t.label}: its rotation lock buttons ({', '.join(new or old)}) lock the {_mode_name(mode)} "
+                     f"channels from now on, which are not the axes they locked in {_mode_name(t.owner.rotation_mode)}"
+                     " (the animation is kept as it was); check them in the Transform panel")
+    return notes
+
+
+def _mode_name(mode: str) -> str:
+    return {"QUATERNION": "Quaternion", "AXIS_ANGLE": "Axis Angle"}.get(mode, f"{mode} Euler")
 
 
 _ORDER_PROPS = {"LIMIT_ROTATION": ("euler_order",), "COPY_ROTATION": ("euler_order",),
@@ -191,8 +205,52 @@ def order_notes(targets, mode) -> list[str]:
     return notes
 
 
-def convert_targets(targets, mode, density="source", step=1):
-    """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error."""
+def driven_rotation(target: Target) -> str:
+    """'rotation_euler[1], ...' of the target's rotation channels that a driver sets, or ''."""
+    ad = target.ob.animation_data
+    if ad is None:
+        return ""
+    paths = rotation_channel_paths(target.path)
+    return ", ".join(f"{d.data_path.rsplit('.', 1)[-1]}[{d.array_index}]" for d in ad.drivers if d.data_path in paths)
+
+
+def split_driven(targets, skipped=None):
+    """(targets to convert, {label: why}): targets whose rotation a driver sets (Rigify's helper bones) are
+    taken out (a conversion would change what the driver writes into), and listed; skipped: a dict to
+    add them to."""
+    skipped = {} if skipped is None else skipped
+    keep = []
+    for t in targets:
+        why = driven_rotation(t)
+        if why:
+            skipped[t.label] = f"its rotation is driven ({why})"
+        else:
+            keep.append(t)
+    return keep, skipped
+
+
+def convert_targets(targets, mode, density="source", step=1, worst_frames=None):
+    """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error.
+    (split_driven first takes out targets whose rotation is driven, which plan refuses.)
+    worst_frames: a dict to fill with {label: the frame of its largest difference}."""
+    c, errors = plan_targets(targets, mode, density, step)
+    if errors:
+        return {}, errors
+    return apply_conversion(c, mode, worst_frames), []
+
+
+@dataclass
+class Conversion:
+    """Everything one conversion of some targets will write (plan_targets), nothing written yet."""
+
+    targets: list
+    plans: list  # ConvertPlan of the animated targets
+    unanimated: list  # targets with no rotation keys: the mode only, their rotation kept
+    twins: dict  # {id(target): the target it shares its rotation curves with}
+
+
+def plan_targets(targets, mode, density="source", step=1):
+    """(Conversion, errors): the conversion of targets, planned; None and the errors if any is refused."""
     errors = action_api.shared_action_errors(targets)
     errors += action_api.played_by_nla_errors(targets)
     twins = _same_curves(targets, mode, errors)
@@ -200,10 +258,11 @@ def convert_targets(targets, mode, density="source", step=1):
         strips = action_api.nla_strips_on(t.ob, rotation_channel_paths(t.path))
         if strips:
             errors.append(f"{t.label}: its rotation is also animated by NLA strips ({', '.join(strips)}), whose "
-                          "curves a mode change would silence; bake the NLA into one action first (Object > "
-                          "Animation > Bake Action), or remove the strips")
+                          "curves a mode change would silence; convert all its actions (All Actions, "
+                          "--all-actions), bake the NLA into one action first (Object > Animation > Bake "
+                          "Action), or remove the strips")
     if errors:
-        return {}, errors
+        return None, errors
     plans = []
     for t in targets:
         if id(t) in twins:
@@ -216,7 +275,7 @@ def convert_targets(targets, mode, density="source", step=1):
         if p is not None:
             plans.append(p)
     if errors:
-        return {}, errors
+        return None, errors
     planned = {id(p.target) for p in plans}
     for key in [k for k, first in twins.items() if id(first) not in planned]:
         del twins[key]  # the shared curves hold no rotation: each keeps its own static rotation
@@ -227,19 +286,68 @@ def convert_targets(targets, mode, density="source", step=1):
             errors.append(f"{t.label}: it has F-curves of {stale} that its mode ({t.owner.rotation_mode}) ignores; in "
                           f"{mode} they would play instead of its rotation: remove them first")
     if errors:
-        return {}, errors
+        return None, errors
+    return Conversion(targets, plans, unanimated, twins), []
+
+
+def apply_conversion(c: Conversion, mode, worst_frames=None) -> dict:
+    """Write a planned conversion; returns {label: fidelity (radians)}."""
     # No rotation keys: just the mode, with the current rotation kept (all worked out before any is set).
-    static = [(t, _static_channels(t, mode)) for t in unanimated if t.owner.rotation_mode != mode]
+    static = [(t, _static_channels(t, mode)) for t in c.unanimated if t.owner.rotation_mode != mode]
     for t, new in static:
         t.owner.rotation_mode = mode
         setattr(t.owner, rotation_modes.rotation_path(t.owner.rotation_mode)[0], new)
-    fidelity = {p.target.label: apply(p) for p in plans}
-    for t in targets:  # the same curves as another target, converted with it: the mode follows
-        first = twins.get(id(t))
+    fidelity = {p.target.label: apply(p) for p in c.plans}
+    if worst_frames is not None:
+        worst_frames.update((p.target.label, p.worst_frame) for p in c.plans)
+    for t in c.targets:  # the same curves as another target, converted with it: the mode follows
+        first = c.twins.get(id(t))
         if first is not None:
             t.owner.rotation_mode = mode
             if first.label in fidelity:
                 fidelity[t.label] = fidelity[first.label]
+    return fidelity
+
+
+def convert_all_actions(targets, mode, density="source", step=1, worst_frames=None):
+    """Convert every action the targets' objects play, like Rigify's 'all actions': the active one and
+    those of their NLA strips. Each action is planned with the targets in their modes as they are now,
+    then all are written; returns ({'label [action]': fidelity}, errors), nothing changed on any error.
+    The active actions (and slots) and the NLA tracks' mute states are as they were afterwards."""
+    objects = list({id(t.ob): t.ob for t in targets}.values())
+    modes = {id(t): t.owner.rotation_mode for t in targets}
+    saved = [action_api.playback_state(ob) for ob in objects]
+    uses = action_api.actions_played(objects)  # [(action, [(object, slot)])]
+    planned, errors, fidelity = [], [], {}
+    try:
+        action_api.mute_nla(objects)
+        for action, users in uses:
+            group = [t for t in targets if any(t.ob == ob for ob, _ in users)]
+            action_api.assign(users, action)
+            for t in group:
+                t.owner.rotation_mode = modes[id(t)]
+            c, errs = plan_targets(group, mode, density, step)
+            errors += [f"{e} (action '{action.name}')" for e in errs]
+            planned.append((action, users, c))
+        if errors:
+            return {}, errors
+        for action, users, c in planned:
+            action_api.assign(users, action)
+            for t in c.targets:
+                t.owner.rotation_mode = modes[id(t)]
+            frames = {}
+            got = apply_conversion(c, mode, frames)
+            fidelity.update((f"{label} [{action.name}]", f) for label, f in got.items())
+            if worst_frames is not None:
+                worst_frames.update((f"{label} [{action.name}]", f) for label, f in frames.items())
+        for t in targets:
+            t.owner.rotation_mode = mode
+    finally:
+        if errors:
+            for t in targets:
+                t.owner.rotation_mode = modes[id(t)]
+        for state in saved:
+            action_api.restore_playback(state)
     return fidelity, []
 
 

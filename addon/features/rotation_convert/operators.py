@@ -2,7 +2,7 @@
 
 import bpy
 import numpy as np
-from bpy.props import EnumProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, IntProperty
 
 from ...blender.selection import targets_from_context
 from . import convert as rotation_convert
@@ -26,6 +26,9 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         ("STEP", "Every Nth Frame", "A key every Step frames, and on the source keys"),
     ))
     step: IntProperty(name="Step", default=2, min=1)
+    all_actions: BoolProperty(name="All Actions", default=False,
+                              description="Convert every action the selected objects play (the active one and "
+                                          "those of their NLA strips), not only the active one")
 
     @classmethod
     def poll(cls, context):
@@ -38,21 +41,38 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         return True
 
     def execute(self, context):
-        targets = targets_from_context(context)
+        targets, driven = rotation_convert.split_driven(targets_from_context(context))
+        if driven and not targets:
+            self.report({"ERROR"}, f"Nothing to convert: the rotation of every selected target is driven "
+                                   f"(e.g. {next(iter(driven))}: {next(iter(driven.values()))})")
+            return {"CANCELLED"}
         notes = rotation_convert.lock_notes(targets, self.mode) + rotation_convert.order_notes(targets, self.mode)
-        fidelity, errors = rotation_convert.convert_targets(targets, self.mode, self.keys.lower(), self.step)
+        frames = {}
+        convert = rotation_convert.convert_all_actions if self.all_actions else rotation_convert.convert_targets
+        fidelity, errors = convert(targets, self.mode, self.keys.lower(), self.step, frames)
         for e in errors:
             self.report({"ERROR"}, e)
         if errors:
             self.report({"ERROR"}, "Nothing was changed")
             return {"CANCELLED"}
         worst = max(fidelity.values(), default=0.0)
+        where = ""
+        if fidelity:
+            label = max(fidelity, key=fidelity.get)
+            where = f" ({label.split(':')[-1]}, frame {frames[label]:g})" if frames.get(label) is not None else ""
         level = {"WARNING"} if np.degrees(worst) > 0.01 else {"INFO"}
+        fix = ""
+        if level == {"WARNING"}:
+            fix = (f"; with Keys: {'Source Keys' if self.keys == 'SOURCE' else 'Every Nth Frame'} the curves between "
+                   "the keys differ from the original: use Keys: Every Frame to keep the motion exactly (then "
+                   "Ctrl Z and convert again)")
         self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
-                           f"largest difference from the original motion {np.degrees(worst):.3g} deg"
-                           + (" (use Keys: Every Frame to keep the motion exactly)" if level == {"WARNING"} else ""))
+                           f"largest difference from the original motion {np.degrees(worst):.3g} deg{where}{fix}")
         for note in notes:
             self.report({"WARNING"}, note)
+        if driven:
+            self.report({"WARNING"}, f"Left {len(driven)} target(s) whose rotation is driven as they were: "
+                                     + ", ".join(list(driven)[:8]) + (" ..." if len(driven) > 8 else ""))
         return {"FINISHED"}
 
 

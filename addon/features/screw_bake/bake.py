@@ -48,10 +48,11 @@ class BakePlan:
     @property
     def partial(self) -> str:
         """'' when every channel is baked, else e.g. 'rotation only (location locked)'."""
-        if not self.left:
-            return ""
-        why = ", ".join(f"{c} {w}" for c, w in self.left.items())
-        return f"{' and '.join(self.written)} only ({why})"
+        reasons = {c: w for c, w in self.left.items() if not (c == "scale" and w == "not animated")}
+        if not reasons:
+            return ""  # (an unkeyed scale is no news: it is left as it is)
+        what = " and ".join(c for c in ("location", "rotation") if c in self.written) or "scale"
+        return f"{what} only ({', '.join(f'{c} {w}' for c, w in reasons.items())})"
 
 
 class Skipped(Exception):
@@ -70,11 +71,16 @@ def locked_channels(owner) -> set:
 
 def _left_channels(target: Target) -> dict:
     """{channel: why}: the transform channels a bake leaves as they are, 'locked' (their lock buttons:
-    Rigify locks an FK control's location, for instance) or 'not animated' (no keys: a bone keyed only
-    on its rotation is baked rotation only, about its pivot)."""
+    Rigify locks an FK control's location, for instance), 'driven' (a driver sets a component: Rigify's
+    helper bones) or 'not animated' (no keys: a bone keyed only on its rotation is baked rotation only,
+    about its pivot)."""
     left = {c: "locked" for c in CHANNELS if c in locked_channels(target.owner)}
+    ad = target.ob.animation_data
+    driven = {d.data_path for d in ad.drivers} if ad is not None else set()
     for c, (prop, size) in zip(CHANNELS, poses.channel_props(target.owner), strict=True):
         path = rotation_modes.channel_path(target.path, prop)
+        if c not in left and path in driven:
+            left[c] = "driven"  # a driver sets it: keys on it would do nothing
         if c not in left and not any(len(fc.keyframe_points) and not fc.mute
                                      for fc in action_api.curves_on(target.ob, {path}, size)):
             left[c] = "not animated"
@@ -147,7 +153,7 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     written = tuple(c for c in CHANNELS if c not in left)
     if not written:
         why = "every transform channel is locked" if set(left.values()) == {"locked"} else \
-            "no unlocked transform channel is animated"
+            "no transform channel is animated and free (unlocked, undriven)"
         raise Skipped(f"{target.label}: {why}")
     _check(target, opts, written)
     keys = poses.range_keys(target, opts, [p for p, _ in _props(target.owner, written)])
@@ -179,9 +185,10 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     rot = rotation_modes.channels_from_quats(q, mode, start=rot_k[:, 0])
     notes = []
     if opts.keys == "ADAPTIVE":
-        chosen = screw.adaptive_frames(keys, frames, q, t, s, mode, rot, opts)
+        size = poses.target_size(target)
+        chosen = screw.adaptive_frames(keys, frames, q, t, s, mode, rot, opts, size)
         frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
-        notes.append(f"{len(frames)} adaptive keys")
+        notes.append(f"{len(frames)} adaptive keys (distance tolerance {screw.distance_tolerance(opts, size):.3g})")
     p = BakePlan(target, keys, frames, t, rot, s, prop, notes, turns, written, left)
     if p.partial:
         p.notes.append(p.partial)

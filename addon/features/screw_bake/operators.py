@@ -28,6 +28,12 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
     step: IntProperty(name="Step", default=2, min=1, soft_max=24)
     angle_tolerance: FloatProperty(name="Angle Tolerance", subtype="ANGLE", default=np.radians(0.05),
                                    min=1e-7, soft_max=np.radians(5))
+    relative_distance: BoolProperty(name="Relative to Size", default=True,
+                                    description="The distance tolerance is a fraction of each target's size (a "
+                                                "rig's rest extent, an object's size or motion), so it suits any "
+                                                "scale; off: in scene units")
+    relative_tolerance: FloatProperty(name="Distance Tolerance", default=1e-4, min=1e-9, soft_max=0.01,
+                                      precision=6, description="Fraction of the target's size (and of its scale)")
     distance_tolerance: FloatProperty(name="Distance Tolerance", subtype="DISTANCE", default=1e-4,
                                       min=1e-8, soft_max=0.1)
     ease: BoolProperty(name="Keep Ease", default=False,
@@ -56,7 +62,8 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
             layout.prop(self, "step")
         if self.keys == "ADAPTIVE":
             layout.prop(self, "angle_tolerance")
-            layout.prop(self, "distance_tolerance")
+            layout.prop(self, "relative_distance")
+            layout.prop(self, "relative_tolerance" if self.relative_distance else "distance_tolerance")
         layout.prop(self, "ease")
         layout.prop(self, "use_frame_range")
 
@@ -64,7 +71,8 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
         scene = context.scene
         opts = bake.BakeOptions(
             space=self.space, keys=self.keys, step=self.step, angle_tolerance=self.angle_tolerance,
-            distance_tolerance=self.distance_tolerance, ease=self.ease,
+            distance_tolerance=None if self.relative_distance else self.distance_tolerance,
+            relative_tolerance=self.relative_tolerance, ease=self.ease,
             frame_start=scene.frame_start if self.use_frame_range else None,
             frame_end=scene.frame_end if self.use_frame_range else None,
         )

@@ -45,7 +45,7 @@ def plan_world(target, keys, frames, opts, seg, u, plan_cls):
     notes = ["world space"]
     if opts.keys == "ADAPTIVE":
         chosen = screw.adaptive_frames(keys, frames, rotation_modes.quats_from_channels(rot, mode), loc, scale, mode,
-                                       rot, opts)
+                                       rot, opts, poses.target_size(target))
         frames, loc, rot, scale = frames[chosen], loc[:, chosen], rot[:, chosen], scale[:, chosen]
         notes.append(f"{len(frames)} adaptive keys")
     return plan_cls(target, keys, frames, loc, rot, scale, prop, notes)
