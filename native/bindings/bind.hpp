@@ -17,4 +17,5 @@ void bind_anim(pybind11::module_& m);
 void bind_sequence(pybind11::module_& m);
 void bind_overlay(pybind11::module_& m);
 void bind_inertia(pybind11::module_& m);
+void bind_spin(pybind11::module_& m);
 }  // namespace rotkit::bind

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_sequence(m);
   rotkit::bind::bind_overlay(m);
   rotkit::bind::bind_inertia(m);
+  rotkit::bind::bind_spin(m);
 }
