@@ -12,6 +12,7 @@ namespace {
 
 constexpr double kSymmetryTol = 1e-12;
 constexpr double kTriangleTol = 1e-12;
+constexpr double kAxisymmetricTol = 1e-13;  // |I_i - I_j| / I_max below which two moments are one
 
 InertiaProblem check_moments(const vec3& I) {
   if (!(I.x > 0.0 && I.y > 0.0 && I.z > 0.0)) return InertiaProblem::non_positive;
@@ -121,9 +122,12 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
   double xs = 0.0;  // G^2 - 2 E I_b (scaled): the side of the separatrix
   for (int i = 0; i < 3; ++i) xs += mu0[i] * mu0[i] * ((I[i] - I[b]) / I[i]);
   int d, e;
-  if (I[b] == I[a]) {
+  // Moments equal to 1e-13 (a symmetric mesh's diagonalized tensor) count as
+  // equal: an axisymmetric body, solved in closed form below.
+  const double same = kAxisymmetricTol;
+  if (I[b] - I[a] <= same) {
     d = c, e = a;
-  } else if (I[b] == I[c]) {
+  } else if (I[c] - I[b] <= same) {
     d = a, e = c;
   } else if (xs >= 0.0) {
     d = c, e = a;
@@ -140,6 +144,25 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
   // Steady rotation about a principal axis (also every spin of a sphere): m
   // in the eigenspace of I_d or of I_e, or exactly along the intermediate axis.
   if (yd == 0.0 || ye == 0.0 || (mu0[e] == 0.0 && mu0[d] == 0.0)) return;
+  ie_ = e, is_ = s, id_ = d;
+  if (std::abs(I[s] - I[e]) <= same) {
+    // Axisymmetric (I_e = I_s = I_perp, axis d): steady precession,
+    // Q(t) = exp(t |L| / I_perp about L) Q0 exp(-t W about e_d), W = (I_d - I_perp) w_d / I_perp,
+    // and m(t) = exp(t W about e_d) m0. (The elliptic form would divide by its
+    // phase rate, which vanishes as m_d -> 0: a coin tossed end over end.)
+    kind_ = Kind::axisymmetric;
+    const double Ip = 0.5 * (moments_[e] + moments_[s]);
+    vec3 axis(0.0);
+    axis[d] = 1.0;
+    precession_axis_ = axis;
+    spin_rate_ = (moments_[d] - Ip) * (m0[d] / moments_[d]) / Ip;
+    const vec3 L = quat_rotate(qp0, m0);
+    lhat_ = L / G_;
+    precession_rate_ = G_ / Ip;
+    m0_ = m0;
+    c_ = qp0;
+    return;
+  }
   const double dde = std::abs(I[d] - I[e]), dds = std::abs(I[d] - I[s]), dse = std::abs(I[s] - I[e]);
   jac_ = JacobiElliptic(dse * yd / (dds * ye), dde * ys / (dds * ye));
   const double k2 = jac_.k2(), kp2 = jac_.kp2();
@@ -149,7 +172,6 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
   const double sigma = mu0[d] >= 0.0 ? 1.0 : -1.0;
   double chi = cyclic(e, s, d) ? 1.0 : -1.0;
   if (I[d] < I[s]) chi = -chi;
-  ie_ = e, is_ = s, id_ = d;
   be_ = std::sqrt(I[e] * yd / dde);
   bs_ = chi * sigma * std::sqrt(I[s] * yd / dds);
   bd_ = sigma * std::sqrt(I[d] * ye / dde);
@@ -270,6 +292,13 @@ void TorqueFreeMotion::at(double t, quat* q, vec3* omega) const {
     const double n = safe_norm(omega0_.x, omega0_.y, omega0_.z);
     *q = n == 0.0 ? q0_ : quat_normalize(quat_from_axis_angle(omega0_, n * t) * q0_);
     *omega = omega0_;
+    return;
+  }
+  if (kind_ == Kind::axisymmetric) {
+    const quat qp = quat_from_axis_angle(lhat_, precession_rate_ * t) * c_ * quat_from_axis_angle(precession_axis_, -spin_rate_ * t);
+    const vec3 m = quat_rotate(quat_from_axis_angle(precession_axis_, spin_rate_ * t), m0_);
+    *q = quat_normalize(qp * frame_conj_);
+    *omega = quat_rotate(qp, m / moments_);
     return;
   }
   vec3 mu;

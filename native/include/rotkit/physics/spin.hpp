@@ -63,7 +63,7 @@ class TorqueFreeMotion {
   void at(double t, quat* q, vec3* omega) const;
 
  private:
-  enum class Kind { steady, elliptic, separatrix };
+  enum class Kind { steady, axisymmetric, elliptic, separatrix };
   Kind kind_ = Kind::steady;
   quat frame_conj_;   // conj(body.frame): principal -> body
   quat q0_;           // normalized initial orientation (steady motion)
@@ -79,7 +79,10 @@ class TorqueFreeMotion {
   double x0_ = 0;               // X(v0)
   double xc_ = 0;               // X(K) (Q form) or P(K) (P form)
   double K_ = 0;                // K(k), +inf on the separatrix
-  quat c_;                      // q0 (principal) * conj(A(m0))
+  quat c_;                      // q0 (principal) * conj(A(m0)); axisymmetric: q0 (principal)
+  vec3 lhat_, precession_axis_, m0_;  // axisymmetric: L / |L| (world), e_d, m(0) (principal)
+  double spin_rate_ = 0;              // axisymmetric: W (rad/s) about e_d
+  double precession_rate_ = 0;        // axisymmetric: |L| / I_perp (rad/s) about L
   JacobiElliptic jac_{0.0, 1.0};
 
   // mu = m / |m| at time t; returns X(v(t)) (Q or P of the phase).
