@@ -22,8 +22,8 @@ const char* inertia_words(InertiaProblem p) {
   switch (p) {
     case InertiaProblem::non_positive: return "has a principal moment <= 0, which no rigid body has";
     case InertiaProblem::triangle:
-      return "violates the triangle inequality (a principal moment exceeds the sum of the other two), which no "
-             "rigid body does";
+      return "violates the triangle inequality (a principal moment exceeds the sum of the other two), "
+             "which no rigid body does";
     case InertiaProblem::not_symmetric: return "is not a symmetric tensor";
     case InertiaProblem::none: break;
   }
@@ -35,14 +35,16 @@ SpinMethod take_method(const char* fn, const std::string& name) {
   if (name == "rk4") return SpinMethod::rk4;
   if (name == "implicit") return SpinMethod::implicit;
   if (name == "exact") return SpinMethod::exact;
-  throw py::value_error(std::string(fn) + ": argument 'method' must be 'euler', 'rk4', 'implicit' or 'exact', got '" +
-                        name + "'");
+  throw py::value_error(std::string(fn) +
+                        ": argument 'method' must be 'euler', 'rk4', 'implicit' or 'exact', got '" + name +
+                        "'");
 }
 
 // Inertia: (..., 3, 3) body-frame tensors when the last two dimensions are 3 x 3, else (..., 3) moments.
 Arg take_inertia(py::handle obj, const char* fn, bool* tensor) {
   py::array probe = obj.is_none() ? py::array() : py::array::ensure(obj);
-  *tensor = probe && probe.ndim() >= 2 && probe.shape(probe.ndim() - 1) == 3 && probe.shape(probe.ndim() - 2) == 3;
+  const py::ssize_t nd = probe ? probe.ndim() : 0;
+  *tensor = nd >= 2 && probe.shape(nd - 1) == 3 && probe.shape(nd - 2) == 3;
   return arg(obj, fn, "inertia", *tensor ? Shape{3, 3} : Shape{3});
 }
 
@@ -57,7 +59,8 @@ py::tuple spin_integrate_py(py::handle inertia_obj, py::handle q0_obj, py::handl
   const char* fn = "spin_integrate";
   const SpinMethod method = take_method(fn, method_name);
   if (steps < 1 || steps >= INT_MAX)
-    throw py::value_error(std::string(fn) + ": argument 'steps' must be at least 1 (and below 2**31 - 1), got " +
+    throw py::value_error(std::string(fn) +
+                          ": argument 'steps' must be at least 1 (and below 2**31 - 1), got " +
                           std::to_string(steps));
   if (!std::isfinite(dt))
     throw py::value_error(std::string(fn) + ": argument 'dt' must be finite, got " +
@@ -67,8 +70,8 @@ py::tuple spin_integrate_py(py::handle inertia_obj, py::handle q0_obj, py::handl
   Arg q0 = arg(q0_obj, fn, "q0", {4}), omega0 = arg(omega0_obj, fn, "omega0", {3});
   const int n = static_cast<int>(steps);
   const py::ssize_t rows = static_cast<py::ssize_t>(steps) + 1;
-  auto out = run_batch<3, 2>(fn, {"inertia", "q0", "omega0"}, {&inertia, &q0, &omega0}, {Shape{rows, 4}, Shape{rows, 3}},
-                             [&](const In3& in, const Out2& o) {
+  auto out = run_batch<3, 2>(fn, {"inertia", "q0", "omega0"}, {&inertia, &q0, &omega0},
+                             {Shape{rows, 4}, Shape{rows, 3}}, [&](const In3& in, const Out2& o) {
                                Principal body;
                                const InertiaProblem p = principal_of(in[0], tensor, &body);
                                if (p != InertiaProblem::none) return Fail{0, inertia_words(p)};
@@ -106,8 +109,8 @@ py::object spin_quantity_py(py::handle inertia_obj, py::handle q_obj, py::handle
 }  // namespace
 
 void bind_spin(py::module_& m) {
-  m.def("spin_integrate", &spin_integrate_py, py::arg("inertia"), py::arg("q0"), py::arg("omega0"), py::arg("dt"),
-        py::arg("steps"), py::arg("method") = "rk4",
+  m.def("spin_integrate", &spin_integrate_py, py::arg("inertia"), py::arg("q0"), py::arg("omega0"),
+        py::arg("dt"), py::arg("steps"), py::arg("method") = "rk4",
         R"doc(Spin of free rigid bodies (no torque) from their inertia, over `steps` steps of `dt`.
 
 Conventions: q is the body-to-world rotation [w, x, y, z] (v_world = R(q) v_body);

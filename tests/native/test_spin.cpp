@@ -102,7 +102,8 @@ TEST(Elliptic, CarlsonAgainstTabulatedAndAnalyticValues) {
     EXPECT_NEAR(carlson_rj(x, x, x, x), std::pow(x, -1.5), 6e-16 * std::pow(x, -1.5));
   }
   // K = RF(0, k'^2, 1); RJ(x, y, y, y) = RD(x, y, y) with RD(0, y, y) = 3 pi / (4 y^1.5).
-  for (double kp2 : {0.9, 0.5, 1e-6}) EXPECT_NEAR(carlson_rf(0, kp2, 1), elliptic_k(kp2), 1e-15 * elliptic_k(kp2));
+  for (double kp2 : {0.9, 0.5, 1e-6})
+    EXPECT_NEAR(carlson_rf(0, kp2, 1), elliptic_k(kp2), 1e-15 * elliptic_k(kp2));
   EXPECT_NEAR(carlson_rj(0, 2, 2, 2), 3 * kPi / (4 * std::pow(2.0, 1.5)), 1e-15);
   // RC limits: RJ(x, y, z, p) for p -> one of the others is smooth (the e_m series).
   EXPECT_NEAR(carlson_rj(1, 2, 3, 3 * (1 + 1e-12)), carlson_rj(1, 2, 3, 3), 1e-11);
@@ -191,7 +192,8 @@ TEST(Spin, SteadyRotationAboutPrincipalAxesAndSphere) {
       for (int i = 0; i <= steps; ++i) {
         const double angle = 1.7 * 0.3 * i, tol = 4e-15 * (1.0 + angle);
         EXPECT_LT(testing::max_abs_diff(vec3_from(&w[3 * i]), w0), tol);
-        EXPECT_QUAT_NEAR(quat_from_wxyz(&q[4 * i]), quat_from_axis_angle(w0, angle) * q0, tol) << axis << " " << i;
+        EXPECT_QUAT_NEAR(quat_from_wxyz(&q[4 * i]), quat_from_axis_angle(w0, angle) * q0, tol)
+            << axis << " " << i;
       }
     }
 }

@@ -295,7 +295,8 @@ void TorqueFreeMotion::at(double t, quat* q, vec3* omega) const {
     return;
   }
   if (kind_ == Kind::axisymmetric) {
-    const quat qp = quat_from_axis_angle(lhat_, precession_rate_ * t) * c_ * quat_from_axis_angle(precession_axis_, -spin_rate_ * t);
+    const quat qp = quat_from_axis_angle(lhat_, precession_rate_ * t) * c_ *
+                    quat_from_axis_angle(precession_axis_, -spin_rate_ * t);
     const vec3 m = quat_rotate(quat_from_axis_angle(precession_axis_, spin_rate_ * t), m0_);
     *q = quat_normalize(qp * frame_conj_);
     *omega = quat_rotate(qp, m / moments_);
