@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -530,6 +530,91 @@ def screw_from_dq(dq: typing.Any) -> tuple:
     (no division by sin or tan of a tiny angle). A pure translation (sin(angle/2)
     <= 1e-12) gives angle 0, point 0, axis t/|t| ([0, 0, 1] for the identity) and
     displacement |t|.
+    """
+def spin_energy(inertia: typing.Any, q: typing.Any, omega: typing.Any) -> typing.Any:
+    """
+    Kinetic energy of rotation, 1/2 omega . (R J R^T omega), in joules.
+    
+    Parameters
+    ----------
+    inertia : array_like, shape (..., 3) or (..., 3, 3)
+        Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
+    q : array_like, shape (..., 4)
+        Body-to-world orientations [w, x, y, z], nonzero.
+    omega : array_like, shape (..., 3)
+        World-frame angular velocities (rad/s).
+    
+    Returns
+    -------
+    energy : ndarray, shape (...)
+        Broadcast over the leading shapes (a float for single inputs).
+    """
+def spin_integrate(inertia: typing.Any, q0: typing.Any, omega0: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, method: str = 'rk4') -> tuple:
+    """
+    Spin of free rigid bodies (no torque) from their inertia, over `steps` steps of `dt`.
+    
+    Conventions: q is the body-to-world rotation [w, x, y, z] (v_world = R(q) v_body);
+    omega is the WORLD-frame angular velocity in rad/s (dq/dt = 1/2 (0, omega) q); the
+    inertia is about the center of mass in body coordinates. Angular momentum
+    L = R J R^T omega is conserved, and so is the kinetic energy 1/2 omega . L.
+    
+    Parameters
+    ----------
+    inertia : array_like, shape (..., 3) or (..., 3, 3)
+        Principal moments along the body axes (kg m^2, > 0, obeying the triangle
+        inequality), or the symmetric body-frame inertia tensor (diagonalized here).
+        An array whose last two dimensions are 3 x 3 is read as tensors.
+    q0 : array_like, shape (..., 4)
+        Initial body-to-world orientations [w, x, y, z], nonzero (normalized here).
+    omega0 : array_like, shape (..., 3)
+        Initial world-frame angular velocities (rad/s).
+    dt : float
+        Time step (s), finite.
+    steps : int
+        Number of steps, >= 1.
+    method : {'rk4', 'euler', 'implicit', 'exact'}
+        'euler': the talk's forward Euler, q += dt/2 (0, omega(q)) q with omega(q) =
+        R I^-1 R^T L and L held fixed (|L| kept; the energy rises and the spin drifts
+        toward the axis of least moment). 'rk4': classical Runge-Kutta on the same
+        equation (energy drift O(dt^4)). 'implicit': a gyroscopic-implicit step as
+        physics engines use (Bullet's: one Newton step on the body-frame Euler
+        equation, then q <- exp(dt omega / 2) q; stable, loses energy). 'exact': the
+        closed-form torque-free solution (Jacobi elliptic functions, Carlson's RJ),
+        accurate to rounding for any dt.
+    
+    Returns
+    -------
+    q : ndarray, shape (..., steps + 1, 4)
+        Orientations at t = 0, dt, ..., steps dt (row 0 is q0 / |q0|); consecutive
+        rows on one hemisphere (dot >= 0).
+    omega : ndarray, shape (..., steps + 1, 3)
+        World-frame angular velocities at the same times.
+    
+    Raises
+    ------
+    ValueError
+        Naming the argument: non-positive or triangle-violating moments, a
+        non-symmetric tensor, NaN or inf anywhere, a zero quaternion, steps < 1, a
+        non-finite dt, an unknown method, a wrong shape or leading shapes that do not
+        broadcast.
+    """
+def spin_momentum(inertia: typing.Any, q: typing.Any, omega: typing.Any) -> typing.Any:
+    """
+    World-frame angular momentum L = R J R^T omega (kg m^2 / s).
+    
+    Parameters
+    ----------
+    inertia : array_like, shape (..., 3) or (..., 3, 3)
+        Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
+    q : array_like, shape (..., 4)
+        Body-to-world orientations [w, x, y, z], nonzero.
+    omega : array_like, shape (..., 3)
+        World-frame angular velocities (rad/s).
+    
+    Returns
+    -------
+    L : ndarray, shape (..., 3)
+        Broadcast over the leading shapes.
     """
 def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: typing.Any = None, creases: typing.Any = None, limit: bool = False) -> tuple:
     """
