@@ -360,3 +360,28 @@ def test_bad_body_in_a_batch_is_named_by_index():
 def test_energy_and_momentum_bad_input_names_the_argument(fn, args, message):
     with pytest.raises(ValueError, match=f"{fn.__name__}: {message}"):
         fn(*args)
+
+
+def test_exact_satisfies_the_equations_of_motion_along_the_flip():
+    # Along the Dzhanibekov flip the oracle's own error grows like e^(5.5 t): check
+    # the exact solution locally instead, by 6th-order central differences at many
+    # times: J dw/dt = (J w) x w (body) and dq/dt = 1/2 (0, omega) q (world).
+    mom = np.array([1.0, 2.6, 3.2])
+    q0, w0 = np.array([1.0, 0.0, 0.0, 0.0]), np.array([1e-2, 10.0, 1e-2])
+    h, centers = 1e-4, np.linspace(0.5, 9.5, 37)
+    offsets = np.array([-3, -2, -1, 1, 2, 3])
+    weights = np.array([-1, 9, -45, 45, -9, 1]) / (60 * h)
+    worst_w = worst_q = 0.0
+    for tc in centers:
+        # one step of dt = t: the exact state at t
+        t = tc + offsets * h
+        states = [rotkit.spin_integrate(mom, q0, w0, ti, 1, "exact") for ti in np.r_[tc, t]]
+        q = np.array([s[0][-1] for s in states])
+        w = np.array([s[1][-1] for s in states])
+        q[1:] *= np.sign(np.einsum("i,ni->n", q[0], q[1:]))[:, None]  # one hemisphere
+        wb = body_spin(q, w)
+        dwb = weights @ wb[1:]
+        dq = weights @ q[1:]
+        worst_w = max(worst_w, np.abs(mom * dwb - np.cross(mom * wb[0], wb[0])).max() / (mom[1] * 100))
+        worst_q = max(worst_q, np.abs(dq - 0.5 * hamilton(np.r_[0.0, w[0]], q[0])).max() / 10)
+    assert worst_w < 1e-10 and worst_q < 1e-10, (worst_w, worst_q)  # measured 3e-12, 6e-12
