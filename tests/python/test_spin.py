@@ -385,3 +385,20 @@ def test_exact_satisfies_the_equations_of_motion_along_the_flip():
         worst_w = max(worst_w, np.abs(mom * dwb - np.cross(mom * wb[0], wb[0])).max() / (mom[1] * 100))
         worst_q = max(worst_q, np.abs(dq - 0.5 * hamilton(np.r_[0.0, w[0]], q[0])).max() / 10)
     assert worst_w < 1e-10 and worst_q < 1e-10, (worst_w, worst_q)  # measured 3e-12, 6e-12
+
+
+@pytest.mark.parametrize("signs", [(1, 1, 1), (-1, 1, 1), (1, -1, -1), (-1, -1, 1)])
+def test_exact_on_the_separatrix_itself(signs):
+    # I = (0.5, 1, 1.125), body spin (0.75, y, 1): (I2 - I1) I1 w1^2 = (I3 - I2) I3 w3^2 in
+    # binary, so |L|^2 = 2 E I2 exactly (k = 1: sn = tanh, cn = dn = sech): the spin
+    # runs into the intermediate axis forever. Against the oracle over 10 s.
+    mom = np.array([0.5, 1.0, 1.125])
+    w0 = np.array([0.75, 0.25, 1.0]) * signs
+    m = mom * w0
+    assert np.dot(m, m) == np.dot(m, w0) * mom[1]  # on the separatrix, exactly
+    times = np.linspace(0.0, 10.0, 41)
+    q, w = rotkit.spin_integrate(mom, [1, 0, 0, 0], w0, 0.25, 40, "exact")
+    qo, wo = body_oracle(mom, [1, 0, 0, 0], w0, times)
+    assert quat_dist(q, qo).max() < 1e-10 and np.abs(w - wo).max() < 1e-10
+    wb = body_spin(q, w)
+    assert abs(wb[-1, 1]) > 0.99 * np.linalg.norm(m) / mom[1]  # at the intermediate axis by then

@@ -100,8 +100,9 @@ InertiaProblem principal_from_tensor(const mat3& J, Principal* out) {
 //   P(K + r) - P(K) = (r + N k'^2 / (3 (1 + N)) sn^3 RJ(cn^2, dn^2, 1, (dn^2 + N cn^2) / (1 + N))) / (1 + N)
 // (the second from sn(r + K) = cd r, which turns P into a third-kind integral of
 // characteristic (k^2 + N) / (1 + N) in (0, 1): no cancelling terms).
-// Everything is computed with I / I_max and mu = m / G (dimensionless), the
-// time scale G / I_max applied to nu and the rates.
+// Everything is computed with I and m scaled to [1, 2) by powers of two and
+// mu = m / G (dimensionless), the time scale G / 2^ilogb(I_max) applied to nu
+// and the rates.
 // ---------------------------------------------------------------------------
 
 TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const vec3& omega0) {
@@ -114,13 +115,19 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
   G_ = safe_norm(m0.x, m0.y, m0.z);
   if (G_ == 0.0) return;  // at rest
   const vec3 mu0 = m0 / G_;
+  // I and m scaled by powers of two (exactly), so that data on the separatrix
+  // in binary (G^2 = 2 E I_b exactly) give xs = 0 and k = 1 exactly.
   const double top = std::max({moments_.x, moments_.y, moments_.z});
-  const vec3 I = moments_ / top;
+  const double to_unit = std::ldexp(1.0, -std::ilogb(top));
+  const vec3 I = moments_ * to_unit;
+  const vec3 ms = m0 * std::ldexp(1.0, -std::ilogb(G_));
+  const double g2 = glm::dot(ms, ms);
   int idx[3] = {0, 1, 2};
   std::stable_sort(idx, idx + 3, [&](int a, int b) { return I[a] < I[b]; });
   const int a = idx[0], b = idx[1], c = idx[2];
-  double xs = 0.0;  // G^2 - 2 E I_b (scaled): the side of the separatrix
-  for (int i = 0; i < 3; ++i) xs += mu0[i] * mu0[i] * ((I[i] - I[b]) / I[i]);
+  double xs = 0.0;  // (G^2 - 2 E I_b) / G^2: the side of the separatrix
+  for (int i = 0; i < 3; ++i) xs += ms[i] * (ms[i] / I[i]) * (I[i] - I[b]);  // m_i w_i (I_i - I_b)
+  xs /= g2;
   int d, e;
   // Moments equal to 1e-13 (a symmetric mesh's diagonalized tensor) count as
   // equal: an axisymmetric body, solved in closed form below.
@@ -135,11 +142,13 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
     d = a, e = c;
   }
   const int s = b;
-  double yd = 0.0, ye = 0.0;
+  double yd = 0.0, ye = 0.0;  // |2 E I_d - G^2| / G^2, |G^2 - 2 E I_e| / G^2
   for (int i = 0; i < 3; ++i) {
-    yd += mu0[i] * mu0[i] * (std::abs(I[d] - I[i]) / I[i]);
-    ye += mu0[i] * mu0[i] * (std::abs(I[i] - I[e]) / I[i]);
+    yd += ms[i] * (ms[i] / I[i]) * std::abs(I[d] - I[i]);
+    ye += ms[i] * (ms[i] / I[i]) * std::abs(I[i] - I[e]);
   }
+  yd /= g2;
+  ye /= g2;
   const double ys = std::abs(xs);
   // Steady rotation about a principal axis (also every spin of a sphere): m
   // in the eigenspace of I_d or of I_e, or exactly along the intermediate axis.
@@ -166,7 +175,7 @@ TorqueFreeMotion::TorqueFreeMotion(const Principal& body, const quat& q0, const 
   const double dde = std::abs(I[d] - I[e]), dds = std::abs(I[d] - I[s]), dse = std::abs(I[s] - I[e]);
   jac_ = JacobiElliptic(dse * yd / (dds * ye), dde * ys / (dds * ye));
   const double k2 = jac_.k2(), kp2 = jac_.kp2();
-  const double time_scale = G_ / top;  // 1/s
+  const double time_scale = G_ * to_unit;  // 1/s
   const double nu = std::sqrt(dds * ye / (I[e] * I[s] * I[d]));
   nu_ = nu * time_scale;
   const double sigma = mu0[d] >= 0.0 ? 1.0 : -1.0;
