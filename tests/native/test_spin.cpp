@@ -52,9 +52,10 @@ TEST(Elliptic, JacobiIdentitiesAndSpecialPoints) {
     EXPECT_NEAR(d, kp, 4e-16);
     J.sncndn(K / 2, &s, &c, &d);  // sn(K/2) = 1/sqrt(1 + k'), dn(K/2) = sqrt(k')
     EXPECT_NEAR(s, 1.0 / std::sqrt(1.0 + kp), 4e-16) << kp2;
-    // (Near u = K/2 as k -> 1 the last Landen step takes asin near 1: the
-    // absolute error of cn and dn grows like eps / sqrt(k').)
-    EXPECT_NEAR(d, std::sqrt(kp), 4e-16 + 1e-17 / std::sqrt(kp)) << kp2;
+    // (Near u = K/2 as k -> 1 the Landen steps take asin near 1; a plain asin
+    // of the rounded argument would be off by eps / sqrt(k'): 8e-14 at k' = 1e-8.)
+    EXPECT_NEAR(d, std::sqrt(kp), 4e-16) << kp2;
+    EXPECT_NEAR(c, std::sqrt(kp / (1.0 + kp)), 4e-16) << kp2;
     for (int i = 0; i < 200; ++i) {
       const double u = (u01(rng) - 0.5) * 8.0 * K;
       J.sncndn(u, &s, &c, &d);
@@ -67,7 +68,7 @@ TEST(Elliptic, JacobiIdentitiesAndSpecialPoints) {
       J.sncndn(u + v, &ss, &cs, &ds);
       const double den = 1.0 - k2 * s * s * sv * sv;
       // (u and u + v carry rounding of |u| ulp, the reduction by 2K as much again.)
-      const double tol = (2e-15 * (4.0 + std::abs(u)) + 1e-17 / std::sqrt(kp)) / den;
+      const double tol = 2e-15 * (4.0 + std::abs(u)) / den;
       EXPECT_NEAR(ss, (s * cv * dv + sv * c * d) / den, tol) << kp2 << " " << u << " " << den;
       EXPECT_NEAR(cs, (c * cv - s * sv * d * dv) / den, tol) << kp2 << " " << u << " " << den;
       // Period 4K.

@@ -55,6 +55,7 @@ JacobiElliptic::JacobiElliptic(double k2, double kp2) {
   while (n_ < kMaxTerms && c > 0.5 * kEps * a) {
     const double an = 0.5 * (a + b);
     c = 0.5 * (a - b);
+    complement_[n_] = b / an;
     b = std::sqrt(a * b);
     a = an;
     ratio_[n_++] = c / a;
@@ -66,7 +67,21 @@ JacobiElliptic::JacobiElliptic(double k2, double kp2) {
 void JacobiElliptic::sncndn_reduced(double u, double* sn, double* cn, double* dn) const {
   // phi_N = 2^N a_N u; phi_{n-1} = (phi_n + asin((c_n / a_n) sin phi_n)) / 2.
   double phi = std::ldexp(aN_ * u, n_);
-  for (int n = n_; n-- > 0;) phi = 0.5 * (phi + std::asin(ratio_[n] * std::sin(phi)));
+  for (int n = n_; n-- > 0;) {
+    const double x = ratio_[n] * std::sin(phi);
+    double y;  // asin x
+    if (std::abs(x) <= 0.5) {
+      y = std::asin(x);
+    } else {
+      // Near |x| = 1 (k -> 1, phi near pi/2 + j pi) asin amplifies the rounding
+      // of x: 1 -+ x from the complement of the ratio and 1 -+ sin phi =
+      // 2 sin^2(pi/4 -+ phi/2), each without cancellation; asin = atan2.
+      const double h = std::sin(kPi / 4 - std::copysign(0.5, x) * phi);
+      const double near = complement_[n] + ratio_[n] * 2.0 * h * h;  // 1 - |x|
+      y = std::atan2(x, std::sqrt(near * (2.0 - near)));
+    }
+    phi = 0.5 * (phi + y);
+  }
   *sn = std::sin(phi);
   *cn = std::cos(phi);
   *dn = std::sqrt(kp2_ + k2_ * (*cn) * (*cn));

@@ -35,7 +35,8 @@ class JacobiElliptic {
   double k2_, kp2_, K_;
   double aN_ = 1.0;  // the AGM a_N
   int n_ = 0;        // terms of the descending Landen sequence
-  double ratio_[kMaxTerms] = {};  // c_n / a_n, n = 1..N
+  double ratio_[kMaxTerms] = {};       // c_n / a_n, n = 1..N
+  double complement_[kMaxTerms] = {};  // 1 - c_n / a_n = b_{n-1} / a_n (no cancellation)
   void sncndn_reduced(double u, double* sn, double* cn, double* dn) const;
 };
 
