@@ -70,7 +70,7 @@ void JacobiElliptic::sncndn_reduced(double u, double* sn, double* cn, double* dn
   for (int n = n_; n-- > 0;) {
     const double x = ratio_[n] * std::sin(phi);
     double y;  // asin x
-    if (std::abs(x) <= 0.5) {
+    if (std::abs(x) <= 0.97) {  // (asin's error there: at most 4 ulp of its argument's)
       y = std::asin(x);
     } else {
       // Near |x| = 1 (k -> 1, phi near pi/2 + j pi) asin amplifies the rounding

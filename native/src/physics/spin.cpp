@@ -278,7 +278,7 @@ double TorqueFreeMotion::body_state(double t, vec3* mu) const {
   m[ie_] = be_ * cn;
   m[is_] = bs_ * sn;
   m[id_] = bd_ * dn;
-  *mu = vec_normalize(m);
+  *mu = m / std::sqrt(glm::dot(m, m));  // |m| = 1 to rounding: no scaling needed
   return x;
 }
 
