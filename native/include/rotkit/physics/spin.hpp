@@ -69,7 +69,7 @@ class TorqueFreeMotion {
   quat q0_;           // normalized initial orientation (steady motion)
   vec3 omega0_;       // initial world spin (steady motion)
   vec3 moments_;      // principal moments
-  int ie_ = 0, is_ = 1, id_ = 2;  // cn, sn, dn axes (dn: the axis L circles)
+  int ie_ = 0, is_ = 1, id_ = 2;  // cn, sn, dn axes (d: the axis the body momentum circles)
   double be_ = 0, bs_ = 0, bd_ = 0;  // amplitudes of m along them (signs folded in)
   double nu_ = 0, v0_ = 0;           // phase v = v0 + nu t
   double N_ = 0;                     // m_e^2 amplitude over m_d^2 amplitude
@@ -87,7 +87,7 @@ class TorqueFreeMotion {
 
   // mu = m / |m| at time t; returns X(v(t)) (Q or P of the phase).
   double body_state(double t, vec3* mu) const;
-  double q_of(double sn, double cn, double dn) const;  // Q(r) for |r| <= K
+  double q_of(double sn, double cn, double dn) const;  // Q(r) for |r| <= K/2
   quat a_of(const vec3& m) const;
 };
 
