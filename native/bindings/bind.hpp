@@ -18,4 +18,5 @@ void bind_sequence(pybind11::module_& m);
 void bind_overlay(pybind11::module_& m);
 void bind_inertia(pybind11::module_& m);
 void bind_qtangent(pybind11::module_& m);
+void bind_spin(pybind11::module_& m);
 }  // namespace rotkit::bind

@@ -18,4 +18,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_overlay(m);
   rotkit::bind::bind_inertia(m);
   rotkit::bind::bind_qtangent(m);
+  rotkit::bind::bind_spin(m);
 }
