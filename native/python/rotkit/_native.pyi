@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -395,6 +395,67 @@ def mesh_diagnostics(vertices: typing.Any, triangles: typing.Any) -> MeshDiagnos
     boundary / non-manifold / misoriented edge counts, degenerate triangles, signed volume.
     vertices (V, 3), triangles (T, 3) integers. Returns MeshDiagnostics.
     """
+def octahedral_decode(codes: typing.Any, bits: typing.SupportsInt | typing.SupportsIndex = 15) -> tuple:
+    """
+    Tangent frames from octahedral codes (the inverse of octahedral_encode).
+    
+    Parameters
+    ----------
+    codes : (..., 4) integer array_like
+        [N_u, N_v, T_u, T_v | sign bit 15], each coordinate in 0..2^bits - 1.
+    bits : int, optional
+        Bits per coordinate, as encoded (default 15).
+    
+    Returns
+    -------
+    tangents : (..., 3) float64
+        Unit T as stored: not re-orthogonalized against N, so T . N is of the
+        order of the quantization error.
+    normals : (..., 3) float64
+        Unit N.
+    signs : (...) float64
+        -1.0 where bit 15 of the last word is set, else +1.0.
+    
+    Raises
+    ------
+    ValueError
+        bits outside 2..15, non-integer codes or a code out of range.
+    """
+def octahedral_encode(tangents: typing.Any, normals: typing.Any, signs: typing.Any, bits: typing.SupportsInt | typing.SupportsIndex = 15, return_degenerate: bool = False) -> typing.Any:
+    """
+    Tangent frames as two octahedral unit vectors and a sign bit (as Godot 4 stores them).
+    
+    T and N are made orthonormal exactly as in qtangent_encode (same fallbacks),
+    each mapped to the octahedron [-1, 1]^2 (v / |v|_1, the lower half folded) and
+    each coordinate stored as a `bits`-bit unorm round((2^bits - 1) (c + 1) / 2).
+    Budget 4 * bits + 1 bits in four uint16 words; bits = 15 fills 64 bits, the
+    size of an int16 QTangent.
+    
+    Parameters
+    ----------
+    tangents : (..., 3) array_like
+        Tangents T, any non-zero length.
+    normals : (..., 3) array_like
+        Normals N, any non-zero length.
+    signs : (...) array_like
+        Bitangent signs, each +1 or -1. Leading shapes broadcast.
+    bits : int, optional
+        Bits per octahedral coordinate, 2..15 (default 15).
+    return_degenerate : bool, optional
+        Also return the fallback mask, as qtangent_encode (default False).
+    
+    Returns
+    -------
+    codes : (..., 4) uint16
+        [N_u, N_v, T_u, T_v], bit 15 of the last word set for mirrored frames.
+    degenerate : (...) uint8, only with return_degenerate=True
+        As qtangent_encode.
+    
+    Raises
+    ------
+    ValueError
+        bits outside 2..15, a wrong shape, NaN or inf, or a sign not +1 / -1.
+    """
 def principal_axes(points: typing.Any, weights: typing.Any = None) -> PrincipalAxes:
     """
     Principal axes of a point cloud (orientation from its covariance).
@@ -406,6 +467,135 @@ def principal_axes(points: typing.Any, weights: typing.Any = None) -> PrincipalA
     [w, x, y, z], variances (3,) descending, box_center (3,) and box_size (3,): the
     box of all points in that frame. Raises ValueError for a wrong shape, no
     points, NaN or inf, negative weights or a zero weight sum.
+    """
+def qtangent_decode(q: typing.Any) -> tuple:
+    """
+    Tangent frames of quaternion tangent frames (the inverse of qtangent_encode).
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like
+        QTangents [w, x, y, z], any non-zero length (normalized first).
+    
+    Returns
+    -------
+    tangents : (..., 3) float64
+        T = column 0 of R(q), unit.
+    normals : (..., 3) float64
+        N = column 2 of R(q), unit, perpendicular to T.
+    signs : (...) float64
+        -1.0 where w < 0 (mirrored), else +1.0 (w = 0 and -0.0 read +1). The
+        bitangent is signs * cross(normals, tangents).
+    
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or inf, or a zero quaternion, naming the index.
+    """
+def qtangent_dequantize(codes: typing.Any, format: str, signs: typing.Any = None) -> typing.Any:
+    """
+    Quaternion tangent frames from quantized codes (the inverse of qtangent_quantize).
+    
+    Parameters
+    ----------
+    codes : (..., 4) or (...) integer array_like
+        As qtangent_quantize returns for `format` (any integer dtype; values in
+        the format's range).
+    format : str
+        'int16', 'rgba8' or 'smallest3_1010102'.
+    signs : (...) array_like, required for 'smallest3_1010102' only
+        The handedness the format does not store, each +1 or -1; broadcasts
+        against codes. Refused for the other formats (they store it in w).
+    
+    Returns
+    -------
+    q : (..., 4) float64
+        Unit quaternions [w, x, y, z]; for 'int16' and 'rgba8' sign(w) is the
+        stored handedness; for 'smallest3_1010102' |w| >= QTANGENT_BIAS with the
+        sign of `signs`, as qtangent_encode makes them.
+    
+    Raises
+    ------
+    ValueError
+        An unknown format, non-integer codes, a code out of range, all-zero int16
+        codes, signs missing (or given where not used), or a sign not +1 / -1.
+    """
+def qtangent_encode(tangents: typing.Any, normals: typing.Any, signs: typing.Any, return_degenerate: bool = False) -> typing.Any:
+    """
+    Tangent frames as quaternion tangent frames (QTangents), handedness in the sign of w.
+    
+    T is made perpendicular to N (Gram-Schmidt); q is the unit quaternion whose
+    rotation matrix has columns (T, N x T, N), which is (T, B, N) for a
+    right-handed frame (B = sign * cross(N, T), Blender's and glTF's convention).
+    Right-handed frames get w >= QTANGENT_BIAS (1/32767, one int16 step, so w never
+    quantizes to 0); mirrored frames (sign -1) the same rotation with
+    w <= -QTANGENT_BIAS. A rotation whose |w| is below the bias is moved to it,
+    which turns the frame by at most 2 asin(QTANGENT_BIAS) = 6.1e-5 rad.
+    
+    Degenerate frames never give NaN: a zero normal becomes +Z [0, 0, 1]; a zero
+    tangent, or one within 1e-6 rad of +-N, becomes a unit vector perpendicular to
+    N ([1, 0, 0] for N = +Z). Which elements fell back is reported with
+    return_degenerate=True.
+    
+    Parameters
+    ----------
+    tangents : (..., 3) array_like
+        Tangents T, any non-zero length.
+    normals : (..., 3) array_like
+        Normals N, any non-zero length.
+    signs : (...) array_like
+        Bitangent signs, each exactly +1 or -1 (Blender's bitangent_sign, glTF's
+        TANGENT.w). Leading shapes of the three broadcast.
+    return_degenerate : bool, optional
+        Also return the fallback mask (default False).
+    
+    Returns
+    -------
+    q : (..., 4) float64
+        Unit quaternions [w, x, y, z], sign(w) = sign, |w| >= QTANGENT_BIAS.
+    degenerate : (...) uint8, only with return_degenerate=True
+        Bit set per frame: QTANGENT_FALLBACK_TANGENT (1) the tangent was replaced,
+        QTANGENT_FALLBACK_NORMAL (2) the normal was replaced; 0 none.
+    
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or inf, or a sign other than +1 / -1, naming the
+        argument and the index.
+    """
+def qtangent_quantize(q: typing.Any, format: str) -> typing.Any:
+    """
+    Quantize quaternion tangent frames into a compact format (round to nearest).
+    
+    Formats (error bounds and measurements: docs/qtangent.md):
+    
+    - 'int16': (..., 4) int16 [w, x, y, z], round(32767 c); keeps the sign of w.
+    - 'rgba8': (..., 4) uint8 [w, x, y, z], round(255 (c / 2 + 1/2)) (an RGBA8
+      texel); w >= QTANGENT_BIAS gives a w code >= 128, w <= -QTANGENT_BIAS <= 127,
+      so the handedness survives.
+    - 'smallest3_1010102': (...) uint32; bits 30-31 the index (0 w, 1 x, 2 y, 3 z)
+      of the largest |component|, made positive (q or -q) and dropped; the other
+      three in order, times sqrt(2), as 10-bit unorms round(1023 (s + 1) / 2) in
+      bits 0-9, 10-19, 20-29. This format does NOT store the handedness (q and -q
+      give the same code): keep the signs separately and pass them to
+      qtangent_dequantize.
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like
+        Quaternions [w, x, y, z] (from qtangent_encode; normalized first).
+    format : str
+        'int16', 'rgba8' or 'smallest3_1010102'.
+    
+    Returns
+    -------
+    codes : (..., 4) int16, (..., 4) uint8 or (...) uint32
+        As listed above.
+    
+    Raises
+    ------
+    ValueError
+        An unknown format, a wrong shape, NaN or inf, or a zero quaternion.
     """
 def quat_angle(a: typing.Any, b: typing.Any) -> typing.Any:
     """
@@ -693,3 +883,6 @@ def triad_lines_from_quats(origins: typing.Any, quaternions: typing.Any, size: t
 DEFAULT_AXIS_COLORS: numpy.ndarray
 DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
 OPENSUBDIV_VERSION: str = 'v3_5_0'
+QTANGENT_BIAS: float = 3.051850947599719e-05
+QTANGENT_FALLBACK_NORMAL: int = 2
+QTANGENT_FALLBACK_TANGENT: int = 1
