@@ -12,8 +12,9 @@ target_include_directories(rotkit_core PRIVATE ${OSD_INCLUDE_DIR})
 target_link_libraries(rotkit_core PUBLIC glm::glm PRIVATE ${OSD_CPU_LIBRARY})
 target_compile_definitions(rotkit_core PUBLIC GLM_FORCE_CTOR_INIT)
 target_compile_options(rotkit_core PRIVATE -Wall -Wextra)
-# The mass kernel per instruction set; mass_kernel() picks one at run time, so
-# only these files are built for instructions beyond the x86-64 baseline.
+# The mass kernel per instruction set; src/geometry/mass_kernel_dispatch.cpp
+# picks one at run time, so only these files are built for instructions beyond
+# the x86-64 baseline.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/mass_kernel_avx2.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")

@@ -43,6 +43,7 @@ double best_of(int reps, F&& f) {
 
 int main(int argc, char** argv) {
   using namespace rotkit;
+  using namespace rotkit::math;
   if (argc != 5) {
     std::fprintf(stderr, "usage: rotkit_bench DIR N K R\n");
     return 2;
@@ -70,9 +71,8 @@ int main(int argc, char** argv) {
   const double t_blend = best_of(reps, [&] {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < k; ++j) buf[j] = dq_from_array(&dqs[8 * (i * k + j)]);
-      DualQuat r;
-      dq_blend(buf.data(), &w[i * k], k, &r);
-      dq_to_array(r, &out[8 * i]);
+      const Result<DualQuat> r = dq_blend(buf.data(), &w[i * k], k);
+      if (r.ok()) dq_to_array(*r, &out[8 * i]);
     }
     sink += out[0];
   });

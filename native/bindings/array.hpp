@@ -6,10 +6,21 @@
 // float64 C-contiguous inputs are used in place (no copy); others are
 // converted once (long double rounded to float64 like float16 and float32
 // are widened). Results are float64.
+//
+// The dtypes each kind of argument accepts, declared once (here, and nowhere
+// in a binding):
+//   real arrays   take()          floating (long double rounded to nearest) or any integer -> float64
+//   int arrays    take_ints()     any integer whose values all fit an int -> int32
+//   index arrays  take_indices()  any integer (or an empty list) -> int32 or int64, used in place
+// and the Python types the signatures, and so the generated stubs, show for
+// them: an argument is ArrayLike (numpy.typing.ArrayLike), a result Array
+// (NDArray[float64]), Real (a float64 that is a numpy scalar when 0-d) or
+// one of the other array types below.
 #pragma once
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/typing.h>
 
 #include <climits>
 #include <cmath>
@@ -25,7 +36,62 @@ namespace rotkit::bind {
 
 namespace py = pybind11;
 using Shape = std::vector<py::ssize_t>;
-using Array = py::array_t<double, py::array::c_style>;
+using Array = py::array_t<double, py::array::c_style>;     // NDArray[float64]
+using FloatArray = py::array_t<float, py::array::c_style>;  // NDArray[float32]
+using Int32Array = py::array_t<std::int32_t>;               // NDArray[int32]
+
+inline bool accept_any(PyObject*) { return true; }
+
+// An argument take() and its kin convert: anything numpy makes an array of.
+class ArrayLike : public py::object {
+  PYBIND11_OBJECT_DEFAULT(ArrayLike, object, accept_any)
+};
+// The same, or None (an optional argument).
+class OptionalArrayLike : public py::object {
+  PYBIND11_OBJECT_DEFAULT(OptionalArrayLike, object, accept_any)
+};
+// A float64 result with core shape (): a numpy float64 when the result is 0-d, else an array.
+class Real : public py::object {
+  PYBIND11_OBJECT_DEFAULT(Real, object, accept_any)
+};
+// An array of either dtype (limit_surface_frames' dict: int32 faces, float64 the rest).
+class Int32OrFloat64Array : public py::object {
+  PYBIND11_OBJECT_DEFAULT(Int32OrFloat64Array, object, accept_any)
+};
+
+}  // namespace rotkit::bind
+
+namespace pybind11::detail {
+template <>
+struct handle_type_name<rotkit::bind::ArrayLike> {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike");
+};
+template <>
+struct handle_type_name<rotkit::bind::OptionalArrayLike> {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike | None");
+};
+template <>
+struct handle_type_name<rotkit::bind::Real> {
+  static constexpr auto name = const_name("numpy.float64 | numpy.typing.NDArray[numpy.float64]");
+};
+template <>
+struct handle_type_name<rotkit::bind::Int32OrFloat64Array> {
+  static constexpr auto name = const_name("numpy.typing.NDArray[numpy.int32] | numpy.typing.NDArray[numpy.float64]");
+};
+}  // namespace pybind11::detail
+
+namespace rotkit::bind {
+
+// The accepted dtype kinds: real arrays take floating and integer dtypes (not
+// bool, complex, strings or objects), int and index arrays integer ones.
+inline bool is_real_kind(const py::dtype& d) {
+  const char k = d.kind();
+  return k == 'f' || k == 'i' || k == 'u';
+}
+inline bool is_integer_kind(const py::dtype& d) {
+  const char k = d.kind();
+  return k == 'i' || k == 'u';
+}
 
 inline std::string shape_str(const Shape& s) {
   std::string out = "(";
@@ -86,14 +152,15 @@ void require_ints_fit(const py::array& a, const char* fn, const char* name) {
   }
 }
 
-// Argument `name` of `fn` as an int array of `ndim` dimensions (C order); ValueError unless it
-// is such an integer array whose values all fit an int (a cast would wrap them: 2**32 + 1 would
-// read as 1).
-inline IntArray take_ints(py::handle obj, const char* fn, const char* name, int ndim = 1) {
+// Argument `name` of `fn` as an int array (C order): 1-D, or with `width` > 0
+// of shape (c, width). ValueError unless it is such an integer array whose
+// values all fit an int (a cast would wrap them: 2**32 + 1 would read as 1).
+inline IntArray take_ints(py::handle obj, const char* fn, const char* name, py::ssize_t width = 0) {
   py::array any = py::array::ensure(obj);
-  if (!any || (any.dtype().kind() != 'i' && any.dtype().kind() != 'u') || any.ndim() != ndim)
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a " + std::to_string(ndim) +
-                          "-D integer array");
+  const bool shaped = any && (width ? any.ndim() == 2 && any.shape(1) == width : any.ndim() == 1);
+  if (!any || !is_integer_kind(any.dtype()) || !shaped)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a " +
+                          (width ? "(c, " + std::to_string(width) + ")" : std::string("1-D")) + " integer array");
   if (any.dtype().kind() == 'u' && any.itemsize() >= static_cast<py::ssize_t>(sizeof(int)))
     require_ints_fit<std::uint64_t>(any, fn, name);
   else if (any.itemsize() > static_cast<py::ssize_t>(sizeof(int)))
@@ -162,7 +229,7 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
   if (!any)
     throw py::value_error(std::string(fn) + ": argument '" + name + "' is not convertible to an array");
   const char kind = any.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u')
+  if (!is_real_kind(any.dtype()))
     throw py::value_error(std::string(fn) + ": argument '" + name +
                           "' must be a real-valued array (a float or integer dtype), got dtype " +
                           std::string(py::str(any.dtype())));
@@ -189,6 +256,76 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
   for (auto d : a.core) a.core_size *= static_cast<std::size_t>(d);
   if (require_finite) require_all_finite(a, fn, name);
   return a;
+}
+
+inline Shape shape_of(const py::array& a) { return Shape(a.shape(), a.shape() + a.ndim()); }
+
+// One set of points, (n, 3) with n >= 1 (no batch): any other shape is named
+// as (n, 3) followed by `note` (take() would say (..., n, 3)), then an empty
+// set as such. Finite unless require_finite is false.
+inline Arg take_points(py::handle obj, const char* fn, const char* name, const char* note = "",
+                       bool require_finite = true) {
+  if (!obj.is_none()) {
+    py::array probe = py::array::ensure(obj);
+    if (probe && probe.size() > 0 && !(probe.ndim() == 2 && probe.shape(1) == 3))
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3)" + note + ", got " +
+                            shape_str(shape_of(probe)));
+  }
+  Arg v = take(obj, fn, name, {-1, 3}, require_finite);
+  if (!v.batch.empty())
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3), got " +
+                          shape_str(shape_of(v.array)));
+  if (v.core[0] == 0) throw py::value_error(std::string(fn) + ": argument '" + name + "' is empty (shape (0, 3))");
+  return v;
+}
+
+// Index arrays: (n, width) integers, or an empty list (numpy makes it
+// float64: no indices). int32 and int64 C-contiguous arrays are used in place,
+// every other integer dtype converted once to int64. A uint64 value past
+// INT64_MAX would read as a negative index: if the first value >= `bound` is
+// one of those, beyond(flat position, value) is called, and must throw (the
+// caller names it in the words of its own range check, which finds the rest).
+struct IndexArray {
+  py::array array;
+  bool is32 = false;  // int32, else int64
+  std::size_t rows = 0;
+  const std::int32_t* data32() const { return static_cast<const std::int32_t*>(array.data()); }
+  const std::int64_t* data64() const { return static_cast<const std::int64_t*>(array.data()); }
+};
+
+template <class Beyond>
+IndexArray take_indices(py::handle obj, const char* fn, const char* name, py::ssize_t width, std::uint64_t bound,
+                        Beyond&& beyond) {
+  const std::string arg = std::string(fn) + ": argument '" + name + "'";
+  const std::string shape = "(n, " + std::to_string(width) + ")";
+  if (obj.is_none()) throw py::value_error(arg + " is None; expected shape " + shape);
+  py::array any = py::array::ensure(obj);
+  if (!any) throw py::value_error(arg + " is not convertible to an array");
+  if (!is_integer_kind(any.dtype()) && any.size() != 0)
+    throw py::value_error(arg + " must be an integer array, got dtype " + std::string(py::str(any.dtype())));
+  const Shape s = shape_of(any);
+  if (!(s.size() == 2 && s[1] == width) && any.size() != 0)
+    throw py::value_error(arg + " must have shape " + shape + ", got " + shape_str(s));
+  IndexArray t;
+  t.rows = static_cast<std::size_t>(any.size() / width);
+  if (any.dtype().is(py::dtype::of<std::int32_t>())) {
+    t.array = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(any);
+    t.is32 = true;
+  } else {
+    if (any.dtype().kind() == 'u' && any.itemsize() >= 8) {
+      const auto u = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(any);
+      const std::uint64_t* p = u.data();
+      for (py::ssize_t i = 0; i < u.size(); ++i)
+        if (p[i] >= bound) {
+          if (p[i] > static_cast<std::uint64_t>(INT64_MAX)) beyond(static_cast<std::size_t>(i), p[i]);
+          break;
+        }
+    }
+    t.array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
+  }
+  if (!t.array)  // (ensure() cleared numpy's error)
+    throw py::value_error(arg + " (dtype " + std::string(py::str(any.dtype())) + ") could not be read as int64");
+  return t;
 }
 
 // Leading shapes of several arguments broadcast together (numpy rules), and
@@ -261,6 +398,13 @@ inline Array make_out(const Shape& batch, const Shape& core) {
   Shape s = batch;
   s.insert(s.end(), core.begin(), core.end());
   return Array(s);
+}
+
+// The number of elements of a batch shape.
+inline std::size_t count(const Shape& batch) {
+  std::size_t n = 1;
+  for (auto d : batch) n *= static_cast<std::size_t>(d);
+  return n;
 }
 
 }  // namespace rotkit::bind

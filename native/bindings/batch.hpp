@@ -11,7 +11,7 @@
 #include <string>
 
 #include "array.hpp"
-#include "parallel.hpp"
+#include "rotkit/parallel.hpp"
 
 namespace rotkit::bind {
 
@@ -40,8 +40,8 @@ inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& co
   return take(obj, fn, name, core, /*require_finite=*/false);
 }
 
-// A 0-d result becomes a numpy float64 scalar; others stay arrays.
-inline py::object result(const Array& a) { return a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a); }
+// A result with core shape (): a numpy float64 scalar when 0-d, else the array.
+inline Real result(const Array& a) { return Real(a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a)); }
 
 // Element pointers handed to run_batch bodies: NI inputs, NO outputs.
 using In1 = std::array<const double*, 1>;

@@ -1,19 +1,21 @@
-// Animation bindings: conversion and wiring only.
-#include <algorithm>
+// Animation bindings: conversion and wiring only; the key checks are
+// anim::fcurves_from_arrays.
 #include <string>
 #include <vector>
 
 #include "array.hpp"
-#include "parallel.hpp"
 #include "bind.hpp"
+#include "checks.hpp"
 #include "rotkit/anim/fcurve.hpp"
 
 namespace rotkit::bind {
 
 namespace {
 
-Array fcurves_sample_py(py::handle co_obj, py::handle hl_obj, py::handle hr_obj, py::handle interp_obj,
-                        py::handle counts_obj, py::handle extrap_obj, py::handle frames_obj) {
+using namespace rotkit::anim;
+
+Array fcurves_sample_py(ArrayLike co_obj, ArrayLike hl_obj, ArrayLike hr_obj, ArrayLike interp_obj,
+                        ArrayLike counts_obj, ArrayLike extrap_obj, ArrayLike frames_obj) {
   const char* fn = "fcurves_sample";
   Arg co = take(co_obj, fn, "co", {-1, 2});
   Arg hl = take(hl_obj, fn, "handle_left", {-1, 2});
@@ -32,48 +34,15 @@ Array fcurves_sample_py(py::handle co_obj, py::handle hl_obj, py::handle hr_obj,
   if (extrap.size() != c)
     throw py::value_error(std::string(fn) + ": 'extrapolation' must have one entry per curve (" +
                           std::to_string(c) + "), got " + std::to_string(extrap.size()));
-  std::vector<FCurveKeys> curves(static_cast<std::size_t>(c));
-  py::ssize_t offset = 0;
-  for (py::ssize_t i = 0; i < c; ++i) {
-    const int n = counts.data()[i];
-    if (n < 1)
-      throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) +
-                            (n == 0 ? std::string(" has no keyframes")
-                                    : " has a negative key count (" + std::to_string(n) + " in 'key_counts')"));
-    if (offset + n > k)
-      throw py::value_error(std::string(fn) + ": 'key_counts' sum past the " + std::to_string(k) + " keys");
-    FCurveKeys& fc = curves[static_cast<std::size_t>(i)];
-    fc.co = co.data() + 2 * offset;
-    fc.handle_left = hl.data() + 2 * offset;
-    fc.handle_right = hr.data() + 2 * offset;
-    fc.interpolation = interp.data() + offset;
-    fc.count = static_cast<std::size_t>(n);
-    const int e = extrap.data()[i];
-    if (e != 0 && e != 1)
-      throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) + " has extrapolation " +
-                            std::to_string(e) + " (0 = constant, 1 = linear)");
-    fc.extrapolation = static_cast<Extrapolation>(e);
-    for (int j = 1; j < n; ++j)
-      if (fc.co[2 * j] < fc.co[2 * (j - 1)])
-        throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) + " has keyframes out of order");
-    if (!fcurve_supported(fc))
-      throw py::value_error(std::string(fn) + ": curve " + std::to_string(i) +
-                            " uses an interpolation mode other than CONSTANT, LINEAR or BEZIER");
-    offset += n;
-  }
-  if (offset != k)
-    throw py::value_error(std::string(fn) + ": 'key_counts' sum to " + std::to_string(offset) + " but there are " +
-                          std::to_string(k) + " keys");
+  const std::vector<FCurveKeys> curves =
+      value_or_raise(fn, fcurves_from_arrays(co.data(), hl.data(), hr.data(), interp.data(), static_cast<std::size_t>(k),
+                                             counts.data(), extrap.data(), static_cast<std::size_t>(c)));
   const std::size_t m = static_cast<std::size_t>(frames.core[0]);
   Array out = make_out({c}, {static_cast<py::ssize_t>(m)});
   double* o = out.mutable_data();
   {
     py::gil_scoped_release nogil;
-    // Frames split between two threads; each evaluates every curve on its half.
-    split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t f0, std::size_t f1) {
-      for (std::size_t i = 0; i < curves.size(); ++i)
-        fcurve_sample(curves[i], frames.data() + f0, f1 - f0, o + i * m + f0);
-    });
+    fcurves_sample(curves, frames.data(), m, o);
   }
   return out;
 }
@@ -85,13 +54,33 @@ void bind_anim(py::module_& m) {
         py::arg("interpolation"), py::arg("key_counts"), py::arg("extrapolation"), py::arg("frames"),
         R"doc(Evaluate many Blender F-curves at the same frames, from their keyframe arrays.
 
-The keys of C curves are concatenated in order: co, handle_left, handle_right
-(k, 2) as (frame, value); interpolation (k,) Blender's Keyframe.interpolation
-values as foreach_get returns them (0 CONSTANT, 1 LINEAR, 2 BEZIER; others are
-rejected: evaluate those curves in Blender); key_counts (C,) keys per curve;
-extrapolation (C,) 0 constant, 1 linear; frames (m,). Returns (C, m) float64.
+The keys of C curves are concatenated in order, as foreach_get returns them.
 Bezier segments get Blender's handle correction, so results match
-FCurve.evaluate to Blender's float32 precision.)doc");
+FCurve.evaluate to Blender's float32 precision.
+
+Parameters
+----------
+co, handle_left, handle_right : (k, 2) array_like, (frame, value)
+    Key points and their handles.
+interpolation : (k,) array_like of int
+    Blender's Keyframe.interpolation values: 0 CONSTANT, 1 LINEAR, 2 BEZIER;
+    others are rejected (evaluate those curves in Blender).
+key_counts : (C,) array_like of int
+    Keys per curve, each at least 1, summing to k.
+extrapolation : (C,) array_like of int
+    0 constant, 1 linear.
+frames : (m,) array_like
+
+Returns
+-------
+values : (C, m) ndarray of float64
+    Curve i's values at the frames in row i.
+
+Raises
+------
+ValueError
+    Naming the curve and the problem: no keys, keys out of order, an
+    unsupported mode or extrapolation, counts that do not add up to k.)doc");
 }
 
 }  // namespace rotkit::bind

@@ -11,16 +11,9 @@ namespace rotkit::bind {
 
 namespace {
 
-EulerOrder take_order(const char* fn, const std::string& name) {
-  EulerOrder o;
-  if (!parse_euler_order(name, &o))
-    throw py::value_error(std::string(fn) +
-                          ": argument 'order' must be one of 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', got '" + name +
-                          "'");
-  return o;
-}
+using namespace rotkit::math;
 
-py::object quat_from_euler_py(py::handle angles_obj, const std::string& order_name) {
+Array quat_from_euler_py(ArrayLike angles_obj, const std::string& order_name) {
   const char* fn = "quat_from_euler";
   const EulerOrder order = take_order(fn, order_name);
   Arg e = arg(angles_obj, fn, "angles", {3});
@@ -28,10 +21,10 @@ py::object quat_from_euler_py(py::handle angles_obj, const std::string& order_na
     quat_to_wxyz(quat_from_euler(vec3_from(in[0]), order), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, py::handle compatible_obj) {
+Array euler_from_quat_py(ArrayLike q_obj, const std::string& order_name, OptionalArrayLike compatible_obj) {
   const char* fn = "euler_from_quat";
   const EulerOrder order = take_order(fn, order_name);
   Arg q = arg(q_obj, fn, "q", {4});
@@ -42,7 +35,7 @@ py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, p
       vec3_to(euler_from_quat(qq, order), o[0]);
       return kOk;
     });
-    return result(out[0]);
+    return out[0];
   }
   Arg c = arg(compatible_obj, fn, "compatible", {3});
   auto out = run_batch<2, 1>(fn, {"q", "compatible"}, {&q, &c}, {Shape{3}}, [order](const In2& in, const Out1& o) {
@@ -51,7 +44,7 @@ py::object euler_from_quat_py(py::handle q_obj, const std::string& order_name, p
     vec3_to(euler_from_quat_compatible(qq, order, vec3_from(in[1])), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
 }  // namespace
@@ -60,21 +53,43 @@ void bind_euler(py::module_& m) {
   m.def("quat_from_euler", &quat_from_euler_py, py::arg("angles"), py::arg("order") = "XYZ",
         R"doc(Quaternion of Euler angles, with exactly Blender's rotation orders.
 
-angles: (..., 3) radians, always [x, y, z] (the angle about each axis, like
-mathutils.Euler, whatever the order); order: 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY'
-or 'ZYX', the axis applied first leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
-Returns (..., 4) float64 [w, x, y, z], unit (matches
-mathutils.Euler(angles, order).to_quaternion() up to sign).)doc");
+Matches mathutils.Euler(angles, order).to_quaternion() up to sign.
+
+Parameters
+----------
+angles : (..., 3) array_like, [x, y, z]
+    Radians: the angle about each axis, like mathutils.Euler, whatever the
+    order.
+order : str
+    'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY' or 'ZYX', the axis applied first
+    leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+
+Returns
+-------
+q : (..., 4) ndarray of float64, [w, x, y, z]
+    Unit.)doc");
   m.def("euler_from_quat", &euler_from_quat_py, py::arg("q"), py::arg("order") = "XYZ",
         py::arg("compatible") = py::none(),
         R"doc(Euler angles [x, y, z] of q for a Blender rotation order.
 
-q: (..., 4) [w, x, y, z], normalized first; order as in quat_from_euler;
-compatible: None or (..., 3) previous Euler angles (broadcast with q). Like
-mathutils Quaternion.to_euler(order[, compatible]): without `compatible`, the
-solution with the smallest sum of |angles|; with it, each of the two solutions
-is wrapped by whole turns toward `compatible` and the closer one is returned
-(keeps F-curves free of 360-degree jumps). Returns (..., 3) float64 radians.)doc");
+Like mathutils Quaternion.to_euler(order[, compatible]): without `compatible`,
+the solution with the smallest sum of |angles|; with it, each of the two
+solutions is wrapped by whole turns toward `compatible` and the closer one is
+returned (keeps F-curves free of 360-degree jumps).
+
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+    Normalized first.
+order : str
+    As in quat_from_euler.
+compatible : (..., 3) array_like, [x, y, z], optional
+    Previous Euler angles, radians; leading shapes broadcast with q's.
+
+Returns
+-------
+angles : (..., 3) ndarray of float64, [x, y, z]
+    Radians.)doc");
 }
 
 }  // namespace rotkit::bind

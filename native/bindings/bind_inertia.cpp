@@ -1,16 +1,27 @@
 // Mass-property bindings: conversion and wiring only; the integration is in
 // native/src/geometry/mass_properties.cpp.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "array.hpp"
 #include "bind.hpp"
+#include "checks.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/geometry/mass_properties.hpp"
 
 namespace rotkit::bind {
 
 namespace {
+
+using namespace rotkit::geometry;
+
+// The Python exception of Code::unsuitable_mesh (and of any convex_hull failure): rotkit.MeshError, a ValueError.
+class MeshError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct MassPropertiesPy {
   std::string mode;
@@ -27,80 +38,15 @@ Array vec_out(const vec3& v) {
   return a;
 }
 
-Shape shape_of(const py::array& a) { return Shape(a.shape(), a.shape() + a.ndim()); }
-
-// Vertices: (V, 3) real, at least one; finite unless the core checks that itself.
-Arg take_vertices(py::handle obj, const char* fn, const char* name, bool require_finite = true) {
-  // One mesh, no batch: say (n, 3) for any wrong shape (take() would say (..., n, 3)).
-  if (!obj.is_none()) {
-    py::array probe = py::array::ensure(obj);
-    if (probe && probe.size() > 0 && !(probe.ndim() == 2 && probe.shape(1) == 3))
-      throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3) (one mesh), got " +
-                            shape_str(shape_of(probe)));
-  }
-  Arg v = take(obj, fn, name, {-1, 3}, require_finite);
-  if (!v.batch.empty())
-    throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3), got " +
-                          shape_str(shape_of(v.array)));
-  if (v.core[0] == 0) throw py::value_error(std::string(fn) + ": argument '" + name + "' is empty (shape (0, 3))");
-  return v;
-}
-
-// Triangles: (T, 3) integers. int32 and int64 C-contiguous arrays are used in
-// place; other integer types are converted once to int64.
-struct Triangles {
-  py::array array;
-  bool is32 = false;
-  std::size_t count = 0;
-};
-
-// uint64 indices above INT64_MAX would read as negative int64 (2**64 - 1 as -1):
-// the first index out of range for nv vertices is named here when it is one of
-// those, in the words of the core's check (which names it otherwise).
-void require_uint64_indices_fit(const py::array& any, std::size_t nv, const char* fn) {
-  const auto u = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(any);
-  const std::uint64_t* p = u.data();
-  for (py::ssize_t i = 0; i < u.size(); ++i)
-    if (p[i] >= nv) {
-      if (p[i] <= static_cast<std::uint64_t>(INT64_MAX)) return;
-      throw py::value_error(std::string(fn) + ": triangle " + std::to_string(i / 3) + " has vertex index " +
-                            std::to_string(p[i]) + " (corner " + std::to_string(i % 3) + "), out of range for " +
-                            std::to_string(nv) + " vertices");
-    }
-}
-
-Triangles take_triangles(py::handle obj, const char* fn, std::size_t nv) {
-  if (obj.is_none()) throw py::value_error(std::string(fn) + ": argument 'triangles' is None; expected shape (n, 3)");
-  py::array any = py::array::ensure(obj);
-  if (!any) throw py::value_error(std::string(fn) + ": argument 'triangles' is not convertible to an array");
-  const char kind = any.dtype().kind();
-  // An empty list arrives as float64: allow it as "no triangles".
-  if (kind != 'i' && kind != 'u' && !(any.size() == 0))
-    throw py::value_error(std::string(fn) + ": argument 'triangles' must be an integer array, got dtype " +
-                          std::string(py::str(any.dtype())));
-  const Shape s = shape_of(any);
-  if (!(s.size() == 2 && s[1] == 3) && !(any.size() == 0))
-    throw py::value_error(std::string(fn) + ": argument 'triangles' must have shape (n, 3), got " + shape_str(s));
-  Triangles t;
-  t.count = any.size() / 3;
-  if (any.dtype().is(py::dtype::of<std::int32_t>())) {
-    t.array = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(any);
-    t.is32 = true;
-  } else {
-    if (kind == 'u' && any.itemsize() >= 8) require_uint64_indices_fit(any, nv, fn);
-    t.array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
-  }
-  if (!t.array)  // (ensure() cleared numpy's error)
-    throw py::value_error(std::string(fn) + ": argument 'triangles' (dtype " + std::string(py::str(any.dtype())) +
-                          ") could not be read as int64");
-  return t;
-}
-
 // The triangles of vertices taken without the finiteness check: a NaN among
-// them is still named before any problem of the triangles.
-Triangles take_triangles_after(const Arg& vertices, py::handle obj, const char* fn) {
+// them is still named before any problem of the triangles. A uint64 index
+// past INT64_MAX is named in the words of the core's range check.
+IndexArray take_triangles_after(const Arg& vertices, py::handle obj, const char* fn) {
+  const std::size_t nv = static_cast<std::size_t>(vertices.core[0]);
   try {
-    return take_triangles(obj, fn, static_cast<std::size_t>(vertices.core[0]));
+    return take_indices(obj, fn, "triangles", 3, nv, [&](std::size_t position, std::uint64_t value) {
+      raise(fn, triangle_index_error(position, value, nv));
+    });
   } catch (const py::error_already_set&) {
     require_all_finite(vertices, fn, "vertices");
     throw;
@@ -110,46 +56,50 @@ Triangles take_triangles_after(const Arg& vertices, py::handle obj, const char* 
   }
 }
 
-MassMode parse_mode(const std::string& mode, const char* fn) {
-  if (mode == "exact") return MassMode::exact;
-  if (mode == "shell") return MassMode::shell;
-  if (mode == "convex") return MassMode::convex;
-  throw py::value_error(std::string(fn) + ": argument 'mode' must be 'exact', 'shell' or 'convex', got '" + mode + "'");
+// A core error of mass_properties or mesh_diagnostics as the Python exception.
+[[noreturn]] void raise_mesh_error(const char* fn, const Arg& vertices, const Status& s) {
+  if (s.code() == Code::unsuitable_mesh) throw MeshError(std::string(fn) + ": " + s.message());
+  if (s.code() == Code::non_finite) {
+    require_all_finite(vertices, fn, "vertices");  // names it by its numpy index
+    // (Found nothing: the array changed under us.)
+    throw py::value_error(std::string(fn) + ": argument 'vertices': " + s.message());
+  }
+  raise(fn, s);
 }
 
-MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangles_obj, double density,
+template <class Core>
+auto on_triangles(const Arg& v, const IndexArray& t, Core&& core) {
+  const std::size_t nv = static_cast<std::size_t>(v.core[0]);
+  return without_gil([&] {
+    return t.is32 ? core(v.data(), nv, t.data32(), t.rows) : core(v.data(), nv, t.data64(), t.rows);
+  });
+}
+
+MassPropertiesPy mass_properties_py(ArrayLike vertices_obj, ArrayLike triangles_obj, double density,
                                     const std::string& mode_name) {
   const char* fn = "mass_properties";
-  const MassMode mode = parse_mode(mode_name, fn);
-  if (!(density > 0.0) || !std::isfinite(density))
+  const Result<MassMode> mode = parse_mass_mode(mode_name);
+  if (!mode.ok())
+    throw py::value_error(std::string(fn) + ": argument 'mode' must be 'exact', 'shell' or 'convex', got '" +
+                          mode_name + "'");
+  if (!check_density(density).ok())
     throw py::value_error(std::string(fn) + ": argument 'density' must be positive and finite, got " +
                           std::string(py::repr(py::float_(density))));
   // Finiteness is checked by the core in a pass it makes anyway, and named
   // here on failure; also here before any complaint about the triangles.
-  Arg v = take_vertices(vertices_obj, fn, "vertices", false);
-  Triangles t = take_triangles_after(v, triangles_obj, fn);
-  if (t.count == 0 && mode != MassMode::convex) {
+  Arg v = take_points(vertices_obj, fn, "vertices", " (one mesh)", false);
+  IndexArray t = take_triangles_after(v, triangles_obj, fn);
+  if (t.rows == 0 && *mode != MassMode::convex) {
     require_all_finite(v, fn, "vertices");
     throw py::value_error(std::string(fn) + ": argument 'triangles' is empty (mode '" + mode_name +
                           "' needs triangles)");
   }
-  const std::size_t nv = static_cast<std::size_t>(v.core[0]);
-  MassProperties r;
-  try {
-    py::gil_scoped_release nogil;
-    if (t.is32)
-      r = mass_properties(v.data(), nv, static_cast<const std::int32_t*>(t.array.data()), t.count, density, mode);
-    else
-      r = mass_properties(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count, density, mode);
-  } catch (const MeshError& e) {
-    throw MeshError(std::string(fn) + ": " + e.what());
-  } catch (const NonFiniteError& e) {
-    require_all_finite(v, fn, "vertices");
-    // (Found nothing: the array changed under us.)
-    throw py::value_error(std::string(fn) + ": argument 'vertices': " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(std::string(fn) + ": " + e.what());
-  }
+  const Result<MassProperties> props = on_triangles(v, t, [&](const double* V, std::size_t nv, const auto* T,
+                                                              std::size_t nt) {
+    return mass_properties(V, nv, T, nt, density, *mode);
+  });
+  if (!props.ok()) raise_mesh_error(fn, v, props.status());
+  const MassProperties& r = *props;
   MassPropertiesPy out;
   out.mode = mass_mode_name(r.mode);
   out.volume = r.volume;
@@ -169,36 +119,24 @@ MassPropertiesPy mass_properties_py(py::handle vertices_obj, py::handle triangle
   return out;
 }
 
-MeshDiagnostics mesh_diagnostics_py(py::handle vertices_obj, py::handle triangles_obj) {
+MeshDiagnostics mesh_diagnostics_py(ArrayLike vertices_obj, ArrayLike triangles_obj) {
   const char* fn = "mesh_diagnostics";
-  Arg v = take_vertices(vertices_obj, fn, "vertices", false);
-  Triangles t = take_triangles_after(v, triangles_obj, fn);
-  const std::size_t nv = static_cast<std::size_t>(v.core[0]);
-  try {
-    py::gil_scoped_release nogil;
-    if (t.is32) return mesh_diagnostics(v.data(), nv, static_cast<const std::int32_t*>(t.array.data()), t.count);
-    return mesh_diagnostics(v.data(), nv, static_cast<const std::int64_t*>(t.array.data()), t.count);
-  } catch (const NonFiniteError& e) {
-    require_all_finite(v, fn, "vertices");
-    // (Found nothing: the array changed under us.)
-    throw py::value_error(std::string(fn) + ": argument 'vertices': " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(std::string(fn) + ": " + e.what());
-  }
+  Arg v = take_points(vertices_obj, fn, "vertices", " (one mesh)", false);
+  IndexArray t = take_triangles_after(v, triangles_obj, fn);
+  const Result<MeshDiagnostics> d = on_triangles(v, t, [](const double* V, std::size_t nv, const auto* T,
+                                                          std::size_t nt) { return mesh_diagnostics(V, nv, T, nt); });
+  if (!d.ok()) raise_mesh_error(fn, v, d.status());
+  return *d;
 }
 
-py::array_t<std::int32_t> convex_hull_py(py::handle points_obj) {
+Int32Array convex_hull_py(ArrayLike points_obj) {
   const char* fn = "convex_hull";
-  Arg p = take_vertices(points_obj, fn, "points");
-  std::vector<std::int32_t> hull;
-  try {
-    py::gil_scoped_release nogil;
-    hull = convex_hull(p.data(), static_cast<std::size_t>(p.core[0]));
-  } catch (const std::invalid_argument& e) {
-    throw MeshError(std::string(fn) + ": " + e.what());
-  }
-  py::array_t<std::int32_t> out({static_cast<py::ssize_t>(hull.size() / 3), py::ssize_t(3)});
-  std::copy(hull.begin(), hull.end(), out.mutable_data());
+  Arg p = take_points(points_obj, fn, "points", " (one mesh)");
+  const Result<std::vector<std::int32_t>> hull =
+      without_gil([&] { return convex_hull(p.data(), static_cast<std::size_t>(p.core[0])); });
+  if (!hull.ok()) throw MeshError(std::string(fn) + ": " + hull.message());
+  Int32Array out({static_cast<py::ssize_t>(hull->size() / 3), py::ssize_t(3)});
+  std::copy(hull->begin(), hull->end(), out.mutable_data());
   return out;
 }
 
@@ -264,29 +202,75 @@ void bind_inertia(py::module_& m) {
         py::arg("mode") = "exact",
         R"doc(Mass properties of a triangle mesh, integrated exactly (divergence theorem).
 
-vertices: (V, 3) positions; triangles: (T, 3) integer vertex indices (int32 and
-int64 used in place); density: mass per volume (per area in 'shell' mode), > 0;
-mode: 'exact' (closed, consistently oriented solid), 'shell' (uniform thin
-surface) or 'convex' (solid convex hull of all vertices; triangles may be empty).
 Integrates about the bounding-box center with compensated sums. A closed mesh
 whose normals all point inwards is integrated flipped and reported in
-diagnostics.inverted. Returns MassProperties (volume, area, mass,
-center_of_mass (3,), inertia (3, 3) about the center of mass, principal_moments
-(3,) descending, principal_orientation (4,) [w, x, y, z], box_size (3,),
-box_center (3,), box_clamped, diagnostics). Raises MeshError (a ValueError) when
-the mode does not fit the mesh (open, misoriented, non-manifold, zero volume),
-naming the problem; ValueError for wrong shapes, NaN/inf, indices out of range,
-empty input or a bad density/mode.)doc");
+diagnostics.inverted.
+
+Parameters
+----------
+vertices : (V, 3) array_like
+    Positions, V >= 1.
+triangles : (T, 3) array_like of int
+    Vertex indices (int32 and int64 used in place); may be empty in 'convex'
+    mode.
+density : float
+    Mass per volume (per area in 'shell' mode), > 0.
+mode : str
+    'exact' (closed, consistently oriented solid), 'shell' (uniform thin
+    surface) or 'convex' (solid convex hull of all vertices).
+
+Returns
+-------
+MassProperties
+    volume, area, mass, center_of_mass (3,), inertia (3, 3) about the center
+    of mass, principal_moments (3,) descending, principal_orientation (4,)
+    [w, x, y, z], box_size (3,), box_center (3,), box_clamped, diagnostics.
+
+Raises
+------
+MeshError
+    (a ValueError) When the mode does not fit the mesh (open, misoriented,
+    non-manifold, zero volume), naming the problem.
+ValueError
+    For wrong shapes, NaN/inf, indices out of range, empty input or a bad
+    density/mode.)doc");
 
   m.def("mesh_diagnostics", &mesh_diagnostics_py, py::arg("vertices"), py::arg("triangles"),
-        R"doc(The checks mass_properties runs, alone: closed, consistently oriented, inverted,
-boundary / non-manifold / misoriented edge counts, degenerate triangles, signed volume.
-vertices (V, 3), triangles (T, 3) integers. Returns MeshDiagnostics.)doc");
+        R"doc(The checks mass_properties runs, alone.
+
+Closed, consistently oriented, inverted, boundary / non-manifold / misoriented
+edge counts, degenerate triangles, signed volume.
+
+Parameters
+----------
+vertices : (V, 3) array_like
+    Positions, V >= 1.
+triangles : (T, 3) array_like of int
+    Vertex indices.
+
+Returns
+-------
+MeshDiagnostics)doc");
 
   m.def("convex_hull", &convex_hull_py, py::arg("points"),
-        R"doc(Convex hull of (n, 3) points by Quickhull: (h, 3) int32 outward-oriented triangles
-indexing points, closed and consistently oriented (coplanar facets come out
-triangulated). Raises MeshError for coincident, collinear or coplanar points.)doc");
+        R"doc(Convex hull of points by Quickhull.
+
+Closed and consistently oriented; coplanar facets come out triangulated.
+
+Parameters
+----------
+points : (n, 3) array_like
+    Positions.
+
+Returns
+-------
+triangles : (h, 3) ndarray of int32
+    Outward-oriented triangles indexing points.
+
+Raises
+------
+MeshError
+    For fewer than 4 points, or coincident, collinear or coplanar ones.)doc");
 }
 
 }  // namespace rotkit::bind

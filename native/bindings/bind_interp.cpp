@@ -1,5 +1,4 @@
 // Rotation interpolation bindings: conversion and wiring only.
-#include <cstring>
 #include <vector>
 
 #include "array.hpp"
@@ -12,8 +11,10 @@ namespace rotkit::bind {
 
 namespace {
 
+using namespace rotkit::math;
+
 template <quat (*F)(const quat&, const quat&, double)>
-py::object interp_py(const char* fn, py::handle a_obj, py::handle b_obj, py::handle t_obj) {
+Array interp_py(const char* fn, ArrayLike a_obj, ArrayLike b_obj, ArrayLike t_obj) {
   Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4}), t = arg(t_obj, fn, "t", {});
   auto out = run_batch<3, 1>(fn, {"a", "b", "t"}, {&a, &b, &t}, {Shape{4}}, [](const In3& in, const Out1& o) {
     const quat qa = quat_from_wxyz(in[0]), qb = quat_from_wxyz(in[1]);
@@ -22,10 +23,10 @@ py::object interp_py(const char* fn, py::handle a_obj, py::handle b_obj, py::han
     quat_to_wxyz(F(qa, qb, *in[2]), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_continuity_py(py::handle q_obj) {
+Array quat_continuity_py(ArrayLike q_obj) {
   const char* fn = "quat_continuity";
   Arg q = take(q_obj, fn, "q", {-1, 4});
   Array out = make_out(q.batch, q.core);
@@ -50,31 +51,57 @@ py::object quat_continuity_py(py::handle q_obj) {
 void bind_interp(py::module_& m) {
   m.def(
       "quat_slerp",
-      [](py::handle a, py::handle b, py::handle t) { return interp_py<quat_slerp>("quat_slerp", a, b, t); },
+      [](ArrayLike a, ArrayLike b, ArrayLike t) { return interp_py<quat_slerp>("quat_slerp", a, b, t); },
       py::arg("a"), py::arg("b"), py::arg("t"),
       R"doc(Spherical linear interpolation on the short path.
 
-a, b: (..., 4) [w, x, y, z], normalized first (zero raises); t: (...) scalars.
-All three leading shapes broadcast like numpy (the Batches rule in
-docs/conventions.md): for N pairs at M times pass a[:, None], b[:, None] and
-t of shape (M,) to get (N, M, 4). b is replaced by -b when a . b < 0. Exactly a
-at t = 0 and +-b (the short-path sign) at t = 1; t outside [0, 1] extrapolates.
-Stable for nearly equal and nearly opposite inputs (atan2 angle, series
-weights). Returns (..., 4) float64, unit.)doc");
+b is replaced by -b when a . b < 0. Exactly a at t = 0 and +-b (the short-path
+sign) at t = 1; t outside [0, 1] extrapolates. Stable for nearly equal and
+nearly opposite inputs (atan2 angle, series weights).
+
+Parameters
+----------
+a, b : (..., 4) array_like, [w, x, y, z]
+    Normalized first (zero raises).
+t : (...) array_like
+    Interpolation parameters. All three leading shapes broadcast like numpy
+    (the Batches rule in docs/conventions.md): for N pairs at M times pass
+    a[:, None], b[:, None] and t of shape (M,) to get (N, M, 4).
+
+Returns
+-------
+q : (..., 4) ndarray of float64, [w, x, y, z]
+    Unit.)doc");
   m.def(
       "quat_nlerp",
-      [](py::handle a, py::handle b, py::handle t) { return interp_py<quat_nlerp>("quat_nlerp", a, b, t); },
+      [](ArrayLike a, ArrayLike b, ArrayLike t) { return interp_py<quat_nlerp>("quat_nlerp", a, b, t); },
       py::arg("a"), py::arg("b"), py::arg("t"),
       R"doc(Normalized linear interpolation on the short path: normalize((1 - t) a + t b').
 
-a, b: (..., 4) [w, x, y, z], normalized first; b' = +-b with a . b' >= 0;
-t: (...) scalars; shapes broadcast as in quat_slerp. Returns (..., 4) float64.)doc");
+Parameters
+----------
+a, b : (..., 4) array_like, [w, x, y, z]
+    Normalized first; b' = +-b with a . b' >= 0.
+t : (...) array_like
+    Interpolation parameters; shapes broadcast as in quat_slerp.
+
+Returns
+-------
+q : (..., 4) ndarray of float64, [w, x, y, z]
+    Unit.)doc");
   m.def("quat_continuity", &quat_continuity_py, py::arg("q"),
         R"doc(Flip signs along a sequence so that neighbours have a non-negative dot product.
 
-q: (..., N, 4) [w, x, y, z]; each sequence runs along axis -2 (leading axes are
-independent sequences). q[..., 0, :] is kept; values are not normalized.
-Returns a new (..., N, 4) float64 array (same rotations).)doc");
+Parameters
+----------
+q : (..., N, 4) array_like, [w, x, y, z]
+    Each sequence runs along axis -2 (leading axes are independent
+    sequences). q[..., 0, :] is kept; values are not normalized.
+
+Returns
+-------
+q_continuous : (..., N, 4) ndarray of float64, [w, x, y, z]
+    A new array (same rotations).)doc");
 }
 
 }  // namespace rotkit::bind

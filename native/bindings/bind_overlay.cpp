@@ -5,20 +5,16 @@
 
 #include "array.hpp"
 #include "bind.hpp"
+#include "checks.hpp"
 #include "rotkit/geometry/overlay.hpp"
 
 namespace rotkit::bind {
 
 namespace {
 
-using FloatArray = py::array_t<float, py::array::c_style>;
-using Lines = std::pair<FloatArray, FloatArray>;  // positions (v, 3), colors (v, 4)
+using namespace rotkit::geometry;
 
-std::size_t count(const Shape& batch) {
-  std::size_t n = 1;
-  for (auto d : batch) n *= static_cast<std::size_t>(d);
-  return n;
-}
+using Lines = std::pair<FloatArray, FloatArray>;  // positions (v, 3), colors (v, 4)
 
 // Every argument after the first must have the first one's leading shape.
 void same_batch(const char* fn, const std::vector<std::pair<const char*, const Arg*>>& args) {
@@ -29,7 +25,7 @@ void same_batch(const char* fn, const std::vector<std::pair<const char*, const A
 }
 
 // size: a scalar or one value per element (the elements' leading shape).
-Strided take_size(py::handle obj, const char* fn, const Shape& batch, Arg& keep) {
+Strided take_size(ArrayLike obj, const char* fn, const Shape& batch, Arg& keep) {
   keep = take(obj, fn, "size", {});
   if (keep.batch.empty()) return Strided{keep.data(), 0};
   if (keep.batch != batch)
@@ -38,7 +34,7 @@ Strided take_size(py::handle obj, const char* fn, const Shape& batch, Arg& keep)
   return Strided{keep.data(), 1};
 }
 
-AxisColors take_colors(py::handle obj, const char* fn, const char* name, const AxisColors& fallback) {
+AxisColors take_colors(OptionalArrayLike obj, const char* fn, const char* name, const AxisColors& fallback) {
   if (obj.is_none()) return fallback;
   Arg a = take(obj, fn, name, {3, 4});
   if (!a.batch.empty())
@@ -55,18 +51,7 @@ Lines make_lines(std::size_t vertices) {
   return {FloatArray({v, py::ssize_t(3)}), FloatArray({v, py::ssize_t(4)})};
 }
 
-// Runs `build` without the GIL, turning std::invalid_argument into ValueError.
-template <class F>
-void run(const char* fn, F&& build) {
-  try {
-    py::gil_scoped_release nogil;
-    build();
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(std::string(fn) + ": " + e.what());
-  }
-}
-
-Lines triad_lines_py(py::handle matrices_obj, py::handle size_obj, bool normalize, py::handle colors_obj) {
+Lines triad_lines_py(ArrayLike matrices_obj, ArrayLike size_obj, bool normalize, OptionalArrayLike colors_obj) {
   const char* fn = "triad_lines";
   Arg m = take(matrices_obj, fn, "matrices", {4, 4});
   Arg size_keep;
@@ -76,12 +61,12 @@ Lines triad_lines_py(py::handle matrices_obj, py::handle size_obj, bool normaliz
   Lines out = make_lines(kTriadVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  run(fn, [&] { triad_lines_from_matrices(m.data(), n, size, normalize, colors, p, c); });
+  without_gil([&] { triad_lines_from_matrices(m.data(), n, size, normalize, colors, p, c); });
   return out;
 }
 
-Lines triad_lines_from_quats_py(py::handle origins_obj, py::handle quats_obj, py::handle size_obj,
-                                py::handle colors_obj) {
+Lines triad_lines_from_quats_py(ArrayLike origins_obj, ArrayLike quats_obj, ArrayLike size_obj,
+                                OptionalArrayLike colors_obj) {
   const char* fn = "triad_lines_from_quats";
   Arg o = take(origins_obj, fn, "origins", {3});
   Arg q = take(quats_obj, fn, "quaternions", {4});
@@ -93,13 +78,13 @@ Lines triad_lines_from_quats_py(py::handle origins_obj, py::handle quats_obj, py
   Lines out = make_lines(kTriadVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  run(fn, [&] { triad_lines_from_quats(o.data(), q.data(), n, size, colors, p, c); });
+  raise_if_error(fn, without_gil([&] { return triad_lines_from_quats(o.data(), q.data(), n, size, colors, p, c); }));
   return out;
 }
 
-Lines tangent_frame_lines_py(py::handle points_obj, py::handle tangents_obj, py::handle signs_obj,
-                             py::handle normals_obj, py::handle size_obj, py::handle colors_obj,
-                             py::handle left_obj) {
+Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, ArrayLike signs_obj,
+                             ArrayLike normals_obj, ArrayLike size_obj, OptionalArrayLike colors_obj,
+                             OptionalArrayLike left_obj) {
   const char* fn = "tangent_frame_lines";
   Arg pts = take(points_obj, fn, "points", {3});
   Arg tan = take(tangents_obj, fn, "tangents", {3});
@@ -114,11 +99,11 @@ Lines tangent_frame_lines_py(py::handle points_obj, py::handle tangents_obj, py:
   Lines out = make_lines(kTriadVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  run(fn, [&] { tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c); });
+  without_gil([&] { tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c); });
   return out;
 }
 
-Lines box_lines_py(py::handle centers_obj, py::handle quats_obj, py::handle sizes_obj, py::handle colors_obj) {
+Lines box_lines_py(ArrayLike centers_obj, ArrayLike quats_obj, ArrayLike sizes_obj, OptionalArrayLike colors_obj) {
   const char* fn = "box_lines";
   Arg ctr = take(centers_obj, fn, "centers", {3});
   Arg q = take(quats_obj, fn, "quaternions", {4});
@@ -129,12 +114,12 @@ Lines box_lines_py(py::handle centers_obj, py::handle quats_obj, py::handle size
   Lines out = make_lines(kBoxVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  run(fn, [&] { box_lines(ctr.data(), q.data(), sz.data(), n, colors, p, c); });
+  raise_if_error(fn, without_gil([&] { return box_lines(ctr.data(), q.data(), sz.data(), n, colors, p, c); }));
   return out;
 }
 
-Lines angular_velocity_lines_py(py::handle origins_obj, py::handle before_obj, py::handle after_obj, double dt,
-                                double scale, py::handle color_obj) {
+Lines angular_velocity_lines_py(ArrayLike origins_obj, ArrayLike before_obj, ArrayLike after_obj, double dt,
+                                double scale, OptionalArrayLike color_obj) {
   const char* fn = "angular_velocity_lines";
   Arg o = take(origins_obj, fn, "origins", {3});
   Arg b = take(before_obj, fn, "before", {4});
@@ -150,29 +135,23 @@ Lines angular_velocity_lines_py(py::handle origins_obj, py::handle before_obj, p
   Lines out = make_lines(kArrowVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  run(fn, [&] { angular_velocity_lines(o.data(), b.data(), a.data(), n, dt, scale, rgba, p, c); });
+  raise_if_error(fn, without_gil([&] { return angular_velocity_lines(o.data(), b.data(), a.data(), n, dt, scale, rgba, p, c); }));
   return out;
 }
 
-py::tuple line_tubes_py(py::handle positions_obj, double radius, int sides) {
+py::typing::Tuple<FloatArray, Int32Array> line_tubes_py(ArrayLike positions_obj, double radius, int sides) {
   const char* fn = "line_tubes";
   Arg pos = take(positions_obj, fn, "positions", {-1, 3});
   if (!pos.batch.empty() || pos.core[0] % 2 != 0)
     throw py::value_error(std::string(fn) + ": argument 'positions' must have shape (2S, 3): segment ends in pairs");
-  if (!(radius > 0.0) || !std::isfinite(radius))
-    throw py::value_error(std::string(fn) + ": radius must be positive, got " + std::to_string(radius));
-  if (sides < 3 || sides > 64)
-    throw py::value_error(std::string(fn) + ": sides must be in 3..64, got " + std::to_string(sides));
+  raise_if_error(fn, check_line_tubes(radius, sides));  // before the buffers, which `sides` sizes
   const std::size_t segments = static_cast<std::size_t>(pos.core[0]) / 2;
   std::vector<float> ends(pos.data(), pos.data() + 6 * segments);
   FloatArray vertices({static_cast<py::ssize_t>(2 * sides * segments), py::ssize_t(3)});
-  py::array_t<int> quads({static_cast<py::ssize_t>(sides * segments), py::ssize_t(4)});
+  Int32Array quads({static_cast<py::ssize_t>(sides * segments), py::ssize_t(4)});
   float* v = vertices.mutable_data();
   int* q = quads.mutable_data();
-  {
-    py::gil_scoped_release nogil;
-    line_tubes(ends.data(), segments, radius, sides, v, q);
-  }
+  raise_if_error(fn, without_gil([&] { return line_tubes(ends.data(), segments, radius, sides, v, q); }));
   return py::make_tuple(vertices, quads);
 }
 
@@ -190,57 +169,141 @@ void bind_overlay(py::module_& m) {
         py::arg("colors") = py::none(),
         R"doc(Orientation triads as line segments, from 4x4 transforms.
 
-matrices: (..., 4, 4) row-major affine matrices (mathutils.Matrix layout):
-origin = column 3, local X/Y/Z = columns 0/1/2. size: scalar or (...,).
-normalize: True draws each axis size world units long; False draws size
-times the matrix's own (scaled) column. colors: optional (3, 4) RGBA for X, Y, Z
-(default red, green, blue). Returns (positions (6N, 3), colors (6N, 4)) float32,
-N = number of matrices: per frame the segments origin->X, origin->Y, origin->Z.)doc");
+Per frame the segments origin->X, origin->Y, origin->Z.
+
+Parameters
+----------
+matrices : (..., 4, 4) array_like, row-major
+    Affine matrices (mathutils.Matrix layout): origin = column 3, local X/Y/Z
+    = columns 0/1/2.
+size : () or (...) array_like
+    A scalar, or one per matrix.
+normalize : bool
+    True draws each axis size world units long; False draws size times the
+    matrix's own (scaled) column.
+colors : (3, 4) array_like, RGBA, optional
+    For X, Y, Z (default red, green, blue).
+
+Returns
+-------
+positions : (6N, 3) ndarray of float32
+    N = number of matrices.
+colors : (6N, 4) ndarray of float32)doc");
   m.def("triad_lines_from_quats", &triad_lines_from_quats_py, py::arg("origins"), py::arg("quaternions"),
         py::arg("size") = 1.0, py::arg("colors") = py::none(),
         R"doc(Orientation triads as line segments, from positions and rotations.
 
-origins: (..., 3); quaternions: (..., 4) [w, x, y, z] (normalized here), same
-leading shape; size: scalar or (...,) world units; colors: optional (3, 4).
-Returns (positions (6N, 3), colors (6N, 4)) float32, as triad_lines. Raises
-ValueError naming the element for a zero quaternion.)doc");
+Parameters
+----------
+origins : (..., 3) array_like
+quaternions : (..., 4) array_like, [w, x, y, z]
+    Normalized here; the same leading shape as origins.
+size : () or (...) array_like
+    World units: a scalar, or one per frame.
+colors : (3, 4) array_like, RGBA, optional
+    For X, Y, Z (default red, green, blue).
+
+Returns
+-------
+positions : (6N, 3) ndarray of float32
+    As triad_lines.
+colors : (6N, 4) ndarray of float32
+
+Raises
+------
+ValueError
+    Naming the element, for a zero quaternion.)doc");
   m.def("tangent_frame_lines", &tangent_frame_lines_py, py::arg("points"), py::arg("tangents"),
         py::arg("bitangent_signs"), py::arg("normals"), py::arg("size") = 0.1, py::arg("colors") = py::none(),
         py::arg("left_colors") = py::none(),
         R"doc(Tangent frames as line segments (Blender's MikkTSpace data).
 
-points, tangents, normals: (..., 3); bitangent_signs: (...,), all the same
-leading shape (e.g. per face corner from Mesh.calc_tangents()). Per frame the
-segments along unit(tangent), sign * unit(cross(normal, tangent)) (Blender's
-bitangent) and unit(normal), each size long (scalar or (...,)). Frames with
-sign < 0 (left-handed, mirrored UVs) are drawn in left_colors (default orange,
-cyan, pale blue) instead of colors (default red, green, blue), both (3, 4).
-Returns (positions (6N, 3), colors (6N, 4)) float32.)doc");
+Per frame the segments along unit(tangent), sign * unit(cross(normal,
+tangent)) (Blender's bitangent) and unit(normal), each size long. Frames with
+sign < 0 (left-handed, mirrored UVs) are drawn in left_colors instead of
+colors.
+
+Parameters
+----------
+points, tangents, normals : (..., 3) array_like
+    All the same leading shape (e.g. per face corner from
+    Mesh.calc_tangents()).
+bitangent_signs : (...) array_like
+    The same leading shape.
+size : () or (...) array_like
+    A scalar, or one per frame.
+colors : (3, 4) array_like, RGBA, optional
+    Right-handed frames (default red, green, blue).
+left_colors : (3, 4) array_like, RGBA, optional
+    Left-handed frames (default orange, cyan, pale blue).
+
+Returns
+-------
+positions : (6N, 3) ndarray of float32
+colors : (6N, 4) ndarray of float32)doc");
   m.def("box_lines", &box_lines_py, py::arg("centers"), py::arg("quaternions"), py::arg("sizes"),
         py::arg("colors") = py::none(),
         R"doc(Oriented boxes as line segments: 12 edges per box.
 
-centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
-side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
-edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
-(24N, 3), colors (24N, 4)) float32.)doc");
+Per box the 4 edges parallel to local X (in colors[0]), then Y, then Z.
+
+Parameters
+----------
+centers : (..., 3) array_like
+quaternions : (..., 4) array_like, [w, x, y, z]
+sizes : (..., 3) array_like
+    Full side lengths along the box's local X, Y, Z; all three the same
+    leading shape.
+colors : (3, 4) array_like, RGBA, optional
+
+Returns
+-------
+positions : (24N, 3) ndarray of float32
+colors : (24N, 4) ndarray of float32)doc");
   m.def("angular_velocity_lines", &angular_velocity_lines_py, py::arg("origins"), py::arg("before"),
         py::arg("after"), py::arg("dt"), py::arg("scale") = 1.0, py::arg("color") = py::none(),
         R"doc(Angular velocity arrows by finite differences of two rotations.
 
-origins: (..., 3); before, after: (..., 4) [w, x, y, z] world rotations dt
-apart (normalized here), same leading shape; dt > 0. omega = 2 log(after *
-before^-1) / dt (rad per unit of dt, world axes), the shorter way round (q and
--q are one rotation; atan2, so exact near 0 and pi). Per arrow a shaft from the
-origin to origin + scale * omega and two head strokes, in color ((4,) RGBA,
-default amber). Returns (positions (6N, 3), colors (6N, 4)) float32.)doc");
+omega = 2 log(after * before^-1) / dt (rad per unit of dt, world axes), the
+shorter way round (q and -q are one rotation; atan2, so exact near 0 and pi).
+Per arrow a shaft from the origin to origin + scale * omega and two head
+strokes.
+
+Parameters
+----------
+origins : (..., 3) array_like
+before, after : (..., 4) array_like, [w, x, y, z]
+    World rotations dt apart (normalized here); the same leading shape as
+    origins.
+dt : float
+    > 0.
+scale : float
+color : (4,) array_like, RGBA, optional
+    Default amber.
+
+Returns
+-------
+positions : (6N, 3) ndarray of float32
+colors : (6N, 4) ndarray of float32)doc");
   m.def("line_tubes", &line_tubes_py, py::arg("positions"), py::arg("radius"), py::arg("sides") = 6,
         R"doc(Thin tubes around line segments (for rendering overlay lines).
 
-positions: (2S, 3) segment ends in pairs, as the *_lines functions return;
-radius > 0 world units; sides: 3..64. Returns (vertices (2 * sides * S, 3)
-float32, quads (sides * S, 4) int32): per segment a ring of `sides` vertices
-at its start, then one at its end, and `sides` outward-facing side quads.)doc");
+Per segment a ring of `sides` vertices at its start, then one at its end, and
+`sides` outward-facing side quads.
+
+Parameters
+----------
+positions : (2S, 3) array_like
+    Segment ends in pairs, as the *_lines functions return.
+radius : float
+    > 0, world units.
+sides : int
+    3..64.
+
+Returns
+-------
+vertices : (2 * sides * S, 3) ndarray of float32
+quads : (sides * S, 4) ndarray of int32)doc");
   m.attr("DEFAULT_AXIS_COLORS") = colors_array(default_axis_colors());
   m.attr("DEFAULT_LEFT_HANDED_COLORS") = colors_array(default_left_handed_colors());
 }

@@ -13,27 +13,29 @@ namespace rotkit::bind {
 
 namespace {
 
-py::object quat_mul_py(py::handle a_obj, py::handle b_obj) {
+using namespace rotkit::math;
+
+Array quat_mul_py(ArrayLike a_obj, ArrayLike b_obj) {
   const char* fn = "quat_mul";
   Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4});
   auto out = run_batch<2, 1>(fn, {"a", "b"}, {&a, &b}, {Shape{4}}, [](const In2& in, const Out1& o) {
     quat_to_wxyz(quat_mul(quat_from_wxyz(in[0]), quat_from_wxyz(in[1])), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_conj_py(py::handle q_obj) {
+Array quat_conj_py(ArrayLike q_obj) {
   const char* fn = "quat_conj";
   Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{4}}, [](const In1& in, const Out1& o) {
     quat_to_wxyz(quat_conj(quat_from_wxyz(in[0])), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_rotate_py(py::handle q_obj, py::handle v_obj) {
+Array quat_rotate_py(ArrayLike q_obj, ArrayLike v_obj) {
   const char* fn = "quat_rotate";
   Arg q = arg(q_obj, fn, "q", {4}), v = arg(v_obj, fn, "v", {3});
   auto out = run_batch<2, 1>(fn, {"q", "v"}, {&q, &v}, {Shape{3}}, [](const In2& in, const Out1& o) {
@@ -42,38 +44,35 @@ py::object quat_rotate_py(py::handle q_obj, py::handle v_obj) {
     vec3_to(quat_rotate(qq, vec3_from(in[1])), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_from_matrix_py(py::handle m_obj) {
+Array quat_from_matrix_py(ArrayLike m_obj) {
   const char* fn = "quat_from_matrix";
   Arg m = arg(m_obj, fn, "M", {-1, -1});
   const int n = static_cast<int>(m.core[0]);
   if (!((m.core[0] == 3 && m.core[1] == 3) || (m.core[0] == 4 && m.core[1] == 4)))
     throw py::value_error(std::string(fn) + ": argument 'M' must have shape (..., 3, 3) or (..., 4, 4), got " +
-                          shape_str(Shape(m.array.shape(), m.array.shape() + m.array.ndim())));
+                          shape_str(shape_of(m.array)));
   auto out = run_batch<1, 1>(fn, {"M"}, {&m}, {Shape{4}}, [n](const In1& in, const Out1& o) {
     mat3 M;
     if (n == 4) {
       const mat4 M4 = mat4_from_rowmajor(in[0]);
-      if (check_affine(M4) != AffineIssue::ok) return Fail{0, "is not affine (last row must be [0, 0, 0, 1])"};
+      const Status affine = check_affine(M4);
+      if (!affine.ok()) return Fail{0, matrix_words(affine.code())};
       M = mat3(M4);
     } else {
       M = mat3_from_rowmajor(in[0]);
     }
-    quat q;
-    switch (quat_from_matrix_any(M, &q)) {
-      case MatrixIssue::singular: return Fail{0, "is singular (rank deficient), so it holds no rotation"};
-      case MatrixIssue::reflection: return Fail{0, "has a negative determinant (a reflection), not a rotation"};
-      case MatrixIssue::ok: break;
-    }
-    quat_to_wxyz(q, o[0]);
+    const Result<quat> q = quat_from_matrix_any(M);
+    if (!q.ok()) return Fail{0, matrix_words(q.code())};
+    quat_to_wxyz(*q, o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object matrix_from_quat_py(py::handle q_obj, int size) {
+Array matrix_from_quat_py(ArrayLike q_obj, int size) {
   const char* fn = "matrix_from_quat";
   if (size != 3 && size != 4)
     throw py::value_error(std::string(fn) + ": argument 'size' must be 3 or 4, got " + std::to_string(size));
@@ -89,10 +88,10 @@ py::object matrix_from_quat_py(py::handle q_obj, int size) {
       mat4_to_rowmajor(mat4(R), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_from_axis_angle_py(py::handle axis_obj, py::handle angle_obj) {
+Array quat_from_axis_angle_py(ArrayLike axis_obj, ArrayLike angle_obj) {
   const char* fn = "quat_from_axis_angle";
   Arg axis = arg(axis_obj, fn, "axis", {3}), angle = arg(angle_obj, fn, "angle", {});
   auto out = run_batch<2, 1>(fn, {"axis", "angle"}, {&axis, &angle}, {Shape{4}}, [](const In2& in, const Out1& o) {
@@ -101,10 +100,10 @@ py::object quat_from_axis_angle_py(py::handle axis_obj, py::handle angle_obj) {
     quat_to_wxyz(quat_from_axis_angle(a, *in[1]), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::tuple axis_angle_from_quat_py(py::handle q_obj) {
+py::typing::Tuple<Array, Real> axis_angle_from_quat_py(ArrayLike q_obj) {
   const char* fn = "axis_angle_from_quat";
   Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 2>(fn, {"q"}, {&q}, {Shape{3}, Shape{}}, [](const In1& in, const Out2& o) {
@@ -115,10 +114,10 @@ py::tuple axis_angle_from_quat_py(py::handle q_obj) {
     vec3_to(axis, o[0]);
     return kOk;
   });
-  return py::make_tuple(result(out[0]), result(out[1]));
+  return py::make_tuple(out[0], result(out[1]));
 }
 
-py::object quat_angle_py(py::handle a_obj, py::handle b_obj) {
+Real quat_angle_py(ArrayLike a_obj, ArrayLike b_obj) {
   const char* fn = "quat_angle";
   Arg a = arg(a_obj, fn, "a", {4}), b = arg(b_obj, fn, "b", {4});
   auto out = run_batch<2, 1>(fn, {"a", "b"}, {&a, &b}, {Shape{}}, [](const In2& in, const Out1& o) {
@@ -131,7 +130,7 @@ py::object quat_angle_py(py::handle a_obj, py::handle b_obj) {
   return result(out[0]);
 }
 
-py::object quat_log_py(py::handle q_obj) {
+Array quat_log_py(ArrayLike q_obj) {
   const char* fn = "quat_log";
   Arg q = arg(q_obj, fn, "q", {4});
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {Shape{4}}, [](const In1& in, const Out1& o) {
@@ -140,10 +139,10 @@ py::object quat_log_py(py::handle q_obj) {
     quat_to_wxyz(quat_log(qq), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
-py::object quat_exp_py(py::handle p_obj) {
+Array quat_exp_py(ArrayLike p_obj) {
   const char* fn = "quat_exp";
   Arg p = arg(p_obj, fn, "p", {4});
   auto out = run_batch<1, 1>(fn, {"p"}, {&p}, {Shape{4}}, [](const In1& in, const Out1& o) {
@@ -151,7 +150,7 @@ py::object quat_exp_py(py::handle p_obj) {
     quat_to_wxyz(quat_exp(quat_from_wxyz(in[0])), o[0]);
     return kOk;
   });
-  return result(out[0]);
+  return out[0];
 }
 
 }  // namespace
@@ -160,62 +159,150 @@ void bind_quat(py::module_& m) {
   m.def("quat_mul", &quat_mul_py, py::arg("a"), py::arg("b"),
         R"doc(Hamilton product a * b (applies b first, then a).
 
-a, b: (..., 4) quaternions [w, x, y, z]; leading shapes broadcast.
-Returns (..., 4) float64. Not normalized (it is plain algebra).)doc");
+Parameters
+----------
+a, b : (..., 4) array_like, [w, x, y, z]
+    Quaternions; leading shapes broadcast.
+
+Returns
+-------
+ab : (..., 4) ndarray of float64, [w, x, y, z]
+    Not normalized (it is plain algebra).)doc");
   m.def("quat_conj", &quat_conj_py, py::arg("q"),
         R"doc(Conjugate [w, -x, -y, -z]: the inverse rotation of a unit quaternion.
 
-q: (..., 4) [w, x, y, z]. Returns (..., 4) float64. Not normalized.)doc");
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+
+Returns
+-------
+q_conj : (..., 4) ndarray of float64, [w, x, y, z]
+    Not normalized.)doc");
   m.def("quat_rotate", &quat_rotate_py, py::arg("q"), py::arg("v"),
         R"doc(Rotate vectors: v' = R(q) v (active rotation, column vectors).
 
-q: (..., 4) [w, x, y, z], normalized first (a zero quaternion raises);
-v: (..., 3). Leading shapes broadcast. Returns (..., 3) float64.)doc");
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+    Normalized first; a zero quaternion raises.
+v : (..., 3) array_like
+    Vectors; leading shapes broadcast with q's.
+
+Returns
+-------
+v_rotated : (..., 3) ndarray of float64)doc");
   m.def("quat_from_matrix", &quat_from_matrix_py, py::arg("M"),
         R"doc(Quaternion of a rotation matrix, robust for every rotation (Shepperd's method).
 
-M: (..., 3, 3) or (..., 4, 4) row-major (numpy / mathutils layout). A 4x4 must be
-affine (last row [0, 0, 0, 1]); its translation is ignored. Scale and slight
-non-orthogonality are removed: a matrix more than 1e-10 from orthonormal
-(max |M^T M - I|) is replaced by its nearest rotation (the orthonormal polar
-factor, which also strips uniform and non-uniform scale). Raises ValueError for
-a reflection (det < 0) or a (nearly) singular matrix. Returns (..., 4) float64
-[w, x, y, z], unit, w >= 0.)doc");
+Scale and slight non-orthogonality are removed: a matrix more than 1e-10 from
+orthonormal (max |M^T M - I|) is replaced by its nearest rotation (the
+orthonormal polar factor, which also strips uniform and non-uniform scale).
+
+Parameters
+----------
+M : (..., 3, 3) or (..., 4, 4) array_like, row-major
+    numpy / mathutils layout. A 4x4 must be affine (last row [0, 0, 0, 1]);
+    its translation is ignored.
+
+Returns
+-------
+q : (..., 4) ndarray of float64, [w, x, y, z]
+    Unit, w >= 0.
+
+Raises
+------
+ValueError
+    For a reflection (det < 0), a (nearly) singular matrix or a 4x4 that is
+    not affine, naming the element.)doc");
   m.def("matrix_from_quat", &matrix_from_quat_py, py::arg("q"), py::arg("size") = 3,
         R"doc(Rotation matrix of q (normalized first; a zero quaternion raises).
 
-q: (..., 4) [w, x, y, z]; size: 3 or 4. Returns (..., 3, 3) or (..., 4, 4) float64,
-row-major; the 4x4 has zero translation. Columns are the rotated basis axes.)doc");
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+size : int
+    3 or 4.
+
+Returns
+-------
+R : (..., 3, 3) or (..., 4, 4) ndarray of float64, row-major
+    Columns are the rotated basis axes; the 4x4 has zero translation.)doc");
   m.def("quat_from_axis_angle", &quat_from_axis_angle_py, py::arg("axis"), py::arg("angle"),
         R"doc(Rotation by angle (radians, right-hand rule) about axis.
 
-axis: (..., 3), normalized first (zero length raises); angle: (...) radians.
-Leading shapes broadcast. Returns (..., 4) float64 [w, x, y, z], unit.)doc");
+Parameters
+----------
+axis : (..., 3) array_like
+    Normalized first; zero length raises.
+angle : (...) array_like
+    Radians; leading shapes broadcast with axis's.
+
+Returns
+-------
+q : (..., 4) ndarray of float64, [w, x, y, z]
+    Unit.)doc");
   m.def("axis_angle_from_quat", &axis_angle_from_quat_py, py::arg("q"),
         R"doc(Axis and angle of q (normalized first; the w >= 0 representative).
 
-q: (..., 4) [w, x, y, z]. Returns (axis (..., 3) unit, angle (...) in [0, pi]),
-float64; angle = 2 atan2(|v|, |w|) (no acos). The identity gives axis [1, 0, 0]
-and angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.)doc");
+angle = 2 atan2(|v|, |w|) (no acos). The identity gives axis [1, 0, 0] and
+angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.
+
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+
+Returns
+-------
+axis : (..., 3) ndarray of float64
+    Unit.
+angle : (...) ndarray of float64 (a numpy float64 for a single q)
+    In [0, pi].)doc");
   m.def("quat_angle", &quat_angle_py, py::arg("a"), py::arg("b"),
         R"doc(Angle of the rotation between a and b: the angle of a^-1 b, in [0, pi].
 
-a, b: (..., 4) [w, x, y, z], normalized first; q and -q give the same answer.
 Computed from the chord between the unit quaternions (same hemisphere):
-4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no acos.
-Returns (...) float64.)doc");
+4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no
+acos. q and -q give the same answer.
+
+Parameters
+----------
+a, b : (..., 4) array_like, [w, x, y, z]
+    Normalized first; leading shapes broadcast.
+
+Returns
+-------
+angle : (...) ndarray of float64 (a numpy float64 for a single pair)
+    Radians, in [0, pi].)doc");
   m.def("quat_log", &quat_log_py, py::arg("q"),
         R"doc(Quaternion logarithm: (ln|q|, atan2(|v|, w) v / |v|).
 
-q: (..., 4) [w, x, y, z], any non-zero quaternion (not normalized, not
-canonicalized: log(-q) != log(q)). For a unit q the result is
-[0, (angle / 2) axis]. A negative real q gives [ln|w|, pi, 0, 0].
-Returns (..., 4) float64; quat_exp(quat_log(q)) == q to rounding.)doc");
+For a unit q the result is [0, (angle / 2) axis]. A negative real q gives
+[ln|w|, pi, 0, 0]. quat_exp(quat_log(q)) == q to rounding.
+
+Parameters
+----------
+q : (..., 4) array_like, [w, x, y, z]
+    Any non-zero quaternion (not normalized, not canonicalized:
+    log(-q) != log(q)).
+
+Returns
+-------
+log_q : (..., 4) ndarray of float64, [w, x, y, z])doc");
   m.def("quat_exp", &quat_exp_py, py::arg("p"),
         R"doc(Quaternion exponential: e^a (cos|u|, sin(|u|) u / |u|) for p = [a, u].
 
-p: (..., 4) [w, x, y, z] (a pure quaternion [0, u] gives the unit rotation by
-2|u| about u). Series near |u| = 0. Returns (..., 4) float64.)doc");
+A pure quaternion [0, u] gives the unit rotation by 2|u| about u. Series near
+|u| = 0.
+
+Parameters
+----------
+p : (..., 4) array_like, [w, x, y, z]
+    Real part at most 709 (beyond, exp overflows and raises).
+
+Returns
+-------
+exp_p : (..., 4) ndarray of float64, [w, x, y, z])doc");
 }
 
 }  // namespace rotkit::bind

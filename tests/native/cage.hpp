@@ -11,8 +11,8 @@ namespace rotkit::testing {
 struct Cage {
   std::vector<double> v;
   std::vector<int> sizes, idx;
-  PolyMesh mesh() const {
-    PolyMesh m;
+  subdiv::PolyMesh mesh() const {
+    subdiv::PolyMesh m;
     m.vertices = v.data();
     m.num_vertices = v.size() / 3;
     m.face_sizes = sizes.data();

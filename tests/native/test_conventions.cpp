@@ -6,7 +6,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(Conventions, GlmQuatConstructorIsWFirstButMemoryIsXyzw) {
@@ -54,4 +54,4 @@ TEST(Conventions, ActiveRotationAboutZTakesXToY) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -7,14 +7,13 @@
 #include <cmath>
 #include <map>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 std::vector<double> scaled(const std::vector<double>& P, double s, double offset = 0.0) {
@@ -29,12 +28,10 @@ vec3 point(const std::vector<double>& P, std::int32_t i) {
 
 // The hull, or none after a failure naming the scale.
 std::vector<std::int32_t> hull_of(const std::vector<double>& P, double s) {
-  try {
-    return convex_hull(P.data(), P.size() / 3);
-  } catch (const std::invalid_argument& e) {
-    ADD_FAILURE() << "scale " << s << ": " << e.what();
-    return {};
-  }
+  Result<std::vector<std::int32_t>> hull = convex_hull(P.data(), P.size() / 3);
+  if (hull.ok()) return std::move(hull).value();
+  ADD_FAILURE() << "scale " << s << ": " << hull.message();
+  return {};
 }
 
 // Every directed edge once, with its reverse once: a closed, consistently
@@ -133,14 +130,15 @@ TEST(ConvexHull, DegenerateSetsAreNamedAtAnyScale) {
   for (const double s : {1e-200, 1.0, 1e200})
     for (const auto& [pts, word] : cases) {
       const std::vector<double> P = scaled(*pts, s);
-      try {
-        convex_hull(P.data(), P.size() / 3);
+      const Result<std::vector<std::int32_t>> hull = convex_hull(P.data(), P.size() / 3);
+      if (hull.ok()) {
         ADD_FAILURE() << s << ": no error for " << word;
-      } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << s << ": " << e.what();
+      } else {
+        EXPECT_EQ(hull.code(), Code::degenerate) << s << ": " << hull.message();
+        EXPECT_NE(hull.message().find(word), std::string::npos) << s << ": " << hull.message();
       }
     }
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::geometry

@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 mat3 reconstruct(const Eigen3& e) {
@@ -79,9 +79,9 @@ TEST(QuatFromMatrix, RoundTripsEveryBranch) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 // The written-out q * (ch + sh e_k) in diagonalize must equal GLM's product:
@@ -106,4 +106,4 @@ TEST(Diagonalize, AxisAlignedRotationsAccumulateLikeGlmProducts) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -3,7 +3,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(DualQuat, ApplyIsRotationThenTranslation) {
@@ -38,4 +38,4 @@ TEST(DualQuat, NormalizeMakesRealDotDualZero) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -1,31 +1,32 @@
 #include "rotkit/math/euler.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "rotkit/math/quat.hpp"
+#include "rotkit/parallel.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
-constexpr EulerOrder kOrders[] = {EulerOrder::XYZ, EulerOrder::XZY, EulerOrder::YXZ,
-                                  EulerOrder::YZX, EulerOrder::ZXY, EulerOrder::ZYX};
+constexpr EulerOrder kOrders[] = {EulerOrder::xyz, EulerOrder::xzy, EulerOrder::yxz,
+                                  EulerOrder::yzx, EulerOrder::zxy, EulerOrder::zyx};
 const char* kNames[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
 
 TEST(Euler, OrderNamesTheAxisAppliedFirst) {
   const vec3 e(0.3, -0.7, 1.1);
   for (int o = 0; o < 6; ++o) {
-    EulerOrder parsed;
-    ASSERT_TRUE(parse_euler_order(kNames[o], &parsed));
-    EXPECT_EQ(parsed, kOrders[o]);
+    const Result<EulerOrder> parsed = parse_euler_order(kNames[o]);
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, kOrders[o]);
     const vec3 ax[3] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)};
     const int i = kNames[o][0] - 'X', j = kNames[o][1] - 'X', k = kNames[o][2] - 'X';
     const mat3 want = testing::rodrigues(ax[k], e[k]) * testing::rodrigues(ax[j], e[j]) * testing::rodrigues(ax[i], e[i]);
     EXPECT_LE(testing::max_abs_diff(matrix_from_quat(quat_from_euler(e, kOrders[o])), want), 1e-15 * 4) << kNames[o];
   }
-  EulerOrder dummy;
-  EXPECT_FALSE(parse_euler_order("xyz", &dummy));
-  EXPECT_FALSE(parse_euler_order("XYX", &dummy));
+  EXPECT_FALSE(parse_euler_order("xyz").ok());
+  EXPECT_EQ(parse_euler_order("XYX").code(), Code::invalid_argument);
 }
 
 TEST(Euler, RoundTripEverywhereIncludingGimbalLock) {
@@ -46,11 +47,11 @@ TEST(Euler, RoundTripEverywhereIncludingGimbalLock) {
 
 TEST(Euler, CompatibleStaysNearThePreviousSet) {
   const vec3 e(0.2, 0.4, 3.1);
-  const quat q = quat_from_euler(e, EulerOrder::XYZ);
+  const quat q = quat_from_euler(e, EulerOrder::xyz);
   const vec3 prev(0.2 + 4 * 3.14159265358979323846, 0.4, -3.1);
-  const vec3 got = euler_from_quat_compatible(q, EulerOrder::XYZ, prev);
+  const vec3 got = euler_from_quat_compatible(q, EulerOrder::xyz, prev);
   EXPECT_LT(std::abs(got.x - prev.x) + std::abs(got.y - prev.y) + std::abs(got.z - prev.z), 0.1);
-  EXPECT_QUAT_NEAR(quat_from_euler(got, EulerOrder::XYZ), q, 1e-14);
+  EXPECT_QUAT_NEAR(quat_from_euler(got, EulerOrder::xyz), q, 1e-14);
 }
 
 TEST(Euler, BothSolutionsAreTheRotationAndDifferByTheHalfTurnIdentity) {
@@ -124,4 +125,106 @@ TEST(Euler, SecondSolutionMatchesTheNegatedPairsOnExactRotations) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math
+
+namespace rotkit::math {
+namespace {
+
+// The two solutions of each quaternion of q (flat [w, x, y, z]), through the batch function.
+void solutions(const std::vector<double>& q, EulerOrder order, std::vector<double>& first, std::vector<double>& second) {
+  first.assign(q.size() / 4 * 3, 0.0);
+  second.assign(q.size() / 4 * 3, 0.0);
+  ASSERT_TRUE(euler_solutions_from_quats(q.data(), q.size() / 4, order, first.data(), second.data()).ok());
+}
+
+std::vector<double> wxyz_of(const std::vector<quat>& qs) {
+  std::vector<double> out(4 * qs.size());
+  for (std::size_t i = 0; i < qs.size(); ++i) quat_to_wxyz(qs[i], &out[4 * i]);
+  return out;
+}
+
+TEST(EulerSequence, UnwrapsATurnAboutOneAxisToTheAnglesThatMadeIt) {
+  // Rotations about X by 0, 0.1, ..., 4 pi: plain conversion wraps at +-pi, the
+  // sequence gives back the angles themselves (analytic: x = angle, y = z = 0).
+  std::vector<quat> qs;
+  std::vector<double> angles;
+  for (double a = 0.0; a <= 4.0 * 3.14159265358979323846; a += 0.1) {
+    angles.push_back(a);
+    qs.push_back(quat(std::cos(0.5 * a), std::sin(0.5 * a), 0.0, 0.0));
+  }
+  const std::vector<double> q = wxyz_of(qs);
+  std::vector<double> first, second, out(3 * qs.size());
+  solutions(q, EulerOrder::xyz, first, second);
+  euler_unwrap(first.data(), second.data(), qs.size(), nullptr, out.data());
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    EXPECT_NEAR(out[3 * i], angles[i], 1e-12) << i;
+    EXPECT_NEAR(out[3 * i + 1], 0.0, 1e-12) << i;
+    EXPECT_NEAR(out[3 * i + 2], 0.0, 1e-12) << i;
+  }
+  // Element 0 without a start is euler_from_quat's choice.
+  const vec3 plain = euler_from_quat(qs[0], EulerOrder::xyz);
+  EXPECT_EQ(vec3_from(out.data()), plain);
+}
+
+TEST(EulerSequence, StartsNearTheGivenAnglesAndStaysThere) {
+  // The identity three times, started at (2 pi, 0, -4 pi): every element is that set.
+  const double pi = 3.14159265358979323846;
+  const std::vector<double> q = wxyz_of({quat(1, 0, 0, 0), quat(1, 0, 0, 0), quat(1, 0, 0, 0)});
+  std::vector<double> first, second, out(9);
+  solutions(q, EulerOrder::zyx, first, second);
+  const double start[3] = {2 * pi, 0.0, -4 * pi};
+  euler_unwrap(first.data(), second.data(), 3, start, out.data());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(out[3 * i], 2 * pi, 1e-12);
+    EXPECT_NEAR(out[3 * i + 1], 0.0, 1e-12);
+    EXPECT_NEAR(out[3 * i + 2], -4 * pi, 1e-12);
+  }
+}
+
+TEST(EulerSequence, ThroughGimbalLockTheMiddleAngleGoesOnInsteadOfFlipping) {
+  // About Y (XYZ's middle axis) from 0 to pi: past pi/2 the plain solution
+  // flips the other two angles by pi; along the sequence each element stays the
+  // rotation and the step between neighbours stays the step of the input (0.01
+  // rad here), so no angle jumps.
+  std::vector<quat> qs;
+  for (int i = 0; i <= 314; ++i) qs.push_back(quat(std::cos(0.005 * i), 0.0, std::sin(0.005 * i), 0.0));
+  const std::vector<double> q = wxyz_of(qs);
+  std::vector<double> first, second, out(3 * qs.size());
+  solutions(q, EulerOrder::xyz, first, second);
+  euler_unwrap(first.data(), second.data(), qs.size(), nullptr, out.data());
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    EXPECT_QUAT_NEAR(quat_from_euler(vec3_from(&out[3 * i]), EulerOrder::xyz), qs[i], 1e-12) << i;
+    if (i == 0) continue;
+    const vec3 step = vec3_from(&out[3 * i]) - vec3_from(&out[3 * (i - 1)]);
+    EXPECT_LT(std::abs(step.x) + std::abs(step.y) + std::abs(step.z), 0.02 + 1e-9) << i;
+  }
+}
+
+TEST(EulerSequence, ZeroQuaternionIsNamedByItsElementAndNothingIsWritten) {
+  const std::vector<double> q = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1e-170, 1e-170, 0, 0};
+  std::vector<double> first(12, -7.0), second(12, -7.0);
+  const Status s = euler_solutions_from_quats(q.data(), 4, EulerOrder::xyz, first.data(), second.data());
+  EXPECT_EQ(s.code(), Code::degenerate);
+  EXPECT_EQ(s.message(), "argument 'q' has a zero quaternion (norm 0), which is no rotation, at element 2");
+  for (double v : first) EXPECT_EQ(v, -7.0);
+}
+
+TEST(EulerSequence, TwoThreadedSolutionsAreThoseOfEachElement) {
+  // From kParallelItems on the solutions are split over two threads: each is
+  // still exactly euler_solutions_from_quat of its element.
+  std::mt19937_64 rng(31);
+  std::vector<quat> qs(kParallelItems + 3);
+  for (auto& x : qs) x = testing::random_quat(rng);
+  const std::vector<double> q = wxyz_of(qs);
+  std::vector<double> first, second;
+  solutions(q, EulerOrder::yzx, first, second);
+  for (std::size_t i = 0; i < qs.size(); i += 97) {
+    vec3 e2;
+    const vec3 e1 = euler_solutions_from_quat(qs[i], EulerOrder::yzx, &e2);
+    EXPECT_EQ(vec3_from(&first[3 * i]), e1) << i;
+    EXPECT_EQ(vec3_from(&second[3 * i]), e2) << i;
+  }
+}
+
+}  // namespace
+}  // namespace rotkit::math

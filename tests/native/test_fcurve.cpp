@@ -3,15 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
-namespace rotkit {
+#include "testing.hpp"
+
+namespace rotkit::anim {
 namespace {
 
 struct Curve {
   std::vector<double> co, hl, hr;
   std::vector<int> ip;
-  FCurveKeys keys(Extrapolation e = Extrapolation::Constant) const {
+  FCurveKeys keys(Extrapolation e = Extrapolation::constant) const {
     return {co.data(), hl.data(), hr.data(), ip.data(), ip.size(), e};
   }
 };
@@ -30,8 +34,8 @@ TEST(FCurve, ExtrapolationConstantAndAlongHandles) {
   const Curve c = straight_bezier();
   EXPECT_EQ(fcurve_evaluate(c.keys(), -5.0), 0.0);
   EXPECT_EQ(fcurve_evaluate(c.keys(), 9.0), 6.0);
-  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::Linear), -5.0), -10.0, 1e-12);
-  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::Linear), 9.0), 18.0, 1e-12);
+  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::linear), -5.0), -10.0, 1e-12);
+  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::linear), 9.0), 18.0, 1e-12);
 }
 
 TEST(FCurve, ConstantAndLinearSegments) {
@@ -40,9 +44,9 @@ TEST(FCurve, ConstantAndLinearSegments) {
   EXPECT_EQ(fcurve_evaluate(c.keys(), 10.0), 3.0);
   EXPECT_NEAR(fcurve_evaluate(c.keys(), 15.0), 1.0, 1e-15);
   // Linear extrapolation past a LINEAR end key follows the last segment.
-  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::Linear), 25.0), -3.0, 1e-12);
+  EXPECT_NEAR(fcurve_evaluate(c.keys(Extrapolation::linear), 25.0), -3.0, 1e-12);
   // ... and past a CONSTANT first key stays constant.
-  EXPECT_EQ(fcurve_evaluate(c.keys(Extrapolation::Linear), -4.0), 1.0);
+  EXPECT_EQ(fcurve_evaluate(c.keys(Extrapolation::linear), -4.0), 1.0);
 }
 
 TEST(FCurve, OverlongHandlesStayAFunctionOfTime) {
@@ -69,9 +73,9 @@ TEST(FCurve, SupportedModes) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::anim
 
-namespace rotkit {
+namespace rotkit::anim {
 namespace {
 
 TEST(FCurve, SampleWalksSegmentsLikeEvaluate) {
@@ -93,11 +97,91 @@ TEST(FCurve, SampleWalksSegmentsLikeEvaluate) {
     for (double f = -15.0; f < x + 5.0; f += 0.173) frames.push_back(f);
     for (int i = 0; i < n; ++i) frames.push_back(c.co[2 * i]);  // key frames, then out of order
     std::vector<double> out(frames.size());
-    const FCurveKeys k = c.keys(trial % 2 ? Extrapolation::Linear : Extrapolation::Constant);
+    const FCurveKeys k = c.keys(trial % 2 ? Extrapolation::linear : Extrapolation::constant);
     fcurve_sample(k, frames.data(), frames.size(), out.data());
     for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(out[i], fcurve_evaluate(k, frames[i])) << trial;
   }
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::anim
+
+namespace rotkit::anim {
+namespace {
+
+// Two curves, concatenated as foreach_get gives them: curve 0 LINEAR through
+// (0, 0), (10, 10), (20, 0); curve 1 CONSTANT at 5 from frame 0, 3 from frame 5.
+struct Concatenated {
+  std::vector<double> co{0, 0, 10, 10, 20, 0, 0, 5, 5, 3};
+  std::vector<int> ip{1, 1, 1, 0, 0};
+  std::vector<int> counts{3, 2};
+  std::vector<int> extrap{1, 0};
+  Result<std::vector<FCurveKeys>> curves() const {
+    return fcurves_from_arrays(co.data(), co.data(), co.data(), ip.data(), ip.size(), counts.data(), extrap.data(),
+                               counts.size());
+  }
+  std::string error() const { return curves().message(); }
+};
+
+TEST(FCurves, ConcatenatedKeysAreCutIntoCurvesAndSampledAtOnce) {
+  const Concatenated c;
+  const std::vector<FCurveKeys> curves = testing::value_of(c.curves());
+  ASSERT_EQ(curves.size(), 2u);
+  EXPECT_EQ(curves[1].count, 2u);
+  EXPECT_EQ(curves[1].co, c.co.data() + 6);
+  const std::vector<double> frames{-10, 0, 2.5, 5, 15, 30};
+  std::vector<double> out(2 * frames.size());
+  fcurves_sample(curves, frames.data(), frames.size(), out.data());
+  // Curve 0: the line y = x up to 10, back down to 0 at 20, extrapolated linearly past both ends.
+  const double want0[] = {-10, 0, 2.5, 5, 5, -10};
+  // Curve 1: constant extrapolation, 5 until frame 5, then 3.
+  const double want1[] = {5, 5, 5, 3, 3, 3};
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_NEAR(out[i], want0[i], 1e-12) << frames[i];
+    EXPECT_EQ(out[frames.size() + i], want1[i]) << frames[i];
+  }
+}
+
+TEST(FCurves, ManyFramesSplitOverTwoThreadsGiveEachCurvesOwnSamples) {
+  const Concatenated c;
+  const std::vector<FCurveKeys> curves = testing::value_of(c.curves());
+  std::vector<double> frames;
+  for (int i = 0; i < 10000; ++i) frames.push_back(-5.0 + 0.003 * i);
+  std::vector<double> out(2 * frames.size()), one(frames.size());
+  fcurves_sample(curves, frames.data(), frames.size(), out.data());
+  for (int k = 0; k < 2; ++k) {
+    fcurve_sample(curves[k], frames.data(), frames.size(), one.data());
+    for (std::size_t i = 0; i < frames.size(); ++i) ASSERT_EQ(out[k * frames.size() + i], one[i]) << k << " " << i;
+  }
+}
+
+TEST(FCurves, TheFirstProblemIsNamedCurveByCurve) {
+  Concatenated c;
+  c.counts = {0, 5};
+  EXPECT_EQ(c.curves().code(), Code::invalid_argument);
+  EXPECT_EQ(c.error(), "curve 0 has no keyframes");
+  c.counts = {3, -2};
+  EXPECT_EQ(c.error(), "curve 1 has a negative key count (-2 in 'key_counts')");
+  c.counts = {3, 3};
+  EXPECT_EQ(c.error(), "'key_counts' sum past the 5 keys");
+  c.counts = {3, 1};
+  EXPECT_EQ(c.error(), "'key_counts' sum to 4 but there are 5 keys");
+  c.counts = {3, 2};
+  c.extrap = {1, 2};
+  EXPECT_EQ(c.error(), "curve 1 has extrapolation 2 (0 = constant, 1 = linear)");
+  c.extrap = {1, 0};
+  std::swap(c.co[0], c.co[2]);  // frames 10, 0, 20
+  EXPECT_EQ(c.error(), "curve 0 has keyframes out of order");
+  std::swap(c.co[0], c.co[2]);
+  c.ip[1] = 12;  // SINE on a segment
+  EXPECT_EQ(c.error(), "curve 0 uses an interpolation mode other than CONSTANT, LINEAR or BEZIER");
+  c.ip[1] = 1;
+  c.ip[2] = 12;  // on the last key it only affects extrapolation
+  EXPECT_TRUE(c.curves().ok());
+  // Curve by curve: curve 0's problem is named before curve 1's, and before the totals.
+  c.counts = {0, -1};
+  EXPECT_EQ(c.error(), "curve 0 has no keyframes");
+}
+
+}  // namespace
+}  // namespace rotkit::anim

@@ -3,13 +3,12 @@
 #include "rotkit/subdiv/limit.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 #include <vector>
 
 #include "cage.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::subdiv {
 namespace {
 
 using testing::Cage;
@@ -37,25 +36,25 @@ Cage mixed() {
 
 // Worst |finite difference - derivative| relative to |derivative|.
 double expect_derivatives_match_finite_differences(const Cage& cage, int approx_level) {
-  const LimitSurface s(cage.mesh(), approx_level);
-  const LimitFrames fr = s.grid_frames(3);
+  const LimitSurface s = testing::value_of(LimitSurface::create(cage.mesh(), approx_level));
+  const LimitFrames fr = testing::value_of(s.grid_frames(3));
   const double h = 1e-5;
   double worst = 0.0;
   for (std::size_t k = 0; k < fr.faces.size(); ++k) {
     const int f = fr.faces[k];
     const double u = fr.uv[2 * k], v = fr.uv[2 * k + 1];
     double Pp[3], Pm[3], d1[3], d2[3];
-    s.evaluate(f, u + h, v, Pp, d1, d2);
-    s.evaluate(f, u - h, v, Pm, d1, d2);
+    EXPECT_TRUE(s.evaluate(f, u + h, v, Pp, d1, d2).ok());
+    EXPECT_TRUE(s.evaluate(f, u - h, v, Pm, d1, d2).ok());
     double P[3];
-    s.evaluate(f, u, v, P, d1, d2);
+    EXPECT_TRUE(s.evaluate(f, u, v, P, d1, d2).ok());
     for (int c = 0; c < 3; ++c) {
       EXPECT_NEAR(P[c], fr.positions[3 * k + c], 1e-12);
       const double fd = (Pp[c] - Pm[c]) / (2 * h);
       worst = std::max(worst, std::abs(fd - fr.du[3 * k + c]) / glm::length(vec3_from(&fr.du[3 * k])));
     }
-    s.evaluate(f, u, v + h, Pp, d1, d2);
-    s.evaluate(f, u, v - h, Pm, d1, d2);
+    EXPECT_TRUE(s.evaluate(f, u, v + h, Pp, d1, d2).ok());
+    EXPECT_TRUE(s.evaluate(f, u, v - h, Pm, d1, d2).ok());
     for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs((Pp[c] - Pm[c]) / (2 * h) - fr.dv[3 * k + c]) /
                                              glm::length(vec3_from(&fr.dv[3 * k])));
     // Unit normal, orthogonal to both derivatives.
@@ -76,14 +75,14 @@ TEST(Limit, DerivativesMatchFiniteDifferencesOnTrianglesPentagonsAndBoundaries) 
   // Deep enough that no sample lies in a Gregory patch: exact to FD accuracy.
   EXPECT_LT(expect_derivatives_match_finite_differences(mixed(), 5), 1e-6);
   // At the default level the samples next to n-gon centers are in Gregory
-  // patches: close (trap 11), but measurably not exact.
+  // patches: close (DESIGN.md's trap on OpenSubdiv's approximation-level bias), but measurably not exact.
   const double gregory = expect_derivatives_match_finite_differences(mixed(), kDefaultLimitApproxLevel);
   EXPECT_LT(gregory, 1e-2);
   EXPECT_GT(gregory, 1e-6);
 }
 
 TEST(Limit, SampleCountsFollowFaceSizes) {
-  const LimitFrames fr = limit_frames(mixed().mesh(), 2);
+  const LimitFrames fr = testing::value_of(limit_frames(mixed().mesh(), 2));
   // Quads give density^2 samples, an n-gon n * density^2.
   EXPECT_EQ(fr.faces.size(), std::size_t(4 + 4 + 3 * 4 + 5 * 4));
   EXPECT_EQ(fr.positions.size(), 3 * fr.faces.size());
@@ -91,7 +90,7 @@ TEST(Limit, SampleCountsFollowFaceSizes) {
 }
 
 TEST(Limit, CubeNormalsPointOutward) {
-  const LimitFrames fr = limit_frames(cube().mesh(), 2);
+  const LimitFrames fr = testing::value_of(limit_frames(cube().mesh(), 2));
   for (std::size_t k = 0; k < fr.faces.size(); ++k)
     EXPECT_GT(glm::dot(vec3_from(&fr.normals[3 * k]), vec3_from(&fr.positions[3 * k])), 0.0);
 }
@@ -100,10 +99,10 @@ TEST(Limit, PositionsLieOnDeepUniformRefinement) {
   // Far's uniform refinement converges to the limit surface: each limit sample
   // is within a shrinking distance of the level-L vertices.
   const Cage c = cube();
-  const LimitFrames fr = limit_frames(c.mesh(), 4);
+  const LimitFrames fr = testing::value_of(limit_frames(c.mesh(), 4));
   double previous = 1e9;
   for (int level : {3, 5, 7}) {
-    const QuadMesh q = subdivide_uniform(c.mesh(), level);
+    const QuadMesh q = testing::value_of(subdivide_uniform(c.mesh(), level));
     double worst = 0.0;
     for (std::size_t k = 0; k < fr.faces.size(); ++k) {
       double best = 1e9;
@@ -120,13 +119,13 @@ TEST(Limit, PositionsLieOnDeepUniformRefinement) {
 TEST(Limit, BadInputIsRejected) {
   Cage c = cube();
   c.idx[5] = 42;
-  EXPECT_THROW(LimitSurface{c.mesh()}, std::invalid_argument);
-  EXPECT_THROW(LimitSurface(cube().mesh(), 0), std::invalid_argument);
-  const LimitSurface s(cube().mesh());
-  EXPECT_THROW(s.grid_frames(0), std::invalid_argument);
+  EXPECT_EQ(LimitSurface::create(c.mesh()).code(), Code::out_of_range);
+  EXPECT_EQ(LimitSurface::create(cube().mesh(), 0).code(), Code::invalid_argument);
+  const LimitSurface s = testing::value_of(LimitSurface::create(cube().mesh()));
+  EXPECT_EQ(s.grid_frames(0).code(), Code::invalid_argument);
   double P[3], Du[3], Dv[3];
-  EXPECT_THROW(s.evaluate(6, 0.5, 0.5, P, Du, Dv), std::invalid_argument);
+  EXPECT_EQ(s.evaluate(6, 0.5, 0.5, P, Du, Dv).code(), Code::out_of_range);
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::subdiv

@@ -20,12 +20,22 @@
 #include "rotkit/geometry/mass_properties.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 using detail::MassBlockIn;
 using detail::MassBlockOut;
 using testing::Mesh;
+
+// mass_properties and mesh_diagnostics of inputs they must accept.
+template <class I>
+MassProperties props_of(const double* V, std::size_t nv, const I* T, std::size_t nt) {
+  return testing::value_of(mass_properties(V, nv, T, nt));
+}
+template <class I>
+MeshDiagnostics diagnostics_of(const double* V, std::size_t nv, const I* T, std::size_t nt) {
+  return testing::value_of(mesh_diagnostics(V, nv, T, nt));
+}
 
 struct Reference {
   long double m[11] = {};
@@ -312,9 +322,9 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   // threads see every part of the vertex range.
   Mesh m = testing::torus(2.0, 0.5, 300, 150);
   Mesh s = shuffled_triangles(m, 11);
-  const MassProperties whole = mass_properties(s.V.data(), s.nv(), s.T.data(), s.nt());
+  const MassProperties whole = props_of(s.V.data(), s.nv(), s.T.data(), s.nt());
   EXPECT_TRUE(whole.diagnostics.closed);
-  const MassProperties ordered = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+  const MassProperties ordered = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
   EXPECT_NEAR(whole.volume, ordered.volume, 1e-13 * ordered.volume);
 
   // Defects spread over the array: holes, flips, fins, repeated indices.
@@ -325,9 +335,9 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   bad.T.erase(bad.T.begin() + 3 * 45000, bad.T.begin() + 3 * 45004);
   for (auto* idx : {&bad}) {
     const MeshDiagnostics want = brute_force(*idx);
-    const MeshDiagnostics got = mesh_diagnostics(idx->V.data(), idx->nv(), idx->T.data(), idx->nt());
+    const MeshDiagnostics got = diagnostics_of(idx->V.data(), idx->nv(), idx->T.data(), idx->nt());
     std::vector<std::int64_t> T64(idx->T.begin(), idx->T.end());
-    const MeshDiagnostics got64 = mesh_diagnostics(idx->V.data(), idx->nv(), T64.data(), idx->nt());
+    const MeshDiagnostics got64 = diagnostics_of(idx->V.data(), idx->nv(), T64.data(), idx->nt());
     ASSERT_GT(want.boundary_edges, 0u);
     ASSERT_GT(want.nonmanifold_edges, 0u);
     ASSERT_GT(want.misoriented_edges, 0u);
@@ -342,12 +352,10 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   // An index out of range in the second thread's half is found and named.
   Mesh far = s;
   far.T[3 * (far.nt() - 3) + 1] = static_cast<std::int32_t>(far.nv());
-  try {
-    mass_properties(far.V.data(), far.nv(), far.T.data(), far.nt());
-    ADD_FAILURE() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("triangle " + std::to_string(far.nt() - 3)), std::string::npos) << e.what();
-  }
+  const Result<MassProperties> refused = geometry::mass_properties(far.V.data(), far.nv(), far.T.data(), far.nt());
+  EXPECT_EQ(refused.code(), Code::out_of_range) << "no error";
+  EXPECT_NE(refused.message().find("triangle " + std::to_string(far.nt() - 3)), std::string::npos)
+      << refused.message();
 }
 
 TEST(MassProperties, EveryCornerOrderFilesTheSameEdges) {
@@ -361,14 +369,14 @@ TEST(MassProperties, EveryCornerOrderFilesTheSameEdges) {
     Mesh r = shuffled_triangles(m, 17);
     std::mt19937_64 rng(23);
     for (std::size_t t = 0; t < r.nt(); ++t) std::rotate(&r.T[3 * t], &r.T[3 * t] + rng() % 3, &r.T[3 * t] + 3);
-    const MassProperties ordered = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
-    const MassProperties turned = mass_properties(r.V.data(), r.nv(), r.T.data(), r.nt());
+    const MassProperties ordered = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
+    const MassProperties turned = props_of(r.V.data(), r.nv(), r.T.data(), r.nt());
     EXPECT_TRUE(turned.diagnostics.closed) << M;
     EXPECT_NEAR(turned.volume, ordered.volume, 1e-12 * ordered.volume) << M;
     Mesh bad = r;
     for (std::size_t t = 5; t < bad.nt(); t += 997) std::swap(bad.T[3 * t], bad.T[3 * t + 1 + rng() % 2]);
     const MeshDiagnostics want = brute_force(bad);
-    const MeshDiagnostics got = mesh_diagnostics(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
+    const MeshDiagnostics got = diagnostics_of(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
     ASSERT_GT(want.misoriented_edges, 0u);
     EXPECT_EQ(got.misoriented_edges, want.misoriented_edges) << M;
     EXPECT_EQ(got.boundary_edges, want.boundary_edges) << M;
@@ -458,14 +466,14 @@ TEST(MassProperties, VerticesWithManyEdgesSpillAndAreCountedExactly) {
   const Mesh cone = testing::cone(1.0, 1.0, 40000);
   ASSERT_GE(cone.nt(), std::size_t(1) << 16);
   Mesh m = shuffled_triangles(cone, 3);
-  const MassProperties r = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+  const MassProperties r = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
   EXPECT_TRUE(r.diagnostics.closed);
   EXPECT_NEAR(r.volume, testing::kPi / 3.0, 1e-6);  // r^2 h pi / 3, less the polygon's shortfall
   Mesh bad = m;
   for (std::size_t t = 3; t < bad.nt(); t += 10007) std::swap(bad.T[3 * t + 1], bad.T[3 * t + 2]);
   bad.T.insert(bad.T.end(), {bad.T[0], bad.T[1], bad.T[2]});  // a third use of three edges
   const MeshDiagnostics want = brute_force(bad);
-  const MeshDiagnostics got = mesh_diagnostics(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
+  const MeshDiagnostics got = diagnostics_of(bad.V.data(), bad.nv(), bad.T.data(), bad.nt());
   ASSERT_GT(want.nonmanifold_edges, 0u);
   ASSERT_GT(want.misoriented_edges, 0u);
   EXPECT_EQ(got.boundary_edges, want.boundary_edges);
@@ -477,11 +485,11 @@ TEST(MassProperties, ConcurrentCallsOfDifferentSizesShareNoScratch) {
   // The kept scratch block goes to one call at a time: calls on two threads at
   // once, large and small, in both orders, give what they give alone.
   const Mesh large = testing::torus(2.0, 0.5, 300, 150), small = testing::torus(1.0, 0.25, 40, 20);
-  const MassProperties want_large = mass_properties(large.V.data(), large.nv(), large.T.data(), large.nt());
-  const MassProperties want_small = mass_properties(small.V.data(), small.nv(), small.T.data(), small.nt());
+  const MassProperties want_large = props_of(large.V.data(), large.nv(), large.T.data(), large.nt());
+  const MassProperties want_small = props_of(small.V.data(), small.nv(), small.T.data(), small.nt());
   auto run = [](const Mesh& m, const MassProperties& want, int times, int* mismatches) {
     for (int i = 0; i < times; ++i) {
-      const MassProperties r = mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt());
+      const MassProperties r = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
       *mismatches += r.volume != want.volume || r.inertia != want.inertia || !r.diagnostics.closed;
     }
   };
@@ -498,12 +506,9 @@ TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {
   const std::vector<double> V = {1e308, 0, 0, 1.7e308, 0, 0, 1e308, 1, 0, -1.7e308, 0, 1};
   const std::vector<std::int32_t> T = {0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2};
   for (MassMode mode : {MassMode::exact, MassMode::shell}) {
-    try {
-      mass_properties(V.data(), 4, T.data(), 4, 1.0, mode);
-      ADD_FAILURE() << "no error";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
-    }
+    const Result<MassProperties> r = geometry::mass_properties(V.data(), 4, T.data(), 4, 1.0, mode);
+    EXPECT_EQ(r.code(), Code::overflow) << "no error";
+    EXPECT_NE(r.message().find("too large"), std::string::npos) << r.message();
   }
   // A padded block whose lanes are not finite still counts only its own triangles.
   MassBlockIn in;
@@ -534,9 +539,9 @@ TEST(MassProperties, FusedAndCopyingSweepsGiveTheSameResults) {
     MassProperties r[2];
     for (int fused = 0; fused < 2; ++fused) {
       detail::set_fused_kernels(fused == 1);
-      d[fused][0] = mesh_diagnostics(mesh->V.data(), mesh->nv(), mesh->T.data(), mesh->nt());
-      d[fused][1] = mesh_diagnostics(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
-      if (mesh == &closed) r[fused] = mass_properties(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
+      d[fused][0] = diagnostics_of(mesh->V.data(), mesh->nv(), mesh->T.data(), mesh->nt());
+      d[fused][1] = diagnostics_of(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
+      if (mesh == &closed) r[fused] = props_of(mesh->V.data(), mesh->nv(), T64.data(), mesh->nt());
     }
     detail::set_fused_kernels(true);
     const MeshDiagnostics want = brute_force(*mesh);
@@ -560,5 +565,36 @@ TEST(MassProperties, FusedAndCopyingSweepsGiveTheSameResults) {
   }
 }
 
+TEST(MassKernelDispatch, PicksTheWidestKernelsThisCpuRuns) {
+  // mass_kernel_dispatch.cpp's choice, against the CPU's own feature flags.
+  std::string want = "sse2";
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+    want = "avx512";
+  else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    want = "avx2";
+#endif
+  EXPECT_EQ(detail::mass_kernel_name(), want);
+  const detail::MassKernel mass = want == "avx512" ? detail::mass_block_avx512
+                                  : want == "avx2" ? detail::mass_block_avx2
+                                                   : detail::mass_block_sse2;
+  const detail::EdgeKernel edge = want == "avx512" ? detail::edge_check_avx512
+                                  : want == "avx2" ? detail::edge_check_avx2
+                                                   : detail::edge_check_sse2;
+  const detail::BoxKernel box = want == "avx512" ? detail::box_scan_avx512
+                                : want == "avx2" ? detail::box_scan_avx2
+                                                 : detail::box_scan_sse2;
+  EXPECT_EQ(detail::mass_kernel(), mass);
+  EXPECT_EQ(detail::edge_kernel(), edge);
+  EXPECT_EQ(detail::box_kernel(), box);
+  // The fused kernels only with AVX-512, and only while enabled.
+  EXPECT_EQ(detail::fused_kernel<std::int32_t>() != nullptr, want == "avx512");
+  EXPECT_EQ(detail::fused_kernel<std::int64_t>() != nullptr, want == "avx512");
+  detail::set_fused_kernels(false);
+  EXPECT_EQ(detail::fused_kernel<std::int64_t>(), nullptr);
+  detail::set_fused_kernels(true);
+}
+
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::geometry

@@ -10,14 +10,24 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
+using math::matrix_from_quat;
 using testing::kPi;
 using testing::Mesh;
+using testing::value_of;
+
+Result<MassProperties> try_props(const Mesh& m, MassMode mode = MassMode::exact, double density = 1.0) {
+  return mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt(), density, mode);
+}
 
 MassProperties props(const Mesh& m, MassMode mode = MassMode::exact, double density = 1.0) {
-  return mass_properties(m.V.data(), m.nv(), m.T.data(), m.nt(), density, mode);
+  return value_of(try_props(m, mode, density));
+}
+
+MeshDiagnostics diagnostics(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt) {
+  return value_of(mesh_diagnostics(V, nv, T, nt));
 }
 
 mat3 diag(double a, double b, double c) {
@@ -41,13 +51,10 @@ Mesh transformed(Mesh m, const mat3& R, const vec3& t) {
   return m;
 }
 
+// The message of the mode's refusal of the mesh ("" if it was not refused).
 std::string error_of(const Mesh& m, MassMode mode) {
-  try {
-    props(m, mode);
-  } catch (const MeshError& e) {
-    return e.what();
-  }
-  return "";
+  const Result<MassProperties> r = try_props(m, mode);
+  return r.code() == Code::unsuitable_mesh ? r.message() : "";
 }
 
 TEST(MassProperties, BoxIsExact) {
@@ -199,7 +206,7 @@ TEST(MassProperties, OpenMeshIsAnErrorInExactButNotInShellOrConvex) {
   EXPECT_NE(e.find("open"), std::string::npos) << e;
   EXPECT_NE(e.find("shell"), std::string::npos) << e;
   EXPECT_NE(e.find("convex"), std::string::npos) << e;
-  const MeshDiagnostics d = mesh_diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
+  const MeshDiagnostics d = diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
   EXPECT_FALSE(d.closed);
   EXPECT_TRUE(d.consistently_oriented);
   EXPECT_GT(d.boundary_edges, 0u);
@@ -247,12 +254,12 @@ TEST(MassProperties, DegenerateInputs) {
   EXPECT_NE(error_of(flat, MassMode::exact).find("zero volume"), std::string::npos);
   // Collinear triangle counted as degenerate.
   const Mesh line{{0, 0, 0, 1, 0, 0, 2, 0, 0}, {0, 1, 2}};
-  EXPECT_EQ(mesh_diagnostics(line.V.data(), 3, line.T.data(), 1).degenerate_triangles, 1u);
+  EXPECT_EQ(diagnostics(line.V.data(), 3, line.T.data(), 1).degenerate_triangles, 1u);
   EXPECT_NE(error_of(line, MassMode::shell).find("zero surface area"), std::string::npos);
   // Index out of range and empty input.
   const Mesh bad{{0, 0, 0}, {0, 0, 1}};
-  EXPECT_THROW(props(bad), std::invalid_argument);
-  EXPECT_THROW(props(Mesh{{0, 0, 0}, {}}), MeshError);
+  EXPECT_EQ(try_props(bad).code(), Code::out_of_range);
+  EXPECT_EQ(try_props(Mesh{{0, 0, 0}, {}}).code(), Code::unsuitable_mesh);
 }
 
 TEST(MassProperties, UnusedFarVerticesDoNotMakeAClosedMeshFlat) {
@@ -261,7 +268,7 @@ TEST(MassProperties, UnusedFarVerticesDoNotMakeAClosedMeshFlat) {
   for (double far : {1e6, 1e12}) {
     Mesh b = m;
     b.V.insert(b.V.end(), {0.5, far, 0.5, 0.5, -far, 0.5});
-    const MassProperties r = mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt());
+    const MassProperties r = value_of(mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt()));
     EXPECT_NEAR(r.volume, 1.0, 1e-12) << far;
   }
 }
@@ -349,12 +356,9 @@ TEST(MassProperties, SmallMomentsOfLongObjectsKeepTheirDigits) {
 TEST(MassProperties, DensityThatOverflowsTheInertiaIsAnError) {
   // A 1e5 cube at density 1e290: mass 1e305 fits, the inertia does not (it was NaN, silently).
   const Mesh m = testing::grid_box(1e5, 1e5, 1e5, 1);
-  try {
-    props(m, MassMode::exact, 1e290);
-    ADD_FAILURE() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("overflows at density"), std::string::npos) << e.what();
-  }
+  const Result<MassProperties> r = try_props(m, MassMode::exact, 1e290);
+  EXPECT_EQ(r.code(), Code::overflow) << "no error";
+  EXPECT_NE(r.message().find("overflows at density"), std::string::npos) << r.message();
   EXPECT_NEAR(props(m, MassMode::exact, 1e280).mass, 1e295, 1e281);
 }
 
@@ -367,13 +371,13 @@ TEST(MassProperties, TinyAndHugeMeshesAreMeasuredNotCalledDegenerate) {
   const Mesh unit = testing::grid_box(a, b, c, 2);
   for (double s : {1e-100, 1e-82, 1e-40, 1e40, 1e62, 1e100}) {
     const Mesh m = transformed(unit, mat3(s), vec3(0.0));
-    const MeshDiagnostics d = mesh_diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
+    const MeshDiagnostics d = diagnostics(m.V.data(), m.nv(), m.T.data(), m.nt());
     EXPECT_TRUE(d.closed) << s;
     EXPECT_EQ(d.degenerate_triangles, 0u) << s;
     EXPECT_NEAR(d.signed_volume / (s * s * s), a * b * c, 1e-13) << s;
     const double s5 = s * s * s * s * s;  // the inertia's scale: representable from ~1e-61 to ~1e61
     if (std::abs(s) > 1e61 || std::abs(s) < 1e-61) {
-      if (std::abs(s) > 1e61) EXPECT_THROW(props(m), std::invalid_argument) << s;  // "too large to integrate"
+      if (std::abs(s) > 1e61) EXPECT_EQ(try_props(m).code(), Code::overflow) << s;  // "too large to integrate"
       else EXPECT_NEAR(props(m).volume / (s * s * s), a * b * c, 1e-13) << s;
       continue;
     }
@@ -397,25 +401,21 @@ TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
       const std::string want = "vertex " + std::to_string(i / 3) + " has " + (std::isnan(bad) ? "NaN" : "inf") +
                                " as coordinate " + std::to_string(i % 3);
       for (MassMode mode : {MassMode::exact, MassMode::shell, MassMode::convex}) {
-        try {
-          mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt(), 1.0, mode);
-          ADD_FAILURE() << "no error for " << want;
-        } catch (const NonFiniteError& e) {
-          EXPECT_EQ(std::string(e.what()), want);
-        }
+        const Result<MassProperties> r = mass_properties(b.V.data(), b.nv(), b.T.data(), b.nt(), 1.0, mode);
+        EXPECT_EQ(r.code(), Code::non_finite) << "no error for " << want;
+        EXPECT_EQ(r.message(), want);
       }
-      EXPECT_THROW(mesh_diagnostics(b.V.data(), b.nv(), b.T.data(), b.nt()), NonFiniteError);
-      EXPECT_THROW(mass_properties(b.V.data(), b.nv(), b.T.data(), 0), NonFiniteError);  // before "no triangles"
+      EXPECT_EQ(mesh_diagnostics(b.V.data(), b.nv(), b.T.data(), b.nt()).code(), Code::non_finite);
+      EXPECT_EQ(mass_properties(b.V.data(), b.nv(), b.T.data(), 0).code(), Code::non_finite);  // before "no triangles"
     }
   }
 }
 
 TEST(InertiaBox, ClampsImpossibleMoments) {
-  bool clamped = false;
-  const vec3 s = inertia_box_size(1.0, vec3(10.0, 1.0, 1.0), &clamped);  // 10 > 1 + 1
-  EXPECT_TRUE(clamped);
-  EXPECT_EQ(s[0], 0.0);
-  EXPECT_NEAR(s[1], std::sqrt(6.0 * 10.0), 1e-12);
+  const InertiaBox box = inertia_box(1.0, vec3(10.0, 1.0, 1.0));  // 10 > 1 + 1
+  EXPECT_TRUE(box.clamped);
+  EXPECT_EQ(box.size[0], 0.0);
+  EXPECT_NEAR(box.size[1], std::sqrt(6.0 * 10.0), 1e-12);
 }
 
 TEST(ConvexHull, RandomPointsAreAllInsideAndHullIsConvex) {
@@ -425,9 +425,9 @@ TEST(ConvexHull, RandomPointsAreAllInsideAndHullIsConvex) {
     const std::size_t n = 50 + 500 * trial;
     std::vector<double> P(3 * n);
     for (auto& x : P) x = g(rng) + (trial % 2 ? 1e5 : 0.0);
-    const std::vector<std::int32_t> H = convex_hull(P.data(), n);
+    const std::vector<std::int32_t> H = value_of(convex_hull(P.data(), n));
     const std::size_t nh = H.size() / 3;
-    const MeshDiagnostics d = mesh_diagnostics(P.data(), n, H.data(), nh);
+    const MeshDiagnostics d = diagnostics(P.data(), n, H.data(), nh);
     EXPECT_TRUE(d.closed) << trial;
     EXPECT_GT(d.signed_volume, 0.0);
     // Every point is below (or on) every hull face's plane.
@@ -448,11 +448,31 @@ TEST(ConvexHull, CoplanarPointsOnACube) {
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j)
       for (int k = 0; k < 5; ++k) P.insert(P.end(), {i * 0.25, j * 0.25, k * 0.25});
-  const std::vector<std::int32_t> H = convex_hull(P.data(), P.size() / 3);
-  const MassProperties r = mass_properties(P.data(), P.size() / 3, H.data(), H.size() / 3);
+  const std::vector<std::int32_t> H = value_of(convex_hull(P.data(), P.size() / 3));
+  const MassProperties r = value_of(mass_properties(P.data(), P.size() / 3, H.data(), H.size() / 3));
   EXPECT_NEAR(r.volume, 1.0, 1e-14);
   EXPECT_NEAR(r.area, 6.0, 1e-13);
 }
 
+TEST(MassProperties, ModesDensitiesAndIndicesAreCheckedInTheCoresWords) {
+  for (MassMode m : {MassMode::exact, MassMode::shell, MassMode::convex})
+    EXPECT_EQ(value_of(parse_mass_mode(mass_mode_name(m))), m);
+  const Result<MassMode> solid = parse_mass_mode("solid");
+  EXPECT_EQ(solid.code(), Code::invalid_argument);
+  EXPECT_EQ(solid.message(), "mode must be 'exact', 'shell' or 'convex', got 'solid'");
+  EXPECT_TRUE(check_density(1e-300).ok());
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) EXPECT_EQ(check_density(bad).code(), Code::invalid_argument);
+  // The words of the range check, for an index an int64 cannot hold.
+  const Status big = triangle_index_error(10, 18446744073709551615ull, 8);
+  EXPECT_EQ(big.code(), Code::out_of_range);
+  EXPECT_EQ(big.message(), "triangle 3 has vertex index 18446744073709551615 (corner 1), out of range for 8 vertices");
+  // ... which are mass_properties' own for an index it finds.
+  const Mesh box = testing::grid_box(1, 1, 1, 1);
+  Mesh bad = box;
+  bad.T[10] = static_cast<std::int32_t>(bad.nv());
+  EXPECT_EQ(try_props(bad).message(), triangle_index_error(10, bad.nv(), bad.nv()).message());
+  EXPECT_EQ(try_props(box, MassMode::exact, -2.0).message(), check_density(-2.0).message());
+}
+
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::geometry

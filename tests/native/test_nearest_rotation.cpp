@@ -3,7 +3,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(NearestRotation, RemovesScaleAndKeepsRotation) {
@@ -15,21 +15,20 @@ TEST(NearestRotation, RemovesScaleAndKeepsRotation) {
     S[1][1] = 5.0;
     S[2][2] = 300.0;
     // M = R S: polar factor R exactly (S is symmetric positive definite).
-    mat3 got;
-    ASSERT_EQ(nearest_rotation(R * S, &got), MatrixIssue::ok);
-    EXPECT_LE(testing::max_abs_diff(got, R), 1e-13);
-    EXPECT_LE(orthonormality_error(got), 1e-15 * 8);
+    const Result<mat3> got = nearest_rotation(R * S);
+    ASSERT_EQ(got.code(), Code::ok);
+    EXPECT_LE(testing::max_abs_diff(*got, R), 1e-13);
+    EXPECT_LE(orthonormality_error(*got), 1e-15 * 8);
   }
 }
 
 TEST(NearestRotation, RejectsReflectionsAndSingular) {
-  mat3 R;
   mat3 M(1.0);
   M[2][2] = -1.0;
-  EXPECT_EQ(nearest_rotation(M, &R), MatrixIssue::reflection);
+  EXPECT_EQ(nearest_rotation(M).code(), Code::reflection);
   M[2][2] = 0.0;
-  EXPECT_EQ(nearest_rotation(M, &R), MatrixIssue::singular);
-  EXPECT_EQ(nearest_rotation(mat3(0.0), &R), MatrixIssue::singular);
+  EXPECT_EQ(nearest_rotation(M).code(), Code::singular);
+  EXPECT_EQ(nearest_rotation(mat3(0.0)).code(), Code::singular);
   EXPECT_EQ(orthonormality_error(mat3(1.0)), 0.0);
 }
 
@@ -40,22 +39,22 @@ TEST(NearestRotation, ConditioningNotDeterminantDecides) {
   const mat3 R = matrix_from_quat(testing::random_quat(rng)), Q = matrix_from_quat(testing::random_quat(rng));
   const struct {
     vec3 s;
-    MatrixIssue want;
+    Code want;
     double tol;
   } cases[] = {
-      {{1e7, 1, 1}, MatrixIssue::ok, 1e-8},        {{1, 1e-10, 1e-10}, MatrixIssue::ok, 1e-5},
-      {{1e200, 1e200, 2e200}, MatrixIssue::ok, 1e-14}, {{1e-170, 1e-170, 3e-170}, MatrixIssue::ok, 1e-14},
-      {{1, 1e-10, -1e-10}, MatrixIssue::reflection, 0}, {{1e7, 1, -1}, MatrixIssue::reflection, 0},
-      {{1, 1, 1e-15}, MatrixIssue::singular, 0},      {{1, 1e-15, -1e-15}, MatrixIssue::singular, 0},
+      {{1e7, 1, 1}, Code::ok, 1e-8},        {{1, 1e-10, 1e-10}, Code::ok, 1e-5},
+      {{1e200, 1e200, 2e200}, Code::ok, 1e-14}, {{1e-170, 1e-170, 3e-170}, Code::ok, 1e-14},
+      {{1, 1e-10, -1e-10}, Code::reflection, 0}, {{1e7, 1, -1}, Code::reflection, 0},
+      {{1, 1, 1e-15}, Code::singular, 0},      {{1, 1e-15, -1e-15}, Code::singular, 0},
   };
   for (const auto& c : cases) {
     mat3 S(0.0);
     for (int i = 0; i < 3; ++i) S[i][i] = c.s[i];
-    mat3 got(0.0);
-    EXPECT_EQ(nearest_rotation(R * (glm::transpose(Q) * S * Q), &got), c.want) << c.s.x << " " << c.s.y << " " << c.s.z;
-    if (c.want == MatrixIssue::ok) EXPECT_LE(testing::max_abs_diff(got, R), c.tol) << c.s.x << " " << c.s.y;
+    const Result<mat3> got = nearest_rotation(R * (glm::transpose(Q) * S * Q));
+    EXPECT_EQ(got.code(), c.want) << c.s.x << " " << c.s.y << " " << c.s.z;
+    if (c.want == Code::ok && got.ok()) EXPECT_LE(testing::max_abs_diff(*got, R), c.tol) << c.s.x << " " << c.s.y;
   }
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -3,12 +3,12 @@
 #include "rotkit/geometry/overlay.hpp"
 
 #include <algorithm>
-#include <stdexcept>
+#include <cmath>
 #include <vector>
 
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 using rotkit::testing::random_quat;
@@ -69,8 +69,9 @@ TEST(Overlay, TriadsFromQuatsMatchQuaternionRotationOfTheBasis) {
     sizes[i] = 0.1 * (i + 1);
   }
   std::vector<float> pos(3 * kTriadVertices * n), col(4 * kTriadVertices * n);
-  triad_lines_from_quats(origins.data(), quats.data(), n, Strided{sizes.data(), 1}, default_axis_colors(),
-                         pos.data(), col.data());
+  ASSERT_TRUE(triad_lines_from_quats(origins.data(), quats.data(), n, Strided{sizes.data(), 1},
+                                     default_axis_colors(), pos.data(), col.data())
+                  .ok());
   const vec3 basis[3] = {vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)};
   for (std::size_t i = 0; i < n; ++i)
     for (int ax = 0; ax < 3; ++ax) {
@@ -85,12 +86,10 @@ TEST(Overlay, TriadsFromQuatsMatchQuaternionRotationOfTheBasis) {
 TEST(Overlay, ZeroQuaternionIsRejectedWithItsIndex) {
   const double origins[6] = {0, 0, 0, 1, 1, 1}, quats[8] = {1, 0, 0, 0, 0, 0, 0, 0}, size = 1.0;
   std::vector<float> pos(3 * 2 * kTriadVertices), col(4 * 2 * kTriadVertices);
-  try {
-    triad_lines_from_quats(origins, quats, 2, Strided{&size, 0}, default_axis_colors(), pos.data(), col.data());
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("element 1"), std::string::npos) << e.what();
-  }
+  const Status s =
+      triad_lines_from_quats(origins, quats, 2, Strided{&size, 0}, default_axis_colors(), pos.data(), col.data());
+  ASSERT_EQ(s.code(), Code::degenerate) << "no error";
+  EXPECT_NE(s.message().find("element 1"), std::string::npos) << s.message();
 }
 
 TEST(Overlay, TangentFramesHandednessAndColors) {
@@ -130,7 +129,7 @@ TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
   const double center[3] = {1, -2, 4}, quats[4] = {q.w, q.x, q.y, q.z}, sizes[3] = {3.0, 1.0, 0.25};
   const AxisColors colors = default_axis_colors();
   std::vector<float> pos(3 * kBoxVertices), col(4 * kBoxVertices);
-  box_lines(center, quats, sizes, 1, colors, pos.data(), col.data());
+  ASSERT_TRUE(box_lines(center, quats, sizes, 1, colors, pos.data(), col.data()).ok());
   const vec3 c = vec3_from(center);
   const vec3 axes[3] = {q * vec3(1, 0, 0), q * vec3(0, 1, 0), q * vec3(0, 0, 1)};
   // The 8 corners, independently: c + sum_k (+-size_k / 2) axis_k.
@@ -171,7 +170,7 @@ TEST(Overlay, AngularVelocityIsTheRotationVectorRateIncludingNearPi) {
     quat_to_wxyz(q0, b);
     quat_to_wxyz(-q1, a);  // -q1: the same rotation, other hemisphere
     std::vector<float> pos(3 * kArrowVertices), col(4 * kArrowVertices);
-    angular_velocity_lines(origin, b, a, 1, dt, 2.0, rgba, pos.data(), col.data());
+    ASSERT_TRUE(angular_velocity_lines(origin, b, a, 1, dt, 2.0, rgba, pos.data(), col.data()).ok());
     const vec3 shaft = vertex(pos, 1) - vertex(pos, 0);
     const vec3 want = 2.0 * angle / dt * axis;
     EXPECT_LE(glm::length(shaft - want), 1e-5 * std::max(1.0, glm::length(want))) << "angle " << angle;
@@ -180,7 +179,7 @@ TEST(Overlay, AngularVelocityIsTheRotationVectorRateIncludingNearPi) {
   }
   const double o[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
   std::vector<float> pos(3 * kArrowVertices), col(4 * kArrowVertices);
-  EXPECT_THROW(angular_velocity_lines(o, q, q, 1, 0.0, 1.0, rgba, pos.data(), col.data()), std::invalid_argument);
+  EXPECT_EQ(angular_velocity_lines(o, q, q, 1, 0.0, 1.0, rgba, pos.data(), col.data()).code(), Code::invalid_argument);
 }
 
 TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {
@@ -189,7 +188,7 @@ TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {
   const double radius = 0.05;
   std::vector<float> v(2 * 2 * sides * 3);
   std::vector<int> q(2 * sides * 4);
-  line_tubes(seg, 2, radius, sides, v.data(), q.data());
+  ASSERT_TRUE(line_tubes(seg, 2, radius, sides, v.data(), q.data()).ok());
   for (int s = 0; s < 2; ++s) {
     const vec3 a(seg[6 * s], seg[6 * s + 1], seg[6 * s + 2]), b(seg[6 * s + 3], seg[6 * s + 4], seg[6 * s + 5]);
     const vec3 d = glm::normalize(b - a);
@@ -211,5 +210,21 @@ TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {
   }
 }
 
+TEST(Overlay, TubeParametersAreCheckedBeforeAnythingIsWritten) {
+  EXPECT_TRUE(check_line_tubes(0.1, 3).ok());
+  EXPECT_TRUE(check_line_tubes(0.1, 64).ok());
+  EXPECT_EQ(check_line_tubes(0.0, 6).message(), "radius must be positive, got 0.000000");
+  EXPECT_EQ(check_line_tubes(std::nan(""), 6).code(), Code::invalid_argument);
+  EXPECT_EQ(check_line_tubes(HUGE_VAL, 6).code(), Code::invalid_argument);
+  EXPECT_EQ(check_line_tubes(0.1, 2).message(), "sides must be in 3..64, got 2");
+  EXPECT_EQ(check_line_tubes(0.1, 65).message(), "sides must be in 3..64, got 65");
+  const float seg[6] = {0, 0, 0, 0, 0, 1};
+  float v[3] = {-1, -1, -1};
+  int q[4] = {-1, -1, -1, -1};
+  EXPECT_EQ(line_tubes(seg, 1, -1.0, 3, v, q).code(), Code::invalid_argument);
+  EXPECT_EQ(v[0], -1.0f);
+  EXPECT_EQ(q[0], -1);
+}
+
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::geometry

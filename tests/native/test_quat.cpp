@@ -2,7 +2,7 @@
 
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(Quat, RotateMatchesRodriguesAndMatrix) {
@@ -70,4 +70,4 @@ TEST(Quat, UnitInputPassesNormalizationBitForBit) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

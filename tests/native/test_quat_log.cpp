@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(QuatLog, UnitQuatLogIsHalfAngleAxis) {
@@ -31,4 +31,4 @@ TEST(QuatLog, ExpInvertsLogForAnyNonZeroQuat) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -3,13 +3,13 @@
 #include "rotkit/subdiv/refine.hpp"
 
 #include <algorithm>
-#include <stdexcept>
+#include <cmath>
 #include <vector>
 
 #include "cage.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::subdiv {
 namespace {
 
 using testing::Cage;
@@ -65,10 +65,11 @@ TEST(Refine, CubePointsAreDoubleAccurateFarFromTheOrigin) {
   for (const vec3& center : {vec3(0.0), vec3(1e6, -2e6, 3e6)}) {
     const Cage c = cube(center);
     const double refined[4] = {0.0, 1.0, 3.0 / 4.0, 5.0 / 9.0};
-    EXPECT_LT(worst_distance_to_cube_points(subdivide_uniform(c.mesh(), 1), center, refined), 5e-9)
+    EXPECT_LT(worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1)), center, refined), 5e-9)
         << center.x;
     const double limit[4] = {0.0, 68.0 / 81.0, 395.0 / 648.0, 0.5};
-    EXPECT_LT(worst_distance_to_cube_points(subdivide_uniform(c.mesh(), 1, true), center, limit), 5e-9)
+    EXPECT_LT(worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1, true)), center, limit),
+              5e-9)
         << center.x;
   }
 }
@@ -76,7 +77,7 @@ TEST(Refine, CubePointsAreDoubleAccurateFarFromTheOrigin) {
 TEST(Refine, LevelZeroIsTheCageAndRefusesFacesThatAreNotQuads) {
   // All quads: the cage itself, vertices and faces as given.
   const Cage c = cube(vec3(0.0));
-  const QuadMesh q = subdivide_uniform(c.mesh(), 0);
+  const QuadMesh q = testing::value_of(subdivide_uniform(c.mesh(), 0));
   EXPECT_EQ(q.vertices, c.v);
   EXPECT_EQ(q.quads, c.idx);
   // A triangle cannot be returned as a quad; dropping it would leave a hole.
@@ -84,11 +85,45 @@ TEST(Refine, LevelZeroIsTheCageAndRefusesFacesThatAreNotQuads) {
   pyramid.v = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 1};
   pyramid.sizes = {4, 3, 3, 3, 3};
   pyramid.idx = {0, 3, 2, 1, 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
-  EXPECT_THROW(subdivide_uniform(pyramid.mesh(), 0), std::invalid_argument);
-  EXPECT_THROW(subdivide_uniform(pyramid.mesh(), 0, true), std::invalid_argument);
+  EXPECT_EQ(subdivide_uniform(pyramid.mesh(), 0).code(), Code::invalid_argument);
+  EXPECT_EQ(subdivide_uniform(pyramid.mesh(), 0, true).code(), Code::invalid_argument);
   // From level 1 on every face is refined into quads: 4 + 4 * 3 of them.
-  EXPECT_EQ(subdivide_uniform(pyramid.mesh(), 1).quads.size(), std::size_t(4 * 16));
+  EXPECT_EQ(testing::value_of(subdivide_uniform(pyramid.mesh(), 1)).quads.size(), std::size_t(4 * 16));
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::subdiv
+
+namespace rotkit::subdiv {
+namespace {
+
+TEST(Refine, BlenderCreasesBecomeTenTimesTheirSquareAndOthersAreRefused) {
+  const double creases[4] = {0.0, 0.5, 1.0, 0.1};
+  const std::vector<float> s = testing::value_of(sharpness_from_creases(creases, 4));
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0], 0.0f);
+  EXPECT_EQ(s[1], 2.5f);
+  EXPECT_EQ(s[2], 10.0f);
+  EXPECT_FLOAT_EQ(s[3], 0.1f);
+  const double bad[3] = {0.5, 1.5, -1.0};
+  const Result<std::vector<float>> r = sharpness_from_creases(bad, 3);
+  EXPECT_EQ(r.code(), Code::invalid_argument);
+  EXPECT_EQ(r.message(), "argument 'creases' must be within [0, 1] (Blender's edge crease), got 1.500000 at index 1");
+  const double nan[1] = {std::nan("")};
+  EXPECT_FALSE(sharpness_from_creases(nan, 1).ok());
+}
+
+TEST(Refine, TheCagesFirstProblemIsNamed) {
+  Cage c = cube(vec3(0.0));
+  c.idx[3] = 8;
+  const Result<QuadMesh> r = subdivide_uniform(c.mesh(), 1);
+  EXPECT_EQ(r.code(), Code::out_of_range);
+  EXPECT_EQ(r.message(), "face index 8 at position 3 is out of range for 8 vertices");
+  c = cube(vec3(0.0));
+  c.sizes[0] = 2;
+  EXPECT_EQ(subdivide_uniform(c.mesh(), 1).code(), Code::bad_topology);
+  EXPECT_EQ(subdivide_uniform(cube(vec3(0.0)).mesh(), 9).message(), "level must be in 0..8, got 9");
+}
+
+}  // namespace
+}  // namespace rotkit::subdiv

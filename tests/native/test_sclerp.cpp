@@ -6,7 +6,7 @@
 #include "rotkit/math/screw.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(Sclerp, EndpointsExactAndSelfInterpolationConstant) {
@@ -42,4 +42,4 @@ TEST(Sclerp, NearPiAndNearZeroRelativeAngle) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

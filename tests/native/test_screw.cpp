@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 // The screw's transform written out: x -> R (x - p) + p + d l.
@@ -60,4 +60,4 @@ TEST(Screw, PowIsSmoothAsTheAngleGoesToZero) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

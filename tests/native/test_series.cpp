@@ -4,7 +4,7 @@
 
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(Series, SincIsContinuousAcrossTheSeriesSwitch) {
@@ -29,4 +29,4 @@ TEST(Series, Atan2OverMatchesDirectFormula) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

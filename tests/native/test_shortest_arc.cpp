@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(ShortestArc, TakesV0ToV1) {
@@ -52,4 +52,4 @@ TEST(SwingTwist, RecomposesAndSeparates) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

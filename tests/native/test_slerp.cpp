@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 TEST(Slerp, ConstantAngularVelocityOnTheShortPath) {
@@ -46,4 +46,4 @@ TEST(Slerp, NlerpAndContinuity) {
 }
 
 }  // namespace
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -5,8 +5,12 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "rotkit/conventions.hpp"
+#include "rotkit/status.hpp"
 
 namespace rotkit::testing {
 
@@ -51,6 +55,14 @@ inline mat3 rodrigues(const vec3& axis, double angle) {
 
 inline double max_abs_diff(const vec3& a, const vec3& b) {
   return std::max(std::abs(a.x - b.x), std::max(std::abs(a.y - b.y), std::abs(a.z - b.z)));
+}
+
+// The value of a Result the test expects to be ok. An error throws, which
+// fails the test with its code and message.
+template <class T>
+T value_of(Result<T> r) {
+  if (!r.ok()) throw std::runtime_error(std::string("expected ok, got ") + code_name(r.code()) + ": " + r.message());
+  return std::move(r).value();
 }
 
 }  // namespace rotkit::testing

@@ -1,6 +1,9 @@
-// Work split between two threads (the machine kind has two cores), for the
-// core's and the bindings' long loops. f must be safe to run twice at once on
-// different parts; an exception from either part is rethrown once both end.
+// Work split between two threads, for the core's and the bindings' long loops.
+// Always two, whatever the core count: a sum taken in parts is rounded per
+// part, so a fixed split keeps results the same on every machine. f must be
+// safe to run twice at once on different parts; an exception from either part
+// (std::bad_alloc: the core returns a Status for bad input) is rethrown once
+// both end.
 #pragma once
 
 #include <cstddef>
@@ -8,6 +11,10 @@
 #include <thread>
 
 namespace rotkit {
+
+// Work items from which an elementwise loop is worth a second thread (the
+// bindings' batches, the Euler solutions of a sequence).
+inline constexpr std::size_t kParallelItems = 1 << 12;
 
 // f(0) here and f(1) on a second thread when threaded, else f(0) alone.
 template <class F>

@@ -166,445 +166,969 @@ class MassProperties:
         """
         solid volume (convex: of the hull); shell: enclosed volume if closed, else nan
         """
-def angular_velocity_lines(origins: typing.Any, before: typing.Any, after: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, color: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def angular_velocity_lines(origins: numpy.typing.ArrayLike, before: numpy.typing.ArrayLike, after: numpy.typing.ArrayLike, dt: typing.SupportsFloat | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, color: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Angular velocity arrows by finite differences of two rotations.
     
-    origins: (..., 3); before, after: (..., 4) [w, x, y, z] world rotations dt
-    apart (normalized here), same leading shape; dt > 0. omega = 2 log(after *
-    before^-1) / dt (rad per unit of dt, world axes), the shorter way round (q and
-    -q are one rotation; atan2, so exact near 0 and pi). Per arrow a shaft from the
-    origin to origin + scale * omega and two head strokes, in color ((4,) RGBA,
-    default amber). Returns (positions (6N, 3), colors (6N, 4)) float32.
+    omega = 2 log(after * before^-1) / dt (rad per unit of dt, world axes), the
+    shorter way round (q and -q are one rotation; atan2, so exact near 0 and pi).
+    Per arrow a shaft from the origin to origin + scale * omega and two head
+    strokes.
+    
+    Parameters
+    ----------
+    origins : (..., 3) array_like
+    before, after : (..., 4) array_like, [w, x, y, z]
+        World rotations dt apart (normalized here); the same leading shape as
+        origins.
+    dt : float
+        > 0.
+    scale : float
+    color : (4,) array_like, RGBA, optional
+        Default amber.
+    
+    Returns
+    -------
+    positions : (6N, 3) ndarray of float32
+    colors : (6N, 4) ndarray of float32
     """
-def axis_angle_from_quat(q: typing.Any) -> tuple:
+def axis_angle_from_quat(q: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
     """
     Axis and angle of q (normalized first; the w >= 0 representative).
     
-    q: (..., 4) [w, x, y, z]. Returns (axis (..., 3) unit, angle (...) in [0, pi]),
-    float64; angle = 2 atan2(|v|, |w|) (no acos). The identity gives axis [1, 0, 0]
-    and angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.
+    angle = 2 atan2(|v|, |w|) (no acos). The identity gives axis [1, 0, 0] and
+    angle 0 (like mathutils). Unlike mathutils the angle never exceeds pi.
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+    
+    Returns
+    -------
+    axis : (..., 3) ndarray of float64
+        Unit.
+    angle : (...) ndarray of float64 (a numpy float64 for a single q)
+        In [0, pi].
     """
-def box_lines(centers: typing.Any, quaternions: typing.Any, sizes: typing.Any, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def box_lines(centers: numpy.typing.ArrayLike, quaternions: numpy.typing.ArrayLike, sizes: numpy.typing.ArrayLike, colors: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Oriented boxes as line segments: 12 edges per box.
     
-    centers: (..., 3); quaternions: (..., 4) [w, x, y, z]; sizes: (..., 3) full
-    side lengths along the box's local X, Y, Z; same leading shape. Per box the 4
-    edges parallel to local X (in colors[0]), then Y, then Z. Returns (positions
-    (24N, 3), colors (24N, 4)) float32.
+    Per box the 4 edges parallel to local X (in colors[0]), then Y, then Z.
+    
+    Parameters
+    ----------
+    centers : (..., 3) array_like
+    quaternions : (..., 4) array_like, [w, x, y, z]
+    sizes : (..., 3) array_like
+        Full side lengths along the box's local X, Y, Z; all three the same
+        leading shape.
+    colors : (3, 4) array_like, RGBA, optional
+    
+    Returns
+    -------
+    positions : (24N, 3) ndarray of float32
+    colors : (24N, 4) ndarray of float32
     """
-def convex_hull(points: typing.Any) -> numpy.typing.NDArray[numpy.int32]:
+def convex_hull(points: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.int32]:
     """
-    Convex hull of (n, 3) points by Quickhull: (h, 3) int32 outward-oriented triangles
-    indexing points, closed and consistently oriented (coplanar facets come out
-    triangulated). Raises MeshError for coincident, collinear or coplanar points.
+    Convex hull of points by Quickhull.
+    
+    Closed and consistently oriented; coplanar facets come out triangulated.
+    
+    Parameters
+    ----------
+    points : (n, 3) array_like
+        Positions.
+    
+    Returns
+    -------
+    triangles : (h, 3) ndarray of int32
+        Outward-oriented triangles indexing points.
+    
+    Raises
+    ------
+    MeshError
+        For fewer than 4 points, or coincident, collinear or coplanar ones.
     """
-def diagonalize(S: typing.Any) -> tuple:
+def diagonalize(S: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     Diagonalize symmetric 3x3 matrices by Jacobi rotations accumulated in a quaternion.
     
-    S: (..., 3, 3) row-major symmetric matrices (only (S + S^T)/2 is used).
-    Returns (q, eigenvalues): q (..., 4) unit quaternions [w, x, y, z] with w >= 0, and
-    eigenvalues (..., 3) sorted descending, such that S = R diag(eigenvalues) R^T with
-    R = matrix_from_quat(q) a right-handed rotation whose columns are the eigenvectors.
-    With repeated eigenvalues the axes of that eigenspace are arbitrary (orthonormal).
-    Raises ValueError for a wrong shape, a non-real dtype, NaN or inf.
+    S = R diag(eigenvalues) R^T with R = matrix_from_quat(q) a right-handed
+    rotation whose columns are the eigenvectors. With repeated eigenvalues the axes
+    of that eigenspace are arbitrary (orthonormal).
+    
+    Parameters
+    ----------
+    S : (..., 3, 3) array_like, row-major
+        Symmetric matrices (only (S + S^T)/2 is used).
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit, w >= 0.
+    eigenvalues : (..., 3) ndarray of float64
+        Sorted descending.
+    
+    Raises
+    ------
+    ValueError
+        For a wrong shape, a non-real dtype, NaN or inf.
     """
-def dq_apply(dq: typing.Any, points: typing.Any) -> typing.Any:
+def dq_apply(dq: numpy.typing.ArrayLike, points: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Transform points: p' = R p + t of dq_normalize(dq).
     
-    dq: (..., 8); points: (..., 3); shapes broadcast (one dq for many points:
-    dq of shape (8,) and points (N, 3)). Returns (..., 3) float64.
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+    points : (..., 3) array_like
+        Leading shapes broadcast with dq's (one dq for many points: dq of shape
+        (8,) and points (N, 3)).
+    
+    Returns
+    -------
+    points_moved : (..., 3) ndarray of float64
     """
-def dq_blend(dqs: typing.Any, weights: typing.Any) -> typing.Any:
+def dq_blend(dqs: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Dual-quaternion linear blending (DLB, Kavan et al. 2008).
     
-    dqs: (..., K, 8); weights: (..., K); leading shapes broadcast, K must match.
     Each dq is scaled to a unit real part, its sign flipped if its real part has a
     negative dot with the pivot (the dq of largest weight, the first on ties), the
-    weighted sum is taken and fully normalized (dq_normalize). Raises ValueError if
-    the weights cancel to a zero real part. Returns (..., 8) float64, unit.
+    weighted sum is taken and fully normalized (dq_normalize).
+    
+    Parameters
+    ----------
+    dqs : (..., K, 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        K >= 1 dual quaternions per blend.
+    weights : (..., K) array_like
+        Leading shapes broadcast with dqs'; K must match.
+    
+    Returns
+    -------
+    dq : (..., 8) ndarray of float64
+        Unit.
+    
+    Raises
+    ------
+    ValueError
+        If the weights cancel to a zero real part.
     """
-def dq_conj(dq: typing.Any) -> typing.Any:
+def dq_conj(dq: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion conjugate of both parts, [r*, d*]: the inverse of a unit dq.
     
-    dq: (..., 8). Returns (..., 8) float64.
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+    
+    Returns
+    -------
+    dq_conj : (..., 8) ndarray of float64
     """
-def dq_from_matrix(M: typing.Any) -> typing.Any:
+def dq_from_matrix(M: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Dual quaternion of a 4x4 rigid transform.
     
-    M: (..., 4, 4) row-major, affine (last row [0, 0, 0, 1]), translation in the
-    last column. Its 3x3 block goes through quat_from_matrix's rules (scale and
-    shear removed by the nearest rotation; reflections and singular blocks raise).
-    Returns (..., 8) float64, real w >= 0.
+    Its 3x3 block goes through quat_from_matrix's rules (scale and shear removed by
+    the nearest rotation; reflections and singular blocks raise).
+    
+    Parameters
+    ----------
+    M : (..., 4, 4) array_like, row-major
+        Affine (last row [0, 0, 0, 1]), translation in the last column.
+    
+    Returns
+    -------
+    dq : (..., 8) ndarray of float64, [rw, rx, ry, rz, dw, dx, dy, dz]
+        Real w >= 0.
     """
-def dq_from_screw(axis: typing.Any, point: typing.Any, angle: typing.Any, displacement: typing.Any) -> typing.Any:
+def dq_from_screw(axis: numpy.typing.ArrayLike, point: numpy.typing.ArrayLike, angle: numpy.typing.ArrayLike, displacement: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Unit dual quaternion of a screw motion (inverse of screw_from_dq).
     
-    axis: (..., 3) direction (normalized; zero raises); point: (..., 3) any point on
-    the axis; angle: (...) radians; displacement: (...) along axis. Shapes
-    broadcast. Returns (..., 8) float64.
+    Parameters
+    ----------
+    axis : (..., 3) array_like
+        Direction (normalized; zero raises).
+    point : (..., 3) array_like
+        Any point on the axis.
+    angle : (...) array_like
+        Radians.
+    displacement : (...) array_like
+        Along axis. All four leading shapes broadcast.
+    
+    Returns
+    -------
+    dq : (..., 8) ndarray of float64, [rw, rx, ry, rz, dw, dx, dy, dz]
     """
-def dq_from_transform(q: typing.Any, t: typing.Any) -> typing.Any:
+def dq_from_transform(q: numpy.typing.ArrayLike, t: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Unit dual quaternion of the rigid transform p -> R(q) p + t.
     
-    q: (..., 4) [w, x, y, z], normalized first; t: (..., 3); shapes broadcast.
-    Returns (..., 8) float64 [rw, rx, ry, rz, dw, dx, dy, dz], dual = 1/2 (0, t) q.
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+        Normalized first.
+    t : (..., 3) array_like
+        Translation; leading shapes broadcast with q's.
+    
+    Returns
+    -------
+    dq : (..., 8) ndarray of float64, [rw, rx, ry, rz, dw, dx, dy, dz]
+        dual = 1/2 (0, t) q.
     """
-def dq_mul(a: typing.Any, b: typing.Any) -> typing.Any:
+def dq_mul(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Dual-quaternion product a * b (the transform b first, then a).
     
-    a, b: (..., 8); shapes broadcast. Returns (..., 8) float64; not normalized.
+    Parameters
+    ----------
+    a, b : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        Leading shapes broadcast.
+    
+    Returns
+    -------
+    ab : (..., 8) ndarray of float64
+        Not normalized.
     """
-def dq_normalize(dq: typing.Any) -> typing.Any:
+def dq_normalize(dq: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Unit dual quaternion: real part unit AND real . dual = 0.
     
-    dq: (..., 8), real part non-zero. real / |real|; dual / |real| minus its
-    component along the real part (dividing by the real norm alone leaves
-    real . dual != 0, which is no rigid transform). Returns (..., 8) float64.
+    real / |real|; dual / |real| minus its component along the real part (dividing
+    by the real norm alone leaves real . dual != 0, which is no rigid transform).
+    
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        Real part non-zero.
+    
+    Returns
+    -------
+    dq_unit : (..., 8) ndarray of float64
     """
-def dq_pow(dq: typing.Any, t: typing.Any) -> typing.Any:
+def dq_pow(dq: numpy.typing.ArrayLike, t: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Power dq^t of a rigid transform: the same screw with angle and displacement times t.
     
-    dq: (..., 8), dq_normalize'd and taken with real w >= 0 (the short way round);
-    t: (...) scalars; shapes broadcast as in dq_sclerp. Closed form without the
-    axis point, smooth as the angle goes to 0 (pure translation) and to pi.
-    Returns (..., 8) float64, unit.
+    Closed form without the axis point, smooth as the angle goes to 0 (pure
+    translation) and to pi.
+    
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        dq_normalize'd and taken with real w >= 0 (the short way round).
+    t : (...) array_like
+        Exponents; shapes broadcast as in dq_sclerp.
+    
+    Returns
+    -------
+    dq_t : (..., 8) ndarray of float64
+        Unit.
     """
-def dq_sclerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+def dq_sclerp(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, t: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Screw linear interpolation a (a* b)^t on the short path.
     
-    a, b: (..., 8), dq_normalize'd first; t: (...) scalars. All three leading
-    shapes broadcast like numpy (the Batches rule in docs/conventions.md): for N
-    pairs at M times pass a[:, None], b[:, None] and t of shape (M,) -> (N, M, 8).
     b is replaced by -b when a.real . b.real < 0. Exactly a at t = 0 and +-b at
-    t = 1; smooth as the relative angle goes to 0 and to pi. Returns (..., 8)
-    float64, unit.
+    t = 1; smooth as the relative angle goes to 0 and to pi.
+    
+    Parameters
+    ----------
+    a, b : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        dq_normalize'd first.
+    t : (...) array_like
+        Interpolation parameters. All three leading shapes broadcast like numpy
+        (the Batches rule in docs/conventions.md): for N pairs at M times pass
+        a[:, None], b[:, None] and t of shape (M,) -> (N, M, 8).
+    
+    Returns
+    -------
+    dq : (..., 8) ndarray of float64
+        Unit.
     """
-def euler_from_quat(q: typing.Any, order: str = 'XYZ', compatible: typing.Any = None) -> typing.Any:
+def euler_from_quat(q: numpy.typing.ArrayLike, order: str = 'XYZ', compatible: numpy.typing.ArrayLike | None = None) -> numpy.typing.NDArray[numpy.float64]:
     """
     Euler angles [x, y, z] of q for a Blender rotation order.
     
-    q: (..., 4) [w, x, y, z], normalized first; order as in quat_from_euler;
-    compatible: None or (..., 3) previous Euler angles (broadcast with q). Like
-    mathutils Quaternion.to_euler(order[, compatible]): without `compatible`, the
-    solution with the smallest sum of |angles|; with it, each of the two solutions
-    is wrapped by whole turns toward `compatible` and the closer one is returned
-    (keeps F-curves free of 360-degree jumps). Returns (..., 3) float64 radians.
+    Like mathutils Quaternion.to_euler(order[, compatible]): without `compatible`,
+    the solution with the smallest sum of |angles|; with it, each of the two
+    solutions is wrapped by whole turns toward `compatible` and the closer one is
+    returned (keeps F-curves free of 360-degree jumps).
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+        Normalized first.
+    order : str
+        As in quat_from_euler.
+    compatible : (..., 3) array_like, [x, y, z], optional
+        Previous Euler angles, radians; leading shapes broadcast with q's.
+    
+    Returns
+    -------
+    angles : (..., 3) ndarray of float64, [x, y, z]
+        Radians.
     """
-def euler_sequence_from_quat(q: typing.Any, order: str = 'XYZ', start: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+def euler_sequence_from_quat(q: numpy.typing.ArrayLike, order: str = 'XYZ', start: numpy.typing.ArrayLike | None = None) -> numpy.typing.NDArray[numpy.float64]:
     """
     Euler angles of a sequence of rotations, continuous along the sequence.
     
-    q: (..., n, 4) [w, x, y, z] (normalized first); each sequence runs along axis -2.
-    order as in quat_from_euler. Element i is euler_from_quat(q[i], order,
-    compatible=result[i - 1]); the first uses `start` ((..., 3), e.g. the original
-    angles; its leading shape broadcasts with q's sequences) as its compatible set,
-    or none. No 360-degree jumps and no branch flips
-    between neighbours: what an F-curve needs. Returns (..., n, 3) float64.
+    Element i is euler_from_quat(q[i], order, compatible=result[i - 1]); the first
+    uses `start` as its compatible set, or none. No 360-degree jumps and no branch
+    flips between neighbours: what an F-curve needs.
+    
+    Parameters
+    ----------
+    q : (..., n, 4) array_like, [w, x, y, z]
+        Normalized first; each sequence runs along axis -2. A zero quaternion
+        raises, naming its element.
+    order : str
+        As in quat_from_euler.
+    start : (..., 3) array_like, [x, y, z], optional
+        E.g. the original angles; its leading shape broadcasts with q's
+        sequences.
+    
+    Returns
+    -------
+    angles : (..., n, 3) ndarray of float64, [x, y, z]
+        Radians.
     """
-def fcurves_sample(co: typing.Any, handle_left: typing.Any, handle_right: typing.Any, interpolation: typing.Any, key_counts: typing.Any, extrapolation: typing.Any, frames: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+def fcurves_sample(co: numpy.typing.ArrayLike, handle_left: numpy.typing.ArrayLike, handle_right: numpy.typing.ArrayLike, interpolation: numpy.typing.ArrayLike, key_counts: numpy.typing.ArrayLike, extrapolation: numpy.typing.ArrayLike, frames: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Evaluate many Blender F-curves at the same frames, from their keyframe arrays.
     
-    The keys of C curves are concatenated in order: co, handle_left, handle_right
-    (k, 2) as (frame, value); interpolation (k,) Blender's Keyframe.interpolation
-    values as foreach_get returns them (0 CONSTANT, 1 LINEAR, 2 BEZIER; others are
-    rejected: evaluate those curves in Blender); key_counts (C,) keys per curve;
-    extrapolation (C,) 0 constant, 1 linear; frames (m,). Returns (C, m) float64.
+    The keys of C curves are concatenated in order, as foreach_get returns them.
     Bezier segments get Blender's handle correction, so results match
     FCurve.evaluate to Blender's float32 precision.
+    
+    Parameters
+    ----------
+    co, handle_left, handle_right : (k, 2) array_like, (frame, value)
+        Key points and their handles.
+    interpolation : (k,) array_like of int
+        Blender's Keyframe.interpolation values: 0 CONSTANT, 1 LINEAR, 2 BEZIER;
+        others are rejected (evaluate those curves in Blender).
+    key_counts : (C,) array_like of int
+        Keys per curve, each at least 1, summing to k.
+    extrapolation : (C,) array_like of int
+        0 constant, 1 linear.
+    frames : (m,) array_like
+    
+    Returns
+    -------
+    values : (C, m) ndarray of float64
+        Curve i's values at the frames in row i.
+    
+    Raises
+    ------
+    ValueError
+        Naming the curve and the problem: no keys, keys out of order, an
+        unsupported mode or extrapolation, counts that do not add up to k.
     """
-def limit_surface_evaluate(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, faces: typing.Any, uv: typing.Any, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> tuple:
+def limit_surface_evaluate(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, faces: numpy.typing.ArrayLike, uv: numpy.typing.ArrayLike, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     Limit surface position and first derivatives at given face parameters.
     
-    The cage is given as for subdivide; faces: (S,) integer face indices; uv: (S, 2)
-    OpenSubdiv face parameters (as limit_surface_frames returns). Returns
-    (positions (S, 3), du (S, 3), dv (S, 3)) float64. Raises ValueError for a face
-    out of range or without a limit surface.
+    Parameters
+    ----------
+    vertices, face_sizes, face_indices : array_like
+        The cage, as for subdivide.
+    faces : (S,) array_like of int
+        Face indices.
+    uv : (S, 2) array_like
+        OpenSubdiv face parameters (as limit_surface_frames returns).
+    approx_level : int
+        As for limit_surface_frames.
+    
+    Returns
+    -------
+    positions : (S, 3) ndarray of float64
+    du : (S, 3) ndarray of float64
+        dP/du.
+    dv : (S, 3) ndarray of float64
+        dP/dv.
+    
+    Raises
+    ------
+    ValueError
+        For a face out of range or without a limit surface.
     """
-def limit_surface_frames(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, density: typing.SupportsInt | typing.SupportsIndex = 2, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> dict:
+def limit_surface_frames(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, density: typing.SupportsInt | typing.SupportsIndex = 2, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> dict[str, numpy.typing.NDArray[numpy.int32] | numpy.typing.NDArray[numpy.float64]]:
     """
     Frames on the Catmull-Clark limit surface (OpenSubdiv Bfr).
     
-    The cage is given as for subdivide. density: 1..64; each quad gets a density x
-    density grid of samples at cell centers of its (u, v) in [0, 1]^2, each other
-    n-gon the same grid on each of its n quad sub-faces. approx_level: 1..10
-    adaptive depth near irregular vertices (3 = Blender's default quality).
-    Returns a dict of arrays, S samples, faces in order: faces (S,) int32,
-    uv (S, 2) OpenSubdiv face parameters, positions (S, 3), du (S, 3) dP/du,
-    dv (S, 3) dP/dv, normals (S, 3) unit(du x dv) (zero where degenerate). Holes
-    and faces without a limit surface get no samples. Raises ValueError for bad
-    topology or input.
+    Each quad gets a density x density grid of samples at cell centers of its
+    (u, v) in [0, 1]^2, each other n-gon the same grid on each of its n quad
+    sub-faces. Holes and faces without a limit surface get no samples.
+    
+    Parameters
+    ----------
+    vertices, face_sizes, face_indices : array_like
+        The cage, as for subdivide.
+    density : int
+        1..64.
+    approx_level : int
+        1..10, adaptive depth near irregular vertices (3 = Blender's default
+        quality).
+    
+    Returns
+    -------
+    dict of str to ndarray
+        S samples, faces in order: faces (S,) int32, uv (S, 2) OpenSubdiv face
+        parameters, positions (S, 3), du (S, 3) dP/du, dv (S, 3) dP/dv, normals
+        (S, 3) unit(du x dv) (zero where degenerate), float64.
+    
+    Raises
+    ------
+    ValueError
+        For bad topology or input.
     """
-def line_tubes(positions: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, sides: typing.SupportsInt | typing.SupportsIndex = 6) -> tuple:
+def line_tubes(positions: numpy.typing.ArrayLike, radius: typing.SupportsFloat | typing.SupportsIndex, sides: typing.SupportsInt | typing.SupportsIndex = 6) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.int32]]:
     """
     Thin tubes around line segments (for rendering overlay lines).
     
-    positions: (2S, 3) segment ends in pairs, as the *_lines functions return;
-    radius > 0 world units; sides: 3..64. Returns (vertices (2 * sides * S, 3)
-    float32, quads (sides * S, 4) int32): per segment a ring of `sides` vertices
-    at its start, then one at its end, and `sides` outward-facing side quads.
+    Per segment a ring of `sides` vertices at its start, then one at its end, and
+    `sides` outward-facing side quads.
+    
+    Parameters
+    ----------
+    positions : (2S, 3) array_like
+        Segment ends in pairs, as the *_lines functions return.
+    radius : float
+        > 0, world units.
+    sides : int
+        3..64.
+    
+    Returns
+    -------
+    vertices : (2 * sides * S, 3) ndarray of float32
+    quads : (sides * S, 4) ndarray of int32
     """
-def mass_properties(vertices: typing.Any, triangles: typing.Any, density: typing.SupportsFloat | typing.SupportsIndex = 1.0, mode: str = 'exact') -> MassProperties:
+def mass_properties(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.ArrayLike, density: typing.SupportsFloat | typing.SupportsIndex = 1.0, mode: str = 'exact') -> MassProperties:
     """
     Mass properties of a triangle mesh, integrated exactly (divergence theorem).
     
-    vertices: (V, 3) positions; triangles: (T, 3) integer vertex indices (int32 and
-    int64 used in place); density: mass per volume (per area in 'shell' mode), > 0;
-    mode: 'exact' (closed, consistently oriented solid), 'shell' (uniform thin
-    surface) or 'convex' (solid convex hull of all vertices; triangles may be empty).
     Integrates about the bounding-box center with compensated sums. A closed mesh
     whose normals all point inwards is integrated flipped and reported in
-    diagnostics.inverted. Returns MassProperties (volume, area, mass,
-    center_of_mass (3,), inertia (3, 3) about the center of mass, principal_moments
-    (3,) descending, principal_orientation (4,) [w, x, y, z], box_size (3,),
-    box_center (3,), box_clamped, diagnostics). Raises MeshError (a ValueError) when
-    the mode does not fit the mesh (open, misoriented, non-manifold, zero volume),
-    naming the problem; ValueError for wrong shapes, NaN/inf, indices out of range,
-    empty input or a bad density/mode.
+    diagnostics.inverted.
+    
+    Parameters
+    ----------
+    vertices : (V, 3) array_like
+        Positions, V >= 1.
+    triangles : (T, 3) array_like of int
+        Vertex indices (int32 and int64 used in place); may be empty in 'convex'
+        mode.
+    density : float
+        Mass per volume (per area in 'shell' mode), > 0.
+    mode : str
+        'exact' (closed, consistently oriented solid), 'shell' (uniform thin
+        surface) or 'convex' (solid convex hull of all vertices).
+    
+    Returns
+    -------
+    MassProperties
+        volume, area, mass, center_of_mass (3,), inertia (3, 3) about the center
+        of mass, principal_moments (3,) descending, principal_orientation (4,)
+        [w, x, y, z], box_size (3,), box_center (3,), box_clamped, diagnostics.
+    
+    Raises
+    ------
+    MeshError
+        (a ValueError) When the mode does not fit the mesh (open, misoriented,
+        non-manifold, zero volume), naming the problem.
+    ValueError
+        For wrong shapes, NaN/inf, indices out of range, empty input or a bad
+        density/mode.
     """
-def matrix_from_dq(dq: typing.Any) -> typing.Any:
+def matrix_from_dq(dq: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     4x4 rigid transform of a dual quaternion (dq_normalize'd first).
     
-    dq: (..., 8). Returns (..., 4, 4) float64, row-major, translation in the last column.
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+    
+    Returns
+    -------
+    M : (..., 4, 4) ndarray of float64, row-major
+        Translation in the last column.
     """
-def matrix_from_quat(q: typing.Any, size: typing.SupportsInt | typing.SupportsIndex = 3) -> typing.Any:
+def matrix_from_quat(q: numpy.typing.ArrayLike, size: typing.SupportsInt | typing.SupportsIndex = 3) -> numpy.typing.NDArray[numpy.float64]:
     """
     Rotation matrix of q (normalized first; a zero quaternion raises).
     
-    q: (..., 4) [w, x, y, z]; size: 3 or 4. Returns (..., 3, 3) or (..., 4, 4) float64,
-    row-major; the 4x4 has zero translation. Columns are the rotated basis axes.
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+    size : int
+        3 or 4.
+    
+    Returns
+    -------
+    R : (..., 3, 3) or (..., 4, 4) ndarray of float64, row-major
+        Columns are the rotated basis axes; the 4x4 has zero translation.
     """
-def mesh_diagnostics(vertices: typing.Any, triangles: typing.Any) -> MeshDiagnostics:
+def mesh_diagnostics(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.ArrayLike) -> MeshDiagnostics:
     """
-    The checks mass_properties runs, alone: closed, consistently oriented, inverted,
-    boundary / non-manifold / misoriented edge counts, degenerate triangles, signed volume.
-    vertices (V, 3), triangles (T, 3) integers. Returns MeshDiagnostics.
+    The checks mass_properties runs, alone.
+    
+    Closed, consistently oriented, inverted, boundary / non-manifold / misoriented
+    edge counts, degenerate triangles, signed volume.
+    
+    Parameters
+    ----------
+    vertices : (V, 3) array_like
+        Positions, V >= 1.
+    triangles : (T, 3) array_like of int
+        Vertex indices.
+    
+    Returns
+    -------
+    MeshDiagnostics
     """
-def principal_axes(points: typing.Any, weights: typing.Any = None) -> PrincipalAxes:
+def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike | None = None) -> PrincipalAxes:
     """
     Principal axes of a point cloud (orientation from its covariance).
     
-    points: (n, 3) positions; weights: optional (n,) non-negative weights (sum > 0).
     The covariance sum w (p - c)(p - c)^T / sum w about the weighted mean c is
     diagonalized (see diagonalize); columns of R(orientation) are the long, medium
-    and short axes. Returns PrincipalAxes with center (3,), orientation (4,)
-    [w, x, y, z], variances (3,) descending, box_center (3,) and box_size (3,): the
-    box of all points in that frame. Raises ValueError for a wrong shape, no
-    points, NaN or inf, negative weights or a zero weight sum.
+    and short axes.
+    
+    Parameters
+    ----------
+    points : (n, 3) array_like
+        Positions, n >= 1.
+    weights : (n,) array_like, optional
+        Non-negative weights with a positive sum; all ones when None.
+    
+    Returns
+    -------
+    PrincipalAxes
+        center (3,), orientation (4,) [w, x, y, z], variances (3,) descending,
+        box_center (3,) and box_size (3,): the box of all points in that frame.
+    
+    Raises
+    ------
+    ValueError
+        For a wrong shape, no points, NaN or inf, negative weights or a zero
+        weight sum.
     """
-def quat_angle(a: typing.Any, b: typing.Any) -> typing.Any:
+def quat_angle(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike) -> numpy.float64 | numpy.typing.NDArray[numpy.float64]:
     """
     Angle of the rotation between a and b: the angle of a^-1 b, in [0, pi].
     
-    a, b: (..., 4) [w, x, y, z], normalized first; q and -q give the same answer.
     Computed from the chord between the unit quaternions (same hemisphere):
-    4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no acos.
-    Returns (...) float64.
+    4 atan2(|a - b|, |a + b|), which keeps a small angle's relative precision; no
+    acos. q and -q give the same answer.
+    
+    Parameters
+    ----------
+    a, b : (..., 4) array_like, [w, x, y, z]
+        Normalized first; leading shapes broadcast.
+    
+    Returns
+    -------
+    angle : (...) ndarray of float64 (a numpy float64 for a single pair)
+        Radians, in [0, pi].
     """
-def quat_between(v0: typing.Any, v1: typing.Any) -> typing.Any:
+def quat_between(v0: numpy.typing.ArrayLike, v1: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Shortest-arc rotation taking direction v0 to direction v1.
     
-    v0, v1: (..., 3), any non-zero length (normalized first; zero raises); leading
-    shapes broadcast. Returns (..., 4) float64 [w, x, y, z], unit, with
-    R v0/|v0| = v1/|v1| to rounding. Angle from atan2(|u0 x u1|, u0 . u1); near
-    antiparallel the axis is the cross product made exactly perpendicular to v0;
-    exactly antiparallel gives a half turn about v0 x e, e the basis axis least
-    aligned with v0.
+    Angle from atan2(|u0 x u1|, u0 . u1); near antiparallel the axis is the cross
+    product made exactly perpendicular to v0; exactly antiparallel gives a half
+    turn about v0 x e, e the basis axis least aligned with v0.
+    
+    Parameters
+    ----------
+    v0, v1 : (..., 3) array_like
+        Any non-zero length (normalized first; zero raises); leading shapes
+        broadcast.
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit, with R v0/|v0| = v1/|v1| to rounding.
     """
-def quat_conj(q: typing.Any) -> typing.Any:
+def quat_conj(q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Conjugate [w, -x, -y, -z]: the inverse rotation of a unit quaternion.
     
-    q: (..., 4) [w, x, y, z]. Returns (..., 4) float64. Not normalized.
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+    
+    Returns
+    -------
+    q_conj : (..., 4) ndarray of float64, [w, x, y, z]
+        Not normalized.
     """
-def quat_continuity(q: typing.Any) -> typing.Any:
+def quat_continuity(q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Flip signs along a sequence so that neighbours have a non-negative dot product.
     
-    q: (..., N, 4) [w, x, y, z]; each sequence runs along axis -2 (leading axes are
-    independent sequences). q[..., 0, :] is kept; values are not normalized.
-    Returns a new (..., N, 4) float64 array (same rotations).
+    Parameters
+    ----------
+    q : (..., N, 4) array_like, [w, x, y, z]
+        Each sequence runs along axis -2 (leading axes are independent
+        sequences). q[..., 0, :] is kept; values are not normalized.
+    
+    Returns
+    -------
+    q_continuous : (..., N, 4) ndarray of float64, [w, x, y, z]
+        A new array (same rotations).
     """
-def quat_exp(p: typing.Any) -> typing.Any:
+def quat_exp(p: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion exponential: e^a (cos|u|, sin(|u|) u / |u|) for p = [a, u].
     
-    p: (..., 4) [w, x, y, z] (a pure quaternion [0, u] gives the unit rotation by
-    2|u| about u). Series near |u| = 0. Returns (..., 4) float64.
+    A pure quaternion [0, u] gives the unit rotation by 2|u| about u. Series near
+    |u| = 0.
+    
+    Parameters
+    ----------
+    p : (..., 4) array_like, [w, x, y, z]
+        Real part at most 709 (beyond, exp overflows and raises).
+    
+    Returns
+    -------
+    exp_p : (..., 4) ndarray of float64, [w, x, y, z]
     """
-def quat_from_axis_angle(axis: typing.Any, angle: typing.Any) -> typing.Any:
+def quat_from_axis_angle(axis: numpy.typing.ArrayLike, angle: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Rotation by angle (radians, right-hand rule) about axis.
     
-    axis: (..., 3), normalized first (zero length raises); angle: (...) radians.
-    Leading shapes broadcast. Returns (..., 4) float64 [w, x, y, z], unit.
+    Parameters
+    ----------
+    axis : (..., 3) array_like
+        Normalized first; zero length raises.
+    angle : (...) array_like
+        Radians; leading shapes broadcast with axis's.
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit.
     """
-def quat_from_euler(angles: typing.Any, order: str = 'XYZ') -> typing.Any:
+def quat_from_euler(angles: numpy.typing.ArrayLike, order: str = 'XYZ') -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion of Euler angles, with exactly Blender's rotation orders.
     
-    angles: (..., 3) radians, always [x, y, z] (the angle about each axis, like
-    mathutils.Euler, whatever the order); order: 'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY'
-    or 'ZYX', the axis applied first leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
-    Returns (..., 4) float64 [w, x, y, z], unit (matches
-    mathutils.Euler(angles, order).to_quaternion() up to sign).
+    Matches mathutils.Euler(angles, order).to_quaternion() up to sign.
+    
+    Parameters
+    ----------
+    angles : (..., 3) array_like, [x, y, z]
+        Radians: the angle about each axis, like mathutils.Euler, whatever the
+        order.
+    order : str
+        'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY' or 'ZYX', the axis applied first
+        leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit.
     """
-def quat_from_matrix(M: typing.Any) -> typing.Any:
+def quat_from_matrix(M: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion of a rotation matrix, robust for every rotation (Shepperd's method).
     
-    M: (..., 3, 3) or (..., 4, 4) row-major (numpy / mathutils layout). A 4x4 must be
-    affine (last row [0, 0, 0, 1]); its translation is ignored. Scale and slight
-    non-orthogonality are removed: a matrix more than 1e-10 from orthonormal
-    (max |M^T M - I|) is replaced by its nearest rotation (the orthonormal polar
-    factor, which also strips uniform and non-uniform scale). Raises ValueError for
-    a reflection (det < 0) or a (nearly) singular matrix. Returns (..., 4) float64
-    [w, x, y, z], unit, w >= 0.
+    Scale and slight non-orthogonality are removed: a matrix more than 1e-10 from
+    orthonormal (max |M^T M - I|) is replaced by its nearest rotation (the
+    orthonormal polar factor, which also strips uniform and non-uniform scale).
+    
+    Parameters
+    ----------
+    M : (..., 3, 3) or (..., 4, 4) array_like, row-major
+        numpy / mathutils layout. A 4x4 must be affine (last row [0, 0, 0, 1]);
+        its translation is ignored.
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit, w >= 0.
+    
+    Raises
+    ------
+    ValueError
+        For a reflection (det < 0), a (nearly) singular matrix or a 4x4 that is
+        not affine, naming the element.
     """
-def quat_log(q: typing.Any) -> typing.Any:
+def quat_log(q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion logarithm: (ln|q|, atan2(|v|, w) v / |v|).
     
-    q: (..., 4) [w, x, y, z], any non-zero quaternion (not normalized, not
-    canonicalized: log(-q) != log(q)). For a unit q the result is
-    [0, (angle / 2) axis]. A negative real q gives [ln|w|, pi, 0, 0].
-    Returns (..., 4) float64; quat_exp(quat_log(q)) == q to rounding.
+    For a unit q the result is [0, (angle / 2) axis]. A negative real q gives
+    [ln|w|, pi, 0, 0]. quat_exp(quat_log(q)) == q to rounding.
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+        Any non-zero quaternion (not normalized, not canonicalized:
+        log(-q) != log(q)).
+    
+    Returns
+    -------
+    log_q : (..., 4) ndarray of float64, [w, x, y, z]
     """
-def quat_mul(a: typing.Any, b: typing.Any) -> typing.Any:
+def quat_mul(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Hamilton product a * b (applies b first, then a).
     
-    a, b: (..., 4) quaternions [w, x, y, z]; leading shapes broadcast.
-    Returns (..., 4) float64. Not normalized (it is plain algebra).
+    Parameters
+    ----------
+    a, b : (..., 4) array_like, [w, x, y, z]
+        Quaternions; leading shapes broadcast.
+    
+    Returns
+    -------
+    ab : (..., 4) ndarray of float64, [w, x, y, z]
+        Not normalized (it is plain algebra).
     """
-def quat_nlerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+def quat_nlerp(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, t: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Normalized linear interpolation on the short path: normalize((1 - t) a + t b').
     
-    a, b: (..., 4) [w, x, y, z], normalized first; b' = +-b with a . b' >= 0;
-    t: (...) scalars; shapes broadcast as in quat_slerp. Returns (..., 4) float64.
+    Parameters
+    ----------
+    a, b : (..., 4) array_like, [w, x, y, z]
+        Normalized first; b' = +-b with a . b' >= 0.
+    t : (...) array_like
+        Interpolation parameters; shapes broadcast as in quat_slerp.
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit.
     """
-def quat_rotate(q: typing.Any, v: typing.Any) -> typing.Any:
+def quat_rotate(q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Rotate vectors: v' = R(q) v (active rotation, column vectors).
     
-    q: (..., 4) [w, x, y, z], normalized first (a zero quaternion raises);
-    v: (..., 3). Leading shapes broadcast. Returns (..., 3) float64.
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+        Normalized first; a zero quaternion raises.
+    v : (..., 3) array_like
+        Vectors; leading shapes broadcast with q's.
+    
+    Returns
+    -------
+    v_rotated : (..., 3) ndarray of float64
     """
-def quat_slerp(a: typing.Any, b: typing.Any, t: typing.Any) -> typing.Any:
+def quat_slerp(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, t: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
     Spherical linear interpolation on the short path.
     
-    a, b: (..., 4) [w, x, y, z], normalized first (zero raises); t: (...) scalars.
-    All three leading shapes broadcast like numpy (the Batches rule in
-    docs/conventions.md): for N pairs at M times pass a[:, None], b[:, None] and
-    t of shape (M,) to get (N, M, 4). b is replaced by -b when a . b < 0. Exactly a
-    at t = 0 and +-b (the short-path sign) at t = 1; t outside [0, 1] extrapolates.
-    Stable for nearly equal and nearly opposite inputs (atan2 angle, series
-    weights). Returns (..., 4) float64, unit.
+    b is replaced by -b when a . b < 0. Exactly a at t = 0 and +-b (the short-path
+    sign) at t = 1; t outside [0, 1] extrapolates. Stable for nearly equal and
+    nearly opposite inputs (atan2 angle, series weights).
+    
+    Parameters
+    ----------
+    a, b : (..., 4) array_like, [w, x, y, z]
+        Normalized first (zero raises).
+    t : (...) array_like
+        Interpolation parameters. All three leading shapes broadcast like numpy
+        (the Batches rule in docs/conventions.md): for N pairs at M times pass
+        a[:, None], b[:, None] and t of shape (M,) to get (N, M, 4).
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        Unit.
     """
-def screw_from_dq(dq: typing.Any) -> tuple:
+def screw_from_dq(dq: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
     """
     Screw parameters of a rigid transform: rotate by angle about a line, slide along it.
     
-    dq: (..., 8), dq_normalize'd first and taken with real w >= 0. Returns
-    (axis (..., 3) unit direction, point (..., 3) the point of the axis nearest the
-    origin, angle (...) in [0, pi], displacement (...) along axis), float64.
     Computed from atan2(|v|, w) and the translation split along / across the axis
     (no division by sin or tan of a tiny angle). A pure translation (sin(angle/2)
     <= 1e-12) gives angle 0, point 0, axis t/|t| ([0, 0, 1] for the identity) and
     displacement |t|.
+    
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+        dq_normalize'd first and taken with real w >= 0.
+    
+    Returns
+    -------
+    axis : (..., 3) ndarray of float64
+        Unit direction.
+    point : (..., 3) ndarray of float64
+        The point of the axis nearest the origin.
+    angle : (...) ndarray of float64 (a numpy float64 for a single dq)
+        Radians, in [0, pi].
+    displacement : (...) ndarray of float64 (a numpy float64 for a single dq)
+        Along axis.
     """
-def subdivide(vertices: typing.Any, face_sizes: typing.Any, face_indices: typing.Any, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: typing.Any = None, creases: typing.Any = None, limit: bool = False) -> tuple:
+def subdivide(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: numpy.typing.ArrayLike | None = None, creases: numpy.typing.ArrayLike | None = None, limit: bool = False) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """
     Uniform Catmull-Clark subdivision (OpenSubdiv).
     
-    vertices: (n, 3) cage positions; face_sizes: (f,) corners per face (>= 3);
-    face_indices: (sum(face_sizes),) vertex indices, faces in order (Blender's
-    polygon loop layout); level: 0..8 (0 returns the cage's own faces, so every face
-    must be a quad; ValueError otherwise; with limit its points are moved onto the
-    limit surface). Boundaries interpolate edges, like Blender's
-    Subdivision Surface modifier with Boundary Smooth = All. crease_edges: optional
-    (c, 2) vertex pairs of creased edges, creases: their Blender crease values 0..1
-    (the "crease_edge" attribute; sharpness = 10 c^2 as in Blender). limit: move the
-    last level's vertices onto the limit surface (the modifier's Use Limit Surface,
-    on by default): a watertight mesh whose vertices lie on the limit surface. Next to
-    semi-sharp creases (0 < c < 1) the limit is taken past the level where they have
-    decayed (refining internally to level ceil(10 c^2) + 1, as long as that stays within
-    level 8 and 2^20 faces), and then matches the modifier at any level; past that
-    budget, points next to those creases stay slightly off the surface. Two differences from the modifier:
-    at a boundary corner that belongs to one face only, the modifier's limit point is
-    off the surface by ~1e-3 of the mesh size (ours is on it), and vertex creases are
-    not taken. Vertices are in OpenSubdiv's order (not Blender's): compare positions,
-    not indices.
-    Returns (vertices (m, 3) float64, quads (q, 4) int32). Raises ValueError for bad
-    topology or input.
+    Boundaries interpolate edges, like Blender's Subdivision Surface modifier with
+    Boundary Smooth = All. Next to semi-sharp creases (0 < c < 1) the limit is
+    taken past the level where they have decayed (refining internally to level
+    ceil(10 c^2) + 1, as long as that stays within level 8 and 2^20 faces), and
+    then matches the modifier at any level; past that budget, points next to those
+    creases stay slightly off the surface. Two differences from the modifier: at a
+    boundary corner that belongs to one face only, the modifier's limit point is
+    off the surface by ~1e-3 of the mesh size (ours is on it), and vertex creases
+    are not taken. Vertices are in OpenSubdiv's order (not Blender's): compare
+    positions, not indices.
+    
+    Parameters
+    ----------
+    vertices : (n, 3) array_like
+        Cage positions.
+    face_sizes : (f,) array_like of int
+        Corners per face (>= 3).
+    face_indices : (sum(face_sizes),) array_like of int
+        Vertex indices, faces in order (Blender's polygon loop layout).
+    level : int
+        0..8. 0 returns the cage's own faces, so every face must be a quad
+        (ValueError otherwise; with limit its points are moved onto the limit
+        surface).
+    crease_edges : (c, 2) array_like of int, optional
+        Vertex pairs of creased edges.
+    creases : (c,) array_like, optional
+        Their Blender crease values 0..1 (the "crease_edge" attribute; sharpness
+        = 10 c^2 as in Blender).
+    limit : bool
+        Move the last level's vertices onto the limit surface (the modifier's Use
+        Limit Surface, on by default): a watertight mesh whose vertices lie on the
+        limit surface.
+    
+    Returns
+    -------
+    vertices : (m, 3) ndarray of float64
+    quads : (q, 4) ndarray of int32
+    
+    Raises
+    ------
+    ValueError
+        For bad topology or input.
     """
-def swing_twist(q: typing.Any, axis: typing.Any) -> tuple:
+def swing_twist(q: numpy.typing.ArrayLike, axis: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     Split q into swing * twist, twist a rotation about axis (applied first).
     
-    q: (..., 4) [w, x, y, z], normalized first; axis: (..., 3), normalized first.
-    Returns (swing (..., 4), twist (..., 4)) float64 with q/|q| = swing * twist;
-    twist = normalize([w, (v . a) a]) keeps the sign of q, swing turns about an
+    twist = normalize([w, (v . a) a]) keeps the sign of q; swing turns about an
     axis perpendicular to `axis`. If q is a half turn about an axis perpendicular
     to `axis`, twist is the identity.
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like, [w, x, y, z]
+        Normalized first.
+    axis : (..., 3) array_like
+        Normalized first; leading shapes broadcast with q's.
+    
+    Returns
+    -------
+    swing : (..., 4) ndarray of float64, [w, x, y, z]
+    twist : (..., 4) ndarray of float64, [w, x, y, z]
+        q/|q| = swing * twist.
     """
-def tangent_frame_lines(points: typing.Any, tangents: typing.Any, bitangent_signs: typing.Any, normals: typing.Any, size: typing.Any = 0.1, colors: typing.Any = None, left_colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def tangent_frame_lines(points: numpy.typing.ArrayLike, tangents: numpy.typing.ArrayLike, bitangent_signs: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, size: numpy.typing.ArrayLike = 0.1, colors: numpy.typing.ArrayLike | None = None, left_colors: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Tangent frames as line segments (Blender's MikkTSpace data).
     
-    points, tangents, normals: (..., 3); bitangent_signs: (...,), all the same
-    leading shape (e.g. per face corner from Mesh.calc_tangents()). Per frame the
-    segments along unit(tangent), sign * unit(cross(normal, tangent)) (Blender's
-    bitangent) and unit(normal), each size long (scalar or (...,)). Frames with
-    sign < 0 (left-handed, mirrored UVs) are drawn in left_colors (default orange,
-    cyan, pale blue) instead of colors (default red, green, blue), both (3, 4).
-    Returns (positions (6N, 3), colors (6N, 4)) float32.
+    Per frame the segments along unit(tangent), sign * unit(cross(normal,
+    tangent)) (Blender's bitangent) and unit(normal), each size long. Frames with
+    sign < 0 (left-handed, mirrored UVs) are drawn in left_colors instead of
+    colors.
+    
+    Parameters
+    ----------
+    points, tangents, normals : (..., 3) array_like
+        All the same leading shape (e.g. per face corner from
+        Mesh.calc_tangents()).
+    bitangent_signs : (...) array_like
+        The same leading shape.
+    size : () or (...) array_like
+        A scalar, or one per frame.
+    colors : (3, 4) array_like, RGBA, optional
+        Right-handed frames (default red, green, blue).
+    left_colors : (3, 4) array_like, RGBA, optional
+        Left-handed frames (default orange, cyan, pale blue).
+    
+    Returns
+    -------
+    positions : (6N, 3) ndarray of float32
+    colors : (6N, 4) ndarray of float32
     """
-def transform_from_dq(dq: typing.Any) -> tuple:
+def transform_from_dq(dq: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     Rotation and translation of a dual quaternion (dq_normalize'd first).
     
-    dq: (..., 8) [rw, rx, ry, rz, dw, dx, dy, dz]. Returns (q (..., 4) [w, x, y, z]
-    with the sign of the real part, t (..., 3)), float64.
+    Parameters
+    ----------
+    dq : (..., 8) array_like, [rw, rx, ry, rz, dw, dx, dy, dz]
+    
+    Returns
+    -------
+    q : (..., 4) ndarray of float64, [w, x, y, z]
+        With the sign of the real part.
+    t : (..., 3) ndarray of float64
     """
-def triad_lines(matrices: typing.Any, size: typing.Any = 1.0, normalize: bool = True, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def triad_lines(matrices: numpy.typing.ArrayLike, size: numpy.typing.ArrayLike = 1.0, normalize: bool = True, colors: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Orientation triads as line segments, from 4x4 transforms.
     
-    matrices: (..., 4, 4) row-major affine matrices (mathutils.Matrix layout):
-    origin = column 3, local X/Y/Z = columns 0/1/2. size: scalar or (...,).
-    normalize: True draws each axis size world units long; False draws size
-    times the matrix's own (scaled) column. colors: optional (3, 4) RGBA for X, Y, Z
-    (default red, green, blue). Returns (positions (6N, 3), colors (6N, 4)) float32,
-    N = number of matrices: per frame the segments origin->X, origin->Y, origin->Z.
+    Per frame the segments origin->X, origin->Y, origin->Z.
+    
+    Parameters
+    ----------
+    matrices : (..., 4, 4) array_like, row-major
+        Affine matrices (mathutils.Matrix layout): origin = column 3, local X/Y/Z
+        = columns 0/1/2.
+    size : () or (...) array_like
+        A scalar, or one per matrix.
+    normalize : bool
+        True draws each axis size world units long; False draws size times the
+        matrix's own (scaled) column.
+    colors : (3, 4) array_like, RGBA, optional
+        For X, Y, Z (default red, green, blue).
+    
+    Returns
+    -------
+    positions : (6N, 3) ndarray of float32
+        N = number of matrices.
+    colors : (6N, 4) ndarray of float32
     """
-def triad_lines_from_quats(origins: typing.Any, quaternions: typing.Any, size: typing.Any = 1.0, colors: typing.Any = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def triad_lines_from_quats(origins: numpy.typing.ArrayLike, quaternions: numpy.typing.ArrayLike, size: numpy.typing.ArrayLike = 1.0, colors: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Orientation triads as line segments, from positions and rotations.
     
-    origins: (..., 3); quaternions: (..., 4) [w, x, y, z] (normalized here), same
-    leading shape; size: scalar or (...,) world units; colors: optional (3, 4).
-    Returns (positions (6N, 3), colors (6N, 4)) float32, as triad_lines. Raises
-    ValueError naming the element for a zero quaternion.
+    Parameters
+    ----------
+    origins : (..., 3) array_like
+    quaternions : (..., 4) array_like, [w, x, y, z]
+        Normalized here; the same leading shape as origins.
+    size : () or (...) array_like
+        World units: a scalar, or one per frame.
+    colors : (3, 4) array_like, RGBA, optional
+        For X, Y, Z (default red, green, blue).
+    
+    Returns
+    -------
+    positions : (6N, 3) ndarray of float32
+        As triad_lines.
+    colors : (6N, 4) ndarray of float32
+    
+    Raises
+    ------
+    ValueError
+        Naming the element, for a zero quaternion.
     """
 DEFAULT_AXIS_COLORS: numpy.ndarray
 DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
-OPENSUBDIV_VERSION: str = 'v3_5_0'
+OPENSUBDIV_VERSION: str

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
-namespace rotkit {
+#include "rotkit/parallel.hpp"
+
+namespace rotkit::anim {
 namespace {
 
 struct P2 {
@@ -79,14 +82,14 @@ double fcurve_evaluate(const FCurveKeys& k, double frame) {
   // Linear extrapolation (as Blender): constant past a CONSTANT end key, toward
   // the neighbour key past a LINEAR one, along the handle past any other
   // (so a single Bezier key still extrapolates along its handles).
-  const bool bez_first = k.interpolation[0] != static_cast<int>(Interp::Linear);
-  const bool bez_last = k.interpolation[n - 1] != static_cast<int>(Interp::Linear);
-  if (n == 1 && (!bez_first || k.interpolation[0] == static_cast<int>(Interp::Constant) ||
-                 k.extrapolation == Extrapolation::Constant || frame == first.x))
+  const bool bez_first = k.interpolation[0] != static_cast<int>(Interp::linear);
+  const bool bez_last = k.interpolation[n - 1] != static_cast<int>(Interp::linear);
+  if (n == 1 && (!bez_first || k.interpolation[0] == static_cast<int>(Interp::constant) ||
+                 k.extrapolation == Extrapolation::constant || frame == first.x))
     return first.y;
   if (frame <= first.x) {
-    if (frame == first.x || k.extrapolation == Extrapolation::Constant ||
-        k.interpolation[0] == static_cast<int>(Interp::Constant))
+    if (frame == first.x || k.extrapolation == Extrapolation::constant ||
+        k.interpolation[0] == static_cast<int>(Interp::constant))
       return first.y;
     // Linear extrapolation: along the handle for Bezier keys, else toward the next key.
     P2 dir;
@@ -100,8 +103,8 @@ double fcurve_evaluate(const FCurveKeys& k, double frame) {
     return dir.x != 0.0 ? first.y + (frame - first.x) * dir.y / dir.x : first.y;
   }
   if (frame >= last.x) {
-    if (frame == last.x || k.extrapolation == Extrapolation::Constant ||
-        k.interpolation[n - 1] == static_cast<int>(Interp::Constant))
+    if (frame == last.x || k.extrapolation == Extrapolation::constant ||
+        k.interpolation[n - 1] == static_cast<int>(Interp::constant))
       return last.y;
     P2 dir;
     if (bez_last) {
@@ -128,11 +131,11 @@ double evaluate_segment(const FCurveKeys& k, std::size_t lo, double frame) {
   if (std::abs(frame - a.x) < kKeyThreshold) return a.y;
   if (std::abs(b.x - frame) < kKeyThreshold) return b.y;
   switch (static_cast<Interp>(k.interpolation[lo])) {
-    case Interp::Constant:
+    case Interp::constant:
       return a.y;
-    case Interp::Linear:
+    case Interp::linear:
       return a.y + (b.y - a.y) * (frame - a.x) / (b.x - a.x);
-    case Interp::Bezier:
+    case Interp::bezier:
     default:
       return bezier_segment(a, at(k.handle_right, lo), at(k.handle_left, lo + 1), b, frame);
   }
@@ -158,4 +161,47 @@ void fcurve_sample(const FCurveKeys& keys, const double* frames, std::size_t m, 
   }
 }
 
-}  // namespace rotkit
+Result<std::vector<FCurveKeys>> fcurves_from_arrays(const double* co, const double* hl, const double* hr,
+                                                    const int* interp, std::size_t k, const int* counts,
+                                                    const int* extrap, std::size_t c) {
+  const auto bad = [](std::string message) { return Status(Code::invalid_argument, std::move(message)); };
+  std::vector<FCurveKeys> curves(c);
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < c; ++i) {
+    const int n = counts[i];
+    if (n < 1)
+      return bad("curve " + std::to_string(i) +
+                 (n == 0 ? std::string(" has no keyframes")
+                         : " has a negative key count (" + std::to_string(n) + " in 'key_counts')"));
+    if (offset + static_cast<std::size_t>(n) > k)
+      return bad("'key_counts' sum past the " + std::to_string(k) + " keys");
+    FCurveKeys& fc = curves[i];
+    fc.co = co + 2 * offset;
+    fc.handle_left = hl + 2 * offset;
+    fc.handle_right = hr + 2 * offset;
+    fc.interpolation = interp + offset;
+    fc.count = static_cast<std::size_t>(n);
+    const int e = extrap[i];
+    if (e != 0 && e != 1)
+      return bad("curve " + std::to_string(i) + " has extrapolation " + std::to_string(e) +
+                 " (0 = constant, 1 = linear)");
+    fc.extrapolation = static_cast<Extrapolation>(e);
+    for (int j = 1; j < n; ++j)
+      if (fc.co[2 * j] < fc.co[2 * (j - 1)]) return bad("curve " + std::to_string(i) + " has keyframes out of order");
+    if (!fcurve_supported(fc))
+      return bad("curve " + std::to_string(i) + " uses an interpolation mode other than CONSTANT, LINEAR or BEZIER");
+    offset += static_cast<std::size_t>(n);
+  }
+  if (offset != k)
+    return bad("'key_counts' sum to " + std::to_string(offset) + " but there are " + std::to_string(k) + " keys");
+  return curves;
+}
+
+void fcurves_sample(const std::vector<FCurveKeys>& curves, const double* frames, std::size_t m, double* out) {
+  // Frames split between two threads; each evaluates every curve on its half.
+  split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t f0, std::size_t f1) {
+    for (std::size_t i = 0; i < curves.size(); ++i) fcurve_sample(curves[i], frames + f0, f1 - f0, out + i * m + f0);
+  });
+}
+
+}  // namespace rotkit::anim

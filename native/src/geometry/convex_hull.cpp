@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <unordered_map>
 
 #include "rotkit/conventions.hpp"
 #include "numeric.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 using detail::binary_exponent;
@@ -32,9 +31,8 @@ struct Face {
 
 class Quickhull {
  public:
+  // n fits an int32 (convex_hull checks).
   Quickhull(const double* points, std::size_t n) : n_(n) {
-    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-      throw std::invalid_argument("convex hull: too many points");
     // Work relative to the bounding-box center (precision far from the origin)
     // and at unit size: the predicates multiply up to four coordinates (a
     // normal's length squared), which underflowed below ~1e-80 and overflowed
@@ -57,14 +55,15 @@ class Quickhull {
     tol_ = 1e-11 * diag_;
   }
 
-  std::vector<std::int32_t> run() {
-    if (n_ < 4) throw std::invalid_argument("convex hull needs at least 4 points, got " + std::to_string(n_));
-    initial_simplex();
+  Result<std::vector<std::int32_t>> run() {
+    if (n_ < 4) return Status(Code::degenerate, "convex hull needs at least 4 points, got " + std::to_string(n_));
+    Status simplex = initial_simplex();
+    if (!simplex.ok()) return simplex;
     while (!pending_.empty()) {
       const int f = pending_.back();
       pending_.pop_back();
       if (!faces_[f].alive || faces_[f].outside.empty()) continue;
-      add_point(f);
+      if (!add_point(f)) return breakdown();
     }
     return output();
   }
@@ -113,7 +112,7 @@ class Quickhull {
     }
   }
 
-  void initial_simplex() {
+  Status initial_simplex() {
     // The extreme points along x, y, z; the farthest pair of them.
     int ext[6] = {0, 0, 0, 0, 0, 0};
     for (std::size_t i = 0; i < n_; ++i)
@@ -132,7 +131,7 @@ class Quickhull {
           i1 = ext[b];
         }
       }
-    if (!(best > tol_ && diag_ > 0.0)) throw std::invalid_argument("convex hull: all points coincide");
+    if (!(best > tol_ && diag_ > 0.0)) return Status(Code::degenerate, "convex hull: all points coincide");
     const vec3 u = glm::normalize(P_[i1] - P_[i0]);
     int i2 = -1;
     best = tol_;
@@ -143,7 +142,7 @@ class Quickhull {
         i2 = static_cast<int>(i);
       }
     }
-    if (i2 < 0) throw std::invalid_argument("convex hull: all points are collinear (no volume)");
+    if (i2 < 0) return Status(Code::degenerate, "convex hull: all points are collinear (no volume)");
     const vec3 n = glm::normalize(glm::cross(P_[i1] - P_[i0], P_[i2] - P_[i0]));
     int i3 = -1;
     best = tol_;
@@ -154,7 +153,7 @@ class Quickhull {
         i3 = static_cast<int>(i);
       }
     }
-    if (i3 < 0) throw std::invalid_argument("convex hull: all points are coplanar (no volume)");
+    if (i3 < 0) return Status(Code::degenerate, "convex hull: all points are coplanar (no volume)");
     // Orient so that i3 is below face (i0, i1, i2).
     if (glm::dot(P_[i3] - P_[i0], n) > 0.0) std::swap(i1, i2);
     const int f[4] = {make_face(i0, i1, i2), make_face(i0, i3, i1), make_face(i1, i3, i2), make_face(i2, i3, i0)};
@@ -169,11 +168,12 @@ class Quickhull {
       if (p == i0 || p == i1 || p == i2 || p == i3) continue;
       assign(p, f, 4);
     }
+    return Status();
   }
 
   // Adds the farthest outside point of face `seed`: the faces it sees go, a
-  // fan from it to their horizon comes.
-  void add_point(int seed) {
+  // fan from it to their horizon comes. False at a numerical breakdown.
+  bool add_point(int seed) {
     const int eye = faces_[seed].farthest;
     visible_.clear();
     horizon_.clear();
@@ -201,7 +201,7 @@ class Quickhull {
         faces_[g].visible = true;
         visible_.push_back(g);
         const int j = edge_index(faces_[g], f.v[(i + 1) % 3], f.v[i]);
-        if (j < 0) fail();
+        if (j < 0) return false;
         stack.push_back({g, j, 1});  // k = 1: the edge after the one we came through
       } else {
         horizon_.push_back({fr.face, i});
@@ -216,15 +216,15 @@ class Quickhull {
       const int nf = make_face(u, w, eye);
       faces_[nf].nb[0] = g;
       const int j = edge_index(faces_[g], w, u);
-      if (j < 0) fail();
+      if (j < 0) return false;
       faces_[g].nb[j] = nf;
-      if (!start_of_.emplace(u, nf).second) fail();
+      if (!start_of_.emplace(u, nf).second) return false;
       new_faces_.push_back(nf);
     }
     for (const int nf : new_faces_) {
       const int w = faces_[nf].v[1];
       const auto it = start_of_.find(w);
-      if (it == start_of_.end()) fail();
+      if (it == start_of_.end()) return false;
       faces_[nf].nb[1] = it->second;  // its edge 2 is eye -> w
       faces_[it->second].nb[2] = nf;
     }
@@ -237,13 +237,15 @@ class Quickhull {
       for (const int p : pts)
         if (p != eye) assign(p, new_faces_.data(), new_faces_.size());
     }
+    return true;
   }
 
-  [[noreturn]] void fail() const {
-    throw std::invalid_argument("convex hull: numerical breakdown (non-simple horizon); the points are too degenerate");
+  static Status breakdown() {
+    return Status(Code::degenerate,
+                  "convex hull: numerical breakdown (non-simple horizon); the points are too degenerate");
   }
 
-  std::vector<std::int32_t> output() const {
+  Result<std::vector<std::int32_t>> output() const {
     std::vector<std::int32_t> tri;
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       const Face& face = faces_[f];
@@ -252,7 +254,7 @@ class Quickhull {
       for (int i = 0; i < 3; ++i) {
         const Face& g = faces_[face.nb[i]];
         const int j = edge_index(g, face.v[(i + 1) % 3], face.v[i]);
-        if (!g.alive || j < 0 || g.nb[j] != static_cast<int>(f)) fail();
+        if (!g.alive || j < 0 || g.nb[j] != static_cast<int>(f)) return breakdown();
       }
       tri.insert(tri.end(), face.v, face.v + 3);
     }
@@ -272,6 +274,10 @@ class Quickhull {
 
 }  // namespace
 
-std::vector<std::int32_t> convex_hull(const double* points, std::size_t n) { return Quickhull(points, n).run(); }
+Result<std::vector<std::int32_t>> convex_hull(const double* points, std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    return Status(Code::invalid_argument, "convex hull: too many points");
+  return Quickhull(points, n).run();
+}
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

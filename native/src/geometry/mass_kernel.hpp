@@ -1,13 +1,14 @@
 // The inner loops of mass_properties: the integrals of one block of triangles
-// and the edge check of a run of vertices, written once over a SIMD width and
-// compiled per instruction set (mass_kernel_*.cpp), chosen at run time by
-// mass_kernel() and edge_kernel(). Private to src/geometry.
+// and the edge check of a run of vertices, written once over a SIMD width
+// (mass_kernel_body.hpp) and compiled per instruction set
+// (mass_kernel_<isa>.cpp); mass_kernel_dispatch.cpp chooses among them at run
+// time (mass_kernel(), edge_kernel(), ...). Private to src/geometry.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 
 // At most this many triangles per block.
@@ -93,7 +94,7 @@ void box_scan_sse2(const double* V, std::size_t v0, std::size_t v1, double* lo, 
 void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
 void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
 
-// The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512).
+// The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512): mass_kernel_dispatch.cpp.
 MassKernel mass_kernel();
 EdgeKernel edge_kernel();
 BoxKernel box_kernel();
@@ -117,4 +118,4 @@ std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged);
 std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged);
 
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry

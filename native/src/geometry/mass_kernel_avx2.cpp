@@ -5,7 +5,7 @@
 
 #include "mass_kernel_body.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 namespace {
 
@@ -50,5 +50,5 @@ std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) {
 }
 
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry
 #endif

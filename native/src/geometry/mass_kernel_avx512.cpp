@@ -6,7 +6,7 @@
 
 #include "mass_kernel_body.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 namespace {
 
@@ -162,5 +162,5 @@ std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) {
 }
 
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry
 #endif

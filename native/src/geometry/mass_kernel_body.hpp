@@ -10,7 +10,7 @@
 
 #include "mass_kernel.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 namespace {
 
@@ -238,4 +238,4 @@ double lanes_max(typename Ops::V v) {
 
 }  // namespace
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry

@@ -1,6 +1,6 @@
-// The mass and edge kernels for the x86-64 baseline (SSE2, two double lanes,
-// four 32-bit), plus the run-time choice of kernels. Elsewhere: one lane, plain doubles.
-#include <atomic>
+// The mass, edge and box kernels for the x86-64 baseline (SSE2, two double
+// lanes, four 32-bit). Elsewhere: one lane, plain doubles. Which kernels run is
+// chosen in mass_kernel_dispatch.cpp.
 #include <cmath>
 
 #include "mass_kernel_body.hpp"
@@ -9,7 +9,7 @@
 #include <immintrin.h>
 #endif
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 namespace {
 
@@ -68,23 +68,6 @@ struct OpsScalar {
 using OpsBase = OpsScalar;
 #endif
 
-enum class Isa { sse2, avx2, avx512 };
-
-Isa choose() {
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
-    return Isa::avx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
-#endif
-  return Isa::sse2;
-}
-
-Isa isa() {
-  static const Isa i = choose();
-  return i;
-}
-
 }  // namespace
 
 void mass_block_sse2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsBase>(in, shell, out); }
@@ -97,54 +80,5 @@ void box_scan_sse2(const double* V, std::size_t v0, std::size_t v1, double* lo, 
   box_scan_body<2>(V, v0, v1, lo, hi, finite);  // six doubles: three SSE2 registers a value
 }
 
-MassKernel mass_kernel() {
-  const Isa i = isa();
-  return i == Isa::avx512 ? mass_block_avx512 : i == Isa::avx2 ? mass_block_avx2 : mass_block_sse2;
-}
-
-EdgeKernel edge_kernel() {
-  const Isa i = isa();
-  return i == Isa::avx512 ? edge_check_avx512 : i == Isa::avx2 ? edge_check_avx2 : edge_check_sse2;
-}
-
-BoxKernel box_kernel() {
-  const Isa i = isa();
-  return i == Isa::avx512 ? box_scan_avx512 : i == Isa::avx2 ? box_scan_avx2 : box_scan_sse2;
-}
-
-namespace {
-std::atomic<bool> fused_enabled{true};
-}  // namespace
-
-void set_fused_kernels(bool enabled) { fused_enabled = enabled; }
-
-template <class I>
-FusedKernel<I> fused_kernel() {
-#if defined(__x86_64__)
-  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;  // the overload for I
-#endif
-  return nullptr;
-}
-template FusedKernel<std::int32_t> fused_kernel<std::int32_t>();
-template FusedKernel<std::int64_t> fused_kernel<std::int64_t>();
-
-const char* mass_kernel_name() {
-  const Isa i = isa();
-  return i == Isa::avx512 ? "avx512" : i == Isa::avx2 ? "avx2" : "sse2";
-}
-
-#if !defined(__x86_64__)
-void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
-void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
-std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
-std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
-void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
-  box_scan_sse2(V, v0, v1, lo, hi, finite);
-}
-void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
-  box_scan_sse2(V, v0, v1, lo, hi, finite);
-}
-#endif
-
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry

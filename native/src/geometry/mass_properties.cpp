@@ -7,6 +7,8 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -20,7 +22,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 using detail::Neumaier;
@@ -36,7 +38,8 @@ constexpr std::size_t kThreadedTriangles = 1 << 16;
 // with weight = det(a, b, c) (solid) or |(b - a) x (c - a)| (shell).
 // The reference point is the center of the bounding box of the triangles'
 // corners, so |x| stays within the mesh's extent however far the mesh is from
-// the origin (DESIGN trap 7), and a mesh symmetric about that center gets sums
+// the origin (DESIGN.md's trap "mass properties about the world origin"), and
+// a mesh symmetric about that center gets sums
 // symmetric to rounding (an axis-aligned box's tensor comes out exactly
 // diagonal, its principal frame the identity). It is found without a pass of
 // its own: the integrals are taken about the center of all the vertices' box
@@ -63,14 +66,18 @@ struct Sums {
 };
 
 
+Status index_error(std::size_t i, const std::string& value, std::size_t nv) {
+  return Status(Code::out_of_range, "triangle " + std::to_string(i / 3) + " has vertex index " + value + " (corner " +
+                                        std::to_string(i % 3) + "), out of range for " + std::to_string(nv) +
+                                        " vertices");
+}
+
+// The first index out of range, which the sweep found there is.
 template <class I>
-[[noreturn]] void bad_index(const I* T, std::size_t nt, std::size_t nv) {
+Status bad_index(const I* T, std::size_t nt, std::size_t nv) {
   for (std::size_t i = 0; i < 3 * nt; ++i)
     if (T[i] < 0 || static_cast<std::size_t>(T[i]) >= nv)
-      throw std::invalid_argument("triangle " + std::to_string(i / 3) + " has vertex index " +
-                                  std::to_string(static_cast<long long>(T[i])) + " (corner " +
-                                  std::to_string(i % 3) + "), out of range for " + std::to_string(nv) +
-                                  " vertices");
+      return index_error(i, std::to_string(static_cast<long long>(T[i])), nv);
   throw std::logic_error("bad_index: no index out of range");
 }
 
@@ -333,22 +340,28 @@ void finish_topology(MeshDiagnostics& d) {
   d.closed = d.consistently_oriented && d.boundary_edges == 0 && d.num_triangles > d.degenerate_triangles;
 }
 
-[[noreturn]] void too_large() {
-  throw std::invalid_argument("the vertex coordinates are too large to integrate (the sums overflow)");
+Status too_large() {
+  return Status(Code::overflow, "the vertex coordinates are too large to integrate (the sums overflow)");
 }
 
-[[noreturn]] void non_finite(const double* V, std::size_t nv) {
+// The first coordinate that is not finite, which the box scan found there is.
+Status non_finite(const double* V, std::size_t nv) {
   for (std::size_t i = 0; i < 3 * nv; ++i)
     if (!std::isfinite(V[i]))
-      throw NonFiniteError("vertex " + std::to_string(i / 3) + " has " + (std::isnan(V[i]) ? "NaN" : "inf") +
-                           " as coordinate " + std::to_string(i % 3));
+      return Status(Code::non_finite, "vertex " + std::to_string(i / 3) + " has " +
+                                          (std::isnan(V[i]) ? "NaN" : "inf") + " as coordinate " +
+                                          std::to_string(i % 3));
   throw std::logic_error("non_finite: every coordinate is finite");
 }
+
+struct Box {
+  vec3 center, half_size;
+};
 
 // The center of the vertices' bounding box, and the check that every
 // coordinate is finite, in one pass (box_kernel); halves on two threads when
 // large.
-vec3 box_center(const double* V, std::size_t nv, vec3* half_size = nullptr) {
+Result<Box> bounding_box(const double* V, std::size_t nv) {
   double lo[2][3], hi[2][3];
   bool finite[2] = {true, true};
   const bool threaded = nv >= (std::size_t(1) << 16);
@@ -364,7 +377,7 @@ vec3 box_center(const double* V, std::size_t nv, vec3* half_size = nullptr) {
     }
     finite[h] = f;
   });
-  if (!finite[0] || !finite[1]) non_finite(V, nv);
+  if (!finite[0] || !finite[1]) return non_finite(V, nv);
   vec3 c, size;
   for (int j = 0; j < 3; ++j) {
     double l = lo[0][j], u = hi[0][j];
@@ -375,8 +388,7 @@ vec3 box_center(const double* V, std::size_t nv, vec3* half_size = nullptr) {
     c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
     size[j] = 0.5 * u - 0.5 * l;
   }
-  if (half_size) *half_size = size;
-  return c;
+  return Box{c, size};
 }
 
 // The power of two 2^-e by which the integrals take the coordinates, chosen
@@ -462,16 +474,17 @@ class Scratch {
 // triangles. Large meshes split the work between two threads: triangles for
 // the sweep, vertices for the check.
 template <class I>
-Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell, MeshDiagnostics& d) {
+Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell, MeshDiagnostics& d) {
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
-  vec3 box_half(0.0);
-  s.ref = box_center(V, nv, &box_half);  // also the finiteness check, triangles or not
+  const Result<Box> box = bounding_box(V, nv);  // also the finiteness check, triangles or not
+  if (!box.ok()) return box.status();
+  s.ref = box->center;
   if (nt == 0) return s;
-  int scale_exp = unit_exponent(box_half);
+  int scale_exp = unit_exponent(box->half_size);
   if (3 * nt >= std::numeric_limits<std::uint32_t>::max() || nv >= (std::size_t(1) << 31))
-    throw std::invalid_argument("too many triangles or vertices for the edge check");
+    return Status(Code::invalid_argument, "too many triangles or vertices for the edge check");
 
   const bool threaded = nt >= kThreadedTriangles;
   const int np = threaded ? 2 : 1;
@@ -489,14 +502,14 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
   }
   run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, true, parts[k]); });
   for (int k = 0; k < np; ++k)
-    if (parts[k].bad_index) bad_index(T, nt, nv);
+    if (parts[k].bad_index) return bad_index(T, nt, nv);
   for (int j = 0; j < 3; ++j) {
     s.lo[j] = std::min(parts[0].lo[j], parts[np - 1].lo[j]);
     s.hi[j] = std::max(parts[0].hi[j], parts[np - 1].hi[j]);
   }
   // Vertices outside the box of the (non-degenerate) triangles' corners moved
   // the center: the integrals again, about that box's center (the same
-  // formula as box_center, so equal boxes give equal centers). No such
+  // formula as bounding_box, so equal boxes give equal centers). No such
   // triangle at all: nothing to integrate, ref stays.
   const vec3 center = 0.5 * s.lo + 0.5 * s.hi, corner_half = 0.5 * s.hi - 0.5 * s.lo;
   const bool any = s.lo.x <= s.hi.x;
@@ -569,7 +582,7 @@ Sums analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool s
 
   // The diagnostics need the volume and the area only; the other sums are
   // checked where they are used (finish).
-  if (!std::isfinite(s.m[0]) || !std::isfinite(s.m[10])) too_large();
+  if (!std::isfinite(s.m[0]) || !std::isfinite(s.m[10])) return too_large();
   d.degenerate_triangles = s.degenerate;
   d.signed_volume = (shell ? s.m[10] : s.m[0]) / 6.0;
   finish_topology(d);
@@ -593,9 +606,9 @@ std::string suggest(const MeshDiagnostics& d) {
 }
 
 // Mass properties from the sums about ref; volume_like = V (solid) or A (shell).
-MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density) {
+Result<MassProperties> finish(const Sums& s, bool shell, const vec3& ref, double density) {
   for (double m : s.m)
-    if (!std::isfinite(m)) too_large();
+    if (!std::isfinite(m)) return too_large();
   MassProperties r;
   const MomentScales ms = moment_scales(shell);
   const double measure = s.m[0] / ms.divisor;
@@ -623,92 +636,107 @@ MassProperties finish(const Sums& s, bool shell, const vec3& ref, double density
   // would cancel the large term of a long object).
   r.inertia = -C;
   for (int i = 0; i < 3; ++i) r.inertia[i][i] = C[(i + 1) % 3][(i + 1) % 3] + C[(i + 2) % 3][(i + 2) % 3];
-  const Eigen3 e = diagonalize(r.inertia);
+  const math::Eigen3 e = math::diagonalize(r.inertia);
   r.principal_moments = e.values;
   r.principal_orientation = e.orientation;
-  r.box_size = inertia_box_size(r.mass, r.principal_moments, &r.box_clamped);
+  const InertiaBox box = inertia_box(r.mass, r.principal_moments);
+  r.box_size = box.size;
+  r.box_clamped = box.clamped;
   r.box_center = r.center_of_mass;
   return r;
 }
 
+Status unsuitable(std::string message) { return Status(Code::unsuitable_mesh, std::move(message)); }
+
 template <class I>
-MassProperties mass_properties_impl(const double* V, std::size_t nv, const I* T, std::size_t nt, double density,
-                                    MassMode mode) {
-  if (!(density > 0.0) || !std::isfinite(density))
-    throw std::invalid_argument("density must be positive and finite, got " + std::to_string(density));
-  if (nv == 0) throw std::invalid_argument("the mesh has no vertices");
+Result<MassProperties> mass_properties_impl(const double* V, std::size_t nv, const I* T, std::size_t nt,
+                                            double density, MassMode mode) {
+  Status dens = check_density(density);
+  if (!dens.ok()) return dens;
+  if (nv == 0) return Status(Code::invalid_argument, "the mesh has no vertices");
   if (nt == 0 && mode != MassMode::convex) {
-    box_center(V, nv);  // a NaN is named before the missing triangles
-    throw MeshError("the mesh has no triangles");
+    const Result<Box> box = bounding_box(V, nv);  // a NaN is named before the missing triangles
+    if (!box.ok()) return box.status();
+    return unsuitable("the mesh has no triangles");
   }
   MeshDiagnostics d;
-  MassProperties r;
+  Result<MassProperties> r = Status(Code::invalid_argument, "no mode");
   if (mode == MassMode::shell) {
-    const Sums s = analyse(V, nv, T, nt, true, d);
-    if (!(s.m[0] > 0.0)) throw MeshError("the mesh has zero surface area (all triangles degenerate)");
-    r = finish(s, true, s.ref, density);
-    r.volume = d.closed ? std::abs(d.signed_volume) : std::numeric_limits<double>::quiet_NaN();
+    const Result<Sums> s = analyse(V, nv, T, nt, true, d);
+    if (!s.ok()) return s.status();
+    if (!(s->m[0] > 0.0)) return unsuitable("the mesh has zero surface area (all triangles degenerate)");
+    r = finish(*s, true, s->ref, density);
+    if (r.ok()) r->volume = d.closed ? std::abs(d.signed_volume) : std::numeric_limits<double>::quiet_NaN();
   } else if (mode == MassMode::exact) {
-    Sums s = analyse(V, nv, T, nt, false, d);
-    if (!d.closed) throw MeshError(suggest(d));
-    const double area = s.m[10] / 2.0;
-    const double size = 2.0 * s.extent;  // the mesh's extent: every corner is within s.extent of s.ref
+    Result<Sums> s = analyse(V, nv, T, nt, false, d);
+    if (!s.ok()) return s.status();
+    if (!d.closed) return unsuitable(suggest(d));
+    const double area = s->m[10] / 2.0;
+    const double size = 2.0 * s->extent;  // the mesh's extent: every corner is within s.extent of s.ref
     if (!(std::abs(d.signed_volume) > 1e-12 * area * size))
-      throw MeshError("the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
+      return unsuitable("the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
     if (d.inverted)  // every normal points inwards: integrate the flipped mesh
-      for (int k = 0; k < 10; ++k) s.m[k] = -s.m[k];
-    r = finish(s, false, s.ref, density);
+      for (int k = 0; k < 10; ++k) s->m[k] = -s->m[k];
+    r = finish(*s, false, s->ref, density);
   } else {
-    analyse(V, nv, T, nt, false, d);
+    const Result<Sums> checked = analyse(V, nv, T, nt, false, d);
+    if (!checked.ok()) return checked.status();
     d.num_vertices = nv;
-    std::vector<std::int32_t> hull;
-    try {
-      hull = convex_hull(V, nv);
-    } catch (const std::invalid_argument& e) {
-      throw MeshError(std::string("mode 'convex': ") + e.what());
-    }
+    const Result<std::vector<std::int32_t>> hull = convex_hull(V, nv);
+    if (!hull.ok()) return unsuitable("mode 'convex': " + hull.message());
     MeshDiagnostics hd;
-    const std::size_t nh = hull.size() / 3;
-    const Sums s = analyse(V, nv, hull.data(), nh, false, hd);
+    const std::size_t nh = hull->size() / 3;
+    const Result<Sums> s = analyse(V, nv, hull->data(), nh, false, hd);
+    if (!s.ok()) return s.status();
     if (!hd.closed || !(hd.signed_volume > 0.0))
-      throw MeshError("mode 'convex': the hull came out invalid (numerical breakdown)");
-    r = finish(s, false, s.ref, density);
-    r.hull_triangles = nh;
+      return unsuitable("mode 'convex': the hull came out invalid (numerical breakdown)");
+    r = finish(*s, false, s->ref, density);
+    if (r.ok()) r->hull_triangles = nh;
   }
-  bool finite = std::isfinite(r.mass);
+  if (!r.ok()) return r;
+  bool finite = std::isfinite(r->mass);
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(r.inertia[i][j]);
+    for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(r->inertia[i][j]);
   if (!finite) {
     std::ostringstream msg;
     msg << "the mass or inertia overflows at density " << density << " (density * size^5 is beyond the double range)";
-    throw std::invalid_argument(msg.str());
+    return Status(Code::overflow, msg.str());
   }
-  r.mode = mode;
-  r.diagnostics = d;
+  r->mode = mode;
+  r->diagnostics = d;
   return r;
 }
 
 template <class I>
-MeshDiagnostics mesh_diagnostics_impl(const double* V, std::size_t nv, const I* T, std::size_t nt) {
-  if (nv == 0) throw std::invalid_argument("the mesh has no vertices");
+Result<MeshDiagnostics> mesh_diagnostics_impl(const double* V, std::size_t nv, const I* T, std::size_t nt) {
+  if (nv == 0) return Status(Code::invalid_argument, "the mesh has no vertices");
   MeshDiagnostics d;
-  analyse(V, nv, T, nt, false, d);
+  const Result<Sums> s = analyse(V, nv, T, nt, false, d);
+  if (!s.ok()) return s.status();
   return d;
 }
 
 }  // namespace
 
-vec3 inertia_box_size(double mass, const vec3& I, bool* clamped) {
-  vec3 size(0.0);
-  bool any = false;
+Status check_density(double density) {
+  if (!(density > 0.0) || !std::isfinite(density))
+    return Status(Code::invalid_argument, "density must be positive and finite, got " + std::to_string(density));
+  return Status();
+}
+
+Status triangle_index_error(std::size_t position, std::uint64_t value, std::size_t num_vertices) {
+  return index_error(position, std::to_string(value), num_vertices);
+}
+
+InertiaBox inertia_box(double mass, const vec3& I) {
+  InertiaBox box;
   for (int i = 0; i < 3; ++i) {
     const double others = I[(i + 1) % 3] + I[(i + 2) % 3];
     const double sq = 6.0 / mass * (others - I[i]);
-    if (sq < -1e-9 * 6.0 / mass * others) any = true;  // beyond rounding: not a solid's tensor
-    size[i] = std::sqrt(std::max(sq, 0.0));
+    if (sq < -1e-9 * 6.0 / mass * others) box.clamped = true;  // beyond rounding: not a solid's tensor
+    box.size[i] = std::sqrt(std::max(sq, 0.0));
   }
-  if (clamped) *clamped = any;
-  return size;
+  return box;
 }
 
 const char* mass_mode_name(MassMode mode) {
@@ -723,19 +751,25 @@ const char* mass_mode_name(MassMode mode) {
   return "?";
 }
 
-MassProperties mass_properties(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt, double density,
-                               MassMode mode) {
+Result<MassMode> parse_mass_mode(const std::string& name) {
+  for (MassMode m : {MassMode::exact, MassMode::shell, MassMode::convex})
+    if (name == mass_mode_name(m)) return m;
+  return Status(Code::invalid_argument, "mode must be 'exact', 'shell' or 'convex', got '" + name + "'");
+}
+
+Result<MassProperties> mass_properties(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt,
+                                       double density, MassMode mode) {
   return mass_properties_impl(V, nv, T, nt, density, mode);
 }
-MassProperties mass_properties(const double* V, std::size_t nv, const std::int64_t* T, std::size_t nt, double density,
-                               MassMode mode) {
+Result<MassProperties> mass_properties(const double* V, std::size_t nv, const std::int64_t* T, std::size_t nt,
+                                       double density, MassMode mode) {
   return mass_properties_impl(V, nv, T, nt, density, mode);
 }
-MeshDiagnostics mesh_diagnostics(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt) {
+Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt) {
   return mesh_diagnostics_impl(V, nv, T, nt);
 }
-MeshDiagnostics mesh_diagnostics(const double* V, std::size_t nv, const std::int64_t* T, std::size_t nt) {
+Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int64_t* T, std::size_t nt) {
   return mesh_diagnostics_impl(V, nv, T, nt);
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

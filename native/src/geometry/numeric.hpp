@@ -8,7 +8,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace detail {
 
 // Neumaier's compensated sum (Kahan-Babuska).
@@ -47,4 +47,4 @@ struct Pow2 {
 };
 
 }  // namespace detail
-}  // namespace rotkit
+}  // namespace rotkit::geometry

@@ -1,12 +1,11 @@
 #include "rotkit/geometry/overlay.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 // Writes segment a -> b in color rgba at vertex index v (two vertices).
@@ -28,16 +27,18 @@ inline vec3 unit_or_zero(const vec3& v) {
   return len > 0.0 ? v / len : vec3(0.0);
 }
 
-quat unit_quat(const double* q_wxyz, std::size_t i, const char* what) {
+Result<quat> unit_quat(const double* q_wxyz, std::size_t i, const char* what) {
   const quat q = quat_from_wxyz(q_wxyz);
   const double len = glm::length(q);
   if (!(len > 0.0))
-    throw std::invalid_argument(std::string(what) + " at element " + std::to_string(i) + " has zero length");
+    return Status(Code::degenerate, std::string(what) + " at element " + std::to_string(i) + " has zero length");
   return q / len;
 }
 
-mat3 rotation_of(const double* q_wxyz, std::size_t i, const char* what) {
-  return matrix_from_quat(unit_quat(q_wxyz, i, what));
+Result<mat3> rotation_of(const double* q_wxyz, std::size_t i, const char* what) {
+  const Result<quat> q = unit_quat(q_wxyz, i, what);
+  if (!q.ok()) return q.status();
+  return math::matrix_from_quat(*q);
 }
 
 // Rotation vector (axis * angle) of a unit quaternion, angle in [0, pi]: atan2
@@ -74,15 +75,17 @@ void triad_lines_from_matrices(const double* matrices, std::size_t n, Strided si
   }
 }
 
-void triad_lines_from_quats(const double* origins, const double* quats, std::size_t n, Strided sizes,
-                            const AxisColors& colors, float* positions, float* out_colors) {
+Status triad_lines_from_quats(const double* origins, const double* quats, std::size_t n, Strided sizes,
+                              const AxisColors& colors, float* positions, float* out_colors) {
   for (std::size_t i = 0; i < n; ++i) {
-    const mat3 R = rotation_of(quats + 4 * i, i, "quaternion");
+    const Result<mat3> R = rotation_of(quats + 4 * i, i, "quaternion");
+    if (!R.ok()) return R.status();
     const vec3 origin = vec3_from(origins + 3 * i);
     const double s = sizes[i];
     for (int a = 0; a < 3; ++a)
-      segment(origin, origin + s * R[a], colors.rgba[a], kTriadVertices * i + 2 * a, positions, out_colors);
+      segment(origin, origin + s * (*R)[a], colors.rgba[a], kTriadVertices * i + 2 * a, positions, out_colors);
   }
+  return Status();
 }
 
 void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
@@ -103,10 +106,12 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
   }
 }
 
-void box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
-               const AxisColors& colors, float* positions, float* out_colors) {
+Status box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
+                 const AxisColors& colors, float* positions, float* out_colors) {
   for (std::size_t i = 0; i < n; ++i) {
-    const mat3 R = rotation_of(quats + 4 * i, i, "quaternion");
+    const Result<mat3> rotation = rotation_of(quats + 4 * i, i, "quaternion");
+    if (!rotation.ok()) return rotation.status();
+    const mat3& R = *rotation;
     const vec3 c = vec3_from(centers + 3 * i);
     const vec3 half = 0.5 * vec3_from(sizes + 3 * i);
     std::size_t v = kBoxVertices * i;
@@ -125,15 +130,18 @@ void box_lines(const double* centers, const double* quats, const double* sizes, 
         }
     }
   }
+  return Status();
 }
 
-void angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
-                            double dt, double scale, const float rgba[4], float* positions, float* out_colors) {
-  if (!(dt > 0.0)) throw std::invalid_argument("dt must be positive, got " + std::to_string(dt));
+Status angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
+                              double dt, double scale, const float rgba[4], float* positions, float* out_colors) {
+  if (!(dt > 0.0)) return Status(Code::invalid_argument, "dt must be positive, got " + std::to_string(dt));
   for (std::size_t i = 0; i < n; ++i) {
-    const quat q0 = unit_quat(before + 4 * i, i, "'before' quaternion");
-    const quat q1 = unit_quat(after + 4 * i, i, "'after' quaternion");
-    const vec3 omega = rotation_vector(q1 * glm::conjugate(q0)) / dt;
+    const Result<quat> q0 = unit_quat(before + 4 * i, i, "'before' quaternion");
+    if (!q0.ok()) return q0.status();
+    const Result<quat> q1 = unit_quat(after + 4 * i, i, "'after' quaternion");
+    if (!q1.ok()) return q1.status();
+    const vec3 omega = rotation_vector(*q1 * glm::conjugate(*q0)) / dt;
     const vec3 o = vec3_from(origins + 3 * i);
     const vec3 shaft = scale * omega;
     const vec3 tip = o + shaft;
@@ -147,10 +155,21 @@ void angular_velocity_lines(const double* origins, const double* before, const d
     segment(tip, tip + back + spread, rgba, v + 2, positions, out_colors);
     segment(tip, tip + back - spread, rgba, v + 4, positions, out_colors);
   }
+  return Status();
 }
 
-void line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
-                int* out_quads) {
+Status check_line_tubes(double radius, int sides) {
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    return Status(Code::invalid_argument, "radius must be positive, got " + std::to_string(radius));
+  if (sides < 3 || sides > 64)
+    return Status(Code::invalid_argument, "sides must be in 3..64, got " + std::to_string(sides));
+  return Status();
+}
+
+Status line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
+                  int* out_quads) {
+  Status checked = check_line_tubes(radius, sides);
+  if (!checked.ok()) return checked;
   const double two_pi = 6.283185307179586;
   for (std::size_t s = 0; s < segments; ++s) {
     const vec3 a(positions[6 * s], positions[6 * s + 1], positions[6 * s + 2]);
@@ -180,6 +199,7 @@ void line_tubes(const float* positions, std::size_t segments, double radius, int
       q[3] = static_cast<int>(base + sides + k);
     }
   }
+  return Status();
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

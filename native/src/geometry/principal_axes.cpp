@@ -4,12 +4,13 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/math/quat.hpp"
 #include "numeric.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 namespace {
 
 using detail::binary_exponent;
@@ -37,7 +38,17 @@ std::array<double, K> block_sums(std::size_t n, const Terms& terms) {
 
 }  // namespace
 
-PrincipalAxes principal_axes(const double* points, const double* weights, std::size_t n) {
+Result<PrincipalAxes> principal_axes(const double* points, const double* weights, std::size_t n) {
+  if (n == 0) return Status(Code::invalid_argument, "no points");
+  if (weights) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (weights[i] < 0.0)
+        return Status(Code::invalid_argument, "argument 'weights' has a negative value at " + std::to_string(i));
+      sum += weights[i];
+    }
+    if (!(sum > 0.0)) return Status(Code::invalid_argument, "argument 'weights' sums to zero");
+  }
   PrincipalAxes out;
   // Deviations from a provisional center, the bounding-box center, at unit
   // size: a plain sum of raw coordinates far from the origin loses the digits
@@ -103,14 +114,14 @@ PrincipalAxes principal_axes(const double* points, const double* weights, std::s
   cov[1][2] = cov[2][1] = c[4] / W;
   cov[2][0] = cov[0][2] = c[5] / W;
 
-  const Eigen3 eig = diagonalize(cov);
+  const math::Eigen3 eig = math::diagonalize(cov);
   out.orientation = eig.orientation;
   // Back to length^2: inf where the variance itself is beyond the doubles.
   out.variances = vec3(std::ldexp(eig.values.x, 2 * e), std::ldexp(eig.values.y, 2 * e),
                        std::ldexp(eig.values.z, 2 * e));
 
   // The box of all points (whatever their weight), about ref.
-  const mat3 R = matrix_from_quat(eig.orientation);
+  const mat3 R = math::matrix_from_quat(eig.orientation);
   const mat3 Rt = glm::transpose(R);
   vec3 blo(std::numeric_limits<double>::infinity());
   vec3 bhi(-std::numeric_limits<double>::infinity());
@@ -124,4 +135,4 @@ PrincipalAxes principal_axes(const double* points, const double* weights, std::s
   return out;
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

@@ -6,7 +6,7 @@
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 constexpr int kMaxRotations = 64;
@@ -118,4 +118,4 @@ Eigen3 diagonalize(const mat3& S_in) {
   return out;
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -5,17 +5,21 @@
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
-bool dq_blend(const DualQuat* dqs, const double* w, std::size_t n, DualQuat* out) {
-  if (n == 0) return false;
+namespace {
+Status cancelled() { return Status(Code::degenerate, "the blend has a zero real part (weights cancel)"); }
+}  // namespace
+
+Result<DualQuat> dq_blend(const DualQuat* dqs, const double* w, std::size_t n) {
+  if (n == 0) return cancelled();
   std::size_t pivot = 0;
   double top = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (w[i] > w[pivot]) pivot = i;
     top = std::max(top, std::abs(w[i]));
   }
-  if (!(top > 0.0)) return false;
+  if (!(top > 0.0)) return cancelled();
   // The blend does not depend on the weights' scale: bring them near 1 by a
   // power of two (exact, so ordinary weights give the same bits), so tiny or
   // huge ones neither underflow nor overflow the sums.
@@ -34,9 +38,8 @@ bool dq_blend(const DualQuat* dqs, const double* w, std::size_t n, DualQuat* out
     du += s * u;
   }
   const DualQuat sum{r, du};
-  if (!quat_is_nonzero(r)) return false;
-  *out = dq_normalize(sum);
-  return true;
+  if (!quat_is_nonzero(r)) return cancelled();
+  return dq_normalize(sum);
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -5,7 +5,7 @@
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 DualQuat dq_from_transform(const quat& q_in, const vec3& t) {
   const quat q = quat_normalize(q_in);
@@ -40,4 +40,4 @@ vec3 dq_apply(const DualQuat& d_in, const vec3& p) {
   return quat_rotate(d.real, p) + dq_translation(d);
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

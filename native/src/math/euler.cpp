@@ -3,8 +3,9 @@
 #include <cmath>
 
 #include "rotkit/math/quat.hpp"
+#include "rotkit/parallel.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -19,12 +20,12 @@ struct OrderInfo {
 
 OrderInfo info(EulerOrder o) {
   switch (o) {
-    case EulerOrder::XYZ: return {0, 1, 2, false};
-    case EulerOrder::XZY: return {0, 2, 1, true};
-    case EulerOrder::YXZ: return {1, 0, 2, true};
-    case EulerOrder::YZX: return {1, 2, 0, false};
-    case EulerOrder::ZXY: return {2, 0, 1, false};
-    case EulerOrder::ZYX: return {2, 1, 0, true};
+    case EulerOrder::xyz: return {0, 1, 2, false};
+    case EulerOrder::xzy: return {0, 2, 1, true};
+    case EulerOrder::yxz: return {1, 0, 2, true};
+    case EulerOrder::yzx: return {1, 2, 0, false};
+    case EulerOrder::zxy: return {2, 0, 1, false};
+    case EulerOrder::zyx: return {2, 1, 0, true};
   }
   return {0, 1, 2, false};
 }
@@ -109,14 +110,11 @@ void make_compatible(vec3& e, const vec3& old) {
 
 }  // namespace
 
-bool parse_euler_order(const std::string& name, EulerOrder* order) {
+Result<EulerOrder> parse_euler_order(const std::string& name) {
   static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
   for (int n = 0; n < 6; ++n)
-    if (name == names[n]) {
-      *order = static_cast<EulerOrder>(n);
-      return true;
-    }
-  return false;
+    if (name == names[n]) return static_cast<EulerOrder>(n);
+  return Status(Code::invalid_argument, "order must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '" + name + "'");
 }
 
 quat quat_from_euler(const vec3& e, EulerOrder o) {
@@ -149,4 +147,34 @@ vec3 euler_pick_compatible(vec3 e1, vec3 e2, const vec3& previous) {
   return l1(e1 - previous) > l1(e2 - previous) ? e2 : e1;
 }
 
-}  // namespace rotkit
+Status euler_solutions_from_quats(const double* q, std::size_t count, EulerOrder order, double* first,
+                                  double* second) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!quat_is_nonzero(quat_from_wxyz(q + 4 * i)))
+      return Status(Code::degenerate, "argument 'q' has a zero quaternion (norm 0), which is no rotation, at element " +
+                                          std::to_string(i));
+  split_in_two(count, kParallelItems, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      vec3 e2;
+      vec3_to(euler_solutions_from_quat(quat_from_wxyz(q + 4 * i), order, &e2), first + 3 * i);
+      vec3_to(e2, second + 3 * i);
+    }
+  });
+  return Status();
+}
+
+void euler_unwrap(const double* first, const double* second, std::size_t n, const double* start, double* out) {
+  vec3 prev;
+  for (std::size_t i = 0; i < n; ++i) {
+    const vec3 e1 = vec3_from(first + 3 * i), e2 = vec3_from(second + 3 * i);
+    vec3 e;
+    if (i == 0 && !start)
+      e = l1(e1) > l1(e2) ? e2 : e1;  // as euler_from_quat
+    else
+      e = euler_pick_compatible(e1, e2, i == 0 ? vec3_from(start) : prev);
+    vec3_to(e, out + 3 * i);
+    prev = e;
+  }
+}
+
+}  // namespace rotkit::math

@@ -4,39 +4,32 @@
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
-MatrixIssue quat_from_matrix_any(const mat3& M, quat* q) {
+Result<quat> quat_from_matrix_any(const mat3& M) {
   if (orthonormality_error(M) <= kOrthonormalTolerance) {
-    if (glm::determinant(M) < 0.0) return MatrixIssue::reflection;
-    *q = quat_from_matrix(M);
-    return MatrixIssue::ok;
+    if (glm::determinant(M) < 0.0) return Status(Code::reflection);
+    return quat_from_matrix(M);
   }
-  mat3 R;
-  const MatrixIssue issue = nearest_rotation(M, &R);
-  if (issue == MatrixIssue::ok) *q = quat_from_matrix(R);
-  return issue;
+  const Result<mat3> R = nearest_rotation(M);
+  if (!R.ok()) return R.status();
+  return quat_from_matrix(*R);
 }
 
-AffineIssue check_affine(const mat4& M) {
+Status check_affine(const mat4& M) {
   // Row 3 is M[c][3].
   if (std::abs(M[0][3]) > 1e-12 || std::abs(M[1][3]) > 1e-12 || std::abs(M[2][3]) > 1e-12 ||
       std::abs(M[3][3] - 1.0) > 1e-12)
-    return AffineIssue::not_affine;
-  return AffineIssue::ok;
+    return Status(Code::not_affine);
+  return Status();
 }
 
-AffineIssue dq_from_matrix(const mat4& M, DualQuat* d) {
-  const AffineIssue a = check_affine(M);
-  if (a != AffineIssue::ok) return a;
-  quat q;
-  switch (quat_from_matrix_any(mat3(M), &q)) {
-    case MatrixIssue::singular: return AffineIssue::singular;
-    case MatrixIssue::reflection: return AffineIssue::reflection;
-    case MatrixIssue::ok: break;
-  }
-  *d = dq_from_transform(q, vec3(M[3]));
-  return AffineIssue::ok;
+Result<DualQuat> dq_from_matrix(const mat4& M) {
+  Status affine = check_affine(M);
+  if (!affine.ok()) return affine;
+  const Result<quat> q = quat_from_matrix_any(mat3(M));
+  if (!q.ok()) return q.status();
+  return dq_from_transform(*q, vec3(M[3]));
 }
 
 mat4 matrix_from_dq(const DualQuat& d_in) {
@@ -48,4 +41,4 @@ mat4 matrix_from_dq(const DualQuat& d_in) {
   return M;
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 double frobenius(const mat3& m) {
@@ -25,7 +25,7 @@ double orthonormality_error(const mat3& M) {
 
 namespace {
 
-// The numerical rank and the sign of det X (|X|_F = 1): a QR factorization
+// det X (|X|_F = 1), or singular or reflection: a QR factorization
 // with column pivoting (Gram-Schmidt, each projection taken twice), det X =
 // sign * r11 r22 r33. |r33| is within a small factor of the smallest singular
 // value and known to a few ulps of r11, so its sign is reliable while |r33| is
@@ -33,7 +33,7 @@ namespace {
 // ulps of |X|^3 = 1, so a threshold on it must sit far above 1e-16, and then
 // rejects well-conditioned matrices with one large scale: diag(1e7, 1, 1)
 // scaled to |X|_F = 1 has det X = 1e-14.)
-MatrixIssue rank_and_sign(const mat3& X, double* det) {
+Result<double> rank_and_sign(const mat3& X) {
   vec3 c[3] = {X[0], X[1], X[2]};
   bool flip = false;
   auto pivot = [&](int from) {
@@ -47,20 +47,21 @@ MatrixIssue rank_and_sign(const mat3& X, double* det) {
   };
   pivot(0);
   const double r11 = glm::length(c[0]);
-  if (!(r11 > 0.0)) return MatrixIssue::singular;
+  if (!(r11 > 0.0)) return Status(Code::singular);
   const vec3 q1 = c[0] / r11;
   for (int j = 1; j < 3; ++j)
     for (int pass = 0; pass < 2; ++pass) c[j] -= glm::dot(q1, c[j]) * q1;
   pivot(1);
   const double r22 = glm::length(c[1]);
-  if (!(r22 > 1e-13 * r11)) return MatrixIssue::singular;
+  if (!(r22 > 1e-13 * r11)) return Status(Code::singular);
   const vec3 q2 = c[1] / r22;
   for (int pass = 0; pass < 2; ++pass) c[2] -= glm::dot(q2, c[2]) * q2 + glm::dot(q1, c[2]) * q1;
   const double r33 = glm::dot(glm::cross(q1, q2), c[2]);
   // Rank below 3 to working precision (cond >~ 1e13): the sign is noise.
-  if (!(std::abs(r33) > 1e-13 * r11)) return MatrixIssue::singular;
-  *det = (flip ? -1.0 : 1.0) * r11 * r22 * r33;
-  return *det < 0.0 ? MatrixIssue::reflection : MatrixIssue::ok;
+  if (!(std::abs(r33) > 1e-13 * r11)) return Status(Code::singular);
+  const double det = (flip ? -1.0 : 1.0) * r11 * r22 * r33;
+  if (det < 0.0) return Status(Code::reflection);
+  return det;
 }
 
 // det(X) X^-T, column by column.
@@ -68,18 +69,18 @@ mat3 cofactors(const mat3& X) { return mat3(glm::cross(X[1], X[2]), glm::cross(X
 
 }  // namespace
 
-MatrixIssue nearest_rotation(const mat3& M, mat3* R) {
+Result<mat3> nearest_rotation(const mat3& M) {
   // Scaled by the largest entry first: |M|_F itself overflows past ~1e154
   // and underflows below ~1e-154.
   double top = 0.0;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) top = std::max(top, std::abs(M[c][r]));
-  if (!(top > 0.0) || !std::isfinite(top)) return MatrixIssue::singular;
+  if (!(top > 0.0) || !std::isfinite(top)) return Status(Code::singular);
   mat3 X = M / top;
   X /= frobenius(X);
-  double det = 0.0;
-  const MatrixIssue issue = rank_and_sign(X, &det);
-  if (issue != MatrixIssue::ok) return issue;
+  const Result<double> checked = rank_and_sign(X);
+  if (!checked.ok()) return checked.status();
+  const double det = *checked;
   for (int it = 0; it < 40; ++it) {
     // The first step with the determinant whose sign is known (the cofactor
     // one can have the wrong sign when X is ill-conditioned); after it the
@@ -96,8 +97,7 @@ MatrixIssue nearest_rotation(const mat3& M, mat3* R) {
   }
   // One unscaled step to land on the orthonormal factor to rounding.
   X = 0.5 * (X + glm::transpose(glm::inverse(X)));
-  *R = X;
-  return MatrixIssue::ok;
+  return X;
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -4,7 +4,7 @@
 #include <cfloat>
 #include <cmath>
 
-namespace rotkit {
+namespace rotkit::math {
 
 quat quat_unit_scaled(const quat& q, int* e) {
   const double m = std::max(std::max(std::abs(q.w), std::abs(q.x)), std::max(std::abs(q.y), std::abs(q.z)));
@@ -124,4 +124,4 @@ double quat_angle(const quat& a_in, const quat& b_in) {
   return 4.0 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -6,7 +6,7 @@
 #include "rotkit/math/quat.hpp"
 #include "rotkit/math/series.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 quat quat_log(const quat& q_in) {
   // At unit size (an exact power of two) where |q| itself would overflow: ln|q| = ln|t| + e ln 2,
@@ -29,4 +29,4 @@ quat quat_exp(const quat& p) {
   return quat(e * std::cos(s), f * p.x, f * p.y, f * p.z);
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

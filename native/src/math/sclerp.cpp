@@ -2,7 +2,7 @@
 
 #include "rotkit/math/screw.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 DualQuat dq_sclerp(const DualQuat& a_in, const DualQuat& b_in, double t) {
   const DualQuat a = dq_normalize(a_in);
@@ -13,4 +13,4 @@ DualQuat dq_sclerp(const DualQuat& a_in, const DualQuat& b_in, double t) {
   return dq_mul(a, dq_pow(dq_mul(dq_conj(a), b), t));
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -6,7 +6,7 @@
 #include "rotkit/math/quat.hpp"
 #include "rotkit/math/series.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 namespace {
 
 // A unit dq with real w >= 0, split into what every screw formula needs.
@@ -78,4 +78,4 @@ DualQuat dq_pow(const DualQuat& d, double t) {
   return {r, 0.5 * (quat(0.0, tt.x, tt.y, tt.z) * r)};
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

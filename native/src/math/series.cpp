@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace rotkit {
+namespace rotkit::math {
 
 double sinc(double x) {
   const double x2 = x * x;
@@ -21,4 +21,4 @@ double atan2_over(double s, double c) {
   return std::atan2(s, c) / s;
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

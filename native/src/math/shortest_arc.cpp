@@ -5,7 +5,7 @@
 
 #include "rotkit/math/quat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 quat quat_between(const vec3& v0, const vec3& v1) {
   const vec3 u0 = vec_normalize(v0), u1 = vec_normalize(v1);
@@ -38,4 +38,4 @@ void swing_twist(const quat& q_in, const vec3& axis, quat* swing, quat* twist) {
   *swing = q * glm::conjugate(*twist);
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

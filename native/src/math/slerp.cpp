@@ -5,7 +5,7 @@
 #include "rotkit/math/quat.hpp"
 #include "rotkit/math/series.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 quat quat_slerp(const quat& a_in, const quat& b_in, double t) {
   const quat a = quat_normalize(a_in);
@@ -35,4 +35,4 @@ void quat_continuity(quat* q, std::size_t n) {
     if (glm::dot(q[i - 1], q[i]) < 0.0) q[i] = -q[i];
 }
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -1,7 +1,6 @@
 #include "rotkit/subdiv/limit.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
@@ -9,7 +8,7 @@
 
 #include "topology.hpp"
 
-namespace rotkit {
+namespace rotkit::subdiv {
 
 using namespace OpenSubdiv;
 
@@ -38,16 +37,23 @@ struct LimitSurface::Impl {
   }
 };
 
-LimitSurface::LimitSurface(const PolyMesh& mesh, int approx_level) : impl_(std::make_unique<Impl>()) {
+Result<LimitSurface> LimitSurface::create(const PolyMesh& mesh, int approx_level) {
   if (approx_level < 1 || approx_level > 10)
-    throw std::invalid_argument("approx_level must be in 1..10, got " + std::to_string(approx_level));
-  detail::validate_poly_mesh(mesh);
-  impl_->points.assign(mesh.vertices, mesh.vertices + 3 * mesh.num_vertices);
-  impl_->refiner = detail::create_refiner(mesh);
+    return Status(Code::invalid_argument, "approx_level must be in 1..10, got " + std::to_string(approx_level));
+  Status valid = detail::validate_poly_mesh(mesh);
+  if (!valid.ok()) return valid;
+  auto impl = std::make_unique<Impl>();
+  impl->points.assign(mesh.vertices, mesh.vertices + 3 * mesh.num_vertices);
+  Result<std::unique_ptr<Far::TopologyRefiner>> refiner = detail::create_refiner(mesh);
+  if (!refiner.ok()) return refiner.status();
+  impl->refiner = std::move(*refiner);
   Bfr::SurfaceFactory::Options options;
   options.SetApproxLevelSmooth(approx_level);
-  impl_->factory = std::make_unique<Bfr::RefinerSurfaceFactory<>>(*impl_->refiner, options);
+  impl->factory = std::make_unique<Bfr::RefinerSurfaceFactory<>>(*impl->refiner, options);
+  return LimitSurface(std::move(impl));
 }
+
+LimitSurface::LimitSurface(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 LimitSurface::~LimitSurface() = default;
 LimitSurface::LimitSurface(LimitSurface&&) noexcept = default;
@@ -60,21 +66,22 @@ bool LimitSurface::has_limit(int face) const {
   return impl_->factory->FaceHasLimitSurface(face);
 }
 
-void LimitSurface::evaluate(int face, double u, double v, double P[3], double Du[3], double Dv[3]) const {
+Status LimitSurface::evaluate(int face, double u, double v, double P[3], double Du[3], double Dv[3]) const {
   if (face < 0 || static_cast<std::size_t>(face) >= num_faces())
-    throw std::invalid_argument("face " + std::to_string(face) + " is out of range for " +
-                                std::to_string(num_faces()) + " faces");
+    return Status(Code::out_of_range, "face " + std::to_string(face) + " is out of range for " +
+                                          std::to_string(num_faces()) + " faces");
   Bfr::Surface<double> surface;
   std::vector<double> patch;
   if (!impl_->prepare(face, surface, patch))
-    throw std::invalid_argument("face " + std::to_string(face) + " has no limit surface");
+    return Status(Code::bad_topology, "face " + std::to_string(face) + " has no limit surface");
   const double uv[2] = {u, v};
   surface.Evaluate(uv, patch.data(), Bfr::Surface<double>::PointDescriptor(3), P, Du, Dv);
+  return Status();
 }
 
-LimitFrames LimitSurface::grid_frames(int density) const {
+Result<LimitFrames> LimitSurface::grid_frames(int density) const {
   if (density < 1 || density > 64)
-    throw std::invalid_argument("density must be in 1..64, got " + std::to_string(density));
+    return Status(Code::invalid_argument, "density must be in 1..64, got " + std::to_string(density));
   LimitFrames out;
   Bfr::Surface<double> surface;
   std::vector<double> patch;
@@ -104,6 +111,10 @@ LimitFrames LimitSurface::grid_frames(int density) const {
   return out;
 }
 
-LimitFrames limit_frames(const PolyMesh& mesh, int density) { return LimitSurface(mesh).grid_frames(density); }
+Result<LimitFrames> limit_frames(const PolyMesh& mesh, int density) {
+  const Result<LimitSurface> surface = LimitSurface::create(mesh);
+  if (!surface.ok()) return surface.status();
+  return surface->grid_frames(density);
+}
 
-}  // namespace rotkit
+}  // namespace rotkit::subdiv

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <opensubdiv/far/primvarRefiner.h>
@@ -10,7 +11,7 @@
 
 #include "topology.hpp"
 
-namespace rotkit {
+namespace rotkit::subdiv {
 namespace {
 
 using namespace OpenSubdiv;
@@ -63,19 +64,21 @@ int limit_level(const PolyMesh& mesh, int level) {
   return reached;
 }
 
-QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
-  if (level < 0 || level > 8)
-    throw std::invalid_argument("level must be in 0..8, got " + std::to_string(level));
-  detail::validate_poly_mesh(mesh);
+Result<QuadMesh> subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
+  if (level < 0 || level > 8) return Status(Code::invalid_argument, "level must be in 0..8, got " + std::to_string(level));
+  Status valid = detail::validate_poly_mesh(mesh);
+  if (!valid.ok()) return valid;
   // Level 0 is the cage itself, and the result holds quads only: a cage with another face cannot be
   // returned whole, and dropping that face would leave a hole (an open mesh for mass_properties).
   if (level == 0)
     for (std::size_t f = 0; f < mesh.num_faces; ++f)
       if (mesh.face_sizes[f] != 4)
-        throw std::invalid_argument("level 0 returns the cage's faces as quads, but face " +
-                                    std::to_string(f) + " has " + std::to_string(mesh.face_sizes[f]) +
-                                    " corners; use level >= 1 (it splits an n-gon into n quads)");
-  std::unique_ptr<Far::TopologyRefiner> refiner = detail::create_refiner(mesh);
+        return Status(Code::invalid_argument, "level 0 returns the cage's faces as quads, but face " +
+                                                  std::to_string(f) + " has " + std::to_string(mesh.face_sizes[f]) +
+                                                  " corners; use level >= 1 (it splits an n-gon into n quads)");
+  Result<std::unique_ptr<Far::TopologyRefiner>> created = detail::create_refiner(mesh);
+  if (!created.ok()) return created.status();
+  std::unique_ptr<Far::TopologyRefiner> refiner = std::move(*created);
   const int deepest = limit ? limit_level(mesh, level) : level;
   Far::TopologyRefiner::UniformOptions options(deepest);
   options.fullTopologyInLastLevel = limit;  // PrimvarRefiner::Limit needs the last level's full topology
@@ -112,8 +115,21 @@ QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
   return out;
 }
 
+Result<std::vector<float>> sharpness_from_creases(const double* creases, std::size_t n) {
+  std::vector<float> sharpness(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c = creases[i];
+    if (!(c >= 0.0 && c <= 1.0))
+      return Status(Code::invalid_argument,
+                    "argument 'creases' must be within [0, 1] (Blender's edge crease), got " + std::to_string(c) +
+                        " at index " + std::to_string(i));
+    sharpness[i] = crease_to_sharpness(static_cast<float>(c));
+  }
+  return sharpness;
+}
+
 #define ROTKIT_STR2(x) #x
 #define ROTKIT_STR(x) ROTKIT_STR2(x)
 const char* opensubdiv_version() { return ROTKIT_STR(OPENSUBDIV_VERSION); }
 
-}  // namespace rotkit
+}  // namespace rotkit::subdiv

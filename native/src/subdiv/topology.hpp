@@ -6,15 +6,16 @@
 
 #include <opensubdiv/far/topologyRefiner.h>
 
+#include "rotkit/status.hpp"
 #include "rotkit/subdiv/refine.hpp"
 
-namespace rotkit::detail {
+namespace rotkit::subdiv::detail {
 
-// Throws std::invalid_argument naming the first problem (sizes, index ranges).
-void validate_poly_mesh(const PolyMesh& mesh);
+// The first problem of the cage (sizes, index ranges), or ok.
+Status validate_poly_mesh(const PolyMesh& mesh);
 
 // An unrefined Catmull-Clark refiner of a validated cage, boundaries
-// interpolating edges. Throws std::invalid_argument if OpenSubdiv rejects it.
-std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> create_refiner(const PolyMesh& mesh);
+// interpolating edges. Code::bad_topology if OpenSubdiv rejects it.
+Result<std::unique_ptr<OpenSubdiv::Far::TopologyRefiner>> create_refiner(const PolyMesh& mesh);
 
-}  // namespace rotkit::detail
+}  // namespace rotkit::subdiv::detail

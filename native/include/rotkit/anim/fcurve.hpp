@@ -7,13 +7,16 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
-namespace rotkit {
+#include "rotkit/status.hpp"
+
+namespace rotkit::anim {
 
 // Blender's Keyframe.interpolation values as foreach_get returns them (DNA values).
-enum class Interp : int { Constant = 0, Linear = 1, Bezier = 2 };
+enum class Interp : int { constant = 0, linear = 1, bezier = 2 };
 
-enum class Extrapolation : int { Constant = 0, Linear = 1 };
+enum class Extrapolation : int { constant = 0, linear = 1 };
 
 // One F-curve's keyframes, all arrays #K long (points as (frame, value) pairs).
 struct FCurveKeys {
@@ -22,7 +25,7 @@ struct FCurveKeys {
   const double* handle_right = nullptr;  // #K by 2
   const int* interpolation = nullptr;    // #K, the mode of the segment starting at each key
   std::size_t count = 0;
-  Extrapolation extrapolation = Extrapolation::Constant;
+  Extrapolation extrapolation = Extrapolation::constant;
 };
 
 // True when every segment uses a mode this evaluator implements.
@@ -34,4 +37,22 @@ double fcurve_evaluate(const FCurveKeys& keys, double frame);
 // Values at #M frames, ascending or not, into out (#M).
 void fcurve_sample(const FCurveKeys& keys, const double* frames, std::size_t m, double* out);
 
-}  // namespace rotkit
+// #C curves whose keys are concatenated in order (#K keys in all), as Blender's
+// foreach_get gives them, checked and cut into one FCurveKeys view per curve.
+// co, handle_left, handle_right  #K by 2 (frame, value)
+// interpolation                  #K Interp values
+// key_counts                     #C keys per curve, summing to #K
+// extrapolation                  #C Extrapolation values
+// Code::invalid_argument naming the first problem, curve by curve: no keys or
+// a negative count, counts past #K, an extrapolation other than 0 or 1, keys
+// out of order, a mode fcurve_supported refuses; then counts short of #K.
+Result<std::vector<FCurveKeys>> fcurves_from_arrays(const double* co, const double* handle_left,
+                                                    const double* handle_right, const int* interpolation,
+                                                    std::size_t num_keys, const int* key_counts,
+                                                    const int* extrapolation, std::size_t num_curves);
+
+// Every curve at the same #M frames: curve i's values into out[i * m .. (i + 1) * m).
+// The frames are split over two threads from kParallelItems curve-frames on.
+void fcurves_sample(const std::vector<FCurveKeys>& curves, const double* frames, std::size_t m, double* out);
+
+}  // namespace rotkit::anim

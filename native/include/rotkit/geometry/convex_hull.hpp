@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace rotkit {
+#include "rotkit/status.hpp"
+
+namespace rotkit::geometry {
 
 // points  #N by 3 row-major positions (finite)
 // Returns the hull as #H by 3 vertex indices into points (flattened, 3 per
@@ -16,9 +18,9 @@ namespace rotkit {
 // bounding-box diagonal) may be left out of it. The result does not depend on
 // the scale or position of the points: they are taken about their bounding-box
 // center and brought to unit size by a power of two (exact) first.
-// Throws std::invalid_argument when the points are (nearly) coincident,
-// collinear or coplanar (the hull has no volume), or when the construction
-// breaks down numerically (a non-simple horizon).
-std::vector<std::int32_t> convex_hull(const double* points, std::size_t n);
+// Code::degenerate when there are fewer than 4 points, when they are (nearly)
+// coincident, collinear or coplanar (the hull has no volume), or when the
+// construction breaks down numerically (a non-simple horizon).
+Result<std::vector<std::int32_t>> convex_hull(const double* points, std::size_t n);
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

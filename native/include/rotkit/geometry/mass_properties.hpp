@@ -5,13 +5,14 @@
 // Integration is exact for the polyhedron (signed tetrahedra against a
 // reference point, i.e. the divergence theorem), done about the center of the
 // vertices' bounding box, never the world origin, so a mesh far away loses no
-// precision (DESIGN trap 7). Sums run in blocks of plain additions folded into
+// precision (the numerical trap "mass properties about the world origin" in
+// DESIGN.md). Sums run in blocks of plain additions folded into
 // Neumaier-compensated totals: the rounding error does not grow with the
 // triangle count.
 //
 // Modes (MuJoCo's vocabulary):
 //   exact   the closed, consistently oriented solid the triangles bound.
-//           An open, misoriented or non-manifold mesh is an error (MeshError)
+//           An open, misoriented or non-manifold mesh is Code::unsuitable_mesh,
 //           naming the problem and suggesting 'shell' or 'convex'. A closed
 //           mesh whose normals all point inwards (negative volume) is
 //           reported (diagnostics.inverted) and integrated as if flipped.
@@ -22,28 +23,14 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "rotkit/conventions.hpp"
+#include "rotkit/status.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 
 enum class MassMode { exact, shell, convex };
-
-// A mesh that cannot give the requested mass properties (open, misoriented,
-// zero volume, ...). what() names the problem and what to use instead.
-class MeshError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-
-// A vertex coordinate that is NaN or infinite; what() names the first one.
-class NonFiniteError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 // Topology and geometry checks of a triangle mesh. Triangles that repeat a
 // vertex index are counted as degenerate and left out of the edge counts.
@@ -77,26 +64,47 @@ struct MassProperties {
   MeshDiagnostics diagnostics;     // of the input triangles
 };
 
-// vertices   #V by 3 row-major positions (checked here: NonFiniteError for NaN or inf)
-// triangles  #T by 3 row-major vertex indices (checked here: std::invalid_argument when out of range)
-// density    mass per unit volume (shell: per unit area), > 0
-// Throws MeshError when the mode cannot be applied to this mesh.
-MassProperties mass_properties(const double* vertices, std::size_t num_vertices, const std::int32_t* triangles,
-                               std::size_t num_triangles, double density = 1.0, MassMode mode = MassMode::exact);
-MassProperties mass_properties(const double* vertices, std::size_t num_vertices, const std::int64_t* triangles,
-                               std::size_t num_triangles, double density = 1.0, MassMode mode = MassMode::exact);
+// vertices   #V by 3 row-major positions, at least one (checked here:
+//            Code::non_finite naming the first NaN or inf)
+// triangles  #T by 3 row-major vertex indices (checked here: Code::out_of_range
+//            naming the first out of range, as triangle_index_error)
+// density    mass per unit volume (shell: per unit area): check_density
+// Code::unsuitable_mesh when the mode cannot be applied to this mesh (no
+// triangles, open, misoriented, zero volume or area, no convex hull), naming
+// the problem; Code::invalid_argument for no vertices or a bad density,
+// Code::overflow for coordinates or a density too large for the sums.
+Result<MassProperties> mass_properties(const double* vertices, std::size_t num_vertices,
+                                       const std::int32_t* triangles, std::size_t num_triangles, double density = 1.0,
+                                       MassMode mode = MassMode::exact);
+Result<MassProperties> mass_properties(const double* vertices, std::size_t num_vertices,
+                                       const std::int64_t* triangles, std::size_t num_triangles, double density = 1.0,
+                                       MassMode mode = MassMode::exact);
 
-// The checks alone (same arguments as mass_properties).
-MeshDiagnostics mesh_diagnostics(const double* vertices, std::size_t num_vertices, const std::int32_t* triangles,
-                                 std::size_t num_triangles);
-MeshDiagnostics mesh_diagnostics(const double* vertices, std::size_t num_vertices, const std::int64_t* triangles,
-                                 std::size_t num_triangles);
+// The checks alone (same arguments and errors as mass_properties, less the mode's).
+Result<MeshDiagnostics> mesh_diagnostics(const double* vertices, std::size_t num_vertices,
+                                         const std::int32_t* triangles, std::size_t num_triangles);
+Result<MeshDiagnostics> mesh_diagnostics(const double* vertices, std::size_t num_vertices,
+                                         const std::int64_t* triangles, std::size_t num_triangles);
 
-// The equivalent box of mass m and principal moments I (descending): full
-// side lengths, s_i^2 = 6/m (I_j + I_k - I_i); negative squares are set to 0
-// and reported in *clamped (may be null).
-vec3 inertia_box_size(double mass, const vec3& principal_moments, bool* clamped = nullptr);
+// Code::invalid_argument unless density is positive and finite.
+Status check_density(double density);
 
+// The Code::out_of_range error of index `value` at flat position `position`
+// of the triangles (triangle position / 3, corner position % 3) for
+// num_vertices vertices: what mass_properties returns for one, for callers
+// that find it first (an unsigned index the int64 view cannot hold).
+Status triangle_index_error(std::size_t position, std::uint64_t value, std::size_t num_vertices);
+
+// The solid box with mass m and principal moments I (descending): full side
+// lengths along the principal axes, s_i^2 = 6/m (I_j + I_k - I_i).
+struct InertiaBox {
+  vec3 size{0.0};
+  bool clamped = false;  // some s_i^2 was negative beyond rounding (no solid box has these moments): set to 0
+};
+InertiaBox inertia_box(double mass, const vec3& principal_moments);
+
+// "exact", "shell" or "convex", and back (Code::invalid_argument for another name).
 const char* mass_mode_name(MassMode mode);
+Result<MassMode> parse_mass_mode(const std::string& name);
 
-}  // namespace rotkit
+}  // namespace rotkit::geometry

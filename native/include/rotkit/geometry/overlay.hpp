@@ -11,8 +11,9 @@
 #include <cstddef>
 
 #include "rotkit/conventions.hpp"
+#include "rotkit/status.hpp"
 
-namespace rotkit {
+namespace rotkit::geometry {
 
 // RGBA per local axis: rgba[0] for X, [1] for Y, [2] for Z.
 struct AxisColors {
@@ -49,9 +50,9 @@ void triad_lines_from_matrices(const double* matrices, std::size_t n, Strided si
 
 // Triads from positions and rotations.
 // origins  #N by 3;  quats  #N by 4 [w, x, y, z] (normalized here);  sizes in world units.
-// Throws std::invalid_argument naming the element if a quaternion has zero length.
-void triad_lines_from_quats(const double* origins, const double* quats, std::size_t n, Strided sizes,
-                            const AxisColors& colors, float* positions, float* out_colors);
+// Code::degenerate naming the element if a quaternion has zero length.
+Status triad_lines_from_quats(const double* origins, const double* quats, std::size_t n, Strided sizes,
+                              const AxisColors& colors, float* positions, float* out_colors);
 
 // Tangent frames (Blender's MikkTSpace data, per face corner or per vertex).
 // points    #N by 3 frame origins
@@ -69,9 +70,9 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
 // lengths along the box's local X, Y, Z.
 // Writes kBoxVertices * N vertices: the 4 edges parallel to local X (in X's
 // color), then the 4 along Y, then the 4 along Z.
-// Throws std::invalid_argument naming the element if a quaternion has zero length.
-void box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
-               const AxisColors& colors, float* positions, float* out_colors);
+// Code::degenerate naming the element if a quaternion has zero length.
+Status box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,
+                 const AxisColors& colors, float* positions, float* out_colors);
 
 constexpr std::size_t kArrowVertices = 6;  // shaft + two head strokes
 
@@ -81,9 +82,10 @@ constexpr std::size_t kArrowVertices = 6;  // shaft + two head strokes
 // omega = log(after * before^-1) * 2 / dt (rad per time unit, world axes),
 // taking the shorter way round; the arrow runs from the origin to
 // origin + scale * omega with a head of two strokes, all in `rgba`.
-// Throws std::invalid_argument for dt <= 0 or a zero quaternion.
-void angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
-                            double dt, double scale, const float rgba[4], float* positions, float* out_colors);
+// Code::invalid_argument for dt <= 0, Code::degenerate naming the element of a
+// zero quaternion.
+Status angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
+                              double dt, double scale, const float rgba[4], float* positions, float* out_colors);
 
 // Thin tubes around line segments, for baking an overlay into renderable geometry.
 // positions  #2S by 3 floats: segment s runs from vertex 2s to vertex 2s + 1
@@ -92,7 +94,12 @@ void angular_velocity_lines(const double* origins, const double* before, const d
 // ring at the end) into out_vertices (#2S*sides by 3 floats) and sides quads
 // per segment into out_quads (#S*sides by 4 vertex indices), wound so their
 // normals point away from the axis. A zero-length segment gives a collapsed tube.
-void line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
-                int* out_quads);
+// check_line_tubes' errors, before anything is written (callers that size the
+// buffers by `sides` call it first).
+Status line_tubes(const float* positions, std::size_t segments, double radius, int sides, float* out_vertices,
+                  int* out_quads);
 
-}  // namespace rotkit
+// Code::invalid_argument unless radius is positive and finite and sides in 3..64.
+Status check_line_tubes(double radius, int sides);
+
+}  // namespace rotkit::geometry

@@ -5,7 +5,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 struct Eigen3 {
   quat orientation;  // unit, w >= 0; columns of R(orientation) are the eigenvectors
@@ -18,4 +18,4 @@ struct Eigen3 {
 // are fine: the axes are then any orthonormal basis of the eigenspace.
 Eigen3 diagonalize(const mat3& S);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

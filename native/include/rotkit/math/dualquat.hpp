@@ -5,7 +5,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 struct DualQuat {
   quat real{1.0, 0.0, 0.0, 0.0};  // rotation
@@ -41,4 +41,4 @@ vec3 dq_translation(const DualQuat& unit);
 // p' = R p + t of dq_normalize(d).
 vec3 dq_apply(const DualQuat& d, const vec3& p);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -6,16 +6,19 @@
 // first: 'XYZ' is R = Rz(z) Ry(y) Rx(x) (X first), 'ZYX' is R = Rx Ry Rz.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "rotkit/conventions.hpp"
+#include "rotkit/status.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
-enum class EulerOrder { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
+// Named as Blender spells the orders, in lower case: EulerOrder::xyz is 'XYZ'.
+enum class EulerOrder { xyz, xzy, yxz, yzx, zxy, zyx };
 
-// Parses "XYZ" ... "ZYX" (upper case, as Blender spells them); false otherwise.
-bool parse_euler_order(const std::string& name, EulerOrder* order);
+// Parses "XYZ" ... "ZYX" (upper case, as Blender spells them); Code::invalid_argument otherwise.
+Result<EulerOrder> parse_euler_order(const std::string& name);
 
 // Unit quaternion of the Euler rotation (product of the three axis rotations).
 quat quat_from_euler(const vec3& angles, EulerOrder order);
@@ -41,4 +44,25 @@ vec3 euler_solutions_from_quat(const quat& q, EulerOrder order, vec3* second);
 // of two solutions, the one closer to `previous` after each is moved toward it.
 vec3 euler_pick_compatible(vec3 first, vec3 second, const vec3& previous);
 
-}  // namespace rotkit
+// Euler angles along a sequence, continuous (no 2 pi jumps, no branch flips
+// between neighbours: what an F-curve needs), in the same two halves:
+//
+// 1. euler_solutions_from_quat of each of #count quaternions, split over two
+//    threads from kParallelItems on (the costly half).
+//    q_wxyz  #count by 4 [w, x, y, z], each normalized first
+//    first, second  #count by 3, the two solutions of each
+//    Code::degenerate, nothing written, if a quaternion is zero (fails
+//    quat_is_nonzero), naming the first by its element.
+Status euler_solutions_from_quats(const double* q_wxyz, std::size_t count, EulerOrder order, double* first,
+                                  double* second);
+
+// 2. The choice along one sequence of #n elements, in order: element 0 the
+//    solution with the smaller sum of |angles| (as euler_from_quat) or, with
+//    `start`, the one closer to start (as euler_from_quat_compatible); element
+//    i the one closer to element i - 1's choice.
+//    first, second  #n by 3 (from euler_solutions_from_quats)
+//    start          3 angles, or null
+//    out            #n by 3
+void euler_unwrap(const double* first, const double* second, std::size_t n, const double* start, double* out);
+
+}  // namespace rotkit::math

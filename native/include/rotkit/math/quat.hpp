@@ -6,7 +6,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 // Hamilton product a * b (applies b first). Not normalized.
 inline quat quat_mul(const quat& a, const quat& b) { return a * b; }
@@ -62,4 +62,4 @@ void axis_angle_from_quat(const quat& q, vec3* axis, double* angle);
 // (both normalized; insensitive to the sign of either). Uses atan2, not acos.
 double quat_angle(const quat& a, const quat& b);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

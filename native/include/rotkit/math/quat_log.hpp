@@ -4,7 +4,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 // log q = (ln |q|, atan2(|v|, w) v / |v|) for q = (w, v), q != 0. For a unit q
 // this is (0, (angle / 2) axis). Not canonicalized: log(-q) != log(q). A
@@ -14,4 +14,4 @@ quat quat_log(const quat& q);
 // exp p = e^a (cos |u|, sin(|u|) u / |u|) for p = (a, u); exact inverse of quat_log.
 quat quat_exp(const quat& p);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

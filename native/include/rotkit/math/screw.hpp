@@ -11,7 +11,7 @@
 
 #include "rotkit/math/dualquat.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 // Below this sin(angle / 2) a dq counts as a pure translation in screw_from_dq.
 constexpr double kScrewMinSinHalf = 1e-12;
@@ -37,4 +37,4 @@ DualQuat dq_from_screw(const Screw& s);
 // angle goes to 0 (pure translation: t * translation) and to pi.
 DualQuat dq_pow(const DualQuat& d, double t);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

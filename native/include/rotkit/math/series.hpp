@@ -1,7 +1,7 @@
 // Small-angle-safe trigonometric ratios (series near 0, never sin(x)/x at tiny x).
 #pragma once
 
-namespace rotkit {
+namespace rotkit::math {
 
 // sin(x) / x, 1 at x = 0 (Taylor series for |x| < 1e-3: error < 1e-20).
 double sinc(double x);
@@ -13,4 +13,4 @@ double sin_ratio(double t, double h);
 // quaternion (s = its length, c = w) to its log. 1 / c at s = 0 when c > 0.
 double atan2_over(double s, double c);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -4,7 +4,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 // Unit quaternion of the smallest rotation taking v0 / |v0| to v1 / |v1|
 // (|v0|, |v1| > 0). Angle atan2(|u0 x u1|, u0 . u1) (no acos, no 1 + dot), axis
@@ -19,4 +19,4 @@ quat quat_between(const vec3& v0, const vec3& v1);
 // perpendicular to a) twist is the identity.
 void swing_twist(const quat& q, const vec3& axis, quat* swing, quat* twist);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

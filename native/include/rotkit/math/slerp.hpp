@@ -6,7 +6,7 @@
 
 #include "rotkit/conventions.hpp"
 
-namespace rotkit {
+namespace rotkit::math {
 
 // Spherical linear interpolation of a / |a| and b / |b| on the short path
 // (b is replaced by -b when a . b < 0). The 4D angle is 2 atan2(|a - b|, |a + b|)
@@ -22,4 +22,4 @@ quat quat_nlerp(const quat& a, const quat& b, double t);
 // Flips signs along q[0..n-1] so that q[i-1] . q[i] >= 0 for all i (q[0] kept).
 void quat_continuity(quat* q, std::size_t n);
 
-}  // namespace rotkit
+}  // namespace rotkit::math

@@ -12,7 +12,7 @@
 
 #include "rotkit/subdiv/refine.hpp"
 
-namespace rotkit {
+namespace rotkit::subdiv {
 
 // Samples on the limit surface; #S samples, arrays row-major.
 struct LimitFrames {
@@ -33,13 +33,14 @@ constexpr int kDefaultLimitApproxLevel = 3;
 //
 // Near an irregular vertex the surface is approximated below approx_level by
 // Gregory patches, whose derivatives differ from finite differences of their
-// positions by ~1e-3 relative (numerical trap 11); a higher approx_level
-// shrinks that region by half per level.
+// positions by ~1e-3 relative (the OpenSubdiv approximation-level bias among
+// DESIGN.md's numerical traps); a higher approx_level shrinks that region by
+// half per level.
 class LimitSurface {
  public:
-  // Copies the cage; throws std::invalid_argument for bad topology or an
-  // approx_level outside 1..10.
-  explicit LimitSurface(const PolyMesh& mesh, int approx_level = kDefaultLimitApproxLevel);
+  // Copies the cage. Code::invalid_argument for an approx_level outside
+  // 1..10, the cage's first problem as subdivide_uniform's otherwise.
+  static Result<LimitSurface> create(const PolyMesh& mesh, int approx_level = kDefaultLimitApproxLevel);
   ~LimitSurface();
   LimitSurface(LimitSurface&&) noexcept;
   LimitSurface& operator=(LimitSurface&&) noexcept;
@@ -50,21 +51,22 @@ class LimitSurface {
   // cannot evaluate, which grid_frames skips).
   bool has_limit(int face) const;
 
-  // P, dP/du, dP/dv (3 doubles each) at (u, v) of `face`.
-  // Throws std::invalid_argument for a face out of range or without a limit.
-  void evaluate(int face, double u, double v, double P[3], double Du[3], double Dv[3]) const;
+  // P, dP/du, dP/dv (3 doubles each) at (u, v) of `face`. Code::out_of_range
+  // for a face out of range, Code::bad_topology for one without a limit.
+  Status evaluate(int face, double u, double v, double P[3], double Du[3], double Dv[3]) const;
 
   // density^2 samples per quad (per sub-face of other faces), at the centers of
   // a density x density grid of (normalized sub-)face parameters, faces in
-  // order. density must be in 1..64.
-  LimitFrames grid_frames(int density) const;
+  // order. Code::invalid_argument unless density is in 1..64.
+  Result<LimitFrames> grid_frames(int density) const;
 
  private:
   struct Impl;
+  explicit LimitSurface(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
-// One-off: LimitSurface(mesh).grid_frames(density).
-LimitFrames limit_frames(const PolyMesh& mesh, int density);
+// One-off: LimitSurface::create(mesh), then its grid_frames(density).
+Result<LimitFrames> limit_frames(const PolyMesh& mesh, int density);
 
-}  // namespace rotkit
+}  // namespace rotkit::subdiv

@@ -3,10 +3,11 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <vector>
 
-namespace rotkit {
+#include "rotkit/status.hpp"
+
+namespace rotkit::subdiv {
 
 struct PolyMesh {
   const double* vertices = nullptr;  // #V by 3, row-major
@@ -26,6 +27,11 @@ inline float crease_to_sharpness(float crease) {
   return c * c * 10.0f;
 }
 
+// #C Blender crease values as OpenSubdiv sharpness (crease_to_sharpness of
+// each, as float), for PolyMesh::crease_sharpness. Code::invalid_argument
+// naming the first value outside [0, 1] (or NaN) by its index.
+Result<std::vector<float>> sharpness_from_creases(const double* creases, std::size_t n);
+
 struct QuadMesh {
   std::vector<double> vertices;  // #V' by 3, row-major
   std::vector<int> quads;        // #Q by 4 vertex indices
@@ -38,11 +44,14 @@ struct QuadMesh {
 // last level onto the limit surface (like the modifier's Use Limit Surface,
 // on by default in Blender): a watertight mesh whose vertices lie on the limit
 // surface (exactly, except next to creases still sharper than the levels
-// refined, where the crease rule places them). Throws std::invalid_argument
-// for bad topology, and at level 0 for a cage with a face that is not a quad.
-QuadMesh subdivide_uniform(const PolyMesh& mesh, int level, bool limit = false);
+// refined, where the crease rule places them). Code::invalid_argument for a
+// level outside 0..8 and at level 0 for a cage with a face that is not a quad;
+// the cage's first problem otherwise: Code::bad_topology (face sizes, what
+// OpenSubdiv rejects), Code::out_of_range (an index), Code::invalid_argument
+// (no vertices or faces, a negative sharpness).
+Result<QuadMesh> subdivide_uniform(const PolyMesh& mesh, int level, bool limit = false);
 
 // The OpenSubdiv version this build links, e.g. "v3_5_0".
 const char* opensubdiv_version();
 
-}  // namespace rotkit
+}  // namespace rotkit::subdiv
