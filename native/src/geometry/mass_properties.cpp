@@ -660,7 +660,7 @@ Result<MassProperties> mass_properties_impl(const double* V, std::size_t nv, con
     return unsuitable("the mesh has no triangles");
   }
   MeshDiagnostics d;
-  Result<MassProperties> r = Status(Code::invalid_argument, "no mode");
+  Result<MassProperties> r = Status(Code::invalid_argument, "unknown mode");  // each branch sets it
   if (mode == MassMode::shell) {
     const Result<Sums> s = analyse(V, nv, T, nt, true, d);
     if (!s.ok()) return s.status();
