@@ -36,7 +36,7 @@ namespace rotkit::bind {
 
 namespace py = pybind11;
 using Shape = std::vector<py::ssize_t>;
-using Array = py::array_t<double, py::array::c_style>;     // NDArray[float64]
+using Array = py::array_t<double, py::array::c_style>;      // NDArray[float64]
 using FloatArray = py::array_t<float, py::array::c_style>;  // NDArray[float32]
 using Int32Array = py::array_t<std::int32_t>;               // NDArray[int32]
 
@@ -76,7 +76,8 @@ struct handle_type_name<rotkit::bind::Real> {
 };
 template <>
 struct handle_type_name<rotkit::bind::Int32OrFloat64Array> {
-  static constexpr auto name = const_name("numpy.typing.NDArray[numpy.int32] | numpy.typing.NDArray[numpy.float64]");
+  static constexpr auto name =
+      const_name("numpy.typing.NDArray[numpy.int32] | numpy.typing.NDArray[numpy.float64]");
 };
 }  // namespace pybind11::detail
 
@@ -160,7 +161,8 @@ inline IntArray take_ints(py::handle obj, const char* fn, const char* name, py::
   const bool shaped = any && (width ? any.ndim() == 2 && any.shape(1) == width : any.ndim() == 1);
   if (!any || !is_integer_kind(any.dtype()) || !shaped)
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must be a " +
-                          (width ? "(c, " + std::to_string(width) + ")" : std::string("1-D")) + " integer array");
+                          (width ? "(c, " + std::to_string(width) + ")" : std::string("1-D")) +
+                          " integer array");
   if (any.dtype().kind() == 'u' && any.itemsize() >= static_cast<py::ssize_t>(sizeof(int)))
     require_ints_fit<std::uint64_t>(any, fn, name);
   else if (any.itemsize() > static_cast<py::ssize_t>(sizeof(int)))
@@ -268,14 +270,15 @@ inline Arg take_points(py::handle obj, const char* fn, const char* name, const c
   if (!obj.is_none()) {
     py::array probe = py::array::ensure(obj);
     if (probe && probe.size() > 0 && !(probe.ndim() == 2 && probe.shape(1) == 3))
-      throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3)" + note + ", got " +
-                            shape_str(shape_of(probe)));
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3)" + note +
+                            ", got " + shape_str(shape_of(probe)));
   }
   Arg v = take(obj, fn, name, {-1, 3}, require_finite);
   if (!v.batch.empty())
     throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (n, 3), got " +
                           shape_str(shape_of(v.array)));
-  if (v.core[0] == 0) throw py::value_error(std::string(fn) + ": argument '" + name + "' is empty (shape (0, 3))");
+  if (v.core[0] == 0)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' is empty (shape (0, 3))");
   return v;
 }
 
@@ -294,8 +297,8 @@ struct IndexArray {
 };
 
 template <class Beyond>
-IndexArray take_indices(py::handle obj, const char* fn, const char* name, py::ssize_t width, std::uint64_t bound,
-                        Beyond&& beyond) {
+IndexArray take_indices(py::handle obj, const char* fn, const char* name, py::ssize_t width,
+                        std::uint64_t bound, Beyond&& beyond) {
   const std::string arg = std::string(fn) + ": argument '" + name + "'";
   const std::string shape = "(n, " + std::to_string(width) + ")";
   if (obj.is_none()) throw py::value_error(arg + " is None; expected shape " + shape);
@@ -324,7 +327,8 @@ IndexArray take_indices(py::handle obj, const char* fn, const char* name, py::ss
     t.array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
   }
   if (!t.array)  // (ensure() cleared numpy's error)
-    throw py::value_error(arg + " (dtype " + std::string(py::str(any.dtype())) + ") could not be read as int64");
+    throw py::value_error(arg + " (dtype " + std::string(py::str(any.dtype())) +
+                          ") could not be read as int64");
   return t;
 }
 

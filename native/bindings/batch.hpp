@@ -41,7 +41,9 @@ inline Arg arg(py::handle obj, const char* fn, const char* name, const Shape& co
 }
 
 // A result with core shape (): a numpy float64 scalar when 0-d, else the array.
-inline Real result(const Array& a) { return Real(a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a)); }
+inline Real result(const Array& a) {
+  return Real(a.ndim() == 0 ? py::object(a[py::tuple()]) : py::object(a));
+}
 
 // Element pointers handed to run_batch bodies: NI inputs, NO outputs.
 using In1 = std::array<const double*, 1>;

@@ -34,9 +34,9 @@ Array fcurves_sample_py(ArrayLike co_obj, ArrayLike hl_obj, ArrayLike hr_obj, Ar
   if (extrap.size() != c)
     throw py::value_error(std::string(fn) + ": 'extrapolation' must have one entry per curve (" +
                           std::to_string(c) + "), got " + std::to_string(extrap.size()));
-  const std::vector<FCurveKeys> curves =
-      value_or_raise(fn, fcurves_from_arrays(co.data(), hl.data(), hr.data(), interp.data(), static_cast<std::size_t>(k),
-                                             counts.data(), extrap.data(), static_cast<std::size_t>(c)));
+  const std::vector<FCurveKeys> curves = value_or_raise(
+      fn, fcurves_from_arrays(co.data(), hl.data(), hr.data(), interp.data(), static_cast<std::size_t>(k),
+                              counts.data(), extrap.data(), static_cast<std::size_t>(c)));
   const std::size_t m = static_cast<std::size_t>(frames.core[0]);
   Array out = make_out({c}, {static_cast<py::ssize_t>(m)});
   double* o = out.mutable_data();

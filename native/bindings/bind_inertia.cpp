@@ -17,7 +17,8 @@ namespace {
 
 using namespace rotkit::geometry;
 
-// The Python exception of Code::unsuitable_mesh (and of any convex_hull failure): rotkit.MeshError, a ValueError.
+// The Python exception of Code::unsuitable_mesh (and of any convex_hull failure): rotkit.MeshError, a
+// ValueError.
 class MeshError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -94,10 +95,10 @@ MassPropertiesPy mass_properties_py(ArrayLike vertices_obj, ArrayLike triangles_
     throw py::value_error(std::string(fn) + ": argument 'triangles' is empty (mode '" + mode_name +
                           "' needs triangles)");
   }
-  const Result<MassProperties> props = on_triangles(v, t, [&](const double* V, std::size_t nv, const auto* T,
-                                                              std::size_t nt) {
-    return mass_properties(V, nv, T, nt, density, *mode);
-  });
+  const Result<MassProperties> props =
+      on_triangles(v, t, [&](const double* V, std::size_t nv, const auto* T, std::size_t nt) {
+        return mass_properties(V, nv, T, nt, density, *mode);
+      });
   if (!props.ok()) raise_mesh_error(fn, v, props.status());
   const MassProperties& r = *props;
   MassPropertiesPy out;
@@ -123,8 +124,10 @@ MeshDiagnostics mesh_diagnostics_py(ArrayLike vertices_obj, ArrayLike triangles_
   const char* fn = "mesh_diagnostics";
   Arg v = take_points(vertices_obj, fn, "vertices", " (one mesh)", false);
   IndexArray t = take_triangles_after(v, triangles_obj, fn);
-  const Result<MeshDiagnostics> d = on_triangles(v, t, [](const double* V, std::size_t nv, const auto* T,
-                                                          std::size_t nt) { return mesh_diagnostics(V, nv, T, nt); });
+  const Result<MeshDiagnostics> d =
+      on_triangles(v, t, [](const double* V, std::size_t nv, const auto* T, std::size_t nt) {
+        return mesh_diagnostics(V, nv, T, nt);
+      });
   if (!d.ok()) raise_mesh_error(fn, v, d.status());
   return *d;
 }
@@ -198,8 +201,8 @@ void bind_inertia(py::module_& m) {
                ", principal_moments=" + std::string(py::repr(p.principal_moments)) + ")";
       });
 
-  m.def("mass_properties", &mass_properties_py, py::arg("vertices"), py::arg("triangles"), py::arg("density") = 1.0,
-        py::arg("mode") = "exact",
+  m.def("mass_properties", &mass_properties_py, py::arg("vertices"), py::arg("triangles"),
+        py::arg("density") = 1.0, py::arg("mode") = "exact",
         R"doc(Mass properties of a triangle mesh, integrated exactly (divergence theorem).
 
 Integrates about the bounding-box center with compensated sums. A closed mesh

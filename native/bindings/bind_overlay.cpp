@@ -51,7 +51,8 @@ Lines make_lines(std::size_t vertices) {
   return {FloatArray({v, py::ssize_t(3)}), FloatArray({v, py::ssize_t(4)})};
 }
 
-Lines triad_lines_py(ArrayLike matrices_obj, ArrayLike size_obj, bool normalize, OptionalArrayLike colors_obj) {
+Lines triad_lines_py(ArrayLike matrices_obj, ArrayLike size_obj, bool normalize,
+                     OptionalArrayLike colors_obj) {
   const char* fn = "triad_lines";
   Arg m = take(matrices_obj, fn, "matrices", {4, 4});
   Arg size_keep;
@@ -78,7 +79,8 @@ Lines triad_lines_from_quats_py(ArrayLike origins_obj, ArrayLike quats_obj, Arra
   Lines out = make_lines(kTriadVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  raise_if_error(fn, without_gil([&] { return triad_lines_from_quats(o.data(), q.data(), n, size, colors, p, c); }));
+  raise_if_error(
+      fn, without_gil([&] { return triad_lines_from_quats(o.data(), q.data(), n, size, colors, p, c); }));
   return out;
 }
 
@@ -99,11 +101,14 @@ Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, Array
   Lines out = make_lines(kTriadVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  without_gil([&] { tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c); });
+  without_gil([&] {
+    tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c);
+  });
   return out;
 }
 
-Lines box_lines_py(ArrayLike centers_obj, ArrayLike quats_obj, ArrayLike sizes_obj, OptionalArrayLike colors_obj) {
+Lines box_lines_py(ArrayLike centers_obj, ArrayLike quats_obj, ArrayLike sizes_obj,
+                   OptionalArrayLike colors_obj) {
   const char* fn = "box_lines";
   Arg ctr = take(centers_obj, fn, "centers", {3});
   Arg q = take(quats_obj, fn, "quaternions", {4});
@@ -114,7 +119,8 @@ Lines box_lines_py(ArrayLike centers_obj, ArrayLike quats_obj, ArrayLike sizes_o
   Lines out = make_lines(kBoxVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  raise_if_error(fn, without_gil([&] { return box_lines(ctr.data(), q.data(), sz.data(), n, colors, p, c); }));
+  raise_if_error(fn,
+                 without_gil([&] { return box_lines(ctr.data(), q.data(), sz.data(), n, colors, p, c); }));
   return out;
 }
 
@@ -135,7 +141,9 @@ Lines angular_velocity_lines_py(ArrayLike origins_obj, ArrayLike before_obj, Arr
   Lines out = make_lines(kArrowVertices * n);
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
-  raise_if_error(fn, without_gil([&] { return angular_velocity_lines(o.data(), b.data(), a.data(), n, dt, scale, rgba, p, c); }));
+  raise_if_error(fn, without_gil([&] {
+                   return angular_velocity_lines(o.data(), b.data(), a.data(), n, dt, scale, rgba, p, c);
+                 }));
   return out;
 }
 
@@ -165,8 +173,8 @@ Array colors_array(const AxisColors& c) {
 }  // namespace
 
 void bind_overlay(py::module_& m) {
-  m.def("triad_lines", &triad_lines_py, py::arg("matrices"), py::arg("size") = 1.0, py::arg("normalize") = true,
-        py::arg("colors") = py::none(),
+  m.def("triad_lines", &triad_lines_py, py::arg("matrices"), py::arg("size") = 1.0,
+        py::arg("normalize") = true, py::arg("colors") = py::none(),
         R"doc(Orientation triads as line segments, from 4x4 transforms.
 
 Per frame the segments origin->X, origin->Y, origin->Z.

@@ -52,7 +52,8 @@ Array quat_from_matrix_py(ArrayLike m_obj) {
   Arg m = arg(m_obj, fn, "M", {-1, -1});
   const int n = static_cast<int>(m.core[0]);
   if (!((m.core[0] == 3 && m.core[1] == 3) || (m.core[0] == 4 && m.core[1] == 4)))
-    throw py::value_error(std::string(fn) + ": argument 'M' must have shape (..., 3, 3) or (..., 4, 4), got " +
+    throw py::value_error(std::string(fn) +
+                          ": argument 'M' must have shape (..., 3, 3) or (..., 4, 4), got " +
                           shape_str(shape_of(m.array)));
   auto out = run_batch<1, 1>(fn, {"M"}, {&m}, {Shape{4}}, [n](const In1& in, const Out1& o) {
     mat3 M;

@@ -14,7 +14,8 @@ namespace {
 
 using namespace rotkit::math;
 
-Array euler_sequence_from_quat_py(ArrayLike q_obj, const std::string& order_name, OptionalArrayLike start_obj) {
+Array euler_sequence_from_quat_py(ArrayLike q_obj, const std::string& order_name,
+                                  OptionalArrayLike start_obj) {
   const char* fn = "euler_sequence_from_quat";
   const EulerOrder order = take_order(fn, order_name, /*quoted=*/false);
   Arg q = take(q_obj, fn, "q", {-1, 4});
@@ -43,14 +44,16 @@ Array euler_sequence_from_quat_py(ArrayLike q_obj, const std::string& order_name
   const double* sp = has_start ? start.data() : nullptr;
   std::vector<double> first(3 * sequences * n), second(3 * sequences * n);
   raise_if_error(fn, without_gil([&] {
-    // The two solutions of every element once (the costly part), then the choice along each output sequence.
-    Status solved = euler_solutions_from_quats(q.data(), sequences * n, order, first.data(), second.data());
-    if (solved.ok())
-      for (std::size_t s = 0; s < out_q.size(); ++s)
-        euler_unwrap(first.data() + 3 * n * out_q[s], second.data() + 3 * n * out_q[s], n,
-                     sp ? sp + 3 * out_start[s] : nullptr, o + 3 * n * s);
-    return solved;
-  }));
+                   // The two solutions of every element once (the costly part), then the choice along each
+                   // output sequence.
+                   Status solved = euler_solutions_from_quats(q.data(), sequences * n, order, first.data(),
+                                                              second.data());
+                   if (solved.ok())
+                     for (std::size_t s = 0; s < out_q.size(); ++s)
+                       euler_unwrap(first.data() + 3 * n * out_q[s], second.data() + 3 * n * out_q[s], n,
+                                    sp ? sp + 3 * out_start[s] : nullptr, o + 3 * n * s);
+                   return solved;
+                 }));
   return out;
 }
 

@@ -53,16 +53,18 @@ Array copy_rows(const std::vector<double>& v, py::ssize_t width) {
   return a;
 }
 
-py::typing::Dict<py::str, Int32OrFloat64Array> limit_surface_frames_py(ArrayLike vertices_obj, ArrayLike sizes_obj,
-                                                                        ArrayLike indices_obj, int density,
-                                                                        int approx_level) {
+py::typing::Dict<py::str, Int32OrFloat64Array> limit_surface_frames_py(ArrayLike vertices_obj,
+                                                                       ArrayLike sizes_obj,
+                                                                       ArrayLike indices_obj, int density,
+                                                                       int approx_level) {
   const char* fn = "limit_surface_frames";
   const CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
   const LimitFrames fr = value_or_raise(fn, without_gil([&]() -> Result<LimitFrames> {
-    const Result<LimitSurface> surface = LimitSurface::create(cage.mesh(), approx_level);
-    if (!surface.ok()) return surface.status();
-    return surface->grid_frames(density);
-  }));
+                                          const Result<LimitSurface> surface =
+                                              LimitSurface::create(cage.mesh(), approx_level);
+                                          if (!surface.ok()) return surface.status();
+                                          return surface->grid_frames(density);
+                                        }));
   Int32Array faces(static_cast<py::ssize_t>(fr.faces.size()));
   std::copy(fr.faces.begin(), fr.faces.end(), faces.mutable_data());
   py::typing::Dict<py::str, Int32OrFloat64Array> out;
@@ -90,14 +92,15 @@ py::typing::Tuple<Array, Array, Array> limit_surface_evaluate_py(ArrayLike verti
   double *p = P.mutable_data(), *du = Du.mutable_data(), *dv = Dv.mutable_data();
   const int* f = faces.data();
   raise_if_error(fn, without_gil([&] {
-    const Result<LimitSurface> s = LimitSurface::create(cage.mesh(), approx_level);
-    if (!s.ok()) return s.status();
-    for (py::ssize_t i = 0; i < n; ++i) {
-      Status at = s->evaluate(f[i], uv.data()[2 * i], uv.data()[2 * i + 1], p + 3 * i, du + 3 * i, dv + 3 * i);
-      if (!at.ok()) return at;
-    }
-    return Status();
-  }));
+                   const Result<LimitSurface> s = LimitSurface::create(cage.mesh(), approx_level);
+                   if (!s.ok()) return s.status();
+                   for (py::ssize_t i = 0; i < n; ++i) {
+                     Status at = s->evaluate(f[i], uv.data()[2 * i], uv.data()[2 * i + 1], p + 3 * i,
+                                             du + 3 * i, dv + 3 * i);
+                     if (!at.ok()) return at;
+                   }
+                   return Status();
+                 }));
   return py::make_tuple(P, Du, Dv);
 }
 
@@ -116,8 +119,9 @@ void take_creases(const char* fn, CageArgs& c, OptionalArrayLike edges_obj, Opti
   c.crease_sharpness = value_or_raise(fn, sharpness_from_creases(w.data(), static_cast<std::size_t>(num)));
 }
 
-py::typing::Tuple<Array, Int32Array> subdivide_py(ArrayLike vertices_obj, ArrayLike sizes_obj, ArrayLike indices_obj,
-                                                  int level, OptionalArrayLike crease_edges_obj,
+py::typing::Tuple<Array, Int32Array> subdivide_py(ArrayLike vertices_obj, ArrayLike sizes_obj,
+                                                  ArrayLike indices_obj, int level,
+                                                  OptionalArrayLike crease_edges_obj,
                                                   OptionalArrayLike creases_obj, bool limit) {
   const char* fn = "subdivide";
   CageArgs cage = take_cage(fn, vertices_obj, sizes_obj, indices_obj);
@@ -213,7 +217,8 @@ Raises
 ValueError
     For bad topology or input.)doc");
   m.def("limit_surface_evaluate", &limit_surface_evaluate_py, py::arg("vertices"), py::arg("face_sizes"),
-        py::arg("face_indices"), py::arg("faces"), py::arg("uv"), py::arg("approx_level") = kDefaultLimitApproxLevel,
+        py::arg("face_indices"), py::arg("faces"), py::arg("uv"),
+        py::arg("approx_level") = kDefaultLimitApproxLevel,
         R"doc(Limit surface position and first derivatives at given face parameters.
 
 Parameters

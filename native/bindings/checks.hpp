@@ -25,10 +25,14 @@ inline bool vec_is_nonzero(const vec3& v) { return v.x != 0.0 || v.y != 0.0 || v
 // A matrix the core refuses (quat_from_matrix_any, check_affine, dq_from_matrix), per code.
 inline const char* matrix_words(Code code) {
   switch (code) {
-    case Code::not_affine: return "is not affine (last row must be [0, 0, 0, 1])";
-    case Code::singular: return "is singular (rank deficient), so it holds no rotation";
-    case Code::reflection: return "has a negative determinant (a reflection), not a rotation";
-    default: return "could not be read as a rotation";
+    case Code::not_affine:
+      return "is not affine (last row must be [0, 0, 0, 1])";
+    case Code::singular:
+      return "is singular (rank deficient), so it holds no rotation";
+    case Code::reflection:
+      return "has a negative determinant (a reflection), not a rotation";
+    default:
+      return "could not be read as a rotation";
   }
 }
 
@@ -57,10 +61,10 @@ auto without_gil(F&& f) {
 inline math::EulerOrder take_order(const char* fn, const std::string& name, bool quoted = true) {
   const Result<math::EulerOrder> order = math::parse_euler_order(name);
   if (order.ok()) return *order;
-  throw py::value_error(std::string(fn) + ": argument 'order' must be one of " +
-                        (quoted ? "'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', got '"
-                                : "XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '") +
-                        name + "'");
+  throw py::value_error(
+      std::string(fn) + ": argument 'order' must be one of " +
+      (quoted ? "'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', got '" : "XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '") +
+      name + "'");
 }
 
 }  // namespace rotkit::bind

@@ -1,8 +1,7 @@
-#include "rotkit/math/euler.hpp"
-
 #include <cmath>
 #include <vector>
 
+#include "rotkit/math/euler.hpp"
 #include "rotkit/math/quat.hpp"
 #include "rotkit/parallel.hpp"
 #include "testing.hpp"
@@ -131,7 +130,8 @@ namespace rotkit::math {
 namespace {
 
 // The two solutions of each quaternion of q (flat [w, x, y, z]), through the batch function.
-void solutions(const std::vector<double>& q, EulerOrder order, std::vector<double>& first, std::vector<double>& second) {
+void solutions(const std::vector<double>& q, EulerOrder order, std::vector<double>& first,
+               std::vector<double>& second) {
   first.assign(q.size() / 4 * 3, 0.0);
   second.assign(q.size() / 4 * 3, 0.0);
   ASSERT_TRUE(euler_solutions_from_quats(q.data(), q.size() / 4, order, first.data(), second.data()).ok());

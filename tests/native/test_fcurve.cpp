@@ -1,5 +1,3 @@
-#include "rotkit/anim/fcurve.hpp"
-
 #include <gtest/gtest.h>
 
 #include <random>
@@ -7,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "rotkit/anim/fcurve.hpp"
 #include "testing.hpp"
 
 namespace rotkit::anim {
@@ -117,8 +116,8 @@ struct Concatenated {
   std::vector<int> counts{3, 2};
   std::vector<int> extrap{1, 0};
   Result<std::vector<FCurveKeys>> curves() const {
-    return fcurves_from_arrays(co.data(), co.data(), co.data(), ip.data(), ip.size(), counts.data(), extrap.data(),
-                               counts.size());
+    return fcurves_from_arrays(co.data(), co.data(), co.data(), ip.data(), ip.size(), counts.data(),
+                               extrap.data(), counts.size());
   }
   std::string error() const { return curves().message(); }
 };
@@ -151,7 +150,8 @@ TEST(FCurves, ManyFramesSplitOverTwoThreadsGiveEachCurvesOwnSamples) {
   fcurves_sample(curves, frames.data(), frames.size(), out.data());
   for (int k = 0; k < 2; ++k) {
     fcurve_sample(curves[k], frames.data(), frames.size(), one.data());
-    for (std::size_t i = 0; i < frames.size(); ++i) ASSERT_EQ(out[k * frames.size() + i], one[i]) << k << " " << i;
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      ASSERT_EQ(out[k * frames.size() + i], one[i]) << k << " " << i;
   }
 }
 

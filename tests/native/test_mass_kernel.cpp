@@ -352,7 +352,8 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   // An index out of range in the second thread's half is found and named.
   Mesh far = s;
   far.T[3 * (far.nt() - 3) + 1] = static_cast<std::int32_t>(far.nv());
-  const Result<MassProperties> refused = geometry::mass_properties(far.V.data(), far.nv(), far.T.data(), far.nt());
+  const Result<MassProperties> refused =
+      geometry::mass_properties(far.V.data(), far.nv(), far.T.data(), far.nt());
   EXPECT_EQ(refused.code(), Code::out_of_range) << "no error";
   EXPECT_NE(refused.message().find("triangle " + std::to_string(far.nt() - 3)), std::string::npos)
       << refused.message();
@@ -570,7 +571,8 @@ TEST(MassKernelDispatch, PicksTheWidestKernelsThisCpuRuns) {
   std::string want = "sse2";
 #if defined(__x86_64__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl"))
     want = "avx512";
   else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
     want = "avx2";

@@ -377,7 +377,8 @@ TEST(MassProperties, TinyAndHugeMeshesAreMeasuredNotCalledDegenerate) {
     EXPECT_NEAR(d.signed_volume / (s * s * s), a * b * c, 1e-13) << s;
     const double s5 = s * s * s * s * s;  // the inertia's scale: representable from ~1e-61 to ~1e61
     if (std::abs(s) > 1e61 || std::abs(s) < 1e-61) {
-      if (std::abs(s) > 1e61) EXPECT_EQ(try_props(m).code(), Code::overflow) << s;  // "too large to integrate"
+      if (std::abs(s) > 1e61)
+        EXPECT_EQ(try_props(m).code(), Code::overflow) << s;  // "too large to integrate"
       else EXPECT_NEAR(props(m).volume / (s * s * s), a * b * c, 1e-13) << s;
       continue;
     }
@@ -406,7 +407,8 @@ TEST(MassProperties, NonFiniteCoordinatesAreNamedAndRefused) {
         EXPECT_EQ(r.message(), want);
       }
       EXPECT_EQ(mesh_diagnostics(b.V.data(), b.nv(), b.T.data(), b.nt()).code(), Code::non_finite);
-      EXPECT_EQ(mass_properties(b.V.data(), b.nv(), b.T.data(), 0).code(), Code::non_finite);  // before "no triangles"
+      EXPECT_EQ(mass_properties(b.V.data(), b.nv(), b.T.data(), 0).code(),
+                Code::non_finite);  // before "no triangles"
     }
   }
 }
@@ -461,11 +463,13 @@ TEST(MassProperties, ModesDensitiesAndIndicesAreCheckedInTheCoresWords) {
   EXPECT_EQ(solid.code(), Code::invalid_argument);
   EXPECT_EQ(solid.message(), "mode must be 'exact', 'shell' or 'convex', got 'solid'");
   EXPECT_TRUE(check_density(1e-300).ok());
-  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) EXPECT_EQ(check_density(bad).code(), Code::invalid_argument);
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL})
+    EXPECT_EQ(check_density(bad).code(), Code::invalid_argument);
   // The words of the range check, for an index an int64 cannot hold.
   const Status big = triangle_index_error(10, 18446744073709551615ull, 8);
   EXPECT_EQ(big.code(), Code::out_of_range);
-  EXPECT_EQ(big.message(), "triangle 3 has vertex index 18446744073709551615 (corner 1), out of range for 8 vertices");
+  EXPECT_EQ(big.message(),
+            "triangle 3 has vertex index 18446744073709551615 (corner 1), out of range for 8 vertices");
   // ... which are mass_properties' own for an index it finds.
   const Mesh box = testing::grid_box(1, 1, 1, 1);
   Mesh bad = box;

@@ -42,17 +42,22 @@ TEST(NearestRotation, ConditioningNotDeterminantDecides) {
     Code want;
     double tol;
   } cases[] = {
-      {{1e7, 1, 1}, Code::ok, 1e-8},        {{1, 1e-10, 1e-10}, Code::ok, 1e-5},
-      {{1e200, 1e200, 2e200}, Code::ok, 1e-14}, {{1e-170, 1e-170, 3e-170}, Code::ok, 1e-14},
-      {{1, 1e-10, -1e-10}, Code::reflection, 0}, {{1e7, 1, -1}, Code::reflection, 0},
-      {{1, 1, 1e-15}, Code::singular, 0},      {{1, 1e-15, -1e-15}, Code::singular, 0},
+      {{1e7, 1, 1}, Code::ok, 1e-8},
+      {{1, 1e-10, 1e-10}, Code::ok, 1e-5},
+      {{1e200, 1e200, 2e200}, Code::ok, 1e-14},
+      {{1e-170, 1e-170, 3e-170}, Code::ok, 1e-14},
+      {{1, 1e-10, -1e-10}, Code::reflection, 0},
+      {{1e7, 1, -1}, Code::reflection, 0},
+      {{1, 1, 1e-15}, Code::singular, 0},
+      {{1, 1e-15, -1e-15}, Code::singular, 0},
   };
   for (const auto& c : cases) {
     mat3 S(0.0);
     for (int i = 0; i < 3; ++i) S[i][i] = c.s[i];
     const Result<mat3> got = nearest_rotation(R * (glm::transpose(Q) * S * Q));
     EXPECT_EQ(got.code(), c.want) << c.s.x << " " << c.s.y << " " << c.s.z;
-    if (c.want == Code::ok && got.ok()) EXPECT_LE(testing::max_abs_diff(*got, R), c.tol) << c.s.x << " " << c.s.y;
+    if (c.want == Code::ok && got.ok())
+      EXPECT_LE(testing::max_abs_diff(*got, R), c.tol) << c.s.x << " " << c.s.y;
   }
 }
 

@@ -1,11 +1,10 @@
 // Overlay line builders against independent constructions (GLM's quaternion
 // rotation, explicit corner enumeration).
-#include "rotkit/geometry/overlay.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "rotkit/geometry/overlay.hpp"
 #include "testing.hpp"
 
 namespace rotkit::geometry {
@@ -86,8 +85,8 @@ TEST(Overlay, TriadsFromQuatsMatchQuaternionRotationOfTheBasis) {
 TEST(Overlay, ZeroQuaternionIsRejectedWithItsIndex) {
   const double origins[6] = {0, 0, 0, 1, 1, 1}, quats[8] = {1, 0, 0, 0, 0, 0, 0, 0}, size = 1.0;
   std::vector<float> pos(3 * 2 * kTriadVertices), col(4 * 2 * kTriadVertices);
-  const Status s =
-      triad_lines_from_quats(origins, quats, 2, Strided{&size, 0}, default_axis_colors(), pos.data(), col.data());
+  const Status s = triad_lines_from_quats(origins, quats, 2, Strided{&size, 0}, default_axis_colors(),
+                                          pos.data(), col.data());
   ASSERT_EQ(s.code(), Code::degenerate) << "no error";
   EXPECT_NE(s.message().find("element 1"), std::string::npos) << s.message();
 }
@@ -179,7 +178,8 @@ TEST(Overlay, AngularVelocityIsTheRotationVectorRateIncludingNearPi) {
   }
   const double o[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
   std::vector<float> pos(3 * kArrowVertices), col(4 * kArrowVertices);
-  EXPECT_EQ(angular_velocity_lines(o, q, q, 1, 0.0, 1.0, rgba, pos.data(), col.data()).code(), Code::invalid_argument);
+  EXPECT_EQ(angular_velocity_lines(o, q, q, 1, 0.0, 1.0, rgba, pos.data(), col.data()).code(),
+            Code::invalid_argument);
 }
 
 TEST(Overlay, TubesSurroundTheirSegmentsWithOutwardQuads) {

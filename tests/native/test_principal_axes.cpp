@@ -1,7 +1,6 @@
-#include "rotkit/geometry/principal_axes.hpp"
-
 #include <vector>
 
+#include "rotkit/geometry/principal_axes.hpp"
 #include "rotkit/math/quat.hpp"
 #include "testing.hpp"
 
@@ -42,7 +41,7 @@ TEST(PrincipalAxes, WeightsMoveTheCenterAndBadWeightsAreRefused) {
   const double P[6] = {0, 0, 0, 4, 0, 0};
   const double w[2] = {3.0, 1.0};
   const PrincipalAxes r = testing::value_of(principal_axes(P, w, 2));
-  EXPECT_NEAR(r.center.x, 1.0, 1e-15);  // (3 * 0 + 1 * 4) / 4
+  EXPECT_NEAR(r.center.x, 1.0, 1e-15);     // (3 * 0 + 1 * 4) / 4
   EXPECT_NEAR(r.variances.x, 3.0, 1e-14);  // (3 * 1 + 1 * 9) / 4
   const double negative[2] = {1.0, -1.0}, zero[2] = {0.0, 0.0};
   const Result<PrincipalAxes> n = principal_axes(P, negative, 2);

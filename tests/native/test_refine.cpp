@@ -1,12 +1,11 @@
 // Uniform Catmull-Clark refinement: positions against the points of a cube
 // derived by hand from the Catmull-Clark rules; level 0 against the cage.
-#include "rotkit/subdiv/refine.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "cage.hpp"
+#include "rotkit/subdiv/refine.hpp"
 #include "testing.hpp"
 
 namespace rotkit::subdiv {
@@ -65,11 +64,14 @@ TEST(Refine, CubePointsAreDoubleAccurateFarFromTheOrigin) {
   for (const vec3& center : {vec3(0.0), vec3(1e6, -2e6, 3e6)}) {
     const Cage c = cube(center);
     const double refined[4] = {0.0, 1.0, 3.0 / 4.0, 5.0 / 9.0};
-    EXPECT_LT(worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1)), center, refined), 5e-9)
+    EXPECT_LT(
+        worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1)), center, refined),
+        5e-9)
         << center.x;
     const double limit[4] = {0.0, 68.0 / 81.0, 395.0 / 648.0, 0.5};
-    EXPECT_LT(worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1, true)), center, limit),
-              5e-9)
+    EXPECT_LT(
+        worst_distance_to_cube_points(testing::value_of(subdivide_uniform(c.mesh(), 1, true)), center, limit),
+        5e-9)
         << center.x;
   }
 }
@@ -108,7 +110,8 @@ TEST(Refine, BlenderCreasesBecomeTenTimesTheirSquareAndOthersAreRefused) {
   const double bad[3] = {0.5, 1.5, -1.0};
   const Result<std::vector<float>> r = sharpness_from_creases(bad, 3);
   EXPECT_EQ(r.code(), Code::invalid_argument);
-  EXPECT_EQ(r.message(), "argument 'creases' must be within [0, 1] (Blender's edge crease), got 1.500000 at index 1");
+  EXPECT_EQ(r.message(),
+            "argument 'creases' must be within [0, 1] (Blender's edge crease), got 1.500000 at index 1");
   const double nan[1] = {std::nan("")};
   EXPECT_FALSE(sharpness_from_creases(nan, 1).ok());
 }

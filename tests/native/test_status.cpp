@@ -1,11 +1,11 @@
 // The error style of every public header (rotkit/status.hpp).
-#include "rotkit/status.hpp"
-
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <string>
 #include <utility>
+
+#include "rotkit/status.hpp"
 
 namespace rotkit {
 namespace {
@@ -24,8 +24,8 @@ TEST(Status, DefaultIsOkAndACodeCarriesItsMessage) {
 }
 
 TEST(Status, EveryCodeHasItsOwnName) {
-  const Code codes[] = {Code::ok,         Code::invalid_argument, Code::out_of_range, Code::non_finite,
-                        Code::overflow,   Code::singular,         Code::reflection,   Code::not_affine,
+  const Code codes[] = {Code::ok,         Code::invalid_argument, Code::out_of_range,   Code::non_finite,
+                        Code::overflow,   Code::singular,         Code::reflection,     Code::not_affine,
                         Code::degenerate, Code::bad_topology,     Code::unsuitable_mesh};
   for (Code a : codes)
     for (Code b : codes)

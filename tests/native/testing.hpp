@@ -61,7 +61,8 @@ inline double max_abs_diff(const vec3& a, const vec3& b) {
 // fails the test with its code and message.
 template <class T>
 T value_of(Result<T> r) {
-  if (!r.ok()) throw std::runtime_error(std::string("expected ok, got ") + code_name(r.code()) + ": " + r.message());
+  if (!r.ok())
+    throw std::runtime_error(std::string("expected ok, got ") + code_name(r.code()) + ": " + r.message());
   return std::move(r).value();
 }
 

@@ -36,17 +36,28 @@ enum class Code : unsigned char {
 // The name of a code ("out_of_range"), for logs and test output.
 inline const char* code_name(Code code) {
   switch (code) {
-    case Code::ok: return "ok";
-    case Code::invalid_argument: return "invalid_argument";
-    case Code::out_of_range: return "out_of_range";
-    case Code::non_finite: return "non_finite";
-    case Code::overflow: return "overflow";
-    case Code::singular: return "singular";
-    case Code::reflection: return "reflection";
-    case Code::not_affine: return "not_affine";
-    case Code::degenerate: return "degenerate";
-    case Code::bad_topology: return "bad_topology";
-    case Code::unsuitable_mesh: return "unsuitable_mesh";
+    case Code::ok:
+      return "ok";
+    case Code::invalid_argument:
+      return "invalid_argument";
+    case Code::out_of_range:
+      return "out_of_range";
+    case Code::non_finite:
+      return "non_finite";
+    case Code::overflow:
+      return "overflow";
+    case Code::singular:
+      return "singular";
+    case Code::reflection:
+      return "reflection";
+    case Code::not_affine:
+      return "not_affine";
+    case Code::degenerate:
+      return "degenerate";
+    case Code::bad_topology:
+      return "bad_topology";
+    case Code::unsuitable_mesh:
+      return "unsuitable_mesh";
   }
   return "?";
 }
@@ -70,9 +81,10 @@ class [[nodiscard]] Status {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit, so `return value;` works
+  Result(T value) : value_(std::move(value)) {}       // NOLINT: implicit, so `return value;` works
   Result(Status error) : status_(std::move(error)) {  // NOLINT: implicit, so `return Status(...);` works
-    if (status_.ok()) status_ = Status(Code::invalid_argument, "Result made from an ok Status without a value");
+    if (status_.ok())
+      status_ = Status(Code::invalid_argument, "Result made from an ok Status without a value");
   }
 
   bool ok() const { return status_.ok(); }

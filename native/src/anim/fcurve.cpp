@@ -187,21 +187,26 @@ Result<std::vector<FCurveKeys>> fcurves_from_arrays(const double* co, const doub
                  " (0 = constant, 1 = linear)");
     fc.extrapolation = static_cast<Extrapolation>(e);
     for (int j = 1; j < n; ++j)
-      if (fc.co[2 * j] < fc.co[2 * (j - 1)]) return bad("curve " + std::to_string(i) + " has keyframes out of order");
+      if (fc.co[2 * j] < fc.co[2 * (j - 1)])
+        return bad("curve " + std::to_string(i) + " has keyframes out of order");
     if (!fcurve_supported(fc))
-      return bad("curve " + std::to_string(i) + " uses an interpolation mode other than CONSTANT, LINEAR or BEZIER");
+      return bad("curve " + std::to_string(i) +
+                 " uses an interpolation mode other than CONSTANT, LINEAR or BEZIER");
     offset += static_cast<std::size_t>(n);
   }
   if (offset != k)
-    return bad("'key_counts' sum to " + std::to_string(offset) + " but there are " + std::to_string(k) + " keys");
+    return bad("'key_counts' sum to " + std::to_string(offset) + " but there are " + std::to_string(k) +
+               " keys");
   return curves;
 }
 
 void fcurves_sample(const std::vector<FCurveKeys>& curves, const double* frames, std::size_t m, double* out) {
   // Frames split between two threads; each evaluates every curve on its half.
-  split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t f0, std::size_t f1) {
-    for (std::size_t i = 0; i < curves.size(); ++i) fcurve_sample(curves[i], frames + f0, f1 - f0, out + i * m + f0);
-  });
+  split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1),
+               [&](std::size_t f0, std::size_t f1) {
+                 for (std::size_t i = 0; i < curves.size(); ++i)
+                   fcurve_sample(curves[i], frames + f0, f1 - f0, out + i * m + f0);
+               });
 }
 
 }  // namespace rotkit::anim

@@ -56,7 +56,8 @@ class Quickhull {
   }
 
   Result<std::vector<std::int32_t>> run() {
-    if (n_ < 4) return Status(Code::degenerate, "convex hull needs at least 4 points, got " + std::to_string(n_));
+    if (n_ < 4)
+      return Status(Code::degenerate, "convex hull needs at least 4 points, got " + std::to_string(n_));
     Status simplex = initial_simplex();
     if (!simplex.ok()) return simplex;
     while (!pending_.empty()) {

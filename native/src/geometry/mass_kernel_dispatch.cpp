@@ -19,7 +19,8 @@ enum class Isa { sse2, avx2, avx512 };
 Isa choose() {
 #if defined(__x86_64__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl"))
     return Isa::avx512;
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
 #endif
@@ -70,10 +71,18 @@ const char* mass_kernel_name() {
 // Off x86-64 the wider kernels' names (which tests call directly) are the
 // baseline kernel, and isa() never picks them.
 #if !defined(__x86_64__)
-void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
-void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block_sse2(in, shell, out); }
-std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
-std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) { return edge_check_sse2(in, flagged); }
+void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) {
+  mass_block_sse2(in, shell, out);
+}
+void mass_block_avx512(const MassBlockIn& in, bool shell, MassBlockOut& out) {
+  mass_block_sse2(in, shell, out);
+}
+std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) {
+  return edge_check_sse2(in, flagged);
+}
+std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) {
+  return edge_check_sse2(in, flagged);
+}
 void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
   box_scan_sse2(V, v0, v1, lo, hi, finite);
 }

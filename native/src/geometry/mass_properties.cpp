@@ -12,11 +12,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "mass_kernel.hpp"
+#include "numeric.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/parallel.hpp"
-#include "mass_kernel.hpp"
-#include "numeric.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -65,11 +65,10 @@ struct Sums {
   vec3 lo{0.0}, hi{0.0};  // the bounding box of the non-degenerate triangles' corners
 };
 
-
 Status index_error(std::size_t i, const std::string& value, std::size_t nv) {
-  return Status(Code::out_of_range, "triangle " + std::to_string(i / 3) + " has vertex index " + value + " (corner " +
-                                        std::to_string(i % 3) + "), out of range for " + std::to_string(nv) +
-                                        " vertices");
+  return Status(Code::out_of_range, "triangle " + std::to_string(i / 3) + " has vertex index " + value +
+                                        " (corner " + std::to_string(i % 3) + "), out of range for " +
+                                        std::to_string(nv) + " vertices");
 }
 
 // The first index out of range, which the sweep found there is.
@@ -474,7 +473,8 @@ class Scratch {
 // triangles. Large meshes split the work between two threads: triangles for
 // the sweep, vertices for the check.
 template <class I>
-Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell, MeshDiagnostics& d) {
+Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell,
+                     MeshDiagnostics& d) {
   d.num_vertices = nv;
   d.num_triangles = nt;
   Sums s;
@@ -674,7 +674,8 @@ Result<MassProperties> mass_properties_impl(const double* V, std::size_t nv, con
     const double area = s->m[10] / 2.0;
     const double size = 2.0 * s->extent;  // the mesh's extent: every corner is within s.extent of s.ref
     if (!(std::abs(d.signed_volume) > 1e-12 * area * size))
-      return unsuitable("the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
+      return unsuitable(
+          "the mesh encloses zero volume (flat or self-cancelling); use mode='shell' for a thin surface");
     if (d.inverted)  // every normal points inwards: integrate the flipped mesh
       for (int k = 0; k < 10; ++k) s->m[k] = -s->m[k];
     r = finish(*s, false, s->ref, density);
@@ -720,7 +721,8 @@ Result<MeshDiagnostics> mesh_diagnostics_impl(const double* V, std::size_t nv, c
 
 Status check_density(double density) {
   if (!(density > 0.0) || !std::isfinite(density))
-    return Status(Code::invalid_argument, "density must be positive and finite, got " + std::to_string(density));
+    return Status(Code::invalid_argument,
+                  "density must be positive and finite, got " + std::to_string(density));
   return Status();
 }
 
@@ -765,10 +767,12 @@ Result<MassProperties> mass_properties(const double* V, std::size_t nv, const st
                                        double density, MassMode mode) {
   return mass_properties_impl(V, nv, T, nt, density, mode);
 }
-Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int32_t* T, std::size_t nt) {
+Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int32_t* T,
+                                         std::size_t nt) {
   return mesh_diagnostics_impl(V, nv, T, nt);
 }
-Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int64_t* T, std::size_t nt) {
+Result<MeshDiagnostics> mesh_diagnostics(const double* V, std::size_t nv, const std::int64_t* T,
+                                         std::size_t nt) {
   return mesh_diagnostics_impl(V, nv, T, nt);
 }
 

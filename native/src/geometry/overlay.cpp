@@ -31,7 +31,8 @@ Result<quat> unit_quat(const double* q_wxyz, std::size_t i, const char* what) {
   const quat q = quat_from_wxyz(q_wxyz);
   const double len = glm::length(q);
   if (!(len > 0.0))
-    return Status(Code::degenerate, std::string(what) + " at element " + std::to_string(i) + " has zero length");
+    return Status(Code::degenerate,
+                  std::string(what) + " at element " + std::to_string(i) + " has zero length");
   return q / len;
 }
 
@@ -83,7 +84,8 @@ Status triad_lines_from_quats(const double* origins, const double* quats, std::s
     const vec3 origin = vec3_from(origins + 3 * i);
     const double s = sizes[i];
     for (int a = 0; a < 3; ++a)
-      segment(origin, origin + s * (*R)[a], colors.rgba[a], kTriadVertices * i + 2 * a, positions, out_colors);
+      segment(origin, origin + s * (*R)[a], colors.rgba[a], kTriadVertices * i + 2 * a, positions,
+              out_colors);
   }
   return Status();
 }
@@ -134,7 +136,8 @@ Status box_lines(const double* centers, const double* quats, const double* sizes
 }
 
 Status angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
-                              double dt, double scale, const float rgba[4], float* positions, float* out_colors) {
+                              double dt, double scale, const float rgba[4], float* positions,
+                              float* out_colors) {
   if (!(dt > 0.0)) return Status(Code::invalid_argument, "dt must be positive, got " + std::to_string(dt));
   for (std::size_t i = 0; i < n; ++i) {
     const Result<quat> q0 = unit_quat(before + 4 * i, i, "'before' quaternion");

@@ -6,9 +6,9 @@
 #include <limits>
 #include <string>
 
+#include "numeric.hpp"
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/math/quat.hpp"
-#include "numeric.hpp"
 
 namespace rotkit::geometry {
 namespace {
@@ -44,7 +44,8 @@ Result<PrincipalAxes> principal_axes(const double* points, const double* weights
     double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       if (weights[i] < 0.0)
-        return Status(Code::invalid_argument, "argument 'weights' has a negative value at " + std::to_string(i));
+        return Status(Code::invalid_argument,
+                      "argument 'weights' has a negative value at " + std::to_string(i));
       sum += weights[i];
     }
     if (!(sum > 0.0)) return Status(Code::invalid_argument, "argument 'weights' sums to zero");

@@ -20,12 +20,18 @@ struct OrderInfo {
 
 OrderInfo info(EulerOrder o) {
   switch (o) {
-    case EulerOrder::xyz: return {0, 1, 2, false};
-    case EulerOrder::xzy: return {0, 2, 1, true};
-    case EulerOrder::yxz: return {1, 0, 2, true};
-    case EulerOrder::yzx: return {1, 2, 0, false};
-    case EulerOrder::zxy: return {2, 0, 1, false};
-    case EulerOrder::zyx: return {2, 1, 0, true};
+    case EulerOrder::xyz:
+      return {0, 1, 2, false};
+    case EulerOrder::xzy:
+      return {0, 2, 1, true};
+    case EulerOrder::yxz:
+      return {1, 0, 2, true};
+    case EulerOrder::yzx:
+      return {1, 2, 0, false};
+    case EulerOrder::zxy:
+      return {2, 0, 1, false};
+    case EulerOrder::zyx:
+      return {2, 1, 0, true};
   }
   return {0, 1, 2, false};
 }
@@ -114,7 +120,8 @@ Result<EulerOrder> parse_euler_order(const std::string& name) {
   static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
   for (int n = 0; n < 6; ++n)
     if (name == names[n]) return static_cast<EulerOrder>(n);
-  return Status(Code::invalid_argument, "order must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '" + name + "'");
+  return Status(Code::invalid_argument,
+                "order must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '" + name + "'");
 }
 
 quat quat_from_euler(const vec3& e, EulerOrder o) {
@@ -151,8 +158,9 @@ Status euler_solutions_from_quats(const double* q, std::size_t count, EulerOrder
                                   double* second) {
   for (std::size_t i = 0; i < count; ++i)
     if (!quat_is_nonzero(quat_from_wxyz(q + 4 * i)))
-      return Status(Code::degenerate, "argument 'q' has a zero quaternion (norm 0), which is no rotation, at element " +
-                                          std::to_string(i));
+      return Status(Code::degenerate,
+                    "argument 'q' has a zero quaternion (norm 0), which is no rotation, at element " +
+                        std::to_string(i));
   split_in_two(count, kParallelItems, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       vec3 e2;
@@ -163,7 +171,8 @@ Status euler_solutions_from_quats(const double* q, std::size_t count, EulerOrder
   return Status();
 }
 
-void euler_unwrap(const double* first, const double* second, std::size_t n, const double* start, double* out) {
+void euler_unwrap(const double* first, const double* second, std::size_t n, const double* start,
+                  double* out) {
   vec3 prev;
   for (std::size_t i = 0; i < n; ++i) {
     const vec3 e1 = vec3_from(first + 3 * i), e2 = vec3_from(second + 3 * i);

@@ -39,7 +39,8 @@ struct LimitSurface::Impl {
 
 Result<LimitSurface> LimitSurface::create(const PolyMesh& mesh, int approx_level) {
   if (approx_level < 1 || approx_level > 10)
-    return Status(Code::invalid_argument, "approx_level must be in 1..10, got " + std::to_string(approx_level));
+    return Status(Code::invalid_argument,
+                  "approx_level must be in 1..10, got " + std::to_string(approx_level));
   Status valid = detail::validate_poly_mesh(mesh);
   if (!valid.ok()) return valid;
   auto impl = std::make_unique<Impl>();

@@ -1,13 +1,13 @@
 #include "rotkit/subdiv/refine.hpp"
 
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/version.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
-
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/version.h>
 
 #include "topology.hpp"
 
@@ -65,7 +65,8 @@ int limit_level(const PolyMesh& mesh, int level) {
 }
 
 Result<QuadMesh> subdivide_uniform(const PolyMesh& mesh, int level, bool limit) {
-  if (level < 0 || level > 8) return Status(Code::invalid_argument, "level must be in 0..8, got " + std::to_string(level));
+  if (level < 0 || level > 8)
+    return Status(Code::invalid_argument, "level must be in 0..8, got " + std::to_string(level));
   Status valid = detail::validate_poly_mesh(mesh);
   if (!valid.ok()) return valid;
   // Level 0 is the cage itself, and the result holds quads only: a cage with another face cannot be
@@ -73,9 +74,10 @@ Result<QuadMesh> subdivide_uniform(const PolyMesh& mesh, int level, bool limit) 
   if (level == 0)
     for (std::size_t f = 0; f < mesh.num_faces; ++f)
       if (mesh.face_sizes[f] != 4)
-        return Status(Code::invalid_argument, "level 0 returns the cage's faces as quads, but face " +
-                                                  std::to_string(f) + " has " + std::to_string(mesh.face_sizes[f]) +
-                                                  " corners; use level >= 1 (it splits an n-gon into n quads)");
+        return Status(Code::invalid_argument,
+                      "level 0 returns the cage's faces as quads, but face " + std::to_string(f) + " has " +
+                          std::to_string(mesh.face_sizes[f]) +
+                          " corners; use level >= 1 (it splits an n-gon into n quads)");
   Result<std::unique_ptr<Far::TopologyRefiner>> created = detail::create_refiner(mesh);
   if (!created.ok()) return created.status();
   std::unique_ptr<Far::TopologyRefiner> refiner = std::move(*created);
@@ -121,8 +123,8 @@ Result<std::vector<float>> sharpness_from_creases(const double* creases, std::si
     const double c = creases[i];
     if (!(c >= 0.0 && c <= 1.0))
       return Status(Code::invalid_argument,
-                    "argument 'creases' must be within [0, 1] (Blender's edge crease), got " + std::to_string(c) +
-                        " at index " + std::to_string(i));
+                    "argument 'creases' must be within [0, 1] (Blender's edge crease), got " +
+                        std::to_string(c) + " at index " + std::to_string(i));
     sharpness[i] = crease_to_sharpness(static_cast<float>(c));
   }
   return sharpness;

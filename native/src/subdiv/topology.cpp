@@ -15,8 +15,8 @@ Status validate_poly_mesh(const PolyMesh& m) {
   std::size_t total = 0;
   for (std::size_t f = 0; f < m.num_faces; ++f) {
     if (m.face_sizes[f] < 3)
-      return Status(Code::bad_topology, "face " + std::to_string(f) + " has " + std::to_string(m.face_sizes[f]) +
-                                            " corners (needs >= 3)");
+      return Status(Code::bad_topology, "face " + std::to_string(f) + " has " +
+                                            std::to_string(m.face_sizes[f]) + " corners (needs >= 3)");
     total += static_cast<std::size_t>(m.face_sizes[f]);
   }
   if (total != m.num_indices)
@@ -34,7 +34,8 @@ Status validate_poly_mesh(const PolyMesh& m) {
                                             std::to_string(m.num_vertices) + " vertices");
   for (std::size_t i = 0; i < m.num_creases; ++i)
     if (!(m.crease_sharpness[i] >= 0.0f))
-      return Status(Code::invalid_argument, "crease " + std::to_string(i) + " has a negative or NaN sharpness");
+      return Status(Code::invalid_argument,
+                    "crease " + std::to_string(i) + " has a negative or NaN sharpness");
   return Status();
 }
 

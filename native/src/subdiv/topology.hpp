@@ -2,9 +2,9 @@
 // shared by refine.cpp and limit.cpp.
 #pragma once
 
-#include <memory>
-
 #include <opensubdiv/far/topologyRefiner.h>
+
+#include <memory>
 
 #include "rotkit/status.hpp"
 #include "rotkit/subdiv/refine.hpp"

@@ -74,11 +74,11 @@ struct MassProperties {
 // the problem; Code::invalid_argument for no vertices or a bad density,
 // Code::overflow for coordinates or a density too large for the sums.
 Result<MassProperties> mass_properties(const double* vertices, std::size_t num_vertices,
-                                       const std::int32_t* triangles, std::size_t num_triangles, double density = 1.0,
-                                       MassMode mode = MassMode::exact);
+                                       const std::int32_t* triangles, std::size_t num_triangles,
+                                       double density = 1.0, MassMode mode = MassMode::exact);
 Result<MassProperties> mass_properties(const double* vertices, std::size_t num_vertices,
-                                       const std::int64_t* triangles, std::size_t num_triangles, double density = 1.0,
-                                       MassMode mode = MassMode::exact);
+                                       const std::int64_t* triangles, std::size_t num_triangles,
+                                       double density = 1.0, MassMode mode = MassMode::exact);
 
 // The checks alone (same arguments and errors as mass_properties, less the mode's).
 Result<MeshDiagnostics> mesh_diagnostics(const double* vertices, std::size_t num_vertices,

@@ -85,7 +85,8 @@ constexpr std::size_t kArrowVertices = 6;  // shaft + two head strokes
 // Code::invalid_argument for dt <= 0, Code::degenerate naming the element of a
 // zero quaternion.
 Status angular_velocity_lines(const double* origins, const double* before, const double* after, std::size_t n,
-                              double dt, double scale, const float rgba[4], float* positions, float* out_colors);
+                              double dt, double scale, const float rgba[4], float* positions,
+                              float* out_colors);
 
 // Thin tubes around line segments, for baking an overlay into renderable geometry.
 // positions  #2S by 3 floats: segment s runs from vertex 2s to vertex 2s + 1
