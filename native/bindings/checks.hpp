@@ -15,7 +15,8 @@
 
 namespace rotkit::bind {
 
-// Preconditions of the elementwise math (rotkit/status.hpp): the batch loop checks them per element.
+// Preconditions of the elementwise math (rotkit/status.hpp): the batch loop checks them per element
+// (quat_log's and quat_exp's own words are in bind_quat.cpp).
 constexpr const char* kZeroQuat = "is a zero quaternion (norm 0), which is no rotation";
 constexpr const char* kZeroAxis = "is a zero-length vector, which has no direction";
 constexpr const char* kZeroReal = "has a zero real part (norm 0), which is no rigid transform";

@@ -6,9 +6,9 @@
 //    says it in the core's words, with the detail (which index, which value).
 //  * What the core checks: the values of its inputs (indices in range, key
 //    counts, parameters in their domain, finiteness where it scans anyway).
-//    What it leaves to the caller, as a stated precondition: the elementwise
-//    math's "non-zero quaternion", which the bindings' batch loop checks per
-//    element.
+//    What it leaves to the caller, as stated preconditions: the elementwise
+//    math's (a non-zero quaternion, axis or real part; quat_exp's real part at
+//    most 709), which the bindings' batch loop checks per element.
 //  * Exceptions are left for what is not the input's fault: std::bad_alloc,
 //    and std::logic_error for a broken internal invariant (a bug).
 #pragma once
