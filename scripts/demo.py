@@ -48,7 +48,8 @@ def main() -> None:
 
     summary = {"blender": bpy.app.version_string, "objects": {}}
     print(f"\nRotation Toolkit demo (Blender {bpy.app.version_string})")
-    print(f"{'object':<10} {'long axis (world)':<26} {'box size':<24} variances")
+    print("Principal axes of the vertices; boxes and moments are listed long axis first, everywhere.")
+    print(f"{'object':<10} {'long axis (world)':<26} {'box (long, medium, short)':<27} variances")
     for ob in objs:
         p = ob.rotkit.principal
         axis = p.orientation.to_matrix().col[0]
@@ -61,12 +62,13 @@ def main() -> None:
         summary["objects"][ob.name] = row
         print(
             f"{ob.name:<10} {f'({axis.x:+.3f}, {axis.y:+.3f}, {axis.z:+.3f})':<26} "
-            f"{f'({p.box_size[0]:.3f}, {p.box_size[1]:.3f}, {p.box_size[2]:.3f})':<24} "
+            f"{f'({p.box_size[0]:.3f}, {p.box_size[1]:.3f}, {p.box_size[2]:.3f})':<27} "
             + ", ".join(f"{v:.4f}" for v in p.variances)
         )
     # Mass properties of the closed meshes (Suzanne is open: exact mode refuses it, shell works),
     # and an inertia box for each: the solid box with the same mass and principal moments.
-    print(f"\n{'object':<10} {'mode':<6} {'mass':>10}  principal moments            inertia box")
+    print(f"\n{'object':<10} {'mode':<6} {'mass':>10}  {'density':<16} {'moments about those axes':<27} "
+          "inertia box (long, medium, short)")
     for ob, mode in ((objs[0], "EXACT"), (objs[2], "EXACT"), (objs[1], "SHELL")):
         bpy.ops.object.select_all(action="DESELECT")
         ob.select_set(True)
@@ -77,9 +79,11 @@ def main() -> None:
         summary["objects"][ob.name]["mass_properties"] = {
             "mode": mode.lower(), "mass": m.mass, "principal_moments": list(m.principal_moments),
             "box_size": list(m.box_size), "diagnostics": m.summary}
-        print(f"{ob.name:<10} {mode.lower():<6} {m.mass:>10.4g}  "
-              f"{', '.join(f'{v:.4g}' for v in m.principal_moments):<28} "
-              f"({', '.join(f'{v:.3f}' for v in m.box_size)})")
+        order = sorted(range(3), key=lambda i: -m.box_size[i])  # the inertia box's long axis first
+        density = f"{m.density:g} /m^2 (shell)" if mode == "SHELL" else f"{m.density:g} /m^3"
+        print(f"{ob.name:<10} {mode.lower():<6} {m.mass:>10.4g}  {density:<16} "
+              f"{', '.join(f'{m.principal_moments[i]:.4g}' for i in order):<27} "
+              f"({', '.join(f'{m.box_size[i]:.3f}' for i in order)})")
     blend = OUT / "principal_axes.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=2))

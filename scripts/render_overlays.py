@@ -26,8 +26,11 @@ import blender_session  # noqa: E402
 
 bpy, _addon = blender_session.start(OUT / "blender-user")
 
-RESOLUTION = (480, 320)
-SAMPLES = 12
+RESOLUTION = (1280, 720)
+SAMPLES = 16  # and Cycles' denoiser (OpenImageDenoise) where this Blender has it
+LEGEND_AXES = [("X", (1.0, 0.0, 0.0)), ("Y", (0.0, 1.0, 0.0)), ("Z", (0.0, 0.0, 1.0))]
+LEGEND_LEFT = [("X (mirrored, left-handed)", (1.0, 0.55, 0.0)), ("Y (mirrored)", (0.0, 0.9, 0.9)),
+               ("Z (mirrored)", (0.55, 0.55, 1.0))]
 
 
 def gray_material():
@@ -139,6 +142,8 @@ def build_sample():
 
 
 def bake(objects, layers, radius=0.012, **settings):
+    """Bake the overlay layers of `objects` into geometry; returns the objects made (for framing)."""
+    before = set(bpy.data.objects)
     s = bpy.context.scene.rotkit_overlay
     s.enabled = True
     s.selected_only = True
@@ -150,6 +155,7 @@ def bake(objects, layers, radius=0.012, **settings):
     result = bpy.ops.object.rotkit_bake_overlay(radius=radius, sides=6)
     if result != {"FINISHED"}:
         sys.exit(f"render_overlays: baking {layers} failed")
+    return [ob for ob in bpy.data.objects if ob not in before]
 
 
 def setup_render():
@@ -157,7 +163,9 @@ def setup_render():
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
     scene.cycles.samples = SAMPLES
-    scene.cycles.use_denoising = False
+    scene.cycles.use_denoising = True
+    with contextlib.suppress(TypeError):  # (an enum without it: Blender's default denoiser)
+        scene.cycles.denoiser = "OPENIMAGEDENOISE"
     scene.render.resolution_x, scene.render.resolution_y = RESOLUTION
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = "PNG"
@@ -181,9 +189,68 @@ def camera_at(name, location, target, lens=50.0):
     return cam
 
 
+def world_points(objects):
+    """(N, 3) world positions of the objects' evaluated vertices (and armatures' bone ends)."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    pts = []
+    for ob in objects:
+        if ob.type == "ARMATURE":
+            pts += [ob.matrix_world @ p for pb in ob.pose.bones for p in (pb.head, pb.tail)]
+            continue
+        ev = ob.evaluated_get(depsgraph)
+        if ev.type == "MESH":
+            pts += [ev.matrix_world @ v.co for v in ev.data.vertices]
+    return pts
+
+
+def framed_camera(name, objects, direction, lens=50.0, margin=1.15):
+    """A camera looking along `direction` (from the camera to the subject) at the objects, as close as
+    their bounding sphere fits the 16:9 frame (its height), with a margin."""
+    from mathutils import Vector
+
+    pts = world_points(objects)
+    lo = Vector([min(p[i] for p in pts) for i in range(3)])
+    hi = Vector([max(p[i] for p in pts) for i in range(3)])
+    center, radius = (lo + hi) / 2, max((hi - lo).length / 2, 1e-3)
+    half_fov = math.atan((36.0 * RESOLUTION[1] / RESOLUTION[0]) / 2 / lens)  # the sensor's 36 mm width
+    d = Vector(direction).normalized()
+    location = center - d * (radius * margin / math.sin(half_fov))
+    return camera_at(name, tuple(location), tuple(center), lens)
+
+
+def legend(cam, entries, lens=50.0):
+    """Colored labels in the frame's lower left corner (text objects carried by the camera)."""
+    half_h = (36.0 * RESOLUTION[1] / RESOLUTION[0]) / 2 / lens  # at one unit in front of the camera
+    half_w = 18.0 / lens
+    size = 0.045 * half_h * 2
+    for i, (text, rgb) in enumerate(reversed(entries)):
+        curve = bpy.data.curves.new(f"Legend {text}", "FONT")
+        curve.body = text
+        curve.size = size
+        ob = bpy.data.objects.new(f"Legend {cam.name} {text}", curve)
+        bpy.context.scene.collection.objects.link(ob)
+        mat = bpy.data.materials.new(f"Legend {rgb}")
+        mat.use_nodes = True
+        nodes = mat.node_tree.nodes
+        nodes.clear()
+        emit, out = nodes.new("ShaderNodeEmission"), nodes.new("ShaderNodeOutputMaterial")
+        emit.inputs["Color"].default_value = (*rgb, 1.0)
+        emit.inputs["Strength"].default_value = 1.5
+        mat.node_tree.links.new(emit.outputs[0], out.inputs[0])
+        curve.materials.append(mat)
+        ob.parent = cam
+        ob.location = (-half_w * 0.94, -half_h * 0.92 + i * size * 1.35, -1.0)
+        ob.visible_shadow = False
+        ob.hide_render = True  # shown only in this camera's render (render() turns it on)
+        ob["legend_of"] = cam.name
+
+
 def render(cam, name):
     scene = bpy.context.scene
     scene.camera = cam
+    for ob in scene.objects:
+        if "legend_of" in ob:
+            ob.hide_render = ob["legend_of"] != cam.name
     scene.render.filepath = str(OUT / f"{name}.png")
     with contextlib.redirect_stdout(io.StringIO()):
         bpy.ops.render.render(write_still=True)
@@ -193,30 +260,34 @@ def render(cam, name):
 def main() -> None:
     start = time.time()
     groups = build_sample()
-    bake(
-        groups["triads"],
-        {"object_triads", "angular_velocity"},
-        size=0.6,
-        size_mode="WORLD",
-        velocity_scale=0.35,
-    )
-    bake(groups["bones"], {"bone_triads"}, size=0.35)
-    bake(groups["tangents"], {"tangent_frames"}, frame_size=0.18)
-    bake(groups["limit"], {"limit_frames"}, frame_size=0.08, limit_density=1, radius=0.006)
-    bake(groups["box"], {"principal_boxes"})
-    bake(groups["screw"], {"screw_axes", "object_triads"}, size=0.4, radius=0.015)
+    made = {}
+    made["triads"] = bake(groups["triads"], {"object_triads", "angular_velocity"}, size=0.6, size_mode="WORLD",
+                          velocity_scale=0.35)
+    made["bones"] = bake(groups["bones"], {"bone_triads"}, size=0.35)
+    made["tangent_frames"] = bake(groups["tangents"], {"tangent_frames"}, frame_size=0.18)
+    made["limit_frames"] = bake(groups["limit"], {"limit_frames"}, frame_size=0.08, limit_density=1, radius=0.006)
+    made["principal_box"] = bake(groups["box"], {"principal_boxes"})
+    made["screw_path"] = bake(groups["screw"], {"screw_axes", "object_triads"}, size=0.4, radius=0.015)
     bpy.context.scene.rotkit_overlay.enabled = False
     setup_render()
-    shots = {
-        "overview": ((0.0, -13.0, 6.5), (0.0, 0.0, 0.6), 22.0),
-        "triads": ((-5.8, -7.5, 3.5), (-5.6, 0.0, 0.8), 50.0),
-        "tangent_frames": ((1.0, -4.2, 3.2), (-0.5, 0.0, 0.8), 50.0),
-        "limit_frames": ((3.5, -4.5, 2.2), (3.0, 0.0, 0.9), 50.0),
-        "principal_box": ((7.0, -6.5, 3.5), (7.0, 0.0, 0.8), 50.0),
-        "screw_path": ((-0.5, -2.5, 4.0), (-0.4, 3.6, 0.9), 40.0),
+    everything = [ob for ob in bpy.context.scene.objects if ob.type in ("MESH", "ARMATURE")]
+    screw = [("screw axis", (1.0, 0.3, 0.9)), ("helical path of the origin", (0.95, 0.95, 0.95))]
+    shots = {  # name: (subject, view direction from the camera, lens, legend)
+        "overview": (everything, (0.0, 1.0, -0.45), 35.0, LEGEND_AXES),
+        "triads": (groups["triads"] + made["triads"] + groups["bones"] + made["bones"], (0.25, 1.0, -0.4), 50.0,
+                   LEGEND_AXES + [("angular velocity", (1.0, 0.85, 0.0))]),
+        "tangent_frames": (groups["tangents"] + made["tangent_frames"], (-0.35, 1.0, -0.65), 50.0,
+                           LEGEND_AXES + LEGEND_LEFT),
+        "limit_frames": (groups["limit"], (-0.2, 1.0, -0.45), 50.0, LEGEND_AXES),
+        "principal_box": (groups["box"] + made["principal_box"], (0.0, 1.0, -0.5), 50.0,
+                          [("box edges and axes by axis: long X, medium Y, short Z", (0.95, 0.95, 0.95))]
+                          + LEGEND_AXES),
+        "screw_path": (groups["screw"] + made["screw_path"], (0.1, 1.0, -0.9), 40.0, screw + LEGEND_AXES),
     }
-    for name, (loc, target, lens) in shots.items():
-        render(camera_at(f"Cam_{name}", loc, target, lens), name)
+    for name, (subject, direction, lens, entries) in shots.items():
+        cam = framed_camera(f"Cam_{name}", subject, direction, lens)
+        legend(cam, entries, lens)
+        render(cam, name)
     blend = OUT / "overlays.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     print(f"wrote {blend.relative_to(ROOT)}; {time.time() - start:.1f} s")

@@ -58,6 +58,18 @@ class Real : public py::object {
 class Int32OrFloat64Array : public py::object {
   PYBIND11_OBJECT_DEFAULT(Int32OrFloat64Array, object, accept_any)
 };
+// Integer codes of a dtype the format picks (qtangent_quantize: int16, uint8 or uint32).
+class IntegerArray : public py::object {
+  PYBIND11_OBJECT_DEFAULT(IntegerArray, object, accept_any)
+};
+// A float64 result, or (result, uint8 flags) when asked for the degenerate-input flags.
+class RealOrFlagged : public py::object {
+  PYBIND11_OBJECT_DEFAULT(RealOrFlagged, object, accept_any)
+};
+// uint16 codes, or (codes, uint8 flags) when asked for the degenerate-input flags.
+class CodesOrFlagged : public py::object {
+  PYBIND11_OBJECT_DEFAULT(CodesOrFlagged, object, accept_any)
+};
 
 }  // namespace rotkit::bind
 
@@ -78,6 +90,22 @@ template <>
 struct handle_type_name<rotkit::bind::Int32OrFloat64Array> {
   static constexpr auto name =
       const_name("numpy.typing.NDArray[numpy.int32] | numpy.typing.NDArray[numpy.float64]");
+};
+template <>
+struct handle_type_name<rotkit::bind::IntegerArray> {
+  static constexpr auto name = const_name("numpy.typing.NDArray[numpy.integer]");
+};
+template <>
+struct handle_type_name<rotkit::bind::RealOrFlagged> {
+  static constexpr auto name = const_name(
+      "numpy.typing.NDArray[numpy.float64] | tuple[numpy.typing.NDArray[numpy.float64], "
+      "numpy.typing.NDArray[numpy.uint8]]");
+};
+template <>
+struct handle_type_name<rotkit::bind::CodesOrFlagged> {
+  static constexpr auto name = const_name(
+      "numpy.typing.NDArray[numpy.uint16] | tuple[numpy.typing.NDArray[numpy.uint16], "
+      "numpy.typing.NDArray[numpy.uint8]]");
 };
 }  // namespace pybind11::detail
 

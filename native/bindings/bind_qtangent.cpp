@@ -8,7 +8,7 @@
 #include "batch.hpp"
 #include "bind.hpp"
 #include "checks.hpp"
-#include "parallel.hpp"
+#include "rotkit/parallel.hpp"
 #include "rotkit/geometry/qtangent.hpp"
 
 namespace rotkit::bind {
@@ -125,41 +125,41 @@ py::object qtangent_encode_job(const FrameArgs& a, bool return_degenerate) {
   return py::make_tuple(result(q), flags.ndim() == 0 ? py::object(flags[py::tuple()]) : py::object(flags));
 }
 
-py::object qtangent_encode_py(py::handle t_obj, py::handle n_obj, py::handle s_obj, bool return_degenerate) {
+RealOrFlagged qtangent_encode_py(ArrayLike t_obj, ArrayLike n_obj, ArrayLike s_obj, bool return_degenerate) {
   const char* fn = "qtangent_encode";
   const FrameArgs a(fn, t_obj, n_obj, s_obj);
   py::object fast = qtangent_encode_job(a, return_degenerate);
-  if (!fast.is_none()) return fast;
+  if (!fast.is_none()) return RealOrFlagged(fast);
   auto encode = [](const vec3& t, const vec3& n, double sign, double* out) {
     quat q;
     const unsigned flags = geo::qtangent_encode(t, n, sign, &q);
     quat_to_wxyz(q, out);
     return flags;
   };
-  return encode_frames(fn, a, return_degenerate, nullptr, encode);
+  return RealOrFlagged(encode_frames(fn, a, return_degenerate, nullptr, encode));
 }
 
-py::tuple qtangent_decode_py(py::handle q_obj) {
+std::tuple<Real, Real, Real> qtangent_decode_py(ArrayLike q_obj) {
   const char* fn = "qtangent_decode";
   Arg q = arg(q_obj, fn, "q", {4});
   const std::array<Shape, 3> cores = {Shape{3}, Shape{3}, Shape{}};
   auto out = run_batch<1, 3>(fn, {"q"}, {&q}, cores, [](const In1& in, const Out3& o) {
     const quat qq = quat_from_wxyz(in[0]);
-    if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
+    if (!math::quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
     write_frame(geo::qtangent_decode(qq), o);
     return kOk;
   });
-  return py::make_tuple(result(out[0]), result(out[1]), result(out[2]));
+  return {result(out[0]), result(out[1]), result(out[2])};
 }
 
-py::object qtangent_quantize_py(py::handle q_obj, const std::string& format) {
+IntegerArray qtangent_quantize_py(ArrayLike q_obj, const std::string& format) {
   const char* fn = "qtangent_quantize";
   const Format f = take_format(format, fn);
   Arg q = arg(q_obj, fn, "q", {4});
   const Shape core = f == Format::smallest3 ? Shape{} : Shape{4};
   auto out = run_batch<1, 1>(fn, {"q"}, {&q}, {core}, [f](const In1& in, const Out1& o) {
     const quat qq = quat_from_wxyz(in[0]);
-    if (!quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
+    if (!math::quat_is_nonzero(qq)) return Fail{0, kZeroQuat};
     if (f == Format::int16) {
       std::int16_t c[4];
       geo::qtangent_to_int16(qq, c);
@@ -173,10 +173,10 @@ py::object qtangent_quantize_py(py::handle q_obj, const std::string& format) {
     }
     return kOk;
   });
-  return as_codes(out[0], f == Format::int16 ? "int16" : f == Format::rgba8 ? "uint8" : "uint32");
+  return IntegerArray(as_codes(out[0], f == Format::int16 ? "int16" : f == Format::rgba8 ? "uint8" : "uint32"));
 }
 
-py::object qtangent_dequantize_py(py::handle codes_obj, const std::string& format, py::handle signs_obj) {
+Real qtangent_dequantize_py(ArrayLike codes_obj, const std::string& format, OptionalArrayLike signs_obj) {
   const char* fn = "qtangent_dequantize";
   const Format f = take_format(format, fn);
   require_integer_dtype(codes_obj, fn, "codes");
@@ -216,20 +216,20 @@ py::object qtangent_dequantize_py(py::handle codes_obj, const std::string& forma
   return result(out[0]);
 }
 
-py::object octahedral_encode_py(py::handle t_obj, py::handle n_obj, py::handle s_obj, int bits,
+CodesOrFlagged octahedral_encode_py(ArrayLike t_obj, ArrayLike n_obj, ArrayLike s_obj, int bits,
                                 bool return_degenerate) {
   const char* fn = "octahedral_encode";
   take_bits(bits, fn);
-  return encode_frames(fn, FrameArgs(fn, t_obj, n_obj, s_obj), return_degenerate, "uint16",
+  return CodesOrFlagged(encode_frames(fn, FrameArgs(fn, t_obj, n_obj, s_obj), return_degenerate, "uint16",
                        [bits](const vec3& t, const vec3& n, double sign, double* out) {
                          std::uint16_t c[4];
                          const unsigned flags = geo::octahedral_frame_encode(t, n, sign, bits, c);
                          for (int i = 0; i < 4; ++i) out[i] = c[i];
                          return flags;
-                       });
+                       }));
 }
 
-py::tuple octahedral_decode_py(py::handle codes_obj, int bits) {
+std::tuple<Real, Real, Real> octahedral_decode_py(ArrayLike codes_obj, int bits) {
   const char* fn = "octahedral_decode";
   take_bits(bits, fn);
   require_integer_dtype(codes_obj, fn, "codes");
@@ -245,7 +245,7 @@ py::tuple octahedral_decode_py(py::handle codes_obj, int bits) {
     write_frame(geo::octahedral_frame_decode(c16, bits), o);
     return kOk;
   });
-  return py::make_tuple(result(out[0]), result(out[1]), result(out[2]));
+  return {result(out[0]), result(out[1]), result(out[2])};
 }
 
 }  // namespace
@@ -353,7 +353,7 @@ ValueError
 
 Parameters
 ----------
-codes : (..., 4) or (...) integer array_like
+codes : (..., 4) or (...) array_like of integers
     As qtangent_quantize returns for `format` (any integer dtype; values in
     the format's range).
 format : str
@@ -413,7 +413,7 @@ ValueError
 
 Parameters
 ----------
-codes : (..., 4) integer array_like
+codes : (..., 4) array_like of integers
     [N_u, N_v, T_u, T_v | sign bit 15], each coordinate in 0..2^bits - 1.
 bits : int, optional
     Bits per coordinate, as encoded (default 15).

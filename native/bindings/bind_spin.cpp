@@ -54,7 +54,7 @@ InertiaProblem principal_of(const double* p, bool tensor, Principal* out) {
                 : physics::principal_from_moments(vec3_from(p), out);
 }
 
-py::tuple spin_integrate_py(py::handle inertia_obj, py::handle q0_obj, py::handle omega0_obj, double dt,
+std::tuple<Array, Array> spin_integrate_py(ArrayLike inertia_obj, ArrayLike q0_obj, ArrayLike omega0_obj, double dt,
                             long long steps, const std::string& method_name) {
   const char* fn = "spin_integrate";
   const SpinMethod method = take_method(fn, method_name);
@@ -76,16 +76,16 @@ py::tuple spin_integrate_py(py::handle inertia_obj, py::handle q0_obj, py::handl
                                const InertiaProblem p = principal_of(in[0], tensor, &body);
                                if (p != InertiaProblem::none) return Fail{0, inertia_words(p)};
                                const quat q = quat_from_wxyz(in[1]);
-                               if (!quat_is_nonzero(q)) return Fail{1, kZeroQuat};
+                               if (!math::quat_is_nonzero(q)) return Fail{1, kZeroQuat};
                                physics::spin_integrate(body, q, vec3_from(in[2]), dt, n, method, o[0], o[1]);
                                return kOk;
                              });
-  return py::make_tuple(out[0], out[1]);
+  return {out[0], out[1]};
 }
 
 // spin_energy (NO = 1, core ()) and spin_momentum (core (3,)) share the checks.
 template <bool Momentum>
-py::object spin_quantity_py(py::handle inertia_obj, py::handle q_obj, py::handle omega_obj) {
+Real spin_quantity_py(ArrayLike inertia_obj, ArrayLike q_obj, ArrayLike omega_obj) {
   const char* fn = Momentum ? "spin_momentum" : "spin_energy";
   bool tensor = false;
   Arg inertia = take_inertia(inertia_obj, fn, &tensor);
@@ -96,7 +96,7 @@ py::object spin_quantity_py(py::handle inertia_obj, py::handle q_obj, py::handle
                                const InertiaProblem p = principal_of(in[0], tensor, &body);
                                if (p != InertiaProblem::none) return Fail{0, inertia_words(p)};
                                const quat qq = quat_from_wxyz(in[1]);
-                               if (!quat_is_nonzero(qq)) return Fail{1, kZeroQuat};
+                               if (!math::quat_is_nonzero(qq)) return Fail{1, kZeroQuat};
                                if constexpr (Momentum)
                                  vec3_to(physics::spin_momentum(body, qq, vec3_from(in[2])), o[0]);
                                else
@@ -120,13 +120,13 @@ L = R J R^T omega is conserved, and so is the kinetic energy 1/2 omega . L.
 
 Parameters
 ----------
-inertia : array_like, shape (..., 3) or (..., 3, 3)
+inertia : (..., 3) or (..., 3, 3) array_like
     Principal moments along the body axes (kg m^2, > 0, obeying the triangle
     inequality), or the symmetric body-frame inertia tensor (diagonalized here).
     An array whose last two dimensions are 3 x 3 is read as tensors.
-q0 : array_like, shape (..., 4)
+q0 : (..., 4) array_like
     Initial body-to-world orientations [w, x, y, z], nonzero (normalized here).
-omega0 : array_like, shape (..., 3)
+omega0 : (..., 3) array_like
     Initial world-frame angular velocities (rad/s).
 dt : float
     Time step (s), finite.
@@ -163,11 +163,11 @@ ValueError
 
 Parameters
 ----------
-inertia : array_like, shape (..., 3) or (..., 3, 3)
+inertia : (..., 3) or (..., 3, 3) array_like
     Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
-q : array_like, shape (..., 4)
+q : (..., 4) array_like
     Body-to-world orientations [w, x, y, z], nonzero.
-omega : array_like, shape (..., 3)
+omega : (..., 3) array_like
     World-frame angular velocities (rad/s).
 
 Returns
@@ -180,11 +180,11 @@ energy : ndarray, shape (...)
 
 Parameters
 ----------
-inertia : array_like, shape (..., 3) or (..., 3, 3)
+inertia : (..., 3) or (..., 3, 3) array_like
     Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
-q : array_like, shape (..., 4)
+q : (..., 4) array_like
     Body-to-world orientations [w, x, y, z], nonzero.
-omega : array_like, shape (..., 3)
+omega : (..., 3) array_like
     World-frame angular velocities (rad/s).
 
 Returns

@@ -13,6 +13,10 @@
 #include "testing.hpp"
 
 namespace rotkit::physics {
+
+using math::quat_conj;
+using math::quat_from_axis_angle;
+using math::quat_rotate;
 namespace {
 
 constexpr double kPi = 3.141592653589793238462643383279502884;

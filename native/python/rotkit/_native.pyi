@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'principal_axes', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -691,6 +691,67 @@ def mesh_diagnostics(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.A
     -------
     MeshDiagnostics
     """
+def octahedral_decode(codes: numpy.typing.ArrayLike, bits: typing.SupportsInt | typing.SupportsIndex = 15) -> tuple[numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
+    """
+    Tangent frames from octahedral codes (the inverse of octahedral_encode).
+    
+    Parameters
+    ----------
+    codes : (..., 4) array_like of integers
+        [N_u, N_v, T_u, T_v | sign bit 15], each coordinate in 0..2^bits - 1.
+    bits : int, optional
+        Bits per coordinate, as encoded (default 15).
+    
+    Returns
+    -------
+    tangents : (..., 3) float64
+        Unit T as stored: not re-orthogonalized against N, so T . N is of the
+        order of the quantization error.
+    normals : (..., 3) float64
+        Unit N.
+    signs : (...) float64
+        -1.0 where bit 15 of the last word is set, else +1.0.
+    
+    Raises
+    ------
+    ValueError
+        bits outside 2..15, non-integer codes or a code out of range.
+    """
+def octahedral_encode(tangents: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, signs: numpy.typing.ArrayLike, bits: typing.SupportsInt | typing.SupportsIndex = 15, return_degenerate: bool = False) -> numpy.typing.NDArray[numpy.uint16] | tuple[numpy.typing.NDArray[numpy.uint16], numpy.typing.NDArray[numpy.uint8]]:
+    """
+    Tangent frames as two octahedral unit vectors and a sign bit (as Godot 4 stores them).
+    
+    T and N are made orthonormal exactly as in qtangent_encode (same fallbacks),
+    each mapped to the octahedron [-1, 1]^2 (v / |v|_1, the lower half folded) and
+    each coordinate stored as a `bits`-bit unorm round((2^bits - 1) (c + 1) / 2).
+    Budget 4 * bits + 1 bits in four uint16 words; bits = 15 fills 64 bits, the
+    size of an int16 QTangent.
+    
+    Parameters
+    ----------
+    tangents : (..., 3) array_like
+        Tangents T, any non-zero length.
+    normals : (..., 3) array_like
+        Normals N, any non-zero length.
+    signs : (...) array_like
+        Bitangent signs, each +1 or -1. Leading shapes broadcast.
+    bits : int, optional
+        Bits per octahedral coordinate, 2..15 (default 15).
+    return_degenerate : bool, optional
+        Also return the fallback mask, as qtangent_encode (default False).
+    
+    Returns
+    -------
+    codes : (..., 4) uint16
+        [N_u, N_v, T_u, T_v], bit 15 of the last word set for mirrored frames.
+    degenerate : (...) uint8, only with return_degenerate=True
+        As qtangent_encode.
+    
+    Raises
+    ------
+    ValueError
+        bits outside 2..15, a wrong shape, NaN or inf, or a sign not +1 / -1.
+    """
 def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike | None = None) -> PrincipalAxes:
     """
     Principal axes of a point cloud (orientation from its covariance).
@@ -717,6 +778,135 @@ def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLi
     ValueError
         For a wrong shape, no points, NaN or inf, negative weights or a zero
         weight sum.
+    """
+def qtangent_decode(q: numpy.typing.ArrayLike) -> tuple[numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
+    """
+    Tangent frames of quaternion tangent frames (the inverse of qtangent_encode).
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like
+        QTangents [w, x, y, z], any non-zero length (normalized first).
+    
+    Returns
+    -------
+    tangents : (..., 3) float64
+        T = column 0 of R(q), unit.
+    normals : (..., 3) float64
+        N = column 2 of R(q), unit, perpendicular to T.
+    signs : (...) float64
+        -1.0 where w < 0 (mirrored), else +1.0 (w = 0 and -0.0 read +1). The
+        bitangent is signs * cross(normals, tangents).
+    
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or inf, or a zero quaternion, naming the index.
+    """
+def qtangent_dequantize(codes: numpy.typing.ArrayLike, format: str, signs: numpy.typing.ArrayLike | None = None) -> numpy.float64 | numpy.typing.NDArray[numpy.float64]:
+    """
+    Quaternion tangent frames from quantized codes (the inverse of qtangent_quantize).
+    
+    Parameters
+    ----------
+    codes : (..., 4) or (...) array_like of integers
+        As qtangent_quantize returns for `format` (any integer dtype; values in
+        the format's range).
+    format : str
+        'int16', 'rgba8' or 'smallest3_1010102'.
+    signs : (...) array_like, required for 'smallest3_1010102' only
+        The handedness the format does not store, each +1 or -1; broadcasts
+        against codes. Refused for the other formats (they store it in w).
+    
+    Returns
+    -------
+    q : (..., 4) float64
+        Unit quaternions [w, x, y, z]; for 'int16' and 'rgba8' sign(w) is the
+        stored handedness; for 'smallest3_1010102' |w| >= QTANGENT_BIAS with the
+        sign of `signs`, as qtangent_encode makes them.
+    
+    Raises
+    ------
+    ValueError
+        An unknown format, non-integer codes, a code out of range, all-zero int16
+        codes, signs missing (or given where not used), or a sign not +1 / -1.
+    """
+def qtangent_encode(tangents: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, signs: numpy.typing.ArrayLike, return_degenerate: bool = False) -> numpy.typing.NDArray[numpy.float64] | tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.uint8]]:
+    """
+    Tangent frames as quaternion tangent frames (QTangents), handedness in the sign of w.
+    
+    T is made perpendicular to N (Gram-Schmidt); q is the unit quaternion whose
+    rotation matrix has columns (T, N x T, N), which is (T, B, N) for a
+    right-handed frame (B = sign * cross(N, T), Blender's and glTF's convention).
+    Right-handed frames get w >= QTANGENT_BIAS (1/32767, one int16 step, so w never
+    quantizes to 0); mirrored frames (sign -1) the same rotation with
+    w <= -QTANGENT_BIAS. A rotation whose |w| is below the bias is moved to it,
+    which turns the frame by at most 2 asin(QTANGENT_BIAS) = 6.1e-5 rad.
+    
+    Degenerate frames never give NaN: a zero normal becomes +Z [0, 0, 1]; a zero
+    tangent, or one within 1e-6 rad of +-N, becomes a unit vector perpendicular to
+    N ([1, 0, 0] for N = +Z). Which elements fell back is reported with
+    return_degenerate=True.
+    
+    Parameters
+    ----------
+    tangents : (..., 3) array_like
+        Tangents T, any non-zero length.
+    normals : (..., 3) array_like
+        Normals N, any non-zero length.
+    signs : (...) array_like
+        Bitangent signs, each exactly +1 or -1 (Blender's bitangent_sign, glTF's
+        TANGENT.w). Leading shapes of the three broadcast.
+    return_degenerate : bool, optional
+        Also return the fallback mask (default False).
+    
+    Returns
+    -------
+    q : (..., 4) float64
+        Unit quaternions [w, x, y, z], sign(w) = sign, |w| >= QTANGENT_BIAS.
+    degenerate : (...) uint8, only with return_degenerate=True
+        Bit set per frame: QTANGENT_FALLBACK_TANGENT (1) the tangent was replaced,
+        QTANGENT_FALLBACK_NORMAL (2) the normal was replaced; 0 none.
+    
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or inf, or a sign other than +1 / -1, naming the
+        argument and the index.
+    """
+def qtangent_quantize(q: numpy.typing.ArrayLike, format: str) -> numpy.typing.NDArray[numpy.integer]:
+    """
+    Quantize quaternion tangent frames into a compact format (round to nearest).
+    
+    Formats (error bounds and measurements: docs/qtangent.md):
+    
+    - 'int16': (..., 4) int16 [w, x, y, z], round(32767 c); keeps the sign of w.
+    - 'rgba8': (..., 4) uint8 [w, x, y, z], round(255 (c / 2 + 1/2)) (an RGBA8
+      texel); w >= QTANGENT_BIAS gives a w code >= 128, w <= -QTANGENT_BIAS <= 127,
+      so the handedness survives.
+    - 'smallest3_1010102': (...) uint32; bits 30-31 the index (0 w, 1 x, 2 y, 3 z)
+      of the largest |component|, made positive (q or -q) and dropped; the other
+      three in order, times sqrt(2), as 10-bit unorms round(1023 (s + 1) / 2) in
+      bits 0-9, 10-19, 20-29. This format does NOT store the handedness (q and -q
+      give the same code): keep the signs separately and pass them to
+      qtangent_dequantize.
+    
+    Parameters
+    ----------
+    q : (..., 4) array_like
+        Quaternions [w, x, y, z] (from qtangent_encode; normalized first).
+    format : str
+        'int16', 'rgba8' or 'smallest3_1010102'.
+    
+    Returns
+    -------
+    codes : (..., 4) int16, (..., 4) uint8 or (...) uint32
+        As listed above.
+    
+    Raises
+    ------
+    ValueError
+        An unknown format, a wrong shape, NaN or inf, or a zero quaternion.
     """
 def quat_angle(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike) -> numpy.float64 | numpy.typing.NDArray[numpy.float64]:
     """
@@ -969,6 +1159,91 @@ def screw_from_dq(dq: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[nump
     displacement : (...) ndarray of float64 (a numpy float64 for a single dq)
         Along axis.
     """
+def spin_energy(inertia: numpy.typing.ArrayLike, q: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> numpy.float64 | numpy.typing.NDArray[numpy.float64]:
+    """
+    Kinetic energy of rotation, 1/2 omega . (R J R^T omega), in joules.
+    
+    Parameters
+    ----------
+    inertia : (..., 3) or (..., 3, 3) array_like
+        Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
+    q : (..., 4) array_like
+        Body-to-world orientations [w, x, y, z], nonzero.
+    omega : (..., 3) array_like
+        World-frame angular velocities (rad/s).
+    
+    Returns
+    -------
+    energy : ndarray, shape (...)
+        Broadcast over the leading shapes (a float for single inputs).
+    """
+def spin_integrate(inertia: numpy.typing.ArrayLike, q0: numpy.typing.ArrayLike, omega0: numpy.typing.ArrayLike, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, method: str = 'rk4') -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    Spin of free rigid bodies (no torque) from their inertia, over `steps` steps of `dt`.
+    
+    Conventions: q is the body-to-world rotation [w, x, y, z] (v_world = R(q) v_body);
+    omega is the WORLD-frame angular velocity in rad/s (dq/dt = 1/2 (0, omega) q); the
+    inertia is about the center of mass in body coordinates. Angular momentum
+    L = R J R^T omega is conserved, and so is the kinetic energy 1/2 omega . L.
+    
+    Parameters
+    ----------
+    inertia : (..., 3) or (..., 3, 3) array_like
+        Principal moments along the body axes (kg m^2, > 0, obeying the triangle
+        inequality), or the symmetric body-frame inertia tensor (diagonalized here).
+        An array whose last two dimensions are 3 x 3 is read as tensors.
+    q0 : (..., 4) array_like
+        Initial body-to-world orientations [w, x, y, z], nonzero (normalized here).
+    omega0 : (..., 3) array_like
+        Initial world-frame angular velocities (rad/s).
+    dt : float
+        Time step (s), finite.
+    steps : int
+        Number of steps, >= 1.
+    method : {'rk4', 'euler', 'implicit', 'exact'}
+        'euler': the talk's forward Euler, q += dt/2 (0, omega(q)) q with omega(q) =
+        R I^-1 R^T L and L held fixed (|L| kept; the energy rises and the spin drifts
+        toward the axis of least moment). 'rk4': classical Runge-Kutta on the same
+        equation (energy drift O(dt^4)). 'implicit': a gyroscopic-implicit step as
+        physics engines use (Bullet's: one Newton step on the body-frame Euler
+        equation, then q <- exp(dt omega / 2) q; stable, loses energy). 'exact': the
+        closed-form torque-free solution (Jacobi elliptic functions, Carlson's RJ),
+        accurate to rounding for any dt.
+    
+    Returns
+    -------
+    q : ndarray, shape (..., steps + 1, 4)
+        Orientations at t = 0, dt, ..., steps dt (row 0 is q0 / |q0|); consecutive
+        rows on one hemisphere (dot >= 0).
+    omega : ndarray, shape (..., steps + 1, 3)
+        World-frame angular velocities at the same times.
+    
+    Raises
+    ------
+    ValueError
+        Naming the argument: non-positive or triangle-violating moments, a
+        non-symmetric tensor, NaN or inf anywhere, a zero quaternion, steps < 1, a
+        non-finite dt, an unknown method, a wrong shape or leading shapes that do not
+        broadcast.
+    """
+def spin_momentum(inertia: numpy.typing.ArrayLike, q: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> numpy.float64 | numpy.typing.NDArray[numpy.float64]:
+    """
+    World-frame angular momentum L = R J R^T omega (kg m^2 / s).
+    
+    Parameters
+    ----------
+    inertia : (..., 3) or (..., 3, 3) array_like
+        Principal moments along the body axes, or the body-frame tensor (as in spin_integrate).
+    q : (..., 4) array_like
+        Body-to-world orientations [w, x, y, z], nonzero.
+    omega : (..., 3) array_like
+        World-frame angular velocities (rad/s).
+    
+    Returns
+    -------
+    L : ndarray, shape (..., 3)
+        Broadcast over the leading shapes.
+    """
 def subdivide(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: numpy.typing.ArrayLike | None = None, creases: numpy.typing.ArrayLike | None = None, limit: bool = False) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """
     Uniform Catmull-Clark subdivision (OpenSubdiv).
@@ -1132,3 +1407,6 @@ def triad_lines_from_quats(origins: numpy.typing.ArrayLike, quaternions: numpy.t
 DEFAULT_AXIS_COLORS: numpy.ndarray
 DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
 OPENSUBDIV_VERSION: str
+QTANGENT_BIAS: float = 3.051850947599719e-05
+QTANGENT_FALLBACK_NORMAL: int = 2
+QTANGENT_FALLBACK_TANGENT: int = 1

@@ -11,6 +11,11 @@
 
 namespace rotkit::geometry {
 
+using math::matrix_from_quat;
+using math::quat_canonical;
+using math::quat_normalize;
+using math::vec_normalize;
+
 namespace {
 
 // Dot products written out, so the two-lane path below does the same operations in the same order.

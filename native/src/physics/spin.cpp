@@ -8,6 +8,16 @@
 
 namespace rotkit::physics {
 
+using math::diagonalize;
+using math::Eigen3;
+using math::quat_conj;
+using math::quat_from_axis_angle;
+using math::quat_from_matrix;
+using math::quat_normalize;
+using math::quat_rotate;
+using math::safe_norm;
+using math::vec_normalize;
+
 namespace {
 
 constexpr double kSymmetryTol = 1e-12;
