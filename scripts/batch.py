@@ -3,16 +3,54 @@
 Installs dist/rotation_toolkit-*.zip into a private Blender user directory
 (ROTKIT_BATCH_USER_DIR, default build/batch-user) when it is missing or older
 than the zip, enables it, and hands the arguments to its cli.main.
+
+Ctrl-C, SIGTERM and SIGHUP are noted from the first line on (importing bpy takes about a second;
+an exception raised into the middle of it breaks the import, or crashes Blender's C code) and
+handed to the batch, which stops as soon as its log is set up: the promised exit code, a summary,
+and a log line for every file (status not_started).
 """
 
-import contextlib
-import glob
-import importlib
-import io
-import os
-import shutil
-import sys
-from pathlib import Path
+import signal
+
+EARLY_SIGNALS = []  # stop signals that came while the tool started
+
+
+def _note(signum, frame):
+    EARLY_SIGNALS.append(signum)
+
+
+for _sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+    signal.signal(_sig, _note)
+
+
+def _tell_the_wrapper() -> None:
+    """scripts/batch holds stop signals until it knows these handlers are in place: tell it (SIGUSR1),
+    and ask for SIGTERM should it be killed outright (Linux), which then stops the batch cleanly."""
+    import os
+
+    name = os.environ.pop("ROTKIT_READY_SIGNAL", "")
+    if not name:  # run as `python scripts/batch.py`: no wrapper
+        return
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != 1:
+        os.kill(os.getppid(), getattr(signal, f"SIG{name}"))
+
+
+_tell_the_wrapper()
+
+import contextlib  # noqa: E402  (after the signal handlers)
+import glob  # noqa: E402
+import importlib  # noqa: E402
+import io  # noqa: E402
+import os  # noqa: E402
+import shutil  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 USER_DIR = Path(os.environ.get("ROTKIT_BATCH_USER_DIR", ROOT / "build" / "batch-user")).resolve()
@@ -49,4 +87,4 @@ def ensure_extension() -> None:
 if __name__ == "__main__":
     ensure_extension()
     cli = importlib.import_module(MODULE + ".cli")
-    sys.exit(cli._execute(sys.argv[1:]))
+    sys.exit(cli._execute(sys.argv[1:], early_signals=EARLY_SIGNALS))

@@ -45,7 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv) -> int:
+def main(argv, early_signals=None) -> int:
     argv = list(argv)
     if argv[:1] == ["_worker"]:
         from . import worker
@@ -62,15 +62,17 @@ def main(argv) -> int:
     from . import runner
 
     try:
-        return runner.run(task, args)
+        return runner.run(task, args, early_signals)
     except (FileNotFoundError, ValueError) as err:
         print(f"rotation_toolkit: error: {err}", file=sys.stderr)
         return 2
 
 
-def _execute(argv) -> int:
+def _execute(argv, early_signals=None) -> int:
+    """The command line; early_signals: stop signals noted before it ran (scripts/batch notes them from
+    its first line on, while bpy is imported), which stop the batch as soon as its log is set up."""
     try:
-        return main(argv)
+        return main(argv, early_signals)
     except SystemExit as exit_:  # argparse --help / usage errors
         return exit_.code if isinstance(exit_.code, int) else 1
 

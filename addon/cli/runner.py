@@ -306,26 +306,41 @@ class _Stop(BaseException):  # like KeyboardInterrupt: not caught by `except Exc
 _STOP_SIGNALS = {signal.SIGINT: "Ctrl-C", signal.SIGTERM: "SIGTERM", signal.SIGHUP: "SIGHUP"}
 
 
-def _on_signal(signum, frame):
-    raise _Stop(_STOP_SIGNALS[signum], 128 + signum)
-
-
 class _Signals:
-    """While the batch runs (main thread only): Ctrl-C, SIGTERM and SIGHUP raise _Stop, also where
+    """While the batch runs (main thread only): Ctrl-C, SIGTERM and SIGHUP stop it, also where
     Blender owns SIGINT (desktop `--command`); a closed pipe is an error, not death by SIGPIPE.
-    hold() ignores them all during the clean-up, so it is never cut short."""
 
-    def __init__(self):
+    Until arm() a stop signal is only noted (`pending`): while the inputs are found and the log is
+    set up nothing is raised into the middle of it, and arm() then stops at once. `early` are the
+    signals that came before (scripts/batch notes them from its first line on, while bpy is
+    imported). hold() ignores them all during the clean-up, so it is never cut short."""
+
+    def __init__(self, early=None):
         self.saved = {}
         self.active = threading.current_thread() is threading.main_thread()
+        self.pending = list(early or ())
+        self.armed = False
+
+    def _on_signal(self, signum, frame):
+        if self.armed:
+            raise _Stop(_STOP_SIGNALS[signum], 128 + signum)
+        self.pending.append(signum)
 
     def __enter__(self):
         if self.active:
             for sig in (*_STOP_SIGNALS, signal.SIGPIPE):
-                self.saved[sig] = signal.signal(sig, signal.SIG_IGN if sig == signal.SIGPIPE else _on_signal)
+                self.saved[sig] = signal.signal(sig, signal.SIG_IGN if sig == signal.SIGPIPE else self._on_signal)
         return self
 
+    def arm(self):
+        """From now on a stop signal raises _Stop; one noted before raises it now."""
+        self.armed = True
+        if self.pending:
+            signum = self.pending[0]
+            raise _Stop(_STOP_SIGNALS[signum], 128 + signum)
+
     def hold(self):
+        self.armed = False
         if self.active:
             for sig in _STOP_SIGNALS:
                 signal.signal(sig, signal.SIG_IGN)
@@ -337,11 +352,12 @@ class _Signals:
         return False
 
 
-def run(task, args) -> int:
-    with _Signals() as signals:
+def run(task, args, early_signals=None) -> int:
+    """Run the batch; early_signals: stop signals that came before (while the tool started)."""
+    with _Signals(early_signals) as signals:
         try:
             return _run(task, args, signals)
-        except _Stop as stop:  # before any file was started: nothing to clean up
+        except _Stop as stop:  # not expected before arm(): nothing was started
             sys.stderr.write(f"interrupted ({stop.reason}) before any file was started; nothing was written\n")
             return stop.code
 
@@ -389,7 +405,9 @@ def _run(task, args, signals) -> int:
         if reply.get("phases"):
             entry["phases"] = reply["phases"]  # seconds of open, task, save, record
         if not reply["ok"]:
-            entry["error"] = reply["error"]
+            entry["error"] = reply["error"]  # whole, however long; the console prints it whole too
+            if reply.get("detail"):
+                entry["detail"] = reply["detail"]  # e.g. Blender's own message, unshortened
         if reply.get("interrupted"):
             entry["interrupted"] = True
         with lock:
@@ -406,6 +424,18 @@ def _run(task, args, signals) -> int:
             else:
                 status = "ok" if reply["ok"] else f"FAILED: {reply['error']}"
             console.step(job["rel"], status, entry["seconds"])
+
+    def log_not_started(never, reason):
+        """A line in the log for each file the stop came before (the README: every input has one)."""
+        stamp = time.strftime("%Y-%m-%dT%H:%M:%S")
+        lines = "".join(json.dumps({"time": stamp, "run": run_id, "task": task.name, "input": job["input"],
+                                    "status": "not_started", "ok": False, "skipped": False, "seconds": 0.0,
+                                    "interrupted": True, "stopped_by": reason}) + "\n" for job in never)
+        try:
+            with open(log_path, "a") as log:
+                log.write(lines)
+        except OSError as err:
+            console.err(f"cannot append to {log_path}: {err.strerror or err}")
 
     for name, shown, why in bad:  # recorded like any failing file; the others go on
         record({"input": name, "rel": shown}, {"ok": False, "error": why})
@@ -445,6 +475,7 @@ def _run(task, args, signals) -> int:
     threads = [threading.Thread(target=drain, args=(i, w), daemon=True) for i, w in enumerate(workers)]
     t0 = time.perf_counter()
     try:
+        signals.arm()  # a stop that came while starting or planning stops here: every file is not_started
         for t in threads:
             t.start()
         while not all(d.is_set() for d in done):
@@ -456,10 +487,11 @@ def _run(task, args, signals) -> int:
         stop = why if isinstance(why, _Stop) else _Stop("Ctrl-C", 130)
         stop_reason.append(stop.reason)
         stopping.set()
-        not_started = 0
+        never = []
         while not pending.empty():
-            pending.get_nowait()
-            not_started += 1
+            never.append(pending.get_nowait())
+        not_started = len(never)
+        log_not_started(never, stop.reason)
         for w in workers:
             w.stop()
         deadline = time.monotonic() + 15
@@ -472,7 +504,7 @@ def _run(task, args, signals) -> int:
                 removed += files.remove_temporaries(folder, run_id, recursive=False)
         _account(to_run, results, pending_names=not_started, record=record)
         _summarize(task, results, out_dir, time.perf_counter() - t0, console, not_started=not_started,
-                   run_id=run_id, reason=stop.reason)
+                   run_id=run_id, reason=stop.reason, never=[job["input"] for job in never])
         console.err(f"interrupted ({stop.reason}): workers stopped, {removed} temporary file(s) removed; "
                     "finished files are complete, the others untouched")
         return stop.code
@@ -505,7 +537,7 @@ def _account(to_run, results, pending_names: int, record) -> None:
 
 
 def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, not_started: int | None = None,
-               run_id: str = "", reason: str = "") -> int:
+               run_id: str = "", reason: str = "", never=()) -> int:
     """Write summary-<task>.json and print the summary; not_started is set when the run was stopped."""
     ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
     skipped = [r for r in results if r[1].get("skipped")]
@@ -518,7 +550,8 @@ def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, n
         "skipped_files": sorted(job["input"] for job, _ in skipped),
         "interrupted": None if not_started is None else {"reason": reason,
                                                           "in_progress": [job["input"] for job, _ in stopped],
-                                                          "not_started": not_started},
+                                                          "not_started": not_started,
+                                                          "not_started_files": sorted(never)},
         "seconds": round(elapsed, 3),
         "files_per_minute": round(60.0 * len(ok) / elapsed, 2) if elapsed > 0 and ok else None,
         "failures": {job["input"]: reply["error"] for job, reply in failed},

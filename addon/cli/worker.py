@@ -12,11 +12,31 @@ import time
 import traceback
 from pathlib import Path
 
+from ..core import blend_files
 from . import files
 from .tasks import TASKS
 
 REPLY = "@@rotkit-reply@@ "
 READY = "@@rotkit-ready@@"  # printed once bpy and the add-on are loaded, before the first job
+
+
+class OpenError(RuntimeError):
+    """A file Blender would not open: the reason in a TD's words (core.blend_files.open_failure);
+    `detail` keeps Blender's message whole, for the log."""
+
+    def __init__(self, source: Path, message: str):
+        try:
+            size = source.stat().st_size
+            with open(source, "rb") as f:
+                head = f.read(blend_files.HEAD)
+                f.seek(max(0, size - blend_files.TAIL))
+                tail = f.read()
+        except OSError as err:
+            super().__init__(f"cannot open: {err.strerror or err} (Blender: {message.strip()})")
+        else:
+            reason = blend_files.blender_reason(message, str(source))
+            super().__init__(f"cannot open: {blend_files.open_failure(head, tail, size, reason)}")
+        self.detail = message.strip()
 
 
 def _missing_libraries():
@@ -60,7 +80,7 @@ def run_job(job: dict, phases: dict) -> dict:
     try:
         bpy.ops.wm.open_mainfile(filepath=str(source), load_ui=False)
     except RuntimeError as err:
-        raise RuntimeError(f"cannot open: {str(err).removeprefix('Error: ').strip()}") from None
+        raise OpenError(source, str(err)) from None
     missing = _missing_libraries()
     if missing:
         raise RuntimeError(f"missing library file(s): {', '.join(missing)}")
@@ -149,6 +169,8 @@ def serve() -> int:
             text = str(err) if isinstance(err, (ValueError, RuntimeError)) else f"{type(err).__name__}: {err}"
             reply = {"ok": False, "error": text.strip(),
                      "trace": traceback.format_exc(limit=4)}
+            if getattr(err, "detail", None):
+                reply["detail"] = err.detail  # what Blender said, whole (the log keeps it)
         reply["seconds"] = time.perf_counter() - t0
         reply["phases"] = {k: round(v, 4) for k, v in phases.items()}
         reply["input"] = job["input"]

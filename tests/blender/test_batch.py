@@ -266,7 +266,8 @@ def test_a_closed_console_stops_the_batch_and_the_summary_says_so(sample_dir, ba
     written = list((tmp_path / "out" / "").glob("*.report.json"))
     assert summary["ok"] == len(written) and len(stopped["in_progress"]) + stopped["not_started"] + len(written) == n
     log = [json.loads(line) for line in (tmp_path / "out" / "rotkit-batch.jsonl").read_text().splitlines()]
-    assert len(log) == summary["ok"] + len(stopped["in_progress"])
+    # Every input has a line, those never started too (status not_started).
+    assert len(log) == n and sum(e["status"] == "not_started" for e in log) == stopped["not_started"]
     assert not [p for p in (tmp_path / "out").rglob("*") if ".rotkit-tmp-" in p.name]
 
 
