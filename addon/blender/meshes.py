@@ -169,3 +169,13 @@ def mesh_is_closed(mesh) -> bool:
     edge_index = np.empty(len(mesh.loops), dtype=np.int32)
     mesh.loops.foreach_get("edge_index", edge_index)
     return findings.closed(edge_index, len(mesh.edges), len(mesh.polygons))
+
+
+def face_count(ob, depsgraph=None) -> int:
+    """Faces of a mesh object's evaluated mesh (modifiers applied) in depsgraph; of its own mesh
+    without one, or where the depsgraph does not evaluate it (e.g. in an excluded collection)."""
+    if depsgraph is not None:
+        evaluated = ob.evaluated_get(depsgraph)
+        if evaluated.data is not None:
+            return len(evaluated.data.polygons)
+    return len(ob.data.polygons)

@@ -6,42 +6,14 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 .blend itself, both atomically.
 """
 
-import argparse
-import json
-import math
-from pathlib import Path
-
 import numpy as np
 
 from ..features.report import findings
-
-
-class Task:
-    name = ""
-    help = ""
-    writes_blend = False
-
-    def add_arguments(self, parser):
-        pass
-
-    def options(self, args) -> dict:
-        """The options that decide this task's output (used for up-to-date checks)."""
-        return {}
-
-    def validate(self, args) -> str | None:
-        """Why these option values do not go together (a usage error), or None."""
-        return None
-
-    def extra_outputs(self, record: Path, options: dict) -> dict:
-        """Files the task writes besides its record and the .blend, by name (job["outputs"])."""
-        return {}
-
-    def run(self, job) -> dict:
-        raise NotImplementedError
-
-    def summary(self, result) -> str:
-        """One short line for the human summary."""
-        return ""
+from .inertia_task import InertiaTask
+from .task import Task, positive, positive_int  # noqa: F401  (positive*: cli/__init__'s option types)
+from .task import no_such_objects as _no_such_objects
+from .task import object_names as _names
+from .task import upper as _upper
 
 
 class ReportTask(Task):
@@ -86,15 +58,6 @@ class ReportTask(Task):
 TASKS = {t.name: t for t in (ReportTask(),)}
 
 
-def _names(value: str) -> list[str]:
-    """--objects takes a comma-separated list (so it cannot swallow the input paths)."""
-    names = [n.strip() for n in value.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"needs at least one object name, got {value!r} (leave --objects out "
-                                         "for every object)")
-    return names
-
-
 def _step_needs_keys_step(args) -> str | None:
     if args.step is not None and args.keys.lower() != "step":
         return f"--step applies only with --keys step (got --keys {args.keys.lower()})"
@@ -132,35 +95,6 @@ def _targets(names):
         if ob.type == "ARMATURE":
             out += [Target(ob, pb, f'pose.bones["{pb.name}"]') for pb in ob.pose.bones]
     return out, skipped
-
-
-def _no_such_objects(names) -> str:
-    return f"no object{'s' if len(names) > 1 else ''} named {', '.join(names)} in this file"
-
-
-def _upper(value: str) -> str:
-    return value.upper()
-
-
-def positive(value: str) -> float:
-    """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
-    try:
-        x = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a number") from None
-    if not (x > 0 and math.isfinite(x)):
-        raise argparse.ArgumentTypeError(f"must be positive and finite, got {value}")
-    return x
-
-
-def positive_int(value: str) -> int:
-    try:
-        n = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return n
 
 
 class ConvertRotationTask(Task):
@@ -308,92 +242,6 @@ class BakeScrewTask(Task):
 
 
 TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})
-
-
-class InertiaTask(Task):
-    name = "inertia"
-    help = "mass properties of every mesh object (evaluated, modifiers applied) -> JSON and CSV (URDF/MJCF too)"
-
-    def add_arguments(self, parser):
-        parser.add_argument("--mode", default="EXACT", type=_upper, choices=("EXACT", "SHELL", "CONVEX"),
-                            metavar="{exact,shell,convex}",
-                            help="exact: closed solid (default); shell: thin surface; convex: solid convex hull "
-                                 "(any case)")
-        parser.add_argument("--density", type=positive, default=1000.0,
-                            help="mass per cubic unit (SHELL: per square unit); default 1000")
-        parser.add_argument("--space", default="WORLD", type=_upper, choices=("WORLD", "LOCAL"),
-                            metavar="{world,local}",
-                            help="world: about world axes, with the object's transform (default); local: in the "
-                                 "object's own space (any case)")
-        parser.add_argument("--objects", type=_names, default=None, metavar="A,B,...",
-                            help="only these objects, comma-separated (default: every mesh object)")
-        parser.add_argument("--limit-surface", action="store_true",
-                            help="integrate the Catmull-Clark limit surface of each object's own mesh (with its "
-                                 "creases), refined until the estimated relative error is below --tolerance")
-        parser.add_argument("--tolerance", type=positive, default=1e-4,
-                            help="with --limit-surface: relative accuracy of the mass (default 1e-4)")
-        parser.add_argument("--urdf", action="store_true", help="also write <name>.inertia.urdf (<inertial> blocks)")
-        parser.add_argument("--mjcf", action="store_true", help="also write <name>.inertia.xml (MJCF <inertial>)")
-
-    def options(self, args):
-        return {"mode": args.mode, "density": args.density, "space": args.space, "objects": args.objects,
-                "urdf": args.urdf, "mjcf": args.mjcf, "limit_surface": args.limit_surface,
-                "tolerance": args.tolerance if args.limit_surface else None}  # only then does it matter
-
-    def extra_outputs(self, record, options):
-        base = str(record.with_suffix(""))  # <name>.blend.inertia
-        out = {"csv": Path(base + ".csv")}
-        if options["urdf"]:
-            out["urdf"] = Path(base + ".urdf")
-        if options["mjcf"]:
-            out["mjcf"] = Path(base + ".xml")
-        return out
-
-    def run(self, job):
-        import bpy
-
-        from ..blender import scenes
-        from ..core import exporters, inertia
-        from ..features.inertia import measure, store
-        from . import files
-
-        o = job["options"]
-        names = o["objects"]
-        missing = [n for n in names or () if n not in bpy.data.objects]
-        if missing:
-            raise ValueError(_no_such_objects(missing))
-        obs = [bpy.data.objects[n] for n in names] if names else list(bpy.data.objects)
-        obs = [ob for ob in obs if ob.type == "MESH"]
-        depsgraph = bpy.context.evaluated_depsgraph_get()
-        done, errors, accuracy = [], {}, {}
-        for ob in obs:
-            dg = scenes.depsgraph_for(ob, depsgraph)  # a scene it is in: its modifiers apply there
-            try:
-                m = measure.measure_and_store(ob, dg, o["mode"], o["space"], o["density"],
-                                              limit_tolerance=o["tolerance"] if o["limit_surface"] else None)
-            except ValueError as err:
-                errors[ob.name_full] = inertia.reworded(str(err), "cli")
-                continue
-            if m.level is not None:
-                accuracy[ob.name_full] = {"level": m.level, "estimated_relative_error": m.estimate,
-                                          "tolerance_reached": bool(m.estimate <= o["tolerance"])}
-            done.append(ob)
-        entries = store.export_entries(done)
-        per_object = json.loads(exporters.export_json(entries)) if done else {}
-        outputs = job["outputs"]
-        files.atomic_write_text(Path(outputs["csv"]), exporters.export_csv(per_object, errors, o["mode"]))
-        if "urdf" in outputs:  # also with no mesh measured: every output a run names is there after it
-            files.atomic_write_text(Path(outputs["urdf"]), exporters.export_urdf(entries))
-        if "mjcf" in outputs:
-            files.atomic_write_text(Path(outputs["mjcf"]), exporters.export_mjcf(entries))
-        notes = {ob.name_full: note for ob in done if (note := store.unscaled_note(ob))}
-        return {"objects": per_object, "errors": errors, "limit_surface": accuracy, "notes": notes}
-
-    def summary(self, r):
-        errs = "; ".join(f"{k}: {v}" for k, v in r["errors"].items())
-        masses = ", ".join(f"{k} {v['mass']:.4g}" for k, v in r["objects"].items())
-        notes = "".join(f"; note: {k} {v}" for k, v in r.get("notes", {}).items())
-        return f"{len(r['objects'])} mesh(es): {masses or '-'}" + (f"; not computed: {errs}" if errs else "") + notes
 
 
 TASKS[InertiaTask.name] = InertiaTask()

@@ -45,6 +45,18 @@ def reworded(message: str, style: str) -> str:
     return message
 
 
+def skipped_line(no_faces, hidden) -> str:
+    """One line for the meshes a measurement left out ('' for none): those without faces (nothing to
+    integrate, e.g. Rigify's widgets) and those not rendered (names: a few shown, the rest counted)."""
+    parts = []
+    for names, what in ((no_faces, "without faces (nothing to integrate, e.g. wire widgets)"),
+                        (hidden, "not rendered (hidden or excluded helpers)")):
+        if names:
+            shown = ", ".join(names[:3]) + (f", ... ({len(names) - 3} more)" if len(names) > 3 else "")
+            parts.append(f"{len(names)} mesh(es) {what}: {shown}")
+    return ("skipped " + "; ".join(parts)) if parts else ""
+
+
 def result_values(r, density, total_mass=None) -> dict:
     """The numbers stored of a rotkit.mass_properties result computed at `density`: {name: float or
     list}; total_mass scales mass and inertia to that mass (the stored mass being exactly it)."""

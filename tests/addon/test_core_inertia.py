@@ -97,4 +97,4 @@ def test_mjcf_and_json(entries):
     text = exporters.export_csv({"Crate": d}, {"Broken": "the mesh has no faces"}, "EXACT")
     rows = [r.split(",") for r in text.strip().splitlines()]
     assert rows[0] == exporters.CSV_COLUMNS and all(len(r) == len(rows[0]) for r in rows)
-    assert rows[2][0] == "Broken" and rows[2][-1] == "the mesh has no faces"
+    assert rows[2][0] == "Broken" and rows[2][exporters.CSV_COLUMNS.index("error")] == "the mesh has no faces"

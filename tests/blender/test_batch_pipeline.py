@@ -8,6 +8,7 @@ import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import ROOT
 
@@ -97,3 +98,118 @@ def test_a_stop_while_the_tool_starts_gives_its_exit_code_a_summary_and_a_log_li
     assert sorted(never) == summary["interrupted"]["not_started_files"]
     assert len(never) == summary["interrupted"]["not_started"]
 
+
+def _rig_with_props(path: Path):
+    """The Rigify human (220 WGT-* widget meshes without faces, in the excluded, unrendered collection
+    WGTS_rig) with a 2 m cube prop in the scene and a closed helper cube in a collection hidden for render."""
+    import bpy
+
+    bpy.ops.wm.open_mainfile(filepath=str(RIG), load_ui=False)
+    bpy.ops.mesh.primitive_cube_add(size=2.0, location=(1.0, 2.0, 3.0))
+    bpy.context.active_object.name = "Prop"
+    helpers = bpy.data.collections.new("Helpers")
+    bpy.context.scene.collection.children.link(helpers)
+    helpers.hide_render = True
+    bpy.ops.mesh.primitive_cube_add(size=1.0)
+    helper = bpy.context.active_object
+    helper.name = "Helper"
+    for c in list(helper.users_collection):
+        c.objects.unlink(helper)
+    helpers.objects.link(helper)
+    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
+    widgets = sorted(o.name for o in bpy.data.objects if o.type == "MESH" and not o.data.polygons)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return widgets
+
+
+@needs_real
+def test_inertia_on_a_rigify_file_skips_widget_meshes_and_optionally_hidden_helpers(batch_env, tmp_path):
+    src = tmp_path / "in" / "rig_props.blend"
+    src.parent.mkdir()
+    widgets = _rig_with_props(src)
+    assert len(widgets) == 220 and all(w.startswith("WGT-") for w in widgets)
+    r = batch(batch_env, "inertia", src, "-o", tmp_path / "all")
+    assert r.returncode == 0, r.stdout + r.stderr
+    result = json.loads((tmp_path / "all" / "rig_props.blend.inertia.json").read_text())["result"]
+    assert result["errors"] == {}, list(result["errors"].items())[:3]  # no widget is a failure
+    assert sorted(result["skipped_no_faces"]) == widgets and result["skipped_hidden"] == []
+    assert set(result["objects"]) == {"Prop", "Helper"}
+    assert abs(result["objects"]["Prop"]["mass"] - 8000.0) < 1e-9 and result["objects"]["Helper"]["mass"] == 1000.0
+    assert "skipped 220 mesh(es) without faces" in r.stdout and "not computed" not in r.stdout
+    csv_text = (tmp_path / "all" / "rig_props.blend.inertia.csv").read_text()
+    assert "WGT-" not in csv_text  # no failure rows for them
+
+    r = batch(batch_env, "inertia", src, "-o", tmp_path / "rendered", "--skip-hidden")
+    assert r.returncode == 0, r.stdout + r.stderr
+    result = json.loads((tmp_path / "rendered" / "rig_props.blend.inertia.json").read_text())["result"]
+    assert set(result["objects"]) == {"Prop"} and result["errors"] == {}
+    assert sorted(result["skipped_hidden"]) == sorted([*widgets, "Helper"])  # WGTS_rig is excluded, unrendered
+    assert "skipped 221 mesh(es) not rendered" in r.stdout
+
+
+def _duck_and_crate(path: Path, unit_scale: float):
+    """duck_vhacd.obj's 5 pieces (Blender's OBJ importer, each piece with its own object transform) and
+    a 2-unit cube 'Crate', rotated and moved, in a scene of the given unit scale."""
+    import bpy
+    from test_inertia_pipeline import import_pieces
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.unit_settings.scale_length = unit_scale
+    pieces = import_pieces(REAL / "meshes" / "duck_vhacd.obj")
+    bpy.ops.mesh.primitive_cube_add(size=2.0, location=(4, 1, 0), rotation=(0.5, 0.1, 0.9))
+    bpy.context.active_object.name = "Crate"
+    crate = np.array([tuple(bpy.context.active_object.matrix_world @ v.co)
+                      for v in bpy.context.active_object.data.vertices])
+    names = [p.name for p in pieces]
+    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return names, crate
+
+
+@needs_real
+def test_inertia_exports_state_frame_and_units_and_one_body_matches_mujoco(batch_env, tmp_path):
+    import csv
+    import xml.etree.ElementTree as ET
+
+    import trimesh
+    from test_inertia_pipeline import mujoco_body, split_obj
+
+    src = tmp_path / "in" / "duck.blend"
+    src.parent.mkdir()
+    names, crate = _duck_and_crate(src, 0.01)
+    r = batch(batch_env, "inertia", src, "-o", tmp_path / "each", "--urdf", "--mjcf")
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = tmp_path / "each"
+    d = json.loads((out / "duck.blend.inertia.json").read_text())["result"]["objects"]["Crate"]
+    assert d["frame"] == "world" and d["object_frame"]["frame"].startswith("object 'Crate'")
+    u = d["units"]
+    assert u["metres_per_unit"] == pytest.approx(0.01, rel=1e-7) and u["density_si"] == pytest.approx(1e9, rel=1e-6)
+    si = trimesh.convex.convex_hull(crate * 0.01)  # the crate in metres, at the stated SI density
+    si.density = u["density_si"]
+    assert d["mass"] == pytest.approx(si.mass, rel=1e-6)
+    assert np.allclose(np.array(d["inertia"]) * u["to_si"]["inertia"], si.moment_inertia, rtol=1e-5,
+                       atol=1e-6 * np.abs(si.moment_inertia).max())
+    with (out / "duck.blend.inertia.csv").open() as f:
+        row = next(r for r in csv.DictReader(f) if r["object"] == "Crate")
+    assert row["frame"] == "world" and float(row["metres_per_unit"]) == pytest.approx(0.01, rel=1e-7)
+    for ext in ("urdf", "xml"):
+        text = (out / f"duck.blend.inertia.{ext}").read_text()
+        said = " ".join(part.split("-->")[0] for part in text.split("<!--")[1:])
+        assert "Crate: frame object 'Crate'" in said and "1 unit = 0.01 m" in said, said
+        ET.fromstring(text)
+
+    # The five pieces as one body: MuJoCo's body of the five meshes; its <inertial> in the world frame.
+    r = batch(batch_env, "inertia", src, "-o", tmp_path / "body", "--one-body", "Duck", "--objects",
+              ",".join(names), "--mjcf")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads((tmp_path / "body" / "duck.blend.inertia.json").read_text())["result"]
+    assert list(rec["objects"]) == ["Duck"] and rec["body"]["pieces"] == names and rec["errors"] == {}
+    body = rec["objects"]["Duck"]
+    mass, com, moments = mujoco_body(split_obj(REAL / "meshes" / "duck_vhacd.obj", tmp_path))
+    assert abs(body["mass"] - mass) < 2e-6 * mass, (body["mass"], mass)
+    assert np.allclose(body["principal_moments"], moments, rtol=5e-6)
+    assert body["frame"] == "world" and body["object_frame"]["frame"] == "world"
+    mj = ET.parse(tmp_path / "body" / "duck.blend.inertia.xml").getroot().find("worldbody/body/inertial")
+    assert np.allclose([float(x) for x in mj.get("pos").split()], com, atol=2e-6)
+    assert "Duck: frame world" in (tmp_path / "body" / "duck.blend.inertia.xml").read_text()
+    assert "one body Duck of 5 object(s)" in r.stdout

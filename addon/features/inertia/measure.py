@@ -11,6 +11,7 @@ import numpy as np
 import rotkit
 
 from ...blender import meshes, transforms
+from ...core import inertia
 from ...core.meshes import quads_to_triangles
 from . import store
 
@@ -165,3 +166,38 @@ def measure_and_store(ob, depsgraph, mode, space, density=1.0, total_mass=None, 
     else:
         store.store(ob, m.result, mode, world, density, m.source)
     return m
+
+
+@dataclass
+class Skipped:
+    """Mesh objects left out of a measurement, by why: not failures."""
+
+    no_faces: list  # names: nothing to integrate (e.g. Rigify's WGT-* widgets, wire-only meshes)
+    hidden: list  # names: not rendered (with skip_hidden only)
+
+    def line(self) -> str:
+        """One summary line ('' when nothing was skipped)."""
+        return inertia.skipped_line(self.no_faces, self.hidden)
+
+
+def has_no_faces(ob, depsgraph, limit_surface=False) -> bool:
+    """ob's mesh has no faces: the evaluated mesh's (modifiers applied), or with limit_surface the
+    object's own mesh (the cage that is refined)."""
+    return meshes.face_count(ob, None if limit_surface else depsgraph) == 0
+
+
+def measure_or_skip(ob, depsgraph, mode, space, skipped: Skipped, **kw):
+    """measure_and_store ob, or add it to skipped (and return None) when it has no faces: in exact
+    and shell mode always; in convex mode (the hull of the vertices: a point cloud is a solid there)
+    only when its vertices bound no solid. Raises ValueError for the other problems."""
+    faceless = has_no_faces(ob, depsgraph, kw.get("limit_tolerance") is not None)
+    if faceless and mode != "CONVEX":
+        skipped.no_faces.append(ob.name_full)
+        return None
+    try:
+        return measure_and_store(ob, depsgraph, mode, space, **kw)
+    except ValueError:
+        if faceless:
+            skipped.no_faces.append(ob.name_full)
+            return None
+        raise

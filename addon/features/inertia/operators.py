@@ -10,7 +10,7 @@ from mathutils import Matrix
 
 from ...core import inertia
 from ...ui import polls
-from . import measure, store
+from . import body, measure, store
 from .props import MODES
 
 SPACES = (
@@ -72,28 +72,40 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
     tolerance: FloatProperty(
         name="Tolerance", default=1e-4, min=1e-9, max=0.1, description="Relative accuracy of the mass (limit surface)"
     )
+    one_body: BoolProperty(
+        name="One Body",
+        default=False,
+        description="Measure the selected meshes together as one rigid body (e.g. convex decomposition pieces), each "
+        "in its own world transform; stored on the active object, in world space. Warns where closed pieces overlap "
+        "(their common volume counts twice) or a mesh has several shells",
+    )
 
     @classmethod
     def poll(cls, context):
         return polls.object_mode_with(cls, context, mesh_objects(context), "Select at least one mesh object")
 
     def execute(self, context):
+        if self.one_body:
+            return self._execute_body(context)
         depsgraph = context.evaluated_depsgraph_get()
         done, failed = [], []
         LAST_TIMINGS.clear()
+        skipped = measure.Skipped([], [])
         for ob in mesh_objects(context):
             reason = linked(ob)
             if reason:
                 failed.append(f"{ob.name}: {reason}")
                 continue
             try:
-                m = measure.measure_and_store(
-                    ob, depsgraph, self.mode, self.space, self.density,
+                m = measure.measure_or_skip(
+                    ob, depsgraph, self.mode, self.space, skipped, density=self.density,
                     total_mass=self.total_mass if self.use_total_mass else None,
                     levels=0 if self.limit_surface else self.subdivision_levels,
                     limit_tolerance=self.tolerance if self.limit_surface else None)
             except ValueError as err:
                 failed.append(f"{ob.name}: {inertia.reworded(str(err), 'ui')}")
+                continue
+            if m is None:
                 continue
             if m.level is not None:
                 note = f"; limit surface at level {m.level}, estimated error {m.estimate:.1e}"
@@ -107,6 +119,8 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
             done.append((ob, m.copy_seconds, m.compute_seconds))
         for message in failed:
             self.report({"ERROR"}, message)
+        if skipped.line():  # one line for them all: a Rigify selection has hundreds of widgets
+            self.report({"WARNING"} if done or failed else {"ERROR"}, "S" + skipped.line()[1:])
         if not done:
             return {"CANCELLED"}
         for ob, t_copy, t_compute in done:
@@ -118,6 +132,43 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 f"{p.summary} (copy-out {1e3 * t_copy:.1f} ms, compute {1e3 * t_compute:.1f} ms)",
             )
         return {"FINISHED"}
+
+    def _execute_body(self, context):
+        """One Body: all selected meshes as one rigid body, stored on the active one (or the first)."""
+        if self.limit_surface or self.subdivision_levels:
+            self.report({"ERROR"}, "One Body measures the evaluated meshes as they are: turn off Subdivision "
+                                   "Levels and Limit Surface")
+            return {"CANCELLED"}
+        obs = mesh_objects(context)
+        refused = [f"{ob.name}: {linked(ob)}" for ob in obs if linked(ob)]
+        if refused:
+            for message in refused:
+                self.report({"ERROR"}, message)
+            return {"CANCELLED"}
+        depsgraph = context.evaluated_depsgraph_get()
+        try:
+            b, errors, faceless = body.measure_body(obs, lambda ob: depsgraph, self.mode,
+                                                    1.0 if self.use_total_mass else self.density)
+        except ValueError as err:
+            self.report({"ERROR"}, inertia.reworded(str(err), "ui"))
+            return {"CANCELLED"}
+        if errors:  # a body without one of its pieces is another body: nothing is stored
+            for name, err in errors.items():
+                self.report({"ERROR"}, f"{name}: {inertia.reworded(err, 'ui')} (the body is not computed)")
+            return {"CANCELLED"}
+        target = context.active_object if context.active_object in obs else obs[0]
+        if faceless:
+            self.report({"WARNING"}, "S" + inertia.skipped_line(faceless, [])[1:])
+        body.store_body(target, b, self.mode, self.density, self.total_mass if self.use_total_mass else None,
+                        depsgraph)
+        for warning in b.warnings:
+            self.report({"WARNING"}, warning)
+        p = target.rotkit.mass
+        m = p.principal_moments
+        self.report({"INFO"}, f"{target.name}: one body of {len(b.pieces)} objects: mass {p.mass:.6g}, principal "
+                              f"moments {m[0]:.4g} / {m[1]:.4g} / {m[2]:.4g} (world space)")
+        return {"FINISHED"}
+
 
 def skewed(m) -> bool:
     """The 3x3 part of m has axes that are not perpendicular (beyond float32 rounding)."""

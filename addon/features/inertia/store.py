@@ -5,10 +5,11 @@ Custom Properties panel), which the exports read while it is still the stored re
 
 from mathutils import Matrix, Quaternion, Vector
 
-from ...blender import transforms
+from ...blender import scenes, transforms
 from ...core import inertia
 
 DOUBLES = "_rotkit_mass"
+BODY = "_rotkit_body"  # a result of several objects as one body: their full names, one a line
 
 
 def store(ob, r, mode, world_space, density, source, total_mass=None):
@@ -29,6 +30,8 @@ def store(ob, r, mode, world_space, density, source, total_mass=None):
     p.inverted = r.diagnostics.inverted
     p.summary = inertia.summary(r.diagnostics)
     ob[DOUBLES] = inertia.make_record(values, source, world_space, mode)
+    if BODY in ob:  # of an earlier one-body result (body.store_body sets it again for a new one)
+        del ob[BODY]
 
 
 def _float_values(p) -> dict:
@@ -91,8 +94,11 @@ def export_entries(objects) -> list:
     for ob in objects:
         p = ob.rotkit.mass
         v = stored_values(ob)
-        entries.append({"name": ob.name_full, "mode": p.mode, "world_space": p.world_space, "values": v,
-                        "box_clamped": p.box_clamped, "diagnostics": p.summary,
-                        "frame": object_frame_inertial(ob, v)})
+        entry = {"name": ob.name_full, "mode": p.mode, "world_space": p.world_space, "values": v,
+                 "box_clamped": p.box_clamped, "diagnostics": p.summary, "frame": object_frame_inertial(ob, v),
+                 "object": ob.name_full, "unit_scale": scenes.unit_scale(ob)}
+        if ob.get(BODY):
+            entry["body_of"] = ob[BODY].split("\n")
+        entries.append(entry)
     return entries
 
