@@ -171,11 +171,12 @@ def mesh_is_closed(mesh) -> bool:
     return findings.closed(edge_index, len(mesh.edges), len(mesh.polygons))
 
 
-def face_count(ob, depsgraph=None) -> int:
-    """Faces of a mesh object's evaluated mesh (modifiers applied) in depsgraph; of its own mesh
-    without one, or where the depsgraph does not evaluate it (e.g. in an excluded collection)."""
+def vertex_and_face_counts(ob, depsgraph=None) -> tuple[int, int]:
+    """(vertices, faces) of a mesh object's evaluated mesh (modifiers applied) in depsgraph; of its own
+    mesh without one, or where the depsgraph does not evaluate it (e.g. in an excluded collection)."""
+    mesh = ob.data
     if depsgraph is not None:
         evaluated = ob.evaluated_get(depsgraph)
         if evaluated.data is not None:
-            return len(evaluated.data.polygons)
-    return len(ob.data.polygons)
+            mesh = evaluated.data
+    return len(mesh.vertices), len(mesh.polygons)

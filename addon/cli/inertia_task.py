@@ -83,7 +83,8 @@ class InertiaTask(Task):
         skipped = measure.Skipped([], [])
         if o.get("skip_hidden"):
             skipped.hidden = [ob.name_full for ob in obs if scenes.render_hidden(ob)]
-            obs = [ob for ob in obs if ob.name_full not in skipped.hidden]
+            hidden = set(skipped.hidden)
+            obs = [ob for ob in obs if ob.name_full not in hidden]
         if o.get("one_body"):
             return self._run_body(job, obs, depsgraph, skipped)
         for ob in obs:

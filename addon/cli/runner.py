@@ -318,7 +318,7 @@ class _Signals:
     def __init__(self, early=None):
         self.saved = {}
         self.active = threading.current_thread() is threading.main_thread()
-        self.pending = list(early or ())
+        self.pending = early if early is not None else []  # the same list: one noted up to __enter__ stays
         self.armed = False
 
     def _on_signal(self, signum, frame):

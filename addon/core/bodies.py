@@ -8,8 +8,9 @@ the sum: mass and first moments add, inertias add about the body's center of mas
 That is exact for pieces that do not overlap, and what MuJoCo does for the mesh geoms of one body.
 
 Overlap check (overlaps()): for each pair of closed pieces whose bounding boxes intersect, points
-sampled on a regular grid in the boxes' intersection are tested against both solids by their
-winding number (inside = 1, outside = 0, for a closed mesh of any shape). The common volume is
+sampled on a regular grid in the boxes' intersection are tested against both convex hulls (cheap,
+a necessary condition) and those left against both solids by their winding number (inside = 1,
+outside = 0, for a closed mesh of any shape). The common volume is
 estimated as the fraction of points inside both times the box volume. What it can miss: an overlap
 thinner than the grid spacing (about (box volume / samples)^(1/3)), and pieces that only touch,
 which are no overlap (a point exactly on both surfaces counts half).
@@ -147,6 +148,29 @@ def winding_numbers(points, vertices, triangles, chunk=4096) -> np.ndarray:
     return out
 
 
+def _hull_planes(vertices):
+    """(normals (F, 3), offsets (F,)) of the outward faces of the vertices' convex hull (inside:
+    n . x <= d, with a margin of rounding), or None when they span no solid."""
+    v = np.asarray(vertices, dtype=np.float64)
+    try:
+        tri = rotkit.convex_hull(v)
+    except ValueError:
+        return None
+    a, b, c = v[tri[:, 0]], v[tri[:, 1]], v[tri[:, 2]]
+    n = np.cross(b - a, c - a)
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    size = float(np.ptp(v, axis=0).max())
+    return n, np.einsum("ij,ij->i", n, a) + 1e-9 * size
+
+
+def _in_hull(points, planes) -> np.ndarray:
+    """(N,) whether each point is inside the hull (all True without planes: no test)."""
+    if planes is None:
+        return np.ones(len(points), dtype=bool)
+    n, d = planes
+    return np.all(points @ n.T <= d, axis=1)
+
+
 def overlaps(pieces, grid=GRID, min_share=MIN_SHARE) -> list[tuple[str, str, float, float]]:
     """[(name a, name b, estimated common volume, its share of the smaller piece)] for the pairs of
     closed pieces (Piece; their result's diagnostics.closed) whose solids overlap, by sampled
@@ -154,6 +178,7 @@ def overlaps(pieces, grid=GRID, min_share=MIN_SHARE) -> list[tuple[str, str, flo
     module's note for what it can miss)."""
     closed = [p for p in pieces if p.result.diagnostics.closed and len(p.triangles)]
     boxes = [(p.vertices.min(axis=0), p.vertices.max(axis=0)) for p in closed]
+    hulls = [_hull_planes(p.vertices) for p in closed]
     found = []
     for i in range(len(closed)):
         for j in range(i + 1, len(closed)):
@@ -164,10 +189,15 @@ def overlaps(pieces, grid=GRID, min_share=MIN_SHARE) -> list[tuple[str, str, flo
             axes = [lo[k] + (np.arange(grid) + 0.5) * (hi[k] - lo[k]) / grid for k in range(3)]
             pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
             a, b = closed[i], closed[j]
-            inside = np.abs(winding_numbers(pts, a.vertices, a.triangles)) > 0.5
+            # A point inside both solids is inside both convex hulls: a cheap test first, the
+            # winding numbers only for the points it leaves.
+            inside = _in_hull(pts, hulls[i]) & _in_hull(pts, hulls[j])
+            if inside.any():
+                inside[inside] = np.abs(winding_numbers(pts[inside], a.vertices, a.triangles)) > 0.5
+            if inside.any():
+                inside[inside] = np.abs(winding_numbers(pts[inside], b.vertices, b.triangles)) > 0.5
             if not inside.any():
                 continue
-            inside[inside] = np.abs(winding_numbers(pts[inside], b.vertices, b.triangles)) > 0.5
             common = float(inside.mean() * np.prod(hi - lo))
             smaller = min(abs(a.result.volume), abs(b.result.volume))
             if smaller > 0.0 and common / smaller >= min_share:

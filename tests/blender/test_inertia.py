@@ -688,7 +688,8 @@ def test_exports_carry_the_full_precision_result_and_no_negative_zero(scene, tmp
     assert d["center_of_mass"] == [1.0, 2.0, 3.0]
     assert np.allclose(d["inertia"], np.eye(3) * CUBE_MOMENT, rtol=0, atol=1e-9 * CUBE_MOMENT)
     assert np.allclose(d["box_size"], 2.0, rtol=1e-12, atol=0)
-    assert d["object_frame"] == {"pos": [0.0, 0.0, 0.0], "quat_wxyz": [1.0, 0.0, 0.0, 0.0]}
+    assert d["object_frame"] == {"pos": [0.0, 0.0, 0.0], "quat_wxyz": [1.0, 0.0, 0.0, 0.0],
+                                 "frame": "object 'Cube' (its origin and axes, without scale)"}
     # Zero is written 0, never -0 (URDF's rpy came out "0 -0 0").
     assert _negative_zeros(json.loads(got["JSON"][2])) == 0
     origin = got["URDF"][3].find("origin")

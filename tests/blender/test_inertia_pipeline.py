@@ -2,6 +2,7 @@
 widget meshes in a selection, the exports' frame and unit statements, several objects as one body.
 Oracles: MuJoCo's compiler (mujoco), trimesh, analytic solids."""
 
+import time
 from pathlib import Path
 
 import bpy
@@ -129,7 +130,9 @@ def test_convex_decomposition_pieces_as_one_body_equal_mujocos_body(scene, tmp_p
     obs = import_pieces(path)
     assert len(obs) == len(objs) > 1
     select_only(*obs)
+    t0 = time.perf_counter()
     result, out = _compute(density=1000.0, one_body=True)
+    seconds = time.perf_counter() - t0
     assert result == {"FINISHED"}, out
     p = obs[0].rotkit.mass
     got = addon_module("features.inertia.store").stored_values(obs[0])
@@ -139,7 +142,7 @@ def test_convex_decomposition_pieces_as_one_body_equal_mujocos_body(scene, tmp_p
     rel_com = np.linalg.norm(got["center_of_mass"] - com) / size
     rel_moments = np.max(np.abs(got["principal_moments"] - moments) / moments)
     print(f"{name}: {len(obs)} pieces, mass {got['mass']:.9g} vs MuJoCo {mass:.9g}: rel {rel_mass:.1e}; "
-          f"com rel {rel_com:.1e}; moments rel {rel_moments:.1e}")
+          f"com rel {rel_com:.1e}; moments rel {rel_moments:.1e}; operator {seconds:.2f} s")
     # Blender keeps positions in float32: about 1e-7 relative, MuJoCo reads the file's decimals.
     assert rel_mass < 2e-6 and rel_com < 2e-6 and rel_moments < 5e-6
     assert p.world_space and obs[0]["_rotkit_body"].split("\n") == [o.name_full for o in obs]
@@ -187,6 +190,24 @@ def test_single_pieces_and_a_mesh_of_two_shells_against_mujoco(scene, tmp_path):
     got = addon_module("features.inertia.store").stored_values(obs[0])
     mass, _, moments = mujoco_body(objs)
     assert abs(got["mass"] - mass) < 2e-6 * mass
+
+
+def test_one_body_with_a_total_mass_and_its_density(scene):
+    bpy.ops.mesh.primitive_cube_add(size=1.0)
+    a = bpy.context.active_object
+    bpy.ops.mesh.primitive_cube_add(size=2.0, location=(5, 0, 0))
+    b = bpy.context.active_object
+    select_only(a, b)
+    result, out = _compute(one_body=True, use_total_mass=True, total_mass=9.0)
+    assert result == {"FINISHED"}, out
+    v = addon_module("features.inertia.store").stored_values(a)
+    assert v["mass"] == 9.0 and abs(v["density"] - 1.0) < 1e-12  # 9 over 1 + 8 cubic units
+    # Analytic: the two cubes' center of mass and moments about it (parallel axes).
+    com = (1.0 * 0.0 + 8.0 * 5.0) / 9.0
+    assert np.allclose(v["center_of_mass"], [com, 0, 0], atol=1e-6)
+    ixx = 1.0 * 2 / 12 + 8.0 * 8 / 12
+    iyy = ixx + 1.0 * com**2 + 8.0 * (5.0 - com) ** 2
+    assert np.allclose(sorted(v["principal_moments"]), sorted([ixx, iyy, iyy]), rtol=1e-6)
 
 
 def test_one_body_refuses_a_selection_with_a_piece_it_cannot_measure(scene):

@@ -54,7 +54,7 @@ def measure_body(objects, depsgraph_for, mode, density):
             continue
         pieces.append(bodies.Piece(ob.name_full, v, t, r))
     if not pieces:
-        raise ValueError("no selected mesh could be measured" + (
+        raise ValueError("no mesh could be measured" + (
             f" ({'; '.join(f'{k}: {e}' for k, e in errors.items())})" if errors else ""))
     body = bodies.combine(pieces)
     body.warnings = _warnings(pieces, mode)

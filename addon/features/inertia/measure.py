@@ -181,9 +181,11 @@ class Skipped:
 
 
 def has_no_faces(ob, depsgraph, limit_surface=False) -> bool:
-    """ob's mesh has no faces: the evaluated mesh's (modifiers applied), or with limit_surface the
-    object's own mesh (the cage that is refined)."""
-    return meshes.face_count(ob, None if limit_surface else depsgraph) == 0
+    """ob's mesh has vertices but no faces (a wire or point mesh: nothing to integrate); of the
+    evaluated mesh (modifiers applied), or with limit_surface of the object's own mesh (the cage that
+    is refined). An empty mesh is not one of them: it stays an error ("the mesh has no vertices")."""
+    vertices, faces = meshes.vertex_and_face_counts(ob, None if limit_surface else depsgraph)
+    return vertices > 0 and faces == 0
 
 
 def measure_or_skip(ob, depsgraph, mode, space, skipped: Skipped, **kw):

@@ -146,9 +146,9 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
                 self.report({"ERROR"}, message)
             return {"CANCELLED"}
         depsgraph = context.evaluated_depsgraph_get()
+        density = 1.0 if self.use_total_mass else self.density  # a total mass scales the result measured at 1
         try:
-            b, errors, faceless = body.measure_body(obs, lambda ob: depsgraph, self.mode,
-                                                    1.0 if self.use_total_mass else self.density)
+            b, errors, faceless = body.measure_body(obs, lambda ob: depsgraph, self.mode, density)
         except ValueError as err:
             self.report({"ERROR"}, inertia.reworded(str(err), "ui"))
             return {"CANCELLED"}
@@ -159,8 +159,7 @@ class ROTKIT_OT_mass_properties(bpy.types.Operator):
         target = context.active_object if context.active_object in obs else obs[0]
         if faceless:
             self.report({"WARNING"}, "S" + inertia.skipped_line(faceless, [])[1:])
-        body.store_body(target, b, self.mode, self.density, self.total_mass if self.use_total_mass else None,
-                        depsgraph)
+        body.store_body(target, b, self.mode, density, self.total_mass if self.use_total_mass else None, depsgraph)
         for warning in b.warnings:
             self.report({"WARNING"}, warning)
         p = target.rotkit.mass
