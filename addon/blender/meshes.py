@@ -169,3 +169,14 @@ def mesh_is_closed(mesh) -> bool:
     edge_index = np.empty(len(mesh.loops), dtype=np.int32)
     mesh.loops.foreach_get("edge_index", edge_index)
     return findings.closed(edge_index, len(mesh.edges), len(mesh.polygons))
+
+
+def vertex_and_face_counts(ob, depsgraph=None) -> tuple[int, int]:
+    """(vertices, faces) of a mesh object's evaluated mesh (modifiers applied) in depsgraph; of its own
+    mesh without one, or where the depsgraph does not evaluate it (e.g. in an excluded collection)."""
+    mesh = ob.data
+    if depsgraph is not None:
+        evaluated = ob.evaluated_get(depsgraph)
+        if evaluated.data is not None:
+            mesh = evaluated.data
+    return len(mesh.vertices), len(mesh.polygons)

@@ -1,17 +1,9 @@
-"""The batch subcommands' option types and target selection (shared by the tasks)."""
+"""The batch subcommands' target selection and the options the animation tasks share."""
 
 import argparse
 import fnmatch
-import math
 
-
-def names(value: str) -> list[str]:
-    """--objects takes a comma-separated list (so it cannot swallow the input paths)."""
-    names = [n.strip() for n in value.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"needs at least one object name, got {value!r} (leave --objects out "
-                                         "for every object)")
-    return names
+from .task import no_such_objects
 
 
 def step_needs_keys_step(args) -> str | None:
@@ -70,30 +62,3 @@ def bone_arguments(parser):
                              "(e.g. '*_fk.*,torso'; default: every bone)")
 
 
-def no_such_objects(names) -> str:
-    return f"no object{'s' if len(names) > 1 else ''} named {', '.join(names)} in this file"
-
-
-def upper(value: str) -> str:
-    return value.upper()
-
-
-def positive(value: str) -> float:
-    """A positive, finite number (argparse type: anything else is a usage error, exit code 2)."""
-    try:
-        x = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a number") from None
-    if not (x > 0 and math.isfinite(x)):
-        raise argparse.ArgumentTypeError(f"must be positive and finite, got {value}")
-    return x
-
-
-def positive_int(value: str) -> int:
-    try:
-        n = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return n
