@@ -13,8 +13,6 @@ import pytest
 from conftest import ROOT
 
 REAL = ROOT / "build" / "realdata"
-RIG = REAL / "rigify_human.blend"
-needs_real = pytest.mark.skipif(not RIG.is_file(), reason="build/realdata: run scripts/fetch_data.py")
 
 
 @pytest.fixture(scope="module")
@@ -33,12 +31,12 @@ def log_entries(out: Path) -> list[dict]:
     return [json.loads(line) for line in (out / "rotkit-batch.jsonl").read_text().splitlines()]
 
 
-@needs_real
-def test_truncated_and_foreign_files_are_named_so_in_full_on_the_console_and_in_the_log(batch_env, tmp_path):
+def test_truncated_and_foreign_files_are_named_so_in_full_on_the_console_and_in_the_log(batch_env, tmp_path,
+                                                                                        rigify_human):
     # A long folder name: the failure lines are long, and must still reach the console whole.
     inputs = tmp_path / ("production_assets_" * 8) / "characters"
     inputs.mkdir(parents=True)
-    data = RIG.read_bytes()
+    data = rigify_human.read_bytes()
     (inputs / "rig_cut.blend").write_bytes(data[: len(data) // 2])  # a copy cut short
     (inputs / "notes.blend").write_text("not a blend file, only named like one\n")
     r = batch(batch_env, "report", inputs, "-o", tmp_path / "out")
@@ -99,12 +97,12 @@ def test_a_stop_while_the_tool_starts_gives_its_exit_code_a_summary_and_a_log_li
     assert len(never) == summary["interrupted"]["not_started"]
 
 
-def _rig_with_props(path: Path):
+def _rig_with_props(path: Path, rig_file: Path):
     """The Rigify human (220 WGT-* widget meshes without faces, in the excluded, unrendered collection
     WGTS_rig) with a 2 m cube prop in the scene and a closed helper cube in a collection hidden for render."""
     import bpy
 
-    bpy.ops.wm.open_mainfile(filepath=str(RIG), load_ui=False)
+    bpy.ops.wm.open_mainfile(filepath=str(rig_file), load_ui=False)
     bpy.ops.mesh.primitive_cube_add(size=2.0, location=(1.0, 2.0, 3.0))
     bpy.context.active_object.name = "Prop"
     helpers = bpy.data.collections.new("Helpers")
@@ -122,12 +120,12 @@ def _rig_with_props(path: Path):
     return widgets
 
 
-@needs_real
-def test_inertia_on_a_rigify_file_skips_widget_meshes_and_optionally_hidden_helpers(batch_env, tmp_path):
+def test_inertia_on_a_rigify_file_skips_widget_meshes_and_optionally_hidden_helpers(batch_env, tmp_path,
+                                                                                     rigify_human):
     src = tmp_path / "in" / "rig_props.blend"
     src.parent.mkdir()
-    widgets = _rig_with_props(src)
-    assert len(widgets) == 220 and all(w.startswith("WGT-") for w in widgets)
+    widgets = _rig_with_props(src, rigify_human)
+    assert len(widgets) > 100 and all(w.startswith("WGT-") for w in widgets)  # (220 in 4.5's Rigify)
     r = batch(batch_env, "inertia", src, "-o", tmp_path / "all")
     assert r.returncode == 0, r.stdout + r.stderr
     result = json.loads((tmp_path / "all" / "rig_props.blend.inertia.json").read_text())["result"]
@@ -135,7 +133,7 @@ def test_inertia_on_a_rigify_file_skips_widget_meshes_and_optionally_hidden_help
     assert sorted(result["skipped_no_faces"]) == widgets and result["skipped_hidden"] == []
     assert set(result["objects"]) == {"Prop", "Helper"}
     assert abs(result["objects"]["Prop"]["mass"] - 8000.0) < 1e-9 and result["objects"]["Helper"]["mass"] == 1000.0
-    assert "skipped 220 mesh(es) without faces" in r.stdout and "not computed" not in r.stdout
+    assert f"skipped {len(widgets)} mesh(es) without faces" in r.stdout and "not computed" not in r.stdout
     csv_text = (tmp_path / "all" / "rig_props.blend.inertia.csv").read_text()
     assert "WGT-" not in csv_text  # no failure rows for them
 
@@ -144,7 +142,7 @@ def test_inertia_on_a_rigify_file_skips_widget_meshes_and_optionally_hidden_help
     result = json.loads((tmp_path / "rendered" / "rig_props.blend.inertia.json").read_text())["result"]
     assert set(result["objects"]) == {"Prop"} and result["errors"] == {}
     assert sorted(result["skipped_hidden"]) == sorted([*widgets, "Helper"])  # WGTS_rig is excluded, unrendered
-    assert "skipped 221 mesh(es) not rendered" in r.stdout
+    assert f"skipped {len(widgets) + 1} mesh(es) not rendered" in r.stdout
 
 
 def _duck_and_crate(path: Path, unit_scale: float):
@@ -166,7 +164,6 @@ def _duck_and_crate(path: Path, unit_scale: float):
     return names, crate
 
 
-@needs_real
 def test_inertia_exports_state_frame_and_units_and_one_body_matches_mujoco(batch_env, tmp_path):
     import csv
     import xml.etree.ElementTree as ET

@@ -14,18 +14,15 @@ from mathutils import Matrix, Quaternion, Vector
 from scipy.spatial import ConvexHull, Delaunay
 
 REAL = ROOT / "build" / "realdata"
-RIG = REAL / "rigify_human.blend"
 MESHES = REAL / "meshes"
-needs_real = pytest.mark.skipif(not RIG.is_file(), reason="build/realdata: run scripts/fetch_data.py")
 
 
 def _compute(**kwargs):
     return operator_reports(bpy.ops.object.rotkit_mass_properties, **kwargs)
 
 
-@needs_real
-def test_widget_meshes_in_a_selection_are_skipped_with_one_line(scene):
-    bpy.ops.wm.open_mainfile(filepath=str(RIG), load_ui=False)
+def test_widget_meshes_in_a_selection_are_skipped_with_one_line(scene, rigify_human):
+    bpy.ops.wm.open_mainfile(filepath=str(rigify_human), load_ui=False)
     widgets = [o for o in bpy.data.objects if o.name.startswith("WGT-")][:40]
     for w in widgets:  # into the view layer, so they can be selected with the rig's props
         bpy.context.scene.collection.objects.link(w)
@@ -122,7 +119,6 @@ def _world_vertices(ob):
     return np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices], dtype=np.float64)
 
 
-@needs_real
 @pytest.mark.parametrize("name", VHACD)
 def test_convex_decomposition_pieces_as_one_body_equal_mujocos_body(scene, tmp_path, name):
     path = MESHES / name
@@ -166,7 +162,6 @@ def test_convex_decomposition_pieces_as_one_body_equal_mujocos_body(scene, tmp_p
     print(f"{name}: {len(warned)} overlap warnings; SciPy: {clear} pairs share > 2%, {apart} share nothing")
 
 
-@needs_real
 def test_single_pieces_and_a_mesh_of_two_shells_against_mujoco(scene, tmp_path):
     path = MESHES / "duck_vhacd.obj"
     objs = split_obj(path, tmp_path)
