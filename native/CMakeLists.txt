@@ -17,9 +17,19 @@ target_compile_options(rotkit_core PRIVATE -Wall -Wextra)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/mass_kernel_avx2.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set(ROTKIT_AVX512_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mfma")
+  # zig's clang (the manylinux_2_28 wheels, scripts/toolchain) keeps the 512-bit
+  # registers as a feature of their own; GCC 12 does not know the flag.
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mevex512 ROTKIT_CXX_HAS_MEVEX512)
+  if(ROTKIT_CXX_HAS_MEVEX512)
+    list(APPEND ROTKIT_AVX512_OPTIONS -mevex512)
+  endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND ROTKIT_AVX512_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 warns inside its own avx512fintrin.h
+  endif()
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/mass_kernel_avx512.cpp
-                              PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mfma;-Wno-maybe-uninitialized")
-  # (GCC 12 warns inside its own avx512fintrin.h)
+                              PROPERTIES COMPILE_OPTIONS "${ROTKIT_AVX512_OPTIONS}")
 endif()
 
 if(ROTKIT_BUILD_PYTHON)

@@ -6,6 +6,7 @@
 #include "mass_kernel_body.hpp"
 
 #if defined(__x86_64__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -70,12 +71,22 @@ using OpsBase = OpsScalar;
 
 enum class Isa { sse2, avx2, avx512 };
 
+// The instruction sets the CPU has and the OS saves the registers of, read with
+// CPUID and XGETBV directly: __builtin_cpu_supports needs libgcc's __cpu_model,
+// which the runtime of zig's clang (the manylinux_2_28 wheels) does not provide.
 Isa choose() {
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
-    return Isa::avx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::avx2;
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return Isa::sse2;
+  const bool fma = c & (1u << 12), osxsave = c & (1u << 27), avx = c & (1u << 28);
+  if (!osxsave || !avx) return Isa::sse2;
+  unsigned xcr0 = 0, xcr0_hi = 0;
+  __asm__("xgetbv" : "=a"(xcr0), "=d"(xcr0_hi) : "c"(0));
+  if ((xcr0 & 0x6u) != 0x6u || !__get_cpuid_count(7, 0, &a, &b, &c, &d)) return Isa::sse2;  // XMM, YMM state
+  const bool avx2 = b & (1u << 5), avx512f = b & (1u << 16), avx512dq = b & (1u << 17), avx512vl = b & (1u << 31);
+  const bool zmm_state = (xcr0 & 0xe0u) == 0xe0u;  // opmask, upper ZMM0-15, ZMM16-31
+  if (zmm_state && avx512f && avx512dq && avx512vl && fma) return Isa::avx512;
+  if (avx2 && fma) return Isa::avx2;
 #endif
   return Isa::sse2;
 }
