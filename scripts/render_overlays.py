@@ -203,19 +203,24 @@ def world_points(objects):
     return pts
 
 
-def framed_camera(name, objects, direction, lens=50.0, margin=1.15):
-    """A camera looking along `direction` (from the camera to the subject) at the objects, as close as
-    their bounding sphere fits the 16:9 frame (its height), with a margin."""
+def framed_camera(name, objects, direction, lens=50.0, margin=1.08):
+    """A camera looking along `direction` (from the camera to the subject) at the objects' bounding box
+    center, as close as every point of them fits the 16:9 frame (with a margin)."""
     from mathutils import Vector
 
     pts = world_points(objects)
     lo = Vector([min(p[i] for p in pts) for i in range(3)])
     hi = Vector([max(p[i] for p in pts) for i in range(3)])
-    center, radius = (lo + hi) / 2, max((hi - lo).length / 2, 1e-3)
-    half_fov = math.atan((36.0 * RESOLUTION[1] / RESOLUTION[0]) / 2 / lens)  # the sensor's 36 mm width
+    center = (lo + hi) / 2
     d = Vector(direction).normalized()
-    location = center - d * (radius * margin / math.sin(half_fov))
-    return camera_at(name, tuple(location), tuple(center), lens)
+    rot = d.to_track_quat("-Z", "Y").to_matrix()  # the camera's axes: x right, y up, -z forward
+    tan_w = 18.0 / lens  # half the 36 mm sensor width over the focal length
+    tan_h = tan_w * RESOLUTION[1] / RESOLUTION[0]
+    dist = 0.0
+    for p in pts:
+        x, y, z = rot.transposed() @ (p - center)  # z: toward the camera
+        dist = max(dist, z + abs(x) * margin / tan_w, z + abs(y) * margin / tan_h)
+    return camera_at(name, tuple(center - d * max(dist, 1e-3)), tuple(center), lens)
 
 
 def legend(cam, entries, lens=50.0):
@@ -245,12 +250,15 @@ def legend(cam, entries, lens=50.0):
         ob["legend_of"] = cam.name
 
 
-def render(cam, name):
+def render(cam, name, shown=None):
+    """Render the scene through cam into out/render/<name>.png; shown: the only meshes to render (None: all)."""
     scene = bpy.context.scene
     scene.camera = cam
     for ob in scene.objects:
         if "legend_of" in ob:
             ob.hide_render = ob["legend_of"] != cam.name
+        elif shown is not None and ob.type in ("MESH", "ARMATURE"):
+            ob.hide_render = ob not in shown
     scene.render.filepath = str(OUT / f"{name}.png")
     with contextlib.redirect_stdout(io.StringIO()):
         bpy.ops.render.render(write_still=True)
@@ -278,7 +286,7 @@ def main() -> None:
                    LEGEND_AXES + [("angular velocity", (1.0, 0.85, 0.0))]),
         "tangent_frames": (groups["tangents"] + made["tangent_frames"], (-0.35, 1.0, -0.65), 50.0,
                            LEGEND_AXES + LEGEND_LEFT),
-        "limit_frames": (groups["limit"], (-0.2, 1.0, -0.45), 50.0, LEGEND_AXES),
+        "limit_frames": (groups["limit"] + made["limit_frames"], (-0.2, 1.0, -0.45), 50.0, LEGEND_AXES),
         "principal_box": (groups["box"] + made["principal_box"], (0.0, 1.0, -0.5), 50.0,
                           [("box edges and axes by axis: long X, medium Y, short Z", (0.95, 0.95, 0.95))]
                           + LEGEND_AXES),
@@ -287,7 +295,7 @@ def main() -> None:
     for name, (subject, direction, lens, entries) in shots.items():
         cam = framed_camera(f"Cam_{name}", subject, direction, lens)
         legend(cam, entries, lens)
-        render(cam, name)
+        render(cam, name, None if name == "overview" else set(subject))
     blend = OUT / "overlays.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend), check_existing=False)
     print(f"wrote {blend.relative_to(ROOT)}; {time.time() - start:.1f} s")

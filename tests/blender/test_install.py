@@ -1,6 +1,5 @@
 """The extension as a user installs it: real zip, real installer, isolated user dir."""
 
-import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -13,13 +12,17 @@ from conftest import MODULE, USER_DIR, Installed, handler_snapshot, operator_rep
 
 def test_zip_bundles_a_self_contained_wheel():
     with zipfile.ZipFile(Installed.zip_path) as z:
-        wheels = [n for n in z.namelist() if n.startswith("wheels/") and n.endswith(".whl")]
-        assert len(wheels) == 1, wheels
+        wheels = sorted(n for n in z.namelist() if n.startswith("wheels/") and n.endswith(".whl"))
         assert "blender_manifest.toml" in z.namelist()
-        with z.open(wheels[0]) as f, zipfile.ZipFile(f) as wheel:
+        manifest = z.read("blender_manifest.toml").decode()
+        # One wheel per Python generation Blender ships (4.2-4.5: 3.11, 5.x: 3.13), both for glibc 2.28.
+        assert [w.split("-")[2] for w in wheels] == ["cp311", "cp313"], wheels
+        assert all(w.endswith("-manylinux_2_28_x86_64.whl") for w in wheels), wheels
+        assert all(f'"./{w}"' in manifest for w in wheels), manifest
+        mine = next(w for w in wheels if f"-cp{sys.version_info.major}{sys.version_info.minor}-" in w)
+        with z.open(mine) as f, zipfile.ZipFile(f) as wheel:
             names = wheel.namelist()
-    assert wheels[0].endswith("-cp311-cp311-manylinux_2_36_x86_64.whl")
-    assert any(n.startswith("rotkit.libs/libosdCPU-") for n in names), names
+    assert not any("libosdCPU" in n for n in names), names  # OpenSubdiv is linked in statically
     assert any(n.startswith("rotkit/_native.") and n.endswith(".so") for n in names)
     # Typed (PEP 561): type checkers read rotkit/_native.pyi once the wheel is installed.
     assert {"rotkit/py.typed", "rotkit/_native.pyi"} <= set(names)
@@ -41,14 +44,16 @@ def test_opensubdiv_resolves_from_inside_the_extension():
     import rotkit
 
     native = Path(rotkit._native.__file__)
-    maps = Path("/proc/self/maps").read_text().splitlines()
-    ours = [line.split()[-1] for line in maps if "libosdCPU-" in line]
-    assert ours and all(USER_DIR.resolve() in Path(p).resolve().parents for p in ours), ours
-    assert not any("/usr/lib" in line and "libosdCPU" in line for line in maps)
-    # The ELF itself: needs the bundled (hash-renamed) library, found through $ORIGIN.
-    dyn = subprocess.run(["readelf", "-d", str(native)], capture_output=True, text=True, check=True).stdout
-    assert "$ORIGIN" in dyn and "libosdCPU-" in dyn
+    assert USER_DIR.resolve() in native.resolve().parents, native
+    # OpenSubdiv is inside the module (static): no libosdCPU is needed or mapped, not even the system's.
+    maps = Path("/proc/self/maps").read_text()
+    assert str(native.resolve()) in maps and "libosdCPU" not in maps
     assert rotkit.OPENSUBDIV_VERSION.startswith("v3_")
+    # ... and it works: a cube's Catmull-Clark limit surface has the right topology.
+    quads = rotkit.subdivide(np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float),
+                             np.full(6, 4), np.array([0, 1, 3, 2, 4, 6, 7, 5, 0, 4, 5, 1, 2, 3, 7, 6, 0, 2, 6, 4,
+                                                      1, 5, 7, 3]), 1)[1]
+    assert quads.shape == (24, 4)
 
 
 def test_operators_and_panels_registered():

@@ -295,12 +295,15 @@ def test_identical_keys_stay_put_and_other_channels_are_untouched(scene):
     assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
     ref = world_at(scene, ob, 1)
     for f in range(1, 12):
-        assert np.abs(np.array(world_at(scene, ob, f)) - np.array(ref)).max() < 1e-6
+        assert np.abs(np.array(world_at(scene, ob, f), dtype=np.float64) - np.array(ref)).max() < 1e-6
     hv = fcurves(ob).find("hide_viewport")
     assert [k.co.x for k in hv.keyframe_points] == [5.0]
 
 
 def test_legacy_action_api_path_gives_the_same_keys(scene, monkeypatch):
+    # Both paths exist only on 4.4 and 4.5 (4.2 has no slots; 5.0 removed Action.fcurves).
+    if not hasattr(bpy.types, "ActionSlot") or not hasattr(bpy.types.Action, "fcurves"):
+        pytest.skip(f"Blender {bpy.app.version_string} has one action API only (the other path cannot run)")
     action_api = addon_module("blender.action_api")
     results = []
     for layered in (True, False):
@@ -480,7 +483,7 @@ def test_delta_transforms_are_part_of_the_screw(scene, mode, which):
     ob = delta_mover(scene, mode, **DELTAS[which])
     deltas_before = [tuple(getattr(ob, p)) for p in ("delta_location", "delta_rotation_euler",
                                                      "delta_rotation_quaternion", "delta_scale")]
-    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    keys = {f: np.array(world_at(scene, ob, f), dtype=np.float64) for f in (1, 21)}
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"FINISHED"}, out
@@ -488,7 +491,7 @@ def test_delta_transforms_are_part_of_the_screw(scene, mode, which):
     s0, s1 = (np.linalg.norm(keys[f][:3, :3], axis=0) for f in (1, 21))
     for f in range(1, 22):
         u = (f - 1) / 20
-        got = np.array(world_at(scene, ob, f))
+        got = np.array(world_at(scene, ob, f), dtype=np.float64)
         want = expm_screw(keys[1], keys[21], u)
         scale = np.linalg.norm(got[:3, :3], axis=0)
         got[:3, :3] /= scale
@@ -511,13 +514,13 @@ def test_delta_transforms_in_world_space_under_an_animated_parent(scene, mode):
         parent.keyframe_insert("location", frame=f)
         parent.keyframe_insert("rotation_euler", frame=f)
     ob = delta_mover(scene, mode, parent=parent, **DELTAS["all"])
-    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    keys = {f: np.array(world_at(scene, ob, f), dtype=np.float64) for f in (1, 21)}
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw, space="WORLD")
     assert result == {"FINISHED"}, out
     worst = 0.0
     for f in range(1, 22):
-        got = np.array(world_at(scene, ob, f))
+        got = np.array(world_at(scene, ob, f), dtype=np.float64)
         got[:3, :3] /= np.linalg.norm(got[:3, :3], axis=0)
         worst = max(worst, np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max())
     print(f"{mode} world space: worst |world - expm screw| = {worst:.2e}")
@@ -538,13 +541,13 @@ def test_an_animated_delta_is_refused_and_nothing_changes(scene, mode, prop, ind
     getattr(ob, prop)[index] += 0.5
     ob.keyframe_insert(prop, index=index, frame=21)
     keys_before = snapshot(ob)
-    worlds_before = [np.array(world_at(scene, ob, f)) for f in range(1, 22)]
+    worlds_before = [np.array(world_at(scene, ob, f), dtype=np.float64) for f in range(1, 22)]
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"ERROR"}, out
     assert f"Delta: {prop}[{index}] is animated" in out, out
     assert snapshot(ob) == keys_before
-    worlds_after = [np.array(world_at(scene, ob, f)) for f in range(1, 22)]
+    worlds_after = [np.array(world_at(scene, ob, f), dtype=np.float64) for f in range(1, 22)]
     assert max(np.abs(a - b).max() for a, b in zip(worlds_before, worlds_after, strict=True)) == 0.0
 
 
@@ -554,7 +557,7 @@ def bakes_to_the_screw(scene, ob, keys):
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"FINISHED"}, out
     for f in range(1, 22):
-        got = np.array(world_at(scene, ob, f))
+        got = np.array(world_at(scene, ob, f), dtype=np.float64)
         assert np.abs(got - expm_screw(keys[1], keys[21], (f - 1) / 20)).max() < TOL
 
 
@@ -565,7 +568,7 @@ def test_a_delta_rotation_the_mode_does_not_use_may_be_animated(scene):
     for f, angle in ((1, 0.0), (21, 1.0)):
         ob.delta_rotation_quaternion = Quaternion((0, 1, 0), angle)
         ob.keyframe_insert("delta_rotation_quaternion", frame=f)
-    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    keys = {f: np.array(world_at(scene, ob, f), dtype=np.float64) for f in (1, 21)}
     bakes_to_the_screw(scene, ob, keys)
 
 
@@ -573,7 +576,7 @@ def test_a_zero_delta_quaternion_is_taken_as_blender_takes_it(scene):
     """Blender normalizes a zero delta_rotation_quaternion to (0, 1, 0, 0), half a turn about X."""
     ob = delta_mover(scene, "QUATERNION", dloc=(0.5, 0, 0))
     ob.delta_rotation_quaternion = (0, 0, 0, 0)
-    keys = {f: np.array(world_at(scene, ob, f)) for f in (1, 21)}
+    keys = {f: np.array(world_at(scene, ob, f), dtype=np.float64) for f in (1, 21)}
     assert np.allclose(keys[1][:3, :3], np.diag([1, -1, -1]), atol=1e-6)  # what Blender does with it
     bakes_to_the_screw(scene, ob, keys)
 
