@@ -87,4 +87,12 @@ def ensure_extension() -> None:
 if __name__ == "__main__":
     ensure_extension()
     cli = importlib.import_module(MODULE + ".cli")
-    sys.exit(cli._execute(sys.argv[1:], early_signals=EARLY_SIGNALS))
+    code = cli._execute(sys.argv[1:], early_signals=EARLY_SIGNALS)
+    if bpy.app.version[:2] == (4, 2):
+        # bpy 4.2 as a module crashes after Python is finalized (a segmentation fault in bpy_class_free)
+        # when a registered property has an update callback, as the add-on's do: the work is done and
+        # written, so leave without the exit handlers, with the tool's own exit code.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code if isinstance(code, int) else 1)
+    sys.exit(code)

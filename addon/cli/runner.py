@@ -24,11 +24,17 @@ from pathlib import Path
 from . import files
 from .worker import READY, REPLY
 
+# A worker on the bpy module. bpy 4.2 as a module crashes after Python is finalized (a segmentation fault
+# in bpy_class_free) once a registered property has an update callback, as the add-on's do: there the
+# worker, its work done, leaves without the exit handlers.
 _BOOT = (
     "import os, sys, bpy, addon_utils, importlib\n"
     "mod = os.environ['ROTKIT_ADDON_MODULE']\n"
     "addon_utils.enable(mod, default_set=True)\n"
-    "sys.exit(importlib.import_module(mod + '.cli.worker').serve())\n"
+    "code = importlib.import_module(mod + '.cli.worker').serve()\n"
+    "if bpy.app.version[:2] == (4, 2):\n"
+    "    sys.stdout.flush(); sys.stderr.flush(); os._exit(code if isinstance(code, int) else 0)\n"
+    "sys.exit(code)\n"
 )
 
 

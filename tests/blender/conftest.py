@@ -86,6 +86,21 @@ def pytest_sessionfinish(session, exitstatus):
     if MODULE in bpy.context.preferences.addons:
         addon_utils.disable(MODULE, default_set=True)
     shutil.rmtree(USER_DIR, ignore_errors=True)
+    _EXIT.append(int(exitstatus))
+
+
+_EXIT = []
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    """bpy 4.2 as a module crashes after Python is finalized (a segmentation fault in bpy_class_free) once
+    a registered property with an update callback existed, as the add-on's have (also after disabling
+    it): leave without exit handlers, with pytest's own exit status, once everything is reported."""
+    if bpy.app.version[:2] == (4, 2) and _EXIT:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(_EXIT[-1])
 
 
 @pytest.fixture
