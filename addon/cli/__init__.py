@@ -9,6 +9,7 @@ import argparse
 import os
 import sys
 
+from . import dask_engine, shards
 from .tasks import TASKS, positive, positive_int
 
 _handle = None
@@ -42,6 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--timeout", type=positive, default=None, metavar="S", help="give up on a file after S seconds")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary output")
         task.add_arguments(p)
+        dask_engine.add_arguments(p)  # --scheduler, --chunk, --tries (issue 23)
+        shards.add_arguments(p)  # --shard I/N
+    sub.add_parser("merge", help="join the logs and summaries of `--shard I/N` runs in OUTDIR")
     return parser
 
 
@@ -51,18 +55,22 @@ def main(argv) -> int:
         from . import worker
 
         return worker.serve()
+    if argv[:1] == ["merge"]:  # issue 23: scripts/batch merge OUTDIR
+        from . import merge
+
+        return merge.main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
     if not hasattr(args, "in_place"):
         args.in_place = False
     task = TASKS[args.task]
-    why = task.validate(args)
+    why = task.validate(args) or dask_engine.validate(args)
     if why:
         parser.task_parsers[args.task].error(why)  # a usage error: exit code 2
     from . import runner
 
     try:
-        return runner.run(task, args)
+        return runner.run(task, args, engine=dask_engine.Farm(args) if args.scheduler else None)
     except (FileNotFoundError, ValueError) as err:
         print(f"rotation_toolkit: error: {err}", file=sys.stderr)
         return 2

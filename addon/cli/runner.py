@@ -21,7 +21,7 @@ import threading
 import time
 from pathlib import Path
 
-from . import files
+from . import files, shards
 from .worker import READY, REPLY
 
 _BOOT = (
@@ -159,6 +159,7 @@ def _plan(task, args, out_dir: Path) -> tuple[list[dict], list[tuple[str, str, s
         options["compress"] = args.compress
     jobs = []
     found, missing, refused = files.discover(args.inputs, exclude=out_dir)
+    found, missing, refused = shards.select(found, missing, refused, args.shard)  # --shard I/N (issue 23)
     bad = [(m, m, "no such file, folder or match") for m in missing] + [(f, f, why) for f, why in refused]
     taken = {}
     for src, rel in found:
@@ -337,16 +338,17 @@ class _Signals:
         return False
 
 
-def run(task, args) -> int:
+def run(task, args, engine=None) -> int:
+    """engine: None for local worker processes, or one that runs the files elsewhere (dask_engine.Farm)."""
     with _Signals() as signals:
         try:
-            return _run(task, args, signals)
+            return _run(task, args, signals, engine)
         except _Stop as stop:  # before any file was started: nothing to clean up
             sys.stderr.write(f"interrupted ({stop.reason}) before any file was started; nothing was written\n")
             return stop.code
 
 
-def _run(task, args, signals) -> int:
+def _run(task, args, signals, engine=None) -> int:
     out_dir = Path(args.output).resolve()
     jobs, bad, missing = _plan(task, args, out_dir)
     if not jobs and not bad:
@@ -362,7 +364,7 @@ def _run(task, args, signals) -> int:
     run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
     os.environ[files.RUN_ENV] = run_id  # the workers' temporaries carry it; a stop removes only those
     files.remove_temporaries(out_dir)  # left by batches that were killed outright
-    log_path = out_dir / "rotkit-batch.jsonl"  # appended to by every run; "run" tells the runs apart
+    log_path = out_dir / shards.log_name(args.shard)  # appended to by every run; "run" tells the runs apart
     console = Console(len(jobs) + len(bad), args.quiet)
     results = []
     lock = threading.Lock()
@@ -373,7 +375,7 @@ def _run(task, args, signals) -> int:
         if reply.get("worker_died") and reply.get("exit_code") in (-signal.SIGTERM, -signal.SIGINT, -signal.SIGHUP):
             stopping.wait(2.0)  # the same signal for the whole batch (e.g. its process group): let it arrive
         if stop_reason and reply.get("worker_died"):  # stopped by us, not a failure of the file
-            done_record = _committed_by(run_id, job)
+            done_record = committed_by(run_id, job)
             if done_record is not None:  # it finished (its record renamed in) just before the stop reached it
                 reply = {"ok": True, "input": job["input"], "seconds": reply.get("seconds", 0.0),
                          "result": done_record.get("result"), "finished_at_stop": True}
@@ -418,22 +420,32 @@ def _run(task, args, signals) -> int:
             pending.put(job)
             to_run.append(job)
 
-    workers = [Worker(i, out_dir) for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
+    if engine is not None:  # issue 23: one drain thread hands the whole queue to the engine
+        workers = [engine]
+    else:
+        workers = [Worker(shards.worker_name(args.shard, i), out_dir)
+                   for i in range(max(1, min(args.jobs, pending.qsize() or 1)))]
 
     done = [threading.Event() for _ in workers]  # not Thread.join: a join cut by Ctrl-C can return early
 
+    def work_of(job):
+        work = {k: v for k, v in job.items() if k != "skip"}
+        if args.in_place and task.writes_blend:
+            # The worker makes the backup (job["backup"]) just before the save: a stopped run
+            # leaves none of files it never started, an unchanged file gets none.
+            work["in_place"] = True
+        return work
+
     def drain(i, worker):
         try:
+            if engine is not None:
+                return engine.drain(pending, work_of, record, run_id, out_dir)
             while not stop_reason:
                 try:
                     job = pending.get_nowait()
                 except queue.Empty:
                     return
-                work = {k: v for k, v in job.items() if k != "skip"}
-                if args.in_place and task.writes_blend:
-                    # The worker makes the backup (job["backup"]) just before the save: a stopped run
-                    # leaves none of files it never started, an unchanged file gets none.
-                    work["in_place"] = True
+                work = work_of(job)
                 try:
                     reply = worker.process(work, args.timeout)
                 except Exception as err:  # a bug here must not lose the file from the summary
@@ -450,6 +462,8 @@ def _run(task, args, signals) -> int:
         while not all(d.is_set() for d in done):
             if console.closed.is_set():
                 raise _Stop("the console output was closed", 128 + signal.SIGPIPE)
+            if engine is not None and engine.abort():  # e.g. the Dask scheduler is gone
+                raise _Stop(*engine.abort())
             time.sleep(0.05)
     except (KeyboardInterrupt, _Stop) as why:
         signals.hold()  # one stop: the clean-up is not cut short
@@ -472,7 +486,7 @@ def _run(task, args, signals) -> int:
                 removed += files.remove_temporaries(folder, run_id, recursive=False)
         _account(to_run, results, pending_names=not_started, record=record)
         _summarize(task, results, out_dir, time.perf_counter() - t0, console, not_started=not_started,
-                   run_id=run_id, reason=stop.reason)
+                   run_id=run_id, reason=stop.reason, shard=shards.describe(args))
         console.err(f"interrupted ({stop.reason}): workers stopped, {removed} temporary file(s) removed; "
                     "finished files are complete, the others untouched")
         return stop.code
@@ -482,10 +496,10 @@ def _run(task, args, signals) -> int:
     signals.hold()  # finished: the summary is written whatever arrives now
     _account(to_run, results, pending_names=0, record=record)
     elapsed = time.perf_counter() - t0
-    return _summarize(task, results, out_dir, elapsed, console, run_id=run_id)
+    return _summarize(task, results, out_dir, elapsed, console, run_id=run_id, shard=shards.describe(args))
 
 
-def _committed_by(run_id: str, job: dict) -> dict | None:
+def committed_by(run_id: str, job: dict) -> dict | None:
     """The job's record if this run wrote it: the worker renames the record in last, after every
     other output, so the file was finished (complete) although its reply never came."""
     try:
@@ -505,7 +519,7 @@ def _account(to_run, results, pending_names: int, record) -> None:
 
 
 def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, not_started: int | None = None,
-               run_id: str = "", reason: str = "") -> int:
+               run_id: str = "", reason: str = "", shard: dict | None = None) -> int:
     """Write summary-<task>.json and print the summary; not_started is set when the run was stopped."""
     ok = [r for r in results if r[1]["ok"] and not r[1].get("skipped")]
     skipped = [r for r in results if r[1].get("skipped")]
@@ -523,7 +537,9 @@ def _summarize(task, results, out_dir: Path, elapsed: float, console: Console, n
         "files_per_minute": round(60.0 * len(ok) / elapsed, 2) if elapsed > 0 and ok else None,
         "failures": {job["input"]: reply["error"] for job, reply in failed},
     }
-    files.atomic_write_text(out_dir / f"summary-{task.name}.json", json.dumps(summary, indent=1))
+    if shard is not None:  # which part of the inputs this was, for `merge` (shards.py)
+        summary["shard"] = shard
+    files.atomic_write_text(out_dir / shards.summary_name(task.name, shard), json.dumps(summary, indent=1))
     if not console.quiet:
         console.out(f"\n{task.name}: {total} file(s): {len(ok)} done, {len(skipped)} up to date, "
                     f"{len(failed)} failed, {elapsed:.1f} s  (outputs in {out_dir})")

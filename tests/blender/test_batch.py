@@ -845,15 +845,15 @@ def test_a_file_finished_just_before_a_stop_counts_as_done(tmp_path):
     runner = importlib.import_module(f"{MODULE}.cli.runner")
     out = tmp_path / "a.blend.report.json"
     job = {"input": str(tmp_path / "a.blend"), "outputs": {"json": str(out)}}
-    assert runner._committed_by("run-1", job) is None  # no record
+    assert runner.committed_by("run-1", job) is None  # no record
     out.write_text(json.dumps({"input": job["input"], "run": "run-0", "result": {}}))
-    assert runner._committed_by("run-1", job) is None  # an earlier run's
+    assert runner.committed_by("run-1", job) is None  # an earlier run's
     out.write_text(json.dumps({"input": job["input"], "run": "run-1", "result": {"objects": 3}}))
-    assert runner._committed_by("run-1", job)["result"] == {"objects": 3}
+    assert runner.committed_by("run-1", job)["result"] == {"objects": 3}
     out.write_text(json.dumps({"input": str(tmp_path / "b.blend"), "run": "run-1"}))
-    assert runner._committed_by("run-1", job) is None  # another input's
+    assert runner.committed_by("run-1", job) is None  # another input's
     out.write_text("{not json")
-    assert runner._committed_by("run-1", job) is None
+    assert runner.committed_by("run-1", job) is None
 
 
 FAKE_WORKER = r"""
