@@ -99,6 +99,8 @@ def run_chunk(jobs: list[dict], run: str, timeout: float | None, log_dir: str, t
     _enter(run)
     try:
         for job in jobs:
+            if dask_worker.status.name not in ("running", "paused"):  # lost its scheduler: nobody would hear
+                _stopped_runs.add(run)
             if run in _stopped_runs:
                 outcomes.append({"input": job["input"], "stopped": True})
                 continue

@@ -308,8 +308,11 @@ def test_the_scheduler_dying_stops_the_batch_and_a_rerun_resumes(sample_dir, bat
         second.close()
     assert r.returncode == 0, r.stdout + r.stderr
     summary = json.loads((out / "summary-report.json").read_text())
-    assert set(summary["skipped_files"]) == done_first  # resumed: what was done is not done again
-    assert set(summary["done_files"]) | done_first == {str(inputs / n) for n in names}
+    # Resumed: what the first run finished is not done again (nor what a worker finished as the
+    # scheduler died, unheard); the file held when it died is done now.
+    assert done_first <= set(summary["skipped_files"])
+    assert set(summary["done_files"]) | set(summary["skipped_files"]) == {str(inputs / n) for n in names}
+    assert str(inputs / "hold.blend") in summary["done_files"]
     assert leftovers(out, inputs) == []
 
 
