@@ -211,7 +211,9 @@ class Farm:
                     submit(part, avoid)
                     continue
                 part = []
-                while len(part) < chunk:
+                # Near the end, smaller chunks: the last ones even out between the workers.
+                size = max(1, min(chunk, pending.qsize() // (2 * threads)))
+                while len(part) < size:
                     try:
                         job = pending.get_nowait()
                     except queue.Empty:

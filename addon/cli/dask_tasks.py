@@ -8,9 +8,9 @@ imported once, many files, a watchdog for --timeout) and talks to it over its pi
 worker imports the add-on (scripts/farm_worker.py, its preload) only to have this module.
 
 A chunk is idempotent: a file whose record this run already committed (a chunk re-run after its
-Dask worker died) is answered from that record, not written again. Every file's start and outcome
-is also sent to the client as an event as it happens (Worker.log_event), so the client shows
-progress per file and knows which file a dead worker was on.
+Dask worker died) is answered from that record, not written again. Every file's outcome is also
+sent to the client as an event as it happens (Worker.log_event), so the client shows progress per
+file, not per chunk.
 """
 
 import os
@@ -113,7 +113,6 @@ def run_chunk(jobs: list[dict], run: str, timeout: float | None, log_dir: str, t
                 event(outcome)
                 outcomes.append(outcome)
                 continue
-            event({"input": job["input"], "attempt": attempt, "started": True, "worker": where})
             worker = _bpy_worker(run, log_dir)
             reply = worker.process(job, timeout)
             outcome = {"input": job["input"], "attempt": attempt, "reply": reply, "worker": where}

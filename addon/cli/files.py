@@ -2,11 +2,14 @@
 
 import filecmp
 import glob
+import hashlib
 import os
 import re
 import shutil
+import socket
 import stat
 import tempfile
+import time
 from pathlib import Path
 
 TMP_MARK = ".rotkit-tmp-"
@@ -244,7 +247,18 @@ def backup_once(path: Path) -> Path:
     return backup
 
 
-_TMP_RUN = re.compile(re.escape(TMP_MARK) + r"([0-9T]+)-(\d+)-")  # run id "<time>-<pid>"
+# run id "<time>-<pid>-h<host>" ("<time>-<pid>" before farms): a pid only says something on its own machine
+_TMP_RUN = re.compile(re.escape(TMP_MARK) + r"([0-9T]+)-(\d+)-(?:(h[0-9a-f]{8})-)?")
+
+
+def host_tag() -> str:
+    """This machine in a run id: 'h' and 8 hex digits of its name's hash."""
+    return "h" + hashlib.sha1(socket.gethostname().encode()).hexdigest()[:8]
+
+
+def new_run_id() -> str:
+    """A batch run's id, "<time>-<pid>-h<host>": in its temporaries' names, records and log lines."""
+    return f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}-{host_tag()}"
 
 
 def _alive(pid: int) -> bool:
@@ -279,7 +293,8 @@ def remove_job_temporaries(job: dict, run: str | None = None) -> int:
 
 def remove_temporaries(folder: Path, run: str | None = None, recursive: bool = True) -> int:
     """Delete the temporary files of run (a run id) under folder, or, with run None, those of
-    runs whose batch process is gone (left by a killed batch); never another live run's."""
+    runs of this machine whose batch process is gone (left by a killed batch); never another
+    live run's, nor those of runs started on other machines (shards writing the same folder)."""
     n = 0
     if not folder.is_dir():
         return n
@@ -288,7 +303,7 @@ def remove_temporaries(folder: Path, run: str | None = None, recursive: bool = T
         if run is not None:
             mine = TMP_MARK + run + "-" in p.name
         else:
-            mine = m is not None and not _alive(int(m.group(2)))
+            mine = m is not None and m.group(3) in (None, host_tag()) and not _alive(int(m.group(2)))
         if mine and p.is_file():
             p.unlink(missing_ok=True)
             n += 1

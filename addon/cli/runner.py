@@ -361,7 +361,7 @@ def _run(task, args, signals, engine=None) -> int:
         probe.unlink()
     except OSError as err:
         raise ValueError(f"cannot create the output folder {out_dir} or write in it: {err.strerror or err}") from err
-    run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
+    run_id = files.new_run_id()  # with its machine: shards on several machines share a folder (issue 23)
     os.environ[files.RUN_ENV] = run_id  # the workers' temporaries carry it; a stop removes only those
     files.remove_temporaries(out_dir)  # left by batches that were killed outright
     log_path = out_dir / shards.log_name(args.shard)  # appended to by every run; "run" tells the runs apart

@@ -361,3 +361,55 @@ def test_shards_cover_every_file_once_and_merge_to_the_same_summary(sample_dir, 
 
 def log_of_shard(out: Path, i: int) -> list[dict]:
     return [json.loads(line) for line in (out / f"rotkit-batch.shard-{i}-of-3.jsonl").read_text().splitlines()]
+
+
+def test_a_run_removes_only_its_own_machines_dead_runs_temporaries(sample_dir, batch_env, tmp_path):
+    # Shards on several machines write one folder; a pid says nothing about another machine's processes.
+    import importlib
+
+    from conftest import MODULE
+
+    files = importlib.import_module(f"{MODULE}.cli.files")
+    out = tmp_path / "out"
+    out.mkdir()
+    dead_pid = 4_000_000  # above any pid_max: no such process here
+    other = "h" + ("0" if files.host_tag()[1] != "0" else "1") * 8
+    elsewhere = out / f".a.blend.rotkit-tmp-20260101T000000-{dead_pid}-{other}-abcd1234.blend"
+    here = out / f".b.blend.rotkit-tmp-20260101T000000-{dead_pid}-{files.host_tag()}-abcd1234.blend"
+    for p in (elsewhere, here):
+        p.write_bytes(b"partial")
+    r = batch(batch_env, "report", sample_dir / "armature.blend", "-o", out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert elsewhere.exists() and not here.exists()
+    run = json.loads((out / "summary-report.json").read_text())["run"]
+    assert run.endswith("-" + files.host_tag())
+
+
+def test_sigterm_stops_a_cluster_run_like_a_local_one(sample_dir, batch_env, cluster, tmp_path):
+    inputs = copies(sample_dir, tmp_path / "in", ["a0.blend", "hold.blend", "x0.blend", "x1.blend", "x2.blend"])
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", inputs, "-o", out, "--scheduler",
+                             cluster.address, "--chunk", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=batch_env)
+    try:
+        wait_for(cluster.faults / "held")
+        held = int((cluster.faults / "held").read_text())
+        proc.send_signal(signal.SIGTERM)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 143, stdout + stderr
+    assert "interrupted (SIGTERM)" in stderr
+    summary = json.loads((out / "summary-report.json").read_text())
+    assert str(inputs / "hold.blend") in summary["interrupted"]["in_progress"]
+    assert summary["files"] == 5 and str(inputs / "hold.blend") not in summary["done_files"]
+    assert not (out / "hold.blend.report.json").exists()
+    deadline = time.monotonic() + 10
+    while Path(f"/proc/{held}").exists() and time.monotonic() < deadline:  # the workers were told to stop
+        time.sleep(0.1)
+    assert not Path(f"/proc/{held}").exists() or "Z" in Path(f"/proc/{held}/stat").read_text().split(")")[-1][:3]
+    assert leftovers(out, inputs) == []
+    log = log_of(out)
+    assert str(inputs / "hold.blend") in [e["input"] for e in log if e["status"] == "interrupted"]
