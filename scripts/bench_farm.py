@@ -6,7 +6,8 @@
   like starting the workers, importing distributed or connecting, cancels out) each way, and the
   engine's overhead per file as a ratio to `-j 2`; and what a run pays once, each way;
 - the scheduler's overhead per chunk: the round trip of a no-op task (submit to result, one at a
-  time) and the throughput of many (client.map), on the same scheduler and workers.
+  time) and the throughput of many (client.map), on the same scheduler and workers; and per file,
+  what forwarding a file's event costs it (5000 events from one client to another).
 The cluster is a real `dask scheduler` and scripts/farm-worker (2 workers, 1 thread each) on
 127.0.0.1; each configuration runs twice, interleaved, and the faster run is kept (the machine is
 shared). Wall time counts everything a user waits for (bpy start-up in the workers included);
@@ -88,6 +89,33 @@ def scheduler_overhead(address: str) -> dict:
             "bulk_tasks": n, "bulk_seconds": round(bulk, 3), "bulk_ms_per_task": round(1e3 * bulk / n, 3)}
 
 
+def event_overhead(address: str, n: int = 5000) -> dict:
+    """The scheduler forwarding n file-sized events from one client to another (the path of the
+    per-file events, which a worker sends the same way)."""
+    import threading
+
+    from distributed import Client
+
+    got, count = threading.Event(), [0]
+
+    def handler(event):
+        count[0] += 1
+        if count[0] >= n:
+            got.set()
+
+    with Client(address, timeout=20, set_as_default=False) as a, Client(address, timeout=20, set_as_default=False) as b:
+        a.subscribe_topic("rotkit-bench", handler)
+        time.sleep(1.0)
+        msg = {"input": "/mnt/shots/seq010/sh0420/anim.blend", "attempt": "0" * 32, "worker": "tcp://10.0.0.7:40000",
+               "reply": {"ok": True, "seconds": 0.98, "phases": {"open": 0.1, "task": 0.8, "record": 0.05}}}
+        t = time.perf_counter()
+        for _ in range(n):
+            b.log_event("rotkit-bench", msg)
+        got.wait(120)
+        dt = time.perf_counter() - t
+    return {"events": n, "received": count[0], "seconds": round(dt, 3), "ms_per_event": round(1e3 * dt / n, 3)}
+
+
 def main() -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix="rotkit-bench-farm-"))
@@ -164,6 +192,7 @@ def main() -> int:
         results["chunk_files"] = {"samples_x20": 10, "one_second_files": 2,
                                   "rule": "files // (4 x worker threads), 1 to 32, smaller near the end"}
         results["scheduler_per_task"] = scheduler_overhead(address)
+        results["scheduler_per_event"] = event_overhead(address)
         results["machine"] = {"cpus": os.cpu_count(), "load_average_1min_at_end": round(os.getloadavg()[0], 2)}
     finally:
         for p in (workers, sched):

@@ -43,6 +43,11 @@ def add_arguments(parser) -> None:
 def validate(args) -> str | None:
     if args.scheduler is None:
         return None
+    import importlib.util
+
+    if importlib.util.find_spec("distributed") is None:
+        return ("--scheduler needs the Python package distributed (2026.11.0, as scripts/requirements.txt) "
+                "in this Python; scripts/batch has it")
     if args.chunk is not None and args.chunk < 1:
         return f"--chunk must be at least 1 (got {args.chunk})"
     if args.tries < 1:
@@ -103,12 +108,12 @@ class Farm:
             logging.getLogger(name).setLevel(logging.CRITICAL)
         try:
             self.client = Client(self.address, timeout=CONNECT_TIMEOUT, set_as_default=False)
-        except (OSError, TimeoutError) as err:
+        except Exception as err:  # noqa: BLE001 - unreachable, refused, a malformed address: all said the same way
             self._abort = (f"cannot reach the Dask scheduler at {self.address}: {err}", LOST)
             return False
         try:
             self.client.wait_for_workers(1, timeout=WORKER_WAIT)
-        except (OSError, TimeoutError):
+        except Exception:  # noqa: BLE001 - a timeout, or the scheduler gone meanwhile
             self._abort = (f"the Dask cluster at {self.address} has no workers (waited {WORKER_WAIT:g} s)", LOST)
             return False
         return True
