@@ -35,7 +35,8 @@ def add_arguments(parser) -> None:
                         help="run the files on the Dask cluster whose scheduler is at ADDRESS (tcp://HOST:PORT); "
                              "-j is then the cluster's business")
     parser.add_argument("--chunk", type=int, default=None, metavar="N",
-                        help="with --scheduler: files per Dask task (default: files / (4 x worker threads), 1 to 32)")
+                        help="with --scheduler: files per Dask task (default: files / (4 x worker threads), 1 to 32, "
+                             "smaller near the end)")
     parser.add_argument("--tries", type=int, default=3, metavar="N",
                         help="with --scheduler: tries for a file whose worker dies under it (default 3)")
 
@@ -216,8 +217,8 @@ class Farm:
                     submit(part, avoid)
                     continue
                 part = []
-                # Near the end, smaller chunks: the last ones even out between the workers.
-                size = max(1, min(chunk, pending.qsize() // (2 * threads)))
+                # Near the end, smaller chunks (unless --chunk says): the last ones even out between workers.
+                size = chunk if self.chunk else max(1, min(chunk, pending.qsize() // (2 * threads)))
                 while len(part) < size:
                     try:
                         job = pending.get_nowait()
