@@ -1,13 +1,15 @@
-"""core.blend_files: why a file did not open, from its bytes (real .blend bytes from build/realdata)."""
+"""core.blend_files: why a file did not open, from its bytes (real .blend files: those Blender ships
+inside the bpy package, read as bytes without importing bpy)."""
 
+import importlib.util
 from pathlib import Path
-
-import pytest
 
 from addon.core import blend_files
 
-ROOT = Path(__file__).resolve().parents[2]
-RIG = ROOT / "build" / "realdata" / "rigify_human.blend"
+_BPY = importlib.util.find_spec("bpy")
+assert _BPY is not None and _BPY.origin, "the bpy package is needed for its .blend files (scripts/setup)"
+RIG = max(Path(_BPY.origin).parent.glob("*/scripts/startup/bl_app_templates_system/*/startup.blend"),
+          key=lambda p: p.stat().st_size)  # a real .blend (zstd-compressed) written by Blender itself
 
 
 def test_blenders_message_loses_its_wrappers_and_the_repeated_path():
@@ -18,7 +20,6 @@ def test_blenders_message_loses_its_wrappers_and_the_repeated_path():
         "File format is not supported"
 
 
-@pytest.mark.skipif(not RIG.is_file(), reason="build/realdata: run scripts/fetch_data.py")
 def test_a_truncated_real_blend_is_called_truncated():
     data = RIG.read_bytes()
     assert blend_files.open_failure(data[:16], data[-64:], len(data), "x").startswith("a damaged")  # whole file
