@@ -94,10 +94,12 @@ _EXIT = []
 
 @pytest.hookimpl(trylast=True)
 def pytest_unconfigure(config):
-    """bpy 4.2 as a module crashes after Python is finalized (a segmentation fault in bpy_class_free) once
-    a registered property with an update callback existed, as the add-on's have (also after disabling
-    it): leave without exit handlers, with pytest's own exit status, once everything is reported."""
-    if bpy.app.version[:2] == (4, 2) and _EXIT:
+    """Leave without exit handlers, with pytest's own exit status, once everything is reported: bpy as a
+    module can fail after the tests in its own exit handlers: 4.2 crashes after Python is finalized (a
+    segmentation fault in bpy_class_free) once a registered property with an update callback existed,
+    as the add-on's have (also after disabling it); 4.5 was seen to hang in GlobalState::~GlobalState,
+    waiting for its delayed-close thread (a deadlock in its exit handlers, after a green suite)."""
+    if _EXIT:
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(_EXIT[-1])
