@@ -45,9 +45,10 @@ def test_opensubdiv_resolves_from_inside_the_extension():
 
     native = Path(rotkit._native.__file__)
     assert USER_DIR.resolve() in native.resolve().parents, native
-    # OpenSubdiv is inside the module (static): no libosdCPU is needed or mapped, not even the system's.
-    maps = Path("/proc/self/maps").read_text()
-    assert str(native.resolve()) in maps and "libosdCPU" not in maps
+    # OpenSubdiv is inside the module (static): no libosdCPU comes from the extension (bpy maps its own).
+    maps = Path("/proc/self/maps").read_text().splitlines()
+    assert not [line for line in maps if "libosdCPU" in line and str(USER_DIR.resolve()) in line]
+    assert not [line for line in maps if "libosdCPU" in line and "/usr/lib" in line]
     assert rotkit.OPENSUBDIV_VERSION.startswith("v3_")
     # ... and it works: a cube's Catmull-Clark limit surface has the right topology.
     quads = rotkit.subdivide(np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float),
