@@ -146,6 +146,7 @@ def rigify_human():
         bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True)
         tmp.rename(path)
         bpy.ops.wm.read_homefile(use_empty=True)
+        addon_utils.disable("rigify", default_set=True)  # (its handlers would show in the handler checks)
     return path
 
 
