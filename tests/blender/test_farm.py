@@ -64,7 +64,7 @@ class Cluster:
         env.pop("BLENDER_USER_RESOURCES", None)
         self.logs = tmp / f"cluster-{self.port}"
         self.logs.mkdir()
-        dask = str(ROOT / ".venv" / "bin" / "dask")
+        dask = str(Path(sys.executable).parent / "dask")  # the bpy environment under test (its venv)
         self.files = [open(self.logs / "scheduler.log", "w"), open(self.logs / "workers.log", "w")]
         self.scheduler = subprocess.Popen(
             [dask, "scheduler", "--host", "127.0.0.1", "--port", str(self.port), "--no-dashboard"],
