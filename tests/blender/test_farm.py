@@ -232,7 +232,9 @@ def test_a_worker_killed_mid_file_is_retried_elsewhere_and_nothing_is_written_tw
         wait_for(cluster.faults / "held")
         bpy_pid = int((cluster.faults / "held").read_text())
         dask_worker = parent_of(bpy_pid)
-        before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in out.glob("*.blend*")}
+        # a file being written (its hidden temporary) is not a finished output yet
+        before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in out.glob("*.blend*")
+                  if not p.name.startswith(".")}
         assert {f"a{i}.blend{x}" for i in range(3) for x in ("", ".convert-rotation.json")} <= set(before), before
         assert not (out / "hold.blend").exists()
         os.kill(dask_worker, signal.SIGKILL)
