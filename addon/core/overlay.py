@@ -7,6 +7,7 @@ LAYERS = (
     "object_triads",
     "bone_triads",
     "tangent_frames",
+    "qtangent_frames",
     "limit_frames",
     "principal_boxes",
     "angular_velocity",

@@ -9,8 +9,9 @@ import numpy as np
 
 import rotkit
 
-from ...blender import meshes, poses, sampling, transforms
+from ...blender import attributes, meshes, poses, sampling, transforms
 from ...core import overlay as layers
+from ...core import qtangents
 from ...core.rotation_modes import rotation_path
 from ...core.targets import Target
 
@@ -85,6 +86,36 @@ def _tangent_frames(ob, ob_eval, s, budget):
             return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
     finally:
         ob_eval.to_mesh_clear()
+    return _corner_frame_lines(ob_eval, t, s, budget, "tangent frames")
+
+
+def _qtangent_frames(ob, ob_eval, s, budget):
+    """Frames decoded from the _QTANGENT attribute (the evaluated mesh's: modifiers carry it)."""
+    if ob.type != "MESH":
+        return None
+    mesh = ob_eval.to_mesh()
+    try:
+        try:
+            q = attributes.read_corner_quaternions(mesh, qtangents.ATTRIBUTE)
+        except ValueError as err:
+            return Entry(*_empty(), 0, 0, f"stored qtangents: the mesh {err}")
+        vidx = attributes.corner_vertices(mesh)
+        points = meshes.mesh_vertices(mesh)[vidx]
+    finally:
+        ob_eval.to_mesh_clear()
+    tangents, _b, normals, signs, valid = qtangents.decode(q)
+    t = {"points": points[valid], "tangents": tangents[valid], "bitangent_signs": signs[valid],
+         "normals": normals[valid], "vertex_indices": vidx[valid]}
+    entry = _corner_frame_lines(ob_eval, t, s, budget, "stored qtangents")
+    missing = int(np.count_nonzero(~valid))
+    if missing and not entry.message:
+        entry.message = f"stored qtangents: {missing} corner(s) hold no quaternion (store again)"
+    return entry
+
+
+def _corner_frame_lines(ob_eval, t, s, budget, what):
+    """Lines of per-corner frames t (points, tangents, bitangent_signs, normals, vertex_indices),
+    world space, thinned to the budget; per vertex (its first corner) with Tangent Domain Vertices."""
     if s.tangent_domain == "VERTEX":  # each vertex's first corner
         _, first = np.unique(t["vertex_indices"], return_index=True)
         t = {k: v[first] for k, v in t.items()}
@@ -104,7 +135,7 @@ def _tangent_frames(ob, ob_eval, s, budget):
         left_colors=_left_colors(s),
     )
     frames = len(signs)
-    return Entry(pos, col, frames, total, layers.capped_message(frames, total, "tangent frames"))
+    return Entry(pos, col, frames, total, layers.capped_message(frames, total, what))
 
 
 def has_subsurf(ob):
@@ -275,6 +306,7 @@ BUILDERS = {
     "object_triads": _object_triads,
     "bone_triads": _bone_triads,
     "tangent_frames": _tangent_frames,
+    "qtangent_frames": _qtangent_frames,
     "limit_frames": _limit_frames,
     "principal_boxes": _principal_boxes,
     "angular_velocity": _angular_velocity,

@@ -51,6 +51,13 @@ class ROTKIT_PG_overlay(bpy.types.PropertyGroup):
         update=_rebuild,
         description="Per face corner tangent, bitangent, normal from the active UV map (Blender's tangents)",
     )
+    qtangent_frames: BoolProperty(
+        name="Stored QTangents",
+        default=False,
+        update=_rebuild,
+        description="Per face corner tangent frames decoded from the _QTANGENT quaternion attribute "
+        "(Store Tangent Frames as Quaternions): a round-trip check against Tangent Frames",
+    )
     limit_frames: BoolProperty(
         name="Limit Frames",
         default=False,
