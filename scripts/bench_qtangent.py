@@ -12,15 +12,24 @@ In one run on the same data:
     frames (uniform rotations, half of them mirrored) the worst angle of the
     decoded T and of the decoded N from the input frame, against the bound the
     bit budget allows, and whether the handedness survived in every frame.
+  * in a child bpy process with the built extension (scripts/bench_qtangent_blender.py), on one
+    mesh of --n face corners: reading Blender's tangents (calc_tangents + foreach_get of tangent,
+    bitangent_sign, normal), qtangent_encode of what was read (target: within 3x of the read),
+    the mathutils loop on the same data, and the Store Tangent Frames as Quaternions operator end
+    to end, each as a ratio; then the error table of every precision through the `_QTANGENT`
+    attribute and through Blender's bundled glTF exporter (read back with numpy).
 Times are the best of --repeat rounds (the machine may be shared).
 """
 
 import argparse
 import json
 import math
+import os
 import pathlib
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -152,6 +161,22 @@ def error_table(rng, n):
     return rows
 
 
+def blender_part(n, peer_n, repeat):
+    """scripts/bench_qtangent_blender.py in a child bpy process with the extension installed."""
+    zips = sorted((ROOT / "dist").glob("rotation_toolkit-*.zip"))
+    if not zips:
+        return {"skipped": "no dist/rotation_toolkit-*.zip (run scripts/build)"}
+    with tempfile.TemporaryDirectory(prefix="rotkit-bench-user-") as user:
+        out = pathlib.Path(user) / "result.json"
+        env = dict(os.environ, BLENDER_USER_RESOURCES=user)
+        proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_qtangent_blender.py"), str(zips[-1]),
+                               str(n), str(peer_n), str(repeat), str(out)], env=env, capture_output=True, text=True,
+                              timeout=1800, stdin=subprocess.DEVNULL)
+        if proc.returncode or not out.is_file():
+            return {"failed": proc.stderr[-3000:] + proc.stdout[-2000:]}
+        return json.loads(out.read_text())
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000, help="corners to encode")
@@ -177,6 +202,7 @@ def main():
     dec_s, _ = best(lambda: rotkit.qtangent_decode(q), args.repeat)
 
     table = error_table(rng, args.frames)
+    blender = blender_part(args.n, args.peer_n, args.repeat)
     out = {
         "machine": platform.platform(),
         "corners": args.n,
@@ -189,6 +215,7 @@ def main():
         "quantizers": quant,
         "error_table_frames": args.frames,
         "error_table": table,
+        "blender": blender,
     }
     path = pathlib.Path(args.out)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -206,6 +233,31 @@ def main():
               f" | {r['worst_T_rad']:.3e} | {r['worst_N_rad']:.3e} | {r['worst_over_bound']:.2f}"
               f" | {r['quantization_bound_rad']:.3e} | {r['worst_from_encoded_rad']:.3e}"
               f" | {r['max_abs_T_dot_N']:.1e} |")
+    sp = blender.get("speed")
+    if sp:
+        peer = next(v for k, v in sp.items() if k.startswith("mathutils_loop_s"))
+        print(f"\nIn Blender {blender['blender']}, one mesh of {sp['corners']} corners ({sp['mirrored_corners']} "
+              "mirrored), best of the rounds:\n")
+        print("| step | seconds | ratio |")
+        print("|---|---|---|")
+        print(f"| read Blender's tangents (calc_tangents + foreach_get) | {sp['read_blender_tangents_s']:.4f} | 1 |")
+        print(f"| rotkit.qtangent_encode of them | {sp['rotkit_qtangent_encode_s']:.4f} | "
+              f"{sp['encode_over_read']:.3f} of the read (target <= 3) |")
+        print(f"| mathutils loop, same encoding | {peer:.3f} | encode {sp['encode_vs_mathutils_speedup']:.0f}x "
+              "faster (target >= 50x) |")
+        print(f"| Store Tangent Frames as Quaternions, end to end | {sp['store_operator_s']:.4f} | "
+              f"{sp['store_operator_over_read']:.2f} of the read |")
+        print("\nThrough the attribute and glTF (UV sphere 64 x 32, mirrored half), worst angles in rad:\n")
+        print("| precision | attribute | corners / glTF vertices | attribute T | attribute N | glTF T | glTF N "
+              "| handedness kept |")
+        print("|---|---|---|---|---|---|---|---|")
+        for r in blender["through_attribute_and_gltf"]:
+            kept = "yes" if r["attribute_handedness_kept"] and r["gltf_handedness_kept"] else "NO"
+            print(f"| {r['precision']} | {r['attribute_type']} | {r['corners']} / {r['gltf_vertices']} "
+                  f"| {r['attribute_worst_T_rad']:.3e} | {r['attribute_worst_N_rad']:.3e} | {r['gltf_worst_T_rad']:.3e}"
+                  f" | {r['gltf_worst_N_rad']:.3e} | {kept} |")
+    else:
+        print(f"\nBlender part: {blender}")
     print(f"\nwrote {path}")
 
 

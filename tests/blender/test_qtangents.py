@@ -248,7 +248,10 @@ def test_the_attribute_survives_gltf_export(scene, gltf_exporter, tmp_path, prec
     uv = read_accessor(doc, binaries, attrs["TEXCOORD_0"]).astype(np.float64)
     # The custom attribute keeps Blender's object axes (the exporter converts only its own vectors).
     qt, _, qn, qs = frames_of(q)
-    bound = BOUNDS[precision] + 2e-5  # the exporter's TANGENT is Blender's, in float32 through its axis change
+    # The exporter rounds its NORMAL and TANGENT to 4 decimals (io_scene_gltf2 ROUNDING_DIGIT, to merge
+    # vertices): each off by up to sqrt(3) 5e-5 = 8.7e-5 rad, T also through the rounded N it is made
+    # perpendicular to. The _QTANGENT attribute is written as stored (float32, not rounded).
+    bound = BOUNDS[precision] + 2 * 8.7e-5
     gs = tan - np.einsum("ij,ij->i", tan, nrm)[:, None] * nrm
     assert angles(qn, nrm).max() <= bound
     assert angles(qt, gs).max() <= bound
@@ -263,7 +266,7 @@ def test_the_attribute_survives_gltf_export(scene, gltf_exporter, tmp_path, prec
     corner_uv[:, 1] = 1.0 - corner_uv[:, 1]  # glTF's v runs down
     tree = cKDTree(np.hstack([pos, uv, nrm]))
     worst = 0.0
-    for i, near in enumerate(tree.query_ball_point(np.hstack([corner_pos, corner_uv, n]), r=1e-4)):
+    for i, near in enumerate(tree.query_ball_point(np.hstack([corner_pos, corner_uv, n]), r=1e-3)):
         assert near, f"corner {i} has no glTF vertex"
         err = [max(angles(qt[[j]], t[[i]])[0], angles(qn[[j]], n[[i]])[0]) for j in near if qs[j] == s[i]]
         assert err, f"corner {i}: no glTF vertex of its handedness"
