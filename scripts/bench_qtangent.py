@@ -248,14 +248,18 @@ def main():
         print(f"| Store Tangent Frames as Quaternions, end to end | {sp['store_operator_s']:.4f} | "
               f"{sp['store_operator_over_read']:.2f} of the read |")
         print("\nThrough the attribute and glTF (UV sphere 64 x 32, mirrored half), worst angles in rad:\n")
-        print("| precision | attribute | corners / glTF vertices | attribute T | attribute N | glTF T | glTF N "
-              "| handedness kept |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| precision | attribute | corners / glTF vertices | attribute T | attribute N | glTF = attribute "
+              "| glTF T vs TANGENT | glTF N vs NORMAL | handedness kept |")
+        print("|---|---|---|---|---|---|---|---|---|")
         for r in blender["through_attribute_and_gltf"]:
             kept = "yes" if r["attribute_handedness_kept"] and r["gltf_handedness_kept"] else "NO"
             print(f"| {r['precision']} | {r['attribute_type']} | {r['corners']} / {r['gltf_vertices']} "
-                  f"| {r['attribute_worst_T_rad']:.3e} | {r['attribute_worst_N_rad']:.3e} | {r['gltf_worst_T_rad']:.3e}"
-                  f" | {r['gltf_worst_N_rad']:.3e} | {kept} |")
+                  f"| {r['attribute_worst_T_rad']:.3e} | {r['attribute_worst_N_rad']:.3e} "
+                  f"| {'bit for bit' if r['gltf_attribute_bit_exact'] else 'NO'} "
+                  f"| {r['gltf_worst_T_rad_vs_exporter_TANGENT']:.3e} | {r['gltf_worst_N_rad_vs_exporter_NORMAL']:.3e} "
+                  f"| {kept} |")
+        print("(attribute: vs Blender's calc_tangents per corner; glTF: the exported _QTANGENT decoded vs the "
+              "exporter's own TANGENT / NORMAL, which it rounds to 4 decimals)")
     else:
         print(f"\nBlender part: {blender}")
     print(f"\nwrote {path}")

@@ -17,11 +17,13 @@ import tempfile
 import time
 from pathlib import Path
 
-import addon_utils
-import bmesh
-import bpy  # noqa: I001  (bpy first: addon_utils, bmesh and mathutils come with it)
-import mathutils
+import bpy
 import numpy as np
+
+BLENDER = bpy.app.version_string  # bpy is imported first: addon_utils, bmesh and mathutils come with it
+import addon_utils  # noqa: E402
+import bmesh  # noqa: E402
+import mathutils  # noqa: E402
 
 zip_path, n_corners, peer_n, repeat, out_path = sys.argv[-5:]
 n_corners, peer_n, repeat = int(n_corners), int(peer_n), int(repeat)
@@ -175,6 +177,7 @@ def errors_through_gltf():
         bmesh.ops.create_uvsphere(bm, u_segments=64, v_segments=32, radius=1.0, calc_uvs=True)
         bm.to_mesh(me)
         bm.free()
+        me.shade_smooth()
         uv = me.uv_layers.active.data
         for poly in me.polygons:
             if poly.center.x < 0:
@@ -190,7 +193,8 @@ def errors_through_gltf():
         kind = attr.data_type
         flat = np.empty(len(me.loops) * 4, np.float32)
         attr.data.foreach_get("value" if kind == "QUATERNION" else "color", flat)
-        qt, qn, qs = frames_of(flat.reshape(-1, 4).astype(np.float64))
+        stored = flat.reshape(-1, 4)
+        qt, qn, qs = frames_of(stored.astype(np.float64))
         t, n, s = (a.astype(np.float64) for a in read_tangents(me))
         n /= np.linalg.norm(n, axis=1, keepdims=True)
         t -= np.einsum("ij,ij->i", t, n)[:, None] * n
@@ -203,7 +207,9 @@ def errors_through_gltf():
             doc = json.loads(path.read_text())
             binaries = [(path.parent / b["uri"]).read_bytes() for b in doc["buffers"]]
         a = doc["meshes"][0]["primitives"][0]["attributes"]
-        gt, gn, gs = frames_of(accessor(doc, binaries, a["_QTANGENT"]))
+        gq = accessor(doc, binaries, a["_QTANGENT"])
+        bit_exact = {r.tobytes() for r in gq.astype(np.float32)} == {r.tobytes() for r in stored}
+        gt, gn, gs = frames_of(gq)
         tan4 = accessor(doc, binaries, a["TANGENT"])
         nrm = yup_to_blender(accessor(doc, binaries, a["NORMAL"]))
         tan = yup_to_blender(tan4[:, :3])
@@ -212,7 +218,9 @@ def errors_through_gltf():
             "precision": precision, "attribute_type": kind, "corners": len(s), "gltf_vertices": len(gs),
             "attribute_worst_T_rad": float(angles(qt, t).max()), "attribute_worst_N_rad": float(angles(qn, n).max()),
             "attribute_handedness_kept": bool(np.array_equal(qs, s)),
-            "gltf_worst_T_rad": float(angles(gt, tan).max()), "gltf_worst_N_rad": float(angles(gn, nrm).max()),
+            "gltf_attribute_bit_exact": bit_exact,
+            "gltf_worst_T_rad_vs_exporter_TANGENT": float(angles(gt, tan).max()),
+            "gltf_worst_N_rad_vs_exporter_NORMAL": float(angles(gn, nrm).max()),
             "gltf_handedness_kept": bool(np.array_equal(gs, np.sign(tan4[:, 3]))),
         })
     return rows

@@ -27,7 +27,7 @@ def angles(a, b):
 
 
 def mirrored_sphere(scene, name="Sphere", location=(0, 0, 0)):
-    """A UV sphere (quads, triangle fans at the poles) whose faces with x < 0 have their UVs
+    """A smooth UV sphere (quads, triangle fans at the poles) whose faces with x < 0 have their UVs
     mirrored in u: left-handed tangent frames there, and seams where the islands meet."""
     mesh = bpy.data.meshes.new(name)
     bm = bmesh.new()
@@ -35,6 +35,7 @@ def mirrored_sphere(scene, name="Sphere", location=(0, 0, 0)):
     bmesh.ops.create_uvsphere(bm, u_segments=16, v_segments=8, radius=1.0, calc_uvs=True)
     bm.to_mesh(mesh)
     bm.free()
+    mesh.shade_smooth()  # shared normals: the exporter merges corners that agree, and splits at seams
     uv = mesh.uv_layers.active.data
     for poly in mesh.polygons:
         if poly.center.x < 0:
@@ -272,7 +273,9 @@ def test_the_attribute_survives_gltf_export(scene, gltf_exporter, tmp_path, prec
         assert err, f"corner {i}: no glTF vertex of its handedness"
         worst = max(worst, min(err))
     assert worst <= BOUNDS[precision]
-    assert len(q) > len(mesh.vertices)  # split at the seams and the mirror line
+    assert len(mesh.vertices) < len(q) < len(mesh.loops)  # corners merged, split at the seams and the mirror line
+    # What glTF holds is the attribute itself, float32 bit for bit (no rounding, no axis change).
+    assert {r.tobytes() for r in q.astype(np.float32)} == {r.tobytes() for r in stored(mesh).astype(np.float32)}
 
 
 # --- the overlay
