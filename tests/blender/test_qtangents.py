@@ -297,9 +297,9 @@ def test_overlay_draws_the_frames_decoded_from_the_attribute(scene):
     e = cache.CACHE.entries.get((ob.session_uid, "qtangent_frames"))
     assert e is not None and e.frames == 0 and "no attribute '_QTANGENT'" in e.message
     select_only(ob)
-    for precision in ("FLOAT", "RGBA8"):
+    s.tangent_frames = True
+    for precision in ("FLOAT", "RGBA8"):  # the second store is seen by the cache (a depsgraph update)
         assert bpy.ops.object.rotkit_store_qtangents(precision=precision) == {"FINISHED"}
-        s.tangent_frames = True
         bpy.context.view_layer.update()
         stored_lines = cache.CACHE.entries[(ob.session_uid, "qtangent_frames")]
         blender_lines = cache.CACHE.entries[(ob.session_uid, "tangent_frames")]
@@ -312,4 +312,5 @@ def test_overlay_draws_the_frames_decoded_from_the_attribute(scene):
         assert np.linalg.norm(a[:, :, 1] - b[:, :, 1], axis=-1).max() <= 2 * chord
         assert np.linalg.norm(a[:, :, 1] - b[:, :, 1], axis=-1)[:, [0, 2]].max() <= chord
         assert np.array_equal(stored_lines.colors, blender_lines.colors)  # same handedness colours
-        s.tangent_frames = False
+        if precision == "RGBA8":  # coarser than Float: these are the RGBA8 frames, not the Float ones still
+            assert np.linalg.norm(a[:, :, 1] - b[:, :, 1], axis=-1).max() > 2 * 0.25 * math.sin(1e-3 / 2)
