@@ -12,7 +12,7 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
-from conftest import MODULE, addon_module, operator_reports, select_only
+from conftest import MODULE, addon_module, operator_reports, relink_from_library, select_only
 from scipy.spatial import cKDTree
 
 # Worst angle of T or N from the input frame per precision (docs/qtangent.md's bounds: the bias,
@@ -164,6 +164,15 @@ def test_bad_meshes_are_named_and_left_unchanged(scene, capfd):
     assert angles(qt[good], t[good]).max() < BOUNDS["FLOAT"] and np.array_equal(qs[good], s[good])
 
 
+def test_a_linked_mesh_is_named_and_the_local_one_stored(scene, tmp_path):
+    linked = relink_from_library(scene, mirrored_sphere(scene, "Linked"), tmp_path / "lib.blend")
+    local = mirrored_sphere(scene, "Local")
+    select_only(local, linked)
+    result, out = operator_reports(bpy.ops.object.rotkit_store_qtangents)
+    assert "Linked [lib.blend]: the mesh 'Linked' is linked from library" in out and "nothing stored" in out, out
+    assert "_QTANGENT" not in linked.data.attributes and "_QTANGENT" in local.data.attributes
+
+
 def test_poll_says_why_and_the_operator_is_undoable(scene):
     op = bpy.ops.object.rotkit_store_qtangents
     assert not op.poll()  # nothing selected
@@ -273,6 +282,23 @@ def test_the_attribute_survives_gltf_export(scene, gltf_exporter, tmp_path, prec
         assert err, f"corner {i}: no glTF vertex of its handedness"
         worst = max(worst, min(err))
     assert worst <= BOUNDS[precision]
+    # docs/qtangent.md's recipe for glTF's Y-up axes: q' = r q, r a -90 degree turn about X; then w' gets the
+    # handedness (the sign of w) back, at least the bias: q' or -q', and |w'| raised to the bias with the
+    # vector part rescaled. Its frames are then the exporter's own NORMAL and TANGENT as written (Y up).
+    r = np.array([math.sqrt(0.5), -math.sqrt(0.5), 0.0, 0.0])
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    qy = np.stack([r[0] * w - r[1] * x, r[0] * x + r[1] * w, r[0] * y - r[1] * z, r[0] * z + r[1] * y], axis=1)
+    qy *= np.where(qy[:, 0] < 0, -1.0, 1.0)[:, None]  # w' >= 0
+    bias = 1 / 32767
+    small = qy[:, 0] < bias
+    qy[small, 1:] *= np.sqrt((1 - bias**2) / np.einsum("ij,ij->i", qy[small, 1:], qy[small, 1:]))[:, None]
+    qy[small, 0] = bias
+    qy *= np.where(q[:, 0] < 0, -1.0, 1.0)[:, None]  # the handedness
+    yt, _, yn, ys = frames_of(qy)
+    nrm_y = read_accessor(doc, binaries, attrs["NORMAL"]).astype(np.float64)
+    tan_y = tan4[:, :3] - np.einsum("ij,ij->i", tan4[:, :3], nrm_y)[:, None] * nrm_y
+    assert angles(yn, nrm_y).max() <= bound and angles(yt, tan_y).max() <= bound
+    assert np.array_equal(ys, np.sign(tan4[:, 3]))
     assert len(mesh.vertices) < len(q) < len(mesh.loops)  # corners merged, split at the seams and the mirror line
     # What glTF holds is the attribute itself, float32 bit for bit (no rounding, no axis change).
     assert {r.tobytes() for r in q.astype(np.float32)} == {r.tobytes() for r in stored(mesh).astype(np.float32)}
