@@ -193,6 +193,8 @@ def test_parented_origin_elsewhere_local_axes(scene):
     ob.matrix_parent_inverse = Matrix.Translation((0.5, 0.2, -0.1)) @ Matrix.Rotation(0.4, 4, "Y")
     ob.location = (0.2, 0.3, 0.4)
     ob.rotation_euler = (0.0, 0.5, 1.0)
+    ob.delta_location = (0.1, -0.2, 0.3)  # static deltas stay under the baked channels
+    ob.delta_rotation_euler = (0.3, 0.0, -0.2)
     bpy.context.view_layer.update()
     com, inertia = t_handle_inertia()
     w0 = world_matrix(ob)
@@ -278,6 +280,12 @@ def test_bad_input_is_named_and_changes_nothing(scene):
         assert (_state(good), _state(ob)) == before  # neither the bad one nor the good one was keyed
     result, out = bake(good, frame_start=10, frame_end=10)
     assert "frame range" in out and not fcurves(good)
+
+
+def test_menu_entries():
+    """Both operators are in Object > Animation."""
+    funcs = bpy.types.VIEW3D_MT_object_animation._dyn_ui_initialize()
+    assert any(getattr(f, "__module__", "").endswith("features.spin.operators") for f in funcs)
 
 
 def test_poll_messages(scene):
