@@ -11,6 +11,7 @@ import numpy as np
 from ..features.report import findings
 from .inertia_task import InertiaTask
 from .options import bone_arguments, select_targets, step_needs_keys_step
+from .spin_task import BakeSpinTask
 from .task import Task, object_names, positive, positive_int, upper
 
 
@@ -233,3 +234,4 @@ TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})
 
 
 TASKS[InertiaTask.name] = InertiaTask()
+TASKS[BakeSpinTask.name] = BakeSpinTask()
