@@ -251,12 +251,12 @@ def test_a_locked_fcurve_is_not_rewritten(scene, which):
 
 def test_every_operator_that_changes_the_scene_is_undoable():
     """Undo itself needs a window (bpy.ops.ed.undo does not poll headless), so pin the flag: every
-    operator of the add-on registers an undo step, except the exporter, which only writes a file."""
+    operator of the add-on registers an undo step, except the exporter and Spin Report, which only write a file."""
     ops = {cls.bl_idname: set(getattr(cls, "bl_options", set())) for cls in bpy.types.Operator.__subclasses__()
            if "rotation_toolkit" in cls.__module__}
     assert len(ops) >= 12, sorted(ops)
     not_undoable = sorted(name for name, flags in ops.items() if "UNDO" not in flags)
-    assert not_undoable == ["export_scene.rotkit_inertia"]
+    assert not_undoable == ["export_scene.rotkit_inertia", "object.rotkit_spin_report"]
 
 
 @pytest.mark.parametrize("case", ["noise", "linear"])
