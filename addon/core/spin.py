@@ -119,7 +119,8 @@ class Motion:
 
 
 def simulate(body: Body, omega0, v0, opts: SpinOptions) -> Motion:
-    """Integrate the free spin over the frame range at opts.substeps steps a frame; one sample a frame."""
+    """Integrate the free spin over the frame range at opts.substeps steps a frame (the exact method: its
+    closed form at every frame); one sample a frame."""
     opts.check()
     omega0 = np.asarray(omega0, dtype=np.float64)
     v0 = np.asarray(v0, dtype=np.float64)
@@ -127,8 +128,10 @@ def simulate(body: Body, omega0, v0, opts: SpinOptions) -> Motion:
         if value.shape != (3,) or not np.all(np.isfinite(value)):
             raise SpinError(f"the initial {name} must be three finite numbers (got {value.tolist()})")
     n = opts.frame_end - opts.frame_start
-    q, w = rotkit.spin_integrate(body.moments, body.frame, omega0, opts.dt, n * opts.substeps, opts.method)
-    q, w = q[:: opts.substeps], w[:: opts.substeps]
+    # 'exact' is the closed form at each time, so it needs no sub-steps: one evaluation a frame.
+    sub = 1 if opts.method == "exact" else opts.substeps
+    q, w = rotkit.spin_integrate(body.moments, body.frame, omega0, 1.0 / (opts.fps * sub), n * sub, opts.method)
+    q, w = q[::sub], w[::sub]
     rel = rotkit.quat_mul(q, rotkit.quat_conj(body.frame))
     rel = rotkit.quat_continuity(rel / np.linalg.norm(rel, axis=1, keepdims=True))
     t = np.arange(n + 1, dtype=np.float64)[:, None] / opts.fps
@@ -158,12 +161,12 @@ def channels(motion: Motion, parent_space, basis_location, basis_rotation, delta
     [w, x, y, z] (its channels), with static delta transforms `deltas` (screw.Deltas or None) on top."""
     s, rp, tp = parent_similarity(parent_space, label)
     qm = rotkit.matrix_from_quat(motion.rotation)  # (M, 3, 3) world rotations since the start
-    er = np.einsum("ji,mjk,kl->mil", rp, qm, rp)  # Rp^T Q Rp: the rotation in the parent space
+    er = rp.T @ qm @ rp  # (M, 3, 3) Rp^T Q Rp: the rotation in the parent space
     c0 = motion.center[0]
-    et = np.einsum("ji,mj->mi", rp, motion.center - tp - np.einsum("mij,j->mi", qm, c0 - tp)) / s
+    et = (motion.center - tp - qm @ (c0 - tp)) @ rp / s  # rows: Rp^T (c_k - tp - Q_k (c0 - tp)) / s
     loc0, q0, _ = screw.with_deltas(deltas, np.asarray(basis_location, dtype=np.float64)[:, None],
                                     np.asarray(basis_rotation, dtype=np.float64)[None, :], np.ones((3, 1)))
-    loc = (np.einsum("mij,j->mi", er, loc0[:, 0]) + et).T
+    loc = (er @ loc0[:, 0] + et).T
     q = rotkit.quat_mul(rotkit.quat_from_matrix(er), q0[0])
     loc, q, _ = screw.without_deltas(deltas, loc, q, np.ones((3, len(q))), None)
     return loc, q / np.linalg.norm(q, axis=1, keepdims=True)

@@ -60,6 +60,20 @@ def test_simulate_samples_once_a_frame_and_moves_the_center_linearly():
     assert np.all(np.einsum("ij,ij->i", m.rotation[1:], m.rotation[:-1]) > 0)
 
 
+def test_exact_needs_no_substeps_and_rk4_converges_to_it():
+    """The exact method is evaluated once a frame whatever the sub-steps (its closed form); RK4 with
+    sub-steps approaches it (fourth order: 2x the sub-steps, ~16x closer)."""
+    w0 = spin.world_omega([0.3, 5.0, 0.2], "LOCAL", BODY.frame)
+    one = spin.simulate(BODY, w0, [0, 0, 0], spin.SpinOptions(1, 49, 24.0, substeps=1))
+    eight = spin.simulate(BODY, w0, [0, 0, 0], spin.SpinOptions(1, 49, 24.0, substeps=8))
+    assert np.abs(one.rotation - eight.rotation).max() < 1e-13
+    errs = []
+    for sub in (4, 8):
+        rk = spin.simulate(BODY, w0, [0, 0, 0], spin.SpinOptions(1, 49, 24.0, substeps=sub, method="rk4"))
+        errs.append(np.abs(rk.rotation - one.rotation).max())
+    assert 10 < errs[0] / errs[1] < 24, errs
+
+
 def test_velocities_from_two_poses():
     axis = np.array([1.0, 2.0, 2.0]) / 3.0
     q_a = Rotation.from_rotvec(-0.05 * axis) * Rotation.from_euler("z", 0.3)
