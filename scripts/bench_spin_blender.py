@@ -16,7 +16,7 @@ Run after scripts/build: .venv/bin/python scripts/bench_spin_blender.py [--frame
    against the initial angular momentum)? Bodies: the T-handle (Blender's Convex Hull shape, the
    default for a mesh) and a box 1 x 0.3 x 2 (Box shape: Bullet's inertia is then the true one),
    each spun about its intermediate axis with a small disturbance.
-2. Bake Free Spin of --frames frames (exact, 8 and 1 sub-steps), against a frame_set loop over the
+2. Bake Free Spin of --frames frames (exact; RK4 at 8 sub-steps), against a frame_set loop over the
    same frames of the baked object, and Blender's rigid body simulation of as many frames, in the same run.
 """
 
@@ -238,7 +238,7 @@ def timing(args):
     n = args.frames
     omega0 = np.array([6.0, 0.0, 0.3])
     res = {"frames": n}
-    for sub in (8, 1):
+    for method, sub in (("EXACT", 8), ("RK4", 8)):  # (exact evaluates its closed form once a frame)
         ts = []
         for _ in range(args.repeat):
             bpy.ops.wm.read_homefile(use_empty=True)
@@ -248,10 +248,10 @@ def timing(args):
             select_only(ob)
             t0 = time.perf_counter()
             r = bpy.ops.object.rotkit_bake_free_spin(source="WORLD", angular_velocity=tuple(omega0), frame_start=1,
-                                                     frame_end=n, substeps=sub, method="EXACT")
+                                                     frame_end=n, substeps=sub, method=method)
             ts.append(time.perf_counter() - t0)
             assert r == {"FINISHED"}, r
-        res[f"bake_substeps_{sub}_s"] = min(ts)
+        res[f"bake_{method.lower()}_s"] = min(ts)
     scene = bpy.context.scene
 
     def frame_loop():
@@ -262,8 +262,8 @@ def timing(args):
     # Blender's rigid body world over as many frames (one run: the cache is rebuilt from the start).
     _, _, t_sim, _ = simulate_blender("T-handle", T_BOXES, "CONVEX_HULL", omega0, n)
     res["rigid_body_world_frames_s"] = t_sim
-    res["bake_over_frame_set_loop"] = res["bake_substeps_8_s"] / res["frame_set_loop_s"]
-    res["bake_over_rigid_body_world"] = res["bake_substeps_8_s"] / t_sim
+    res["bake_over_frame_set_loop"] = res["bake_exact_s"] / res["frame_set_loop_s"]
+    res["bake_over_rigid_body_world"] = res["bake_exact_s"] / t_sim
     return res
 
 
@@ -297,8 +297,8 @@ def main():
     print("(energies from the per-frame rotations, one estimator for both, with the mesh's inertia; Bullet's inertia "
           "for a convex hull is its bounding box's, estimated here)")
     t = result["timing"]
-    print(f"\nBake of {t['frames']} frames (T-handle, exact): {t['bake_substeps_8_s']:.3f} s at 8 sub-steps, "
-          f"{t['bake_substeps_1_s']:.3f} s at 1; frame_set over the same frames {t['frame_set_loop_s']:.3f} s "
+    print(f"\nBake of {t['frames']} frames (T-handle): {t['bake_exact_s']:.3f} s exact, "
+          f"{t['bake_rk4_s']:.3f} s RK4 at 8 sub-steps; frame_set over the same frames {t['frame_set_loop_s']:.3f} s "
           f"(bake / frame_set loop = {t['bake_over_frame_set_loop']:.3f}); Blender's rigid body world over "
           f"{t['frames']} frames {t['rigid_body_world_frames_s']:.3f} s (bake / rigid body = "
           f"{t['bake_over_rigid_body_world']:.3f})")
