@@ -51,7 +51,8 @@ class ROTKIT_OT_bake_free_spin(bpy.types.Operator):
                              "pose there)")
     frame_end: IntProperty(name="End", default=250)
     substeps: IntProperty(name="Sub-steps", default=8, min=1, soft_max=64, max=4096,
-                          description="Integration steps per frame")
+                          description="Integration steps per frame (RK4, implicit, Euler; the exact method is "
+                                      "its closed form at every frame and needs none)")
     method: EnumProperty(name="Method", items=METHODS, default="EXACT")
 
     @classmethod
