@@ -12,6 +12,7 @@ from ..features.report import findings
 from .inertia_task import InertiaTask
 from .options import bone_arguments, select_targets, step_needs_keys_step
 from .qtangents_task import QTangentsTask
+from .spin_task import BakeSpinTask
 from .task import Task, object_names, positive, positive_int, upper
 
 
@@ -237,3 +238,4 @@ TASKS[InertiaTask.name] = InertiaTask()
 
 
 TASKS[QTangentsTask.name] = QTangentsTask()
+TASKS[BakeSpinTask.name] = BakeSpinTask()
