@@ -286,6 +286,49 @@ def write_linear_keys(fc, frames: np.ndarray, values: np.ndarray) -> None:
     kp.foreach_set("interpolation", np.full(n, INTERPOLATION_LINEAR, dtype=np.int32))
 
 
+_BEZT_HANDLES = np.dtype({"names": ["vec", "ipo", "h1", "h2"], "formats": [("<f4", (3, 3)), "u1", "u1", "u1"],
+                          "offsets": [0, 48, 49, 50], "itemsize": _BEZT_SIZE})
+
+
+def write_bezier_keys(fc, frames: np.ndarray, values: np.ndarray, handle_left: np.ndarray,
+                      handle_right: np.ndarray) -> None:
+    """Replace all of fc's keys with BEZIER keys at (frames, values) with the given handles ((K, 2) each,
+    (frame, value)), in bulk (frames ascending). Handles are ALIGNED where they are (the slopes on both
+    sides agree), FREE where not (a kink); no handle recalculation (fc.update) moves them."""
+    kp = fc.keyframe_points
+    kp.clear()
+    n = len(frames)
+    kp.add(n)
+    vec = np.empty((n, 3, 2), dtype=np.float32)
+    vec[:, 0] = handle_left
+    vec[:, 1, 0], vec[:, 1, 1] = frames, values
+    vec[:, 2] = handle_right
+    d_left = vec[:, 1] - vec[:, 0]
+    d_right = vec[:, 2] - vec[:, 1]
+    cross = d_left[:, 0].astype(np.float64) * d_right[:, 1] - d_left[:, 1].astype(np.float64) * d_right[:, 0]
+    scale = np.hypot(*d_left.T.astype(np.float64)) * np.hypot(*d_right.T.astype(np.float64))
+    aligned = np.abs(cross) <= 1e-6 * np.maximum(scale, 1e-30)
+    types = np.where(aligned, handle_type_value("ALIGNED"), handle_type_value("FREE")).astype(np.int32)
+    base = _bezt_view(kp, n)
+    if base is not None and _layout_holds(kp, base):
+        view = np.frombuffer(base.data, dtype=_BEZT_HANDLES)
+        view["vec"][:, :, :2] = vec
+        view["ipo"] = INTERPOLATION_BEZIER
+        view["h1"] = types
+        view["h2"] = types
+        if all(tuple(kp[i].co) == (float(vec[i, 1, 0]), float(vec[i, 1, 1])) and
+               tuple(kp[i].handle_left) == (float(vec[i, 0, 0]), float(vec[i, 0, 1])) and
+               kp[i].interpolation == "BEZIER" and handle_type_value(kp[i].handle_left_type) == types[i] and
+               handle_type_value(kp[i].handle_right_type) == types[i] for i in _probe_keys(n)):
+            return  # ... and RNA sees what was written
+    kp.foreach_set("co", np.ascontiguousarray(vec[:, 1]).ravel())
+    kp.foreach_set("handle_left_type", types)
+    kp.foreach_set("handle_right_type", types)
+    kp.foreach_set("handle_left", np.ascontiguousarray(vec[:, 0]).ravel())
+    kp.foreach_set("handle_right", np.ascontiguousarray(vec[:, 2]).ravel())
+    kp.foreach_set("interpolation", np.full(n, INTERPOLATION_BEZIER, dtype=np.int32))
+
+
 def _layout_holds(kp, view) -> bool:
     """Before writing fresh keys in memory: give the probed keys distinct values through
     RNA (every field that is written) and find them in the view where the layout says."""

@@ -56,6 +56,16 @@ class ReportTask(Task):
 TASKS = {t.name: t for t in (ReportTask(),)}
 
 
+def _max_deg(details: dict, key: str):
+    got = [d[key] for d in details.values() if d[key] is not None]
+    return float(np.degrees(max(got))) if got else None
+
+
+def _whole_note(r) -> str:
+    whole = r.get("max_angle_error_whole_frames_deg")
+    return "" if whole is None else f" between frames ({whole:.2e} deg at whole frames), {r['keys_total']} keys"
+
+
 class ConvertRotationTask(Task):
     name = "convert-rotation"
     help = "convert animated objects and pose bones to another rotation mode by sampling the whole motion"
@@ -66,14 +76,20 @@ class ConvertRotationTask(Task):
 
         parser.add_argument("--to", required=True, type=upper, choices=MODES, metavar="MODE",
                             help=f"the new rotation mode: {', '.join(MODES)} (any case)")
-        parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "step"),
-                            help="where the new keys go: every frame (default; exact at every frame), where "
-                                 "the source had keys (Bezier between them), or every --step frames")
+        parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "adaptive", "step"),
+                            help="where the new keys go (each with Bezier handles fitted to the source motion): "
+                                 "every frame (default), the source keys and the fewest more that keep "
+                                 "--tolerance between frames, adaptive: the fewest keys at all that keep it, or "
+                                 "every --step frames")
+        parser.add_argument("--handles", default="fitted", type=str.lower, choices=("fitted", "auto"),
+                            help="fitted to the source motion (default), or auto: linear keys every frame and "
+                                 "automatic handles otherwise (the conversion before sub-frame fitting)")
         parser.add_argument("--step", type=positive_int, default=None,
                             help="with --keys step: frames between keys (default 2)")
         parser.add_argument("--tolerance", type=positive, default=0.01, metavar="DEG",
                             help="fail a file whose converted motion differs from the original by more than "
-                                 "DEG degrees on any frame (default 0.01); nothing is written for it")
+                                 "DEG degrees at any sub-frame sample (8 a frame; default 0.01); nothing is "
+                                 "written for it. --keys source and adaptive place keys to keep it")
         parser.add_argument("--objects", type=object_names, default=None, metavar="A,B,...",
                             help="only these objects, comma-separated (default: every animated object)")
         bone_arguments(parser)
@@ -85,10 +101,13 @@ class ConvertRotationTask(Task):
                                  "them in the record (default), or fail the file")
 
     def validate(self, args):
+        if args.keys == "adaptive" and args.handles != "fitted":
+            return "--keys adaptive needs --handles fitted"
         return step_needs_keys_step(args)
 
     def options(self, args):
         return {"to": args.to, "keys": args.keys, "step": args.step or 2, "objects": args.objects,
+                "handles": args.handles,
                 "tolerance_deg": args.tolerance, "bones": args.bones, "driven": args.driven,
                 "all_actions": args.all_actions}
 
@@ -104,7 +123,9 @@ class ConvertRotationTask(Task):
         notes = rotation_convert.lock_notes(targets, o["to"])
         order_notes = rotation_convert.order_notes(targets, o["to"])
         convert = rotation_convert.convert_all_actions if o.get("all_actions") else rotation_convert.convert_targets
-        fidelity, errors = convert(targets, o["to"], o["keys"], o["step"])
+        details = {}
+        fidelity, errors = convert(targets, o["to"], o["keys"], o["step"], handles=o.get("handles", "fitted"),
+                                   tolerance=float(np.radians(o["tolerance_deg"])), details=details)
         if errors:
             raise ValueError("; ".join(errors))
         worst = max(fidelity.values(), default=0.0)
@@ -118,6 +139,12 @@ class ConvertRotationTask(Task):
         return {"changed": bool(fidelity) or modes_change,  # animated targets are resampled, even in their mode
                 "converted": len(fidelity), "mode_only": len(targets) - len(fidelity), "to": o["to"],
                 "max_angle_error_rad": worst, "max_angle_error_deg": float(np.degrees(worst)),
+                "max_angle_error_measured": "sub-frame (8 samples a frame)" if o.get("handles", "fitted") == "fitted"
+                else "whole frames",
+                "max_angle_error_whole_frames_deg": _max_deg(details, "whole_frame_rad"),
+                "max_angle_error_subframe_deg": _max_deg(details, "subframe_rad"),
+                "keys_per_target": {label: d["keys"] for label, d in details.items()},
+                "keys_total": int(sum(d["keys"] for d in details.values())),
                 "per_target_rad": fidelity, "skipped_linked": skipped, "skipped_driven": driven,
                 "lock_notes": notes, "order_notes": order_notes}
 
@@ -131,7 +158,7 @@ class ConvertRotationTask(Task):
             extra += (f"; {len(r['order_notes'])} target(s) whose rotation order or channels constraints or drivers "
                       "read (see the record)")
         return (f"{r['converted']} animated target(s) -> {r['to']} (+{r['mode_only']} unanimated, mode only); "
-                f"fidelity {r['max_angle_error_deg']:.2e} deg max{extra}")
+                f"fidelity {r['max_angle_error_deg']:.2e} deg max{_whole_note(r)}{extra}")
 
 
 class BakeScrewTask(Task):
@@ -208,7 +235,8 @@ class BakeScrewTask(Task):
                 "skipped_bones_world_space": bones_local_only,
                 "skipped_nothing_to_bake": dict(nothing),  # e.g. every channel locked, or keys only on locked ones
                 "partial": {p.target.label: p.partial for p in plans if p.partial},  # e.g. rotation only
-                "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings]}
+                "skipped_linked": skipped, "warnings": [w for p in plans for w in p.warnings],
+                "turn_notes": [n for p in plans for n in p.turn_notes]}
 
     def summary(self, r):
         counts = sorted(set(r["keys_per_target"].values()))
@@ -226,6 +254,7 @@ class BakeScrewTask(Task):
             extra += (f"; skipped {len(r['skipped_bones_world_space'])} pose bone(s) (world space is for objects; "
                       "bake bones with --space local)")
         extra += "".join(f"; warning: {w}" for w in r.get("warnings", []))
+        extra += "".join(f"; note: {n}" for n in r.get("turn_notes", []))
         return f"{len(r['baked'])} target(s) baked, {keys}{extra}"
 
 

@@ -175,6 +175,57 @@ def long_turns(label: str, mode: str, keys, rot_k) -> list[str]:
             "way there (add keys in between to keep the long turn)"]
 
 
+TURN_SAMPLES = 8  # samples a frame of the source motion, for its turns between keys
+HALF_TURN_DOT = 1e-3  # a segment is shorter than half a turn while |q_a . q(t)| stays above this (about 179.9 deg)
+
+
+def turn_samples(keys, n: int = TURN_SAMPLES) -> np.ndarray:
+    """The frames at which to sample the source motion between keys (n a frame, the keys included)."""
+    keys = np.asarray(keys, dtype=np.float64)
+    gaps = np.diff(keys)
+    per = np.maximum(1, np.ceil(gaps * n)).astype(int)
+    parts = [keys[i] + gaps[i] * np.arange(per[i]) / per[i] for i in range(len(gaps))]
+    return np.concatenate(parts + [keys[-1:]]) if parts else keys.copy()
+
+
+def turn_frames(keys, times, q) -> np.ndarray:
+    """Frames to add as key poses so that between neighbouring keys the source motion turns less than half
+    a turn: the screw between two poses takes the shorter way, which is then the way the source went.
+
+    times: ascending frames at which the source rotations q (M, 4) were sampled (turn_samples: the keys
+    among them). Per segment, greedily from its first key: the next key goes at the latest whole frame
+    (else sample) up to which the source stays within half a turn of the segment's first pose (the relative
+    rotation q_a^-1 q(t) of the continuous path keeps w = q_a . q(t) > 0), so the fewest are added."""
+    times = np.asarray(times, dtype=np.float64)
+    q = rotkit.quat_continuity(np.asarray(q, dtype=np.float64))
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    added = []
+    at_key = np.searchsorted(times, keys)
+    for i in range(len(keys) - 1):
+        a, end = int(at_key[i]), int(at_key[i + 1])
+        while True:
+            dots = q[a + 1:end + 1] @ q[a]
+            bad = np.flatnonzero(dots <= HALF_TURN_DOT)
+            if len(bad) == 0:
+                break
+            first_bad = a + 1 + int(bad[0])
+            span = np.arange(a + 1, first_bad)  # samples still within half a turn
+            if len(span) == 0:
+                break  # the source turns half a turn within one sample: nothing to add that would help
+            whole = span[times[span] == np.round(times[span])]
+            c = int(whole[-1]) if len(whole) else int(span[-1])
+            added.append(times[c])
+            a = c
+    return np.array(added)
+
+
+def turn_note(label: str, added) -> str:
+    """The note of the key poses a bake added where the source turns half a turn or more between keys."""
+    frames = ", ".join(f"{f:g}" for f in added[:8]) + (" ..." if len(added) > 8 else "")
+    return (f"{label}: added {len(added)} key pose(s) from the source motion (frames {frames}) where it turns "
+            "half a turn or more between keys, so the screw follows its turn")
+
+
 @dataclass
 class ScrewParams:
     frame_a: float

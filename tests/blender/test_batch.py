@@ -463,11 +463,17 @@ def test_outputs_and_backups_are_never_read_back_as_inputs(sample_dir, batch_env
 
 
 def test_fidelity_tolerance_linked_objects_and_nan_findings(sample_dir, batch_env, tmp_path):
-    # Sparse keys change the motion: over --tolerance the file fails and nothing is written.
+    # Sparse keys with automatic handles change the motion: over --tolerance the file fails, nothing is written.
     r = batch(batch_env, "convert-rotation", sample_dir / "armature.blend", "--to", "QUATERNION", "--keys", "source",
-              "-o", tmp_path / "sparse")
+              "--handles", "auto", "-o", tmp_path / "sparse")
     assert r.returncode == 1 and "more than --tolerance 0.01" in r.stdout
     assert not (tmp_path / "sparse" / "armature.blend").exists()
+    # With fitted handles (the default) the source keys get the fewest more that keep --tolerance between frames.
+    r = batch(batch_env, "convert-rotation", sample_dir / "armature.blend", "--to", "QUATERNION", "--keys", "source",
+              "-o", tmp_path / "sparse-fitted")
+    assert r.returncode == 0, r.stdout + r.stderr
+    res = json.loads((tmp_path / "sparse-fitted" / "armature.blend.convert-rotation.json").read_text())["result"]
+    assert res["max_angle_error_subframe_deg"] <= 0.01 and res["keys_total"] > 0, res
     # --objects is comma-separated, and options are case-insensitive.
     r = batch(batch_env, "bake-screw", "--objects", "Gimbal,Spinner", sample_dir / "objects_euler.blend",
               "--keys", "adaptive", "--angle-tolerance", "0.5", "-o", tmp_path / "bake")

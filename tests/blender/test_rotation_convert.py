@@ -75,7 +75,7 @@ def test_euler_quaternion_euler_round_trip_every_frame(scene, order):
     assert np.all(np.sum(quats[1:] * quats[:-1], axis=1) > 0)  # hemisphere continuity
     # Fidelity: compared with mathutils, independently of our report.
     worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
-    reported = float(out.split("largest difference from the original motion ")[1].split(" deg")[0])
+    reported = float(out.split("samples a frame; ")[1].split(" deg at whole frames")[0])
     assert worst < 1e-5 and abs(np.degrees(worst) - reported) < 1e-3
     result, _ = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=order, keys="EVERY")
     back = channel_values(scene, ob, "rotation_euler", frames)
@@ -88,7 +88,9 @@ def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
     frames = range(1, 61)
     before = motion(scene, ob, frames)
     select_only(ob)
-    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZXY", keys="SOURCE")
+    # Without fitted handles (the conversion as it was): the source keys only, automatic handles.
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="ZXY", keys="SOURCE",
+                                   fit_handles=False)
     assert result == {"FINISHED"}
     assert [k.co.x for k in fcurves(ob).find("rotation_euler").keyframe_points] == [1, 20, 45, 60]
     worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames), strict=True))
@@ -97,7 +99,7 @@ def test_sparse_keys_report_their_fidelity_against_mathutils(scene):
     # ... and names where, with the fix: the frame is the one Blender's own evaluation puts it at.
     at = list(frames)[int(np.argmax([angle_between(a, b) for a, b in zip(before, motion(scene, ob, frames),
                                                                           strict=True)]))]
-    assert f"({ob.name}, frame {at})" in out and "use Keys: Every Frame to keep the motion exactly" in out, out
+    assert f"({ob.name}, frame {at})" in out and "use Keys: Every Frame with Fit Handles to keep the motion" in out, out
 
 
 def test_pose_bones_and_axis_angle(scene):
@@ -138,7 +140,8 @@ def test_batch_convert_rotation_writes_a_converted_copy(scene, tmp_path):
     assert ob.rotation_mode == "QUATERNION"
     worst = max(angle_between(a, b) for a, b in zip(before, motion(scene, ob, range(1, 61)), strict=True))
     assert worst < 1e-5
-    assert abs(record["result"]["max_angle_error_rad"] - worst) < 1e-5
+    assert abs(np.radians(record["result"]["max_angle_error_whole_frames_deg"]) - worst) < 1e-5
+    assert record["result"]["max_angle_error_rad"] <= np.radians(0.01)  # between frames, within --tolerance
     bpy.ops.wm.open_mainfile(filepath=str(src))
     assert bpy.data.objects["Turner"].rotation_mode == "YZX"  # the input is untouched
 
@@ -182,7 +185,7 @@ def test_delta_rotations_are_carried_over(scene, src_mode, dst_mode):
     worst, reports = converted_world_error(scene, ob, frames, dst_mode)
     assert worst < 1e-5, worst
     # The fidelity the operator reports is of the whole rotation, delta included.
-    reported = float(reports.split("largest difference from the original motion")[1].split("deg")[0])
+    reported = float(reports.split("samples a frame; ")[1].split(" deg at whole frames")[0])
     assert reported < 1e-3
 
 

@@ -106,11 +106,12 @@ def test_every_frame_follows_the_screw_for_every_rotation_mode(scene, mode):
     assert np.abs(np.diff(np.array(vals), axis=0)).max() < 1.0  # no 180/360-degree jumps
 
 
-def test_constant_screw_speed_and_short_path_with_antipodal_keys(scene):
+def test_constant_screw_speed_along_the_source_turn(scene):
+    # (Antipodal neighbour keys, whose curves turn the long way, are followed the long way: see
+    # test_a_half_turn_or_more_between_keys_is_followed.)
     q0 = Quaternion((0, 0, 1), 0.2)
     q1 = Quaternion((0, 0, 1), 1.4)
-    q1_neg = Quaternion((-q1.w, -q1.x, -q1.y, -q1.z))  # the same rotation, other hemisphere
-    ob = key_object(scene, "Anti", "QUATERNION", [(1, (0, 0, 0), q0), (31, (2, 0, 1), q1_neg)])
+    ob = key_object(scene, "Anti", "QUATERNION", [(1, (0, 0, 0), q0), (31, (2, 0, 1), q1)])
     select_only(ob)
     assert operator_reports(bpy.ops.anim.rotkit_bake_screw)[0] == {"FINISHED"}
     steps = []
@@ -364,26 +365,54 @@ def test_frame_range_bake_keeps_the_euler_motion_outside_the_range(scene, order,
     assert worst < 1e-3, np.degrees(worst)
 
 
-@pytest.mark.parametrize("mode", ["XYZ", "QUATERNION"])
-def test_a_half_turn_or_more_between_keys_is_warned_about(scene, mode):
-    """A screw between two poses takes the shorter way: a keyed 0 -> 360 degree spin (Euler) or an
-    antipodal quaternion pair bakes to another motion, and the bake says so, naming the keys."""
+def _signed_turn(scene, ob, frames, axis=(0.0, 0.0, 1.0)) -> float:
+    """The source's or bake's turn about `axis` over frames, by Blender's evaluation (frame_set and the
+    matrix), summed from one sample to the next (8 a frame), each step the shortest: so whole turns count."""
+    total, prev = 0.0, None
+    for t in np.arange(frames[0], frames[-1] + 1e-9, 1 / 8):
+        scene.frame_set(int(np.floor(t)), subframe=float(t - np.floor(t)))
+        q = np.array(ob.matrix_basis.to_quaternion(), dtype=np.float64)
+        if prev is not None:
+            d = Quaternion(prev).conjugated() @ Quaternion(q)
+            if d.w < 0:
+                d.negate()
+            total += 2 * math.atan2(np.dot([d.x, d.y, d.z], axis), d.w)
+        prev = q
+    return total
+
+
+@pytest.mark.parametrize("mode", ["XYZ", "QUATERNION", "AXIS_ANGLE"])
+def test_a_half_turn_or_more_between_keys_is_followed(scene, mode):
+    """A screw between two poses takes the shorter way; where the source turns half a turn or more between
+    keys (a keyed 0 -> 360 -> 540 degree spin; quaternion keys that are antipodal neighbours), the bake adds key
+    poses from the source motion in between, the fewest that make each segment shorter than half a turn, and
+    says so in a note: the baked motion turns as the source does (by Blender's evaluation of both)."""
     ob = bpy.data.objects.new("Wheel", None)
     scene.collection.objects.link(ob)
     ob.rotation_mode = mode
-    for f, z in ((1, 0.0), (24, 2 * math.pi), (48, 2 * math.pi + 0.5)):
+    for f, z in ((1, 0.0), (24, 2 * math.pi), (48, 3 * math.pi + 0.2), (60, 3 * math.pi + 0.5)):
         if mode == "XYZ":
             ob.rotation_euler = (0, 0, z)
             ob.keyframe_insert("rotation_euler", frame=f)
-        else:  # 1 -> 24 antipodal neighbours (dot < 0), 24 -> 48 not
-            q = Quaternion((1, 0, 0, 0)) if f == 1 else -Quaternion((0, 0, 1), 0.3 if f == 24 else 0.8)
+        elif mode == "AXIS_ANGLE":
+            ob.rotation_axis_angle = (z, 0, 0, 1)
+            ob.keyframe_insert("rotation_axis_angle", frame=f)
+        else:  # 1 -> 24 antipodal neighbours (dot < 0): the keyed curves turn the long way, 24 -> 48 not
+            q = Quaternion((1, 0, 0, 0)) if f == 1 else -Quaternion((0, 0, 1), {24: 0.3, 48: 0.8, 60: 1.0}[f])
             ob.rotation_quaternion = q
             ob.keyframe_insert("rotation_quaternion", frame=f)
+    turns = [_signed_turn(scene, ob, (a, b)) for a, b in ((1, 24), (24, 48), (48, 60))]
+    assert abs(turns[0]) > math.pi  # the source turns more than half a turn between the first keys
     select_only(ob)
     result, out = operator_reports(bpy.ops.anim.rotkit_bake_screw)
     assert result == {"FINISHED"}, out
-    assert "Wheel: between keys 1-24 the keys turn half a turn or more" in out
-    assert "24-48" not in out
+    assert "Wheel: added " in out and "so the screw follows its turn" in out and "shorter way" not in out, out
+    baked = [_signed_turn(scene, ob, (a, b)) for a, b in ((1, 24), (24, 48), (48, 60))]
+    assert np.allclose(baked, turns, atol=1e-3), (baked, turns)
+    # The fewest: each segment between neighbouring keys of the source is split into ceil(turn / pi) or fewer
+    # (a greedy split of a turn just over n half turns needs at most n + 1 pieces).
+    added = int(out.split("Wheel: added ")[1].split(" ")[0])
+    assert added <= sum(int(np.ceil(abs(t) / math.pi)) for t in turns) and added >= 1
 
 
 @pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE"])

@@ -10,7 +10,6 @@ angle between the original and the converted rotation over all frames.
 
 from dataclasses import dataclass
 
-import bpy
 import numpy as np
 
 from ...blender import action_api, keys, poses, sampling, scenes
@@ -18,6 +17,8 @@ from ...core import conversion, rotation_modes
 from ...core.conversion import MODES, ConvertError
 from ...core.rotation_modes import channel_path, rotation_channel_paths
 from ...core.targets import Target
+from .notes import driven_rotation, lock_notes, order_notes, split_driven  # noqa: F401 (the API)
+from .shared import same_curves as _same_curves
 
 __all__ = ["MODES", "ConvertError", "ConvertPlan", "convert_all_actions", "convert_targets", "lock_notes",
            "order_notes", "plan", "split_driven"]
@@ -34,13 +35,36 @@ class ConvertPlan:
     interpolation: str  # LINEAR (every frame), BEZIER (sparser keys) or CONSTANT (stepped source)
     delta: np.ndarray  # (4,) the delta rotation Blender applies in the new mode
     worst_frame: float | None = None  # where the fidelity (the largest angle) is, once applied
+    # Fitted handles (handles="fitted"): (k, K, 2) (frame, value) per key, and the sub-frame check.
+    handle_left: np.ndarray | None = None
+    handle_right: np.ndarray | None = None
+    check_times: np.ndarray | None = None  # (S,) SUBFRAMES samples per frame interval
+    check_original: np.ndarray | None = None  # (S, 4) the original rotations there
+    check_whole: np.ndarray | None = None  # (S,) bool: a frame of check_frames
+    whole_frame: float | None = None  # the largest angle at whole frames (radians), once applied
+    subframe: float | None = None  # ... at the sub-frame samples (the fidelity), once applied
+    subframe_keys: int = 0  # keys between whole frames (where a frame's curve strayed from the source)
+
+
+HANDLES = ("fitted", "auto")  # fitted to the source motion; "auto": AUTO_CLAMPED / LINEAR keys (before issue 20)
+DEFAULT_TOLERANCE = np.radians(0.01)  # --keys source / adaptive: the sub-frame angle tolerance (radians)
 
 
 _DELTA_PATHS = ("delta_rotation_euler", "delta_rotation_quaternion")
 
 
-def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertPlan | None:
-    """None when the target has no rotation animation (nothing to convert)."""
+def plan(target: Target, mode: str, density="source", step: int = 1, handles: str = "fitted",
+         tolerance: float = DEFAULT_TOLERANCE) -> ConvertPlan | None:
+    """None when the target has no rotation animation (nothing to convert).
+
+    handles "fitted": Bezier keys whose handles follow the source motion between the keys (its angular
+    velocity at each key in the new channels), the new channels continuous along sub-frame samples;
+    density "source" / "adaptive" add the fewest keys that keep `tolerance` (radians) between frames.
+    "auto": the conversion as it was before (LINEAR keys every frame, AUTO_CLAMPED handles otherwise)."""
+    if handles not in HANDLES:
+        raise ConvertError(f"{target.label}: unknown handles {handles!r} (one of {', '.join(HANDLES)})")
+    if handles == "auto" and density == "adaptive":
+        raise ConvertError(f"{target.label}: adaptive keys need fitted handles")
     if mode not in MODES:
         raise ConvertError(f"{target.label}: unknown rotation mode {mode!r}")
     ob, owner, path = target.ob, target.owner, target.path
@@ -78,10 +102,23 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
                                "keys on every frame (the extrapolated motion is then keyed out to the scene range)")
         extend = scenes.frame_range(ob)  # over the scenes the object is in, not only the active one
 
-    key_frames, every, src = sampling.sample_over_keys(ob, owner, path, src_prop, k,
-                                                       lambda kf: conversion.every_frame(kf, extend))
+    fitted = handles == "fitted"
+    made = {}
+
+    def frames_to_sample(kf):
+        made["every"] = conversion.every_frame(kf, extend)
+        if not fitted:
+            return made["every"]
+        made["grid"] = conversion.subframe_grid(made["every"])
+        return made["grid"].times
+
+    key_frames, sampled, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, frames_to_sample)
     if len(key_frames) == 0:
         return None
+    if fitted:
+        return _plan_fitted(target, mode, density, step, tolerance, key_frames, made["every"], made["grid"], src,
+                            stepped)
+    every = sampled
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
     # The motion Blender shows is the curves' values as its float32 properties hold them: at
@@ -100,6 +137,32 @@ def plan(target: Target, mode: str, density="source", step: int = 1) -> ConvertP
     return ConvertPlan(target, mode, frames, values, every, quats, interp, d_dst)
 
 
+def _plan_fitted(target, mode, density, step, tolerance, key_frames, every, grid, src, stepped) -> ConvertPlan:
+    owner = target.owner
+    if not np.all(np.isfinite(src)):
+        raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
+    if owner.rotation_mode == "QUATERNION" and np.any(~np.any(conversion.round32(src), axis=0)):
+        frame = grid.times[np.flatnonzero(~np.any(conversion.round32(src), axis=0))[0]]
+        raise ConvertError(f"{target.label}: its quaternion is zero at frame {frame:g} (neighbouring keys q and -q "
+                           "interpolate through zero, which Blender shows as a half turn); give neighbouring "
+                           "keys the same sign first")
+    d_dst = poses.target_delta_quat(target, mode)
+    d_src = poses.target_delta_quat(target, owner.rotation_mode)
+    fs = conversion.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
+    check = dict(check_times=grid.times[grid.check], check_original=fs.original, check_whole=grid.whole)
+    if stepped:  # stepped keys stay stepped: the held value at the source keys (and every frame, if asked)
+        sel = np.ones(len(every), bool) if density == "every" else np.isin(every, key_frames)
+        return ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst, **check)
+    ob, path = target.ob, target.path
+    src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
+    more = conversion.SourceSampler(lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t), grid,
+                                    fs.dense, owner.rotation_mode, mode, d_src, d_dst)
+    fk = conversion.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
+    hl, hr = conversion.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
+    return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, handle_left=hl,
+                       handle_right=hr, subframe_keys=fk.subframe_keys, **check)
+
+
 def apply(p: ConvertPlan) -> float:
     """Write the plan; returns the fidelity (largest angle, radians) over all frames."""
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
@@ -116,6 +179,14 @@ def apply(p: ConvertPlan) -> float:
     for i, row in enumerate(p.values):
         fc = action_api.ensure_fcurve(ob, channel_path(path, new_prop), i, group=group)
         fc.extrapolation = "CONSTANT"
+        if p.handle_left is not None:
+            keys.write_bezier_keys(fc, p.frames, row, p.handle_left[i], p.handle_right[i])
+            continue
+        if p.check_times is not None:  # fitted, stepped
+            new = keys.linear_keys(p.frames, row)
+            new["interpolation"][:] = keys.INTERPOLATION_CONSTANT
+            keys.write_keys(fc, new)
+            continue
         if p.interpolation == "LINEAR":
             keys.write_linear_keys(fc, p.frames, row)
             continue
@@ -134,6 +205,15 @@ def apply(p: ConvertPlan) -> float:
 def fidelity(p: ConvertPlan) -> float:
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
     prop, k = rotation_modes.rotation_path(owner.rotation_mode)
+    if p.check_times is not None:
+        # The curves as written, evaluated at every sub-frame sample (SUBFRAMES a frame), against the source.
+        now = sampling.sample_property(ob, owner, path, prop, k, p.check_times)
+        angles = conversion.angles_to(now, owner.rotation_mode, p.delta, p.check_original)
+        i = int(np.argmax(angles))
+        p.subframe = float(angles[i])
+        p.whole_frame = float(angles[p.check_whole].max())
+        p.worst_frame = float(p.check_times[i])
+        return p.subframe
     if p.interpolation == "LINEAR" and len(p.frames) == len(p.check_frames):
         # A key on every frame: Blender evaluates each frame to its key's stored (float32) value.
         now = p.values.astype(np.float32).astype(np.float64)
@@ -144,99 +224,16 @@ def fidelity(p: ConvertPlan) -> float:
     return angle
 
 
-def lock_notes(targets, mode) -> list[str]:
-    """Targets whose rotation locks (the lock buttons of the transform tools, which do not change
-    the animation) will hold other channels once in `mode`: one note each, to be shown as a warning."""
-    def used(owner, m):
-        locks = [a for a, on in zip("XYZ", owner.lock_rotation, strict=True) if on]
-        if m in ("QUATERNION", "AXIS_ANGLE") and owner.lock_rotations_4d and owner.lock_rotation_w:
-            locks.insert(0, "W")
-        return locks
-
-    notes = []
-    for t in targets:
-        old, new = used(t.owner, t.owner.rotation_mode), used(t.owner, mode)
-        if t.owner.rotation_mode == mode or not (old or new):
-            continue
-        notes.append(f"{t.label}: its rotation lock buttons ({', '.join(new or old)}) lock the {_mode_name(mode)} "
-                     f"channels from now on, which are not the axes they locked in {_mode_name(t.owner.rotation_mode)}"
-                     " (the animation is kept as it was); check them in the Transform panel")
-    return notes
-
-
-def _mode_name(mode: str) -> str:
-    return {"QUATERNION": "Quaternion", "AXIS_ANGLE": "Axis Angle"}.get(mode, f"{mode} Euler")
-
-
-_ORDER_PROPS = {"LIMIT_ROTATION": ("euler_order",), "COPY_ROTATION": ("euler_order",),
-                "TRANSFORM": ("from_rotation_mode", "to_euler_order")}
-
-
-def order_notes(targets, mode) -> list[str]:
-    """Targets whose rotation something reads in the target's own rotation order (an Euler order
-    'Default'/'Auto' of its constraints, a driver's Transform Channel in Auto Euler, a driver reading
-    the rotation channels themselves): a conversion keeps the motion but changes what those read.
-    One note each, to be shown as a warning."""
-    notes = []
-    # Every driver variable target in the file, once: (where, variable type, target).
-    reads = [(f"driver {idb.name}:{drv.data_path}", var.type, tg)
-             for idb in (*bpy.data.objects, *bpy.data.shape_keys, *bpy.data.materials, *bpy.data.meshes)
-             if getattr(idb, "animation_data", None) is not None for drv in idb.animation_data.drivers
-             for var in drv.driver.variables for tg in var.targets if tg.id is not None]
-    for t in targets:
-        if t.owner.rotation_mode == mode:
-            continue
-        readers = [f"constraint '{c.name}'" for c in getattr(t.owner, "constraints", ())
-                   if not c.mute and any(getattr(c, a, None) == "AUTO" for a in _ORDER_PROPS.get(c.type, ()))]
-        prefix = channel_path(t.path, "rotation_")
-        bone = t.owner.name if t.path else ""
-        for where, kind, tg in reads:
-            if tg.id != t.ob:
-                continue
-            if kind == "TRANSFORMS" and tg.transform_type.startswith("ROT") and tg.rotation_mode == "AUTO" and \
-                    (tg.bone_target or "") == bone:
-                readers.append(where)
-            elif kind == "SINGLE_PROP" and tg.data_path.startswith(prefix):
-                readers.append(where)
-        if readers:
-            notes.append(f"{t.label}: {', '.join(sorted(set(readers)))} read(s) its rotation in its own rotation "
-                         f"order or channels, which become {mode}'s: the motion is kept, what they read is not; "
-                         "check them")
-    return notes
-
-
-def driven_rotation(target: Target) -> str:
-    """'rotation_euler[1], ...' of the target's rotation channels that a driver sets, or ''."""
-    ad = target.ob.animation_data
-    if ad is None:
-        return ""
-    paths = rotation_channel_paths(target.path)
-    return ", ".join(f"{d.data_path.rsplit('.', 1)[-1]}[{d.array_index}]" for d in ad.drivers if d.data_path in paths)
-
-
-def split_driven(targets, skipped=None):
-    """(targets to convert, {label: why}): targets whose rotation a driver sets (Rigify's helper bones) are
-    taken out (a conversion would change what the driver writes into), and listed; skipped: a dict to
-    add them to."""
-    skipped = {} if skipped is None else skipped
-    keep = []
-    for t in targets:
-        why = driven_rotation(t)
-        if why:
-            skipped[t.label] = f"its rotation is driven ({why})"
-        else:
-            keep.append(t)
-    return keep, skipped
-
-
-def convert_targets(targets, mode, density="source", step=1, worst_frames=None):
+def convert_targets(targets, mode, density="source", step=1, worst_frames=None, handles="fitted",
+                    tolerance=DEFAULT_TOLERANCE, details=None):
     """Plan all, then apply all: returns ({label: fidelity}, errors); nothing changes on any error.
     (split_driven first takes out targets whose rotation is driven, which plan refuses.)
-    worst_frames: a dict to fill with {label: the frame of its largest difference}."""
-    c, errors = plan_targets(targets, mode, density, step)
+    worst_frames: a dict to fill with {label: the frame of its largest difference}; details: a dict to
+    fill with {label: {keys, whole_frame_rad, subframe_rad}} (plan's handles, tolerance)."""
+    c, errors = plan_targets(targets, mode, density, step, handles, tolerance)
     if errors:
         return {}, errors
-    return apply_conversion(c, mode, worst_frames), []
+    return apply_conversion(c, mode, worst_frames, details), []
 
 
 @dataclass
@@ -249,7 +246,7 @@ class Conversion:
     twins: dict  # {id(target): the target it shares its rotation curves with}
 
 
-def plan_targets(targets, mode, density="source", step=1):
+def plan_targets(targets, mode, density="source", step=1, handles="fitted", tolerance=DEFAULT_TOLERANCE):
     """(Conversion, errors): the conversion of targets, planned; None and the errors if any is refused."""
     errors = action_api.shared_action_errors(targets)
     errors += action_api.played_by_nla_errors(targets)
@@ -268,7 +265,7 @@ def plan_targets(targets, mode, density="source", step=1):
         if id(t) in twins:
             continue  # its curves are another target's: converted once, with that one
         try:
-            p = plan(t, mode, density, step)
+            p = plan(t, mode, density, step, handles, tolerance)
         except ValueError as err:
             errors.append(str(err) if isinstance(err, ConvertError) else f"{t.label}: {err}")
             continue
@@ -290,7 +287,7 @@ def plan_targets(targets, mode, density="source", step=1):
     return Conversion(targets, plans, unanimated, twins), []
 
 
-def apply_conversion(c: Conversion, mode, worst_frames=None) -> dict:
+def apply_conversion(c: Conversion, mode, worst_frames=None, details=None) -> dict:
     """Write a planned conversion; returns {label: fidelity (radians)}."""
     # No rotation keys: just the mode, with the current rotation kept (all worked out before any is set).
     static = [(t, _static_channels(t, mode)) for t in c.unanimated if t.owner.rotation_mode != mode]
@@ -300,6 +297,8 @@ def apply_conversion(c: Conversion, mode, worst_frames=None) -> dict:
     fidelity = {p.target.label: apply(p) for p in c.plans}
     if worst_frames is not None:
         worst_frames.update((p.target.label, p.worst_frame) for p in c.plans)
+    if details is not None:
+        details.update((p.target.label, _details(p)) for p in c.plans)
     for t in c.targets:  # the same curves as another target, converted with it: the mode follows
         first = c.twins.get(id(t))
         if first is not None:
@@ -309,7 +308,8 @@ def apply_conversion(c: Conversion, mode, worst_frames=None) -> dict:
     return fidelity
 
 
-def convert_all_actions(targets, mode, density="source", step=1, worst_frames=None):
+def convert_all_actions(targets, mode, density="source", step=1, worst_frames=None, handles="fitted",
+                        tolerance=DEFAULT_TOLERANCE, details=None):
     """Convert every action the targets' objects play, like Rigify's 'all actions': the active one and
     those of their NLA strips. Each action is planned with the targets in their modes as they are now,
     then all are written; returns ({'label [action]': fidelity}, errors), nothing changed on any error.
@@ -326,7 +326,7 @@ def convert_all_actions(targets, mode, density="source", step=1, worst_frames=No
             action_api.assign(users, action)
             for t in group:
                 t.owner.rotation_mode = modes[id(t)]
-            c, errs = plan_targets(group, mode, density, step)
+            c, errs = plan_targets(group, mode, density, step, handles, tolerance)
             errors += [f"{e} (action '{action.name}')" for e in errs]
             planned.append((action, users, c))
         if errors:
@@ -335,9 +335,11 @@ def convert_all_actions(targets, mode, density="source", step=1, worst_frames=No
             action_api.assign(users, action)
             for t in c.targets:
                 t.owner.rotation_mode = modes[id(t)]
-            frames = {}
-            got = apply_conversion(c, mode, frames)
+            frames, more = {}, {}
+            got = apply_conversion(c, mode, frames, more)
             fidelity.update((f"{label} [{action.name}]", f) for label, f in got.items())
+            if details is not None:
+                details.update((f"{label} [{action.name}]", d) for label, d in more.items())
             if worst_frames is not None:
                 worst_frames.update((f"{label} [{action.name}]", f) for label, f in frames.items())
         for t in targets:
@@ -349,6 +351,14 @@ def convert_all_actions(targets, mode, density="source", step=1, worst_frames=No
         for state in saved:
             action_api.restore_playback(state)
     return fidelity, []
+
+
+def _details(p: ConvertPlan) -> dict:
+    """What a record says of one applied plan: its keys per channel, and the largest angles from the
+    original at whole frames and between them (radians; None where not measured: handles "auto")."""
+    return {"keys": int(len(p.frames)), "subframe_keys": p.subframe_keys, "whole_frame_rad": p.whole_frame,
+            "subframe_rad": p.subframe,
+            "worst_frame": p.worst_frame}
 
 
 def _curves_of(t: Target, prop: str) -> str:
@@ -364,30 +374,3 @@ def _static_channels(t: Target, mode: str) -> np.ndarray:
     prop, _ = rotation_modes.rotation_path(owner.rotation_mode)
     d_src, d_dst = poses.target_delta_quat(t, owner.rotation_mode), poses.target_delta_quat(t, mode)
     return conversion.static_channels(getattr(owner, prop), owner.rotation_mode, mode, d_src, d_dst)
-
-
-def _same_curves(targets, mode, errors) -> dict:
-    """{id(target): the target it shares its rotation F-curves with}, for targets after the first of
-    each group animated by the same curves (objects sharing an action and slot, the same bone):
-    one conversion serves them all if they read the curves alike (the same mode and delta);
-    otherwise an error each, since one set of curves cannot hold two conversions."""
-    twins, first = {}, {}
-    for t in targets:
-        key = action_api.curves_key(t)
-        if key is None:
-            continue
-        f = first.setdefault(key, t)
-        if f is t:
-            continue
-        if t.owner.rotation_mode != f.owner.rotation_mode:
-            differs = f"rotation mode {t.owner.rotation_mode}, not {f.owner.rotation_mode}"
-        elif not all(np.array_equal(poses.target_delta_quat(t, m), poses.target_delta_quat(f, m))
-                     for m in (t.owner.rotation_mode, mode)):
-            differs = "another delta rotation"
-        else:
-            twins[id(t)] = f
-            continue
-        errors.append(f"{t.label}: it shares its action '{key[0]}' with {f.label} but reads it differently "
-                      f"({differs}), so one conversion of the shared curves cannot serve both; give it its own "
-                      "action first (Object > Relations > Make Single User > Object Animation)")
-    return twins

@@ -2,7 +2,7 @@
 
 import bpy
 import numpy as np
-from bpy.props import BoolProperty, EnumProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ...blender.selection import targets_from_context
 from . import convert as rotation_convert
@@ -20,12 +20,21 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
     mode: EnumProperty(name="Mode", items=_MODE_ITEMS, default="QUATERNION")
     keys: EnumProperty(name="Keys", default="EVERY", items=(
-        ("EVERY", "Every Frame", "A key on every frame (exact at every frame)"),
-        ("SOURCE", "Source Keys", "Keys where the source channels had keys (Bezier between them: "
-                                  "fewer keys, but the motion in between changes)"),
-        ("STEP", "Every Nth Frame", "A key every Step frames, and on the source keys"),
+        ("EVERY", "Every Frame", "A key on every frame, its handles fitted to the motion (exact at every frame, "
+                                 "and between frames)"),
+        ("SOURCE", "Source Keys", "Keys where the source channels had keys, and the fewest more that keep the "
+                                  "motion within Tolerance between frames (handles fitted to the motion)"),
+        ("ADAPTIVE", "Adaptive", "The fewest keys (handles fitted to the motion) that keep the motion within "
+                                 "Tolerance between frames"),
+        ("STEP", "Every Nth Frame", "A key every Step frames, and on the source keys (handles fitted to the motion)"),
     ))
     step: IntProperty(name="Step", default=2, min=1)
+    tolerance: FloatProperty(name="Tolerance", default=0.01, min=1e-6, soft_max=1.0, precision=4,
+                             description="Source Keys and Adaptive: the largest angle (degrees) the converted "
+                                         "motion may differ from the original, at any sub-frame")
+    fit_handles: BoolProperty(name="Fit Handles", default=True,
+                              description="Bezier handles fitted to the source motion at each key (off: linear "
+                                          "keys every frame, automatic handles otherwise, as before)")
     all_actions: BoolProperty(name="All Actions", default=False,
                               description="Convert every action the selected objects play (the active one and "
                                           "those of their NLA strips), not only the active one")
@@ -49,7 +58,13 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         notes = rotation_convert.lock_notes(targets, self.mode) + rotation_convert.order_notes(targets, self.mode)
         frames = {}
         convert = rotation_convert.convert_all_actions if self.all_actions else rotation_convert.convert_targets
-        fidelity, errors = convert(targets, self.mode, self.keys.lower(), self.step, frames)
+        if self.keys == "ADAPTIVE" and not self.fit_handles:
+            self.report({"ERROR"}, "Adaptive keys need Fit Handles")
+            return {"CANCELLED"}
+        details = {}
+        fidelity, errors = convert(targets, self.mode, self.keys.lower(), self.step, frames,
+                                   handles="fitted" if self.fit_handles else "auto",
+                                   tolerance=float(np.radians(self.tolerance)), details=details)
         for e in errors:
             self.report({"ERROR"}, e)
         if errors:
@@ -60,20 +75,31 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         if fidelity:
             label = max(fidelity, key=fidelity.get)
             where = f" ({label.split(':')[-1]}, frame {frames[label]:g})" if frames.get(label) is not None else ""
-        level = {"WARNING"} if np.degrees(worst) > 0.01 else {"INFO"}
+        limit = self.tolerance if self.keys in ("SOURCE", "ADAPTIVE") and self.fit_handles else 0.01
+        level = {"WARNING"} if np.degrees(worst) > limit else {"INFO"}
         fix = ""
         if level == {"WARNING"}:
-            fix = (f"; with Keys: {'Source Keys' if self.keys == 'SOURCE' else 'Every Nth Frame'} the curves between "
-                   "the keys differ from the original: use Keys: Every Frame to keep the motion exactly (then "
-                   "Ctrl Z and convert again)")
-        self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
-                           f"largest difference from the original motion {np.degrees(worst):.3g} deg{where}{fix}")
+            fix = ("; the curves between the keys differ from the original: use Keys: Every Frame with Fit Handles "
+                   "to keep the motion (then Ctrl Z and convert again)")
+        whole = max((d["whole_frame_rad"] for d in details.values() if d["whole_frame_rad"] is not None),
+                    default=None)
+        between = (f" (between frames, {conversion_samples()} samples a frame; {np.degrees(whole):.3g} deg at whole "
+                   "frames)") if whole is not None else " (at whole frames)"
+        n_keys = sum(d["keys"] for d in details.values())
+        self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated, {n_keys} keys per "
+                           f"channel in all); largest difference from the original motion {np.degrees(worst):.3g} "
+                           f"deg{where}{between}{fix}")
         for note in notes:
             self.report({"WARNING"}, note)
         if driven:
             self.report({"WARNING"}, f"Left {len(driven)} target(s) whose rotation is driven as they were: "
                                      + ", ".join(list(driven)[:8]) + (" ..." if len(driven) > 8 else ""))
         return {"FINISHED"}
+
+
+def conversion_samples() -> int:
+    from ...core.conversion import SUBFRAMES
+    return SUBFRAMES
 
 
 _classes = (ROTKIT_OT_convert_rotation,)

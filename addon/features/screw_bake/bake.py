@@ -44,6 +44,7 @@ class BakePlan:
     written: tuple = CHANNELS  # the channels the bake keys (locked or unanimated ones are left as they are)
 
     left: dict = field(default_factory=dict)  # {channel: why it is not keyed ("locked", "not animated")}
+    turn_notes: list = field(default_factory=list)  # key poses added where the source turns half a turn or more
 
     @property
     def partial(self) -> str:
@@ -159,21 +160,24 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     keys = poses.range_keys(target, opts, [p for p, _ in _props(target.owner, written)])
     if len(keys) < 2:
         raise Skipped(f"{target.label}: needs at least two keys in the frame range (has {len(keys)})")
+    added = np.zeros(0)
+    if "rotation" in written:  # where the source turns half a turn or more between keys: its poses in between
+        times = screw.turn_samples(keys)
+        added = screw.turn_frames(keys, times, poses.sample(target, times)[1])
+        keys = np.union1d(keys, added)
     loc_k, q_k, scale_k, rot_k = poses.sample(target, keys)
     if "location" not in written:
         loc_k = np.zeros_like(loc_k)  # no translation: the screw is a rotation about the pivot
     if "rotation" not in written:
         q_k = np.tile(rotation_modes.IDENTITY_Q, (len(keys), 1))  # no rotation: a straight translation
     mode = target.owner.rotation_mode
-    turns = screw.long_turns(target.label, mode, keys, rot_k)
+    turns = [screw.turn_note(target.label, added)] if len(added) else []
     frames = screw.bake_frames(keys, opts)
     seg, u = segment_params(target, keys, frames, opts.ease)
     if opts.space == "WORLD" and target.ob.parent is not None:
         p = world.plan_world(target, keys, frames, opts, seg, u, BakePlan)
-        p.warnings += turns
+        p.turn_notes = turns
         return p
-    if "rotation" not in written:
-        turns = []
     # The screw between the key poses as Blender composes them (the object's deltas included) ...
     d = poses.deltas(target)
     loc_e, q_e, scale_e = screw.with_deltas(d, loc_k, q_k, scale_k)
@@ -189,7 +193,7 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
         chosen = screw.adaptive_frames(keys, frames, q, t, s, mode, rot, opts, size)
         frames, t, rot, s = frames[chosen], t[:, chosen], rot[:, chosen], s[:, chosen]
         notes.append(f"{len(frames)} adaptive keys (distance tolerance {screw.distance_tolerance(opts, size):.3g})")
-    p = BakePlan(target, keys, frames, t, rot, s, prop, notes, turns, written, left)
+    p = BakePlan(target, keys, frames, t, rot, s, prop, notes, [], written, left, turns)
     if p.partial:
         p.notes.append(p.partial)
     return p

@@ -87,6 +87,8 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
         for p in plans:
             for w in p.warnings:
                 self.report({"WARNING"}, w)
+            for n in p.turn_notes:
+                self.report({"INFO"}, n)
         keys = sum(len(p.frames) for p in plans)
         partial = {}
         for p in plans:
