@@ -145,13 +145,95 @@ def page_cost():
     return {"first_touch_us_per_page": round(first, 2), "reused_us_per_page": round(again, 2)}
 
 
+def _rotations(rig, names, times):
+    """{bone: (T, 4)} matrix_basis rotations at (sub-)frame times, by Blender's evaluation (frame_set)."""
+    scene = bpy.context.scene
+    out = {n: [] for n in names}
+    for t in times:
+        scene.frame_set(int(np.floor(t)), subframe=float(t - np.floor(t)))
+        for n in names:
+            out[n].append(np.array(rig.pose.bones[n].matrix_basis.to_quaternion(), dtype=np.float64))
+    return {n: np.array(v) for n, v in out.items()}
+
+
+def _worst_deg(a, b):
+    worst = 0.0
+    for n in a:
+        p, q = a[n] / np.linalg.norm(a[n], axis=1)[:, None], b[n] / np.linalg.norm(b[n], axis=1)[:, None]
+        q = np.where(np.sum(p * q, axis=1)[:, None] < 0, -q, q)
+        worst = max(worst, float(np.degrees(4 * np.arctan2(np.linalg.norm(p - q, axis=1),
+                                                             np.linalg.norm(p + q, axis=1)).max())))
+    return worst
+
+
+def handles_comparison(bones, frames, repeats=2, check_frames=120):
+    """Sub-frame-exact conversion (fitted handles) vs today's (handles='auto': LINEAR keys every frame), the
+    same rig, the same run, alternating: Euler -> quaternion -> Euler of every bone, keys every frame. The
+    sub-frame fidelity of each is measured independently (frame_set at 8 sub-frames a frame, matrix_basis)
+    on three bones over the first check_frames frames (before -> after the round trip)."""
+    runs = {"auto": [], "fitted": []}
+    fidelity = {}
+    for r in range(repeats):
+        for handles in ("auto", "fitted") if r % 2 == 0 else ("fitted", "auto"):
+            bpy.ops.wm.read_homefile(use_empty=True)
+            scene = bpy.context.scene
+            scene.frame_start, scene.frame_end = 1, frames
+            rig = make_rig(f"H_{handles}", bones, frames)
+            names = [rig.pose.bones[i].name for i in (0, bones // 2, bones - 1)]
+            times = np.arange(1.0, check_frames + 1e-9, 1 / 8)
+            before = _rotations(rig, names, times) if r == 0 else None
+            blender_session.select_pose_bones(rig)
+            t0 = time.perf_counter()
+            res = bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION", keys="EVERY", fit_handles=handles == "fitted")
+            t1 = time.perf_counter()
+            res2 = bpy.ops.anim.rotkit_convert_rotation(mode="XYZ", keys="EVERY", fit_handles=handles == "fitted")
+            t2 = time.perf_counter()
+            assert res == res2 == {"FINISHED"}
+            bpy.ops.object.mode_set(mode="OBJECT")
+            keys = len(action_curves(rig)[0].keyframe_points)
+            runs[handles].append({"to_quat_s": round(t1 - t0, 4), "back_s": round(t2 - t1, 4),
+                                  "round_trip_s": round(t2 - t0, 4), "keys_per_channel": keys})
+            if before is not None:
+                fidelity[handles] = _worst_deg(before, _rotations(rig, names, times))
+    best = {h: min(x["round_trip_s"] for x in v) for h, v in runs.items()}
+    return {"bones": bones, "frames": frames, "runs": runs,
+            "round_trip_s (best of runs)": best,
+            "ratio_fitted_over_auto": round(best["fitted"] / best["auto"], 3),
+            "target": "fitted (sub-frame exact) <= 2x auto (today's conversion)",
+            f"subframe_worst_deg (8 a frame, 3 bones, frames 1-{check_frames}, round trip)": fidelity}
+
+
+def action_curves(rig):
+    """The F-curves of the rig's action (layered actions on 4.4+: its slot's channel bag)."""
+    action = rig.animation_data.action
+    if hasattr(action, "fcurves") and len(action.fcurves):
+        return list(action.fcurves)
+    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags
+            for fc in bag.fcurves]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bones", type=int, default=100)
     ap.add_argument("--frames", type=int, default=10000)
     ap.add_argument("--peer-frames", type=int, default=1000,
                     help="frames for the slow peers (their time is scaled up to --frames)")
+    ap.add_argument("--handles-only", action="store_true",
+                    help="only the sub-frame (fitted handles) vs today's (auto) comparison; writes "
+                         "out/bench/convert_handles.json")
     args = ap.parse_args()
+    if args.handles_only:
+        out = handles_comparison(args.bones, args.frames)
+        out["blender"] = bpy.app.version_string
+        path = ROOT / "out" / "bench" / "convert_handles.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(out, indent=1))
+        print(json.dumps(out, indent=1))
+        best = out["round_trip_s (best of runs)"]
+        print(f"\n{'handles':<8} {'round trip s':>12}\n{'auto':<8} {best['auto']:>12.3f}\n"
+              f"{'fitted':<8} {best['fitted']:>12.3f}\nratio fitted/auto: "
+              f"{out['ratio_fitted_over_auto']} (target <= 2)")
+        return
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, args.frames
@@ -192,6 +274,7 @@ def main():
         "bones": args.bones, "frames": args.frames,
         "rotkit_euler_to_quat_s": round(to_quat, 4), "rotkit_quat_to_euler_s": round(back, 4),
         "rotkit_round_trip_s": round(ours, 4),
+        "handles_fitted_vs_auto (same run)": handles_comparison(args.bones, args.frames),
         f"frame_by_frame_round_trip_s (scaled from {pf} frames)": round(fbf, 3),
         f"nla_bake_round_trip_s (scaled from {pf} frames)": round(nla, 3),
         "speedup_vs_faster_peer_round_trip": round(faster_peer / ours, 1),

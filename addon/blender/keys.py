@@ -291,10 +291,10 @@ _BEZT_HANDLES = np.dtype({"names": ["vec", "ipo", "h1", "h2"], "formats": [("<f4
 
 
 def write_bezier_keys(fc, frames: np.ndarray, values: np.ndarray, handle_left: np.ndarray,
-                      handle_right: np.ndarray) -> None:
+                      handle_right: np.ndarray, aligned: np.ndarray) -> None:
     """Replace all of fc's keys with BEZIER keys at (frames, values) with the given handles ((K, 2) each,
     (frame, value)), in bulk (frames ascending). Handles are ALIGNED where they are (the slopes on both
-    sides agree), FREE where not (a kink); no handle recalculation (fc.update) moves them."""
+    sides agree: `aligned`, (K,) bool), FREE where not (a kink); no handle recalculation (fc.update) moves them."""
     kp = fc.keyframe_points
     kp.clear()
     n = len(frames)
@@ -303,11 +303,6 @@ def write_bezier_keys(fc, frames: np.ndarray, values: np.ndarray, handle_left: n
     vec[:, 0] = handle_left
     vec[:, 1, 0], vec[:, 1, 1] = frames, values
     vec[:, 2] = handle_right
-    d_left = vec[:, 1] - vec[:, 0]
-    d_right = vec[:, 2] - vec[:, 1]
-    cross = d_left[:, 0].astype(np.float64) * d_right[:, 1] - d_left[:, 1].astype(np.float64) * d_right[:, 0]
-    scale = np.hypot(*d_left.T.astype(np.float64)) * np.hypot(*d_right.T.astype(np.float64))
-    aligned = np.abs(cross) <= 1e-6 * np.maximum(scale, 1e-30)
     types = np.where(aligned, handle_type_value("ALIGNED"), handle_type_value("FREE")).astype(np.int32)
     base = _bezt_view(kp, n)
     if base is not None and _layout_holds(kp, base):

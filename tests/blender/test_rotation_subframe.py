@@ -56,7 +56,7 @@ def reported(out: str) -> tuple[float, float]:
     return sub, whole
 
 
-@pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE", "ZXY", "YZX"])
+@pytest.mark.parametrize("mode", ["QUATERNION", "AXIS_ANGLE", "ZXY", "ZYX"])
 def test_a_fast_spin_converts_within_tolerance_between_frames(scene, mode):
     ob = spinner(scene)
     times = sub_times(1, 21)
@@ -71,6 +71,23 @@ def test_a_fast_spin_converts_within_tolerance_between_frames(scene, mode):
     kp = fcurves(ob)[0].keyframe_points
     frames = {k.co.x for k in kp}
     assert set(range(1, 22)) <= frames and all(k.interpolation == "BEZIER" for k in kp)
+
+
+@pytest.mark.parametrize("mode", ["XZY", "YZX"])
+def test_where_the_new_order_nears_gimbal_lock_the_report_says_so(scene, mode):
+    """The same spin passes near these orders' gimbal lock (their middle angle near 90 degrees), where Euler
+    curves turn nearly as fast as a jump: keys there go down to 1/256 frame apart, and where that cannot
+    follow either, the report names the largest difference (not less than Blender's evaluation shows) and warns."""
+    ob = spinner(scene)
+    times = sub_times(1, 21)
+    before = rotations(scene, [ob], times)
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode=mode, keys="EVERY")
+    assert result == {"FINISHED"}, out
+    sub, whole = reported(out)
+    got = worst_deg(before, rotations(scene, [ob], times))
+    assert whole < 1e-3 and sub >= got - 1e-3, (got, out)
+    assert (sub > TOL) == out.startswith("Warning"), out
 
 
 @pytest.mark.parametrize("keys", ["SOURCE", "ADAPTIVE"])

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...blender import action_api, keys, poses, sampling, scenes
-from ...core import conversion, rotation_modes
+from ...core import conversion, fitting, rotation_modes
 from ...core.conversion import MODES, ConvertError
 from ...core.rotation_modes import channel_path, rotation_channel_paths
 from ...core.targets import Target
@@ -44,6 +44,7 @@ class ConvertPlan:
     whole_frame: float | None = None  # the largest angle at whole frames (radians), once applied
     subframe: float | None = None  # ... at the sub-frame samples (the fidelity), once applied
     subframe_keys: int = 0  # keys between whole frames (where a frame's curve strayed from the source)
+    aligned: np.ndarray | None = None  # (k, K) bool: the key's slopes agree on both sides (ALIGNED handles)
 
 
 HANDLES = ("fitted", "auto")  # fitted to the source motion; "auto": AUTO_CLAMPED / LINEAR keys (before issue 20)
@@ -109,7 +110,7 @@ def plan(target: Target, mode: str, density="source", step: int = 1, handles: st
         made["every"] = conversion.every_frame(kf, extend)
         if not fitted:
             return made["every"]
-        made["grid"] = conversion.subframe_grid(made["every"])
+        made["grid"] = fitting.subframe_grid(made["every"], kinks=np.isin(made["every"], kf))
         return made["grid"].times
 
     key_frames, sampled, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, frames_to_sample)
@@ -141,26 +142,34 @@ def _plan_fitted(target, mode, density, step, tolerance, key_frames, every, grid
     owner = target.owner
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
-    if owner.rotation_mode == "QUATERNION" and np.any(~np.any(conversion.round32(src), axis=0)):
-        frame = grid.times[np.flatnonzero(~np.any(conversion.round32(src), axis=0))[0]]
+    if owner.rotation_mode == "QUATERNION" and np.any(~np.any(fitting.round32(src), axis=0)):
+        frame = grid.times[np.flatnonzero(~np.any(fitting.round32(src), axis=0))[0]]
         raise ConvertError(f"{target.label}: its quaternion is zero at frame {frame:g} (neighbouring keys q and -q "
                            "interpolate through zero, which Blender shows as a half turn); give neighbouring "
                            "keys the same sign first")
     d_dst = poses.target_delta_quat(target, mode)
     d_src = poses.target_delta_quat(target, owner.rotation_mode)
-    fs = conversion.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
+    fs = fitting.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
     check = dict(check_times=grid.times[grid.check], check_original=fs.original, check_whole=grid.whole)
     if stepped:  # stepped keys stay stepped: the held value at the source keys (and every frame, if asked)
         sel = np.ones(len(every), bool) if density == "every" else np.isin(every, key_frames)
-        return ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst, **check)
+        p = ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst, **check)
+        now = fitting.evaluate_curves(fitting.curve_arrays(p.frames, p.values, interpolation="CONSTANT"),
+                                         p.check_times)
+        angles = fitting.angles_to(now, mode, d_dst, fs.original)
+        i = int(np.argmax(angles))
+        p.subframe, p.whole_frame, p.worst_frame = float(angles[i]), float(angles[grid.whole].max()), \
+            float(p.check_times[i])
+        return p
     ob, path = target.ob, target.path
     src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
-    more = conversion.SourceSampler(lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t), grid,
+    more = fitting.SourceSampler(lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t), grid,
                                     fs.dense, owner.rotation_mode, mode, d_src, d_dst)
-    fk = conversion.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
-    hl, hr = conversion.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
+    fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
+    hl, hr = fitting.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
     return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, handle_left=hl,
-                       handle_right=hr, subframe_keys=fk.subframe_keys, **check)
+                       handle_right=hr, subframe_keys=fk.subframe_keys, subframe=fk.subframe,
+                       whole_frame=fk.whole_frame, worst_frame=fk.worst_time, aligned=fk.left == fk.right, **check)
 
 
 def apply(p: ConvertPlan) -> float:
@@ -180,7 +189,7 @@ def apply(p: ConvertPlan) -> float:
         fc = action_api.ensure_fcurve(ob, channel_path(path, new_prop), i, group=group)
         fc.extrapolation = "CONSTANT"
         if p.handle_left is not None:
-            keys.write_bezier_keys(fc, p.frames, row, p.handle_left[i], p.handle_right[i])
+            keys.write_bezier_keys(fc, p.frames, row, p.handle_left[i], p.handle_right[i], p.aligned[i])
             continue
         if p.check_times is not None:  # fitted, stepped
             new = keys.linear_keys(p.frames, row)
@@ -206,13 +215,8 @@ def fidelity(p: ConvertPlan) -> float:
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
     prop, k = rotation_modes.rotation_path(owner.rotation_mode)
     if p.check_times is not None:
-        # The curves as written, evaluated at every sub-frame sample (SUBFRAMES a frame), against the source.
-        now = sampling.sample_property(ob, owner, path, prop, k, p.check_times)
-        angles = conversion.angles_to(now, owner.rotation_mode, p.delta, p.check_original)
-        i = int(np.argmax(angles))
-        p.subframe = float(angles[i])
-        p.whole_frame = float(angles[p.check_whole].max())
-        p.worst_frame = float(p.check_times[i])
+        # Measured when planned: the new curves (as Blender stores and evaluates them: Hermite segments in
+        # time) at every sub-frame sample (SUBFRAMES a frame, and as many in each key interval under a frame).
         return p.subframe
     if p.interpolation == "LINEAR" and len(p.frames) == len(p.check_frames):
         # A key on every frame: Blender evaluates each frame to its key's stored (float32) value.

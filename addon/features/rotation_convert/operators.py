@@ -98,7 +98,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
 
 def conversion_samples() -> int:
-    from ...core.conversion import SUBFRAMES
+    from ...core.fitting import SUBFRAMES
     return SUBFRAMES
 
 

@@ -1,0 +1,392 @@
+"""Sub-frame fidelity of a rotation-mode conversion, on arrays: the source sampled between frames, new keys
+with Bezier handles fitted to its motion, keys placed where a tolerance needs them, and the largest angle
+from the original between frames. (conversion.convert_channels makes the new channels.)"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import rotkit
+
+from . import rotation_modes
+from .conversion import convert_channels
+
+# Sub-frame fidelity: fitted Bezier handles, a sub-frame check, adaptive keys ------------------------------
+#
+# The source is sampled on a grid that splits every frame interval into SUBFRAMES parts (the check
+# samples) and adds points at +-EPS and +-2 EPS around every whole frame and key (for the one-sided
+# derivatives there). The new channels are continuous along that whole grid (nearest Euler solution,
+# quaternion hemisphere), so a fast spin keeps its turns. Each new key gets Bezier handles at 1/3 of its
+# neighbouring key intervals, sloped by the derivative of the new channels there: d(new params)/dt, i.e.
+# the source's angular velocity mapped through the inverse Jacobian of the new parametrisation (taken on
+# the new channels' own continuous branch); left and right apart, so a kink (a linear or vector key of
+# the source) stays a kink. Such handles make each segment a cubic Hermite curve in time (x(u) is linear),
+# which follows the source to O(h^4) between the keys.
+
+SUBFRAMES = 8
+EPS = 1e-3  # frames
+# Below this many radians a source angle's float32 rounding (at most 2^-24 of it: 2.4e-7 rad) is left out of
+# the original motion at the check samples; above it they are converted from the source as Blender holds it.
+HELD_EXACT = 4.0
+
+
+@dataclass
+class SubframeGrid:
+    times: np.ndarray  # (T,) ascending
+    check: np.ndarray  # (S,) indices into times of the check samples (SUBFRAMES per frame interval)
+    whole: np.ndarray  # (S,) bool: the check sample is a frame of `every`
+    at: np.ndarray  # (F,) indices into times of the frames of `every`
+    minus: np.ndarray  # (F,) indices of every - EPS
+    plus: np.ndarray  # (F,) ... + EPS
+    kinks: np.ndarray  # (F,) bool: a frame where the source may have a kink (a key): one-sided slopes there
+    minus2: np.ndarray  # (kinks,) indices of every - 2 EPS at those frames
+    plus2: np.ndarray  # (kinks,) ... + 2 EPS
+    eps: float
+
+
+def subframe_grid(every, n: int = SUBFRAMES, kinks=None) -> SubframeGrid:
+    """The sampling grid of a conversion over the frames `every` (ascending: whole frames and keys): n check
+    samples per frame interval, and +-EPS around every frame (+-2 EPS too where `kinks`, a boolean mask over
+    every, default all: the source keys, where the slopes left and right may differ)."""
+    every = np.asarray(every, dtype=np.float64)
+    n = max(1, int(n))
+    kinks = np.ones(len(every), bool) if kinks is None else np.asarray(kinks, bool)
+    if len(every) > 1:
+        gaps = np.diff(every)
+        eps = EPS * min(1.0, float(gaps.min()) * n)
+        check = np.r_[(every[:-1, None] + gaps[:, None] * (np.arange(n) / n)).ravel(), every[-1]]
+    else:
+        eps, check = EPS, every.copy()
+    whole = np.zeros(len(check), bool)
+    whole[::n] = True
+    kf = every[kinks]
+    times = np.r_[check, every - eps, every + eps, kf - 2 * eps, kf + 2 * eps]
+    order = np.argsort(times, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    s, f, k = len(check), len(every), len(kf)
+    check_idx = rank[:s]
+    return SubframeGrid(times[order], check_idx, whole, check_idx[::n] if len(every) > 1 else check_idx,
+                        rank[s:s + f], rank[s + f:s + 2 * f], kinks, rank[s + 2 * f:s + 2 * f + k],
+                        rank[s + 2 * f + k:], eps)
+
+
+def one_sided_slopes(values, grid: SubframeGrid):
+    """(left, right) derivatives (k, F) of channels sampled on grid.times (k, T) at the frames of the grid:
+    central differences where the source is smooth, second-order one-sided ones at its kinks (its keys:
+    a kink keeps two slopes)."""
+    v = values[:, grid.at]
+    m1, p1 = values[:, grid.minus], values[:, grid.plus]
+    left = (v - m1) / grid.eps
+    right = (p1 - v) / grid.eps
+    central = (p1 - m1) / (2.0 * grid.eps)
+    left[:], right[:] = central, central
+    kk = grid.kinks
+    m2, p2 = values[:, grid.minus2], values[:, grid.plus2]
+    left[:, kk] = (3.0 * v[:, kk] - 4.0 * m1[:, kk] + m2) / (2.0 * grid.eps)
+    right[:, kk] = (-3.0 * v[:, kk] + 4.0 * p1[:, kk] - p2) / (2.0 * grid.eps)
+    return left, right
+
+
+def fitted_handles(frames, values, left, right):
+    """(handle_left, handle_right), each (k, K, 2) as (frame, value): the handles of keys at frames (K,)
+    with values (k, K) whose curves leave each key with slope `right` and reach it with `left` (k, K),
+    at 1/3 of the neighbouring key intervals (the ends: of their one interval)."""
+    frames = np.asarray(frames, dtype=np.float64)
+    if len(frames) > 1:
+        gaps = np.diff(frames)
+        before, after = np.r_[gaps[0], gaps] / 3.0, np.r_[gaps, gaps[-1]] / 3.0
+    else:
+        before = after = np.full(len(frames), 1.0 / 3.0)
+    k = values.shape[0]
+    hl = np.empty((k, len(frames), 2))
+    hr = np.empty((k, len(frames), 2))
+    hl[:, :, 0] = frames - before
+    hl[:, :, 1] = values - left * before
+    hr[:, :, 0] = frames + after
+    hr[:, :, 1] = values + right * after
+    return hl, hr
+
+
+def curve_arrays(frames, values, hl=None, hr=None, interpolation: str = "BEZIER") -> dict:
+    """The keyframe arrays of k new curves with keys at frames (K,), values (k, K) and handles (k, K, 2)
+    (None: on the keys), rounded to float32 as Blender stores them, for rotkit.fcurves_sample."""
+    k, n = values.shape
+    co = np.empty((k, n, 2))
+    co[:, :, 0] = frames
+    co[:, :, 1] = values
+    f32 = lambda a: a.astype(np.float32).astype(np.float64).reshape(-1, 2)  # noqa: E731
+    code = {"CONSTANT": 0, "LINEAR": 1, "BEZIER": 2}[interpolation]
+    return {"co": f32(co), "handle_left": f32(co if hl is None else hl), "handle_right": f32(co if hr is None else hr),
+            "interpolation": np.full(k * n, code, dtype=np.int32), "key_counts": np.full(k, n, dtype=np.int32),
+            "extrapolation": np.zeros(k, dtype=np.int32)}
+
+
+def evaluate_curves(arrays: dict, times) -> np.ndarray:
+    """(k, T): the curves of curve_arrays at times, natively, as Blender evaluates them."""
+    return rotkit.fcurves_sample(frames=np.asarray(times, dtype=np.float64), **arrays)
+
+
+def hermite(kt, kv, kl, kr, times) -> np.ndarray:
+    """(k, T): the curves through keys at kt (K,) with values kv and slopes kl (arriving), kr (leaving),
+    (k, K), at times: each segment the cubic Hermite in time that fitted_handles' Bezier handles make
+    (constant outside the keys). The values as Blender stores them (float32)."""
+    kt = np.asarray(kt, dtype=np.float64)
+    times = np.asarray(times, dtype=np.float64)
+    kv = round32(kv)
+    if len(kt) < 2:
+        return np.repeat(kv[:, :1], len(times), axis=1)
+    n, r = divmod(len(times) - 1, len(kt) - 1)
+    if r == 0 and n >= 1 and np.array_equal(times[::n], kt):  # n samples in every key interval: in blocks
+        u = (times[:-1].reshape(len(kt) - 1, n) - kt[:-1, None]) / np.diff(kt)[:, None]
+        if np.allclose(u, u[0], rtol=0, atol=1e-9):  # evenly: the basis once for all
+            h = np.diff(kt)[None, :, None]
+            u = u[0]
+            u2, u3 = u * u, u * u * u
+            out = ((2 * u3 - 3 * u2 + 1) * kv[:, :-1, None] + (-2 * u3 + 3 * u2) * kv[:, 1:, None]
+                   + (u3 - 2 * u2 + u) * (h * kr[:, :-1, None]) + (u3 - u2) * (h * kl[:, 1:, None]))
+            return np.concatenate([out.reshape(len(kv), -1), kv[:, -1:]], axis=1)
+    seg = np.clip(np.searchsorted(kt, times, side="right") - 1, 0, len(kt) - 2)
+    h = kt[seg + 1] - kt[seg]
+    u = np.clip((times - kt[seg]) / h, 0.0, 1.0)
+    u2 = u * u
+    u3 = u2 * u
+    out = (2 * u3 - 3 * u2 + 1) * kv[:, seg] + (-2 * u3 + 3 * u2) * kv[:, seg + 1]
+    out += ((u3 - 2 * u2 + u) * h) * kr[:, seg] + ((u3 - u2) * h) * kl[:, seg + 1]
+    return out
+
+
+def angles_to(now, mode: str, delta, original) -> np.ndarray:
+    """(T,) angles (radians) between the rotations of channels now (k, T) in `mode` under `delta` and
+    original (T, 4)."""
+    q_now = rotation_modes.quats_from_channels(now, mode)
+    if not np.array_equal(delta, rotation_modes.IDENTITY_Q):
+        q_now = rotkit.quat_mul(delta, q_now)
+    return quat_angles(q_now, original)
+
+
+def quat_angles(p, q) -> np.ndarray:
+    """(M,) angles between unit quaternions p and q (M, 4): 4 atan2(|p - q|, |p + q|) on one hemisphere."""
+    q = np.where(np.einsum("ij,ij->i", p, q)[:, None] < 0, -q, q)
+    d, s = p - q, p + q
+    return 4.0 * np.arctan2(np.sqrt(np.einsum("ij,ij->i", d, d)), np.sqrt(np.einsum("ij,ij->i", s, s)))
+
+
+def round32(a) -> np.ndarray:
+    """Values as Blender's float32 properties hold them."""
+    return np.asarray(a, dtype=np.float64).astype(np.float32).astype(np.float64)
+
+
+def nearest_channels(q, mode: str, ref) -> np.ndarray:
+    """(k, M) channels in `mode` of the rotations q (M, 4), each the set nearest the channels ref (k, M)
+    (the Euler solution, quaternion sign, axis-angle sign and turn)."""
+    q = np.asarray(q, dtype=np.float64)
+    ref = np.asarray(ref, dtype=np.float64)
+    if mode == "QUATERNION":
+        flip = np.sum(q * ref.T, axis=1) < 0
+        return np.where(flip[:, None], -q, q).T.copy()
+    if mode == "AXIS_ANGLE":
+        vec = q[:, 1:]
+        s = np.linalg.norm(vec, axis=1)
+        angle = 2.0 * np.arctan2(s, q[:, 0])
+        axis = np.where(s[:, None] > 0, vec / np.where(s > 0, s, 1.0)[:, None], ref[1:].T)
+        flip = np.sum(axis * ref[1:].T, axis=1) < 0
+        angle, axis = np.where(flip, -angle, angle), np.where(flip[:, None], -axis, axis)
+        angle = angle + 2.0 * np.pi * np.round((ref[0] - angle) / (2.0 * np.pi))
+        return np.column_stack([angle, axis]).T.copy()
+    return rotkit.euler_from_quat(q, mode, compatible=ref.T).T.copy()
+
+
+@dataclass
+class FittedSource:
+    """A source motion converted on a SubframeGrid: the new channels and their slopes at the frames of
+    the grid, and the original rotations at its check samples."""
+
+    values: np.ndarray  # (k, F) new channels at the frames (from the source as Blender holds it)
+    left: np.ndarray  # (k, F) d(new channels)/dt arriving at each frame
+    right: np.ndarray  # (k, F) ... leaving it
+    original: np.ndarray  # (S, 4) the original rotations (source delta included) at the check samples
+    dense: np.ndarray  # (k, T) the new channels on the whole grid, continuous (double precision source)
+
+
+def convert_fitted(src, grid: SubframeGrid, src_mode: str, mode: str, d_src, d_dst) -> FittedSource:
+    """The conversion of source channels src (k, T), sampled on grid.times in double precision, with the
+    deltas as in convert_channels. The new channels follow the source continuously along the whole grid
+    (turns kept); the slopes come from that continuous sequence; the key values and the original are taken
+    from the source as Blender's float32 properties hold it (at large angles that differs)."""
+    q_dense, dense = convert_channels(src, src_mode, mode, d_src, d_dst, slice(None))
+    left, right = one_sided_slopes(dense, grid)
+    held = round32(src)
+    q_at = rotation_modes.quats_from_channels(held[:, grid.at], src_mode)
+    if src_mode != "QUATERNION" and np.abs(src).max(initial=0.0) > HELD_EXACT:
+        q_check = rotation_modes.quats_from_channels(held[:, grid.check], src_mode)  # large angles: as held
+        if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
+            q_check = rotkit.quat_mul(d_src, q_check)
+    else:
+        q_check = q_dense[grid.check]
+    if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
+        q_at = rotkit.quat_mul(d_src, q_at)
+    same_delta = np.array_equal(d_src, d_dst) or np.array_equal(d_src, -d_dst)
+    if mode in rotation_modes.EULER_ORDERS and src_mode == mode and same_delta:
+        values = held[:, grid.at]  # the same Euler order: the angles as they are
+    else:
+        q_new = q_at if np.array_equal(d_dst, rotation_modes.IDENTITY_Q) else rotkit.quat_mul(rotkit.quat_conj(d_dst),
+                                                                                              q_at)
+        values = nearest_channels(q_new, mode, dense[:, grid.at])
+    return FittedSource(values, left, right, q_check, dense)
+
+
+def near_slopes(src5, src_mode: str, mode: str, d_src, d_dst, ref, eps: float):
+    """(values, left, right) (k, m) of the new channels at m times, from the source src5 (k, 5 m) sampled
+    at t - 2 eps, t - eps, t, t + eps, t + 2 eps for each time (in that order, time after time), each the
+    set nearest ref (k, m) (the continuous channels there). Values from the source as Blender holds it."""
+    k5 = src5.shape[1]
+    m = k5 // 5
+
+    def quats(s):
+        q = rotation_modes.quats_from_channels(s, src_mode)
+        if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
+            q = rotkit.quat_mul(d_src, q)
+        if not np.array_equal(d_dst, rotation_modes.IDENTITY_Q):
+            q = rotkit.quat_mul(rotkit.quat_conj(d_dst), q)
+        return q
+
+    same = mode in rotation_modes.EULER_ORDERS and src_mode == mode and (
+        np.array_equal(d_src, d_dst) or np.array_equal(d_src, -d_dst))
+    ref5 = np.repeat(ref, 5, axis=1)
+    v5 = src5 if same else nearest_channels(quats(src5), mode, ref5)
+    v5 = v5.reshape(len(v5), m, 5)
+    left = (3.0 * v5[:, :, 2] - 4.0 * v5[:, :, 1] + v5[:, :, 0]) / (2.0 * eps)
+    right = (-3.0 * v5[:, :, 2] + 4.0 * v5[:, :, 3] - v5[:, :, 4]) / (2.0 * eps)
+    held = round32(src5.reshape(len(src5), m, 5)[:, :, 2])
+    values = held if same else nearest_channels(quats(held), mode, ref)
+    return values, left, right
+
+
+@dataclass
+class FittedKeys:
+    """Keys of a fitted conversion: their times, channel values and slopes."""
+
+    frames: np.ndarray  # (K,)
+    values: np.ndarray  # (k, K)
+    left: np.ndarray
+    right: np.ndarray
+    subframe_keys: int  # of them, how many are between whole frames (added where a frame's curve strayed)
+    subframe: float = 0.0  # the largest angle from the original at the check samples (radians)
+    whole_frame: float = 0.0  # ... at whole frames
+    worst_time: float = 0.0  # where the largest is
+
+
+class SourceSampler:
+    """The source motion between the grid's samples, for choose_keys: sample(times (M,)) -> the source
+    channels (k, M) in double precision (the boundary reads the curves). values_at gives the new channels
+    and their slopes at any times, taken nearest the continuous channels `dense` on the grid (interpolated
+    between its samples); original_at the original rotations there."""
+
+    def __init__(self, sample, grid: SubframeGrid, dense, src_mode: str, mode: str, d_src, d_dst):
+        self.sample, self.grid, self.dense = sample, grid, dense
+        self.src_mode, self.mode, self.d_src, self.d_dst = src_mode, mode, d_src, d_dst
+
+    def values_at(self, times):
+        times = np.asarray(times, dtype=np.float64)
+        offs = np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * self.grid.eps
+        src5 = self.sample((times[:, None] + offs).ravel())
+        ref = np.vstack([np.interp(times, self.grid.times, row) for row in self.dense])
+        return near_slopes(src5, self.src_mode, self.mode, self.d_src, self.d_dst, ref, self.grid.eps)
+
+    def original_at(self, times):
+        q = rotation_modes.quats_from_channels(round32(self.sample(np.asarray(times, dtype=np.float64))),
+                                               self.src_mode)
+        return q if np.array_equal(self.d_src, rotation_modes.IDENTITY_Q) else rotkit.quat_mul(self.d_src, q)
+
+
+MIN_KEY_GAP = 1.0 / 256  # frames: keys between frames go no closer than this
+
+
+def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid, mode: str, delta,
+                tolerance: float, step: int = 1, source: SourceSampler | None = None,
+                max_rounds: int = 64) -> FittedKeys:
+    """The keys of a fitted conversion: every frame; a step grid and the source keys; the source keys and the
+    fewest frames more that keep `tolerance` (radians) at every check sample ('source'); or the fewest frames
+    at all, from the first and last ('adaptive'). Where the curve between two neighbouring chosen frames
+    still strays (a spin too fast, a gimbal pass), keys go between frames too (every density but 'step';
+    source: the source motion there; None: whole frames only), and every key interval shorter than a frame
+    is checked at SUBFRAMES samples of its own. Greedy: per interval that strays, the whole frame nearest its
+    worst sample is added, else a key at that sample, until none strays (or no interval can take a key)."""
+    n = (len(grid.check) - 1) // max(1, len(every) - 1) if len(every) > 1 else 1
+    if density == "every":
+        chosen = np.ones(len(every), bool)
+    elif density == "step":
+        first = np.ceil(keys[0])
+        chosen = ((every == np.round(every)) & ((every - first) % max(1, step) == 0)) | np.isin(every, keys)
+    else:
+        chosen = np.isin(every, keys) if density == "source" else np.isin(every, [every[0], every[-1]])
+    kt, kv, kl, kr = every[chosen], fs.values[:, chosen], fs.left[:, chosen], fs.right[:, chosen]
+    if density == "step" or len(kt) < 2:
+        return _finished(FittedKeys(kt, kv, kl, kr, 0), grid, mode, delta, fs, source)
+    t_check = grid.times[grid.check]
+    free = np.ones(len(every), bool)  # frames of `every` not yet keys
+    free[chosen] = False
+    for _ in range(max_rounds):
+        t_all, q_all = t_check, fs.original
+        short = np.flatnonzero(np.diff(kt) < 1.0 - 1e-9)
+        if len(short) and source is not None:  # short intervals get SUBFRAMES samples of their own
+            u = np.arange(1, n) / n
+            extra = (kt[short, None] + np.diff(kt)[short, None] * u).ravel()
+            t_all, q_all = np.r_[t_check, extra], np.vstack([fs.original, source.original_at(extra)])
+        ang = angles_to(hermite(kt, kv, kl, kr, t_all), mode, delta, q_all)
+        bad = ang > tolerance
+        if not bad.any():
+            return _finished(FittedKeys(kt, kv, kl, kr, int(np.count_nonzero(~np.isin(kt, every)))), grid, mode,
+                             delta, fs, source, (t_all, ang))
+        gap = np.clip(np.searchsorted(kt, t_all, side="right") - 1, 0, len(kt) - 2)
+        new_frames, new_times = [], []
+        for g in np.unique(gap[bad]):
+            m = np.flatnonzero((gap == g) & bad)
+            worst = t_all[m[np.argmax(ang[m])]]
+            lo, hi = kt[g], kt[g + 1]
+            inner = np.flatnonzero(free & (every > lo) & (every < hi))
+            if len(inner):
+                new_frames.append(inner[np.argmin(np.abs(every[inner] - worst))])
+            elif source is not None and hi - lo >= 2 * MIN_KEY_GAP:
+                new_times.append(float(np.clip(worst, lo + MIN_KEY_GAP, hi - MIN_KEY_GAP)))
+        if not new_frames and not new_times:
+            break  # no interval could take another key
+        add_t = [every[new_frames]]
+        add_v, add_l, add_r = [fs.values[:, new_frames]], [fs.left[:, new_frames]], [fs.right[:, new_frames]]
+        free[new_frames] = False
+        if new_times:
+            v, lft, rgt = source.values_at(np.array(new_times))
+            add_t.append(np.array(new_times))
+            add_v.append(v)
+            add_l.append(lft)
+            add_r.append(rgt)
+        kt = np.concatenate([kt, *add_t])
+        order = np.argsort(kt, kind="stable")
+        kt = kt[order]
+        kv, kl, kr = (np.concatenate([a, *b], axis=1)[:, order] for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
+    sub = int(np.count_nonzero(~np.isin(kt, every)))
+    return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source)
+
+
+def _finished(fk: FittedKeys, grid, mode, delta, fs, source, done=None) -> FittedKeys:
+    """fk with its fidelity: the largest angles from the original at every check sample (and SUBFRAMES
+    samples in each key interval shorter than a frame), and at whole frames (done: (times, angles) already
+    measured so)."""
+    t_check = grid.times[grid.check]
+    kt = fk.frames
+    if done is not None:
+        t_all, ang = done
+    else:
+        t_all, q_all = t_check, fs.original
+        short = np.flatnonzero(np.diff(kt) < 1.0 - 1e-9)
+        n = (len(grid.check) - 1) // max(1, len(grid.at) - 1) if len(grid.at) > 1 else 1
+        if len(short) and source is not None:
+            extra = (kt[short, None] + np.diff(kt)[short, None] * (np.arange(1, n) / n)).ravel()
+            t_all, q_all = np.r_[t_check, extra], np.vstack([fs.original, source.original_at(extra)])
+        ang = angles_to(hermite(kt, fk.values, fk.left, fk.right, t_all), mode, delta, q_all)
+    i = int(np.argmax(ang)) if len(ang) else 0
+    fk.subframe = float(ang[i]) if len(ang) else 0.0
+    fk.worst_time = float(t_all[i]) if len(ang) else float(kt[0])
+    fk.whole_frame = float(ang[:len(t_check)][grid.whole].max()) if len(ang) else 0.0
+    return fk
