@@ -327,30 +327,44 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     t_check = grid.times[grid.check]
     free = np.ones(len(every), bool)  # frames of `every` not yet keys
     free[chosen] = False
+    u_short = np.arange(1, n) / n
+
+    def angles(times, q):
+        return angles_to(hermite(kt, kv, kl, kr, times), mode, delta, q)
+
+    def short_samples(lo_hi):
+        """SUBFRAMES samples of their own in the key intervals (lo, hi) shorter than a frame."""
+        if source is None or not len(lo_hi):
+            return np.zeros(0), np.zeros((0, 4))
+        lo_hi = lo_hi[lo_hi[:, 1] - lo_hi[:, 0] < 1.0 - 1e-9]
+        if not len(lo_hi):
+            return np.zeros(0), np.zeros((0, 4))
+        t = (lo_hi[:, :1] + (lo_hi[:, 1:] - lo_hi[:, :1]) * u_short).ravel()
+        return t, source.original_at(t)
+
+    ang = angles(t_check, fs.original)
+    x_t, x_q = short_samples(np.column_stack([kt[:-1], kt[1:]]))
+    x_ang = angles(x_t, x_q) if len(x_t) else np.zeros(0)
     for _ in range(max_rounds):
-        t_all, q_all = t_check, fs.original
-        short = np.flatnonzero(np.diff(kt) < 1.0 - 1e-9)
-        if len(short) and source is not None:  # short intervals get SUBFRAMES samples of their own
-            u = np.arange(1, n) / n
-            extra = (kt[short, None] + np.diff(kt)[short, None] * u).ravel()
-            t_all, q_all = np.r_[t_check, extra], np.vstack([fs.original, source.original_at(extra)])
-        ang = angles_to(hermite(kt, kv, kl, kr, t_all), mode, delta, q_all)
-        bad = ang > tolerance
-        if not bad.any():
-            return _finished(FittedKeys(kt, kv, kl, kr, int(np.count_nonzero(~np.isin(kt, every)))), grid, mode,
-                             delta, fs, source, (t_all, ang))
-        gap = np.clip(np.searchsorted(kt, t_all, side="right") - 1, 0, len(kt) - 2)
-        new_frames, new_times = [], []
-        for g in np.unique(gap[bad]):
-            m = np.flatnonzero((gap == g) & bad)
-            worst = t_all[m[np.argmax(ang[m])]]
+        t_bad = np.r_[t_check[ang > tolerance], x_t[x_ang > tolerance]]
+        a_bad = np.r_[ang[ang > tolerance], x_ang[x_ang > tolerance]]
+        if not len(t_bad):
+            break
+        gap = np.clip(np.searchsorted(kt, t_bad, side="right") - 1, 0, len(kt) - 2)
+        new_frames, new_times, changed = [], [], []
+        for g in np.unique(gap):
+            m = gap == g
+            worst = t_bad[m][np.argmax(a_bad[m])]
             lo, hi = kt[g], kt[g + 1]
             inner = np.flatnonzero(free & (every > lo) & (every < hi))
             if len(inner):
                 new_frames.append(inner[np.argmin(np.abs(every[inner] - worst))])
             elif source is not None and hi - lo >= 2 * MIN_KEY_GAP:
                 new_times.append(float(np.clip(worst, lo + MIN_KEY_GAP, hi - MIN_KEY_GAP)))
-        if not new_frames and not new_times:
+            else:
+                continue
+            changed.append((lo, hi))
+        if not changed:
             break  # no interval could take another key
         add_t = [every[new_frames]]
         add_v, add_l, add_r = [fs.values[:, new_frames]], [fs.left[:, new_frames]], [fs.right[:, new_frames]]
@@ -365,8 +379,26 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         order = np.argsort(kt, kind="stable")
         kt = kt[order]
         kv, kl, kr = (np.concatenate([a, *b], axis=1)[:, order] for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
+        # Only the changed intervals' curves changed: measure there again.
+        changed = np.array(changed)
+        lo_i = np.searchsorted(t_check, changed[:, 0], side="right")
+        hi_i = np.searchsorted(t_check, changed[:, 1], side="left")
+        idx = np.concatenate([np.arange(a, b) for a, b in zip(lo_i, hi_i, strict=True)]) if len(changed) else []
+        idx = np.asarray(idx, dtype=int)
+        if len(idx):
+            ang[idx] = angles(t_check[idx], fs.original[idx])
+        inside = np.zeros(len(x_t), bool)
+        for lo, hi in changed:
+            inside |= (x_t > lo) & (x_t < hi)
+        k0 = np.searchsorted(kt, changed[:, 0])
+        k1 = np.searchsorted(kt, changed[:, 1])
+        pieces = np.array([(kt[j], kt[j + 1]) for a, b in zip(k0, k1, strict=True) for j in range(a, b)])
+        n_t, n_q = short_samples(pieces.reshape(-1, 2))
+        x_t, x_q = np.r_[x_t[~inside], n_t], np.vstack([x_q[~inside], n_q])
+        x_ang = np.r_[x_ang[~inside], angles(n_t, n_q) if len(n_t) else np.zeros(0)]
     sub = int(np.count_nonzero(~np.isin(kt, every)))
-    return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source)
+    t_all, a_all = np.r_[t_check, x_t], np.r_[ang, x_ang]
+    return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source, (t_all, a_all))
 
 
 def _finished(fk: FittedKeys, grid, mode, delta, fs, source, done=None) -> FittedKeys:
