@@ -30,8 +30,9 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
     ))
     step: IntProperty(name="Step", default=2, min=1)
     tolerance: FloatProperty(name="Tolerance", default=0.01, min=1e-6, soft_max=1.0, precision=4,
-                             description="Source Keys and Adaptive: the largest angle (degrees) the converted "
-                                         "motion may differ from the original, at any sub-frame")
+                             description="The largest angle (degrees) the converted motion may differ from the "
+                                         "original at any sub-frame: Source Keys and Adaptive place keys to keep "
+                                         "it, Every Frame adds keys between frames where needed")
     fit_handles: BoolProperty(name="Fit Handles", default=True,
                               description="Bezier handles fitted to the source motion at each key (off: linear "
                                           "keys every frame, automatic handles otherwise, as before)")
@@ -75,7 +76,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
         if fidelity:
             label = max(fidelity, key=fidelity.get)
             where = f" ({label.split(':')[-1]}, frame {frames[label]:g})" if frames.get(label) is not None else ""
-        limit = self.tolerance if self.keys in ("SOURCE", "ADAPTIVE") and self.fit_handles else 0.01
+        limit = self.tolerance if self.fit_handles else 0.01
         level = {"WARNING"} if np.degrees(worst) > limit else {"INFO"}
         fix = ""
         if level == {"WARNING"}:
