@@ -194,3 +194,21 @@ def plain(x):
         return [plain(e) for e in x]
     x = float(x)
     return 0.0 if x == 0.0 else x
+
+
+AXIS_NAMES = ("long", "medium", "short")
+
+
+def undefined_axes(defined, dimension) -> str | None:
+    """What rotkit.principal_axes' `defined` flags (long, medium, short) and `dimension` mean, in
+    words for a report: None when every axis is defined."""
+    defined = [bool(x) for x in defined]
+    if all(defined):
+        return None
+    shape = {1: "the vertices lie on a line: ", 2: "the vertices lie in a plane: "}.get(int(dimension), "")
+    undefined = " and ".join(name for name, ok in zip(AXIS_NAMES, defined, strict=False) if not ok)
+    kept = [name for name, ok in zip(AXIS_NAMES, defined, strict=False) if ok]
+    if kept:
+        return (f"{shape}only the {kept[0]} axis is defined; the {undefined} axes are arbitrary "
+                f"(their variances are equal: any turn about the {kept[0]} axis fits as well)")
+    return f"{shape}no axis is defined (all three variances are equal: any orientation fits as well)"

@@ -62,7 +62,9 @@ angles : (..., 3) array_like, [x, y, z]
     order.
 order : str
     'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY' or 'ZYX', the axis applied first
-    leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+    leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x). Lower case names the same
+    order ('zxy' is 'ZXY'; SciPy's lower-case, extrinsic 'zxy' is this
+    rotation too); mixed case is refused.
 
 Returns
 -------

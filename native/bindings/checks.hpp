@@ -64,7 +64,8 @@ inline math::EulerOrder take_order(const char* fn, const std::string& name, bool
   if (order.ok()) return *order;
   throw py::value_error(
       std::string(fn) + ": argument 'order' must be one of " +
-      (quoted ? "'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', got '" : "XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '") +
+      (quoted ? "'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX' (or lower case), got '"
+              : "XYZ, XZY, YXZ, YZX, ZXY, ZYX (or lower case); got '") +
       name + "'");
 }
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+import rotkit
 from addon.core import exporters, inertia
 
 RNG = np.random.default_rng(5)
@@ -98,3 +99,23 @@ def test_mjcf_and_json(entries):
     rows = [r.split(",") for r in text.strip().splitlines()]
     assert rows[0] == exporters.CSV_COLUMNS and all(len(r) == len(rows[0]) for r in rows)
     assert rows[2][0] == "Broken" and rows[2][exporters.CSV_COLUMNS.index("error")] == "the mesh has no faces"
+
+
+@pytest.mark.parametrize("local, words", [
+    ([[0, 0, 0], [1, 0, 0], [3, 0, 0]], "the vertices lie on a line: only the long axis is defined; the medium and "
+                                        "short axes are arbitrary"),
+    ([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], "the vertices lie in a plane: only the short axis is defined; "
+                                                      "the long and medium axes are arbitrary"),
+    ([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], "no axis is defined (all three variances are "
+                                                                     "equal"),
+    ([[x, y, z] for x in (-4, 4) for y in (-1, 1) for z in (-1, 1)], "only the long axis is defined; the medium and "
+                                                                     "short axes are arbitrary"),
+])
+def test_undefined_principal_axes_in_words(local, words):
+    # rotkit's flags for shapes whose repeated variances are known, turned and moved; then the report's words.
+    pts = np.array(local, dtype=float) @ Rotation.from_euler("xyz", [0.4, -0.3, 1.2]).as_matrix().T + [5, -2, 1]
+    r = rotkit.principal_axes(pts)
+    got = inertia.undefined_axes(r.defined, r.dimension)
+    assert got is not None and words in got, got
+    box = rotkit.principal_axes(np.array([[x, y, z] for x in (-2, 2) for y in (-1, 1) for z in (-0.5, 0.5)], float))
+    assert inertia.undefined_axes(box.defined, box.dimension) is None

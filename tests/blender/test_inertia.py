@@ -749,3 +749,73 @@ def test_total_mass_exports_exactly_that_mass(scene, tmp_path):
     assert d["mass"] == 7.0 and d["density"] == pytest.approx(7.0 / 6.0, rel=1e-12)
     want = [7.0 / 12 * s for s in (3**2 + 2**2, 3**2 + 1**2, 2**2 + 1**2)]  # m (b^2 + c^2) / 12, descending
     assert np.allclose(d["principal_moments"], want, rtol=1e-9, atol=0)
+
+
+def _points_mesh(name, points, location=(0.0, 0.0, 0.0)):
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([tuple(p) for p in points], [], [])
+    ob = bpy.data.objects.new(name, mesh)
+    ob.location = location
+    bpy.context.scene.collection.objects.link(ob)
+    return ob
+
+
+def test_principal_axes_say_which_axes_are_undefined(scene):
+    """Issue 19: degenerate vertex sets give a warning naming the object and the undefined axes,
+    and the stored result says so (no silent zeros). The oracle: numpy's covariance of Blender's
+    own world-space vertices (an axis is undefined where turning the frame about another axis keeps
+    it diagonal)."""
+    edge = _points_mesh("Edge", [(0, 0, 0), (1, 2, 3)], (1, 0, 0))
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(4, 0, 0), rotation=(0.3, 0.2, 0.1))
+    square = bpy.context.active_object
+    square.name = "Square"
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(-4, 0, 0), rotation=(0.5, -0.4, 0.9))
+    cube = bpy.context.active_object
+    cube.name = "Cube"
+    plank = _points_mesh("Plank", [(x, y, z) for x in (-2, 2) for y in (-0.5, 0.5) for z in (-0.25, 0.25)])
+    for ob in bpy.context.scene.objects:
+        ob.select_set(ob in (edge, square, cube, plank))
+    bpy.context.view_layer.objects.active = plank
+    bpy.context.view_layer.update()
+    result, out = operator_reports(bpy.ops.object.rotkit_principal_axes, add_empty=True)
+    assert result == {"FINISHED"}, out
+    want = {"Edge": ((True, False, False), 1), "Square": ((False, False, True), 2),
+            "Cube": ((False, False, False), 3), "Plank": ((True, True, True), 3)}
+    for ob in (edge, square, cube, plank):
+        V = np.array([tuple(ob.matrix_world @ v.co) for v in ob.data.vertices])
+        C = np.cov(V.T, bias=True)
+        p = ob.rotkit.principal
+        R = np.array(Quaternion(p.orientation).to_matrix())
+        free = []
+        for a in range(3):
+            turn = Rotation.from_rotvec(0.7 * np.eye(3)[a]).as_matrix()
+            D = (R @ turn).T @ C @ (R @ turn)
+            free.append(np.abs(D - np.diag(np.diag(D))).max() <= 1e-5 * np.abs(C).max())  # float32 vertices
+        numpy_defined = tuple(not any(free[b] for b in range(3) if b != a) for a in range(3))
+        assert tuple(p.defined) == numpy_defined == want[ob.name][0], (ob.name, tuple(p.defined), free)
+        assert p.dimension == want[ob.name][1], ob.name
+        assert np.allclose(p.variances, np.linalg.eigvalsh(C)[::-1], rtol=1e-5, atol=1e-6), ob.name
+    lines = {ob.name: [line for line in out.splitlines() if f"{ob.name}:" in line]
+             for ob in (edge, square, cube, plank)}
+    assert any("Warning" in ln and "lie on a line: only the long axis is defined; the medium and short axes are "
+               "arbitrary" in ln for ln in lines["Edge"]), out
+    assert any("lie in a plane: only the short axis is defined; the long and medium axes are arbitrary" in ln
+               for ln in lines["Square"]), out
+    assert any("no axis is defined (all three variances are equal" in ln for ln in lines["Cube"]), out
+    assert any("long axis (" in ln for ln in lines["Plank"]) and "arbitrary" not in "".join(lines["Plank"]), out
+    assert bpy.data.objects.get("Edge_principal_axes") is not None  # the box still comes (a flat one)
+
+
+def test_principal_axes_of_one_point_or_coincident_points_are_refused_by_name(scene):
+    dot = _points_mesh("Dot", [(1, 2, 3)])
+    same = _points_mesh("Same", [(1, 2, 3)] * 3)
+    for ob in bpy.context.scene.objects:
+        ob.select_set(ob in (dot, same))
+    bpy.context.view_layer.objects.active = dot
+    n = len(bpy.data.objects)
+    result, out = operator_reports(bpy.ops.object.rotkit_principal_axes, add_empty=True)
+    assert result == {"ERROR"}, out
+    assert "Dot: the mesh has a single vertex: no axis is defined" in out, out
+    assert "Same: all 3 vertices are at the same position: no axis is defined" in out, out
+    assert "Traceback" not in out
+    assert len(bpy.data.objects) == n and not dot.rotkit.principal.valid and not same.rotkit.principal.valid

@@ -24,8 +24,16 @@ TEST(Euler, OrderNamesTheAxisAppliedFirst) {
     const mat3 want = testing::rodrigues(ax[k], e[k]) * testing::rodrigues(ax[j], e[j]) * testing::rodrigues(ax[i], e[i]);
     EXPECT_LE(testing::max_abs_diff(matrix_from_quat(quat_from_euler(e, kOrders[o])), want), 1e-15 * 4) << kNames[o];
   }
-  EXPECT_FALSE(parse_euler_order("xyz").ok());
+  // Lower case names the same order (as the batch tool's --order takes it); mixed case does not.
+  const char* lower[6] = {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx"};
+  for (int o = 0; o < 6; ++o) {
+    const Result<EulerOrder> parsed = parse_euler_order(lower[o]);
+    ASSERT_TRUE(parsed.ok()) << lower[o];
+    EXPECT_EQ(*parsed, kOrders[o]) << lower[o];
+  }
+  EXPECT_EQ(parse_euler_order("xYz").code(), Code::invalid_argument);
   EXPECT_EQ(parse_euler_order("XYX").code(), Code::invalid_argument);
+  EXPECT_EQ(parse_euler_order("xyx").code(), Code::invalid_argument);
 }
 
 TEST(Euler, RoundTripEverywhereIncludingGimbalLock) {

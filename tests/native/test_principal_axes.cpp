@@ -51,5 +51,91 @@ TEST(PrincipalAxes, WeightsMoveTheCenterAndBadWeightsAreRefused) {
   EXPECT_EQ(principal_axes(P, nullptr, 0).code(), Code::invalid_argument);
 }
 
+TEST(PrincipalAxes, OneOrCoincidentPointsAreRefusedSayingNoAxisIsDefined) {
+  const double one[3] = {1, 2, 3};
+  const Result<PrincipalAxes> a = principal_axes(one, nullptr, 1);
+  EXPECT_EQ(a.code(), Code::invalid_argument);
+  EXPECT_EQ(a.message(), "a single point: no axis is defined (needs points that span a line)");
+  const double same[9] = {1, 2, 3, 1, 2, 3, 1, 2, 3};
+  EXPECT_EQ(principal_axes(same, nullptr, 3).message(), "all 3 points are at the same position: no axis is defined");
+  // Only the points that count: a zero-weight point elsewhere does not make an axis.
+  const double P[9] = {1, 2, 3, 1, 2, 3, 5, 0, 0};
+  const double w[3] = {1, 2, 0};
+  EXPECT_EQ(principal_axes(P, w, 3).message(),
+            "all 2 points of positive weight are at the same position: no axis is defined");
+  const double w1[3] = {0, 0, 1};
+  EXPECT_EQ(principal_axes(P, w1, 3).message(), "only one point has a positive weight: no axis is defined");
+  EXPECT_EQ(principal_axes(P, nullptr, 3, -1.0).code(), Code::invalid_argument);
+  EXPECT_EQ(principal_axes(P, nullptr, 3, 1.0).code(), Code::invalid_argument);
+}
+
+TEST(PrincipalAxes, DefinedAxesFollowTheRepeatedVariances) {
+  // Analytic cases: which variances coincide is known from the shapes.
+  const auto run = [](const std::vector<double>& P) {
+    return testing::value_of(principal_axes(P.data(), nullptr, P.size() / 3));
+  };
+  std::mt19937_64 rng(7);
+  const quat q = testing::random_quat(rng);
+  const auto turn = [&](std::vector<vec3> pts) {
+    std::vector<double> out;
+    for (const vec3& p : pts) {
+      const vec3 t = math::quat_rotate(q, p) + vec3(3, -1, 2);
+      out.insert(out.end(), {t.x, t.y, t.z});
+    }
+    return out;
+  };
+  // Two points: a line; only the long axis, along the line.
+  const PrincipalAxes two = run(turn({vec3(-1, 0, 0), vec3(2, 0, 0)}));
+  EXPECT_EQ(two.dimension, 1);
+  EXPECT_TRUE(two.defined[0]);
+  EXPECT_FALSE(two.defined[1]);
+  EXPECT_FALSE(two.defined[2]);
+  EXPECT_NEAR(std::abs(glm::dot(math::matrix_from_quat(two.orientation)[0], math::quat_rotate(q, vec3(1, 0, 0)))),
+              1.0, 1e-12);
+  // Collinear, unevenly spaced.
+  const PrincipalAxes line = run(turn({vec3(0, 0, 0), vec3(0.5, 0, 0), vec3(3, 0, 0), vec3(-7, 0, 0)}));
+  EXPECT_EQ(line.dimension, 1);
+  EXPECT_EQ(line.defined, (std::array<bool, 3>{true, false, false}));
+  // A rectangle: coplanar, distinct in-plane variances: every axis, the normal the short one.
+  const PrincipalAxes rect = run(turn({vec3(-2, -1, 0), vec3(2, -1, 0), vec3(2, 1, 0), vec3(-2, 1, 0)}));
+  EXPECT_EQ(rect.dimension, 2);
+  EXPECT_EQ(rect.defined, (std::array<bool, 3>{true, true, true}));
+  EXPECT_NEAR(std::abs(glm::dot(math::matrix_from_quat(rect.orientation)[2], math::quat_rotate(q, vec3(0, 0, 1)))),
+              1.0, 1e-12);
+  EXPECT_LE(rect.box_size.z, 1e-12);
+  // A square: coplanar, equal in-plane variances: only the normal.
+  const PrincipalAxes square = run(turn({vec3(-1, -1, 0), vec3(1, -1, 0), vec3(1, 1, 0), vec3(-1, 1, 0)}));
+  EXPECT_EQ(square.dimension, 2);
+  EXPECT_EQ(square.defined, (std::array<bool, 3>{false, false, true}));
+  EXPECT_NEAR(std::abs(glm::dot(math::matrix_from_quat(square.orientation)[2], math::quat_rotate(q, vec3(0, 0, 1)))),
+              1.0, 1e-12);
+  // A box with a square cross-section (4 x 1 x 1): the long axis only.
+  std::vector<vec3> prism, cube;
+  for (double x : {-1.0, 1.0})
+    for (double y : {-1.0, 1.0})
+      for (double z : {-1.0, 1.0}) {
+        prism.push_back(vec3(4 * x, y, z));
+        cube.push_back(vec3(x, y, z));
+      }
+  const PrincipalAxes rod = run(turn(prism));
+  EXPECT_EQ(rod.dimension, 3);
+  EXPECT_EQ(rod.defined, (std::array<bool, 3>{true, false, false}));
+  // A flat box (4 x 4 x 1): the short axis only. A cube: none.
+  std::vector<vec3> slab;
+  for (const vec3& c : cube) slab.push_back(vec3(4 * c.x, 4 * c.y, c.z));
+  EXPECT_EQ(run(turn(slab)).defined, (std::array<bool, 3>{false, false, true}));
+  const PrincipalAxes box = run(turn(cube));
+  EXPECT_EQ(box.dimension, 3);
+  EXPECT_EQ(box.defined, (std::array<bool, 3>{false, false, false}));
+  // The 4 x 2 x 1 box: all defined. The tolerance decides near-ties: 4 x 1 x 0.999.
+  EXPECT_EQ(run(box_corners(q, vec3(0))).defined, (std::array<bool, 3>{true, true, true}));
+  std::vector<vec3> near;
+  for (const vec3& c : cube) near.push_back(vec3(4 * c.x, c.y, 0.999 * c.z));
+  const std::vector<double> N = turn(near);
+  EXPECT_EQ(testing::value_of(principal_axes(N.data(), nullptr, 8)).defined, (std::array<bool, 3>{true, true, true}));
+  EXPECT_EQ(testing::value_of(principal_axes(N.data(), nullptr, 8, 1e-3)).defined,
+            (std::array<bool, 3>{true, false, false}));
+}
+
 }  // namespace
 }  // namespace rotkit::geometry

@@ -90,9 +90,31 @@ def test_at_and_next_to_gimbal_lock_round_trip_to_rounding(rng):
                 assert quat_dist(rotkit.quat_from_euler(ref, order), q) < 3e-4
 
 
+@pytest.mark.parametrize("order", ORDERS)
+def test_lower_case_orders_are_blenders_orders(rng, order):
+    # 'zxy' is 'ZXY' (as scripts/batch --order takes it). The oracle: mathutils in Blender's order,
+    # and SciPy, whose lower-case (extrinsic) name is the same rotation, angles given per axis of
+    # the sequence (ours are always [x, y, z]).
+    from scipy.spatial.transform import Rotation
+
+    e = rng.uniform(-4, 4, size=(200, 3))
+    low = order.lower()
+    got = rotkit.quat_from_euler(e, low)
+    ref = np.array([list(mathutils.Euler(x, order).to_quaternion()) for x in e])
+    assert np.max(quat_dist(got, ref)) < 3e-7
+    scipy = Rotation.from_euler(low, e[:, ["XYZ".index(c) for c in order]]).as_quat()  # [x, y, z, w]
+    assert np.max(quat_dist(got, np.roll(scipy, 1, axis=1))) < 1e-14
+    q = random_quats(rng, 200)
+    assert np.array_equal(rotkit.euler_from_quat(q, low), rotkit.euler_from_quat(q, order))
+    assert np.array_equal(rotkit.euler_sequence_from_quat(q, low), rotkit.euler_sequence_from_quat(q, order))
+
+
 def test_bad_order_is_named():
-    with pytest.raises(ValueError, match="argument 'order' must be one of 'XYZ'.*got 'xyz'"):
-        rotkit.euler_from_quat([1, 0, 0, 0], "xyz")
+    for bad in ("xYz", "xyx", "XYX", "", "XYZ "):
+        with pytest.raises(ValueError, match=f"argument 'order' must be one of 'XYZ'.*lower case.*got '{bad}'"):
+            rotkit.euler_from_quat([1, 0, 0, 0], bad)
+    with pytest.raises(ValueError, match="argument 'order' must be one of XYZ.*lower case.*got 'xzz'"):
+        rotkit.euler_sequence_from_quat([[1, 0, 0, 0]], "xzz")
     with pytest.raises(ValueError, match="argument 'order'"):
         rotkit.quat_from_euler([0, 0, 0], "XYX")
     with pytest.raises(ValueError, match="argument 'compatible' must have shape"):

@@ -6,6 +6,7 @@ from bpy.props import BoolProperty, EnumProperty
 import rotkit
 
 from ...blender import meshes, transforms
+from ...core import inertia as core_inertia
 from ...ui import polls
 
 
@@ -63,12 +64,13 @@ def _principal_axes(op, context, space, add_empty):
     if not done:
         return {"CANCELLED"}
     for ob, r in done:
+        variances = f"variances {r.variances[0]:.4g} / {r.variances[1]:.4g} / {r.variances[2]:.4g}"
+        undefined = core_inertia.undefined_axes(r.defined, r.dimension)
+        if undefined:
+            op.report({"WARNING"}, f"{ob.name}: {undefined}; {variances}")
+            continue
         axis = transforms.quat_to_blender(r.orientation).to_matrix().col[0]
-        op.report(
-            {"INFO"},
-            f"{ob.name}: long axis ({axis.x:.3f}, {axis.y:.3f}, {axis.z:.3f}), "
-            f"variances {r.variances[0]:.4g} / {r.variances[1]:.4g} / {r.variances[2]:.4g}",
-        )
+        op.report({"INFO"}, f"{ob.name}: long axis ({axis.x:.3f}, {axis.y:.3f}, {axis.z:.3f}), {variances}")
     return {"FINISHED"}
 
 
@@ -81,9 +83,16 @@ def _compute(ob, depsgraph, space):
         evaluated.to_mesh_clear()
     if len(points) == 0:
         raise ValueError("the mesh has no vertices")
+    if len(points) == 1:
+        raise ValueError("the mesh has a single vertex: no axis is defined (needs vertices that span a line)")
     if space == "WORLD":
         points = transforms.transform_points(ob.matrix_world, points)
-    return rotkit.principal_axes(points)
+    try:
+        return rotkit.principal_axes(points)
+    except ValueError as err:  # all vertices at one position: rotkit's wording, in a mesh's words
+        if "same position" in str(err):
+            raise ValueError(f"all {len(points)} vertices are at the same position: no axis is defined") from None
+        raise
 
 
 def _store(ob, r, space):
@@ -95,6 +104,8 @@ def _store(ob, r, space):
     p.variances = r.variances
     p.box_center = r.box_center
     p.box_size = r.box_size
+    p.defined = [bool(x) for x in r.defined]
+    p.dimension = int(r.dimension)
 
 
 def _add_empty(context, ob, r, space):

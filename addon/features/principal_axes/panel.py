@@ -2,6 +2,7 @@
 
 import bpy
 
+from ...core import inertia as core_inertia
 from ...ui.panels import RotationTab
 
 
@@ -27,6 +28,11 @@ class ROTKIT_PT_principal_axes(RotationTab, bpy.types.Panel):
         col.prop(p, "orientation")
         col.prop(p, "variances")
         col.prop(p, "box_size")
+        undefined = core_inertia.undefined_axes(tuple(p.defined), p.dimension)
+        if undefined:
+            layout.label(text=undefined.split(";")[0].capitalize(), icon="ERROR")
+            names = [n for n, ok in zip(core_inertia.AXIS_NAMES, p.defined, strict=False) if not ok]
+            layout.label(text=f"Undefined: {', '.join(names)} axis (arbitrary)")
 
 
 _classes = (ROTKIT_PT_principal_axes,)

@@ -28,6 +28,16 @@ class PrincipalAxes:
         (3,) weighted mean of the points
         """
     @property
+    def defined(self) -> tuple[bool, bool, bool]:
+        """
+        (long, medium, short): whether the points determine each axis (False where its variance equals another's within tol: the axis given there is an arbitrary choice)
+        """
+    @property
+    def dimension(self) -> int:
+        """
+        1 (collinear), 2 (coplanar) or 3: the dimensions the points span
+        """
+    @property
     def orientation(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         (4,) [w, x, y, z], w >= 0: R's columns are the long, medium and short axes
@@ -752,7 +762,7 @@ def octahedral_encode(tangents: numpy.typing.ArrayLike, normals: numpy.typing.Ar
     ValueError
         bits outside 2..15, a wrong shape, NaN or inf, or a sign not +1 / -1.
     """
-def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike | None = None) -> PrincipalAxes:
+def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike | None = None, *, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> PrincipalAxes:
     """
     Principal axes of a point cloud (orientation from its covariance).
     
@@ -760,24 +770,39 @@ def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLi
     diagonalized (see diagonalize); columns of R(orientation) are the long, medium
     and short axes.
     
+    An axis is undefined where its variance equals another's (within tol of the
+    largest variance): any rotation within that plane fits the points as well, so
+    the axis returned there is an arbitrary (deterministic, right-handed) choice,
+    and `defined` says so. Collinear points (two points, an edge loop on a line):
+    only the long axis is defined. Coplanar points: all three if the in-plane
+    variances differ (the short axis is the plane's normal; box_size[2] is 0),
+    only the short axis for a regular polygon. A cube's corners: none.
+    
     Parameters
     ----------
     points : (n, 3) array_like
-        Positions, n >= 1.
+        Positions, n >= 2, not all at one position.
     weights : (n,) array_like, optional
-        Non-negative weights with a positive sum; all ones when None.
+        Non-negative weights with a positive sum; all ones when None. Points of
+        zero weight count for the box only.
+    tol : float, keyword-only
+        Relative to the largest variance, in [0, 1) (default 1e-6): variances
+        closer than tol * largest count as equal, smaller ones as zero.
     
     Returns
     -------
     PrincipalAxes
         center (3,), orientation (4,) [w, x, y, z], variances (3,) descending,
-        box_center (3,) and box_size (3,): the box of all points in that frame.
+        box_center (3,) and box_size (3,): the box of all points in that frame;
+        defined, a tuple of 3 bools (long, medium, short axis), and dimension
+        (1 collinear, 2 coplanar, 3).
     
     Raises
     ------
     ValueError
-        For a wrong shape, no points, NaN or inf, negative weights or a zero
-        weight sum.
+        For a wrong shape, no points, a single point, all points (of positive
+        weight) at one position (no axis is defined; the message says which),
+        NaN or inf, negative weights, a zero weight sum or tol outside [0, 1).
     """
 def qtangent_decode(q: numpy.typing.ArrayLike) -> tuple[numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
     """
@@ -1018,7 +1043,9 @@ def quat_from_euler(angles: numpy.typing.ArrayLike, order: str = 'XYZ') -> numpy
         order.
     order : str
         'XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY' or 'ZYX', the axis applied first
-        leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x).
+        leftmost: 'XYZ' is R = Rz(z) Ry(y) Rx(x). Lower case names the same
+        order ('zxy' is 'ZXY'; SciPy's lower-case, extrinsic 'zxy' is this
+        rotation too); mixed case is refused.
     
     Returns
     -------

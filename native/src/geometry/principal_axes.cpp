@@ -38,8 +38,10 @@ std::array<double, K> block_sums(std::size_t n, const Terms& terms) {
 
 }  // namespace
 
-Result<PrincipalAxes> principal_axes(const double* points, const double* weights, std::size_t n) {
+Result<PrincipalAxes> principal_axes(const double* points, const double* weights, std::size_t n, double tol) {
   if (n == 0) return Status(Code::invalid_argument, "no points");
+  if (!(tol >= 0.0 && tol < 1.0))
+    return Status(Code::invalid_argument, "argument 'tol' must be in [0, 1), got " + std::to_string(tol));
   if (weights) {
     double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -49,6 +51,26 @@ Result<PrincipalAxes> principal_axes(const double* points, const double* weights
       sum += weights[i];
     }
     if (!(sum > 0.0)) return Status(Code::invalid_argument, "argument 'weights' sums to zero");
+  }
+  // No axis at all: one point, or every point (that counts) at the same position. Exact
+  // comparisons: distinct points always give a positive variance (the sums below run at unit size).
+  if (n == 1) return Status(Code::invalid_argument, "a single point: no axis is defined (needs points that span a line)");
+  {
+    const double* first = nullptr;
+    bool coincide = true;
+    std::size_t counted = 0;
+    for (std::size_t i = 0; i < n && coincide; ++i) {
+      if (weights && weights[i] == 0.0) continue;
+      const double* p = points + 3 * i;
+      ++counted;
+      if (!first) first = p;
+      else coincide = p[0] == first[0] && p[1] == first[1] && p[2] == first[2];
+    }
+    if (coincide)
+      return Status(Code::invalid_argument,
+                    counted == 1 ? std::string("only one point has a positive weight: no axis is defined")
+                                 : "all " + std::to_string(counted) + " points" + (weights ? " of positive weight" : "") +
+                                       " are at the same position: no axis is defined");
   }
   PrincipalAxes out;
   // Deviations from a provisional center, the bounding-box center, at unit
@@ -117,6 +139,17 @@ Result<PrincipalAxes> principal_axes(const double* points, const double* weights
 
   const math::Eigen3 eig = math::diagonalize(cov);
   out.orientation = eig.orientation;
+  // Which axes the points determine, from the variances at unit size (finite even where the
+  // variances in length^2 overflow). Descending, the largest positive (the points differ).
+  {
+    const double l0 = eig.values.x, l1 = eig.values.y, l2 = eig.values.z, t = tol * l0;
+    if (!(l0 > 0.0))
+      return Status(Code::invalid_argument,
+                    "the points are at the same position to working precision: no axis is defined");
+    const bool gap01 = l0 - l1 > t, gap12 = l1 - l2 > t;
+    out.defined = {gap01, gap01 && gap12, gap12};
+    out.dimension = l1 <= t ? 1 : l2 <= t ? 2 : 3;
+  }
   // Back to length^2: inf where the variance itself is beyond the doubles.
   out.variances = vec3(std::ldexp(eig.values.x, 2 * e), std::ldexp(eig.values.y, 2 * e),
                        std::ldexp(eig.values.z, 2 * e));

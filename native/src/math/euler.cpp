@@ -117,11 +117,13 @@ void make_compatible(vec3& e, const vec3& old) {
 }  // namespace
 
 Result<EulerOrder> parse_euler_order(const std::string& name) {
+  // Either case ('xyz' is 'XYZ', as the batch tool's --order takes it); not mixed case.
   static const char* names[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
+  static const char* lower[] = {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx"};
   for (int n = 0; n < 6; ++n)
-    if (name == names[n]) return static_cast<EulerOrder>(n);
+    if (name == names[n] || name == lower[n]) return static_cast<EulerOrder>(n);
   return Status(Code::invalid_argument,
-                "order must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX; got '" + name + "'");
+                "order must be one of XYZ, XZY, YXZ, YZX, ZXY, ZYX (or lower case); got '" + name + "'");
 }
 
 quat quat_from_euler(const vec3& e, EulerOrder o) {

@@ -17,7 +17,9 @@ namespace rotkit::math {
 // Named as Blender spells the orders, in lower case: EulerOrder::xyz is 'XYZ'.
 enum class EulerOrder { xyz, xzy, yxz, yzx, zxy, zyx };
 
-// Parses "XYZ" ... "ZYX" (upper case, as Blender spells them); Code::invalid_argument otherwise.
+// Parses "XYZ" ... "ZYX" (as Blender spells them) or the same in lower case ("zxy" is "ZXY":
+// Blender's order, which is also SciPy's lower-case, extrinsic, name for it); mixed case and
+// anything else: Code::invalid_argument.
 Result<EulerOrder> parse_euler_order(const std::string& name);
 
 // Unit quaternion of the Euler rotation (product of the three axis rotations).
