@@ -47,6 +47,12 @@ def validate(args) -> str | None:
     import importlib.util
 
     if importlib.util.find_spec("distributed") is None:
+        import bpy
+
+        if bpy.app.binary_path:  # a desktop Blender
+            return ("--scheduler needs the Python package distributed (2026.11.0, as scripts/requirements.txt) in "
+                    f"Blender's Python: install it into {bpy.utils.user_resource('SCRIPTS', path='modules')} "
+                    "(pip install --target; docs/farm.md says how)")
         return ("--scheduler needs the Python package distributed (2026.11.0, as scripts/requirements.txt) "
                 "in this Python; scripts/batch has it")
     if args.chunk is not None and args.chunk < 1:
