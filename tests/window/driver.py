@@ -5,7 +5,9 @@ Waits until the window has drawn, then writes DIR/state.json: the window size, t
 make_scene.py) the window pixel where the overlay must draw it and the colour it must have, all
 computed from the scene's own data (object matrices, the plank's corners, the keyed poses), never
 from the add-on. Then it follows the test's orders, one file each in DIR:
-  "overlay-off": turn the overlay off, redraw, write state-off.json;  "quit": quit Blender.
+  "overlay-off": turn the overlay off, redraw, write state-off.json;
+  "undo": run every operator of the add-on, undo and redo each (undo_checks.py), write undo.json;
+  "quit": quit Blender.
 The add-on is reached only through its registered names (scene.rotkit_overlay).
 """
 
@@ -123,6 +125,18 @@ def tick():
                 area.tag_redraw()
             return 2.0
         write("state-off.json", state())
+        return 0.5
+    if os.path.exists(os.path.join(DIR, "undo")) and not os.path.exists(os.path.join(DIR, "undo.json")):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import undo_checks
+
+        try:
+            result = undo_checks.run(DIR)
+        except Exception:  # noqa: BLE001 - reported to the test, which fails on it
+            import traceback
+
+            result = {"crashed": traceback.format_exc()}
+        write("undo.json", result)
         return 0.5
     if os.path.exists(os.path.join(DIR, "quit")):
         bpy.ops.wm.quit_blender()

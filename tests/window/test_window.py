@@ -138,6 +138,8 @@ def session(tmp_path_factory):
         off = wait_for(tmp / "state-off.json", blender, log, 120)
         time.sleep(1.0)
         shot_off = grab(display, tmp / "off.xwd")
+        (tmp / "undo").touch()
+        undo = wait_for(tmp / "undo.json", blender, log, 180)
         (tmp / "quit").touch()
         try:
             blender.wait(timeout=60)
@@ -148,7 +150,8 @@ def session(tmp_path_factory):
         write_png(OUT / "window.png", shot_on)
         write_png(OUT / "window-overlay-off.png", shot_off)
         shutil.copy(log, OUT / "blender.log")
-        yield {"on": on, "off": off, "shot_on": shot_on, "shot_off": shot_off, "log": log.read_text()}
+        (OUT / "undo.json").write_text(json.dumps(undo, indent=1))
+        yield {"on": on, "off": off, "shot_on": shot_on, "shot_off": shot_off, "log": log.read_text(), "undo": undo}
     finally:
         if blender is not None and blender.poll() is None:
             blender.kill()
@@ -198,6 +201,31 @@ def test_overlay_colours_at_the_projected_points(session):
     assert not missing, f"overlay colour not drawn at: {missing}"
     # The control: with the overlay off the same places show none of those colours.
     assert not still_there, f"the colour is there with the overlay off too: {still_there}"
+
+
+def test_undo_of_every_operator_restores_the_scene_exactly(session):
+    """Each of the add-on's operators (every bl_idname under addon/), run with an undo push in the
+    window's Blender; Edit > Undo gives back exactly the scene of before it, Edit > Redo exactly the
+    scene of after it (undo_checks.py compares Blender's own data: transforms, rotation modes,
+    F-curve keys and handles, custom and add-on properties, mesh vertices, data-block counts)."""
+    undo = session["undo"]
+    assert "crashed" not in undo, undo.get("crashed")
+    ran = {s["operator"] for s in undo["steps"]}
+    ids = set()
+    for path in (ROOT / "addon").rglob("*.py"):
+        for line in path.read_text().splitlines():
+            if line.strip().startswith('bl_idname = "') and "." in line:
+                ids.add(line.split('"')[1])
+    assert ids and ids <= ran, f"operators the undo test does not run: {sorted(ids - ran)}"
+    for s in undo["steps"]:
+        assert "error" not in s, s
+        assert s["result"] == ["FINISHED"], s
+        if s["operator"].startswith("export_scene."):
+            assert s["unchanged"] == [], s  # an export changes nothing (and pushes no undo step)
+            continue
+        assert s["changed"] > 0, f"{s['step']}: the operator changed nothing, so its undo proves nothing"
+        assert s["undo"] == [], f"{s['step']}: undo did not restore the scene: {s['undo']}"
+        assert s["redo"] == [], f"{s['step']}: redo did not give the operator's result back: {s['redo']}"
 
 
 def test_no_python_traceback_in_the_console(session):
