@@ -19,4 +19,5 @@ void bind_overlay(pybind11::module_& m);
 void bind_inertia(pybind11::module_& m);
 void bind_qtangent(pybind11::module_& m);
 void bind_spin(pybind11::module_& m);
+void bind_orientation_map(pybind11::module_& m);
 }  // namespace rotkit::bind

@@ -19,4 +19,5 @@ PYBIND11_MODULE(_native, m) {
   rotkit::bind::bind_inertia(m);
   rotkit::bind::bind_qtangent(m);
   rotkit::bind::bind_spin(m);
+  rotkit::bind::bind_orientation_map(m);
 }
