@@ -36,7 +36,10 @@ nodes = importlib.import_module(blender_session.MODULE + ".features.orientation_
 RESOLUTION = (1280, 720)
 SAMPLES = 8  # and the denoiser
 MAP_SIZE = 1024
-HALF_WIDTH = 8.0  # orthographic frame: 16 x 9 units, the pairs 8 units apart
+HALF_WIDTH = 6.0  # orthographic frame: 12 x 6.75 units, the pairs 6 units apart
+HALF_HEIGHT = HALF_WIDTH * RESOLUTION[1] / RESOLUTION[0]
+CAMERA_Z = 0.3
+GAP = 1.5  # each object's distance from its pair's centre
 
 
 def disc(name, location, rings=24, segments=96):
@@ -134,7 +137,7 @@ def setup_render():
     cam_data.ortho_scale = 2 * HALF_WIDTH
     cam = bpy.data.objects.new("Camera", cam_data)
     scene.collection.objects.link(cam)
-    cam.location = (0.0, -20.0, 0.3)
+    cam.location = (0.0, -20.0, CAMERA_Z)
     cam.rotation_euler = (math.radians(90), 0.0, 0.0)
     scene.camera = cam
 
@@ -144,7 +147,7 @@ def main():
     bpy.ops.wm.read_homefile(use_empty=True)
     pairs = {}
     for side, x0 in (("map", -HALF_WIDTH / 2), ("true", HALF_WIDTH / 2)):
-        pairs[side] = [disc(f"Disc_{side}", (x0 - 1.7, 0.0, 0.0)), sphere(f"Sphere_{side}", (x0 + 1.7, 0.0, 0.0))]
+        pairs[side] = [disc(f"Disc_{side}", (x0 - GAP, 0.0, 0.0)), sphere(f"Sphere_{side}", (x0 + GAP, 0.0, 0.0))]
     look = {"anisotropic": 0.9, "roughness": 0.25, "base_color": (0.55, 0.45, 0.35, 1.0)}
     t0 = time.time()
     for ob in pairs["map"]:
@@ -156,10 +159,10 @@ def main():
     setup_render()
     # Labels: the same over both pairs, except the captions below them (left out of the difference).
     for x0 in (-HALF_WIDTH / 2, HALF_WIDTH / 2):
-        label("disc", (x0 - 1.7, 0.0, 1.6), 0.3)
-        label("sphere", (x0 + 1.7, 0.0, 1.6), 0.3)
-    label("orientation map (RGBA8)", (-HALF_WIDTH / 2, 0.0, -2.6))
-    label("mesh tangents (Tangent node)", (HALF_WIDTH / 2, 0.0, -2.6))
+        label("disc", (x0 - GAP, 0.0, 1.35), 0.28)
+        label("sphere", (x0 + GAP, 0.0, 1.35), 0.28)
+    label("orientation map (RGBA8)", (-HALF_WIDTH / 2, 0.0, -2.3), 0.36)
+    label("mesh tangents (Tangent node)", (HALF_WIDTH / 2, 0.0, -2.3), 0.36)
     path = OUT / "orientation_map.png"
     bpy.context.scene.render.filepath = str(path)
     t0 = time.time()
@@ -171,11 +174,12 @@ def main():
     px = np.empty(RESOLUTION[0] * RESOLUTION[1] * 4, np.float32)
     img.pixels.foreach_get(px)
     px = px.reshape(RESOLUTION[1], RESOLUTION[0], 4)[..., :3] * 255.0
-    rows = int(RESOLUTION[1] * (-2.2 - (0.3 - 4.5)) / 9.0)  # pixel rows from the bottom up to z = -2.2
+    rows = int(RESOLUTION[1] * (-1.9 - (CAMERA_Z - HALF_HEIGHT)) / (2 * HALF_HEIGHT))  # rows below z = -1.9
     px = px[rows:]  # (row 0 is the bottom)
     left, right = px[:, : RESOLUTION[0] // 2], px[:, RESOLUTION[0] // 2:]
     diff = np.abs(left - right)
-    subject = (left.max(-1) > 20) | (right.max(-1) > 20)  # pixels on the objects (background is ~8)
+    background = np.median(px[-8:, :8].reshape(-1, 3), axis=0)  # the top left corner
+    subject = (np.abs(left - background).max(-1) > 12) | (np.abs(right - background).max(-1) > 12)
     stats = {"mean_abs_diff_all": float(diff.mean()), "mean_abs_diff_objects": float(diff[subject].mean()),
              "p99_abs_diff_objects": float(np.percentile(diff[subject].max(-1), 99)),
              "max_abs_diff": float(diff.max()), "object_pixels": int(subject.sum()),
