@@ -30,8 +30,8 @@ def pixels_of(image):
     return buf.reshape(h, w, 4)
 
 
-def add_sphere(scene, name="Sphere"):
-    bpy.ops.mesh.primitive_uv_sphere_add(segments=16, ring_count=8, radius=1.0)
+def add_sphere(scene, name="Sphere", segments=16, rings=8):
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=segments, ring_count=rings, radius=1.0)
     ob = bpy.context.active_object
     ob.name = name
     bpy.ops.object.shade_smooth()
@@ -152,7 +152,7 @@ def test_bad_input_is_reported_and_changes_nothing(scene):
     assert not bpy.ops.object.rotkit_bake_orientation_map.poll()
 
 
-def _emit_bake(ob, source, output, size):
+def _emit_bake(ob, source, output, size, tangent_space=False):
     """Cycles' Emit bake of 0.5 * group output + 0.5 into a new float image; returns its pixels."""
     nodes_mod = addon_module("features.orientation_map.nodes")
     mat = nodes_mod.new_material("decode")
@@ -161,7 +161,7 @@ def _emit_bake(ob, source, output, size):
         nt.nodes.remove(node)
     tex = nodes_mod.texel_node(nt.nodes, source, interpolation="Closest")
     group = nt.nodes.new("ShaderNodeGroup")
-    group.node_tree = nodes_mod.orientation_map_group()
+    group.node_tree = nodes_mod.build_tangent_group() if tangent_space else nodes_mod.orientation_map_group()
     nt.links.new(tex.outputs["Color"], group.inputs["Color"])
     nt.links.new(tex.outputs["Alpha"], group.inputs["Alpha"])
     half = nt.nodes.new("ShaderNodeVectorMath")
@@ -232,3 +232,57 @@ def test_principled_bsdf_takes_the_decoded_normal_and_tangent(scene):
     linked = {(lk.from_node.name, lk.from_socket.name, lk.to_socket.name) for lk in nt.links if lk.to_node == bsdf}
     assert (group.name, "Normal", "Normal") in linked and (group.name, "Tangent", "Tangent") in linked
     assert bsdf.inputs["Anisotropic"].default_value > 0.5
+
+
+def test_tangent_space_group_matches_the_object_space_bake(scene):
+    """A tangent-space map (frames relative to the mesh's own, from a normal map) decoded by the
+    tangent-space group in Cycles, against the numpy decode of the object-space map baked from the
+    same normal map, turned to world space."""
+    size = 64
+    ob = add_sphere(scene, segments=32, rings=16)
+    nmap = bpy.data.images.new("bumps", size, size, float_buffer=True)
+    v, u = np.mgrid[0:size, 0:size] + 0.5
+    m = np.stack([0.35 * np.sin(6 * np.pi * u / size), 0.35 * np.cos(4 * np.pi * v / size), np.ones_like(u)], -1)
+    m /= np.linalg.norm(m, axis=-1, keepdims=True)
+    nmap.pixels.foreach_set(np.concatenate([0.5 * m + 0.5, np.ones((size, size, 1))], -1).astype(np.float32).ravel())
+    for space in ("OBJECT", "TANGENT"):
+        result, out = bake(ob, width=size, height=size, margin=4, texel="FLOAT", space=space, normal_map="bumps")
+        assert result == {"FINISHED"}, out
+    rot = Quaternion((0.3, -0.5, 0.8), 0.9)
+    ob.rotation_mode = "QUATERNION"
+    ob.rotation_quaternion = rot
+    bpy.context.view_layer.update()
+    R = np.array(Matrix(ob.matrix_world).to_3x3(), dtype=np.float64)
+    t, n, _ = decode(pixels_of(bpy.data.images["Sphere_orientation_object_float"]))
+    mask, *_ = blender_frames_at_texels(ob, size, size)
+    inner = mask.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            inner &= np.roll(np.roll(mask, dy, 0), dx, 1)
+    source = bpy.data.images["Sphere_orientation_tangent_float"]
+    for output, want in (("Normal", n @ R.T), ("Tangent", t @ R.T)):
+        got = 2.0 * _emit_bake(ob, source, output, size, tangent_space=True)[..., :3].astype(np.float64) - 1.0
+        err = np.abs(got[inner] - want[inner]).max()
+        # Cycles' Normal Map node takes its own interpolated tangent, not made perpendicular to the
+        # normal as the bake's basis is: 1.7e-3 (N) and 5.6e-3 (T) here on a 32 x 16 sphere.
+        assert err < 1e-2, (output, err)
+        assert np.abs(got[inner] - (n if output == "Normal" else t)[inner]).max() > 0.3  # unrotated: far off
+
+
+def test_material_for_a_tangent_space_map_uses_the_tangent_space_group(scene):
+    ob = add_sphere(scene)
+    bake(ob, width=16, height=16, space="TANGENT")
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.object.rotkit_orientation_material,
+                                   image="Sphere_orientation_tangent_rgba8")
+    assert result == {"FINISHED"}, out
+    group = next(n for n in ob.data.materials[0].node_tree.nodes if n.type == "GROUP")
+    assert group.node_tree.name.startswith("Orientation Map (Tangent Space)")
+    maps = [n for n in group.node_tree.nodes if n.type == "NORMAL_MAP"]
+    assert len(maps) == 2 and all(n.space == "TANGENT" and n.uv_map == "UVMap" for n in maps)
+    # a mesh without that UV map is refused, and keeps its material
+    ob.data.uv_layers.active.name = "Other"
+    before = ob.data.materials[0]
+    result, out = operator_reports(bpy.ops.object.rotkit_orientation_material,
+                                   image="Sphere_orientation_tangent_rgba8")
+    assert "does not have" in out and ob.data.materials[0] == before

@@ -63,19 +63,18 @@ def _to_world(nodes, links, vec, kind):
     return _vmath(nodes, "NORMALIZE", node.outputs[0], links=links)
 
 
-def build_group(name: str = GROUP_NAME):
-    """A new shader node group `name`: inputs Color, Alpha (an orientation-map texel, object space);
-    outputs Normal, Tangent (world space, unit), Object Normal, Object Tangent, Sign (-1 mirrored)."""
+def _new_group(name, outputs):
     ng = bpy.data.node_groups.new(name, "ShaderNodeTree")
     ng.interface.new_socket("Color", in_out="INPUT", socket_type="NodeSocketColor")
     alpha = ng.interface.new_socket("Alpha", in_out="INPUT", socket_type="NodeSocketFloat")
     alpha.default_value = 1.0
-    for out, kind in (("Normal", "Vector"), ("Tangent", "Vector"), ("Object Normal", "Vector"),
-                      ("Object Tangent", "Vector"), ("Sign", "Float")):
+    for out, kind in outputs:
         ng.interface.new_socket(out, in_out="OUTPUT", socket_type=f"NodeSocket{kind}")
-    nodes, links = ng.nodes, ng.links
-    gin = nodes.new("NodeGroupInput")
-    gout = nodes.new("NodeGroupOutput")
+    return ng, ng.nodes.new("NodeGroupInput"), ng.nodes.new("NodeGroupOutput")
+
+
+def _decode(nodes, links, gin):
+    """(R(q) X, R(q) Z, w) of the texel on the group input (not normalized: R(q) of a unit q)."""
     v = _vmath(nodes, "MULTIPLY_ADD", gin.outputs["Color"], (2.0, 2.0, 2.0), (-1.0, -1.0, -1.0), links=links)
     w = _math(nodes, "MULTIPLY_ADD", gin.outputs["Alpha"], 2.0, -1.0, links=links)
     vv = _vmath(nodes, "DOT_PRODUCT", v, v, links=links, value=True)
@@ -83,13 +82,43 @@ def build_group(name: str = GROUP_NAME):
     inv = _math(nodes, "INVERSE_SQRT", _math(nodes, "ADD", vv, ww, links=links), links=links)
     vn = _vmath(nodes, "SCALE", v, scale=inv, links=links)
     two_w = _math(nodes, "MULTIPLY", _math(nodes, "MULTIPLY", w, inv, links=links), 2.0, links=links)
-    tangent = _rotate_axis(nodes, links, vn, two_w, (1.0, 0.0, 0.0))
-    normal = _rotate_axis(nodes, links, vn, two_w, (0.0, 0.0, 1.0))
+    return _rotate_axis(nodes, links, vn, two_w, (1.0, 0.0, 0.0)), _rotate_axis(nodes, links, vn, two_w,
+                                                                                (0.0, 0.0, 1.0)), w
+
+
+def build_group(name: str = GROUP_NAME):
+    """A new shader node group `name`: inputs Color, Alpha (an orientation-map texel, object space);
+    outputs Normal, Tangent (world space, unit), Object Normal, Object Tangent, Sign (-1 mirrored)."""
+    ng, gin, gout = _new_group(name, (("Normal", "Vector"), ("Tangent", "Vector"), ("Object Normal", "Vector"),
+                                      ("Object Tangent", "Vector"), ("Sign", "Float")))
+    nodes, links = ng.nodes, ng.links
+    tangent, normal, w = _decode(nodes, links, gin)
     links.new(_to_world(nodes, links, normal, "NORMAL"), gout.inputs["Normal"])
     links.new(_to_world(nodes, links, tangent, "VECTOR"), gout.inputs["Tangent"])
     links.new(_vmath(nodes, "NORMALIZE", normal, links=links), gout.inputs["Object Normal"])
     links.new(_vmath(nodes, "NORMALIZE", tangent, links=links), gout.inputs["Object Tangent"])
     links.new(_math(nodes, "SIGN", w, links=links), gout.inputs["Sign"])
+    _arrange(ng)
+    return ng
+
+
+TANGENT_GROUP_NAME = "Orientation Map (Tangent Space)"
+
+
+def build_tangent_group(name: str = TANGENT_GROUP_NAME, uv_map: str = ""):
+    """A new shader node group for tangent-space maps: the decoded frame's N and T, given in the
+    mesh's own (T, B, N), turned to world space by two Normal Map nodes (tangent space, `uv_map`,
+    '' = the active one), which apply the mesh's bitangent sign: normalize(c.x T + c.y B + c.z N)."""
+    ng, gin, gout = _new_group(name, (("Normal", "Vector"), ("Tangent", "Vector")))
+    nodes, links = ng.nodes, ng.links
+    tangent, normal, _w = _decode(nodes, links, gin)
+    for vec, out in ((normal, "Normal"), (tangent, "Tangent")):
+        colour = _vmath(nodes, "MULTIPLY_ADD", vec, (0.5, 0.5, 0.5), (0.5, 0.5, 0.5), links=links)
+        nmap = nodes.new("ShaderNodeNormalMap")
+        nmap.space = "TANGENT"
+        nmap.uv_map = uv_map
+        links.new(colour, nmap.inputs["Color"])
+        links.new(nmap.outputs["Normal"], gout.inputs[out])
     _arrange(ng)
     return ng
 
@@ -150,15 +179,19 @@ def new_material(name):
 
 
 def orientation_material(name, image, *, anisotropic=0.8, roughness=0.3, base_color=(0.8, 0.8, 0.8, 1.0),
-                         interpolation="Linear"):
+                         interpolation="Linear", tangent_space_uv_map=None):
     """A material whose Principled BSDF takes Normal and Tangent from the orientation map `image`
-    (anisotropic specular along T, diffuse by N)."""
+    (anisotropic specular along T, diffuse by N). tangent_space_uv_map: the map is tangent space,
+    decoded by the tangent-space group on that UV map's tangents ('' the active one)."""
     mat = new_material(name)
     nodes, links = mat.node_tree.nodes, mat.node_tree.links
     bsdf = next(n for n in nodes if n.type == "BSDF_PRINCIPLED")
     tex = texel_node(nodes, image, interpolation)
     group = nodes.new("ShaderNodeGroup")
-    group.node_tree = orientation_map_group()
+    if tangent_space_uv_map is None:
+        group.node_tree = orientation_map_group()
+    else:
+        group.node_tree = build_tangent_group(uv_map=tangent_space_uv_map)
     links.new(tex.outputs["Color"], group.inputs["Color"])
     links.new(tex.outputs["Alpha"], group.inputs["Alpha"])
     links.new(group.outputs["Normal"], bsdf.inputs["Normal"])

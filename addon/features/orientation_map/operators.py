@@ -89,7 +89,7 @@ class ROTKIT_OT_orientation_material(bpy.types.Operator):
     bl_label = "Add Orientation Map Material"
     bl_options = {"REGISTER", "UNDO"}
 
-    image: StringProperty(name="Image", default="", description="The orientation map (object space)")
+    image: StringProperty(name="Image", default="", description="The orientation map (object or tangent space)")
 
     @classmethod
     def poll(cls, context):
@@ -103,11 +103,14 @@ class ROTKIT_OT_orientation_material(bpy.types.Operator):
         if image is None:
             self.report({"ERROR"}, f"{ob.name}: there is no image named '{self.image}'")
             return {"CANCELLED"}
-        if image.get("rotkit_space", "OBJECT") != "OBJECT":
-            self.report({"ERROR"}, f"{ob.name}: '{image.name}' is a tangent-space orientation map; the "
-                                   "material decodes object-space maps")
-            return {"CANCELLED"}
-        mat = nodes.orientation_material(f"{ob.name}_orientation", image)
+        uv_map = None
+        if image.get("rotkit_space", "OBJECT") == "TANGENT":
+            uv_map = image.get("rotkit_uv_map", "")
+            if uv_map and uv_map not in ob.data.uv_layers:
+                self.report({"ERROR"}, f"{ob.name}: '{image.name}' is a tangent-space map of UV map '{uv_map}', "
+                                       "which this mesh does not have")
+                return {"CANCELLED"}
+        mat = nodes.orientation_material(f"{ob.name}_orientation", image, tangent_space_uv_map=uv_map)
         ob.data.materials.clear()
         ob.data.materials.append(mat)
         self.report({"INFO"}, f"{ob.name}: material '{mat.name}' decodes '{image.name}'")
