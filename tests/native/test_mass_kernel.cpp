@@ -5,6 +5,7 @@
 #include "geometry/mass_kernel.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -166,8 +167,8 @@ Entries plain_entries(const I* t) {
 }
 
 template <class I>
-void check_fused_kernel() {
-  const detail::FusedKernel<I> fused = detail::fused_kernel<I>();
+void check_fused_kernel(const char* name, detail::FusedKernel<I> fused) {
+  SCOPED_TRACE(std::string(name) + (sizeof(I) == 4 ? " int32" : " int64"));
   ASSERT_NE(fused, nullptr);
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -233,11 +234,56 @@ void check_fused_kernel() {
   }
 }
 
-TEST(FusedKernel, MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
-  if (!detail::fused_kernel<std::int64_t>())
-    GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
-  check_fused_kernel<std::int32_t>();
-  check_fused_kernel<std::int64_t>();
+// The fused kernels of one instruction set, for both index types.
+template <class Fn32, class Fn64>
+void check_fused_isa(const char* name, Fn32 f32, Fn64 f64) {
+  check_fused_kernel<std::int32_t>(name, f32);
+  check_fused_kernel<std::int64_t>(name, f64);
+}
+
+bool cpu_runs(const char* isa) {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (std::string(isa) == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (std::string(isa) == "avx512")
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("fma");
+#endif
+  return std::string(isa) == "sse2";
+}
+
+TEST(FusedKernel, Sse2MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
+  check_fused_isa("sse2", static_cast<detail::FusedKernel<std::int32_t>>(detail::fused_block_sse2),
+                  static_cast<detail::FusedKernel<std::int64_t>>(detail::fused_block_sse2));
+}
+
+TEST(FusedKernel, Avx2MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
+  if (!cpu_runs("avx2")) GTEST_SKIP() << "skipped: this CPU has no AVX2 + FMA, so the AVX2 kernel cannot run here";
+  check_fused_isa("avx2", static_cast<detail::FusedKernel<std::int32_t>>(detail::fused_block_avx2),
+                  static_cast<detail::FusedKernel<std::int64_t>>(detail::fused_block_avx2));
+}
+
+TEST(FusedKernel, Avx512MatchesThePlainIntegralsAndEntriesForBothIndexTypes) {
+  if (!cpu_runs("avx512"))
+    GTEST_SKIP() << "skipped: this CPU has no AVX-512 F + DQ + VL, so the AVX-512 kernel cannot run here";
+  check_fused_isa("avx512", static_cast<detail::FusedKernel<std::int32_t>>(detail::fused_block_avx512),
+                  static_cast<detail::FusedKernel<std::int64_t>>(detail::fused_block_avx512));
+}
+
+TEST(FusedKernel, TheDispatchedOnesAreThoseOfTheChosenInstructionSet) {
+  const std::string isa = detail::mass_kernel_name();
+  const auto f64 = detail::fused_kernel<std::int64_t>();
+  const auto f32 = detail::fused_kernel<std::int32_t>();
+  using F64 = detail::FusedKernel<std::int64_t>;
+  using F32 = detail::FusedKernel<std::int32_t>;
+  const F64 want64 = isa == "avx512" ? static_cast<F64>(detail::fused_block_avx512)
+                     : isa == "avx2" ? static_cast<F64>(detail::fused_block_avx2)
+                                     : static_cast<F64>(detail::fused_block_sse2);
+  const F32 want32 = isa == "avx512" ? static_cast<F32>(detail::fused_block_avx512)
+                     : isa == "avx2" ? static_cast<F32>(detail::fused_block_avx2)
+                                     : static_cast<F32>(detail::fused_block_sse2);
+  EXPECT_EQ(f64, want64) << isa;
+  EXPECT_EQ(f32, want32) << isa;
 }
 
 TEST(BoxKernel, EveryInstructionSetFindsTheBoxAndEveryNonFiniteCoordinate) {
@@ -523,8 +569,7 @@ TEST(MassProperties, CoordinatesTooLargeToIntegrateAreAnErrorNotGarbage) {
 }
 
 TEST(MassProperties, FusedAndCopyingSweepsGiveTheSameResults) {
-  if (!detail::fused_kernel<std::int64_t>())
-    GTEST_SKIP() << "no fused kernel on this CPU (it needs AVX-512)";
+  ASSERT_NE(detail::fused_kernel<std::int64_t>(), nullptr) << "every instruction set has a fused kernel";
   // Two threads, parts whose blocks end off a multiple of 8 (a few triangles
   // cut), with defects (holes, flips, repeated indices) and a vertex whose
   // entries spill; int32 and int64 indices.
@@ -577,6 +622,11 @@ TEST(MassKernelDispatch, PicksTheWidestKernelsThisCpuRuns) {
   else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
     want = "avx2";
 #endif
+  // ROTKIT_MASS_ISA caps the choice (tests/native/CMakeLists.txt runs the sweep's tests again under sse2).
+  if (const char* cap = std::getenv("ROTKIT_MASS_ISA")) {
+    if (std::string(cap) == "sse2") want = "sse2";
+    if (std::string(cap) == "avx2" && want == "avx512") want = "avx2";
+  }
   EXPECT_EQ(detail::mass_kernel_name(), want);
   const detail::MassKernel mass = want == "avx512" ? detail::mass_block_avx512
                                   : want == "avx2" ? detail::mass_block_avx2
@@ -590,9 +640,9 @@ TEST(MassKernelDispatch, PicksTheWidestKernelsThisCpuRuns) {
   EXPECT_EQ(detail::mass_kernel(), mass);
   EXPECT_EQ(detail::edge_kernel(), edge);
   EXPECT_EQ(detail::box_kernel(), box);
-  // The fused kernels only with AVX-512, and only while enabled.
-  EXPECT_EQ(detail::fused_kernel<std::int32_t>() != nullptr, want == "avx512");
-  EXPECT_EQ(detail::fused_kernel<std::int64_t>() != nullptr, want == "avx512");
+  // The fused kernels on every instruction set, while enabled.
+  EXPECT_NE(detail::fused_kernel<std::int32_t>(), nullptr);
+  EXPECT_NE(detail::fused_kernel<std::int64_t>(), nullptr);
   detail::set_fused_kernels(false);
   EXPECT_EQ(detail::fused_kernel<std::int64_t>(), nullptr);
   detail::set_fused_kernels(true);

@@ -83,6 +83,14 @@ struct EdgeEntries {
 template <class I>
 using FusedKernel = bool (*)(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in,
                              bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_sse2(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_sse2(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent);
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent);
 bool fused_block_avx512(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
                         bool shell, MassBlockOut& out, EdgeEntries* ent);
 bool fused_block_avx512(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
@@ -95,12 +103,14 @@ void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, 
 void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite);
 
 // The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512): mass_kernel_dispatch.cpp.
+// The environment variable ROTKIT_MASS_ISA = sse2 or avx2, read once, caps
+// the choice (benchmarks and tests of the narrower paths on a wider CPU).
 MassKernel mass_kernel();
 EdgeKernel edge_kernel();
 BoxKernel box_kernel();
-// The fused kernel for this index type, or null where there is none (no
-// AVX-512, or turned off): then the sweep copies each block (gather_and_file)
-// for mass_kernel().
+// The fused kernel for this index type and the chosen instruction set (SSE2,
+// AVX2 or AVX-512), or null while turned off (set_fused_kernels): then the
+// sweep copies each block (gather_and_file) for mass_kernel().
 template <class I>
 FusedKernel<I> fused_kernel();  // for std::int32_t and std::int64_t
 // Tests: whether the sweep may use the fused kernels (default true), to run

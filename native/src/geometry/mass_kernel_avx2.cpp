@@ -1,4 +1,4 @@
-// The mass and edge kernels for AVX2 + FMA (four double lanes, eight 32-bit); this file alone is compiled
+// The mass, edge, box and fused kernels for AVX2 + FMA (four double lanes, eight 32-bit); this file alone is compiled
 // with -mavx2 -mfma (native/CMakeLists.txt) and runs only where the CPU has them.
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -37,10 +37,39 @@ struct OpsAvx2 {
   static unsigned mask32(S m) {
     return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(reinterpret_cast<__m256i>(m))));
   }
+  // The corners of 4 triangles t[0..12) from V, one triangle per lane:
+  // p[3 c + j] = coordinate j of corner c. Each vertex is read as its (x, y)
+  // pair and its z (never past its three doubles); lanes 0, 2 and 1, 3 are
+  // paired in the two 128-bit halves, and one unpack per coordinate makes the
+  // lanes 0 1 2 3.
+  template <class I>
+  [[gnu::always_inline]] static void corners(const double* Vx, const I* t, V* p) {
+    for (int c = 0; c < 3; ++c) {
+      const double* q0 = vertex_at(Vx, t[c]);
+      const double* q1 = vertex_at(Vx, t[3 + c]);
+      const double* q2 = vertex_at(Vx, t[6 + c]);
+      const double* q3 = vertex_at(Vx, t[9 + c]);
+      const V xy02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(q0)), _mm_loadu_pd(q2), 1);
+      const V xy13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(q1)), _mm_loadu_pd(q3), 1);
+      const V z02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_sd(q0 + 2)), _mm_load_sd(q2 + 2), 1);
+      const V z13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_sd(q1 + 2)), _mm_load_sd(q3 + 2), 1);
+      p[3 * c] = _mm256_unpacklo_pd(xy02, xy13);
+      p[3 * c + 1] = _mm256_unpackhi_pd(xy02, xy13);
+      p[3 * c + 2] = _mm256_unpacklo_pd(z02, z13);
+    }
+  }
 };
 
 }  // namespace
 
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block<OpsAvx2>(V, nv, tb, n, in, shell, out, ent);
+}
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block<OpsAvx2>(V, nv, tb, n, in, shell, out, ent);
+}
 void mass_block_avx2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsAvx2>(in, shell, out); }
 void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
   box_scan_body<4>(V, v0, v1, lo, hi, finite);  // twelve doubles: three AVX2 registers a value

@@ -93,7 +93,7 @@ template <class I>
 // gather_and_file does it one triangle at a time, then the corners and the
 // integrals (add_triangles).
 template <bool kShell, bool kScaled, class I>
-bool fused_body(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, MassBlockOut& out,
+bool fused_body512(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, MassBlockOut& out,
                 EdgeEntries* ent) {
   LaneSums<OpsAvx512> s;
   const __m512i last = _mm512_set1_epi64(static_cast<long long>(nv - 1));
@@ -131,24 +131,24 @@ bool fused_body(const double* V, std::size_t nv, const I* tb, std::size_t n, con
 }
 
 template <class I>
-bool fused_block(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, bool shell,
+bool fused_block512(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, bool shell,
                  MassBlockOut& out, EdgeEntries* ent) {
   if (shell)
-    return in.scale == 1.0 ? fused_body<true, false>(V, nv, tb, n, in, out, ent)
-                           : fused_body<true, true>(V, nv, tb, n, in, out, ent);
-  return in.scale == 1.0 ? fused_body<false, false>(V, nv, tb, n, in, out, ent)
-                         : fused_body<false, true>(V, nv, tb, n, in, out, ent);
+    return in.scale == 1.0 ? fused_body512<true, false>(V, nv, tb, n, in, out, ent)
+                           : fused_body512<true, true>(V, nv, tb, n, in, out, ent);
+  return in.scale == 1.0 ? fused_body512<false, false>(V, nv, tb, n, in, out, ent)
+                         : fused_body512<false, true>(V, nv, tb, n, in, out, ent);
 }
 
 }  // namespace
 
 bool fused_block_avx512(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
                         bool shell, MassBlockOut& out, EdgeEntries* ent) {
-  return fused_block(V, nv, tb, n, in, shell, out, ent);
+  return fused_block512(V, nv, tb, n, in, shell, out, ent);
 }
 bool fused_block_avx512(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
                         bool shell, MassBlockOut& out, EdgeEntries* ent) {
-  return fused_block(V, nv, tb, n, in, shell, out, ent);
+  return fused_block512(V, nv, tb, n, in, shell, out, ent);
 }
 void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
   box_scan_body<8>(V, v0, v1, lo, hi, finite);  // 24 doubles: three AVX-512 registers a value

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "mass_kernel.hpp"
 
@@ -100,6 +101,77 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
     add_triangles<Ops, kShell, kScaled>(p, live, in.ref, in.scale, s);
   }
   s.finish(out);
+}
+
+// A fused kernel (mass_kernel.hpp) over Ops: first one pass over the block's
+// indices -- each triangle's sorted (lo < mi < hi, as unsigned: a negative
+// one becomes huge, branch-free, as gather_and_file in mass_properties.cpp
+// does it), the range check on hi and, with ent, the edge entries -- then,
+// with every index known good and the indices in cache, the corners straight
+// from V, Ops::width triangles a step (Ops::corners), into add_triangles. No
+// copy of the corners between. n is a multiple of 8 (so of the width).
+template <class Ops, bool kShell, bool kScaled, class I>
+bool fused_body(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, MassBlockOut& out,
+                EdgeEntries* ent) {
+  using U = std::make_unsigned_t<I>;
+  using Vec = typename Ops::V;
+  constexpr std::size_t W = Ops::width;
+  const U last = static_cast<U>(nv - 1);
+  if (ent) {
+    bool bad = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
+      const bool s1 = ua > ub;
+      U lo = s1 ? ub : ua, mi = s1 ? ua : ub;
+      const bool s2 = mi > uc;
+      const U hi = s2 ? mi : uc;
+      mi = s2 ? uc : mi;
+      const bool s3 = lo > mi;
+      const U t = s3 ? mi : lo;
+      mi = s3 ? lo : mi;
+      lo = t;
+      bad |= hi > last;
+      const std::uint32_t par = static_cast<std::uint32_t>(s1 ^ s2 ^ s3);
+      const std::uint32_t m2 = static_cast<std::uint32_t>(mi) << 1, h2 = static_cast<std::uint32_t>(hi) << 1;
+      const bool repeated = lo == mi || mi == hi;
+      ent->lo[k] = repeated ? 0xFFFFFFFFu : static_cast<std::uint32_t>(lo);
+      ent->mi[k] = static_cast<std::uint32_t>(mi);
+      ent->e2[k] = h2 | par;
+      ent->e01[k] = static_cast<std::uint64_t>(m2 | par) | static_cast<std::uint64_t>(h2 | (par ^ 1u)) << 32;
+    }
+    if (bad) return false;
+  } else {
+    U top = 0;
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      const U x = static_cast<U>(tb[i]);
+      top = x > top ? x : top;
+    }
+    if (top > last) return false;
+  }
+  LaneSums<Ops> s;
+  for (std::size_t k = 0; k < n; k += W) {
+    Vec p[9];
+    Ops::corners(V, tb + 3 * k, p);
+    add_triangles<Ops, kShell, kScaled>(p, (1u << W) - 1u, in.ref, in.scale, s);
+  }
+  s.finish(out);
+  return true;
+}
+
+template <class Ops, class I>
+bool fused_block(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, bool shell,
+                 MassBlockOut& out, EdgeEntries* ent) {
+  if (shell)
+    return in.scale == 1.0 ? fused_body<Ops, true, false>(V, nv, tb, n, in, out, ent)
+                           : fused_body<Ops, true, true>(V, nv, tb, n, in, out, ent);
+  return in.scale == 1.0 ? fused_body<Ops, false, false>(V, nv, tb, n, in, out, ent)
+                         : fused_body<Ops, false, true>(V, nv, tb, n, in, out, ent);
+}
+
+// The vertex an index names (checked in range before).
+template <class I>
+inline const double* vertex_at(const double* V, I i) {
+  return V + 3 * static_cast<std::size_t>(static_cast<std::make_unsigned_t<I>>(i));
 }
 
 // The vertices' bounding box over [v0, v1) (v0 < v1) and whether every

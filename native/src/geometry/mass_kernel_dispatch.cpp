@@ -2,11 +2,13 @@
 // CPU runs (once, on first use), and so which of mass_kernel_<isa>.cpp's
 // kernels the sweep calls. Compiled for the x86-64 baseline like the rest of
 // the core; only the kernels themselves are built with -mavx2 / -mavx512*.
-// A new kernel (say a fused AVX2 one) is declared in mass_kernel.hpp, defined
+// A new kernel is declared in mass_kernel.hpp, defined
 // in its mass_kernel_<isa>.cpp and chosen here.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 
 #include "mass_kernel.hpp"
 
@@ -40,8 +42,17 @@ Isa choose() {
   return Isa::sse2;
 }
 
+// The CPU's choice, capped by ROTKIT_MASS_ISA (sse2 or avx2; anything else: no cap).
+Isa capped(Isa i) {
+  const char* cap = std::getenv("ROTKIT_MASS_ISA");
+  if (!cap) return i;
+  if (std::strcmp(cap, "sse2") == 0) return Isa::sse2;
+  if (std::strcmp(cap, "avx2") == 0 && i == Isa::avx512) return Isa::avx2;
+  return i;
+}
+
 Isa isa() {
-  static const Isa i = choose();
+  static const Isa i = capped(choose());
   return i;
 }
 
@@ -69,9 +80,12 @@ void set_fused_kernels(bool enabled) { fused_enabled = enabled; }
 template <class I>
 FusedKernel<I> fused_kernel() {
 #if defined(__x86_64__)
-  if (isa() == Isa::avx512 && fused_enabled) return fused_block_avx512;  // the overload for I
+  if (!fused_enabled) return nullptr;
+  const Isa i = isa();
+  if (i == Isa::avx512) return fused_block_avx512;  // the overload for I
+  if (i == Isa::avx2) return fused_block_avx2;
 #endif
-  return nullptr;
+  return fused_enabled ? static_cast<FusedKernel<I>>(fused_block_sse2) : nullptr;
 }
 template FusedKernel<std::int32_t> fused_kernel<std::int32_t>();
 template FusedKernel<std::int64_t> fused_kernel<std::int64_t>();
@@ -95,6 +109,22 @@ std::size_t edge_check_avx2(const EdgeCheckIn& in, std::uint32_t* flagged) {
 }
 std::size_t edge_check_avx512(const EdgeCheckIn& in, std::uint32_t* flagged) {
   return edge_check_sse2(in, flagged);
+}
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block_sse2(V, nv, tb, n, in, shell, out, ent);
+}
+bool fused_block_avx2(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block_sse2(V, nv, tb, n, in, shell, out, ent);
+}
+bool fused_block_avx512(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                        bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block_sse2(V, nv, tb, n, in, shell, out, ent);
+}
+bool fused_block_avx512(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                        bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block_sse2(V, nv, tb, n, in, shell, out, ent);
 }
 void box_scan_avx2(const double* V, std::size_t v0, std::size_t v1, double* lo, double* hi, bool* finite) {
   box_scan_sse2(V, v0, v1, lo, hi, finite);

@@ -1,4 +1,4 @@
-// The mass, edge and box kernels for the x86-64 baseline (SSE2, two double
+// The mass, edge, box and fused kernels for the x86-64 baseline (SSE2, two double
 // lanes, four 32-bit). Elsewhere: one lane, plain doubles. Which kernels run is
 // chosen in mass_kernel_dispatch.cpp.
 #include <cmath>
@@ -41,6 +41,18 @@ struct OpsSse2 {
   static unsigned mask32(S m) {
     return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(reinterpret_cast<__m128i>(m))));
   }
+  // The corners of 2 triangles t[0..6) from V (see OpsAvx2::corners).
+  template <class I>
+  [[gnu::always_inline]] static void corners(const double* Vx, const I* t, V* p) {
+    for (int c = 0; c < 3; ++c) {
+      const double* q0 = vertex_at(Vx, t[c]);
+      const double* q1 = vertex_at(Vx, t[3 + c]);
+      const V a = _mm_loadu_pd(q0), b = _mm_loadu_pd(q1);
+      p[3 * c] = _mm_unpacklo_pd(a, b);
+      p[3 * c + 1] = _mm_unpackhi_pd(a, b);
+      p[3 * c + 2] = _mm_loadh_pd(_mm_load_sd(q0 + 2), q1 + 2);
+    }
+  }
 };
 using OpsBase = OpsSse2;
 #else
@@ -64,11 +76,24 @@ struct OpsScalar {
   static constexpr std::size_t lanes32 = 4;
   static U gather32(const std::uint32_t* base, U idx, S live) { return gather32_lanes<OpsScalar>(base, idx, live); }
   static unsigned mask32(S m) { return mask32_lanes<OpsScalar>(m); }
+  template <class I>
+  static void corners(const double* Vx, const I* t, V* p) {
+    for (int j = 0; j < 9; ++j) p[j] = vertex_at(Vx, t[j / 3])[j % 3];
+  }
 };
 using OpsBase = OpsScalar;
 #endif
 
 }  // namespace
+
+bool fused_block_sse2(const double* V, std::size_t nv, const std::int32_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block<OpsBase>(V, nv, tb, n, in, shell, out, ent);
+}
+bool fused_block_sse2(const double* V, std::size_t nv, const std::int64_t* tb, std::size_t n, const MassBlockIn& in,
+                      bool shell, MassBlockOut& out, EdgeEntries* ent) {
+  return fused_block<OpsBase>(V, nv, tb, n, in, shell, out, ent);
+}
 
 void mass_block_sse2(const MassBlockIn& in, bool shell, MassBlockOut& out) { mass_block<OpsBase>(in, shell, out); }
 

@@ -200,7 +200,7 @@ void file_entries(const detail::EdgeEntries& ent, std::size_t n, Part& p) {
   }
 }
 
-// The sweep over one part, block by block. With a fused kernel (AVX-512):
+// The sweep over one part, block by block. With a fused kernel (every ISA; off only in tests):
 // the block's leading multiple of 8 triangles straight from the arrays, its
 // edge entries filed after (file_entries). Otherwise, and for the rest of a
 // block: the range check, the gather of the block into a structure-of-arrays
