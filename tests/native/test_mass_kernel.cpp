@@ -448,8 +448,11 @@ TEST(EdgeKernel, EveryInstructionSetPassesExactlyTheValidVertices) {
   constexpr std::size_t K = detail::kEdgeSlots;
   std::mt19937_64 rng(5);
   const std::size_t nv = 3001;
-  for (int parts : {1, 2}) {
-    std::vector<std::uint32_t> slots(2 * K * nv, 0xDEADBEEFu), count0(nv), count1(nv);
+  // parts 3: two parts, each vertex's entries all in one of them (AVX2 loads
+  // such runs as rows rather than gathering them).
+  for (int parts : {1, 2, 3}) {
+    // Unused slots hold garbage: large, or (parts 3) zero, which sorts before every entry.
+    std::vector<std::uint32_t> slots(2 * K * nv, parts == 3 ? 0u : 0xDEADBEEFu), count0(nv), count1(nv);
     std::vector<std::vector<std::uint32_t>> all(nv);
     for (std::size_t v = 0; v < nv; ++v) {
       // Mostly valid vertices (0 to 5 edges, each used both ways), the rest with
@@ -468,7 +471,9 @@ TEST(EdgeKernel, EveryInstructionSetPassesExactlyTheValidVertices) {
         for (std::uint32_t u = 0; u < 5; ++u) e.insert(e.end(), {(50000 + u) << 1, (50000 + u) << 1 | 1u});
       std::shuffle(e.begin(), e.end(), rng);
       // Split between the parts (at most K each in the slots; the kernel flags more anyway).
-      const std::size_t first = parts == 1 ? e.size() : std::min<std::size_t>(rng() % (e.size() + 1), K);
+      const std::size_t first = parts == 1   ? e.size()
+                                : parts == 2 ? std::min<std::size_t>(rng() % (e.size() + 1), K)
+                                             : (rng() % 2 ? e.size() : 0);
       count0[v] = static_cast<std::uint32_t>(first);
       count1[v] = static_cast<std::uint32_t>(e.size() - first);
       for (std::size_t i = 0; i < std::min(first, K); ++i) slots[K * v + i] = e[i];
@@ -480,7 +485,7 @@ TEST(EdgeKernel, EveryInstructionSetPassesExactlyTheValidVertices) {
       in.slots = slots.data();
       in.stride = K * nv;
       in.count0 = count0.data();
-      in.count1 = parts == 2 ? count1.data() : nullptr;
+      in.count1 = parts >= 2 ? count1.data() : nullptr;
       in.v0 = v0;
       in.v1 = nv;
       for (const auto& [name, kernel] : kernels) {

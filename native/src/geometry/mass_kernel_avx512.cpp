@@ -32,6 +32,7 @@ struct OpsAvx512 {
   static double hmax(V v) { return lanes_max<OpsAvx512>(v); }
   typedef std::uint32_t U __attribute__((vector_size(64)));
   typedef std::int32_t S __attribute__((vector_size(64)));
+  static constexpr bool kRows = false;  // the edge check gathers (no row loads)
   static constexpr std::size_t lanes32 = 16;
   static U gather32(const std::uint32_t* base, U idx, S live) {
     const __mmask16 m = _mm512_test_epi32_mask(reinterpret_cast<__m512i>(live), reinterpret_cast<__m512i>(live));

@@ -103,51 +103,58 @@ void mass_block_body(const MassBlockIn& in, MassBlockOut& out) {
   s.finish(out);
 }
 
+// The index pass of a fused kernel, one triangle at a time: each triangle's
+// indices sorted (lo < mi < hi, as unsigned: a negative one becomes huge,
+// branch-free, as gather_and_file in mass_properties.cpp does it), the range
+// check on hi and, with ent, the edge entries. False at an index out of range.
+template <class I>
+bool index_pass_scalar(const I* tb, std::size_t n, std::size_t nv, EdgeEntries* ent) {
+  using U = std::make_unsigned_t<I>;
+  const U last = static_cast<U>(nv - 1);
+  if (!ent) {
+    U top = 0;
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      const U x = static_cast<U>(tb[i]);
+      top = x > top ? x : top;
+    }
+    return top <= last;
+  }
+  bool bad = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
+    const bool s1 = ua > ub;
+    U lo = s1 ? ub : ua, mi = s1 ? ua : ub;
+    const bool s2 = mi > uc;
+    const U hi = s2 ? mi : uc;
+    mi = s2 ? uc : mi;
+    const bool s3 = lo > mi;
+    const U t = s3 ? mi : lo;
+    mi = s3 ? lo : mi;
+    lo = t;
+    bad |= hi > last;
+    const std::uint32_t par = static_cast<std::uint32_t>(s1 ^ s2 ^ s3);
+    const std::uint32_t m2 = static_cast<std::uint32_t>(mi) << 1, h2 = static_cast<std::uint32_t>(hi) << 1;
+    const bool repeated = lo == mi || mi == hi;
+    ent->lo[k] = repeated ? 0xFFFFFFFFu : static_cast<std::uint32_t>(lo);
+    ent->mi[k] = static_cast<std::uint32_t>(mi);
+    ent->e2[k] = h2 | par;
+    ent->e01[k] = static_cast<std::uint64_t>(m2 | par) | static_cast<std::uint64_t>(h2 | (par ^ 1u)) << 32;
+  }
+  return !bad;
+}
+
 // A fused kernel (mass_kernel.hpp) over Ops: first one pass over the block's
-// indices -- each triangle's sorted (lo < mi < hi, as unsigned: a negative
-// one becomes huge, branch-free, as gather_and_file in mass_properties.cpp
-// does it), the range check on hi and, with ent, the edge entries -- then,
+// indices (Ops::index_pass: the range check and, with ent, the edge entries,
+// as index_pass_scalar gives them) -- then,
 // with every index known good and the indices in cache, the corners straight
 // from V, Ops::width triangles a step (Ops::corners), into add_triangles. No
 // copy of the corners between. n is a multiple of 8 (so of the width).
 template <class Ops, bool kShell, bool kScaled, class I>
 bool fused_body(const double* V, std::size_t nv, const I* tb, std::size_t n, const MassBlockIn& in, MassBlockOut& out,
                 EdgeEntries* ent) {
-  using U = std::make_unsigned_t<I>;
   using Vec = typename Ops::V;
   constexpr std::size_t W = Ops::width;
-  const U last = static_cast<U>(nv - 1);
-  if (ent) {
-    bool bad = false;
-    for (std::size_t k = 0; k < n; ++k) {
-      const U ua = static_cast<U>(tb[3 * k]), ub = static_cast<U>(tb[3 * k + 1]), uc = static_cast<U>(tb[3 * k + 2]);
-      const bool s1 = ua > ub;
-      U lo = s1 ? ub : ua, mi = s1 ? ua : ub;
-      const bool s2 = mi > uc;
-      const U hi = s2 ? mi : uc;
-      mi = s2 ? uc : mi;
-      const bool s3 = lo > mi;
-      const U t = s3 ? mi : lo;
-      mi = s3 ? lo : mi;
-      lo = t;
-      bad |= hi > last;
-      const std::uint32_t par = static_cast<std::uint32_t>(s1 ^ s2 ^ s3);
-      const std::uint32_t m2 = static_cast<std::uint32_t>(mi) << 1, h2 = static_cast<std::uint32_t>(hi) << 1;
-      const bool repeated = lo == mi || mi == hi;
-      ent->lo[k] = repeated ? 0xFFFFFFFFu : static_cast<std::uint32_t>(lo);
-      ent->mi[k] = static_cast<std::uint32_t>(mi);
-      ent->e2[k] = h2 | par;
-      ent->e01[k] = static_cast<std::uint64_t>(m2 | par) | static_cast<std::uint64_t>(h2 | (par ^ 1u)) << 32;
-    }
-    if (bad) return false;
-  } else {
-    U top = 0;
-    for (std::size_t i = 0; i < 3 * n; ++i) {
-      const U x = static_cast<U>(tb[i]);
-      top = x > top ? x : top;
-    }
-    if (top > last) return false;
-  }
+  if (!Ops::index_pass(tb, n, nv, ent)) return false;
   LaneSums<Ops> s;
   for (std::size_t k = 0; k < n; k += W) {
     Vec p[9];
@@ -248,11 +255,27 @@ std::size_t edge_check_body(const EdgeCheckIn& in, std::uint32_t* flagged) {
     const U k = k0 + k1;
     const U base = (lane + static_cast<std::uint32_t>(v)) * 8u;
     U x[8];
-    for (std::uint32_t j = 0; j < 8; ++j) {
-      const U jj = all(j);
-      const U idx = jj < k0 ? base + jj : base + stride + jj - k0;
-      x[j] = Ops::gather32(in.slots, idx, jj < k);
+    bool loaded = false;
+    if constexpr (Ops::kRows) {
+      // Where every vertex of the run has its entries in one part (the usual
+      // case: a part's triangles use their own vertices), each vertex's up to
+      // 8 entries are one contiguous row: 8 plain loads and a transpose, no
+      // gather; the entries past the count are masked out after.
+      if (Ops::mask32((k0 == 0u) | (k1 == 0u)) == (1u << L) - 1u) {
+        const std::uint32_t* row[L];
+        for (std::size_t i = 0; i < L; ++i)
+          row[i] = in.slots + (k0[i] == 0u && k1[i] != 0u ? in.stride : 0) + 8 * (v + i);
+        Ops::rows(row, x);
+        for (std::uint32_t j = 0; j < 8; ++j) x[j] = all(j) < k ? x[j] : all(0xFFFFFFFFu);
+        loaded = true;
+      }
     }
+    if (!loaded)
+      for (std::uint32_t j = 0; j < 8; ++j) {
+        const U jj = all(j);
+        const U idx = jj < k0 ? base + jj : base + stride + jj - k0;
+        x[j] = Ops::gather32(in.slots, idx, jj < k);
+      }
     cx(x[0], x[1]), cx(x[2], x[3]), cx(x[4], x[5]), cx(x[6], x[7]);
     cx(x[0], x[2]), cx(x[1], x[3]), cx(x[4], x[6]), cx(x[5], x[7]);
     cx(x[1], x[2]), cx(x[5], x[6]), cx(x[0], x[4]), cx(x[1], x[5]);

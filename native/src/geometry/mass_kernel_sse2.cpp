@@ -36,10 +36,15 @@ struct OpsSse2 {
   static double hmax(V v) { return lanes_max<OpsSse2>(v); }
   typedef std::uint32_t U __attribute__((vector_size(16)));
   typedef std::int32_t S __attribute__((vector_size(16)));
+  static constexpr bool kRows = false;  // the edge check gathers (no row loads)
   static constexpr std::size_t lanes32 = 4;
   static U gather32(const std::uint32_t* base, U idx, S live) { return gather32_lanes<OpsSse2>(base, idx, live); }
   static unsigned mask32(S m) {
     return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(reinterpret_cast<__m128i>(m))));
+  }
+  template <class I>
+  static bool index_pass(const I* tb, std::size_t n, std::size_t nv, EdgeEntries* ent) {
+    return index_pass_scalar(tb, n, nv, ent);
   }
   // The corners of 2 triangles t[0..6) from V (see OpsAvx2::corners).
   template <class I>
@@ -73,9 +78,14 @@ struct OpsScalar {
   static double hmax(V v) { return v; }
   typedef std::uint32_t U __attribute__((vector_size(16)));  // GCC's generic vectors
   typedef std::int32_t S __attribute__((vector_size(16)));
+  static constexpr bool kRows = false;  // the edge check gathers (no row loads)
   static constexpr std::size_t lanes32 = 4;
   static U gather32(const std::uint32_t* base, U idx, S live) { return gather32_lanes<OpsScalar>(base, idx, live); }
   static unsigned mask32(S m) { return mask32_lanes<OpsScalar>(m); }
+  template <class I>
+  static bool index_pass(const I* tb, std::size_t n, std::size_t nv, EdgeEntries* ent) {
+    return index_pass_scalar(tb, n, nv, ent);
+  }
   template <class I>
   static void corners(const double* Vx, const I* t, V* p) {
     for (int j = 0; j < 9; ++j) p[j] = vertex_at(Vx, t[j / 3])[j % 3];
