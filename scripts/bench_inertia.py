@@ -10,10 +10,16 @@
    with each triangle starting at a random corner, for information:
    9 interleaved rounds (trimesh in the first 5), each
    ratio taken within a round and its median reported, with the best time of each.
+   Also float32 positions (widened inside rotkit) and the kernels of each narrower instruction set
+   this CPU runs (ROTKIT_MASS_ISA=sse2 / avx2, each in its own process, ratios taken there).
 2. The Blender operator Compute Mass Properties end to end on the 10^6-triangle
-   torus (the same arrays as 1, as a Blender mesh), in headless Blender with the built extension installed into a
-   temporary user dir, split into copy-out (evaluated mesh -> arrays) and compute.
-Writes out/bench/inertia.json and prints it.
+   torus (the same arrays as 1, as a Blender mesh; also as 5 * 10^5 quads), in headless Blender with
+   the built extension installed into a temporary user dir, split into copy-out (evaluated mesh ->
+   arrays) and compute, with the copy-out's phases timed one by one and the kernel alone
+   (rotkit.mass_properties on the same float64 arrays, in the same process) as the peer.
+Writes out/bench/inertia.json and prints it, with a table.
+
+  .venv/bin/python scripts/bench_inertia.py [--kernel-only]
 """
 
 import inspect
@@ -97,15 +103,62 @@ bpy.context.view_layer.objects.active = ob
 ob.select_set(True)
 ob.data.calc_loop_triangles()
 n = len(ob.data.loop_triangles)
-runs = []
-for _ in range(3):
-    t = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        result = bpy.ops.object.rotkit_mass_properties(density=1.0)
-    total = time.perf_counter() - t
-    copy, compute = ops.LAST_TIMINGS[ob.name]
-    runs.append({"total_s": total, "copy_out_s": copy, "compute_s": compute, "result": sorted(result)})
-print("BENCH" + json.dumps({"triangles": n, "runs": runs, "volume": ob.rotkit.mass.volume}))
+half = len(F) // 2  # the same surface as quads: torus() lists the quads' first halves, then their second
+Q = np.concatenate([F[:half], F[half:, 2:]], 1)  # (a, b, c) + (a, c, d) -> (a, b, c, d)
+mq = bpy.data.meshes.new("TorusQuads")
+mq.vertices.add(len(V))
+mq.vertices.foreach_set("co", V.ravel().astype(np.float32))
+mq.loops.add(Q.size)
+mq.loops.foreach_set("vertex_index", Q.ravel().astype(np.int32))
+mq.polygons.add(len(Q))
+mq.polygons.foreach_set("loop_start", np.arange(0, Q.size, 4, dtype=np.int32))
+mq.update(calc_edges=True)
+oq = bpy.data.objects.new("TorusQuads", mq)
+bpy.context.scene.collection.objects.link(oq)
+import rotkit
+pkg = "bl_ext.user_default.rotation_toolkit"
+meshes = sys.modules[pkg + ".blender.meshes"]
+measure = sys.modules[pkg + ".features.inertia.measure"]
+transforms = sys.modules[pkg + ".blender.transforms"]
+V64 = np.ascontiguousarray(V, dtype=np.float64)
+F32 = F.astype(np.int32)
+out = {"triangles": n, "isa": rotkit.MASS_KERNEL_ISA}
+for obj in (ob, oq):
+    for o in bpy.context.scene.objects:
+        o.select_set(o is obj)
+    bpy.context.view_layer.objects.active = obj
+    dg = bpy.context.evaluated_depsgraph_get()
+    runs = []
+    for _ in range(5):
+        # The operator end to end, and in the same round the kernel alone on the same triangles
+        # (float64 positions, int32 indices: what a caller holding numpy arrays would pass).
+        t = time.perf_counter()
+        with contextlib.redirect_stdout(io.StringIO()):
+            result = bpy.ops.object.rotkit_mass_properties(density=1.0)
+        total = time.perf_counter() - t
+        copy, compute = ops.LAST_TIMINGS[obj.name]
+        t = time.perf_counter()
+        rotkit.mass_properties(V64, F32)
+        kernel = time.perf_counter() - t
+        # The copy-out's phases one by one (what measure.compute does).
+        ph = {}
+        t = time.perf_counter()
+        with meshes.evaluated_mesh(obj, dg) as mesh:
+            t1 = time.perf_counter(); ph["evaluated_mesh_s"] = t1 - t
+            pts = meshes.mesh_positions(mesh)
+            t2 = time.perf_counter(); ph["positions_f32_s"] = t2 - t1
+            measure._fingerprint(obj, mesh, pts, True)
+            t3 = time.perf_counter(); ph["fingerprint_s"] = t3 - t2
+            tris = meshes.mesh_triangles(mesh, pts)
+            t4 = time.perf_counter(); ph["triangles_s"] = t4 - t3
+        M = transforms.matrix_to_array(obj.matrix_world)
+        t5 = time.perf_counter()
+        rotkit.mass_properties(pts, tris, transform=M)
+        ph["mass_properties_f32_world_s"] = time.perf_counter() - t5
+        runs.append({"total_s": total, "copy_out_s": copy, "compute_s": compute, "kernel_f64_s": kernel,
+                     "total_over_kernel": total / kernel, "phases": ph, "result": sorted(result)})
+    out[obj.name] = {"faces": len(obj.data.polygons), "runs": runs, "volume": obj.rotkit.mass.volume}
+print("BENCH" + json.dumps(out))
 """
 
 
@@ -127,13 +180,57 @@ def blender_operator():
     if proc.returncode or not line:
         return {"failed": proc.stderr[-2000:]}
     data = json.loads(line[0][5:])
-    fastest = min(data["runs"], key=lambda r: r["total_s"])
-    data["best"] = fastest
-    data["target_total_s"] = 0.5
+    for name in ("Torus", "TorusQuads"):
+        runs = data[name]["runs"][1:]  # the first run pays for first-call allocations
+        ratios = sorted(r["total_over_kernel"] for r in runs)
+        totals = sorted(r["total_s"] for r in runs)
+        data[name]["median_total_over_kernel"] = ratios[len(ratios) // 2]
+        data[name]["median_total_s"] = totals[len(totals) // 2]
+        data[name]["median_phases_s"] = {
+            k: sorted(r["phases"][k] for r in runs)[len(runs) // 2] for k in runs[0]["phases"]}
+    data["targets"] = "total <= 3x the kernel (median of rounds) and < 0.05 s"
     return data
 
 
+def narrower_isas(rotkit):
+    """The kernel benchmark again under each narrower instruction set this CPU runs (own process)."""
+    order = ["sse2", "avx2", "avx512"]
+    here = rotkit.MASS_KERNEL_ISA
+    out = {}
+    for isa in order[: order.index(here)]:
+        env = dict(os.environ, ROTKIT_MASS_ISA=isa)
+        proc = subprocess.run([sys.executable, __file__, "--kernel-only"], env=env, capture_output=True, text=True,
+                              timeout=900, stdin=subprocess.DEVNULL)
+        line = [ln for ln in proc.stdout.splitlines() if ln.startswith("KERNEL")]
+        out[isa] = json.loads(line[0][6:]) if line else {"failed": proc.stderr[-2000:]}
+    return out
+
+
+def table(out):
+    rows = [("isa", "rotkit/read int64", "int32", "quad order", "float32", "trimesh/rotkit")]
+    for isa, k in [(out["isa"], out), *out.get("narrower_isas", {}).items()]:
+        if "ratios" not in k:
+            continue
+        r = k["ratios"]
+        rows.append((isa, *(f"{r[n]['median']:.2f}" for n in (
+            "rotkit_over_read_sum", "rotkit_int32_over_read_sum", "rotkit_quad_order_over_read_sum",
+            "rotkit_float32_over_read_sum")), f"{r['trimesh_over_rotkit']['median']:.1f}" if
+            "trimesh_over_rotkit" in r else "-"))
+    lines = ["  ".join(f"{c:>18}" for c in row) for row in rows]
+    b = out.get("blender_operator", {})
+    for name in ("Torus", "TorusQuads"):
+        if name not in b:
+            continue
+        d = b[name]
+        lines.append(f"Compute Mass Properties, {name} ({d['faces']} faces, isa {b['isa']}): median total "
+                     f"{d['median_total_s'] * 1e3:.1f} ms = {d['median_total_over_kernel']:.2f}x the kernel; "
+                     "phases (ms): "
+                     + ", ".join(f"{k[:-2]} {v * 1e3:.1f}" for k, v in d["median_phases_s"].items()))
+    return "\n".join(lines)
+
+
 def main():
+    kernel_only = "--kernel-only" in sys.argv
     with tempfile.TemporaryDirectory(prefix="rotkit-bench-") as tmp:
         rotkit = _import_rotkit(tmp)
         import trimesh
@@ -149,7 +246,9 @@ def main():
         # quad's first corner, so which corner is the smallest hardly varies.
         turn = np.random.default_rng(0).integers(0, 3, len(F_quads))
         F_turned = np.take_along_axis(F_quads, (np.arange(3)[None, :] + turn[:, None]) % 3, 1)
-        out = {"machine": platform.machine(), "cpus": os.cpu_count(), "triangles": len(F), "vertices": len(V)}
+        out = {"machine": platform.machine(), "cpus": os.cpu_count(), "triangles": len(F), "vertices": len(V),
+               "isa": rotkit.MASS_KERNEL_ISA}
+        V32 = V.astype(np.float32)
         r = rotkit.mass_properties(V, F)
         ref = trimesh.triangles.mass_properties(V[F])
         out["agreement"] = {
@@ -162,6 +261,7 @@ def main():
             "rotkit_shell_s": lambda: rotkit.mass_properties(V, F, mode="shell"),
             "rotkit_quad_order_s": lambda: rotkit.mass_properties(V, F_quads),
             "rotkit_turned_corners_s": lambda: rotkit.mass_properties(V, F_turned),
+            "rotkit_float32_s": lambda: rotkit.mass_properties(V32, F32),
             "read_sum_s": lambda: (V.sum(), F.sum()),
             "read_gather_sum_s": lambda: V[F].sum(),
         }
@@ -177,7 +277,7 @@ def main():
         rounds = []
         for k in range(REPEATS):
             rnd = {name: best(fn, 1) for name, fn in cases.items()}
-            if k < SLOW_ROUNDS:
+            if k < SLOW_ROUNDS and not kernel_only:
                 rnd.update({name: best(fn, 1) for name, fn in slow.items()})
             rounds.append(rnd)
         t = {name: min(r[name] for r in rounds if name in r) for name in {**cases, **slow}}
@@ -188,20 +288,27 @@ def main():
             return {"median": vals[len(vals) // 2], "range": [vals[0], vals[-1]], "rounds": len(vals)}
 
         out["ratios"] = {
-            "trimesh_over_rotkit": per_round("trimesh_s", "rotkit_int64_s"),
-            "trimesh_no_gather_over_rotkit": per_round("trimesh_no_gather_s", "rotkit_int64_s"),
+            **({} if kernel_only else {
+                "trimesh_over_rotkit": per_round("trimesh_s", "rotkit_int64_s"),
+                "trimesh_no_gather_over_rotkit": per_round("trimesh_no_gather_s", "rotkit_int64_s")}),
             "rotkit_over_read_sum": per_round("rotkit_int64_s", "read_sum_s"),
             "rotkit_int32_over_read_sum": per_round("rotkit_int32_s", "read_sum_s"),
             "rotkit_quad_order_over_read_sum": per_round("rotkit_quad_order_s", "read_sum_s"),
             "rotkit_turned_corners_over_read_sum": per_round("rotkit_turned_corners_s", "read_sum_s"),
+            "rotkit_float32_over_read_sum": per_round("rotkit_float32_s", "read_sum_s"),
             "rotkit_over_read_gather_sum": per_round("rotkit_int64_s", "read_gather_sum_s"),
             "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
         }
+        if kernel_only:
+            print("KERNEL" + json.dumps(out))
+            return
+        out["narrower_isas"] = narrower_isas(rotkit)
     out["blender_operator"] = blender_operator()
     dest = ROOT / "out" / "bench"
     dest.mkdir(parents=True, exist_ok=True)
     (dest / "inertia.json").write_text(json.dumps(out, indent=2))
     print(json.dumps(out, indent=2))
+    print(table(out))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,13 @@
 """Meshes in and out of Blender, in bulk: positions, triangles, polygons, tangents, creases.
 
-Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not.
+Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not
+(rotkit.mass_properties widens float32 itself, in one pass). Reads go through the attribute API
+(`position`, `.corner_vert`), which foreach_get copies at memory speed; `polygons.foreach_get`
+('loop_start', 'loop_total') goes item by item (~0.25 us a face), so it is read only where the
+face sizes are needed: a mesh with 3 corners per face is all triangles without it.
 """
+
+import contextlib
 
 import bpy
 import numpy as np
@@ -22,6 +28,34 @@ def mesh_positions(mesh) -> np.ndarray:
     else:
         mesh.vertices.foreach_get("co", flat)
     return flat.reshape(-1, 3)
+
+
+@contextlib.contextmanager
+def evaluated_mesh(ob, depsgraph):
+    """ob's evaluated mesh (modifiers applied) in depsgraph, to read from inside the with block:
+    the evaluated object's own data where it is a Mesh (no copy), else a temporary to_mesh()
+    (cleared after)."""
+    evaluated = ob.evaluated_get(depsgraph)
+    data = evaluated.data
+    if isinstance(data, bpy.types.Mesh):
+        yield data
+        return
+    mesh = evaluated.to_mesh()
+    try:
+        yield mesh
+    finally:
+        evaluated.to_mesh_clear()
+
+
+def mesh_corner_verts(mesh) -> np.ndarray:
+    """(L,) int32: each face corner's (loop's) vertex, through the '.corner_vert' attribute where
+    there is one (a plain copy), else loops' vertex_index."""
+    corner = np.empty(len(mesh.loops), dtype=np.int32)
+    if ".corner_vert" in mesh.attributes:
+        mesh.attributes[".corner_vert"].data.foreach_get("value", corner)
+    else:
+        mesh.loops.foreach_get("vertex_index", corner)
+    return corner
 
 
 def mesh_corner_tangents(mesh) -> dict:
@@ -97,6 +131,8 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
     if n_faces == 0:
         return np.zeros((0, 3), dtype=np.int32)
+    if n_loops == 3 * n_faces:  # every face has >= 3 corners: all are triangles, stored face after face
+        return mesh_corner_verts(mesh).reshape(-1, 3)
     start = np.empty(n_faces, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
     total = np.diff(np.append(start, n_loops))
@@ -105,11 +141,7 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
         flat = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
         mesh.loop_triangles.foreach_get("vertices", flat)  # int32 in Blender, copied as is
         return flat.reshape(-1, 3)
-    corner = np.empty(n_loops, dtype=np.int32)
-    if ".corner_vert" in mesh.attributes:  # the loop -> vertex map as a plain attribute (fast)
-        mesh.attributes[".corner_vert"].data.foreach_get("value", corner)
-    else:
-        mesh.loops.foreach_get("vertex_index", corner)
+    corner = mesh_corner_verts(mesh)
     per_face = np.where(total == 4, 2, 1)
     first = np.cumsum(per_face) - per_face
     idx = np.empty((int(per_face.sum()), 3), dtype=np.int32)
@@ -141,9 +173,7 @@ def mesh_polygons(mesh):
     start = np.empty(n_faces, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
     sizes = np.diff(np.append(start, n_loops)).astype(np.int32)
-    corner = np.empty(n_loops, dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", corner)
-    return sizes, corner
+    return sizes, mesh_corner_verts(mesh)
 
 
 def mesh_creases(mesh):

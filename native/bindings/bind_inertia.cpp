@@ -76,8 +76,45 @@ auto on_triangles(const Arg& v, const IndexArray& t, Core&& core) {
   });
 }
 
-MassPropertiesPy mass_properties_py(ArrayLike vertices_obj, ArrayLike triangles_obj, double density,
-                                    const std::string& mode_name) {
+// The vertices as the core takes them: float32 (n, 3) C-contiguous arrays (Blender's positions)
+// widened here in one pass rather than through a numpy copy, and with a transform the points
+// moved by it (load_points); otherwise the object itself.
+py::object loaded_vertices(py::handle vertices_obj, py::handle transform_obj, const char* fn) {
+  const double* M = nullptr;
+  Arg m;
+  if (!transform_obj.is_none()) {
+    m = take(transform_obj, fn, "transform", {4, 4});
+    if (!m.batch.empty())
+      throw py::value_error(std::string(fn) + ": argument 'transform' must have shape (4, 4), got " +
+                            shape_str(shape_of(m.array)));
+    M = m.data();
+  }
+  py::array f32 = py::isinstance<py::array>(vertices_obj) ? py::reinterpret_borrow<py::array>(vertices_obj)
+                                                           : py::array();
+  const bool is_f32 = f32 && f32.dtype().is(py::dtype::of<float>()) && f32.ndim() == 2 && f32.shape(1) == 3 &&
+                      f32.shape(0) > 0 && (f32.flags() & py::array::c_style);
+  if (!is_f32 && !M) return py::reinterpret_borrow<py::object>(vertices_obj);
+  Arg v;
+  const float* pf = nullptr;
+  const double* pd = nullptr;
+  std::size_t n = 0;
+  if (is_f32) {
+    pf = static_cast<const float*>(f32.data());
+    n = static_cast<std::size_t>(f32.shape(0));
+  } else {
+    v = take_points(vertices_obj, fn, "vertices", " (one mesh)", false);
+    pd = v.data();
+    n = static_cast<std::size_t>(v.core[0]);
+  }
+  Array out = make_out({static_cast<py::ssize_t>(n)}, {3});
+  double* dst = out.mutable_data();
+  const Status st = without_gil([&] { return pf ? load_points(pf, n, M, dst) : load_points(pd, n, M, dst); });
+  if (!st.ok()) throw py::value_error(std::string(fn) + ": argument 'transform': " + st.message());
+  return std::move(out);
+}
+
+MassPropertiesPy mass_properties_py(ArrayLike vertices_arg, ArrayLike triangles_obj, double density,
+                                    const std::string& mode_name, OptionalArrayLike transform_obj) {
   const char* fn = "mass_properties";
   const Result<MassMode> mode = parse_mass_mode(mode_name);
   if (!mode.ok())
@@ -86,6 +123,7 @@ MassPropertiesPy mass_properties_py(ArrayLike vertices_obj, ArrayLike triangles_
   if (!check_density(density).ok())
     throw py::value_error(std::string(fn) + ": argument 'density' must be positive and finite, got " +
                           std::string(py::repr(py::float_(density))));
+  const py::object vertices_obj = loaded_vertices(vertices_arg, transform_obj, fn);
   // Finiteness is checked by the core in a pass it makes anyway, and named
   // here on failure; also here before any complaint about the triangles.
   Arg v = take_points(vertices_obj, fn, "vertices", " (one mesh)", false);
@@ -201,8 +239,11 @@ void bind_inertia(py::module_& m) {
                ", principal_moments=" + std::string(py::repr(p.principal_moments)) + ")";
       });
 
+  // The instruction set of mass_properties' kernels on this CPU, chosen at run time: "sse2", "avx2" (with
+  // FMA) or "avx512" (F, DQ, VL); ROTKIT_MASS_ISA=sse2 or avx2, read at import, caps the choice.
+  m.attr("MASS_KERNEL_ISA") = std::string(mass_kernel_isa());
   m.def("mass_properties", &mass_properties_py, py::arg("vertices"), py::arg("triangles"),
-        py::arg("density") = 1.0, py::arg("mode") = "exact",
+        py::arg("density") = 1.0, py::arg("mode") = "exact", py::arg("transform") = py::none(),
         R"doc(Mass properties of a triangle mesh, integrated exactly (divergence theorem).
 
 Integrates about the bounding-box center with compensated sums. A closed mesh
@@ -212,7 +253,8 @@ diagnostics.inverted.
 Parameters
 ----------
 vertices : (V, 3) array_like
-    Positions, V >= 1.
+    Positions, V >= 1. float32 (C-contiguous) is widened to float64 inside,
+    in one pass, with no numpy copy (Blender's positions).
 triangles : (T, 3) array_like of int
     Vertex indices (int32 and int64 used in place); may be empty in 'convex'
     mode.
@@ -221,6 +263,11 @@ density : float
 mode : str
     'exact' (closed, consistently oriented solid), 'shell' (uniform thin
     surface) or 'convex' (solid convex hull of all vertices).
+transform : (4, 4) array_like, optional
+    A row-major affine matrix (last row 0 0 0 1, e.g. an object's world
+    matrix): the mesh measured is the vertices moved by it (p' = M p),
+    applied in the same pass as the widening. The triangles are taken as
+    given (a mirroring transform turns their winding inside out).
 
 Returns
 -------

@@ -749,3 +749,41 @@ def test_total_mass_exports_exactly_that_mass(scene, tmp_path):
     assert d["mass"] == 7.0 and d["density"] == pytest.approx(7.0 / 6.0, rel=1e-12)
     want = [7.0 / 12 * s for s in (3**2 + 2**2, 3**2 + 1**2, 2**2 + 1**2)]  # m (b^2 + c^2) / 12, descending
     assert np.allclose(d["principal_moments"], want, rtol=1e-9, atol=0)
+
+
+def test_world_space_of_an_all_triangle_evaluated_mesh_matches_trimesh_on_mathutils_points(scene):
+    # The fast read: an evaluated mesh of triangles only (Triangulate modifier) is read without its
+    # face offsets, its float32 positions widened and moved to world space inside rotkit. The
+    # oracle: to_mesh() of the evaluated object, each vertex moved by mathutils, Blender's loop
+    # triangles, trimesh.
+    ob = _add(bpy.ops.mesh.primitive_uv_sphere_add, segments=24, ring_count=12, radius=1.2)
+    ob.modifiers.new("tri", "TRIANGULATE")
+    ob.modifiers.new("arr", "ARRAY").count = 2
+    ob.modifiers["arr"].relative_offset_displace = (1.5, 0.0, 0.0)  # two disjoint closed spheres
+    ob.rotation_euler = Euler((0.3, -0.7, 1.1))
+    ob.scale = (1.5, 0.6, 2.0)
+    ob.location = (3.0, -2.0, 0.5)
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        assert len(mesh.loops) == 3 * len(mesh.polygons)
+        mesh.calc_loop_triangles()
+        V = np.array([tuple(ob.matrix_world @ v.co) for v in mesh.vertices])
+        F = np.array([tuple(t.vertices) for t in mesh.loop_triangles])
+    finally:
+        evaluated.to_mesh_clear()
+    truth = trimesh.triangles.mass_properties(V[F], density=2.0)
+    result, out = _compute(density=2.0, space="WORLD")
+    assert result == {"FINISHED"}, out
+    p = ob.rotkit.mass
+    assert p.volume == pytest.approx(truth.volume, rel=1e-5)
+    assert np.allclose(p.center_of_mass, truth.center_mass, atol=1e-5)
+    assert np.allclose(_inertia(p), truth.inertia, atol=1e-5 * np.abs(truth.inertia).max())
+    # The arrays read the fast way are Blender's own (the evaluated object's data, no copy).
+    meshes = addon_module("blender.meshes")
+    with meshes.evaluated_mesh(ob, depsgraph) as fast:
+        assert np.array_equal(meshes.mesh_triangles(fast), F)
+        co = np.array([tuple(v.co) for v in fast.vertices], dtype=np.float32)
+        assert np.array_equal(meshes.mesh_positions(fast), co)

@@ -1,9 +1,11 @@
 #include "rotkit/geometry/mass_properties.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "meshes.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
@@ -476,6 +478,36 @@ TEST(MassProperties, ModesDensitiesAndIndicesAreCheckedInTheCoresWords) {
   bad.T[10] = static_cast<std::int32_t>(bad.nv());
   EXPECT_EQ(try_props(bad).message(), triangle_index_error(10, bad.nv(), bad.nv()).message());
   EXPECT_EQ(try_props(box, MassMode::exact, -2.0).message(), check_density(-2.0).message());
+}
+
+TEST(LoadPoints, WidensFloat32AndAppliesAnAffineTransformOnBothThreads) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(-10.0f, 10.0f);
+  for (std::size_t n : {std::size_t(1), std::size_t(7), std::size_t(1) << 17}) {  // the last on two threads
+    std::vector<float> p(3 * n);
+    for (auto& x : p) x = u(rng);
+    std::vector<double> pd(p.begin(), p.end()), out(3 * n, -1.0);
+    ASSERT_TRUE(load_points(p.data(), n, nullptr, out.data()).ok());
+    for (std::size_t i = 0; i < 3 * n; ++i) ASSERT_EQ(out[i], static_cast<double>(p[i])) << i;
+    // A rotation (30 degrees about z), a scale and a translation, row-major.
+    const double c = std::cos(kPi / 6), s = std::sin(kPi / 6);
+    const double M[16] = {2 * c, -2 * s, 0, 1.5, 2 * s, 2 * c, 0, -3, 0, 0, 0.5, 7, 0, 0, 0, 1};
+    for (int source = 0; source < 2; ++source) {
+      std::fill(out.begin(), out.end(), -1.0);
+      ASSERT_TRUE((source ? load_points(pd.data(), n, M, out.data()) : load_points(p.data(), n, M, out.data())).ok());
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = p[3 * i], y = p[3 * i + 1], z = p[3 * i + 2];
+        const double want[3] = {2 * c * x - 2 * s * y + 1.5, 2 * s * x + 2 * c * y - 3, 0.5 * z + 7};
+        for (int j = 0; j < 3; ++j) ASSERT_NEAR(out[3 * i + j], want[j], 1e-12 * 30) << i << " " << j;
+      }
+    }
+    double bad[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    bad[12] = 0.5;  // a projective last row
+    EXPECT_EQ(load_points(p.data(), n, bad, out.data()).code(), Code::invalid_argument);
+    bad[12] = 0.0;
+    bad[3] = std::nan("");
+    EXPECT_EQ(load_points(p.data(), n, bad, out.data()).code(), Code::invalid_argument);
+  }
 }
 
 }  // namespace

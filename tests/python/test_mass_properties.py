@@ -281,3 +281,68 @@ def test_nan_is_located_by_its_index_in_the_array_given():
         rotkit.quat_continuity(q)
     with pytest.raises(ValueError, match=re.escape("contains NaN at index (4, 0)")):
         rotkit.convex_hull(np.r_[np.eye(3), [[0, 0, 0], [np.nan, 0, 0]]])
+
+
+def test_float32_vertices_and_a_transform_match_trimesh_on_the_moved_points(rng):
+    # float32 is widened inside (no numpy copy) and the transform applied in that pass: the truth is
+    # trimesh on the same float32 values widened and moved in numpy.
+    for name, mesh in list(_closed_meshes(rng))[:8]:
+        V32 = np.asarray(mesh.vertices, dtype=np.float32)
+        F = np.asarray(mesh.faces)
+        R, t = _random_pose(rng)
+        M = np.eye(4)
+        M[:3, :3] = R * np.array([1.5, 0.7, 2.0])  # rotation and a non-uniform scale
+        M[:3, 3] = t
+        moved = V32.astype(np.float64) @ M[:3, :3].T + M[:3, 3]
+        truth = trimesh.triangles.mass_properties(moved[F], density=1.5)
+        for r in (rotkit.mass_properties(V32, F, density=1.5, transform=M),
+                  rotkit.mass_properties(V32.astype(np.float64), F.astype(np.int32), density=1.5, transform=M)):
+            assert r.volume == pytest.approx(truth.volume, rel=1e-11), name
+            assert np.allclose(r.center_of_mass, truth.center_mass, rtol=0, atol=1e-9), name
+            scale = np.abs(truth.inertia).max()
+            assert np.allclose(r.inertia, truth.inertia, rtol=0, atol=1e-9 * scale), name
+        plain = trimesh.triangles.mass_properties(V32.astype(np.float64)[F])
+        assert rotkit.mass_properties(V32, F).volume == pytest.approx(plain.volume, rel=1e-12), name
+
+
+def test_float32_and_transform_errors_are_named():
+    V = np.eye(3, dtype=np.float32)
+    V[1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"contains NaN at index \(1, 2\)"):
+        rotkit.mass_properties(V, [[0, 1, 2]])
+    with pytest.raises(ValueError, match="not affine"):
+        rotkit.mass_properties(np.eye(3, dtype=np.float32), [[0, 1, 2]], transform=np.ones((4, 4)))
+    with pytest.raises(ValueError, match="'transform' must have shape"):
+        rotkit.mass_properties(np.eye(3), [[0, 1, 2]], transform=np.eye(3))
+
+
+@pytest.mark.parametrize("isa", ["sse2", "avx2"])
+def test_each_instruction_set_the_cpu_runs_matches_trimesh(isa):
+    # ROTKIT_MASS_ISA caps the kernels chosen at import (mass_kernel_dispatch.cpp), so each
+    # narrower path runs in its own process; the result is checked there against trimesh.
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np, trimesh, rotkit\n"
+        "m = trimesh.creation.torus(major_radius=2.0, minor_radius=0.4, major_sections=300, minor_sections=120)\n"
+        "rng = np.random.default_rng(1)\n"
+        "F = m.faces[rng.permutation(len(m.faces))]\n"
+        "F = np.take_along_axis(F, (np.arange(3) + rng.integers(0, 3, len(F))[:, None]) % 3, 1)\n"
+        "for T in (F, F.astype(np.int32)):\n"
+        "    r = rotkit.mass_properties(m.vertices, T)\n"
+        "    t = trimesh.triangles.mass_properties(m.vertices[T])\n"
+        "    assert r.diagnostics.closed and abs(r.volume - t.volume) < 1e-11 * t.volume\n"
+        "    assert np.abs(r.inertia - t.inertia).max() < 1e-9 * np.abs(t.inertia).max()\n"
+        "    d = rotkit.mesh_diagnostics(m.vertices, np.concatenate([T[:-5], T[-5:, ::-1]]))\n"
+        "    assert d.misoriented_edges > 0 and not d.closed\n"
+        "print(rotkit.MASS_KERNEL_ISA)\n"
+    )
+    env = dict(os.environ, ROTKIT_MASS_ISA=isa)
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    chosen = proc.stdout.split()[-1]
+    if chosen != isa:  # the cap only narrows: a CPU without AVX2 + FMA runs sse2 under both
+        assert isa == "avx2" and chosen == "sse2", chosen
+        pytest.skip("this CPU has no AVX2 + FMA: the AVX2 kernels cannot run here")

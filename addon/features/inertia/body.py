@@ -15,13 +15,9 @@ from . import measure, store
 def world_mesh(ob, depsgraph):
     """(vertices (V, 3) float64 in world space, triangles (T, 3)) of ob's evaluated mesh, the winding
     reversed under a mirroring transform (as Compute Mass Properties does)."""
-    evaluated = ob.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    try:
+    with meshes.evaluated_mesh(ob, depsgraph) as mesh:
         points = meshes.mesh_positions(mesh)
         triangles = meshes.mesh_triangles(mesh, points)
-    finally:
-        evaluated.to_mesh_clear()
     points = transforms.transform_points(ob.matrix_world, points.astype(np.float64))
     if ob.matrix_world.determinant() < 0.0:
         triangles = triangles[:, ::-1]

@@ -26,19 +26,16 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     Raises ValueError naming the problem (empty mesh, NaN, open mesh in exact mode, ...).
     """
     t0 = time.perf_counter()
-    evaluated = ob.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    try:
-        points = meshes.mesh_positions(mesh)
+    with meshes.evaluated_mesh(ob, depsgraph) as mesh:
+        points = meshes.mesh_positions(mesh)  # float32: rotkit widens it (and moves it to world space) itself
         source = _fingerprint(ob, mesh, points, space == "WORLD")
         if levels > 0:
             sizes, indices = meshes.mesh_polygons(mesh)
         else:
             triangles = meshes.mesh_triangles(mesh, points)
-    finally:
-        evaluated.to_mesh_clear()
     if len(points) == 0:
         raise ValueError("the mesh has no vertices")
+    transform = None
     if levels > 0:
         if len(sizes) == 0:
             raise ValueError("the mesh has no faces to subdivide")
@@ -47,10 +44,10 @@ def compute(ob, depsgraph, mode="EXACT", space="WORLD", density=1.0, levels=0):
     if len(triangles) == 0 and mode != "CONVEX":
         raise ValueError("the mesh has no faces")
     if space == "WORLD":
-        points = transforms.transform_points(ob.matrix_world, points)
+        transform = transforms.matrix_to_array(ob.matrix_world)  # applied inside rotkit, in the widening pass
         triangles = _unmirrored(ob, triangles)
     t1 = time.perf_counter()
-    result = _mass(points, triangles, density, mode, levels)
+    result = _mass(points, triangles, density, mode, levels, transform)
     return result, t1 - t0, time.perf_counter() - t1, source
 
 
@@ -63,12 +60,8 @@ def _unmirrored(ob, triangles):
 def source_fingerprint(ob, depsgraph, world_space: bool) -> str:
     """What a stored result was computed from: the evaluated mesh's positions and face layout,
     and in world space the object's transform (see stale_reason)."""
-    evaluated = ob.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    try:
+    with meshes.evaluated_mesh(ob, depsgraph) as mesh:
         return _fingerprint(ob, mesh, meshes.mesh_positions(mesh), world_space)
-    finally:
-        evaluated.to_mesh_clear()
 
 
 def _fingerprint(ob, mesh, positions, world_space: bool) -> str:
@@ -88,11 +81,11 @@ def stale_reason(ob, depsgraph) -> str:
     return f"its {what} changed since Compute Mass Properties; compute again"
 
 
-def _mass(points, triangles, density, mode, level):
-    """rotkit.mass_properties; a mesh error of a subdivided mesh says so (its edge counts are
-    the refined mesh's, not the cage's)."""
+def _mass(points, triangles, density, mode, level, transform=None):
+    """rotkit.mass_properties (of the points moved by transform, if given); a mesh error of a
+    subdivided mesh says so (its edge counts are the refined mesh's, not the cage's)."""
     try:
-        return rotkit.mass_properties(points, triangles, density=density, mode=mode.lower())
+        return rotkit.mass_properties(points, triangles, density=density, mode=mode.lower(), transform=transform)
     except rotkit.MeshError as err:
         if level > 0:
             raise rotkit.MeshError(f"after subdividing to level {level} (counts are of the refined mesh): {err}") \

@@ -73,12 +73,8 @@ def _principal_axes(op, context, space, add_empty):
 
 
 def _compute(ob, depsgraph, space):
-    evaluated = ob.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    try:
+    with meshes.evaluated_mesh(ob, depsgraph) as mesh:
         points = meshes.mesh_vertices(mesh)
-    finally:
-        evaluated.to_mesh_clear()
     if len(points) == 0:
         raise ValueError("the mesh has no vertices")
     if space == "WORLD":

@@ -10,6 +10,7 @@ leading batch shape and returns float64.
 from rotkit._native import (
     DEFAULT_AXIS_COLORS,
     DEFAULT_LEFT_HANDED_COLORS,
+    MASS_KERNEL_ISA,
     OPENSUBDIV_VERSION,
     QTANGENT_BIAS,
     QTANGENT_FALLBACK_NORMAL,
@@ -83,6 +84,7 @@ __all__ = [
     "MassProperties",
     "MeshDiagnostics",
     "MeshError",
+    "MASS_KERNEL_ISA",
     "OPENSUBDIV_VERSION",
     "PrincipalAxes",
     "QTANGENT_BIAS",

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -608,7 +608,7 @@ def line_tubes(positions: numpy.typing.ArrayLike, radius: typing.SupportsFloat |
     vertices : (2 * sides * S, 3) ndarray of float32
     quads : (sides * S, 4) ndarray of int32
     """
-def mass_properties(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.ArrayLike, density: typing.SupportsFloat | typing.SupportsIndex = 1.0, mode: str = 'exact') -> MassProperties:
+def mass_properties(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.ArrayLike, density: typing.SupportsFloat | typing.SupportsIndex = 1.0, mode: str = 'exact', transform: numpy.typing.ArrayLike | None = None) -> MassProperties:
     """
     Mass properties of a triangle mesh, integrated exactly (divergence theorem).
     
@@ -619,7 +619,8 @@ def mass_properties(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.Ar
     Parameters
     ----------
     vertices : (V, 3) array_like
-        Positions, V >= 1.
+        Positions, V >= 1. float32 (C-contiguous) is widened to float64 inside,
+        in one pass, with no numpy copy (Blender's positions).
     triangles : (T, 3) array_like of int
         Vertex indices (int32 and int64 used in place); may be empty in 'convex'
         mode.
@@ -628,6 +629,11 @@ def mass_properties(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.Ar
     mode : str
         'exact' (closed, consistently oriented solid), 'shell' (uniform thin
         surface) or 'convex' (solid convex hull of all vertices).
+    transform : (4, 4) array_like, optional
+        A row-major affine matrix (last row 0 0 0 1, e.g. an object's world
+        matrix): the mesh measured is the vertices moved by it (p' = M p),
+        applied in the same pass as the widening. The triangles are taken as
+        given (a mirroring transform turns their winding inside out).
     
     Returns
     -------
@@ -1406,6 +1412,7 @@ def triad_lines_from_quats(origins: numpy.typing.ArrayLike, quaternions: numpy.t
     """
 DEFAULT_AXIS_COLORS: numpy.ndarray
 DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
+MASS_KERNEL_ISA: str
 OPENSUBDIV_VERSION: str
 QTANGENT_BIAS: float = 3.051850947599719e-05
 QTANGENT_FALLBACK_NORMAL: int = 2

@@ -646,6 +646,33 @@ Result<MassProperties> finish(const Sums& s, bool shell, const vec3& ref, double
   return r;
 }
 
+template <class P>
+Status load_points_impl(const P* src, std::size_t n, const double* M, double* out) {
+  if (M) {
+    for (int i = 0; i < 16; ++i)
+      if (!std::isfinite(M[i])) return Status(Code::invalid_argument, "the transform has a NaN or inf entry");
+    if (M[12] != 0.0 || M[13] != 0.0 || M[14] != 0.0 || M[15] != 1.0)
+      return Status(Code::invalid_argument, "the transform is not affine (its last row must be 0 0 0 1)");
+  }
+  const bool threaded = n >= (std::size_t(1) << 16);
+  run_two(threaded, [&](int h) {
+    const std::size_t i0 = h ? n / 2 : 0, i1 = threaded && !h ? n / 2 : n;
+    if (!M) {
+      for (std::size_t i = 3 * i0; i < 3 * i1; ++i) out[i] = static_cast<double>(src[i]);
+      return;
+    }
+    const double m00 = M[0], m01 = M[1], m02 = M[2], m03 = M[3], m10 = M[4], m11 = M[5], m12 = M[6], m13 = M[7],
+                 m20 = M[8], m21 = M[9], m22 = M[10], m23 = M[11];
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double x = src[3 * i], y = src[3 * i + 1], z = src[3 * i + 2];
+      out[3 * i] = m00 * x + m01 * y + m02 * z + m03;
+      out[3 * i + 1] = m10 * x + m11 * y + m12 * z + m13;
+      out[3 * i + 2] = m20 * x + m21 * y + m22 * z + m23;
+    }
+  });
+  return Status();
+}
+
 Status unsuitable(std::string message) { return Status(Code::unsuitable_mesh, std::move(message)); }
 
 template <class I>
@@ -718,6 +745,15 @@ Result<MeshDiagnostics> mesh_diagnostics_impl(const double* V, std::size_t nv, c
 }
 
 }  // namespace
+
+Status load_points(const float* points, std::size_t num_points, const double* M, double* out) {
+  return load_points_impl(points, num_points, M, out);
+}
+Status load_points(const double* points, std::size_t num_points, const double* M, double* out) {
+  return load_points_impl(points, num_points, M, out);
+}
+
+const char* mass_kernel_isa() { return detail::mass_kernel_name(); }
 
 Status check_density(double density) {
   if (!(density > 0.0) || !std::isfinite(density))

@@ -86,6 +86,18 @@ Result<MeshDiagnostics> mesh_diagnostics(const double* vertices, std::size_t num
 Result<MeshDiagnostics> mesh_diagnostics(const double* vertices, std::size_t num_vertices,
                                          const std::int64_t* triangles, std::size_t num_triangles);
 
+// The vertices mass_properties integrates, from positions as a caller holds
+// them: out[i] = M (p_i, 1) for a row-major 4x4 affine transform M (world from
+// object space), or p_i itself when M is null; float32 positions (Blender's)
+// are widened to double on the way, in one pass (two threads when large).
+// Code::invalid_argument if M is not finite or its last row is not (0, 0, 0, 1).
+Status load_points(const float* points, std::size_t num_points, const double* M, double* out);
+Status load_points(const double* points, std::size_t num_points, const double* M, double* out);
+
+// The instruction set of the kernels mass_properties runs on this CPU, chosen
+// at run time: "sse2", "avx2" or "avx512" (capped by ROTKIT_MASS_ISA).
+const char* mass_kernel_isa();
+
 // Code::invalid_argument unless density is positive and finite.
 Status check_density(double density);
 
