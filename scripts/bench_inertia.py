@@ -41,7 +41,8 @@ SLOW_ROUNDS = 5  # trimesh takes ~0.5 s a call
 
 
 def _import_rotkit(tmp):
-    wheel = sorted((ROOT / "dist").glob("rotkit-*.whl"))
+    tag = f"cp{sys.version_info.major}{sys.version_info.minor}"  # the wheel of this Python (dist has two)
+    wheel = sorted((ROOT / "dist").glob(f"rotkit-*-{tag}-*.whl"))
     if not wheel:
         sys.exit("bench_inertia: no dist/rotkit-*.whl; run scripts/build first")
     with zipfile.ZipFile(wheel[-1]) as z:
@@ -67,6 +68,15 @@ def torus(M=1000, N=500, R=2.0, r=0.5):
     d = i * N + (j + 1) % N
     F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
     return V, F
+
+
+def cpu_time(fn):
+    """CPU seconds of one call, all of this process's threads (time.process_time): on a shared,
+    overloaded machine the wall time of a two-thread kernel waits for the other tenants; its CPU
+    time does not. Reported beside the wall-time ratios, never instead of them."""
+    t = time.process_time()
+    fn()
+    return time.process_time() - t
 
 
 def best(fn, repeats=REPEATS):
@@ -207,16 +217,18 @@ def narrower_isas(rotkit):
 
 
 def table(out):
-    rows = [("isa", "rotkit/read int64", "int32", "quad order", "float32", "trimesh/rotkit")]
+    rows = [("isa / clock", "rotkit/read int64", "int32", "quad order", "float32", "trimesh/rotkit")]
+    keys = ("rotkit_over_read_sum", "rotkit_int32_over_read_sum", "rotkit_quad_order_over_read_sum",
+            "rotkit_float32_over_read_sum")
     for isa, k in [(out["isa"], out), *out.get("narrower_isas", {}).items()]:
         if "ratios" not in k:
             continue
         r = k["ratios"]
-        rows.append((isa, *(f"{r[n]['median']:.2f}" for n in (
-            "rotkit_over_read_sum", "rotkit_int32_over_read_sum", "rotkit_quad_order_over_read_sum",
-            "rotkit_float32_over_read_sum")), f"{r['trimesh_over_rotkit']['median']:.1f}" if
-            "trimesh_over_rotkit" in r else "-"))
-    lines = ["  ".join(f"{c:>18}" for c in row) for row in rows]
+        rows.append((isa + " wall", *(f"{r[n]['median']:.2f}" for n in keys),
+                     f"{r['trimesh_over_rotkit']['median']:.1f}" if "trimesh_over_rotkit" in r else "-"))
+        rows.append((isa + " cpu", *(f"{r['cpu_time'][n]['median']:.2f}" for n in keys), "-"))
+    lines = [f"load average {out.get('load_average')} (2 cores shared)"]
+    lines += ["  ".join(f"{c:>18}" for c in row) for row in rows]
     b = out.get("blender_operator", {})
     for name in ("Torus", "TorusQuads"):
         if name not in b:
@@ -277,11 +289,14 @@ def main():
         rounds = []
         for k in range(REPEATS):
             rnd = {name: best(fn, 1) for name, fn in cases.items()}
+            rnd.update({"cpu_" + name: cpu_time(fn) for name, fn in cases.items()})
             if k < SLOW_ROUNDS and not kernel_only:
                 rnd.update({name: best(fn, 1) for name, fn in slow.items()})
             rounds.append(rnd)
-        t = {name: min(r[name] for r in rounds if name in r) for name in {**cases, **slow}}
+        names = {n for r in rounds for n in r}
+        t = {name: min(r[name] for r in rounds if name in r) for name in names}
         out["times"] = t
+        out["load_average"] = os.getloadavg()
 
         def per_round(num, den):
             vals = sorted(r[num] / r[den] for r in rounds if num in r and den in r)
@@ -297,6 +312,10 @@ def main():
             "rotkit_turned_corners_over_read_sum": per_round("rotkit_turned_corners_s", "read_sum_s"),
             "rotkit_float32_over_read_sum": per_round("rotkit_float32_s", "read_sum_s"),
             "rotkit_over_read_gather_sum": per_round("rotkit_int64_s", "read_gather_sum_s"),
+            "cpu_time": {n: per_round("cpu_" + d, "cpu_read_sum_s") for n, d in (
+                ("rotkit_over_read_sum", "rotkit_int64_s"), ("rotkit_int32_over_read_sum", "rotkit_int32_s"),
+                ("rotkit_quad_order_over_read_sum", "rotkit_quad_order_s"),
+                ("rotkit_float32_over_read_sum", "rotkit_float32_s"))},
             "targets": "trimesh_over_rotkit >= 20, rotkit_over_read <= 4",
         }
         if kernel_only:

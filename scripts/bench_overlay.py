@@ -125,6 +125,70 @@ def bench_tangents(rng, rotkit):
     }
 
 
+def bench_tangents_end_to_end(rotkit):
+    """Tangent frames of a 10^5-corner UV-mapped grid, Blender data to GPU-ready arrays (the builder
+    the overlay runs: to_mesh, calc_tangents, the corner reads, world space, tangent_frame_lines)
+    against the core build alone (tangent_frame_lines on the same frames, already in arrays), in
+    alternating rounds; with the builder's phases timed one by one."""
+    builders = sys.modules[f"{MODULE}.features.overlay.builders"]
+    meshes = sys.modules[f"{MODULE}.blender.meshes"]
+    transforms = sys.modules[f"{MODULE}.blender.transforms"]
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=159, y_subdivisions=159, size=2.0, calc_uvs=True)
+    ob = bpy.context.active_object  # 158 x 158 quads: 99,856 corners
+    ob.rotation_euler = (0.3, 0.2, 0.1)
+    bpy.context.view_layer.update()
+    dg = bpy.context.evaluated_depsgraph_get()
+    ob_eval = ob.evaluated_get(dg)
+    s = bpy.context.scene.rotkit_overlay
+    budget = 10**7
+    entry = builders._tangent_frames(ob, ob_eval, s, budget)
+    mesh = ob_eval.to_mesh()
+    t = meshes.mesh_corner_tangents(mesh)
+    ob_eval.to_mesh_clear()
+    mw = ob_eval.matrix_world
+    args = (transforms.transform_points(mw, t["points"]), transforms.transform_directions(mw, t["tangents"]),
+            t["bitangent_signs"], transforms.transform_normals(mw, t["normals"]))
+    rounds = []
+    for _ in range(7):
+        t0 = time.perf_counter()
+        builders._tangent_frames(ob, ob_eval, s, budget)
+        t1 = time.perf_counter()
+        rotkit.tangent_frame_lines(*args, size=s.frame_size)
+        t2 = time.perf_counter()
+        rounds.append((t1 - t0, t2 - t1))
+    ratios = sorted(a / b for a, b in rounds)
+    phases = {}
+    for _ in range(3):
+        p = {}
+        t0 = time.perf_counter()
+        mesh = ob_eval.to_mesh()
+        t1 = time.perf_counter()
+        p["to_mesh_s"] = t1 - t0
+        tt = meshes.mesh_corner_tangents(mesh)
+        t2 = time.perf_counter()
+        p["corner_tangents_s"] = t2 - t1
+        ob_eval.to_mesh_clear()
+        t3 = time.perf_counter()
+        a = (transforms.transform_points(mw, tt["points"]), transforms.transform_directions(mw, tt["tangents"]),
+             tt["bitangent_signs"], transforms.transform_normals(mw, tt["normals"]))
+        t4 = time.perf_counter()
+        p["world_space_s"] = t4 - t3
+        rotkit.tangent_frame_lines(*a, size=s.frame_size)
+        p["core_build_s"] = time.perf_counter() - t4
+        for k, v in p.items():
+            phases[k] = min(phases.get(k, 1e9), v)
+    return {
+        "corners": len(args[2]),
+        "frames_built": entry.frames,
+        "median_end_to_end_over_core": ratios[len(ratios) // 2],
+        "best_end_to_end_ms": 1e3 * min(a for a, _ in rounds),
+        "best_core_ms": 1e3 * min(b for _, b in rounds),
+        "phases_best_ms": {k: 1e3 * v for k, v in phases.items()},
+        "target": "end to end <= 3x the core build",
+    }
+
+
 def bench_warm_refresh():
     cache = sys.modules[f"{MODULE}.features.overlay.cache"]
     bpy.ops.wm.read_homefile(use_empty=True)
@@ -200,6 +264,7 @@ def main() -> None:
         },
         "bone_triads": bench_triads(rng, rotkit),
         "tangent_frames": bench_tangents(rng, rotkit),
+        "tangent_frames_end_to_end": bench_tangents_end_to_end(rotkit),
         "armature_cache": bench_warm_refresh(),
         "redraw": "warm_redraw_cpu_ms times the draw callback with gpu stubbed out (background Blender has "
         "no GPU); the GPU's own draw time is not measured",
@@ -212,6 +277,10 @@ def main() -> None:
             f"{key:<15} {r['count']:>7}: rotkit {r['rotkit_ms']:7.2f} ms (target {r['target_ms']:.0f}), "
             f"mathutils {r['mathutils_ms']:8.1f} ms, ratio {r['speedup']:6.1f}x, max diff {r['max_abs_diff']:.1e}"
         )
+    e = report["tangent_frames_end_to_end"]
+    print(f"tangent frames end to end, {e['corners']} corners: {e['best_end_to_end_ms']:.1f} ms, core build "
+          f"{e['best_core_ms']:.1f} ms, median ratio {e['median_end_to_end_over_core']:.1f}x (target 3x); phases ms: "
+          + ", ".join(f"{k[:-2]} {v:.1f}" for k, v in e["phases_best_ms"].items()))
     a = report["armature_cache"]
     print(
         f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh "
