@@ -74,14 +74,16 @@ def mesh_corner_tangents(mesh) -> dict:
         raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
     mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
     n = len(mesh.loops)
-    vidx = np.empty(n, dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", vidx)
+    vidx = mesh_corner_verts(mesh)
     tangents = np.empty(n * 3, dtype=np.float32)
-    mesh.loops.foreach_get("tangent", tangents)
+    mesh.loops.foreach_get("tangent", tangents)  # (MikkTSpace's; only on loops, item by item)
     signs = np.empty(n, dtype=np.float32)
     mesh.loops.foreach_get("bitangent_sign", signs)
     normals = np.empty(n * 3, dtype=np.float32)
-    mesh.loops.foreach_get("normal", normals)
+    if hasattr(mesh, "corner_normals"):  # 4.1+: the same normals as loops' 'normal', as one array
+        mesh.corner_normals.foreach_get("vector", normals)
+    else:
+        mesh.loops.foreach_get("normal", normals)
     mesh.free_tangents()
     return {
         "points": mesh_vertices(mesh)[vidx],
