@@ -135,15 +135,18 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
         return np.zeros((0, 3), dtype=np.int32)
     if n_loops == 3 * n_faces:  # every face has >= 3 corners: all are triangles, stored face after face
         return mesh_corner_verts(mesh).reshape(-1, 3)
-    start = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
+    corner = mesh_corner_verts(mesh)
+    if n_loops == 4 * n_faces and _only_quads(mesh, corner):
+        start = np.arange(0, n_loops, 4, dtype=np.int32)
+    else:
+        start = np.empty(n_faces, dtype=np.int32)
+        mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending (item by item: slow)
     total = np.diff(np.append(start, n_loops))
     if total.max() > 4:
         mesh.calc_loop_triangles()
         flat = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
         mesh.loop_triangles.foreach_get("vertices", flat)  # int32 in Blender, copied as is
         return flat.reshape(-1, 3)
-    corner = mesh_corner_verts(mesh)
     per_face = np.where(total == 4, 2, 1)
     first = np.cumsum(per_face) - per_face
     idx = np.empty((int(per_face.sum()), 3), dtype=np.int32)
@@ -167,6 +170,31 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
         idx[a[flip]] = s[flip] + np.array([0, 1, 3], dtype=np.int32)
         idx[b[flip]] = s[flip] + np.array([1, 2, 3], dtype=np.int32)
     return corner[idx]
+
+
+def _only_quads(mesh, corner) -> bool:
+    """Whether a mesh with 4 corners a face (len(loops) == 4 len(polygons)) has only quads, without
+    reading its face offsets: each corner's edge ('.corner_edge', '.edge_verts') must join the
+    corner's vertex and the next corner's in its quad as read 4 by 4, every such edge two distinct
+    vertices, every quad four. Were some face a triangle or more than a quad, the first one (at a
+    multiple of 4) would break it: a triangle at s makes corner s + 2's edge end at s (so vertex
+    s + 3 = vertex s) and then corner s + 3's edge join the same vertex twice; a longer face makes
+    corner s + 3's edge end at s + 4, which would have to be vertex s again, a face passing its own
+    vertex twice (invalid: Blender's mesh.validate removes such faces). False where the attributes
+    are missing."""
+    attrs = mesh.attributes
+    if ".corner_edge" not in attrs or ".edge_verts" not in attrs or len(mesh.edges) == 0:
+        return False
+    edge = np.empty(len(corner), dtype=np.int32)
+    attrs[".corner_edge"].data.foreach_get("value", edge)
+    ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    attrs[".edge_verts"].data.foreach_get("value", ends)
+    q = corner.reshape(-1, 4)
+    if not (np.all(q[:, 0] != q[:, 2]) and np.all(q[:, 1] != q[:, 3])):
+        return False
+    nxt = q[:, [1, 2, 3, 0]].ravel()
+    a, b = ends[0::2][edge], ends[1::2][edge]
+    return bool(np.all(((a == corner) & (b == nxt) | (a == nxt) & (b == corner)) & (a != b)))
 
 
 def mesh_polygons(mesh):

@@ -787,3 +787,43 @@ def test_world_space_of_an_all_triangle_evaluated_mesh_matches_trimesh_on_mathut
         assert np.array_equal(meshes.mesh_triangles(fast), F)
         co = np.array([tuple(v.co) for v in fast.vertices], dtype=np.float32)
         assert np.array_equal(meshes.mesh_positions(fast), co)
+
+
+def _loop_triangles(mesh):
+    mesh.calc_loop_triangles()
+    return np.array([tuple(t.vertices) for t in mesh.loop_triangles], dtype=np.int32).reshape(-1, 3)
+
+
+def test_quads_read_without_face_offsets_are_blenders_own_triangles(scene):
+    # 4 corners a face, all quads (non-planar, so the split matters): read without the face
+    # offsets, split as Blender's tessellation does. The oracle: Blender's loop triangles.
+    meshes = addon_module("blender.meshes")
+    rng = np.random.default_rng(4)
+    n = 12
+    xs, ys = np.meshgrid(np.arange(n + 1.0), np.arange(n + 1.0), indexing="ij")
+    verts = np.stack([xs, ys, rng.uniform(-0.8, 0.8, xs.shape)], -1).reshape(-1, 3)
+    quads = [(i * (n + 1) + j, (i + 1) * (n + 1) + j, (i + 1) * (n + 1) + j + 1, i * (n + 1) + j + 1)
+             for i in range(n) for j in range(n)]
+    quads = [q[k:] + q[:k] for q, k in zip(quads, rng.integers(0, 4, len(quads)), strict=True)]  # any first corner
+    mesh = bpy.data.meshes.new("bumpy")
+    mesh.from_pydata(verts.tolist(), [], quads)
+    mesh.update()
+    assert meshes._only_quads(mesh, meshes.mesh_corner_verts(mesh))
+    assert np.array_equal(meshes.mesh_triangles(mesh), _loop_triangles(mesh))
+    # 4 corners a face on average, but not quads: a triangle and a pentagon, in both orders, and a
+    # triangle followed by a face that starts at the triangle's first vertex (a fan).
+    cases = {
+        "tri+pentagon": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 0.5, 0.2), (0.5, -1, 0.1)],
+                         [(0, 1, 2), (0, 2, 3, 4, 5)]),
+        "pentagon+tri": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 0.5, 0.2), (0.5, -1, 0.1)],
+                         [(0, 2, 3, 4, 5), (0, 1, 2)]),
+        "fan": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 1, 0.2), (-1, 0, 0.1), (-1, -1, 0.4)],
+                [(0, 1, 2), (0, 2, 3, 4, 5), (0, 5, 6, 1)]),
+    }
+    for name, (v, f) in cases.items():
+        m = bpy.data.meshes.new(name)
+        m.from_pydata(v, [], f)
+        m.update()
+        assert len(m.loops) == 4 * len(m.polygons), name
+        assert not meshes._only_quads(m, meshes.mesh_corner_verts(m)), name
+        assert np.array_equal(meshes.mesh_triangles(m), _loop_triangles(m)), name
