@@ -137,10 +137,9 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
         return mesh_corner_verts(mesh).reshape(-1, 3)
     corner = mesh_corner_verts(mesh)
     if n_loops == 4 * n_faces and _only_quads(mesh, corner):
-        start = np.arange(0, n_loops, 4, dtype=np.int32)
-    else:
-        start = np.empty(n_faces, dtype=np.int32)
-        mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending (item by item: slow)
+        return _quad_split(corner.reshape(-1, 4), mesh_positions(mesh) if vertices is None else vertices)
+    start = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending (item by item: slow)
     total = np.diff(np.append(start, n_loops))
     if total.max() > 4:
         mesh.calc_loop_triangles()
@@ -172,6 +171,26 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     return corner[idx]
 
 
+def _quad_split(q, vertices) -> np.ndarray:
+    """(2 Q, 3) triangles of (Q, 4) quads, each quad's two together, split as mesh_triangles says
+    (Blender's rule, the same float32 expression), column by column."""
+    pos = np.asarray(vertices, dtype=np.float32)
+    x, y, z = (np.ascontiguousarray(pos[:, k]) for k in range(3))
+    q0, q1, q2, q3 = (np.ascontiguousarray(q[:, k]) for k in range(4))
+    x0, y0, z0 = np.take(x, q0), np.take(y, q0), np.take(z, q0)  # (np.take: faster than fancy indexing)
+    ax, ay, az = np.take(x, q1) - x0, np.take(y, q1) - y0, np.take(z, q1) - z0  # d12
+    bx, by, bz = np.take(x, q2) - x0, np.take(y, q2) - y0, np.take(z, q2) - z0  # d13
+    cx, cy, cz = np.take(x, q3) - x0, np.take(y, q3) - y0, np.take(z, q3) - z0  # d14
+    flip = (ay * bz - az * by) * (cy * bz - cz * by) + (az * bx - ax * bz) * (cz * bx - cx * bz) + (
+        ax * by - ay * bx
+    ) * (cx * by - cy * bx) > 0  # dot(d12 x d13, d14 x d13) > 0
+    t = np.empty((len(q), 6), dtype=np.int32)  # (0 1 2)(0 2 3), or flipped (0 1 3)(1 2 3)
+    t[:, 0], t[:, 1], t[:, 4], t[:, 5] = q0, q1, q2, q3
+    t[:, 2] = np.where(flip, q3, q2)
+    t[:, 3] = np.where(flip, q1, q0)
+    return t.reshape(-1, 3)
+
+
 def _only_quads(mesh, corner) -> bool:
     """Whether a mesh with 4 corners a face (len(loops) == 4 len(polygons)) has only quads, without
     reading its face offsets: each corner's edge ('.corner_edge', '.edge_verts') must join the
@@ -192,8 +211,9 @@ def _only_quads(mesh, corner) -> bool:
     q = corner.reshape(-1, 4)
     if not (np.all(q[:, 0] != q[:, 2]) and np.all(q[:, 1] != q[:, 3])):
         return False
-    nxt = q[:, [1, 2, 3, 0]].ravel()
-    a, b = ends[0::2][edge], ends[1::2][edge]
+    nxt = np.roll(q, -1, axis=1).ravel()  # each corner's next in its quad
+    a = np.take(np.ascontiguousarray(ends[0::2]), edge)
+    b = np.take(np.ascontiguousarray(ends[1::2]), edge)
     return bool(np.all(((a == corner) & (b == nxt) | (a == nxt) & (b == corner)) & (a != b)))
 
 
