@@ -1,7 +1,13 @@
 """Meshes in and out of Blender, in bulk: positions, triangles, polygons, tangents, creases.
 
-Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not.
+Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not
+(rotkit.mass_properties widens float32 itself, in one pass). Reads go through the attribute API
+(`position`, `.corner_vert`), which foreach_get copies at memory speed; `polygons.foreach_get`
+('loop_start', 'loop_total') goes item by item (~0.25 us a face), so it is read only where the
+face sizes are needed: a mesh with 3 corners per face is all triangles without it.
 """
+
+import contextlib
 
 import bpy
 import numpy as np
@@ -24,6 +30,34 @@ def mesh_positions(mesh) -> np.ndarray:
     return flat.reshape(-1, 3)
 
 
+@contextlib.contextmanager
+def evaluated_mesh(ob, depsgraph):
+    """ob's evaluated mesh (modifiers applied) in depsgraph, to read from inside the with block:
+    the evaluated object's own data where it is a Mesh (no copy), else a temporary to_mesh()
+    (cleared after)."""
+    evaluated = ob.evaluated_get(depsgraph)
+    data = evaluated.data
+    if isinstance(data, bpy.types.Mesh):
+        yield data
+        return
+    mesh = evaluated.to_mesh()
+    try:
+        yield mesh
+    finally:
+        evaluated.to_mesh_clear()
+
+
+def mesh_corner_verts(mesh) -> np.ndarray:
+    """(L,) int32: each face corner's (loop's) vertex, through the '.corner_vert' attribute where
+    there is one (a plain copy), else loops' vertex_index."""
+    corner = np.empty(len(mesh.loops), dtype=np.int32)
+    if ".corner_vert" in mesh.attributes:
+        mesh.attributes[".corner_vert"].data.foreach_get("value", corner)
+    else:
+        mesh.loops.foreach_get("vertex_index", corner)
+    return corner
+
+
 def mesh_corner_tangents(mesh) -> dict:
     """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
 
@@ -40,14 +74,16 @@ def mesh_corner_tangents(mesh) -> dict:
         raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
     mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
     n = len(mesh.loops)
-    vidx = np.empty(n, dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", vidx)
+    vidx = mesh_corner_verts(mesh)
     tangents = np.empty(n * 3, dtype=np.float32)
-    mesh.loops.foreach_get("tangent", tangents)
+    mesh.loops.foreach_get("tangent", tangents)  # (MikkTSpace's; only on loops, item by item)
     signs = np.empty(n, dtype=np.float32)
     mesh.loops.foreach_get("bitangent_sign", signs)
     normals = np.empty(n * 3, dtype=np.float32)
-    mesh.loops.foreach_get("normal", normals)
+    if hasattr(mesh, "corner_normals"):  # 4.1+: the same normals as loops' 'normal', as one array
+        mesh.corner_normals.foreach_get("vector", normals)
+    else:
+        mesh.loops.foreach_get("normal", normals)
     mesh.free_tangents()
     return {
         "points": mesh_vertices(mesh)[vidx],
@@ -97,19 +133,19 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
     if n_faces == 0:
         return np.zeros((0, 3), dtype=np.int32)
+    if n_loops == 3 * n_faces:  # every face has >= 3 corners: all are triangles, stored face after face
+        return mesh_corner_verts(mesh).reshape(-1, 3)
+    corner = mesh_corner_verts(mesh)
+    if n_loops == 4 * n_faces and _only_quads(mesh, corner):
+        return _quad_split(corner.reshape(-1, 4), mesh_positions(mesh) if vertices is None else vertices)
     start = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
+    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending (item by item: slow)
     total = np.diff(np.append(start, n_loops))
     if total.max() > 4:
         mesh.calc_loop_triangles()
         flat = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
         mesh.loop_triangles.foreach_get("vertices", flat)  # int32 in Blender, copied as is
         return flat.reshape(-1, 3)
-    corner = np.empty(n_loops, dtype=np.int32)
-    if ".corner_vert" in mesh.attributes:  # the loop -> vertex map as a plain attribute (fast)
-        mesh.attributes[".corner_vert"].data.foreach_get("value", corner)
-    else:
-        mesh.loops.foreach_get("vertex_index", corner)
     per_face = np.where(total == 4, 2, 1)
     first = np.cumsum(per_face) - per_face
     idx = np.empty((int(per_face.sum()), 3), dtype=np.int32)
@@ -135,15 +171,59 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     return corner[idx]
 
 
+def _quad_split(q, vertices) -> np.ndarray:
+    """(2 Q, 3) triangles of (Q, 4) quads, each quad's two together, split as mesh_triangles says
+    (Blender's rule, the same float32 expression), column by column."""
+    pos = np.asarray(vertices, dtype=np.float32)
+    x, y, z = (np.ascontiguousarray(pos[:, k]) for k in range(3))
+    q0, q1, q2, q3 = (np.ascontiguousarray(q[:, k]) for k in range(4))
+    x0, y0, z0 = np.take(x, q0), np.take(y, q0), np.take(z, q0)  # (np.take: faster than fancy indexing)
+    ax, ay, az = np.take(x, q1) - x0, np.take(y, q1) - y0, np.take(z, q1) - z0  # d12
+    bx, by, bz = np.take(x, q2) - x0, np.take(y, q2) - y0, np.take(z, q2) - z0  # d13
+    cx, cy, cz = np.take(x, q3) - x0, np.take(y, q3) - y0, np.take(z, q3) - z0  # d14
+    flip = (ay * bz - az * by) * (cy * bz - cz * by) + (az * bx - ax * bz) * (cz * bx - cx * bz) + (
+        ax * by - ay * bx
+    ) * (cx * by - cy * bx) > 0  # dot(d12 x d13, d14 x d13) > 0
+    t = np.empty((len(q), 6), dtype=np.int32)  # (0 1 2)(0 2 3), or flipped (0 1 3)(1 2 3)
+    t[:, 0], t[:, 1], t[:, 4], t[:, 5] = q0, q1, q2, q3
+    t[:, 2] = np.where(flip, q3, q2)
+    t[:, 3] = np.where(flip, q1, q0)
+    return t.reshape(-1, 3)
+
+
+def _only_quads(mesh, corner) -> bool:
+    """Whether a mesh with 4 corners a face (len(loops) == 4 len(polygons)) has only quads, without
+    reading its face offsets: each corner's edge ('.corner_edge', '.edge_verts') must join the
+    corner's vertex and the next corner's in its quad as read 4 by 4, every such edge two distinct
+    vertices, every quad four. Were some face a triangle or more than a quad, the first one (at a
+    multiple of 4) would break it: a triangle at s makes corner s + 2's edge end at s (so vertex
+    s + 3 = vertex s) and then corner s + 3's edge join the same vertex twice; a longer face makes
+    corner s + 3's edge end at s + 4, which would have to be vertex s again, a face passing its own
+    vertex twice (invalid: Blender's mesh.validate removes such faces). False where the attributes
+    are missing."""
+    attrs = mesh.attributes
+    if ".corner_edge" not in attrs or ".edge_verts" not in attrs or len(mesh.edges) == 0:
+        return False
+    edge = np.empty(len(corner), dtype=np.int32)
+    attrs[".corner_edge"].data.foreach_get("value", edge)
+    ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    attrs[".edge_verts"].data.foreach_get("value", ends)
+    q = corner.reshape(-1, 4)
+    if not (np.all(q[:, 0] != q[:, 2]) and np.all(q[:, 1] != q[:, 3])):
+        return False
+    nxt = np.roll(q, -1, axis=1).ravel()  # each corner's next in its quad
+    a = np.take(np.ascontiguousarray(ends[0::2]), edge)
+    b = np.take(np.ascontiguousarray(ends[1::2]), edge)
+    return bool(np.all(((a == corner) & (b == nxt) | (a == nxt) & (b == corner)) & (a != b)))
+
+
 def mesh_polygons(mesh):
     """(face_sizes (F,) int32, face_indices (sum of sizes,) int32): the polygons in Blender's loop layout."""
     n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
     start = np.empty(n_faces, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
     sizes = np.diff(np.append(start, n_loops)).astype(np.int32)
-    corner = np.empty(n_loops, dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", corner)
-    return sizes, corner
+    return sizes, mesh_corner_verts(mesh)
 
 
 def mesh_creases(mesh):

@@ -819,3 +819,81 @@ def test_principal_axes_of_one_point_or_coincident_points_are_refused_by_name(sc
     assert "Same: all 3 vertices are at the same position: no axis is defined" in out, out
     assert "Traceback" not in out
     assert len(bpy.data.objects) == n and not dot.rotkit.principal.valid and not same.rotkit.principal.valid
+
+
+def test_world_space_of_an_all_triangle_evaluated_mesh_matches_trimesh_on_mathutils_points(scene):
+    # The fast read: an evaluated mesh of triangles only (Triangulate modifier) is read without its
+    # face offsets, its float32 positions widened and moved to world space inside rotkit. The
+    # oracle: to_mesh() of the evaluated object, each vertex moved by mathutils, Blender's loop
+    # triangles, trimesh.
+    ob = _add(bpy.ops.mesh.primitive_uv_sphere_add, segments=24, ring_count=12, radius=1.2)
+    ob.modifiers.new("tri", "TRIANGULATE")
+    ob.modifiers.new("arr", "ARRAY").count = 2
+    ob.modifiers["arr"].relative_offset_displace = (1.5, 0.0, 0.0)  # two disjoint closed spheres
+    ob.rotation_euler = Euler((0.3, -0.7, 1.1))
+    ob.scale = (1.5, 0.6, 2.0)
+    ob.location = (3.0, -2.0, 0.5)
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    evaluated = ob.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        assert len(mesh.loops) == 3 * len(mesh.polygons)
+        mesh.calc_loop_triangles()
+        V = np.array([tuple(ob.matrix_world @ v.co) for v in mesh.vertices])
+        F = np.array([tuple(t.vertices) for t in mesh.loop_triangles])
+    finally:
+        evaluated.to_mesh_clear()
+    truth = trimesh.triangles.mass_properties(V[F], density=2.0)
+    result, out = _compute(density=2.0, space="WORLD")
+    assert result == {"FINISHED"}, out
+    p = ob.rotkit.mass
+    assert p.volume == pytest.approx(truth.volume, rel=1e-5)
+    assert np.allclose(p.center_of_mass, truth.center_mass, atol=1e-5)
+    assert np.allclose(_inertia(p), truth.inertia, atol=1e-5 * np.abs(truth.inertia).max())
+    # The arrays read the fast way are Blender's own (the evaluated object's data, no copy).
+    meshes = addon_module("blender.meshes")
+    with meshes.evaluated_mesh(ob, depsgraph) as fast:
+        assert np.array_equal(meshes.mesh_triangles(fast), F)
+        co = np.array([tuple(v.co) for v in fast.vertices], dtype=np.float32)
+        assert np.array_equal(meshes.mesh_positions(fast), co)
+
+
+def _loop_triangles(mesh):
+    mesh.calc_loop_triangles()
+    return np.array([tuple(t.vertices) for t in mesh.loop_triangles], dtype=np.int32).reshape(-1, 3)
+
+
+def test_quads_read_without_face_offsets_are_blenders_own_triangles(scene):
+    # 4 corners a face, all quads (non-planar, so the split matters): read without the face
+    # offsets, split as Blender's tessellation does. The oracle: Blender's loop triangles.
+    meshes = addon_module("blender.meshes")
+    rng = np.random.default_rng(4)
+    n = 12
+    xs, ys = np.meshgrid(np.arange(n + 1.0), np.arange(n + 1.0), indexing="ij")
+    verts = np.stack([xs, ys, rng.uniform(-0.8, 0.8, xs.shape)], -1).reshape(-1, 3)
+    quads = [(i * (n + 1) + j, (i + 1) * (n + 1) + j, (i + 1) * (n + 1) + j + 1, i * (n + 1) + j + 1)
+             for i in range(n) for j in range(n)]
+    quads = [q[k:] + q[:k] for q, k in zip(quads, rng.integers(0, 4, len(quads)), strict=True)]  # any first corner
+    mesh = bpy.data.meshes.new("bumpy")
+    mesh.from_pydata(verts.tolist(), [], quads)
+    mesh.update()
+    assert meshes._only_quads(mesh, meshes.mesh_corner_verts(mesh))
+    assert np.array_equal(meshes.mesh_triangles(mesh), _loop_triangles(mesh))
+    # 4 corners a face on average, but not quads: a triangle and a pentagon, in both orders, and a
+    # triangle followed by a face that starts at the triangle's first vertex (a fan).
+    cases = {
+        "tri+pentagon": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 0.5, 0.2), (0.5, -1, 0.1)],
+                         [(0, 1, 2), (0, 2, 3, 4, 5)]),
+        "pentagon+tri": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 0.5, 0.2), (0.5, -1, 0.1)],
+                         [(0, 2, 3, 4, 5), (0, 1, 2)]),
+        "fan": ([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 1, 0.2), (-1, 0, 0.1), (-1, -1, 0.4)],
+                [(0, 1, 2), (0, 2, 3, 4, 5), (0, 5, 6, 1)]),
+    }
+    for name, (v, f) in cases.items():
+        m = bpy.data.meshes.new(name)
+        m.from_pydata(v, [], f)
+        m.update()
+        assert len(m.loops) == 4 * len(m.polygons), name
+        assert not meshes._only_quads(m, meshes.mesh_corner_verts(m)), name
+        assert np.array_equal(meshes.mesh_triangles(m), _loop_triangles(m)), name
