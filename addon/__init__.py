@@ -11,8 +11,17 @@ Nothing is imported until register(), so core/ imports without Blender.
 
 def _modules():
     from . import cli, properties
-    from .features import (inertia, orientation_map, overlay, principal_axes, qtangents, rotation_convert, screw_bake,
-                           screw_blend, spin)
+    from .features import (
+        inertia,
+        orientation_map,
+        overlay,
+        principal_axes,
+        qtangents,
+        rotation_convert,
+        screw_bake,
+        screw_blend,
+        spin,
+    )
 
     # Each feature registers its own property groups, operators and panels; Object.rotkit (properties)
     # holds three features' groups, so it follows them; the Screw Blend panel sits in Screw Motion's.
