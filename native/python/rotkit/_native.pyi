@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -768,6 +768,69 @@ def octahedral_encode(tangents: numpy.typing.ArrayLike, normals: numpy.typing.Ar
     ValueError
         bits outside 2..15, a wrong shape, NaN or inf, or a sign not +1 / -1.
     """
+def orientation_map_bake(uvs: numpy.typing.ArrayLike, tangents: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, signs: numpy.typing.ArrayLike, triangles: numpy.typing.ArrayLike, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, margin: typing.SupportsInt | typing.SupportsIndex = 16, space: str = 'object', encoding: str = 'float', normal_map: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.uint8], int]:
+    """
+    Bake a mesh's tangent frames into an orientation map (RGBA texels holding QTangents).
+    
+    A UV-space rasterizer: the texel in column i, row j (row 0 at v = 0, Blender's
+    pixel order) is sampled at its centre ((i + 1/2) / width, (j + 1/2) / height).
+    Inside a UV triangle (barycentrics >= 0; on a shared edge the later triangle
+    wins) the corner tangents and normals are interpolated barycentrically, the
+    sign is the majority of the triangle's corners, and the frame is encoded as
+    qtangent_encode does (T made perpendicular to N) and stored as
+    RGBA = (x, y, z, w) / 2 + 1/2 of q = [w, x, y, z]. Texels no triangle covers
+    are filled from their neighbours for `margin` passes (each takes the first
+    of its 8 neighbours, order -x, +x, -y, +y, then diagonals, filled in an earlier
+    pass); the others hold the identity (0.5, 0.5, 0.5, 1.0). Triangles with zero
+    UV area are skipped and counted. Runs on two threads without the GIL.
+    
+    Parameters
+    ----------
+    uvs : (c, 2) array_like
+        Texture coordinates per face corner; texels outside [0, 1]^2 are not drawn.
+    tangents : (c, 3) array_like
+        Tangents per corner (any length; object space).
+    normals : (c, 3) array_like
+        Normals per corner (any length; object space).
+    signs : (c,) array_like
+        Bitangent signs per corner, each +1 or -1 (B = sign * cross(N, T)).
+    triangles : (f, 3) array_like of integers
+        Corner indices of each triangle (Blender's loop_triangles' loops).
+    width, height : int
+        Image size in texels, 1..16384 each.
+    margin : int, optional, keyword-only
+        Padding passes around the UV islands, 0..254 (default 16).
+    space : str, optional, keyword-only
+        'object' (default): the frame in the mesh's coordinates. 'tangent': the
+        frame in the coordinates of the mesh's own (T, B, N), the identity unless
+        a normal map perturbs it.
+    encoding : str, optional, keyword-only
+        'float' (default): (x, y, z, w) / 2 + 1/2 exactly (float or half
+        images). 'rgba8': the qtangent_quantize 'rgba8' codes / 255 (8-bit
+        images store exactly these), reordered to (x, y, z, w).
+    normal_map : (h, w, 3 or 4) array_like, optional, keyword-only
+        A tangent-space normal map (OpenGL, Y up), colours c in [0, 1] decoding
+        to n = 2 c - 1, sampled bilinearly (repeat wrapping) at each texel's uv.
+        It perturbs the normal: N' = normalize(n.x t + n.y b + n.z n0) with
+        n0 = N / |N|, t = T made perpendicular to n0, b = sign * cross(n0, t); the
+        tangent is then made perpendicular to N'.
+    
+    Returns
+    -------
+    pixels : (height, width, 4) float32
+        RGBA texels as described.
+    coverage : (height, width) uint8
+        0 rasterized, k filled by margin pass k, ORIENTATION_MAP_EMPTY (255) left
+        empty.
+    zero_area_triangles : int
+        How many triangles had zero UV area (nothing drawn for them).
+    
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or inf, a sign not +1 / -1, a corner index out of range,
+        an image size or margin out of range, an unknown space or encoding.
+    """
 def principal_axes(points: numpy.typing.ArrayLike, weights: numpy.typing.ArrayLike | None = None, *, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> PrincipalAxes:
     """
     Principal axes of a point cloud (orientation from its covariance).
@@ -1441,6 +1504,7 @@ DEFAULT_AXIS_COLORS: numpy.ndarray
 DEFAULT_LEFT_HANDED_COLORS: numpy.ndarray
 MASS_KERNEL_ISA: str
 OPENSUBDIV_VERSION: str
+ORIENTATION_MAP_EMPTY: int = 255
 QTANGENT_BIAS: float = 3.051850947599719e-05
 QTANGENT_FALLBACK_NORMAL: int = 2
 QTANGENT_FALLBACK_TANGENT: int = 1
