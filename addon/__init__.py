@@ -11,11 +11,11 @@ Nothing is imported until register(), so core/ imports without Blender.
 
 def _modules():
     from . import cli, properties
-    from .features import inertia, overlay, principal_axes, rotation_convert, screw_bake, screw_blend
+    from .features import euler_filter, inertia, overlay, principal_axes, rotation_convert, screw_bake, screw_blend
 
     # Each feature registers its own property groups, operators and panels; Object.rotkit (properties)
     # holds three features' groups, so it follows them; the Screw Blend panel sits in Screw Motion's.
-    return (principal_axes, inertia, screw_bake, screw_blend, properties, rotation_convert, overlay, cli)
+    return (principal_axes, inertia, screw_bake, screw_blend, properties, rotation_convert, overlay, euler_filter, cli)
 
 
 def register():

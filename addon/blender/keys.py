@@ -305,3 +305,24 @@ def all_constant(fc) -> bool:
     interp = np.empty(n, dtype=np.int32)
     fc.keyframe_points.foreach_get("interpolation", interp)
     return n > 0 and bool(np.all(interp == INTERPOLATION_CONSTANT))
+
+
+def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray) -> None:
+    """Move fc's existing keys and handles to co, handle_left, handle_right ((K, 2) as (frame, value), K
+    the number of keys, frames still ascending), in bulk: in memory where the layout checks out, else
+    through foreach_set. Nothing else (interpolation, handle types) changes; no handle recalculation."""
+    kp = fc.keyframe_points
+    n = len(kp)
+    if len(co) != n:
+        raise ValueError(f"{fc.data_path}[{fc.array_index}]: {len(co)} key points for {n} keys")
+    view = _bezt_view(kp, n)
+    if view is not None and _matches_rna(kp, view):
+        vec = view["vec"]
+        vec[:, 0, :2] = handle_left
+        vec[:, 1, :2] = co
+        vec[:, 2, :2] = handle_right
+        if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1])))
+               for i in _probe_keys(n)):  # ... and RNA sees what was written
+            return
+    for name, values in (("co", co), ("handle_left", handle_left), ("handle_right", handle_right)):
+        kp.foreach_set(name, np.ascontiguousarray(values, dtype=np.float32).ravel())

@@ -9,6 +9,7 @@ record (<output>.<task>.json) and, for tasks that change the file, the
 import numpy as np
 
 from ..features.report import findings
+from .euler_filter_task import EulerFilterTask
 from .inertia_task import InertiaTask
 from .options import bone_arguments, select_targets, step_needs_keys_step
 from .task import Task, object_names, positive, positive_int, upper
@@ -45,11 +46,14 @@ class ReportTask(Task):
             for o in result["objects"].values()
             for t in o.get("rotation_animation", {}).values()
         )
+        better = sum(1 for o in result["objects"].values() for t in o.get("rotation_animation", {}).values()
+                     if "rotation_order" in t and t["rotation_order"]["best"] != t["rotation_mode"])
         errors = [t["error"] for o in result["objects"].values()
                   for t in o.get("rotation_animation", {}).values() if "error" in t]
         modes = ", ".join(f"{k} {v}" for k, v in result["rotation_modes"].items())
         line = (f"modes: {modes}; gimbal-lock ranges {gimbal}; antipodal key pairs {antipodal}; "
-                f"open rigid bodies {len(result['open_meshes_with_rigid_body'])}")
+                f"open rigid bodies {len(result['open_meshes_with_rigid_body'])}; "
+                f"targets with a better Euler order {better}")
         return line + (f"; problems: {'; '.join(errors)}" if errors else "")
 
 
@@ -233,3 +237,4 @@ TASKS.update({t.name: t for t in (ConvertRotationTask(), BakeScrewTask())})
 
 
 TASKS[InertiaTask.name] = InertiaTask()
+TASKS[EulerFilterTask.name] = EulerFilterTask()

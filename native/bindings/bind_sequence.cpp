@@ -1,5 +1,6 @@
 // Sequence bindings (values that depend on the previous element): conversion
 // and wiring only; the unwrapping is math::euler_unwrap.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "bind.hpp"
 #include "checks.hpp"
 #include "rotkit/math/euler.hpp"
+#include "rotkit/math/euler_filter.hpp"
 
 namespace rotkit::bind {
 
@@ -57,6 +59,53 @@ Array euler_sequence_from_quat_py(ArrayLike q_obj, const std::string& order_name
   return out;
 }
 
+
+using Int64Array = py::array_t<std::int64_t, py::array::c_style>;  // NDArray[int64]
+using UInt8Array = py::array_t<std::uint8_t, py::array::c_style>;  // NDArray[uint8]
+
+py::typing::Tuple<Array, Int64Array, UInt8Array> euler_filter_py(ArrayLike angles_obj, const std::string& order_name,
+                                                                OptionalArrayLike start_obj) {
+  const char* fn = "euler_filter";
+  const EulerOrder order = take_order(fn, order_name, /*quoted=*/false);
+  Arg a = take(angles_obj, fn, "angles", {-1, 3}, /*require_finite=*/true);
+  const std::size_t n = static_cast<std::size_t>(a.core[0]);
+  const std::size_t sequences = count(a.batch);
+  std::vector<double> starts;
+  if (!start_obj.is_none()) {
+    // start's leading shape broadcasts to the sequences' (one row per sequence).
+    Arg st = take(start_obj, fn, "start", {3}, /*require_finite=*/true);
+    py::list want;
+    for (auto d : a.batch) want.append(d);
+    want.append(3);
+    py::object full;
+    try {
+      full = py::module_::import("numpy").attr("broadcast_to")(st.array, py::tuple(want));
+    } catch (py::error_already_set&) {
+      throw py::value_error(std::string(fn) + ": argument 'start' of shape " +
+                            py::str(py::tuple(st.array.attr("shape"))).cast<std::string>() +
+                            " does not broadcast to " + py::str(py::tuple(want)).cast<std::string>() +
+                            " (the sequences' leading shape, then 3)");
+    }
+    Array rows = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(full);
+    starts.assign(rows.data(), rows.data() + 3 * sequences);
+  }
+  Array out = make_out(a.batch, {static_cast<py::ssize_t>(n), 3});
+  Shape alt_shape = a.batch;
+  alt_shape.push_back(static_cast<py::ssize_t>(n));
+  UInt8Array alternate(alt_shape);
+  Int64Array flips(a.batch);
+  double* o = out.mutable_data();
+  std::uint8_t* alt = alternate.mutable_data();
+  std::int64_t* fl = flips.mutable_data();
+  const double* in = a.data();
+  const double* sp = starts.empty() ? nullptr : starts.data();
+  without_gil([&] {
+    euler_filter_sequences(in, sequences, n, order, sp, o, alt, fl);
+    return 0;
+  });
+  return py::make_tuple(out, flips, alternate);
+}
+
 }  // namespace
 
 void bind_sequence(py::module_& m) {
@@ -83,6 +132,39 @@ Returns
 -------
 angles : (..., n, 3) ndarray of float64, [x, y, z]
     Radians.)doc");
+  m.def("euler_filter", &euler_filter_py, py::arg("angles"), py::arg("order") = "XYZ", py::arg("start") = py::none(),
+        R"doc(Euler angle sequences made continuous, each frame the same rotation.
+
+An Euler filter (as Blender's Discontinuity Filter, on every frame): frame i
+becomes, of the input's two Euler sets for its rotation ((x_i, x_j, x_k) and
+(x_i + pi, pi - x_j, x_k + pi) for the order's first, middle and last axes),
+each moved by whole turns per angle toward filtered frame i - 1, the one
+nearest to it (Euclidean distance of the triples; a tie keeps the previous
+frame's set). The first frame stays as it is, or is moved toward `start`.
+Both the 360-degree jumps and the branch flips go.
+
+Parameters
+----------
+angles : (..., n, 3) array_like, [x, y, z]
+    Radians, finite; each sequence runs along axis -2 (e.g. one bone's
+    rotation_euler sampled at every frame).
+order : str
+    As in quat_from_euler.
+start : (..., 3) array_like, [x, y, z], optional
+    Angles the first frame of each sequence is moved toward; its leading
+    shape broadcasts to the sequences'.
+
+Returns
+-------
+angles : (..., n, 3) ndarray of float64, [x, y, z]
+    The filtered angles, radians.
+flips : (...) ndarray of int64
+    Per sequence, the frames (from the second on) whose correction (the set,
+    and the whole turns per angle) differs from the previous frame's: the
+    discontinuities removed.
+alternate : (..., n) ndarray of uint8
+    1 where the filtered frame holds the input's other set, else 0 (it
+    differs from the input by whole turns per angle only).)doc");
 }
 
 }  // namespace rotkit::bind

@@ -5,9 +5,10 @@ from collections import Counter
 import bpy
 import numpy as np
 
-from ...blender import action_api, meshes, sampling, scenes
-from ...core import findings
+from ...blender import action_api, meshes, rotation_samples, sampling, scenes
+from ...core import findings, rotation_order
 from ...core.rotation_modes import EULER_ORDERS, channel_path, rotation_path
+from ...core.targets import Target
 
 
 def gimbal_frames(id_data, owner, owner_path, frames, threshold_deg):
@@ -56,6 +57,10 @@ def report(threshold_deg: float = 5.0) -> dict:
                     finding["gimbal_lock_frames"] = gimbal_frames(ob, owner, owner_path, frames, threshold_deg)
                 elif owner.rotation_mode == "QUATERNION":
                     finding["antipodal_key_pairs"] = antipodal_keys(ob, owner, owner_path)
+                # The gimbal-lock risk of each Euler order over the same frames, and the best order.
+                _, quats = rotation_samples.target_rotations(Target(ob, owner, owner_path), frames)
+                current = owner.rotation_mode if owner.rotation_mode in EULER_ORDERS else None
+                finding["rotation_order"] = rotation_order.scores_record(rotation_order.order_scores(quats), current)
             except ValueError as err:  # e.g. a NaN key: a finding, not a failure of the file
                 finding["error"] = f"{ob.name}{'/' + owner.name if owner_path else ''}: {err}"
             targets[owner_path or "object"] = finding

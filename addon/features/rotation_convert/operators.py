@@ -5,10 +5,13 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, IntProperty
 
 from ...blender.selection import targets_from_context
+from . import best_order
 from . import convert as rotation_convert
 
 _MODE_ITEMS = [(m, m.replace("_", " ").title() if "_" in m or m == "QUATERNION" else f"{m} Euler", "")
-               for m in rotation_convert.MODES]
+               for m in rotation_convert.MODES] + [
+    (best_order.BEST, "Best Euler Order", "Per target, the Euler order whose middle angle stays farthest from "
+                                          "+-90 degrees over its animation (the least gimbal lock)")]
 
 
 class ROTKIT_OT_convert_rotation(bpy.types.Operator):
@@ -46,10 +49,22 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
             self.report({"ERROR"}, f"Nothing to convert: the rotation of every selected target is driven "
                                    f"(e.g. {next(iter(driven))}: {next(iter(driven.values()))})")
             return {"CANCELLED"}
-        notes = rotation_convert.lock_notes(targets, self.mode) + rotation_convert.order_notes(targets, self.mode)
-        frames = {}
-        convert = rotation_convert.convert_all_actions if self.all_actions else rotation_convert.convert_targets
-        fidelity, errors = convert(targets, self.mode, self.keys.lower(), self.step, frames)
+        frames, mode_name = {}, self.mode
+        if self.mode == best_order.BEST:  # resolved per target, then one conversion per order
+            if self.all_actions:
+                self.report({"ERROR"}, "Best Euler Order converts the active actions only; turn off All Actions")
+                return {"CANCELLED"}
+            try:
+                orders = best_order.resolve(targets)
+            except ValueError as err:
+                self.report({"ERROR"}, f"{err}; nothing was changed")
+                return {"CANCELLED"}
+            notes, mode_name = best_order.notes(targets, orders), best_order.summary(targets, orders)
+            fidelity, errors = best_order.convert_targets(targets, orders, self.keys.lower(), self.step, frames)
+        else:
+            notes = rotation_convert.lock_notes(targets, self.mode) + rotation_convert.order_notes(targets, self.mode)
+            convert = rotation_convert.convert_all_actions if self.all_actions else rotation_convert.convert_targets
+            fidelity, errors = convert(targets, self.mode, self.keys.lower(), self.step, frames)
         for e in errors:
             self.report({"ERROR"}, e)
         if errors:
@@ -66,7 +81,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
             fix = (f"; with Keys: {'Source Keys' if self.keys == 'SOURCE' else 'Every Nth Frame'} the curves between "
                    "the keys differ from the original: use Keys: Every Frame to keep the motion exactly (then "
                    "Ctrl Z and convert again)")
-        self.report(level, f"Converted {len(targets)} to {self.mode} ({len(fidelity)} animated); "
+        self.report(level, f"Converted {len(targets)} to {mode_name} ({len(fidelity)} animated); "
                            f"largest difference from the original motion {np.degrees(worst):.3g} deg{where}{fix}")
         for note in notes:
             self.report({"WARNING"}, note)

@@ -1,0 +1,56 @@
+"""An Euler filter's channel plans written back as keys (core.euler_filter.plan_channel's output)."""
+
+import numpy as np
+
+from . import keys as key_io
+
+_AUTOMATIC = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
+
+
+def read_channel(fc) -> dict:
+    """The keys of fc as core.euler_filter.plan_channel takes them (float64 co and handles, interpolation),
+    read in bulk (keys.fcurve_key_arrays: where no segment is Bezier the handles read as the keys)."""
+    k = key_io.fcurve_key_arrays([fc])
+    return {"co": np.array(k["co"]), "handle_left": np.array(k["handle_left"]),
+            "handle_right": np.array(k["handle_right"]), "interpolation": np.array(k["interpolation"])}
+
+
+def write_channel(fc, plan) -> None:
+    """Write a ChannelPlan into fc (its old keys first, in order, with the new ones among them): values and
+    handles as planned; the handles of plan.frozen keys are made FREE where Blender would recompute them
+    (AUTO, AUTO_CLAMPED, VECTOR), so they stay where the plan put them."""
+    new = plan.keys
+    kept = ~plan.new
+    n_old = len(fc.keyframe_points)
+    if int(kept.sum()) != n_old:
+        raise ValueError(f"{fc.data_path}[{fc.array_index}]: its keys changed since they were read")
+    if n_old and not plan.new.any():
+        # The same keys: points moved in place, FREE handles only where frozen (few keys, through RNA).
+        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
+        kp = fc.keyframe_points
+        for i in np.flatnonzero(plan.frozen):
+            k = kp[int(i)]
+            if k.handle_left_type in _AUTOMATIC:
+                k.handle_left_type = "FREE"
+            if k.handle_right_type in _AUTOMATIC:
+                k.handle_right_type = "FREE"
+            k.handle_left, k.handle_right = new["handle_left"][i], new["handle_right"][i]
+        fc.update()
+        return
+    free = key_io.handle_type_value("FREE")
+    automatic = [key_io.handle_type_value(t) for t in _AUTOMATIC]
+    n = len(new["co"])
+    old = key_io.read_keys(fc) if n_old else None
+    out = {"co": new["co"], "handle_left": new["handle_left"], "handle_right": new["handle_right"],
+           "interpolation": np.asarray(new["interpolation"], dtype=np.int32)}
+    for side in ("handle_left_type", "handle_right_type"):
+        types = np.full(n, free, dtype=np.int32)
+        if old is not None:
+            types[kept] = old[side]
+        types[plan.frozen & np.isin(types, automatic)] = free
+        out[side] = types
+    easing = np.zeros(n, dtype=np.int32)
+    if old is not None:
+        easing[kept] = old["easing"]
+    out["easing"] = easing
+    key_io.write_keys(fc, out)
