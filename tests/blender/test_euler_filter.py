@@ -233,18 +233,35 @@ def test_pose_bones_of_bvh_mocap_wrapped_by_an_exporter(scene):
     first = sc.frame_start
     last = min(sc.frame_end, first + 150)
     sc.frame_end = last
-    # Keep the frames up to `last`, then wrap every key into (-180, 180] as a naive exporter does.
+    # Every rotation key made its rotation's principal set (middle angle within +-90 degrees, all angles in
+    # (-180, 180]) as a naive exporter writes them: the same rotation at every key, handles moved along.
+    owners = {f'pose.bones["{pb.name}"].rotation_euler': pb.rotation_mode for pb in rig.pose.bones}
+    by_path = {}
     for fc in fcurves(rig):
-        for kp in list(fc.keyframe_points)[::-1]:
-            if kp.co[0] > last:
-                fc.keyframe_points.remove(kp)
-        if fc.data_path.endswith("rotation_euler"):
-            for kp in fc.keyframe_points:
-                v = math.remainder(kp.co[1], 2 * math.pi)
-                kp.handle_left[1] += v - kp.co[1]
-                kp.handle_right[1] += v - kp.co[1]
-                kp.co[1] = v
-        fc.update()
+        if fc.data_path in owners:
+            by_path.setdefault(fc.data_path, {})[fc.array_index] = fc
+    for path, curves in by_path.items():
+        order = owners[path]
+        pts = {}
+        for i, fc in curves.items():
+            for name in ("co", "handle_left", "handle_right"):
+                pts[i, name] = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+                fc.keyframe_points.foreach_get(name, pts[i, name])
+        e = np.column_stack([pts[i, "co"][1::2] for i in range(3)]).astype(np.float64)
+        j = "XYZ".index(order[1])
+        flip = np.abs(np.remainder(e[:, j] + np.pi, 2 * np.pi) - np.pi) > np.pi / 2
+        alt = e + np.pi
+        alt[:, j] = np.pi - e[:, j]
+        new = np.where(flip[:, None], alt, e)
+        new = np.remainder(new + np.pi, 2 * np.pi) - np.pi
+        for i, fc in curves.items():
+            a = np.where(flip & (i == j), -1.0, 1.0)
+            for name in ("co", "handle_left", "handle_right"):
+                y = pts[i, name][1::2].astype(np.float64)
+                # the key's own map v -> a v + b, applied to its handles too
+                pts[i, name][1::2] = (a * y + (new[:, i] - a * e[:, i])).astype(np.float32)
+                fc.keyframe_points.foreach_set(name, pts[i, name])
+            fc.update()
     bones = [pb for pb in rig.pose.bones if pb.rotation_mode in ORDERS]
     frames = range(first, last + 1)
 
@@ -317,7 +334,8 @@ def test_best_order_in_the_panel_function_and_the_conversion(scene):
     best = addon_module("blender.rotation_samples").best_orders([target])[id(target)][0]
     # Independent: each order's middle angle over the motion by mathutils (to_euler per order).
     qs = [Euler(v, "XYZ").to_quaternion() for v in e]
-    margin = {o: min(90 - abs(math.degrees(q.to_euler(o)["XYZ".index(o[1])])) for q in qs) for o in ORDERS}
+    margin = {o: min(90 - abs(math.degrees(math.asin(math.sin(q.to_euler(o)["XYZ".index(o[1])])))) for q in qs)
+              for o in ORDERS}
     assert margin["XYZ"] < 6
     assert margin[best] == pytest.approx(max(margin.values()), abs=1e-3)
     before = rotations(ob, scene, frames)
@@ -326,3 +344,53 @@ def test_best_order_in_the_panel_function_and_the_conversion(scene):
     assert result == {"FINISHED"}, text
     assert ob.rotation_mode == best and f"best orders ({best} 1)" in text
     assert worst(rotations(ob, scene, frames), before) < 1e-4
+
+
+def test_batch_euler_filter_and_report_rotation_order(scene, tmp_path):
+    import json
+    import os
+    import subprocess
+
+    from conftest import ROOT
+
+    ob = uneven_object(scene, "Uneven")
+    risky = empty(scene, "Risky", "XYZ")
+    frames = np.arange(0, 100)
+    e = np.column_stack([0.3 * np.sin(0.1 * frames), np.radians(85) * np.sin(0.04 * frames), 0.2 + 0 * frames])
+    for i in range(3):
+        key_channel(risky, "rotation_euler", i, frames, e[:, i])
+    scene.frame_start, scene.frame_end = 0, 120
+    check = np.arange(0, 121)
+    before = rotations(ob, scene, check)
+    src = tmp_path / "in" / "flips.blend"
+    src.parent.mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    env = dict(os.environ, ROTKIT_BATCH_USER_DIR=str(tmp_path / "user"))
+    env.pop("BLENDER_USER_RESOURCES", None)
+
+    def batch(*args):
+        return subprocess.run([str(ROOT / "scripts" / "batch"), *map(str, args)], capture_output=True, text=True,
+                              env=env, timeout=300)
+
+    r = batch("euler-filter", src, "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = json.loads((tmp_path / "out" / "flips.blend.euler-filter.json").read_text())["result"]
+    assert rec["per_target"]["Uneven"]["flips_removed"] > 0 and "Risky" in rec["unchanged"]
+    assert rec["max_angle_error_deg"] < 0.01
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "out" / "flips.blend"))
+    sc = bpy.context.scene
+    done = bpy.data.objects["Uneven"]
+    assert worst(rotations(done, sc, check), before) < 1e-4
+    assert flips_left(euler_values(done, sc, check), "XYZ") == []
+
+    r = batch("report", src, "-o", tmp_path / "report")
+    assert r.returncode == 0, r.stdout + r.stderr
+    rep = json.loads((tmp_path / "report" / "flips.blend.report.json").read_text())["result"]
+    got = rep["objects"]["Risky"]["rotation_animation"]["object"]["rotation_order"]
+    # Independent: each order's middle angle by mathutils over the report's frames (the scene range, 0-120).
+    qs = [Euler(v, "XYZ").to_quaternion() for v in np.vstack([e, np.repeat(e[-1:], 21, axis=0)])]
+    margin = {o: min(90 - abs(math.degrees(math.asin(math.sin(q.to_euler(o)["XYZ".index(o[1])])))) for q in qs)
+              for o in ORDERS}
+    for o in ORDERS:
+        assert got["per_order"][o]["min_margin_deg"] == pytest.approx(margin[o], abs=1e-3)
+    assert margin[got["best"]] == pytest.approx(max(margin.values()), abs=1e-3) and got["best"] != "XYZ"

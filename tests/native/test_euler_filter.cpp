@@ -91,7 +91,7 @@ TEST(EulerFilter, KeepsLongSpinsAndMovesTheFirstFrameOnlyTowardStart) {
     wrapped[3 * f + 2] = -0.1;
   }
   const std::size_t flips = euler_filter(wrapped.data(), n, EulerOrder::zyx, nullptr, out.data(), nullptr);
-  EXPECT_EQ(flips, 4u);  // crossings of +-pi
+  EXPECT_EQ(flips, 5u);  // x crosses pi, 3 pi, 5 pi, 7 pi and 9 pi
   EXPECT_NEAR(out[3 * (n - 1)], 10.0 * kPi, 1e-12);
   EXPECT_EQ(out[0], wrapped[0]);
   const double start[3] = {2.0 * kPi + 0.1, 0.2, -0.1};
