@@ -37,6 +37,7 @@ action_api = importlib.import_module(f"{blender_session.MODULE}.blender.action_a
 sampling = importlib.import_module(f"{blender_session.MODULE}.blender.sampling")
 
 ORDER = "XYZ"
+PROFILE = "--profile" in sys.argv
 
 
 def naive_motion(bones, frames, seed=11):
@@ -49,7 +50,14 @@ def naive_motion(bones, frames, seed=11):
     ph = rng.uniform(0, 6, size=(bones, 3))
     smooth = amp[:, None, :] * np.sin(freq[:, None, :] * t[None, :, None] + ph[:, None, :])
     q = rotkit.quat_from_euler(smooth, ORDER)
-    return rotkit.euler_from_quat(q, ORDER)  # the principal set of each frame, no continuity
+    e = rotkit.euler_from_quat(q, ORDER)
+    # The principal set of each frame on its own: middle angle within +-90 degrees, all in (-180, 180].
+    j = "XYZ".index(ORDER[1])
+    flip = np.abs(e[..., j]) > np.pi / 2
+    alt = e + np.pi
+    alt[..., j] = np.pi - e[..., j]
+    e = np.where(flip[..., None], alt, e)
+    return np.remainder(e + np.pi, 2 * np.pi) - np.pi
 
 
 def make_rig(name, angles):
@@ -150,7 +158,15 @@ def run_size(bones, frames, peer_frames, per_frame):
     bpy.ops.object.mode_set(mode="OBJECT")
     select_rig(rigs["Ours"])
     t0 = time.perf_counter()
-    r = bpy.ops.anim.rotkit_euler_filter(per_frame=per_frame)
+    if PROFILE:
+        import cProfile
+        import pstats
+
+        prof = cProfile.Profile()
+        r = prof.runcall(bpy.ops.anim.rotkit_euler_filter, per_frame=per_frame)
+        pstats.Stats(prof).sort_stats("cumulative").print_stats(25)
+    else:
+        r = bpy.ops.anim.rotkit_euler_filter(per_frame=per_frame)
     row["ours_s"] = time.perf_counter() - t0
     assert r == {"FINISHED"}, r
     bpy.ops.object.mode_set(mode="OBJECT")
@@ -183,6 +199,7 @@ def main():
     ap.add_argument("--frames", type=int, nargs="+", default=[1000, 10000])
     ap.add_argument("--peer-frames", type=int, default=200, help="frames the frame_set loop is timed on")
     ap.add_argument("--samples-per-frame", type=int, default=8)
+    ap.add_argument("--profile", action="store_true", help="print a cProfile of our operator")
     args = ap.parse_args()
     rows = [run_size(args.bones, f, args.peer_frames, args.samples_per_frame) for f in args.frames]
     out = {"blender": bpy.app.version_string, "samples_per_frame": args.samples_per_frame, "rows": rows,

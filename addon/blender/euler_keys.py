@@ -7,14 +7,6 @@ from . import keys as key_io
 _AUTOMATIC = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
 
 
-def read_channel(fc) -> dict:
-    """The keys of fc as core.euler_filter.plan_channel takes them (float64 co and handles, interpolation),
-    read in bulk (keys.fcurve_key_arrays: where no segment is Bezier the handles read as the keys)."""
-    k = key_io.fcurve_key_arrays([fc])
-    return {"co": np.array(k["co"]), "handle_left": np.array(k["handle_left"]),
-            "handle_right": np.array(k["handle_right"]), "interpolation": np.array(k["interpolation"])}
-
-
 def write_channel(fc, plan) -> None:
     """Write a ChannelPlan into fc (its old keys first, in order, with the new ones among them): values and
     handles as planned; the handles of plan.frozen keys are made FREE where Blender would recompute them

@@ -31,7 +31,12 @@ class EulerFilterError(ValueError):
 
 def sample_frames(key_frames) -> np.ndarray:
     """Every whole frame from the first to the last key of any channel, and every key (sorted)."""
-    keys = np.unique(np.concatenate([np.asarray(k, dtype=np.float64) for k in key_frames]))
+    key_frames = [np.asarray(k, dtype=np.float64) for k in key_frames]
+    first = key_frames[0]
+    if all(np.array_equal(k, first) for k in key_frames[1:]) and len(first) and np.all(np.diff(first) == 1.0) \
+            and first[0] == np.round(first[0]):
+        return first.copy()  # the usual mocap case: every channel keyed on every whole frame
+    keys = np.unique(np.concatenate(key_frames))
     if len(keys) == 0:
         return keys
     return np.union1d(np.arange(np.ceil(keys[0]), np.floor(keys[-1]) + 1.0), keys)
@@ -210,13 +215,34 @@ def worst_angle(before, after, order: str) -> tuple[float, int]:
     return float(angles[i]), i
 
 
-def subframes(frames, per_frame: int, skip=()) -> np.ndarray:
+def changed_intervals(frames, plans) -> np.ndarray:
+    """(n - 1,) bool: the intervals (frames[s], frames[s + 1]) where a new curve may differ from its source
+    other than by its map: within a segment next to a frozen or new key (whose handles were kept, split or
+    made), up to the neighbouring keys. Elsewhere each curve is its source's exact affine image (the same
+    map on a segment's two keys and handles) up to float32 rounding of the stored values."""
+    frames = np.asarray(frames, dtype=np.float64)
+    mark = np.zeros(len(frames) + 1, dtype=np.int64)
+    for p in plans:
+        x = p.keys["co"][:, 0]
+        i = np.flatnonzero(p.frozen | p.new)
+        if not len(i):
+            continue
+        lo = x[np.maximum(i - 1, 0)]
+        hi = x[np.minimum(i + 1, len(x) - 1)]
+        np.add.at(mark, np.searchsorted(frames, lo - 1e-4), 1)
+        np.add.at(mark, np.searchsorted(frames, hi - 1e-4), -1)
+    inside = np.cumsum(mark)[: len(frames) - 1] > 0  # interval s starts inside a marked span
+    return inside
+
+
+def subframes(frames, per_frame: int, skip=(), only=None) -> np.ndarray:
     """per_frame - 1 evenly spaced times inside each interval (frames[s], frames[s + 1]), except the
-    intervals s in `skip` (the discontinuities, where the curve is meant to change)."""
+    intervals s in `skip` (the discontinuities, where the curve is meant to change); only: (n - 1,) bool,
+    the intervals to take (default all)."""
     frames = np.asarray(frames, dtype=np.float64)
     if len(frames) < 2 or per_frame < 2:
         return np.empty(0)
-    keep = np.ones(len(frames) - 1, dtype=bool)
+    keep = np.ones(len(frames) - 1, dtype=bool) if only is None else np.array(only, dtype=bool)
     keep[np.asarray(skip, dtype=np.intp)] = False
     lo, hi = frames[:-1][keep], frames[1:][keep]
     w = np.arange(1, per_frame) / per_frame

@@ -152,3 +152,16 @@ def test_best_order_ties_keep_the_current_order():
     scores = rotation_order.order_scores(q)
     assert rotation_order.best_order(scores, "ZYX") == "ZYX"
     assert rotation_order.best_order(scores) == "XYZ"
+
+
+def test_changed_intervals_cover_the_segments_next_to_every_change():
+    rng = np.random.default_rng(4)
+    keys = bezier_channel(rng, np.array([0.0, 4.0, 9.0, 14.0, 20.0]))
+    frames = euler_filter.sample_frames([keys["co"][:, 0]])
+    b = np.where(frames >= 17, 2 * np.pi, 0.0)  # keys added at 16 and 17, between the keys at 14 and 20
+    p = euler_filter.plan_channel(keys, 0.0, frames, np.ones(len(frames)), b, "C")
+    got = euler_filter.changed_intervals(frames, [p])
+    # Frozen: 14 (next to the new 16), 16, 17, 20: the segments from the key before 14 (9) to 20.
+    assert frames[:-1][got].tolist() == list(range(9, 20))
+    between = euler_filter.subframes(frames, 4, skip=[16], only=got)
+    assert between.min() > 9 and between.max() < 20 and not np.any((between > 16) & (between < 17))

@@ -10,6 +10,7 @@ import numpy as np
 import rotkit
 
 from ...blender import action_api, euler_keys, sampling
+from ...blender import keys as key_io
 from ...core import euler_filter as core
 from ...core.euler_filter import EulerFilterError
 from ...core.rotation_modes import EULER_ORDERS, channel_path, group_name, rotation_channel_paths
@@ -27,7 +28,8 @@ class FilterPlan:
     filtered: np.ndarray  # (n, 3) the filtered angles
     flips: int  # discontinuities removed
     channels: list  # [(index, ChannelPlan)] of the channels that change
-    between: np.ndarray  # times between samples (outside the discontinuities) for the sub-frame check
+    between: np.ndarray  # times between samples for the sub-frame check: next to every change, outside the
+    # discontinuities (core.changed_intervals)
     between_source: np.ndarray  # (m, 3) the source angles there
     discontinuities: int  # intervals (frames[s], frames[s + 1]) left out of the sub-frame check
 
@@ -48,8 +50,24 @@ def _curves(target: Target):
     return [action_api.find_fcurve(target.ob, channel_path(target.path, "rotation_euler"), i) for i in range(3)]
 
 
-def check(target: Target) -> str | None:
-    """Why the target's Euler curves cannot be filtered (a message naming it), or None."""
+def _sample(owner, animated, frames, arrays=None) -> np.ndarray:
+    """(n, 3) rotation_euler at frames: the animated channels [(index, fc)] from their curves (arrays: their
+    fcurve_key_arrays, read once), the others held at the owner's current value."""
+    out = np.repeat(np.array(owner.rotation_euler, dtype=np.float64)[None, :], len(frames), axis=0)
+    if len(frames):
+        out[:, [i for i, _ in animated]] = sampling.sample_curves([fc for _, fc in animated], frames, arrays).T
+    return out
+
+
+def _channel_keys(arrays, k: int) -> dict:
+    """Curve k's keys out of concatenated fcurve_key_arrays, as core.euler_filter.plan_channel takes them."""
+    start = int(np.sum(arrays["key_counts"][:k]))
+    span = slice(start, start + int(arrays["key_counts"][k]))
+    return {name: np.array(arrays[name][span]) for name in ("co", "handle_left", "handle_right", "interpolation")}
+
+
+def check(target: Target, curves=None) -> str | None:
+    """Why the target's Euler curves cannot be filtered (a message naming it), or None (curves: _curves's)."""
     ob, path = target.ob, target.path
     action = action_api.action_of(ob)
     if ob.library is not None or (action is not None and action.library is not None):
@@ -60,7 +78,7 @@ def check(target: Target) -> str | None:
     ad = ob.animation_data
     if ad is not None and any(d.data_path == channel_path(path, "rotation_euler") for d in ad.drivers):
         return f"{target.label}: its rotation is driven; the driver, not the curves, sets it"
-    for i, fc in enumerate(_curves(target)):
+    for i, fc in enumerate(curves if curves is not None else _curves(target)):
         if fc is None:
             continue
         name = f"rotation_euler[{i}]"
@@ -85,16 +103,17 @@ def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
     animated = [(i, fc) for i, fc in enumerate(curves) if fc is not None and len(fc.keyframe_points)]
     if not animated:
         return None
-    why = check(target)
+    why = check(target, curves)
     if why:
         raise EulerFilterError(why)
-    read = {i: euler_keys.read_channel(fc) for i, fc in animated}
+    arrays = key_io.fcurve_key_arrays([fc for _, fc in animated])  # read once: planned and sampled from
+    read = {i: _channel_keys(arrays, k) for k, (i, _) in enumerate(animated)}
     for i, k in read.items():
         if not np.all(np.isfinite(k["co"])):
             raise EulerFilterError(f"{target.label}: its F-curve rotation_euler[{i}] has a NaN or inf key")
     frames = core.sample_frames([k["co"][:, 0] for k in read.values()])
     order = owner.rotation_mode
-    source = sampling.sample_property(target.ob, owner, target.path, "rotation_euler", 3, frames).T.copy()
+    source = _sample(owner, animated, frames, arrays)
     filtered, flips, alternate = rotkit.euler_filter(source, order)
     a, b = core.channel_maps(source, filtered, alternate, order)
     current = list(owner.rotation_euler)
@@ -105,9 +124,9 @@ def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
         if p is not None:
             channels.append((i, p))
     skip = core.boundaries(a, b)
-    between = core.subframes(frames, per_frame, skip)
-    between_source = (sampling.sample_property(target.ob, owner, target.path, "rotation_euler", 3, between).T.copy()
-                      if len(between) else np.empty((0, 3)))
+    # Between frames, where the curves may differ from their source's image (core.changed_intervals).
+    between = core.subframes(frames, per_frame, skip, core.changed_intervals(frames, [cp for _, cp in channels]))
+    between_source = _sample(owner, animated, between, arrays)
     return FilterPlan(target, order, frames, source, filtered, int(flips), channels, between, between_source,
                       len(skip))
 
@@ -124,12 +143,12 @@ def apply(p: FilterPlan) -> FilterResult:
             fc.extrapolation = "CONSTANT"
             created += 1
         euler_keys.write_channel(fc, cp)
-    now = sampling.sample_property(t.ob, t.owner, t.path, "rotation_euler", 3, p.frames).T
-    worst_f, i_f = core.worst_angle(p.source, now, p.order)
+    animated = [(i, fc) for i, fc in enumerate(_curves(t)) if fc is not None and len(fc.keyframe_points)]
+    arrays = key_io.fcurve_key_arrays([fc for _, fc in animated])
+    worst_f, i_f = core.worst_angle(p.source, _sample(t.owner, animated, p.frames, arrays), p.order)
     worst_b, i_b = 0.0, -1
     if len(p.between):
-        now_b = sampling.sample_property(t.ob, t.owner, t.path, "rotation_euler", 3, p.between).T
-        worst_b, i_b = core.worst_angle(p.between_source, now_b, p.order)
+        worst_b, i_b = core.worst_angle(p.between_source, _sample(t.owner, animated, p.between, arrays), p.order)
     at = float(p.frames[i_f]) if worst_f >= worst_b else float(p.between[i_b])
     added = sum(cp.added for _, cp in p.channels)
     return FilterResult(t.label, p.flips, added, created, worst_f, worst_b, at)
