@@ -50,7 +50,7 @@ class ROTKIT_OT_euler_filter(bpy.types.Operator):
         self.report(level, f"Removed {flips} discontinuit{'y' if flips == 1 else 'ies'} on {len(results)} "
                            f"target(s), {added} key(s) added ({len(unchanged)} already continuous); motion "
                            f"unchanged to {np.degrees(worst_f):.2g} deg at frames, {np.degrees(worst_b):.2g} deg "
-                           "between them (outside the discontinuities)")
+                           "between them (next to every change, outside the discontinuities)")
         if skipped:
             self.report({"INFO"}, f"Skipped {len(skipped)}: " + "; ".join(skipped[:6])
                         + (" ..." if len(skipped) > 6 else ""))
