@@ -182,10 +182,12 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
         work["touched"] = np.array([True])
         work["new"] = np.array([True])
     needed = np.union1d(frames[change], frames[change + 1]) if len(change) else np.empty(0)
-    for t in needed:
+    if len(needed) and len(work["co"]):  # frames that are keys already need nothing
         x = work["co"][:, 0]
-        if np.any(np.abs(x - t) <= 1e-4):
-            continue
+        j = np.clip(np.searchsorted(x, needed), 0, len(x) - 1)
+        near = np.minimum(np.abs(x[j] - needed), np.abs(x[np.maximum(j - 1, 0)] - needed))
+        needed = needed[near > 1e-4]
+    for t in needed:
         _insert(work, float(t), label)
     # Each key's map: that of its sample.
     x = work["co"][:, 0]
