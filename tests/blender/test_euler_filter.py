@@ -394,3 +394,39 @@ def test_batch_euler_filter_and_report_rotation_order(scene, tmp_path):
     for o in ORDERS:
         assert got["per_order"][o]["min_margin_deg"] == pytest.approx(margin[o], abs=1e-3)
     assert margin[got["best"]] == pytest.approx(max(margin.values()), abs=1e-3) and got["best"] != "XYZ"
+
+
+class _Layout:
+    """Records what a panel's draw() puts in its layout (headless Blender draws no panels)."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def operator(self, idname, text=""):
+        self.log.append(("operator", idname, text))
+        return type("Props", (), {})()
+
+    def label(self, text="", icon="NONE"):
+        self.log.append(("label", text))
+
+    def box(self):
+        return self
+
+    def column(self, align=False):
+        return self
+
+
+def test_panel_shows_the_best_order_of_the_active_target(scene):
+    ob = empty(scene, "Panel", "XYZ")
+    frames = np.arange(0, 50)
+    for i, v in enumerate((0.1 * np.sin(0.1 * frames), np.radians(88) * np.sin(0.05 * frames), 0 * frames)):
+        key_channel(ob, "rotation_euler", i, frames, v)
+    select_only(ob)
+    log = []
+    panel = addon_module("features.euler_filter.panel").ROTKIT_PT_euler_curves
+    panel.draw(type("P", (), {"layout": _Layout(log)})(), bpy.context)
+    labels = [e[1] for e in log if e[0] == "label"]
+    assert ("operator", "anim.rotkit_euler_filter", "") in log
+    assert any(t.startswith("Best order ") and "(now XYZ)" in t for t in labels), labels
+    assert sum("from \u00b190\u00b0" in t for t in labels) == 6
+    assert any(e[0] == "operator" and e[1] == "anim.rotkit_convert_rotation" for e in log)
