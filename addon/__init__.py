@@ -12,6 +12,7 @@ Nothing is imported until register(), so core/ imports without Blender.
 def _modules():
     from . import cli, properties
     from .features import (
+        euler_filter,
         inertia,
         orientation_map,
         overlay,
@@ -26,8 +27,7 @@ def _modules():
     # Each feature registers its own property groups, operators and panels; Object.rotkit (properties)
     # holds three features' groups, so it follows them; the Screw Blend panel sits in Screw Motion's.
     return (principal_axes, inertia, screw_bake, screw_blend, properties, rotation_convert, overlay, qtangents, spin,
-            orientation_map,
-            cli)
+            orientation_map, euler_filter, cli)
 
 
 def register():

@@ -1,0 +1,60 @@
+"""An Euler filter's channel plans written back as keys (core.euler_filter.plan_channel's output)."""
+
+import numpy as np
+
+from . import keys as key_io
+
+_AUTOMATIC = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
+
+
+def write_channel(fc, plan) -> None:
+    """Write a ChannelPlan into fc (its old keys first, in order, with the new ones among them): values and
+    handles as planned; the handles of plan.frozen keys are made FREE where Blender would recompute them
+    (AUTO, AUTO_CLAMPED, VECTOR), so they stay where the plan put them."""
+    new = plan.keys
+    kept = ~plan.new
+    n_old = len(fc.keyframe_points)
+    if int(kept.sum()) != n_old:
+        raise ValueError(f"{fc.data_path}[{fc.array_index}]: its keys changed since they were read")
+    if n_old and not plan.new.any():
+        # The same keys: points moved in place, FREE handles only where frozen (few keys, through RNA).
+        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
+        kp = fc.keyframe_points
+        frozen = np.flatnonzero(plan.frozen)
+        if len(frozen) > 4:  # more than a few: the handle types in bulk
+            for side in ("handle_left_type", "handle_right_type"):
+                types = np.empty(n_old, dtype=np.int32)
+                kp.foreach_get(side, types)
+                hit = plan.frozen & np.isin(types, [key_io.handle_type_value(t) for t in _AUTOMATIC])
+                if hit.any():
+                    types[hit] = key_io.handle_type_value("FREE")
+                    kp.foreach_set(side, types)
+            key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
+            fc.update()
+            return
+        for i in frozen:
+            k = kp[int(i)]
+            if k.handle_left_type in _AUTOMATIC:
+                k.handle_left_type = "FREE"
+            if k.handle_right_type in _AUTOMATIC:
+                k.handle_right_type = "FREE"
+            k.handle_left, k.handle_right = new["handle_left"][i], new["handle_right"][i]
+        fc.update()
+        return
+    free = key_io.handle_type_value("FREE")
+    automatic = [key_io.handle_type_value(t) for t in _AUTOMATIC]
+    n = len(new["co"])
+    old = key_io.read_keys(fc) if n_old else None
+    out = {"co": new["co"], "handle_left": new["handle_left"], "handle_right": new["handle_right"],
+           "interpolation": np.asarray(new["interpolation"], dtype=np.int32)}
+    for side in ("handle_left_type", "handle_right_type"):
+        types = np.full(n, free, dtype=np.int32)
+        if old is not None:
+            types[kept] = old[side]
+        types[plan.frozen & np.isin(types, automatic)] = free
+        out[side] = types
+    easing = np.zeros(n, dtype=np.int32)
+    if old is not None:
+        easing[kept] = old["easing"]
+    out["easing"] = easing
+    key_io.write_keys(fc, out)
