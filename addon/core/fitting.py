@@ -1,6 +1,8 @@
 """Sub-frame fidelity of a rotation-mode conversion, on arrays: the source sampled between frames, new keys
 with Bezier handles fitted to its motion, keys placed where a tolerance needs them, and the largest angle
-from the original between frames. (conversion.convert_channels makes the new channels.)"""
+from the original between frames. (conversion.convert_channels makes the new channels.)
+
+One piece: sampling, fitting, the check and the key placement share one grid and its bookkeeping."""
 
 from dataclasses import dataclass
 

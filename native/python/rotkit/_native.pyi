@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -459,6 +459,41 @@ def dq_sclerp(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, t: numpy.typ
     -------
     dq : (..., 8) ndarray of float64
         Unit.
+    """
+def euler_filter(angles: numpy.typing.ArrayLike, order: str = 'XYZ', start: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int64], numpy.typing.NDArray[numpy.uint8]]:
+    """
+    Euler angle sequences made continuous, each frame the same rotation.
+    
+    An Euler filter (as Blender's Discontinuity Filter, on every frame): frame i
+    becomes, of the input's two Euler sets for its rotation ((x_i, x_j, x_k) and
+    (x_i + pi, pi - x_j, x_k + pi) for the order's first, middle and last axes),
+    each moved by whole turns per angle toward filtered frame i - 1, the one
+    nearest to it (Euclidean distance of the triples; a tie keeps the previous
+    frame's set). The first frame stays as it is, or is moved toward `start`.
+    Both the 360-degree jumps and the branch flips go.
+    
+    Parameters
+    ----------
+    angles : (..., n, 3) array_like, [x, y, z]
+        Radians, finite; each sequence runs along axis -2 (e.g. one bone's
+        rotation_euler sampled at every frame).
+    order : str
+        As in quat_from_euler.
+    start : (..., 3) array_like, [x, y, z], optional
+        Angles the first frame of each sequence is moved toward; its leading
+        shape broadcasts to the sequences'.
+    
+    Returns
+    -------
+    angles : (..., n, 3) ndarray of float64, [x, y, z]
+        The filtered angles, radians.
+    flips : (...) ndarray of int64
+        Per sequence, the frames (from the second on) whose correction (the set,
+        and the whole turns per angle) differs from the previous frame's: the
+        discontinuities removed.
+    alternate : (..., n) ndarray of uint8
+        1 where the filtered frame holds the input's other set, else 0 (it
+        differs from the input by whole turns per angle only).
     """
 def euler_from_quat(q: numpy.typing.ArrayLike, order: str = 'XYZ', compatible: numpy.typing.ArrayLike | None = None) -> numpy.typing.NDArray[numpy.float64]:
     """
