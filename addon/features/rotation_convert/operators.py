@@ -5,6 +5,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ...blender.selection import targets_from_context
+from ...ui import polls
 from . import best_order
 from . import convert as rotation_convert
 
@@ -45,13 +46,7 @@ class ROTKIT_OT_convert_rotation(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if context.mode not in ("OBJECT", "POSE"):
-            cls.poll_message_set("Switch to Object Mode, or Pose Mode for pose bones")
-            return False
-        if not targets_from_context(context):
-            cls.poll_message_set("Select objects, or pose bones in Pose Mode")
-            return False
-        return True
+        return polls.objects_or_pose_bones(cls, context, targets_from_context(context))
 
     def execute(self, context):
         targets, driven = rotation_convert.split_driven(targets_from_context(context))
