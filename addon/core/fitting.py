@@ -1,6 +1,9 @@
 """Sub-frame fidelity of a rotation-mode conversion, on arrays: the source sampled between frames, new keys
 with Bezier handles fitted to its motion, keys placed where a tolerance needs them, and the largest angle
-from the original between frames. (conversion.convert_channels makes the new channels.)"""
+from the original between frames. (conversion.convert_channels makes the new channels.)
+
+One piece: the sampling grid, the fit, the key choice and the check all work on the same grid indices
+and arrays (SubframeGrid, FittedSource), which split modules would have to pass back and forth."""
 
 from dataclasses import dataclass
 
@@ -156,6 +159,15 @@ def hermite(kt, kv, kl, kr, times) -> np.ndarray:
     return out
 
 
+def hermite_angles(kt, kv, kl, kr, times, mode: str, delta, original) -> np.ndarray:
+    """(T,) angles (radians) between the curves of hermite(kt, kv, kl, kr, times) read in `mode` under `delta`
+    and original (T, 4): angles_to of them, in one native pass (no (k, T) curves in between)."""
+    times = np.asarray(times, dtype=np.float64)
+    if not len(times):
+        return np.zeros(0)
+    return rotkit.hermite_angles(np.asarray(kt, dtype=np.float64), kv, kl, kr, times, mode, delta, original)
+
+
 def angles_to(now, mode: str, delta, original) -> np.ndarray:
     """(T,) angles (radians) between the rotations of channels now (k, T) in `mode` under `delta` and
     original (T, 4)."""
@@ -216,10 +228,10 @@ def convert_fitted(src, grid: SubframeGrid, src_mode: str, mode: str, d_src, d_d
     from the source as Blender's float32 properties hold it (at large angles that differs)."""
     q_dense, dense = convert_channels(src, src_mode, mode, d_src, d_dst, slice(None))
     left, right = one_sided_slopes(dense, grid)
-    held = round32(src)
-    q_at = rotation_modes.quats_from_channels(held[:, grid.at], src_mode)
+    held_at = round32(src[:, grid.at])  # (only the samples that need it rounded: the same values)
+    q_at = rotation_modes.quats_from_channels(held_at, src_mode)
     if src_mode != "QUATERNION" and np.abs(src).max(initial=0.0) > HELD_EXACT:
-        q_check = rotation_modes.quats_from_channels(held[:, grid.check], src_mode)  # large angles: as held
+        q_check = rotation_modes.quats_from_channels(round32(src[:, grid.check]), src_mode)  # large angles: as held
         if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
             q_check = rotkit.quat_mul(d_src, q_check)
     else:
@@ -228,7 +240,7 @@ def convert_fitted(src, grid: SubframeGrid, src_mode: str, mode: str, d_src, d_d
         q_at = rotkit.quat_mul(d_src, q_at)
     same_delta = np.array_equal(d_src, d_dst) or np.array_equal(d_src, -d_dst)
     if mode in rotation_modes.EULER_ORDERS and src_mode == mode and same_delta:
-        values = held[:, grid.at]  # the same Euler order: the angles as they are
+        values = held_at  # the same Euler order: the angles as they are
     else:
         q_new = q_at if np.array_equal(d_dst, rotation_modes.IDENTITY_Q) else rotkit.quat_mul(rotkit.quat_conj(d_dst),
                                                                                               q_at)
@@ -330,7 +342,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     u_short = np.arange(1, n) / n
 
     def angles(times, q):
-        return angles_to(hermite(kt, kv, kl, kr, times), mode, delta, q)
+        return hermite_angles(kt, kv, kl, kr, times, mode, delta, q)
 
     def short_samples(lo_hi):
         """SUBFRAMES samples of their own in the key intervals (lo, hi) shorter than a frame."""
@@ -416,7 +428,7 @@ def _finished(fk: FittedKeys, grid, mode, delta, fs, source, done=None) -> Fitte
         if len(short) and source is not None:
             extra = (kt[short, None] + np.diff(kt)[short, None] * (np.arange(1, n) / n)).ravel()
             t_all, q_all = np.r_[t_check, extra], np.vstack([fs.original, source.original_at(extra)])
-        ang = angles_to(hermite(kt, fk.values, fk.left, fk.right, t_all), mode, delta, q_all)
+        ang = hermite_angles(kt, fk.values, fk.left, fk.right, t_all, mode, delta, q_all)
     i = int(np.argmax(ang)) if len(ang) else 0
     fk.subframe = float(ang[i]) if len(ang) else 0.0
     fk.worst_time = float(t_all[i]) if len(ang) else float(kt[0])

@@ -7,6 +7,7 @@
 #include "bind.hpp"
 #include "checks.hpp"
 #include "rotkit/anim/fcurve.hpp"
+#include "rotkit/anim/hermite.hpp"
 
 namespace rotkit::bind {
 
@@ -47,6 +48,66 @@ Array fcurves_sample_py(ArrayLike co_obj, ArrayLike hl_obj, ArrayLike hr_obj, Ar
   return out;
 }
 
+
+Array hermite_angles_py(ArrayLike kt_obj, ArrayLike values_obj, ArrayLike left_obj, ArrayLike right_obj,
+                        ArrayLike times_obj, const std::string& mode, ArrayLike delta_obj, ArrayLike original_obj) {
+  const char* fn = "hermite_angles";
+  Arg kt = take(kt_obj, fn, "key_times", {-1});
+  Arg values = take(values_obj, fn, "values", {-1, -1});
+  Arg left = take(left_obj, fn, "left", {-1, -1});
+  Arg right = take(right_obj, fn, "right", {-1, -1});
+  Arg times = take(times_obj, fn, "times", {-1});
+  Arg delta = take(delta_obj, fn, "delta", {4});
+  Arg original = take(original_obj, fn, "original", {-1, 4});
+  if (!kt.batch.empty() || !times.batch.empty() || !values.batch.empty() || !left.batch.empty() ||
+      !right.batch.empty() || !delta.batch.empty() || !original.batch.empty())
+    throw py::value_error(std::string(fn) + ": 'key_times' and 'times' must be (K,) and (S,), 'values', 'left' "
+                          "and 'right' (k, K), 'delta' (4,) and 'original' (S, 4)");
+  HermiteChannels ch;
+  ch.keys = static_cast<std::size_t>(kt.core[0]);
+  ch.channels = static_cast<std::size_t>(values.core[0]);
+  if (mode == "QUATERNION") {
+    ch.mode = ChannelMode::quaternion;
+  } else if (mode == "AXIS_ANGLE") {
+    ch.mode = ChannelMode::axis_angle;
+  } else {
+    const Result<math::EulerOrder> order = math::parse_euler_order(mode);
+    if (!order.ok())
+      throw py::value_error(std::string(fn) + ": argument 'mode' must be 'QUATERNION', 'AXIS_ANGLE' or an Euler "
+                            "order ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'), got '" + mode + "'");
+    ch.mode = ChannelMode::euler;
+    ch.order = *order;
+  }
+  const std::size_t want = ch.mode == ChannelMode::euler ? 3 : 4;
+  if (ch.channels != want)
+    throw py::value_error(std::string(fn) + ": " + mode + " has " + std::to_string(want) + " channels, 'values' has " +
+                          std::to_string(ch.channels));
+  if (ch.keys < 1) throw py::value_error(std::string(fn) + ": 'key_times' is empty (at least one key)");
+  for (const Arg* a : {&values, &left, &right})
+    if (a->core[0] != values.core[0] || a->core[1] != kt.core[0])
+      throw py::value_error(std::string(fn) + ": 'values', 'left' and 'right' must be (" +
+                            std::to_string(ch.channels) + ", " + std::to_string(ch.keys) + ") like 'values' and "
+                            "'key_times'");
+  for (std::size_t i = 1; i < ch.keys; ++i)
+    if (!(kt.data()[i] > kt.data()[i - 1]))
+      throw py::value_error(std::string(fn) + ": 'key_times' must be strictly ascending (index " +
+                            std::to_string(i) + ")");
+  const std::size_t s = static_cast<std::size_t>(times.core[0]);
+  if (static_cast<std::size_t>(original.core[0]) != s)
+    throw py::value_error(std::string(fn) + ": 'original' must have one rotation per time (" + std::to_string(s) +
+                          "), got " + std::to_string(original.core[0]));
+  ch.key_times = kt.data();
+  ch.values = values.data();
+  ch.left = left.data();
+  ch.right = right.data();
+  const quat d = quat_from_wxyz(delta.data());
+  Array out = make_out({}, {static_cast<py::ssize_t>(s)});
+  double* o = out.mutable_data();
+  const Status st = without_gil([&] { return hermite_angles(ch, times.data(), s, d, original.data(), o); });
+  raise_if_error(fn, st);
+  return out;
+}
+
 }  // namespace
 
 void bind_anim(py::module_& m) {
@@ -81,6 +142,47 @@ Raises
 ValueError
     Naming the curve and the problem: no keys, keys out of order, an
     unsupported mode or extrapolation, counts that do not add up to k.)doc");
+
+  m.def("hermite_angles", &hermite_angles_py, py::arg("key_times"), py::arg("values"), py::arg("left"),
+        py::arg("right"), py::arg("times"), py::arg("mode"), py::arg("delta"), py::arg("original"),
+        R"doc(Angles between rotation channels made of cubic Hermite segments and an original motion.
+
+The sub-frame check of a fitted conversion in one pass: each channel is, between
+neighbouring keys, the cubic Hermite curve in time through the keys' values
+(rounded to float32, as Blender stores them) with the given slopes (what Bezier
+keys with handles at 1/3 of their intervals evaluate to), constant outside the
+keys. At each time the channels are read as a rotation in `mode`, rotated by
+`delta` (delta @ rotation, as Blender applies a delta rotation) and compared
+with the original rotation there.
+
+Parameters
+----------
+key_times : (K,) array_like
+    Key times, strictly ascending, K >= 1.
+values, left, right : (k, K) array_like
+    Per channel: the key values and the slopes arriving at (left) and leaving
+    (right) each key, per frame. k is 4 for 'QUATERNION' ([w, x, y, z]) and
+    'AXIS_ANGLE' ([angle, x, y, z]), 3 for Euler orders ([x, y, z]).
+times : (S,) array_like
+    Where to compare; ascending is fastest, any order works.
+mode : str
+    'QUATERNION' (normalized), 'AXIS_ANGLE' (a zero axis is no rotation) or an
+    Euler order 'XYZ' ... 'ZYX'.
+delta : (4,) array_like, [w, x, y, z]
+    Applied on the left of the channels' rotation.
+original : (S, 4) array_like, [w, x, y, z]
+    Unit quaternions to compare with, one per time.
+
+Returns
+-------
+angles : (S,) ndarray of float64
+    Radians in [0, pi]: 4 atan2(|p - q|, |p + q|) with q on p's hemisphere.
+
+Raises
+------
+ValueError
+    Shapes that do not match, key times not ascending, an unknown mode, NaN
+    or inf anywhere, or quaternion channels that are zero at a time (named).)doc");
 }
 
 }  // namespace rotkit::bind

@@ -1,0 +1,104 @@
+#include "rotkit/anim/hermite.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "rotkit/math/quat.hpp"
+#include "rotkit/parallel.hpp"
+
+namespace rotkit::anim {
+namespace {
+
+// The last key index i with key_times[i] <= t, clamped to [0, K - 2] (K >= 2).
+std::size_t segment_of(const double* kt, std::size_t n, double t) {
+  const double* it = std::upper_bound(kt, kt + n, t);
+  const std::ptrdiff_t i = (it - kt) - 1;
+  return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(n) - 2));
+}
+
+double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+// The channel values at time t into v (#k).
+void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
+  const std::size_t n = ch.keys;
+  if (n < 2) {
+    for (std::size_t c = 0; c < ch.channels; ++c) v[c] = round32(ch.values[c * n]);
+    return;
+  }
+  const double* kt = ch.key_times;
+  // Ascending times walk the segments; anything else searches.
+  if (!(t >= kt[seg] && (seg + 2 >= n || t < kt[seg + 1]))) {
+    if (t >= kt[seg] && seg + 2 < n && t < kt[seg + 2])
+      ++seg;
+    else
+      seg = segment_of(kt, n, t);
+  }
+  const std::size_t i = seg;
+  const double h = kt[i + 1] - kt[i];
+  const double u = std::clamp((t - kt[i]) / h, 0.0, 1.0);
+  const double u2 = u * u, u3 = u2 * u;
+  const double b0 = 2 * u3 - 3 * u2 + 1, b1 = -2 * u3 + 3 * u2, b2 = (u3 - 2 * u2 + u) * h, b3 = (u3 - u2) * h;
+  for (std::size_t c = 0; c < ch.channels; ++c) {
+    const double* vv = ch.values + c * n;
+    v[c] = b0 * round32(vv[i]) + b1 * round32(vv[i + 1]) + b2 * ch.right[c * n + i] + b3 * ch.left[c * n + i + 1];
+  }
+}
+
+}  // namespace
+
+Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_t count, const quat& delta,
+                      const double* original, double* angles) {
+  std::atomic<std::size_t> zero{std::numeric_limits<std::size_t>::max()};
+  split_in_two(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
+    std::size_t seg = 0;
+    double v[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t s = s0; s < s1; ++s) {
+      channels_at(ch, times[s], seg, v);
+      quat q;
+      switch (ch.mode) {
+        case ChannelMode::quaternion: {
+          const quat raw(v[0], v[1], v[2], v[3]);
+          const double nn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+          if (!(nn > 0.0)) {
+            std::size_t prev = zero.load();
+            while (s < prev && !zero.compare_exchange_weak(prev, s)) {
+            }
+            angles[s] = 0.0;
+            continue;
+          }
+          q = quat(raw.w / nn, raw.x / nn, raw.y / nn, raw.z / nn);
+          break;
+        }
+        case ChannelMode::axis_angle: {
+          const vec3 axis(v[1], v[2], v[3]);
+          q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
+                  ? math::quat_from_axis_angle(axis, v[0])
+                  : quat(1.0, 0.0, 0.0, 0.0);
+          break;
+        }
+        case ChannelMode::euler:
+        default:
+          q = math::quat_from_euler(vec3(v[0], v[1], v[2]), ch.order);
+          break;
+      }
+      const quat p = math::quat_mul(delta, q);
+      const double* o = original + 4 * s;
+      double w = o[0], x = o[1], y = o[2], z = o[3];
+      if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
+      const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
+      const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
+      angles[s] = 4.0 * std::atan2(std::sqrt(dw * dw + dx * dx + dy * dy + dz * dz),
+                                   std::sqrt(sw * sw + sx * sx + sy * sy + sz * sz));
+    }
+  });
+  const std::size_t bad = zero.load();
+  if (bad != std::numeric_limits<std::size_t>::max())
+    return Status(Code::degenerate, "the quaternion channels are zero at sample " + std::to_string(bad) +
+                                        " (time " + std::to_string(times[bad]) + ")");
+  return Status();
+}
+
+}  // namespace rotkit::anim
