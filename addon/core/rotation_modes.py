@@ -100,7 +100,14 @@ def channels_from_quats(q: np.ndarray, mode: str, start=None) -> np.ndarray:
     start: the channel values the sequence should stay close to at its first
     frame (e.g. the original Euler angles), or None.
     """
-    q = rotkit.quat_continuity(np.asarray(q, dtype=np.float64))
+    q = np.asarray(q, dtype=np.float64)
+    if mode in EULER_ORDERS:
+        # Each frame's solution closest to the previous frame's (native, sequential). q's signs need no
+        # continuity first: q and -q give bit for bit the same Euler angles (the rotation matrix's
+        # entries are products of two components).
+        start = None if start is None else np.asarray(start, dtype=np.float64)
+        return rotkit.euler_sequence_from_quat(q, mode, start=start).T.copy()
+    q = rotkit.quat_continuity(q)
     if mode == "QUATERNION":
         if start is not None and np.dot(q[0], np.asarray(start, dtype=np.float64)) < 0:
             q = -q
@@ -119,9 +126,7 @@ def channels_from_quats(q: np.ndarray, mode: str, start=None) -> np.ndarray:
                 angle, axis = -angle, -axis
             angle = angle + 2.0 * np.pi * np.round((st[0] - angle[0]) / (2.0 * np.pi))
         return np.column_stack([angle, axis]).T.copy()
-    # Euler: each frame's solution closest to the previous frame's (native, sequential).
-    start = None if start is None else np.asarray(start, dtype=np.float64)
-    return rotkit.euler_sequence_from_quat(q, mode, start=start).T.copy()
+    raise ValueError(f"unknown rotation mode {mode!r}")
 
 
 def same_rotation_maps(prop: str, mode: str, size: int):

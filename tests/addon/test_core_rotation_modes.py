@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+import rotkit
 from addon.core import rotation_modes as rm
 
 RNG = np.random.default_rng(11)
@@ -97,3 +98,17 @@ def test_tail_map_keeps_the_rotation():
     assert rm.tail_map("rotation_euler", "XYZ", old, old) is None  # nothing to map
     assert rm.tail_map("rotation_euler", "XYZ", old, old + 0.5) is None  # another rotation: leave it
     assert rm.tail_map("rotation_quaternion", "QUATERNION", [1, 0, 0, 0], [-1, 0, 0, 0]) == [(-1.0, 0.0)] * 4
+
+
+@pytest.mark.parametrize("mode", rm.EULER_ORDERS)
+def test_euler_channels_do_not_depend_on_the_quaternion_signs(mode):
+    # q and -q are one rotation: random signs along the sequence give bit for bit the Euler angles of the
+    # continuous sequence, and those are SciPy's rotations.
+    rng = np.random.default_rng(7)
+    q = rotkit.quat_continuity(rotkit.quat_from_euler(np.cumsum(rng.normal(0, 0.4, (3000, 3)), 0), mode))
+    signs = np.where(rng.uniform(size=len(q)) < 0.5, -1.0, 1.0)[:, None]
+    flipped = rm.channels_from_quats(q * signs, mode)
+    np.testing.assert_array_equal(flipped, rm.channels_from_quats(q, mode))
+    back = Rotation.from_euler(mode.lower(), flipped[["XYZ".index(a) for a in mode]].T)
+    assert (back.inv() * Rotation.from_quat(np.roll(q, -1, axis=1))).magnitude().max() < 1e-9
+    assert np.abs(np.diff(flipped, axis=1)).max() < 2.0  # continuous: no 2 pi jumps
