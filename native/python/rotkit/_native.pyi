@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -573,6 +573,47 @@ def fcurves_sample(co: numpy.typing.ArrayLike, handle_left: numpy.typing.ArrayLi
     ValueError
         Naming the curve and the problem: no keys, keys out of order, an
         unsupported mode or extrapolation, counts that do not add up to k.
+    """
+def hermite_angles(key_times: numpy.typing.ArrayLike, values: numpy.typing.ArrayLike, left: numpy.typing.ArrayLike, right: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, mode: str, delta: numpy.typing.ArrayLike, original: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Angles between rotation channels made of cubic Hermite segments and an original motion.
+    
+    The sub-frame check of a fitted conversion in one pass: each channel is, between
+    neighbouring keys, the cubic Hermite curve in time through the keys' values
+    (rounded to float32, as Blender stores them) with the given slopes (what Bezier
+    keys with handles at 1/3 of their intervals evaluate to), constant outside the
+    keys. At each time the channels are read as a rotation in `mode`, rotated by
+    `delta` (delta @ rotation, as Blender applies a delta rotation) and compared
+    with the original rotation there.
+    
+    Parameters
+    ----------
+    key_times : (K,) array_like
+        Key times, strictly ascending, K >= 1.
+    values, left, right : (k, K) array_like
+        Per channel: the key values and the slopes arriving at (left) and leaving
+        (right) each key, per frame. k is 4 for 'QUATERNION' ([w, x, y, z]) and
+        'AXIS_ANGLE' ([angle, x, y, z]), 3 for Euler orders ([x, y, z]).
+    times : (S,) array_like
+        Where to compare; ascending is fastest, any order works.
+    mode : str
+        'QUATERNION' (normalized), 'AXIS_ANGLE' (a zero axis is no rotation) or an
+        Euler order 'XYZ' ... 'ZYX'.
+    delta : (4,) array_like, [w, x, y, z]
+        Applied on the left of the channels' rotation.
+    original : (S, 4) array_like, [w, x, y, z]
+        Unit quaternions to compare with, one per time.
+    
+    Returns
+    -------
+    angles : (S,) ndarray of float64
+        Radians in [0, pi]: 4 atan2(|p - q|, |p + q|) with q on p's hemisphere.
+    
+    Raises
+    ------
+    ValueError
+        Shapes that do not match, key times not ascending, an unknown mode, NaN
+        or inf anywhere, or quaternion channels that are zero at a time (named).
     """
 def limit_surface_evaluate(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, faces: numpy.typing.ArrayLike, uv: numpy.typing.ArrayLike, approx_level: typing.SupportsInt | typing.SupportsIndex = 3) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
