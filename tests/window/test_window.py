@@ -219,9 +219,13 @@ def test_undo_of_every_operator_restores_the_scene_exactly(session):
     assert ids and ids <= ran, f"operators the undo test does not run: {sorted(ids - ran)}"
     for s in undo["steps"]:
         assert "error" not in s, s
+        if s["operator"] == "object.rotkit_spin_report" and not undo["matplotlib"]:
+            # Debian's Blender has no matplotlib: the report says so, writes nothing, changes nothing
+            assert s["result"] == ["CANCELLED"] and s["unchanged"] == [], s
+            continue
         assert s["result"] == ["FINISHED"], s
-        if s["operator"].startswith("export_scene."):
-            assert s["unchanged"] == [], s  # an export changes nothing (and pushes no undo step)
+        if s["operator"].startswith("export_scene.") or s["operator"] == "object.rotkit_spin_report":
+            assert s["unchanged"] == [], s  # a file written changes nothing in the scene (and pushes no undo step)
             continue
         assert s["changed"] > 0, f"{s['step']}: the operator changed nothing, so its undo proves nothing"
         assert s["undo"] == [], f"{s['step']}: undo did not restore the scene: {s['undo']}"

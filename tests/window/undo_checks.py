@@ -11,6 +11,7 @@ chain goes on from the redone state, so each operator finds what the one before 
 set, a screw blend to bake).
 """
 
+import importlib.util
 import math
 import os
 import time
@@ -95,6 +96,22 @@ def _fcurves(action):
     return sorted(out, key=lambda f: (f["path"], f["index"]))
 
 
+def _attributes(mesh):
+    """The mesh's own (not internal '.') attributes: name, domain, type and values."""
+    out = {}
+    for a in mesh.attributes:
+        if a.name.startswith("."):
+            continue
+        values = []
+        for item in a.data:
+            v = getattr(item, "value", None)
+            if v is None:
+                v = getattr(item, "color", None)
+            values.append(_value(v))
+        out[a.name] = (a.domain, a.data_type, values)
+    return out
+
+
 def snapshot():
     scene = bpy.context.window_manager.windows[0].scene
     # Animated properties hold what the last evaluation wrote (or a script's last set value) until
@@ -131,7 +148,10 @@ def snapshot():
     state["actions"] = {a.name: {"fcurves": _fcurves(a), "users": a.users, "fake_user": a.use_fake_user,
                                  "custom": _custom(a)} for a in bpy.data.actions}
     state["meshes"] = {m.name: {"co": [tuple(v.co) for v in m.vertices], "polygons": len(m.polygons),
-                                "edges": len(m.edges), "users": m.users, "custom": _custom(m)} for m in bpy.data.meshes}
+                                "edges": len(m.edges), "users": m.users, "custom": _custom(m),
+                                "attributes": _attributes(m),
+                                "materials": [x.name if x else None for x in m.materials]} for m in bpy.data.meshes}
+    state["images"] = {i.name: (tuple(i.size), i.users, _custom(i)) for i in bpy.data.images}
     state["curves"] = {c.name: {"splines": [[tuple(p.co) for p in s.points] + [tuple(p.co) for p in s.bezier_points]
                                             for s in c.splines], "bevel": c.bevel_depth} for c in bpy.data.curves}
     state["armatures"] = {a.name: {b.name: (tuple(b.head_local), tuple(b.tail_local), b.use_connect,
@@ -208,6 +228,32 @@ def build_scene():
         t.rotation_euler = (0.3 * i, 0.0, 1.2 * (i + 1))
         t.keyframe_insert("rotation_euler", frame=21)
     coll.objects.link(follower)
+
+    # Tangent frames and orientation maps: a box with a UV square on each face.
+    uv_mesh = bpy.data.meshes.new("UndoUV")
+    uv_mesh.from_pydata(corners, [], faces)
+    uv = uv_mesh.uv_layers.new(name="UVMap")
+    square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+    for poly in uv_mesh.polygons:
+        for i, li in enumerate(poly.loop_indices):
+            uv.data[li].uv = square[i]
+    uv_ob = bpy.data.objects.new("UndoUV", uv_mesh)
+    uv_ob.location = (0.0, 6.0, 0.0)
+    coll.objects.link(uv_ob)
+    image = bpy.data.images.new("UndoMap", 8, 8, alpha=True, float_buffer=True)
+    image["rotkit_space"] = "OBJECT"
+    # Free spin: its own closed box (the first box gets a rigid body at the end of the chain).
+    spin_mesh = bpy.data.meshes.new("UndoSpin")
+    spin_mesh.from_pydata([(x, 2 * y, 0.5 * z) for x, y, z in corners], [], faces)
+    spin_ob = bpy.data.objects.new("UndoSpin", spin_mesh)
+    spin_ob.location = (0.0, -6.0, 1.0)
+    coll.objects.link(spin_ob)
+    # Euler discontinuities: Z jumps from 170 to -170 degrees between two keys.
+    flip = bpy.data.objects.new("UndoFlip", None)
+    coll.objects.link(flip)
+    for frame, z in ((1, 150.0), (2, 170.0), (3, -170.0), (4, -150.0)):
+        flip.rotation_euler = (0.1, 0.2, math.radians(z))
+        flip.keyframe_insert("rotation_euler", frame=frame)
     return box, rig
 
 
@@ -266,6 +312,16 @@ def steps(tmp):
          "object.rotkit_screw_blend_setup", {}, True),
         ("screw blend bake", ["UndoFollower"], "UndoFollower", "OBJECT", None, "object.rotkit_screw_blend_bake", {},
          True),
+        ("euler filter", ["UndoFlip"], "UndoFlip", "OBJECT", None, "anim.rotkit_euler_filter", {}, True),
+        ("store qtangents", ["UndoUV"], "UndoUV", "OBJECT", None, "object.rotkit_store_qtangents", {}, True),
+        ("bake orientation map", ["UndoUV"], "UndoUV", "OBJECT", None, "object.rotkit_bake_orientation_map",
+         {"width": 32, "height": 32}, True),
+        ("orientation material", ["UndoUV"], "UndoUV", "OBJECT", None, "object.rotkit_orientation_material",
+         {"image": "UndoMap"}, True),
+        ("bake free spin", ["UndoSpin"], "UndoSpin", "OBJECT", None, "object.rotkit_bake_free_spin",
+         {"frame_start": 1, "frame_end": 40}, True),
+        ("spin report", ["UndoSpin"], "UndoSpin", "OBJECT", None, "object.rotkit_spin_report",
+         {"filepath": os.path.join(tmp, "undo-spin.png")}, False),
         ("bake overlay", [box, mover], mover, "OBJECT", None, "object.rotkit_bake_overlay", {}, True),
         # Last: a rigid body puts the box under the scene's simulation, which moves it on every frame
         # change by its point cache (frame-stepping operators after it would compare the cache).
@@ -280,7 +336,8 @@ def _op(idname):
 
 def run(tmp):
     ctx = _context()
-    results = {"steps": [], "blender": bpy.app.version_string}
+    results = {"steps": [], "blender": bpy.app.version_string,
+               "matplotlib": importlib.util.find_spec("matplotlib") is not None}
     t0 = time.monotonic()
     with bpy.context.temp_override(**ctx):
         box, rig = build_scene()
