@@ -221,7 +221,7 @@ def test_undo_of_every_operator_restores_the_scene_exactly(session):
         assert "error" not in s, s
         if s["operator"] == "object.rotkit_spin_report" and not undo["matplotlib"]:
             # Debian's Blender has no matplotlib: the report says so, writes nothing, changes nothing
-            assert s["result"] == ["CANCELLED"] and s["unchanged"] == [], s
+            assert s["result"] == ["CANCELLED"] and "matplotlib" in s["reported"] and s["unchanged"] == [], s
             continue
         assert s["result"] == ["FINISHED"], s
         if s["operator"].startswith("export_scene.") or s["operator"] == "object.rotkit_spin_report":

@@ -360,7 +360,10 @@ def run(tmp):
             if not op.poll():
                 entry["error"] = f"poll failed: {op.poll_message if hasattr(op, 'poll_message') else ''}"
                 continue
-            entry["result"] = sorted(op("EXEC_DEFAULT", True, **props))
+            try:
+                entry["result"] = sorted(op("EXEC_DEFAULT", True, **props))
+            except RuntimeError as err:  # the operator reported an error (and must have changed nothing)
+                entry["result"], entry["reported"] = ["CANCELLED"], str(err)
             after = snapshot()
             entry["changed"] = len(differences(before, after, limit=1000))
             if not pushes:
