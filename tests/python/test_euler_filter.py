@@ -109,9 +109,18 @@ def test_first_frame_kept_without_start():
 def test_bad_input_names_the_problem():
     with pytest.raises(ValueError, match="angles"):
         rotkit.euler_filter(np.zeros((4, 2)), "XYZ")
-    with pytest.raises(ValueError, match="order"):
-        rotkit.euler_filter(np.zeros((4, 3)), "xyz")
+    for bad in ("XYY", "Xyz", "XYZW"):  # lower case is an order too (like the CLI's): see below
+        with pytest.raises(ValueError, match="order"):
+            rotkit.euler_filter(np.zeros((4, 3)), bad)
     with pytest.raises(ValueError, match="angles"):
         rotkit.euler_filter(np.array([[0.0, np.nan, 0.0]]), "XYZ")
     with pytest.raises(ValueError, match="start"):
         rotkit.euler_filter(np.zeros((2, 4, 3)), "XYZ", start=np.zeros((3, 3)))
+
+
+def test_lower_case_orders_are_the_same_orders():
+    rng = np.random.default_rng(7)
+    x = np.cumsum(rng.normal(0.0, 1.5, size=(50, 3)), axis=0)
+    for order in ("XYZ", "ZXY", "YZX"):
+        a, b = rotkit.euler_filter(x, order), rotkit.euler_filter(x, order.lower())
+        assert all(np.array_equal(u, v) for u, v in zip(a, b, strict=True)), order
