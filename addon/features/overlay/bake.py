@@ -24,7 +24,8 @@ def emission_material(rgba) -> bpy.types.Material:
         return mat
     mat = bpy.data.materials.new(name)
     mat.diffuse_color = (r, g, b, 1.0)
-    mat.use_nodes = True
+    if bpy.app.version < (5, 0, 0):  # 5.0 made node trees always on and deprecated use_nodes
+        mat.use_nodes = True
     nodes = mat.node_tree.nodes
     nodes.clear()
     emission = nodes.new("ShaderNodeEmission")
