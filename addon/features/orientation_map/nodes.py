@@ -9,19 +9,25 @@ Vector Transform to world space (N as a normal, T as a vector) and normalized.
 
 import bpy
 
+from ...blender.materials import new_material
+
 GROUP_NAME = "Orientation Map"
+
+
+def _feed(socket, v, links):
+    """Link an output socket into `socket`, or set its value."""
+    if isinstance(v, bpy.types.NodeSocket):
+        links.new(v, socket)
+    else:
+        socket.default_value = v
 
 
 def _math(nodes, op, a=None, b=None, c=None, links=None):
     node = nodes.new("ShaderNodeMath")
     node.operation = op
     for i, v in enumerate((a, b, c)):
-        if v is None:
-            continue
-        if isinstance(v, bpy.types.NodeSocket):
-            links.new(v, node.inputs[i])
-        else:
-            node.inputs[i].default_value = v
+        if v is not None:
+            _feed(node.inputs[i], v, links)
     return node.outputs[0]
 
 
@@ -29,18 +35,10 @@ def _vmath(nodes, op, a=None, b=None, c=None, scale=None, links=None, value=Fals
     node = nodes.new("ShaderNodeVectorMath")
     node.operation = op
     for i, v in enumerate((a, b, c)):
-        if v is None:
-            continue
-        if isinstance(v, bpy.types.NodeSocket):
-            links.new(v, node.inputs[i])
-        else:
-            node.inputs[i].default_value = v
+        if v is not None:
+            _feed(node.inputs[i], v, links)
     if scale is not None:
-        socket = node.inputs["Scale"]
-        if isinstance(scale, bpy.types.NodeSocket):
-            links.new(scale, socket)
-        else:
-            socket.default_value = scale
+        _feed(node.inputs["Scale"], scale, links)
     return node.outputs["Value" if value else "Vector"]
 
 
@@ -168,14 +166,6 @@ def texel_node(nodes, image, interpolation="Linear"):
     tex.interpolation = interpolation
     tex.extension = "EXTEND"
     return tex
-
-
-def new_material(name):
-    """A new material with its node tree (5.0 made node trees always on and deprecated use_nodes)."""
-    mat = bpy.data.materials.new(name)
-    if bpy.app.version < (5, 0, 0):
-        mat.use_nodes = True
-    return mat
 
 
 def orientation_material(name, image, *, anisotropic=0.8, roughness=0.3, base_color=(0.8, 0.8, 0.8, 1.0),

@@ -7,7 +7,7 @@ from bpy.props import FloatProperty, IntProperty
 
 import rotkit
 
-from ...blender import meshes
+from ...blender import materials, meshes
 from ...core.overlay import LAYERS
 from . import cache as overlay_cache
 
@@ -22,10 +22,8 @@ def emission_material(rgba) -> bpy.types.Material:
     mat = bpy.data.materials.get(name)
     if mat is not None:
         return mat
-    mat = bpy.data.materials.new(name)
+    mat = materials.new_material(name)
     mat.diffuse_color = (r, g, b, 1.0)
-    if bpy.app.version < (5, 0, 0):  # 5.0 made node trees always on and deprecated use_nodes
-        mat.use_nodes = True
     nodes = mat.node_tree.nodes
     nodes.clear()
     emission = nodes.new("ShaderNodeEmission")
