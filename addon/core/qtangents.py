@@ -55,19 +55,24 @@ def degenerate_uv_faces(uvs: np.ndarray, face_sizes: np.ndarray) -> np.ndarray:
 class Encoded:
     """The corners' quaternions (L, 4) float32 and what needed a fallback."""
 
-    __slots__ = ("degenerate_faces", "fallback_corners", "nonfinite_corners", "quaternions")
+    __slots__ = ("degenerate_faces", "fallback_corners", "nonfinite_corners", "quaternions", "shared_corners")
 
-    def __init__(self, quaternions, degenerate_faces, fallback_corners, nonfinite_corners):
+    def __init__(self, quaternions, degenerate_faces, fallback_corners, nonfinite_corners, shared_corners=0):
         self.quaternions = quaternions
         self.degenerate_faces = degenerate_faces  # faces with zero-area or collinear UVs
         self.fallback_corners = fallback_corners  # corners given the fallback frame
         self.nonfinite_corners = nonfinite_corners  # corners whose input had NaN or inf
+        self.shared_corners = shared_corners  # corners of degenerate faces keeping a neighbour's tangent
 
     def problems(self) -> list[str]:
         """What the store should report (empty when every frame came from the UV map)."""
         out = []
         if self.degenerate_faces:
-            out.append(f"{self.degenerate_faces} face(s) with zero-area or collinear UVs (no tangent direction)")
+            line = f"{self.degenerate_faces} face(s) with zero-area or collinear UVs (no tangent direction)"
+            if self.shared_corners:
+                line += (f"; {self.shared_corners} of their corners keep the tangent MikkTSpace shares with "
+                         "the neighbouring faces at their vertex")
+            out.append(line)
         if self.nonfinite_corners:
             out.append(f"{self.nonfinite_corners} corner(s) with non-finite tangents or normals")
         if self.fallback_corners:
@@ -76,13 +81,46 @@ class Encoded:
         return out
 
 
-def encode_corners(tangents, normals, signs, face_sizes, uvs, precision="FLOAT") -> Encoded:
+# A degenerate face's corner keeps its tangent when a corner of a proper face at the same vertex has
+# the same sign and a tangent within this angle (rad) of it: MikkTSpace gave it that neighbour's.
+SHARED_TANGENT = 1e-4
+
+
+def shared_tangents(tangents, signs, vertex_indices, degenerate, usable) -> np.ndarray:
+    """(L,) bool: the corners flagged in `degenerate` whose tangent and sign equal (within
+    SHARED_TANGENT) those of some corner at the same vertex that is neither degenerate nor unusable:
+    MikkTSpace gives a face without a UV direction the tangent of the vertex's other faces, which is a
+    real tangent direction (continuous with them, and what engines and glTF's TANGENT get)."""
+    out = np.zeros(len(tangents), dtype=bool)
+    cand = np.flatnonzero(degenerate & usable)
+    good = np.flatnonzero(~degenerate & usable)
+    if len(cand) == 0 or len(good) == 0:
+        return out
+    vidx = np.asarray(vertex_indices, dtype=np.int64).reshape(-1)
+    good = good[np.argsort(vidx[good], kind="stable")]
+    gv = vidx[good]
+    lo = np.searchsorted(gv, vidx[cand], "left")
+    hi = np.searchsorted(gv, vidx[cand], "right")
+    count = hi - lo
+    pair_c = np.repeat(cand, count)  # every (degenerate corner, proper corner at its vertex) pair
+    offset = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    pair_g = good[np.repeat(lo, count) + offset]
+    a, b = tangents[pair_c], tangents[pair_g]
+    ang = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+    match = (ang <= SHARED_TANGENT) & (signs[pair_c] == signs[pair_g])
+    out[pair_c[match]] = True
+    return out
+
+
+def encode_corners(tangents, normals, signs, face_sizes, uvs, precision="FLOAT", vertex_indices=None) -> Encoded:
     """QTangents of face corners: (L, 3) tangents and normals, (L,) bitangent signs (Blender's),
     (F,) face sizes and (L, 2) UVs (to find degenerate UV faces), snapped to `precision`.
 
-    Corners of faces with degenerate UVs (no tangent direction) and corners with non-finite or zero
-    input get the fallback frame: the normal kept (+Z if it is zero too), the tangent rotkit's unit
-    vector perpendicular to it, right-handed (sign +1). The result is never NaN.
+    Corners of faces with degenerate UVs (no tangent direction) get the fallback frame: the normal
+    kept (+Z if it is zero too), the tangent rotkit's unit vector perpendicular to it, right-handed
+    (sign +1) -- except, when `vertex_indices` (L,) are given, the corners whose tangent MikkTSpace
+    took from a proper face at the same vertex (shared_tangents): they keep it. Corners with
+    non-finite or zero input get the fallback frame too. The result is never NaN.
     """
     if precision not in PRECISIONS:
         raise ValueError(f"unknown precision {precision!r} (one of {', '.join(PRECISIONS)})")
@@ -95,12 +133,20 @@ def encode_corners(tangents, normals, signs, face_sizes, uvs, precision="FLOAT")
     n[bad_n] = 0.0
     faces = degenerate_uv_faces(uvs, face_sizes)
     on_degenerate = np.repeat(faces, np.asarray(face_sizes, dtype=np.int64))
+    shared = np.zeros(len(t), dtype=bool)
+    if vertex_indices is not None and on_degenerate.any():
+        tn = np.linalg.norm(t, axis=1)
+        nn = np.linalg.norm(n, axis=1)
+        usable = (tn > 0.5) & (nn > 0.5)  # (unit vectors from Blender; zero ones are not tangents)
+        usable &= np.linalg.norm(np.cross(t, n), axis=1) > 0.5 * np.maximum(tn * nn, 1e-300)  # not along N
+        shared = shared_tangents(t, s, vertex_indices, on_degenerate, usable)
+        on_degenerate &= ~shared
     t[on_degenerate] = 0.0
     s[on_degenerate | bad_t | bad_n] = 1.0
     q, mask = rotkit.qtangent_encode(t, n, s, return_degenerate=True)
     q = snap(q, precision)
     return Encoded(q.astype(np.float32), int(faces.sum()), int(np.count_nonzero(mask)),
-                   int(np.count_nonzero(bad_t | bad_n)))
+                   int(np.count_nonzero(bad_t | bad_n)), int(np.count_nonzero(shared)))
 
 
 def snap(q, precision):

@@ -78,3 +78,25 @@ def test_zero_rows_decode_as_invalid():
     assert valid.tolist() == [False, False, True] and ds[2] == -1
     m = Rotation.from_quat([0.5, 0.5, 0.5, -0.5]).as_matrix()  # scipy orders [x, y, z, w]
     assert np.allclose(dt[2], m[:, 0]) and np.allclose(dn[2], m[:, 2])
+
+
+def test_degenerate_faces_keep_the_tangent_their_vertex_shares_with_proper_faces():
+    # Face 0 proper (vertices 0 1 2); face 1 collinear in UV (vertices 1 2 3). At vertex 1 face 1's
+    # corner has face 0's tangent and sign (MikkTSpace shared it): kept. At vertex 2 the tangent is
+    # face 0's but the sign is not; at vertex 3 there is no proper face: both get the fallback.
+    t0 = np.array([0.6, 0.8, 0.0])
+    t = np.array([t0, t0, [1, 0, 0], t0, t0, [0, 1, 0]], float)
+    n = np.tile([0.0, 0.0, 1.0], (6, 1))
+    s = np.array([-1, -1, -1, -1, 1, -1], float)
+    sizes = np.array([3, 3])
+    uvs = np.array([[0, 0], [1, 0], [0, 1], [0, 0], [1, 1], [2, 2]], float)
+    verts = np.array([0, 1, 2, 1, 2, 3])
+    enc = qtangents.encode_corners(t, n, s, sizes, uvs, vertex_indices=verts)
+    dt, _, dn, ds, _ = qtangents.decode(enc.quaternions)
+    ang = np.arctan2(np.linalg.norm(np.cross(dt[3], t0)), dt[3] @ t0)
+    assert ang < 1e-6 and ds[3] == -1  # kept: Blender's tangent and handedness
+    assert ds[4] == 1 and ds[5] == 1 and abs(dt[4] @ dn[4]) < 1e-7  # fallbacks: right-handed
+    assert enc.shared_corners == 1 and enc.fallback_corners == 2 and enc.degenerate_faces == 1
+    assert "1 of their corners keep the tangent MikkTSpace shares" in " ".join(enc.problems())
+    without = qtangents.encode_corners(t, n, s, sizes, uvs)  # no vertex indices: every corner falls back
+    assert without.shared_corners == 0 and without.fallback_corners == 3

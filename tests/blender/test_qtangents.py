@@ -340,3 +340,23 @@ def test_overlay_draws_the_frames_decoded_from_the_attribute(scene):
         assert np.array_equal(stored_lines.colors, blender_lines.colors)  # same handedness colours
         if precision == "RGBA8":  # coarser than Float: these are the RGBA8 frames, not the Float ones still
             assert np.linalg.norm(a[:, :, 1] - b[:, :, 1], axis=-1).max() > 2 * 0.25 * math.sin(1e-3 / 2)
+
+
+@pytest.mark.parametrize("name", ["duck", "torus_textured", "soccerball"])
+def test_imported_meshes_with_their_own_normals(scene, name):
+    """pybullet_data's OBJ meshes through Blender's OBJ importer (custom split normals on two of them,
+    UVs with seams): the stored frames are Blender's tangents within the FLOAT bound, per corner."""
+    from conftest import realdata
+
+    bpy.ops.wm.obj_import(filepath=str(realdata("meshes", f"{name}.obj")))
+    ob = bpy.context.selected_objects[0]
+    select_only(ob)
+    result, out = operator_reports(bpy.ops.object.rotkit_store_qtangents, precision="FLOAT")
+    assert result == {"FINISHED"}, out
+    q = stored(ob.data)
+    t, b, n, s = blender_frames(ob.data)
+    qt, qb, qn, qs = frames_of(q)
+    assert np.all(np.isfinite(q)) and len(q) == len(ob.data.loops) > 1000
+    assert np.array_equal(qs, s)
+    assert angles(qn, n).max() <= BOUNDS["FLOAT"], angles(qn, n).max()
+    assert angles(qt, t).max() <= BOUNDS["FLOAT"], angles(qt, t).max()

@@ -18,12 +18,13 @@ def store_mesh(mesh, precision="FLOAT") -> dict:
         t = meshes.mesh_corner_tangents(mesh)
     except RuntimeError as err:  # calc_tangents reports its failures this way
         raise ValueError(str(err).strip()) from None
-    enc = qtangents.encode_corners(t["tangents"], t["normals"], t["bitangent_signs"], sizes, uvs, precision)
+    enc = qtangents.encode_corners(t["tangents"], t["normals"], t["bitangent_signs"], sizes, uvs, precision,
+                                     vertex_indices=t["vertex_indices"])
     attributes.write_corner_quaternions(mesh, qtangents.ATTRIBUTE, enc.quaternions)
     return {"attribute": qtangents.ATTRIBUTE, "corners": len(enc.quaternions), "precision": precision,
             "uv_map": mesh.uv_layers.active.name, "mirrored_corners": int((enc.quaternions[:, 0] < 0).sum()),
             "degenerate_uv_faces": enc.degenerate_faces, "fallback_corners": enc.fallback_corners,
-            "problems": enc.problems()}
+            "shared_tangent_corners": enc.shared_corners, "problems": enc.problems()}
 
 
 def store_objects(objects, precision="FLOAT"):
