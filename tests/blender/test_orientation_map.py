@@ -101,6 +101,27 @@ def test_texels_are_blenders_tangent_frames(scene, texel, tol):
     np.testing.assert_array_equal(s[mask], S[mask])
 
 
+@pytest.mark.parametrize("texel", ["RGBA8", "HALF", "FLOAT"])
+def test_a_baked_map_survives_save_and_reload(scene, tmp_path, texel):
+    """No material uses the image yet: Blender drops images nobody uses when it saves, so the bake
+    must keep it (fake user) and pack it; its texels come back as baked (RGBA8: exactly; float: to
+    the half float's precision or exactly)."""
+    ob = add_sphere(scene)
+    result, out = bake(ob, width=24, height=16, margin=2, texel=texel)
+    assert result == {"FINISHED"}, out
+    name = f"Sphere_orientation_object_{texel.lower()}"
+    before = pixels_of(bpy.data.images[name]).copy()
+    path = tmp_path / "baked.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    assert name in bpy.data.images, [im.name for im in bpy.data.images]
+    image = bpy.data.images[name]
+    assert image.packed_file is not None and image["rotkit_texel"] == texel
+    after = pixels_of(image)
+    tol = {"RGBA8": 0.0, "HALF": 1e-3, "FLOAT": 0.0}[texel]
+    assert np.abs(after - before).max() <= tol
+
+
 def test_mirrored_islands_keep_their_handedness(scene):
     bpy.ops.mesh.primitive_plane_add(size=2)
     ob = bpy.context.active_object

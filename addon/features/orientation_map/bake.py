@@ -47,6 +47,7 @@ def bake_object(ob, depsgraph, settings: om.BakeSettings, *, normal_map=None, im
     t0 = time.perf_counter()
     image = _target_image(image_name or om.image_name(ob.name, settings), settings)
     images.set_image_pixels(image, result.pixels)
+    image.use_fake_user = True  # kept by a save before any material uses it (Blender drops images nobody uses)
     for key, value in om.metadata(settings, uv_map, normal_map.name if normal_map else None).items():
         image[key] = value
     times["write"] = time.perf_counter() - t0
