@@ -147,7 +147,42 @@ def test_skip_invalid_stores_the_others_and_lists_the_reason(files, batch_env, t
     bpy.ops.wm.read_homefile(use_empty=True)
 
 
-@pytest.mark.parametrize("args", [["--precision", "half"], ["--objects", ","]])
+def test_bake_map_packs_each_stored_meshs_orientation_map(files, batch_env, tmp_path):
+    """--bake-map: every stored mesh's orientation map in the written .blend (packed, kept without a
+    material); its texels decode to Blender's own tangent frames interpolated at the texel centres
+    (numpy, test_orientation_map's reference), within RGBA8's bound."""
+    from test_orientation_map import blender_frames_at_texels, decode, pixels_of
+
+    out = tmp_path / "out"
+    r = batch(batch_env, "qtangents", files / "props.blend", "--bake-map", "--map-size", "48x32", "--map-margin", "2",
+              "-o", out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "2 orientation map(s) baked (48 x 32, rgba8, object space), packed" in r.stdout, r.stdout
+    rec = json.loads((out / "props.blend.qtangents.json").read_text())
+    assert rec["options"]["bake_map"] == {"width": 48, "height": 32, "space": "OBJECT", "texel": "RGBA8", "margin": 2}
+    maps = rec["result"]["maps"]
+    assert sorted(maps) == ["Box", "Sphere"]
+    bpy.ops.wm.open_mainfile(filepath=str(out / "props.blend"))
+    for name in ("Sphere", "Box"):
+        image = bpy.data.images[maps[name]["image"]]
+        assert image.packed_file is not None and tuple(image.size) == (48, 32)
+        assert image["rotkit_orientation_map"] == "qtangent_xyzw_unorm" and image["rotkit_texel"] == "RGBA8"
+        mask, T, N, S = blender_frames_at_texels(bpy.data.objects[name], 48, 32)
+        assert mask.sum() > 100
+        t, n, s = decode(pixels_of(image))
+        assert worst(n[mask], N[mask]) < 0.0158 and worst(t[mask], T[mask]) < 0.0158
+        assert np.array_equal(s[mask], S[mask])
+    # A run without --bake-map is a different job (the options decide the output): not up to date.
+    again = batch(batch_env, "qtangents", files / "props.blend", "-o", out)
+    assert "1 done" in again.stdout, again.stdout + again.stderr
+    # --map-* without --bake-map is a usage error.
+    bad = batch(batch_env, "qtangents", files / "props.blend", "--map-texel", "half", "-o", tmp_path / "o4")
+    assert bad.returncode == 2 and "--map-texel needs --bake-map" in bad.stdout + bad.stderr, bad.stdout + bad.stderr
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+
+@pytest.mark.parametrize("args", [["--precision", "half"], ["--objects", ","], ["--bake-map", "--map-size", "0"],
+                                  ["--bake-map", "--map-size", "2x3x4"], ["--bake-map", "--map-margin", "-1"]])
 def test_bad_option_values_are_usage_errors(files, batch_env, tmp_path, args):
     r = batch(batch_env, "qtangents", files, *args, "-o", tmp_path / "out")
     assert r.returncode == 2, r.stdout + r.stderr
