@@ -307,3 +307,23 @@ def test_material_for_a_tangent_space_map_uses_the_tangent_space_group(scene):
     result, out = operator_reports(bpy.ops.object.rotkit_orientation_material,
                                    image="Sphere_orientation_tangent_rgba8")
     assert "does not have" in out and ob.data.materials[0] == before
+
+
+@pytest.mark.parametrize("name", ["duck", "torus_textured"])
+def test_imported_meshes_bake_to_blenders_frames(scene, name):
+    """pybullet_data's textured OBJ meshes through Blender's OBJ importer (their own UV layouts and
+    normals): the texels decode to Blender's frames at the texel centres, within RGBA8's bound."""
+    from conftest import realdata
+
+    bpy.ops.wm.obj_import(filepath=str(realdata("meshes", f"{name}.obj")))
+    ob = bpy.context.selected_objects[0]
+    result, out = bake(ob, width=64, height=64, margin=2, texel="RGBA8")
+    assert result == {"FINISHED"}, out
+    image = bpy.data.images[f"{ob.name}_orientation_object_rgba8"]
+    mask, T, N, S = blender_frames_at_texels(ob, 64, 64)
+    assert mask.sum() > 200
+    t, n, s = decode(pixels_of(image))
+    ang_n = np.arctan2(np.linalg.norm(np.cross(n[mask], N[mask]), axis=1), (n[mask] * N[mask]).sum(1))
+    ang_t = np.arctan2(np.linalg.norm(np.cross(t[mask], T[mask]), axis=1), (t[mask] * T[mask]).sum(1))
+    assert ang_n.max() < 0.0158 and ang_t.max() < 0.0158, (ang_n.max(), ang_t.max())
+    np.testing.assert_array_equal(s[mask], S[mask])
