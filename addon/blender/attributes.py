@@ -28,10 +28,10 @@ def face_sizes(mesh) -> np.ndarray:
 
 
 def corner_vertices(mesh) -> np.ndarray:
-    """(L,) int32 vertex index of each face corner."""
-    vidx = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", vidx)
-    return vidx
+    """(L,) int32 vertex index of each face corner (the '.corner_vert' attribute, in bulk)."""
+    from .meshes import mesh_corner_verts
+
+    return mesh_corner_verts(mesh)
 
 
 def corner_uvs(mesh) -> np.ndarray:

@@ -94,6 +94,31 @@ def mesh_corner_tangents(mesh) -> dict:
     }
 
 
+def tangent_inputs_fingerprint(mesh) -> tuple:
+    """What a mesh's tangent frames (mesh_corner_tangents) are computed from, as a hashable key:
+    the counts, the active UV map's name, and CRC-32 + Adler-32 of the positions, the corners'
+    vertices, their normals (smooth/flat, sharp edges, custom normals) and the UV map's
+    coordinates -- bulk reads and checksums at memory speed (~2 ms for 10^5 corners against
+    calc_tangents' ~30 ms). None for a mesh without faces or UV map."""
+    import zlib
+
+    if len(mesh.uv_layers) == 0 or len(mesh.loops) == 0:
+        return None
+    n = len(mesh.loops)
+    normals = np.empty(n * 3, dtype=np.float32)
+    if hasattr(mesh, "corner_normals"):
+        mesh.corner_normals.foreach_get("vector", normals)
+    else:
+        mesh.loops.foreach_get("normal", normals)
+    uvs = np.empty(n * 2, dtype=np.float32)
+    mesh.uv_layers.active.uv.foreach_get("vector", uvs)
+    crc, adler = 0, 1
+    for part in (mesh_positions(mesh), mesh_corner_verts(mesh), normals, uvs):
+        view = memoryview(np.ascontiguousarray(part)).cast("B")
+        crc, adler = zlib.crc32(view, crc), zlib.adler32(view, adler)
+    return (len(mesh.vertices), n, len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
+
+
 def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A Mesh as rotkit's cage: vertices (V, 3), face_sizes (F,), face_indices (sum,), object space.
 

@@ -86,8 +86,20 @@ Lines triad_lines_from_quats_py(ArrayLike origins_obj, ArrayLike quats_obj, Arra
 
 Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, ArrayLike signs_obj,
                              ArrayLike normals_obj, ArrayLike size_obj, OptionalArrayLike colors_obj,
-                             OptionalArrayLike left_obj) {
+                             OptionalArrayLike left_obj, OptionalArrayLike transform_obj) {
   const char* fn = "tangent_frame_lines";
+  Arg m;
+  const double* M = nullptr;
+  if (!transform_obj.is_none()) {
+    m = take(transform_obj, fn, "transform", {4, 4});
+    if (!m.batch.empty())
+      throw py::value_error(std::string(fn) + ": argument 'transform' must have shape (4, 4), got " +
+                            shape_str(shape_of(m.array)));
+    for (int k = 0; k < 16; ++k)
+      if (!std::isfinite(m.data()[k]))
+        throw py::value_error(std::string(fn) + ": argument 'transform' has a non-finite element");
+    M = m.data();
+  }
   Arg pts = take(points_obj, fn, "points", {3});
   Arg tan = take(tangents_obj, fn, "tangents", {3});
   Arg sg = take(signs_obj, fn, "bitangent_signs", {});
@@ -102,7 +114,7 @@ Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, Array
   float* p = out.first.mutable_data();
   float* c = out.second.mutable_data();
   without_gil([&] {
-    tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c);
+    tangent_frame_lines(pts.data(), tan.data(), sg.data(), nrm.data(), n, size, colors, left, p, c, M);
   });
   return out;
 }
@@ -223,7 +235,7 @@ ValueError
     Naming the element, for a zero quaternion.)doc");
   m.def("tangent_frame_lines", &tangent_frame_lines_py, py::arg("points"), py::arg("tangents"),
         py::arg("bitangent_signs"), py::arg("normals"), py::arg("size") = 0.1, py::arg("colors") = py::none(),
-        py::arg("left_colors") = py::none(),
+        py::arg("left_colors") = py::none(), py::arg("transform") = py::none(),
         R"doc(Tangent frames as line segments (Blender's MikkTSpace data).
 
 Per frame the segments along unit(tangent), sign * unit(cross(normal,
@@ -244,11 +256,22 @@ colors : (3, 4) array_like, RGBA, optional
     Right-handed frames (default red, green, blue).
 left_colors : (3, 4) array_like, RGBA, optional
     Left-handed frames (default orange, cyan, pale blue).
+transform : (4, 4) array_like, optional
+    An affine matrix (row-major, column vectors, e.g. an object's
+    matrix_world) the frames are moved by first, in the same pass: points by
+    it, tangents by its linear part L, normals by L's inverse transpose; a
+    mirroring L (det < 0) negates the signs, so each bitangent keeps its
+    direction.
 
 Returns
 -------
 positions : (6N, 3) ndarray of float32
-colors : (6N, 4) ndarray of float32)doc");
+colors : (6N, 4) ndarray of float32
+
+Raises
+------
+ValueError
+    For a transform that is not (4, 4) or has a non-finite element.)doc");
   m.def("box_lines", &box_lines_py, py::arg("centers"), py::arg("quaternions"), py::arg("sizes"),
         py::arg("colors") = py::none(),
         R"doc(Oriented boxes as line segments: 12 edges per box.

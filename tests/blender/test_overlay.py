@@ -234,6 +234,69 @@ def test_tangent_frames_match_blender_tangents_and_handedness(scene, overlay):
     mesh.free_tangents()
 
 
+def builders_module():
+    return sys.modules[f"{MODULE}.features.overlay.builders"]
+
+
+def expected_frames(ob, size):
+    """(corners, 3 axes, 2 ends, 3) world-space lines from Blender's own tangents (mathutils, per
+    loop): T by the linear part, N by its inverse transpose, B = sign * (N x T) of those (as a
+    shader builds it, glTF's rule), with the sign negated by a mirroring matrix."""
+    mesh = ob.data
+    mesh.calc_tangents()
+    mw = ob.matrix_world
+    rot = mw.to_3x3()
+    flip = -1.0 if rot.determinant() < 0 else 1.0
+    out = []
+    for loop in mesh.loops:
+        o = mw @ mesh.vertices[loop.vertex_index].co
+        t = (rot @ loop.tangent).normalized()
+        n = (rot.inverted().transposed() @ loop.normal).normalized()
+        b = (flip * loop.bitangent_sign * n.cross(t)).normalized()
+        out.append([[tuple(o), tuple(o + size * v)] for v in (t, b, n)])
+    mesh.free_tangents()
+    return np.array(out)
+
+
+def test_tangent_frames_follow_moves_without_recomputing_and_edits_with(scene, overlay):
+    """Moving (or animating) an object leaves its object-space frames: they are reused (the cached
+    arrays are the same objects) and drawn at the new place; an edit of the mesh's positions, UVs or
+    normals computes them again. Both against Blender's tangents at that moment (mathutils)."""
+    ob = add_mesh_object(scene, "Sphere", lambda bm: (bm.loops.layers.uv.new("UVMap"), bmesh.ops.create_uvsphere(
+        bm, u_segments=12, v_segments=6, radius=1.0, calc_uvs=True)))
+    overlay.tangent_frames = True
+    overlay.frame_size = 0.3
+    bpy.context.view_layer.update()
+    seg, _ = segments(entry(ob, "tangent_frames"))
+    assert np.allclose(seg, expected_frames(ob, 0.3), atol=1e-4)
+    frames = builders_module().CORNER_FRAMES[ob.session_uid][1]
+    ob.location = (2.0, -1.0, 0.5)
+    ob.rotation_euler = (0.3, -0.6, 1.1)
+    ob.scale = (1.0, -2.0, 0.5)  # non-uniform and mirroring
+    bpy.context.view_layer.update()
+    seg, _ = segments(entry(ob, "tangent_frames"))
+    assert builders_module().CORNER_FRAMES[ob.session_uid][1] is frames  # reused
+    assert np.allclose(seg, expected_frames(ob, 0.3), atol=1e-4)
+    for edit in ("position", "uv", "smooth"):
+        if edit == "position":
+            ob.data.vertices[3].co.z += 0.4
+        elif edit == "uv":
+            for d in ob.data.uv_layers.active.data[:6]:
+                d.uv.x += 0.05
+        else:
+            ob.data.shade_smooth()
+        ob.data.update()
+        bpy.context.view_layer.update()
+        now = builders_module().CORNER_FRAMES[ob.session_uid][1]
+        assert now is not frames, edit  # computed again
+        frames = now
+        seg, _ = segments(entry(ob, "tangent_frames"))
+        assert np.allclose(seg, expected_frames(ob, 0.3), atol=1e-4), edit
+    overlay.tangent_frames = False
+    bpy.context.view_layer.update()
+    assert ob.session_uid not in builders_module().CORNER_FRAMES  # not shown: dropped
+
+
 def test_tangent_layer_without_uvs_says_why(scene, overlay):
     ob = add_mesh_object(scene, "NoUV", lambda bm: bmesh.ops.create_cube(bm, size=1.0))
 

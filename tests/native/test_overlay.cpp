@@ -122,6 +122,24 @@ TEST(Overlay, TangentFramesHandednessAndColors) {
   expect_near(vertex(pos, 2 * kTriadVertices + 5), vec3(0, 0, 0.5), 1e-6);
 }
 
+TEST(Overlay, TangentFramesMovedByATransform) {
+  // M = translate (1, 2, 3) * scale (2, 1, -1): mirroring (det -2). A frame T = x, N = z, sign +1
+  // at the origin: T' = L x = (2, 0, 0) -> x; N' = L^-T z = (0, 0, -1) -> -z; the sign becomes -1
+  // (left colors), B' = -(N' x T') = -((-z) x x) = y, the side L B = L y = y points to.
+  const double M[16] = {2, 0, 0, 1, 0, 1, 0, 2, 0, 0, -1, 3, 0, 0, 0, 1};
+  const double p[3] = {0, 0, 0}, t[3] = {1, 0, 0}, nrm[3] = {0, 0, 1}, signs[1] = {1};
+  const double size = 0.5;
+  const AxisColors right = default_axis_colors(), left = default_left_handed_colors();
+  std::vector<float> pos(3 * kTriadVertices), col(4 * kTriadVertices);
+  tangent_frame_lines(p, t, signs, nrm, 1, Strided{&size, 0}, right, left, pos.data(), col.data(), M);
+  const vec3 o(1, 2, 3);
+  expect_near(vertex(pos, 0), o, 1e-6);
+  expect_near(vertex(pos, 1) - o, vec3(0.5, 0, 0), 1e-6);
+  expect_near(vertex(pos, 3) - o, vec3(0, 0.5, 0), 1e-6);
+  expect_near(vertex(pos, 5) - o, vec3(0, 0, -0.5), 1e-6);
+  for (int a = 0; a < 3; ++a) expect_color(col, 2 * a, left.rgba[a]);
+}
+
 TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
   std::mt19937_64 rng(3);
   const quat q = random_quat(rng);

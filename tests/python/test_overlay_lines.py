@@ -74,6 +74,50 @@ def test_tangent_frames_handedness(rng):
     assert not np.any(np.all(left == RGB, axis=1)), "left-handed colors must differ on every axis"
 
 
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_tangent_frames_with_a_transform_are_the_moved_frames(rng, mirrored):
+    """transform=M: the same lines as moving the frames first with numpy (points by M, tangents by
+    its linear part, normals by the inverse transpose), non-uniform scale and shear included; a
+    mirroring M keeps each bitangent's direction (L B), so the signs flip with det."""
+    n = 200
+    normals = rng.normal(size=(n, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    t = rng.normal(size=(n, 3))
+    t -= np.einsum("ij,ij->i", t, normals)[:, None] * normals
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    signs = np.where(rng.uniform(size=n) < 0.4, -1.0, 1.0)
+    pts = rng.normal(size=(n, 3))
+    L = Rotation.random(random_state=rng).as_matrix() @ np.diag([2.0, 0.5, 1.5]) @ np.array(
+        [[1, 0.3, 0], [0, 1, 0], [0, 0, 1]])
+    if mirrored:
+        L = L @ np.diag([-1.0, 1.0, 1.0])
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = L, rng.normal(size=3)
+    pos, col = rotkit.tangent_frame_lines(pts, t, signs, normals, size=0.25, transform=M)
+    wp = pts @ L.T + M[:3, 3]
+    wt = t @ L.T
+    wn = normals @ np.linalg.inv(L)
+    wt /= np.linalg.norm(wt, axis=1, keepdims=True)
+    wn /= np.linalg.norm(wn, axis=1, keepdims=True)
+    ws = signs * np.sign(np.linalg.det(L))
+    d = (pos[1::2] - pos[0::2]).reshape(n, 3, 3)
+    assert np.allclose(pos[0::6], wp, atol=1e-5)
+    assert np.allclose(d[:, 0], 0.25 * wt, atol=1e-5) and np.allclose(d[:, 2], 0.25 * wn, atol=1e-5)
+    wb = ws[:, None] * np.cross(wn, wt)
+    assert np.allclose(d[:, 1], 0.25 * wb / np.linalg.norm(wb, axis=1, keepdims=True), atol=1e-5)
+    # The bitangent keeps its direction under the transform: L (sign N x T) points the same way.
+    b0 = signs[:, None] * np.cross(normals, t)
+    assert np.all(np.einsum("ij,ij->i", d[:, 1], b0 @ L.T) > 0)
+    same, _ = rotkit.tangent_frame_lines(wp, wt, ws, wn, size=0.25)  # the frames moved beforehand
+    assert np.allclose(pos, same, atol=1e-5)
+    with pytest.raises(ValueError, match="'transform' must have shape"):
+        rotkit.tangent_frame_lines(pts, t, signs, normals, transform=np.eye(3))
+    bad = np.eye(4)
+    bad[0, 3] = np.nan
+    with pytest.raises(ValueError, match="'transform'"):
+        rotkit.tangent_frame_lines(pts, t, signs, normals, transform=bad)
+
+
 def test_boxes_match_corner_construction(rng):
     n = 10
     c = rng.normal(size=(n, 3))

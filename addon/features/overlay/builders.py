@@ -71,6 +71,13 @@ def _bone_triads(ob, ob_eval, s, budget):
     return Entry(pos, col, len(m), total, layers.capped_message(len(m), total, "bone triads"))
 
 
+# Object-space corner frames of the Tangent Frames layer per object (session_uid -> (key, frames)):
+# Blender's calc_tangents is most of a build, and moving an object, or playing its animation,
+# leaves its frames as they were. Reused while the mesh's tangent inputs (meshes.
+# tangent_inputs_fingerprint) are the same; numpy arrays only; dropped with the overlay's entries.
+CORNER_FRAMES = {}
+
+
 def _tangent_frames(ob, ob_eval, s, budget):
     if ob.type != "MESH":
         return None
@@ -78,15 +85,27 @@ def _tangent_frames(ob, ob_eval, s, budget):
     try:
         if len(mesh.loops) == 0:
             return Entry(*_empty(), 0, 0, "tangent frames: the mesh has no faces")
-        try:
-            t = meshes.mesh_corner_tangents(mesh)
-        except ValueError as err:
-            return Entry(*_empty(), 0, 0, f"tangent frames: the mesh {err}")
-        except RuntimeError as err:  # calc_tangents reports failures this way
-            return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
+        key = meshes.tangent_inputs_fingerprint(mesh)
+        cached = CORNER_FRAMES.get(ob.session_uid)
+        if key is not None and cached is not None and cached[0] == key:
+            t = cached[1]
+        else:
+            try:
+                t = meshes.mesh_corner_tangents(mesh)
+            except ValueError as err:
+                return Entry(*_empty(), 0, 0, f"tangent frames: the mesh {err}")
+            except RuntimeError as err:  # calc_tangents reports failures this way
+                return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
+            CORNER_FRAMES[ob.session_uid] = (key, t)
     finally:
         ob_eval.to_mesh_clear()
     return _corner_frame_lines(ob_eval, t, s, budget, "tangent frames")
+
+
+def keep_corner_frames(uids) -> None:
+    """Drops the cached corner frames of objects not in `uids` (those no longer shown)."""
+    for uid in [u for u in CORNER_FRAMES if u not in uids]:
+        del CORNER_FRAMES[uid]
 
 
 def _qtangent_frames(ob, ob_eval, s, budget):
@@ -121,18 +140,16 @@ def _corner_frame_lines(ob_eval, t, s, budget, what):
         t = {k: v[first] for k, v in t.items()}
     total = len(t["points"])
     keep = layers.thin(total, budget)
-    mw = ob_eval.matrix_world
     signs = t["bitangent_signs"][keep]
-    if np.linalg.det(transforms.matrix_to_array(mw)[:3, :3]) < 0:
-        signs = -signs  # a mirroring transform flips cross(normal, tangent): keep the bitangent's direction
-    pos, col = rotkit.tangent_frame_lines(
-        transforms.transform_points(mw, t["points"][keep]),
-        transforms.transform_directions(mw, t["tangents"][keep]),
+    pos, col = rotkit.tangent_frame_lines(  # moved to world space inside (a mirroring matrix negates the signs)
+        t["points"][keep],
+        t["tangents"][keep],
         signs,
-        transforms.transform_normals(mw, t["normals"][keep]),
+        t["normals"][keep],
         size=s.frame_size,
         colors=_axis_colors(s),
         left_colors=_left_colors(s),
+        transform=transforms.matrix_to_array(ob_eval.matrix_world),
     )
     frames = len(signs)
     return Entry(pos, col, frames, total, layers.capped_message(frames, total, what))

@@ -13,6 +13,7 @@ from bpy.app.handlers import persistent
 
 from ...core.overlay import LAYERS
 from ...ui.handlers import handler_set
+from . import builders
 from .builders import BUILDERS, screw_owner
 
 
@@ -26,6 +27,7 @@ class Cache:
         self.dirty = set()  # session_uids whose entries are rebuilt on the next refresh
         self.all_dirty = False
         self.rebuilds = 0  # entries built so far (tests and the panel read it)
+        builders.CORNER_FRAMES.clear()
 
     @property
     def frames(self):
@@ -73,6 +75,7 @@ def refresh(scene, depsgraph):
         CACHE.scene_uid = scene.session_uid
     if not s.enabled:
         CACHE.entries.clear()
+        builders.CORNER_FRAMES.clear()
         CACHE.dirty.clear()
         CACHE.all_dirty = False
         return
@@ -104,6 +107,7 @@ def refresh(scene, depsgraph):
                 keep[key] = entry
                 budget -= entry.frames
     CACHE.entries = keep
+    builders.keep_corner_frames({uid for uid, layer in keep if layer == "tangent_frames"})
     CACHE.dirty.clear()
     CACHE.all_dirty = False
 

@@ -1484,7 +1484,7 @@ def swing_twist(q: numpy.typing.ArrayLike, axis: numpy.typing.ArrayLike) -> tupl
     twist : (..., 4) ndarray of float64, [w, x, y, z]
         q/|q| = swing * twist.
     """
-def tangent_frame_lines(points: numpy.typing.ArrayLike, tangents: numpy.typing.ArrayLike, bitangent_signs: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, size: numpy.typing.ArrayLike = 0.1, colors: numpy.typing.ArrayLike | None = None, left_colors: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+def tangent_frame_lines(points: numpy.typing.ArrayLike, tangents: numpy.typing.ArrayLike, bitangent_signs: numpy.typing.ArrayLike, normals: numpy.typing.ArrayLike, size: numpy.typing.ArrayLike = 0.1, colors: numpy.typing.ArrayLike | None = None, left_colors: numpy.typing.ArrayLike | None = None, transform: numpy.typing.ArrayLike | None = None) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
     """
     Tangent frames as line segments (Blender's MikkTSpace data).
     
@@ -1506,11 +1506,22 @@ def tangent_frame_lines(points: numpy.typing.ArrayLike, tangents: numpy.typing.A
         Right-handed frames (default red, green, blue).
     left_colors : (3, 4) array_like, RGBA, optional
         Left-handed frames (default orange, cyan, pale blue).
+    transform : (4, 4) array_like, optional
+        An affine matrix (row-major, column vectors, e.g. an object's
+        matrix_world) the frames are moved by first, in the same pass: points by
+        it, tangents by its linear part L, normals by L's inverse transpose; a
+        mirroring L (det < 0) negates the signs, so each bitangent keeps its
+        direction.
     
     Returns
     -------
     positions : (6N, 3) ndarray of float32
     colors : (6N, 4) ndarray of float32
+    
+    Raises
+    ------
+    ValueError
+        For a transform that is not (4, 4) or has a non-finite element.
     """
 def transform_from_dq(dq: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """

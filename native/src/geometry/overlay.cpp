@@ -92,12 +92,32 @@ Status triad_lines_from_quats(const double* origins, const double* quats, std::s
 
 void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
                          const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
-                         const AxisColors& left_colors, float* positions, float* out_colors) {
+                         const AxisColors& left_colors, float* positions, float* out_colors,
+                         const double* transform) {
+  mat3 L(1.0), Ln(1.0);  // glm: column-major, L[c][r]
+  vec3 shift(0.0);
+  double flip = 1.0;
+  if (transform) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) L[c][r] = transform[4 * r + c];
+      shift[r] = transform[4 * r + 3];
+    }
+    const double det = glm::determinant(L);
+    Ln = std::abs(det) > 1e-30 ? glm::transpose(glm::inverse(L)) : L;
+    if (det < 0.0) flip = -1.0;
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    const vec3 p = vec3_from(points + 3 * i);
-    const vec3 t = unit_or_zero(vec3_from(tangents + 3 * i));
-    const vec3 nrm = unit_or_zero(vec3_from(normals + 3 * i));
-    const bool left = signs[i] < 0.0;
+    vec3 p = vec3_from(points + 3 * i);
+    vec3 t = vec3_from(tangents + 3 * i);
+    vec3 nrm = vec3_from(normals + 3 * i);
+    if (transform) {
+      p = L * p + shift;
+      t = L * t;
+      nrm = Ln * nrm;
+    }
+    t = unit_or_zero(t);
+    nrm = unit_or_zero(nrm);
+    const bool left = flip * signs[i] < 0.0;
     const vec3 b = (left ? -1.0 : 1.0) * unit_or_zero(glm::cross(nrm, t));
     const AxisColors& c = left ? left_colors : colors;
     const double s = sizes[i];

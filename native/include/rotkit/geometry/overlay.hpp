@@ -61,9 +61,15 @@ Status triad_lines_from_quats(const double* origins, const double* quats, std::s
 // Draws unit(tangent), sign * unit(cross(normal, tangent)), unit(normal), each
 // scaled by size. Frames with sign < 0 (left-handed) use left_colors instead of
 // colors. Zero-length vectors draw zero-length segments.
+// transform  nullptr, or a 4 by 4 row-major affine matrix (column vectors) the
+//           frames are moved by first: points by it, tangents by its linear part L,
+//           normals by L's inverse transpose (L itself where L is singular), and
+//           with det L < 0 (mirroring) the signs negated, so each bitangent keeps
+//           its direction (sign * cross(normal, tangent) would flip with L).
 void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
                          const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
-                         const AxisColors& left_colors, float* positions, float* out_colors);
+                         const AxisColors& left_colors, float* positions, float* out_colors,
+                         const double* transform = nullptr);
 
 // Oriented boxes: the 12 edges of each box.
 // centers  #N by 3;  quats  #N by 4 [w, x, y, z];  sizes  #N by 3 full side
