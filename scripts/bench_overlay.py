@@ -127,9 +127,11 @@ def bench_tangents(rng, rotkit):
 
 def bench_tangents_end_to_end(rotkit):
     """Tangent frames of a 10^5-corner UV-mapped grid, Blender data to GPU-ready arrays (the builder
-    the overlay runs: to_mesh, calc_tangents, the corner reads, world space, tangent_frame_lines)
-    against the core build alone (tangent_frame_lines on the same frames, already in arrays), in
-    alternating rounds; with the builder's phases timed one by one."""
+    the overlay runs: to_mesh, the tangent inputs' fingerprint, calc_tangents and the corner reads
+    where the mesh changed, tangent_frame_lines moving them to world space) against the core build
+    alone (tangent_frame_lines on the same object-space frames, already in arrays, transform=), in
+    alternating rounds: cold (the mesh changed: its frames computed again) and warm (the object
+    moved or is animated: the frames kept); with the builder's phases timed one by one."""
     builders = sys.modules[f"{MODULE}.features.overlay.builders"]
     meshes = sys.modules[f"{MODULE}.blender.meshes"]
     transforms = sys.modules[f"{MODULE}.blender.transforms"]
@@ -146,18 +148,19 @@ def bench_tangents_end_to_end(rotkit):
     mesh = ob_eval.to_mesh()
     t = meshes.mesh_corner_tangents(mesh)
     ob_eval.to_mesh_clear()
-    mw = ob_eval.matrix_world
-    args = (transforms.transform_points(mw, t["points"]), transforms.transform_directions(mw, t["tangents"]),
-            t["bitangent_signs"], transforms.transform_normals(mw, t["normals"]))
-    rounds = []
+    m = transforms.matrix_to_array(ob_eval.matrix_world)
+    args = (t["points"], t["tangents"], t["bitangent_signs"], t["normals"])
+    rounds = {"cold": [], "warm": []}
     for _ in range(7):
-        t0 = time.perf_counter()
-        builders._tangent_frames(ob, ob_eval, s, budget)
-        t1 = time.perf_counter()
-        rotkit.tangent_frame_lines(*args, size=s.frame_size)
-        t2 = time.perf_counter()
-        rounds.append((t1 - t0, t2 - t1))
-    ratios = sorted(a / b for a, b in rounds)
+        for kind in ("cold", "warm"):
+            if kind == "cold":
+                builders.CORNER_FRAMES.clear()
+            t0 = time.perf_counter()
+            builders._tangent_frames(ob, ob_eval, s, budget)
+            t1 = time.perf_counter()
+            rotkit.tangent_frame_lines(*args, size=s.frame_size, transform=m)
+            t2 = time.perf_counter()
+            rounds[kind].append((t1 - t0, t2 - t1))
     phases = {}
     for _ in range(3):
         p = {}
@@ -165,25 +168,39 @@ def bench_tangents_end_to_end(rotkit):
         mesh = ob_eval.to_mesh()
         t1 = time.perf_counter()
         p["to_mesh_s"] = t1 - t0
-        tt = meshes.mesh_corner_tangents(mesh)
+        meshes.tangent_inputs_fingerprint(mesh)
         t2 = time.perf_counter()
-        p["corner_tangents_s"] = t2 - t1
-        ob_eval.to_mesh_clear()
+        p["fingerprint_s"] = t2 - t1
+        mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
+        mesh.free_tangents()
         t3 = time.perf_counter()
-        a = (transforms.transform_points(mw, tt["points"]), transforms.transform_directions(mw, tt["tangents"]),
-             tt["bitangent_signs"], transforms.transform_normals(mw, tt["normals"]))
+        p["calc_tangents_alone_s"] = t3 - t2
+        tt = meshes.mesh_corner_tangents(mesh)
         t4 = time.perf_counter()
-        p["world_space_s"] = t4 - t3
-        rotkit.tangent_frame_lines(*a, size=s.frame_size)
-        p["core_build_s"] = time.perf_counter() - t4
+        p["corner_tangents_s"] = t4 - t3  # calc_tangents and the reads
+        ob_eval.to_mesh_clear()
+        t5 = time.perf_counter()
+        rotkit.tangent_frame_lines(tt["points"], tt["tangents"], tt["bitangent_signs"], tt["normals"],
+                                   size=s.frame_size, transform=m)
+        p["core_build_s"] = time.perf_counter() - t5
         for k, v in p.items():
             phases[k] = min(phases.get(k, 1e9), v)
+
+    def summary(rs):
+        ratios = sorted(a / b for a, b in rs)
+        return {"median_end_to_end_over_core": ratios[len(ratios) // 2],
+                "best_end_to_end_ms": 1e3 * min(a for a, _ in rs), "best_core_ms": 1e3 * min(b for _, b in rs)}
+
+    cold, warm = summary(rounds["cold"]), summary(rounds["warm"])
     return {
         "corners": len(args[2]),
         "frames_built": entry.frames,
-        "median_end_to_end_over_core": ratios[len(ratios) // 2],
-        "best_end_to_end_ms": 1e3 * min(a for a, _ in rounds),
-        "best_core_ms": 1e3 * min(b for _, b in rounds),
+        "cold": cold,
+        "warm": warm,
+        # (the keys the table and earlier notes read: the cold build, the one that runs calc_tangents)
+        "median_end_to_end_over_core": cold["median_end_to_end_over_core"],
+        "best_end_to_end_ms": cold["best_end_to_end_ms"],
+        "best_core_ms": cold["best_core_ms"],
         "phases_best_ms": {k: 1e3 * v for k, v in phases.items()},
         "target": "end to end <= 3x the core build",
     }
@@ -278,9 +295,11 @@ def main() -> None:
             f"mathutils {r['mathutils_ms']:8.1f} ms, ratio {r['speedup']:6.1f}x, max diff {r['max_abs_diff']:.1e}"
         )
     e = report["tangent_frames_end_to_end"]
-    print(f"tangent frames end to end, {e['corners']} corners: {e['best_end_to_end_ms']:.1f} ms, core build "
-          f"{e['best_core_ms']:.1f} ms, median ratio {e['median_end_to_end_over_core']:.1f}x (target 3x); phases ms: "
-          + ", ".join(f"{k[:-2]} {v:.1f}" for k, v in e["phases_best_ms"].items()))
+    for kind, what in (("cold", "mesh changed"), ("warm", "object moved")):
+        k = e[kind]
+        print(f"tangent frames end to end ({what}), {e['corners']} corners: {k['best_end_to_end_ms']:.1f} ms, core "
+              f"build {k['best_core_ms']:.1f} ms, median ratio {k['median_end_to_end_over_core']:.1f}x (target 3x)")
+    print("  phases ms: " + ", ".join(f"{k[:-2]} {v:.1f}" for k, v in e["phases_best_ms"].items()))
     a = report["armature_cache"]
     print(
         f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh "

@@ -12,7 +12,9 @@ import contextlib
 import bpy
 import numpy as np
 
-from ..core import findings
+import rotkit
+
+from ..core import checksum, findings
 
 
 def mesh_vertices(mesh) -> np.ndarray:
@@ -100,8 +102,6 @@ def tangent_inputs_fingerprint(mesh) -> tuple:
     vertices, their normals (smooth/flat, sharp edges, custom normals) and the UV map's
     coordinates -- bulk reads and checksums at memory speed (~2 ms for 10^5 corners against
     calc_tangents' ~30 ms). None for a mesh without faces or UV map."""
-    import zlib
-
     if len(mesh.uv_layers) == 0 or len(mesh.loops) == 0:
         return None
     n = len(mesh.loops)
@@ -112,10 +112,7 @@ def tangent_inputs_fingerprint(mesh) -> tuple:
         mesh.loops.foreach_get("normal", normals)
     uvs = np.empty(n * 2, dtype=np.float32)
     mesh.uv_layers.active.uv.foreach_get("vector", uvs)
-    crc, adler = 0, 1
-    for part in (mesh_positions(mesh), mesh_corner_verts(mesh), normals, uvs):
-        view = memoryview(np.ascontiguousarray(part)).cast("B")
-        crc, adler = zlib.crc32(view, crc), zlib.adler32(view, adler)
+    crc, adler = checksum.crc_adler(mesh_positions(mesh), mesh_corner_verts(mesh), normals, uvs)
     return (len(mesh.vertices), n, len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
 
 
@@ -198,22 +195,8 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
 
 def _quad_split(q, vertices) -> np.ndarray:
     """(2 Q, 3) triangles of (Q, 4) quads, each quad's two together, split as mesh_triangles says
-    (Blender's rule, the same float32 expression), column by column."""
-    pos = np.asarray(vertices, dtype=np.float32)
-    x, y, z = (np.ascontiguousarray(pos[:, k]) for k in range(3))
-    q0, q1, q2, q3 = (np.ascontiguousarray(q[:, k]) for k in range(4))
-    x0, y0, z0 = np.take(x, q0), np.take(y, q0), np.take(z, q0)  # (np.take: faster than fancy indexing)
-    ax, ay, az = np.take(x, q1) - x0, np.take(y, q1) - y0, np.take(z, q1) - z0  # d12
-    bx, by, bz = np.take(x, q2) - x0, np.take(y, q2) - y0, np.take(z, q2) - z0  # d13
-    cx, cy, cz = np.take(x, q3) - x0, np.take(y, q3) - y0, np.take(z, q3) - z0  # d14
-    flip = (ay * bz - az * by) * (cy * bz - cz * by) + (az * bx - ax * bz) * (cz * bx - cx * bz) + (
-        ax * by - ay * bx
-    ) * (cx * by - cy * bx) > 0  # dot(d12 x d13, d14 x d13) > 0
-    t = np.empty((len(q), 6), dtype=np.int32)  # (0 1 2)(0 2 3), or flipped (0 1 3)(1 2 3)
-    t[:, 0], t[:, 1], t[:, 4], t[:, 5] = q0, q1, q2, q3
-    t[:, 2] = np.where(flip, q3, q2)
-    t[:, 3] = np.where(flip, q1, q0)
-    return t.reshape(-1, 3)
+    (Blender's rule, the same float32 expression: rotkit.split_quads, one pass)."""
+    return rotkit.split_quads(q, vertices)
 
 
 def _only_quads(mesh, corner) -> bool:
@@ -233,13 +216,7 @@ def _only_quads(mesh, corner) -> bool:
     attrs[".corner_edge"].data.foreach_get("value", edge)
     ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
     attrs[".edge_verts"].data.foreach_get("value", ends)
-    q = corner.reshape(-1, 4)
-    if not (np.all(q[:, 0] != q[:, 2]) and np.all(q[:, 1] != q[:, 3])):
-        return False
-    nxt = np.roll(q, -1, axis=1).ravel()  # each corner's next in its quad
-    a = np.take(np.ascontiguousarray(ends[0::2]), edge)
-    b = np.take(np.ascontiguousarray(ends[1::2]), edge)
-    return bool(np.all(((a == corner) & (b == nxt) | (a == nxt) & (b == corner)) & (a != b)))
+    return rotkit.corners_form_quads(corner, edge, ends)
 
 
 def mesh_polygons(mesh):

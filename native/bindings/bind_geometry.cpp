@@ -6,12 +6,53 @@
 #include "bind.hpp"
 #include "checks.hpp"
 #include "rotkit/geometry/principal_axes.hpp"
+#include "rotkit/geometry/quads.hpp"
 
 namespace rotkit::bind {
 
 namespace {
 
 using namespace rotkit::geometry;
+
+using Int32In = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>;
+using Float32In = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// A flat int32 array of corners: (4Q,) or (Q, 4), for `fn`'s argument `name`.
+std::size_t corner_count(const Int32In& a, const char* fn, const char* name) {
+  if (!((a.ndim() == 1) || (a.ndim() == 2 && a.shape(1) == 4)) || a.size() % 4 != 0)
+    throw py::value_error(std::string(fn) + ": argument '" + name + "' must have shape (4Q,) or (Q, 4), got " +
+                          shape_str(shape_of(a)));
+  return static_cast<std::size_t>(a.size());
+}
+
+Int32Array split_quads_py(const Int32In& corner_verts, const Float32In& positions) {
+  const char* fn = "split_quads";
+  const std::size_t corners = corner_count(corner_verts, fn, "corner_verts");
+  if (positions.ndim() != 2 || positions.shape(1) != 3)
+    throw py::value_error(std::string(fn) + ": argument 'positions' must have shape (V, 3), got " +
+                          shape_str(shape_of(positions)));
+  const std::size_t quads = corners / 4, nv = static_cast<std::size_t>(positions.shape(0));
+  Int32Array out({static_cast<py::ssize_t>(2 * quads), py::ssize_t(3)});
+  std::int32_t* o = out.mutable_data();
+  const std::int32_t* c = corner_verts.data();
+  const float* p = positions.data();
+  raise_if_error(fn, without_gil([&] { return split_quads(c, quads, p, nv, o); }));
+  return out;
+}
+
+bool corners_form_quads_py(const Int32In& corner_verts, const Int32In& corner_edges, const Int32In& edge_verts) {
+  const char* fn = "corners_form_quads";
+  const std::size_t corners = corner_count(corner_verts, fn, "corner_verts");
+  if (static_cast<std::size_t>(corner_edges.size()) != corners)
+    throw py::value_error(std::string(fn) + ": argument 'corner_edges' must have one edge per corner (" +
+                          std::to_string(corners) + "), got " + std::to_string(corner_edges.size()));
+  if (edge_verts.size() % 2 != 0)
+    throw py::value_error(std::string(fn) + ": argument 'edge_verts' must hold vertex pairs, got " +
+                          std::to_string(edge_verts.size()) + " values");
+  const std::int32_t *v = corner_verts.data(), *e = corner_edges.data(), *ev = edge_verts.data();
+  const std::size_t edges = static_cast<std::size_t>(edge_verts.size()) / 2;
+  return without_gil([&] { return corners_form_quads(v, e, corners, ev, edges); });
+}
 
 struct PrincipalAxesPy {
   Array center, orientation, variances, box_center, box_size;
@@ -116,6 +157,60 @@ ValueError
     For a wrong shape, no points, a single point, all points (of positive
     weight) at one position (no axis is defined; the message says which),
     NaN or inf, negative weights, a zero weight sum or tol outside [0, 1).)doc");
+
+  m.def("split_quads", &split_quads_py, py::arg("corner_verts"), py::arg("positions"),
+        R"doc(The two triangles of each quad, split the way Blender tessellates quads.
+
+Each quad (v0, v1, v2, v3) gives (v0, v1, v2), (v0, v2, v3), or (v0, v1, v3),
+(v1, v2, v3) where the first split folds over: dot((v1 - v0) x (v2 - v0),
+(v3 - v0) x (v2 - v0)) > 0 in float32, Blender's own test
+(is_quad_flip_v3_first_third_fast), so the triangles are Blender's loop
+triangles. One pass at memory speed.
+
+Parameters
+----------
+corner_verts : (4Q,) or (Q, 4) array_like of int32
+    The quads' vertex indices, 4 per quad (e.g. Blender's '.corner_vert').
+positions : (V, 3) array_like of float32
+    Vertex positions (float32 as Blender stores them; other types are cast).
+
+Returns
+-------
+triangles : (2Q, 3) ndarray of int32
+    Each quad's two triangles together, in quad order.
+
+Raises
+------
+ValueError
+    For a wrong shape or a vertex index out of range (naming the corner).)doc");
+  m.def("corners_form_quads", &corners_form_quads_py, py::arg("corner_verts"), py::arg("corner_edges"),
+        py::arg("edge_verts"),
+        R"doc(Whether corners read 4 by 4 are quads, from the corners' edges alone.
+
+For a mesh with 4 corners per face on average (corners = 4 faces) without
+reading its face offsets: each corner's edge must join the corner's vertex and
+the next corner's in its group of 4, with two distinct vertices, and each
+group's opposite corners must differ. A triangle or a longer face anywhere
+breaks this at the first such face.
+
+Parameters
+----------
+corner_verts : (4Q,) or (Q, 4) array_like of int32
+    Each corner's vertex ('.corner_vert').
+corner_edges : (4Q,) array_like of int32
+    Each corner's edge, to the next corner ('.corner_edge').
+edge_verts : (E, 2) or (2E,) array_like of int32
+    Each edge's two vertices ('.edge_verts').
+
+Returns
+-------
+bool
+    False also for an edge index out of range.
+
+Raises
+------
+ValueError
+    For a wrong shape or length.)doc");
 }
 
 }  // namespace rotkit::bind

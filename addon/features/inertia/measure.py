@@ -4,7 +4,6 @@ operator and the batch tool share for computing and storing a result."""
 
 import hashlib
 import time
-import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,7 +11,7 @@ import numpy as np
 import rotkit
 
 from ...blender import meshes, transforms
-from ...core import inertia
+from ...core import checksum, inertia
 from ...core.meshes import quads_to_triangles
 from . import store
 
@@ -80,10 +79,7 @@ def _fingerprint(ob, mesh, positions, world_space: bool, legacy: bool = False) -
         for part in parts[1:]:
             h.update(part.tobytes())
         return h.hexdigest()
-    crc, adler = 0, 1
-    for part in parts:
-        view = memoryview(part).cast("B")
-        crc, adler = zlib.crc32(view, crc), zlib.adler32(view, adler)
+    crc, adler = checksum.crc_adler(*parts)
     return f"{FINGERPRINT}{crc:08x}{adler:08x}"
 
 

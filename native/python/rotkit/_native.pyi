@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -260,6 +260,35 @@ def convex_hull(points: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.in
     ------
     MeshError
         For fewer than 4 points, or coincident, collinear or coplanar ones.
+    """
+def corners_form_quads(corner_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], corner_edges: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], edge_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32]) -> bool:
+    """
+    Whether corners read 4 by 4 are quads, from the corners' edges alone.
+    
+    For a mesh with 4 corners per face on average (corners = 4 faces) without
+    reading its face offsets: each corner's edge must join the corner's vertex and
+    the next corner's in its group of 4, with two distinct vertices, and each
+    group's opposite corners must differ. A triangle or a longer face anywhere
+    breaks this at the first such face.
+    
+    Parameters
+    ----------
+    corner_verts : (4Q,) or (Q, 4) array_like of int32
+        Each corner's vertex ('.corner_vert').
+    corner_edges : (4Q,) array_like of int32
+        Each corner's edge, to the next corner ('.corner_edge').
+    edge_verts : (E, 2) or (2E,) array_like of int32
+        Each edge's two vertices ('.edge_verts').
+    
+    Returns
+    -------
+    bool
+        False also for an edge index out of range.
+    
+    Raises
+    ------
+    ValueError
+        For a wrong shape or length.
     """
 def diagonalize(S: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
@@ -1415,6 +1444,33 @@ def spin_momentum(inertia: numpy.typing.ArrayLike, q: numpy.typing.ArrayLike, om
     -------
     L : ndarray, shape (..., 3)
         Broadcast over the leading shapes.
+    """
+def split_quads(corner_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float32]) -> numpy.typing.NDArray[numpy.int32]:
+    """
+    The two triangles of each quad, split the way Blender tessellates quads.
+    
+    Each quad (v0, v1, v2, v3) gives (v0, v1, v2), (v0, v2, v3), or (v0, v1, v3),
+    (v1, v2, v3) where the first split folds over: dot((v1 - v0) x (v2 - v0),
+    (v3 - v0) x (v2 - v0)) > 0 in float32, Blender's own test
+    (is_quad_flip_v3_first_third_fast), so the triangles are Blender's loop
+    triangles. One pass at memory speed.
+    
+    Parameters
+    ----------
+    corner_verts : (4Q,) or (Q, 4) array_like of int32
+        The quads' vertex indices, 4 per quad (e.g. Blender's '.corner_vert').
+    positions : (V, 3) array_like of float32
+        Vertex positions (float32 as Blender stores them; other types are cast).
+    
+    Returns
+    -------
+    triangles : (2Q, 3) ndarray of int32
+        Each quad's two triangles together, in quad order.
+    
+    Raises
+    ------
+    ValueError
+        For a wrong shape or a vertex index out of range (naming the corner).
     """
 def subdivide(vertices: numpy.typing.ArrayLike, face_sizes: numpy.typing.ArrayLike, face_indices: numpy.typing.ArrayLike, level: typing.SupportsInt | typing.SupportsIndex, crease_edges: numpy.typing.ArrayLike | None = None, creases: numpy.typing.ArrayLike | None = None, limit: bool = False) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """

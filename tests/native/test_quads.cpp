@@ -1,0 +1,90 @@
+// Quads as triangles: Blender's split rule, checked against the fold test written out with doubles
+// on planar, folded and random quads; the quads-only test on quads, triangles and longer faces.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "rotkit/geometry/quads.hpp"
+
+using namespace rotkit::geometry;
+
+namespace {
+
+// The fold test in double, written from its definition (the first split's two triangle normals
+// point the same way when the quad's diagonal 0-2 folds it over: Blender then splits along 1-3).
+bool folds_double(const float* p, const std::int32_t* q) {
+  double d[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c) d[k][c] = double(p[3 * q[k + 1] + c]) - double(p[3 * q[0] + c]);
+  auto cross = [](const double* a, const double* b, double* r) {
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  double a[3], b[3];
+  cross(d[0], d[1], a);
+  cross(d[2], d[1], b);
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] > 0.0;
+}
+
+}  // namespace
+
+TEST(Quads, SplitFollowsTheFoldTest) {
+  // Quad 0: a planar convex square (no fold: 0 1 2 / 0 2 3). Quad 1: vertex 3 pulled inside past
+  // the diagonal 0-2 (a dart: the 0-2 split folds it over, so 0 1 3 / 1 2 3).
+  const std::vector<float> p = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // square
+                                2, 0, 0, 3, 0, 0, 3, 1, 0, 2.8f, 0.2f, 0};  // dart
+  const std::int32_t q[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  std::vector<std::int32_t> t(12);
+  ASSERT_TRUE(split_quads(q, 2, p.data(), 8, t.data()).ok());
+  EXPECT_EQ(t, (std::vector<std::int32_t>{0, 1, 2, 0, 2, 3, 4, 5, 7, 5, 6, 7}));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<float> g;
+  const std::size_t n = 2000, nv = 3000;
+  std::vector<float> pos(3 * nv);
+  for (float& x : pos) x = g(rng);
+  std::vector<std::int32_t> quads(4 * n);
+  std::uniform_int_distribution<std::int32_t> pick(0, nv - 1);
+  for (auto& v : quads) v = pick(rng);
+  std::vector<std::int32_t> out(6 * n);
+  ASSERT_TRUE(split_quads(quads.data(), n, pos.data(), nv, out.data()).ok());
+  std::size_t flips = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t* v = &quads[4 * i];
+    const bool f = folds_double(pos.data(), v);
+    flips += f;
+    const std::vector<std::int32_t> want = f ? std::vector<std::int32_t>{v[0], v[1], v[3], v[1], v[2], v[3]}
+                                             : std::vector<std::int32_t>{v[0], v[1], v[2], v[0], v[2], v[3]};
+    EXPECT_EQ(std::vector<std::int32_t>(out.begin() + 6 * i, out.begin() + 6 * i + 6), want) << "quad " << i;
+  }
+  EXPECT_GT(flips, n / 10);  // both splits occur on random quads
+  EXPECT_LT(flips, n - n / 10);
+}
+
+TEST(Quads, SplitNamesAnIndexOutOfRange) {
+  const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::int32_t q[4] = {0, 1, 2, 3};
+  std::int32_t t[6];
+  const rotkit::Status s = split_quads(q, 1, p, 3, t);
+  EXPECT_EQ(s.code(), rotkit::Code::out_of_range);
+  EXPECT_NE(s.message().find("corner 3"), std::string::npos) << s.message();
+}
+
+TEST(Quads, CornersFormQuadsOnlyForQuads) {
+  // Two quads sharing an edge: vertices 0..5, edges along each quad's boundary.
+  const std::int32_t cv[8] = {0, 1, 4, 3, 1, 2, 5, 4};
+  const std::int32_t ev[14] = {0, 1, 1, 4, 4, 3, 3, 0, 1, 2, 2, 5, 5, 4};
+  const std::int32_t ce[8] = {0, 1, 2, 3, 4, 5, 6, 1};
+  EXPECT_TRUE(corners_form_quads(cv, ce, 8, ev, 7));
+  // A triangle (0 1 4) then a pentagon (1 2 5 4 3): 8 corners too, but read 4 by 4 they are not
+  // quads (corner 2's edge 4-0 does not end at corner 3's vertex 1).
+  const std::int32_t cv2[8] = {0, 1, 4, 1, 2, 5, 4, 3};
+  const std::int32_t ev2[16] = {0, 1, 1, 4, 4, 0, 1, 2, 2, 5, 5, 4, 4, 3, 3, 1};
+  const std::int32_t ce2[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  EXPECT_FALSE(corners_form_quads(cv2, ce2, 8, ev2, 8));
+  const std::int32_t bad_edge[8] = {0, 1, 2, 3, 4, 5, 6, 9};
+  EXPECT_FALSE(corners_form_quads(cv, bad_edge, 8, ev, 7));
+  EXPECT_FALSE(corners_form_quads(cv, ce, 6, ev, 7));  // not a multiple of 4
+}
