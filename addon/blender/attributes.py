@@ -22,9 +22,9 @@ def quaternion_type() -> str:
 
 def face_sizes(mesh) -> np.ndarray:
     """(F,) int32 corners per face, in face order (a face's corners are consecutive loops)."""
-    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", sizes)
-    return sizes
+    from .meshes import mesh_face_sizes
+
+    return mesh_face_sizes(mesh)
 
 
 def corner_vertices(mesh) -> np.ndarray:

@@ -2,9 +2,10 @@
 
 Positions are float32 in Blender; mesh_vertices widens them to float64, mesh_positions does not
 (rotkit.mass_properties widens float32 itself, in one pass). Reads go through the attribute API
-(`position`, `.corner_vert`), which foreach_get copies at memory speed; `polygons.foreach_get`
-('loop_start', 'loop_total') goes item by item (~0.25 us a face), so it is read only where the
-face sizes are needed: a mesh with 3 corners per face is all triangles without it.
+(`position`, `.corner_vert`, `.corner_edge`, `.edge_verts`), which foreach_get copies at memory
+speed; `polygons.foreach_get` ('loop_start', 'loop_total') goes item by item (~0.25 us a face), so
+face sizes come from the corners' edges instead (mesh_face_sizes, rotkit.face_sizes), and a mesh
+with 3 corners per face is all triangles without them.
 """
 
 import contextlib
@@ -60,6 +61,30 @@ def mesh_corner_verts(mesh) -> np.ndarray:
     return corner
 
 
+def mesh_face_sizes(mesh, corner=None) -> np.ndarray:
+    """(F,) int32 corners per face, in face order, from the corner arrays in bulk ('.corner_vert',
+    '.corner_edge', '.edge_verts' into rotkit.face_sizes: memory speed); polygons' loop_total item
+    by item only where those attributes are missing or do not give the mesh's face count.
+    corner: the mesh's corner vertices if already read."""
+    n_faces = len(mesh.polygons)
+    attrs = mesh.attributes
+    if n_faces and len(mesh.edges) and ".corner_edge" in attrs and ".edge_verts" in attrs:
+        corner = mesh_corner_verts(mesh) if corner is None else corner
+        edge = np.empty(len(corner), dtype=np.int32)
+        attrs[".corner_edge"].data.foreach_get("value", edge)
+        ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
+        attrs[".edge_verts"].data.foreach_get("value", ends)
+        try:
+            sizes = rotkit.face_sizes(corner, edge, ends)
+        except ValueError:
+            sizes = None
+        if sizes is not None and len(sizes) == n_faces:
+            return sizes
+    sizes = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    return sizes
+
+
 def mesh_corner_tangents(mesh) -> dict:
     """Per face corner (loop) tangent frames of a Mesh from its active UV map, object space.
 
@@ -70,8 +95,7 @@ def mesh_corner_tangents(mesh) -> dict:
     """
     if len(mesh.uv_layers) == 0:
         raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
-    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", sizes)
+    sizes = mesh_face_sizes(mesh)
     if np.any(sizes > 4):
         raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
     mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
@@ -121,11 +145,8 @@ def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     Face corners follow Blender's polygon loop order (loops are stored face after face).
     """
-    sizes = np.empty(len(mesh.polygons), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", sizes)
-    indices = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", indices)
-    return mesh_vertices(mesh), sizes, indices
+    indices = mesh_corner_verts(mesh)
+    return mesh_vertices(mesh), mesh_face_sizes(mesh, indices), indices
 
 
 def mesh_from_quads(name: str, vertices: np.ndarray, quads: np.ndarray, material_indices: np.ndarray):
@@ -160,9 +181,8 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     corner = mesh_corner_verts(mesh)
     if n_loops == 4 * n_faces and _only_quads(mesh, corner):
         return _quad_split(corner.reshape(-1, 4), mesh_positions(mesh) if vertices is None else vertices)
-    start = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending (item by item: slow)
-    total = np.diff(np.append(start, n_loops))
+    total = mesh_face_sizes(mesh, corner)
+    start = (np.cumsum(total) - total).astype(np.int32)  # face offsets, ascending
     if total.max() > 4:
         mesh.calc_loop_triangles()
         flat = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
@@ -221,11 +241,8 @@ def _only_quads(mesh, corner) -> bool:
 
 def mesh_polygons(mesh):
     """(face_sizes (F,) int32, face_indices (sum of sizes,) int32): the polygons in Blender's loop layout."""
-    n_loops, n_faces = len(mesh.loops), len(mesh.polygons)
-    start = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", start)  # face offsets, ascending
-    sizes = np.diff(np.append(start, n_loops)).astype(np.int32)
-    return sizes, mesh_corner_verts(mesh)
+    corner = mesh_corner_verts(mesh)
+    return mesh_face_sizes(mesh, corner), corner
 
 
 def mesh_creases(mesh):

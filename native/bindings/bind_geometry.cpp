@@ -1,6 +1,8 @@
 // Geometry bindings: conversion and wiring only.
+#include <algorithm>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "array.hpp"
 #include "bind.hpp"
@@ -37,6 +39,26 @@ Int32Array split_quads_py(const Int32In& corner_verts, const Float32In& position
   const std::int32_t* c = corner_verts.data();
   const float* p = positions.data();
   raise_if_error(fn, without_gil([&] { return split_quads(c, quads, p, nv, o); }));
+  return out;
+}
+
+Int32Array face_sizes_py(const Int32In& corner_verts, const Int32In& corner_edges, const Int32In& edge_verts) {
+  const char* fn = "face_sizes";
+  if (corner_verts.ndim() != 1 || corner_edges.ndim() != 1 || corner_edges.size() != corner_verts.size())
+    throw py::value_error(std::string(fn) + ": 'corner_verts' and 'corner_edges' must be (L,) arrays of one length, "
+                          "got " + shape_str(shape_of(corner_verts)) + " and " + shape_str(shape_of(corner_edges)));
+  if (edge_verts.size() % 2 != 0)
+    throw py::value_error(std::string(fn) + ": argument 'edge_verts' must hold vertex pairs, got " +
+                          std::to_string(edge_verts.size()) + " values");
+  const std::size_t corners = static_cast<std::size_t>(corner_verts.size());
+  const std::size_t edges = static_cast<std::size_t>(edge_verts.size()) / 2;
+  std::vector<std::int32_t> sizes(corners / 3 + 1);
+  const std::int32_t *v = corner_verts.data(), *e = corner_edges.data(), *ev = edge_verts.data();
+  const Result<std::size_t> r =
+      without_gil([&] { return face_sizes_from_edges(v, e, corners, ev, edges, sizes.data()); });
+  raise_if_error(fn, r.status());
+  Int32Array out(static_cast<py::ssize_t>(*r));
+  std::copy(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(*r), out.mutable_data());
   return out;
 }
 
@@ -183,6 +205,37 @@ Raises
 ------
 ValueError
     For a wrong shape or a vertex index out of range (naming the corner).)doc");
+  m.def("face_sizes", &face_sizes_py, py::arg("corner_verts"), py::arg("corner_edges"), py::arg("edge_verts"),
+        R"doc(Each face's corner count, from a mesh's corner arrays alone (no face offsets).
+
+Blender stores a mesh's corners face after face; corner i's edge joins its
+vertex to the next corner's in its face, and the last corner's back to the
+face's first vertex. A face ends where its edge returns to its first vertex
+(a valid face passes each vertex once), so the sizes follow from the corners'
+vertices and edges in one pass, where Blender's Python API gives face offsets
+only item by item (polygons.foreach_get('loop_total')).
+
+Parameters
+----------
+corner_verts : (L,) array_like of int32
+    Each corner's vertex ('.corner_vert').
+corner_edges : (L,) array_like of int32
+    Each corner's edge ('.corner_edge').
+edge_verts : (E, 2) or (2E,) array_like of int32
+    Each edge's two vertices ('.edge_verts').
+
+Returns
+-------
+sizes : (F,) ndarray of int32
+    Corners per face, in face order (they sum to L).
+
+Raises
+------
+ValueError
+    For wrong shapes, or corners whose edges do not close into faces (an
+    edge out of range or not at its corner's vertex, one that leads neither
+    to the next corner nor back to the face's first vertex, corners left
+    over), naming the corner.)doc");
   m.def("corners_form_quads", &corners_form_quads_py, py::arg("corner_verts"), py::arg("corner_edges"),
         py::arg("edge_verts"),
         R"doc(Whether corners read 4 by 4 are quads, from the corners' edges alone.

@@ -925,3 +925,56 @@ def test_quads_read_without_face_offsets_are_blenders_own_triangles(scene):
         assert len(m.loops) == 4 * len(m.polygons), name
         assert not meshes._only_quads(m, meshes.mesh_corner_verts(m)), name
         assert np.array_equal(meshes.mesh_triangles(m), _loop_triangles(m)), name
+
+
+def test_face_sizes_from_the_corners_edges_are_blenders(scene):
+    """mesh_face_sizes (rotkit.face_sizes on '.corner_vert', '.corner_edge', '.edge_verts') against
+    Blender's own polygon sizes (polygon.loop_total, per face) on mixed meshes: triangles, quads and
+    n-gons, faces that start at the previous face's first vertex, a subdivided cube, a mesh after
+    edits (dissolve, triangulate parts), pybullet_data's OBJ meshes; and mesh_triangles of the mixed
+    ones against Blender's loop triangles."""
+    import bmesh
+    import rotkit
+    from conftest import realdata
+
+    meshes = addon_module("blender.meshes")
+
+    def check(mesh, name):
+        want = np.array([p.loop_total for p in mesh.polygons], dtype=np.int32)
+        got = meshes.mesh_face_sizes(mesh)
+        assert got.dtype == np.int32 and np.array_equal(got, want), name
+        # from the corner arrays, not the item-by-item fallback
+        cv = np.array([lp.vertex_index for lp in mesh.loops], np.int32)
+        ce = np.array([lp.edge_index for lp in mesh.loops], np.int32)
+        ev = np.array([tuple(e.vertices) for e in mesh.edges], np.int32)
+        assert np.array_equal(rotkit.face_sizes(cv, ce, ev), want), name
+        if want.max(initial=0) <= 4:
+            assert np.array_equal(meshes.mesh_triangles(mesh), _loop_triangles(mesh)), name
+
+    fan = bpy.data.meshes.new("fan")
+    fan.from_pydata([(0, 0, 0), (1, 0, 0), (1, 1, 0.3), (0, 1, 0), (-1, 1, 0.2), (-1, 0, 0.1), (-1, -1, 0.4)], [],
+                    [(0, 1, 2), (0, 2, 3, 4, 5), (0, 5, 6, 1), (0, 2, 3)])
+    fan.validate()
+    check(fan, "fan")
+    mixed = bpy.data.meshes.new("mixed")
+    bm = bmesh.new()
+    bmesh.ops.create_cube(bm, size=1.0)
+    bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=2, use_grid_fill=True)
+    bmesh.ops.triangulate(bm, faces=list(bm.faces)[::3])
+    bmesh.ops.dissolve_edges(bm, edges=[e for e in bm.edges if e.is_manifold][::7])
+    circle = bmesh.ops.create_circle(bm, cap_ends=True, segments=9, radius=0.3)
+    bmesh.ops.translate(bm, verts=circle["verts"], vec=(3, 0, 0))
+    bm.to_mesh(mixed)
+    bm.free()
+    sizes = [p.loop_total for p in mixed.polygons]
+    assert min(sizes) == 3 and max(sizes) > 4 and 4 in sizes
+    check(mixed, "mixed")
+    tris_quads = bpy.data.meshes.new("tris_quads")
+    bm = bmesh.new()
+    bmesh.ops.create_uvsphere(bm, u_segments=16, v_segments=8, radius=1.0)  # quads, triangle fans at the poles
+    bm.to_mesh(tris_quads)
+    bm.free()
+    check(tris_quads, "uv sphere")
+    for name in ("duck", "teddy2_VHACD_CHs", "torus_textured"):
+        bpy.ops.wm.obj_import(filepath=str(realdata("meshes", f"{name}.obj")))
+        check(bpy.context.selected_objects[0].data, name)

@@ -88,3 +88,40 @@ TEST(Quads, CornersFormQuadsOnlyForQuads) {
   EXPECT_FALSE(corners_form_quads(cv, bad_edge, 8, ev, 7));
   EXPECT_FALSE(corners_form_quads(cv, ce, 6, ev, 7));  // not a multiple of 4
 }
+
+TEST(Quads, FaceSizesFromTheCornersEdges) {
+  // A triangle (0 1 2), a quad (0 2 3 4) starting at the triangle's first vertex, a pentagon
+  // (4 3 5 6 7). Edges numbered as they are met.
+  const std::vector<std::int32_t> cv = {0, 1, 2, 0, 2, 3, 4, 4, 3, 5, 6, 7};
+  std::vector<std::int32_t> ev, ce;
+  auto edge = [&](std::int32_t a, std::int32_t b) {
+    for (std::size_t e = 0; e < ev.size() / 2; ++e)
+      if ((ev[2 * e] == a && ev[2 * e + 1] == b) || (ev[2 * e] == b && ev[2 * e + 1] == a))
+        return static_cast<std::int32_t>(e);
+    ev.push_back(b);  // stored either way round
+    ev.push_back(a);
+    return static_cast<std::int32_t>(ev.size() / 2 - 1);
+  };
+  const std::vector<std::vector<std::int32_t>> faces = {{0, 1, 2}, {0, 2, 3, 4}, {4, 3, 5, 6, 7}};
+  for (const auto& f : faces)
+    for (std::size_t k = 0; k < f.size(); ++k) ce.push_back(edge(f[k], f[(k + 1) % f.size()]));
+  std::vector<std::int32_t> sizes(cv.size() / 3 + 1);
+  const rotkit::Result<std::size_t> r =
+      face_sizes_from_edges(cv.data(), ce.data(), cv.size(), ev.data(), ev.size() / 2, sizes.data());
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(*r, 3u);
+  EXPECT_EQ(std::vector<std::int32_t>(sizes.begin(), sizes.begin() + 3), (std::vector<std::int32_t>{3, 4, 5}));
+  // The last face cut short: corners left over, named.
+  const rotkit::Result<std::size_t> cut =
+      face_sizes_from_edges(cv.data(), ce.data(), cv.size() - 1, ev.data(), ev.size() / 2, sizes.data());
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.code(), rotkit::Code::bad_topology);
+  EXPECT_NE(cut.message().find("corner 10"), std::string::npos) << cut.message();
+  // An edge that does not touch its corner's vertex.
+  std::vector<std::int32_t> ce2 = ce;
+  ce2[4] = ce[0];  // corner 4 (vertex 2) given edge 0-1
+  const rotkit::Result<std::size_t> bad =
+      face_sizes_from_edges(cv.data(), ce2.data(), cv.size(), ev.data(), ev.size() / 2, sizes.data());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("corner 4"), std::string::npos) << bad.message();
+}

@@ -62,3 +62,17 @@ def test_corners_form_quads():
     assert rotkit.corners_form_quads(cv, np.r_[ce[:7], 99], ev) is False  # edge out of range
     with pytest.raises(ValueError, match="one edge per corner"):
         rotkit.corners_form_quads(cv, ce[:7], ev)
+
+
+def test_face_sizes_follow_the_edges_and_name_a_break():
+    # (0 1 2), (0 2 3 4): the second face starts at the first face's first vertex.
+    cv = np.array([0, 1, 2, 0, 2, 3, 4], np.int32)
+    ev = np.array([[0, 1], [1, 2], [2, 0], [2, 3], [3, 4], [4, 0]], np.int32)
+    ce = np.array([0, 1, 2, 2, 3, 4, 5], np.int32)
+    assert rotkit.face_sizes(cv, ce, ev).tolist() == [3, 4]
+    with pytest.raises(ValueError, match="corner 5: its edge 4 leads neither"):
+        rotkit.face_sizes(cv[:6], ce[:6], ev)  # the quad cut short
+    with pytest.raises(ValueError, match="corner 1: its edge 3 does not touch its vertex"):
+        rotkit.face_sizes(cv, np.array([0, 3, 2, 2, 3, 4, 5], np.int32), ev)
+    with pytest.raises(ValueError, match="one length"):
+        rotkit.face_sizes(cv, ce[:5], ev)

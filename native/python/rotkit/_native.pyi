@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'face_sizes', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -570,6 +570,39 @@ def euler_sequence_from_quat(q: numpy.typing.ArrayLike, order: str = 'XYZ', star
     -------
     angles : (..., n, 3) ndarray of float64, [x, y, z]
         Radians.
+    """
+def face_sizes(corner_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], corner_edges: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], edge_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32]) -> numpy.typing.NDArray[numpy.int32]:
+    """
+    Each face's corner count, from a mesh's corner arrays alone (no face offsets).
+    
+    Blender stores a mesh's corners face after face; corner i's edge joins its
+    vertex to the next corner's in its face, and the last corner's back to the
+    face's first vertex. A face ends where its edge returns to its first vertex
+    (a valid face passes each vertex once), so the sizes follow from the corners'
+    vertices and edges in one pass, where Blender's Python API gives face offsets
+    only item by item (polygons.foreach_get('loop_total')).
+    
+    Parameters
+    ----------
+    corner_verts : (L,) array_like of int32
+        Each corner's vertex ('.corner_vert').
+    corner_edges : (L,) array_like of int32
+        Each corner's edge ('.corner_edge').
+    edge_verts : (E, 2) or (2E,) array_like of int32
+        Each edge's two vertices ('.edge_verts').
+    
+    Returns
+    -------
+    sizes : (F,) ndarray of int32
+        Corners per face, in face order (they sum to L).
+    
+    Raises
+    ------
+    ValueError
+        For wrong shapes, or corners whose edges do not close into faces (an
+        edge out of range or not at its corner's vertex, one that leads neither
+        to the next corner nor back to the face's first vertex, corners left
+        over), naming the corner.
     """
 def fcurves_sample(co: numpy.typing.ArrayLike, handle_left: numpy.typing.ArrayLike, handle_right: numpy.typing.ArrayLike, interpolation: numpy.typing.ArrayLike, key_counts: numpy.typing.ArrayLike, extrapolation: numpy.typing.ArrayLike, frames: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """

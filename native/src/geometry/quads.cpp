@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "rotkit/status.hpp"
+
 namespace rotkit::geometry {
 
 bool corners_form_quads(const std::int32_t* corner_verts, const std::int32_t* corner_edges, std::size_t corners,
@@ -57,6 +59,30 @@ Status split_quads(const std::int32_t* corner_verts, std::size_t quads, const fl
     t[5] = q[3];
   }
   return Status();
+}
+
+Result<std::size_t> face_sizes_from_edges(const std::int32_t* corner_verts, const std::int32_t* corner_edges,
+                                          std::size_t corners, const std::int32_t* edge_verts, std::size_t edges,
+                                          std::int32_t* sizes) {
+  std::size_t faces = 0, start = 0;
+  auto broken = [](std::size_t i, const std::string& why) {
+    return Status(Code::bad_topology, "corner " + std::to_string(i) + ": " + why);
+  };
+  for (std::size_t i = 0; i < corners; ++i) {
+    const std::uint32_t e = static_cast<std::uint32_t>(corner_edges[i]);
+    if (e >= edges) return broken(i, "edge index " + std::to_string(corner_edges[i]) + " out of range");
+    const std::int32_t a = edge_verts[2 * e], b = edge_verts[2 * e + 1], v = corner_verts[i];
+    if (a != v && b != v) return broken(i, "its edge " + std::to_string(e) + " does not touch its vertex");
+    const std::int32_t other = a == v ? b : a;
+    if (other == corner_verts[start] && i + 1 - start >= 3) {  // back at the face's first vertex: it ends
+      sizes[faces++] = static_cast<std::int32_t>(i + 1 - start);
+      start = i + 1;
+    } else if (i + 1 >= corners || other != corner_verts[i + 1]) {
+      return broken(i, "its edge " + std::to_string(e) + " leads neither to the next corner nor back to its face's "
+                       "first vertex");
+    }
+  }
+  return faces;
 }
 
 }  // namespace rotkit::geometry

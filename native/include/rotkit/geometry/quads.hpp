@@ -1,4 +1,5 @@
-// Quad meshes as triangles, the way Blender tessellates them, at memory speed.
+// Mesh faces from Blender's corner arrays at memory speed: face sizes, quads as triangles the way
+// Blender tessellates them.
 // Conventions: rotkit/conventions.hpp.
 #pragma once
 
@@ -24,5 +25,16 @@ bool corners_form_quads(const std::int32_t* corner_verts, const std::int32_t* co
 // float32. out: 6 * quads indices. Code::out_of_range naming the corner for an index out of range.
 Status split_quads(const std::int32_t* corner_verts, std::size_t quads, const float* positions, std::size_t nv,
                    std::int32_t* out);
+
+// The size of each face of a mesh whose faces' corners are stored face after face (Blender's
+// layout), from the corners alone: corner i's edge (corner_edges, into edge_verts' pairs) joins its
+// vertex to the next corner's in its face, and the last corner's back to the face's first vertex;
+// a face ends where an edge returns to its first vertex (a valid face passes each vertex once), at
+// 3 corners or more. sizes gets one entry per face (at most corners / 3). Returns the face count,
+// or Code::bad_topology naming the corner where the edges do not close into faces (an edge not at
+// its corner's vertex, out of range, or leading elsewhere; corners left over at the end).
+Result<std::size_t> face_sizes_from_edges(const std::int32_t* corner_verts, const std::int32_t* corner_edges,
+                                          std::size_t corners, const std::int32_t* edge_verts, std::size_t edges,
+                                          std::int32_t* sizes);
 
 }  // namespace rotkit::geometry
