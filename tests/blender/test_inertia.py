@@ -934,8 +934,9 @@ def test_face_sizes_from_the_corners_edges_are_blenders(scene):
     edits (dissolve, triangulate parts), pybullet_data's OBJ meshes; and mesh_triangles of the mixed
     ones against Blender's loop triangles."""
     import bmesh
-    import rotkit
     from conftest import realdata
+
+    import rotkit
 
     meshes = addon_module("blender.meshes")
 
