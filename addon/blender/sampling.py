@@ -90,6 +90,30 @@ def sample_over_keys(id_data, owner, owner_path: str, prop: str, size: int, make
     return keys, frames, out
 
 
+def source_curves(id_data, owner, owner_path: str, prop: str, size: int):
+    """(keys, arrays, rows, held, native) for owner.prop: its key frames (all components), the
+    fcurve_key_arrays of its animated components' curves, which component each curve is, the current
+    values (size,) of the components (the unanimated ones hold them), and whether rotkit evaluates every
+    curve (native: no easing modes, no NaN keys). None when no component is animated. The keys are read
+    once; nothing is sampled."""
+    curves, rows = _animated_curves(id_data, owner_path, prop, size)
+    if not curves:
+        return None
+    arrays = key_io.fcurve_key_arrays(curves)
+    x = arrays["co"][:, 0]
+    counts = arrays["key_counts"]
+    n0 = int(counts[0])
+    if np.all(counts == n0) and np.array_equal(x.reshape(len(counts), n0), np.broadcast_to(x[:n0], (len(counts), n0))):
+        keys = x[:n0].copy()
+    else:
+        keys = np.unique(x)
+    starts = np.r_[0, np.cumsum(counts)]
+    native = all(key_io.fcurve_native_ok(fc, arrays["interpolation"][starts[i]:starts[i + 1]])
+                 for i, fc in enumerate(curves)) and bool(np.all(np.isfinite(arrays["co"])))
+    held = np.array(getattr(owner, prop), dtype=np.float64).reshape(size)
+    return keys, arrays, np.array(rows, dtype=np.int32), held, native
+
+
 def key_frames(id_data, paths) -> np.ndarray:
     """Sorted unique keyframe frames over all F-curves whose data path is in paths."""
     curves = action_api.fcurves(id_data)

@@ -1,6 +1,7 @@
 """Sub-frame fidelity of a rotation-mode conversion, on arrays: the source sampled between frames, new keys
 with Bezier handles fitted to its motion, keys placed where a tolerance needs them, and the largest angle
-from the original between frames. (conversion.convert_channels makes the new channels.)
+from the original between frames. (The sampling, conversion and slopes run natively, in one pass per
+target: rotkit.fitted_conversion.)
 
 One piece: the sampling grid, the fit, the key choice and the check all work on the same grid indices
 and arrays (SubframeGrid, FittedSource), which split modules would have to pass back and forth."""
@@ -12,7 +13,6 @@ import numpy as np
 import rotkit
 
 from . import rotation_modes
-from .conversion import convert_channels
 
 # Sub-frame fidelity: fitted Bezier handles, a sub-frame check, adaptive keys ------------------------------
 #
@@ -45,6 +45,35 @@ class SubframeGrid:
     minus2: np.ndarray  # (kinks,) indices of every - 2 EPS at those frames
     plus2: np.ndarray  # (kinks,) ... + 2 EPS
     eps: float
+    every: np.ndarray  # (F,) the frames
+    n: int  # check samples per frame interval
+
+    @property
+    def check_times(self) -> np.ndarray:
+        return self.times[self.check]
+
+
+@dataclass
+class FrameGrid:
+    """What the key choice needs of a SubframeGrid when the native conversion sampled the grid itself
+    (rotkit.fitted_conversion): the frames, their kinks, the check samples and eps."""
+
+    every: np.ndarray  # (F,)
+    kinks: np.ndarray  # (F,) bool
+    check_times: np.ndarray  # (S,)
+    whole: np.ndarray  # (S,) bool: a frame of every
+    eps: float
+    n: int
+
+
+def frame_grid(every, kinks, check_times, n: int = SUBFRAMES) -> FrameGrid:
+    """The FrameGrid of the frames every with kinks (bool (F,)) and the check samples check_times."""
+    every = np.asarray(every, dtype=np.float64)
+    n = max(1, int(n))
+    whole = np.zeros(len(check_times), bool)
+    whole[::n] = True
+    eps = EPS * min(1.0, float(np.diff(every).min()) * n) if len(every) > 1 else EPS
+    return FrameGrid(every, np.asarray(kinks, bool), check_times, whole, eps, n)
 
 
 def subframe_grid(every, n: int = SUBFRAMES, kinks=None) -> SubframeGrid:
@@ -71,7 +100,7 @@ def subframe_grid(every, n: int = SUBFRAMES, kinks=None) -> SubframeGrid:
     check_idx = rank[:s]
     return SubframeGrid(times[order], check_idx, whole, check_idx[::n] if len(every) > 1 else check_idx,
                         rank[s:s + f], rank[s + f:s + 2 * f], kinks, rank[s + 2 * f:s + 2 * f + k],
-                        rank[s + 2 * f + k:], eps)
+                        rank[s + 2 * f + k:], eps, every, n)
 
 
 def one_sided_slopes(values, grid: SubframeGrid):
@@ -218,34 +247,33 @@ class FittedSource:
     left: np.ndarray  # (k, F) d(new channels)/dt arriving at each frame
     right: np.ndarray  # (k, F) ... leaving it
     original: np.ndarray  # (S, 4) the original rotations (source delta included) at the check samples
-    dense: np.ndarray  # (k, T) the new channels on the whole grid, continuous (double precision source)
+    dense: np.ndarray | None  # (k, T) the new channels on the whole grid, continuous (None: not kept)
+    angles: np.ndarray | None = None  # (S,) the check of keys on every frame, if measured
 
 
 def convert_fitted(src, grid: SubframeGrid, src_mode: str, mode: str, d_src, d_dst) -> FittedSource:
     """The conversion of source channels src (k, T), sampled on grid.times in double precision, with the
     deltas as in convert_channels. The new channels follow the source continuously along the whole grid
     (turns kept); the slopes come from that continuous sequence; the key values and the original are taken
-    from the source as Blender's float32 properties hold it (at large angles that differs)."""
-    q_dense, dense = convert_channels(src, src_mode, mode, d_src, d_dst, slice(None))
-    left, right = one_sided_slopes(dense, grid)
-    held_at = round32(src[:, grid.at])  # (only the samples that need it rounded: the same values)
-    q_at = rotation_modes.quats_from_channels(held_at, src_mode)
-    if src_mode != "QUATERNION" and np.abs(src).max(initial=0.0) > HELD_EXACT:
-        q_check = rotation_modes.quats_from_channels(round32(src[:, grid.check]), src_mode)  # large angles: as held
-        if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
-            q_check = rotkit.quat_mul(d_src, q_check)
-    else:
-        q_check = q_dense[grid.check]
-    if not np.array_equal(d_src, rotation_modes.IDENTITY_Q):
-        q_at = rotkit.quat_mul(d_src, q_at)
-    same_delta = np.array_equal(d_src, d_dst) or np.array_equal(d_src, -d_dst)
-    if mode in rotation_modes.EULER_ORDERS and src_mode == mode and same_delta:
-        values = held_at  # the same Euler order: the angles as they are
-    else:
-        q_new = q_at if np.array_equal(d_dst, rotation_modes.IDENTITY_Q) else rotkit.quat_mul(rotkit.quat_conj(d_dst),
-                                                                                              q_at)
-        values = nearest_channels(q_new, mode, dense[:, grid.at])
-    return FittedSource(values, left, right, q_check, dense)
+    from the source as Blender's float32 properties hold it (at large angles that differs). Natively
+    (rotkit.fitted_conversion_of_samples: grid.times are its fit_grid_times)."""
+    r = rotkit.fitted_conversion_of_samples(src, grid.every, grid.kinks.astype(np.int32), grid.n, src_mode, mode,
+                                            d_src, d_dst, dense=True)
+    return FittedSource(r["values"], r["left"], r["right"], r["original"], r["dense"])
+
+
+def convert_fitted_curves(arrays: dict, rows, held, every, kinks, src_mode: str, mode: str, d_src, d_dst,
+                          check: bool = True, n: int = SUBFRAMES) -> tuple[FittedSource, FrameGrid]:
+    """convert_fitted of source F-curves (their keyframe arrays, as fcurves_sample takes them; curve i
+    animates source channel rows[i], the others hold held (k,)) on the grid of the frames every (kinks:
+    bool (F,), the source keys), sampled natively in the same pass (rotkit.fitted_conversion). check: also
+    measure keys on every frame at the check samples (FittedSource.angles). No (k, T) arrays are made."""
+    r = rotkit.fitted_conversion(arrays["co"], arrays["handle_left"], arrays["handle_right"], arrays["interpolation"],
+                                 arrays["key_counts"], arrays["extrapolation"], np.asarray(rows, dtype=np.int32),
+                                 np.asarray(held, dtype=np.float64), every, np.asarray(kinks, dtype=np.int32), n,
+                                 src_mode, mode, d_src, d_dst, check=check)
+    fs = FittedSource(r["values"], r["left"], r["right"], r["original"], None, r.get("angles"))
+    return fs, frame_grid(every, kinks, r["check_times"], n)
 
 
 def near_slopes(src5, src_mode: str, mode: str, d_src, d_dst, ref, eps: float):
@@ -293,18 +321,38 @@ class SourceSampler:
     """The source motion between the grid's samples, for choose_keys: sample(times (M,)) -> the source
     channels (k, M) in double precision (the boundary reads the curves). values_at gives the new channels
     and their slopes at any times, taken nearest the continuous channels `dense` on the grid (interpolated
-    between its samples); original_at the original rotations there."""
+    between its samples) or, without dense (a FrameGrid), nearest the channels that follow the source
+    continuously from the key values `keys` (k, F) at the frame before, along the grid's samples there;
+    original_at the original rotations there."""
 
-    def __init__(self, sample, grid: SubframeGrid, dense, src_mode: str, mode: str, d_src, d_dst):
-        self.sample, self.grid, self.dense = sample, grid, dense
+    def __init__(self, sample, grid, dense, src_mode: str, mode: str, d_src, d_dst, keys=None):
+        self.sample, self.grid, self.dense, self.keys = sample, grid, dense, keys
         self.src_mode, self.mode, self.d_src, self.d_dst = src_mode, mode, d_src, d_dst
 
     def values_at(self, times):
         times = np.asarray(times, dtype=np.float64)
         offs = np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * self.grid.eps
         src5 = self.sample((times[:, None] + offs).ravel())
-        ref = np.vstack([np.interp(times, self.grid.times, row) for row in self.dense])
+        if self.dense is not None:
+            ref = np.vstack([np.interp(times, self.grid.times, row) for row in self.dense])
+        else:
+            ref = np.column_stack([self._followed(t) for t in times])
         return near_slopes(src5, self.src_mode, self.mode, self.d_src, self.d_dst, ref, self.grid.eps)
+
+    def _followed(self, t: float) -> np.ndarray:
+        """(k,) the new channels at time t, followed continuously from the key values at the frame before
+        along the grid's samples between (the frame's +eps (+2 eps), the check samples before t)."""
+        g = self.grid
+        i = int(np.clip(np.searchsorted(g.every, t, side="right") - 1, 0, len(g.every) - 1))
+        f = g.every[i]
+        w = [f + g.eps] + ([f + 2 * g.eps] if g.kinks[i] else [])
+        if i + 1 < len(g.every):
+            gap = g.every[i + 1] - f
+            w += [x for x in f + gap * (np.arange(1, g.n) / g.n) if x < t]
+        w = np.array([x for x in w if x < t] + [t])
+        q = rotation_modes.quats_from_channels(self.sample(w), self.src_mode)
+        q = rotkit.quat_mul(rotkit.quat_conj(self.d_dst), rotkit.quat_mul(self.d_src, q))
+        return rotation_modes.channels_from_quats(q, self.mode, start=self.keys[:, i])[:, -1]
 
     def original_at(self, times):
         q = rotation_modes.quats_from_channels(round32(self.sample(np.asarray(times, dtype=np.float64))),
@@ -325,7 +373,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     source: the source motion there; None: whole frames only), and every key interval shorter than a frame
     is checked at SUBFRAMES samples of its own. Greedy: per interval that strays, the whole frame nearest its
     worst sample is added, else a key at that sample, until none strays (or no interval can take a key)."""
-    n = (len(grid.check) - 1) // max(1, len(every) - 1) if len(every) > 1 else 1
+    n = (len(grid.check_times) - 1) // max(1, len(every) - 1) if len(every) > 1 else 1
     if density == "every":
         chosen = np.ones(len(every), bool)
     elif density == "step":
@@ -336,7 +384,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     kt, kv, kl, kr = every[chosen], fs.values[:, chosen], fs.left[:, chosen], fs.right[:, chosen]
     if density == "step" or len(kt) < 2:
         return _finished(FittedKeys(kt, kv, kl, kr, 0), grid, mode, delta, fs, source)
-    t_check = grid.times[grid.check]
+    t_check = grid.check_times
     free = np.ones(len(every), bool)  # frames of `every` not yet keys
     free[chosen] = False
     u_short = np.arange(1, n) / n
@@ -354,7 +402,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         t = (lo_hi[:, :1] + (lo_hi[:, 1:] - lo_hi[:, :1]) * u_short).ravel()
         return t, source.original_at(t)
 
-    ang = angles(t_check, fs.original)
+    ang = fs.angles if density == "every" and fs.angles is not None else angles(t_check, fs.original)
     x_t, x_q = short_samples(np.column_stack([kt[:-1], kt[1:]]))
     x_ang = angles(x_t, x_q) if len(x_t) else np.zeros(0)
     for _ in range(max_rounds):
@@ -417,14 +465,14 @@ def _finished(fk: FittedKeys, grid, mode, delta, fs, source, done=None) -> Fitte
     """fk with its fidelity: the largest angles from the original at every check sample (and SUBFRAMES
     samples in each key interval shorter than a frame), and at whole frames (done: (times, angles) already
     measured so)."""
-    t_check = grid.times[grid.check]
+    t_check = grid.check_times
     kt = fk.frames
     if done is not None:
         t_all, ang = done
     else:
         t_all, q_all = t_check, fs.original
         short = np.flatnonzero(np.diff(kt) < 1.0 - 1e-9)
-        n = (len(grid.check) - 1) // max(1, len(grid.at) - 1) if len(grid.at) > 1 else 1
+        n = (len(t_check) - 1) // max(1, len(grid.every) - 1) if len(grid.every) > 1 else 1
         if len(short) and source is not None:
             extra = (kt[short, None] + np.diff(kt)[short, None] * (np.arange(1, n) / n)).ravel()
             t_all, q_all = np.r_[t_check, extra], np.vstack([fs.original, source.original_at(extra)])

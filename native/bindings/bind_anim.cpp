@@ -1,5 +1,7 @@
 // Animation bindings: conversion and wiring only; the key checks are
 // anim::fcurves_from_arrays.
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -7,6 +9,7 @@
 #include "bind.hpp"
 #include "checks.hpp"
 #include "rotkit/anim/fcurve.hpp"
+#include "rotkit/anim/fitted.hpp"
 #include "rotkit/anim/hermite.hpp"
 
 namespace rotkit::bind {
@@ -108,6 +111,173 @@ Array hermite_angles_py(ArrayLike kt_obj, ArrayLike values_obj, ArrayLike left_o
   return out;
 }
 
+RotationMode take_mode(const char* fn, const char* name, const std::string& mode) {
+  RotationMode m;
+  if (mode == "QUATERNION") {
+    m.kind = ChannelMode::quaternion;
+  } else if (mode == "AXIS_ANGLE") {
+    m.kind = ChannelMode::axis_angle;
+  } else {
+    const Result<math::EulerOrder> order = math::parse_euler_order(mode);
+    if (!order.ok())
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' must be 'QUATERNION', 'AXIS_ANGLE' or an "
+                            "Euler order ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'), got '" + mode + "'");
+    m.kind = ChannelMode::euler;
+    m.order = *order;
+  }
+  return m;
+}
+
+// The grid and settings arguments both fitted conversions share, checked; kinks_store keeps the mask.
+struct FitArgs {
+  Arg every;
+  std::vector<std::uint8_t> kinks;
+  FitGrid grid;
+  FitSettings settings;
+};
+
+FitArgs take_fit_args(const char* fn, ArrayLike every_obj, ArrayLike kinks_obj, int subframes,
+                      const std::string& source_mode, const std::string& mode, ArrayLike delta_source_obj,
+                      ArrayLike delta_target_obj) {
+  FitArgs a;
+  a.every = take(every_obj, fn, "every", {-1});
+  if (!a.every.batch.empty()) throw py::value_error(std::string(fn) + ": 'every' must be (F,)");
+  const std::size_t f = static_cast<std::size_t>(a.every.core[0]);
+  if (f < 1) throw py::value_error(std::string(fn) + ": 'every' is empty (at least one frame)");
+  for (std::size_t i = 1; i < f; ++i)
+    if (!(a.every.data()[i] > a.every.data()[i - 1]))
+      throw py::value_error(std::string(fn) + ": 'every' must be strictly ascending (index " + std::to_string(i) +
+                            ")");
+  IntArray kinks = take_ints(kinks_obj, fn, "kinks");
+  if (static_cast<std::size_t>(kinks.size()) != f)
+    throw py::value_error(std::string(fn) + ": 'kinks' must have one entry per frame of 'every' (" +
+                          std::to_string(f) + "), got " + std::to_string(kinks.size()));
+  a.kinks.resize(f);
+  for (std::size_t i = 0; i < f; ++i) a.kinks[i] = kinks.data()[i] != 0;
+  if (subframes < 1)
+    throw py::value_error(std::string(fn) + ": 'subframes' must be at least 1, got " + std::to_string(subframes));
+  Arg ds = take(delta_source_obj, fn, "delta_source", {4});
+  Arg dt = take(delta_target_obj, fn, "delta_target", {4});
+  if (!ds.batch.empty() || !dt.batch.empty())
+    throw py::value_error(std::string(fn) + ": 'delta_source' and 'delta_target' must be (4,)");
+  a.grid.every = a.every.data();
+  a.grid.kinks = a.kinks.data();
+  a.grid.frames = f;
+  a.grid.subframes = static_cast<std::size_t>(subframes);
+  a.settings.source = take_mode(fn, "source_mode", source_mode);
+  a.settings.target = take_mode(fn, "mode", mode);
+  a.settings.delta_source = quat_from_wxyz(ds.data());
+  a.settings.delta_target = quat_from_wxyz(dt.data());
+  return a;
+}
+
+// Runs f(FitOutput) into new arrays and returns them by name.
+template <class F>
+py::typing::Dict<py::str, Array> fit_results(const char* fn, const FitArgs& a, bool dense, bool check, F&& f) {
+  const py::ssize_t k = static_cast<py::ssize_t>(a.settings.target.channels());
+  const py::ssize_t nf = static_cast<py::ssize_t>(a.grid.frames);
+  const py::ssize_t s = static_cast<py::ssize_t>(fit_check_size(a.grid));
+  const py::ssize_t t = static_cast<py::ssize_t>(fit_grid_size(a.grid));
+  Array values = make_out({}, {k, nf}), left = make_out({}, {k, nf}), right = make_out({}, {k, nf});
+  Array original = make_out({}, {s, 4}), times = make_out({}, {s});
+  Array angles = make_out({}, {check ? s : 0}), dense_out = make_out({}, {k, dense ? t : 0});
+  FitOutput out;
+  out.values = values.mutable_data();
+  out.left = left.mutable_data();
+  out.right = right.mutable_data();
+  out.original = original.mutable_data();
+  out.dense = dense ? dense_out.mutable_data() : nullptr;
+  out.angles = check ? angles.mutable_data() : nullptr;
+  double* tp = times.mutable_data();
+  const Status st = without_gil([&] {
+    fit_check_times(a.grid, tp);
+    return f(out);
+  });
+  raise_if_error(fn, st);
+  py::typing::Dict<py::str, Array> r;
+  r["values"] = values;
+  r["left"] = left;
+  r["right"] = right;
+  r["original"] = original;
+  r["check_times"] = times;
+  if (check) r["angles"] = angles;
+  if (dense) r["dense"] = dense_out;
+  return r;
+}
+
+py::typing::Dict<py::str, Array> fitted_conversion_py(ArrayLike co_obj, ArrayLike hl_obj, ArrayLike hr_obj,
+                                                     ArrayLike interp_obj, ArrayLike counts_obj,
+                                                     ArrayLike extrap_obj, ArrayLike rows_obj, ArrayLike held_obj,
+                                                     ArrayLike every_obj, ArrayLike kinks_obj, int subframes,
+                                                     const std::string& source_mode, const std::string& mode,
+                                                     ArrayLike delta_source_obj, ArrayLike delta_target_obj,
+                                                     bool check) {
+  const char* fn = "fitted_conversion";
+  const FitArgs a = take_fit_args(fn, every_obj, kinks_obj, subframes, source_mode, mode, delta_source_obj,
+                                  delta_target_obj);
+  Arg co = take(co_obj, fn, "co", {-1, 2});
+  Arg hl = take(hl_obj, fn, "handle_left", {-1, 2});
+  Arg hr = take(hr_obj, fn, "handle_right", {-1, 2});
+  IntArray interp = take_ints(interp_obj, fn, "interpolation");
+  IntArray counts = take_ints(counts_obj, fn, "key_counts");
+  IntArray extrap = take_ints(extrap_obj, fn, "extrapolation");
+  IntArray rows = take_ints(rows_obj, fn, "rows");
+  Arg held = take(held_obj, fn, "held", {-1});
+  const py::ssize_t k = co.core[0];
+  if (!co.batch.empty() || hl.core[0] != k || hr.core[0] != k || interp.size() != k || !hl.batch.empty() ||
+      !hr.batch.empty())
+    throw py::value_error(std::string(fn) + ": 'co', 'handle_left', 'handle_right' must be (k, 2) and "
+                          "'interpolation' (k,), the same k");
+  const py::ssize_t c = counts.size();
+  if (extrap.size() != c || rows.size() != c)
+    throw py::value_error(std::string(fn) + ": 'extrapolation' and 'rows' must have one entry per curve (" +
+                          std::to_string(c) + ")");
+  const std::size_t ks = a.settings.source.channels();
+  if (!held.batch.empty() || static_cast<std::size_t>(held.core[0]) != ks)
+    throw py::value_error(std::string(fn) + ": 'held' must have one value per source channel (" +
+                          std::to_string(ks) + " for " + source_mode + ")");
+  for (py::ssize_t i = 0; i < c; ++i)
+    if (rows.data()[i] < 0 || static_cast<std::size_t>(rows.data()[i]) >= ks)
+      throw py::value_error(std::string(fn) + ": 'rows' must name source channels 0 .. " + std::to_string(ks - 1) +
+                            ", got " + std::to_string(rows.data()[i]) + " at index " + std::to_string(i));
+  const std::vector<FCurveKeys> curves = value_or_raise(
+      fn, fcurves_from_arrays(co.data(), hl.data(), hr.data(), interp.data(), static_cast<std::size_t>(k),
+                              counts.data(), extrap.data(), static_cast<std::size_t>(c)));
+  return fit_results(fn, a, false, check, [&](const FitOutput& out) {
+    return fit_conversion_from_curves(curves, rows.data(), held.data(), a.grid, a.settings, out);
+  });
+}
+
+py::typing::Dict<py::str, Array> fitted_conversion_of_samples_py(ArrayLike src_obj, ArrayLike every_obj,
+                                                                ArrayLike kinks_obj, int subframes,
+                                                                const std::string& source_mode,
+                                                                const std::string& mode, ArrayLike delta_source_obj,
+                                                                ArrayLike delta_target_obj, bool dense, bool check) {
+  const char* fn = "fitted_conversion_of_samples";
+  const FitArgs a = take_fit_args(fn, every_obj, kinks_obj, subframes, source_mode, mode, delta_source_obj,
+                                  delta_target_obj);
+  Arg src = take(src_obj, fn, "src", {-1, -1});
+  const std::size_t ks = a.settings.source.channels(), t = fit_grid_size(a.grid);
+  if (!src.batch.empty() || static_cast<std::size_t>(src.core[0]) != ks ||
+      static_cast<std::size_t>(src.core[1]) != t)
+    throw py::value_error(std::string(fn) + ": 'src' must be (" + std::to_string(ks) + ", " + std::to_string(t) +
+                          "): " + source_mode + "'s channels at the grid's " + std::to_string(t) + " times, got (" +
+                          std::to_string(src.core[0]) + ", " + std::to_string(src.core[1]) + ")");
+  return fit_results(fn, a, dense, check, [&](const FitOutput& out) {
+    return fit_conversion(src.data(), a.grid, a.settings, out);
+  });
+}
+
+Array fit_grid_times_py(ArrayLike every_obj, ArrayLike kinks_obj, int subframes) {
+  const char* fn = "fit_grid_times";
+  const FitArgs a = take_fit_args(fn, every_obj, kinks_obj, subframes, "XYZ", "XYZ",
+                                  py::array_t<double>(4, std::array<double, 4>{1, 0, 0, 0}.data()),
+                                  py::array_t<double>(4, std::array<double, 4>{1, 0, 0, 0}.data()));
+  Array out = make_out({}, {static_cast<py::ssize_t>(fit_grid_size(a.grid))});
+  fit_grid_times(a.grid, out.mutable_data());
+  return out;
+}
+
 }  // namespace
 
 void bind_anim(py::module_& m) {
@@ -183,6 +353,126 @@ Raises
 ValueError
     Shapes that do not match, key times not ascending, an unknown mode, NaN
     or inf anywhere, or quaternion channels that are zero at a time (named).)doc");
+  m.def("fitted_conversion", &fitted_conversion_py, py::arg("co"), py::arg("handle_left"), py::arg("handle_right"),
+        py::arg("interpolation"), py::arg("key_counts"), py::arg("extrapolation"), py::arg("rows"), py::arg("held"),
+        py::arg("every"), py::arg("kinks"), py::arg("subframes"), py::arg("source_mode"), py::arg("mode"),
+        py::arg("delta_source"), py::arg("delta_target"), py::arg("check") = true,
+        R"doc(Convert F-curve rotation channels to another mode with keys fitted to the motion, in one pass.
+
+The source curves (keys as for fcurves_sample) are sampled on the sub-frame
+grid of the frames `every` (see fit_grid_times: `subframes` check samples per
+frame interval, and each frame's neighbours at +-eps, +-2 eps too at kinks),
+turned into rotations (delta_source @ rotation), and converted into channels of
+`mode` (delta_target removed) that are continuous along the whole grid: each
+sample's quaternion sign, Euler solution and turns nearest the one before, so
+fast spins keep their turns. At every frame: the slopes of those channels
+(central differences, second-order one-sided ones where `kinks`), and the key
+values from the source rounded to float32 (as Blender holds it), each the set
+nearest the continuous channels there.
+
+Parameters
+----------
+co, handle_left, handle_right : (k, 2) array_like, (frame, value)
+    The source curves' keys, concatenated curve after curve.
+interpolation : (k,) array_like of int
+    0 CONSTANT, 1 LINEAR, 2 BEZIER.
+key_counts : (C,) array_like of int
+    Keys per curve.
+extrapolation : (C,) array_like of int
+    0 constant, 1 linear.
+rows : (C,) array_like of int
+    The source channel each curve animates.
+held : (ks,) array_like
+    The value of each source channel no curve animates (ks: 4 for 'QUATERNION'
+    and 'AXIS_ANGLE', 3 for Euler orders).
+every : (F,) array_like
+    The frames that can get keys, strictly ascending, F >= 1.
+kinks : (F,) array_like of int
+    Nonzero where the source may have a kink (its keys): slopes left and right apart.
+subframes : int
+    Check samples per frame interval, at least 1.
+source_mode, mode : str
+    'QUATERNION', 'AXIS_ANGLE' or an Euler order 'XYZ' ... 'ZYX'.
+delta_source, delta_target : (4,) array_like, [w, x, y, z]
+    The delta rotations Blender applies in the source and the new mode.
+check : bool
+    Also measure keys on every frame (hermite_angles at the check samples).
+
+Returns
+-------
+result : dict of str to ndarray
+    'values', 'left', 'right' (kn, F): the new channels at the frames and their
+    slopes arriving at and leaving each (per frame); 'original' (S, 4): the
+    original rotations at the S check samples (from the float32 source where a
+    non-quaternion source channel exceeds 4 radians); 'check_times' (S,); with
+    `check`, 'angles' (S,): radians between keys on every frame with those slopes
+    and the original.
+
+Raises
+------
+ValueError
+    Shapes that do not match, frames not ascending, an unknown mode, curves
+    fcurves_sample refuses, a source that is NaN or inf, or a quaternion source
+    whose channels are zero (as float32) at a time (named).)doc");
+
+  m.def("fitted_conversion_of_samples", &fitted_conversion_of_samples_py, py::arg("src"), py::arg("every"),
+        py::arg("kinks"), py::arg("subframes"), py::arg("source_mode"), py::arg("mode"), py::arg("delta_source"),
+        py::arg("delta_target"), py::arg("dense") = false, py::arg("check") = false,
+        R"doc(fitted_conversion of source channels already sampled on the grid.
+
+Parameters
+----------
+src : (ks, T) array_like
+    The source channels at the T times of fit_grid_times(every, kinks, subframes).
+every : (F,) array_like
+    The frames that can get keys, strictly ascending, F >= 1.
+kinks : (F,) array_like of int
+    Nonzero where the source may have a kink.
+subframes : int
+    Check samples per frame interval, at least 1.
+source_mode, mode : str
+    'QUATERNION', 'AXIS_ANGLE' or an Euler order 'XYZ' ... 'ZYX'.
+delta_source, delta_target : (4,) array_like, [w, x, y, z]
+    The delta rotations Blender applies in the source and the new mode.
+dense : bool
+    Also return 'dense' (kn, T): the new channels on the whole grid.
+check : bool
+    Also return 'angles' (S,), as fitted_conversion.
+
+Returns
+-------
+result : dict of str to ndarray
+    As fitted_conversion, with 'dense' if asked.
+
+Raises
+------
+ValueError
+    As fitted_conversion.)doc");
+
+  m.def("fit_grid_times", &fit_grid_times_py, py::arg("every"), py::arg("kinks"), py::arg("subframes"),
+        R"doc(The sub-frame grid of a fitted conversion, in time order.
+
+Frame by frame: (f - 2 eps where kinked), f - eps, f, f + eps, (f + 2 eps where
+kinked), then the interval's check samples f + gap j / subframes (0 < j <
+subframes); eps = 1e-3 min(1, subframes * smallest gap) frames.
+
+Parameters
+----------
+every : (F,) array_like
+    Frames, strictly ascending, F >= 1.
+kinks : (F,) array_like of int
+    Nonzero where the grid adds +-2 eps.
+subframes : int
+    Check samples per frame interval, at least 1.
+
+Returns
+-------
+times : (T,) ndarray of float64
+
+Raises
+------
+ValueError
+    Frames not ascending, shapes that do not match.)doc");
 }
 
 }  // namespace rotkit::bind

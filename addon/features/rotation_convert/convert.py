@@ -103,22 +103,15 @@ def plan(target: Target, mode: str, density="source", step: int = 1, handles: st
                                "keys on every frame (the extrapolated motion is then keyed out to the scene range)")
         extend = scenes.frame_range(ob)  # over the scenes the object is in, not only the active one
 
-    fitted = handles == "fitted"
-    made = {}
-
-    def frames_to_sample(kf):
-        made["every"] = conversion.every_frame(kf, extend)
-        if not fitted:
-            return made["every"]
-        made["grid"] = fitting.subframe_grid(made["every"], kinks=np.isin(made["every"], kf))
-        return made["grid"].times
-
-    key_frames, sampled, src = sampling.sample_over_keys(ob, owner, path, src_prop, k, frames_to_sample)
+    if handles == "fitted":
+        found = sampling.source_curves(ob, owner, path, src_prop, k)
+        if found is None:
+            return None
+        return _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped)
+    key_frames, sampled, src = sampling.sample_over_keys(ob, owner, path, src_prop, k,
+                                                         lambda kf: conversion.every_frame(kf, extend))
     if len(key_frames) == 0:
         return None
-    if fitted:
-        return _plan_fitted(target, mode, density, step, tolerance, key_frames, made["every"], made["grid"], src,
-                            stepped)
     every = sampled
     if not np.all(np.isfinite(src)):
         raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
@@ -138,19 +131,34 @@ def plan(target: Target, mode: str, density="source", step: int = 1, handles: st
     return ConvertPlan(target, mode, frames, values, every, quats, interp, d_dst)
 
 
-def _plan_fitted(target, mode, density, step, tolerance, key_frames, every, grid, src, stepped) -> ConvertPlan:
+def _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped) -> ConvertPlan:
     owner = target.owner
-    if not np.all(np.isfinite(src)):
-        raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
-    if owner.rotation_mode == "QUATERNION" and np.any(~np.any(fitting.round32(src), axis=0)):
-        frame = grid.times[np.flatnonzero(~np.any(fitting.round32(src), axis=0))[0]]
-        raise ConvertError(f"{target.label}: its quaternion is zero at frame {frame:g} (neighbouring keys q and -q "
-                           "interpolate through zero, which Blender shows as a half turn); give neighbouring "
-                           "keys the same sign first")
+    key_frames, arrays, rows, held, native = found
+    every = conversion.every_frame(key_frames, extend)
+    kinks = np.isin(every, key_frames)
     d_dst = poses.target_delta_quat(target, mode)
     d_src = poses.target_delta_quat(target, owner.rotation_mode)
-    fs = fitting.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
-    check = dict(check_times=grid.times[grid.check], check_original=fs.original, check_whole=grid.whole)
+    fs = None
+    if native and np.all(np.isfinite(held)):
+        # One native pass: the source sampled on the sub-frame grid, converted, its slopes, the check.
+        try:
+            fs, grid = fitting.convert_fitted_curves(arrays, rows, held, every, kinks, owner.rotation_mode, mode,
+                                                     d_src, d_dst, check=density == "every" and not stepped)
+        except ValueError:
+            fs = None  # a zero quaternion, NaN: sampled below, where the checks name the problem and the frame
+    if fs is None:
+        grid = fitting.subframe_grid(every, kinks=kinks)
+        src = sampling.sample_property(target.ob, owner, target.path,
+                                       *rotation_modes.rotation_path(owner.rotation_mode), grid.times)
+        if not np.all(np.isfinite(src)):
+            raise ConvertError(f"{target.label}: the rotation keys contain NaN or inf")
+        if owner.rotation_mode == "QUATERNION" and np.any(~np.any(fitting.round32(src), axis=0)):
+            frame = grid.times[np.flatnonzero(~np.any(fitting.round32(src), axis=0))[0]]
+            raise ConvertError(f"{target.label}: its quaternion is zero at frame {frame:g} (neighbouring keys q and -q "
+                               "interpolate through zero, which Blender shows as a half turn); give neighbouring "
+                               "keys the same sign first")
+        fs = fitting.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
+    check = dict(check_times=grid.check_times, check_original=fs.original, check_whole=grid.whole)
     if stepped:  # stepped keys stay stepped: the held value at the source keys (and every frame, if asked)
         sel = np.ones(len(every), bool) if density == "every" else np.isin(every, key_frames)
         p = ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst, **check)
@@ -164,7 +172,7 @@ def _plan_fitted(target, mode, density, step, tolerance, key_frames, every, grid
     ob, path = target.ob, target.path
     src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
     more = fitting.SourceSampler(lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t), grid,
-                                    fs.dense, owner.rotation_mode, mode, d_src, d_dst)
+                                 fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
     fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
     hl, hr = fitting.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
     return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, handle_left=hl,
