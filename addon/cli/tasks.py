@@ -80,8 +80,10 @@ class ConvertRotationTask(Task):
     def add_arguments(self, parser):
         from ..core.conversion import MODES
 
-        parser.add_argument("--to", required=True, type=upper, choices=MODES, metavar="MODE",
-                            help=f"the new rotation mode: {', '.join(MODES)} (any case)")
+        parser.add_argument("--to", required=True, type=upper, choices=(*MODES, "BEST"), metavar="MODE",
+                            help=f"the new rotation mode: {', '.join(MODES)}, or BEST: each target's best Euler "
+                                 "order (its middle angle farthest from +-90 degrees over its animation; see "
+                                 "report) (any case)")
         parser.add_argument("--keys", default="every", type=str.lower, choices=("every", "source", "adaptive", "step"),
                             help="where the new keys go (each with Bezier handles fitted to the source motion): "
                                  "every frame (default), the source keys and the fewest more that keep "
@@ -109,6 +111,9 @@ class ConvertRotationTask(Task):
     def validate(self, args):
         if args.keys == "adaptive" and args.handles != "fitted":
             return "--keys adaptive needs --handles fitted"
+        if args.to == "BEST" and args.all_actions:
+            return "--to best converts the active actions only (each target's order comes from its animation); " \
+                   "leave out --all-actions"
         return step_needs_keys_step(args)
 
     def options(self, args):
@@ -125,13 +130,27 @@ class ConvertRotationTask(Task):
         driven = {}
         if o.get("driven", "skip") == "skip":
             targets, driven = rotation_convert.split_driven(targets)
-        modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
-        notes = rotation_convert.lock_notes(targets, o["to"])
-        order_notes = rotation_convert.order_notes(targets, o["to"])
-        convert = rotation_convert.convert_all_actions if o.get("all_actions") else rotation_convert.convert_targets
-        details = {}
-        fidelity, errors = convert(targets, o["to"], o["keys"], o["step"], handles=o.get("handles", "fitted"),
-                                   tolerance=float(np.radians(o["tolerance_deg"])), details=details)
+        how = dict(handles=o.get("handles", "fitted"), tolerance=float(np.radians(o["tolerance_deg"])))
+        details, orders = {}, None
+        if o["to"] == "BEST":  # each target's best Euler order, then one conversion per order
+            from ..features.rotation_convert import best_order
+
+            resolved = best_order.resolve(targets)
+            orders = {t.label: resolved[id(t)] for t in targets}
+            modes_change = any(t.owner.rotation_mode != resolved[id(t)] for t in targets)
+            notes = [n for order, group in best_order.groups(targets, resolved).items()
+                     for n in rotation_convert.lock_notes(group, order)]
+            order_notes = [n for order, group in best_order.groups(targets, resolved).items()
+                           for n in rotation_convert.order_notes(group, order)]
+            fidelity, errors = best_order.convert_targets(targets, resolved, o["keys"], o["step"], details=details,
+                                                          **how)
+        else:
+            modes_change = any(t.owner.rotation_mode != o["to"] for t in targets)
+            notes = rotation_convert.lock_notes(targets, o["to"])
+            order_notes = rotation_convert.order_notes(targets, o["to"])
+            convert = rotation_convert.convert_all_actions if o.get("all_actions") else \
+                rotation_convert.convert_targets
+            fidelity, errors = convert(targets, o["to"], o["keys"], o["step"], details=details, **how)
         if errors:
             raise ValueError("; ".join(errors))
         worst = max(fidelity.values(), default=0.0)
@@ -152,7 +171,8 @@ class ConvertRotationTask(Task):
                 "keys_per_target": {label: d["keys"] for label, d in details.items()},
                 "keys_total": int(sum(d["keys"] for d in details.values())),
                 "per_target_rad": fidelity, "skipped_linked": skipped, "skipped_driven": driven,
-                "lock_notes": notes, "order_notes": order_notes}
+                "lock_notes": notes, "order_notes": order_notes,
+                **({"orders": orders} if orders is not None else {})}
 
     def summary(self, r):
         extra = f"; skipped linked: {', '.join(r['skipped_linked'])}" if r["skipped_linked"] else ""
@@ -163,7 +183,13 @@ class ConvertRotationTask(Task):
         if r.get("order_notes"):
             extra += (f"; {len(r['order_notes'])} target(s) whose rotation order or channels constraints or drivers "
                       "read (see the record)")
-        return (f"{r['converted']} animated target(s) -> {r['to']} (+{r['mode_only']} unanimated, mode only); "
+        to = r["to"]
+        if r.get("orders"):
+            counts = {}
+            for order in r["orders"].values():
+                counts[order] = counts.get(order, 0) + 1
+            to = "best orders (" + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + ")"
+        return (f"{r['converted']} animated target(s) -> {to} (+{r['mode_only']} unanimated, mode only); "
                 f"fidelity {r['max_angle_error_deg']:.2e} deg max{_whole_note(r)}{extra}")
 
 
