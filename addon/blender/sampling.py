@@ -114,6 +114,15 @@ def source_curves(id_data, owner, owner_path: str, prop: str, size: int):
     return keys, arrays, np.array(rows, dtype=np.int32), held, native
 
 
+def sample_source(arrays: dict, rows, held, frames) -> np.ndarray:
+    """(size, M) values at frames of the components source_curves read (native curves only): curve i's
+    values in row rows[i], the others hold held. No keys are read again."""
+    frames = np.asarray(frames, dtype=np.float64)
+    out = np.repeat(np.asarray(held, dtype=np.float64)[:, None], len(frames), axis=1)
+    out[rows] = rotkit.fcurves_sample(frames=frames, **arrays)
+    return out
+
+
 def key_frames(id_data, paths) -> np.ndarray:
     """Sorted unique keyframe frames over all F-curves whose data path is in paths."""
     curves = action_api.fcurves(id_data)

@@ -171,8 +171,11 @@ def _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped)
         return p
     ob, path = target.ob, target.path
     src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
-    more = fitting.SourceSampler(lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t), grid,
-                                 fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
+    if fs.dense is None:  # the native pass: its curves as read
+        sample = lambda t: sampling.sample_source(arrays, rows, held, t)  # noqa: E731
+    else:
+        sample = lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t)  # noqa: E731
+    more = fitting.SourceSampler(sample, grid, fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
     fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
     hl, hr = fitting.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
     return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, handle_left=hl,

@@ -22,11 +22,6 @@ double bezier(double p0, double p1, double p2, double p3, double t) {
   return s * s * s * p0 + 3.0 * s * s * t * p1 + 3.0 * s * t * t * p2 + t * t * t * p3;
 }
 
-double bezier_derivative(double p0, double p1, double p2, double p3, double t) {
-  const double s = 1.0 - t;
-  return 3.0 * (s * s * (p1 - p0) + 2.0 * s * t * (p2 - p1) + t * t * (p3 - p2));
-}
-
 // Value of the Bezier segment from key a (with right handle) to key b (with
 // left handle) at frame x, a.x <= x <= b.x.
 double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
@@ -46,13 +41,16 @@ double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
   // Solve x(t) = x on [0, 1]. x(t) is monotonic after the correction but may
   // be flat at the root (handles meeting the other key), so: Newton steps
   // kept inside a shrinking bracket, bisection when Newton is slow, and a stop
-  // on the step size rather than on |x(t) - x|.
+  // on the step size rather than on |x(t) - x|. x(t) - x and x'(t) by Horner's
+  // rule on the cubic's coefficients (the same to rounding, in fewer operations).
+  const double c0 = v1.x - x, c1 = 3.0 * (v2.x - v1.x), c2 = 3.0 * (v1.x - 2.0 * v2.x + v3.x),
+               c3 = v4.x - v1.x + 3.0 * (v2.x - v3.x);
   double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - v1.x) / len, 0.0, 1.0) : 0.0;
   for (int it = 0; it < 100; ++it) {
-    const double f = bezier(v1.x, v2.x, v3.x, v4.x, t) - x;
+    const double f = ((c3 * t + c2) * t + c1) * t + c0;
     if (f == 0.0) break;
     if (f < 0.0) lo = t; else hi = t;
-    const double d = bezier_derivative(v1.x, v2.x, v3.x, v4.x, t);
+    const double d = (3.0 * c3 * t + 2.0 * c2) * t + c1;
     double next = d > 0.0 ? t - f / d : 0.5 * (lo + hi);
     if (!(next > lo && next < hi) || std::abs(next - t) > 0.25 * (hi - lo)) next = 0.5 * (lo + hi);
     const double step = std::abs(next - t);

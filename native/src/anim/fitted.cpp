@@ -113,6 +113,50 @@ std::vector<double>& scratch(int which, std::size_t size) {
   return b;
 }
 
+std::vector<std::uint8_t>& scratch_bytes(std::size_t size) {
+  thread_local std::vector<std::uint8_t> b;
+  if (b.size() < size) b.resize(size);
+  return b;
+}
+
+// Skipping an interval's inner samples (see fit_conversion): at most this turn (radians) across it, and
+// the middle angle within this of 0 (radians) at both ends.
+constexpr double kSkipTurn = 0.1;
+constexpr double kSkipMiddle = 1.2;
+
+// The middle axis of an order (the angle that meets +-90 degrees at gimbal lock): XYZ's Y.
+int middle_axis(math::EulerOrder o) {
+  switch (o) {
+    case math::EulerOrder::xyz:
+    case math::EulerOrder::zyx:
+      return 1;
+    case math::EulerOrder::xzy:
+    case math::EulerOrder::yzx:
+      return 2;
+    default:
+      return 0;
+  }
+}
+
+double l1(const vec3& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); }
+
+// |p - q| with q on p's hemisphere: 2 sin(angle / 4) of the angle between them (angle <= 2.2 |p - q| for
+// angles under 1.4 rad).
+double chord(const double* p, const double* q) {
+  double d = 0.0, s = 0.0;
+  for (int c = 0; c < 4; ++c) d += (p[c] - q[c]) * (p[c] - q[c]), s += (p[c] + q[c]) * (p[c] + q[c]);
+  return std::sqrt(std::min(d, s));
+}
+
+// The two Euler solutions of sample t's rotation (target delta removed) into e1, e2.
+void solutions_at(const std::vector<double>& qd, std::size_t t, const quat& to_target, math::EulerOrder order,
+                  std::vector<double>& e1, std::vector<double>& e2) {
+  vec3 b;
+  vec3_to(math::euler_solutions_from_quat(math::quat_mul(to_target, quat_from_wxyz(&qd[4 * t])), order, &b),
+          &e1[3 * t]);
+  vec3_to(b, &e2[3 * t]);
+}
+
 // Grid sample t's time, as text.
 std::string time_of(const FitGrid& g, std::size_t t);
 
@@ -184,17 +228,22 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
   std::vector<double>& e1 = scratch(1, 3 * T);    // T by 3: an Euler target's two solutions
   std::vector<double>& e2 = scratch(2, 3 * T);
   std::vector<double>& dense = scratch(3, k * T);  // T by k: the new channels, continuous
+  // The check samples inside the frame intervals (kind 3): an Euler target's solutions there only keep the
+  // channels continuous from frame to frame, and are skipped where that is certain without them (below).
+  std::vector<std::uint8_t>& inner = scratch_bytes(T);
+  {
+    std::size_t t = 0;
+    walk_grid(g, eps, [&](double, int kind) { inner[t++] = kind == 3; }, [](std::size_t, const FrameSlots&) {});
+  }
+  const bool euler_solutions = target_euler && !same;
+  const bool may_skip = euler_solutions && out.dense == nullptr;
   split_in_two(T, kParallelItems, [&](std::size_t t0, std::size_t t1) {
     double v[4];
     for (std::size_t t = t0; t < t1; ++t) {
       for (std::size_t c = 0; c < ks; ++c) v[c] = src[c * T + t];
       const quat q = math::quat_mul(s.delta_source, rotation_of(v, s.source));
       quat_to_wxyz(q, &qd[4 * t]);
-      if (target_euler && !same) {
-        vec3 b;
-        vec3_to(math::euler_solutions_from_quat(math::quat_mul(to_target, q), s.target.order, &b), &e1[3 * t]);
-        vec3_to(b, &e2[3 * t]);
-      }
+      if (euler_solutions && !(may_skip && inner[t])) solutions_at(qd, t, to_target, s.target.order, e1, e2);
     }
   });
 
@@ -203,7 +252,41 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
     for (std::size_t t = 0; t < T; ++t)
       for (std::size_t c = 0; c < 3; ++c) dense[3 * t + c] = src[c * T + t];
   } else if (target_euler) {
-    math::euler_unwrap(e1.data(), e2.data(), T, nullptr, dense.data());
+    // Frame by frame; an interval's inner samples are left out where the rotation turns less than kSkipTurn
+    // across it (chords between its samples, an upper bound of the angles) and the middle angle stays within
+    // kSkipMiddle of 0 at both ends: then every Euler angle moves less than 0.6 rad across the interval, the
+    // other solution stays more than 5 rad away (L1) and the first sample after the interval takes the
+    // same solution and turns from the last one before it as from the inner samples, to the bit.
+    const int mid = middle_axis(s.target.order);
+    vec3 prev;
+    std::size_t t = 0;
+    auto pick = [&](std::size_t u) {
+      const vec3 a = vec3_from(&e1[3 * u]), b = vec3_from(&e2[3 * u]);
+      const vec3 e = u == 0 ? (l1(a) > l1(b) ? b : a) : math::euler_pick_compatible(a, b, prev);
+      vec3_to(e, &dense[3 * u]);
+      prev = e;
+    };
+    for (std::size_t i = 0; i < F; ++i) {
+      const std::size_t frame_samples = kink(g, i) ? 5 : 3;
+      for (std::size_t j = 0; j < frame_samples; ++j) pick(t++);
+      if (i + 1 == F) break;
+      const std::size_t a = t, b = t + (std::max<std::size_t>(1, g.subframes) - 1);  // inner samples [a, b)
+      bool skip = may_skip && std::abs(e1[3 * (a - 1) + mid]) <= kSkipMiddle && std::abs(e1[3 * b + mid]) <= kSkipMiddle;
+      if (skip) {
+        double turn = 0.0;
+        for (std::size_t u = a; u <= b && turn <= kSkipTurn; ++u) turn += 2.2 * chord(&qd[4 * (u - 1)], &qd[4 * u]);
+        skip = turn <= kSkipTurn;
+      }
+      if (skip) {
+        t = b;
+        continue;
+      }
+      for (std::size_t u = a; u < b; ++u) {
+        if (may_skip) solutions_at(qd, u, to_target, s.target.order, e1, e2);
+        pick(u);
+      }
+      t = b;
+    }
   } else {
     quat prev;
     for (std::size_t t = 0; t < T; ++t) {

@@ -1,0 +1,141 @@
+"""rotkit.fitted_conversion / fitted_conversion_of_samples / fit_grid_times against SciPy's rotations and
+numpy formulas: the new channels at the frames, their slopes, the original rotations, the check."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import rotkit
+
+ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
+I = np.array([1.0, 0.0, 0.0, 0.0])
+
+
+def wxyz(r: Rotation) -> np.ndarray:
+    return np.roll(r.as_quat(), 1, axis=-1)
+
+
+def linear_curves(frames, values):
+    """LINEAR F-curve arrays of channels values (k, K) keyed at frames (K,)."""
+    k, n = values.shape
+    co = np.vstack([np.column_stack([frames, v]) for v in values])
+    return dict(co=co, handle_left=co, handle_right=co, interpolation=np.ones(k * n, np.int32),
+                key_counts=np.full(k, n, np.int32), extrapolation=np.zeros(k, np.int32))
+
+
+def piecewise_linear(frames, values, t):
+    return np.vstack([np.interp(t, frames, v) for v in values])
+
+
+def test_the_grid_is_sorted_frames_their_neighbours_and_the_check_samples():
+    every = np.array([0.0, 1.0, 2.0, 2.5, 4.0])
+    kinks = np.array([1, 0, 0, 1, 1], np.int32)
+    eps = 1e-3 * min(1.0, 0.5 * 8)
+    check = np.r_[(every[:-1, None] + np.diff(every)[:, None] * (np.arange(8) / 8)).ravel(), every[-1]]
+    want = np.sort(np.r_[check, every - eps, every + eps, every[kinks == 1] - 2 * eps, every[kinks == 1] + 2 * eps])
+    assert np.array_equal(rotkit.fit_grid_times(every, kinks, 8), want)
+
+
+@pytest.mark.parametrize("order", ORDERS)
+def test_euler_keys_to_quaternions_and_back_against_scipy(order):
+    # Linear XYZ keys of a brisk tumble; at every frame the converted channels are the rotation SciPy makes of
+    # the keys there, their slopes SciPy's derivative of it (one-sided at the keys), and the originals at the
+    # check samples SciPy's rotations there.
+    rng = np.random.default_rng(4)
+    kf = np.array([1.0, 5.0, 9.0, 14.0, 20.0])
+    vals = rng.uniform(-2.5, 2.5, (3, len(kf)))
+    every = np.arange(1.0, 21.0)
+    kinks = np.isin(every, kf).astype(np.int32)
+    r = rotkit.fitted_conversion(**linear_curves(kf, vals), rows=np.arange(3, dtype=np.int32), held=np.zeros(3),
+                                 every=every, kinks=kinks, subframes=8, source_mode="XYZ", mode=order,
+                                 delta_source=I, delta_target=I)
+
+    def source(t):
+        return Rotation.from_euler("xyz", piecewise_linear(kf, vals, t).T)
+
+    ours = Rotation.from_euler(order.lower(), r["values"].T[:, ["XYZ".index(a) for a in order]])
+    assert np.max((ours.inv() * source(every)).magnitude()) < 1e-6
+    # Slopes: the channels moved along them by h either side of each frame are the rotation SciPy makes of
+    # the keys there, to O(h^2) (one-sided at the keys: left before, right after); the motion moves by ~h.
+    h = 1e-3
+    cols = ["XYZ".index(a) for a in order]
+    for side, key in ((-1, "left"), (1, "right")):
+        moved = Rotation.from_euler(order.lower(), (r["values"] + side * h * r[key]).T[:, cols])
+        off = (moved.inv() * source(every + side * h)).magnitude()
+        still = (ours.inv() * source(every + side * h)).magnitude()
+        moving = still > 1e-4
+        assert np.max(off) < 1e-5 and np.all(off[moving] < 0.05 * still[moving]), (key, off.max())
+    t = r["check_times"]
+    assert np.allclose(t, np.r_[(every[:-1, None] + np.arange(8) / 8).ravel(), every[-1]])
+    d = np.abs(np.sum(r["original"] * wxyz(source(t)), axis=1))
+    assert np.all(d > 1 - 1e-12)
+    # The check: Hermite curves in time through the values with those slopes, read as rotations, against SciPy.
+    seg = np.clip(np.searchsorted(every, t, side="right") - 1, 0, len(every) - 2)
+    u = t - every[seg]
+    v32 = r["values"].astype(np.float32).astype(np.float64)
+    now = ((2 * u**3 - 3 * u**2 + 1) * v32[:, seg] + (-2 * u**3 + 3 * u**2) * v32[:, seg + 1]
+           + (u**3 - 2 * u**2 + u) * r["right"][:, seg] + (u**3 - u**2) * r["left"][:, seg + 1])
+    herm = Rotation.from_euler(order.lower(), now.T[:, ["XYZ".index(a) for a in order]])
+    assert np.allclose(r["angles"], (herm.inv() * source(t)).magnitude(), atol=1e-9)
+    # ... and back to XYZ: the keys' rotations, on a continuous branch (no whole-turn jumps between frames).
+    q = rotkit.fitted_conversion_of_samples(
+        np.vstack([np.interp(rotkit.fit_grid_times(every, kinks, 8), every, v) for v in r["values"]]),
+        every, kinks, 8, order, "XYZ", I, I)["values"]
+    assert np.max(np.abs(np.diff(q, axis=1))) < 2 * np.pi - 1.0
+    assert np.max((Rotation.from_euler("xyz", q.T).inv() * source(every)).magnitude()) < 1e-5
+
+
+def test_a_fast_spin_keeps_its_turns_and_deltas_apply():
+    # 2.9 rad a frame about Z as quaternion samples, with a delta rotation: XYZ channels carry the source
+    # delta less the target's, z keeps every turn (29 rad over 10 frames) and its slope is the spin's.
+    every = np.arange(0.0, 11.0)
+    kinks = np.zeros(len(every), np.int32)
+    t = rotkit.fit_grid_times(every, kinks, 8)
+    spin = Rotation.from_rotvec(np.outer(2.9 * t, [0, 0, 1]))
+    d = Rotation.from_rotvec([0.0, 0.0, 0.4])
+    src = rotkit.quat_continuity(wxyz(spin)).T
+    r = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "XYZ", wxyz(d), I, dense=True)
+    assert np.allclose(r["values"][2], 0.4 + 2.9 * every, atol=1e-5)
+    assert np.allclose(r["left"][2], 2.9, atol=1e-5) and np.allclose(r["right"][2], 2.9, atol=1e-5)
+    assert r["dense"].shape == (3, len(t)) and np.all(np.diff(r["dense"][2]) > 0)
+
+
+def test_the_fused_pass_equals_sampling_first():
+    rng = np.random.default_rng(9)
+    kf = np.array([1.0, 3.0, 7.0, 12.0])
+    vals = rng.normal(0, 1.5, (4, len(kf))) + np.array([[2.0], [0], [0], [0]])
+    every = np.arange(1.0, 13.0)
+    kinks = np.isin(every, kf).astype(np.int32)
+    arrays = linear_curves(kf, vals)
+    a = rotkit.fitted_conversion(**arrays, rows=np.arange(4, dtype=np.int32), held=np.zeros(4), every=every,
+                                 kinks=kinks, subframes=8, source_mode="QUATERNION", mode="ZXY", delta_source=I,
+                                 delta_target=I)
+    src = rotkit.fcurves_sample(frames=rotkit.fit_grid_times(every, kinks, 8), **arrays)
+    b = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "ZXY", I, I, check=True)
+    for key in ("values", "left", "right", "original", "angles"):
+        assert np.array_equal(a[key], b[key]), key
+
+
+def test_held_channels_and_bad_input():
+    every = np.arange(1.0, 6.0)
+    kinks = np.zeros(5, np.int32)
+    arrays = linear_curves(np.array([1.0, 5.0]), np.array([[0.0, 2.0]]))
+    # Only Z is animated; X and Y hold 0.3 and -0.2.
+    r = rotkit.fitted_conversion(**arrays, rows=np.array([2], np.int32), held=np.array([0.3, -0.2, 9.0]),
+                                 every=every, kinks=kinks, subframes=4, source_mode="XYZ", mode="QUATERNION",
+                                 delta_source=I, delta_target=I)
+    want = wxyz(Rotation.from_euler("xyz", np.column_stack([np.full(5, 0.3), np.full(5, -0.2), (every - 1) / 2])))
+    assert np.allclose(np.abs(np.sum(r["values"].T * want, axis=1)), 1.0, atol=1e-12)
+    with pytest.raises(ValueError, match="rows"):
+        rotkit.fitted_conversion(**arrays, rows=np.array([3], np.int32), held=np.zeros(3), every=every, kinks=kinks,
+                                 subframes=4, source_mode="XYZ", mode="QUATERNION", delta_source=I, delta_target=I)
+    with pytest.raises(ValueError, match="mode"):
+        rotkit.fitted_conversion_of_samples(np.zeros((3, 10)), every, kinks, 4, "XYZ", "EULER", I, I)
+    t = rotkit.fit_grid_times(every, kinks, 4)
+    zero = np.zeros((4, len(t)))
+    zero[0] = np.where(t < 2.5, 1.0, -1.0)
+    zero[0, np.argmin(np.abs(t - 3.0))] = 0.0
+    with pytest.raises(ValueError, match="zero at time 3"):
+        rotkit.fitted_conversion_of_samples(zero, every, kinks, 4, "QUATERNION", "XYZ", I, I)
+    with pytest.raises(ValueError, match="ascending"):
+        rotkit.fit_grid_times(np.array([1.0, 1.0]), np.zeros(2, np.int32), 4)
