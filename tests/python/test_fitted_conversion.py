@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 import rotkit
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
-I = np.array([1.0, 0.0, 0.0, 0.0])
+ID = np.array([1.0, 0.0, 0.0, 0.0])
 
 
 def wxyz(r: Rotation) -> np.ndarray:
@@ -48,7 +48,7 @@ def test_euler_keys_to_quaternions_and_back_against_scipy(order):
     kinks = np.isin(every, kf).astype(np.int32)
     r = rotkit.fitted_conversion(**linear_curves(kf, vals), rows=np.arange(3, dtype=np.int32), held=np.zeros(3),
                                  every=every, kinks=kinks, subframes=8, source_mode="XYZ", mode=order,
-                                 delta_source=I, delta_target=I)
+                                 delta_source=ID, delta_target=ID)
 
     def source(t):
         return Rotation.from_euler("xyz", piecewise_linear(kf, vals, t).T)
@@ -80,7 +80,7 @@ def test_euler_keys_to_quaternions_and_back_against_scipy(order):
     # ... and back to XYZ: the keys' rotations, on a continuous branch (no whole-turn jumps between frames).
     q = rotkit.fitted_conversion_of_samples(
         np.vstack([np.interp(rotkit.fit_grid_times(every, kinks, 8), every, v) for v in r["values"]]),
-        every, kinks, 8, order, "XYZ", I, I)["values"]
+        every, kinks, 8, order, "XYZ", ID, ID)["values"]
     assert np.max(np.abs(np.diff(q, axis=1))) < 2 * np.pi - 1.0
     assert np.max((Rotation.from_euler("xyz", q.T).inv() * source(every)).magnitude()) < 1e-5
 
@@ -94,7 +94,7 @@ def test_a_fast_spin_keeps_its_turns_and_deltas_apply():
     spin = Rotation.from_rotvec(np.outer(2.9 * t, [0, 0, 1]))
     d = Rotation.from_rotvec([0.0, 0.0, 0.4])
     src = rotkit.quat_continuity(wxyz(spin)).T
-    r = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "XYZ", wxyz(d), I, dense=True)
+    r = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "XYZ", wxyz(d), ID, dense=True)
     assert np.allclose(r["values"][2], 0.4 + 2.9 * every, atol=1e-5)
     assert np.allclose(r["left"][2], 2.9, atol=1e-5) and np.allclose(r["right"][2], 2.9, atol=1e-5)
     assert r["dense"].shape == (3, len(t)) and np.all(np.diff(r["dense"][2]) > 0)
@@ -108,10 +108,10 @@ def test_the_fused_pass_equals_sampling_first():
     kinks = np.isin(every, kf).astype(np.int32)
     arrays = linear_curves(kf, vals)
     a = rotkit.fitted_conversion(**arrays, rows=np.arange(4, dtype=np.int32), held=np.zeros(4), every=every,
-                                 kinks=kinks, subframes=8, source_mode="QUATERNION", mode="ZXY", delta_source=I,
-                                 delta_target=I)
+                                 kinks=kinks, subframes=8, source_mode="QUATERNION", mode="ZXY", delta_source=ID,
+                                 delta_target=ID)
     src = rotkit.fcurves_sample(frames=rotkit.fit_grid_times(every, kinks, 8), **arrays)
-    b = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "ZXY", I, I, check=True)
+    b = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "ZXY", ID, ID, check=True)
     for key in ("values", "left", "right", "original", "angles"):
         assert np.array_equal(a[key], b[key]), key
 
@@ -123,19 +123,19 @@ def test_held_channels_and_bad_input():
     # Only Z is animated; X and Y hold 0.3 and -0.2.
     r = rotkit.fitted_conversion(**arrays, rows=np.array([2], np.int32), held=np.array([0.3, -0.2, 9.0]),
                                  every=every, kinks=kinks, subframes=4, source_mode="XYZ", mode="QUATERNION",
-                                 delta_source=I, delta_target=I)
+                                 delta_source=ID, delta_target=ID)
     want = wxyz(Rotation.from_euler("xyz", np.column_stack([np.full(5, 0.3), np.full(5, -0.2), (every - 1) / 2])))
     assert np.allclose(np.abs(np.sum(r["values"].T * want, axis=1)), 1.0, atol=1e-12)
     with pytest.raises(ValueError, match="rows"):
         rotkit.fitted_conversion(**arrays, rows=np.array([3], np.int32), held=np.zeros(3), every=every, kinks=kinks,
-                                 subframes=4, source_mode="XYZ", mode="QUATERNION", delta_source=I, delta_target=I)
+                                 subframes=4, source_mode="XYZ", mode="QUATERNION", delta_source=ID, delta_target=ID)
     with pytest.raises(ValueError, match="mode"):
-        rotkit.fitted_conversion_of_samples(np.zeros((3, 10)), every, kinks, 4, "XYZ", "EULER", I, I)
+        rotkit.fitted_conversion_of_samples(np.zeros((3, 10)), every, kinks, 4, "XYZ", "EULER", ID, ID)
     t = rotkit.fit_grid_times(every, kinks, 4)
     zero = np.zeros((4, len(t)))
     zero[0] = np.where(t < 2.5, 1.0, -1.0)
     zero[0, np.argmin(np.abs(t - 3.0))] = 0.0
     with pytest.raises(ValueError, match="zero at time 3"):
-        rotkit.fitted_conversion_of_samples(zero, every, kinks, 4, "QUATERNION", "XYZ", I, I)
+        rotkit.fitted_conversion_of_samples(zero, every, kinks, 4, "QUATERNION", "XYZ", ID, ID)
     with pytest.raises(ValueError, match="ascending"):
         rotkit.fit_grid_times(np.array([1.0, 1.0]), np.zeros(2, np.int32), 4)
