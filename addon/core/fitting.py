@@ -416,7 +416,8 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
             m = gap == g
             worst = t_bad[m][np.argmax(a_bad[m])]
             lo, hi = kt[g], kt[g + 1]
-            inner = np.flatnonzero(free & (every > lo) & (every < hi))
+            i0, i1 = np.searchsorted(every, lo, side="right"), np.searchsorted(every, hi, side="left")
+            inner = i0 + np.flatnonzero(free[i0:i1])  # the free frames strictly between lo and hi
             if len(inner):
                 new_frames.append(inner[np.argmin(np.abs(every[inner] - worst))])
             elif source is not None and hi - lo >= 2 * MIN_KEY_GAP:

@@ -121,8 +121,8 @@ std::vector<std::uint8_t>& scratch_bytes(std::size_t size) {
 
 // Skipping an interval's inner samples (see fit_conversion): at most this turn (radians) across it, and
 // the middle angle within this of 0 (radians) at both ends.
-constexpr double kSkipTurn = 0.1;
-constexpr double kSkipMiddle = 1.2;
+constexpr double kSkipTurn = 0.3;
+constexpr double kSkipMiddle = 0.9;
 
 // The middle axis of an order (the angle that meets +-90 degrees at gimbal lock): XYZ's Y.
 int middle_axis(math::EulerOrder o) {
@@ -253,10 +253,12 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
       for (std::size_t c = 0; c < 3; ++c) dense[3 * t + c] = src[c * T + t];
   } else if (target_euler) {
     // Frame by frame; an interval's inner samples are left out where the rotation turns less than kSkipTurn
-    // across it (chords between its samples, an upper bound of the angles) and the middle angle stays within
-    // kSkipMiddle of 0 at both ends: then every Euler angle moves less than 0.6 rad across the interval, the
-    // other solution stays more than 5 rad away (L1) and the first sample after the interval takes the
-    // same solution and turns from the last one before it as from the inner samples, to the bit.
+    // across it (chords between its samples, an upper bound of the angles) and the middle angle b stays
+    // within kSkipMiddle of 0 at both ends: then |b| < 1.2 along it, the Euler rates are at most
+    // (1 + tan |b|) and 1 / cos |b| times the angular speed, so the first and last angles move less than
+    // 1.1 rad and the middle one 0.3 rad across the interval while the other solution stays more than 4.3
+    // rad (L1) away: the first sample after the interval takes the same solution and turns from the last
+    // one before it as from the inner samples, to the bit.
     const int mid = middle_axis(s.target.order);
     vec3 prev;
     std::size_t t = 0;
