@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'face_sizes', 'fcurves_sample', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'face_sizes', 'fcurves_sample', 'fit_grid_times', 'fitted_conversion', 'fitted_conversion_of_samples', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -635,6 +635,125 @@ def fcurves_sample(co: numpy.typing.ArrayLike, handle_left: numpy.typing.ArrayLi
     ValueError
         Naming the curve and the problem: no keys, keys out of order, an
         unsupported mode or extrapolation, counts that do not add up to k.
+    """
+def fit_grid_times(every: numpy.typing.ArrayLike, kinks: numpy.typing.ArrayLike, subframes: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The sub-frame grid of a fitted conversion, in time order.
+    
+    Frame by frame: (f - 2 eps where kinked), f - eps, f, f + eps, (f + 2 eps where
+    kinked), then the interval's check samples f + gap j / subframes (0 < j <
+    subframes); eps = 1e-3 min(1, subframes * smallest gap) frames.
+    
+    Parameters
+    ----------
+    every : (F,) array_like
+        Frames, strictly ascending, F >= 1.
+    kinks : (F,) array_like of int
+        Nonzero where the grid adds +-2 eps.
+    subframes : int
+        Check samples per frame interval, at least 1.
+    
+    Returns
+    -------
+    times : (T,) ndarray of float64
+    
+    Raises
+    ------
+    ValueError
+        Frames not ascending, shapes that do not match.
+    """
+def fitted_conversion(co: numpy.typing.ArrayLike, handle_left: numpy.typing.ArrayLike, handle_right: numpy.typing.ArrayLike, interpolation: numpy.typing.ArrayLike, key_counts: numpy.typing.ArrayLike, extrapolation: numpy.typing.ArrayLike, rows: numpy.typing.ArrayLike, held: numpy.typing.ArrayLike, every: numpy.typing.ArrayLike, kinks: numpy.typing.ArrayLike, subframes: typing.SupportsInt | typing.SupportsIndex, source_mode: str, mode: str, delta_source: numpy.typing.ArrayLike, delta_target: numpy.typing.ArrayLike, check: bool = True) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
+    """
+    Convert F-curve rotation channels to another mode with keys fitted to the motion, in one pass.
+    
+    The source curves (keys as for fcurves_sample) are sampled on the sub-frame
+    grid of the frames `every` (see fit_grid_times: `subframes` check samples per
+    frame interval, and each frame's neighbours at +-eps, +-2 eps too at kinks),
+    turned into rotations (delta_source @ rotation), and converted into channels of
+    `mode` (delta_target removed) that are continuous along the whole grid: each
+    sample's quaternion sign, Euler solution and turns nearest the one before, so
+    fast spins keep their turns. At every frame: the slopes of those channels
+    (central differences, second-order one-sided ones where `kinks`), and the key
+    values from the source rounded to float32 (as Blender holds it), each the set
+    nearest the continuous channels there.
+    
+    Parameters
+    ----------
+    co, handle_left, handle_right : (k, 2) array_like, (frame, value)
+        The source curves' keys, concatenated curve after curve.
+    interpolation : (k,) array_like of int
+        0 CONSTANT, 1 LINEAR, 2 BEZIER.
+    key_counts : (C,) array_like of int
+        Keys per curve.
+    extrapolation : (C,) array_like of int
+        0 constant, 1 linear.
+    rows : (C,) array_like of int
+        The source channel each curve animates.
+    held : (ks,) array_like
+        The value of each source channel no curve animates (ks: 4 for 'QUATERNION'
+        and 'AXIS_ANGLE', 3 for Euler orders).
+    every : (F,) array_like
+        The frames that can get keys, strictly ascending, F >= 1.
+    kinks : (F,) array_like of int
+        Nonzero where the source may have a kink (its keys): slopes left and right apart.
+    subframes : int
+        Check samples per frame interval, at least 1.
+    source_mode, mode : str
+        'QUATERNION', 'AXIS_ANGLE' or an Euler order 'XYZ' ... 'ZYX'.
+    delta_source, delta_target : (4,) array_like, [w, x, y, z]
+        The delta rotations Blender applies in the source and the new mode.
+    check : bool
+        Also measure keys on every frame (hermite_angles at the check samples).
+    
+    Returns
+    -------
+    result : dict of str to ndarray
+        'values', 'left', 'right' (kn, F): the new channels at the frames and their
+        slopes arriving at and leaving each (per frame); 'original' (S, 4): the
+        original rotations at the S check samples (from the float32 source where a
+        non-quaternion source channel exceeds 4 radians); 'check_times' (S,); with
+        `check`, 'angles' (S,): radians between keys on every frame with those slopes
+        and the original.
+    
+    Raises
+    ------
+    ValueError
+        Shapes that do not match, frames not ascending, an unknown mode, curves
+        fcurves_sample refuses, a source that is NaN or inf, or a quaternion source
+        whose channels are zero (as float32) at a time (named).
+    """
+def fitted_conversion_of_samples(src: numpy.typing.ArrayLike, every: numpy.typing.ArrayLike, kinks: numpy.typing.ArrayLike, subframes: typing.SupportsInt | typing.SupportsIndex, source_mode: str, mode: str, delta_source: numpy.typing.ArrayLike, delta_target: numpy.typing.ArrayLike, dense: bool = False, check: bool = False) -> dict[str, numpy.typing.NDArray[numpy.float64]]:
+    """
+    fitted_conversion of source channels already sampled on the grid.
+    
+    Parameters
+    ----------
+    src : (ks, T) array_like
+        The source channels at the T times of fit_grid_times(every, kinks, subframes).
+    every : (F,) array_like
+        The frames that can get keys, strictly ascending, F >= 1.
+    kinks : (F,) array_like of int
+        Nonzero where the source may have a kink.
+    subframes : int
+        Check samples per frame interval, at least 1.
+    source_mode, mode : str
+        'QUATERNION', 'AXIS_ANGLE' or an Euler order 'XYZ' ... 'ZYX'.
+    delta_source, delta_target : (4,) array_like, [w, x, y, z]
+        The delta rotations Blender applies in the source and the new mode.
+    dense : bool
+        Also return 'dense' (kn, T): the new channels on the whole grid.
+    check : bool
+        Also return 'angles' (S,), as fitted_conversion.
+    
+    Returns
+    -------
+    result : dict of str to ndarray
+        As fitted_conversion, with 'dense' if asked.
+    
+    Raises
+    ------
+    ValueError
+        As fitted_conversion.
     """
 def hermite_angles(key_times: numpy.typing.ArrayLike, values: numpy.typing.ArrayLike, left: numpy.typing.ArrayLike, right: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, mode: str, delta: numpy.typing.ArrayLike, original: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     """
