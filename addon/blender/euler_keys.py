@@ -17,28 +17,8 @@ def write_channel(fc, plan) -> None:
     if int(kept.sum()) != n_old:
         raise ValueError(f"{fc.data_path}[{fc.array_index}]: its keys changed since they were read")
     if n_old and not plan.new.any():
-        # The same keys: points moved in place, FREE handles only where frozen (few keys, through RNA).
-        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
-        kp = fc.keyframe_points
-        frozen = np.flatnonzero(plan.frozen)
-        if len(frozen) > 4:  # more than a few: the handle types in bulk
-            for side in ("handle_left_type", "handle_right_type"):
-                types = np.empty(n_old, dtype=np.int32)
-                kp.foreach_get(side, types)
-                hit = plan.frozen & np.isin(types, [key_io.handle_type_value(t) for t in _AUTOMATIC])
-                if hit.any():
-                    types[hit] = key_io.handle_type_value("FREE")
-                    kp.foreach_set(side, types)
-            key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
-            fc.update()
-            return
-        for i in frozen:
-            k = kp[int(i)]
-            if k.handle_left_type in _AUTOMATIC:
-                k.handle_left_type = "FREE"
-            if k.handle_right_type in _AUTOMATIC:
-                k.handle_right_type = "FREE"
-            k.handle_left, k.handle_right = new["handle_left"][i], new["handle_right"][i]
+        # The same keys: points moved in place, automatic handles made FREE where frozen, in one pass.
+        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"], free=plan.frozen)
         fc.update()
         return
     free = key_io.handle_type_value("FREE")

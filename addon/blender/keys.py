@@ -53,13 +53,13 @@ def _probe_keys(n: int):
 
 def _matches_rna(kp, view) -> bool:
     """The view agrees with RNA on the probed keys (all of co, both handles, interpolation)."""
+    vec, ipo = view["vec"], view["ipo"]
     for i in _probe_keys(len(view)):
         k = kp[i]
-        raw = view[i]
-        for row, attr in ((0, k.handle_left), (1, k.co), (2, k.handle_right)):
-            if raw["vec"][row][0] != np.float32(attr[0]) or raw["vec"][row][1] != np.float32(attr[1]):
-                return False
-        if int(raw["ipo"]) != _interpolation_value(k.interpolation):
+        # RNA gives the stored float32 values as Python floats: they compare exactly.
+        if vec[i, :, :2].tolist() != [list(k.handle_left), list(k.co), list(k.handle_right)]:
+            return False
+        if int(ipo[i]) != _interpolation_value(k.interpolation):
             return False
     return True
 
@@ -345,22 +345,59 @@ def all_constant(fc) -> bool:
     return n > 0 and bool(np.all(interp == INTERPOLATION_CONSTANT))
 
 
-def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray) -> None:
+_AUTOMATIC_HANDLES = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
+_AUTOMATIC_TABLE = []
+
+
+def _automatic_handle_table() -> np.ndarray:
+    """(256,) bool indexed by a stored handle type: whether it is one of _AUTOMATIC_HANDLES."""
+    if not _AUTOMATIC_TABLE:
+        table = np.zeros(256, dtype=bool)
+        table[[handle_type_value(t) for t in _AUTOMATIC_HANDLES]] = True
+        _AUTOMATIC_TABLE.append(table)
+    return _AUTOMATIC_TABLE[0]
+
+
+def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray, free=None) -> None:
     """Move fc's existing keys and handles to co, handle_left, handle_right ((K, 2) as (frame, value), K
     the number of keys, frames still ascending), in bulk: in memory where the layout checks out, else
-    through foreach_set. Nothing else (interpolation, handle types) changes; no handle recalculation."""
+    through foreach_set. free: (K,) bool or None: those keys' automatic handles (AUTO, AUTO_CLAMPED,
+    VECTOR) become FREE, so a handle recalculation keeps them where they are put. Nothing else
+    (interpolation, other handle types) changes; no handle recalculation."""
     kp = fc.keyframe_points
     n = len(kp)
     if len(co) != n:
         raise ValueError(f"{fc.data_path}[{fc.array_index}]: {len(co)} key points for {n} keys")
+    free = None if free is None or not np.any(free) else np.asarray(free, dtype=bool)
     view = _bezt_view(kp, n)
     if view is not None and _matches_rna(kp, view):
         vec = view["vec"]
         vec[:, 0, :2] = handle_left
         vec[:, 1, :2] = co
         vec[:, 2, :2] = handle_right
-        if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1])))
+        expect = None
+        if free is not None:
+            types = np.frombuffer(view.data, dtype=_BEZT_HANDLES)
+            automatic = _automatic_handle_table()
+            expect = []
+            for side in ("h1", "h2"):
+                t = types[side]
+                hit = free & automatic[t]
+                t[hit] = handle_type_value("FREE")
+                expect.append(t.copy())
+        if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1]))) and
+               (expect is None or (handle_type_value(kp[i].handle_left_type) == expect[0][i] and
+                                   handle_type_value(kp[i].handle_right_type) == expect[1][i]))
                for i in _probe_keys(n)):  # ... and RNA sees what was written
             return
+    if free is not None:
+        automatic = [handle_type_value(t) for t in _AUTOMATIC_HANDLES]
+        for side in ("handle_left_type", "handle_right_type"):
+            types = np.empty(n, dtype=np.int32)
+            kp.foreach_get(side, types)
+            hit = free & np.isin(types, automatic)
+            if hit.any():
+                types[hit] = handle_type_value("FREE")
+                kp.foreach_set(side, types)
     for name, values in (("co", co), ("handle_left", handle_left), ("handle_right", handle_right)):
         kp.foreach_set(name, np.ascontiguousarray(values, dtype=np.float32).ravel())

@@ -50,14 +50,14 @@ def middle_axis(order: str) -> int:
 
 
 def channel_maps(angles, filtered, alternate, order: str):
-    """(a, b), each (n, 3): filtered = a * angles + b per frame and channel, with a = -1 on the middle
-    channel where `alternate`, else 1, and b pi (other set, any channel) plus whole turns, rounded to
-    exactly those values so equal corrections compare equal."""
+    """(a, b), each (..., n, 3): filtered = a * angles + b per frame and channel, with a = -1 on the middle
+    channel where `alternate` (..., n), else 1, and b pi (other set, any channel) plus whole turns, rounded
+    to exactly those values so equal corrections compare equal."""
     angles = np.asarray(angles, dtype=np.float64)
     alternate = np.asarray(alternate, dtype=bool)  # rotkit gives uint8: never index with it as integers
     a = np.ones_like(angles)
     a[alternate, middle_axis(order)] = -1.0
-    base = np.where(alternate[:, None], np.pi, 0.0)
+    base = np.where(alternate[..., None], np.pi, 0.0)
     turns = np.round((np.asarray(filtered) - a * angles - base) / _TWO_PI)
     return a, base + _TWO_PI * turns
 

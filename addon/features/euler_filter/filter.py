@@ -1,6 +1,10 @@
 """Fix Euler Discontinuities: every Euler rotation of the targets sampled per frame, filtered, and
 written back with the fewest new keys (core/euler_filter.py says how), then measured: the largest
 angle between the source and the result rotation at every sampled frame and between frames.
+
+The targets are planned and measured together: their keys read in one pass, the targets that share
+sample frames and order sampled, filtered and compared in one native call each (an armature's bones
+keyed on the same frames are one such set), and only the channels the filter changes planned one by one.
 """
 
 from dataclasses import dataclass, field
@@ -47,23 +51,15 @@ class FilterResult:
 
 
 def _curves(target: Target):
-    return [action_api.find_fcurve(target.ob, channel_path(target.path, "rotation_euler"), i) for i in range(3)]
+    curves = action_api.fcurves(target.ob)
+    if curves is None:
+        return [None, None, None]
+    path = channel_path(target.path, "rotation_euler")
+    return [curves.find(path, index=i) for i in range(3)]
 
 
-def _sample(owner, animated, frames, arrays=None) -> np.ndarray:
-    """(n, 3) rotation_euler at frames: the animated channels [(index, fc)] from their curves (arrays: their
-    fcurve_key_arrays, read once), the others held at the owner's current value."""
-    out = np.repeat(np.array(owner.rotation_euler, dtype=np.float64)[None, :], len(frames), axis=0)
-    if len(frames):
-        out[:, [i for i, _ in animated]] = sampling.sample_curves([fc for _, fc in animated], frames, arrays).T
-    return out
-
-
-def _channel_keys(arrays, k: int) -> dict:
-    """Curve k's keys out of concatenated fcurve_key_arrays, as core.euler_filter.plan_channel takes them."""
-    start = int(np.sum(arrays["key_counts"][:k]))
-    span = slice(start, start + int(arrays["key_counts"][k]))
-    return {name: np.array(arrays[name][span]) for name in ("co", "handle_left", "handle_right", "interpolation")}
+def _animated(curves):
+    return [(i, fc) for i, fc in enumerate(curves) if fc is not None and len(fc.keyframe_points)]
 
 
 def check(target: Target, curves=None) -> str | None:
@@ -93,46 +89,166 @@ def check(target: Target, curves=None) -> str | None:
     return None
 
 
+class _Keys:
+    """The keys of many F-curves, read in one pass (keys.fcurve_key_arrays), cut per curve."""
+
+    _PER_KEY = ("co", "handle_left", "handle_right", "interpolation")
+
+    def __init__(self, curves):
+        self.curves = curves
+        self.arrays = key_io.fcurve_key_arrays(curves)
+        self.starts = np.r_[0, np.cumsum(self.arrays["key_counts"])].astype(np.intp)
+        self._native = None
+
+    def channel(self, c: int) -> dict:
+        """Curve c's keys as core.euler_filter.plan_channel takes them (views)."""
+        span = slice(self.starts[c], self.starts[c + 1])
+        return {name: self.arrays[name][span] for name in self._PER_KEY}
+
+    def frames(self, c: int) -> np.ndarray:
+        return self.arrays["co"][self.starts[c]:self.starts[c + 1], 0]
+
+    def nonfinite(self) -> np.ndarray:
+        """(C,) bool: curves with a NaN or inf key."""
+        bad = ~np.all(np.isfinite(self.arrays["co"]), axis=1)
+        if not bad.any():
+            return np.zeros(len(self.curves), dtype=bool)
+        return np.add.reduceat(bad.astype(np.intp), self.starts[:-1]) > 0
+
+    def sample(self, which, frames) -> np.ndarray:
+        """(len(which), M) values of curves `which` (indices) at frames: natively (rotkit.fcurves_sample) when
+        it evaluates them all, else through sampling.sample_curves (Blender's FCurve.evaluate for the rest)."""
+        which = list(which)
+        if self._native is None:  # once per curve (no modifiers, CONSTANT/LINEAR/BEZIER keys)
+            self._native = np.array([key_io.fcurve_native_ok(fc, self.arrays["interpolation"][a:b])
+                                     for fc, a, b in zip(self.curves, self.starts[:-1], self.starts[1:], strict=True)],
+                                    dtype=bool)
+        if which == list(range(which[0], which[0] + len(which))):  # contiguous: views
+            span = slice(self.starts[which[0]], self.starts[which[-1] + 1])
+            sub = {k: v[span] for k, v in self.arrays.items() if k in self._PER_KEY}
+            sub.update({k: self.arrays[k][which[0]:which[-1] + 1] for k in ("key_counts", "extrapolation")})
+        else:
+            take = np.concatenate([np.arange(self.starts[c], self.starts[c + 1]) for c in which])
+            sub = {k: (v[take] if k in self._PER_KEY else v[which]) for k, v in self.arrays.items()}
+        if self._native[which].all():
+            return rotkit.fcurves_sample(frames=np.asarray(frames, dtype=np.float64), **sub)
+        return sampling.sample_curves([self.curves[c] for c in which], frames, sub)
+
+
+def _angles(held, rows, values) -> np.ndarray:
+    """(m, 3) rotation_euler: `values` (len(rows), m) on the animated channels `rows`, `held` elsewhere."""
+    out = np.repeat(np.asarray(held, dtype=np.float64)[None, :], values.shape[1], axis=0)
+    out[:, rows] = values.T
+    return out
+
+
+@dataclass
+class _Prepared:
+    target: Target
+    order: str
+    rows: list  # the animated channels (indices 0..2)
+    ids: list  # their curves' indices in the _Keys
+    held: np.ndarray  # (3,) the owner's current rotation_euler
+    frames: np.ndarray = None
+
+
+def _plan_all(targets, per_frame: int):
+    """plan() of many targets, the work shared: [FilterPlan, None (no Euler keys) or EulerFilterError]."""
+    out, prepared, flat = [None] * len(targets), [], []
+    for n, t in enumerate(targets):
+        owner = t.owner
+        if owner.rotation_mode not in EULER_ORDERS:
+            continue
+        curves = _curves(t)
+        animated = _animated(curves)
+        if not animated:
+            continue
+        why = check(t, curves)
+        if why:
+            out[n] = EulerFilterError(why)
+            continue
+        ids = list(range(len(flat), len(flat) + len(animated)))
+        flat.extend(fc for _, fc in animated)
+        prepared.append((n, _Prepared(t, owner.rotation_mode, [i for i, _ in animated], ids,
+                                      np.array(owner.rotation_euler, dtype=np.float64))))
+    if not prepared:
+        return out
+    keys = _Keys(flat)  # read once: planned and sampled from
+    bad = keys.nonfinite()
+    groups = {}  # (order, frames) -> [(n, _Prepared)]: sampled, filtered and mapped together
+    for n, p in prepared:
+        hit = [i for i, c in zip(p.rows, p.ids, strict=True) if bad[c]]
+        if hit:
+            out[n] = EulerFilterError(f"{p.target.label}: its F-curve rotation_euler[{hit[0]}] has a NaN or inf key")
+            continue
+        p.frames = core.sample_frames([keys.frames(c) for c in p.ids])
+        groups.setdefault((p.order, len(p.frames), p.frames.tobytes()), []).append((n, p))
+    for (order, _, _), members in groups.items():
+        try:
+            _plan_group(order, members, keys, per_frame, out)
+        except ValueError:
+            if len(members) == 1:
+                raise
+            for member in members:  # one by one, so that the error names its target
+                try:
+                    _plan_group(order, [member], keys, per_frame, out)
+                except ValueError as err:
+                    out[member[0]] = err
+    return out
+
+
+def _plan_group(order, members, keys, per_frame, out):
+    """Plan targets [(n, _Prepared)] of one order sampled at the same frames, into out[n]."""
+    frames = members[0][1].frames
+    values = keys.sample([c for _, p in members for c in p.ids], frames)
+    source, row = np.empty((len(members), len(frames), 3)), 0
+    for m, (_, p) in enumerate(members):
+        source[m] = _angles(p.held, p.rows, values[row:row + len(p.ids)])
+        row += len(p.ids)
+    filtered, flips, alternate = rotkit.euler_filter(source, order)
+    a, b = core.channel_maps(source, filtered, alternate, order)
+    same = np.all(a == 1.0, axis=1) & np.all(b == 0.0, axis=1)  # (T, 3): channels the filter leaves
+    for m, (n, p) in enumerate(members):
+        try:
+            out[n] = _plan_one(p, keys, source[m], filtered[m], int(flips[m]), a[m], b[m], same[m], per_frame)
+        except EulerFilterError as err:
+            out[n] = err
+
+
+def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, a, b, same, per_frame) -> FilterPlan:
+    t, frames = p.target, p.frames
+    read = dict(zip(p.rows, p.ids, strict=True))
+    channels = []
+    for i in range(3):
+        if same[i]:
+            continue  # identity map throughout: plan_channel would leave it (None)
+        c = read.get(i)
+        cp = core.plan_channel(keys.channel(c) if c is not None else None, p.held[i], frames, a[:, i], b[:, i],
+                               f"{t.label} rotation_euler[{i}]")
+        if cp is not None:
+            channels.append((i, cp))
+    skip = core.boundaries(a, b)
+    between = np.empty(0)
+    between_source = np.empty((0, 3))
+    if channels:
+        # Between frames, where the curves may differ from their source's image (core.changed_intervals).
+        between = core.subframes(frames, per_frame, skip, core.changed_intervals(frames, [cp for _, cp in channels]))
+        if len(between):
+            between_source = _angles(p.held, p.rows, keys.sample(p.ids, between))
+    return FilterPlan(t, p.order, frames, source, filtered, flips, channels, between, between_source, len(skip))
+
+
 def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
     """The filter of one target's Euler curves, nothing written; None when it has no Euler rotation keys.
     per_frame: samples per frame interval for the sub-frame check (1: none)."""
-    owner = target.owner
-    if owner.rotation_mode not in EULER_ORDERS:
-        return None
-    curves = _curves(target)
-    animated = [(i, fc) for i, fc in enumerate(curves) if fc is not None and len(fc.keyframe_points)]
-    if not animated:
-        return None
-    why = check(target, curves)
-    if why:
-        raise EulerFilterError(why)
-    arrays = key_io.fcurve_key_arrays([fc for _, fc in animated])  # read once: planned and sampled from
-    read = {i: _channel_keys(arrays, k) for k, (i, _) in enumerate(animated)}
-    for i, k in read.items():
-        if not np.all(np.isfinite(k["co"])):
-            raise EulerFilterError(f"{target.label}: its F-curve rotation_euler[{i}] has a NaN or inf key")
-    frames = core.sample_frames([k["co"][:, 0] for k in read.values()])
-    order = owner.rotation_mode
-    source = _sample(owner, animated, frames, arrays)
-    filtered, flips, alternate = rotkit.euler_filter(source, order)
-    a, b = core.channel_maps(source, filtered, alternate, order)
-    current = list(owner.rotation_euler)
-    channels = []
-    for i in range(3):
-        label = f"{target.label} rotation_euler[{i}]"
-        p = core.plan_channel(read.get(i), current[i], frames, a[:, i], b[:, i], label)
-        if p is not None:
-            channels.append((i, p))
-    skip = core.boundaries(a, b)
-    # Between frames, where the curves may differ from their source's image (core.changed_intervals).
-    between = core.subframes(frames, per_frame, skip, core.changed_intervals(frames, [cp for _, cp in channels]))
-    between_source = _sample(owner, animated, between, arrays)
-    return FilterPlan(target, order, frames, source, filtered, int(flips), channels, between, between_source,
-                      len(skip))
+    p = _plan_all([target], per_frame)[0]
+    if isinstance(p, Exception):
+        raise p
+    return p
 
 
-def apply(p: FilterPlan) -> FilterResult:
-    """Write the plan, then measure the result against the source."""
+def _write(p: FilterPlan) -> int:
+    """Write the plan's channels; returns the F-curves created."""
     t = p.target
     path = channel_path(t.path, "rotation_euler")
     created = 0
@@ -143,37 +259,77 @@ def apply(p: FilterPlan) -> FilterResult:
             fc.extrapolation = "CONSTANT"
             created += 1
         euler_keys.write_channel(fc, cp)
-    animated = [(i, fc) for i, fc in enumerate(_curves(t)) if fc is not None and len(fc.keyframe_points)]
-    arrays = key_io.fcurve_key_arrays([fc for _, fc in animated])
-    worst_f, i_f = core.worst_angle(p.source, _sample(t.owner, animated, p.frames, arrays), p.order)
-    worst_b, i_b = 0.0, -1
-    if len(p.between):
-        worst_b, i_b = core.worst_angle(p.between_source, _sample(t.owner, animated, p.between, arrays), p.order)
+    return created
+
+
+def _measure_all(plans) -> list:
+    """[(worst at the samples, its index, worst between them, its index)] of written plans: their curves read
+    back in one pass and sampled, the plans sharing frames and order compared in one native call."""
+    flat, members = [], []
+    for p in plans:
+        animated = _animated(_curves(p.target))
+        ids = list(range(len(flat), len(flat) + len(animated)))
+        flat.extend(fc for _, fc in animated)
+        members.append(([i for i, _ in animated], ids, np.array(p.target.owner.rotation_euler, dtype=np.float64)))
+    keys = _Keys(flat)
+    out = [None] * len(plans)
+    groups = {}
+    for n, p in enumerate(plans):
+        groups.setdefault((p.order, len(p.frames), p.frames.tobytes()), []).append(n)
+    for (order, _, _), ns in groups.items():
+        frames = plans[ns[0]].frames
+        values = keys.sample([c for n in ns for c in members[n][1]], frames)
+        before, after, row = np.empty((len(ns), len(frames), 3)), np.empty((len(ns), len(frames), 3)), 0
+        for m, n in enumerate(ns):
+            rows, ids, held = members[n]
+            before[m] = plans[n].source
+            after[m] = _angles(held, rows, values[row:row + len(ids)])
+            row += len(ids)
+        angles = rotkit.quat_angle(rotkit.quat_from_euler(before, order), rotkit.quat_from_euler(after, order))
+        worst_i = np.argmax(angles, axis=1)
+        for m, n in enumerate(ns):
+            p, (rows, ids, held) = plans[n], members[n]
+            worst_b, i_b = 0.0, -1
+            if len(p.between):
+                result = _angles(held, rows, keys.sample(ids, p.between))
+                worst_b, i_b = core.worst_angle(p.between_source, result, p.order)
+            out[n] = (float(angles[m, worst_i[m]]), int(worst_i[m]), worst_b, i_b)
+    return out
+
+
+def _result(p: FilterPlan, created: int, measured) -> FilterResult:
+    worst_f, i_f, worst_b, i_b = measured
     at = float(p.frames[i_f]) if worst_f >= worst_b else float(p.between[i_b])
     added = sum(cp.added for _, cp in p.channels)
-    return FilterResult(t.label, p.flips, added, created, worst_f, worst_b, at)
+    return FilterResult(p.target.label, p.flips, added, created, worst_f, worst_b, at)
+
+
+def apply(p: FilterPlan) -> FilterResult:
+    """Write the plan, then measure the result against the source."""
+    created = _write(p)
+    return _result(p, created, _measure_all([p])[0])
 
 
 def filter_targets(targets, per_frame: int = 8):
     """Plan all, then write all: ([FilterResult] of the targets that changed, [unchanged labels],
     [skipped: 'label: why'], errors). Nothing is written on any error. Targets in a non-Euler
     rotation mode, or without Euler keys, are skipped; pose bones sharing curves are filtered once."""
-    errors, skipped, plans, unchanged, seen = [], [], [], [], set()
+    chosen, seen = [], set()
     for t in targets:
         curves_id = action_api.curves_key(t)
         if curves_id is not None and curves_id in seen:
             continue
         if curves_id is not None:
             seen.add(curves_id)
+        chosen.append(t)
+    planned = _plan_all(chosen, per_frame)
+    errors, skipped, plans, unchanged = [], [], [], []
+    for t, p in zip(chosen, planned, strict=True):
         if t.owner.rotation_mode not in EULER_ORDERS:
             skipped.append(f"{t.label}: rotation mode {t.owner.rotation_mode} (not Euler)")
-            continue
-        try:
-            p = plan(t, per_frame)
-        except ValueError as err:
-            errors.append(str(err) if isinstance(err, EulerFilterError) else f"{t.label}: {err}")
-            continue
-        if p is None:
+        elif isinstance(p, ValueError):
+            errors.append(str(p) if isinstance(p, EulerFilterError) else f"{t.label}: {p}")
+        elif p is None:
             skipped.append(f"{t.label}: no rotation_euler keys")
         elif not p.channels:
             unchanged.append(t.label)
@@ -181,4 +337,6 @@ def filter_targets(targets, per_frame: int = 8):
             plans.append(p)
     if errors:
         return [], [], skipped, errors
-    return [apply(p) for p in plans], unchanged, skipped, []
+    created = [_write(p) for p in plans]
+    measured = _measure_all(plans) if plans else []
+    return [_result(p, c, m) for p, c, m in zip(plans, created, measured, strict=True)], unchanged, skipped, []
