@@ -346,16 +346,12 @@ def all_constant(fc) -> bool:
 
 
 _AUTOMATIC_HANDLES = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
-_AUTOMATIC_TABLE = []
 
 
-def _automatic_handle_table() -> np.ndarray:
-    """(256,) bool indexed by a stored handle type: whether it is one of _AUTOMATIC_HANDLES."""
-    if not _AUTOMATIC_TABLE:
-        table = np.zeros(256, dtype=bool)
-        table[[handle_type_value(t) for t in _AUTOMATIC_HANDLES]] = True
-        _AUTOMATIC_TABLE.append(table)
-    return _AUTOMATIC_TABLE[0]
+def _automatic(types: np.ndarray) -> np.ndarray:
+    """Which of the handle types (their integer values) are _AUTOMATIC_HANDLES."""
+    a, b, c = (handle_type_value(t) for t in _AUTOMATIC_HANDLES)
+    return (types == a) | (types == b) | (types == c)
 
 
 def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray, free=None) -> None:
@@ -372,32 +368,18 @@ def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np
     view = _bezt_view(kp, n)
     if view is not None and _matches_rna(kp, view):
         vec = view["vec"]
-        vec[:, 0, :2] = handle_left
-        vec[:, 1, :2] = co
-        vec[:, 2, :2] = handle_right
-        expect = None
-        if free is not None:
-            types = np.frombuffer(view.data, dtype=_BEZT_HANDLES)
-            automatic = _automatic_handle_table()
-            expect = []
-            for side in ("h1", "h2"):
-                t = types[side]
-                hit = free & automatic[t]
-                t[hit] = handle_type_value("FREE")
-                expect.append(t.copy())
+        vec[:, 0, :2], vec[:, 1, :2], vec[:, 2, :2] = handle_left, co, handle_right
+        types = np.frombuffer(view.data, dtype=_BEZT_HANDLES) if free is not None else None
+        for side in ("h1", "h2") if free is not None else ():
+            types[side][free & _automatic(types[side])] = handle_type_value("FREE")
         if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1]))) and
-               (expect is None or (handle_type_value(kp[i].handle_left_type) == expect[0][i] and
-                                   handle_type_value(kp[i].handle_right_type) == expect[1][i]))
-               for i in _probe_keys(n)):  # ... and RNA sees what was written
-            return
-    if free is not None:
-        automatic = [handle_type_value(t) for t in _AUTOMATIC_HANDLES]
-        for side in ("handle_left_type", "handle_right_type"):
-            types = np.empty(n, dtype=np.int32)
-            kp.foreach_get(side, types)
-            hit = free & np.isin(types, automatic)
-            if hit.any():
-                types[hit] = handle_type_value("FREE")
-                kp.foreach_set(side, types)
+               (types is None or (handle_type_value(kp[i].handle_left_type), handle_type_value(
+                   kp[i].handle_right_type)) == (types["h1"][i], types["h2"][i])) for i in _probe_keys(n)):
+            return  # ... and RNA sees what was written
+    for side in ("handle_left_type", "handle_right_type") if free is not None else ():
+        types = np.empty(n, dtype=np.int32)
+        kp.foreach_get(side, types)
+        types[free & _automatic(types)] = handle_type_value("FREE")
+        kp.foreach_set(side, types)
     for name, values in (("co", co), ("handle_left", handle_left), ("handle_right", handle_right)):
         kp.foreach_set(name, np.ascontiguousarray(values, dtype=np.float32).ravel())
