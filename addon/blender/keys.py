@@ -192,9 +192,11 @@ def write_keys(fc, keys: dict) -> None:
         fc.update()
 
 
-def handle_type_value(name: str) -> int:
+def handle_type_value(name: str, _values={}) -> int:  # noqa: B006 (a cache: the enum is fixed per Blender)
     """Keyframe handle type name -> the integer foreach_set expects."""
-    return bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items[name].value
+    if name not in _values:
+        _values[name] = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items[name].value
+    return _values[name]
 
 
 def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:

@@ -54,11 +54,16 @@ def channel_maps(angles, filtered, alternate, order: str):
     channel where `alternate` (..., n), else 1, and b pi (other set, any channel) plus whole turns, rounded
     to exactly those values so equal corrections compare equal."""
     angles = np.asarray(angles, dtype=np.float64)
+    filtered = np.asarray(filtered, dtype=np.float64)
     alternate = np.asarray(alternate, dtype=bool)  # rotkit gives uint8: never index with it as integers
+    j = middle_axis(order)
     a = np.ones_like(angles)
-    a[alternate, middle_axis(order)] = -1.0
-    base = np.where(alternate[..., None], np.pi, 0.0)
-    turns = np.round((np.asarray(filtered) - a * angles - base) / _TWO_PI)
+    a[..., j] = np.where(alternate, -1.0, 1.0)
+    base = np.where(alternate, np.pi, 0.0)[..., None]
+    d = filtered - angles  # filtered - a * angles, exactly: a is +-1
+    d[..., j] = np.where(alternate, filtered[..., j] + angles[..., j], d[..., j])
+    d -= base
+    turns = np.round(d / _TWO_PI)
     return a, base + _TWO_PI * turns
 
 
@@ -191,10 +196,13 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
         _insert(work, float(t), label)
     # Each key's map: that of its sample.
     x = work["co"][:, 0]
-    idx = np.clip(np.searchsorted(frames, x - 1e-4), 0, len(frames) - 1)
-    if np.any(np.abs(frames[idx] - x) > 1e-4):
-        raise EulerFilterError(f"{label}: a key is not among the sampled frames")  # a bug, not the user's
-    ka, kb = a[idx], b[idx]
+    if len(x) == len(frames) and np.array_equal(x, frames):
+        ka, kb = a, b  # a key on every sample (mocap)
+    else:
+        idx = np.clip(np.searchsorted(frames, x - 1e-4), 0, len(frames) - 1)
+        if np.any(np.abs(frames[idx] - x) > 1e-4):
+            raise EulerFilterError(f"{label}: a key is not among the sampled frames")  # a bug, not the user's
+        ka, kb = a[idx], b[idx]
     for name in ("co", "handle_left", "handle_right"):
         work[name][:, 1] = ka * work[name][:, 1] + kb
     # Handles that must stay where they are: new and split keys, and keys next to a key with another map

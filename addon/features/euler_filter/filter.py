@@ -110,10 +110,10 @@ class _Keys:
 
     def nonfinite(self) -> np.ndarray:
         """(C,) bool: curves with a NaN or inf key."""
-        bad = ~np.all(np.isfinite(self.arrays["co"]), axis=1)
-        if not bad.any():
+        finite = np.isfinite(self.arrays["co"])
+        if finite.all():
             return np.zeros(len(self.curves), dtype=bool)
-        return np.add.reduceat(bad.astype(np.intp), self.starts[:-1]) > 0
+        return np.add.reduceat((~finite).any(axis=1).astype(np.intp), self.starts[:-1]) > 0
 
     def sample(self, which, frames) -> np.ndarray:
         """(len(which), M) values of curves `which` (indices) at frames: natively (rotkit.fcurves_sample) when
@@ -131,7 +131,14 @@ class _Keys:
             take = np.concatenate([np.arange(self.starts[c], self.starts[c + 1]) for c in which])
             sub = {k: (v[take] if k in self._PER_KEY else v[which]) for k, v in self.arrays.items()}
         if self._native[which].all():
-            return rotkit.fcurves_sample(frames=np.asarray(frames, dtype=np.float64), **sub)
+            frames = np.asarray(frames, dtype=np.float64)
+            counts = sub["key_counts"]
+            if len(frames) and np.all(counts == len(frames)):
+                x = sub["co"][:, 0].reshape(len(which), len(frames))
+                if np.array_equal(x, np.broadcast_to(frames, x.shape)):
+                    # Every curve keyed on exactly these frames (mocap): a curve's value at a key is that key's.
+                    return sub["co"][:, 1].reshape(len(which), len(frames)).copy()
+            return rotkit.fcurves_sample(frames=frames, **sub)
         return sampling.sample_curves([self.curves[c] for c in which], frames, sub)
 
 
@@ -206,17 +213,25 @@ def _plan_group(order, members, keys, per_frame, out):
         source[m] = _angles(p.held, p.rows, values[row:row + len(p.ids)])
         row += len(p.ids)
     filtered, flips, alternate = rotkit.euler_filter(source, order)
-    a, b = core.channel_maps(source, filtered, alternate, order)
-    same = np.all(a == 1.0, axis=1) & np.all(b == 0.0, axis=1)  # (T, 3): channels the filter leaves
+    alternate = alternate.astype(bool)
+    # The targets the filter moves: the others keep every angle (no other set, no whole turn anywhere).
+    moved = alternate.any(axis=1) | np.any(filtered != source, axis=(1, 2))
     for m, (n, p) in enumerate(members):
         try:
-            out[n] = _plan_one(p, keys, source[m], filtered[m], int(flips[m]), a[m], b[m], same[m], per_frame)
+            out[n] = _plan_one(p, keys, source[m], filtered[m], int(flips[m]), alternate[m] if moved[m] else None,
+                               per_frame)
         except EulerFilterError as err:
             out[n] = err
 
 
-def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, a, b, same, per_frame) -> FilterPlan:
+def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, alternate, per_frame) -> FilterPlan:
+    """One target's plan from its filtered samples (alternate: their sets, or None when the filter changes
+    no angle)."""
     t, frames = p.target, p.frames
+    if alternate is None:
+        return FilterPlan(t, p.order, frames, source, filtered, flips, [], np.empty(0), np.empty((0, 3)), 0)
+    a, b = core.channel_maps(source, filtered, alternate, p.order)
+    same = np.all(a == 1.0, axis=0) & np.all(b == 0.0, axis=0)  # (3,): channels the filter leaves
     read = dict(zip(p.rows, p.ids, strict=True))
     channels = []
     for i in range(3):
