@@ -350,10 +350,11 @@ def all_constant(fc) -> bool:
 _AUTOMATIC_HANDLES = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
 
 
-def _automatic(types: np.ndarray) -> np.ndarray:
-    """Which of the handle types (their integer values) are _AUTOMATIC_HANDLES."""
-    a, b, c = (handle_type_value(t) for t in _AUTOMATIC_HANDLES)
-    return (types == a) | (types == b) | (types == c)
+def _automatic(types: np.ndarray, _table=[]) -> np.ndarray:  # noqa: B006 (a cache: the enum is fixed)
+    """Which of the handle types (their integer values, 0-255) are _AUTOMATIC_HANDLES."""
+    if not _table:
+        _table.append(np.isin(np.arange(256), [handle_type_value(t) for t in _AUTOMATIC_HANDLES]))
+    return _table[0][types]
 
 
 def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray, free=None) -> None:
@@ -371,9 +372,11 @@ def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np
     if view is not None and _matches_rna(kp, view):
         vec = view["vec"]
         vec[:, 0, :2], vec[:, 1, :2], vec[:, 2, :2] = handle_left, co, handle_right
-        types = np.frombuffer(view.data, dtype=_BEZT_HANDLES) if free is not None else None
+        types = view.view(_BEZT_HANDLES) if free is not None else None
+        hit = np.flatnonzero(free) if free is not None else ()  # usually few keys: only those touched
         for side in ("h1", "h2") if free is not None else ():
-            types[side][free & _automatic(types[side])] = handle_type_value("FREE")
+            field = types[side]
+            field[hit[_automatic(field[hit])]] = handle_type_value("FREE")
         if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1]))) and
                (types is None or (handle_type_value(kp[i].handle_left_type), handle_type_value(
                    kp[i].handle_right_type)) == (types["h1"][i], types["h2"][i])) for i in _probe_keys(n)):

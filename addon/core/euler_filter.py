@@ -165,11 +165,23 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
     the channel among them); a, b (n,): the channel's map per sample (channel_maps)."""
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     frames = np.asarray(frames, dtype=np.float64)
-    change = np.flatnonzero((a[1:] != a[:-1]) | (b[1:] != b[:-1]))
+    step = (a[1:] != a[:-1]) | (b[1:] != b[:-1])
     identity = bool(np.all(a == 1.0) and not np.any(b))
     if identity:
         return None
     created = keys is None or len(keys["co"]) == 0
+    if not created and len(keys["co"]) == len(frames) and np.array_equal(keys["co"][:, 0], frames):
+        # A key on every sample (mocap): none to add, each key's map is its sample's, and the keys whose
+        # handles stay are those next to a map change (the general case below, shortened).
+        out = {k: np.array(keys[k], dtype=np.float64 if k != "interpolation" else np.int32)
+               for k in ("co", "handle_left", "handle_right", "interpolation")}
+        for name in ("co", "handle_left", "handle_right"):
+            out[name][:, 1] = a * out[name][:, 1] + b
+        frozen = np.zeros(len(frames), dtype=bool)
+        frozen[1:] |= step
+        frozen[:-1] |= step
+        return ChannelPlan(out, frozen, np.zeros(len(frames), dtype=bool), 0, False)
+    change = np.flatnonzero(step)
     if created:
         keys = {"co": np.empty((0, 2)), "handle_left": np.empty((0, 2)), "handle_right": np.empty((0, 2)),
                 "interpolation": np.empty(0, dtype=np.int32)}

@@ -300,16 +300,31 @@ def _measure_all(plans) -> list:
             before[m] = plans[n].source
             after[m] = _angles(held, rows, values[row:row + len(ids)])
             row += len(ids)
-        angles = rotkit.quat_angle(rotkit.quat_from_euler(before, order), rotkit.quat_from_euler(after, order))
+        angles = _rotation_angles(before, after, order)
         worst_i = np.argmax(angles, axis=1)
-        for m, n in enumerate(ns):
+        # Between the samples: every plan's times in one comparison.
+        spans, source, result, start = {}, [], [], 0
+        for n in ns:
             p, (rows, ids, held) = plans[n], members[n]
-            worst_b, i_b = 0.0, -1
             if len(p.between):
-                result = _angles(held, rows, keys.sample(ids, p.between))
-                worst_b, i_b = core.worst_angle(p.between_source, result, p.order)
+                source.append(p.between_source)
+                result.append(_angles(held, rows, keys.sample(ids, p.between)))
+                spans[n] = (start, start + len(p.between))
+                start += len(p.between)
+        between = _rotation_angles(np.concatenate(source), np.concatenate(result), order) if source else None
+        for m, n in enumerate(ns):
+            worst_b, i_b = 0.0, -1
+            if n in spans:
+                seg = between[spans[n][0]:spans[n][1]]
+                i_b = int(np.argmax(seg))
+                worst_b = float(seg[i_b])
             out[n] = (float(angles[m, worst_i[m]]), int(worst_i[m]), worst_b, i_b)
     return out
+
+
+def _rotation_angles(before, after, order: str) -> np.ndarray:
+    """The angle (radians) between the rotations of two (..., 3) Euler angle arrays, element by element."""
+    return rotkit.quat_angle(rotkit.quat_from_euler(before, order), rotkit.quat_from_euler(after, order))
 
 
 def _result(p: FilterPlan, created: int, measured) -> FilterResult:
