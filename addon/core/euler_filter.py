@@ -243,16 +243,18 @@ def changed_intervals(frames, plans) -> np.ndarray:
     made), up to the neighbouring keys. Elsewhere each curve is its source's exact affine image (the same
     map on a segment's two keys and handles) up to float32 rounding of the stored values."""
     frames = np.asarray(frames, dtype=np.float64)
-    mark = np.zeros(len(frames) + 1, dtype=np.int64)
+    starts, ends = [], []
     for p in plans:
         x = p.keys["co"][:, 0]
         i = np.flatnonzero(p.frozen | p.new)
         if not len(i):
             continue
-        lo = x[np.maximum(i - 1, 0)]
-        hi = x[np.minimum(i + 1, len(x) - 1)]
-        np.add.at(mark, np.searchsorted(frames, lo - 1e-4), 1)
-        np.add.at(mark, np.searchsorted(frames, hi - 1e-4), -1)
+        starts.append(np.searchsorted(frames, x[np.maximum(i - 1, 0)] - 1e-4))
+        ends.append(np.searchsorted(frames, x[np.minimum(i + 1, len(x) - 1)] - 1e-4))
+    if not starts:
+        return np.zeros(max(len(frames) - 1, 0), dtype=bool)
+    size = len(frames) + 1
+    mark = np.bincount(np.concatenate(starts), minlength=size) - np.bincount(np.concatenate(ends), minlength=size)
     inside = np.cumsum(mark)[: len(frames) - 1] > 0  # interval s starts inside a marked span
     return inside
 

@@ -50,11 +50,26 @@ class FilterResult:
     notes: list = field(default_factory=list)
 
 
-def _curves(target: Target):
+def _curve_index(ob, cache: dict) -> dict:
+    """{(data_path, array_index): F-curve} of ob's action (its slot's curves), built once per object in cache:
+    an armature's bones look their curves up there instead of searching the action for each."""
+    key = ob.as_pointer()
+    if key not in cache:
+        index = {}
+        for fc in action_api.fcurves(ob) or ():
+            index.setdefault((fc.data_path, fc.array_index), fc)  # the first, as FCurves.find gives
+        cache[key] = index
+    return cache[key]
+
+
+def _curves(target: Target, index=None):
+    """The target's rotation_euler F-curves [x, y, z] (None where missing); index: _curve_index's."""
+    path = channel_path(target.path, "rotation_euler")
+    if index is not None:
+        return [index.get((path, i)) for i in range(3)]
     curves = action_api.fcurves(target.ob)
     if curves is None:
         return [None, None, None]
-    path = channel_path(target.path, "rotation_euler")
     return [curves.find(path, index=i) for i in range(3)]
 
 
@@ -62,13 +77,18 @@ def _animated(curves):
     return [(i, fc) for i, fc in enumerate(curves) if fc is not None and len(fc.keyframe_points)]
 
 
-def check(target: Target, curves=None) -> str | None:
-    """Why the target's Euler curves cannot be filtered (a message naming it), or None (curves: _curves's)."""
+def check(target: Target, curves=None, index=None) -> str | None:
+    """Why the target's Euler curves cannot be filtered (a message naming it), or None (curves: _curves's;
+    index: _curve_index's)."""
     ob, path = target.ob, target.path
     action = action_api.action_of(ob)
     if ob.library is not None or (action is not None and action.library is not None):
         return f"{target.label}: linked library data cannot be changed"
-    locked = action_api.locked_fcurves(ob, rotation_channel_paths(path))
+    if index is None:
+        locked = action_api.locked_fcurves(ob, rotation_channel_paths(path))
+    else:  # as locked_fcurves lists them
+        found = (index.get((p, i)) for p in sorted(rotation_channel_paths(path)) for i in range(4))
+        locked = [f"{fc.data_path}[{fc.array_index}]" for fc in found if fc is not None and fc.lock]
     if locked:
         return f"{target.label}: its F-curve(s) {', '.join(locked)} are locked; unlock them to filter"
     ad = ob.animation_data
@@ -161,16 +181,17 @@ class _Prepared:
 
 def _plan_all(targets, per_frame: int):
     """plan() of many targets, the work shared: [FilterPlan, None (no Euler keys) or EulerFilterError]."""
-    out, prepared, flat = [None] * len(targets), [], []
+    out, prepared, flat, indices = [None] * len(targets), [], [], {}
     for n, t in enumerate(targets):
         owner = t.owner
         if owner.rotation_mode not in EULER_ORDERS:
             continue
-        curves = _curves(t)
+        index = _curve_index(t.ob, indices)
+        curves = _curves(t, index)
         animated = _animated(curves)
         if not animated:
             continue
-        why = check(t, curves)
+        why = check(t, curves, index)
         if why:
             out[n] = EulerFilterError(why)
             continue
@@ -215,23 +236,27 @@ def _plan_group(order, members, keys, per_frame, out):
     filtered, flips, alternate = rotkit.euler_filter(source, order)
     alternate = alternate.astype(bool)
     # The targets the filter moves: the others keep every angle (no other set, no whole turn anywhere).
-    moved = alternate.any(axis=1) | np.any(filtered != source, axis=(1, 2))
+    moved = np.flatnonzero(alternate.any(axis=1) | np.any(filtered != source, axis=(1, 2)))
+    maps = {}
+    if len(moved):  # their maps per sample and channel, and where they change, in one go
+        a, b = core.channel_maps(source[moved], filtered[moved], alternate[moved], order)
+        same = np.all(a == 1.0, axis=1) & np.all(b == 0.0, axis=1)  # (M, 3): channels the filter leaves
+        step = np.any((a[:, 1:] != a[:, :-1]) | (b[:, 1:] != b[:, :-1]), axis=2)  # core.boundaries of each
+        maps = {int(m): (a[k], b[k], same[k], step[k]) for k, m in enumerate(moved)}
     for m, (n, p) in enumerate(members):
         try:
-            out[n] = _plan_one(p, keys, source[m], filtered[m], int(flips[m]), alternate[m] if moved[m] else None,
-                               per_frame)
+            out[n] = _plan_one(p, keys, source[m], filtered[m], int(flips[m]), maps.get(m), per_frame)
         except EulerFilterError as err:
             out[n] = err
 
 
-def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, alternate, per_frame) -> FilterPlan:
-    """One target's plan from its filtered samples (alternate: their sets, or None when the filter changes
-    no angle)."""
+def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, maps, per_frame) -> FilterPlan:
+    """One target's plan from its filtered samples; maps: (a, b) (core.channel_maps), the channels they
+    leave (3,) and the intervals where they change (n - 1,), or None when the filter changes no angle."""
     t, frames = p.target, p.frames
-    if alternate is None:
+    if maps is None:
         return FilterPlan(t, p.order, frames, source, filtered, flips, [], np.empty(0), np.empty((0, 3)), 0)
-    a, b = core.channel_maps(source, filtered, alternate, p.order)
-    same = np.all(a == 1.0, axis=0) & np.all(b == 0.0, axis=0)  # (3,): channels the filter leaves
+    a, b, same, step = maps
     read = dict(zip(p.rows, p.ids, strict=True))
     channels = []
     for i in range(3):
@@ -242,7 +267,7 @@ def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, alternate, per
                                f"{t.label} rotation_euler[{i}]")
         if cp is not None:
             channels.append((i, cp))
-    skip = core.boundaries(a, b)
+    skip = np.flatnonzero(step)  # core.boundaries(a, b)
     between = np.empty(0)
     between_source = np.empty((0, 3))
     if channels:
@@ -280,9 +305,9 @@ def _write(p: FilterPlan) -> int:
 def _measure_all(plans) -> list:
     """[(worst at the samples, its index, worst between them, its index)] of written plans: their curves read
     back in one pass and sampled, the plans sharing frames and order compared in one native call."""
-    flat, members = [], []
+    flat, members, indices = [], [], {}  # a new index: the writes may have made curves
     for p in plans:
-        animated = _animated(_curves(p.target))
+        animated = _animated(_curves(p.target, _curve_index(p.target.ob, indices)))
         ids = list(range(len(flat), len(flat) + len(animated)))
         flat.extend(fc for _, fc in animated)
         members.append(([i for i, _ in animated], ids, np.array(p.target.owner.rotation_euler, dtype=np.float64)))
