@@ -93,7 +93,7 @@ def _handle_arrays(out: dict):
 def _uses_handles(fc, interp) -> bool:
     """Handles matter for Bezier segments, and for linear extrapolation past an end key
     that is not LINEAR/CONSTANT."""
-    return bool(np.any(interp[:-1] == INTERPOLATION_BEZIER)) or (
+    return bool((interp[:-1] == INTERPOLATION_BEZIER).any()) or (
         fc.extrapolation == "LINEAR" and interp[-1] > INTERPOLATION_LINEAR)
 
 
@@ -149,7 +149,7 @@ def fcurve_native_ok(fc, interpolation=None) -> bool:
     if interpolation is None:
         interpolation = np.empty(len(fc.keyframe_points), dtype=np.int32)
         fc.keyframe_points.foreach_get("interpolation", interpolation)
-    return bool(np.all(interpolation[:-1] <= INTERPOLATION_BEZIER))
+    return bool((np.asarray(interpolation[:-1]) <= INTERPOLATION_BEZIER).all())
 
 
 _KEY_ATTRS = (("co", 2, np.float32), ("handle_left", 2, np.float32), ("handle_right", 2, np.float32),
