@@ -64,12 +64,14 @@ def _matches_rna(kp, view) -> bool:
     return True
 
 
-def _read_raw(fc, n: int, out: dict, span: slice):
+def _read_raw(fc, n: int, out: dict, span: slice, verify: bool = True):
     """Keys from memory into out[...][span] (co, interpolation, and handles where they matter,
-    see _uses_handles); None if the memory layout does not check out, else whether handles were read."""
+    see _uses_handles); None if the memory layout does not check out, else whether handles were read.
+    verify: compare the first and last key with RNA (the layout, a property of the Blender build, already
+    checked out on another curve of the same read when False; the keys' addresses are checked always)."""
     kp = fc.keyframe_points
     view = _bezt_view(kp, n)
-    if view is None or not _matches_rna(kp, view):
+    if view is None or (verify and not _matches_rna(kp, view)):
         return None
     vec = view["vec"]
     interp = out["interpolation"][span]
@@ -109,11 +111,12 @@ def fcurve_key_arrays(fcurves):
     total = int(counts.sum())
     out = {"co": np.empty((total, 2), dtype=np.float64), "interpolation": np.empty(total, dtype=np.int32)}
     plain = []  # spans whose handles are their keys
-    start = 0
+    start, verified = 0, False
     for fc, n in zip(fcurves, counts.tolist(), strict=True):
         span = slice(start, start + n)
         start += n
-        used = _read_raw(fc, n, out, span)
+        used = _read_raw(fc, n, out, span, verify=not verified)
+        verified = verified or used is not None
         if used is None:  # through RNA
             kp = fc.keyframe_points
             interp = out["interpolation"][span]

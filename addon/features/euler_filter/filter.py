@@ -287,13 +287,14 @@ def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
     return p
 
 
-def _write(p: FilterPlan) -> int:
-    """Write the plan's channels; returns the F-curves created."""
+def _write(p: FilterPlan, indices=None) -> int:
+    """Write the plan's channels; returns the F-curves created (indices: a cache for _curve_index)."""
     t = p.target
     path = channel_path(t.path, "rotation_euler")
     created = 0
+    index = _curve_index(t.ob, {} if indices is None else indices)  # each channel looked up once: still valid
     for i, cp in p.channels:
-        fc = action_api.find_fcurve(t.ob, path, i)
+        fc = index.get((path, i))
         if fc is None:
             fc = action_api.ensure_fcurve(t.ob, path, i, group=group_name(t.path, t.owner.name))
             fc.extrapolation = "CONSTANT"
@@ -392,6 +393,7 @@ def filter_targets(targets, per_frame: int = 8):
             plans.append(p)
     if errors:
         return [], [], skipped, errors
-    created = [_write(p) for p in plans]
+    indices = {}
+    created = [_write(p, indices) for p in plans]
     measured = _measure_all(plans) if plans else []
     return [_result(p, c, m) for p, c, m in zip(plans, created, measured, strict=True)], unchanged, skipped, []
