@@ -173,10 +173,15 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
     if not created and len(keys["co"]) == len(frames) and np.array_equal(keys["co"][:, 0], frames):
         # A key on every sample (mocap): none to add, each key's map is its sample's, and the keys whose
         # handles stay are those next to a map change (the general case below, shortened).
-        out = {k: np.array(keys[k], dtype=np.float64 if k != "interpolation" else np.int32)
-               for k in ("co", "handle_left", "handle_right", "interpolation")}
-        for name in ("co", "handle_left", "handle_right"):
-            out[name][:, 1] = a * out[name][:, 1] + b
+        out = {"co": np.array(keys["co"], dtype=np.float64),
+               "interpolation": np.array(keys["interpolation"], dtype=np.int32)}
+        out["co"][:, 1] = a * out["co"][:, 1] + b
+        for name in ("handle_left", "handle_right"):
+            if keys[name] is keys["co"]:  # handles read as the keys themselves (they do not matter)
+                out[name] = out["co"].copy()
+            else:
+                out[name] = np.array(keys[name], dtype=np.float64)
+                out[name][:, 1] = a * out[name][:, 1] + b
         frozen = np.zeros(len(frames), dtype=bool)
         frozen[1:] |= step
         frozen[:-1] |= step

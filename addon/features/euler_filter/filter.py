@@ -13,12 +13,12 @@ import numpy as np
 
 import rotkit
 
-from ...blender import action_api, euler_keys, sampling
-from ...blender import keys as key_io
+from ...blender import action_api, euler_keys
 from ...core import euler_filter as core
 from ...core.euler_filter import EulerFilterError
 from ...core.rotation_modes import EULER_ORDERS, channel_path, group_name, rotation_channel_paths
 from ...core.targets import Target
+from . import batch
 
 __all__ = ["EulerFilterError", "FilterPlan", "FilterResult", "apply", "filter_targets", "plan"]
 
@@ -50,20 +50,8 @@ class FilterResult:
     notes: list = field(default_factory=list)
 
 
-def _curve_index(ob, cache: dict) -> dict:
-    """{(data_path, array_index): F-curve} of ob's action (its slot's curves), built once per object in cache:
-    an armature's bones look their curves up there instead of searching the action for each."""
-    key = ob.as_pointer()
-    if key not in cache:
-        index = {}
-        for fc in action_api.fcurves(ob) or ():
-            index.setdefault((fc.data_path, fc.array_index), fc)  # the first, as FCurves.find gives
-        cache[key] = index
-    return cache[key]
-
-
 def _curves(target: Target, index=None):
-    """The target's rotation_euler F-curves [x, y, z] (None where missing); index: _curve_index's."""
+    """The target's rotation_euler F-curves [x, y, z] (None where missing); index: batch.curve_index's."""
     path = channel_path(target.path, "rotation_euler")
     if index is not None:
         return [index.get((path, i)) for i in range(3)]
@@ -79,7 +67,7 @@ def _animated(curves):
 
 def check(target: Target, curves=None, index=None) -> str | None:
     """Why the target's Euler curves cannot be filtered (a message naming it), or None (curves: _curves's;
-    index: _curve_index's)."""
+    index: batch.curve_index's)."""
     ob, path = target.ob, target.path
     action = action_api.action_of(ob)
     if ob.library is not None or (action is not None and action.library is not None):
@@ -109,72 +97,12 @@ def check(target: Target, curves=None, index=None) -> str | None:
     return None
 
 
-class _Keys:
-    """The keys of many F-curves, read in one pass (keys.fcurve_key_arrays), cut per curve."""
-
-    _PER_KEY = ("co", "handle_left", "handle_right", "interpolation")
-
-    def __init__(self, curves):
-        self.curves = curves
-        self.arrays = key_io.fcurve_key_arrays(curves)
-        self.starts = np.r_[0, np.cumsum(self.arrays["key_counts"])].astype(np.intp)
-        self._native = None
-
-    def channel(self, c: int) -> dict:
-        """Curve c's keys as core.euler_filter.plan_channel takes them (views)."""
-        span = slice(self.starts[c], self.starts[c + 1])
-        return {name: self.arrays[name][span] for name in self._PER_KEY}
-
-    def frames(self, c: int) -> np.ndarray:
-        return self.arrays["co"][self.starts[c]:self.starts[c + 1], 0]
-
-    def nonfinite(self) -> np.ndarray:
-        """(C,) bool: curves with a NaN or inf key."""
-        finite = np.isfinite(self.arrays["co"])
-        if finite.all():
-            return np.zeros(len(self.curves), dtype=bool)
-        return np.add.reduceat((~finite).any(axis=1).astype(np.intp), self.starts[:-1]) > 0
-
-    def sample(self, which, frames) -> np.ndarray:
-        """(len(which), M) values of curves `which` (indices) at frames: natively (rotkit.fcurves_sample) when
-        it evaluates them all, else through sampling.sample_curves (Blender's FCurve.evaluate for the rest)."""
-        which = list(which)
-        if self._native is None:  # once per curve (no modifiers, CONSTANT/LINEAR/BEZIER keys)
-            self._native = np.array([key_io.fcurve_native_ok(fc, self.arrays["interpolation"][a:b])
-                                     for fc, a, b in zip(self.curves, self.starts[:-1], self.starts[1:], strict=True)],
-                                    dtype=bool)
-        if which == list(range(which[0], which[0] + len(which))):  # contiguous: views
-            span = slice(self.starts[which[0]], self.starts[which[-1] + 1])
-            sub = {k: v[span] for k, v in self.arrays.items() if k in self._PER_KEY}
-            sub.update({k: self.arrays[k][which[0]:which[-1] + 1] for k in ("key_counts", "extrapolation")})
-        else:
-            take = np.concatenate([np.arange(self.starts[c], self.starts[c + 1]) for c in which])
-            sub = {k: (v[take] if k in self._PER_KEY else v[which]) for k, v in self.arrays.items()}
-        if self._native[which].all():
-            frames = np.asarray(frames, dtype=np.float64)
-            counts = sub["key_counts"]
-            if len(frames) and np.all(counts == len(frames)):
-                x = sub["co"][:, 0].reshape(len(which), len(frames))
-                if np.array_equal(x, np.broadcast_to(frames, x.shape)):
-                    # Every curve keyed on exactly these frames (mocap): a curve's value at a key is that key's.
-                    return sub["co"][:, 1].reshape(len(which), len(frames)).copy()
-            return rotkit.fcurves_sample(frames=frames, **sub)
-        return sampling.sample_curves([self.curves[c] for c in which], frames, sub)
-
-
-def _angles(held, rows, values) -> np.ndarray:
-    """(m, 3) rotation_euler: `values` (len(rows), m) on the animated channels `rows`, `held` elsewhere."""
-    out = np.repeat(np.asarray(held, dtype=np.float64)[None, :], values.shape[1], axis=0)
-    out[:, rows] = values.T
-    return out
-
-
 @dataclass
 class _Prepared:
     target: Target
     order: str
     rows: list  # the animated channels (indices 0..2)
-    ids: list  # their curves' indices in the _Keys
+    ids: list  # their curves' indices in the batch.CurveKeys
     held: np.ndarray  # (3,) the owner's current rotation_euler
     frames: np.ndarray = None
 
@@ -186,7 +114,7 @@ def _plan_all(targets, per_frame: int):
         owner = t.owner
         if owner.rotation_mode not in EULER_ORDERS:
             continue
-        index = _curve_index(t.ob, indices)
+        index = batch.curve_index(t.ob, indices)
         curves = _curves(t, index)
         animated = _animated(curves)
         if not animated:
@@ -201,7 +129,7 @@ def _plan_all(targets, per_frame: int):
                                       np.array(owner.rotation_euler, dtype=np.float64))))
     if not prepared:
         return out
-    keys = _Keys(flat)  # read once: planned and sampled from
+    keys = batch.CurveKeys(flat)  # read once: planned and sampled from
     bad = keys.nonfinite()
     groups = {}  # (order, frames) -> [(n, _Prepared)]: sampled, filtered and mapped together
     for n, p in prepared:
@@ -231,7 +159,7 @@ def _plan_group(order, members, keys, per_frame, out):
     values = keys.sample([c for _, p in members for c in p.ids], frames)
     source, row = np.empty((len(members), len(frames), 3)), 0
     for m, (_, p) in enumerate(members):
-        source[m] = _angles(p.held, p.rows, values[row:row + len(p.ids)])
+        source[m] = batch.angles(p.held, p.rows, values[row:row + len(p.ids)])
         row += len(p.ids)
     filtered, flips, alternate = rotkit.euler_filter(source, order)
     alternate = alternate.astype(bool)
@@ -250,7 +178,7 @@ def _plan_group(order, members, keys, per_frame, out):
             out[n] = err
 
 
-def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, maps, per_frame) -> FilterPlan:
+def _plan_one(p: _Prepared, keys: batch.CurveKeys, source, filtered, flips, maps, per_frame) -> FilterPlan:
     """One target's plan from its filtered samples; maps: (a, b) (core.channel_maps), the channels they
     leave (3,) and the intervals where they change (n - 1,), or None when the filter changes no angle."""
     t, frames = p.target, p.frames
@@ -274,7 +202,7 @@ def _plan_one(p: _Prepared, keys: _Keys, source, filtered, flips, maps, per_fram
         # Between frames, where the curves may differ from their source's image (core.changed_intervals).
         between = core.subframes(frames, per_frame, skip, core.changed_intervals(frames, [cp for _, cp in channels]))
         if len(between):
-            between_source = _angles(p.held, p.rows, keys.sample(p.ids, between))
+            between_source = batch.angles(p.held, p.rows, keys.sample(p.ids, between))
     return FilterPlan(t, p.order, frames, source, filtered, flips, channels, between, between_source, len(skip))
 
 
@@ -288,11 +216,11 @@ def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
 
 
 def _write(p: FilterPlan, indices=None) -> int:
-    """Write the plan's channels; returns the F-curves created (indices: a cache for _curve_index)."""
+    """Write the plan's channels; returns the F-curves created (indices: a cache for batch.curve_index)."""
     t = p.target
     path = channel_path(t.path, "rotation_euler")
     created = 0
-    index = _curve_index(t.ob, {} if indices is None else indices)  # each channel looked up once: still valid
+    index = batch.curve_index(t.ob, {} if indices is None else indices)  # each channel looked up once: still valid
     for i, cp in p.channels:
         fc = index.get((path, i))
         if fc is None:
@@ -308,11 +236,11 @@ def _measure_all(plans) -> list:
     back in one pass and sampled, the plans sharing frames and order compared in one native call."""
     flat, members, indices = [], [], {}  # a new index: the writes may have made curves
     for p in plans:
-        animated = _animated(_curves(p.target, _curve_index(p.target.ob, indices)))
+        animated = _animated(_curves(p.target, batch.curve_index(p.target.ob, indices)))
         ids = list(range(len(flat), len(flat) + len(animated)))
         flat.extend(fc for _, fc in animated)
         members.append(([i for i, _ in animated], ids, np.array(p.target.owner.rotation_euler, dtype=np.float64)))
-    keys = _Keys(flat)
+    keys = batch.CurveKeys(flat)
     out = [None] * len(plans)
     groups = {}
     for n, p in enumerate(plans):
@@ -324,7 +252,7 @@ def _measure_all(plans) -> list:
         for m, n in enumerate(ns):
             rows, ids, held = members[n]
             before[m] = plans[n].source
-            after[m] = _angles(held, rows, values[row:row + len(ids)])
+            after[m] = batch.angles(held, rows, values[row:row + len(ids)])
             row += len(ids)
         angles = _rotation_angles(before, after, order)
         worst_i = np.argmax(angles, axis=1)
@@ -334,7 +262,7 @@ def _measure_all(plans) -> list:
             p, (rows, ids, held) = plans[n], members[n]
             if len(p.between):
                 source.append(p.between_source)
-                result.append(_angles(held, rows, keys.sample(ids, p.between)))
+                result.append(batch.angles(held, rows, keys.sample(ids, p.between)))
                 spans[n] = (start, start + len(p.between))
                 start += len(p.between)
         between = _rotation_angles(np.concatenate(source), np.concatenate(result), order) if source else None
@@ -349,8 +277,16 @@ def _measure_all(plans) -> list:
 
 
 def _rotation_angles(before, after, order: str) -> np.ndarray:
-    """The angle (radians) between the rotations of two (..., 3) Euler angle arrays, element by element."""
-    return rotkit.quat_angle(rotkit.quat_from_euler(before, order), rotkit.quat_from_euler(after, order))
+    """The angle (radians) between the rotations of two (..., 3) Euler angle arrays, element by element:
+    0 where the angles are the same (the same rotation: exactly what quat_angle gives there), measured
+    (rotkit.quat_angle of their quaternions) elsewhere."""
+    before, after = np.asarray(before, dtype=np.float64), np.asarray(after, dtype=np.float64)
+    out = np.zeros(before.shape[:-1])
+    differ = np.any(before != after, axis=-1)
+    if differ.any():
+        out[differ] = rotkit.quat_angle(rotkit.quat_from_euler(before[differ], order),
+                                        rotkit.quat_from_euler(after[differ], order))
+    return out
 
 
 def _result(p: FilterPlan, created: int, measured) -> FilterResult:
