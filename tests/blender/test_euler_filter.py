@@ -193,6 +193,50 @@ def test_gimbal_pass_keyed_every_frame(scene):
     assert all(len(fc.keyframe_points) == 200 for fc in fcurves(ob))  # shared keys: none added
 
 
+def test_many_targets_in_one_call_each_keeps_its_own_motion(scene):
+    """Targets are planned together (those keyed on the same frames in the same order sampled and filtered in
+    one native call): several of each kind at once, each checked on its own against Blender's evaluation."""
+    frames = np.arange(0, 121)
+    obs = []
+    kinds = (("MocapA", "XYZ", "gimbal", "LINEAR"), ("MocapB", "XYZ", "other", "LINEAR"),
+             ("MocapC", "ZXY", "other", "BEZIER"), ("MocapD", "XYZ", "gimbal", "BEZIER"))
+    for name, order, kind, interpolation in kinds:
+        ob = empty(scene, name, order)
+        naive = np.array([naive_euler(motion_quat(f + 7 * len(obs), kind), order) for f in frames])
+        for i in range(3):
+            key_channel(ob, "rotation_euler", i, frames, naive[:, i], interpolation)
+        obs.append(ob)
+    obs.append(uneven_object(scene, "Uneven"))  # keyed on other frames: planned apart
+    between = [f + s for f in frames[:-1] for s in (0.25, 0.5, 0.75)]
+    before = {ob.name: (rotations(ob, scene, frames), rotations(ob, scene, between)) for ob in obs}
+    source = {ob.name: euler_values(ob, scene, frames) for ob in obs}
+    assert all(flips_left(source[ob.name], ob.rotation_mode) for ob in obs)
+
+    # One bad target among them (a NaN key, keyed like the others): named, and nothing changes anywhere.
+    bad = empty(scene, "Broken", "XYZ")
+    for i in range(3):
+        key_channel(bad, "rotation_euler", i, frames, [0.1 * i] * len(frames))
+    fcurves(bad)[1].keyframe_points[40].co[1] = float("nan")
+    result, text = run_ours(*obs, bad)
+    assert "CANCELLED" in result or result == {"ERROR"}
+    assert "Broken" in text and "NaN" in text and "MocapA" not in text
+    for ob in obs:
+        assert np.array_equal(euler_values(ob, scene, frames), source[ob.name]), ob.name
+
+    result, text = run_ours(*obs)
+    assert result == {"FINISHED"}, text
+    for ob in obs:
+        after = euler_values(ob, scene, frames)
+        assert flips_left(after, ob.rotation_mode) == [], ob.name
+        assert worst(rotations(ob, scene, frames), before[ob.name][0]) < 1e-4, ob.name
+        # Between frames, except in the intervals where the source itself jumps (a flip or a wrap).
+        jumps = set(flips_left(source[ob.name], ob.rotation_mode)) | set(
+            (frames[1:][np.abs(np.diff(source[ob.name], axis=0)).max(axis=1) > 1]).tolist())
+        keep = [k for k, t in enumerate(between) if math.floor(t) + 1 not in jumps]
+        now = rotations(ob, scene, [between[k] for k in keep])
+        assert worst(now, [before[ob.name][1][k] for k in keep]) < 1e-4, ob.name
+
+
 @pytest.mark.parametrize("order", ORDERS)
 def test_multi_turn_spin_about_each_axis_in_every_order(scene, order):
     frames = np.arange(0, 181)
