@@ -237,6 +237,33 @@ def test_many_targets_in_one_call_each_keeps_its_own_motion(scene):
         assert worst(now, [before[ob.name][1][k] for k in keep]) < 1e-4, ob.name
 
 
+def test_the_scene_shows_the_filtered_curves_at_once(scene):
+    """Keys moved in place (linear keys on every frame: no handle recalculation needed) still reach the
+    evaluated scene at the current frame, with no frame change: what the depsgraph evaluates agrees with
+    FCurve.evaluate of the new curves."""
+    frames = np.arange(0, 121)
+    obs = []
+    for name in ("TagA", "TagB"):
+        ob = empty(scene, name, "XYZ")
+        naive = np.array([naive_euler(motion_quat(f + 30 * len(obs)), "XYZ") for f in frames])
+        for i in range(3):
+            key_channel(ob, "rotation_euler", i, frames, naive[:, i])
+        obs.append(ob)
+    scene.frame_set(100)
+    shown = {ob.name: np.array(ob.rotation_euler) for ob in obs}
+    result, text = run_ours(*obs)
+    assert result == {"FINISHED"}, text
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    moved = 0
+    for ob in obs:
+        curves = sorted(fcurves(ob), key=lambda c: c.array_index)
+        now = np.array([fc.evaluate(100) for fc in curves])
+        moved += int(np.abs(now - shown[ob.name]).max() > 1e-3)
+        assert np.abs(np.array(ob.evaluated_get(depsgraph).rotation_euler) - now).max() < 1e-6, ob.name
+    assert moved  # the filter did change the angles at this frame: the check can see a stale scene
+
+
 @pytest.mark.parametrize("order", ORDERS)
 def test_multi_turn_spin_about_each_axis_in_every_order(scene, order):
     frames = np.arange(0, 181)

@@ -215,8 +215,10 @@ def plan(target: Target, per_frame: int = 8) -> FilterPlan | None:
     return p
 
 
-def _write(p: FilterPlan, indices=None) -> int:
-    """Write the plan's channels; returns the F-curves created (indices: a cache for batch.curve_index)."""
+def _write(p: FilterPlan, indices=None, pending=None) -> int:
+    """Write the plan's channels; returns the F-curves created (indices: a cache for batch.curve_index).
+    pending: {action: (updated, a curve)}: all-linear curves are written without FCurve.update
+    (euler_keys.write_channel); _tag updates one curve of each action none of whose curves was updated."""
     t = p.target
     path = channel_path(t.path, "rotation_euler")
     created = 0
@@ -227,8 +229,18 @@ def _write(p: FilterPlan, indices=None) -> int:
             fc = action_api.ensure_fcurve(t.ob, path, i, group=group_name(t.path, t.owner.name))
             fc.extrapolation = "CONSTANT"
             created += 1
-        euler_keys.write_channel(fc, cp)
+        updated = euler_keys.write_channel(fc, cp, linear_update=pending is None)
+        if pending is not None:
+            key = fc.id_data.as_pointer()
+            pending[key] = (updated or pending.get(key, (False, None))[0], fc)
     return created
+
+
+def _tag(pending: dict) -> None:
+    """The evaluation tag of each written action (what FCurve.update gives it) where no curve had it yet."""
+    for updated, fc in pending.values():
+        if not updated:
+            fc.update()
 
 
 def _measure_all(plans) -> list:
@@ -329,7 +341,8 @@ def filter_targets(targets, per_frame: int = 8):
             plans.append(p)
     if errors:
         return [], [], skipped, errors
-    indices = {}
-    created = [_write(p, indices) for p in plans]
+    indices, pending = {}, {}
+    created = [_write(p, indices, pending) for p in plans]
+    _tag(pending)
     measured = _measure_all(plans) if plans else []
     return [_result(p, c, m) for p, c, m in zip(plans, created, measured, strict=True)], unchanged, skipped, []
