@@ -11,6 +11,9 @@ Euler flips at gimbal passes), three copies of it. Timed on the same curves:
            (matrix_basis), its compatible Euler set (mathutils to_euler(order, previous)) keyed where
            the channels differ from it (keyframe_insert). Per frame, so timed on the first
            --peer-frames frames and scaled linearly to F.
+Times are wall clock (the ratio ours/blender the target is stated in) and, beside it, the CPU time of this
+process (time.process_time) over the same calls: on a shared, loaded machine the wall ratio of two short
+calls swings with the other work, the CPU ratio much less (native calls may use a second thread: counted too).
 Also counted on each result: flips left (frames whose angles have a nearer set of the same rotation)
 and the largest angle between the source and the result rotation at every frame.
 Writes out/bench/euler_filter.json and prints a table with the ratios.
@@ -123,12 +126,12 @@ def blender_filter(rig):
     for fc in action_api.fcurves(rig):
         fc.select = True
     region = next(r for r in area.regions if r.type == "WINDOW")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     with bpy.context.temp_override(window=win, area=area, region=region):
         bpy.ops.graph.euler_filter()
-    dt = time.perf_counter() - t0
+    dt, cpu = time.perf_counter() - t0, time.process_time() - c0
     area.type = old
-    return dt
+    return dt, cpu
 
 
 def frame_loop(rig, frames):
@@ -157,7 +160,7 @@ def run_size(bones, frames, peer_frames, per_frame):
 
     bpy.ops.object.mode_set(mode="OBJECT")
     select_rig(rigs["Ours"])
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if PROFILE:
         import cProfile
         import pstats
@@ -167,17 +170,17 @@ def run_size(bones, frames, peer_frames, per_frame):
         pstats.Stats(prof).sort_stats("cumulative").print_stats(25)
     else:
         r = bpy.ops.anim.rotkit_euler_filter(per_frame=per_frame)
-    row["ours_s"] = time.perf_counter() - t0
+    row["ours_s"], row["ours_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
     assert r == {"FINISHED"}, r
     bpy.ops.object.mode_set(mode="OBJECT")
 
     select_rig(rigs["Blender"])
-    row["blender_s"] = blender_filter(rigs["Blender"])
+    row["blender_s"], row["blender_cpu_s"] = blender_filter(rigs["Blender"])
     bpy.ops.object.mode_set(mode="OBJECT")
 
     # The peer on the first peer_frames frames of its own copy (Blender's filter on all of it first).
     select_rig(rigs["Peer"])
-    peer_filter = blender_filter(rigs["Peer"])
+    peer_filter = blender_filter(rigs["Peer"])[0]
     bpy.ops.object.mode_set(mode="OBJECT")
     n = min(frames, peer_frames)
     loop = frame_loop(rigs["Peer"], n)
@@ -190,6 +193,7 @@ def run_size(bones, frames, peer_frames, per_frame):
         row[f"{k.lower()}_motion_change_deg"] = motion_change(source, result)
     row["peer_over_ours"] = row["peer_s"] / row["ours_s"]
     row["ours_over_blender"] = row["ours_s"] / row["blender_s"]
+    row["ours_over_blender_cpu"] = row["ours_cpu_s"] / row["blender_cpu_s"]
     return row
 
 
@@ -209,13 +213,13 @@ def main():
     path.write_text(json.dumps(out, indent=1))
     head = (f"{'bones':>5} {'frames':>6} {'ours s':>8} {'blender s':>9} {'peer s':>8} {'peer/ours':>9} "
             f"{'ours/blender':>12} {'flips src':>9} {'left ours':>9} {'left bl.':>8} {'moved ours':>10} "
-            f"{'moved bl.':>9}")
+            f"{'moved bl.':>9} {'cpu o/b':>7}")
     print(head)
     for r in rows:
         print(f"{r['bones']:>5} {r['frames']:>6} {r['ours_s']:>8.3f} {r['blender_s']:>9.3f} {r['peer_s']:>8.2f} "
               f"{r['peer_over_ours']:>9.1f} {r['ours_over_blender']:>12.2f} {r['flips_in_source']:>9} "
               f"{r['ours_flips_left']:>9} {r['blender_flips_left']:>8} {r['ours_motion_change_deg']:>10.2g} "
-              f"{r['blender_motion_change_deg']:>9.2g}")
+              f"{r['blender_motion_change_deg']:>9.2g} {r['ours_over_blender_cpu']:>7.2f}")
     print(f"wrote {path}")
     sys.stdout.flush()
     import os
