@@ -7,40 +7,25 @@ from . import keys as key_io
 _AUTOMATIC = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
 
 
-def write_channel(fc, plan) -> None:
+def write_channel(fc, plan, linear_update: bool = True) -> bool:
     """Write a ChannelPlan into fc (its old keys first, in order, with the new ones among them): values and
     handles as planned; the handles of plan.frozen keys are made FREE where Blender would recompute them
-    (AUTO, AUTO_CLAMPED, VECTOR), so they stay where the plan put them."""
+    (AUTO, AUTO_CLAMPED, VECTOR), so they stay where the plan put them. Returns whether fc was updated
+    (FCurve.update: handles recalculated, its action tagged for evaluation). linear_update=False: keys moved
+    in place on a curve whose keys are all LINEAR are left without that update (as keys.write_keys does:
+    handles do not matter there); the caller then updates one curve of the action, for its tag."""
     new = plan.keys
     kept = ~plan.new
     n_old = len(fc.keyframe_points)
     if int(kept.sum()) != n_old:
         raise ValueError(f"{fc.data_path}[{fc.array_index}]: its keys changed since they were read")
     if n_old and not plan.new.any():
-        # The same keys: points moved in place, FREE handles only where frozen (few keys, through RNA).
-        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
-        kp = fc.keyframe_points
-        frozen = np.flatnonzero(plan.frozen)
-        if len(frozen) > 4:  # more than a few: the handle types in bulk
-            for side in ("handle_left_type", "handle_right_type"):
-                types = np.empty(n_old, dtype=np.int32)
-                kp.foreach_get(side, types)
-                hit = plan.frozen & np.isin(types, [key_io.handle_type_value(t) for t in _AUTOMATIC])
-                if hit.any():
-                    types[hit] = key_io.handle_type_value("FREE")
-                    kp.foreach_set(side, types)
-            key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"])
+        # The same keys: points moved in place, automatic handles made FREE where frozen, in one pass.
+        key_io.set_key_points(fc, new["co"], new["handle_left"], new["handle_right"], free=plan.frozen)
+        if linear_update or not np.all(new["interpolation"] == key_io.INTERPOLATION_LINEAR):
             fc.update()
-            return
-        for i in frozen:
-            k = kp[int(i)]
-            if k.handle_left_type in _AUTOMATIC:
-                k.handle_left_type = "FREE"
-            if k.handle_right_type in _AUTOMATIC:
-                k.handle_right_type = "FREE"
-            k.handle_left, k.handle_right = new["handle_left"][i], new["handle_right"][i]
-        fc.update()
-        return
+            return True
+        return False
     free = key_io.handle_type_value("FREE")
     automatic = [key_io.handle_type_value(t) for t in _AUTOMATIC]
     n = len(new["co"])
@@ -58,3 +43,4 @@ def write_channel(fc, plan) -> None:
         easing[kept] = old["easing"]
     out["easing"] = easing
     key_io.write_keys(fc, out)
+    return True

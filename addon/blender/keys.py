@@ -53,23 +53,25 @@ def _probe_keys(n: int):
 
 def _matches_rna(kp, view) -> bool:
     """The view agrees with RNA on the probed keys (all of co, both handles, interpolation)."""
+    vec, ipo = view["vec"], view["ipo"]
     for i in _probe_keys(len(view)):
         k = kp[i]
-        raw = view[i]
-        for row, attr in ((0, k.handle_left), (1, k.co), (2, k.handle_right)):
-            if raw["vec"][row][0] != np.float32(attr[0]) or raw["vec"][row][1] != np.float32(attr[1]):
-                return False
-        if int(raw["ipo"]) != _interpolation_value(k.interpolation):
+        # RNA gives the stored float32 values as Python floats: they compare exactly.
+        if vec[i, :, :2].tolist() != [list(k.handle_left), list(k.co), list(k.handle_right)]:
+            return False
+        if int(ipo[i]) != _interpolation_value(k.interpolation):
             return False
     return True
 
 
-def _read_raw(fc, n: int, out: dict, span: slice):
+def _read_raw(fc, n: int, out: dict, span: slice, verify: bool = True):
     """Keys from memory into out[...][span] (co, interpolation, and handles where they matter,
-    see _uses_handles); None if the memory layout does not check out, else whether handles were read."""
+    see _uses_handles); None if the memory layout does not check out, else whether handles were read.
+    verify: compare the first and last key with RNA (the layout, a property of the Blender build, already
+    checked out on another curve of the same read when False; the keys' addresses are checked always)."""
     kp = fc.keyframe_points
     view = _bezt_view(kp, n)
-    if view is None or not _matches_rna(kp, view):
+    if view is None or (verify and not _matches_rna(kp, view)):
         return None
     vec = view["vec"]
     interp = out["interpolation"][span]
@@ -93,7 +95,7 @@ def _handle_arrays(out: dict):
 def _uses_handles(fc, interp) -> bool:
     """Handles matter for Bezier segments, and for linear extrapolation past an end key
     that is not LINEAR/CONSTANT."""
-    return bool(np.any(interp[:-1] == INTERPOLATION_BEZIER)) or (
+    return bool((interp[:-1] == INTERPOLATION_BEZIER).any()) or (
         fc.extrapolation == "LINEAR" and interp[-1] > INTERPOLATION_LINEAR)
 
 
@@ -109,11 +111,12 @@ def fcurve_key_arrays(fcurves):
     total = int(counts.sum())
     out = {"co": np.empty((total, 2), dtype=np.float64), "interpolation": np.empty(total, dtype=np.int32)}
     plain = []  # spans whose handles are their keys
-    start = 0
+    start, verified = 0, False
     for fc, n in zip(fcurves, counts.tolist(), strict=True):
         span = slice(start, start + n)
         start += n
-        used = _read_raw(fc, n, out, span)
+        used = _read_raw(fc, n, out, span, verify=not verified)
+        verified = verified or used is not None
         if used is None:  # through RNA
             kp = fc.keyframe_points
             interp = out["interpolation"][span]
@@ -149,7 +152,7 @@ def fcurve_native_ok(fc, interpolation=None) -> bool:
     if interpolation is None:
         interpolation = np.empty(len(fc.keyframe_points), dtype=np.int32)
         fc.keyframe_points.foreach_get("interpolation", interpolation)
-    return bool(np.all(interpolation[:-1] <= INTERPOLATION_BEZIER))
+    return bool((np.asarray(interpolation[:-1]) <= INTERPOLATION_BEZIER).all())
 
 
 _KEY_ATTRS = (("co", 2, np.float32), ("handle_left", 2, np.float32), ("handle_right", 2, np.float32),
@@ -192,9 +195,11 @@ def write_keys(fc, keys: dict) -> None:
         fc.update()
 
 
-def handle_type_value(name: str) -> int:
+def handle_type_value(name: str, _values={}) -> int:  # noqa: B006 (a cache: the enum is fixed per Blender)
     """Keyframe handle type name -> the integer foreach_set expects."""
-    return bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items[name].value
+    if name not in _values:
+        _values[name] = bpy.types.Keyframe.bl_rna.properties["handle_left_type"].enum_items[name].value
+    return _values[name]
 
 
 def linear_keys(frames: np.ndarray, values: np.ndarray) -> dict:
@@ -345,22 +350,44 @@ def all_constant(fc) -> bool:
     return n > 0 and bool(np.all(interp == INTERPOLATION_CONSTANT))
 
 
-def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray) -> None:
+_AUTOMATIC_HANDLES = ("AUTO", "AUTO_CLAMPED", "VECTOR")  # handle types Blender recomputes from the neighbours
+
+
+def _automatic(types: np.ndarray, _table=[]) -> np.ndarray:  # noqa: B006 (a cache: the enum is fixed)
+    """Which of the handle types (their integer values, 0-255) are _AUTOMATIC_HANDLES."""
+    if not _table:
+        _table.append(np.isin(np.arange(256), [handle_type_value(t) for t in _AUTOMATIC_HANDLES]))
+    return _table[0][types]
+
+
+def set_key_points(fc, co: np.ndarray, handle_left: np.ndarray, handle_right: np.ndarray, free=None) -> None:
     """Move fc's existing keys and handles to co, handle_left, handle_right ((K, 2) as (frame, value), K
     the number of keys, frames still ascending), in bulk: in memory where the layout checks out, else
-    through foreach_set. Nothing else (interpolation, handle types) changes; no handle recalculation."""
+    through foreach_set. free: (K,) bool or None: those keys' automatic handles (AUTO, AUTO_CLAMPED,
+    VECTOR) become FREE, so a handle recalculation keeps them where they are put. Nothing else
+    (interpolation, other handle types) changes; no handle recalculation."""
     kp = fc.keyframe_points
     n = len(kp)
     if len(co) != n:
         raise ValueError(f"{fc.data_path}[{fc.array_index}]: {len(co)} key points for {n} keys")
+    free = None if free is None or not np.any(free) else np.asarray(free, dtype=bool)
     view = _bezt_view(kp, n)
     if view is not None and _matches_rna(kp, view):
         vec = view["vec"]
-        vec[:, 0, :2] = handle_left
-        vec[:, 1, :2] = co
-        vec[:, 2, :2] = handle_right
-        if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1])))
-               for i in _probe_keys(n)):  # ... and RNA sees what was written
-            return
+        vec[:, 0, :2], vec[:, 1, :2], vec[:, 2, :2] = handle_left, co, handle_right
+        types = view.view(_BEZT_HANDLES) if free is not None else None
+        hit = np.flatnonzero(free) if free is not None else ()  # usually few keys: only those touched
+        for side in ("h1", "h2") if free is not None else ():
+            field = types[side]
+            field[hit[_automatic(field[hit])]] = handle_type_value("FREE")
+        if all(tuple(kp[i].co) == (float(np.float32(co[i, 0])), float(np.float32(co[i, 1]))) and
+               (types is None or (handle_type_value(kp[i].handle_left_type), handle_type_value(
+                   kp[i].handle_right_type)) == (types["h1"][i], types["h2"][i])) for i in _probe_keys(n)):
+            return  # ... and RNA sees what was written
+    for side in ("handle_left_type", "handle_right_type") if free is not None else ():
+        types = np.empty(n, dtype=np.int32)
+        kp.foreach_get(side, types)
+        types[free & _automatic(types)] = handle_type_value("FREE")
+        kp.foreach_set(side, types)
     for name, values in (("co", co), ("handle_left", handle_left), ("handle_right", handle_right)):
         kp.foreach_set(name, np.ascontiguousarray(values, dtype=np.float32).ravel())

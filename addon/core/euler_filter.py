@@ -50,15 +50,20 @@ def middle_axis(order: str) -> int:
 
 
 def channel_maps(angles, filtered, alternate, order: str):
-    """(a, b), each (n, 3): filtered = a * angles + b per frame and channel, with a = -1 on the middle
-    channel where `alternate`, else 1, and b pi (other set, any channel) plus whole turns, rounded to
-    exactly those values so equal corrections compare equal."""
+    """(a, b), each (..., n, 3): filtered = a * angles + b per frame and channel, with a = -1 on the middle
+    channel where `alternate` (..., n), else 1, and b pi (other set, any channel) plus whole turns, rounded
+    to exactly those values so equal corrections compare equal."""
     angles = np.asarray(angles, dtype=np.float64)
+    filtered = np.asarray(filtered, dtype=np.float64)
     alternate = np.asarray(alternate, dtype=bool)  # rotkit gives uint8: never index with it as integers
+    j = middle_axis(order)
     a = np.ones_like(angles)
-    a[alternate, middle_axis(order)] = -1.0
-    base = np.where(alternate[:, None], np.pi, 0.0)
-    turns = np.round((np.asarray(filtered) - a * angles - base) / _TWO_PI)
+    a[..., j] = np.where(alternate, -1.0, 1.0)
+    base = np.where(alternate, np.pi, 0.0)[..., None]
+    d = filtered - angles  # filtered - a * angles, exactly: a is +-1
+    d[..., j] = np.where(alternate, filtered[..., j] + angles[..., j], d[..., j])
+    d -= base
+    turns = np.round(d / _TWO_PI)
     return a, base + _TWO_PI * turns
 
 
@@ -160,11 +165,28 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
     the channel among them); a, b (n,): the channel's map per sample (channel_maps)."""
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     frames = np.asarray(frames, dtype=np.float64)
-    change = np.flatnonzero((a[1:] != a[:-1]) | (b[1:] != b[:-1]))
+    step = (a[1:] != a[:-1]) | (b[1:] != b[:-1])
     identity = bool(np.all(a == 1.0) and not np.any(b))
     if identity:
         return None
     created = keys is None or len(keys["co"]) == 0
+    if not created and len(keys["co"]) == len(frames) and np.array_equal(keys["co"][:, 0], frames):
+        # A key on every sample (mocap): none to add, each key's map is its sample's, and the keys whose
+        # handles stay are those next to a map change (the general case below, shortened).
+        out = {"co": np.array(keys["co"], dtype=np.float64),
+               "interpolation": np.array(keys["interpolation"], dtype=np.int32)}
+        out["co"][:, 1] = a * out["co"][:, 1] + b
+        for name in ("handle_left", "handle_right"):
+            if keys[name] is keys["co"]:  # handles read as the keys themselves (they do not matter)
+                out[name] = out["co"].copy()
+            else:
+                out[name] = np.array(keys[name], dtype=np.float64)
+                out[name][:, 1] = a * out[name][:, 1] + b
+        frozen = np.zeros(len(frames), dtype=bool)
+        frozen[1:] |= step
+        frozen[:-1] |= step
+        return ChannelPlan(out, frozen, np.zeros(len(frames), dtype=bool), 0, False)
+    change = np.flatnonzero(step)
     if created:
         keys = {"co": np.empty((0, 2)), "handle_left": np.empty((0, 2)), "handle_right": np.empty((0, 2)),
                 "interpolation": np.empty(0, dtype=np.int32)}
@@ -191,10 +213,13 @@ def plan_channel(keys: dict | None, value: float, frames, a, b, label: str) -> C
         _insert(work, float(t), label)
     # Each key's map: that of its sample.
     x = work["co"][:, 0]
-    idx = np.clip(np.searchsorted(frames, x - 1e-4), 0, len(frames) - 1)
-    if np.any(np.abs(frames[idx] - x) > 1e-4):
-        raise EulerFilterError(f"{label}: a key is not among the sampled frames")  # a bug, not the user's
-    ka, kb = a[idx], b[idx]
+    if len(x) == len(frames) and np.array_equal(x, frames):
+        ka, kb = a, b  # a key on every sample (mocap)
+    else:
+        idx = np.clip(np.searchsorted(frames, x - 1e-4), 0, len(frames) - 1)
+        if np.any(np.abs(frames[idx] - x) > 1e-4):
+            raise EulerFilterError(f"{label}: a key is not among the sampled frames")  # a bug, not the user's
+        ka, kb = a[idx], b[idx]
     for name in ("co", "handle_left", "handle_right"):
         work[name][:, 1] = ka * work[name][:, 1] + kb
     # Handles that must stay where they are: new and split keys, and keys next to a key with another map
@@ -223,16 +248,18 @@ def changed_intervals(frames, plans) -> np.ndarray:
     made), up to the neighbouring keys. Elsewhere each curve is its source's exact affine image (the same
     map on a segment's two keys and handles) up to float32 rounding of the stored values."""
     frames = np.asarray(frames, dtype=np.float64)
-    mark = np.zeros(len(frames) + 1, dtype=np.int64)
+    starts, ends = [], []
     for p in plans:
         x = p.keys["co"][:, 0]
         i = np.flatnonzero(p.frozen | p.new)
         if not len(i):
             continue
-        lo = x[np.maximum(i - 1, 0)]
-        hi = x[np.minimum(i + 1, len(x) - 1)]
-        np.add.at(mark, np.searchsorted(frames, lo - 1e-4), 1)
-        np.add.at(mark, np.searchsorted(frames, hi - 1e-4), -1)
+        starts.append(np.searchsorted(frames, x[np.maximum(i - 1, 0)] - 1e-4))
+        ends.append(np.searchsorted(frames, x[np.minimum(i + 1, len(x) - 1)] - 1e-4))
+    if not starts:
+        return np.zeros(max(len(frames) - 1, 0), dtype=bool)
+    size = len(frames) + 1
+    mark = np.bincount(np.concatenate(starts), minlength=size) - np.bincount(np.concatenate(ends), minlength=size)
     inside = np.cumsum(mark)[: len(frames) - 1] > 0  # interval s starts inside a marked span
     return inside
 
