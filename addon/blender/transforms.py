@@ -5,9 +5,6 @@ mathutils.Matrix is row-major, the same as rotkit's arrays, so nothing is
 reordered; each conversion says so on its line.
 """
 
-import math
-
-import bpy
 import numpy as np
 from mathutils import Matrix, Quaternion, Vector
 
@@ -70,34 +67,6 @@ def transform_normals(matrix: Matrix, normals: np.ndarray) -> np.ndarray:
     """Normals under a 4x4 Matrix: the inverse transpose of its linear part (unnormalized)."""
     m = matrix_to_array(matrix)[:3, :3]
     return normals @ np.linalg.inv(m) if abs(np.linalg.det(m)) > 1e-30 else normals @ m.T
-
-
-def parent_matrices(ob, frames) -> list:
-    """ob's parent world matrix @ parent inverse (mathutils.Matrix) at each frame, evaluated per frame
-    (scene.frame_set, sub-frames included); the current frame is restored."""
-    scene = bpy.context.scene
-    keep = (scene.frame_current, scene.frame_subframe)
-    mats = []
-    try:
-        for f in frames:
-            whole = math.floor(f)
-            scene.frame_set(int(whole), subframe=float(f - whole))
-            mats.append(ob.parent.matrix_world @ ob.matrix_parent_inverse)
-    finally:
-        scene.frame_set(keep[0], subframe=keep[1])
-    return mats
-
-
-def compose_decompose(mats, loc, q, scale):
-    """Per frame i, mats[i] @ LocRotScale(loc[:, i], q[i], scale[:, i]) decomposed back into
-    (loc (3, M), quats (M, 4), scale (3, M)), as Blender's Matrix.decompose does it."""
-    out_t, out_q, out_s = [], [], []
-    for i, m in enumerate(mats):
-        t, r, s = (m @ Matrix.LocRotScale(Vector(loc[:, i]), Quaternion(q[i]), Vector(scale[:, i]))).decompose()
-        out_t.append(np.array(t, dtype=np.float64))  # float32 arrays from mathutils on 5.x: widened here
-        out_q.append(np.array(r, dtype=np.float64))
-        out_s.append(np.array(s, dtype=np.float64))
-    return np.array(out_t).T, np.array(out_q), np.array(out_s).T
 
 
 def rigid_world_matrices(objects, depsgraph=None) -> np.ndarray:

@@ -142,8 +142,9 @@ def segment_params(target: Target, keys, frames, ease: bool):
     return screw.segment_params(keys, frames, eased)
 
 
-def plan(target: Target, opts: BakeOptions) -> BakePlan:
+def plan(target: Target, opts: BakeOptions, cache=None) -> BakePlan:
     """Compute the baked channels of one target; raises BakeError (or Skipped), changes nothing.
+    cache: a dict shared by the plans of one bake (world space: each parent chain evaluated once).
 
     Locked channels are neither keyed nor part of the screw: with the location locked the motion is
     a pure rotation about the pivot (the screw without translation, a slerp), with the rotation locked
@@ -175,7 +176,7 @@ def plan(target: Target, opts: BakeOptions) -> BakePlan:
     frames = screw.bake_frames(keys, opts)
     seg, u = segment_params(target, keys, frames, opts.ease)
     if opts.space == "WORLD" and target.ob.parent is not None:
-        p = world.plan_world(target, keys, frames, opts, seg, u, BakePlan)
+        p = world.plan_world(target, keys, frames, opts, seg, u, BakePlan, cache)
         p.turn_notes = turns
         return p
     # The screw between the key poses as Blender composes them (the object's deltas included) ...
@@ -218,10 +219,10 @@ def bake(targets, opts: BakeOptions, skipped=None):
     errors = action_api.shared_action_errors(targets) + action_api.played_by_nla_errors(targets)
     if errors:
         return [], errors
-    plans, passed = [], []
+    plans, passed, cache = [], [], {}
     for t in targets:
         try:
-            plans.append(plan(t, opts))
+            plans.append(plan(t, opts, cache))
         except Skipped as why:
             if skipped is None:
                 errors.append(str(why))

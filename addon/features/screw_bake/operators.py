@@ -94,6 +94,13 @@ class ROTKIT_OT_bake_screw(bpy.types.Operator):
         for p in plans:
             if p.partial:
                 partial.setdefault(p.partial, []).append(p.target.owner.name)
+        spaces = {}
+        for p in plans:
+            for n in p.notes:
+                if n.startswith("world space"):
+                    spaces.setdefault(n, []).append(p.target.owner.name)
+        for what, names in sorted(spaces.items()):
+            self.report({"INFO"}, f"{what[0].upper()}{what[1:]}: {_names(names)}")
         for what, names in sorted(partial.items()):
             self.report({"INFO"}, f"Baked {what}: {_names(names)}")
         if skipped:

@@ -1,0 +1,161 @@
+"""An object's parent matrices (parent world @ parent inverse) at many frames, from the parent
+chain's F-curves in bulk, or per frame with scene.frame_set where that cannot be exact.
+
+Bulk: each object up the chain has its transform channels (location, its rotation mode's
+rotation, scale, and the deltas) read from its action's F-curves once and evaluated at all frames
+(sampling.sample_curves: native for constant / linear / Bezier keys, FCurve.evaluate for curves
+with modifiers or easing modes); the local matrices are composed up the chain with the parent
+inverse matrices (core.parent_chain). Unanimated channels hold their current values.
+
+frame_set (why_frame_set says which): constraints, drivers on transform channels, NLA tracks,
+an action blended or weighted (influence < 1, a blend type other than Replace), a layered action
+with more than one layer or strip, parents other than plain objects (bones, vertices, a curve's
+path), rigid bodies, objects outside the view layer, and a scene with a time remapping
+(frame_map_old / frame_map_new).
+"""
+
+import math
+
+import bpy
+import numpy as np
+
+import rotkit
+
+from ..core import parent_chain, rotation_modes
+from . import action_api, sampling
+
+FORCE_FRAME_SET = False  # the benchmark's switch: measure the frame_set path alone
+
+_TRANSFORM = {"location", "rotation_euler", "rotation_quaternion", "rotation_axis_angle", "scale",
+              "delta_location", "delta_rotation_euler", "delta_rotation_quaternion", "delta_scale"}
+
+
+def _own_reason(ob, scene) -> str:
+    """Why ob's own transform cannot be evaluated from its F-curves alone, or ''."""
+    if ob.constraints:
+        return f"{ob.name} has constraints"
+    if ob.rigid_body is not None:
+        return f"{ob.name} is a rigid body"
+    if bpy.context.view_layer.objects.get(ob.name) != ob:
+        return f"{ob.name} is not in the view layer"
+    ad = ob.animation_data
+    if ad is None:
+        return ""
+    if any(d.data_path in _TRANSFORM and not d.mute for d in ad.drivers):
+        return f"{ob.name} has drivers on its transform"
+    if len(ad.nla_tracks) and ad.use_nla:
+        return f"{ob.name} has NLA tracks"
+    if ad.action is not None:
+        if ad.action_influence != 1.0 or ad.action_blend_type != "REPLACE":
+            return f"{ob.name}'s action is blended (influence or blend type)"
+        if action_api.LAYERED and (len(ad.action.layers) > 1 or any(len(ly.strips) > 1 for ly in ad.action.layers)):
+            return f"{ob.name}'s action has several layers or strips"
+    return ""
+
+
+def why_frame_set(ob) -> str:
+    """Why ob's parent matrices need frame_set ('' when the parent chain is evaluated in bulk)."""
+    if FORCE_FRAME_SET:
+        return "forced"
+    scene = bpy.context.scene
+    if scene.render.frame_map_old != scene.render.frame_map_new:
+        return "the scene remaps time (Time Stretching)"
+    child = ob
+    while child.parent is not None:
+        parent = child.parent
+        if child.parent_type != "OBJECT":
+            return f"{child.name} is parented to a {child.parent_type.lower()}"
+        if parent.type == "CURVE" and parent.data.use_path:
+            return f"{parent.name} is a path (its children follow it)"
+        why = _own_reason(parent, scene)
+        if why:
+            return why
+        child = parent
+    return ""
+
+
+def _curves(ob, path: str, size: int):
+    """(curves, rows): the F-curves Blender evaluates on ob.path's components (not muted, not in a
+    muted group, with keys or modifiers)."""
+    out, rows = [], []
+    for i in range(size):
+        fc = action_api.find_fcurve(ob, path, i)
+        if fc is None or fc.mute or (fc.group is not None and fc.group.mute):
+            continue
+        if len(fc.keyframe_points) or len(fc.modifiers):
+            out.append(fc)
+            rows.append(i)
+    return out, rows
+
+
+def _values(ob, prop: str, size: int, frames) -> np.ndarray:
+    """(size, M) ob.prop at frames: its F-curves where animated, its current value elsewhere."""
+    out = np.repeat(np.array(getattr(ob, prop), dtype=np.float64).reshape(size)[:, None], len(frames), axis=1)
+    curves, rows = _curves(ob, prop, size)
+    if curves:
+        keyed = [fc for fc in curves if len(fc.keyframe_points)]
+        if len(keyed) == len(curves):
+            out[rows] = sampling.sample_curves(curves, frames)
+        else:  # a curve of modifiers only (a Generator): Blender's own evaluation
+            for fc, r in zip(curves, rows, strict=True):
+                out[r] = [fc.evaluate(f) for f in frames]
+    return out
+
+
+def local_matrices(ob, frames) -> np.ndarray:
+    """(M, 4, 4) ob's matrix_basis at frames, from its F-curves (no frame change)."""
+    mode = ob.rotation_mode
+    loc = _values(ob, "location", 3, frames) + _values(ob, "delta_location", 3, frames)
+    prop, k = rotation_modes.rotation_path(mode)
+    rot = _values(ob, prop, k, frames)
+    if mode == "QUATERNION":
+        q = parent_chain.normalized_quats(rot.T)
+    else:
+        q = rotation_modes.quats_from_channels(rot, mode)
+    dprop = rotation_modes.delta_rotation_prop(mode)
+    if dprop is not None:
+        dq = rotation_modes.delta_quat(mode, _values(ob, dprop, 4 if dprop.endswith("quaternion") else 3, frames).T)
+        q = rotkit.quat_mul(dq, q)
+    scale = _values(ob, "scale", 3, frames) * _values(ob, "delta_scale", 3, frames)
+    return parent_chain.local_matrices(loc, q, scale)
+
+
+def _world_bulk(ob, frames, cache) -> np.ndarray:
+    key = ("bulk", ob.as_pointer(), frames.tobytes())
+    if key not in cache:
+        local = local_matrices(ob, frames)
+        if ob.parent is None:
+            cache[key] = local
+        else:
+            above = _world_bulk(ob.parent, frames, cache)
+            cache[key] = above @ np.array(ob.matrix_parent_inverse, dtype=np.float64) @ local
+    return cache[key]
+
+
+def _world_frame_set(ob, frames, cache) -> np.ndarray:
+    """(M, 4, 4) ob.matrix_world at frames, per frame with scene.frame_set (the current frame is restored)."""
+    key = ("frame_set", ob.as_pointer(), frames.tobytes())
+    if key not in cache:
+        scene = bpy.context.scene
+        keep = (scene.frame_current, scene.frame_subframe)
+        out = np.empty((len(frames), 4, 4))
+        try:
+            for i, f in enumerate(frames):
+                whole = math.floor(f)
+                scene.frame_set(int(whole), subframe=float(f - whole))
+                out[i] = ob.matrix_world  # row-major rows, no transpose
+        finally:
+            scene.frame_set(keep[0], subframe=keep[1])
+        cache[key] = out
+    return cache[key]
+
+
+def parent_matrices(ob, frames, cache=None) -> tuple[np.ndarray, str]:
+    """((M, 4, 4) ob.parent's world matrix @ ob.matrix_parent_inverse at frames, why frame_set was
+    used or ''). cache: a dict shared by the calls of one operation (children of one parent
+    evaluate it once); the scene must not change between those calls."""
+    frames = np.asarray(frames, dtype=np.float64)
+    cache = {} if cache is None else cache
+    why = why_frame_set(ob)
+    above = _world_frame_set(ob.parent, frames, cache) if why else _world_bulk(ob.parent, frames, cache)
+    return above @ np.array(ob.matrix_parent_inverse, dtype=np.float64), why
