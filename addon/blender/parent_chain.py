@@ -9,9 +9,9 @@ inverse matrices (core.parent_chain). Unanimated channels hold their current val
 
 frame_set (why_frame_set says which): constraints, drivers on transform channels, NLA tracks,
 an action blended or weighted (influence < 1, a blend type other than Replace), a layered action
-with more than one layer or strip, parents other than plain objects (bones, vertices, a curve's
-path), rigid bodies, objects outside the view layer, and a scene with a time remapping
-(frame_map_old / frame_map_new).
+with more than one layer or strip, transform curves in a muted group, parents other than plain
+objects (bones, vertices, a curve's path), rigid bodies, objects outside the view layer, and a
+scene with a time remapping (frame_map_old / frame_map_new).
 """
 
 import math
@@ -50,6 +50,10 @@ def _own_reason(ob, scene) -> str:
             return f"{ob.name}'s action is blended (influence or blend type)"
         if action_api.LAYERED and (len(ad.action.layers) > 1 or any(len(ly.strips) > 1 for ly in ad.action.layers)):
             return f"{ob.name}'s action has several layers or strips"
+        curves = action_api.fcurves(ob) or ()
+        if any(fc.group is not None and fc.group.mute and fc.data_path in _TRANSFORM for fc in curves):
+            # (whether a muted group stops its curves has not been the same in every Blender)
+            return f"{ob.name} has transform curves in a muted group"
     return ""
 
 
@@ -75,12 +79,12 @@ def why_frame_set(ob) -> str:
 
 
 def _curves(ob, path: str, size: int):
-    """(curves, rows): the F-curves Blender evaluates on ob.path's components (not muted, not in a
-    muted group, with keys or modifiers)."""
+    """(curves, rows): the F-curves Blender evaluates on ob.path's components (not muted, with keys
+    or modifiers)."""
     out, rows = [], []
     for i in range(size):
         fc = action_api.find_fcurve(ob, path, i)
-        if fc is None or fc.mute or (fc.group is not None and fc.group.mute):
+        if fc is None or fc.mute:
             continue
         if len(fc.keyframe_points) or len(fc.modifiers):
             out.append(fc)
