@@ -25,7 +25,7 @@ OUT = ROOT / "out" / "bench"
 sys.path.insert(0, str(ROOT / "scripts"))
 import blender_session  # noqa: E402
 
-bpy, addon = blender_session.start(OUT / "blender-user")
+bpy, addon = blender_session.start(OUT / "blender-user-world")
 import importlib  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -137,7 +137,8 @@ def main():
     keys = np.unique(np.r_[np.arange(1, args.frames, 50), args.frames]).astype(np.float64)
     t_parents = parent_reads(phased, [keys, screw.bake_frames(keys, opts)])
     t0 = time.perf_counter()
-    plans = [bake_mod.plan(t, opts) for t in tg]
+    cache = {}  # one per bake, as bake_mod.bake shares it between its targets
+    plans = [bake_mod.plan(t, opts, cache) for t in tg]
     t_plan = time.perf_counter() - t0
     t0 = time.perf_counter()
     for p in plans:

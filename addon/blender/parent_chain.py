@@ -23,6 +23,7 @@ import rotkit
 
 from ..core import parent_chain, rotation_modes
 from . import action_api, sampling
+from . import keys as key_io
 
 FORCE_FRAME_SET = False  # the benchmark's switch: measure the frame_set path alone
 
@@ -92,42 +93,66 @@ def _curves(ob, path: str, size: int):
     return out, rows
 
 
-def _values(ob, prop: str, size: int, frames) -> np.ndarray:
-    """(size, M) ob.prop at frames: its F-curves where animated, its current value elsewhere."""
-    out = np.repeat(np.array(getattr(ob, prop), dtype=np.float64).reshape(size)[:, None], len(frames), axis=1)
-    curves, rows = _curves(ob, prop, size)
-    if curves:
-        keyed = [fc for fc in curves if len(fc.keyframe_points)]
-        if len(keyed) == len(curves):
-            out[rows] = sampling.sample_curves(curves, frames)
+class _Channels:
+    """An object's transform channels read once: the current values, and the F-curves (their keys
+    read in bulk) of the animated components; evaluated at any frames without reading again."""
+
+    def __init__(self, ob):
+        mode = ob.rotation_mode
+        self.mode = mode
+        rot, k = rotation_modes.rotation_path(mode)
+        dprop = rotation_modes.delta_rotation_prop(mode)
+        props = [("location", 3), ("delta_location", 3), (rot, k), ("scale", 3), ("delta_scale", 3)]
+        if dprop is not None:
+            props.append((dprop, 4 if dprop.endswith("quaternion") else 3))
+        self.props = {}
+        for prop, size in props:
+            current = np.array(getattr(ob, prop), dtype=np.float64).reshape(size)
+            curves, rows = _curves(ob, prop, size)
+            keyed = [fc for fc in curves if len(fc.keyframe_points)]
+            arrays = key_io.fcurve_key_arrays(curves) if curves and len(keyed) == len(curves) else None
+            self.props[prop] = (current, curves, rows, arrays)
+        self.rot, self.dprop = rot, dprop
+
+    def values(self, prop: str, frames) -> np.ndarray:
+        """(size, M) the property at frames: its F-curves where animated, its current value elsewhere."""
+        current, curves, rows, arrays = self.props[prop]
+        out = np.repeat(current[:, None], len(frames), axis=1)
+        if arrays is not None:
+            out[rows] = sampling.sample_curves(curves, frames, arrays)
         else:  # a curve of modifiers only (a Generator): Blender's own evaluation
             for fc, r in zip(curves, rows, strict=True):
                 out[r] = [fc.evaluate(f) for f in frames]
-    return out
+        return out
+
+    def local_matrices(self, frames) -> np.ndarray:
+        """(M, 4, 4) the object's matrix_basis at frames."""
+        loc = self.values("location", frames) + self.values("delta_location", frames)
+        rot = self.values(self.rot, frames)
+        if self.mode == "QUATERNION":
+            q = parent_chain.normalized_quats(rot.T)
+        else:
+            q = rotation_modes.quats_from_channels(rot, self.mode)
+        if self.dprop is not None:
+            q = rotkit.quat_mul(rotation_modes.delta_quat(self.mode, self.values(self.dprop, frames).T), q)
+        scale = self.values("scale", frames) * self.values("delta_scale", frames)
+        return parent_chain.local_matrices(loc, q, scale)
 
 
-def local_matrices(ob, frames) -> np.ndarray:
-    """(M, 4, 4) ob's matrix_basis at frames, from its F-curves (no frame change)."""
-    mode = ob.rotation_mode
-    loc = _values(ob, "location", 3, frames) + _values(ob, "delta_location", 3, frames)
-    prop, k = rotation_modes.rotation_path(mode)
-    rot = _values(ob, prop, k, frames)
-    if mode == "QUATERNION":
-        q = parent_chain.normalized_quats(rot.T)
-    else:
-        q = rotation_modes.quats_from_channels(rot, mode)
-    dprop = rotation_modes.delta_rotation_prop(mode)
-    if dprop is not None:
-        dq = rotation_modes.delta_quat(mode, _values(ob, dprop, 4 if dprop.endswith("quaternion") else 3, frames).T)
-        q = rotkit.quat_mul(dq, q)
-    scale = _values(ob, "scale", 3, frames) * _values(ob, "delta_scale", 3, frames)
-    return parent_chain.local_matrices(loc, q, scale)
+def local_matrices(ob, frames, cache=None) -> np.ndarray:
+    """(M, 4, 4) ob's matrix_basis at frames, from its F-curves (no frame change); cache: as in
+    parent_matrices (the keys are read once per object)."""
+    cache = {} if cache is None else cache
+    key = ("channels", ob.as_pointer())
+    if key not in cache:
+        cache[key] = _Channels(ob)
+    return cache[key].local_matrices(np.asarray(frames, dtype=np.float64))
 
 
 def _world_bulk(ob, frames, cache) -> np.ndarray:
     key = ("bulk", ob.as_pointer(), frames.tobytes())
     if key not in cache:
-        local = local_matrices(ob, frames)
+        local = local_matrices(ob, frames, cache)
         if ob.parent is None:
             cache[key] = local
         else:

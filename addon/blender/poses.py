@@ -85,6 +85,16 @@ def sample(target: Target, frames):
     return loc, rotation_modes.quats_from_channels(rot, owner.rotation_mode), scale, rot
 
 
+def sample_rotation(target: Target, frames) -> np.ndarray:
+    """(M, 4) unit quaternions of the rotation channels alone at frames (sample's second result)."""
+    owner = target.owner
+    prop, k = rotation_modes.rotation_path(owner.rotation_mode)
+    rot = sampling.sample_property(target.ob, owner, target.path, prop, k, frames)
+    if not np.all(np.isfinite(rot)):
+        raise BakeError(f"{target.label}: the rotation keys contain NaN or inf")
+    return rotation_modes.quats_from_channels(rot, owner.rotation_mode)
+
+
 def sample_channels(target: Target, frames) -> np.ndarray:
     """(C, M): every transform channel of the target (location, rotation, scale rows) at frames."""
     return np.vstack([sampling.sample_property(target.ob, target.owner, target.path, prop, k, frames)

@@ -85,16 +85,28 @@ def decompose(m):
     size = np.linalg.norm(lin, axis=1)  # (M, 3): the columns' lengths
     with np.errstate(divide="ignore", invalid="ignore"):
         rot = np.where(size[:, None, :] > 0, lin / np.where(size > 0, size, 1.0)[:, None, :], 0.0)
-    neg = np.linalg.det(rot) < 0.0
+    neg = _det3(rot) < 0.0
     rot[neg] = -rot[neg]
     size[neg] = -size[neg]
     return m[:, :3, 3].T.copy(), _quat_from_normalized(rot), size.T.copy()
 
 
-def world_matrices(levels, m: int) -> np.ndarray:
-    """(M, 4, 4) world matrices of the last of a chain of objects, root first: levels is a list of
-    (parent_inverse (4, 4) or None for the root, local (M, 4, 4))."""
-    world = np.broadcast_to(np.eye(4), (m, 4, 4))
-    for parent_inverse, local in levels:
-        world = local if parent_inverse is None else world @ np.asarray(parent_inverse) @ local
-    return np.array(world)
+def _det3(lin) -> np.ndarray:
+    """Determinants of (M, 3, 3) matrices (as triple products: no LAPACK call per matrix)."""
+    return np.einsum("ni,ni->n", lin[:, :, 0], np.cross(lin[:, :, 1], lin[:, :, 2]))
+
+
+def affine_inverse(m) -> np.ndarray:
+    """Inverses of (M, 4, 4) affine matrices (last row 0, 0, 0, 1); raises ValueError if one is singular."""
+    m = np.asarray(m, dtype=np.float64)
+    c0, c1, c2 = m[:, :3, 0], m[:, :3, 1], m[:, :3, 2]
+    det = np.einsum("ni,ni->n", c0, np.cross(c1, c2))
+    if not np.all(np.isfinite(det)) or np.any(det == 0.0):
+        raise ValueError("a singular matrix has no inverse")
+    out = np.zeros_like(m)
+    inv = np.stack([np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)], axis=1) / det[:, None, None]
+    out[:, :3, :3] = inv
+    out[:, :3, 3] = -np.einsum("nij,nj->ni", inv, m[:, :3, 3])
+    out[:, 3, 3] = 1.0
+    return out
+

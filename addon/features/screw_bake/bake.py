@@ -164,7 +164,7 @@ def plan(target: Target, opts: BakeOptions, cache=None) -> BakePlan:
     added = np.zeros(0)
     if "rotation" in written:  # where the source turns half a turn or more between keys: its poses in between
         times = screw.turn_samples(keys)
-        added = screw.turn_frames(keys, times, poses.sample(target, times)[1])
+        added = screw.turn_frames(keys, times, poses.sample_rotation(target, times))
         keys = np.union1d(keys, added)
     loc_k, q_k, scale_k, rot_k = poses.sample(target, keys)
     if "location" not in written:

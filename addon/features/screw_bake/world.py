@@ -26,8 +26,8 @@ def _parents(target, frames, cache):
 
 def _inverted(target, mats) -> np.ndarray:
     try:
-        return np.linalg.inv(mats)
-    except np.linalg.LinAlgError:
+        return parent_chain.affine_inverse(mats)
+    except ValueError:
         raise BakeError(f"{target.label}: its parent's matrix (with the parent inverse) is singular at some "
                         "frame (a zero scale), so its channels cannot follow a world-space motion; bake it in "
                         "local space") from None
