@@ -111,6 +111,23 @@ def test_bulk_parent_chain_matches_frame_set(scene, shift):
     assert err < 2e-5, (modes, err)
 
 
+def test_channel_values_are_fcurve_evaluate(scene):
+    """Each parent's channels, as the bulk path evaluates them, against FCurve.evaluate at every frame
+    and sub-frame (the Bezier cubic solved for its parameter, as Blender does): float32-level."""
+    rng = np.random.default_rng(21)
+    make_chain(scene, rng, ("QUATERNION", "XZY", "AXIS_ANGLE"))
+    n = 0
+    for name in ("P0", "P1", "P2"):
+        ob = bpy.data.objects[name]
+        channels = chain_io()._Channels(ob)
+        for fc in fcurves(ob):
+            got = channels.values(fc.data_path, FRAMES)[fc.array_index]
+            want = np.array([fc.evaluate(f) for f in FRAMES])
+            assert np.abs(got - want).max() <= 2e-6 * max(1.0, np.abs(want).max()), (name, fc.data_path)
+            n += 1
+    assert n == 13 + 12 + 13  # location, rotation (4 or 3 components), scale, delta_location on each
+
+
 def test_curves_with_modifiers_and_easing_are_evaluated_exactly(scene):
     """Curves the native sampler does not cover (a Noise modifier, Elastic easing, a curve of a
     Generator only) go through FCurve.evaluate: still no frame change, still Blender's values."""
