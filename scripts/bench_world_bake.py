@@ -3,14 +3,15 @@
 N objects (default 100) parented (with parent inverse matrices) under a 3-level animated parent
 chain (Bezier keys on location, Euler rotation and scale of each level), each object keyed every
 50 frames over M frames (default 1000). Ours: anim.rotkit_bake_screw(space="WORLD", keys="EVERY")
-on the objects. Peer: bpy.ops.nla.bake (visual keying, object transforms) on an identical copy
-of the scene, the same frames. The phases of ours are timed apart by calling the feature's own
-functions on a third copy: reading the parents' world matrices at the key frames and the bake
-frames (the parent chain from its F-curves, or per frame with frame_set where it falls back),
-planning (everything computed) and applying (the keys written).
+on the objects. Peer: bpy.ops.nla.bake (visual keying, object transforms) on an identical copy of
+the scene, the same frames (the add-on's frame-change handlers detached, as plain Blender runs it).
+The phases of ours are timed apart by calling the feature's own functions on a third copy:
+reading the parents' world matrices at the key frames and the bake frames (the parent chain from
+its F-curves, or per frame with frame_set where it falls back), planning (everything computed)
+and applying (the keys written).
 Writes out/bench/world_bake.json and prints a table with the ratios.
 Run: .venv/bin/python scripts/bench_world_bake.py [--objects N] [--frames M] [--frame-set]
-(--frame-set: force the frame_set path, today's before the bulk evaluation).
+(--frame-set: force the frame_set path, as every world-space bake read its parents before).
 """
 
 import argparse
@@ -90,6 +91,22 @@ def select(objs):
     bpy.context.view_layer.objects.active = objs[0]
 
 
+def without_addon_handlers(fn):
+    """fn() with the add-on's frame-change / depsgraph handlers detached (Screw Blend's follower
+    update runs on every frame_set), so the peer is timed as plain Blender runs it."""
+    h = bpy.app.handlers
+    lists = (h.frame_change_pre, h.frame_change_post, h.depsgraph_update_pre, h.depsgraph_update_post)
+    removed = [(lst, fn_) for lst in lists for fn_ in list(lst)
+               if getattr(fn_, "__module__", "").startswith(blender_session.MODULE)]
+    for lst, fn_ in removed:
+        lst.remove(fn_)
+    try:
+        return fn()
+    finally:
+        for lst, fn_ in removed:
+            lst.append(fn_)
+
+
 def parent_reads(children, frames_list):
     """Time reading every child's parent matrices at its key frames and bake frames (the bake's
     parent work; one cache for all, as one bake shares it)."""
@@ -120,8 +137,9 @@ def main():
     # Peer: Blender's Bake Action, visual keying (world motion through the parents).
     select(peer)
     t0 = time.perf_counter()
-    bpy.ops.nla.bake(frame_start=1, frame_end=args.frames, only_selected=True, visual_keying=True,
-                     use_current_action=True, bake_types={"OBJECT"})
+    without_addon_handlers(lambda: bpy.ops.nla.bake(frame_start=1, frame_end=args.frames, only_selected=True,
+                                                    visual_keying=True, use_current_action=True,
+                                                    bake_types={"OBJECT"}))
     t_peer = time.perf_counter() - t0
 
     # Ours, end to end (the operator).

@@ -149,34 +149,49 @@ def local_matrices(ob, frames, cache=None) -> np.ndarray:
     return cache[key].local_matrices(np.asarray(frames, dtype=np.float64))
 
 
+def _cached(kind: str, ob, frames, cache, compute) -> np.ndarray:
+    """(M, 4, 4) matrices of ob at frames, computed (compute(frames)) only at the frames the cache
+    does not hold yet: a bake asks for each target's keys and then its frames, which mostly overlap."""
+    key = (kind, ob.as_pointer())
+    have_f, have_m = cache.get(key, (np.empty(0), np.empty((0, 4, 4))))
+    idx = np.searchsorted(have_f, frames)
+    hit = idx < len(have_f)
+    hit[hit] = have_f[idx[hit]] == frames[hit]
+    if not hit.all():
+        missing = np.unique(frames[~hit])
+        all_f, all_m = np.concatenate([have_f, missing]), np.concatenate([have_m, compute(missing)])
+        order = np.argsort(all_f, kind="stable")
+        have_f, have_m = all_f[order], all_m[order]
+        cache[key] = (have_f, have_m)
+        idx = np.searchsorted(have_f, frames)
+    return have_m[idx]
+
+
 def _world_bulk(ob, frames, cache) -> np.ndarray:
-    key = ("bulk", ob.as_pointer(), frames.tobytes())
-    if key not in cache:
-        local = local_matrices(ob, frames, cache)
+    """(M, 4, 4) ob.matrix_world at frames, composed from the chain's F-curves."""
+    def compute(fr):
+        local = local_matrices(ob, fr, cache)
         if ob.parent is None:
-            cache[key] = local
-        else:
-            above = _world_bulk(ob.parent, frames, cache)
-            cache[key] = above @ np.array(ob.matrix_parent_inverse, dtype=np.float64) @ local
-    return cache[key]
+            return local
+        return _world_bulk(ob.parent, fr, cache) @ np.array(ob.matrix_parent_inverse, dtype=np.float64) @ local
+    return _cached("bulk", ob, frames, cache, compute)
 
 
 def _world_frame_set(ob, frames, cache) -> np.ndarray:
     """(M, 4, 4) ob.matrix_world at frames, per frame with scene.frame_set (the current frame is restored)."""
-    key = ("frame_set", ob.as_pointer(), frames.tobytes())
-    if key not in cache:
+    def compute(fr):
         scene = bpy.context.scene
         keep = (scene.frame_current, scene.frame_subframe)
-        out = np.empty((len(frames), 4, 4))
+        out = np.empty((len(fr), 4, 4))
         try:
-            for i, f in enumerate(frames):
+            for i, f in enumerate(fr):
                 whole = math.floor(f)
                 scene.frame_set(int(whole), subframe=float(f - whole))
                 out[i] = ob.matrix_world  # row-major rows, no transpose
         finally:
             scene.frame_set(keep[0], subframe=keep[1])
-        cache[key] = out
-    return cache[key]
+        return out
+    return _cached("frame_set", ob, frames, cache, compute)
 
 
 def parent_matrices(ob, frames, cache=None) -> tuple[np.ndarray, str]:

@@ -48,11 +48,11 @@ def plan_world(target, keys, frames, opts, seg, u, plan_cls, cache=None):
         # (all axes flipped and a half turn): the keys outside the bake would no longer match.
         raise BakeError(f"{target.label}: world space needs a positive scale on every axis at the keys (its "
                         "scale, times its delta scale, is zero or negative); bake it in local space")
-    p_keys, why = _parents(target, keys, cache)
+    p_frames, why = _parents(target, frames, cache)  # (the frames first: they hold most keys too)
+    p_keys, _ = _parents(target, keys, cache)
     wt, wq, ws = parent_chain.decompose(parent_chain.compose(p_keys, loc_e, q_e, scale_e))
     dq_k = rotkit.dq_from_transform(wq, wt.T)
     q, t, s = screw.interpolate(dq_k, ws, seg, u)
-    p_frames, _ = _parents(target, frames, cache)
     loc, quat, scale = parent_chain.decompose(parent_chain.compose(_inverted(target, p_frames), t, q, s))
     channel_scale = screw.interpolate_scale(scale_k, seg, u) if d is not None else None
     loc, quat, scale = screw.without_deltas(d, loc, quat, scale, channel_scale)
