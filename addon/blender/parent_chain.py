@@ -31,7 +31,7 @@ _TRANSFORM = {"location", "rotation_euler", "rotation_quaternion", "rotation_axi
               "delta_location", "delta_rotation_euler", "delta_rotation_quaternion", "delta_scale"}
 
 
-def _own_reason(ob, scene) -> str:
+def _own_reason(ob) -> str:
     """Why ob's own transform cannot be evaluated from its F-curves alone, or ''."""
     if ob.constraints:
         return f"{ob.name} has constraints"
@@ -72,7 +72,7 @@ def why_frame_set(ob) -> str:
             return f"{child.name} is parented to a {child.parent_type.lower()}"
         if parent.type == "CURVE" and parent.data.use_path:
             return f"{parent.name} is a path (its children follow it)"
-        why = _own_reason(parent, scene)
+        why = _own_reason(parent)
         if why:
             return why
         child = parent
