@@ -20,27 +20,13 @@ def quaternion_type() -> str:
     return "QUATERNION" if bpy.app.version >= (4, 3, 0) else "FLOAT_COLOR"
 
 
-def face_sizes(mesh) -> np.ndarray:
-    """(F,) int32 corners per face, in face order (a face's corners are consecutive loops)."""
-    from .meshes import mesh_face_sizes
-
-    return mesh_face_sizes(mesh)
-
-
-def corner_vertices(mesh) -> np.ndarray:
-    """(L,) int32 vertex index of each face corner (the '.corner_vert' attribute, in bulk)."""
-    from .meshes import mesh_corner_verts
-
-    return mesh_corner_verts(mesh)
-
-
 def corner_uvs(mesh) -> np.ndarray:
     """(L, 2) float64 UVs of the active UV map per face corner; ValueError without a UV map."""
+    from .meshes import mesh_corner_uvs
+
     if len(mesh.uv_layers) == 0:
         raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
-    flat = np.empty(len(mesh.loops) * 2, dtype=np.float32)
-    mesh.uv_layers.active.uv.foreach_get("vector", flat)
-    return flat.reshape(-1, 2).astype(np.float64)
+    return mesh_corner_uvs(mesh).astype(np.float64)
 
 
 def write_corner_quaternions(mesh, name: str, q: np.ndarray):

@@ -51,9 +51,8 @@ def loop_triangle_corners(mesh) -> np.ndarray:
 
 def corner_uvs(mesh, uv_map: str | None = None) -> np.ndarray:
     """(L, 2) float64 texture coordinates per face corner from the named (else the active) UV map."""
+    from .meshes import mesh_corner_uvs
+
     if len(mesh.uv_layers) == 0:
         raise ValueError("has no UV map")
-    layer = mesh.uv_layers[uv_map] if uv_map else mesh.uv_layers.active
-    uv = np.empty(len(mesh.loops) * 2, dtype=np.float32)
-    layer.data.foreach_get("uv", uv)
-    return uv.reshape(-1, 2).astype(np.float64)
+    return mesh_corner_uvs(mesh, uv_map).astype(np.float64)

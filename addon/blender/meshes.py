@@ -61,21 +61,50 @@ def mesh_corner_verts(mesh) -> np.ndarray:
     return corner
 
 
-def mesh_face_sizes(mesh, corner=None) -> np.ndarray:
+def mesh_corner_normals(mesh) -> np.ndarray:
+    """(L, 3) float32 normals per face corner (smooth/flat, sharp edges, custom normals): the
+    'corner_normals' array on 4.1+, else loops' 'normal'."""
+    normals = np.empty(len(mesh.loops) * 3, dtype=np.float32)
+    if hasattr(mesh, "corner_normals"):  # 4.1+: the same normals as loops' 'normal', as one array
+        mesh.corner_normals.foreach_get("vector", normals)
+    else:
+        mesh.loops.foreach_get("normal", normals)
+    return normals.reshape(-1, 3)
+
+
+def mesh_corner_uvs(mesh, uv_map: str | None = None) -> np.ndarray:
+    """(L, 2) float32 texture coordinates per face corner of the named (else the active) UV map, as
+    Blender stores them (the caller checks there is one)."""
+    layer = mesh.uv_layers[uv_map] if uv_map else mesh.uv_layers.active
+    flat = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+    layer.uv.foreach_get("vector", flat)
+    return flat.reshape(-1, 2)
+
+
+def _corner_edges(mesh):
+    """(corner edges (L,), edge vertex pairs (2E,)) int32 from '.corner_edge' and '.edge_verts',
+    or None where the mesh has no such attributes or no edges."""
+    attrs = mesh.attributes
+    if ".corner_edge" not in attrs or ".edge_verts" not in attrs or len(mesh.edges) == 0:
+        return None
+    edge = np.empty(len(mesh.loops), dtype=np.int32)
+    attrs[".corner_edge"].data.foreach_get("value", edge)
+    ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    attrs[".edge_verts"].data.foreach_get("value", ends)
+    return edge, ends
+
+
+def mesh_face_sizes(mesh, corner=None, edges=None) -> np.ndarray:
     """(F,) int32 corners per face, in face order, from the corner arrays in bulk ('.corner_vert',
     '.corner_edge', '.edge_verts' into rotkit.face_sizes: memory speed); polygons' loop_total item
     by item only where those attributes are missing or do not give the mesh's face count.
-    corner: the mesh's corner vertices if already read."""
+    corner, edges: the mesh's corner vertices and _corner_edges if already read."""
     n_faces = len(mesh.polygons)
-    attrs = mesh.attributes
-    if n_faces and len(mesh.edges) and ".corner_edge" in attrs and ".edge_verts" in attrs:
+    edges = _corner_edges(mesh) if edges is None and n_faces else edges
+    if n_faces and edges is not None:
         corner = mesh_corner_verts(mesh) if corner is None else corner
-        edge = np.empty(len(corner), dtype=np.int32)
-        attrs[".corner_edge"].data.foreach_get("value", edge)
-        ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
-        attrs[".edge_verts"].data.foreach_get("value", ends)
         try:
-            sizes = rotkit.face_sizes(corner, edge, ends)
+            sizes = rotkit.face_sizes(corner, *edges)
         except ValueError:
             sizes = None
         if sizes is not None and len(sizes) == n_faces:
@@ -105,17 +134,13 @@ def mesh_corner_tangents(mesh) -> dict:
     mesh.loops.foreach_get("tangent", tangents)  # (MikkTSpace's; only on loops, item by item)
     signs = np.empty(n, dtype=np.float32)
     mesh.loops.foreach_get("bitangent_sign", signs)
-    normals = np.empty(n * 3, dtype=np.float32)
-    if hasattr(mesh, "corner_normals"):  # 4.1+: the same normals as loops' 'normal', as one array
-        mesh.corner_normals.foreach_get("vector", normals)
-    else:
-        mesh.loops.foreach_get("normal", normals)
+    normals = mesh_corner_normals(mesh)
     mesh.free_tangents()
     return {
         "points": mesh_vertices(mesh)[vidx],
         "tangents": tangents.reshape(-1, 3).astype(np.float64),
         "bitangent_signs": signs.astype(np.float64),
-        "normals": normals.reshape(-1, 3).astype(np.float64),
+        "normals": normals.astype(np.float64),
         "vertex_indices": vidx,
     }
 
@@ -128,16 +153,9 @@ def tangent_inputs_fingerprint(mesh) -> tuple:
     calc_tangents' ~30 ms). None for a mesh without faces or UV map."""
     if len(mesh.uv_layers) == 0 or len(mesh.loops) == 0:
         return None
-    n = len(mesh.loops)
-    normals = np.empty(n * 3, dtype=np.float32)
-    if hasattr(mesh, "corner_normals"):
-        mesh.corner_normals.foreach_get("vector", normals)
-    else:
-        mesh.loops.foreach_get("normal", normals)
-    uvs = np.empty(n * 2, dtype=np.float32)
-    mesh.uv_layers.active.uv.foreach_get("vector", uvs)
-    crc, adler = checksum.crc_adler(mesh_positions(mesh), mesh_corner_verts(mesh), normals, uvs)
-    return (len(mesh.vertices), n, len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
+    crc, adler = checksum.crc_adler(mesh_positions(mesh), mesh_corner_verts(mesh), mesh_corner_normals(mesh),
+                                    mesh_corner_uvs(mesh))
+    return (len(mesh.vertices), len(mesh.loops), len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
 
 
 def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -179,9 +197,10 @@ def mesh_triangles(mesh, vertices=None) -> np.ndarray:
     if n_loops == 3 * n_faces:  # every face has >= 3 corners: all are triangles, stored face after face
         return mesh_corner_verts(mesh).reshape(-1, 3)
     corner = mesh_corner_verts(mesh)
-    if n_loops == 4 * n_faces and _only_quads(mesh, corner):
+    edges = _corner_edges(mesh)
+    if n_loops == 4 * n_faces and _only_quads(mesh, corner, edges):
         return _quad_split(corner.reshape(-1, 4), mesh_positions(mesh) if vertices is None else vertices)
-    total = mesh_face_sizes(mesh, corner)
+    total = mesh_face_sizes(mesh, corner, edges)
     start = (np.cumsum(total) - total).astype(np.int32)  # face offsets, ascending
     if total.max() > 4:
         mesh.calc_loop_triangles()
@@ -219,7 +238,7 @@ def _quad_split(q, vertices) -> np.ndarray:
     return rotkit.split_quads(q, vertices)
 
 
-def _only_quads(mesh, corner) -> bool:
+def _only_quads(mesh, corner, edges=None) -> bool:
     """Whether a mesh with 4 corners a face (len(loops) == 4 len(polygons)) has only quads, without
     reading its face offsets: each corner's edge ('.corner_edge', '.edge_verts') must join the
     corner's vertex and the next corner's in its quad as read 4 by 4, every such edge two distinct
@@ -228,15 +247,9 @@ def _only_quads(mesh, corner) -> bool:
     s + 3 = vertex s) and then corner s + 3's edge join the same vertex twice; a longer face makes
     corner s + 3's edge end at s + 4, which would have to be vertex s again, a face passing its own
     vertex twice (invalid: Blender's mesh.validate removes such faces). False where the attributes
-    are missing."""
-    attrs = mesh.attributes
-    if ".corner_edge" not in attrs or ".edge_verts" not in attrs or len(mesh.edges) == 0:
-        return False
-    edge = np.empty(len(corner), dtype=np.int32)
-    attrs[".corner_edge"].data.foreach_get("value", edge)
-    ends = np.empty(2 * len(mesh.edges), dtype=np.int32)
-    attrs[".edge_verts"].data.foreach_get("value", ends)
-    return rotkit.corners_form_quads(corner, edge, ends)
+    are missing. edges: _corner_edges if already read."""
+    edges = _corner_edges(mesh) if edges is None else edges
+    return edges is not None and rotkit.corners_form_quads(corner, *edges)
 
 
 def mesh_polygons(mesh):

@@ -118,7 +118,7 @@ def _qtangent_frames(ob, ob_eval, s, budget):
             q = attributes.read_corner_quaternions(mesh, qtangents.ATTRIBUTE)
         except ValueError as err:
             return Entry(*_empty(), 0, 0, f"stored qtangents: the mesh {err}")
-        vidx = attributes.corner_vertices(mesh)
+        vidx = meshes.mesh_corner_verts(mesh)
         points = meshes.mesh_vertices(mesh)[vidx]
     finally:
         ob_eval.to_mesh_clear()

@@ -10,7 +10,7 @@ def store_mesh(mesh, precision="FLOAT") -> dict:
     returns what was stored and the problems that got fallback frames."""
     if mesh.library is not None:
         raise ValueError(f"is linked from library '{mesh.library.filepath}' and cannot be changed")
-    sizes = attributes.face_sizes(mesh)
+    sizes = meshes.mesh_face_sizes(mesh)
     if len(sizes) == 0:
         raise ValueError("has no faces (tangent frames are per face corner)")
     uvs = attributes.corner_uvs(mesh)
