@@ -1,6 +1,7 @@
 """The batch tool's `qtangents` subcommand: Store Tangent Frames as Quaternions over files (every
 mesh with a UV map, or --objects), the `_QTANGENT` corner attribute written into the .blend."""
 
+from ..core.text import some_names
 from .task import Task, no_such_objects, object_names, upper
 
 MAP_DEFAULTS = {"map_size": (1024, 1024), "map_space": "OBJECT", "map_texel": "RGBA8", "map_margin": 16}
@@ -148,9 +149,9 @@ class QTangentsTask(Task):
                      f"{m['texel'].lower()}, {m['space'].lower()} space), packed")
         problems = [f"{k}: {p}" for k, v in r["stored"].items() for p in v["problems"]]
         if problems:
-            line += "; fallback frames: " + "; ".join(problems)
-        if r["skipped_no_uv"]:
-            line += f"; skipped (no UV map): {', '.join(r['skipped_no_uv'])}"
+            line += "; UV problems: " + "; ".join(problems)
+        if r["skipped_no_uv"]:  # (Rigify's hundreds of widgets: a few named, all in the record)
+            line += f"; skipped (no UV map): {some_names(r['skipped_no_uv'])}"
         if r["skipped_invalid"]:
             line += "; skipped: " + "; ".join(f"{k}: {v}" for k, v in r["skipped_invalid"].items())
         if r["skipped_linked"]:

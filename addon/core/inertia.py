@@ -14,6 +14,8 @@ import numpy as np
 
 import rotkit
 
+from .text import some_names
+
 SCALARS = ("density", "volume", "area", "mass")
 VECTORS = ("center_of_mass", "inertia", "principal_moments", "principal_orientation", "box_size")
 _FLT_MAX = float(np.finfo(np.float32).max)
@@ -52,8 +54,7 @@ def skipped_line(no_faces, hidden) -> str:
     for names, what in ((no_faces, "without faces (nothing to integrate, e.g. wire widgets)"),
                         (hidden, "not rendered (hidden or excluded helpers)")):
         if names:
-            shown = ", ".join(names[:3]) + (f", ... ({len(names) - 3} more)" if len(names) > 3 else "")
-            parts.append(f"{len(names)} mesh(es) {what}: {shown}")
+            parts.append(f"{len(names)} mesh(es) {what}: {some_names(names)}")
     return ("skipped " + "; ".join(parts)) if parts else ""
 
 

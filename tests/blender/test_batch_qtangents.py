@@ -187,3 +187,17 @@ def test_bad_option_values_are_usage_errors(files, batch_env, tmp_path, args):
     r = batch(batch_env, "qtangents", files, *args, "-o", tmp_path / "out")
     assert r.returncode == 2, r.stdout + r.stderr
     assert not Path(tmp_path / "out").exists() or not list(Path(tmp_path / "out").iterdir())
+
+
+def test_a_rigify_rig_names_a_few_widgets_in_one_line_and_all_in_the_record(rigify_human, batch_env, tmp_path):
+    """A generated Rigify human: hundreds of widget meshes without UV maps, none stored. The summary
+    stays one short line (a few named, the rest counted); the record lists every one of them."""
+    r = batch(batch_env, "qtangents", rigify_human, "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stdout + r.stderr
+    line = next(ln for ln in r.stdout.splitlines() if "skipped (no UV map)" in ln)
+    assert len(line) < 300 and " more)" in line, line
+    rec = json.loads((tmp_path / "out" / f"{rigify_human.name}.qtangents.json").read_text())["result"]
+    bpy.ops.wm.open_mainfile(filepath=str(rigify_human))
+    no_uv = sorted(ob.name for ob in bpy.data.objects if ob.type == "MESH" and not ob.data.uv_layers)
+    assert len(no_uv) > 100 and sorted(rec["skipped_no_uv"]) == no_uv and rec["stored"] == {}
+    bpy.ops.wm.read_homefile(use_empty=True)
