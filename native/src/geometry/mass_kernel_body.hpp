@@ -248,7 +248,23 @@ std::size_t edge_check_body(const EdgeCheckIn& in, std::uint32_t* flagged) {
     b = hi;
   };
   std::size_t nf = 0, v = in.v0;
+  // The slot rows kAhead vertices on, fetched ahead: the gathers below do not
+  // start the hardware's stride prefetch as plain loads do, and each of their
+  // first touches of a row would wait for memory.
+  constexpr std::size_t kAhead = 8 * L;
   for (; v + L <= in.v1; v += L) {
+    if (v + kAhead + L <= in.v1) {  // only a part's rows that hold entries (its counts say)
+      const std::size_t w = v + kAhead;
+      U c0, c1 = U{};
+      __builtin_memcpy(&c0, in.count0 + w, sizeof c0);
+      if (in.count1) __builtin_memcpy(&c1, in.count1 + w, sizeof c1);
+      const std::uint32_t* r0 = in.slots + 8 * w;
+      const bool any0 = Ops::mask32(c0 != 0u) != 0, any1 = Ops::mask32(c1 != 0u) != 0;
+      for (std::size_t b = 0; b < 8 * L; b += 16) {
+        if (any0) __builtin_prefetch(r0 + b);
+        if (any1) __builtin_prefetch(r0 + in.stride + b);
+      }
+    }
     U k0, k1 = U{};
     __builtin_memcpy(&k0, in.count0 + v, sizeof k0);
     if (in.count1) __builtin_memcpy(&k1, in.count1 + v, sizeof k1);
