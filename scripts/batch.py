@@ -20,7 +20,11 @@ def _note(signum, frame):
 
 
 for _sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-    signal.signal(_sig, _note)
+    # SIGHUP ignored when the tool starts stays ignored: `nohup` asks that a closed terminal not stop
+    # the run (the batch's own rule too). Not so SIGINT: bash starts the background job it runs this
+    # as (scripts/batch) with SIGINT ignored, and passes the user's Ctrl-C on to it.
+    if _sig != signal.SIGHUP or signal.getsignal(_sig) is not signal.SIG_IGN:
+        signal.signal(_sig, _note)
 
 
 def _tell_the_wrapper() -> None:

@@ -320,7 +320,8 @@ class _Signals:
     Until arm() a stop signal is only noted (`pending`): while the inputs are found and the log is
     set up nothing is raised into the middle of it, and arm() then stops at once. `early` are the
     signals that came before (scripts/batch notes them from its first line on, while bpy is
-    imported). hold() ignores them all during the clean-up, so it is never cut short."""
+    imported). hold() ignores them all during the clean-up, so it is never cut short. SIGHUP ignored
+    when the batch starts stays ignored: `nohup` asked that a closed terminal not stop the run."""
 
     def __init__(self, early=None):
         self.saved = {}
@@ -336,6 +337,8 @@ class _Signals:
     def __enter__(self):
         if self.active:
             for sig in (*_STOP_SIGNALS, signal.SIGPIPE):
+                if sig == signal.SIGHUP and signal.getsignal(sig) is signal.SIG_IGN:
+                    continue
                 self.saved[sig] = signal.signal(sig, signal.SIG_IGN if sig == signal.SIGPIPE else self._on_signal)
         return self
 

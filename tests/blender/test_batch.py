@@ -174,8 +174,15 @@ def alive(pid: int) -> bool:
     return not Path(f"/proc/{pid}/stat").read_text().split(") ")[-1].startswith("Z")
 
 
+# Under `nohup` (SIGHUP ignored in this process, so in the tool it starts) the tool keeps SIGHUP ignored,
+# as nohup asks: the SIGHUP cases then test what the nohup test below tests.
+NOHUP = signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+SIGHUP_CASE = pytest.param(signal.SIGHUP, 129, "SIGHUP", marks=pytest.mark.skipif(
+    NOHUP, reason="SIGHUP is ignored here (nohup): the tool keeps it ignored, see test_under_nohup_*"))
+
+
 @pytest.mark.parametrize("sig, code, reason", [(signal.SIGINT, 130, "Ctrl-C"), (signal.SIGTERM, 143, "SIGTERM"),
-                                               (signal.SIGHUP, 129, "SIGHUP")])
+                                               SIGHUP_CASE])
 def test_ctrl_c_sigterm_and_sighup_stop_cleanly(sample_dir, batch_env, tmp_path, sig, code, reason):
     many = tmp_path / "many"
     many.mkdir()
@@ -213,6 +220,35 @@ def test_ctrl_c_sigterm_and_sighup_stop_cleanly(sample_dir, batch_env, tmp_path,
     time.sleep(0.2)
     # No worker process of this batch survives the interrupt.
     assert not [pid for pid in workers if alive(pid)]
+
+
+def test_under_nohup_a_hangup_does_not_stop_the_batch(sample_dir, batch_env, tmp_path):
+    """`nohup scripts/batch ...` and then the terminal closes: SIGHUP to the whole process group (the
+    wrapper, the tool, its workers) mid-run. The tool keeps SIGHUP ignored, as nohup asked, and
+    finishes every file with exit code 0."""
+    many = tmp_path / "many"
+    many.mkdir()
+    n = 8
+    for i in range(n):
+        (many / f"f{i}.blend").write_bytes((sample_dir / "armature.blend").read_bytes())
+    proc = subprocess.Popen(["nohup", str(ROOT / "scripts" / "batch"), "report", str(many), "-o",
+                             str(tmp_path / "out")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=batch_env, start_new_session=True)
+    try:
+        first = proc.stderr.readline()
+        while first and f"/{n}" not in first:  # nohup's own line first, where it writes one
+            first = proc.stderr.readline()
+        assert f"1/{n}" in first, first
+        os.killpg(proc.pid, signal.SIGHUP)  # as a closing terminal does to its session
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 0, (out, err)
+    assert "INTERRUPTED" not in out and "interrupted" not in err, (out, err)
+    summary = json.loads((tmp_path / "out" / "summary-report.json").read_text())
+    assert summary["ok"] == n and summary["failed"] == 0 and not summary.get("interrupted"), summary
+    assert len(list((tmp_path / "out").glob("*.report.json"))) == n
 
 
 def test_a_stop_while_the_workers_start_is_an_interruption_not_a_failure(sample_dir, batch_env, tmp_path):

@@ -72,7 +72,14 @@ STOPS = [(0.1, signal.SIGINT, 130, "Ctrl-C"), (0.2, signal.SIGTERM, 143, "SIGTER
          (1.2, signal.SIGTERM, 143, "SIGTERM")]
 
 
-@pytest.mark.parametrize("delay, sig, code, reason", STOPS, ids=[f"{d}s-{r}" for d, _, _, r in STOPS])
+# Under `nohup` (SIGHUP ignored here, so in the tool) the tool keeps SIGHUP ignored, as nohup asks
+# (test_batch.py's test_under_nohup_*): the SIGHUP stops cannot stop it then.
+STOPS = [pytest.param(*s, id=f"{s[0]}s-{s[3]}", marks=pytest.mark.skipif(
+    s[1] == signal.SIGHUP and signal.getsignal(signal.SIGHUP) is signal.SIG_IGN,
+    reason="SIGHUP is ignored here (nohup): the tool keeps it ignored")) for s in STOPS]
+
+
+@pytest.mark.parametrize("delay, sig, code, reason", STOPS)
 def test_a_stop_while_the_tool_starts_gives_its_exit_code_a_summary_and_a_log_line_per_file(
         three_files, batch_env, tmp_path, delay, sig, code, reason):
     out = tmp_path / "out"
