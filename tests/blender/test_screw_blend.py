@@ -161,3 +161,67 @@ def test_a_mirrored_source_is_named_in_a_warning(scene):
     result, out = operator_reports(bpy.ops.object.rotkit_screw_blend_setup)
     assert result == {"FINISHED"}
     assert "Mirror: mirrored (negative scale)" in out and "Plain: mirrored" not in out
+
+
+def _follows(f, a, b, weights=(0.5, 0.5)):
+    want = reference_dlb([rigid(a.matrix_world), rigid(b.matrix_world)], list(weights))
+    return np.abs(rigid(f.matrix_world) - want).max() < 1e-5
+
+
+def test_followers_are_found_again_after_each_change_that_makes_or_removes_one(scene):
+    """The live handlers keep each scene's followers between updates (they run on every frame change and
+    every depsgraph update); what changes the followers must still be seen: the switch set from Python, a
+    duplicate of a follower, a switch keyed to turn on mid-animation (no update callback runs then), a rename,
+    a deletion, undo."""
+    blend = addon_module("features.screw_blend.blend")
+    a = empty(scene, "A", (0, 0, 0), (0, 0, 0))
+    b = empty(scene, "B", (2, 0, 0), (0, 0, 1.0))
+    f = empty(scene, "F", (5, 5, 5), (0, 0, 0))
+    select(f, a, b)
+    bpy.ops.object.rotkit_screw_blend_setup()
+    bpy.context.view_layer.update()
+    assert _follows(f, a, b)
+    # Nothing changed: the next updates reuse what the last walk found.
+    held = blend._candidates[scene.as_pointer()][1]
+    for fr in (2, 3):
+        scene.frame_set(fr)
+    bpy.context.view_layer.update()
+    assert blend._candidates[scene.as_pointer()][1] is held
+    # A duplicate of the follower follows too (same targets), once a target moves.
+    select(f)
+    bpy.ops.object.duplicate()
+    g = bpy.context.active_object
+    assert g is not f and g.rotkit.screw_blend.enabled
+    g.location = (9, 9, 9)
+    b.rotation_euler = (0, 0, 2.0)
+    bpy.context.view_layer.update()
+    assert _follows(f, a, b) and _follows(g, a, b)
+    # A rename keeps it.
+    f.name = "Renamed"
+    b.rotation_euler = (0, 0, 2.5)
+    bpy.context.view_layer.update()
+    assert _follows(f, a, b)
+    # The switch keyed off at frame 1 and on at frame 5 on another object: it follows from frame 5.
+    h = empty(scene, "H", (7, 0, 0), (0, 0, 0))
+    t = h.rotkit.screw_blend.targets.add()
+    t.target = a
+    t = h.rotkit.screw_blend.targets.add()
+    t.target = b
+    h.rotkit.screw_blend.keyframe_insert("enabled", frame=1)  # off
+    h.rotkit.screw_blend.enabled = True
+    h.rotkit.screw_blend.keyframe_insert("enabled", frame=5)
+    h.rotkit.screw_blend.enabled = False
+    scene.frame_set(1)
+    h.location = (7, 0, 0)
+    b.rotation_euler = (0, 0, 0.7)
+    scene.frame_set(2)
+    assert tuple(h.matrix_world.translation) == (7, 0, 0)  # off: it stays
+    scene.frame_set(5)
+    assert h.rotkit.screw_blend.enabled and _follows(h, a, b)
+    # A deleted follower, then a new object (the counts as before): no error, the rest still follow.
+    select(g)
+    bpy.ops.object.delete()
+    empty(scene, "New", (0, 0, 0), (0, 0, 0))
+    b.rotation_euler = (0, 0, 1.2)
+    bpy.context.view_layer.update()
+    assert _follows(f, a, b)

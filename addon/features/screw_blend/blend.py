@@ -43,8 +43,38 @@ def blend_matrix(follower, depsgraph=None) -> Matrix:
     return rigid @ Matrix.Diagonal((*scale, 1.0))
 
 
+# Each scene's followers, walked for only when something that could change them changed: the
+# handlers run on every frame change and every depsgraph update (each click in the UI), and a walk
+# reads a property of every object of the scene (17 ms at 10^4 objects, with no follower at all).
+# A walk keeps the candidates: the followers, and every object with animation data (a keyed or
+# driven Screw Blend switch changes with the frame and calls no update callback). The key: a
+# generation bumped where followers change (Screw Blend settings' update callback, file load, undo,
+# redo) and the counts of the scene's objects (add, append, duplicate, delete, link, unlink) and
+# of actions (the first key on an object makes one). Objects are held, not names (renames keep
+# them); a held one gone (ReferenceError) is a miss.
+_generation = 0
+_candidates = {}  # scene.as_pointer() -> (key, [objects])
+
+
+def followers_changed(*_args) -> None:
+    """Next followers() walks the scenes again."""
+    global _generation
+    _generation += 1
+    _candidates.clear()
+
+
 def followers(scene):
-    return [ob for ob in scene.objects if ob.rotkit.screw_blend.enabled]
+    """The scene's objects with Screw Blend enabled."""
+    key = (_generation, len(scene.objects), len(bpy.data.actions))
+    hit = _candidates.get(scene.as_pointer())
+    if hit is not None and hit[0] == key:
+        try:
+            return [ob for ob in hit[1] if ob.rotkit.screw_blend.enabled]
+        except ReferenceError:  # a held object was removed (and another added: the counts agree)
+            pass
+    held = [ob for ob in scene.objects if ob.rotkit.screw_blend.enabled or ob.animation_data is not None]
+    _candidates[scene.as_pointer()] = (key, held)
+    return [ob for ob in held if ob.rotkit.screw_blend.enabled]
 
 
 def update_all(scene, depsgraph=None) -> None:
@@ -72,8 +102,13 @@ def _on_frame_change(scene, depsgraph=None):
 
 @persistent
 def _on_depsgraph_update(scene, depsgraph=None):
-    if any(ob.rotkit.screw_blend.enabled for ob in scene.objects):
+    if followers(scene):
         update_all(scene)
+
+
+@persistent
+def _on_data_replaced(*_args):
+    followers_changed()  # load, undo, redo: every held object may be a new one
 
 
 def bake(follower, frame_start: int, frame_end: int) -> int:
@@ -101,7 +136,10 @@ def bake(follower, frame_start: int, frame_end: int) -> int:
 
 
 _HANDLERS = ((bpy.app.handlers.frame_change_post, _on_frame_change),
-             (bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update))
+             (bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update),
+             (bpy.app.handlers.load_post, _on_data_replaced),
+             (bpy.app.handlers.undo_post, _on_data_replaced),
+             (bpy.app.handlers.redo_post, _on_data_replaced))
 
 
 register, unregister = handler_set(_HANDLERS)

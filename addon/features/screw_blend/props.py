@@ -7,6 +7,7 @@ from . import blend as screw_blend
 
 
 def _screw_blend_changed(self, context):
+    screw_blend.followers_changed()
     screw_blend.update_all(bpy.context.scene)
 
 
