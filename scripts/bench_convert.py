@@ -171,10 +171,14 @@ def handles_comparison(bones, frames, repeats=2, check_frames=120):
     same rig, the same run, alternating: Euler -> quaternion -> Euler of every bone, keys every frame. The
     sub-frame fidelity of each is measured independently (frame_set at 8 sub-frames a frame, matrix_basis)
     on three bones over the first check_frames frames (before -> after the round trip)."""
-    runs = {"auto": [], "fitted": []}
+    # Blender's own Convert Rotation Mode (5.3+: anim.rotation_mode_convert), where this Blender has it:
+    # keys where the source had keys ("blender_keys") or on every frame first ("blender_bake").
+    own = "rotation_mode_convert" in dir(bpy.ops.anim)
+    kinds = ("auto", "fitted", *(("blender_keys", "blender_bake") if own else ()))
+    runs = {k: [] for k in kinds}
     fidelity = {}
     for r in range(repeats):
-        for handles in ("auto", "fitted") if r % 2 == 0 else ("fitted", "auto"):
+        for handles in kinds if r % 2 == 0 else kinds[::-1]:
             bpy.ops.wm.read_homefile(use_empty=True)
             scene = bpy.context.scene
             scene.frame_start, scene.frame_end = 1, frames
@@ -183,10 +187,16 @@ def handles_comparison(bones, frames, repeats=2, check_frames=120):
             times = np.arange(1.0, check_frames + 1e-9, 1 / 8)
             before = _rotations(rig, names, times) if r == 0 else None
             blender_session.select_pose_bones(rig)
+            if handles.startswith("blender"):
+                def convert(mode, bake=handles == "blender_bake"):
+                    return bpy.ops.anim.rotation_mode_convert(mode=mode, bake=bake)
+            else:
+                def convert(mode, fit=handles == "fitted"):
+                    return bpy.ops.anim.rotkit_convert_rotation(mode=mode, keys="EVERY", fit_handles=fit)
             t0 = time.perf_counter()
-            res = bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION", keys="EVERY", fit_handles=handles == "fitted")
+            res = convert("QUATERNION")
             t1 = time.perf_counter()
-            res2 = bpy.ops.anim.rotkit_convert_rotation(mode="XYZ", keys="EVERY", fit_handles=handles == "fitted")
+            res2 = convert("XYZ")
             t2 = time.perf_counter()
             assert res == res2 == {"FINISHED"}
             bpy.ops.object.mode_set(mode="OBJECT")
@@ -199,6 +209,9 @@ def handles_comparison(bones, frames, repeats=2, check_frames=120):
     return {"bones": bones, "frames": frames, "runs": runs,
             "round_trip_s (best of runs)": best,
             "ratio_fitted_over_auto": round(best["fitted"] / best["auto"], 3),
+            "blenders_own": ({k: round(best[k] / best["fitted"], 3) for k in ("blender_keys", "blender_bake")}
+                             if own else f"Blender {bpy.app.version_string} has no anim.rotation_mode_convert "
+                                         "(5.3+): not compared"),
             "target": "fitted (sub-frame exact) <= 2x auto (today's conversion)",
             f"subframe_worst_deg (8 a frame, 3 bones, frames 1-{check_frames}, round trip)": fidelity}
 
@@ -230,9 +243,12 @@ def main():
         path.write_text(json.dumps(out, indent=1))
         print(json.dumps(out, indent=1))
         best = out["round_trip_s (best of runs)"]
-        print(f"\n{'handles':<8} {'round trip s':>12}\n{'auto':<8} {best['auto']:>12.3f}\n"
-              f"{'fitted':<8} {best['fitted']:>12.3f}\nratio fitted/auto: "
-              f"{out['ratio_fitted_over_auto']} (target <= 2)")
+        fid = out[next(k for k in out if k.startswith("subframe_worst_deg"))]
+        print(f"\n{'conversion':<13} {'round trip s':>12} {'sub-frame worst deg':>20}")
+        for k, v in best.items():
+            print(f"{k:<13} {v:>12.3f} {fid.get(k, float('nan')):>20.4g}")
+        print(f"ratio fitted/auto: {out['ratio_fitted_over_auto']} (target <= 2); Blender's own / fitted: "
+              f"{out['blenders_own']}")
         return
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene

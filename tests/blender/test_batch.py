@@ -174,15 +174,18 @@ def alive(pid: int) -> bool:
     return not Path(f"/proc/{pid}/stat").read_text().split(") ")[-1].startswith("Z")
 
 
-# Under `nohup` (SIGHUP ignored in this process, so in the tool it starts) the tool keeps SIGHUP ignored,
-# as nohup asks: the SIGHUP cases then test what the nohup test below tests.
-NOHUP = signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
-SIGHUP_CASE = pytest.param(signal.SIGHUP, 129, "SIGHUP", marks=pytest.mark.skipif(
-    NOHUP, reason="SIGHUP is ignored here (nohup): the tool keeps it ignored, see test_under_nohup_*"))
+def stop_case(sig, *rest):
+    """A stop signal's test case, skipped where this test run ignores that signal, so the tool it starts
+    inherits it ignored: under `nohup` (SIGHUP: the tool keeps it ignored, as nohup asks; see
+    test_under_nohup_*) or run as a shell's background job (SIGINT: scripts/batch, a shell, cannot trap
+    a signal ignored when it starts)."""
+    return pytest.param(sig, *rest, marks=pytest.mark.skipif(
+        signal.getsignal(sig) is signal.SIG_IGN, reason=f"{signal.Signals(sig).name} is ignored in this test run"))
 
 
-@pytest.mark.parametrize("sig, code, reason", [(signal.SIGINT, 130, "Ctrl-C"), (signal.SIGTERM, 143, "SIGTERM"),
-                                               SIGHUP_CASE])
+@pytest.mark.parametrize("sig, code, reason", [stop_case(signal.SIGINT, 130, "Ctrl-C"),
+                                               stop_case(signal.SIGTERM, 143, "SIGTERM"),
+                                               stop_case(signal.SIGHUP, 129, "SIGHUP")])
 def test_ctrl_c_sigterm_and_sighup_stop_cleanly(sample_dir, batch_env, tmp_path, sig, code, reason):
     many = tmp_path / "many"
     many.mkdir()

@@ -72,11 +72,9 @@ STOPS = [(0.1, signal.SIGINT, 130, "Ctrl-C"), (0.2, signal.SIGTERM, 143, "SIGTER
          (1.2, signal.SIGTERM, 143, "SIGTERM")]
 
 
-# Under `nohup` (SIGHUP ignored here, so in the tool) the tool keeps SIGHUP ignored, as nohup asks
-# (test_batch.py's test_under_nohup_*): the SIGHUP stops cannot stop it then.
+# A signal this test run ignores, the tool inherits ignored (test_batch.py's stop_case): skipped then.
 STOPS = [pytest.param(*s, id=f"{s[0]}s-{s[3]}", marks=pytest.mark.skipif(
-    s[1] == signal.SIGHUP and signal.getsignal(signal.SIGHUP) is signal.SIG_IGN,
-    reason="SIGHUP is ignored here (nohup): the tool keeps it ignored")) for s in STOPS]
+    signal.getsignal(s[1]) is signal.SIG_IGN, reason=f"{s[1].name} is ignored in this test run")) for s in STOPS]
 
 
 @pytest.mark.parametrize("delay, sig, code, reason", STOPS)

@@ -232,14 +232,41 @@ def test_a_rigify_human_converts_within_tolerance_between_frames(rigify_human):
     assert worst_deg(before, rotations(scene, owners, times)) < 1.25 * TOL, out
 
 
-def test_blenders_own_convert_rotation_mode():
-    if not hasattr(bpy.types.PoseBone, "convert_rotation_mode"):
-        pytest.skip(f"Blender {bpy.app.version_string} has no PoseBone.convert_rotation_mode() (Blender 5.3+ adds "
-                    "it): no comparison with it here")
-    scene = bpy.context.scene
-    ob = spinner(scene)
+BLENDERS_OWN = "rotation_mode_convert" in dir(bpy.ops.anim)  # Blender 5.3+ (hasattr is always true on bpy.ops)
+
+
+@pytest.mark.skipif(not BLENDERS_OWN, reason=f"Blender {bpy.app.version_string} has no anim.rotation_mode_convert "
+                    "(Blender 5.3 adds it): no comparison with Blender's own conversion here")
+@pytest.mark.parametrize("bake", [False, True])
+def test_blenders_own_rotation_mode_convert_side_by_side(scene, bake):
+    """Blender 5.3's own Convert Rotation Mode (anim.rotation_mode_convert) and ours on the same fast spin,
+    both measured by Blender's evaluation at 16 sub-frames a frame against the motion before: theirs keys
+    where the source had keys (bake=False: between them the motion is another, and the round trip through
+    quaternions loses the turns: 1020 degrees come back as -60) or every frame (bake=True: the turns stay,
+    between frames the motion strays by degrees); ours stays within the tolerance between frames, and
+    keeps the turns."""
     times = sub_times(1, 21)
-    before = rotations(scene, [ob], times)
-    ob.convert_rotation_mode("QUATERNION")  # keys where the source had keys, their handles copied
-    theirs = worst_deg(before, rotations(scene, [ob], times))
-    assert theirs > TOL  # at existing keys only: between them the motion is another
+    theirs_ob, ours_ob = spinner(scene, name="Theirs"), spinner(scene, name="Ours")
+    before = rotations(scene, [theirs_ob, ours_ob], times)
+    select_only(theirs_ob)
+    assert bpy.ops.anim.rotation_mode_convert(mode="QUATERNION", bake=bake) == {"FINISHED"}
+    assert theirs_ob.rotation_mode == "QUATERNION"
+    select_only(ours_ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="QUATERNION", keys="EVERY")
+    assert result == {"FINISHED"}, out
+    after = rotations(scene, [theirs_ob, ours_ob], times)
+    theirs = worst_deg({"Theirs": before["Theirs"]}, {"Theirs": after["Theirs"]})
+    ours = worst_deg({"Ours": before["Ours"]}, {"Ours": after["Ours"]})
+    assert ours < 1.25 * TOL, out
+    assert theirs > 1.0, theirs  # degrees (measured: 288 without bake, 8.0 with)
+    # And back to Euler: the turns of the spin (1020 degrees at frame 11, 1500 at 21).
+    select_only(theirs_ob)
+    assert bpy.ops.anim.rotation_mode_convert(mode="XYZ", bake=bake) == {"FINISHED"}
+    select_only(ours_ob)
+    result, out = operator_reports(bpy.ops.anim.rotkit_convert_rotation, mode="XYZ", keys="EVERY")
+    assert result == {"FINISHED"}, out
+    for frame, z in ((11, 1020.0), (21, 1500.0)):
+        scene.frame_set(frame)
+        assert abs(math.degrees(ours_ob.rotation_euler.z) - z) < 1e-3
+        kept = abs(math.degrees(theirs_ob.rotation_euler.z) - z) < 1e-3
+        assert kept == bake, (frame, math.degrees(theirs_ob.rotation_euler.z))  # without bake: -60, -120

@@ -28,7 +28,7 @@ def _math(nodes, op, a=None, b=None, c=None, links=None):
     for i, v in enumerate((a, b, c)):
         if v is not None:
             _feed(node.inputs[i], v, links)
-    return node.outputs[0]
+    return node.outputs["Value"]
 
 
 def _vmath(nodes, op, a=None, b=None, c=None, scale=None, links=None, value=False):
@@ -57,8 +57,9 @@ def _to_world(nodes, links, vec, kind):
     node.vector_type = kind
     node.convert_from = "OBJECT"
     node.convert_to = "WORLD"
-    links.new(vec, node.inputs[0])
-    return _vmath(nodes, "NORMALIZE", node.outputs[0], links=links)
+    # By name: Blender 5.3's node has a hidden LightIndex input before Vector (inputs[0] there).
+    links.new(vec, node.inputs["Vector"])
+    return _vmath(nodes, "NORMALIZE", node.outputs["Vector"], links=links)
 
 
 def _new_group(name, outputs):
