@@ -290,6 +290,17 @@ inline Arg take(py::handle obj, const char* fn, const char* name, const Shape& c
 
 inline Shape shape_of(const py::array& a) { return Shape(a.shape(), a.shape() + a.ndim()); }
 
+// An optional affine transform: null for None, else the 16 doubles (row-major) of one finite
+// (4, 4) array kept alive by `keep`; a batch of them or another shape is named as such.
+inline const double* take_transform(py::handle obj, const char* fn, Arg& keep) {
+  if (obj.is_none()) return nullptr;
+  keep = take(obj, fn, "transform", {4, 4});  // finite, or named where it is not
+  if (!keep.batch.empty())
+    throw py::value_error(std::string(fn) + ": argument 'transform' must have shape (4, 4), got " +
+                          shape_str(shape_of(keep.array)));
+  return keep.data();
+}
+
 // One set of points, (n, 3) with n >= 1 (no batch): any other shape is named
 // as (n, 3) followed by `note` (take() would say (..., n, 3)), then an empty
 // set as such. Finite unless require_finite is false.

@@ -80,15 +80,8 @@ auto on_triangles(const Arg& v, const IndexArray& t, Core&& core) {
 // widened here in one pass rather than through a numpy copy, and with a transform the points
 // moved by it (load_points); otherwise the object itself.
 py::object loaded_vertices(py::handle vertices_obj, py::handle transform_obj, const char* fn) {
-  const double* M = nullptr;
   Arg m;
-  if (!transform_obj.is_none()) {
-    m = take(transform_obj, fn, "transform", {4, 4});
-    if (!m.batch.empty())
-      throw py::value_error(std::string(fn) + ": argument 'transform' must have shape (4, 4), got " +
-                            shape_str(shape_of(m.array)));
-    M = m.data();
-  }
+  const double* M = take_transform(transform_obj, fn, m);
   py::array f32 = py::isinstance<py::array>(vertices_obj) ? py::reinterpret_borrow<py::array>(vertices_obj)
                                                            : py::array();
   const bool is_f32 = f32 && f32.dtype().is(py::dtype::of<float>()) && f32.ndim() == 2 && f32.shape(1) == 3 &&

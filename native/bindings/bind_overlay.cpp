@@ -89,17 +89,7 @@ Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, Array
                              OptionalArrayLike left_obj, OptionalArrayLike transform_obj) {
   const char* fn = "tangent_frame_lines";
   Arg m;
-  const double* M = nullptr;
-  if (!transform_obj.is_none()) {
-    m = take(transform_obj, fn, "transform", {4, 4});
-    if (!m.batch.empty())
-      throw py::value_error(std::string(fn) + ": argument 'transform' must have shape (4, 4), got " +
-                            shape_str(shape_of(m.array)));
-    for (int k = 0; k < 16; ++k)
-      if (!std::isfinite(m.data()[k]))
-        throw py::value_error(std::string(fn) + ": argument 'transform' has a non-finite element");
-    M = m.data();
-  }
+  const double* M = take_transform(transform_obj, fn, m);
   Arg pts = take(points_obj, fn, "points", {3});
   Arg tan = take(tangents_obj, fn, "tangents", {3});
   Arg sg = take(signs_obj, fn, "bitangent_signs", {});
