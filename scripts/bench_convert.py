@@ -13,6 +13,12 @@ minute of `scripts/batch report` over the sample set with -j 1 and -j 2, and wha
 charges per fresh memory page (a VM whose host takes freed memory back charges ~10 us a page,
 which shows in every new key and every saved byte).
 Writes out/bench/convert.json.
+
+--handles-only: the sub-frame-exact conversion (fitted handles) against today's (LINEAR keys every
+frame) on the same rig, and, on Blender 5.3+, Blender's own Convert Rotation Mode
+(anim.rotation_mode_convert, keys where the source had keys and with bake=True) beside them, each
+with its sub-frame fidelity measured by frame_set at 8 sub-frames a frame. Writes
+out/bench/convert_handles.json.
 """
 
 import argparse
