@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "rotkit/parallel.hpp"
+
 namespace rotkit::geometry {
 
 namespace {
@@ -31,6 +33,17 @@ inline F3 normalized(F3 a) { return (1.0f / length(a)) * a; }
 inline F3 in_plane(F3 a, F3 n) {
   const F3 p = a - dot(n, a) * n;
   return not_zero(p) ? normalized(p) : p;
+}
+
+// The corner-angle weight: acos by a cubic polynomial in |x| times sqrt(1 - |x|) (absolute
+// error below 5e-5 rad), reflected for x < 0. Blender's MikkTSpace weights with an approximation
+// of this form, and these coefficients reproduce its tangents to float rounding (about 1e-7 rad on
+// the meshes of tests/blender/test_mikktspace.py, against 1e-3 rad on nearly flat UV quads with
+// std::acos); the weights are a smoothing choice, so nothing is lost by it.
+inline float weight_acos(float x) {
+  const float f = std::fabs(x);
+  const float a = std::sqrt(1.0f - f) * (1.5707963267f + f * (-0.213300989f + f * (0.077980478f + f * -0.02164095f)));
+  return x < 0.0f ? 3.14159265358979f - a : a;
 }
 
 constexpr unsigned kDegenerate = 1;        // two corners at one position
@@ -64,24 +77,12 @@ std::size_t table_size(std::size_t n) {
 // One corner's tangent space while it is built.
 struct TSpace {
   F3 os{1.0f, 0.0f, 0.0f};
-  float mag_s = 1.0f;
-  F3 ot{0.0f, 1.0f, 0.0f};
-  float mag_t = 1.0f;
   int counter = 0;
   bool orient = true;
 };
 
-TSpace average(const TSpace& a, const TSpace& b) {
-  TSpace r = a;
-  if (a.mag_s == b.mag_s && a.mag_t == b.mag_t && same(a.os, b.os) && same(a.ot, b.ot)) return r;
-  r.mag_s = 0.5f * (a.mag_s + b.mag_s);
-  r.mag_t = 0.5f * (a.mag_t + b.mag_t);
-  r.os = a.os + b.os;
-  r.ot = a.ot + b.ot;
-  if (not_zero(r.os)) r.os = normalized(r.os);
-  if (not_zero(r.ot)) r.ot = normalized(r.ot);
-  return r;
-}
+// Triangles (or groups) from which the per-triangle loops take a second thread.
+constexpr std::size_t kParallelTriangles = 1 << 13;
 
 struct Mesh {
   const float* positions;
@@ -137,29 +138,59 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   const Mesh m{positions, corner_verts, normals, uvs};
 
   // --- Weld: each corner's representative, the first corner with its position, normal and UV.
+  // Vertices first (a hash of the positions: vertices at one position are one), then the corners
+  // of each such vertex (a counting sort) compared with each other.
   std::vector<std::int32_t> weld(corners);
   {
-    const std::size_t size = table_size(corners), mask = size - 1;
-    std::vector<std::int32_t> table(size, -1);
-    for (std::size_t c = 0; c < corners; ++c) {
-      const F3 p = m.position(static_cast<std::int32_t>(c)), n = m.normal(static_cast<std::int32_t>(c));
-      std::uint64_t h = mix((std::uint64_t(bits(p.x)) << 32) ^ bits(p.y));
-      h = mix(h ^ ((std::uint64_t(bits(p.z)) << 32) ^ bits(n.x)));
-      h = mix(h ^ ((std::uint64_t(bits(n.y)) << 32) ^ bits(n.z)));
-      h = mix(h ^ ((std::uint64_t(bits(uvs[2 * c])) << 32) ^ bits(uvs[2 * c + 1])));
-      std::size_t s = h & mask;
-      while (true) {
-        const std::int32_t e = table[s];
-        if (e < 0) {
-          table[s] = static_cast<std::int32_t>(c);
-          weld[c] = static_cast<std::int32_t>(c);
-          break;
+    std::vector<std::int32_t> vrep(nv);
+    {
+      const std::size_t size = table_size(nv), mask = size - 1;
+      std::vector<std::int32_t> table(size, -1);
+      for (std::size_t v = 0; v < nv; ++v) {
+        const float* p = positions + 3 * v;
+        const std::uint64_t h = mix(mix((std::uint64_t(bits(p[0])) << 32) ^ bits(p[1])) ^ bits(p[2]));
+        for (std::size_t s = h & mask;; s = (s + 1) & mask) {
+          const std::int32_t e = table[s];
+          if (e < 0) {
+            table[s] = static_cast<std::int32_t>(v);
+            vrep[v] = static_cast<std::int32_t>(v);
+            break;
+          }
+          const float* q = positions + 3 * static_cast<std::size_t>(e);
+          if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) {
+            vrep[v] = e;
+            break;
+          }
         }
-        if (m.same_corner(e, static_cast<std::int32_t>(c))) {
-          weld[c] = e;
-          break;
+      }
+    }
+    std::vector<std::int32_t> start(nv + 1, 0), by_vertex(corners);
+    for (std::size_t c = 0; c < corners; ++c) ++start[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])]) + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+      std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t c = 0; c < corners; ++c)
+        by_vertex[static_cast<std::size_t>(fill[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])])]++)] =
+            static_cast<std::int32_t>(c);
+    }
+    for (std::size_t v = 0; v < nv; ++v) {
+      const std::size_t lo = static_cast<std::size_t>(start[v]), hi = static_cast<std::size_t>(start[v + 1]);
+      for (std::size_t k = lo; k < hi; ++k) {  // corners in order: the first of equals is the representative
+        const std::int32_t c = by_vertex[k];
+        const float* n = normals + 3 * static_cast<std::size_t>(c);
+        const float* t = uvs + 2 * static_cast<std::size_t>(c);
+        std::int32_t rep = c;
+        for (std::size_t j = lo; j < k; ++j) {
+          const std::int32_t o = by_vertex[j];
+          if (weld[static_cast<std::size_t>(o)] != o) continue;
+          const float* n2 = normals + 3 * static_cast<std::size_t>(o);
+          const float* t2 = uvs + 2 * static_cast<std::size_t>(o);
+          if (n[0] == n2[0] && n[1] == n2[1] && n[2] == n2[2] && t[0] == t2[0] && t[1] == t2[1]) {
+            rep = o;
+            break;
+          }
         }
-        s = (s + 1) & mask;
+        weld[static_cast<std::size_t>(c)] = rep;
       }
     }
   }
@@ -226,36 +257,45 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     ++t;
   }
 
-  // --- First-order tangent space of each proper triangle.
-  std::vector<F3> os(tris), ot(tris);
-  std::vector<float> mag_s(tris, 0.0f), mag_t(tris, 0.0f), uv_area(tris, 0.0f);
-  for (const std::int32_t ti : good) {
-    const std::size_t t = static_cast<std::size_t>(ti);
-    const std::int32_t a = tv[3 * t], b = tv[3 * t + 1], c = tv[3 * t + 2];
-    const F3 v1 = m.position(a), v2 = m.position(b), v3 = m.position(c);
-    const float t21x = m.u(b) - m.u(a), t21y = m.v(b) - m.v(a);
-    const float t31x = m.u(c) - m.u(a), t31y = m.v(c) - m.v(a);
-    const F3 d1 = v2 - v1, d2 = v3 - v1;
-    const float area2 = t21x * t31y - t21y * t31x;
-    F3 vos = t31y * d1 - t21y * d2;
-    F3 vot = (-t31x) * d1 + t21x * d2;
-    unsigned fl = flag[t] | kGroupWithAny;
-    if (area2 > 0.0f) fl |= kOrientPreserving;
-    uv_area[t] = std::fabs(area2) * 0.5f;
-    if (not_zero(area2)) {
-      const float abs_area = std::fabs(area2);
-      const float len_s = length(vos), len_t = length(vot);
-      const float s = (fl & kOrientPreserving) ? 1.0f : -1.0f;
-      if (not_zero(len_s)) vos = (s / len_s) * vos;
-      if (not_zero(len_t)) vot = (s / len_t) * vot;
-      mag_s[t] = len_s / abs_area;
-      mag_t[t] = len_t / abs_area;
-      if (not_zero(mag_s[t]) && not_zero(mag_t[t])) fl &= ~kGroupWithAny;
+  // --- First-order tangent space of each proper triangle: the direction vOs only (the bitangent
+  // vOt and the magnitudes decide nothing in the tangents and signs but whether a triangle has a
+  // UV direction, so they are not kept).
+  std::vector<F3> os(tris), corner_os(3 * tris);
+  std::vector<float> uv_area(tris, 0.0f), corner_angle(3 * tris, 0.0f);
+  split_in_two(good.size(), kParallelTriangles, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::size_t t = static_cast<std::size_t>(good[k]);
+      const std::int32_t a = tv[3 * t], b = tv[3 * t + 1], c = tv[3 * t + 2];
+      const F3 v1 = m.position(a), v2 = m.position(b), v3 = m.position(c);
+      const float t21x = m.u(b) - m.u(a), t21y = m.v(b) - m.v(a);
+      const float t31x = m.u(c) - m.u(a), t31y = m.v(c) - m.v(a);
+      const F3 d1 = v2 - v1, d2 = v3 - v1;
+      const float area2 = t21x * t31y - t21y * t31x;
+      F3 vos = t31y * d1 - t21y * d2;
+      const F3 vot = (-t31x) * d1 + t21x * d2;
+      unsigned fl = flag[t] | kGroupWithAny;
+      if (area2 > 0.0f) fl |= kOrientPreserving;
+      uv_area[t] = std::fabs(area2) * 0.5f;
+      if (not_zero(area2)) {
+        const float abs_area = std::fabs(area2);
+        const float len_s = length(vos), len_t = length(vot);
+        const float s = (fl & kOrientPreserving) ? 1.0f : -1.0f;
+        if (not_zero(len_s)) vos = (s / len_s) * vos;
+        if (not_zero(len_s / abs_area) && not_zero(len_t / abs_area)) fl &= ~kGroupWithAny;
+      }
+      os[t] = vos;
+      flag[t] = fl;
+      // Per corner: the tangent in the plane of the corner's normal, and the corner's angle
+      // there (the weights of the group sums below).
+      const F3 p[3] = {v1, v2, v3};
+      for (int i = 0; i < 3; ++i) {
+        const F3 n = m.normal(tv[3 * t + static_cast<std::size_t>(i)]);
+        corner_os[3 * t + static_cast<std::size_t>(i)] = in_plane(vos, n);
+        const F3 e1 = in_plane(p[i > 0 ? i - 1 : 2] - p[i], n), e2 = in_plane(p[i < 2 ? i + 1 : 0] - p[i], n);
+        corner_angle[3 * t + static_cast<std::size_t>(i)] = weight_acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
+      }
     }
-    os[t] = vos;
-    ot[t] = vot;
-    flag[t] = fl;
-  }
+  });
   // The two proper triangles of a quad get one orientation.
   for (std::size_t k = 0; k + 1 < good.size(); ++k) {
     const std::int32_t ta = good[k], tb = good[k + 1];
@@ -272,33 +312,34 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   }
 
   // --- Neighbours across edges: edge i of triangle t runs from corner i to corner i + 1 (welded);
-  // it pairs with the first unpaired edge running the other way, in triangle order.
+  // it pairs with the first unpaired edge running the other way, in triangle order. The edges are
+  // listed per starting (welded) corner, in triangle order: a counting sort, no hashing.
   std::vector<std::int32_t> neighbor(3 * tris, -1);
   {
-    const std::size_t n_edges = 3 * good.size();
-    const std::size_t size = table_size(n_edges), mask = size - 1;
-    std::vector<std::int32_t> table(size, -1);
-    auto key = [&](std::int32_t e) {
-      const std::size_t t = static_cast<std::size_t>(e) / 3, i = static_cast<std::size_t>(e) % 3;
-      return (std::uint64_t(std::uint32_t(tv[3 * t + i])) << 32) | std::uint32_t(tv[3 * t + (i + 1) % 3]);
-    };
+    std::vector<std::int32_t> start(corners + 1, 0);
+    for (const std::int32_t t : good)
+      for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tv[3 * static_cast<std::size_t>(t) + i]) + 1];
+    for (std::size_t c = 0; c < corners; ++c) start[c + 1] += start[c];
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    std::vector<std::int32_t> edge(3 * good.size()), end(3 * good.size());
     for (const std::int32_t t : good)
       for (int i = 0; i < 3; ++i) {
-        const std::int32_t e = 3 * t + i;
-        std::size_t s = mix(key(e)) & mask;
-        while (table[s] >= 0) s = (s + 1) & mask;
-        table[s] = e;
+        const std::size_t b = 3 * static_cast<std::size_t>(t);
+        const std::size_t s = static_cast<std::size_t>(fill[static_cast<std::size_t>(tv[b + i])]++);
+        edge[s] = 3 * t + i;
+        end[s] = tv[b + (i + 1) % 3];
       }
     for (const std::int32_t t : good)
       for (int i = 0; i < 3; ++i) {
-        const std::int32_t e = 3 * t + i;
-        if (neighbor[static_cast<std::size_t>(e)] >= 0) continue;
-        const std::uint64_t k = key(e), want = (k << 32) | (k >> 32);
-        for (std::size_t s = mix(want) & mask; table[s] >= 0; s = (s + 1) & mask) {
-          const std::int32_t o = table[s];
-          if (neighbor[static_cast<std::size_t>(o)] < 0 && key(o) == want) {
-            neighbor[static_cast<std::size_t>(e)] = o / 3;
-            neighbor[static_cast<std::size_t>(o)] = t;
+        const std::size_t b = 3 * static_cast<std::size_t>(t), e = b + static_cast<std::size_t>(i);
+        if (neighbor[e] >= 0) continue;
+        const std::int32_t from = tv[e], to = tv[b + (i + 1) % 3];
+        const std::size_t s1 = static_cast<std::size_t>(start[static_cast<std::size_t>(to) + 1]);
+        for (std::size_t s = static_cast<std::size_t>(start[static_cast<std::size_t>(to)]); s < s1; ++s) {
+          const std::size_t o = static_cast<std::size_t>(edge[s]);
+          if (end[s] == from && neighbor[o] < 0) {
+            neighbor[e] = static_cast<std::int32_t>(o / 3);
+            neighbor[o] = t;
             break;
           }
         }
@@ -353,95 +394,119 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     g_start.push_back(static_cast<std::int32_t>(g_faces.size()));
   }
 
-  // --- Tangent spaces per group (and per subgroup where directions are exactly opposite).
-  std::vector<TSpace> ts(corners);
-  {
-    const float thres_cos = -1.0f;  // cos(180 degrees)
-    std::vector<F3> g_os, g_ot;
-    std::vector<std::int32_t> members, sub_members, sub_start;
-    std::vector<TSpace> sub_ts;
-    const std::size_t n_groups = g_vert.size();
-    for (std::size_t g = 0; g < n_groups; ++g) {
+  // --- Tangent spaces per group (and per subgroup where directions are exactly opposite), into
+  // tri_os per triangle corner (the groups on two threads), then per face corner in group order.
+  std::vector<F3> tri_os(3 * tris);
+  const std::size_t n_groups = g_vert.size();
+  const float thres_cos = -1.0f;  // cos(180 degrees)
+  split_in_two(n_groups, kParallelTriangles / 2, [&](std::size_t g_lo, std::size_t g_hi) {
+    std::vector<F3> g_os;
+    std::vector<std::int32_t> g_t, order, members, sub_members, sub_start;
+    std::vector<F3> sub_os;
+    // The angle-weighted tangent of the group's faces idx[0..n) (indices into g_t) at vertex
+    // `vert`, over those with a UV direction.
+    auto eval = [&](const std::int32_t* idx, std::size_t n_idx, std::int32_t vert) {
+      F3 r{};
+      for (std::size_t q = 0; q < n_idx; ++q) {
+        const std::size_t t = static_cast<std::size_t>(g_t[static_cast<std::size_t>(idx[q])]);
+        if ((flag[t] & kGroupWithAny) != 0) continue;
+        const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
+        r = r + corner_angle[3 * t + i] * corner_os[3 * t + i];
+      }
+      return not_zero(length(r)) ? normalized(r) : r;
+    };
+    // Faces j and k of the group are in one subgroup (with the 180 degree threshold: unless
+    // their directions are exactly opposite).
+    auto joined = [&](std::size_t k, std::size_t j) {
+      const std::size_t a = static_cast<std::size_t>(g_t[k]), b = static_cast<std::size_t>(g_t[j]);
+      return ((flag[a] | flag[b]) & kGroupWithAny) != 0 || tface[a] == tface[b] || dot(g_os[k], g_os[j]) > thres_cos;
+    };
+    // Indices into g_t sorted by triangle (an insertion sort: groups are small).
+    auto sort_by_triangle = [&](std::vector<std::int32_t>& idx) {
+      for (std::size_t a = 1; a < idx.size(); ++a) {
+        const std::int32_t x = idx[a];
+        std::size_t b = a;
+        for (; b > 0 && g_t[static_cast<std::size_t>(idx[b - 1])] > g_t[static_cast<std::size_t>(x)]; --b)
+          idx[b] = idx[b - 1];
+        idx[b] = x;
+      }
+    };
+    auto put = [&](std::size_t k, std::int32_t vert, F3 value) {
+      const std::size_t t = static_cast<std::size_t>(g_t[k]);
+      const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
+      tri_os[3 * t + i] = value;
+    };
+    for (std::size_t g = g_lo; g < g_hi; ++g) {
       const std::int32_t vert = g_vert[g];
-      const F3 n = m.normal(vert);
       const std::size_t b = static_cast<std::size_t>(g_start[g]), e = static_cast<std::size_t>(g_start[g + 1]);
       const std::size_t count = e - b;
+      g_t.assign(g_faces.begin() + static_cast<std::ptrdiff_t>(b), g_faces.begin() + static_cast<std::ptrdiff_t>(e));
       g_os.resize(count);
-      g_ot.resize(count);
       for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t t = static_cast<std::size_t>(g_faces[b + k]);
-        g_os[k] = in_plane(os[t], n);
-        g_ot[k] = in_plane(ot[t], n);
+        const std::size_t t = static_cast<std::size_t>(g_t[k]);
+        g_os[k] = corner_os[3 * t + (tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2))];
+      }
+      bool all = true;
+      for (std::size_t k = 0; k < count && all; ++k)
+        for (std::size_t j = k + 1; j < count; ++j)
+          if (!joined(k, j)) {
+            all = false;
+            break;
+          }
+      if (all) {  // one subgroup: every face's members are the whole group
+        order.resize(count);
+        for (std::size_t k = 0; k < count; ++k) order[k] = static_cast<std::int32_t>(k);
+        sort_by_triangle(order);
+        const F3 r = eval(order.data(), count, vert);
+        for (std::size_t k = 0; k < count; ++k) put(k, vert, r);
+        continue;
       }
       sub_members.clear();
       sub_start.assign(1, 0);
-      sub_ts.clear();
+      sub_os.clear();
       for (std::size_t k = 0; k < count; ++k) {
-        const std::int32_t f = g_faces[b + k];
         members.clear();
-        for (std::size_t j = 0; j < count; ++j) {
-          const std::int32_t t = g_faces[b + j];
-          const bool any = ((flag[static_cast<std::size_t>(f)] | flag[static_cast<std::size_t>(t)]) & kGroupWithAny) != 0;
-          const bool same_face = tface[static_cast<std::size_t>(f)] == tface[static_cast<std::size_t>(t)];
-          if (any || same_face || (dot(g_os[k], g_os[j]) > thres_cos && dot(g_ot[k], g_ot[j]) > thres_cos))
-            members.push_back(static_cast<std::int32_t>(j));
-        }
-        std::sort(members.begin(), members.end(),
-                  [&](std::int32_t x, std::int32_t y) { return g_faces[b + x] < g_faces[b + y]; });
-        std::size_t found = sub_ts.size();
-        for (std::size_t s = 0; s < sub_ts.size(); ++s) {
+        for (std::size_t j = 0; j < count; ++j)
+          if (j == k || joined(k, j)) members.push_back(static_cast<std::int32_t>(j));
+        sort_by_triangle(members);
+        std::size_t found = sub_os.size();
+        for (std::size_t s = 0; s < sub_os.size(); ++s) {
           const std::size_t sb = static_cast<std::size_t>(sub_start[s]), se = static_cast<std::size_t>(sub_start[s + 1]);
-          if (se - sb == members.size() && std::equal(members.begin(), members.end(), sub_members.begin() + sb)) {
+          if (se - sb == members.size() &&
+              std::equal(members.begin(), members.end(), sub_members.begin() + static_cast<std::ptrdiff_t>(sb))) {
             found = s;
             break;
           }
         }
-        if (found == sub_ts.size()) {
-          // The angle-weighted sum over the subgroup's triangles with a UV direction.
-          TSpace r;
-          r.os = F3{};
-          r.ot = F3{};
-          r.mag_s = 0.0f;
-          r.mag_t = 0.0f;
-          float angle_sum = 0.0f;
-          for (const std::int32_t j : members) {
-            const std::size_t t = static_cast<std::size_t>(g_faces[b + j]);
-            if ((flag[t] & kGroupWithAny) != 0) continue;
-            const int i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
-            const F3 p0 = m.position(tv[3 * t + (i > 0 ? i - 1 : 2)]);
-            const F3 p1 = m.position(tv[3 * t + i]);
-            const F3 p2 = m.position(tv[3 * t + (i < 2 ? i + 1 : 0)]);
-            const F3 e1 = in_plane(p0 - p1, n), e2 = in_plane(p2 - p1, n);
-            const float c = std::clamp(dot(e1, e2), -1.0f, 1.0f);
-            const float angle = std::acos(c);
-            r.os = r.os + angle * g_os[static_cast<std::size_t>(j)];
-            r.ot = r.ot + angle * g_ot[static_cast<std::size_t>(j)];
-            r.mag_s += angle * mag_s[t];
-            r.mag_t += angle * mag_t[t];
-            angle_sum += angle;
-          }
-          if (not_zero(length(r.os))) r.os = normalized(r.os);
-          if (not_zero(length(r.ot))) r.ot = normalized(r.ot);
-          if (angle_sum > 0.0f) {
-            r.mag_s /= angle_sum;
-            r.mag_t /= angle_sum;
-          }
-          sub_ts.push_back(r);
+        if (found == sub_os.size()) {
+          sub_os.push_back(eval(members.data(), members.size(), vert));
           sub_members.insert(sub_members.end(), members.begin(), members.end());
           sub_start.push_back(static_cast<std::int32_t>(sub_members.size()));
         }
-        const std::size_t tf = static_cast<std::size_t>(f);
-        const int i = group[3 * tf] == static_cast<std::int32_t>(g) ? 0 : (group[3 * tf + 1] == static_cast<std::int32_t>(g) ? 1 : 2);
-        TSpace& out = ts[static_cast<std::size_t>(tc[3 * tf + static_cast<std::size_t>(i)])];
-        if (out.counter == 1) {
-          out = average(out, sub_ts[found]);
-          out.counter = 2;
-        } else {
-          out = sub_ts[found];
-          out.counter = 1;
-        }
-        out.orient = g_orient[g] != 0;
+        put(k, vert, sub_os[found]);
       }
+    }
+  });
+  // Per face corner: a quad's corner on both of its triangles averages their two tangents.
+  std::vector<TSpace> ts(corners);
+  for (std::size_t g = 0; g < n_groups; ++g) {
+    const std::int32_t vert = g_vert[g];
+    for (std::int32_t k = g_start[g]; k < g_start[g + 1]; ++k) {
+      const std::size_t t = static_cast<std::size_t>(g_faces[static_cast<std::size_t>(k)]);
+      const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
+      TSpace& out = ts[static_cast<std::size_t>(tc[3 * t + i])];
+      const F3 value = tri_os[3 * t + i];
+      if (out.counter == 1) {
+        if (!same(out.os, value)) {
+          const F3 sum = out.os + value;
+          out.os = not_zero(sum) ? normalized(sum) : sum;
+        }
+        out.counter = 2;
+      } else {
+        out.os = value;
+        out.counter = 1;
+      }
+      out.orient = g_orient[g] != 0;
     }
   }
 

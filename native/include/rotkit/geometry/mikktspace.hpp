@@ -16,7 +16,7 @@
 //  * Triangles around a vertex that share an edge (the two corners of the edge the same vertices)
 //    and have one orientation form a group; a vertex can have several groups (UV mirroring).
 //  * A corner's tangent is the angle-weighted sum (the corner's angle, both edges projected into
-//    the plane of the normal) of its group's triangle tangents, each projected into that plane
+//    the plane of the normal, by the polynomial acos Blender uses) of its group's triangle tangents, each projected into that plane
 //    and normalized; the two triangles of a quad meeting at a corner average theirs. The sign is
 //    +1 where the orientation is kept, else -1. (Angular threshold 180 degrees, as Blender runs
 //    it: a group splits only where directions are exactly opposite.)
