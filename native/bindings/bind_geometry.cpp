@@ -7,6 +7,7 @@
 #include "array.hpp"
 #include "bind.hpp"
 #include "checks.hpp"
+#include "rotkit/geometry/mikktspace.hpp"
 #include "rotkit/geometry/principal_axes.hpp"
 #include "rotkit/geometry/quads.hpp"
 
@@ -74,6 +75,35 @@ bool corners_form_quads_py(const Int32In& corner_verts, const Int32In& corner_ed
   const std::int32_t *v = corner_verts.data(), *e = corner_edges.data(), *ev = edge_verts.data();
   const std::size_t edges = static_cast<std::size_t>(edge_verts.size()) / 2;
   return without_gil([&] { return corners_form_quads(v, e, corners, ev, edges); });
+}
+
+std::tuple<FloatArray, FloatArray> mikktspace_tangents_py(const Float32In& positions, const Int32In& corner_verts,
+                                                         const Int32In& face_sizes, const Float32In& corner_normals,
+                                                         const Float32In& corner_uvs) {
+  const char* fn = "mikktspace_tangents";
+  if (positions.ndim() != 2 || positions.shape(1) != 3)
+    throw py::value_error(std::string(fn) + ": argument 'positions' must have shape (V, 3), got " +
+                          shape_str(shape_of(positions)));
+  if (corner_verts.ndim() != 1 || face_sizes.ndim() != 1)
+    throw py::value_error(std::string(fn) + ": 'corner_verts' and 'face_sizes' must be 1-D, got " +
+                          shape_str(shape_of(corner_verts)) + " and " + shape_str(shape_of(face_sizes)));
+  const auto corners = static_cast<py::ssize_t>(corner_verts.size());
+  if (corner_normals.ndim() != 2 || corner_normals.shape(0) != corners || corner_normals.shape(1) != 3)
+    throw py::value_error(std::string(fn) + ": argument 'corner_normals' must have shape (" + std::to_string(corners) +
+                          ", 3), got " + shape_str(shape_of(corner_normals)));
+  if (corner_uvs.ndim() != 2 || corner_uvs.shape(0) != corners || corner_uvs.shape(1) != 2)
+    throw py::value_error(std::string(fn) + ": argument 'corner_uvs' must have shape (" + std::to_string(corners) +
+                          ", 2), got " + shape_str(shape_of(corner_uvs)));
+  FloatArray tangents({corners, py::ssize_t(3)});
+  FloatArray signs(corners);
+  const float *p = positions.data(), *n = corner_normals.data(), *uv = corner_uvs.data();
+  const std::int32_t *cv = corner_verts.data(), *fs = face_sizes.data();
+  float *t = tangents.mutable_data(), *s = signs.mutable_data();
+  const std::size_t nv = static_cast<std::size_t>(positions.shape(0)), faces = static_cast<std::size_t>(face_sizes.size());
+  raise_if_error(fn, without_gil([&] {
+                   return mikktspace_tangents(p, nv, cv, static_cast<std::size_t>(corners), fs, faces, n, uv, t, s);
+                 }));
+  return {tangents, signs};
 }
 
 struct PrincipalAxesPy {
@@ -205,6 +235,50 @@ Raises
 ------
 ValueError
     For a wrong shape or a vertex index out of range (naming the corner).)doc");
+  m.def("mikktspace_tangents", &mikktspace_tangents_py, py::arg("positions"), py::arg("corner_verts"),
+        py::arg("face_sizes"), py::arg("corner_normals"), py::arg("corner_uvs"),
+        R"doc(MikkTSpace tangents and bitangent signs of a mesh's face corners.
+
+The tangent space Blender's Mesh.calc_tangents (and glTF, most engines) use,
+computed natively from arrays: quads split along their shorter UV diagonal,
+corners with one position, normal and UV welded, per-triangle tangents from
+positions and UVs, grouped per vertex by UV orientation across shared edges,
+each corner's tangent the corner-angle weighted sum of its group's, projected
+into the plane of its normal (Blender's 180 degree threshold and its angle
+weights). Corners of degenerate triangles (two corners at one position) take
+the tangent of their vertex's first proper corner. Matches Blender's
+loop.tangent and loop.bitangent_sign to float rounding (about 1e-7 rad;
+tests/blender/test_mikktspace.py).
+
+Parameters
+----------
+positions : (V, 3) array_like of float32
+    Vertex positions.
+corner_verts : (L,) array_like of int32
+    Each face corner's vertex, face after face ('.corner_vert').
+face_sizes : (F,) array_like of int32
+    Corners per face, each 3 or 4, summing to L (rotkit.face_sizes).
+corner_normals : (L, 3) array_like of float32
+    Unit normal per corner (Mesh.corner_normals: smooth, flat, custom).
+corner_uvs : (L, 2) array_like of float32
+    The UV map's coordinates per corner.
+
+Returns
+-------
+tangents : (L, 3) ndarray of float32
+    Unit tangent per corner, perpendicular to its normal; (1, 0, 0) with
+    sign -1 (as Blender gives it) for a corner no proper triangle reaches
+    (a face whose UVs are all one point, not welded to a neighbour).
+signs : (L,) ndarray of float32
+    +1 or -1: bitangent = sign * cross(normal, tangent).
+
+Raises
+------
+ValueError
+    For wrong shapes, a face of fewer than 3 or more than 4 corners (MikkTSpace
+    takes triangles and quads; naming the face), face sizes that do not sum to
+    L, a vertex index out of range or a NaN or infinite input (naming the
+    corner).)doc");
   m.def("face_sizes", &face_sizes_py, py::arg("corner_verts"), py::arg("corner_edges"), py::arg("edge_verts"),
         R"doc(Each face's corner count, from a mesh's corner arrays alone (no face offsets).
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'face_sizes', 'fcurves_sample', 'fit_grid_times', 'fitted_conversion', 'fitted_conversion_of_samples', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
+__all__: list[str] = ['DEFAULT_AXIS_COLORS', 'DEFAULT_LEFT_HANDED_COLORS', 'MASS_KERNEL_ISA', 'MassProperties', 'MeshDiagnostics', 'MeshError', 'OPENSUBDIV_VERSION', 'ORIENTATION_MAP_EMPTY', 'PrincipalAxes', 'QTANGENT_BIAS', 'QTANGENT_FALLBACK_NORMAL', 'QTANGENT_FALLBACK_TANGENT', 'angular_velocity_lines', 'axis_angle_from_quat', 'box_lines', 'convex_hull', 'corners_form_quads', 'diagonalize', 'dq_apply', 'dq_blend', 'dq_conj', 'dq_from_matrix', 'dq_from_screw', 'dq_from_transform', 'dq_mul', 'dq_normalize', 'dq_pow', 'dq_sclerp', 'euler_filter', 'euler_from_quat', 'euler_sequence_from_quat', 'face_sizes', 'fcurves_sample', 'fit_grid_times', 'fitted_conversion', 'fitted_conversion_of_samples', 'hermite_angles', 'limit_surface_evaluate', 'limit_surface_frames', 'line_tubes', 'mass_properties', 'matrix_from_dq', 'matrix_from_quat', 'mesh_diagnostics', 'mikktspace_tangents', 'octahedral_decode', 'octahedral_encode', 'orientation_map_bake', 'principal_axes', 'qtangent_decode', 'qtangent_dequantize', 'qtangent_encode', 'qtangent_quantize', 'quat_angle', 'quat_between', 'quat_conj', 'quat_continuity', 'quat_exp', 'quat_from_axis_angle', 'quat_from_euler', 'quat_from_matrix', 'quat_log', 'quat_mul', 'quat_nlerp', 'quat_rotate', 'quat_slerp', 'screw_from_dq', 'spin_energy', 'spin_integrate', 'spin_momentum', 'split_quads', 'subdivide', 'swing_twist', 'tangent_frame_lines', 'transform_from_dq', 'triad_lines', 'triad_lines_from_quats']
 class PrincipalAxes:
     """
     Result of principal_axes: the frame of a point cloud and its oriented box.
@@ -963,6 +963,51 @@ def mesh_diagnostics(vertices: numpy.typing.ArrayLike, triangles: numpy.typing.A
     Returns
     -------
     MeshDiagnostics
+    """
+def mikktspace_tangents(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], corner_verts: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], face_sizes: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], corner_normals: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], corner_uvs: typing.Annotated[numpy.typing.ArrayLike, numpy.float32]) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    MikkTSpace tangents and bitangent signs of a mesh's face corners.
+    
+    The tangent space Blender's Mesh.calc_tangents (and glTF, most engines) use,
+    computed natively from arrays: quads split along their shorter UV diagonal,
+    corners with one position, normal and UV welded, per-triangle tangents from
+    positions and UVs, grouped per vertex by UV orientation across shared edges,
+    each corner's tangent the corner-angle weighted sum of its group's, projected
+    into the plane of its normal (Blender's 180 degree threshold and its angle
+    weights). Corners of degenerate triangles (two corners at one position) take
+    the tangent of their vertex's first proper corner. Matches Blender's
+    loop.tangent and loop.bitangent_sign to float rounding (about 1e-7 rad;
+    tests/blender/test_mikktspace.py).
+    
+    Parameters
+    ----------
+    positions : (V, 3) array_like of float32
+        Vertex positions.
+    corner_verts : (L,) array_like of int32
+        Each face corner's vertex, face after face ('.corner_vert').
+    face_sizes : (F,) array_like of int32
+        Corners per face, each 3 or 4, summing to L (rotkit.face_sizes).
+    corner_normals : (L, 3) array_like of float32
+        Unit normal per corner (Mesh.corner_normals: smooth, flat, custom).
+    corner_uvs : (L, 2) array_like of float32
+        The UV map's coordinates per corner.
+    
+    Returns
+    -------
+    tangents : (L, 3) ndarray of float32
+        Unit tangent per corner, perpendicular to its normal; (1, 0, 0) with
+        sign -1 (as Blender gives it) for a corner no proper triangle reaches
+        (a face whose UVs are all one point, not welded to a neighbour).
+    signs : (L,) ndarray of float32
+        +1 or -1: bitangent = sign * cross(normal, tangent).
+    
+    Raises
+    ------
+    ValueError
+        For wrong shapes, a face of fewer than 3 or more than 4 corners (MikkTSpace
+        takes triangles and quads; naming the face), face sizes that do not sum to
+        L, a vertex index out of range or a NaN or infinite input (naming the
+        corner).
     """
 def octahedral_decode(codes: numpy.typing.ArrayLike, bits: typing.SupportsInt | typing.SupportsIndex = 15) -> tuple[numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64], numpy.float64 | numpy.typing.NDArray[numpy.float64]]:
     """

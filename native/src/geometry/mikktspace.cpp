@@ -13,6 +13,10 @@
 
 #include "rotkit/parallel.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rotkit::geometry {
 
 namespace {
@@ -40,10 +44,76 @@ inline F3 in_plane(F3 a, F3 n) {
 // of this form, and these coefficients reproduce its tangents to float rounding (about 1e-7 rad on
 // the meshes of tests/blender/test_mikktspace.py, against 1e-3 rad on nearly flat UV quads with
 // std::acos); the weights are a smoothing choice, so nothing is lost by it.
+constexpr float kAcos0 = 1.5707963267f, kAcos1 = -0.213300989f, kAcos2 = 0.077980478f, kAcos3 = -0.02164095f;
+constexpr float kPi = 3.14159265358979f;
 inline float weight_acos(float x) {
   const float f = std::fabs(x);
-  const float a = std::sqrt(1.0f - f) * (1.5707963267f + f * (-0.213300989f + f * (0.077980478f + f * -0.02164095f)));
-  return x < 0.0f ? 3.14159265358979f - a : a;
+  const float a = std::sqrt(1.0f - f) * (kAcos0 + f * (kAcos1 + f * (kAcos2 + f * kAcos3)));
+  return x < 0.0f ? kPi - a : a;
+}
+
+// The three corners' tangent `os` in the plane of each corner's normal n[i], and the corners'
+// angles (weight_acos of the edges to the previous and next corner, both in that plane): the
+// terms of the group sums. The three corners in SSE lanes where there is SSE2 (the same IEEE
+// operations in the same order as the scalar code, so the same results), else one by one.
+void corner_terms(const F3 p[3], const F3 n[3], F3 os, F3* out_os, float* out_angle) {
+#if defined(__SSE2__)
+  const __m128 nx = _mm_setr_ps(n[0].x, n[1].x, n[2].x, n[0].x), ny = _mm_setr_ps(n[0].y, n[1].y, n[2].y, n[0].y),
+               nz = _mm_setr_ps(n[0].z, n[1].z, n[2].z, n[0].z);
+  const __m128 sign = _mm_set1_ps(-0.0f), tiny = _mm_set1_ps(FLT_MIN);
+  // a minus its part along n, normalized unless zero (in_plane).
+  auto plane = [&](__m128 ax, __m128 ay, __m128 az, __m128* rx, __m128* ry, __m128* rz) {
+    const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, ax), _mm_mul_ps(ny, ay)), _mm_mul_ps(nz, az));
+    const __m128 px = _mm_sub_ps(ax, _mm_mul_ps(d, nx)), py = _mm_sub_ps(ay, _mm_mul_ps(d, ny)),
+                 pz = _mm_sub_ps(az, _mm_mul_ps(d, nz));
+    const __m128 nonzero = _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(_mm_andnot_ps(sign, px), tiny),
+                                               _mm_cmpgt_ps(_mm_andnot_ps(sign, py), tiny)),
+                                     _mm_cmpgt_ps(_mm_andnot_ps(sign, pz), tiny));
+    const __m128 len =
+        _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(px, px), _mm_mul_ps(py, py)), _mm_mul_ps(pz, pz)));
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), len);
+    *rx = _mm_or_ps(_mm_and_ps(nonzero, _mm_mul_ps(inv, px)), _mm_andnot_ps(nonzero, px));
+    *ry = _mm_or_ps(_mm_and_ps(nonzero, _mm_mul_ps(inv, py)), _mm_andnot_ps(nonzero, py));
+    *rz = _mm_or_ps(_mm_and_ps(nonzero, _mm_mul_ps(inv, pz)), _mm_andnot_ps(nonzero, pz));
+  };
+  auto lanes = [](float a, float b, float c) { return _mm_setr_ps(a, b, c, a); };
+  __m128 ox, oy, oz;
+  plane(_mm_set1_ps(os.x), _mm_set1_ps(os.y), _mm_set1_ps(os.z), &ox, &oy, &oz);
+  const __m128 cx = lanes(p[0].x, p[1].x, p[2].x), cy = lanes(p[0].y, p[1].y, p[2].y),
+               cz = lanes(p[0].z, p[1].z, p[2].z);
+  __m128 ax, ay, az, bx, by, bz;
+  plane(_mm_sub_ps(lanes(p[2].x, p[0].x, p[1].x), cx), _mm_sub_ps(lanes(p[2].y, p[0].y, p[1].y), cy),
+        _mm_sub_ps(lanes(p[2].z, p[0].z, p[1].z), cz), &ax, &ay, &az);
+  plane(_mm_sub_ps(lanes(p[1].x, p[2].x, p[0].x), cx), _mm_sub_ps(lanes(p[1].y, p[2].y, p[0].y), cy),
+        _mm_sub_ps(lanes(p[1].z, p[2].z, p[0].z), cz), &bx, &by, &bz);
+  const __m128 cosine = _mm_min_ps(
+      _mm_max_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)),
+                 _mm_set1_ps(-1.0f)),
+      _mm_set1_ps(1.0f));
+  const __m128 f = _mm_andnot_ps(sign, cosine);
+  const __m128 poly = _mm_add_ps(
+      _mm_set1_ps(kAcos0),
+      _mm_mul_ps(f, _mm_add_ps(_mm_set1_ps(kAcos1),
+                               _mm_mul_ps(f, _mm_add_ps(_mm_set1_ps(kAcos2), _mm_mul_ps(f, _mm_set1_ps(kAcos3)))))));
+  const __m128 half = _mm_mul_ps(_mm_sqrt_ps(_mm_sub_ps(_mm_set1_ps(1.0f), f)), poly);
+  const __m128 negative = _mm_cmplt_ps(cosine, _mm_setzero_ps());
+  const __m128 angle = _mm_or_ps(_mm_and_ps(negative, _mm_sub_ps(_mm_set1_ps(kPi), half)), _mm_andnot_ps(negative, half));
+  alignas(16) float x[4], y[4], z[4], w[4];
+  _mm_store_ps(x, ox);
+  _mm_store_ps(y, oy);
+  _mm_store_ps(z, oz);
+  _mm_store_ps(w, angle);
+  for (int i = 0; i < 3; ++i) {
+    out_os[i] = F3{x[i], y[i], z[i]};
+    out_angle[i] = w[i];
+  }
+#else
+  for (int i = 0; i < 3; ++i) {
+    out_os[i] = in_plane(os, n[i]);
+    const F3 e1 = in_plane(p[i > 0 ? i - 1 : 2] - p[i], n[i]), e2 = in_plane(p[i < 2 ? i + 1 : 0] - p[i], n[i]);
+    out_angle[i] = weight_acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
+  }
+#endif
 }
 
 constexpr unsigned kDegenerate = 1;        // two corners at one position
@@ -78,11 +148,43 @@ std::size_t table_size(std::size_t n) {
 struct TSpace {
   F3 os{1.0f, 0.0f, 0.0f};
   int counter = 0;
-  bool orient = true;
+  bool orient = false;  // a corner nothing reaches: sign -1, as Blender gives it
 };
 
 // Triangles (or groups) from which the per-triangle loops take a second thread.
 constexpr std::size_t kParallelTriangles = 1 << 13;
+
+// The buffers of one call, kept per calling thread between calls: a mesh's arrays are several MB
+// for 10^5 corners, and memory fresh from the system costs a page fault per 4 KiB (about as much
+// as the tangents themselves); a repeated build on the same thread reuses them.
+struct Workspace {
+  std::vector<std::int32_t> weld, vrep, table, start, by_vertex, fill, tc, tv, tface, first, good, neighbor, edge,
+      end, group, g_vert, g_start, g_faces, stack, first_good;
+  std::vector<unsigned> flag;
+  std::vector<unsigned char> g_orient;
+  std::vector<F3> os, corner_os, tri_os;
+  std::vector<float> uv_area, corner_angle;
+  std::vector<TSpace> ts;
+};
+
+Workspace& workspace() {
+  thread_local Workspace w;
+  return w;
+}
+
+// v with n elements, values unspecified (each is written before it is read).
+template <class T>
+std::vector<T>& sized(std::vector<T>& v, std::size_t n) {
+  v.resize(n);
+  return v;
+}
+
+// v with n copies of x.
+template <class T>
+std::vector<T>& filled(std::vector<T>& v, std::size_t n, T x) {
+  v.assign(n, x);
+  return v;
+}
 
 struct Mesh {
   const float* positions;
@@ -140,12 +242,13 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   // --- Weld: each corner's representative, the first corner with its position, normal and UV.
   // Vertices first (a hash of the positions: vertices at one position are one), then the corners
   // of each such vertex (a counting sort) compared with each other.
-  std::vector<std::int32_t> weld(corners);
+  Workspace& w = workspace();
+  auto& weld = sized(w.weld, corners);
   {
-    std::vector<std::int32_t> vrep(nv);
+    auto& vrep = sized(w.vrep, nv);
     {
       const std::size_t size = table_size(nv), mask = size - 1;
-      std::vector<std::int32_t> table(size, -1);
+      auto& table = filled(w.table, size, -1);
       for (std::size_t v = 0; v < nv; ++v) {
         const float* p = positions + 3 * v;
         const std::uint64_t h = mix(mix((std::uint64_t(bits(p[0])) << 32) ^ bits(p[1])) ^ bits(p[2]));
@@ -164,11 +267,13 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
         }
       }
     }
-    std::vector<std::int32_t> start(nv + 1, 0), by_vertex(corners);
+    auto& start = filled(w.start, nv + 1, 0);
+    auto& by_vertex = sized(w.by_vertex, corners);
     for (std::size_t c = 0; c < corners; ++c) ++start[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])]) + 1];
     for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
     {
-      std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+      auto& fill = w.fill;
+      fill.assign(start.begin(), start.end() - 1);
       for (std::size_t c = 0; c < corners; ++c)
         by_vertex[static_cast<std::size_t>(fill[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])])]++)] =
             static_cast<std::int32_t>(c);
@@ -196,8 +301,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   }
 
   // --- Triangles: corners (tc), welded corners (tv), face, flags.
-  std::vector<std::int32_t> tc(3 * tris), tv(3 * tris), tface(tris), first(faces);
-  std::vector<unsigned> flag(tris, 0);
+  auto& tc = sized(w.tc, 3 * tris);
+  auto& tv = sized(w.tv, 3 * tris);
+  auto& tface = sized(w.tface, tris);
+  auto& first = sized(w.first, faces);
+  auto& flag = filled(w.flag, tris, 0u);
   {
     std::size_t t = 0, c0 = 0;
     auto add = [&](std::size_t f, std::size_t a, std::size_t b, std::size_t c) {
@@ -239,7 +347,8 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   }
 
   // --- Degenerate triangles; quads with one degenerate triangle; the proper triangles in order.
-  std::vector<std::int32_t> good;
+  auto& good = w.good;
+  good.clear();
   good.reserve(tris);
   for (std::size_t t = 0; t < tris; ++t) {
     const F3 p0 = m.position(tv[3 * t]), p1 = m.position(tv[3 * t + 1]), p2 = m.position(tv[3 * t + 2]);
@@ -260,8 +369,10 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   // --- First-order tangent space of each proper triangle: the direction vOs only (the bitangent
   // vOt and the magnitudes decide nothing in the tangents and signs but whether a triangle has a
   // UV direction, so they are not kept).
-  std::vector<F3> os(tris), corner_os(3 * tris);
-  std::vector<float> uv_area(tris, 0.0f), corner_angle(3 * tris, 0.0f);
+  auto& os = sized(w.os, tris);
+  auto& corner_os = sized(w.corner_os, 3 * tris);
+  auto& uv_area = filled(w.uv_area, tris, 0.0f);
+  auto& corner_angle = filled(w.corner_angle, 3 * tris, 0.0f);
   split_in_two(good.size(), kParallelTriangles, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) {
       const std::size_t t = static_cast<std::size_t>(good[k]);
@@ -288,12 +399,8 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       // Per corner: the tangent in the plane of the corner's normal, and the corner's angle
       // there (the weights of the group sums below).
       const F3 p[3] = {v1, v2, v3};
-      for (int i = 0; i < 3; ++i) {
-        const F3 n = m.normal(tv[3 * t + static_cast<std::size_t>(i)]);
-        corner_os[3 * t + static_cast<std::size_t>(i)] = in_plane(vos, n);
-        const F3 e1 = in_plane(p[i > 0 ? i - 1 : 2] - p[i], n), e2 = in_plane(p[i < 2 ? i + 1 : 0] - p[i], n);
-        corner_angle[3 * t + static_cast<std::size_t>(i)] = weight_acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
-      }
+      const F3 n[3] = {m.normal(a), m.normal(b), m.normal(c)};
+      corner_terms(p, n, vos, &corner_os[3 * t], &corner_angle[3 * t]);
     }
   });
   // The two proper triangles of a quad get one orientation.
@@ -314,14 +421,16 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   // --- Neighbours across edges: edge i of triangle t runs from corner i to corner i + 1 (welded);
   // it pairs with the first unpaired edge running the other way, in triangle order. The edges are
   // listed per starting (welded) corner, in triangle order: a counting sort, no hashing.
-  std::vector<std::int32_t> neighbor(3 * tris, -1);
+  auto& neighbor = filled(w.neighbor, 3 * tris, -1);
   {
-    std::vector<std::int32_t> start(corners + 1, 0);
+    auto& start = filled(w.start, corners + 1, 0);
     for (const std::int32_t t : good)
       for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tv[3 * static_cast<std::size_t>(t) + i]) + 1];
     for (std::size_t c = 0; c < corners; ++c) start[c + 1] += start[c];
-    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
-    std::vector<std::int32_t> edge(3 * good.size()), end(3 * good.size());
+    auto& fill = w.fill;
+    fill.assign(start.begin(), start.end() - 1);
+    auto& edge = sized(w.edge, 3 * good.size());
+    auto& end = sized(w.end, 3 * good.size());
     for (const std::int32_t t : good)
       for (int i = 0; i < 3; ++i) {
         const std::size_t b = 3 * static_cast<std::size_t>(t);
@@ -347,12 +456,18 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   }
 
   // --- Groups: triangles around a vertex joined across shared edges, of one orientation.
-  std::vector<std::int32_t> group(3 * tris, -1);
-  std::vector<std::int32_t> g_vert, g_start, g_faces;
-  std::vector<unsigned char> g_orient;
+  auto& group = filled(w.group, 3 * tris, -1);
+  auto& g_vert = w.g_vert;
+  auto& g_start = w.g_start;
+  auto& g_faces = w.g_faces;
+  auto& g_orient = w.g_orient;
+  g_vert.clear();
+  g_start.clear();
+  g_faces.clear();
+  g_orient.clear();
   g_faces.reserve(3 * good.size());
   {
-    std::vector<std::int32_t> stack;
+    auto& stack = w.stack;
     auto corner_of = [&](std::int32_t t, std::int32_t vert) {
       const std::size_t b = 3 * static_cast<std::size_t>(t);
       return tv[b] == vert ? 0 : (tv[b + 1] == vert ? 1 : 2);
@@ -396,7 +511,7 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
 
   // --- Tangent spaces per group (and per subgroup where directions are exactly opposite), into
   // tri_os per triangle corner (the groups on two threads), then per face corner in group order.
-  std::vector<F3> tri_os(3 * tris);
+  auto& tri_os = sized(w.tri_os, 3 * tris);
   const std::size_t n_groups = g_vert.size();
   const float thres_cos = -1.0f;  // cos(180 degrees)
   split_in_two(n_groups, kParallelTriangles / 2, [&](std::size_t g_lo, std::size_t g_hi) {
@@ -488,7 +603,8 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     }
   });
   // Per face corner: a quad's corner on both of its triangles averages their two tangents.
-  std::vector<TSpace> ts(corners);
+  auto& ts = w.ts;
+  ts.assign(corners, TSpace{});
   for (std::size_t g = 0; g < n_groups; ++g) {
     const std::int32_t vert = g_vert[g];
     for (std::int32_t k = g_start[g]; k < g_start[g + 1]; ++k) {
@@ -512,7 +628,7 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
 
   // --- Degenerate triangles take the tangent space of their vertex's first proper corner.
   {
-    std::vector<std::int32_t> first_good(corners, -1);
+    auto& first_good = filled(w.first_good, corners, -1);
     for (const std::int32_t t : good)
       for (int i = 0; i < 3; ++i) {
         const std::size_t k = 3 * static_cast<std::size_t>(t) + static_cast<std::size_t>(i);

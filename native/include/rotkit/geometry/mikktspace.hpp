@@ -22,7 +22,8 @@
 //    it: a group splits only where directions are exactly opposite.)
 //  * Corners of degenerate triangles take the tangent space of the first proper triangle corner
 //    of the same (welded) vertex; the missing corner of a quad with one degenerate triangle takes
-//    that of its corner at the same position. A corner nothing reaches keeps (1, 0, 0), sign +1.
+//    that of its corner at the same position. A corner nothing reaches keeps (1, 0, 0), sign -1 (as
+//    in Blender: a face whose UVs are all one point, not welded to a neighbour, gets that).
 // Conventions: rotkit/conventions.hpp.
 #pragma once
 
