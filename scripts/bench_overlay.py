@@ -127,11 +127,13 @@ def bench_tangents(rng, rotkit):
 
 def bench_tangents_end_to_end(rotkit):
     """Tangent frames of a 10^5-corner UV-mapped grid, Blender data to GPU-ready arrays (the builder
-    the overlay runs: to_mesh, the tangent inputs' fingerprint, calc_tangents and the corner reads
-    where the mesh changed, tangent_frame_lines moving them to world space) against the core build
-    alone (tangent_frame_lines on the same object-space frames, already in arrays, transform=), in
-    alternating rounds: cold (the mesh changed: its frames computed again) and warm (the object
-    moved or is animated: the frames kept); with the builder's phases timed one by one."""
+    the overlay runs: to_mesh, the tangent inputs read once in bulk and fingerprinted, where the mesh
+    changed rotkit.mikktspace_tangents on them, tangent_frame_lines moving the frames to world space)
+    against the core build alone (tangent_frame_lines on the same object-space frames, already in
+    arrays, transform=), in alternating rounds: cold (the mesh changed: its frames computed again)
+    and warm (the object moved or is animated: the frames kept); with the builder's phases timed one
+    by one, and Blender's calc_tangents + per-loop reads (the path the builder took before) timed on
+    the same mesh as the reference, with the worst angle between the two paths' tangents."""
     builders = sys.modules[f"{MODULE}.features.overlay.builders"]
     meshes = sys.modules[f"{MODULE}.blender.meshes"]
     transforms = sys.modules[f"{MODULE}.blender.transforms"]
@@ -146,7 +148,7 @@ def bench_tangents_end_to_end(rotkit):
     budget = 10**7
     entry = builders._tangent_frames(ob, ob_eval, s, budget)
     mesh = ob_eval.to_mesh()
-    t = meshes.mesh_corner_tangents(mesh)
+    t = meshes.mesh_corner_tangents_native(mesh)
     ob_eval.to_mesh_clear()
     m = transforms.matrix_to_array(ob_eval.matrix_world)
     args = (t["points"], t["tangents"], t["bitangent_signs"], t["normals"])
@@ -162,29 +164,39 @@ def bench_tangents_end_to_end(rotkit):
             t2 = time.perf_counter()
             rounds[kind].append((t1 - t0, t2 - t1))
     phases = {}
-    for _ in range(3):
+    for _ in range(5):
         p = {}
         t0 = time.perf_counter()
         mesh = ob_eval.to_mesh()
         t1 = time.perf_counter()
         p["to_mesh_s"] = t1 - t0
-        meshes.tangent_inputs_fingerprint(mesh)
+        inputs = meshes.tangent_inputs(mesh)
         t2 = time.perf_counter()
-        p["fingerprint_s"] = t2 - t1
-        mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
-        mesh.free_tangents()
+        p["read_inputs_s"] = t2 - t1
+        meshes.tangent_inputs_fingerprint(mesh, inputs)
         t3 = time.perf_counter()
-        p["calc_tangents_alone_s"] = t3 - t2
-        tt = meshes.mesh_corner_tangents(mesh)
+        p["fingerprint_s"] = t3 - t2
+        tt = meshes.mesh_corner_tangents_native(mesh, inputs)
         t4 = time.perf_counter()
-        p["corner_tangents_s"] = t4 - t3  # calc_tangents and the reads
-        ob_eval.to_mesh_clear()
+        p["our_tangents_s"] = t4 - t3  # face sizes, rotkit.mikktspace_tangents, float64 frames
         t5 = time.perf_counter()
         rotkit.tangent_frame_lines(tt["points"], tt["tangents"], tt["bitangent_signs"], tt["normals"],
                                    size=s.frame_size, transform=m)
-        p["core_build_s"] = time.perf_counter() - t5
+        t6 = time.perf_counter()
+        p["core_build_s"] = t6 - t5
+        # The reference: Blender's calc_tangents alone, and with the per-loop reads (the old path).
+        mesh.calc_tangents(uvmap=mesh.uv_layers.active.name)
+        mesh.free_tangents()
+        t7 = time.perf_counter()
+        p["blender_calc_tangents_alone_s"] = t7 - t6
+        ref = meshes.mesh_corner_tangents(mesh)
+        p["blender_calc_tangents_and_reads_s"] = time.perf_counter() - t7
+        ob_eval.to_mesh_clear()
         for k, v in p.items():
             phases[k] = min(phases.get(k, 1e9), v)
+    a, b = tt["tangents"], ref["tangents"]
+    worst = float(np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b)).max())
+    signs_equal = bool(np.array_equal(tt["bitangent_signs"], ref["bitangent_signs"]))
 
     def summary(rs):
         ratios = sorted(a / b for a, b in rs)
@@ -202,6 +214,9 @@ def bench_tangents_end_to_end(rotkit):
         "best_end_to_end_ms": cold["best_end_to_end_ms"],
         "best_core_ms": cold["best_core_ms"],
         "phases_best_ms": {k: 1e3 * v for k, v in phases.items()},
+        "ours_over_blender_tangents": phases["our_tangents_s"] / phases["blender_calc_tangents_and_reads_s"],
+        "worst_angle_vs_blender_rad": worst,
+        "signs_equal_blender": signs_equal,
         "target": "end to end <= 3x the core build",
     }
 
@@ -300,6 +315,8 @@ def main() -> None:
         print(f"tangent frames end to end ({what}), {e['corners']} corners: {k['best_end_to_end_ms']:.1f} ms, core "
               f"build {k['best_core_ms']:.1f} ms, median ratio {k['median_end_to_end_over_core']:.1f}x (target 3x)")
     print("  phases ms: " + ", ".join(f"{k[:-2]} {v:.1f}" for k, v in e["phases_best_ms"].items()))
+    print(f"  our tangents / Blender's calc_tangents + reads: {e['ours_over_blender_tangents']:.2f}x; worst angle "
+          f"{e['worst_angle_vs_blender_rad']:.1e} rad, signs equal: {e['signs_equal_blender']}")
     a = report["armature_cache"]
     print(
         f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh "

@@ -145,17 +145,58 @@ def mesh_corner_tangents(mesh) -> dict:
     }
 
 
-def tangent_inputs_fingerprint(mesh) -> tuple:
+def tangent_inputs(mesh) -> dict | None:
+    """The arrays a mesh's MikkTSpace tangents are computed from, each read once in bulk: positions
+    (V, 3) float32, corner_verts (L,) int32, corner_normals (L, 3) float32 (smooth/flat, sharp
+    edges, custom normals) and corner_uvs (L, 2) float32 of the active UV map. None for a mesh
+    without faces or UV map. tangent_inputs_fingerprint and mesh_corner_tangents_native share them."""
+    if len(mesh.uv_layers) == 0 or len(mesh.loops) == 0:
+        return None
+    return {"positions": mesh_positions(mesh), "corner_verts": mesh_corner_verts(mesh),
+            "corner_normals": mesh_corner_normals(mesh), "corner_uvs": mesh_corner_uvs(mesh)}
+
+
+def tangent_inputs_fingerprint(mesh, inputs=None) -> tuple:
     """What a mesh's tangent frames (mesh_corner_tangents) are computed from, as a hashable key:
     the counts, the active UV map's name, and CRC-32 + Adler-32 of the positions, the corners'
     vertices, their normals (smooth/flat, sharp edges, custom normals) and the UV map's
     coordinates -- bulk reads and checksums at memory speed (~2 ms for 10^5 corners against
-    calc_tangents' ~30 ms). None for a mesh without faces or UV map."""
-    if len(mesh.uv_layers) == 0 or len(mesh.loops) == 0:
+    calc_tangents' ~30 ms). inputs: tangent_inputs(mesh) if already read. None for a mesh without
+    faces or UV map."""
+    inputs = tangent_inputs(mesh) if inputs is None else inputs
+    if inputs is None:
         return None
-    crc, adler = checksum.crc_adler(mesh_positions(mesh), mesh_corner_verts(mesh), mesh_corner_normals(mesh),
-                                    mesh_corner_uvs(mesh))
+    crc, adler = checksum.crc_adler(inputs["positions"], inputs["corner_verts"], inputs["corner_normals"],
+                                    inputs["corner_uvs"])
     return (len(mesh.vertices), len(mesh.loops), len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
+
+
+def mesh_corner_tangents_native(mesh, inputs=None) -> dict:
+    """mesh_corner_tangents' frames (the same keys, dtypes and errors) computed by
+    rotkit.mikktspace_tangents from the bulk arrays (tangent_inputs, passed in if already read)
+    instead of calc_tangents and its per-loop reads: Blender's MikkTSpace to float rounding
+    (tests/blender/test_mikktspace.py), several times faster for 10^5 corners."""
+    if len(mesh.uv_layers) == 0:
+        raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
+    inputs = tangent_inputs(mesh) if inputs is None else inputs
+    if inputs is None:
+        raise ValueError("has no faces")
+    vidx = inputs["corner_verts"]
+    sizes = mesh_face_sizes(mesh, corner=vidx)
+    if np.any(sizes > 4):
+        raise ValueError(f"has {int(np.sum(sizes > 4))} n-gons (Blender's tangents need tris and quads)")
+    try:
+        tangents, signs = rotkit.mikktspace_tangents(inputs["positions"], vidx, sizes, inputs["corner_normals"],
+                                                     inputs["corner_uvs"])
+    except ValueError as err:  # NaN or inf in the mesh, a vertex index out of range
+        raise ValueError(f"has unusable tangent inputs ({err})") from None
+    return {
+        "points": inputs["positions"].astype(np.float64)[vidx],
+        "tangents": tangents.astype(np.float64),
+        "bitangent_signs": signs.astype(np.float64),
+        "normals": inputs["corner_normals"].astype(np.float64),
+        "vertex_indices": vidx,
+    }
 
 
 def mesh_cage(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

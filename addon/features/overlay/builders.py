@@ -72,8 +72,8 @@ def _bone_triads(ob, ob_eval, s, budget):
 
 
 # Object-space corner frames of the Tangent Frames layer per object (session_uid -> (key, frames)):
-# Blender's calc_tangents is most of a build, and moving an object, or playing its animation,
-# leaves its frames as they were. Reused while the mesh's tangent inputs (meshes.
+# the tangents (rotkit.mikktspace_tangents on the bulk-read inputs) are most of a build, and moving
+# an object, or playing its animation, leaves its frames as they were. Reused while the mesh's tangent inputs (meshes.
 # tangent_inputs_fingerprint) are the same; numpy arrays only; dropped with the overlay's entries.
 CORNER_FRAMES = {}
 
@@ -85,17 +85,16 @@ def _tangent_frames(ob, ob_eval, s, budget):
     try:
         if len(mesh.loops) == 0:
             return Entry(*_empty(), 0, 0, "tangent frames: the mesh has no faces")
-        key = meshes.tangent_inputs_fingerprint(mesh)
+        inputs = meshes.tangent_inputs(mesh)  # read once: for the key and, where it changed, the tangents
+        key = meshes.tangent_inputs_fingerprint(mesh, inputs)
         cached = CORNER_FRAMES.get(ob.session_uid)
         if key is not None and cached is not None and cached[0] == key:
             t = cached[1]
         else:
             try:
-                t = meshes.mesh_corner_tangents(mesh)
+                t = meshes.mesh_corner_tangents_native(mesh, inputs)
             except ValueError as err:
                 return Entry(*_empty(), 0, 0, f"tangent frames: the mesh {err}")
-            except RuntimeError as err:  # calc_tangents reports failures this way
-                return Entry(*_empty(), 0, 0, f"tangent frames: {str(err).strip()}")
             CORNER_FRAMES[ob.session_uid] = (key, t)
     finally:
         ob_eval.to_mesh_clear()
