@@ -179,6 +179,13 @@ def bench_tangents_end_to_end(rotkit):
         tt = meshes.mesh_corner_tangents_native(mesh, inputs)
         t4 = time.perf_counter()
         p["our_tangents_s"] = t4 - t3  # face sizes, rotkit.mikktspace_tangents, float64 frames
+        sizes = meshes.mesh_face_sizes(mesh, corner=inputs["corner_verts"])
+        t4a = time.perf_counter()
+        rotkit.mikktspace_tangents(inputs["positions"], inputs["corner_verts"], sizes, inputs["corner_normals"],
+                                   inputs["corner_uvs"])
+        t4b = time.perf_counter()
+        p["of_which_face_sizes_s"] = t4a - t4
+        p["of_which_mikktspace_kernel_s"] = t4b - t4a
         t5 = time.perf_counter()
         rotkit.tangent_frame_lines(tt["points"], tt["tangents"], tt["bitangent_signs"], tt["normals"],
                                    size=s.frame_size, transform=m)
