@@ -209,11 +209,32 @@ TEST(MikkTSpace, BadInputGivesItsCode) {
   m.sizes = {3, 3};
   EXPECT_EQ(m.run(&t, &s).code(), Code::invalid_argument);  // 6 corners named, 5 given
   m.sizes = {3};
-  m.corner_verts = {0, 1, 7};
+  m.corner_verts = {0, 1, 2};
   m.affine_uvs(a, b);
+  m.corner_verts[2] = 7;  // past the 5 vertices
   EXPECT_EQ(m.run(&t, &s).code(), Code::out_of_range);
   m.corner_verts = {0, 1, 2};
   m.affine_uvs(a, b);
   m.uvs[3] = std::nanf("");
   EXPECT_EQ(m.run(&t, &s).code(), Code::non_finite);
+}
+
+TEST(MikkTSpace, BuffersKeptOrFreedBetweenCallsGiveTheSameTangents) {
+  // A mesh past the kept-buffer size (freed after its call), then smaller ones reusing the kept
+  // buffers of different sizes: each still gives the closed form. (Float32 coordinates up to 300
+  // with unit edges round 300 times coarser relative to the edges than at the origin: 1e-4 rad.)
+  std::mt19937_64 rng(11);
+  const double a[2][2] = {{0.7, -1.1}, {0.4, 0.9}};
+  const double b[2] = {0.25, -0.5};
+  double want[3];
+  dp_du(a, want);
+  for (const int n : {300, 40, 9, 40}) {
+    TestMesh m = planar_grid(n, rng);
+    m.affine_uvs(a, b);
+    std::vector<float> t, s;
+    ASSERT_TRUE(m.run(&t, &s).ok());
+    bool signs_ok = false;
+    EXPECT_LT(worst_angle(t, s, want, 1.0, &signs_ok), 1e-4) << "n " << n;
+    EXPECT_TRUE(signs_ok) << "n " << n;
+  }
 }

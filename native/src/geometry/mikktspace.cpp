@@ -155,8 +155,10 @@ struct TSpace {
 constexpr std::size_t kParallelTriangles = 1 << 13;
 
 // The buffers of one call, kept per calling thread between calls: a mesh's arrays are several MB
-// for 10^5 corners, and memory fresh from the system costs a page fault per 4 KiB (about as much
-// as the tangents themselves); a repeated build on the same thread reuses them.
+// for 10^5 corners (about 120 bytes a corner), and memory fresh from the system costs a page fault
+// per 4 KiB (about as much as the tangents themselves); a repeated build on the same thread reuses
+// them. Kept only up to kKeepCorners corners (about 30 MB): a larger mesh's are freed after the call.
+constexpr std::size_t kKeepCorners = std::size_t(1) << 18;
 struct Workspace {
   std::vector<std::int32_t> weld, vrep, table, start, by_vertex, fill, tc, tv, tface, first, good, neighbor, edge,
       end, group, g_vert, g_start, g_faces, stack, first_good;
@@ -667,6 +669,7 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     tangents[3 * c + 2] = ts[c].os.z;
     signs[c] = ts[c].orient ? 1.0f : -1.0f;
   }
+  if (corners > kKeepCorners) w = Workspace{};
   return Status();
 }
 
