@@ -112,8 +112,133 @@ def test_the_fused_pass_equals_sampling_first():
                                  delta_target=ID)
     src = rotkit.fcurves_sample(frames=rotkit.fit_grid_times(every, kinks, 8), **arrays)
     b = rotkit.fitted_conversion_of_samples(src, every, kinks, 8, "QUATERNION", "ZXY", ID, ID, check=True)
-    for key in ("values", "left", "right", "original", "angles"):
+    for key in ("values", "original", "check_times"):
         assert np.array_equal(a[key], b[key]), key
+    # The fused pass takes its slopes from the curves (analytic), the other from +-eps samples: O(eps^2) apart.
+    for key in ("left", "right"):
+        assert np.allclose(a[key], b[key], rtol=0, atol=1e-5), key
+    assert np.allclose(a["angles"], b["angles"], rtol=0, atol=1e-6)
+
+
+def bezier_curves(frames, values, slopes_in, slopes_out, reach=0.4):
+    """BEZIER F-curve arrays of channels values (k, K) keyed at frames (K,), each key's handles `reach` of its
+    neighbouring intervals long (not 1/3: x(t) is then a true cubic) and sloped slopes_in / slopes_out (k, K)."""
+    k, n = values.shape
+    gaps = np.diff(frames)
+    before, after = reach * np.r_[gaps[0], gaps], reach * np.r_[gaps, gaps[-1]]
+    co = np.vstack([np.column_stack([frames, v]) for v in values])
+    hl = np.vstack([np.column_stack([frames - before, v - si * before]) for v, si in zip(values, slopes_in)])
+    hr = np.vstack([np.column_stack([frames + after, v + so * after]) for v, so in zip(values, slopes_out)])
+    return dict(co=co, handle_left=hl, handle_right=hr, interpolation=np.full(k * n, 2, np.int32),
+                key_counts=np.full(k, n, np.int32), extrapolation=np.zeros(k, np.int32))
+
+
+def bezier_values(arrays, t):
+    """(k, T) values of bezier_curves' curves at times t (inside the keys), by bisection on x(u) (numpy; an
+    evaluator of its own, not rotkit's)."""
+    counts = arrays["key_counts"]
+    out = []
+    for c in range(len(counts)):
+        sl = slice(int(counts[:c].sum()), int(counts[:c + 1].sum()))
+        co, hl, hr = arrays["co"][sl], arrays["handle_left"][sl], arrays["handle_right"][sl]
+        seg = np.clip(np.searchsorted(co[:, 0], t, side="right") - 1, 0, len(co) - 2)
+        p0, p1, p2, p3 = co[seg], hr[seg], hl[seg + 1], co[seg + 1]
+        lo, hi = np.zeros(len(t)), np.ones(len(t))
+        for _ in range(80):
+            u = 0.5 * (lo + hi)
+            x = (1 - u) ** 3 * p0[:, 0] + 3 * (1 - u) ** 2 * u * p1[:, 0] + 3 * (1 - u) * u**2 * p2[:, 0] + u**3 * p3[:, 0]
+            lo, hi = np.where(x < t, u, lo), np.where(x < t, hi, u)
+        u = 0.5 * (lo + hi)
+        out.append((1 - u) ** 3 * p0[:, 1] + 3 * (1 - u) ** 2 * u * p1[:, 1] + 3 * (1 - u) * u**2 * p2[:, 1]
+                   + u**3 * p3[:, 1])
+    return np.array(out)
+
+
+def scipy_channels(rot: Rotation, mode: str, ref):
+    """(k, M) channels in `mode` of SciPy rotations, each on the branch nearest ref (k, M): the quaternion's
+    sign, the Euler solution (both of SciPy's, moved by whole turns), the axis-angle's sign and turn."""
+    if mode == "QUATERNION":
+        q = wxyz(rot).T
+        return np.where(np.sum(q * ref, axis=0) < 0, -q, q)
+    if mode == "AXIS_ANGLE":
+        rv = rot.as_rotvec()
+        ang = np.linalg.norm(rv, axis=1)
+        ax = rv / ang[:, None]
+        out = np.vstack([ang, ax.T])
+        flip = np.sum(out[1:] * ref[1:], axis=0) < 0
+        out = np.where(flip, -out, out)
+        out[0] += 2 * np.pi * np.round((ref[0] - out[0]) / (2 * np.pi))
+        return out
+    cols = ["XYZ".index(a) for a in mode]
+    a = np.empty((3, len(rot)))
+    a[cols] = rot.as_euler(mode.lower()).T  # SciPy's extrinsic lower-case order: Blender's
+    b = a.copy()
+    i, j, k = cols
+    b[i], b[j], b[k] = a[i] + np.pi, np.pi - a[j], a[k] + np.pi
+    best = None
+    for e in (a, b):
+        e = e + 2 * np.pi * np.round((ref - e) / (2 * np.pi))
+        best = e if best is None else np.where(np.abs(e - ref).sum(axis=0) < np.abs(best - ref).sum(axis=0), e, best)
+    return best
+
+
+def scipy_rotation(channels, mode: str) -> Rotation:
+    if mode == "QUATERNION":
+        return Rotation.from_quat(np.roll(channels.T, -1, axis=1))
+    if mode == "AXIS_ANGLE":
+        ax = channels[1:].T
+        return Rotation.from_rotvec(ax / np.linalg.norm(ax, axis=1)[:, None] * channels[0][:, None])
+    return Rotation.from_euler(mode.lower(), channels.T[:, ["XYZ".index(a) for a in mode]])
+
+
+@pytest.mark.parametrize(("src_mode", "mode"), [("XYZ", "QUATERNION"), ("ZXY", "QUATERNION"), ("QUATERNION", "XYZ"),
+                                                ("QUATERNION", "YZX"), ("XYZ", "ZYX"), ("XZY", "AXIS_ANGLE"),
+                                                ("AXIS_ANGLE", "YXZ"), ("QUATERNION", "AXIS_ANGLE")])
+def test_the_fused_pass_slopes_are_the_derivatives_scipy_finds(src_mode, mode):
+    # Bezier source curves (x(t) a true cubic; handles broken at two keys: kinks), deltas on both sides: at
+    # every frame the slopes of the new channels are the finite differences of SciPy's conversion of the
+    # source (a numpy Bezier evaluator of its own), one-sided at the keys (left arriving, right leaving).
+    rng = np.random.default_rng(21)
+    kf = np.array([1.0, 6.0, 10.0, 17.0, 24.0])
+    k_src = 3 if src_mode not in ("QUATERNION", "AXIS_ANGLE") else 4
+    vals = rng.uniform(-1.2, 1.2, (k_src, len(kf)))
+    if src_mode == "QUATERNION":
+        vals[0] += 1.8
+    if src_mode == "AXIS_ANGLE":
+        vals[0] *= 2.0
+        vals[1] += 1.5
+    s_in = rng.uniform(-0.4, 0.4, vals.shape)
+    s_out = s_in.copy()
+    s_out[:, [1, 3]] = rng.uniform(-0.4, 0.4, (k_src, 2))  # kinks at keys 6 and 17
+    arrays = bezier_curves(kf, vals, s_in, s_out)
+    every = np.arange(1.0, 25.0)
+    kinks = np.isin(every, kf).astype(np.int32)
+    d_src = wxyz(Rotation.from_rotvec([0.2, -0.1, 0.3])) if src_mode != "QUATERNION" else ID
+    d_dst = wxyz(Rotation.from_rotvec([-0.3, 0.25, 0.1])) if mode != "QUATERNION" else ID
+    r = rotkit.fitted_conversion(**arrays, rows=np.arange(k_src, dtype=np.int32), held=np.zeros(k_src),
+                                 every=every, kinks=kinks, subframes=8, source_mode=src_mode, mode=mode,
+                                 delta_source=d_src, delta_target=d_dst)
+
+    def target(t, ref):
+        q_src = Rotation.from_quat(np.roll(d_src, -1)) * scipy_rotation(bezier_values(arrays, t), src_mode)
+        return scipy_channels(Rotation.from_quat(np.roll(d_dst, -1)).inv() * q_src, mode, ref)
+
+    inner = (every > kf[0]) & (every < kf[-1])
+    e = every[inner]
+    v = target(e, r["values"][:, inner])
+    assert np.max((scipy_rotation(v, mode).inv() * scipy_rotation(r["values"][:, inner], mode)).magnitude()) < 1e-5
+    h = 1e-4
+    m1, p1 = target(e - h, v), target(e + h, v)
+    m2, p2 = target(e - 2 * h, m1), target(e + 2 * h, p1)
+    left, right = (3 * v - 4 * m1 + m2) / (2 * h), (-3 * v + 4 * p1 - p2) / (2 * h)
+    scale = 1.0 + np.abs(left)
+    assert np.max(np.abs(r["left"][:, inner] - left) / scale) < 1e-4
+    assert np.max(np.abs(r["right"][:, inner] - right) / (1.0 + np.abs(right))) < 1e-4
+    # ... and the kinks are kinks: both sides differ there, and agree bit for bit on the smooth frames.
+    at_kinks = np.isin(e, kf[[1, 3]])
+    assert np.all(np.max(np.abs(left - right), axis=0)[at_kinks] > 1e-3)
+    smooth = ~np.isin(e, kf)
+    assert np.array_equal(r["left"][:, inner][:, smooth], r["right"][:, inner][:, smooth])
 
 
 def test_held_channels_and_bad_input():

@@ -22,12 +22,10 @@ double bezier(double p0, double p1, double p2, double p3, double t) {
   return s * s * s * p0 + 3.0 * s * s * t * p1 + 3.0 * s * t * t * p2 + t * t * t * p3;
 }
 
-// Value of the Bezier segment from key a (with right handle) to key b (with
-// left handle) at frame x, a.x <= x <= b.x.
-double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
-  // Blender's handle correction (since 2.91): neither handle may reach past
-  // the other key in time; each too-long handle is shortened on its own,
-  // which keeps x(t) monotonic.
+// Blender's handle correction (since 2.91): neither handle may reach past the
+// other key in time; each too-long handle is shortened on its own, which keeps
+// x(t) monotonic. The factors depend on the frames alone.
+void correct_handles(const P2& v1, P2& v2, P2& v3, const P2& v4) {
   const double len = v4.x - v1.x;
   const double len1 = std::abs(v1.x - v2.x), len2 = std::abs(v4.x - v3.x);
   if (len1 > len) {
@@ -38,14 +36,19 @@ double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
     const double fac = len / len2;
     v3 = {v4.x - fac * (v4.x - v3.x), v4.y - fac * (v4.y - v3.y)};
   }
-  // Solve x(t) = x on [0, 1]. x(t) is monotonic after the correction but may
-  // be flat at the root (handles meeting the other key), so: Newton steps
-  // kept inside a shrinking bracket, bisection when Newton is slow, and a stop
-  // on the step size rather than on |x(t) - x|. x(t) - x and x'(t) by Horner's
-  // rule on the cubic's coefficients (the same to rounding, in fewer operations).
-  const double c0 = v1.x - x, c1 = 3.0 * (v2.x - v1.x), c2 = 3.0 * (v1.x - 2.0 * v2.x + v3.x),
-               c3 = v4.x - v1.x + 3.0 * (v2.x - v3.x);
-  double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - v1.x) / len, 0.0, 1.0) : 0.0;
+}
+
+// The parameter t in [0, 1] where the (corrected) segment's x(t) = x: x(t) is
+// monotonic after the correction but may be flat at the root (handles meeting
+// the other key), so: Newton steps kept inside a shrinking bracket, bisection
+// when Newton is slow, and a stop on the step size rather than on |x(t) - x|.
+// x(t) - x and x'(t) by Horner's rule on the cubic's coefficients. Depends on
+// the frames alone (curves keyed at the same frames with the same handle
+// frames share it).
+double bezier_parameter(double x1, double x2, double x3, double x4, double x) {
+  const double len = x4 - x1;
+  const double c0 = x1 - x, c1 = 3.0 * (x2 - x1), c2 = 3.0 * (x1 - 2.0 * x2 + x3), c3 = x4 - x1 + 3.0 * (x2 - x3);
+  double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - x1) / len, 0.0, 1.0) : 0.0;
   for (int it = 0; it < 100; ++it) {
     const double f = ((c3 * t + c2) * t + c1) * t + c0;
     if (f == 0.0) break;
@@ -57,7 +60,14 @@ double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
     t = next;
     if (step < 1e-15 || hi - lo < 1e-15) break;
   }
-  return bezier(v1.y, v2.y, v3.y, v4.y, t);
+  return t;
+}
+
+// Value of the Bezier segment from key a (with right handle) to key b (with
+// left handle) at frame x, a.x <= x <= b.x.
+double bezier_segment(P2 v1, P2 v2, P2 v3, P2 v4, double x) {
+  correct_handles(v1, v2, v3, v4);
+  return bezier(v1.y, v2.y, v3.y, v4.y, bezier_parameter(v1.x, v2.x, v3.x, v4.x, x));
 }
 
 }  // namespace
@@ -205,6 +215,180 @@ void fcurves_sample(const std::vector<FCurveKeys>& curves, const double* frames,
                  for (std::size_t i = 0; i < curves.size(); ++i)
                    fcurve_sample(curves[i], frames + f0, f1 - f0, out + i * m + f0);
                });
+}
+
+bool same_frames(const FCurveKeys& a, const FCurveKeys& b) {
+  if (a.count != b.count || a.extrapolation != b.extrapolation) return false;
+  for (std::size_t i = 0; i < a.count; ++i)
+    if (a.co[2 * i] != b.co[2 * i] || a.handle_left[2 * i] != b.handle_left[2 * i] ||
+        a.handle_right[2 * i] != b.handle_right[2 * i] || a.interpolation[i] != b.interpolation[i])
+      return false;
+  return true;
+}
+
+void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc, const double* frames, std::size_t m,
+                                double* const* out) {
+  if (nc == 0) return;
+  const FCurveKeys& k0 = *curves[0];
+  const std::size_t n = k0.count;
+  std::size_t seg = 0;
+  double prev = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m; ++i) {
+    const double f = frames[i];
+    if (n < 2 || !(f > k0.co[0] && f < k0.co[2 * (n - 1)]) || f < prev) {
+      for (std::size_t c = 0; c < nc; ++c) out[c][i] = fcurve_evaluate(*curves[c], f);
+      seg = 0;
+      prev = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    prev = f;
+    while (seg + 2 < n && k0.co[2 * (seg + 1)] <= f) ++seg;
+    const double ax = k0.co[2 * seg], bx = k0.co[2 * (seg + 1)];
+    const int mode = k0.interpolation[seg];
+    // As evaluate_segment, the frames' part once for all the curves.
+    const bool at_a = std::abs(f - ax) < kKeyThreshold, at_b = !at_a && std::abs(bx - f) < kKeyThreshold;
+    if (at_b) {
+      for (std::size_t c = 0; c < nc; ++c) out[c][i] = curves[c]->co[2 * (seg + 1) + 1];
+      continue;
+    }
+    if (at_a || mode == static_cast<int>(Interp::constant)) {
+      for (std::size_t c = 0; c < nc; ++c) out[c][i] = curves[c]->co[2 * seg + 1];
+      continue;
+    }
+    if (mode == static_cast<int>(Interp::linear)) {
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double ay = curves[c]->co[2 * seg + 1], by = curves[c]->co[2 * (seg + 1) + 1];
+        out[c][i] = ay + (by - ay) * (f - ax) / (bx - ax);
+      }
+      continue;
+    }
+    double t = -1.0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const FCurveKeys& k = *curves[c];
+      P2 v1 = at(k.co, seg), v2 = at(k.handle_right, seg), v3 = at(k.handle_left, seg + 1), v4 = at(k.co, seg + 1);
+      correct_handles(v1, v2, v3, v4);
+      if (t < 0.0) t = bezier_parameter(v1.x, v2.x, v3.x, v4.x, f);
+      out[c][i] = bezier(v1.y, v2.y, v3.y, v4.y, t);
+    }
+  }
+}
+
+namespace {
+
+// The slope of a curve beyond its first (before = true) or last key, as fcurve_evaluate extrapolates.
+double extrapolation_slope(const FCurveKeys& k, bool before) {
+  const std::size_t n = k.count, e = before ? 0 : n - 1;
+  const int mode = k.interpolation[e];
+  if (k.extrapolation == Extrapolation::constant || mode == static_cast<int>(Interp::constant)) return 0.0;
+  const P2 key = at(k.co, e);
+  P2 dir;
+  if (mode != static_cast<int>(Interp::linear)) {
+    const P2 h = before ? at(k.handle_left, 0) : at(k.handle_right, n - 1);
+    dir = before ? P2{key.x - h.x, key.y - h.y} : P2{h.x - key.x, h.y - key.y};
+  } else {
+    if (n < 2) return 0.0;
+    const P2 o = at(k.co, before ? 1 : n - 2);
+    dir = before ? P2{o.x - key.x, o.y - key.y} : P2{key.x - o.x, key.y - o.y};
+  }
+  return dir.x != 0.0 ? dir.y / dir.x : 0.0;
+}
+
+// d(value)/d(frame) of segment `seg` at its parameter t (Bezier; its frame for the others); false where
+// a Bezier tangent is vertical in time (no finite slope).
+bool segment_slope(const FCurveKeys& k, std::size_t seg, double t, double* slope) {
+  const P2 a = at(k.co, seg), b = at(k.co, seg + 1);
+  switch (static_cast<Interp>(k.interpolation[seg])) {
+    case Interp::constant:
+      *slope = 0.0;
+      return true;
+    case Interp::linear:
+      *slope = (b.y - a.y) / (b.x - a.x);
+      return true;
+    case Interp::bezier:
+    default: {
+      P2 v1 = a, v2 = at(k.handle_right, seg), v3 = at(k.handle_left, seg + 1), v4 = b;
+      correct_handles(v1, v2, v3, v4);
+      const double s = 1.0 - t;
+      const double dx = 3.0 * (s * s * (v2.x - v1.x) + 2.0 * s * t * (v3.x - v2.x) + t * t * (v4.x - v3.x));
+      const double dy = 3.0 * (s * s * (v2.y - v1.y) + 2.0 * s * t * (v3.y - v2.y) + t * t * (v4.y - v3.y));
+      if (!(dx > 1e-9 * (v4.x - v1.x))) return false;
+      *slope = dy / dx;
+      return true;
+    }
+  }
+}
+
+}  // namespace
+
+void fcurves_slopes_same_frames(const FCurveKeys* const* curves, std::size_t nc, const double* frames, std::size_t m,
+                                double* const* left, double* const* right, std::uint8_t* bad) {
+  if (nc == 0) return;
+  const FCurveKeys& k0 = *curves[0];
+  const std::size_t n = k0.count;
+  std::size_t seg = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double f = frames[i];
+    bad[i] = 0;
+    auto each = [&](auto&& fn) {
+      for (std::size_t c = 0; c < nc; ++c) {
+        double l = 0.0, r = 0.0;
+        if (!fn(*curves[c], &l, &r)) bad[i] = 1;
+        left[c][i] = l, right[c][i] = r;
+      }
+    };
+    const double x0 = k0.co[0], xn = k0.co[2 * (n - 1)];
+    if (n == 1) {
+      // As fcurve_evaluate: a lone key extrapolates along its handles when linear (and not CONSTANT/LINEAR).
+      each([&](const FCurveKeys& k, double* l, double* r) {
+        const bool along = k.extrapolation == Extrapolation::linear &&
+                           k.interpolation[0] == static_cast<int>(Interp::bezier);
+        *l = along && f <= x0 ? extrapolation_slope(k, true) : 0.0;
+        *r = along && f >= x0 ? extrapolation_slope(k, false) : 0.0;
+        if (along && f < x0) *r = *l;
+        if (along && f > x0) *l = *r;
+        return true;
+      });
+      continue;
+    }
+    if (f < x0 - kKeyThreshold || f > xn + kKeyThreshold) {
+      const bool before = f < x0;
+      each([&](const FCurveKeys& k, double* l, double* r) {
+        *l = *r = extrapolation_slope(k, before);
+        return true;
+      });
+      continue;
+    }
+    if (f < k0.co[2 * seg]) seg = 0;
+    while (seg + 2 < n && k0.co[2 * (seg + 1)] <= f) ++seg;
+    const double ax = k0.co[2 * seg], bx = k0.co[2 * (seg + 1)];
+    // At a key (within Blender's threshold): the slope arriving from the segment (or extrapolation) before
+    // and the one leaving into the segment (or extrapolation) after it.
+    std::size_t key = n;
+    if (std::abs(f - ax) < kKeyThreshold) key = seg;
+    else if (std::abs(bx - f) < kKeyThreshold) key = seg + 1;
+    if (key < n) {
+      each([&](const FCurveKeys& k, double* l, double* r) {
+        bool ok = true;
+        if (key == 0) *l = extrapolation_slope(k, true);
+        else ok = segment_slope(k, key - 1, 1.0, l) && ok;
+        if (key == n - 1) *r = extrapolation_slope(k, false);
+        else ok = segment_slope(k, key, 0.0, r) && ok;
+        return ok;
+      });
+      continue;
+    }
+    double t = 0.0;
+    if (k0.interpolation[seg] == static_cast<int>(Interp::bezier)) {
+      P2 v1 = at(k0.co, seg), v2 = at(k0.handle_right, seg), v3 = at(k0.handle_left, seg + 1), v4 = at(k0.co, seg + 1);
+      correct_handles(v1, v2, v3, v4);
+      t = bezier_parameter(v1.x, v2.x, v3.x, v4.x, f);
+    }
+    each([&](const FCurveKeys& k, double* l, double* r) {
+      const bool ok = segment_slope(k, seg, t, l);
+      *r = *l;
+      return ok;
+    });
+  }
 }
 
 }  // namespace rotkit::anim

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -107,7 +108,7 @@ void nearest_channels(const quat& q, const RotationMode& m, const double* ref, d
 // more than the arithmetic here). Bind the result to a reference before a second thread uses it: the name
 // would be that thread's own.
 std::vector<double>& scratch(int which, std::size_t size) {
-  thread_local std::vector<double> buffers[7];
+  thread_local std::vector<double> buffers[9];
   std::vector<double>& b = buffers[which];
   if (b.size() < size) b.resize(size);
   return b;
@@ -160,6 +161,160 @@ void solutions_at(const std::vector<double>& qd, std::size_t t, const quat& to_t
 // Grid sample t's time, as text.
 std::string time_of(const FitGrid& g, std::size_t t);
 
+// The axes of an Euler order, first applied to last: R = A_k(e_k) A_j(e_j) A_i(e_i) (as quat_from_euler).
+void order_axes(math::EulerOrder o, int* i, int* j, int* k) {
+  static const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  const int* a = axes[static_cast<int>(o)];
+  *i = a[0], *j = a[1], *k = a[2];
+}
+
+quat axis_rotation(int axis, double angle) {
+  double sn, cs;
+  ::sincos(0.5 * angle, &sn, &cs);
+  quat q(cs, 0.0, 0.0, 0.0);
+  q[axis] = sn;  // glm::dquat operator[] indexes x, y, z, w
+  return q;
+}
+
+vec3 unit_axis(int axis) {
+  vec3 u(0.0, 0.0, 0.0);
+  u[axis] = 1.0;
+  return u;
+}
+
+vec3 rotated(const quat& q, const vec3& v) {
+  const quat r = math::quat_mul(math::quat_mul(q, quat(0.0, v.x, v.y, v.z)), math::quat_conj(q));
+  return vec3(r.x, r.y, r.z);
+}
+
+// The columns of d(rotation)/d(angles) of Euler angles e as angular velocities (world frame): the first
+// axis turned by the other two, the second by the third, the third; in axis order into m[axis].
+void euler_rate_axes(const double* e, math::EulerOrder o, vec3* m) {
+  int i, j, k;
+  order_axes(o, &i, &j, &k);
+  const quat qk = axis_rotation(k, e[k]), qj = axis_rotation(j, e[j]);
+  m[k] = unit_axis(k);
+  m[j] = rotated(qk, unit_axis(j));
+  m[i] = rotated(math::quat_mul(qk, qj), unit_axis(i));
+}
+
+// The angular velocity (world frame: dq/dt = w q / 2) of source channels v moving at dv in mode m.
+vec3 source_velocity(const double* v, const double* dv, const RotationMode& m) {
+  switch (m.kind) {
+    case ChannelMode::quaternion: {
+      const double nn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+      const quat q(v[0] / nn, v[1] / nn, v[2] / nn, v[3] / nn), d(dv[0] / nn, dv[1] / nn, dv[2] / nn, dv[3] / nn);
+      const double along = q.w * d.w + q.x * d.x + q.y * d.y + q.z * d.z;
+      const quat dq(d.w - along * q.w, d.x - along * q.x, d.y - along * q.y, d.z - along * q.z);
+      const quat w = math::quat_mul(dq, math::quat_conj(q));
+      return vec3(2.0 * w.x, 2.0 * w.y, 2.0 * w.z);
+    }
+    case ChannelMode::axis_angle: {
+      const vec3 a(v[1], v[2], v[3]), da(dv[1], dv[2], dv[3]);
+      const double len = std::sqrt(glm::dot(a, a));
+      if (!(len > 0.0)) return vec3(0.0, 0.0, 0.0);  // no rotation while the axis is zero
+      const vec3 n = a / len, dn = (da - n * glm::dot(n, da)) / len;
+      // Turning by dv[0] about n, and n itself turning: w = dv[0] n + sin(angle) dn + (1 - cos(angle)) n x dn.
+      return n * dv[0] + dn * std::sin(v[0]) + glm::cross(n, dn) * (1.0 - std::cos(v[0]));
+    }
+    case ChannelMode::euler:
+    default: {
+      vec3 m3[3];
+      euler_rate_axes(v, m.order, m3);
+      return m3[0] * dv[0] + m3[1] * dv[1] + m3[2] * dv[2];
+    }
+  }
+}
+
+// d(target channels)/dt at a frame from the source channels v (double) moving at dv, the target channels
+// there being e (their branch: the Euler solution, the quaternion's sign, the axis-angle's sign): the
+// angular velocity carried through the deltas and the inverse Jacobian of the target parametrisation.
+// False where that is singular (Euler gimbal lock, axis-angle at no rotation).
+bool channel_rates(const double* v, const double* dv, const double* e, const FitSettings& s, bool same, double* out) {
+  if (same) {
+    for (int c = 0; c < 3; ++c) out[c] = dv[c];
+    return true;
+  }
+  const quat to_target = math::quat_conj(s.delta_target);
+  const vec3 w = rotated(to_target, rotated(s.delta_source, source_velocity(v, dv, s.source)));
+  switch (s.target.kind) {
+    case ChannelMode::euler: {
+      vec3 m[3];
+      euler_rate_axes(e, s.target.order, m);
+      const double det = glm::dot(m[0], glm::cross(m[1], m[2]));
+      if (!(std::abs(det) > 1e-6)) return false;
+      out[0] = glm::dot(w, glm::cross(m[1], m[2])) / det;
+      out[1] = glm::dot(m[0], glm::cross(w, m[2])) / det;
+      out[2] = glm::dot(m[0], glm::cross(m[1], w)) / det;
+      break;
+    }
+    case ChannelMode::quaternion:
+    case ChannelMode::axis_angle:
+    default: {
+      double qv[4];
+      for (std::size_t c = 0; c < 4; ++c) qv[c] = v[c];
+      const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(qv, s.source)));
+      const quat dq = math::quat_mul(quat(0.0, 0.5 * w.x, 0.5 * w.y, 0.5 * w.z), q);
+      if (s.target.kind == ChannelMode::quaternion) {
+        const double sg = q.w * e[0] + q.x * e[1] + q.y * e[2] + q.z * e[3] < 0.0 ? -1.0 : 1.0;
+        out[0] = sg * dq.w, out[1] = sg * dq.x, out[2] = sg * dq.y, out[3] = sg * dq.z;
+        break;
+      }
+      // [angle, axis] of sg q: angle 2 atan2(|u|, w), axis u / |u|, sg the sign whose channels e are.
+      const double half = 0.5 * e[0], sh = std::sin(half), ch = std::cos(half);
+      const double sg = ch * q.w + sh * (e[1] * q.x + e[2] * q.y + e[3] * q.z) < 0.0 ? -1.0 : 1.0;
+      const double qw = sg * q.w, dw = sg * dq.w;
+      const vec3 u(sg * q.x, sg * q.y, sg * q.z), du(sg * dq.x, sg * dq.y, sg * dq.z);
+      const double len = std::sqrt(glm::dot(u, u));
+      if (!(len > 1e-9)) return false;
+      const double dlen = glm::dot(u, du) / len;
+      const vec3 n = u / len, dn = (du - n * glm::dot(n, du)) / len;
+      out[0] = 2.0 * (qw * dlen - len * dw) / (qw * qw + len * len);
+      out[1] = dn.x, out[2] = dn.y, out[3] = dn.z;
+      break;
+    }
+  }
+  for (std::size_t c = 0; c < s.target.channels(); ++c)
+    if (!std::isfinite(out[c])) return false;
+  return true;
+}
+
+// The finite-difference slopes of fit_conversion at one frame (the fallback of channel_rates): the
+// target channels at f +- eps (and +- 2 eps at a kink), each nearest the one nearer the frame (e there).
+void fd_rates(double f, bool kink_here, double eps, const double* e, const FitSettings& s, bool same,
+              const std::function<void(double, double*)>& sample, double* left, double* right) {
+  const std::size_t k = s.target.channels(), ks = s.source.channels();
+  const quat to_target = math::quat_conj(s.delta_target);
+  double ch[4][4];  // -2, -1, +1, +2
+  const double at[4] = {f - 2.0 * eps, f - eps, f + eps, f + 2.0 * eps};
+  for (int side = 0; side < 2; ++side) {
+    const double* ref = e;
+    for (int step = 0; step < 2; ++step) {
+      const int slot = side == 0 ? 1 - step : 2 + step;
+      double v[4];
+      sample(at[slot], v);
+      if (same) {
+        for (std::size_t c = 0; c < 3; ++c) ch[slot][c] = v[c];
+      } else {
+        (void)ks;
+        const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(v, s.source)));
+        nearest_channels(q, s.target, ref, ch[slot]);
+      }
+      ref = ch[slot];
+    }
+  }
+  const double inv2 = 1.0 / (2.0 * eps);
+  for (std::size_t c = 0; c < k; ++c) {
+    const double v = e[c], a1 = ch[1][c], b1 = ch[2][c];
+    double l = (b1 - a1) * inv2, r = l;
+    if (kink_here) {
+      l = (3.0 * v - 4.0 * a1 + ch[0][c]) * inv2;
+      r = (-3.0 * v + 4.0 * b1 - ch[3][c]) * inv2;
+    }
+    left[c] = l, right[c] = r;
+  }
+}
+
 }  // namespace
 
 double fit_grid_eps(const FitGrid& g) {
@@ -201,8 +356,46 @@ std::string time_of(const FitGrid& g, std::size_t t) {
 }
 }  // namespace
 
+namespace {
+
+// What the analytic pass (fit_conversion_from_curves) gives fit_pass besides the samples: the source
+// channels' slopes at the frames and a way to sample the source anywhere (for the frames whose slopes
+// fall back to finite differences).
+struct SourceSlopes {
+  const double* left = nullptr;   // #ks by #F: d(source channel)/dt arriving at each frame
+  const double* right = nullptr;  // ... leaving it
+  const std::uint8_t* bad = nullptr;  // #F: 1 where a slope has no finite value (finite differences there)
+  std::function<void(double, double*)> sample;  // the #ks source channels at a time
+};
+
+Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const FitOutput& out,
+                const SourceSlopes* an);
+
+}  // namespace
+
 Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s, const FitOutput& out) {
-  const std::size_t T = fit_grid_size(g), S = fit_check_size(g), F = g.frames;
+  return fit_pass(src, g, s, out, nullptr);
+}
+
+namespace {
+
+// The grid of a pass: the finite-difference grid (fit_grid_times), or with analytic slopes the check
+// samples alone (fit_check_times).
+std::size_t pass_size(const FitGrid& g, bool analytic) { return analytic ? fit_check_size(g) : fit_grid_size(g); }
+
+std::string pass_time(const FitGrid& g, bool analytic, std::size_t t) {
+  if (!analytic) return time_of(g, t);
+  std::vector<double> times(fit_check_size(g));
+  fit_check_times(g, times.data());
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", times[t]);
+  return buf;
+}
+
+Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const FitOutput& out,
+                const SourceSlopes* an) {
+  const bool analytic = an != nullptr;
+  const std::size_t T = pass_size(g, analytic), S = fit_check_size(g), F = g.frames;
   const std::size_t ks = s.source.channels(), k = s.target.channels();
   const double eps = fit_grid_eps(g);
   const bool target_euler = s.target.kind == ChannelMode::euler;
@@ -218,11 +411,12 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
     bool zero = s.source.kind == ChannelMode::quaternion;
     for (std::size_t c = 0; c < ks; ++c) {
       const double v = src[c * T + t];
-      if (!std::isfinite(v)) return Status(Code::invalid_argument, "the source is NaN or inf at time " + time_of(g, t));
+      if (!std::isfinite(v))
+        return Status(Code::invalid_argument, "the source is NaN or inf at time " + pass_time(g, analytic, t));
       largest = std::max(largest, std::abs(v));
       zero = zero && static_cast<float>(v) == 0.0f;
     }
-    if (zero) return Status(Code::degenerate, "the quaternion channels are zero at time " + time_of(g, t));
+    if (zero) return Status(Code::degenerate, "the quaternion channels are zero at time " + pass_time(g, analytic, t));
   }
   std::vector<double>& qd = scratch(0, 4 * T);    // T by 4: the rotations
   std::vector<double>& e1 = scratch(1, 3 * T);    // T by 3: an Euler target's two solutions
@@ -231,7 +425,10 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
   // The check samples inside the frame intervals (kind 3): an Euler target's solutions there only keep the
   // channels continuous from frame to frame, and are skipped where that is certain without them (below).
   std::vector<std::uint8_t>& inner = scratch_bytes(T);
-  {
+  const std::size_t n_sub = std::max<std::size_t>(1, g.subframes);
+  if (analytic) {
+    for (std::size_t t = 0; t < T; ++t) inner[t] = t % n_sub != 0;
+  } else {
     std::size_t t = 0;
     walk_grid(g, eps, [&](double, int kind) { inner[t++] = kind == 3; }, [](std::size_t, const FrameSlots&) {});
   }
@@ -269,7 +466,7 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
       prev = e;
     };
     for (std::size_t i = 0; i < F; ++i) {
-      const std::size_t frame_samples = kink(g, i) ? 5 : 3;
+      const std::size_t frame_samples = analytic ? 1 : kink(g, i) ? 5 : 3;
       for (std::size_t j = 0; j < frame_samples; ++j) pick(t++);
       if (i + 1 == F) break;
       const std::size_t a = t, b = t + (std::max<std::size_t>(1, g.subframes) - 1);  // inner samples [a, b)
@@ -325,6 +522,37 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
   };
   for (std::size_t i = 0; i < F; ++i) {
     const bool kk = kink(g, i);
+    if (analytic) {
+      const std::size_t at = t++;
+      double v[4] = {0.0, 0.0, 0.0, 0.0}, dl[4] = {0.0, 0.0, 0.0, 0.0}, dr[4] = {0.0, 0.0, 0.0, 0.0}, outl[4], outr[4];
+      for (std::size_t c = 0; c < ks; ++c)
+        v[c] = src[c * T + at], dl[c] = an->left[c * F + i], dr[c] = an->right[c * F + i];
+      const double* e = &dense[k * at];
+      bool ok = !an->bad[i] && channel_rates(v, dl, e, s, same, outl);
+      bool same_sides = ok;
+      for (std::size_t c = 0; c < ks; ++c) same_sides = same_sides && dl[c] == dr[c];
+      if (same_sides) {
+        for (std::size_t c = 0; c < k; ++c) outr[c] = outl[c];  // bit for bit: ALIGNED handles
+      } else {
+        ok = ok && channel_rates(v, dr, e, s, same, outr);
+      }
+      if (!ok) fd_rates(g.every[i], kk, eps, e, s, same, an->sample, outl, outr);
+      for (std::size_t c = 0; c < k; ++c) out.left[c * F + i] = outl[c], out.right[c * F + i] = outr[c];
+      double hv[4], ref[4], nv[4];
+      for (std::size_t c = 0; c < ks; ++c) hv[c] = round32(src[c * T + at]);
+      if (same) {
+        for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = hv[c];
+      } else {
+        const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(hv, s.source)));
+        for (std::size_t c = 0; c < k; ++c) ref[c] = dense[k * at + c];
+        nearest_channels(q, s.target, ref, nv);
+        for (std::size_t c = 0; c < k; ++c) out.values[c * F + i] = nv[c];
+      }
+      original_at(at, check++);
+      if (i + 1 < F)
+        for (std::size_t j = 1; j < n; ++j) original_at(t++, check++);
+      continue;
+    }
     const std::size_t m2 = kk ? t++ : kNone, m1 = t++, at = t++, p1 = t++, p2 = kk ? t++ : kNone;
     for (std::size_t c = 0; c < k; ++c) {
       const double v = dense[k * at + c], a1 = dense[k * m1 + c], b1 = dense[k * p1 + c];
@@ -371,23 +599,64 @@ Status fit_conversion(const double* src, const FitGrid& g, const FitSettings& s,
   return Status();
 }
 
+}  // namespace
+
 Status fit_conversion_from_curves(const std::vector<FCurveKeys>& curves, const int* rows, const double* held,
                                   const FitGrid& g, const FitSettings& s, const FitOutput& out) {
-  const std::size_t T = fit_grid_size(g), ks = s.source.channels();
+  // The source sampled at the check samples alone; its slopes at the frames from the curves themselves
+  // (fcurves_slopes_same_frames), carried into the new channels analytically (channel_rates).
+  const std::size_t T = fit_check_size(g), F = g.frames, ks = s.source.channels();
   std::vector<double>& times = scratch(5, T);
-  fit_grid_times(g, times.data());
+  fit_check_times(g, times.data());
   std::vector<double>& src = scratch(6, ks * T);  // a reference: the second thread below writes this thread's
   for (std::size_t c = 0; c < ks; ++c) std::fill(src.begin() + c * T, src.begin() + (c + 1) * T, held[c]);
   for (std::size_t c = 0; c < curves.size(); ++c)
     if (rows[c] < 0 || static_cast<std::size_t>(rows[c]) >= ks)
       return Status(Code::invalid_argument, "curve " + std::to_string(c) + " has row " + std::to_string(rows[c]) +
                                                 " (the source has " + std::to_string(ks) + " channels)");
-  // The curves on two threads, each on its half of the grid.
+  // Curves keyed at the same frames (same_frames: the usual X, Y, Z keyed together) sampled together, which
+  // solves each Bezier parameter once for all; on two threads, each on its half of the samples.
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const std::vector<std::size_t>& m) {
+                             return m.size() < 4 && same_frames(curves[m[0]], curves[c]);
+                           });
+    if (it == groups.end()) groups.push_back({c}); else it->push_back(c);
+  }
+  std::vector<double>& dl = scratch(7, ks * F);
+  std::vector<double>& dr = scratch(8, ks * F);
+  std::fill(dl.begin(), dl.begin() + ks * F, 0.0);
+  std::fill(dr.begin(), dr.begin() + ks * F, 0.0);
+  std::vector<std::uint8_t> bad(F, 0), bad_c(F, 0);
   split_in_two(T, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t t0, std::size_t t1) {
-    for (std::size_t c = 0; c < curves.size(); ++c)
-      fcurve_sample(curves[c], times.data() + t0, t1 - t0, src.data() + static_cast<std::size_t>(rows[c]) * T + t0);
+    const FCurveKeys* members[4];
+    double* outs[4];
+    for (const auto& m : groups) {
+      for (std::size_t j = 0; j < m.size(); ++j)
+        members[j] = &curves[m[j]], outs[j] = src.data() + static_cast<std::size_t>(rows[m[j]]) * T + t0;
+      fcurves_sample_same_frames(members, m.size(), times.data() + t0, t1 - t0, outs);
+    }
   });
-  return fit_conversion(src.data(), g, s, out);
+  for (const auto& m : groups) {
+    const FCurveKeys* members[4];
+    double *ls[4], *rs[4];
+    for (std::size_t j = 0; j < m.size(); ++j) {
+      const std::size_t row = static_cast<std::size_t>(rows[m[j]]);
+      members[j] = &curves[m[j]], ls[j] = dl.data() + row * F, rs[j] = dr.data() + row * F;
+    }
+    fcurves_slopes_same_frames(members, m.size(), g.every, F, ls, rs, bad_c.data());
+    for (std::size_t i = 0; i < F; ++i) bad[i] |= bad_c[i];
+  }
+  SourceSlopes an;
+  an.left = dl.data();
+  an.right = dr.data();
+  an.bad = bad.data();
+  an.sample = [&](double t, double* v) {
+    for (std::size_t c = 0; c < ks; ++c) v[c] = held[c];
+    for (std::size_t c = 0; c < curves.size(); ++c) v[rows[c]] = fcurve_evaluate(curves[c], t);
+  };
+  return fit_pass(src.data(), g, s, out, &an);
 }
 
 }  // namespace rotkit::anim

@@ -37,8 +37,10 @@ OrderInfo info(EulerOrder o) {
 }
 
 quat axis_quat(int axis, double angle) {
-  quat q(std::cos(0.5 * angle), 0.0, 0.0, 0.0);
-  q[axis] = std::sin(0.5 * angle);  // glm::dquat operator[] indexes x, y, z, w
+  double s, c;
+  ::sincos(0.5 * angle, &s, &c);  // glibc: the same values as std::sin and std::cos, in one range reduction
+  quat q(c, 0.0, 0.0, 0.0);
+  q[axis] = s;  // glm::dquat operator[] indexes x, y, z, w
   return q;
 }
 

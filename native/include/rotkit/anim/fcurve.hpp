@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "rotkit/status.hpp"
@@ -36,6 +37,25 @@ double fcurve_evaluate(const FCurveKeys& keys, double frame);
 
 // Values at #M frames, ascending or not, into out (#M).
 void fcurve_sample(const FCurveKeys& keys, const double* frames, std::size_t m, double* out);
+
+// Whether two curves have their keys at the same frames: the same count, key
+// and handle frames, interpolation and extrapolation (their values may differ).
+bool same_frames(const FCurveKeys& a, const FCurveKeys& b);
+
+// fcurve_sample of #nc curves with the same_frames at once, curve c's values into
+// out[c] (#M): the segment search and the Bezier parameter solve (which depend on
+// the frames alone) once per frame for all; the same values as fcurve_sample.
+void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc, const double* frames, std::size_t m,
+                                double* const* out);
+
+// The slopes d(value)/d(frame) of #nc curves with the same_frames at #M ascending
+// frames, arriving (left[c][i]) and leaving (right[c][i]): the same where the
+// curve is smooth, each side's own at a key (within Blender's 1e-4 frames of it)
+// and the extrapolation's beyond the keys (0 when constant). bad[i] = 1 where a
+// curve's Bezier tangent is vertical in time there (no finite slope; its slope
+// is then left 0).
+void fcurves_slopes_same_frames(const FCurveKeys* const* curves, std::size_t nc, const double* frames, std::size_t m,
+                                double* const* left, double* const* right, std::uint8_t* bad);
 
 // #C curves whose keys are concatenated in order (#K keys in all), as Blender's
 // foreach_get gives them, checked and cut into one FCurveKeys view per curve.
