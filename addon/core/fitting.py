@@ -374,6 +374,12 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     is checked at SUBFRAMES samples of its own. Greedy: per interval that strays, the whole frame nearest its
     worst sample is added, else a key at that sample, until none strays (or no interval can take a key)."""
     n = (len(grid.check_times) - 1) // max(1, len(every) - 1) if len(every) > 1 else 1
+    if (density == "every" and fs.angles is not None and len(every) > 1 and not np.any(fs.angles > tolerance)
+            and (source is None or float(np.diff(every).min()) >= 1.0 - 1e-9)):
+        # Keys on every frame, measured already (the native pass) and nowhere astray, no key interval under a
+        # frame (which would be measured at samples of its own): nothing to add.
+        fk = FittedKeys(np.asarray(every, dtype=np.float64), fs.values, fs.left, fs.right, 0)
+        return _finished(fk, grid, mode, delta, fs, source, (grid.check_times, fs.angles))
     if density == "every":
         chosen = np.ones(len(every), bool)
     elif density == "step":

@@ -120,10 +120,10 @@ std::vector<std::uint8_t>& scratch_bytes(std::size_t size) {
   return b;
 }
 
-// Skipping an interval's inner samples (see fit_conversion): at most this turn (radians) across it, and
-// the middle angle within this of 0 (radians) at both ends.
-constexpr double kSkipTurn = 0.3;
-constexpr double kSkipMiddle = 0.9;
+// Skipping an interval's inner samples (see fit_conversion): the most the Euler angles may move across it
+// in all (L1, radians), and the most turn it is tried for.
+constexpr double kSkipMove = 2.5;
+constexpr double kSkipTurn = 0.6;
 
 // The middle axis of an order (the angle that meets +-90 degrees at gimbal lock): XYZ's Y.
 int middle_axis(math::EulerOrder o) {
@@ -449,13 +449,14 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
     for (std::size_t t = 0; t < T; ++t)
       for (std::size_t c = 0; c < 3; ++c) dense[3 * t + c] = src[c * T + t];
   } else if (target_euler) {
-    // Frame by frame; an interval's inner samples are left out where the rotation turns less than kSkipTurn
-    // across it (chords between its samples, an upper bound of the angles) and the middle angle b stays
-    // within kSkipMiddle of 0 at both ends: then |b| < 1.2 along it, the Euler rates are at most
-    // (1 + tan |b|) and 1 / cos |b| times the angular speed, so the first and last angles move less than
-    // 1.1 rad and the middle one 0.3 rad across the interval while the other solution stays more than 4.3
-    // rad (L1) away: the first sample after the interval takes the same solution and turns from the last
-    // one before it as from the inner samples, to the bit.
+    // Frame by frame; an interval's inner samples are left out where the Euler angles provably move less
+    // than kSkipMove (L1) across it: with a turn tau across it (chords between its samples, an upper bound
+    // of the angles) the middle angle b stays within B = max(|b| at the ends) + tau of 0 along it, the Euler
+    // rates are at most 1, (1 + tan B) and 1 / cos B times the angular speed, so the angles move at most
+    // tau (2 + tan B + 1 / cos B) < kSkipMove < pi, while the other solution stays at least 2 pi - kSkipMove
+    // (L1) away (its first and last angles half a turn off): the first sample after the interval takes the
+    // same solution and turns from the last one before it as from the inner samples, to the bit. (The rule
+    // before issue 20's speed-up, tau <= 0.3 and |b| <= 0.9 at both ends, is a case of it.)
     const int mid = middle_axis(s.target.order);
     vec3 prev;
     std::size_t t = 0;
@@ -470,11 +471,13 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
       for (std::size_t j = 0; j < frame_samples; ++j) pick(t++);
       if (i + 1 == F) break;
       const std::size_t a = t, b = t + (std::max<std::size_t>(1, g.subframes) - 1);  // inner samples [a, b)
-      bool skip = may_skip && std::abs(e1[3 * (a - 1) + mid]) <= kSkipMiddle && std::abs(e1[3 * b + mid]) <= kSkipMiddle;
+      bool skip = may_skip;
       if (skip) {
         double turn = 0.0;
         for (std::size_t u = a; u <= b && turn <= kSkipTurn; ++u) turn += 2.2 * chord(&qd[4 * (u - 1)], &qd[4 * u]);
-        skip = turn <= kSkipTurn;
+        const double big_b = std::max(std::abs(e1[3 * (a - 1) + mid]), std::abs(e1[3 * b + mid])) + turn;
+        skip = turn <= kSkipTurn && big_b < 1.5 &&
+               turn * (2.0 + std::tan(big_b) + 1.0 / std::cos(big_b)) < kSkipMove;
       }
       if (skip) {
         t = b;
