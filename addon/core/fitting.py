@@ -463,7 +463,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         n_t, n_q = short_samples(pieces.reshape(-1, 2))
         x_t, x_q = np.r_[x_t[~inside], n_t], np.vstack([x_q[~inside], n_q])
         x_ang = np.r_[x_ang[~inside], angles(n_t, n_q) if len(n_t) else np.zeros(0)]
-    sub = int(np.count_nonzero(~np.isin(kt, every)))
+    sub = int(np.count_nonzero(~np.isin(kt, every))) if len(kt) != np.count_nonzero(~free) else 0
     t_all, a_all = np.r_[t_check, x_t], np.r_[ang, x_ang]
     return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source, (t_all, a_all))
 

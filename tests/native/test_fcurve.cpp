@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <utility>
@@ -181,6 +183,101 @@ TEST(FCurves, TheFirstProblemIsNamedCurveByCurve) {
   // Curve by curve: curve 0's problem is named before curve 1's, and before the totals.
   c.counts = {0, -1};
   EXPECT_EQ(c.error(), "curve 0 has no keyframes");
+}
+
+
+// Three curves keyed at the same frames with the same handle frames (values apart), mixed segments: a
+// Bezier with handles not at thirds (x(t) a true cubic) and one reaching past the next key (corrected),
+// a LINEAR and a CONSTANT one.
+std::vector<Curve> same_frame_curves(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<Curve> out(3);
+  const double x[] = {0.0, 4.0, 9.0, 10.0, 16.0};
+  const int ip[] = {2, 2, 1, 0, 2};
+  for (Curve& c : out) {
+    for (int i = 0; i < 5; ++i) {
+      const double y = u(rng);
+      const double before = i == 2 ? 0.3 : 1.7, after = i == 1 ? 7.0 : 1.9;  // key 1's right handle: past key 2
+      c.co.insert(c.co.end(), {x[i], y});
+      c.hl.insert(c.hl.end(), {x[i] - before, y - u(rng)});
+      c.hr.insert(c.hr.end(), {x[i] + after, y + u(rng)});
+      c.ip.push_back(ip[i]);
+    }
+  }
+  return out;
+}
+
+TEST(FCurves, SameFramesSampledTogetherGiveEachCurvesOwnValues) {
+  std::mt19937 rng(5);
+  const std::vector<Curve> cs = same_frame_curves(rng);
+  std::vector<FCurveKeys> keys;
+  for (const Curve& c : cs) keys.push_back(c.keys(Extrapolation::linear));
+  ASSERT_TRUE(same_frames(keys[0], keys[1]) && same_frames(keys[0], keys[2]));
+  Curve other = cs[1];
+  other.hr[2] += 0.25;  // one handle frame apart: not the same frames
+  EXPECT_FALSE(same_frames(keys[0], other.keys(Extrapolation::linear)));
+  std::vector<double> frames;
+  for (double f = -2.0; f <= 18.0; f += 1.0 / 16) frames.push_back(f);
+  frames.push_back(4.00005);  // within Blender's key threshold of a key
+  frames.push_back(3.0);      // out of order: evaluated on its own
+  const std::size_t m = frames.size();
+  std::vector<double> together(3 * m), alone(m);
+  const FCurveKeys* ptrs[3] = {&keys[0], &keys[1], &keys[2]};
+  double* outs[3] = {together.data(), together.data() + m, together.data() + 2 * m};
+  fcurves_sample_same_frames(ptrs, 3, frames.data(), m, outs);
+  for (int c = 0; c < 3; ++c) {
+    fcurve_sample(keys[c], frames.data(), m, alone.data());
+    for (std::size_t i = 0; i < m; ++i) EXPECT_EQ(together[c * m + i], alone[i]) << c << " at " << frames[i];
+  }
+}
+
+TEST(FCurves, SlopesAreTheCurvesDerivativesOneSidedAtKeys) {
+  std::mt19937 rng(8);
+  const std::vector<Curve> cs = same_frame_curves(rng);
+  std::vector<FCurveKeys> keys;
+  for (const Curve& c : cs) keys.push_back(c.keys(Extrapolation::linear));
+  std::vector<double> frames;
+  for (double f = -1.5; f <= 17.5; f += 0.25) frames.push_back(f);
+  const std::size_t m = frames.size();
+  std::vector<double> left(3 * m), right(3 * m);
+  std::vector<std::uint8_t> bad(m);
+  const FCurveKeys* ptrs[3] = {&keys[0], &keys[1], &keys[2]};
+  double* ls[3] = {left.data(), left.data() + m, left.data() + 2 * m};
+  double* rs[3] = {right.data(), right.data() + m, right.data() + 2 * m};
+  fcurves_slopes_same_frames(ptrs, 3, frames.data(), m, ls, rs, bad.data());
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const double f = frames[i], v = fcurve_evaluate(keys[c], f);
+      // One-sided second-order differences of the evaluated curve (outside Blender's 1e-4 snap at keys).
+      const double a = 2e-4;
+      const double l = (3.0 * v - 4.0 * fcurve_evaluate(keys[c], f - a) + fcurve_evaluate(keys[c], f - 2.0 * a)) / (2.0 * a);
+      const double r = (-3.0 * v + 4.0 * fcurve_evaluate(keys[c], f + a) - fcurve_evaluate(keys[c], f + 2.0 * a)) / (2.0 * a);
+      EXPECT_EQ(bad[i], 0);
+      if (f == 16.0) {  // the CONSTANT segment before it jumps here: it arrives flat
+        EXPECT_EQ(left[c * m + i], 0.0);
+      } else {
+        EXPECT_NEAR(left[c * m + i], l, 2e-3 * (1.0 + std::abs(l))) << c << " left at " << f;
+      }
+      EXPECT_NEAR(right[c * m + i], r, 2e-3 * (1.0 + std::abs(r))) << c << " right at " << f;
+    }
+  }
+  // A key (frame 4) has two slopes where its handles break; the CONSTANT segment (10 to 16) none.
+  const std::size_t at4 = 22, at12 = 54;
+  ASSERT_EQ(frames[at4], 4.0);
+  ASSERT_EQ(frames[at12], 12.0);
+  EXPECT_GT(std::abs(left[at4] - right[at4]), 1e-3);
+  EXPECT_EQ(left[at12], 0.0);
+  // A Bezier handle with no length in time (vertical tangent): flagged.
+  Curve v = cs[0];
+  v.hr[0] = v.co[0];
+  const FCurveKeys vk = v.keys();
+  const FCurveKeys* one[1] = {&vk};
+  double f0 = 0.0, l0 = 0.0, r0 = 0.0;
+  double* lp[1] = {&l0};
+  double* rp[1] = {&r0};
+  std::uint8_t b0 = 0;
+  fcurves_slopes_same_frames(one, 1, &f0, 1, lp, rp, &b0);
+  EXPECT_EQ(b0, 1);
 }
 
 }  // namespace

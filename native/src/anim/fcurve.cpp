@@ -231,7 +231,8 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
   if (nc == 0) return;
   const FCurveKeys& k0 = *curves[0];
   const std::size_t n = k0.count;
-  std::size_t seg = 0;
+  std::size_t seg = 0, cached = std::numeric_limits<std::size_t>::max();
+  double xs[4] = {0.0, 0.0, 0.0, 0.0}, ys[4][4];
   double prev = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m; ++i) {
     const double f = frames[i];
@@ -262,14 +263,18 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
       }
       continue;
     }
-    double t = -1.0;
-    for (std::size_t c = 0; c < nc; ++c) {
-      const FCurveKeys& k = *curves[c];
-      P2 v1 = at(k.co, seg), v2 = at(k.handle_right, seg), v3 = at(k.handle_left, seg + 1), v4 = at(k.co, seg + 1);
-      correct_handles(v1, v2, v3, v4);
-      if (t < 0.0) t = bezier_parameter(v1.x, v2.x, v3.x, v4.x, f);
-      out[c][i] = bezier(v1.y, v2.y, v3.y, v4.y, t);
+    if (cached != seg) {  // the segment's corrected handles, once for its samples
+      for (std::size_t c = 0; c < nc; ++c) {
+        const FCurveKeys& k = *curves[c];
+        P2 v1 = at(k.co, seg), v2 = at(k.handle_right, seg), v3 = at(k.handle_left, seg + 1), v4 = at(k.co, seg + 1);
+        correct_handles(v1, v2, v3, v4);
+        xs[0] = v1.x, xs[1] = v2.x, xs[2] = v3.x, xs[3] = v4.x;
+        ys[c][0] = v1.y, ys[c][1] = v2.y, ys[c][2] = v3.y, ys[c][3] = v4.y;
+      }
+      cached = seg;
     }
+    const double t = bezier_parameter(xs[0], xs[1], xs[2], xs[3], f);
+    for (std::size_t c = 0; c < nc; ++c) out[c][i] = bezier(ys[c][0], ys[c][1], ys[c][2], ys[c][3], t);
   }
 }
 

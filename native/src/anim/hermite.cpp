@@ -21,6 +21,16 @@ std::size_t segment_of(const double* kt, std::size_t n, double t) {
 
 double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
 
+// 4 atan2(d, s) for d, s >= 0: where d / s < 1e-3 (the usual check sample: angles under ~0.2 degrees) by
+// atan's series to x^5, whose remainder (under x^7 / 7) is below 2^-60 of the result; else std::atan2.
+double quarter_angle_times_4(double d, double s) {
+  if (d < 1e-3 * s) {
+    const double x = d / s, x2 = x * x;
+    return 4.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0)));
+  }
+  return 4.0 * std::atan2(d, s);
+}
+
 // The channel values at time t into v (#k).
 void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
   const std::size_t n = ch.keys;
@@ -90,8 +100,8 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
       const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
       const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
-      angles[s] = 4.0 * std::atan2(std::sqrt(dw * dw + dx * dx + dy * dy + dz * dz),
-                                   std::sqrt(sw * sw + sx * sx + sy * sy + sz * sz));
+      angles[s] = quarter_angle_times_4(std::sqrt(dw * dw + dx * dx + dy * dy + dz * dz),
+                                        std::sqrt(sw * sw + sx * sx + sy * sy + sz * sz));
     }
   });
   const std::size_t bad = zero.load();
