@@ -183,22 +183,28 @@ def handles_comparison(bones, frames, repeats=2, check_frames=120):
             times = np.arange(1.0, check_frames + 1e-9, 1 / 8)
             before = _rotations(rig, names, times) if r == 0 else None
             blender_session.select_pose_bones(rig)
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             res = bpy.ops.anim.rotkit_convert_rotation(mode="QUATERNION", keys="EVERY", fit_handles=handles == "fitted")
             t1 = time.perf_counter()
             res2 = bpy.ops.anim.rotkit_convert_rotation(mode="XYZ", keys="EVERY", fit_handles=handles == "fitted")
-            t2 = time.perf_counter()
+            t2, c2 = time.perf_counter(), time.process_time()
             assert res == res2 == {"FINISHED"}
             bpy.ops.object.mode_set(mode="OBJECT")
             keys = len(action_curves(rig)[0].keyframe_points)
             runs[handles].append({"to_quat_s": round(t1 - t0, 4), "back_s": round(t2 - t1, 4),
-                                  "round_trip_s": round(t2 - t0, 4), "keys_per_channel": keys})
+                                  "round_trip_s": round(t2 - t0, 4), "round_trip_cpu_s": round(c2 - c0, 4),
+                                  "keys_per_channel": keys})
             if before is not None:
                 fidelity[handles] = _worst_deg(before, _rotations(rig, names, times))
     best = {h: min(x["round_trip_s"] for x in v) for h, v in runs.items()}
+    cpu = {h: min(x["round_trip_cpu_s"] for x in v) for h, v in runs.items()}
     return {"bones": bones, "frames": frames, "runs": runs,
             "round_trip_s (best of runs)": best,
             "ratio_fitted_over_auto": round(best["fitted"] / best["auto"], 3),
+            # CPU seconds of the process (all its threads): steadier than wall time while other work shares
+            # the cores, but blind to what a second thread saves.
+            "round_trip_cpu_s (best of runs)": cpu,
+            "cpu_ratio_fitted_over_auto": round(cpu["fitted"] / cpu["auto"], 3),
             "target": "fitted (sub-frame exact) <= 2x auto (today's conversion)",
             f"subframe_worst_deg (8 a frame, 3 bones, frames 1-{check_frames}, round trip)": fidelity}
 
@@ -218,12 +224,13 @@ def main():
     ap.add_argument("--frames", type=int, default=10000)
     ap.add_argument("--peer-frames", type=int, default=1000,
                     help="frames for the slow peers (their time is scaled up to --frames)")
+    ap.add_argument("--repeats", type=int, default=2, help="runs of each side in the handles comparison")
     ap.add_argument("--handles-only", action="store_true",
                     help="only the sub-frame (fitted handles) vs today's (auto) comparison; writes "
                          "out/bench/convert_handles.json")
     args = ap.parse_args()
     if args.handles_only:
-        out = handles_comparison(args.bones, args.frames)
+        out = handles_comparison(args.bones, args.frames, repeats=args.repeats)
         out["blender"] = bpy.app.version_string
         path = ROOT / "out" / "bench" / "convert_handles.json"
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -232,7 +239,7 @@ def main():
         best = out["round_trip_s (best of runs)"]
         print(f"\n{'handles':<8} {'round trip s':>12}\n{'auto':<8} {best['auto']:>12.3f}\n"
               f"{'fitted':<8} {best['fitted']:>12.3f}\nratio fitted/auto: "
-              f"{out['ratio_fitted_over_auto']} (target <= 2)")
+              f"{out['ratio_fitted_over_auto']} (target <= 2); CPU time ratio {out['cpu_ratio_fitted_over_auto']}")
         return
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene

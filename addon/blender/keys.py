@@ -300,14 +300,20 @@ def write_bezier_keys(fc, frames: np.ndarray, values: np.ndarray, handle_left: n
     """Replace all of fc's keys with BEZIER keys at (frames, values) with the given handles ((K, 2) each,
     (frame, value)), in bulk (frames ascending). Handles are ALIGNED where they are (the slopes on both
     sides agree: `aligned`, (K,) bool), FREE where not (a kink); no handle recalculation (fc.update) moves them."""
-    kp = fc.keyframe_points
-    kp.clear()
     n = len(frames)
-    kp.add(n)
     vec = np.empty((n, 3, 2), dtype=np.float32)
     vec[:, 0] = handle_left
     vec[:, 1, 0], vec[:, 1, 1] = frames, values
     vec[:, 2] = handle_right
+    write_bezier_vec(fc, vec, aligned)
+
+
+def write_bezier_vec(fc, vec: np.ndarray, aligned: np.ndarray) -> None:
+    """write_bezier_keys of vec (K, 3, 2) float32: (handle_left, co, handle_right) per key."""
+    kp = fc.keyframe_points
+    kp.clear()
+    n = len(vec)
+    kp.add(n)
     types = np.where(aligned, handle_type_value("ALIGNED"), handle_type_value("FREE")).astype(np.int32)
     base = _bezt_view(kp, n)
     if base is not None and _layout_holds(kp, base):

@@ -20,7 +20,10 @@ def every_frame(keys, extend=None) -> np.ndarray:
     lo, hi = np.ceil(keys[0]), np.floor(keys[-1])
     if extend is not None:
         lo, hi = min(lo, extend[0]), max(hi, extend[1])
-    return np.union1d(np.arange(lo, hi + 1.0), keys)
+    frames = np.arange(lo, hi + 1.0)
+    if np.array_equal(keys, np.floor(keys)):  # keys on whole frames only (within lo .. hi): no set union
+        return frames
+    return np.union1d(frames, keys)
 
 
 def key_frames(density: str, keys, every, step: int = 1, stepped: bool = False):

@@ -125,11 +125,7 @@ def fitted_handles(frames, values, left, right):
     with values (k, K) whose curves leave each key with slope `right` and reach it with `left` (k, K),
     at 1/3 of the neighbouring key intervals (the ends: of their one interval)."""
     frames = np.asarray(frames, dtype=np.float64)
-    if len(frames) > 1:
-        gaps = np.diff(frames)
-        before, after = np.r_[gaps[0], gaps] / 3.0, np.r_[gaps, gaps[-1]] / 3.0
-    else:
-        before = after = np.full(len(frames), 1.0 / 3.0)
+    before, after = handle_reach(frames)
     k = values.shape[0]
     hl = np.empty((k, len(frames), 2))
     hr = np.empty((k, len(frames), 2))
@@ -138,6 +134,29 @@ def fitted_handles(frames, values, left, right):
     hr[:, :, 0] = frames + after
     hr[:, :, 1] = values + right * after
     return hl, hr
+
+
+def handle_reach(frames):
+    """(before, after) (K,): how far in time fitted_handles' handles reach from keys at frames (K,), 1/3 of
+    the key interval on each side (the ends: of their one interval; a lone key 1/3 frame)."""
+    frames = np.asarray(frames, dtype=np.float64)
+    if len(frames) > 1:
+        gaps = np.diff(frames)
+        return np.concatenate([gaps[:1], gaps]) / 3.0, np.concatenate([gaps, gaps[-1:]]) / 3.0
+    return np.full(len(frames), 1.0 / 3.0), np.full(len(frames), 1.0 / 3.0)
+
+
+def bezier_vec(frames, values, left, right, before, after) -> np.ndarray:
+    """(K, 3, 2) float32 (handle_left, co, handle_right) of one curve's fitted keys (values, slopes left and
+    right (K,)) with handles reaching before and after (handle_reach): fitted_handles' handles as Blender
+    stores them, without (K, 2) arrays in between."""
+    vec = np.empty((len(frames), 3, 2), dtype=np.float32)
+    vec[:, 0, 0] = frames - before
+    vec[:, 0, 1] = values - left * before
+    vec[:, 1, 0], vec[:, 1, 1] = frames, values
+    vec[:, 2, 0] = frames + after
+    vec[:, 2, 1] = values + right * after
+    return vec
 
 
 def curve_arrays(frames, values, hl=None, hr=None, interpolation: str = "BEZIER") -> dict:
@@ -442,10 +461,13 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
             add_v.append(v)
             add_l.append(lft)
             add_r.append(rgt)
-        kt = np.concatenate([kt, *add_t])
-        order = np.argsort(kt, kind="stable")
-        kt = kt[order]
-        kv, kl, kr = (np.concatenate([a, *b], axis=1)[:, order] for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
+        # The new keys in among the old (no time of theirs is a key's already): one copy of each array.
+        new_t = np.concatenate(add_t)
+        order = np.argsort(new_t, kind="stable")
+        pos = np.searchsorted(kt, new_t[order])
+        kt = np.insert(kt, pos, new_t[order])
+        kv, kl, kr = (np.insert(a, pos, np.concatenate(b, axis=1)[:, order], axis=1)
+                      for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
         # Only the changed intervals' curves changed: measure there again.
         changed = np.array(changed)
         lo_i = np.searchsorted(t_check, changed[:, 0], side="right")

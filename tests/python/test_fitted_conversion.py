@@ -127,8 +127,10 @@ def bezier_curves(frames, values, slopes_in, slopes_out, reach=0.4):
     gaps = np.diff(frames)
     before, after = reach * np.r_[gaps[0], gaps], reach * np.r_[gaps, gaps[-1]]
     co = np.vstack([np.column_stack([frames, v]) for v in values])
-    hl = np.vstack([np.column_stack([frames - before, v - si * before]) for v, si in zip(values, slopes_in)])
-    hr = np.vstack([np.column_stack([frames + after, v + so * after]) for v, so in zip(values, slopes_out)])
+    pairs = zip(values, slopes_in, strict=True)
+    hl = np.vstack([np.column_stack([frames - before, v - si * before]) for v, si in pairs])
+    pairs = zip(values, slopes_out, strict=True)
+    hr = np.vstack([np.column_stack([frames + after, v + so * after]) for v, so in pairs])
     return dict(co=co, handle_left=hl, handle_right=hr, interpolation=np.full(k * n, 2, np.int32),
                 key_counts=np.full(k, n, np.int32), extrapolation=np.zeros(k, np.int32))
 
@@ -146,7 +148,8 @@ def bezier_values(arrays, t):
         lo, hi = np.zeros(len(t)), np.ones(len(t))
         for _ in range(80):
             u = 0.5 * (lo + hi)
-            x = (1 - u) ** 3 * p0[:, 0] + 3 * (1 - u) ** 2 * u * p1[:, 0] + 3 * (1 - u) * u**2 * p2[:, 0] + u**3 * p3[:, 0]
+            x = ((1 - u) ** 3 * p0[:, 0] + 3 * (1 - u) ** 2 * u * p1[:, 0] + 3 * (1 - u) * u**2 * p2[:, 0]
+                 + u**3 * p3[:, 0])
             lo, hi = np.where(x < t, u, lo), np.where(x < t, hi, u)
         u = 0.5 * (lo + hi)
         out.append((1 - u) ** 3 * p0[:, 1] + 3 * (1 - u) ** 2 * u * p1[:, 1] + 3 * (1 - u) * u**2 * p2[:, 1]

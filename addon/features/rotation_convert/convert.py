@@ -17,8 +17,11 @@ from ...core import conversion, fitting, rotation_modes
 from ...core.conversion import MODES, ConvertError
 from ...core.rotation_modes import channel_path, rotation_channel_paths
 from ...core.targets import Target
+from . import pipeline
 from .notes import driven_rotation, lock_notes, order_notes, split_driven  # noqa: F401 (the API)
+from .shared import curves_of as _curves_of
 from .shared import same_curves as _same_curves
+from .shared import static_channels as _static_channels
 
 __all__ = ["MODES", "ConvertError", "ConvertPlan", "convert_all_actions", "convert_targets", "lock_notes",
            "order_notes", "plan", "split_driven"]
@@ -45,6 +48,9 @@ class ConvertPlan:
     subframe: float | None = None  # ... at the sub-frame samples (the fidelity), once applied
     subframe_keys: int = 0  # keys between whole frames (where a frame's curve strayed from the source)
     aligned: np.ndarray | None = None  # (k, K) bool: the key's slopes agree on both sides (ALIGNED handles)
+    # Fitted handles from the keys' slopes instead ((left, right), each (k, K)): fitting.fitted_handles of them,
+    # made per curve as it is written.
+    slopes: tuple | None = None
 
 
 HANDLES = ("fitted", "auto")  # fitted to the source motion; "auto": AUTO_CLAMPED / LINEAR keys (before issue 20)
@@ -55,8 +61,10 @@ _DELTA_PATHS = ("delta_rotation_euler", "delta_rotation_quaternion")
 
 
 def plan(target: Target, mode: str, density="source", step: int = 1, handles: str = "fitted",
-         tolerance: float = DEFAULT_TOLERANCE) -> ConvertPlan | None:
-    """None when the target has no rotation animation (nothing to convert).
+         tolerance: float = DEFAULT_TOLERANCE, pool=None) -> ConvertPlan | None:
+    """None when the target has no rotation animation (nothing to convert). pool: a thread pool
+    (concurrent.futures) for the native pass of a fitted plan: then its plan may come back pipeline.Pending
+    (plan_targets finishes it).
 
     handles "fitted": Bezier keys whose handles follow the source motion between the keys (its angular
     velocity at each key in the new channels), the new channels continuous along sub-frame samples;
@@ -107,7 +115,7 @@ def plan(target: Target, mode: str, density="source", step: int = 1, handles: st
         found = sampling.source_curves(ob, owner, path, src_prop, k)
         if found is None:
             return None
-        return _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped)
+        return _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped, pool)
     key_frames, sampled, src = sampling.sample_over_keys(ob, owner, path, src_prop, k,
                                                          lambda kf: conversion.every_frame(kf, extend))
     if len(key_frames) == 0:
@@ -131,19 +139,33 @@ def plan(target: Target, mode: str, density="source", step: int = 1, handles: st
     return ConvertPlan(target, mode, frames, values, every, quats, interp, d_dst)
 
 
-def _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped) -> ConvertPlan:
+def _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped, pool=None):
+    """The fitted plan (ConvertPlan), or with a thread pool a pipeline.Pending one whose native pass runs there."""
     owner = target.owner
     key_frames, arrays, rows, held, native = found
     every = conversion.every_frame(key_frames, extend)
-    kinks = np.isin(every, key_frames)
+    at = np.minimum(np.searchsorted(key_frames, every), len(key_frames) - 1)
+    kinks = key_frames[at] == every  # the frames that are source keys (both ascending)
     d_dst = poses.target_delta_quat(target, mode)
     d_src = poses.target_delta_quat(target, owner.rotation_mode)
-    fs = None
+    job = None
     if native and np.all(np.isfinite(held)):
-        # One native pass: the source sampled on the sub-frame grid, converted, its slopes, the check.
+        # One native pass: the source sampled on the sub-frame grid, converted, its slopes, the check (on a
+        # worker thread when there is a pool: it needs no Blender data, and releases the GIL).
+        args = (arrays, rows, held, every, kinks, owner.rotation_mode, mode, d_src, d_dst)
+        check = density == "every" and not stepped
+        job = pipeline.job(pool, fitting.convert_fitted_curves, *args, check=check)
+    rest = (target, mode, density, step, tolerance, found, stepped, every, kinks, d_src, d_dst, job)
+    return pipeline.Pending(lambda: _finish_fitted(*rest)) if pool is not None else _finish_fitted(*rest)
+
+
+def _finish_fitted(target, mode, density, step, tolerance, found, stepped, every, kinks, d_src, d_dst, job):
+    owner = target.owner
+    key_frames, arrays, rows, held, native = found
+    fs = None
+    if job is not None:
         try:
-            fs, grid = fitting.convert_fitted_curves(arrays, rows, held, every, kinks, owner.rotation_mode, mode,
-                                                     d_src, d_dst, check=density == "every" and not stepped)
+            fs, grid = job.result()
         except ValueError:
             fs = None  # a zero quaternion, NaN: sampled below, where the checks name the problem and the frame
     if fs is None:
@@ -177,9 +199,8 @@ def _plan_fitted(target, mode, density, step, tolerance, found, extend, stepped)
         sample = lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t)  # noqa: E731
     more = fitting.SourceSampler(sample, grid, fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
     fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
-    hl, hr = fitting.fitted_handles(fk.frames, fk.values, fk.left, fk.right)
-    return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, handle_left=hl,
-                       handle_right=hr, subframe_keys=fk.subframe_keys, subframe=fk.subframe,
+    return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, slopes=(fk.left, fk.right),
+                       subframe_keys=fk.subframe_keys, subframe=fk.subframe,
                        whole_frame=fk.whole_frame, worst_frame=fk.worst_time, aligned=fk.left == fk.right, **check)
 
 
@@ -196,9 +217,16 @@ def apply(p: ConvertPlan) -> float:
     owner.rotation_mode = p.mode
     new_prop, _ = rotation_modes.rotation_path(owner.rotation_mode)
     group = rotation_modes.group_name(path, owner.name)
+    reach = None  # fitted handles' reach in time (fitting.handle_reach), once for all the curves
     for i, row in enumerate(p.values):
         fc = action_api.ensure_fcurve(ob, channel_path(path, new_prop), i, group=group)
         fc.extrapolation = "CONSTANT"
+        if p.slopes is not None:
+            if reach is None:
+                reach = fitting.handle_reach(p.frames)
+            keys.write_bezier_vec(fc, fitting.bezier_vec(p.frames, row, p.slopes[0][i], p.slopes[1][i], *reach),
+                                  p.aligned[i])
+            continue
         if p.handle_left is not None:
             keys.write_bezier_keys(fc, p.frames, row, p.handle_left[i], p.handle_right[i], p.aligned[i])
             continue
@@ -275,17 +303,13 @@ def plan_targets(targets, mode, density="source", step=1, handles="fitted", tole
                           "Action), or remove the strips")
     if errors:
         return None, errors
-    plans = []
-    for t in targets:
-        if id(t) in twins:
-            continue  # its curves are another target's: converted once, with that one
-        try:
-            p = plan(t, mode, density, step, handles, tolerance)
-        except ValueError as err:
-            errors.append(str(err) if isinstance(err, ConvertError) else f"{t.label}: {err}")
-            continue
-        if p is not None:
-            plans.append(p)
+    # Fitted plans: each target's native pass on a worker thread (pipeline.plan_in_order).
+    def on_error(t, err):
+        errors.append(str(err) if isinstance(err, ConvertError) else f"{t.label}: {err}")
+
+    plans = pipeline.plan_in_order([t for t in targets if id(t) not in twins],  # twins: converted with the first
+                                   lambda t, pool: plan(t, mode, density, step, handles, tolerance, pool),
+                                   on_error, threaded=handles == "fitted")
     if errors:
         return None, errors
     planned = {id(p.target) for p in plans}
@@ -374,18 +398,3 @@ def _details(p: ConvertPlan) -> dict:
     return {"keys": int(len(p.frames)), "subframe_keys": p.subframe_keys, "whole_frame_rad": p.whole_frame,
             "subframe_rad": p.subframe,
             "worst_frame": p.worst_frame}
-
-
-def _curves_of(t: Target, prop: str) -> str:
-    """'prop[i], ...' of t's F-curves of `prop` (empty when it has none)."""
-    found = [i for i in range(4) if action_api.find_fcurve(t.ob, channel_path(t.path, prop), i) is not None]
-    return ", ".join(f"{prop}[{i}]" for i in found)
-
-
-def _static_channels(t: Target, mode: str) -> np.ndarray:
-    """The current rotation's channels in the new mode, from the channels (not matrix_basis: with a
-    negative scale Blender would split the mirror into another scale and a half turn)."""
-    owner = t.owner
-    prop, _ = rotation_modes.rotation_path(owner.rotation_mode)
-    d_src, d_dst = poses.target_delta_quat(t, owner.rotation_mode), poses.target_delta_quat(t, mode)
-    return conversion.static_channels(getattr(owner, prop), owner.rotation_mode, mode, d_src, d_dst)

@@ -1,9 +1,13 @@
 """Targets animated by the same rotation curves (objects sharing an action and slot, the same bone):
-one conversion serves them all, or they are refused."""
+one conversion serves them all, or they are refused. And what the conversion reads of a target's curves
+of a mode and of its static rotation."""
 
 import numpy as np
 
 from ...blender import action_api, poses
+from ...core import conversion, rotation_modes
+from ...core.rotation_modes import channel_path
+from ...core.targets import Target
 
 
 def same_curves(targets, mode, errors) -> dict:
@@ -31,3 +35,18 @@ def same_curves(targets, mode, errors) -> dict:
                       f"({differs}), so one conversion of the shared curves cannot serve both; give it its own "
                       "action first (Object > Relations > Make Single User > Object Animation)")
     return twins
+
+
+def curves_of(t: Target, prop: str) -> str:
+    """'prop[i], ...' of t's F-curves of `prop` (empty when it has none)."""
+    found = [i for i in range(4) if action_api.find_fcurve(t.ob, channel_path(t.path, prop), i) is not None]
+    return ", ".join(f"{prop}[{i}]" for i in found)
+
+
+def static_channels(t: Target, mode: str) -> np.ndarray:
+    """The current rotation's channels in the new mode, from the channels (not matrix_basis: with a
+    negative scale Blender would split the mirror into another scale and a half turn)."""
+    owner = t.owner
+    prop, _ = rotation_modes.rotation_path(owner.rotation_mode)
+    d_src, d_dst = poses.target_delta_quat(t, owner.rotation_mode), poses.target_delta_quat(t, mode)
+    return conversion.static_channels(getattr(owner, prop), owner.rotation_mode, mode, d_src, d_dst)
