@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "rotkit/math/fast_trig.hpp"
 #include "rotkit/math/quat.hpp"
 #include "rotkit/parallel.hpp"
 
@@ -64,7 +65,7 @@ quat rotation_of(const double* v, const RotationMode& m) {
     }
     case ChannelMode::euler:
     default:
-      return math::quat_from_euler(vec3(v[0], v[1], v[2]), m.order);
+      return math::quat_from_euler_fast(vec3(v[0], v[1], v[2]), m.order);
   }
 }
 
@@ -170,7 +171,7 @@ void order_axes(math::EulerOrder o, int* i, int* j, int* k) {
 
 quat axis_rotation(int axis, double angle) {
   double sn, cs;
-  ::sincos(0.5 * angle, &sn, &cs);
+  math::fast_sincos(0.5 * angle, &sn, &cs);
   quat q(cs, 0.0, 0.0, 0.0);
   q[axis] = sn;  // glm::dquat operator[] indexes x, y, z, w
   return q;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "rotkit/math/fast_trig.hpp"
 #include "rotkit/math/quat.hpp"
 #include "rotkit/parallel.hpp"
 
@@ -91,7 +92,7 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
         }
         case ChannelMode::euler:
         default:
-          q = math::quat_from_euler(vec3(v[0], v[1], v[2]), ch.order);
+          q = math::quat_from_euler_fast(vec3(v[0], v[1], v[2]), ch.order);
           break;
       }
       const quat p = math::quat_mul(delta, q);
