@@ -267,3 +267,39 @@ def test_held_channels_and_bad_input():
         rotkit.fitted_conversion_of_samples(zero, every, kinks, 4, "QUATERNION", "XYZ", ID, ID)
     with pytest.raises(ValueError, match="ascending"):
         rotkit.fit_grid_times(np.array([1.0, 1.0]), np.zeros(2, np.int32), 4)
+
+
+def test_the_check_measures_the_keys_against_the_source_and_catches_a_bad_fit():
+    # The native check compares the Bezier keys' curves with the source itself (SciPy's rotations of a numpy
+    # Bezier evaluation at the check samples), not with anything the fit made: with one key's slopes off by
+    # 30% it finds the two intervals around that key astray, and how far, as SciPy does; elsewhere the same.
+    rng = np.random.default_rng(5)
+    kf = np.array([1.0, 7.0, 12.0, 20.0])
+    vals = rng.uniform(-2.0, 2.0, (3, len(kf)))
+    slopes = rng.uniform(-0.3, 0.3, vals.shape)
+    arrays = bezier_curves(kf, vals, slopes, slopes)
+    every = np.arange(1.0, 21.0)
+    kinks = np.isin(every, kf).astype(np.int32)
+    r = rotkit.fitted_conversion(**arrays, rows=np.arange(3, dtype=np.int32), held=np.zeros(3), every=every,
+                                 kinks=kinks, subframes=8, source_mode="XYZ", mode="QUATERNION", delta_source=ID,
+                                 delta_target=ID)
+    t = r["check_times"]
+    source = Rotation.from_euler("xyz", bezier_values(arrays, t).T)
+
+    def scipy_check(left, right):
+        seg = np.clip(np.searchsorted(every, t, side="right") - 1, 0, len(every) - 2)
+        u = t - every[seg]
+        v32 = r["values"].astype(np.float32).astype(np.float64)
+        now = ((2 * u**3 - 3 * u**2 + 1) * v32[:, seg] + (-2 * u**3 + 3 * u**2) * v32[:, seg + 1]
+               + (u**3 - 2 * u**2 + u) * right[:, seg] + (u**3 - u**2) * left[:, seg + 1])
+        return (scipy_rotation(now, "QUATERNION").inv() * source).magnitude()
+
+    assert np.allclose(r["angles"], scipy_check(r["left"], r["right"]), rtol=0, atol=1e-9)
+    bad_l, bad_r = r["left"].copy(), r["right"].copy()
+    bad_l[:, 9] *= 1.3
+    bad_r[:, 9] *= 1.3
+    bad = rotkit.hermite_angles(every, r["values"], bad_l, bad_r, t, "QUATERNION", ID, r["original"])
+    assert np.allclose(bad, scipy_check(bad_l, bad_r), rtol=0, atol=1e-9)
+    around = (t > every[8]) & (t < every[10])
+    assert np.array_equal(bad[~around], r["angles"][~around])
+    assert bad[around].max() > 3 * r["angles"][around].max() + np.radians(0.01)
