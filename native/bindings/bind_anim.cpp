@@ -359,16 +359,18 @@ ValueError
         py::arg("delta_source"), py::arg("delta_target"), py::arg("check") = true,
         R"doc(Convert F-curve rotation channels to another mode with keys fitted to the motion, in one pass.
 
-The source curves (keys as for fcurves_sample) are sampled on the sub-frame
-grid of the frames `every` (see fit_grid_times: `subframes` check samples per
-frame interval, and each frame's neighbours at +-eps, +-2 eps too at kinks),
+The source curves (keys as for fcurves_sample) are sampled at the check samples
+of the frames `every` (`subframes` per frame interval; see check_times below),
 turned into rotations (delta_source @ rotation), and converted into channels of
-`mode` (delta_target removed) that are continuous along the whole grid: each
-sample's quaternion sign, Euler solution and turns nearest the one before, so
-fast spins keep their turns. At every frame: the slopes of those channels
-(central differences, second-order one-sided ones where `kinks`), and the key
-values from the source rounded to float32 (as Blender holds it), each the set
-nearest the continuous channels there.
+`mode` (delta_target removed) that are continuous along them: each sample's
+quaternion sign, Euler solution and turns nearest the one before, so fast spins
+keep their turns. At every frame: the slopes of those channels, from the curves'
+own slopes there (arriving and leaving: apart at their keys) carried through the
+angular velocity and the inverse Jacobian of `mode` (finite differences at +-eps
+and +-2 eps, as fitted_conversion_of_samples takes them, where that is singular:
+Euler gimbal lock, axis-angle at no rotation, a vertical Bezier tangent), and the
+key values from the source rounded to float32 (as Blender holds it), each the
+set nearest the continuous channels there.
 
 Parameters
 ----------
@@ -388,7 +390,8 @@ held : (ks,) array_like
 every : (F,) array_like
     The frames that can get keys, strictly ascending, F >= 1.
 kinks : (F,) array_like of int
-    Nonzero where the source may have a kink (its keys): slopes left and right apart.
+    Nonzero where the source may have a kink (its keys): one-sided differences
+    there where finite differences are taken.
 subframes : int
     Check samples per frame interval, at least 1.
 source_mode, mode : str
