@@ -461,13 +461,10 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
             add_v.append(v)
             add_l.append(lft)
             add_r.append(rgt)
-        # The new keys in among the old (no time of theirs is a key's already): one copy of each array.
-        new_t = np.concatenate(add_t)
-        order = np.argsort(new_t, kind="stable")
-        pos = np.searchsorted(kt, new_t[order])
-        kt = np.insert(kt, pos, new_t[order])
-        kv, kl, kr = (np.insert(a, pos, np.concatenate(b, axis=1)[:, order], axis=1)
-                      for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
+        kt = np.concatenate([kt, *add_t])
+        order = np.argsort(kt, kind="stable")
+        kt = kt[order]
+        kv, kl, kr = (np.concatenate([a, *b], axis=1)[:, order] for a, b in ((kv, add_v), (kl, add_l), (kr, add_r)))
         # Only the changed intervals' curves changed: measure there again.
         changed = np.array(changed)
         lo_i = np.searchsorted(t_check, changed[:, 0], side="right")
