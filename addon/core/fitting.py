@@ -125,11 +125,7 @@ def fitted_handles(frames, values, left, right):
     with values (k, K) whose curves leave each key with slope `right` and reach it with `left` (k, K),
     at 1/3 of the neighbouring key intervals (the ends: of their one interval)."""
     frames = np.asarray(frames, dtype=np.float64)
-    if len(frames) > 1:
-        gaps = np.diff(frames)
-        before, after = np.r_[gaps[0], gaps] / 3.0, np.r_[gaps, gaps[-1]] / 3.0
-    else:
-        before = after = np.full(len(frames), 1.0 / 3.0)
+    before, after = handle_reach(frames)
     k = values.shape[0]
     hl = np.empty((k, len(frames), 2))
     hr = np.empty((k, len(frames), 2))
@@ -138,6 +134,29 @@ def fitted_handles(frames, values, left, right):
     hr[:, :, 0] = frames + after
     hr[:, :, 1] = values + right * after
     return hl, hr
+
+
+def handle_reach(frames):
+    """(before, after) (K,): how far in time fitted_handles' handles reach from keys at frames (K,), 1/3 of
+    the key interval on each side (the ends: of their one interval; a lone key 1/3 frame)."""
+    frames = np.asarray(frames, dtype=np.float64)
+    if len(frames) > 1:
+        gaps = np.diff(frames)
+        return np.concatenate([gaps[:1], gaps]) / 3.0, np.concatenate([gaps, gaps[-1:]]) / 3.0
+    return np.full(len(frames), 1.0 / 3.0), np.full(len(frames), 1.0 / 3.0)
+
+
+def bezier_vec(frames, values, left, right, before, after) -> np.ndarray:
+    """(K, 3, 2) float32 (handle_left, co, handle_right) of one curve's fitted keys (values, slopes left and
+    right (K,)) with handles reaching before and after (handle_reach): fitted_handles' handles as Blender
+    stores them, without (K, 2) arrays in between."""
+    vec = np.empty((len(frames), 3, 2), dtype=np.float32)
+    vec[:, 0, 0] = frames - before
+    vec[:, 0, 1] = values - left * before
+    vec[:, 1, 0], vec[:, 1, 1] = frames, values
+    vec[:, 2, 0] = frames + after
+    vec[:, 2, 1] = values + right * after
+    return vec
 
 
 def curve_arrays(frames, values, hl=None, hr=None, interpolation: str = "BEZIER") -> dict:
@@ -374,6 +393,12 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
     is checked at SUBFRAMES samples of its own. Greedy: per interval that strays, the whole frame nearest its
     worst sample is added, else a key at that sample, until none strays (or no interval can take a key)."""
     n = (len(grid.check_times) - 1) // max(1, len(every) - 1) if len(every) > 1 else 1
+    if (density == "every" and fs.angles is not None and len(every) > 1 and not np.any(fs.angles > tolerance)
+            and (source is None or float(np.diff(every).min()) >= 1.0 - 1e-9)):
+        # Keys on every frame, measured already (the native pass) and nowhere astray, no key interval under a
+        # frame (which would be measured at samples of its own): nothing to add.
+        fk = FittedKeys(np.asarray(every, dtype=np.float64), fs.values, fs.left, fs.right, 0)
+        return _finished(fk, grid, mode, delta, fs, source, (grid.check_times, fs.angles))
     if density == "every":
         chosen = np.ones(len(every), bool)
     elif density == "step":
@@ -457,7 +482,7 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         n_t, n_q = short_samples(pieces.reshape(-1, 2))
         x_t, x_q = np.r_[x_t[~inside], n_t], np.vstack([x_q[~inside], n_q])
         x_ang = np.r_[x_ang[~inside], angles(n_t, n_q) if len(n_t) else np.zeros(0)]
-    sub = int(np.count_nonzero(~np.isin(kt, every)))
+    sub = int(np.count_nonzero(~np.isin(kt, every))) if len(kt) != np.count_nonzero(~free) else 0
     t_all, a_all = np.r_[t_check, x_t], np.r_[ang, x_ang]
     return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source, (t_all, a_all))
 
