@@ -524,6 +524,24 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
     for (std::size_t c = 0; c < ks; ++c) v[c] = round32(src[c * T + ti]);
     quat_to_wxyz(math::quat_mul(s.delta_source, rotation_of(v, s.source)), o);
   };
+  // Frame i's key values (from the source as Blender's float32 properties hold it, the target's
+  // channels nearest the continuous ones at sample `at`) and the original rotations at its check
+  // samples, which follow `at` up to the next frame.
+  auto key_and_originals = [&](std::size_t i, std::size_t at) {
+    double hv[4], ref[4], nv[4];
+    for (std::size_t c = 0; c < ks; ++c) hv[c] = round32(src[c * T + at]);
+    if (same) {
+      for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = hv[c];
+    } else {
+      const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(hv, s.source)));
+      for (std::size_t c = 0; c < k; ++c) ref[c] = dense[k * at + c];
+      nearest_channels(q, s.target, ref, nv);
+      for (std::size_t c = 0; c < k; ++c) out.values[c * F + i] = nv[c];
+    }
+    original_at(at, check++);
+    if (i + 1 < F)
+      for (std::size_t j = 1; j < n; ++j) original_at(t++, check++);
+  };
   for (std::size_t i = 0; i < F; ++i) {
     const bool kk = kink(g, i);
     if (analytic) {
@@ -542,19 +560,7 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
       }
       if (!ok) fd_rates(g.every[i], kk, eps, e, s, same, an->sample, outl, outr);
       for (std::size_t c = 0; c < k; ++c) out.left[c * F + i] = outl[c], out.right[c * F + i] = outr[c];
-      double hv[4], ref[4], nv[4];
-      for (std::size_t c = 0; c < ks; ++c) hv[c] = round32(src[c * T + at]);
-      if (same) {
-        for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = hv[c];
-      } else {
-        const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(hv, s.source)));
-        for (std::size_t c = 0; c < k; ++c) ref[c] = dense[k * at + c];
-        nearest_channels(q, s.target, ref, nv);
-        for (std::size_t c = 0; c < k; ++c) out.values[c * F + i] = nv[c];
-      }
-      original_at(at, check++);
-      if (i + 1 < F)
-        for (std::size_t j = 1; j < n; ++j) original_at(t++, check++);
+      key_and_originals(i, at);
       continue;
     }
     const std::size_t m2 = kk ? t++ : kNone, m1 = t++, at = t++, p1 = t++, p2 = kk ? t++ : kNone;
@@ -568,20 +574,7 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
       out.left[c * F + i] = l;
       out.right[c * F + i] = r;
     }
-    // The key values: from the source as Blender's float32 properties hold it.
-    double hv[4], ref[4], nv[4];
-    for (std::size_t c = 0; c < ks; ++c) hv[c] = round32(src[c * T + at]);
-    if (same) {
-      for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = hv[c];
-    } else {
-      const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(hv, s.source)));
-      for (std::size_t c = 0; c < k; ++c) ref[c] = dense[k * at + c];
-      nearest_channels(q, s.target, ref, nv);
-      for (std::size_t c = 0; c < k; ++c) out.values[c * F + i] = nv[c];
-    }
-    original_at(at, check++);
-    if (i + 1 < F)
-      for (std::size_t j = 1; j < n; ++j) original_at(t++, check++);
+    key_and_originals(i, at);
   }
 
   // 4. The check of keys on every frame.
