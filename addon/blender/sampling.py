@@ -10,6 +10,7 @@ from mathutils import Euler, Quaternion, Vector
 
 import rotkit
 
+from ..core import fitting
 from ..core.rotation_modes import channel_path, rotation_path
 from . import action_api
 from . import keys as key_io
@@ -114,13 +115,20 @@ def source_curves(id_data, owner, owner_path: str, prop: str, size: int):
     return keys, arrays, np.array(rows, dtype=np.int32), held, native
 
 
-def sample_source(arrays: dict, rows, held, frames) -> np.ndarray:
-    """(size, M) values at frames of the components source_curves read (native curves only): curve i's
-    values in row rows[i], the others hold held. No keys are read again."""
-    frames = np.asarray(frames, dtype=np.float64)
-    out = np.repeat(np.asarray(held, dtype=np.float64)[:, None], len(frames), axis=1)
-    out[rows] = rotkit.fcurves_sample(frames=frames, **arrays)
-    return out
+def source_sampler(arrays: dict, rows, held):
+    """sample(frames (M,)) -> (size, M) values at frames of the components source_curves read (native curves
+    only): curve i's values in row rows[i], the others hold held. No keys are read again, and a few frames
+    evaluate only the keys they need (fitting.KeySubsetSampler)."""
+    curves = fitting.KeySubsetSampler(arrays)
+    held = np.asarray(held, dtype=np.float64)
+
+    def sample(frames):
+        frames = np.asarray(frames, dtype=np.float64)
+        out = np.repeat(held[:, None], len(frames), axis=1)
+        out[rows] = curves(frames)
+        return out
+
+    return sample
 
 
 def key_frames(id_data, paths) -> np.ndarray:

@@ -173,6 +173,48 @@ def curve_arrays(frames, values, hl=None, hr=None, interpolation: str = "BEZIER"
             "extrapolation": np.zeros(k, dtype=np.int32)}
 
 
+class KeySubsetSampler:
+    """Samples F-curves (keyframe arrays, as curve_arrays gives them) at a few times by way of the keys those
+    times need: both keys of each segment holding a time, and each curve's two first and two last keys (for
+    the extrapolation). A segment depends on its own two keys alone, so rotkit.fcurves_sample gives the same
+    values on the subset, without reading every key of long curves for a few times. __call__(times) -> (C, M)."""
+
+    def __init__(self, arrays: dict):
+        self.arrays = arrays
+        counts = np.asarray(arrays["key_counts"], dtype=np.int64)
+        self.starts = np.concatenate([[0], np.cumsum(counts)])
+        self.counts = counts
+        co = arrays["co"]
+        # Curves keyed at the same frames (the usual case) share one search.
+        self.frames = [np.ascontiguousarray(co[a:a + n, 0]) for a, n in zip(self.starts[:-1], counts, strict=True)]
+        self.same = all(len(x) == len(self.frames[0]) and np.array_equal(x, self.frames[0]) for x in self.frames)
+
+    def subset(self, times) -> dict:
+        """The keyframe arrays of the keys evaluating at times (M,) needs (all of them when that is most)."""
+        times = np.asarray(times, dtype=np.float64)
+        arrays = self.arrays
+        if not len(times) or len(arrays["co"]) <= 8 * len(times) + 8 * len(self.counts):
+            return arrays
+        keep, new_counts, idx = [], [], None
+        for c, (a, n) in enumerate(zip(self.starts[:-1].tolist(), self.counts.tolist(), strict=True)):
+            if idx is None or not self.same:
+                seg = np.searchsorted(self.frames[c], times, side="right") - 1
+                np.clip(seg, 0, max(n - 2, 0), out=seg)
+                idx = np.unique(np.concatenate([seg, seg + 1, [0, 1, n - 2, n - 1]]).clip(0, n - 1))
+            keep.append(a + idx)
+            new_counts.append(len(idx))
+        keep = np.concatenate(keep)
+        out = dict(arrays)
+        for name in ("co", "handle_left", "handle_right", "interpolation"):
+            out[name] = arrays[name][keep]
+        out["key_counts"] = np.array(new_counts, dtype=np.int32)
+        return out
+
+    def __call__(self, times) -> np.ndarray:
+        times = np.asarray(times, dtype=np.float64)
+        return rotkit.fcurves_sample(frames=times, **self.subset(times))
+
+
 def evaluate_curves(arrays: dict, times) -> np.ndarray:
     """(k, T): the curves of curve_arrays at times, natively, as Blender evaluates them."""
     return rotkit.fcurves_sample(frames=np.asarray(times, dtype=np.float64), **arrays)
@@ -355,23 +397,30 @@ class SourceSampler:
         if self.dense is not None:
             ref = np.vstack([np.interp(times, self.grid.times, row) for row in self.dense])
         else:
-            ref = np.column_stack([self._followed(t) for t in times])
+            ref = self._followed(times)
         return near_slopes(src5, self.src_mode, self.mode, self.d_src, self.d_dst, ref, self.grid.eps)
 
-    def _followed(self, t: float) -> np.ndarray:
-        """(k,) the new channels at time t, followed continuously from the key values at the frame before
-        along the grid's samples between (the frame's +eps (+2 eps), the check samples before t)."""
+    def _followed(self, times) -> np.ndarray:
+        """(k, M) the new channels at times (M,), each followed continuously from the key values at the frame
+        before along the grid's samples between (the frame's +eps (+2 eps), the check samples before it); the
+        source sampled once for all."""
         g = self.grid
-        i = int(np.clip(np.searchsorted(g.every, t, side="right") - 1, 0, len(g.every) - 1))
-        f = g.every[i]
-        w = [f + g.eps] + ([f + 2 * g.eps] if g.kinks[i] else [])
-        if i + 1 < len(g.every):
-            gap = g.every[i + 1] - f
-            w += [x for x in f + gap * (np.arange(1, g.n) / g.n) if x < t]
-        w = np.array([x for x in w if x < t] + [t])
-        q = rotation_modes.quats_from_channels(self.sample(w), self.src_mode)
-        q = rotkit.quat_mul(rotkit.quat_conj(self.d_dst), rotkit.quat_mul(self.d_src, q))
-        return rotation_modes.channels_from_quats(q, self.mode, start=self.keys[:, i])[:, -1]
+        paths, frames = [], []
+        for t in times:
+            i = int(np.clip(np.searchsorted(g.every, t, side="right") - 1, 0, len(g.every) - 1))
+            f = g.every[i]
+            w = [f + g.eps] + ([f + 2 * g.eps] if g.kinks[i] else [])
+            if i + 1 < len(g.every):
+                gap = g.every[i + 1] - f
+                w += [x for x in f + gap * (np.arange(1, g.n) / g.n) if x < t]
+            paths.append(np.array([x for x in w if x < t] + [t]))
+            frames.append(i)
+        q_all = rotation_modes.quats_from_channels(self.sample(np.concatenate(paths)), self.src_mode)
+        q_all = rotkit.quat_mul(rotkit.quat_conj(self.d_dst), rotkit.quat_mul(self.d_src, q_all))
+        ends = np.cumsum([len(w) for w in paths])
+        return np.column_stack([
+            rotation_modes.channels_from_quats(q_all[e - len(w):e], self.mode, start=self.keys[:, i])[:, -1]
+            for w, e, i in zip(paths, ends, frames, strict=True)]) if len(paths) else np.zeros((len(self.keys), 0))
 
     def original_at(self, times):
         q = rotation_modes.quats_from_channels(round32(self.sample(np.asarray(times, dtype=np.float64))),
@@ -399,6 +448,9 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         # frame (which would be measured at samples of its own): nothing to add.
         fk = FittedKeys(np.asarray(every, dtype=np.float64), fs.values, fs.left, fs.right, 0)
         return _finished(fk, grid, mode, delta, fs, source, (grid.check_times, fs.angles))
+    if (density == "every" and fs.angles is not None and len(every) > 1 and source is not None
+            and float(np.diff(every).min()) >= 1.0 - 1e-9):
+        return _every_refined(every, fs, grid, mode, delta, tolerance, source, max_rounds)
     if density == "every":
         chosen = np.ones(len(every), bool)
     elif density == "step":
@@ -484,6 +536,89 @@ def choose_keys(density: str, keys, every, fs: FittedSource, grid: SubframeGrid,
         x_ang = np.r_[x_ang[~inside], angles(n_t, n_q) if len(n_t) else np.zeros(0)]
     sub = int(np.count_nonzero(~np.isin(kt, every))) if len(kt) != np.count_nonzero(~free) else 0
     t_all, a_all = np.r_[t_check, x_t], np.r_[ang, x_ang]
+    return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source, (t_all, a_all))
+
+
+def _every_refined(every, fs: FittedSource, grid, mode: str, delta, tolerance: float, source: SourceSampler,
+                   max_rounds: int) -> FittedKeys:
+    """choose_keys' loop for keys on every frame, no key interval under a frame, measured by the native pass
+    (fs.angles): the same keys, placed interval by interval. A key between two frames changes the curve of
+    its own frame interval alone, so each interval that strays is refined on small arrays of its own (its
+    keys, its check samples, the samples of its pieces under a frame), the source sampled once a round for
+    all of them, and the frames' arrays are joined once at the end."""
+    t_check, n = grid.check_times, grid.n
+    ang = fs.angles.copy()
+    u_short = np.arange(1, n) / n
+    last = len(every) - 2
+    bad = np.flatnonzero(ang > tolerance)
+    groups = []  # per straying frame interval: [keys t, values, left, right, check idx, own t, own q, own angles]
+    for g in np.unique(np.clip(np.searchsorted(every, t_check[bad], side="right") - 1, 0, last)).tolist():
+        # Frame interval g's check samples: n of them from its frame on (and the last frame, in the last).
+        idx = np.arange(g * n, (g + 1) * n + (g == last))
+        sl = slice(g, g + 2)
+        groups.append([every[sl].copy(), fs.values[:, sl], fs.left[:, sl], fs.right[:, sl], idx,
+                       np.zeros(0), np.zeros((0, 4)), np.zeros(0)])
+    for _ in range(max_rounds):
+        asks = []  # (group, new key time)
+        for gi, (kt, _kv, _kl, _kr, idx, x_t, _xq, x_ang) in enumerate(groups):
+            a_idx = ang[idx]
+            t_bad = np.concatenate([t_check[idx][a_idx > tolerance], x_t[x_ang > tolerance]])
+            a_bad = np.concatenate([a_idx[a_idx > tolerance], x_ang[x_ang > tolerance]])
+            if not len(t_bad):
+                continue
+            sub = np.clip(np.searchsorted(kt, t_bad, side="right") - 1, 0, len(kt) - 2)
+            for j in np.unique(sub):
+                m = sub == j
+                worst = t_bad[m][np.argmax(a_bad[m])]
+                lo, hi = kt[j], kt[j + 1]
+                if hi - lo >= 2 * MIN_KEY_GAP:
+                    asks.append((gi, float(np.clip(worst, lo + MIN_KEY_GAP, hi - MIN_KEY_GAP))))
+        if not asks:
+            break
+        v, lft, rgt = source.values_at(np.array([t for _, t in asks]))
+        touched = {}
+        for a, (gi, t) in enumerate(asks):
+            grp = groups[gi]
+            kt = np.r_[grp[0], t]
+            order = np.argsort(kt, kind="stable")
+            grp[0] = kt[order]
+            for slot, col in ((1, v), (2, lft), (3, rgt)):
+                grp[slot] = np.concatenate([grp[slot], col[:, a:a + 1]], axis=1)[:, order]
+            touched.setdefault(gi, []).append(t)
+        # The pieces under a frame that the new keys made: their own samples (the source once for all).
+        new_t, owners = [], []
+        for gi, added in touched.items():
+            kt, x_t = groups[gi][0], groups[gi][5]
+            pieces = [(kt[j], kt[j + 1]) for j in range(len(kt) - 1)
+                      if kt[j] in added or kt[j + 1] in added]
+            pieces = np.array([p for p in pieces if p[1] - p[0] < 1.0 - 1e-9]).reshape(-1, 2)
+            stale = np.zeros(len(x_t), bool)
+            for lo, hi in pieces:
+                stale |= (x_t > lo) & (x_t < hi)
+            groups[gi][5], groups[gi][6], groups[gi][7] = x_t[~stale], groups[gi][6][~stale], groups[gi][7][~stale]
+            t = (pieces[:, :1] + (pieces[:, 1:] - pieces[:, :1]) * u_short).ravel()
+            new_t.append(t)
+            owners.append(gi)
+        q_new = source.original_at(np.concatenate(new_t)) if sum(len(t) for t in new_t) else np.zeros((0, 4))
+        at = 0
+        for gi, t in zip(owners, new_t, strict=True):
+            kt, kv, kl, kr, idx, x_t, x_q, x_ang = groups[gi]
+            q = q_new[at:at + len(t)]
+            at += len(t)
+            x_t, x_q = np.concatenate([x_t, t]), np.vstack([x_q, q])
+            both = hermite_angles(kt, kv, kl, kr, np.concatenate([t_check[idx], x_t]), mode, delta,
+                                  np.vstack([fs.original[idx], x_q]))
+            ang[idx] = both[:len(idx)]
+            groups[gi][5], groups[gi][6], groups[gi][7] = x_t, x_q, both[len(idx):]
+    extra_t = [grp[0][1:-1] for grp in groups]
+    kt = np.concatenate([every, *extra_t])
+    order = np.argsort(kt, kind="stable")
+    kt = kt[order]
+    kv, kl, kr = (np.concatenate([full, *(grp[slot][:, 1:-1] for grp in groups)], axis=1)[:, order]
+                  for slot, full in ((1, fs.values), (2, fs.left), (3, fs.right)))
+    sub = int(sum(len(t) for t in extra_t))
+    t_all = np.concatenate([t_check, *(grp[5] for grp in groups)])
+    a_all = np.concatenate([ang, *(grp[7] for grp in groups)])
     return _finished(FittedKeys(kt, kv, kl, kr, sub), grid, mode, delta, fs, source, (t_all, a_all))
 
 

@@ -124,3 +124,78 @@ def test_turn_frames_are_the_fewest_whole_frames_within_half_a_turn():
     assert np.all(np.diff(3 * np.pi * cut / 10) < np.pi)
     assert len(screw.turn_frames(np.array([0.0, 10.0]), screw.turn_samples([0.0, 10.0]),
                                  wxyz(Rotation.from_rotvec(np.outer(np.linspace(0, 3, 81), [1, 0, 0]))))) == 0
+
+
+def quat_curves(every):
+    """The fast spin as four Bezier quaternion curves keyed on every frame (slopes by central differences,
+    handles at a third of the key intervals), as the keyframe arrays fcurves_sample takes."""
+    h = 1e-4
+    v = quat_source(every)
+    slope = (quat_source(every + h) - quat_source(every - h)) / (2 * h)
+    hl, hr = fitting.fitted_handles(every, v, slope, slope)
+    return fitting.curve_arrays(every, v, hl, hr)
+
+
+@pytest.mark.parametrize("mode", ["XYZ", "ZXY", "AXIS_ANGLE"])
+def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loops(mode):
+    # Keys on every frame measured by the native pass (fs.angles) take choose_keys' interval-by-interval
+    # refinement; without the measurement the general loop runs. Both must place the same keys, and the
+    # result must keep the tolerance at 64 samples a frame against the source curves.
+    every = np.arange(1.0, 31.0)
+    arrays = quat_curves(every)
+    rows = np.arange(4, dtype=np.int32)
+    held = np.array([1.0, 0.0, 0.0, 0.0])
+    fs, grid = fitting.convert_fitted_curves(arrays, rows, held, every, np.ones(len(every), bool), "QUATERNION",
+                                             mode, ID, ID, check=True)
+    assert fs.angles is not None and np.any(fs.angles > TOL)  # some frame intervals stray
+
+    curves = fitting.KeySubsetSampler(arrays)
+
+    def sample(t):
+        out = np.repeat(held[:, None], len(t), axis=1)
+        out[rows] = curves(t)
+        return out
+
+    more = fitting.SourceSampler(sample, grid, None, "QUATERNION", mode, ID, ID, keys=fs.values)
+    fast = fitting.choose_keys("every", every, every, fs, grid, mode, ID, TOL, 1, more)
+    plain_fs = fitting.FittedSource(fs.values, fs.left, fs.right, fs.original, None, None)
+    slow = fitting.choose_keys("every", every, every, plain_fs, grid, mode, ID, TOL, 1, more)
+    assert fast.subframe_keys > 0 and fast.subframe_keys == slow.subframe_keys
+    for a, b in ((fast.frames, slow.frames), (fast.values, slow.values), (fast.left, slow.left),
+                 (fast.right, slow.right)):
+        np.testing.assert_array_equal(a, b)
+    assert fast.subframe == slow.subframe and fast.worst_time == slow.worst_time
+    # Independently: the new curves against the source's rotations (their own evaluation, quaternions
+    # normalized) at 64 samples a frame.
+    hl, hr = fitting.fitted_handles(fast.frames, fast.values, fast.left, fast.right)
+    fine = np.arange(1.0, 30.0 + 1e-9, 1 / 64)
+    got = rotation_modes.quats_from_channels(fitting.evaluate_curves(fitting.curve_arrays(
+        fast.frames, fast.values, hl, hr), fine), mode)
+    src = fitting.evaluate_curves(arrays, fine).T
+    src /= np.linalg.norm(src, axis=1)[:, None]
+    assert float(np.max(rotkit.quat_angle(got, src))) < 1.25 * TOL
+
+
+def test_a_key_subset_samples_like_all_keys():
+    every = np.arange(1.0, 301.0)
+    arrays = quat_curves(every)
+    for t in (np.array([5.25, 5.5, 17.125, 200.0]), np.array([-3.0, 0.5, 300.0, 310.0]), np.array([150.5])):
+        sub = fitting.KeySubsetSampler(arrays).subset(t)
+        assert len(sub["co"]) < len(arrays["co"]) / 4
+        np.testing.assert_array_equal(fitting.evaluate_curves(sub, t), fitting.evaluate_curves(arrays, t))
+    # Linear extrapolation past the ends uses the end keys' handles: kept.
+    lin = dict(arrays, extrapolation=np.ones(4, dtype=np.int32))
+    t = np.array([-3.0, 310.0])
+    np.testing.assert_array_equal(fitting.KeySubsetSampler(lin)(t),
+                                  fitting.evaluate_curves(lin, t))
+
+
+def test_a_key_subset_of_curves_keyed_at_different_frames():
+    a, b = quat_curves(np.arange(1.0, 201.0)), quat_curves(np.arange(1.0, 301.0, 1.5))
+    both = {name: np.concatenate([a[name][:2 * 200], b[name][2 * 200:]]) for name in ("co", "handle_left",
+                                                                                      "handle_right", "interpolation")}
+    both.update(key_counts=np.array([200, 200, 200, 200], dtype=np.int32), extrapolation=np.zeros(4, np.int32))
+    t = np.array([3.3, 77.7, 150.01, 199.5, 250.0])
+    sub = fitting.KeySubsetSampler(both).subset(t)
+    assert len(sub["co"]) < len(both["co"]) / 4
+    np.testing.assert_array_equal(fitting.evaluate_curves(sub, t), fitting.evaluate_curves(both, t))

@@ -194,7 +194,7 @@ def _finish_fitted(target, mode, density, step, tolerance, found, stepped, every
     ob, path = target.ob, target.path
     src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
     if fs.dense is None:  # the native pass: its curves as read
-        sample = lambda t: sampling.sample_source(arrays, rows, held, t)  # noqa: E731
+        sample = sampling.source_sampler(arrays, rows, held)
     else:
         sample = lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t)  # noqa: E731
     more = fitting.SourceSampler(sample, grid, fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
