@@ -18,6 +18,9 @@ target_compile_options(rotkit_core PRIVATE -Wall -Wextra)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/mass_kernel_avx2.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  # fast_trig_many's AVX2 lanes: no -mfma, so that each product rounds as in the scalar code.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/math/fast_trig_many_avx2.cpp
+                              PROPERTIES COMPILE_OPTIONS "-mavx2")
   set(ROTKIT_AVX512_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mfma")
   # zig's clang (the manylinux_2_28 wheels, scripts/toolchain) keeps the 512-bit
   # registers as a feature of their own; GCC 12 does not know the flag.

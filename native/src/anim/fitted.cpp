@@ -8,6 +8,7 @@
 #include <string>
 
 #include "rotkit/math/fast_trig.hpp"
+#include "rotkit/math/fast_trig_many.hpp"
 #include "rotkit/math/quat.hpp"
 #include "rotkit/parallel.hpp"
 
@@ -435,11 +436,19 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   }
   const bool euler_solutions = target_euler && !same;
   const bool may_skip = euler_solutions && out.dense == nullptr;
+  const bool source_euler = s.source.kind == ChannelMode::euler;
   split_in_two(T, kParallelItems, [&](std::size_t t0, std::size_t t1) {
     double v[4];
+    if (source_euler)  // rotation_of's Euler case, four lanes at a time: the same values
+      math::quats_from_euler_fast(src + t0, src + T + t0, src + 2 * T + t0, t1 - t0, s.source.order, &qd[4 * t0]);
     for (std::size_t t = t0; t < t1; ++t) {
-      for (std::size_t c = 0; c < ks; ++c) v[c] = src[c * T + t];
-      const quat q = math::quat_mul(s.delta_source, rotation_of(v, s.source));
+      quat q;
+      if (source_euler) {
+        q = math::quat_mul(s.delta_source, quat_from_wxyz(&qd[4 * t]));
+      } else {
+        for (std::size_t c = 0; c < ks; ++c) v[c] = src[c * T + t];
+        q = math::quat_mul(s.delta_source, rotation_of(v, s.source));
+      }
       quat_to_wxyz(q, &qd[4 * t]);
       if (euler_solutions && !(may_skip && inner[t])) solutions_at(qd, t, to_target, s.target.order, e1, e2);
     }

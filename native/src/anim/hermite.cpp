@@ -7,6 +7,7 @@
 #include <string>
 
 #include "rotkit/math/fast_trig.hpp"
+#include "rotkit/math/fast_trig_many.hpp"
 #include "rotkit/math/quat.hpp"
 #include "rotkit/parallel.hpp"
 
@@ -63,13 +64,30 @@ void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* 
 Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_t count, const quat& delta,
                       const double* original, double* angles) {
   std::atomic<std::size_t> zero{std::numeric_limits<std::size_t>::max()};
+  // An Euler target's rotations of a block of samples at once (math::quats_from_euler_fast, four lanes).
+  constexpr std::size_t kBlock = 64;
   split_in_two(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
     std::size_t seg = 0;
     double v[4] = {0.0, 0.0, 0.0, 0.0};
+    double ex[kBlock], ey[kBlock], ez[kBlock], eq[4 * kBlock];
+    const bool euler = ch.mode == ChannelMode::euler;
     for (std::size_t s = s0; s < s1; ++s) {
-      channels_at(ch, times[s], seg, v);
+      if (euler && (s - s0) % kBlock == 0) {
+        const std::size_t m = std::min(kBlock, s1 - s);
+        for (std::size_t j = 0; j < m; ++j) {
+          channels_at(ch, times[s + j], seg, v);
+          ex[j] = v[0], ey[j] = v[1], ez[j] = v[2];
+        }
+        math::quats_from_euler_fast(ex, ey, ez, m, ch.order, eq);
+      }
       quat q;
-      switch (ch.mode) {
+      if (euler) {
+        const double* e = &eq[4 * ((s - s0) % kBlock)];
+        q = quat(e[0], e[1], e[2], e[3]);
+      } else {
+        channels_at(ch, times[s], seg, v);
+      }
+      switch (euler ? ChannelMode::euler : ch.mode) {
         case ChannelMode::quaternion: {
           const quat raw(v[0], v[1], v[2], v[3]);
           const double nn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
@@ -92,8 +110,7 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
         }
         case ChannelMode::euler:
         default:
-          q = math::quat_from_euler_fast(vec3(v[0], v[1], v[2]), ch.order);
-          break;
+          break;  // from the block above
       }
       const quat p = math::quat_mul(delta, q);
       const double* o = original + 4 * s;

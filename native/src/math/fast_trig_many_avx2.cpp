@@ -1,0 +1,113 @@
+// quats_from_euler_fast four lanes at a time (built with -mavx2, no -mfma: each multiply and add rounds on
+// its own, as in the scalar fast_sincos and glm's quaternion product, so the lanes give the scalar results
+// bit for bit). Lanes whose angle is out of fast_sincos's range (|x| > 1e5, not finite) take the scalar
+// function, as does the tail.
+#include <immintrin.h>
+
+#include <cmath>
+
+#include "rotkit/math/fast_trig.hpp"
+#include "rotkit/math/fast_trig_many.hpp"
+
+namespace rotkit::math::detail {
+namespace {
+
+struct Q4 {
+  __m256d w, x, y, z;
+};
+
+// fast_sincos of four lanes (all within range).
+void sincos4(__m256d x, __m256d* s, __m256d* c) {
+  const __m256d two_over_pi = _mm256_set1_pd(6.36619772367581382433e-01);
+  const __m256d p1 = _mm256_set1_pd(1.57079632673412561417e+00), p2 = _mm256_set1_pd(6.07710050630396597660e-11),
+                p3 = _mm256_set1_pd(2.02226624879595063154e-21);
+  const __m256d k = _mm256_round_pd(_mm256_mul_pd(x, two_over_pi), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(k, p1)), _mm256_mul_pd(k, p2)),
+                                  _mm256_mul_pd(k, p3));
+  const __m256d z = _mm256_mul_pd(r, r);
+  auto c1 = [](double v) { return _mm256_set1_pd(v); };
+  auto madd = [](__m256d a, __m256d zz, __m256d b) { return _mm256_add_pd(a, _mm256_mul_pd(zz, b)); };
+  // sr = r + r z (-1/6 + z (1/120 + ...)), innermost first as the scalar's parentheses.
+  __m256d ps = madd(c1(1.0 / 6227020800.0), z,
+                    madd(c1(-1.0 / 1307674368000.0), z, c1(1.0 / 355687428096000.0)));
+  ps = madd(c1(-1.0 / 39916800), z, ps);
+  ps = madd(c1(1.0 / 362880), z, ps);
+  ps = madd(c1(-1.0 / 5040), z, ps);
+  ps = madd(c1(1.0 / 120), z, ps);
+  ps = madd(c1(-1.0 / 6), z, ps);
+  const __m256d sr = _mm256_add_pd(r, _mm256_mul_pd(_mm256_mul_pd(r, z), ps));
+  __m256d pc = madd(c1(1.0 / 20922789888000.0), z, c1(-1.0 / 6402373705728000.0));
+  pc = madd(c1(-1.0 / 87178291200.0), z, pc);
+  pc = madd(c1(1.0 / 479001600.0), z, pc);
+  pc = madd(c1(-1.0 / 3628800), z, pc);
+  pc = madd(c1(1.0 / 40320), z, pc);
+  pc = madd(c1(-1.0 / 720), z, pc);
+  pc = madd(c1(1.0 / 24), z, pc);
+  pc = madd(c1(-0.5), z, pc);
+  const __m256d cr = madd(c1(1.0), z, pc);
+  // The quadrant k & 3: 1 and 3 swap sine and cosine; 2, 3 negate the sine; 1, 2 the cosine.
+  const __m256i q = _mm256_and_si256(_mm256_cvtepi32_epi64(_mm256_cvtpd_epi32(k)), _mm256_set1_epi64x(3));
+  const __m256d odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(q, _mm256_set1_epi64x(1)),
+                                                             _mm256_set1_epi64x(1)));
+  const __m256d neg_s = _mm256_castsi256_pd(_mm256_cmpgt_epi64(q, _mm256_set1_epi64x(1)));
+  const __m256d neg_c = _mm256_castsi256_pd(_mm256_or_si256(_mm256_cmpeq_epi64(q, _mm256_set1_epi64x(1)),
+                                                            _mm256_cmpeq_epi64(q, _mm256_set1_epi64x(2))));
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256d s0 = _mm256_blendv_pd(sr, cr, odd), c0 = _mm256_blendv_pd(cr, sr, odd);
+  *s = _mm256_xor_pd(s0, _mm256_and_pd(neg_s, sign));
+  *c = _mm256_xor_pd(c0, _mm256_and_pd(neg_c, sign));
+}
+
+// glm's p * q, term by term in its order.
+Q4 mul(const Q4& p, const Q4& q) {
+  auto m = [](__m256d a, __m256d b) { return _mm256_mul_pd(a, b); };
+  Q4 r;
+  r.w = _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(m(p.w, q.w), m(p.x, q.x)), m(p.y, q.y)), m(p.z, q.z));
+  r.x = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(m(p.w, q.x), m(p.x, q.w)), m(p.y, q.z)), m(p.z, q.y));
+  r.y = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(m(p.w, q.y), m(p.y, q.w)), m(p.z, q.x)), m(p.x, q.z));
+  r.z = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(m(p.w, q.z), m(p.z, q.w)), m(p.x, q.y)), m(p.y, q.x));
+  return r;
+}
+
+}  // namespace
+
+void quats_from_euler_fast_avx2(const double* ex, const double* ey, const double* ez, std::size_t n,
+                                EulerOrder o, double* wxyz) {
+  static const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  const int* a = axes[static_cast<int>(o)];
+  const double* e[3] = {ex, ey, ez};
+  const __m256d half = _mm256_set1_pd(0.5), limit = _mm256_set1_pd(1e5), zero = _mm256_setzero_pd();
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Q4 qs[3];
+    bool in_range = true;
+    for (int j = 0; j < 3 && in_range; ++j) {
+      const __m256d h = _mm256_mul_pd(half, _mm256_loadu_pd(e[a[j]] + i));
+      // Not (|h| <= 1e5): out of range or NaN, as fast_sincos tests it.
+      in_range = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(h, abs_mask), limit, _CMP_LE_OQ)) == 0xf;
+      __m256d sn, cs;
+      sincos4(h, &sn, &cs);
+      Q4& q = qs[j];
+      q.w = cs, q.x = zero, q.y = zero, q.z = zero;
+      (a[j] == 0 ? q.x : a[j] == 1 ? q.y : q.z) = sn;
+    }
+    if (!in_range) {
+      quats_from_euler_fast_scalar(ex + i, ey + i, ez + i, 4, o, wxyz + 4 * i);
+      continue;
+    }
+    const Q4 r = mul(mul(qs[2], qs[1]), qs[0]);
+    alignas(32) double w[4], x[4], y[4], z[4];
+    _mm256_store_pd(w, r.w);
+    _mm256_store_pd(x, r.x);
+    _mm256_store_pd(y, r.y);
+    _mm256_store_pd(z, r.z);
+    for (int l = 0; l < 4; ++l) {
+      double* out = wxyz + 4 * (i + l);
+      out[0] = w[l], out[1] = x[l], out[2] = y[l], out[3] = z[l];
+    }
+  }
+  if (i < n) quats_from_euler_fast_scalar(ex + i, ey + i, ez + i, n - i, o, wxyz + 4 * i);
+}
+
+}  // namespace rotkit::math::detail
