@@ -52,6 +52,23 @@ Array fcurves_sample_py(ArrayLike co_obj, ArrayLike hl_obj, ArrayLike hr_obj, Ar
 }
 
 
+RotationMode take_mode(const char* fn, const char* name, const std::string& mode) {
+  RotationMode m;
+  if (mode == "QUATERNION") {
+    m.kind = ChannelMode::quaternion;
+  } else if (mode == "AXIS_ANGLE") {
+    m.kind = ChannelMode::axis_angle;
+  } else {
+    const Result<math::EulerOrder> order = math::parse_euler_order(mode);
+    if (!order.ok())
+      throw py::value_error(std::string(fn) + ": argument '" + name + "' must be 'QUATERNION', 'AXIS_ANGLE' or an "
+                            "Euler order ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'), got '" + mode + "'");
+    m.kind = ChannelMode::euler;
+    m.order = *order;
+  }
+  return m;
+}
+
 Array hermite_angles_py(ArrayLike kt_obj, ArrayLike values_obj, ArrayLike left_obj, ArrayLike right_obj,
                         ArrayLike times_obj, const std::string& mode, ArrayLike delta_obj, ArrayLike original_obj) {
   const char* fn = "hermite_angles";
@@ -69,19 +86,10 @@ Array hermite_angles_py(ArrayLike kt_obj, ArrayLike values_obj, ArrayLike left_o
   HermiteChannels ch;
   ch.keys = static_cast<std::size_t>(kt.core[0]);
   ch.channels = static_cast<std::size_t>(values.core[0]);
-  if (mode == "QUATERNION") {
-    ch.mode = ChannelMode::quaternion;
-  } else if (mode == "AXIS_ANGLE") {
-    ch.mode = ChannelMode::axis_angle;
-  } else {
-    const Result<math::EulerOrder> order = math::parse_euler_order(mode);
-    if (!order.ok())
-      throw py::value_error(std::string(fn) + ": argument 'mode' must be 'QUATERNION', 'AXIS_ANGLE' or an Euler "
-                            "order ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'), got '" + mode + "'");
-    ch.mode = ChannelMode::euler;
-    ch.order = *order;
-  }
-  const std::size_t want = ch.mode == ChannelMode::euler ? 3 : 4;
+  const RotationMode m = take_mode(fn, "mode", mode);
+  ch.mode = m.kind;
+  ch.order = m.order;
+  const std::size_t want = m.channels();
   if (ch.channels != want)
     throw py::value_error(std::string(fn) + ": " + mode + " has " + std::to_string(want) + " channels, 'values' has " +
                           std::to_string(ch.channels));
@@ -111,22 +119,6 @@ Array hermite_angles_py(ArrayLike kt_obj, ArrayLike values_obj, ArrayLike left_o
   return out;
 }
 
-RotationMode take_mode(const char* fn, const char* name, const std::string& mode) {
-  RotationMode m;
-  if (mode == "QUATERNION") {
-    m.kind = ChannelMode::quaternion;
-  } else if (mode == "AXIS_ANGLE") {
-    m.kind = ChannelMode::axis_angle;
-  } else {
-    const Result<math::EulerOrder> order = math::parse_euler_order(mode);
-    if (!order.ok())
-      throw py::value_error(std::string(fn) + ": argument '" + name + "' must be 'QUATERNION', 'AXIS_ANGLE' or an "
-                            "Euler order ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'), got '" + mode + "'");
-    m.kind = ChannelMode::euler;
-    m.order = *order;
-  }
-  return m;
-}
 
 // The grid and settings arguments both fitted conversions share, checked; kinks_store keeps the mask.
 struct FitArgs {

@@ -30,6 +30,16 @@ std::vector<double> grid_by_definition(const std::vector<double>& every, const s
   return t;
 }
 
+// The grid of the frames every (kinks: one per frame, or empty for kinks everywhere), n check samples a frame.
+FitGrid grid_of(const std::vector<double>& every, const std::vector<std::uint8_t>& kinks, std::size_t n = 8) {
+  FitGrid g;
+  g.every = every.data();
+  g.kinks = kinks.empty() ? nullptr : kinks.data();
+  g.frames = every.size();
+  g.subframes = n;
+  return g;
+}
+
 struct Fit {
   std::vector<double> values, left, right, original, angles;
 };
@@ -57,11 +67,7 @@ Fit run(const std::vector<double>& src, const FitGrid& g, const FitSettings& s, 
 TEST(FittedConversion, TheGridIsItsDefinitionInTimeOrder) {
   const std::vector<double> every = {0.0, 1.0, 2.0, 2.5, 4.0};
   const std::vector<std::uint8_t> kinks = {1, 0, 1, 0, 1};
-  FitGrid g;
-  g.every = every.data();
-  g.kinks = kinks.data();
-  g.frames = every.size();
-  g.subframes = 4;
+  const FitGrid g = grid_of(every, kinks, 4);
   const double eps = 1e-3 * std::min(1.0, 0.5 * 4);
   EXPECT_EQ(fit_grid_eps(g), eps);
   const std::vector<double> want = grid_by_definition(every, kinks, 4, eps);
@@ -84,10 +90,7 @@ TEST(FittedConversion, AFastSpinToEulerKeepsItsTurnsAndItsRate) {
   std::vector<double> every;
   for (int i = 0; i <= 10; ++i) every.push_back(i);
   const std::vector<std::uint8_t> kinks(every.size(), 1);
-  FitGrid g;
-  g.every = every.data();
-  g.kinks = kinks.data();
-  g.frames = every.size();
+  const FitGrid g = grid_of(every, kinks);
   std::vector<double> t(fit_grid_size(g));
   fit_grid_times(g, t.data());
   const std::size_t T = t.size();
@@ -126,10 +129,7 @@ TEST(FittedConversion, AKinkKeepsTwoSlopesAndQuaternionsStayOnOneHemisphere) {
   const double w = 0.7;
   const std::vector<double> every = {0.0, 1.0, 2.0, 3.0, 4.0};
   const std::vector<std::uint8_t> kinks = {0, 0, 1, 0, 0};
-  FitGrid g;
-  g.every = every.data();
-  g.kinks = kinks.data();
-  g.frames = every.size();
+  const FitGrid g = grid_of(every, kinks);
   std::vector<double> t(fit_grid_size(g));
   fit_grid_times(g, t.data());
   const std::size_t T = t.size();
@@ -156,9 +156,7 @@ TEST(FittedConversion, AKinkKeepsTwoSlopesAndQuaternionsStayOnOneHemisphere) {
 
 TEST(FittedConversion, AZeroQuaternionSourceIsNamedByItsTime) {
   const std::vector<double> every = {0.0, 1.0};
-  FitGrid g;
-  g.every = every.data();
-  g.frames = 2;
+  const FitGrid g = grid_of(every, {});
   std::vector<double> t(fit_grid_size(g));
   fit_grid_times(g, t.data());
   const std::size_t T = t.size();
