@@ -136,8 +136,9 @@ def quat_curves(every):
     return fitting.curve_arrays(every, v, hl, hr)
 
 
-@pytest.mark.parametrize("mode", ["XYZ", "ZXY", "AXIS_ANGLE"])
-def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loops(mode):
+@pytest.mark.parametrize(("mode", "tol", "rounds"), [("XYZ", TOL, 64), ("ZXY", TOL, 64), ("AXIS_ANGLE", TOL, 64),
+                                                    ("YZX", TOL / 50, 3), ("XZY", TOL / 50, 64)])
+def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loops(mode, tol, rounds):
     # Keys on every frame measured by the native pass (fs.angles) take choose_keys' interval-by-interval
     # refinement; without the measurement the general loop runs. Both must place the same keys, and the
     # result must keep the tolerance at 64 samples a frame against the source curves.
@@ -147,7 +148,7 @@ def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loop
     held = np.array([1.0, 0.0, 0.0, 0.0])
     fs, grid = fitting.convert_fitted_curves(arrays, rows, held, every, np.ones(len(every), bool), "QUATERNION",
                                              mode, ID, ID, check=True)
-    assert fs.angles is not None and np.any(fs.angles > TOL)  # some frame intervals stray
+    assert fs.angles is not None and np.any(fs.angles > tol)  # some frame intervals stray
 
     curves = fitting.KeySubsetSampler(arrays)
 
@@ -157,9 +158,9 @@ def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loop
         return out
 
     more = fitting.SourceSampler(sample, grid, None, "QUATERNION", mode, ID, ID, keys=fs.values)
-    fast = fitting.choose_keys("every", every, every, fs, grid, mode, ID, TOL, 1, more)
+    fast = fitting.choose_keys("every", every, every, fs, grid, mode, ID, tol, 1, more, max_rounds=rounds)
     plain_fs = fitting.FittedSource(fs.values, fs.left, fs.right, fs.original, None, None)
-    slow = fitting.choose_keys("every", every, every, plain_fs, grid, mode, ID, TOL, 1, more)
+    slow = fitting.choose_keys("every", every, every, plain_fs, grid, mode, ID, tol, 1, more, max_rounds=rounds)
     assert fast.subframe_keys > 0 and fast.subframe_keys == slow.subframe_keys
     for a, b in ((fast.frames, slow.frames), (fast.values, slow.values), (fast.left, slow.left),
                  (fast.right, slow.right)):
@@ -173,7 +174,11 @@ def test_keys_between_frames_of_a_measured_every_frame_pass_are_the_general_loop
         fast.frames, fast.values, hl, hr), fine), mode)
     src = fitting.evaluate_curves(arrays, fine).T
     src /= np.linalg.norm(src, axis=1)[:, None]
-    assert float(np.max(rotkit.quat_angle(got, src))) < 1.25 * TOL
+    worst = float(np.max(rotkit.quat_angle(got, src)))
+    if rounds >= 64:
+        assert worst < 1.25 * tol
+    else:  # stopped after `rounds` rounds: some interval still strays, as the report says
+        assert fast.subframe > tol and worst >= fast.subframe * 0.9
 
 
 def test_a_key_subset_samples_like_all_keys():
