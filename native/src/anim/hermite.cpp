@@ -23,14 +23,15 @@ std::size_t segment_of(const double* kt, std::size_t n, double t) {
 
 double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
 
-// 4 atan2(d, s) for d, s >= 0: where d / s < 1e-3 (the usual check sample: angles under ~0.2 degrees) by
-// atan's series to x^5, whose remainder (under x^7 / 7) is below 2^-60 of the result; else std::atan2.
-double quarter_angle_times_4(double d, double s) {
-  if (d < 1e-3 * s) {
-    const double x = d / s, x2 = x * x;
+// 4 atan2(d, s) of d = sqrt(d2), s = sqrt(s2) (d2, s2 >= 0): where d / s < 1e-3 (the usual check sample:
+// angles under ~0.2 degrees) by atan's series to x^5 in x = sqrt(d2 / s2) (one root), whose remainder (under
+// x^7 / 7) is below 2^-60 of the result; else std::atan2.
+double quarter_angle_times_4(double d2, double s2) {
+  if (d2 < 1e-6 * s2) {
+    const double x2 = d2 / s2, x = std::sqrt(x2);
     return 4.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0)));
   }
-  return 4.0 * std::atan2(d, s);
+  return 4.0 * std::atan2(std::sqrt(d2), std::sqrt(s2));
 }
 
 // The channel values at time t into v (#k).
@@ -98,7 +99,8 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
             angles[s] = 0.0;
             continue;
           }
-          q = quat(raw.w / nn, raw.x / nn, raw.y / nn, raw.z / nn);
+          const double inv = 1.0 / nn;  // one division (the check needs no last-bit quotients)
+          q = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
           break;
         }
         case ChannelMode::axis_angle: {
@@ -118,8 +120,7 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
       const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
       const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
-      angles[s] = quarter_angle_times_4(std::sqrt(dw * dw + dx * dx + dy * dy + dz * dz),
-                                        std::sqrt(sw * sw + sx * sx + sy * sy + sz * sz));
+      angles[s] = quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz, sw * sw + sx * sx + sy * sy + sz * sz);
     }
   });
   const std::size_t bad = zero.load();
