@@ -6,6 +6,7 @@
 #include "rotkit/math/euler.hpp"
 #include "rotkit/math/fast_trig.hpp"
 #include "rotkit/math/fast_trig_many.hpp"
+#include "rotkit/math/quat.hpp"
 #include <cstring>
 #include <vector>
 
@@ -92,6 +93,70 @@ TEST(FastTrig, ManyAtOnceAreTheScalarsBitForBit) {
   agree(quats_from_euler_fast, "dispatched");
   if (!detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: its lanes were not run";
   agree(detail::quats_from_euler_fast_avx2, "avx2");
+}
+
+// check_angles: the angle between delta * (the samples' rotation) and the originals, as quat_angle gives it,
+// and the AVX2 lanes bit for bit the scalar loop's, for Euler (every order) and quaternion channels: small
+// angles (the series), large ones (atan2), originals on the far hemisphere, a zero quaternion (named: the
+// first), NaN, Euler angles out of the fast range, tails.
+TEST(FastTrig, CheckAnglesAreQuatAngleAndTheLanesTheScalars) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), tiny(-1e-4, 1e-4);
+  const std::size_t n = 1027;
+  const quat delta = quat_normalize(quat(0.9, 0.1, -0.3, 0.2));
+  auto bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (int mode = 0; mode < 7; ++mode) {  // 0-5: the Euler orders, 6: quaternion
+    const bool quaternion = mode == 6;
+    const EulerOrder order = static_cast<EulerOrder>(quaternion ? 0 : mode);
+    std::vector<double> ch[4], original(4 * n);
+    for (auto& a : ch) a.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      quat q;
+      if (quaternion) {
+        q = quat_normalize(quat(u(rng), u(rng), u(rng), u(rng)));
+        const double scale = 0.5 + (i % 3);  // channels not of unit length
+        ch[0][i] = q.w * scale, ch[1][i] = q.x * scale, ch[2][i] = q.y * scale, ch[3][i] = q.z * scale;
+      } else {
+        const vec3 e(u(rng), u(rng), u(rng));
+        ch[0][i] = e.x, ch[1][i] = e.y, ch[2][i] = e.z;
+        q = quat_from_euler(e, order);
+      }
+      // The original: near (the series) or anywhere (atan2), on either hemisphere.
+      const quat off = i % 5 == 0 ? quat_normalize(quat(u(rng), u(rng), u(rng), u(rng)))
+                                  : quat_normalize(quat(1.0, tiny(rng), tiny(rng), tiny(rng)));
+      quat r = quat_mul(quat_mul(delta, q), off);
+      if (i % 2) r = -r;
+      original[4 * i] = r.w, original[4 * i + 1] = r.x, original[4 * i + 2] = r.y, original[4 * i + 3] = r.z;
+    }
+    if (quaternion) {
+      for (auto& a : ch) a[101] = 0.0, a[400] = 0.0;  // zero quaternions: 101 is named
+      ch[2][500] = std::nan("");
+    } else {
+      ch[1][77] = 1e6, ch[0][78] = std::nan("");
+    }
+    const double* rows[4] = {ch[0].data(), ch[1].data(), ch[2].data(), quaternion ? ch[3].data() : nullptr};
+    std::vector<double> scalar(n, -1.0), avx2(n, -1.0);
+    const std::size_t z = detail::check_angles_scalar(quaternion, order, rows, n, delta, original.data(),
+                                                      scalar.data());
+    EXPECT_EQ(z, quaternion ? 101u : n) << mode;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (quaternion && (i == 101 || i == 400)) {
+        EXPECT_EQ(scalar[i], 0.0);
+        continue;
+      }
+      if ((quaternion && i == 500) || (!quaternion && i == 78)) continue;  // NaN in, NaN out
+      quat q = quaternion ? quat_normalize(quat(ch[0][i], ch[1][i], ch[2][i], ch[3][i]))
+                          : quat_from_euler(vec3(ch[0][i], ch[1][i], ch[2][i]), order);
+      const quat r(original[4 * i], original[4 * i + 1], original[4 * i + 2], original[4 * i + 3]);
+      ASSERT_NEAR(scalar[i], quat_angle(quat_mul(delta, q), r), 1e-9) << "mode " << mode << " sample " << i;
+    }
+    if (!detail::cpu_has_avx2()) continue;
+    EXPECT_EQ(detail::check_angles_avx2(quaternion, order, rows, n, delta, original.data(), avx2.data()), z);
+    for (std::size_t i = 0; i < n; ++i)
+      ASSERT_TRUE(bits(avx2[i], scalar[i]) || (std::isnan(avx2[i]) && std::isnan(scalar[i])))
+          << "mode " << mode << " sample " << i << ": " << avx2[i] << " vs " << scalar[i];
+  }
+  if (!detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: check_angles' lanes were not run";
 }
 
 }  // namespace

@@ -23,17 +23,6 @@ std::size_t segment_of(const double* kt, std::size_t n, double t) {
 
 double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
 
-// 4 atan2(d, s) of d = sqrt(d2), s = sqrt(s2) (d2, s2 >= 0): where d / s < 1e-3 (the usual check sample:
-// angles under ~0.2 degrees) by atan's series to x^5 in x = sqrt(d2 / s2) (one root), whose remainder (under
-// x^7 / 7) is below 2^-60 of the result; else std::atan2.
-double quarter_angle_times_4(double d2, double s2) {
-  if (d2 < 1e-6 * s2) {
-    const double x2 = d2 / s2, x = std::sqrt(x2);
-    return 4.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0)));
-  }
-  return 4.0 * std::atan2(std::sqrt(d2), std::sqrt(s2));
-}
-
 // The channel values at time t into v (#k).
 void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
   const std::size_t n = ch.keys;
@@ -65,62 +54,46 @@ void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* 
 Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_t count, const quat& delta,
                       const double* original, double* angles) {
   std::atomic<std::size_t> zero{std::numeric_limits<std::size_t>::max()};
-  // An Euler target's rotations of a block of samples at once (math::quats_from_euler_fast, four lanes).
+  auto note_zero = [&](std::size_t s) {
+    std::size_t prev = zero.load();
+    while (s < prev && !zero.compare_exchange_weak(prev, s)) {
+    }
+  };
+  // Euler and quaternion channels: evaluated a block at a time, their rotations and angles by
+  // math::check_angles (four lanes with AVX2); axis-angle sample by sample.
   constexpr std::size_t kBlock = 64;
   split_in_two(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
     std::size_t seg = 0;
     double v[4] = {0.0, 0.0, 0.0, 0.0};
-    double ex[kBlock], ey[kBlock], ez[kBlock], eq[4 * kBlock];
-    const bool euler = ch.mode == ChannelMode::euler;
-    for (std::size_t s = s0; s < s1; ++s) {
-      if (euler && (s - s0) % kBlock == 0) {
+    if (ch.mode != ChannelMode::axis_angle) {
+      const bool quaternion = ch.mode == ChannelMode::quaternion;
+      double block[4][kBlock];
+      const double* rows[4] = {block[0], block[1], block[2], block[3]};
+      for (std::size_t s = s0; s < s1; s += kBlock) {
         const std::size_t m = std::min(kBlock, s1 - s);
         for (std::size_t j = 0; j < m; ++j) {
           channels_at(ch, times[s + j], seg, v);
-          ex[j] = v[0], ey[j] = v[1], ez[j] = v[2];
+          for (std::size_t c = 0; c < ch.channels; ++c) block[c][j] = v[c];
         }
-        math::quats_from_euler_fast(ex, ey, ez, m, ch.order, eq);
+        const std::size_t z = math::check_angles(quaternion, ch.order, rows, m, delta, original + 4 * s, angles + s);
+        if (z < m) note_zero(s + z);
       }
-      quat q;
-      if (euler) {
-        const double* e = &eq[4 * ((s - s0) % kBlock)];
-        q = quat(e[0], e[1], e[2], e[3]);
-      } else {
-        channels_at(ch, times[s], seg, v);
-      }
-      switch (euler ? ChannelMode::euler : ch.mode) {
-        case ChannelMode::quaternion: {
-          const quat raw(v[0], v[1], v[2], v[3]);
-          const double nn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-          if (!(nn > 0.0)) {
-            std::size_t prev = zero.load();
-            while (s < prev && !zero.compare_exchange_weak(prev, s)) {
-            }
-            angles[s] = 0.0;
-            continue;
-          }
-          const double inv = 1.0 / nn;  // one division (the check needs no last-bit quotients)
-          q = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
-          break;
-        }
-        case ChannelMode::axis_angle: {
-          const vec3 axis(v[1], v[2], v[3]);
-          q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
-                  ? math::quat_from_axis_angle(axis, v[0])
-                  : quat(1.0, 0.0, 0.0, 0.0);
-          break;
-        }
-        case ChannelMode::euler:
-        default:
-          break;  // from the block above
-      }
+      return;
+    }
+    for (std::size_t s = s0; s < s1; ++s) {
+      channels_at(ch, times[s], seg, v);
+      const vec3 axis(v[1], v[2], v[3]);
+      const quat q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
+                         ? math::quat_from_axis_angle(axis, v[0])
+                         : quat(1.0, 0.0, 0.0, 0.0);
       const quat p = math::quat_mul(delta, q);
       const double* o = original + 4 * s;
       double w = o[0], x = o[1], y = o[2], z = o[3];
       if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
       const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
       const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
-      angles[s] = quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz, sw * sw + sx * sx + sy * sy + sz * sz);
+      angles[s] = math::quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz,
+                                              sw * sw + sx * sx + sy * sy + sz * sz);
     }
   });
   const std::size_t bad = zero.load();

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "rotkit/math/fast_trig.hpp"
+#include "rotkit/math/quat.hpp"
 
 #if defined(__x86_64__)
 #include <cpuid.h>
@@ -42,7 +43,41 @@ void quats_from_euler_fast_scalar(const double* ex, const double* ey, const doub
   }
 }
 
+std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
+                                const quat& delta, const double* original, double* angles) {
+  std::size_t zero = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    quat q;
+    if (quaternion) {
+      const double v0 = c[0][i], v1 = c[1][i], v2 = c[2][i], v3 = c[3][i];
+      const double nn = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3);
+      if (!(nn > 0.0)) {
+        if (zero == n) zero = i;
+        angles[i] = 0.0;
+        continue;
+      }
+      const double inv = 1.0 / nn;  // one division (the check needs no last-bit quotients)
+      q = quat(v0 * inv, v1 * inv, v2 * inv, v3 * inv);
+    } else {
+      q = quat_from_euler_fast(vec3(c[0][i], c[1][i], c[2][i]), o);
+    }
+    const quat p = quat_mul(delta, q);
+    const double* r = original + 4 * i;
+    double w = r[0], x = r[1], y = r[2], z = r[3];
+    if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
+    const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
+    const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
+    angles[i] = quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz, sw * sw + sx * sx + sy * sy + sz * sz);
+  }
+  return zero;
+}
+
 #if !defined(__x86_64__)
+std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
+                              const quat& delta, const double* original, double* angles) {
+  return check_angles_scalar(quaternion, o, c, n, delta, original, angles);
+}
+
 void quats_from_euler_fast_avx2(const double* ex, const double* ey, const double* ez, std::size_t n,
                                 EulerOrder o, double* wxyz) {
   quats_from_euler_fast_scalar(ex, ey, ez, n, o, wxyz);
@@ -57,6 +92,12 @@ void quats_from_euler_fast(const double* ex, const double* ey, const double* ez,
     detail::quats_from_euler_fast_avx2(ex, ey, ez, n, o, wxyz);
   else
     detail::quats_from_euler_fast_scalar(ex, ey, ez, n, o, wxyz);
+}
+
+std::size_t check_angles(bool quaternion, EulerOrder o, const double* const* c, std::size_t n, const quat& delta,
+                         const double* original, double* angles) {
+  return n >= 4 && detail::cpu_has_avx2() ? detail::check_angles_avx2(quaternion, o, c, n, delta, original, angles)
+                                          : detail::check_angles_scalar(quaternion, o, c, n, delta, original, angles);
 }
 
 }  // namespace rotkit::math

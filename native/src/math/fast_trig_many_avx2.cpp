@@ -8,6 +8,7 @@
 
 #include "rotkit/math/fast_trig.hpp"
 #include "rotkit/math/fast_trig_many.hpp"
+#include "rotkit/math/quat.hpp"
 
 namespace rotkit::math::detail {
 namespace {
@@ -69,7 +70,101 @@ Q4 mul(const Q4& p, const Q4& q) {
   return r;
 }
 
+// Four lanes' Euler rotations (angles e[a[j]] of each axis in order), false where a half angle is out of
+// fast_sincos's range (the caller takes the scalar path then).
+bool euler4(const double* const* e, const int* a, std::size_t i, Q4* out) {
+  const __m256d half = _mm256_set1_pd(0.5), limit = _mm256_set1_pd(1e5), zero = _mm256_setzero_pd();
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  Q4 qs[3];
+  for (int j = 0; j < 3; ++j) {
+    const __m256d h = _mm256_mul_pd(half, _mm256_loadu_pd(e[a[j]] + i));
+    // Not (|h| <= 1e5): out of range or NaN, as fast_sincos tests it.
+    if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(h, abs_mask), limit, _CMP_LE_OQ)) != 0xf) return false;
+    __m256d sn, cs;
+    sincos4(h, &sn, &cs);
+    Q4& q = qs[j];
+    q.w = cs, q.x = zero, q.y = zero, q.z = zero;
+    (a[j] == 0 ? q.x : a[j] == 1 ? q.y : q.z) = sn;
+  }
+  *out = mul(mul(qs[2], qs[1]), qs[0]);
+  return true;
+}
+
+const int kAxes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
 }  // namespace
+
+std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
+                              const quat& delta, const double* original, double* angles) {
+  const int* a = kAxes[static_cast<int>(o)];
+  const Q4 d = {_mm256_set1_pd(delta.w), _mm256_set1_pd(delta.x), _mm256_set1_pd(delta.y), _mm256_set1_pd(delta.z)};
+  const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256d small = _mm256_set1_pd(1e-6), four = _mm256_set1_pd(4.0), third = _mm256_set1_pd(1.0 / 3.0),
+                fifth = _mm256_set1_pd(1.0 / 5.0);
+  std::size_t first_zero = n;
+  std::size_t i = 0;
+  auto scalar = [&](std::size_t at, std::size_t m) {
+    const double* cc[4] = {c[0] + at, c[1] + at, c[2] + at, quaternion ? c[3] + at : nullptr};
+    const std::size_t z = check_angles_scalar(quaternion, o, cc, m, delta, original + 4 * at, angles + at);
+    if (z < m && first_zero == n) first_zero = at + z;
+  };
+  for (; i + 4 <= n; i += 4) {
+    Q4 q;
+    if (quaternion) {
+      const __m256d v0 = _mm256_loadu_pd(c[0] + i), v1 = _mm256_loadu_pd(c[1] + i), v2 = _mm256_loadu_pd(c[2] + i),
+                    v3 = _mm256_loadu_pd(c[3] + i);
+      const __m256d nn = _mm256_sqrt_pd(_mm256_add_pd(
+          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v0, v0), _mm256_mul_pd(v1, v1)), _mm256_mul_pd(v2, v2)),
+          _mm256_mul_pd(v3, v3)));
+      if (_mm256_movemask_pd(_mm256_cmp_pd(nn, zero, _CMP_GT_OQ)) != 0xf) {  // a zero quaternion: named
+        scalar(i, 4);
+        continue;
+      }
+      const __m256d inv = _mm256_div_pd(one, nn);
+      q = {_mm256_mul_pd(v0, inv), _mm256_mul_pd(v1, inv), _mm256_mul_pd(v2, inv), _mm256_mul_pd(v3, inv)};
+    } else if (!euler4(c, a, i, &q)) {
+      scalar(i, 4);
+      continue;
+    }
+    const Q4 p = mul(d, q);
+    // The originals of the four samples, rows (w, x, y, z) turned into lanes.
+    const __m256d r0 = _mm256_loadu_pd(original + 4 * i), r1 = _mm256_loadu_pd(original + 4 * i + 4),
+                  r2 = _mm256_loadu_pd(original + 4 * i + 8), r3 = _mm256_loadu_pd(original + 4 * i + 12);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1), t2 = _mm256_unpacklo_pd(r2, r3),
+                  t3 = _mm256_unpackhi_pd(r2, r3);
+    __m256d w = _mm256_permute2f128_pd(t0, t2, 0x20), x = _mm256_permute2f128_pd(t1, t3, 0x20),
+            y = _mm256_permute2f128_pd(t0, t2, 0x31), z = _mm256_permute2f128_pd(t1, t3, 0x31);
+    const __m256d dot = _mm256_add_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(p.w, w), _mm256_mul_pd(p.x, x)), _mm256_mul_pd(p.y, y)),
+        _mm256_mul_pd(p.z, z));
+    const __m256d flip = _mm256_and_pd(_mm256_cmp_pd(dot, zero, _CMP_LT_OQ), sign);
+    w = _mm256_xor_pd(w, flip), x = _mm256_xor_pd(x, flip), y = _mm256_xor_pd(y, flip), z = _mm256_xor_pd(z, flip);
+    auto sum_sq = [](__m256d e0, __m256d e1, __m256d e2, __m256d e3) {
+      return _mm256_add_pd(
+          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(e0, e0), _mm256_mul_pd(e1, e1)), _mm256_mul_pd(e2, e2)),
+          _mm256_mul_pd(e3, e3));
+    };
+    const __m256d d2 = sum_sq(_mm256_sub_pd(p.w, w), _mm256_sub_pd(p.x, x), _mm256_sub_pd(p.y, y),
+                              _mm256_sub_pd(p.z, z));
+    const __m256d s2 = sum_sq(_mm256_add_pd(p.w, w), _mm256_add_pd(p.x, x), _mm256_add_pd(p.y, y),
+                              _mm256_add_pd(p.z, z));
+    const int series = _mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(small, s2), _CMP_LT_OQ));
+    const __m256d x2 = _mm256_div_pd(d2, s2), xs = _mm256_sqrt_pd(x2);
+    const __m256d ser = _mm256_mul_pd(
+        _mm256_mul_pd(four, xs),
+        _mm256_sub_pd(one, _mm256_mul_pd(x2, _mm256_sub_pd(third, _mm256_mul_pd(x2, fifth)))));
+    _mm256_storeu_pd(angles + i, ser);
+    if (series != 0xf) {
+      alignas(32) double dd[4], ss[4];
+      _mm256_store_pd(dd, d2);
+      _mm256_store_pd(ss, s2);
+      for (int l = 0; l < 4; ++l)
+        if (!(series & (1 << l))) angles[i + l] = quarter_angle_times_4(dd[l], ss[l]);
+    }
+  }
+  if (i < n) scalar(i, n - i);
+  return first_zero;
+}
 
 void quats_from_euler_fast_avx2(const double* ex, const double* ey, const double* ez, std::size_t n,
                                 EulerOrder o, double* wxyz) {

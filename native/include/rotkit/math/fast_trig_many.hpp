@@ -3,8 +3,10 @@
 // multiply-adds), for the fitted conversion's per-sample loops.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 
+#include "rotkit/conventions.hpp"
 #include "rotkit/math/euler.hpp"
 
 namespace rotkit::math {
@@ -13,7 +15,30 @@ namespace rotkit::math {
 void quats_from_euler_fast(const double* ex, const double* ey, const double* ez, std::size_t n, EulerOrder o,
                            double* wxyz);
 
+// 4 atan2(sqrt(d2), sqrt(s2)) for d2, s2 >= 0: where d2 < 1e-6 s2 (angles under ~0.2 degrees: the usual check
+// sample) by atan's series to x^5 in x = sqrt(d2 / s2), whose remainder (under x^7 / 7) is below 2^-60 of the
+// result; else std::atan2.
+inline double quarter_angle_times_4(double d2, double s2) {
+  if (d2 < 1e-6 * s2) {
+    const double x2 = d2 / s2, x = std::sqrt(x2);
+    return 4.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0)));
+  }
+  return 4.0 * std::atan2(std::sqrt(d2), std::sqrt(s2));
+}
+
+// The check of a fitted conversion on n samples: angles[i], the angle between delta * q_i and the unit
+// quaternion original[4 i .. 4 i + 3] (w, x, y, z), where q_i is the rotation of the channel samples
+// c[0][i], c[1][i], ...: Euler angles in order o (quaternion false), or quaternion channels w, x, y, z,
+// normalized (quaternion true). Returns the first i whose quaternion channels are zero (its angle 0), else
+// n. Four lanes at a time with AVX2 where the CPU has it: bit for bit the scalar loop's angles.
+std::size_t check_angles(bool quaternion, EulerOrder o, const double* const* c, std::size_t n, const quat& delta,
+                         const double* original, double* angles);
+
 namespace detail {
+std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
+                                const quat& delta, const double* original, double* angles);
+std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
+                              const quat& delta, const double* original, double* angles);
 // The two paths, for the tests: the scalar loop, and the AVX2 one (only where cpu_has_avx2()).
 void quats_from_euler_fast_scalar(const double* ex, const double* ey, const double* ez, std::size_t n,
                                   EulerOrder o, double* wxyz);
