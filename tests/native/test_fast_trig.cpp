@@ -95,6 +95,29 @@ TEST(FastTrig, ManyAtOnceAreTheScalarsBitForBit) {
   agree(detail::quats_from_euler_fast_avx2, "avx2");
 }
 
+// quats_normalized: unit quaternions (as quat_normalize, to rounding), the lanes bit for bit the scalar loop's,
+// tails included.
+TEST(FastTrig, NormalizedQuaternionLanesAreTheScalars) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  const std::size_t n = 1030;
+  std::vector<double> c[4];
+  for (auto& a : c) {
+    a.resize(n);
+    for (auto& x : a) x = u(rng);
+  }
+  std::vector<double> scalar(4 * n), avx2(4 * n, 7.0);
+  detail::quats_normalized_scalar(c[0].data(), c[1].data(), c[2].data(), c[3].data(), n, scalar.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    const quat q = quat_normalize(quat(c[0][i], c[1][i], c[2][i], c[3][i]));
+    const double want[4] = {q.w, q.x, q.y, q.z};
+    for (int k = 0; k < 4; ++k) ASSERT_NEAR(scalar[4 * i + k], want[k], 1e-15) << i;
+  }
+  if (!detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: quats_normalized's lanes were not run";
+  detail::quats_normalized_avx2(c[0].data(), c[1].data(), c[2].data(), c[3].data(), n, avx2.data());
+  for (std::size_t i = 0; i < 4 * n; ++i) ASSERT_EQ(std::memcmp(&avx2[i], &scalar[i], sizeof(double)), 0) << i;
+}
+
 // check_angles: the angle between delta * (the samples' rotation) and the originals, as quat_angle gives it,
 // and the AVX2 lanes bit for bit the scalar loop's, for Euler (every order) and quaternion channels: small
 // angles (the series), large ones (atan2), originals on the far hemisphere, a zero quaternion (named: the

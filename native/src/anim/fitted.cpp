@@ -437,13 +437,17 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   const bool euler_solutions = target_euler && !same;
   const bool may_skip = euler_solutions && out.dense == nullptr;
   const bool source_euler = s.source.kind == ChannelMode::euler;
+  const bool source_quat = s.source.kind == ChannelMode::quaternion;
   split_in_two(T, kParallelItems, [&](std::size_t t0, std::size_t t1) {
     double v[4];
-    if (source_euler)  // rotation_of's Euler case, four lanes at a time: the same values
+    // rotation_of's Euler and quaternion cases, four lanes at a time: the same values.
+    if (source_euler)
       math::quats_from_euler_fast(src + t0, src + T + t0, src + 2 * T + t0, t1 - t0, s.source.order, &qd[4 * t0]);
+    else if (source_quat)
+      math::quats_normalized(src + t0, src + T + t0, src + 2 * T + t0, src + 3 * T + t0, t1 - t0, &qd[4 * t0]);
     for (std::size_t t = t0; t < t1; ++t) {
       quat q;
-      if (source_euler) {
+      if (source_euler || source_quat) {
         q = math::quat_mul(s.delta_source, quat_from_wxyz(&qd[4 * t]));
       } else {
         for (std::size_t c = 0; c < ks; ++c) v[c] = src[c * T + t];

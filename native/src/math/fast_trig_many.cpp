@@ -43,6 +43,14 @@ void quats_from_euler_fast_scalar(const double* ex, const double* ey, const doub
   }
 }
 
+void quats_normalized_scalar(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                             double* wxyz) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double nn = std::sqrt(w[i] * w[i] + x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
+    wxyz[4 * i] = w[i] / nn, wxyz[4 * i + 1] = x[i] / nn, wxyz[4 * i + 2] = y[i] / nn, wxyz[4 * i + 3] = z[i] / nn;
+  }
+}
+
 std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
                                 const quat& delta, const double* original, double* angles) {
   std::size_t zero = n;
@@ -73,6 +81,11 @@ std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* con
 }
 
 #if !defined(__x86_64__)
+void quats_normalized_avx2(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                           double* wxyz) {
+  quats_normalized_scalar(w, x, y, z, n, wxyz);
+}
+
 std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
                               const quat& delta, const double* original, double* angles) {
   return check_angles_scalar(quaternion, o, c, n, delta, original, angles);
@@ -92,6 +105,14 @@ void quats_from_euler_fast(const double* ex, const double* ey, const double* ez,
     detail::quats_from_euler_fast_avx2(ex, ey, ez, n, o, wxyz);
   else
     detail::quats_from_euler_fast_scalar(ex, ey, ez, n, o, wxyz);
+}
+
+void quats_normalized(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                      double* wxyz) {
+  if (n >= 4 && detail::cpu_has_avx2())
+    detail::quats_normalized_avx2(w, x, y, z, n, wxyz);
+  else
+    detail::quats_normalized_scalar(w, x, y, z, n, wxyz);
 }
 
 std::size_t check_angles(bool quaternion, EulerOrder o, const double* const* c, std::size_t n, const quat& delta,

@@ -166,6 +166,28 @@ std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const
   return first_zero;
 }
 
+void quats_normalized_avx2(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                           double* wxyz) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d vw = _mm256_loadu_pd(w + i), vx = _mm256_loadu_pd(x + i), vy = _mm256_loadu_pd(y + i),
+                  vz = _mm256_loadu_pd(z + i);
+    const __m256d nn = _mm256_sqrt_pd(_mm256_add_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vw, vw), _mm256_mul_pd(vx, vx)), _mm256_mul_pd(vy, vy)),
+        _mm256_mul_pd(vz, vz)));
+    // Lanes (w, x, y, z) of samples into rows: the 4 x 4 transpose.
+    const __m256d a = _mm256_div_pd(vw, nn), b = _mm256_div_pd(vx, nn), c = _mm256_div_pd(vy, nn),
+                  d = _mm256_div_pd(vz, nn);
+    const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b), t2 = _mm256_unpacklo_pd(c, d),
+                  t3 = _mm256_unpackhi_pd(c, d);
+    _mm256_storeu_pd(wxyz + 4 * i, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(wxyz + 4 * i + 4, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(wxyz + 4 * i + 8, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_storeu_pd(wxyz + 4 * i + 12, _mm256_permute2f128_pd(t1, t3, 0x31));
+  }
+  if (i < n) quats_normalized_scalar(w + i, x + i, y + i, z + i, n - i, wxyz + 4 * i);
+}
+
 void quats_from_euler_fast_avx2(const double* ex, const double* ey, const double* ez, std::size_t n,
                                 EulerOrder o, double* wxyz) {
   static const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};

@@ -15,6 +15,11 @@ namespace rotkit::math {
 void quats_from_euler_fast(const double* ex, const double* ey, const double* ez, std::size_t n, EulerOrder o,
                            double* wxyz);
 
+// The unit quaternions of n quaternion channel samples (w[i], x[i], y[i], z[i]) into wxyz[4 i ..], each
+// component divided by the norm (as anim's rotation_of): four lanes at a time with AVX2, bit for bit.
+void quats_normalized(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                      double* wxyz);
+
 // 4 atan2(sqrt(d2), sqrt(s2)) for d2, s2 >= 0: where d2 < 1e-6 s2 (angles under ~0.2 degrees: the usual check
 // sample) by atan's series to x^5 in x = sqrt(d2 / s2), whose remainder (under x^7 / 7) is below 2^-60 of the
 // result; else std::atan2.
@@ -39,6 +44,10 @@ std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* con
                                 const quat& delta, const double* original, double* angles);
 std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
                               const quat& delta, const double* original, double* angles);
+void quats_normalized_scalar(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                             double* wxyz);
+void quats_normalized_avx2(const double* w, const double* x, const double* y, const double* z, std::size_t n,
+                           double* wxyz);
 // The two paths, for the tests: the scalar loop, and the AVX2 one (only where cpu_has_avx2()).
 void quats_from_euler_fast_scalar(const double* ex, const double* ey, const double* ez, std::size_t n,
                                   EulerOrder o, double* wxyz);
