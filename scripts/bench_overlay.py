@@ -130,10 +130,11 @@ def bench_tangents_end_to_end(rotkit):
     the overlay runs: to_mesh, the tangent inputs read once in bulk and fingerprinted, where the mesh
     changed rotkit.mikktspace_tangents on them, tangent_frame_lines moving the frames to world space)
     against the core build alone (tangent_frame_lines on the same object-space frames, already in
-    arrays, transform=), in alternating rounds: cold (the mesh changed: its frames computed again)
-    and warm (the object moved or is animated: the frames kept); with the builder's phases timed one
-    by one, and Blender's calc_tangents + per-loop reads (the path the builder took before) timed on
-    the same mesh as the reference, with the worst angle between the two paths' tangents."""
+    arrays -- float32 as the builder keeps them, read in place --, transform=), in alternating
+    rounds: cold (the mesh changed: its frames computed again) and warm (the object moved or is
+    animated: the frames kept); with the builder's phases timed one by one, and Blender's
+    calc_tangents + per-loop reads (the path the builder took before) timed on the same mesh as the
+    reference, with the worst angle between the two paths' tangents."""
     builders = sys.modules[f"{MODULE}.features.overlay.builders"]
     meshes = sys.modules[f"{MODULE}.blender.meshes"]
     transforms = sys.modules[f"{MODULE}.blender.transforms"]
@@ -178,7 +179,7 @@ def bench_tangents_end_to_end(rotkit):
         p["fingerprint_s"] = t3 - t2
         tt = meshes.mesh_corner_tangents_native(mesh, inputs)
         t4 = time.perf_counter()
-        p["our_tangents_s"] = t4 - t3  # face sizes, rotkit.mikktspace_tangents, float64 frames
+        p["our_tangents_s"] = t4 - t3  # face sizes, rotkit.mikktspace_tangents, the points per corner
         sizes = meshes.mesh_face_sizes(mesh, corner=inputs["corner_verts"])
         t4a = time.perf_counter()
         rotkit.mikktspace_tangents(inputs["positions"], inputs["corner_verts"], sizes, inputs["corner_normals"],
@@ -300,6 +301,7 @@ def main() -> None:
             "python": platform.python_version(),
             "cpu_count": os.cpu_count(),
             "blender": bpy.app.version_string,
+            "load_average_1_5_15_min": os.getloadavg(),
         },
         "bone_triads": bench_triads(rng, rotkit),
         "tangent_frames": bench_tangents(rng, rotkit),
@@ -329,6 +331,7 @@ def main() -> None:
         f"armature cache  {a['bones']:>7} bones: rebuild {a['rebuild_ms']:.2f} ms, warm refresh "
         f"{a['warm_refresh_ms']:.3f} ms, warm redraw (CPU side) {a['warm_redraw_cpu_ms']:.3f} ms"
     )
+    print(f"load average at the start: {report['machine']['load_average_1_5_15_min'][0]:.2f}")
     print(f"wrote {(OUT / 'overlay.json').relative_to(ROOT)}")
 
 

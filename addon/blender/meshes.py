@@ -15,7 +15,7 @@ import numpy as np
 
 import rotkit
 
-from ..core import checksum, findings
+from ..core import findings
 
 
 def mesh_vertices(mesh) -> np.ndarray:
@@ -158,24 +158,27 @@ def tangent_inputs(mesh) -> dict | None:
 
 def tangent_inputs_fingerprint(mesh, inputs=None) -> tuple:
     """What a mesh's tangent frames (mesh_corner_tangents) are computed from, as a hashable key:
-    the counts, the active UV map's name, and CRC-32 + Adler-32 of the positions, the corners'
-    vertices, their normals (smooth/flat, sharp edges, custom normals) and the UV map's
-    coordinates -- bulk reads and checksums at memory speed (~2 ms for 10^5 corners against
-    calc_tangents' ~30 ms). inputs: tangent_inputs(mesh) if already read. None for a mesh without
-    faces or UV map."""
+    the counts, the active UV map's name, and rotkit.checksum (64 bits) of the positions, the
+    corners' vertices, their normals (smooth/flat, sharp edges, custom normals) and the UV map's
+    coordinates -- bulk reads and a checksum at memory speed (~0.3 ms for 10^5 corners against
+    the tangents' several ms). inputs: tangent_inputs(mesh) if already read. None for a mesh
+    without faces or UV map."""
     inputs = tangent_inputs(mesh) if inputs is None else inputs
     if inputs is None:
         return None
-    crc, adler = checksum.crc_adler(inputs["positions"], inputs["corner_verts"], inputs["corner_normals"],
-                                    inputs["corner_uvs"])
-    return (len(mesh.vertices), len(mesh.loops), len(mesh.polygons), mesh.uv_layers.active.name, crc, adler)
+    digest = 0
+    for key in ("positions", "corner_verts", "corner_normals", "corner_uvs"):
+        digest = rotkit.checksum(inputs[key], digest)
+    return (len(mesh.vertices), len(mesh.loops), len(mesh.polygons), mesh.uv_layers.active.name, digest)
 
 
 def mesh_corner_tangents_native(mesh, inputs=None) -> dict:
-    """mesh_corner_tangents' frames (the same keys, dtypes and errors) computed by
+    """mesh_corner_tangents' frames (the same keys and errors) computed by
     rotkit.mikktspace_tangents from the bulk arrays (tangent_inputs, passed in if already read)
     instead of calc_tangents and its per-loop reads: Blender's MikkTSpace to float rounding
-    (tests/blender/test_mikktspace.py), several times faster for 10^5 corners."""
+    (tests/blender/test_mikktspace.py), several times faster for 10^5 corners. The frames stay
+    float32 (MikkTSpace's precision; rotkit.tangent_frame_lines reads float32 in place): points,
+    tangents, normals (L, 3), bitangent_signs (L,); vertex_indices (L,) int32."""
     if len(mesh.uv_layers) == 0:
         raise ValueError("has no UV map (tangent frames come from a UV map's tangent space)")
     inputs = tangent_inputs(mesh) if inputs is None else inputs
@@ -191,10 +194,10 @@ def mesh_corner_tangents_native(mesh, inputs=None) -> dict:
     except ValueError as err:  # NaN or inf in the mesh, a vertex index out of range
         raise ValueError(f"has unusable tangent inputs ({err})") from None
     return {
-        "points": inputs["positions"].astype(np.float64)[vidx],
-        "tangents": tangents.astype(np.float64),
-        "bitangent_signs": signs.astype(np.float64),
-        "normals": inputs["corner_normals"].astype(np.float64),
+        "points": np.take(inputs["positions"], vidx, axis=0),
+        "tangents": tangents,
+        "bitangent_signs": signs,
+        "normals": inputs["corner_normals"],
         "vertex_indices": vidx,
     }
 

@@ -7,6 +7,7 @@
 #include "array.hpp"
 #include "bind.hpp"
 #include "checks.hpp"
+#include "rotkit/checksum.hpp"
 #include "rotkit/geometry/mikktspace.hpp"
 #include "rotkit/geometry/principal_axes.hpp"
 #include "rotkit/geometry/quads.hpp"
@@ -104,6 +105,13 @@ std::tuple<FloatArray, FloatArray> mikktspace_tangents_py(const Float32In& posit
                    return mikktspace_tangents(p, nv, cv, static_cast<std::size_t>(corners), fs, faces, n, uv, t, s);
                  }));
   return {tangents, signs};
+}
+
+// checksum64 of an array's bytes in C order (a non-contiguous array is copied first), from seed.
+std::uint64_t checksum_py(ArrayLike data, std::uint64_t seed) {
+  py::array a = py::array::ensure(data, py::array::c_style);
+  if (!a) throw py::value_error("checksum: argument 'data' is not convertible to an array");
+  return without_gil([&] { return checksum64(a.data(), static_cast<std::size_t>(a.nbytes()), seed); });
 }
 
 struct PrincipalAxesPy {
@@ -235,6 +243,26 @@ Raises
 ------
 ValueError
     For a wrong shape or a vertex index out of range (naming the corner).)doc");
+  m.def("checksum", &checksum_py, py::arg("data"), py::arg("seed") = 0,
+        R"doc(A 64-bit checksum of an array's bytes, for telling whether data changed.
+
+At memory speed (several GB/s: a few tenths of a ms for a 10^5-corner mesh's
+positions, corners, normals and UVs), for cache keys; not for security. The
+bytes in C order (dtype and shape are not part of it: equal bytes give equal
+checksums). Several arrays: each one's checksum the seed of the next, e.g.
+checksum(b, checksum(a)), so their order counts.
+
+Parameters
+----------
+data : (...) array_like
+    Any dtype.
+seed : int
+    The checksum of the data before (0 for none), 0 <= seed < 2**64.
+
+Returns
+-------
+int
+    The checksum, 0 <= value < 2**64.)doc");
   m.def("mikktspace_tangents", &mikktspace_tangents_py, py::arg("positions"), py::arg("corner_verts"),
         py::arg("face_sizes"), py::arg("corner_normals"), py::arg("corner_uvs"),
         R"doc(MikkTSpace tangents and bitangent signs of a mesh's face corners.

@@ -1,5 +1,7 @@
 // Overlay geometry bindings: conversion and wiring only.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -84,12 +86,66 @@ Lines triad_lines_from_quats_py(ArrayLike origins_obj, ArrayLike quats_obj, Arra
   return out;
 }
 
+// The frames as float32 arrays used in place: points, tangents, normals C-contiguous float32 of
+// shape (n, 3) and signs of shape (n,) (what mikktspace_tangents gives), each checked finite as
+// take() checks; false (nothing read) for any other dtype, layout or shape.
+bool take_float_frames(py::handle points, py::handle tangents, py::handle signs, py::handle normals, const char* fn,
+                       std::vector<py::array_t<float>>& out) {
+  py::handle all[4] = {points, tangents, signs, normals};
+  const char* names[4] = {"points", "tangents", "bitangent_signs", "normals"};
+  out.clear();
+  py::ssize_t n = -1;
+  for (int k = 0; k < 4; ++k) {
+    if (!py::isinstance<py::array_t<float>>(all[k])) return false;
+    auto a = py::reinterpret_borrow<py::array>(all[k]);
+    if (!(a.flags() & py::array::c_style) || a.dtype().kind() != 'f' || a.itemsize() != 4) return false;
+    const bool vec = k != 2;
+    if (a.ndim() != (vec ? 2 : 1) || (vec && a.shape(1) != 3)) return false;
+    if (n < 0) n = a.shape(0);
+    if (a.shape(0) != n) return false;
+    out.push_back(py::reinterpret_borrow<py::array_t<float>>(a));
+  }
+  for (int k = 0; k < 4; ++k) {
+    const float* p = out[static_cast<std::size_t>(k)].data();
+    const py::ssize_t size = out[static_cast<std::size_t>(k)].size();
+    std::uint32_t bad = 0;
+    for (py::ssize_t i = 0; i < size; ++i) {
+      std::uint32_t bits;
+      std::memcpy(&bits, p + i, sizeof bits);
+      bad |= (bits & 0x7F800000u) + 0x00800000u;  // bit 31 set iff the exponent is all ones
+    }
+    if ((bad >> 31) != 0)
+      for (py::ssize_t i = 0; i < size; ++i)
+        if (!std::isfinite(p[i]))
+          throw py::value_error(std::string(fn) + ": argument '" + names[k] + "' contains " +
+                                (std::isnan(p[i]) ? "NaN" : "inf") + " at index (" +
+                                numpy_index(shape_of(out[static_cast<std::size_t>(k)]), i) + ")");
+  }
+  return true;
+}
+
 Lines tangent_frame_lines_py(ArrayLike points_obj, ArrayLike tangents_obj, ArrayLike signs_obj,
                              ArrayLike normals_obj, ArrayLike size_obj, OptionalArrayLike colors_obj,
                              OptionalArrayLike left_obj, OptionalArrayLike transform_obj) {
   const char* fn = "tangent_frame_lines";
   Arg m;
   const double* M = take_transform(transform_obj, fn, m);
+  std::vector<py::array_t<float>> f32;
+  if (take_float_frames(points_obj, tangents_obj, signs_obj, normals_obj, fn, f32)) {
+    const Shape batch{static_cast<py::ssize_t>(f32[2].size())};
+    Arg size_keep;
+    const Strided size = take_size(size_obj, fn, batch, size_keep);
+    const AxisColors colors = take_colors(colors_obj, fn, "colors", default_axis_colors());
+    const AxisColors left = take_colors(left_obj, fn, "left_colors", default_left_handed_colors());
+    const std::size_t n = static_cast<std::size_t>(batch[0]);
+    Lines out = make_lines(kTriadVertices * n);
+    float* p = out.first.mutable_data();
+    float* c = out.second.mutable_data();
+    without_gil([&] {
+      tangent_frame_lines(f32[0].data(), f32[1].data(), f32[2].data(), f32[3].data(), n, size, colors, left, p, c, M);
+    });
+    return out;
+  }
   Arg pts = take(points_obj, fn, "points", {3});
   Arg tan = take(tangents_obj, fn, "tangents", {3});
   Arg sg = take(signs_obj, fn, "bitangent_signs", {});

@@ -140,6 +140,23 @@ TEST(Overlay, TangentFramesMovedByATransform) {
   for (int a = 0; a < 3; ++a) expect_color(col, 2 * a, left.rgba[a]);
 }
 
+TEST(Overlay, TangentFramesFromFloatsAreTheMovedFrames) {
+  // The float overload on the frame of TangentFramesMovedByATransform (values exact in float):
+  // the same expected lines, worked out by hand there.
+  const double M[16] = {2, 0, 0, 1, 0, 1, 0, 2, 0, 0, -1, 3, 0, 0, 0, 1};
+  const float p[3] = {0, 0, 0}, t[3] = {1, 0, 0}, nrm[3] = {0, 0, 1}, signs[1] = {1};
+  const double size = 0.5;
+  const AxisColors right = default_axis_colors(), left = default_left_handed_colors();
+  std::vector<float> pos(3 * kTriadVertices), col(4 * kTriadVertices);
+  tangent_frame_lines(p, t, signs, nrm, 1, Strided{&size, 0}, right, left, pos.data(), col.data(), M);
+  const vec3 o(1, 2, 3);
+  expect_near(vertex(pos, 0), o, 1e-6);
+  expect_near(vertex(pos, 1) - o, vec3(0.5, 0, 0), 1e-6);
+  expect_near(vertex(pos, 3) - o, vec3(0, 0.5, 0), 1e-6);
+  expect_near(vertex(pos, 5) - o, vec3(0, 0, -0.5), 1e-6);
+  for (int a = 0; a < 3; ++a) expect_color(col, 2 * a, left.rgba[a]);
+}
+
 TEST(Overlay, BoxEdgesSpanTheEightCornersAlongTheAxes) {
   std::mt19937_64 rng(3);
   const quat q = random_quat(rng);

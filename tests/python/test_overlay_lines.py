@@ -199,3 +199,44 @@ def test_angular_velocity_matches_scipy_rotvec(rng):
     assert np.allclose(col, [1.0, 0.85, 0.0, 1.0])
     with pytest.raises(ValueError, match="dt must be positive"):
         rotkit.angular_velocity_lines(o, q0, q1, dt=0.0)
+
+
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_tangent_frames_from_float32_are_read_in_place(rng, mirrored):
+    """float32 frames (as mikktspace_tangents gives them) are read without a float64 copy: the lines
+    are numpy's construction on the widened values, equal to those of the frames converted first;
+    a NaN is named by its index, and non-contiguous float32 frames are read too."""
+    n = 300
+    normals = rng.normal(size=(n, 3)).astype(np.float32)
+    t = rng.normal(size=(n, 3)).astype(np.float32)
+    signs = np.where(rng.uniform(size=n) < 0.4, -1.0, 1.0).astype(np.float32)
+    pts = rng.normal(size=(n, 3)).astype(np.float32)
+    L = Rotation.random(random_state=rng).as_matrix() @ np.diag([2.0, 0.5, 1.5])
+    if mirrored:
+        L = L @ np.diag([1.0, -1.0, 1.0])
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = L, rng.normal(size=3)
+    pos, col = rotkit.tangent_frame_lines(pts, t, signs, normals, size=0.25, transform=M)
+    p64, t64, s64, n64 = (a.astype(np.float64) for a in (pts, t, signs, normals))
+    wt = t64 @ L.T
+    wn = n64 @ np.linalg.inv(L)
+    wt /= np.linalg.norm(wt, axis=1, keepdims=True)
+    wn /= np.linalg.norm(wn, axis=1, keepdims=True)
+    wb = (s64 * np.sign(np.linalg.det(L)))[:, None] * np.cross(wn, wt)
+    d = (pos[1::2] - pos[0::2]).reshape(n, 3, 3)
+    assert np.allclose(pos[0::6], p64 @ L.T + M[:3, 3], atol=1e-5)
+    assert np.allclose(d[:, 0], 0.25 * wt, atol=1e-5) and np.allclose(d[:, 2], 0.25 * wn, atol=1e-5)
+    assert np.allclose(d[:, 1], 0.25 * wb / np.linalg.norm(wb, axis=1, keepdims=True), atol=1e-5)
+    pos64, col64 = rotkit.tangent_frame_lines(p64, t64, s64, n64, size=0.25, transform=M)
+    assert np.array_equal(pos, pos64) and np.array_equal(col, col64)
+    strided = np.asfortranarray(t)  # not C-contiguous: read through the float64 conversion
+    pos_s, _ = rotkit.tangent_frame_lines(pts, strided, signs, normals, size=0.25, transform=M)
+    assert np.array_equal(pos_s, pos64)
+    bad = normals.copy()
+    bad[7, 2] = np.nan
+    with pytest.raises(ValueError, match=r"'normals' contains NaN at index \(7, 2\)"):
+        rotkit.tangent_frame_lines(pts, t, signs, bad)
+    bad_s = signs.copy()
+    bad_s[3] = np.inf
+    with pytest.raises(ValueError, match=r"'bitangent_signs' contains inf at index \(3,\)"):
+        rotkit.tangent_frame_lines(pts, t, bad_s, normals)

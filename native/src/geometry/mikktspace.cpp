@@ -144,14 +144,7 @@ std::size_t table_size(std::size_t n) {
   return s;
 }
 
-// One corner's tangent space while it is built.
-struct TSpace {
-  F3 os{1.0f, 0.0f, 0.0f};
-  int counter = 0;
-  bool orient = false;  // a corner nothing reaches: sign -1, as Blender gives it
-};
-
-// Triangles (or groups) from which the per-triangle loops take a second thread.
+// Triangles from which the per-triangle and per-vertex loops take a second thread.
 constexpr std::size_t kParallelTriangles = 1 << 13;
 
 // The buffers of one call, kept per calling thread between calls: a mesh's arrays are several MB
@@ -160,13 +153,13 @@ constexpr std::size_t kParallelTriangles = 1 << 13;
 // them. Kept only up to kKeepCorners corners (about 30 MB): a larger mesh's are freed after the call.
 constexpr std::size_t kKeepCorners = std::size_t(1) << 18;
 struct Workspace {
-  std::vector<std::int32_t> weld, vrep, table, start, by_vertex, fill, tc, tv, tface, first, good, neighbor, edge,
-      end, group, g_vert, g_start, g_faces, stack, first_good;
+  std::vector<std::int32_t> wid, vrep, table, head, wcorner, wnext, start, fill, tc, tv, tface, first, neighbor,
+      right, edge, end, group, g_start, g_faces, stack;
+  std::vector<unsigned char> hits, mark;
   std::vector<unsigned> flag;
   std::vector<unsigned char> g_orient;
-  std::vector<F3> os, corner_os, tri_os;
+  std::vector<F3> os, corner_os;
   std::vector<float> uv_area, corner_angle;
-  std::vector<TSpace> ts;
 };
 
 Workspace& workspace() {
@@ -213,9 +206,10 @@ struct Mesh {
 Status mikktspace_tangents(const float* positions, std::size_t nv, const std::int32_t* corner_verts,
                            std::size_t corners, const std::int32_t* face_sizes, std::size_t faces,
                            const float* normals, const float* uvs, float* tangents, float* signs) {
-  // --- Checks, and the triangle count.
-  std::size_t sum = 0, tris = 0;
+  // --- Checks of the faces, and the triangle count (the corners are checked while welded).
+  std::size_t sum = 0, tris = 0, half_corners = 0, half_tris = 0;  // (before face faces / 2)
   for (std::size_t f = 0; f < faces; ++f) {
+    if (f == faces / 2) half_corners = sum, half_tris = tris;
     const std::int32_t n = face_sizes[f];
     if (n < 3 || n > 4)
       return Status(Code::bad_topology, "face " + std::to_string(f) + " has " + std::to_string(n) +
@@ -228,24 +222,15 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
                                               std::to_string(corners));
   if (corners > static_cast<std::size_t>(INT32_MAX) / 2)
     return Status(Code::invalid_argument, "too many corners (" + std::to_string(corners) + ")");
-  for (std::size_t c = 0; c < corners; ++c) {
-    const std::int32_t v = corner_verts[c];
-    if (v < 0 || static_cast<std::size_t>(v) >= nv)
-      return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
-                                            " (the mesh has " + std::to_string(nv) + ")");
-    const float* p = positions + 3 * static_cast<std::size_t>(v);
-    const float* n = normals + 3 * c;
-    const float* t = uvs + 2 * c;
-    if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
-      return Status(Code::non_finite, "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
-  }
   const Mesh m{positions, corner_verts, normals, uvs};
-
-  // --- Weld: each corner's representative, the first corner with its position, normal and UV.
-  // Vertices first (a hash of the positions: vertices at one position are one), then the corners
-  // of each such vertex (a counting sort) compared with each other.
   Workspace& w = workspace();
-  auto& weld = sized(w.weld, corners);
+
+  // --- Weld: each corner's welded vertex wid (0 .. W-1, numbered in the order of their first
+  // corners), one per distinct position + normal + UV. Vertices first (a hash of the positions:
+  // Blender vertices at one position are one), then each corner against the welded vertices
+  // already at its vertex (a chain per vertex: a few, each a normal and a UV compared).
+  auto& wid = sized(w.wid, corners);
+  std::size_t n_welded = 0;
   {
     auto& vrep = sized(w.vrep, nv);
     {
@@ -269,116 +254,77 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
         }
       }
     }
-    auto& start = filled(w.start, nv + 1, 0);
-    auto& by_vertex = sized(w.by_vertex, corners);
-    for (std::size_t c = 0; c < corners; ++c) ++start[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])]) + 1];
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    {
-      auto& fill = w.fill;
-      fill.assign(start.begin(), start.end() - 1);
-      for (std::size_t c = 0; c < corners; ++c)
-        by_vertex[static_cast<std::size_t>(fill[static_cast<std::size_t>(vrep[static_cast<std::size_t>(corner_verts[c])])]++)] =
-            static_cast<std::int32_t>(c);
-    }
-    for (std::size_t v = 0; v < nv; ++v) {
-      const std::size_t lo = static_cast<std::size_t>(start[v]), hi = static_cast<std::size_t>(start[v + 1]);
-      for (std::size_t k = lo; k < hi; ++k) {  // corners in order: the first of equals is the representative
-        const std::int32_t c = by_vertex[k];
-        const float* n = normals + 3 * static_cast<std::size_t>(c);
-        const float* t = uvs + 2 * static_cast<std::size_t>(c);
-        std::int32_t rep = c;
-        for (std::size_t j = lo; j < k; ++j) {
-          const std::int32_t o = by_vertex[j];
-          if (weld[static_cast<std::size_t>(o)] != o) continue;
-          const float* n2 = normals + 3 * static_cast<std::size_t>(o);
-          const float* t2 = uvs + 2 * static_cast<std::size_t>(o);
-          if (n[0] == n2[0] && n[1] == n2[1] && n[2] == n2[2] && t[0] == t2[0] && t[1] == t2[1]) {
-            rep = o;
-            break;
-          }
-        }
-        weld[static_cast<std::size_t>(c)] = rep;
+    auto& head = filled(w.head, nv, -1);
+    auto& wcorner = sized(w.wcorner, corners);
+    auto& wnext = sized(w.wnext, corners);
+    for (std::size_t c = 0; c < corners; ++c) {
+      const std::int32_t v = corner_verts[c];
+      if (v < 0 || static_cast<std::size_t>(v) >= nv)
+        return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
+                                              " (the mesh has " + std::to_string(nv) + ")");
+      const float* p = positions + 3 * static_cast<std::size_t>(v);
+      const float* n = normals + 3 * c;
+      const float* t = uvs + 2 * c;
+      if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
+        return Status(Code::non_finite,
+                      "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
+      std::int32_t& h = head[static_cast<std::size_t>(vrep[static_cast<std::size_t>(v)])];
+      std::int32_t k = h;
+      for (; k >= 0; k = wnext[static_cast<std::size_t>(k)]) {
+        const std::size_t o = static_cast<std::size_t>(wcorner[static_cast<std::size_t>(k)]);
+        const float* n2 = normals + 3 * o;
+        const float* t2 = uvs + 2 * o;
+        if (n[0] == n2[0] && n[1] == n2[1] && n[2] == n2[2] && t[0] == t2[0] && t[1] == t2[1]) break;
       }
+      if (k < 0) {
+        k = static_cast<std::int32_t>(n_welded++);
+        wcorner[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(c);
+        wnext[static_cast<std::size_t>(k)] = h;
+        h = k;
+      }
+      wid[c] = k;
     }
   }
+  const std::size_t W = n_welded;
 
-  // --- Triangles: corners (tc), welded corners (tv), face, flags.
+  // --- Triangles, face by face: corners (tc), welded vertices (tw), face, flags (degenerate: two
+  // corners at one position; a quad's triangle whose partner is degenerate), and for the proper
+  // ones the first-order tangent space: the direction vOs only (the bitangent vOt and the
+  // magnitudes decide nothing in the tangents and signs but whether a triangle has a UV
+  // direction, so they are not kept), and per corner that direction in the plane of the corner's
+  // normal with the corner's angle there (the terms of the group sums below). The two proper
+  // triangles of a quad get one orientation.
   auto& tc = sized(w.tc, 3 * tris);
-  auto& tv = sized(w.tv, 3 * tris);
+  auto& tw = sized(w.tv, 3 * tris);
   auto& tface = sized(w.tface, tris);
   auto& first = sized(w.first, faces);
-  auto& flag = filled(w.flag, tris, 0u);
-  {
-    std::size_t t = 0, c0 = 0;
-    auto add = [&](std::size_t f, std::size_t a, std::size_t b, std::size_t c) {
+  auto& flag = sized(w.flag, tris);
+  auto& os = sized(w.os, tris);
+  auto& uv_area = sized(w.uv_area, tris);
+  auto& corner_os = sized(w.corner_os, 3 * tris);
+  auto& corner_angle = sized(w.corner_angle, 3 * tris);
+  std::size_t n_good = 0;
+  bool any_without_direction = false;
+  // Faces [f_lo, f_hi), from triangle t and corner c0; their proper triangles counted into
+  // *n_proper, *any set where one has no UV direction.
+  auto triangles = [&](std::size_t f_lo, std::size_t f_hi, std::size_t t, std::size_t c0, std::size_t* n_proper,
+                       bool* any) {
+    // Triangle t's corners, face, and whether it is degenerate; its first-order terms if not.
+    auto add = [&](std::size_t t, std::size_t f, std::size_t a, std::size_t b, std::size_t c) {
       tc[3 * t] = static_cast<std::int32_t>(a);
       tc[3 * t + 1] = static_cast<std::int32_t>(b);
       tc[3 * t + 2] = static_cast<std::int32_t>(c);
+      tw[3 * t] = wid[a];
+      tw[3 * t + 1] = wid[b];
+      tw[3 * t + 2] = wid[c];
       tface[t] = static_cast<std::int32_t>(f);
-      ++t;
+      const F3 p0 = m.position(static_cast<std::int32_t>(a)), p1 = m.position(static_cast<std::int32_t>(b)),
+               p2 = m.position(static_cast<std::int32_t>(c));
+      flag[t] = (same(p0, p1) || same(p0, p2) || same(p1, p2)) ? kDegenerate : 0u;
+      uv_area[t] = 0.0f;
     };
-    for (std::size_t f = 0; f < faces; ++f) {
-      first[f] = static_cast<std::int32_t>(c0);
-      if (face_sizes[f] == 3) {
-        add(f, c0, c0 + 1, c0 + 2);
-      } else {
-        const auto i0 = static_cast<std::int32_t>(c0), i1 = i0 + 1, i2 = i0 + 2, i3 = i0 + 3;
-        const float du02 = m.u(i2) - m.u(i0), dv02 = m.v(i2) - m.v(i0);
-        const float du13 = m.u(i3) - m.u(i1), dv13 = m.v(i3) - m.v(i1);
-        const float uv02 = du02 * du02 + dv02 * dv02, uv13 = du13 * du13 + dv13 * dv13;
-        bool diag02;
-        if (uv02 < uv13) {
-          diag02 = true;
-        } else if (uv13 < uv02) {
-          diag02 = false;
-        } else {
-          const F3 d02 = m.position(i2) - m.position(i0), d13 = m.position(i3) - m.position(i1);
-          diag02 = !(dot(d13, d13) < dot(d02, d02));
-        }
-        if (diag02) {
-          add(f, c0, c0 + 1, c0 + 2);
-          add(f, c0, c0 + 2, c0 + 3);
-        } else {
-          add(f, c0, c0 + 1, c0 + 3);
-          add(f, c0 + 1, c0 + 2, c0 + 3);
-        }
-      }
-      c0 += static_cast<std::size_t>(face_sizes[f]);
-    }
-    for (std::size_t k = 0; k < 3 * tris; ++k) tv[k] = weld[static_cast<std::size_t>(tc[k])];
-  }
-
-  // --- Degenerate triangles; quads with one degenerate triangle; the proper triangles in order.
-  auto& good = w.good;
-  good.clear();
-  good.reserve(tris);
-  for (std::size_t t = 0; t < tris; ++t) {
-    const F3 p0 = m.position(tv[3 * t]), p1 = m.position(tv[3 * t + 1]), p2 = m.position(tv[3 * t + 2]);
-    if (same(p0, p1) || same(p0, p2) || same(p1, p2))
-      flag[t] |= kDegenerate;
-    else
-      good.push_back(static_cast<std::int32_t>(t));
-  }
-  for (std::size_t t = 0; t + 1 < tris; ++t) {
-    if (tface[t] != tface[t + 1]) continue;
-    if (((flag[t] ^ flag[t + 1]) & kDegenerate) != 0) {
-      flag[t] |= kQuadOneDegenerate;
-      flag[t + 1] |= kQuadOneDegenerate;
-    }
-    ++t;
-  }
-
-  // --- First-order tangent space of each proper triangle: the direction vOs only (the bitangent
-  // vOt and the magnitudes decide nothing in the tangents and signs but whether a triangle has a
-  // UV direction, so they are not kept).
-  auto& os = sized(w.os, tris);
-  auto& corner_os = sized(w.corner_os, 3 * tris);
-  auto& uv_area = filled(w.uv_area, tris, 0.0f);
-  auto& corner_angle = filled(w.corner_angle, 3 * tris, 0.0f);
-  split_in_two(good.size(), kParallelTriangles, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t k = lo; k < hi; ++k) {
-      const std::size_t t = static_cast<std::size_t>(good[k]);
-      const std::int32_t a = tv[3 * t], b = tv[3 * t + 1], c = tv[3 * t + 2];
+    auto first_order = [&](std::size_t t) {
+      const std::int32_t a = tc[3 * t], b = tc[3 * t + 1], c = tc[3 * t + 2];
       const F3 v1 = m.position(a), v2 = m.position(b), v3 = m.position(c);
       const float t21x = m.u(b) - m.u(a), t21y = m.v(b) - m.v(a);
       const float t31x = m.u(c) - m.u(a), t31y = m.v(c) - m.v(a);
@@ -396,258 +342,348 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
         if (not_zero(len_s)) vos = (s / len_s) * vos;
         if (not_zero(len_s / abs_area) && not_zero(len_t / abs_area)) fl &= ~kGroupWithAny;
       }
+      if ((fl & kGroupWithAny) != 0) *any = true;
       os[t] = vos;
       flag[t] = fl;
-      // Per corner: the tangent in the plane of the corner's normal, and the corner's angle
-      // there (the weights of the group sums below).
       const F3 p[3] = {v1, v2, v3};
       const F3 n[3] = {m.normal(a), m.normal(b), m.normal(c)};
       corner_terms(p, n, vos, &corner_os[3 * t], &corner_angle[3 * t]);
-    }
-  });
-  // The two proper triangles of a quad get one orientation.
-  for (std::size_t k = 0; k + 1 < good.size(); ++k) {
-    const std::int32_t ta = good[k], tb = good[k + 1];
-    if (tface[static_cast<std::size_t>(ta)] != tface[static_cast<std::size_t>(tb)]) continue;
-    const unsigned fa = flag[static_cast<std::size_t>(ta)], fb = flag[static_cast<std::size_t>(tb)];
-    if ((fa & kOrientPreserving) != (fb & kOrientPreserving)) {
-      const bool first_wins =
-          (fb & kGroupWithAny) != 0 || uv_area[static_cast<std::size_t>(ta)] >= uv_area[static_cast<std::size_t>(tb)];
-      const std::int32_t win = first_wins ? ta : tb, lose = first_wins ? tb : ta;
-      unsigned& fl = flag[static_cast<std::size_t>(lose)];
-      fl = (fl & ~kOrientPreserving) | (flag[static_cast<std::size_t>(win)] & kOrientPreserving);
-    }
-    ++k;
-  }
-
-  // --- Neighbours across edges: edge i of triangle t runs from corner i to corner i + 1 (welded);
-  // it pairs with the first unpaired edge running the other way, in triangle order. The edges are
-  // listed per starting (welded) corner, in triangle order: a counting sort, no hashing.
-  auto& neighbor = filled(w.neighbor, 3 * tris, -1);
-  {
-    auto& start = filled(w.start, corners + 1, 0);
-    for (const std::int32_t t : good)
-      for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tv[3 * static_cast<std::size_t>(t) + i]) + 1];
-    for (std::size_t c = 0; c < corners; ++c) start[c + 1] += start[c];
-    auto& fill = w.fill;
-    fill.assign(start.begin(), start.end() - 1);
-    auto& edge = sized(w.edge, 3 * good.size());
-    auto& end = sized(w.end, 3 * good.size());
-    for (const std::int32_t t : good)
-      for (int i = 0; i < 3; ++i) {
-        const std::size_t b = 3 * static_cast<std::size_t>(t);
-        const std::size_t s = static_cast<std::size_t>(fill[static_cast<std::size_t>(tv[b + i])]++);
-        edge[s] = 3 * t + i;
-        end[s] = tv[b + (i + 1) % 3];
-      }
-    for (const std::int32_t t : good)
-      for (int i = 0; i < 3; ++i) {
-        const std::size_t b = 3 * static_cast<std::size_t>(t), e = b + static_cast<std::size_t>(i);
-        if (neighbor[e] >= 0) continue;
-        const std::int32_t from = tv[e], to = tv[b + (i + 1) % 3];
-        const std::size_t s1 = static_cast<std::size_t>(start[static_cast<std::size_t>(to) + 1]);
-        for (std::size_t s = static_cast<std::size_t>(start[static_cast<std::size_t>(to)]); s < s1; ++s) {
-          const std::size_t o = static_cast<std::size_t>(edge[s]);
-          if (end[s] == from && neighbor[o] < 0) {
-            neighbor[e] = static_cast<std::int32_t>(o / 3);
-            neighbor[o] = t;
-            break;
+      ++*n_proper;
+    };
+    for (std::size_t f = f_lo; f < f_hi; ++f) {
+      first[f] = static_cast<std::int32_t>(c0);
+      if (face_sizes[f] == 3) {
+        add(t, f, c0, c0 + 1, c0 + 2);
+        if ((flag[t] & kDegenerate) == 0) first_order(t);
+        ++t;
+      } else {
+        const auto i0 = static_cast<std::int32_t>(c0), i1 = i0 + 1, i2 = i0 + 2, i3 = i0 + 3;
+        const float du02 = m.u(i2) - m.u(i0), dv02 = m.v(i2) - m.v(i0);
+        const float du13 = m.u(i3) - m.u(i1), dv13 = m.v(i3) - m.v(i1);
+        const float uv02 = du02 * du02 + dv02 * dv02, uv13 = du13 * du13 + dv13 * dv13;
+        bool diag02;
+        if (uv02 < uv13) {
+          diag02 = true;
+        } else if (uv13 < uv02) {
+          diag02 = false;
+        } else {
+          const F3 d02 = m.position(i2) - m.position(i0), d13 = m.position(i3) - m.position(i1);
+          diag02 = !(dot(d13, d13) < dot(d02, d02));
+        }
+        if (diag02) {
+          add(t, f, c0, c0 + 1, c0 + 2);
+          add(t + 1, f, c0, c0 + 2, c0 + 3);
+        } else {
+          add(t, f, c0, c0 + 1, c0 + 3);
+          add(t + 1, f, c0 + 1, c0 + 2, c0 + 3);
+        }
+        if (((flag[t] ^ flag[t + 1]) & kDegenerate) != 0) {
+          flag[t] |= kQuadOneDegenerate;
+          flag[t + 1] |= kQuadOneDegenerate;
+        }
+        const bool g0 = (flag[t] & kDegenerate) == 0, g1 = (flag[t + 1] & kDegenerate) == 0;
+        if (g0) first_order(t);
+        if (g1) first_order(t + 1);
+        if (g0 && g1) {
+          const unsigned fa = flag[t], fb = flag[t + 1];
+          if ((fa & kOrientPreserving) != (fb & kOrientPreserving)) {
+            const bool first_wins = (fb & kGroupWithAny) != 0 || uv_area[t] >= uv_area[t + 1];
+            const std::size_t win = first_wins ? t : t + 1, lose = first_wins ? t + 1 : t;
+            flag[lose] = (flag[lose] & ~kOrientPreserving) | (flag[win] & kOrientPreserving);
           }
         }
+        t += 2;
       }
-  }
-
-  // --- Groups: triangles around a vertex joined across shared edges, of one orientation.
-  auto& group = filled(w.group, 3 * tris, -1);
-  auto& g_vert = w.g_vert;
-  auto& g_start = w.g_start;
-  auto& g_faces = w.g_faces;
-  auto& g_orient = w.g_orient;
-  g_vert.clear();
-  g_start.clear();
-  g_faces.clear();
-  g_orient.clear();
-  g_faces.reserve(3 * good.size());
+      c0 += static_cast<std::size_t>(face_sizes[f]);
+    }
+  };
   {
-    auto& stack = w.stack;
-    auto corner_of = [&](std::int32_t t, std::int32_t vert) {
-      const std::size_t b = 3 * static_cast<std::size_t>(t);
-      return tv[b] == vert ? 0 : (tv[b + 1] == vert ? 1 : 2);
-    };
-    for (const std::int32_t t : good)
+    std::size_t count[2] = {0, 0};
+    bool any[2] = {false, false};
+    const bool two = tris >= kParallelTriangles;
+    run_two(two, [&](int part) {
+      if (part)
+        triangles(faces / 2, faces, half_tris, half_corners, &count[1], &any[1]);
+      else
+        triangles(0, two ? faces / 2 : faces, 0, 0, &count[0], &any[0]);
+    });
+    n_good = count[0] + count[1];
+    any_without_direction = any[0] || any[1];
+  }
+  auto proper = [&](std::size_t t) { return (flag[t] & kDegenerate) == 0; };
+
+  // --- The proper triangles' corners (slots 3 t + i) listed per welded vertex, in triangle
+  // order (a counting sort), with the welded vertex each slot's edge (corner i to i + 1) runs to;
+  // and the neighbours across edges: an edge pairs with the first unpaired edge running the other
+  // way, in triangle order.
+  auto& start = filled(w.start, W + 1, 0);
+  auto& slots = sized(w.edge, 3 * n_good);
+  auto& end = sized(w.end, 3 * n_good);
+  // Across each slot's edges: left[s] the slot at the same welded vertex across the edge from s to
+  // the next corner, right[s] across the edge from the previous corner to s (-1: none).
+  auto& left = filled(w.neighbor, 3 * tris, -1);
+  auto& right = filled(w.right, 3 * tris, -1);
+  {
+    for (std::size_t t = 0; t < tris; ++t) {
+      if (!proper(t)) continue;
+      const std::size_t b = 3 * t;
+      for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tw[b + i]) + 1];
+    }
+    for (std::size_t v = 0; v < W; ++v) start[v + 1] += start[v];
+    auto& fill = w.fill;
+    fill.assign(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < tris; ++t) {
+      if (!proper(t)) continue;
+      const std::size_t b = 3 * t;
       for (int i = 0; i < 3; ++i) {
-        const std::size_t ci = 3 * static_cast<std::size_t>(t) + static_cast<std::size_t>(i);
-        if ((flag[static_cast<std::size_t>(t)] & kGroupWithAny) != 0 || group[ci] >= 0) continue;
-        const auto g = static_cast<std::int32_t>(g_vert.size());
-        const std::int32_t vert = tv[ci];
-        const bool orient = (flag[static_cast<std::size_t>(t)] & kOrientPreserving) != 0;
-        g_vert.push_back(vert);
-        g_orient.push_back(orient);
-        g_start.push_back(static_cast<std::int32_t>(g_faces.size()));
-        group[ci] = g;
-        g_faces.push_back(t);
-        stack.clear();
-        const std::int32_t left = neighbor[ci], right = neighbor[3 * static_cast<std::size_t>(t) + (i > 0 ? i - 1 : 2)];
-        if (right >= 0) stack.push_back(right);
-        if (left >= 0) stack.push_back(left);
-        while (!stack.empty()) {
-          const std::int32_t u = stack.back();
-          stack.pop_back();
-          const int j = corner_of(u, vert);
-          const std::size_t cj = 3 * static_cast<std::size_t>(u) + static_cast<std::size_t>(j);
-          if (group[cj] >= 0) continue;  // in this group already, or in another
-          unsigned& fu = flag[static_cast<std::size_t>(u)];
-          const std::size_t bu = 3 * static_cast<std::size_t>(u);
-          if ((fu & kGroupWithAny) != 0 && group[bu] < 0 && group[bu + 1] < 0 && group[bu + 2] < 0)
-            fu = (fu & ~kOrientPreserving) | (orient ? kOrientPreserving : 0u);
-          if (((fu & kOrientPreserving) != 0) != orient) continue;
-          group[cj] = g;
-          g_faces.push_back(u);
-          const std::int32_t l2 = neighbor[cj], r2 = neighbor[bu + static_cast<std::size_t>(j > 0 ? j - 1 : 2)];
-          if (r2 >= 0) stack.push_back(r2);
-          if (l2 >= 0) stack.push_back(l2);
+        const std::size_t s = static_cast<std::size_t>(fill[static_cast<std::size_t>(tw[b + i])]++);
+        slots[s] = static_cast<std::int32_t>(b) + i;
+        end[s] = tw[b + (i + 1) % 3];
+      }
+    }
+    auto next = [](std::size_t s) { return s % 3 == 2 ? s - 2 : s + 1; };
+    for (std::size_t e = 0; e < 3 * tris; ++e) {
+      if (left[e] >= 0 || !proper(e / 3)) continue;
+      const std::size_t e_next = next(e);
+      const std::int32_t from = tw[e], to = tw[e_next];
+      const std::size_t s1 = static_cast<std::size_t>(start[static_cast<std::size_t>(to) + 1]);
+      for (std::size_t s = static_cast<std::size_t>(start[static_cast<std::size_t>(to)]); s < s1; ++s) {
+        const std::size_t o = static_cast<std::size_t>(slots[s]);
+        if (end[s] == from && left[o] < 0) {  // edge o runs from `to` to `from`
+          const std::size_t o_next = next(o);
+          left[e] = static_cast<std::int32_t>(o_next);
+          right[e_next] = static_cast<std::int32_t>(o);
+          left[o] = static_cast<std::int32_t>(e_next);
+          right[o_next] = static_cast<std::int32_t>(e);
+          break;
         }
       }
-    g_start.push_back(static_cast<std::int32_t>(g_faces.size()));
+    }
   }
 
-  // --- Tangent spaces per group (and per subgroup where directions are exactly opposite), into
-  // tri_os per triangle corner (the groups on two threads), then per face corner in group order.
-  auto& tri_os = sized(w.tri_os, 3 * tris);
-  const std::size_t n_groups = g_vert.size();
+  // Corner tangents are written straight to the outputs; hits counts each corner's slots so far.
+  auto& hits = filled(w.hits, corners, static_cast<unsigned char>(0));
+  // Slot `slot` of a group of orientation `orient` gets tangent `value`: a quad's corner on both
+  // of its triangles averages their two.
+  auto put_corner = [&](std::size_t slot, F3 value, bool orient) {
+    const std::size_t c = static_cast<std::size_t>(tc[slot]);
+    float* out = tangents + 3 * c;
+    if (hits[c] == 1) {
+      const F3 old{out[0], out[1], out[2]};
+      if (!same(old, value)) {
+        const F3 s = old + value;
+        value = not_zero(s) ? normalized(s) : s;
+      }
+      hits[c] = 2;
+    } else {
+      hits[c] = 1;
+    }
+    out[0] = value.x;
+    out[1] = value.y;
+    out[2] = value.z;
+    signs[c] = orient ? 1.0f : -1.0f;
+  };
+
+  // Tangent spaces of one group: its slots g_s (in triangle order, all at one welded vertex), each
+  // one's value into value[k] -- one angle-weighted sum over the group, or where directions are
+  // exactly opposite (threshold 180 degrees) one per subgroup.
+  struct GroupScratch {
+    std::vector<F3> g_os, sub_os, value;
+    std::vector<std::int32_t> g_s, members, sub_members, sub_start, stack;
+  };
   const float thres_cos = -1.0f;  // cos(180 degrees)
-  split_in_two(n_groups, kParallelTriangles / 2, [&](std::size_t g_lo, std::size_t g_hi) {
-    std::vector<F3> g_os;
-    std::vector<std::int32_t> g_t, order, members, sub_members, sub_start;
-    std::vector<F3> sub_os;
-    // The angle-weighted tangent of the group's faces idx[0..n) (indices into g_t) at vertex
-    // `vert`, over those with a UV direction.
-    auto eval = [&](const std::int32_t* idx, std::size_t n_idx, std::int32_t vert) {
+  auto group_tangents = [&](GroupScratch& z) {
+    const std::size_t count = z.g_s.size();
+    auto tri = [&](std::size_t k) { return static_cast<std::size_t>(z.g_s[k]) / 3; };
+    z.g_os.resize(count);
+    z.value.resize(count);
+    for (std::size_t k = 0; k < count; ++k) z.g_os[k] = corner_os[static_cast<std::size_t>(z.g_s[k])];
+    // The angle-weighted tangent of the faces idx[0..n) (indices into g_s, in triangle order), over
+    // those with a UV direction.
+    auto eval = [&](const std::int32_t* idx, std::size_t n_idx) {
       F3 r{};
       for (std::size_t q = 0; q < n_idx; ++q) {
-        const std::size_t t = static_cast<std::size_t>(g_t[static_cast<std::size_t>(idx[q])]);
-        if ((flag[t] & kGroupWithAny) != 0) continue;
-        const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
-        r = r + corner_angle[3 * t + i] * corner_os[3 * t + i];
+        const std::size_t k = static_cast<std::size_t>(idx[q]);
+        if ((flag[tri(k)] & kGroupWithAny) != 0) continue;
+        const std::size_t s = static_cast<std::size_t>(z.g_s[k]);
+        r = r + corner_angle[s] * corner_os[s];
       }
       return not_zero(length(r)) ? normalized(r) : r;
     };
-    // Faces j and k of the group are in one subgroup (with the 180 degree threshold: unless
-    // their directions are exactly opposite).
+    // Faces j and k are in one subgroup unless their directions are exactly opposite.
     auto joined = [&](std::size_t k, std::size_t j) {
-      const std::size_t a = static_cast<std::size_t>(g_t[k]), b = static_cast<std::size_t>(g_t[j]);
-      return ((flag[a] | flag[b]) & kGroupWithAny) != 0 || tface[a] == tface[b] || dot(g_os[k], g_os[j]) > thres_cos;
+      const std::size_t a = tri(k), b = tri(j);
+      return ((flag[a] | flag[b]) & kGroupWithAny) != 0 || tface[a] == tface[b] ||
+             dot(z.g_os[k], z.g_os[j]) > thres_cos;
     };
-    // Indices into g_t sorted by triangle (an insertion sort: groups are small).
-    auto sort_by_triangle = [&](std::vector<std::int32_t>& idx) {
-      for (std::size_t a = 1; a < idx.size(); ++a) {
-        const std::int32_t x = idx[a];
-        std::size_t b = a;
-        for (; b > 0 && g_t[static_cast<std::size_t>(idx[b - 1])] > g_t[static_cast<std::size_t>(x)]; --b)
-          idx[b] = idx[b - 1];
-        idx[b] = x;
-      }
-    };
-    auto put = [&](std::size_t k, std::int32_t vert, F3 value) {
-      const std::size_t t = static_cast<std::size_t>(g_t[k]);
-      const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
-      tri_os[3 * t + i] = value;
-    };
-    for (std::size_t g = g_lo; g < g_hi; ++g) {
-      const std::int32_t vert = g_vert[g];
-      const std::size_t b = static_cast<std::size_t>(g_start[g]), e = static_cast<std::size_t>(g_start[g + 1]);
-      const std::size_t count = e - b;
-      g_t.assign(g_faces.begin() + static_cast<std::ptrdiff_t>(b), g_faces.begin() + static_cast<std::ptrdiff_t>(e));
-      g_os.resize(count);
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t t = static_cast<std::size_t>(g_t[k]);
-        g_os[k] = corner_os[3 * t + (tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2))];
-      }
-      bool all = true;
+    // All joined? Directions (of unit length or zero) all within 89.4 degrees of the first one's
+    // are: two exactly opposite ones would sum to (nearly) zero, yet project on it by more than
+    // 0.02 together. Else each pair is compared.
+    bool all = true;
+    {
+      const F3 f = z.g_os[0];
+      for (std::size_t k = 1; k < count && all; ++k)
+        if (!(dot(z.g_os[k], f) > 0.01f)) all = false;
+    }
+    if (!all) {
+      all = true;
       for (std::size_t k = 0; k < count && all; ++k)
         for (std::size_t j = k + 1; j < count; ++j)
           if (!joined(k, j)) {
             all = false;
             break;
           }
-      if (all) {  // one subgroup: every face's members are the whole group
-        order.resize(count);
-        for (std::size_t k = 0; k < count; ++k) order[k] = static_cast<std::int32_t>(k);
-        sort_by_triangle(order);
-        const F3 r = eval(order.data(), count, vert);
-        for (std::size_t k = 0; k < count; ++k) put(k, vert, r);
-        continue;
+    }
+    if (all) {
+      z.members.resize(count);
+      for (std::size_t k = 0; k < count; ++k) z.members[k] = static_cast<std::int32_t>(k);
+      const F3 r = eval(z.members.data(), count);
+      for (std::size_t k = 0; k < count; ++k) z.value[k] = r;
+      return;
+    }
+    z.sub_members.clear();
+    z.sub_start.assign(1, 0);
+    z.sub_os.clear();
+    for (std::size_t k = 0; k < count; ++k) {
+      z.members.clear();
+      for (std::size_t j = 0; j < count; ++j)
+        if (j == k || joined(k, j)) z.members.push_back(static_cast<std::int32_t>(j));
+      std::size_t found = z.sub_os.size();
+      for (std::size_t s = 0; s < z.sub_os.size(); ++s) {
+        const std::size_t sb = static_cast<std::size_t>(z.sub_start[s]), se = static_cast<std::size_t>(z.sub_start[s + 1]);
+        if (se - sb == z.members.size() &&
+            std::equal(z.members.begin(), z.members.end(), z.sub_members.begin() + static_cast<std::ptrdiff_t>(sb))) {
+          found = s;
+          break;
+        }
       }
-      sub_members.clear();
-      sub_start.assign(1, 0);
-      sub_os.clear();
-      for (std::size_t k = 0; k < count; ++k) {
-        members.clear();
-        for (std::size_t j = 0; j < count; ++j)
-          if (j == k || joined(k, j)) members.push_back(static_cast<std::int32_t>(j));
-        sort_by_triangle(members);
-        std::size_t found = sub_os.size();
-        for (std::size_t s = 0; s < sub_os.size(); ++s) {
-          const std::size_t sb = static_cast<std::size_t>(sub_start[s]), se = static_cast<std::size_t>(sub_start[s + 1]);
-          if (se - sb == members.size() &&
-              std::equal(members.begin(), members.end(), sub_members.begin() + static_cast<std::ptrdiff_t>(sb))) {
-            found = s;
-            break;
-          }
+      if (found == z.sub_os.size()) {
+        z.sub_os.push_back(eval(z.members.data(), z.members.size()));
+        z.sub_members.insert(z.sub_members.end(), z.members.begin(), z.members.end());
+        z.sub_start.push_back(static_cast<std::int32_t>(z.sub_members.size()));
+      }
+      z.value[k] = z.sub_os[found];
+    }
+  };
+  // Slots in slot order, which is triangle order (an insertion sort: groups are small).
+  auto sort_slots = [](std::vector<std::int32_t>& v) {
+    for (std::size_t a = 1; a < v.size(); ++a) {
+      const std::int32_t x = v[a];
+      std::size_t b = a;
+      for (; b > 0 && v[b - 1] > x; --b) v[b] = v[b - 1];
+      v[b] = x;
+    }
+  };
+
+  // --- Groups: triangles around a vertex joined across shared edges, of one orientation, each
+  // found by a depth-first search from its first corner in triangle order.
+  if (!any_without_direction) {
+    // Every proper triangle has its orientation: the groups of a welded vertex are found among
+    // its own slots (in triangle order), vertex by vertex, in the order the search over all
+    // triangles would find them. The vertices in two halves on two threads (each writes only
+    // its own slots' marks and corners).
+    auto& mark = filled(w.mark, 3 * tris, static_cast<unsigned char>(0));
+    split_in_two(W, kParallelTriangles / 2, [&](std::size_t v_lo, std::size_t v_hi) {
+      GroupScratch z;
+      auto& stack = z.stack;
+      for (std::size_t k0 = static_cast<std::size_t>(start[v_lo]); k0 < static_cast<std::size_t>(start[v_hi]); ++k0) {
+        const std::size_t s0 = static_cast<std::size_t>(slots[k0]);
+        if (mark[s0] != 0) continue;
+        const bool orient = (flag[s0 / 3] & kOrientPreserving) != 0;
+        mark[s0] = 1;
+        z.g_s.assign(1, static_cast<std::int32_t>(s0));
+        stack.clear();
+        if (right[s0] >= 0) stack.push_back(right[s0]);
+        if (left[s0] >= 0) stack.push_back(left[s0]);
+        while (!stack.empty()) {
+          const auto s = static_cast<std::size_t>(stack.back());
+          stack.pop_back();
+          if (mark[s] != 0) continue;
+          if (((flag[s / 3] & kOrientPreserving) != 0) != orient) continue;
+          mark[s] = 1;
+          z.g_s.push_back(static_cast<std::int32_t>(s));
+          if (right[s] >= 0) stack.push_back(right[s]);
+          if (left[s] >= 0) stack.push_back(left[s]);
         }
-        if (found == sub_os.size()) {
-          sub_os.push_back(eval(members.data(), members.size(), vert));
-          sub_members.insert(sub_members.end(), members.begin(), members.end());
-          sub_start.push_back(static_cast<std::int32_t>(sub_members.size()));
-        }
-        put(k, vert, sub_os[found]);
+        sort_slots(z.g_s);
+        group_tangents(z);
+        for (std::size_t k = 0; k < z.g_s.size(); ++k) put_corner(static_cast<std::size_t>(z.g_s[k]), z.value[k], orient);
+      }
+    });
+  } else {
+    // Triangles without a UV direction take the orientation of the first group that reaches them
+    // (their corners in no group yet): the groups are found in one search over all triangles.
+    auto& group = filled(w.group, 3 * tris, -1);
+    auto& g_start = w.g_start;
+    auto& g_slots = w.g_faces;
+    auto& g_orient = w.g_orient;
+    g_start.clear();
+    g_slots.clear();
+    g_orient.clear();
+    auto& stack = w.stack;
+    for (std::size_t ci = 0; ci < 3 * tris; ++ci) {
+      const std::size_t t = ci / 3;
+      if (!proper(t) || (flag[t] & kGroupWithAny) != 0 || group[ci] >= 0) continue;
+      const auto g = static_cast<std::int32_t>(g_orient.size());
+      const bool orient = (flag[t] & kOrientPreserving) != 0;
+      g_orient.push_back(orient);
+      g_start.push_back(static_cast<std::int32_t>(g_slots.size()));
+      group[ci] = g;
+      g_slots.push_back(static_cast<std::int32_t>(ci));
+      stack.clear();
+      if (right[ci] >= 0) stack.push_back(right[ci]);
+      if (left[ci] >= 0) stack.push_back(left[ci]);
+      while (!stack.empty()) {
+        const auto cj = static_cast<std::size_t>(stack.back());
+        stack.pop_back();
+        if (group[cj] >= 0) continue;  // in this group already, or in another
+        unsigned& fu = flag[cj / 3];
+        const std::size_t bu = cj - cj % 3;
+        if ((fu & kGroupWithAny) != 0 && group[bu] < 0 && group[bu + 1] < 0 && group[bu + 2] < 0)
+          fu = (fu & ~kOrientPreserving) | (orient ? kOrientPreserving : 0u);
+        if (((fu & kOrientPreserving) != 0) != orient) continue;
+        group[cj] = g;
+        g_slots.push_back(static_cast<std::int32_t>(cj));
+        if (right[cj] >= 0) stack.push_back(right[cj]);
+        if (left[cj] >= 0) stack.push_back(left[cj]);
       }
     }
-  });
-  // Per face corner: a quad's corner on both of its triangles averages their two tangents.
-  auto& ts = w.ts;
-  ts.assign(corners, TSpace{});
-  for (std::size_t g = 0; g < n_groups; ++g) {
-    const std::int32_t vert = g_vert[g];
-    for (std::int32_t k = g_start[g]; k < g_start[g + 1]; ++k) {
-      const std::size_t t = static_cast<std::size_t>(g_faces[static_cast<std::size_t>(k)]);
-      const std::size_t i = tv[3 * t] == vert ? 0 : (tv[3 * t + 1] == vert ? 1 : 2);
-      TSpace& out = ts[static_cast<std::size_t>(tc[3 * t + i])];
-      const F3 value = tri_os[3 * t + i];
-      if (out.counter == 1) {
-        if (!same(out.os, value)) {
-          const F3 sum = out.os + value;
-          out.os = not_zero(sum) ? normalized(sum) : sum;
-        }
-        out.counter = 2;
-      } else {
-        out.os = value;
-        out.counter = 1;
-      }
-      out.orient = g_orient[g] != 0;
+    g_start.push_back(static_cast<std::int32_t>(g_slots.size()));
+    GroupScratch z;
+    for (std::size_t g = 0; g < g_orient.size(); ++g) {
+      z.g_s.assign(g_slots.begin() + g_start[g], g_slots.begin() + g_start[g + 1]);
+      sort_slots(z.g_s);
+      group_tangents(z);
+      for (std::size_t k = 0; k < z.g_s.size(); ++k) put_corner(static_cast<std::size_t>(z.g_s[k]), z.value[k], g_orient[g] != 0);
     }
   }
+  // A corner nothing reached: (1, 0, 0), sign -1.
+  for (std::size_t c = 0; c < corners; ++c)
+    if (hits[c] == 0) {
+      tangents[3 * c] = 1.0f;
+      tangents[3 * c + 1] = 0.0f;
+      tangents[3 * c + 2] = 0.0f;
+      signs[c] = -1.0f;
+    }
 
   // --- Degenerate triangles take the tangent space of their vertex's first proper corner.
-  {
-    auto& first_good = filled(w.first_good, corners, -1);
-    for (const std::int32_t t : good)
-      for (int i = 0; i < 3; ++i) {
-        const std::size_t k = 3 * static_cast<std::size_t>(t) + static_cast<std::size_t>(i);
-        std::int32_t& fg = first_good[static_cast<std::size_t>(tv[k])];
-        if (fg < 0) fg = tc[k];
-      }
+  auto copy_corner = [&](std::size_t dst, std::size_t src) {
+    std::memcpy(tangents + 3 * dst, tangents + 3 * src, 3 * sizeof(float));
+    signs[dst] = signs[src];
+  };
+  if (n_good < tris) {
     for (std::size_t t = 0; t < tris; ++t) {
       if ((flag[t] & kDegenerate) == 0 || (flag[t] & kQuadOneDegenerate) != 0) continue;
       for (int i = 0; i < 3; ++i) {
-        const std::int32_t src = first_good[static_cast<std::size_t>(tv[3 * t + static_cast<std::size_t>(i)])];
-        if (src >= 0) ts[static_cast<std::size_t>(tc[3 * t + static_cast<std::size_t>(i)])] = ts[static_cast<std::size_t>(src)];
+        const std::size_t v = static_cast<std::size_t>(tw[3 * t + static_cast<std::size_t>(i)]);
+        if (start[v] < start[v + 1])  // the vertex's first proper slot, in triangle order
+          copy_corner(static_cast<std::size_t>(tc[3 * t + static_cast<std::size_t>(i)]),
+                      static_cast<std::size_t>(tc[static_cast<std::size_t>(slots[static_cast<std::size_t>(start[v])])]));
       }
     }
     // The corner a quad's one proper triangle misses: that of its corner at the same position.
-    for (const std::int32_t ti : good) {
-      const std::size_t t = static_cast<std::size_t>(ti);
-      if ((flag[t] & kQuadOneDegenerate) == 0) continue;
+    for (std::size_t t = 0; t < tris; ++t) {
+      if (!proper(t) || (flag[t] & kQuadOneDegenerate) == 0) continue;
       const std::int32_t c0 = first[static_cast<std::size_t>(tface[t])];
       unsigned present = 0;
       for (int i = 0; i < 3; ++i) present |= 1u << (tc[3 * t + static_cast<std::size_t>(i)] - c0);
@@ -656,18 +692,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       for (int i = 0; i < 3; ++i) {
         const std::int32_t src = tc[3 * t + static_cast<std::size_t>(i)];
         if (same(m.position(src), dst)) {
-          ts[static_cast<std::size_t>(c0 + missing)] = ts[static_cast<std::size_t>(src)];
+          copy_corner(static_cast<std::size_t>(c0 + missing), static_cast<std::size_t>(src));
           break;
         }
       }
     }
-  }
-
-  for (std::size_t c = 0; c < corners; ++c) {
-    tangents[3 * c] = ts[c].os.x;
-    tangents[3 * c + 1] = ts[c].os.y;
-    tangents[3 * c + 2] = ts[c].os.z;
-    signs[c] = ts[c].orient ? 1.0f : -1.0f;
   }
   if (corners > kKeepCorners) w = Workspace{};
   return Status();

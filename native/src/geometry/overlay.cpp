@@ -90,10 +90,18 @@ Status triad_lines_from_quats(const double* origins, const double* quats, std::s
   return Status();
 }
 
-void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
-                         const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
-                         const AxisColors& left_colors, float* positions, float* out_colors,
-                         const double* transform) {
+namespace {
+
+template <class T>
+inline vec3 load3(const T* p) {
+  return vec3(static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2]));
+}
+
+// tangent_frame_lines on double or float frames (widened to double as they are read).
+template <class T>
+void frame_lines(const T* points, const T* tangents, const T* signs, const T* normals, std::size_t n,
+                 Strided sizes, const AxisColors& colors, const AxisColors& left_colors, float* positions,
+                 float* out_colors, const double* transform) {
   mat3 L(1.0), Ln(1.0);  // glm: column-major, L[c][r]
   vec3 shift(0.0);
   double flip = 1.0;
@@ -107,9 +115,9 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
     if (det < 0.0) flip = -1.0;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    vec3 p = vec3_from(points + 3 * i);
-    vec3 t = vec3_from(tangents + 3 * i);
-    vec3 nrm = vec3_from(normals + 3 * i);
+    vec3 p = load3(points + 3 * i);
+    vec3 t = load3(tangents + 3 * i);
+    vec3 nrm = load3(normals + 3 * i);
     if (transform) {
       p = L * p + shift;
       t = L * t;
@@ -117,7 +125,7 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
     }
     t = unit_or_zero(t);
     nrm = unit_or_zero(nrm);
-    const bool left = flip * signs[i] < 0.0;
+    const bool left = flip * static_cast<double>(signs[i]) < 0.0;
     const vec3 b = (left ? -1.0 : 1.0) * unit_or_zero(glm::cross(nrm, t));
     const AxisColors& c = left ? left_colors : colors;
     const double s = sizes[i];
@@ -126,6 +134,21 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
     segment(p, p + s * b, c.rgba[1], v + 2, positions, out_colors);
     segment(p, p + s * nrm, c.rgba[2], v + 4, positions, out_colors);
   }
+}
+
+}  // namespace
+
+void tangent_frame_lines(const double* points, const double* tangents, const double* signs,
+                         const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
+                         const AxisColors& left_colors, float* positions, float* out_colors,
+                         const double* transform) {
+  frame_lines(points, tangents, signs, normals, n, sizes, colors, left_colors, positions, out_colors, transform);
+}
+
+void tangent_frame_lines(const float* points, const float* tangents, const float* signs, const float* normals,
+                         std::size_t n, Strided sizes, const AxisColors& colors, const AxisColors& left_colors,
+                         float* positions, float* out_colors, const double* transform) {
+  frame_lines(points, tangents, signs, normals, n, sizes, colors, left_colors, positions, out_colors, transform);
 }
 
 Status box_lines(const double* centers, const double* quats, const double* sizes, std::size_t n,

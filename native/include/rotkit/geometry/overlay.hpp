@@ -70,6 +70,12 @@ void tangent_frame_lines(const double* points, const double* tangents, const dou
                          const double* normals, std::size_t n, Strided sizes, const AxisColors& colors,
                          const AxisColors& left_colors, float* positions, float* out_colors,
                          const double* transform = nullptr);
+// The same from float32 frames (MikkTSpace's own precision, as Blender and mikktspace_tangents
+// give them), read as they are: each value widened exactly, then the same double arithmetic, so
+// the lines equal those of the frames converted to float64 first.
+void tangent_frame_lines(const float* points, const float* tangents, const float* signs, const float* normals,
+                         std::size_t n, Strided sizes, const AxisColors& colors, const AxisColors& left_colors,
+                         float* positions, float* out_colors, const double* transform = nullptr);
 
 // Oriented boxes: the 12 edges of each box.
 // centers  #N by 3;  quats  #N by 4 [w, x, y, z];  sizes  #N by 3 full side
