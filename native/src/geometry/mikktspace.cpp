@@ -1,17 +1,25 @@
 // MikkTSpace tangents: see rotkit/geometry/mikktspace.hpp for the steps. Single precision
 // throughout (the algorithm's own arithmetic: which triangles are degenerate, which way a UV area
-// turns and which corners weld are decided on the float values), flat arrays, two hash tables
-// (corner welding, edge matching), no allocation per corner.
+// turns and which corners weld are decided on the float values), flat arrays, no allocation per
+// corner. The passes: weld (a position hash, then a chain of welded vertices per vertex), the
+// triangles with their first-order terms (faces in chunks on two threads), the proper triangles'
+// corners listed per welded vertex (a counting sort), the edge pairing and the groups per welded
+// vertex (in chunks on two threads), the outputs written directly.
 #include "rotkit/geometry/mikktspace.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <string>
+#include <system_error>
+#include <thread>
+#include <type_traits>
 #include <vector>
 
-#include "rotkit/parallel.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -147,18 +155,77 @@ std::size_t table_size(std::size_t n) {
 // Triangles from which the per-triangle and per-vertex loops take a second thread.
 constexpr std::size_t kParallelTriangles = 1 << 13;
 
+// The work [0, n) in kChunks chunks, taken by this thread and a helper thread as each gets to
+// them: where the helper is not scheduled soon (a busy machine), this thread does them all and
+// waits only for chunks the helper has begun (a helper that starts late finds none left and
+// ends: it never touches f then). f(lo, hi) must be safe to run at once on different chunks.
+constexpr std::size_t kChunks = 32;
+struct ChunkJob {
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> active{0};  // chunks the helper has claimed and not finished
+  std::atomic<bool> failed{false};
+  std::size_t n = 0, chunks = 0;
+  void* f = nullptr;  // read only by the holder of a claimed chunk
+  void (*call)(void*, std::size_t, std::size_t) = nullptr;
+  void run(std::size_t c) { call(f, c * n / chunks, (c + 1) * n / chunks); }
+};
+
+template <class F>
+void in_chunks(std::size_t n, std::size_t min_items, F&& f) {
+  if (n < min_items || n < kChunks) {
+    f(std::size_t(0), n);
+    return;
+  }
+  using Fn = std::remove_reference_t<F>;
+  auto job = std::make_shared<ChunkJob>();
+  job->n = n;
+  job->chunks = kChunks;
+  job->f = const_cast<void*>(static_cast<const void*>(&f));
+  job->call = [](void* p, std::size_t lo, std::size_t hi) { (*static_cast<Fn*>(p))(lo, hi); };
+  try {
+    std::thread([job] {
+      for (;;) {
+        job->active.fetch_add(1);
+        const std::size_t c = job->next.fetch_add(1);
+        if (c < job->chunks) {
+          try {
+            job->run(c);
+          } catch (...) {
+            job->failed = true;
+          }
+        }
+        job->active.fetch_sub(1);
+        if (c >= job->chunks) return;
+      }
+    }).detach();
+  } catch (const std::system_error&) {  // no thread: all chunks here
+  }
+  auto wait_for_helper = [&] {
+    while (job->active.load() != 0) std::this_thread::yield();
+  };
+  try {
+    for (std::size_t c; (c = job->next.fetch_add(1)) < job->chunks;) job->run(c);
+  } catch (...) {
+    job->next = job->chunks;
+    wait_for_helper();
+    throw;
+  }
+  wait_for_helper();
+  if (job->failed) throw std::bad_alloc();
+}
+
 // The buffers of one call, kept per calling thread between calls: a mesh's arrays are several MB
 // for 10^5 corners (about 120 bytes a corner), and memory fresh from the system costs a page fault
 // per 4 KiB (about as much as the tangents themselves); a repeated build on the same thread reuses
 // them. Kept only up to kKeepCorners corners (about 30 MB): a larger mesh's are freed after the call.
 constexpr std::size_t kKeepCorners = std::size_t(1) << 18;
 struct Workspace {
-  std::vector<std::int32_t> wid, vrep, table, head, wcorner, wnext, start, fill, tc, tv, tface, first, neighbor,
-      right, edge, end, group, g_start, g_faces, stack;
+  std::vector<std::int32_t> wid, vrep, table, head, wcorner, wnext, start, count0, tc, tv, tface, first,
+      neighbor, edge, end, group, g_start, g_faces, stack;
   std::vector<unsigned char> hits, mark;
   std::vector<unsigned> flag;
   std::vector<unsigned char> g_orient;
-  std::vector<F3> os, corner_os;
+  std::vector<F3> corner_os;
   std::vector<float> uv_area, corner_angle;
 };
 
@@ -207,9 +274,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
                            std::size_t corners, const std::int32_t* face_sizes, std::size_t faces,
                            const float* normals, const float* uvs, float* tangents, float* signs) {
   // --- Checks of the faces, and the triangle count (the corners are checked while welded).
-  std::size_t sum = 0, tris = 0, half_corners = 0, half_tris = 0;  // (before face faces / 2)
+  Workspace& w = workspace();
+  auto& first = sized(w.first, faces);  // each face's first corner
+  std::size_t sum = 0, tris = 0;
   for (std::size_t f = 0; f < faces; ++f) {
-    if (f == faces / 2) half_corners = sum, half_tris = tris;
+    first[f] = static_cast<std::int32_t>(sum);
     const std::int32_t n = face_sizes[f];
     if (n < 3 || n > 4)
       return Status(Code::bad_topology, "face " + std::to_string(f) + " has " + std::to_string(n) +
@@ -223,7 +292,6 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   if (corners > static_cast<std::size_t>(INT32_MAX) / 2)
     return Status(Code::invalid_argument, "too many corners (" + std::to_string(corners) + ")");
   const Mesh m{positions, corner_verts, normals, uvs};
-  Workspace& w = workspace();
 
   // --- Weld: each corner's welded vertex wid (0 .. W-1, numbered in the order of their first
   // corners), one per distinct position + normal + UV. Vertices first (a hash of the positions:
@@ -297,18 +365,13 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   auto& tc = sized(w.tc, 3 * tris);
   auto& tw = sized(w.tv, 3 * tris);
   auto& tface = sized(w.tface, tris);
-  auto& first = sized(w.first, faces);
   auto& flag = sized(w.flag, tris);
-  auto& os = sized(w.os, tris);
   auto& uv_area = sized(w.uv_area, tris);
   auto& corner_os = sized(w.corner_os, 3 * tris);
   auto& corner_angle = sized(w.corner_angle, 3 * tris);
-  std::size_t n_good = 0;
-  bool any_without_direction = false;
-  // Faces [f_lo, f_hi), from triangle t and corner c0; their proper triangles counted into
-  // *n_proper, *any set where one has no UV direction.
-  auto triangles = [&](std::size_t f_lo, std::size_t f_hi, std::size_t t, std::size_t c0, std::size_t* n_proper,
-                       bool* any) {
+  std::atomic<bool> any_without_direction{false};
+  // Faces [f_lo, f_hi) (from triangle first[f_lo] - 2 f_lo: a face of n corners has n - 2).
+  auto triangles = [&](std::size_t f_lo, std::size_t f_hi) {
     // Triangle t's corners, face, and whether it is degenerate; its first-order terms if not.
     auto add = [&](std::size_t t, std::size_t f, std::size_t a, std::size_t b, std::size_t c) {
       tc[3 * t] = static_cast<std::int32_t>(a);
@@ -342,16 +405,14 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
         if (not_zero(len_s)) vos = (s / len_s) * vos;
         if (not_zero(len_s / abs_area) && not_zero(len_t / abs_area)) fl &= ~kGroupWithAny;
       }
-      if ((fl & kGroupWithAny) != 0) *any = true;
-      os[t] = vos;
+      if ((fl & kGroupWithAny) != 0) any_without_direction.store(true, std::memory_order_relaxed);
       flag[t] = fl;
       const F3 p[3] = {v1, v2, v3};
       const F3 n[3] = {m.normal(a), m.normal(b), m.normal(c)};
       corner_terms(p, n, vos, &corner_os[3 * t], &corner_angle[3 * t]);
-      ++*n_proper;
     };
+    std::size_t c0 = f_lo < faces ? static_cast<std::size_t>(first[f_lo]) : 0, t = c0 - 2 * f_lo;
     for (std::size_t f = f_lo; f < f_hi; ++f) {
-      first[f] = static_cast<std::int32_t>(c0);
       if (face_sizes[f] == 3) {
         add(t, f, c0, c0 + 1, c0 + 2);
         if ((flag[t] & kDegenerate) == 0) first_order(t);
@@ -397,69 +458,69 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       c0 += static_cast<std::size_t>(face_sizes[f]);
     }
   };
-  {
-    std::size_t count[2] = {0, 0};
-    bool any[2] = {false, false};
-    const bool two = tris >= kParallelTriangles;
-    run_two(two, [&](int part) {
-      if (part)
-        triangles(faces / 2, faces, half_tris, half_corners, &count[1], &any[1]);
-      else
-        triangles(0, two ? faces / 2 : faces, 0, 0, &count[0], &any[0]);
-    });
-    n_good = count[0] + count[1];
-    any_without_direction = any[0] || any[1];
-  }
+  in_chunks(faces, kParallelTriangles / 2, triangles);
   auto proper = [&](std::size_t t) { return (flag[t] & kDegenerate) == 0; };
 
   // --- The proper triangles' corners (slots 3 t + i) listed per welded vertex, in triangle
-  // order (a counting sort), with the welded vertex each slot's edge (corner i to i + 1) runs to;
-  // and the neighbours across edges: an edge pairs with the first unpaired edge running the other
-  // way, in triangle order.
+  // order (a counting sort), with the welded vertex each slot's edge (corner i to i + 1) runs to.
   auto& start = filled(w.start, W + 1, 0);
+  std::size_t n_good = 0;
+  for (std::size_t t = 0; t < tris; ++t) {
+    if (!proper(t)) continue;
+    ++n_good;
+    for (std::size_t i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tw[3 * t + i]) + 1];
+  }
+  for (std::size_t v = 0; v < W; ++v) start[v + 1] += start[v];
   auto& slots = sized(w.edge, 3 * n_good);
   auto& end = sized(w.end, 3 * n_good);
-  // Across each slot's edges: left[s] the slot at the same welded vertex across the edge from s to
-  // the next corner, right[s] across the edge from the previous corner to s (-1: none).
-  auto& left = filled(w.neighbor, 3 * tris, -1);
-  auto& right = filled(w.right, 3 * tris, -1);
   {
-    for (std::size_t t = 0; t < tris; ++t) {
-      if (!proper(t)) continue;
-      const std::size_t b = 3 * t;
-      for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tw[b + i]) + 1];
-    }
-    for (std::size_t v = 0; v < W; ++v) start[v + 1] += start[v];
-    auto& fill = w.fill;
-    fill.assign(start.begin(), start.end() - 1);
+    auto& cursor = w.count0;
+    cursor.assign(start.begin(), start.end() - 1);
     for (std::size_t t = 0; t < tris; ++t) {
       if (!proper(t)) continue;
       const std::size_t b = 3 * t;
       for (int i = 0; i < 3; ++i) {
-        const std::size_t s = static_cast<std::size_t>(fill[static_cast<std::size_t>(tw[b + i])]++);
-        slots[s] = static_cast<std::int32_t>(b) + i;
-        end[s] = tw[b + (i + 1) % 3];
-      }
-    }
-    auto next = [](std::size_t s) { return s % 3 == 2 ? s - 2 : s + 1; };
-    for (std::size_t e = 0; e < 3 * tris; ++e) {
-      if (left[e] >= 0 || !proper(e / 3)) continue;
-      const std::size_t e_next = next(e);
-      const std::int32_t from = tw[e], to = tw[e_next];
-      const std::size_t s1 = static_cast<std::size_t>(start[static_cast<std::size_t>(to) + 1]);
-      for (std::size_t s = static_cast<std::size_t>(start[static_cast<std::size_t>(to)]); s < s1; ++s) {
-        const std::size_t o = static_cast<std::size_t>(slots[s]);
-        if (end[s] == from && left[o] < 0) {  // edge o runs from `to` to `from`
-          const std::size_t o_next = next(o);
-          left[e] = static_cast<std::int32_t>(o_next);
-          right[e_next] = static_cast<std::int32_t>(o);
-          left[o] = static_cast<std::int32_t>(e_next);
-          right[o_next] = static_cast<std::int32_t>(e);
-          break;
-        }
+        const std::size_t q = static_cast<std::size_t>(cursor[static_cast<std::size_t>(tw[b + i])]++);
+        slots[q] = static_cast<std::int32_t>(b) + i;
+        end[q] = tw[b + (i + 1) % 3];
       }
     }
   }
+
+  // --- Neighbours across edges: an edge pairs with the first unpaired edge running the other
+  // way, in triangle order. Taken in triangle order, that pairs the k-th edge from a to b with
+  // the k-th from b to a (each pairing takes the first unpaired edge of both lists), which each
+  // welded vertex finds among its own slots and those of its neighbours (the vertices in chunks
+  // on two threads, each writing only its own slots'): left[s], the slot at the same welded
+  // vertex across the edge from s to the next corner (-1: none). Across the edge from the
+  // previous corner to s is then the corner before left[prev(s)] (the edge's other triangle
+  // runs it the other way): across_in(s).
+  auto next = [](std::size_t s) { return s % 3 == 2 ? s - 2 : s + 1; };
+  auto prev = [](std::size_t s) { return s % 3 == 0 ? s + 2 : s - 1; };
+  auto& left = sized(w.neighbor, 3 * tris);
+  in_chunks(W, kParallelTriangles / 2, [&](std::size_t v_lo, std::size_t v_hi) {
+    for (std::size_t v = v_lo; v < v_hi; ++v) {
+      const std::size_t q0 = static_cast<std::size_t>(start[v]), q1 = static_cast<std::size_t>(start[v + 1]);
+      const auto vert = static_cast<std::int32_t>(v);
+      for (std::size_t q = q0; q < q1; ++q) {
+        const std::int32_t x = end[q];  // slot q's edge runs v -> x
+        int k = 0;
+        for (std::size_t q2 = q0; q2 < q; ++q2) k += end[q2] == x;
+        std::int32_t across = -1;
+        const std::size_t x1 = static_cast<std::size_t>(start[static_cast<std::size_t>(x) + 1]);
+        for (std::size_t qx = static_cast<std::size_t>(start[static_cast<std::size_t>(x)]); qx < x1; ++qx)
+          if (end[qx] == vert && k-- == 0) {  // the k-th edge x -> v
+            across = static_cast<std::int32_t>(next(static_cast<std::size_t>(slots[qx])));
+            break;
+          }
+        left[static_cast<std::size_t>(slots[q])] = across;
+      }
+    }
+  });
+  auto across_in = [&](std::size_t s) -> std::int32_t {
+    const std::int32_t l = left[prev(s)];
+    return l >= 0 ? static_cast<std::int32_t>(prev(static_cast<std::size_t>(l))) : -1;
+  };
 
   // Corner tangents are written straight to the outputs; hits counts each corner's slots so far.
   auto& hits = filled(w.hits, corners, static_cast<unsigned char>(0));
@@ -583,17 +644,19 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     // triangles would find them. The vertices in two halves on two threads (each writes only
     // its own slots' marks and corners).
     auto& mark = filled(w.mark, 3 * tris, static_cast<unsigned char>(0));
-    split_in_two(W, kParallelTriangles / 2, [&](std::size_t v_lo, std::size_t v_hi) {
+    in_chunks(W, kParallelTriangles / 2, [&](std::size_t v_lo, std::size_t v_hi) {
       GroupScratch z;
       auto& stack = z.stack;
-      for (std::size_t k0 = static_cast<std::size_t>(start[v_lo]); k0 < static_cast<std::size_t>(start[v_hi]); ++k0) {
+      for (std::size_t v = v_lo; v < v_hi; ++v) {
+      const std::size_t q0 = static_cast<std::size_t>(start[v]), q1 = static_cast<std::size_t>(start[v + 1]);
+      for (std::size_t k0 = q0; k0 < q1; ++k0) {
         const std::size_t s0 = static_cast<std::size_t>(slots[k0]);
         if (mark[s0] != 0) continue;
         const bool orient = (flag[s0 / 3] & kOrientPreserving) != 0;
         mark[s0] = 1;
         z.g_s.assign(1, static_cast<std::int32_t>(s0));
         stack.clear();
-        if (right[s0] >= 0) stack.push_back(right[s0]);
+        if (const std::int32_t r = across_in(s0); r >= 0) stack.push_back(r);
         if (left[s0] >= 0) stack.push_back(left[s0]);
         while (!stack.empty()) {
           const auto s = static_cast<std::size_t>(stack.back());
@@ -602,12 +665,32 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
           if (((flag[s / 3] & kOrientPreserving) != 0) != orient) continue;
           mark[s] = 1;
           z.g_s.push_back(static_cast<std::int32_t>(s));
-          if (right[s] >= 0) stack.push_back(right[s]);
+          if (const std::int32_t r = across_in(s); r >= 0) stack.push_back(r);
           if (left[s] >= 0) stack.push_back(left[s]);
+        }
+        if (z.g_s.size() == q1 - q0) {
+          // The common case, one group of all the vertex's slots (in triangle order already): its
+          // sum taken while the directions are checked against the first one's (as in
+          // group_tangents), nothing gathered.
+          const F3 f = corner_os[static_cast<std::size_t>(slots[q0])];
+          F3 r{};
+          bool all = true;
+          for (std::size_t q = q0; q < q1; ++q) {
+            const std::size_t sq = static_cast<std::size_t>(slots[q]);
+            const F3 o = corner_os[sq];
+            if (q > q0 && !(dot(o, f) > 0.01f)) all = false;
+            r = r + corner_angle[sq] * o;
+          }
+          if (all) {
+            r = not_zero(length(r)) ? normalized(r) : r;
+            for (std::size_t q = q0; q < q1; ++q) put_corner(static_cast<std::size_t>(slots[q]), r, orient);
+            break;
+          }
         }
         sort_slots(z.g_s);
         group_tangents(z);
         for (std::size_t k = 0; k < z.g_s.size(); ++k) put_corner(static_cast<std::size_t>(z.g_s[k]), z.value[k], orient);
+      }
       }
     });
   } else {
@@ -631,7 +714,7 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       group[ci] = g;
       g_slots.push_back(static_cast<std::int32_t>(ci));
       stack.clear();
-      if (right[ci] >= 0) stack.push_back(right[ci]);
+      if (const std::int32_t r = across_in(ci); r >= 0) stack.push_back(r);
       if (left[ci] >= 0) stack.push_back(left[ci]);
       while (!stack.empty()) {
         const auto cj = static_cast<std::size_t>(stack.back());
@@ -644,7 +727,7 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
         if (((fu & kOrientPreserving) != 0) != orient) continue;
         group[cj] = g;
         g_slots.push_back(static_cast<std::int32_t>(cj));
-        if (right[cj] >= 0) stack.push_back(right[cj]);
+        if (const std::int32_t r = across_in(cj); r >= 0) stack.push_back(r);
         if (left[cj] >= 0) stack.push_back(left[cj]);
       }
     }
