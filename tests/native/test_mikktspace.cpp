@@ -217,6 +217,22 @@ TEST(MikkTSpace, BadInputGivesItsCode) {
   m.affine_uvs(a, b);
   m.uvs[3] = std::nanf("");
   EXPECT_EQ(m.run(&t, &s).code(), Code::non_finite);
+  // Two triangles, the first bad corner in corner order is named, whichever its problem.
+  m.sizes = {3, 3};
+  m.corner_verts = {0, 1, 2, 0, 2, 3};
+  m.affine_uvs(a, b);
+  m.uvs[2 * 1] = std::nanf("");  // corner 1: NaN UV
+  m.corner_verts[4] = -1;        // corner 4: out of range
+  Status st = m.run(&t, &s);
+  EXPECT_EQ(st.code(), Code::non_finite);
+  EXPECT_NE(st.message().find("corner 1 "), std::string::npos) << st.message();
+  m.corner_verts = {0, 1, 2, 0, 2, 3};
+  m.affine_uvs(a, b);
+  m.corner_verts[4] = 9;  // corner 4 out of range, corner 5's normal infinite
+  m.normals[3 * 5] = INFINITY;
+  st = m.run(&t, &s);
+  EXPECT_EQ(st.code(), Code::out_of_range);
+  EXPECT_NE(st.message().find("corner 4 "), std::string::npos) << st.message();
 }
 
 TEST(MikkTSpace, BuffersKeptOrFreedBetweenCallsGiveTheSameTangents) {

@@ -18,7 +18,7 @@ def read_mesh(ob, depsgraph):
     try:
         if len(mesh.polygons) == 0:
             raise ValueError("has no faces to bake")
-        frames = meshes.mesh_corner_tangents(mesh)  # raises for no UV map / n-gons
+        frames = meshes.mesh_corner_tangents_native(mesh)  # raises for no UV map / n-gons / NaN
         uv_map = mesh.uv_layers.active.name
         uvs = images.corner_uvs(mesh, uv_map)
         triangles = images.loop_triangle_corners(mesh)

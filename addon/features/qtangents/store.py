@@ -5,7 +5,7 @@ from ...core import qtangents
 
 
 def store_mesh(mesh, precision="FLOAT") -> dict:
-    """Encodes the mesh's tangent frames (calc_tangents, active UV map) into its `_QTANGENT` corner
+    """Encodes the mesh's tangent frames (MikkTSpace, active UV map) into its `_QTANGENT` corner
     attribute. Raises ValueError (nothing changed) when the mesh has no faces, no UV map or n-gons;
     returns what was stored and the problems that got fallback frames."""
     if mesh.library is not None:
@@ -14,10 +14,7 @@ def store_mesh(mesh, precision="FLOAT") -> dict:
     if len(sizes) == 0:
         raise ValueError("has no faces (tangent frames are per face corner)")
     uvs = attributes.corner_uvs(mesh)
-    try:
-        t = meshes.mesh_corner_tangents(mesh)
-    except RuntimeError as err:  # calc_tangents reports its failures this way
-        raise ValueError(str(err).strip()) from None
+    t = meshes.mesh_corner_tangents_native(mesh)  # Blender's MikkTSpace to float rounding
     enc = qtangents.encode_corners(t["tangents"], t["normals"], t["bitangent_signs"], sizes, uvs, precision,
                                      vertex_indices=t["vertex_indices"])
     attributes.write_corner_quaternions(mesh, qtangents.ATTRIBUTE, enc.quaternions)

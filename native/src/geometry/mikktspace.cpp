@@ -170,18 +170,33 @@ struct ChunkJob {
   void run(std::size_t c) { call(f, c * n / chunks, (c + 1) * n / chunks); }
 };
 
-template <class F>
-void in_chunks(std::size_t n, std::size_t min_items, F&& f) {
+// With `first`: first() as one more chunk (taken first), beside f's.
+struct NoTask {
+  void operator()() const {}
+};
+template <class F, class G = NoTask>
+void in_chunks(std::size_t n, std::size_t min_items, F&& f, G&& first = G()) {
   if (n < min_items || n < kChunks) {
+    first();
     f(std::size_t(0), n);
     return;
   }
-  using Fn = std::remove_reference_t<F>;
+  constexpr bool with_first = !std::is_same_v<std::decay_t<G>, NoTask>;
+  struct Both {
+    std::remove_reference_t<F>* f;
+    std::remove_reference_t<G>* first;
+    std::size_t n;
+  } both{&f, &first, n};
   auto job = std::make_shared<ChunkJob>();
-  job->n = n;
-  job->chunks = kChunks;
-  job->f = const_cast<void*>(static_cast<const void*>(&f));
-  job->call = [](void* p, std::size_t lo, std::size_t hi) { (*static_cast<Fn*>(p))(lo, hi); };
+  job->n = with_first ? kChunks + 1 : kChunks;  // chunk c: items [c, c + 1) of n chunks
+  job->chunks = job->n;
+  job->f = &both;
+  job->call = [](void* p, std::size_t c, std::size_t) {
+    Both& b = *static_cast<Both*>(p);
+    if (with_first && c == 0) return (*b.first)();
+    const std::size_t k = with_first ? c - 1 : c;
+    (*b.f)(k * b.n / kChunks, (k + 1) * b.n / kChunks);
+  };
   try {
     std::thread([job] {
       for (;;) {
@@ -297,9 +312,31 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   // corners), one per distinct position + normal + UV. Vertices first (a hash of the positions:
   // Blender vertices at one position are one), then each corner against the welded vertices
   // already at its vertex (a chain per vertex: a few, each a normal and a UV compared).
+  // Every corner's vertex in range first: the triangles are read (beside the weld) from corner_verts.
+  {
+    std::int32_t lo = 0, hi = 0;
+    for (std::size_t c = 0; c < corners; ++c) {
+      lo = std::min(lo, corner_verts[c]);
+      hi = std::max(hi, corner_verts[c]);
+    }
+    if (lo < 0 || (corners > 0 && static_cast<std::size_t>(hi) >= nv))
+      for (std::size_t c = 0; c < corners; ++c) {
+        const std::int32_t v = corner_verts[c];
+        const bool bad_v = v < 0 || static_cast<std::size_t>(v) >= nv;
+        if (bad_v)
+          return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
+                                                " (the mesh has " + std::to_string(nv) + ")");
+        const float* p = positions + 3 * static_cast<std::size_t>(v);
+        const float* n = normals + 3 * c;
+        const float* t = uvs + 2 * c;
+        if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
+          return Status(Code::non_finite,
+                        "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
+      }
+  }
   auto& wid = sized(w.wid, corners);
   std::size_t n_welded = 0;
-  {
+  auto weld = [&]() -> Status {
     auto& vrep = sized(w.vrep, nv);
     {
       const std::size_t size = table_size(nv), mask = size - 1;
@@ -352,8 +389,8 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       }
       wid[c] = k;
     }
-  }
-  const std::size_t W = n_welded;
+    return Status();
+  };
 
   // --- Triangles, face by face: corners (tc), welded vertices (tw), face, flags (degenerate: two
   // corners at one position; a quad's triangle whose partner is degenerate), and for the proper
@@ -377,9 +414,6 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       tc[3 * t] = static_cast<std::int32_t>(a);
       tc[3 * t + 1] = static_cast<std::int32_t>(b);
       tc[3 * t + 2] = static_cast<std::int32_t>(c);
-      tw[3 * t] = wid[a];
-      tw[3 * t + 1] = wid[b];
-      tw[3 * t + 2] = wid[c];
       tface[t] = static_cast<std::int32_t>(f);
       const F3 p0 = m.position(static_cast<std::int32_t>(a)), p1 = m.position(static_cast<std::int32_t>(b)),
                p2 = m.position(static_cast<std::int32_t>(c));
@@ -458,7 +492,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       c0 += static_cast<std::size_t>(face_sizes[f]);
     }
   };
-  in_chunks(faces, kParallelTriangles / 2, triangles);
+  // The weld beside the triangles (which read no welded vertex).
+  Status weld_status;
+  in_chunks(faces, kParallelTriangles / 2, triangles, [&] { weld_status = weld(); });
+  if (!weld_status.ok()) return weld_status;
+  const std::size_t W = n_welded;
   auto proper = [&](std::size_t t) { return (flag[t] & kDegenerate) == 0; };
 
   // --- The proper triangles' corners (slots 3 t + i) listed per welded vertex, in triangle
@@ -466,9 +504,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   auto& start = filled(w.start, W + 1, 0);
   std::size_t n_good = 0;
   for (std::size_t t = 0; t < tris; ++t) {
+    const std::size_t b = 3 * t;
+    for (std::size_t i = 0; i < 3; ++i) tw[b + i] = wid[static_cast<std::size_t>(tc[b + i])];
     if (!proper(t)) continue;
     ++n_good;
-    for (std::size_t i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tw[3 * t + i]) + 1];
+    for (std::size_t i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(tw[b + i]) + 1];
   }
   for (std::size_t v = 0; v < W; ++v) start[v + 1] += start[v];
   auto& slots = sized(w.edge, 3 * n_good);
