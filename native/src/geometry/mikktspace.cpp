@@ -689,6 +689,52 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
       auto& stack = z.stack;
       for (std::size_t v = v_lo; v < v_hi; ++v) {
       const std::size_t q0 = static_cast<std::size_t>(start[v]), q1 = static_cast<std::size_t>(start[v + 1]);
+      if (q0 == q1) continue;
+      {
+        // The common case, one group of all the vertex's slots: the fan around it walked from its
+        // first slot across outgoing edges (left) and then incoming ones (across_in, left's
+        // inverse: each slot is met once) while the orientation stays the same reaches them all.
+        // Its sum taken in triangle order while the directions are checked against the first
+        // one's (as in group_tangents), nothing gathered.
+        const std::size_t s0 = static_cast<std::size_t>(slots[q0]), n = q1 - q0;
+        const unsigned orient_bit = flag[s0 / 3] & kOrientPreserving;
+        std::size_t reached = 1;
+        bool closed = false;
+        for (std::int32_t s = left[s0]; s >= 0 && reached <= n; s = left[static_cast<std::size_t>(s)]) {
+          if (static_cast<std::size_t>(s) == s0) {
+            closed = true;
+            break;
+          }
+          if ((flag[static_cast<std::size_t>(s) / 3] & kOrientPreserving) != orient_bit) break;
+          ++reached;
+        }
+        if (!closed)
+          for (std::int32_t s = across_in(s0); s >= 0 && reached <= n; s = across_in(static_cast<std::size_t>(s))) {
+            if ((flag[static_cast<std::size_t>(s) / 3] & kOrientPreserving) != orient_bit) break;
+            ++reached;
+          }
+        if (reached == n) {
+          const bool orient = orient_bit != 0;
+          const F3 f = corner_os[s0];
+          F3 r{};
+          bool all = true;
+          for (std::size_t q = q0; q < q1; ++q) {
+            const std::size_t sq = static_cast<std::size_t>(slots[q]);
+            const F3 o = corner_os[sq];
+            if (q > q0 && !(dot(o, f) > 0.01f)) all = false;
+            r = r + corner_angle[sq] * o;
+          }
+          if (all) {
+            r = not_zero(length(r)) ? normalized(r) : r;
+            for (std::size_t q = q0; q < q1; ++q) put_corner(static_cast<std::size_t>(slots[q]), r, orient);
+          } else {
+            z.g_s.assign(slots.begin() + static_cast<std::ptrdiff_t>(q0), slots.begin() + static_cast<std::ptrdiff_t>(q1));
+            group_tangents(z);
+            for (std::size_t k = 0; k < n; ++k) put_corner(static_cast<std::size_t>(z.g_s[k]), z.value[k], orient);
+          }
+          continue;
+        }
+      }
       for (std::size_t k0 = q0; k0 < q1; ++k0) {
         const std::size_t s0 = static_cast<std::size_t>(slots[k0]);
         if (mark[s0] != 0) continue;
@@ -707,25 +753,6 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
           z.g_s.push_back(static_cast<std::int32_t>(s));
           if (const std::int32_t r = across_in(s); r >= 0) stack.push_back(r);
           if (left[s] >= 0) stack.push_back(left[s]);
-        }
-        if (z.g_s.size() == q1 - q0) {
-          // The common case, one group of all the vertex's slots (in triangle order already): its
-          // sum taken while the directions are checked against the first one's (as in
-          // group_tangents), nothing gathered.
-          const F3 f = corner_os[static_cast<std::size_t>(slots[q0])];
-          F3 r{};
-          bool all = true;
-          for (std::size_t q = q0; q < q1; ++q) {
-            const std::size_t sq = static_cast<std::size_t>(slots[q]);
-            const F3 o = corner_os[sq];
-            if (q > q0 && !(dot(o, f) > 0.01f)) all = false;
-            r = r + corner_angle[sq] * o;
-          }
-          if (all) {
-            r = not_zero(length(r)) ? normalized(r) : r;
-            for (std::size_t q = q0; q < q1; ++q) put_corner(static_cast<std::size_t>(slots[q]), r, orient);
-            break;
-          }
         }
         sort_slots(z.g_s);
         group_tangents(z);
