@@ -6,9 +6,11 @@
 // both end.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <thread>
+#include <utility>
 
 namespace rotkit {
 
@@ -53,6 +55,30 @@ void split_in_two(std::size_t n, std::size_t min_items, F&& f) {
     else
       f(std::size_t(0), mid);
   });
+}
+
+// split_in_two for elementwise loops (each item's result its own, so the split cannot change it): on
+// two threads only while no other such split runs in the process. Two callers at once (the fitted
+// conversion's passes on a pool's two threads) then each keep to their own thread instead of four threads
+// sharing two cores.
+// The shared splits running on two threads now (one count for the process: an inline variable, not a
+// static of each instantiation).
+inline std::atomic<int> shared_splits_running{0};
+
+template <class F>
+void split_in_two_shared(std::size_t n, std::size_t min_items, F&& f) {
+  std::atomic<int>& running = shared_splits_running;
+  if (n < min_items || n < 2 || running.fetch_add(1) > 0) {
+    if (n >= min_items && n >= 2) {
+      running.fetch_sub(1);
+    }
+    f(std::size_t(0), n);
+    return;
+  }
+  struct Leave {
+    ~Leave() { shared_splits_running.fetch_sub(1); }
+  } leave;
+  split_in_two(n, min_items, std::forward<F>(f));
 }
 
 }  // namespace rotkit

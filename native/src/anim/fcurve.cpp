@@ -210,7 +210,7 @@ Result<std::vector<FCurveKeys>> fcurves_from_arrays(const double* co, const doub
 
 void fcurves_sample(const std::vector<FCurveKeys>& curves, const double* frames, std::size_t m, double* out) {
   // Frames split between two threads; each evaluates every curve on its half.
-  split_in_two(m, kParallelItems / std::max<std::size_t>(curves.size(), 1),
+  split_in_two_shared(m, kParallelItems / std::max<std::size_t>(curves.size(), 1),
                [&](std::size_t f0, std::size_t f1) {
                  for (std::size_t i = 0; i < curves.size(); ++i)
                    fcurve_sample(curves[i], frames + f0, f1 - f0, out + i * m + f0);

@@ -438,7 +438,7 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   const bool may_skip = euler_solutions && out.dense == nullptr;
   const bool source_euler = s.source.kind == ChannelMode::euler;
   const bool source_quat = s.source.kind == ChannelMode::quaternion;
-  split_in_two(T, kParallelItems, [&](std::size_t t0, std::size_t t1) {
+  split_in_two_shared(T, kParallelItems, [&](std::size_t t0, std::size_t t1) {
     double v[4];
     // rotation_of's Euler and quaternion cases, four lanes at a time: the same values.
     if (source_euler)
@@ -639,7 +639,7 @@ Status fit_conversion_from_curves(const std::vector<FCurveKeys>& curves, const i
   std::fill(dl.begin(), dl.begin() + ks * F, 0.0);
   std::fill(dr.begin(), dr.begin() + ks * F, 0.0);
   std::vector<std::uint8_t> bad(F, 0), bad_c(F, 0);
-  split_in_two(T, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t t0, std::size_t t1) {
+  split_in_two_shared(T, kParallelItems / std::max<std::size_t>(curves.size(), 1), [&](std::size_t t0, std::size_t t1) {
     const FCurveKeys* members[4];
     double* outs[4];
     for (const auto& m : groups) {

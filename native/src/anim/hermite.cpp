@@ -62,7 +62,7 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
   // Euler and quaternion channels: evaluated a block at a time, their rotations and angles by
   // math::check_angles (four lanes with AVX2); axis-angle sample by sample.
   constexpr std::size_t kBlock = 64;
-  split_in_two(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
+  split_in_two_shared(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
     std::size_t seg = 0;
     double v[4] = {0.0, 0.0, 0.0, 0.0};
     if (ch.mode != ChannelMode::axis_angle) {
