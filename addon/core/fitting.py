@@ -184,10 +184,15 @@ class KeySubsetSampler:
         counts = np.asarray(arrays["key_counts"], dtype=np.int64)
         self.starts = np.concatenate([[0], np.cumsum(counts)])
         self.counts = counts
-        co = arrays["co"]
-        # Curves keyed at the same frames (the usual case) share one search.
-        self.frames = [np.ascontiguousarray(co[a:a + n, 0]) for a, n in zip(self.starts[:-1], counts, strict=True)]
-        self.same = all(len(x) == len(self.frames[0]) and np.array_equal(x, self.frames[0]) for x in self.frames)
+        self._frames = None  # each curve's key frames, taken at the first subset (often never: no keys to add)
+
+    def _key_frames(self):
+        """(frames per curve, whether all curves are keyed at the same frames: then they share one search)."""
+        if self._frames is None:
+            co = self.arrays["co"]
+            frames = [np.ascontiguousarray(co[a:a + n, 0]) for a, n in zip(self.starts[:-1], self.counts, strict=True)]
+            self._frames = frames, all(len(x) == len(frames[0]) and np.array_equal(x, frames[0]) for x in frames)
+        return self._frames
 
     def subset(self, times) -> dict:
         """The keyframe arrays of the keys evaluating at times (M,) needs (all of them when that is most)."""
@@ -195,10 +200,11 @@ class KeySubsetSampler:
         arrays = self.arrays
         if not len(times) or len(arrays["co"]) <= 8 * len(times) + 8 * len(self.counts):
             return arrays
+        frames, same = self._key_frames()
         keep, new_counts, idx = [], [], None
         for c, (a, n) in enumerate(zip(self.starts[:-1].tolist(), self.counts.tolist(), strict=True)):
-            if idx is None or not self.same:
-                seg = np.searchsorted(self.frames[c], times, side="right") - 1
+            if idx is None or not same:
+                seg = np.searchsorted(frames[c], times, side="right") - 1
                 np.clip(seg, 0, max(n - 2, 0), out=seg)
                 idx = np.unique(np.concatenate([seg, seg + 1, [0, 1, n - 2, n - 1]]).clip(0, n - 1))
             keep.append(a + idx)

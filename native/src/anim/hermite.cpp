@@ -86,14 +86,7 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       const quat q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
                          ? math::quat_from_axis_angle(axis, v[0])
                          : quat(1.0, 0.0, 0.0, 0.0);
-      const quat p = math::quat_mul(delta, q);
-      const double* o = original + 4 * s;
-      double w = o[0], x = o[1], y = o[2], z = o[3];
-      if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
-      const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
-      const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
-      angles[s] = math::quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz,
-                                              sw * sw + sx * sx + sy * sy + sz * sz);
+      angles[s] = math::angle_to(math::quat_mul(delta, q), original + 4 * s);
     }
   });
   const std::size_t bad = zero.load();

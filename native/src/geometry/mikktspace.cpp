@@ -7,6 +7,8 @@
 // vertex (in chunks on two threads), the outputs written directly.
 #include "rotkit/geometry/mikktspace.hpp"
 
+#include "rotkit/checksum.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cfloat>
@@ -137,14 +139,8 @@ inline std::uint32_t bits(float f) {
   return u;
 }
 
-inline std::uint64_t mix(std::uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
+// The position hash's finalizer: checksum64's (one 64-bit mixer for the core).
+inline std::uint64_t mix(std::uint64_t h) { return checksum_detail::fmix(h); }
 
 std::size_t table_size(std::size_t n) {
   std::size_t s = 16;
@@ -312,6 +308,19 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
   // corners), one per distinct position + normal + UV. Vertices first (a hash of the positions:
   // Blender vertices at one position are one), then each corner against the welded vertices
   // already at its vertex (a chain per vertex: a few, each a normal and a UV compared).
+  // Corner c's vertex out of range, or its position, normal or UV not finite: the error naming it.
+  auto corner_problem = [&](std::size_t c) -> Status {
+    const std::int32_t v = corner_verts[c];
+    if (v < 0 || static_cast<std::size_t>(v) >= nv)
+      return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
+                                            " (the mesh has " + std::to_string(nv) + ")");
+    const float* p = positions + 3 * static_cast<std::size_t>(v);
+    const float* n = normals + 3 * c;
+    const float* t = uvs + 2 * c;
+    if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
+      return Status(Code::non_finite, "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
+    return Status();
+  };
   // Every corner's vertex in range first: the triangles are read (beside the weld) from corner_verts.
   {
     std::int32_t lo = 0, hi = 0;
@@ -321,17 +330,8 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     }
     if (lo < 0 || (corners > 0 && static_cast<std::size_t>(hi) >= nv))
       for (std::size_t c = 0; c < corners; ++c) {
-        const std::int32_t v = corner_verts[c];
-        const bool bad_v = v < 0 || static_cast<std::size_t>(v) >= nv;
-        if (bad_v)
-          return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
-                                                " (the mesh has " + std::to_string(nv) + ")");
-        const float* p = positions + 3 * static_cast<std::size_t>(v);
-        const float* n = normals + 3 * c;
-        const float* t = uvs + 2 * c;
-        if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
-          return Status(Code::non_finite,
-                        "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
+        const Status st = corner_problem(c);
+        if (!st.ok()) return st;
       }
   }
   auto& wid = sized(w.wid, corners);
@@ -363,16 +363,11 @@ Status mikktspace_tangents(const float* positions, std::size_t nv, const std::in
     auto& wcorner = sized(w.wcorner, corners);
     auto& wnext = sized(w.wnext, corners);
     for (std::size_t c = 0; c < corners; ++c) {
+      const Status st = corner_problem(c);
+      if (!st.ok()) return st;
       const std::int32_t v = corner_verts[c];
-      if (v < 0 || static_cast<std::size_t>(v) >= nv)
-        return Status(Code::out_of_range, "corner " + std::to_string(c) + " has vertex " + std::to_string(v) +
-                                              " (the mesh has " + std::to_string(nv) + ")");
-      const float* p = positions + 3 * static_cast<std::size_t>(v);
       const float* n = normals + 3 * c;
       const float* t = uvs + 2 * c;
-      if (!(std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(n[0] + n[1] + n[2]) && std::isfinite(t[0] + t[1])))
-        return Status(Code::non_finite,
-                      "corner " + std::to_string(c) + " has a NaN or infinite position, normal or UV");
       std::int32_t& h = head[static_cast<std::size_t>(vrep[static_cast<std::size_t>(v)])];
       std::int32_t k = h;
       for (; k >= 0; k = wnext[static_cast<std::size_t>(k)]) {

@@ -69,13 +69,7 @@ std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* con
     } else {
       q = quat_from_euler_fast(vec3(c[0][i], c[1][i], c[2][i]), o);
     }
-    const quat p = quat_mul(delta, q);
-    const double* r = original + 4 * i;
-    double w = r[0], x = r[1], y = r[2], z = r[3];
-    if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
-    const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
-    const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
-    angles[i] = quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz, sw * sw + sx * sx + sy * sy + sz * sz);
+    angles[i] = angle_to(quat_mul(delta, q), original + 4 * i);
   }
   return zero;
 }

@@ -31,6 +31,16 @@ inline double quarter_angle_times_4(double d2, double s2) {
   return 4.0 * std::atan2(std::sqrt(d2), std::sqrt(s2));
 }
 
+// The angle between the unit quaternion p and the rotation r (w, x, y, z), r taken on p's hemisphere: the
+// check's per-sample angle (check_angles, and the axis-angle check of anim's hermite_angles).
+inline double angle_to(const quat& p, const double* r) {
+  double w = r[0], x = r[1], y = r[2], z = r[3];
+  if (p.w * w + p.x * x + p.y * y + p.z * z < 0.0) w = -w, x = -x, y = -y, z = -z;
+  const double dw = p.w - w, dx = p.x - x, dy = p.y - y, dz = p.z - z;
+  const double sw = p.w + w, sx = p.x + x, sy = p.y + y, sz = p.z + z;
+  return quarter_angle_times_4(dw * dw + dx * dx + dy * dy + dz * dz, sw * sw + sx * sx + sy * sy + sz * sz);
+}
+
 // The check of a fitted conversion on n samples: angles[i], the angle between delta * q_i and the unit
 // quaternion original[4 i .. 4 i + 3] (w, x, y, z), where q_i is the rotation of the channel samples
 // c[0][i], c[1][i], ...: Euler angles in order o (quaternion false), or quaternion channels w, x, y, z,
