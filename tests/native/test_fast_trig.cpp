@@ -118,6 +118,50 @@ TEST(FastTrig, NormalizedQuaternionLanesAreTheScalars) {
   for (std::size_t i = 0; i < 4 * n; ++i) ASSERT_EQ(std::memcmp(&avx2[i], &scalar[i], sizeof(double)), 0) << i;
 }
 
+// bezier_parameters: x(t) = x at the returned t (the cubic evaluated here in its Bernstein form), and the
+// AVX2 lanes bit for bit the scalar solve's: handles at thirds (x linear in t), long handles meeting the other
+// key (a flat root), random monotonic handles, a zero-length segment, x outside the segment, NaN, tails.
+TEST(FastTrig, BezierParameterLanesAreTheScalarsAndSolveTheCubic) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> x1, x2, x3, x4, x;
+  auto add = [&](double a, double b, double c, double d, double at) {
+    x1.push_back(a), x2.push_back(b), x3.push_back(c), x4.push_back(d), x.push_back(at);
+  };
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 100.0 * (u(rng) - 0.5), len = i % 7 == 0 ? 1.0 : 0.01 + 20.0 * u(rng);
+    const double d = a + len, at = a + len * u(rng);
+    switch (i % 4) {
+      case 0: add(a, a + len / 3.0, d - len / 3.0, d, at); break;  // thirds
+      case 1: add(a, d, a, d, at); break;                          // each handle reaching the other key
+      case 2: add(a, a + len * u(rng), a + len * u(rng), d, at); break;
+      default: add(a, a, d, d, i % 8 == 3 ? a : d); break;          // flat at both ends, x at an end
+    }
+  }
+  add(3.0, 3.0, 3.0, 3.0, 3.0);                                 // no length
+  add(0.0, 0.3, 0.7, 1.0, -0.5), add(0.0, 0.3, 0.7, 1.0, 1.5);  // outside
+  add(0.0, 0.3, 0.7, 1.0, std::nan(""));
+  add(0.0, 0.3, 0.7, 1.0, 0.25);  // a tail of 1 (n % 4 == 1 here)
+  const std::size_t n = x.size();
+  ASSERT_EQ(n % 4, 1u);
+  std::vector<double> scalar(n), avx2(n, 7.0);
+  detail::bezier_parameters_scalar(x1.data(), x2.data(), x3.data(), x4.data(), x.data(), n, scalar.data());
+  for (std::size_t i = 0; i + 4 < n; ++i) {
+    const double t = scalar[i], s = 1.0 - t, len = x4[i] - x1[i];
+    ASSERT_TRUE(t >= 0.0 && t <= 1.0) << i;
+    const double xt = s * s * s * x1[i] + 3.0 * s * s * t * x2[i] + 3.0 * s * t * t * x3[i] + t * t * t * x4[i];
+    ASSERT_NEAR(xt, x[i], 1e-12 * (std::abs(x1[i]) + len)) << i;
+  }
+  EXPECT_EQ(scalar[n - 5], 0.0);  // no length: t = 0
+  // outside: t = 0 before the segment, 1 after it
+  EXPECT_EQ(scalar[n - 4], 0.0);
+  EXPECT_EQ(scalar[n - 3], 1.0);
+  EXPECT_TRUE(std::isnan(scalar[n - 2]));
+  if (!detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: bezier_parameters' lanes were not run";
+  detail::bezier_parameters_avx2(x1.data(), x2.data(), x3.data(), x4.data(), x.data(), n, avx2.data());
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(std::memcmp(&avx2[i], &scalar[i], sizeof(double)), 0) << i;
+}
+
 // check_angles: the angle between delta * (the samples' rotation) and the originals, as quat_angle gives it,
 // and the AVX2 lanes bit for bit the scalar loop's, for Euler (every order) and quaternion channels: small
 // angles (the series), large ones (atan2), originals on the far hemisphere, a zero quaternion (named: the

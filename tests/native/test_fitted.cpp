@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -170,6 +171,41 @@ TEST(FittedConversion, AZeroQuaternionSourceIsNamedByItsTime) {
   run(src, g, s, &st);
   EXPECT_EQ(st.code(), Code::degenerate);
   EXPECT_NE(st.message().find("time 0.5"), std::string::npos) << st.message();
+}
+
+TEST(FittedConversion, TheFirstBadTimeIsNamedNanInfOrZeroInAnyChannel) {
+  // NaN or inf in any channel, or quaternion channels zero as float32: whichever time comes first.
+  const std::vector<double> every = {0.0, 1.0, 2.0, 3.0, 4.0};
+  const FitGrid g = grid_of(every, {});
+  std::vector<double> t(fit_grid_size(g));
+  fit_grid_times(g, t.data());
+  const std::size_t T = t.size();
+  auto at = [&](double x) { return static_cast<std::size_t>(std::find(t.begin(), t.end(), x) - t.begin()); };
+  for (std::size_t channel = 0; channel < 4; ++channel) {
+    std::vector<double> src(4 * T, 0.0);
+    std::fill(src.begin(), src.begin() + T, 1.0);
+    src[channel * T + at(2.0)] = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t c = 0; c < 4; ++c) src[c * T + at(3.0)] = 1e-30;  // zero as float32
+    src[(3 - channel) * T + T - 1] = -std::numeric_limits<double>::infinity();
+    FitSettings s;
+    s.source.kind = ChannelMode::quaternion;
+    Status st;
+    run(src, g, s, &st);
+    EXPECT_EQ(st.code(), Code::invalid_argument) << channel;
+    EXPECT_NE(st.message().find("NaN or inf at time 2"), std::string::npos) << st.message();
+    for (std::size_t c = 0; c < 4; ++c) src[c * T + at(1.0)] = 0.0;
+    run(src, g, s, &st);
+    EXPECT_EQ(st.code(), Code::degenerate) << channel;
+    EXPECT_NE(st.message().find("zero at time 1"), std::string::npos) << st.message();
+    // An Euler source: inf in the last channel named, a NaN later left for it.
+    std::vector<double> e(3 * T, 0.25);
+    e[std::min<std::size_t>(channel, 2) * T + at(3.0)] = std::numeric_limits<double>::infinity();
+    e[T - 1] = std::numeric_limits<double>::quiet_NaN();
+    FitSettings se;
+    run(e, g, se, &st);
+    EXPECT_EQ(st.code(), Code::invalid_argument) << channel;
+    EXPECT_NE(st.message().find("NaN or inf at time 3"), std::string::npos) << st.message();
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "rotkit/math/fast_trig_many.hpp"
 #include "rotkit/parallel.hpp"
 
 namespace rotkit::anim {
@@ -38,30 +39,7 @@ void correct_handles(const P2& v1, P2& v2, P2& v3, const P2& v4) {
   }
 }
 
-// The parameter t in [0, 1] where the (corrected) segment's x(t) = x: x(t) is
-// monotonic after the correction but may be flat at the root (handles meeting
-// the other key), so: Newton steps kept inside a shrinking bracket, bisection
-// when Newton is slow, and a stop on the step size rather than on |x(t) - x|.
-// x(t) - x and x'(t) by Horner's rule on the cubic's coefficients. Depends on
-// the frames alone (curves keyed at the same frames with the same handle
-// frames share it).
-double bezier_parameter(double x1, double x2, double x3, double x4, double x) {
-  const double len = x4 - x1;
-  const double c0 = x1 - x, c1 = 3.0 * (x2 - x1), c2 = 3.0 * (x1 - 2.0 * x2 + x3), c3 = x4 - x1 + 3.0 * (x2 - x3);
-  double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - x1) / len, 0.0, 1.0) : 0.0;
-  for (int it = 0; it < 100; ++it) {
-    const double f = ((c3 * t + c2) * t + c1) * t + c0;
-    if (f == 0.0) break;
-    if (f < 0.0) lo = t; else hi = t;
-    const double d = (3.0 * c3 * t + 2.0 * c2) * t + c1;
-    double next = d > 0.0 ? t - f / d : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi) || std::abs(next - t) > 0.25 * (hi - lo)) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - t);
-    t = next;
-    if (step < 1e-15 || hi - lo < 1e-15) break;
-  }
-  return t;
-}
+using math::bezier_parameter;  // the solve, shared with its four-lane form (math::bezier_parameters)
 
 // Value of the Bezier segment from key a (with right handle) to key b (with
 // left handle) at frame x, a.x <= x <= b.x.
@@ -231,8 +209,23 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
   if (nc == 0) return;
   const FCurveKeys& k0 = *curves[0];
   const std::size_t n = k0.count;
+  // Bezier samples wait in a batch of up to kBatch for their parameter solves (math::bezier_parameters, four
+  // lanes at a time), each with its segment's corrected values (a slot of ys, kept for the batch).
+  constexpr std::size_t kBatch = 64;
+  double bx[5][kBatch], bt[kBatch], ys[kBatch][4][4];
+  std::size_t sample_of[kBatch], slot_of[kBatch];
+  std::size_t nb = 0, slots = 0;
+  auto flush = [&]() {
+    if (nb == 0) return;
+    math::bezier_parameters(bx[0], bx[1], bx[2], bx[3], bx[4], nb, bt);
+    for (std::size_t j = 0; j < nb; ++j) {
+      const double(*y)[4] = ys[slot_of[j]];
+      for (std::size_t c = 0; c < nc; ++c) out[c][sample_of[j]] = bezier(y[c][0], y[c][1], y[c][2], y[c][3], bt[j]);
+    }
+    nb = 0, slots = 0;
+  };
   std::size_t seg = 0, cached = std::numeric_limits<std::size_t>::max();
-  double xs[4] = {0.0, 0.0, 0.0, 0.0}, ys[4][4];
+  double xs[4] = {0.0, 0.0, 0.0, 0.0};
   double prev = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m; ++i) {
     const double f = frames[i];
@@ -244,10 +237,10 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
     }
     prev = f;
     while (seg + 2 < n && k0.co[2 * (seg + 1)] <= f) ++seg;
-    const double ax = k0.co[2 * seg], bx = k0.co[2 * (seg + 1)];
+    const double ax = k0.co[2 * seg], bx_ = k0.co[2 * (seg + 1)];
     const int mode = k0.interpolation[seg];
     // As evaluate_segment, the frames' part once for all the curves.
-    const bool at_a = std::abs(f - ax) < kKeyThreshold, at_b = !at_a && std::abs(bx - f) < kKeyThreshold;
+    const bool at_a = std::abs(f - ax) < kKeyThreshold, at_b = !at_a && std::abs(bx_ - f) < kKeyThreshold;
     if (at_b) {
       for (std::size_t c = 0; c < nc; ++c) out[c][i] = curves[c]->co[2 * (seg + 1) + 1];
       continue;
@@ -259,23 +252,27 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
     if (mode == static_cast<int>(Interp::linear)) {
       for (std::size_t c = 0; c < nc; ++c) {
         const double ay = curves[c]->co[2 * seg + 1], by = curves[c]->co[2 * (seg + 1) + 1];
-        out[c][i] = ay + (by - ay) * (f - ax) / (bx - ax);
+        out[c][i] = ay + (by - ay) * (f - ax) / (bx_ - ax);
       }
       continue;
     }
-    if (cached != seg) {  // the segment's corrected handles, once for its samples
+    if (nb == kBatch) flush(), cached = std::numeric_limits<std::size_t>::max();
+    if (cached != seg) {  // the segment's corrected handles, once for its samples in the batch
       for (std::size_t c = 0; c < nc; ++c) {
         const FCurveKeys& k = *curves[c];
         P2 v1 = at(k.co, seg), v2 = at(k.handle_right, seg), v3 = at(k.handle_left, seg + 1), v4 = at(k.co, seg + 1);
         correct_handles(v1, v2, v3, v4);
         xs[0] = v1.x, xs[1] = v2.x, xs[2] = v3.x, xs[3] = v4.x;
-        ys[c][0] = v1.y, ys[c][1] = v2.y, ys[c][2] = v3.y, ys[c][3] = v4.y;
+        ys[slots][c][0] = v1.y, ys[slots][c][1] = v2.y, ys[slots][c][2] = v3.y, ys[slots][c][3] = v4.y;
       }
       cached = seg;
+      ++slots;
     }
-    const double t = bezier_parameter(xs[0], xs[1], xs[2], xs[3], f);
-    for (std::size_t c = 0; c < nc; ++c) out[c][i] = bezier(ys[c][0], ys[c][1], ys[c][2], ys[c][3], t);
+    for (int q = 0; q < 4; ++q) bx[q][nb] = xs[q];
+    bx[4][nb] = f, sample_of[nb] = i, slot_of[nb] = slots - 1;
+    ++nb;
   }
+  flush();
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -70,6 +71,25 @@ quat rotation_of(const double* v, const RotationMode& m) {
   }
 }
 
+// The rotations (source delta on: delta * rotation_of) of n channel samples (#channels rows of n) into wxyz
+// (n by 4): Euler and quaternion channels four lanes at a time (quats_from_euler_fast, quats_normalized:
+// rotation_of's values, bit for bit).
+void rotations_of(const double* ch, std::size_t n, const RotationMode& m, const quat& delta, double* wxyz) {
+  if (n == 0) return;
+  if (m.kind == ChannelMode::euler) {
+    math::quats_from_euler_fast(ch, ch + n, ch + 2 * n, n, m.order, wxyz);
+  } else if (m.kind == ChannelMode::quaternion) {
+    math::quats_normalized(ch, ch + n, ch + 2 * n, ch + 3 * n, n, wxyz);
+  } else {
+    for (std::size_t j = 0; j < n; ++j) {
+      double v[4];
+      for (std::size_t c = 0; c < 4; ++c) v[c] = ch[c * n + j];
+      quat_to_wxyz(rotation_of(v, m), &wxyz[4 * j]);
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j) quat_to_wxyz(math::quat_mul(delta, quat_from_wxyz(&wxyz[4 * j])), &wxyz[4 * j]);
+}
+
 // Axis-angle channels [angle, x, y, z] of a unit quaternion: angle 2 atan2(|v|, w), the axis v / |v|
 // (`fallback` where v is zero).
 void axis_angle_of(const quat& q, const double* fallback, double* out) {
@@ -110,7 +130,7 @@ void nearest_channels(const quat& q, const RotationMode& m, const double* ref, d
 // more than the arithmetic here). Bind the result to a reference before a second thread uses it: the name
 // would be that thread's own.
 std::vector<double>& scratch(int which, std::size_t size) {
-  thread_local std::vector<double> buffers[9];
+  thread_local std::vector<double> buffers[11];
   std::vector<double>& b = buffers[which];
   if (b.size() < size) b.resize(size);
   return b;
@@ -232,7 +252,9 @@ vec3 source_velocity(const double* v, const double* dv, const RotationMode& m) {
 // there being e (their branch: the Euler solution, the quaternion's sign, the axis-angle's sign): the
 // angular velocity carried through the deltas and the inverse Jacobian of the target parametrisation.
 // False where that is singular (Euler gimbal lock, axis-angle at no rotation).
-bool channel_rates(const double* v, const double* dv, const double* e, const FitSettings& s, bool same, double* out) {
+// qsrc: the rotation of v with the source delta on (w, x, y, z: the pass's sample rotation).
+bool channel_rates(const double* v, const double* dv, const double* qsrc, const double* e, const FitSettings& s,
+                   bool same, double* out) {
   if (same) {
     for (int c = 0; c < 3; ++c) out[c] = dv[c];
     return true;
@@ -253,9 +275,7 @@ bool channel_rates(const double* v, const double* dv, const double* e, const Fit
     case ChannelMode::quaternion:
     case ChannelMode::axis_angle:
     default: {
-      double qv[4];
-      for (std::size_t c = 0; c < 4; ++c) qv[c] = v[c];
-      const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(qv, s.source)));
+      const quat q = math::quat_mul(to_target, quat_from_wxyz(qsrc));
       const quat dq = math::quat_mul(quat(0.0, 0.5 * w.x, 0.5 * w.y, 0.5 * w.z), q);
       if (s.target.kind == ChannelMode::quaternion) {
         const double sg = q.w * e[0] + q.x * e[1] + q.y * e[2] + q.z * e[3] < 0.0 ? -1.0 : 1.0;
@@ -408,18 +428,45 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
 
   // 1. Checks, then every sample's rotation (source delta on) and, for an Euler target, its two solutions
   //    (the costly part, on two threads).
+  //    The first time that fails is named: NaN or inf in any channel, or (a quaternion source) channels zero
+  //    as float32. The largest magnitude (`held` below) row by row, in four independent maxima.
   double largest = 0.0;
-  for (std::size_t t = 0; t < T; ++t) {
-    bool zero = s.source.kind == ChannelMode::quaternion;
-    for (std::size_t c = 0; c < ks; ++c) {
-      const double v = src[c * T + t];
-      if (!std::isfinite(v))
-        return Status(Code::invalid_argument, "the source is NaN or inf at time " + pass_time(g, analytic, t));
-      largest = std::max(largest, std::abs(v));
-      zero = zero && static_cast<float>(v) == 0.0f;
+  bool finite = true;
+  for (std::size_t c = 0; c < ks; ++c) {
+    const double* row = src + c * T;
+    double m[4] = {0.0, 0.0, 0.0, 0.0};
+    unsigned bad = 0;
+    std::size_t t = 0;
+    for (; t + 4 <= T; t += 4)
+      for (int l = 0; l < 4; ++l) {
+        const double a = std::abs(row[t + l]);
+        bad |= !(a <= std::numeric_limits<double>::max());
+        m[l] = a > m[l] ? a : m[l];
+      }
+    for (; t < T; ++t) {
+      const double a = std::abs(row[t]);
+      bad |= !(a <= std::numeric_limits<double>::max());
+      m[0] = a > m[0] ? a : m[0];
     }
-    if (zero) return Status(Code::degenerate, "the quaternion channels are zero at time " + pass_time(g, analytic, t));
+    finite = finite && bad == 0;
+    largest = std::max({largest, m[0], m[1], m[2], m[3]});
   }
+  std::size_t first_bad = T, first_zero = T;
+  if (!finite)
+    for (std::size_t t = 0; t < T && first_bad == T; ++t)
+      for (std::size_t c = 0; c < ks; ++c)
+        if (!std::isfinite(src[c * T + t])) first_bad = t;
+  if (s.source.kind == ChannelMode::quaternion)
+    for (std::size_t t = 0; t < first_bad; ++t)
+      if (static_cast<float>(src[t]) == 0.0f && static_cast<float>(src[T + t]) == 0.0f &&
+          static_cast<float>(src[2 * T + t]) == 0.0f && static_cast<float>(src[3 * T + t]) == 0.0f) {
+        first_zero = t;
+        break;
+      }
+  if (first_zero < first_bad)
+    return Status(Code::degenerate, "the quaternion channels are zero at time " + pass_time(g, analytic, first_zero));
+  if (first_bad < T)
+    return Status(Code::invalid_argument, "the source is NaN or inf at time " + pass_time(g, analytic, first_bad));
   std::vector<double>& qd = scratch(0, 4 * T);    // T by 4: the rotations
   std::vector<double>& e1 = scratch(1, 3 * T);    // T by 3: an Euler target's two solutions
   std::vector<double>& e2 = scratch(2, 3 * T);
@@ -429,7 +476,10 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   std::vector<std::uint8_t>& inner = scratch_bytes(T);
   const std::size_t n_sub = std::max<std::size_t>(1, g.subframes);
   if (analytic) {
-    for (std::size_t t = 0; t < T; ++t) inner[t] = t % n_sub != 0;
+    for (std::size_t t = 0, j = 0; t < T; ++t) {
+      inner[t] = j != 0;
+      if (++j == n_sub) j = 0;
+    }
   } else {
     std::size_t t = 0;
     walk_grid(g, eps, [&](double, int kind) { inner[t++] = kind == 3; }, [](std::size_t, const FrameSlots&) {});
@@ -505,8 +555,10 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
     }
   } else {
     quat prev;
+    const bool no_delta = to_target == quat(1.0, 0.0, 0.0, 0.0);
     for (std::size_t t = 0; t < T; ++t) {
-      quat q = math::quat_mul(to_target, quat_from_wxyz(&qd[4 * t]));
+      quat q = quat_from_wxyz(&qd[4 * t]);
+      if (!no_delta) q = math::quat_mul(to_target, q);
       if (t > 0 && glm::dot(prev, q) < 0.0) q = -q;
       prev = q;
       if (s.target.kind == ChannelMode::quaternion) {
@@ -527,28 +579,47 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   const double inv2 = 1.0 / (2.0 * eps);
   std::size_t t = 0, check = 0;
   const std::size_t n = std::max<std::size_t>(1, g.subframes);
-  auto original_at = [&](std::size_t ti, std::size_t si) {
-    double* o = out.original + 4 * si;
-    if (!held) {
-      for (int c = 0; c < 4; ++c) o[c] = qd[4 * ti + c];
-      return;
+  // The source as Blender's float32 properties hold it: the rotations (source delta on) of its channels
+  // rounded to float32 at the frames' samples (the key values come from them), and where `held` at every
+  // sample (the original rotations then), a batch at a time (rounded_rotations).
+  std::vector<std::size_t> ats(F);
+  for (std::size_t i = 0, u = 0; i < F; ++i) {
+    if (analytic) {
+      ats[i] = u++;
+    } else {
+      u += kink(g, i) ? 2 : 1;
+      ats[i] = u++;
+      u += kink(g, i) ? 2 : 1;
     }
-    double v[4];
-    for (std::size_t c = 0; c < ks; ++c) v[c] = round32(src[c * T + ti]);
-    quat_to_wxyz(math::quat_mul(s.delta_source, rotation_of(v, s.source)), o);
+    if (i + 1 < F) u += n - 1;
+  }
+  const std::size_t R = held ? T : same ? 0 : F;  // rotations of the rounded source: all samples, or the frames'
+  std::vector<double>& rounded = scratch(9, ks * R);
+  std::vector<double>& held_rot = scratch(10, 4 * R);
+  for (std::size_t c = 0; c < ks; ++c)
+    for (std::size_t j = 0; j < R; ++j) rounded[c * R + j] = round32(src[c * T + (held ? j : ats[j])]);
+  rotations_of(rounded.data(), R, s.source, s.delta_source, held_rot.data());
+  auto key_rotation = [&](std::size_t i) { return &held_rot[4 * (held ? ats[i] : i)]; };
+  auto original_at = [&](std::size_t ti, std::size_t si) {
+    const double* r = held ? &held_rot[4 * ti] : &qd[4 * ti];
+    for (int c = 0; c < 4; ++c) out.original[4 * si + c] = r[c];
   };
   // Frame i's key values (from the source as Blender's float32 properties hold it, the target's
   // channels nearest the continuous ones at sample `at`) and the original rotations at its check
   // samples, which follow `at` up to the next frame.
   auto key_and_originals = [&](std::size_t i, std::size_t at) {
-    double hv[4], ref[4], nv[4];
-    for (std::size_t c = 0; c < ks; ++c) hv[c] = round32(src[c * T + at]);
+    double ref[4], nv[4];
     if (same) {
-      for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = hv[c];
+      for (std::size_t c = 0; c < 3; ++c) out.values[c * F + i] = round32(src[c * T + at]);
     } else {
-      const quat q = math::quat_mul(to_target, math::quat_mul(s.delta_source, rotation_of(hv, s.source)));
+      const double* kr = key_rotation(i);
       for (std::size_t c = 0; c < k; ++c) ref[c] = dense[k * at + c];
-      nearest_channels(q, s.target, ref, nv);
+      if (euler_solutions && std::memcmp(kr, &qd[4 * at], 4 * sizeof(double)) == 0) {
+        // The float32 source is the source here (keys on frames): the rotation's solutions are step 1's.
+        vec3_to(math::euler_pick_compatible(vec3_from(&e1[3 * at]), vec3_from(&e2[3 * at]), vec3_from(ref)), nv);
+      } else {
+        nearest_channels(math::quat_mul(to_target, quat_from_wxyz(kr)), s.target, ref, nv);
+      }
       for (std::size_t c = 0; c < k; ++c) out.values[c * F + i] = nv[c];
     }
     original_at(at, check++);
@@ -563,13 +634,13 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
       for (std::size_t c = 0; c < ks; ++c)
         v[c] = src[c * T + at], dl[c] = an->left[c * F + i], dr[c] = an->right[c * F + i];
       const double* e = &dense[k * at];
-      bool ok = !an->bad[i] && channel_rates(v, dl, e, s, same, outl);
+      bool ok = !an->bad[i] && channel_rates(v, dl, &qd[4 * at], e, s, same, outl);
       bool same_sides = ok;
       for (std::size_t c = 0; c < ks; ++c) same_sides = same_sides && dl[c] == dr[c];
       if (same_sides) {
         for (std::size_t c = 0; c < k; ++c) outr[c] = outl[c];  // bit for bit: ALIGNED handles
       } else {
-        ok = ok && channel_rates(v, dr, e, s, same, outr);
+        ok = ok && channel_rates(v, dr, &qd[4 * at], e, s, same, outr);
       }
       if (!ok) fd_rates(g.every[i], kk, eps, e, s, same, an->sample, outl, outr);
       for (std::size_t c = 0; c < k; ++c) out.left[c * F + i] = outl[c], out.right[c * F + i] = outr[c];

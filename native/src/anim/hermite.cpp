@@ -49,6 +49,40 @@ void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* 
   }
 }
 
+// channels_at for times mostly ascending: each segment's float32 key values and slopes kept from one sample
+// to the next (the same values, bit for bit).
+struct SegmentCoefficients {
+  std::size_t cached = std::numeric_limits<std::size_t>::max();
+  double a[4], b[4], r[4], l[4], t0 = 0.0, h = 1.0;
+
+  void at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
+    const std::size_t n = ch.keys;
+    if (n < 2) {
+      channels_at(ch, t, seg, v);
+      return;
+    }
+    const double* kt = ch.key_times;
+    if (!(t >= kt[seg] && (seg + 2 >= n || t < kt[seg + 1]))) {
+      if (t >= kt[seg] && seg + 2 < n && t < kt[seg + 2])
+        ++seg;
+      else
+        seg = segment_of(kt, n, t);
+    }
+    const std::size_t i = seg;
+    if (cached != i) {
+      for (std::size_t c = 0; c < ch.channels; ++c) {
+        const double* vv = ch.values + c * n;
+        a[c] = round32(vv[i]), b[c] = round32(vv[i + 1]), r[c] = ch.right[c * n + i], l[c] = ch.left[c * n + i + 1];
+      }
+      t0 = kt[i], h = kt[i + 1] - kt[i], cached = i;
+    }
+    const double u = std::clamp((t - t0) / h, 0.0, 1.0);
+    const double u2 = u * u, u3 = u2 * u;
+    const double b0 = 2 * u3 - 3 * u2 + 1, b1 = -2 * u3 + 3 * u2, b2 = (u3 - 2 * u2 + u) * h, b3 = (u3 - u2) * h;
+    for (std::size_t c = 0; c < ch.channels; ++c) v[c] = b0 * a[c] + b1 * b[c] + b2 * r[c] + b3 * l[c];
+  }
+};
+
 }  // namespace
 
 Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_t count, const quat& delta,
@@ -69,10 +103,11 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       const bool quaternion = ch.mode == ChannelMode::quaternion;
       double block[4][kBlock];
       const double* rows[4] = {block[0], block[1], block[2], block[3]};
+      SegmentCoefficients coef;
       for (std::size_t s = s0; s < s1; s += kBlock) {
         const std::size_t m = std::min(kBlock, s1 - s);
         for (std::size_t j = 0; j < m; ++j) {
-          channels_at(ch, times[s + j], seg, v);
+          coef.at(ch, times[s + j], seg, v);
           for (std::size_t c = 0; c < ch.channels; ++c) block[c][j] = v[c];
         }
         const std::size_t z = math::check_angles(quaternion, ch.order, rows, m, delta, original + 4 * s, angles + s);

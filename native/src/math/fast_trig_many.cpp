@@ -43,6 +43,11 @@ void quats_from_euler_fast_scalar(const double* ex, const double* ey, const doub
   }
 }
 
+void bezier_parameters_scalar(const double* x1, const double* x2, const double* x3, const double* x4,
+                              const double* x, std::size_t n, double* t) {
+  for (std::size_t i = 0; i < n; ++i) t[i] = bezier_parameter(x1[i], x2[i], x3[i], x4[i], x[i]);
+}
+
 void quats_normalized_scalar(const double* w, const double* x, const double* y, const double* z, std::size_t n,
                              double* wxyz) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -99,6 +104,14 @@ void quats_from_euler_fast(const double* ex, const double* ey, const double* ez,
     detail::quats_from_euler_fast_avx2(ex, ey, ez, n, o, wxyz);
   else
     detail::quats_from_euler_fast_scalar(ex, ey, ez, n, o, wxyz);
+}
+
+void bezier_parameters(const double* x1, const double* x2, const double* x3, const double* x4, const double* x,
+                       std::size_t n, double* t) {
+  if (n >= 4 && detail::cpu_has_avx2())
+    detail::bezier_parameters_avx2(x1, x2, x3, x4, x, n, t);
+  else
+    detail::bezier_parameters_scalar(x1, x2, x3, x4, x, n, t);
 }
 
 void quats_normalized(const double* w, const double* x, const double* y, const double* z, std::size_t n,

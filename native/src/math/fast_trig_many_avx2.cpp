@@ -166,6 +166,54 @@ std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const
   return first_zero;
 }
 
+void bezier_parameters_avx2(const double* x1, const double* x2, const double* x3, const double* x4,
+                            const double* x, std::size_t n, double* t) {
+  auto c = [](double v) { return _mm256_set1_pd(v); };
+  const __m256d zero = _mm256_setzero_pd(), one = c(1.0), three = c(3.0), two = c(2.0), half = c(0.5),
+                quarter = c(0.25), tiny = c(1e-15);
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d a = _mm256_loadu_pd(x1 + i), b = _mm256_loadu_pd(x2 + i), cc = _mm256_loadu_pd(x3 + i),
+                  d4 = _mm256_loadu_pd(x4 + i), xx = _mm256_loadu_pd(x + i);
+    // As the scalar: len, c0 .. c3 with the same parentheses.
+    const __m256d len = _mm256_sub_pd(d4, a);
+    const __m256d c0 = _mm256_sub_pd(a, xx), c1 = _mm256_mul_pd(three, _mm256_sub_pd(b, a));
+    const __m256d c2 = _mm256_mul_pd(three, _mm256_add_pd(_mm256_sub_pd(a, _mm256_mul_pd(two, b)), cc));
+    const __m256d c3 = _mm256_add_pd(len, _mm256_mul_pd(three, _mm256_sub_pd(b, cc)));
+    const __m256d c3x3 = _mm256_mul_pd(three, c3), c2x2 = _mm256_mul_pd(two, c2);
+    // t = len > 0 ? clamp((x - x1) / len, 0, 1) : 0 (std::clamp: v < lo ? lo : hi < v ? hi : v).
+    __m256d t0 = _mm256_div_pd(_mm256_sub_pd(xx, a), len);
+    t0 = _mm256_blendv_pd(t0, one, _mm256_cmp_pd(one, t0, _CMP_LT_OQ));
+    t0 = _mm256_blendv_pd(t0, zero, _mm256_cmp_pd(t0, zero, _CMP_LT_OQ));
+    __m256d tt = _mm256_and_pd(t0, _mm256_cmp_pd(len, zero, _CMP_GT_OQ));
+    __m256d lo = zero, hi = one;
+    __m256d active = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    for (int it = 0; it < 100 && _mm256_movemask_pd(active) != 0; ++it) {
+      const __m256d f = _mm256_add_pd(
+          _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(c3, tt), c2), tt), c1), tt), c0);
+      active = _mm256_andnot_pd(_mm256_cmp_pd(f, zero, _CMP_EQ_OQ), active);  // f == 0: done, t kept
+      const __m256d neg = _mm256_cmp_pd(f, zero, _CMP_LT_OQ);
+      lo = _mm256_blendv_pd(lo, tt, _mm256_and_pd(active, neg));
+      hi = _mm256_blendv_pd(hi, tt, _mm256_andnot_pd(neg, active));
+      const __m256d dd = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(c3x3, tt), c2x2), tt), c1);
+      const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo, hi));
+      __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(tt, _mm256_div_pd(f, dd)), _mm256_cmp_pd(dd, zero, _CMP_GT_OQ));
+      const __m256d inside = _mm256_and_pd(_mm256_cmp_pd(next, lo, _CMP_GT_OQ), _mm256_cmp_pd(next, hi, _CMP_LT_OQ));
+      const __m256d far = _mm256_cmp_pd(_mm256_and_pd(_mm256_sub_pd(next, tt), abs_mask),
+                                        _mm256_mul_pd(quarter, _mm256_sub_pd(hi, lo)), _CMP_GT_OQ);
+      next = _mm256_blendv_pd(next, mid, _mm256_or_pd(_mm256_xor_pd(inside, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))), far));
+      const __m256d step = _mm256_and_pd(_mm256_sub_pd(next, tt), abs_mask);
+      tt = _mm256_blendv_pd(tt, next, active);
+      const __m256d done = _mm256_or_pd(_mm256_cmp_pd(step, tiny, _CMP_LT_OQ),
+                                        _mm256_cmp_pd(_mm256_sub_pd(hi, lo), tiny, _CMP_LT_OQ));
+      active = _mm256_andnot_pd(done, active);
+    }
+    _mm256_storeu_pd(t + i, tt);
+  }
+  if (i < n) bezier_parameters_scalar(x1 + i, x2 + i, x3 + i, x4 + i, x + i, n - i, t + i);
+}
+
 void quats_normalized_avx2(const double* w, const double* x, const double* y, const double* z, std::size_t n,
                            double* wxyz) {
   std::size_t i = 0;

@@ -3,6 +3,7 @@
 // multiply-adds), for the fitted conversion's per-sample loops.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -49,7 +50,39 @@ inline double angle_to(const quat& p, const double* r) {
 std::size_t check_angles(bool quaternion, EulerOrder o, const double* const* c, std::size_t n, const quat& delta,
                          const double* original, double* angles);
 
+// The parameter t in [0, 1] where a Bezier segment's x(t) = x, for the segment's (corrected) frames x1
+// (its key), x2, x3 (the handles), x4 (the next key): x(t) is monotonic after Blender's handle correction but
+// may be flat at the root (handles meeting the other key), so: Newton steps kept inside a shrinking bracket,
+// bisection when Newton is slow, and a stop on the step size rather than on |x(t) - x|. x(t) - x and x'(t) by
+// Horner's rule on the cubic's coefficients. Depends on the frames alone.
+inline double bezier_parameter(double x1, double x2, double x3, double x4, double x) {
+  const double len = x4 - x1;
+  const double c0 = x1 - x, c1 = 3.0 * (x2 - x1), c2 = 3.0 * (x1 - 2.0 * x2 + x3), c3 = x4 - x1 + 3.0 * (x2 - x3);
+  double lo = 0.0, hi = 1.0, t = len > 0.0 ? std::clamp((x - x1) / len, 0.0, 1.0) : 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double f = ((c3 * t + c2) * t + c1) * t + c0;
+    if (f == 0.0) break;
+    if (f < 0.0) lo = t; else hi = t;
+    const double d = (3.0 * c3 * t + 2.0 * c2) * t + c1;
+    double next = d > 0.0 ? t - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi) || std::abs(next - t) > 0.25 * (hi - lo)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - t);
+    t = next;
+    if (step < 1e-15 || hi - lo < 1e-15) break;
+  }
+  return t;
+}
+
+// bezier_parameter(x1[i], x2[i], x3[i], x4[i], x[i]) for i < n into t[i]: four lanes at a time with AVX2
+// where the CPU has it, bit for bit the scalar function's (the lanes iterate until all four stop).
+void bezier_parameters(const double* x1, const double* x2, const double* x3, const double* x4, const double* x,
+                       std::size_t n, double* t);
+
 namespace detail {
+void bezier_parameters_scalar(const double* x1, const double* x2, const double* x3, const double* x4,
+                              const double* x, std::size_t n, double* t);
+void bezier_parameters_avx2(const double* x1, const double* x2, const double* x3, const double* x4,
+                            const double* x, std::size_t n, double* t);
 std::size_t check_angles_scalar(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
                                 const quat& delta, const double* original, double* angles);
 std::size_t check_angles_avx2(bool quaternion, EulerOrder o, const double* const* c, std::size_t n,
