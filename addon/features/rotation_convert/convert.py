@@ -41,9 +41,8 @@ class ConvertPlan:
     # Fitted handles (handles="fitted"): (k, K, 2) (frame, value) per key, and the sub-frame check.
     handle_left: np.ndarray | None = None
     handle_right: np.ndarray | None = None
-    check_times: np.ndarray | None = None  # (S,) SUBFRAMES samples per frame interval
-    check_original: np.ndarray | None = None  # (S, 4) the original rotations there
-    check_whole: np.ndarray | None = None  # (S,) bool: a frame of check_frames
+    # (The sub-frame check's samples and original rotations stay with the planning: a plan keeps only what
+    # apply writes, so each target's few MB of them are freed, and their memory reused, target by target.)
     whole_frame: float | None = None  # the largest angle at whole frames (radians), once applied
     subframe: float | None = None  # ... at the sub-frame samples (the fidelity), once applied
     subframe_keys: int = 0  # keys between whole frames (where a frame's curve strayed from the source)
@@ -180,16 +179,15 @@ def _finish_fitted(target, mode, density, step, tolerance, found, stepped, every
                                "interpolate through zero, which Blender shows as a half turn); give neighbouring "
                                "keys the same sign first")
         fs = fitting.convert_fitted(src, grid, owner.rotation_mode, mode, d_src, d_dst)
-    check = dict(check_times=grid.check_times, check_original=fs.original, check_whole=grid.whole)
     if stepped:  # stepped keys stay stepped: the held value at the source keys (and every frame, if asked)
         sel = np.ones(len(every), bool) if density == "every" else np.isin(every, key_frames)
-        p = ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst, **check)
+        p = ConvertPlan(target, mode, every[sel], fs.values[:, sel], every, None, "CONSTANT", d_dst)
         now = fitting.evaluate_curves(fitting.curve_arrays(p.frames, p.values, interpolation="CONSTANT"),
-                                         p.check_times)
+                                      grid.check_times)
         angles = fitting.angles_to(now, mode, d_dst, fs.original)
         i = int(np.argmax(angles))
         p.subframe, p.whole_frame, p.worst_frame = float(angles[i]), float(angles[grid.whole].max()), \
-            float(p.check_times[i])
+            float(grid.check_times[i])
         return p
     ob, path = target.ob, target.path
     src_prop, k = rotation_modes.rotation_path(owner.rotation_mode)
@@ -201,7 +199,7 @@ def _finish_fitted(target, mode, density, step, tolerance, found, stepped, every
     fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
     return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, slopes=(fk.left, fk.right),
                        subframe_keys=fk.subframe_keys, subframe=fk.subframe,
-                       whole_frame=fk.whole_frame, worst_frame=fk.worst_time, aligned=fk.left == fk.right, **check)
+                       whole_frame=fk.whole_frame, worst_frame=fk.worst_time, aligned=fk.left == fk.right)
 
 
 def apply(p: ConvertPlan) -> float:
@@ -230,11 +228,6 @@ def apply(p: ConvertPlan) -> float:
         if p.handle_left is not None:
             keys.write_bezier_keys(fc, p.frames, row, p.handle_left[i], p.handle_right[i], p.aligned[i])
             continue
-        if p.check_times is not None:  # fitted, stepped
-            new = keys.linear_keys(p.frames, row)
-            new["interpolation"][:] = keys.INTERPOLATION_CONSTANT
-            keys.write_keys(fc, new)
-            continue
         if p.interpolation == "LINEAR":
             keys.write_linear_keys(fc, p.frames, row)
             continue
@@ -253,7 +246,7 @@ def apply(p: ConvertPlan) -> float:
 def fidelity(p: ConvertPlan) -> float:
     ob, owner, path = p.target.ob, p.target.owner, p.target.path
     prop, k = rotation_modes.rotation_path(owner.rotation_mode)
-    if p.check_times is not None:
+    if p.subframe is not None:  # fitted
         # Measured when planned: the new curves (as Blender stores and evaluates them: Hermite segments in
         # time) at every sub-frame sample (SUBFRAMES a frame, and as many in each key interval under a frame).
         return p.subframe
