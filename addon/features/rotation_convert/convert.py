@@ -197,7 +197,11 @@ def _finish_fitted(target, mode, density, step, tolerance, found, stepped, every
         sample = lambda t: sampling.sample_property(ob, owner, path, src_prop, k, t)  # noqa: E731
     more = fitting.SourceSampler(sample, grid, fs.dense, owner.rotation_mode, mode, d_src, d_dst, keys=fs.values)
     fk = fitting.choose_keys(density, key_frames, every, fs, grid, mode, d_dst, tolerance, step, more)
-    return ConvertPlan(target, mode, fk.frames, fk.values, every, None, "BEZIER", d_dst, slopes=(fk.left, fk.right),
+    # Copies made here (the main thread's memory, reused from one conversion to the next) of what the plan
+    # keeps until apply; the native pass's arrays (a worker thread's, whose memory glibc gives back to the
+    # system once freed) then go with the planning.
+    return ConvertPlan(target, mode, fk.frames.copy(), fk.values.copy(), every, None, "BEZIER", d_dst,
+                       slopes=(fk.left.copy(), fk.right.copy()),
                        subframe_keys=fk.subframe_keys, subframe=fk.subframe,
                        whole_frame=fk.whole_frame, worst_frame=fk.worst_time, aligned=fk.left == fk.right)
 

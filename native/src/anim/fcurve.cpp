@@ -218,9 +218,17 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
   auto flush = [&]() {
     if (nb == 0) return;
     math::bezier_parameters(bx[0], bx[1], bx[2], bx[3], bx[4], nb, bt);
+    // bezier()'s four products of s = 1 - t and t, once for all the curves (the same values: its products
+    // group left to right).
+    double w[4][kBatch];
+    for (std::size_t j = 0; j < nb; ++j) {
+      const double t = bt[j], s = 1.0 - t;
+      w[0][j] = s * s * s, w[1][j] = 3.0 * s * s * t, w[2][j] = 3.0 * s * t * t, w[3][j] = t * t * t;
+    }
     for (std::size_t j = 0; j < nb; ++j) {
       const double(*y)[4] = ys[slot_of[j]];
-      for (std::size_t c = 0; c < nc; ++c) out[c][sample_of[j]] = bezier(y[c][0], y[c][1], y[c][2], y[c][3], bt[j]);
+      for (std::size_t c = 0; c < nc; ++c)
+        out[c][sample_of[j]] = w[0][j] * y[c][0] + w[1][j] * y[c][1] + w[2][j] * y[c][2] + w[3][j] * y[c][3];
     }
     nb = 0, slots = 0;
   };

@@ -190,14 +190,6 @@ void order_axes(math::EulerOrder o, int* i, int* j, int* k) {
   *i = a[0], *j = a[1], *k = a[2];
 }
 
-quat axis_rotation(int axis, double angle) {
-  double sn, cs;
-  math::fast_sincos(0.5 * angle, &sn, &cs);
-  quat q(cs, 0.0, 0.0, 0.0);
-  q[axis] = sn;  // glm::dquat operator[] indexes x, y, z, w
-  return q;
-}
-
 vec3 unit_axis(int axis) {
   vec3 u(0.0, 0.0, 0.0);
   u[axis] = 1.0;
@@ -211,13 +203,19 @@ vec3 rotated(const quat& q, const vec3& v) {
 
 // The columns of d(rotation)/d(angles) of Euler angles e as angular velocities (world frame): the first
 // axis turned by the other two, the second by the third, the third; in axis order into m[axis].
+// With b = e_j, c = e_k and Rodrigues' formula for axes at right angles (A_k u = u cos c + u_k x u sin c;
+// u_j x u_i is along u_k, which A_k keeps): m_k = u_k, m_j = u_j cos c + (u_k x u_j) sin c,
+// m_i = cos b (u_i cos c + (u_k x u_i) sin c) + (u_j x u_i) sin b.
 void euler_rate_axes(const double* e, math::EulerOrder o, vec3* m) {
   int i, j, k;
   order_axes(o, &i, &j, &k);
-  const quat qk = axis_rotation(k, e[k]), qj = axis_rotation(j, e[j]);
-  m[k] = unit_axis(k);
-  m[j] = rotated(qk, unit_axis(j));
-  m[i] = rotated(math::quat_mul(qk, qj), unit_axis(i));
+  const vec3 ui = unit_axis(i), uj = unit_axis(j), uk = unit_axis(k);
+  double sb, cb, sc, cc;
+  math::fast_sincos(e[j], &sb, &cb);
+  math::fast_sincos(e[k], &sc, &cc);
+  m[k] = uk;
+  m[j] = uj * cc + glm::cross(uk, uj) * sc;
+  m[i] = (ui * cc + glm::cross(uk, ui) * sc) * cb + glm::cross(uj, ui) * sb;
 }
 
 // The angular velocity (world frame: dq/dt = w q / 2) of source channels v moving at dv in mode m.
@@ -259,8 +257,10 @@ bool channel_rates(const double* v, const double* dv, const double* qsrc, const 
     for (int c = 0; c < 3; ++c) out[c] = dv[c];
     return true;
   }
-  const quat to_target = math::quat_conj(s.delta_target);
-  const vec3 w = rotated(to_target, rotated(s.delta_source, source_velocity(v, dv, s.source)));
+  const quat to_target = math::quat_conj(s.delta_target), none(1.0, 0.0, 0.0, 0.0);
+  vec3 w = source_velocity(v, dv, s.source);
+  if (!(s.delta_source == none)) w = rotated(s.delta_source, w);  // (identity deltas: the same vector)
+  if (!(to_target == none)) w = rotated(to_target, w);
   switch (s.target.kind) {
     case ChannelMode::euler: {
       vec3 m[3];
