@@ -11,7 +11,9 @@ Euler flips at gimbal passes), three copies of it. Timed on the same curves:
            (matrix_basis), its compatible Euler set (mathutils to_euler(order, previous)) keyed where
            the channels differ from it (keyframe_insert). Per frame, so timed on the first
            --peer-frames frames and scaled linearly to F.
-Times are wall clock (the ratio ours/blender the target is stated in) and, beside it, the CPU time of this
+Ours and blender run on fresh copies of the rig in each of --repeats rounds (3; the order alternating), and
+each is the best of its rounds (single calls of ~0.1 s swing with the machine's other work); each round's own
+ratio is listed too. Times are wall clock (the ratio ours/blender the target is stated in) and, beside it, the CPU time of this
 process (time.process_time) over the same calls: on a shared, loaded machine the wall ratio of two short
 calls swings with the other work, the CPU ratio much less (native calls may use a second thread: counted too).
 Also counted on each result: flips left (frames whose angles have a nearer set of the same rotation)
@@ -151,15 +153,8 @@ def frame_loop(rig, frames):
     return time.perf_counter() - t0
 
 
-def run_size(bones, frames, peer_frames, per_frame):
-    bpy.ops.wm.read_homefile(use_empty=True)
-    angles = naive_motion(bones, frames)
-    rigs = {k: make_rig(k, angles) for k in ("Ours", "Blender", "Peer")}
-    source = angles.astype(np.float32).astype(np.float64)
-    row = {"bones": bones, "frames": frames, "keys": 3 * bones * frames, "flips_in_source": flips_left(source)}
-
-    bpy.ops.object.mode_set(mode="OBJECT")
-    select_rig(rigs["Ours"])
+def time_ours(rig, per_frame):
+    select_rig(rig)
     t0, c0 = time.perf_counter(), time.process_time()
     if PROFILE:
         import cProfile
@@ -170,30 +165,60 @@ def run_size(bones, frames, peer_frames, per_frame):
         pstats.Stats(prof).sort_stats("cumulative").print_stats(25)
     else:
         r = bpy.ops.anim.rotkit_euler_filter(per_frame=per_frame)
-    row["ours_s"], row["ours_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
+    dt, cpu = time.perf_counter() - t0, time.process_time() - c0
     assert r == {"FINISHED"}, r
     bpy.ops.object.mode_set(mode="OBJECT")
+    return dt, cpu
 
-    select_rig(rigs["Blender"])
-    row["blender_s"], row["blender_cpu_s"] = blender_filter(rigs["Blender"])
+
+def time_blender(rig):
+    select_rig(rig)
+    dt, cpu = blender_filter(rig)
     bpy.ops.object.mode_set(mode="OBJECT")
+    return dt, cpu
+
+
+def run_size(bones, frames, peer_frames, per_frame, repeats):
+    """Ours and Blender's filter on fresh copies of the same rig, `repeats` rounds (the order alternating),
+    best of the rounds each (single calls of ~0.1 s swing with this machine's other work); the ratio of the
+    bests, and each round's own ratio beside it. The peer once, on its own copy."""
+    angles = naive_motion(bones, frames)
+    source = angles.astype(np.float32).astype(np.float64)
+    row = {"bones": bones, "frames": frames, "keys": 3 * bones * frames, "flips_in_source": flips_left(source),
+           "rounds": []}
+    for k in range(repeats):
+        bpy.ops.wm.read_homefile(use_empty=True)
+        rigs = {name: make_rig(name, angles) for name in ("Ours", "Blender")}
+        bpy.ops.object.mode_set(mode="OBJECT")
+        rnd = {}
+        for name in ("Ours", "Blender") if k % 2 == 0 else ("Blender", "Ours"):
+            rnd[name] = time_ours(rigs[name], per_frame) if name == "Ours" else time_blender(rigs[name])
+        row["rounds"].append({"ours_s": rnd["Ours"][0], "blender_s": rnd["Blender"][0],
+                              "ours_cpu_s": rnd["Ours"][1], "blender_cpu_s": rnd["Blender"][1],
+                              "ours_over_blender": rnd["Ours"][0] / rnd["Blender"][0]})
+        if k == 0:
+            for name in ("Ours", "Blender"):
+                result = read_angles(rigs[name], frames)
+                row[f"{name.lower()}_flips_left"] = flips_left(result)
+                row[f"{name.lower()}_motion_change_deg"] = motion_change(source, result)
+    for key in ("ours_s", "blender_s", "ours_cpu_s", "blender_cpu_s"):
+        row[key] = min(r[key] for r in row["rounds"])
 
     # The peer on the first peer_frames frames of its own copy (Blender's filter on all of it first).
-    select_rig(rigs["Peer"])
-    peer_filter = blender_filter(rigs["Peer"])[0]
+    bpy.ops.wm.read_homefile(use_empty=True)
+    peer = make_rig("Peer", angles)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    select_rig(peer)
+    peer_filter = blender_filter(peer)[0]
     bpy.ops.object.mode_set(mode="OBJECT")
     n = min(frames, peer_frames)
-    loop = frame_loop(rigs["Peer"], n)
+    loop = frame_loop(peer, n)
     row["peer_s"] = peer_filter + loop * frames / n
     row["peer_frames_timed"] = n
-
-    for k in ("Ours", "Blender"):
-        result = read_angles(rigs[k], frames)
-        row[f"{k.lower()}_flips_left"] = flips_left(result)
-        row[f"{k.lower()}_motion_change_deg"] = motion_change(source, result)
     row["peer_over_ours"] = row["peer_s"] / row["ours_s"]
     row["ours_over_blender"] = row["ours_s"] / row["blender_s"]
     row["ours_over_blender_cpu"] = row["ours_cpu_s"] / row["blender_cpu_s"]
+    row["ours_over_blender_per_round"] = [round(r["ours_over_blender"], 3) for r in row["rounds"]]
     return row
 
 
@@ -204,8 +229,9 @@ def main():
     ap.add_argument("--peer-frames", type=int, default=200, help="frames the frame_set loop is timed on")
     ap.add_argument("--samples-per-frame", type=int, default=8)
     ap.add_argument("--profile", action="store_true", help="print a cProfile of our operator")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds on fresh rigs; best of them each")
     args = ap.parse_args()
-    rows = [run_size(args.bones, f, args.peer_frames, args.samples_per_frame) for f in args.frames]
+    rows = [run_size(args.bones, f, args.peer_frames, args.samples_per_frame, args.repeats) for f in args.frames]
     out = {"blender": bpy.app.version_string, "samples_per_frame": args.samples_per_frame, "rows": rows,
            "targets": {"peer_over_ours_at_least": 20, "ours_over_blender_at_most": 2}}
     path = ROOT / "out" / "bench" / "euler_filter.json"
@@ -220,6 +246,8 @@ def main():
               f"{r['peer_over_ours']:>9.1f} {r['ours_over_blender']:>12.2f} {r['flips_in_source']:>9} "
               f"{r['ours_flips_left']:>9} {r['blender_flips_left']:>8} {r['ours_motion_change_deg']:>10.2g} "
               f"{r['blender_motion_change_deg']:>9.2g} {r['ours_over_blender_cpu']:>7.2f}")
+    for r in rows:
+        print(f"{r['frames']} frames, ours/blender in each round: {r['ours_over_blender_per_round']}")
     print(f"wrote {path}")
     sys.stdout.flush()
     import os
