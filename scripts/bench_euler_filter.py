@@ -15,7 +15,8 @@ Ours and blender run on fresh copies of the rig in each of --repeats rounds (3; 
 each is the best of its rounds (single calls of ~0.1 s swing with the machine's other work); each round's own
 ratio is listed too. Times are wall clock (the ratio ours/blender the target is stated in) and, beside it, the
 CPU time of this process (time.process_time) over the same calls: on a shared, loaded machine the wall ratio
-of two short calls swings with the other work, the CPU ratio much less (native calls may use a second thread: counted too).
+of two short calls swings with the other work, the CPU ratio much less (native calls may use a second thread:
+counted too).
 Also counted on each result: flips left (frames whose angles have a nearer set of the same rotation)
 and the largest angle between the source and the result rotation at every frame.
 Writes out/bench/euler_filter.json and prints a table with the ratios.
