@@ -1,6 +1,9 @@
 // Mass-property bindings: conversion and wiring only; the integration is in
 // native/src/geometry/mass_properties.cpp.
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,6 +79,58 @@ auto on_triangles(const Arg& v, const IndexArray& t, Core&& core) {
   });
 }
 
+// An (n, 3) float64 array for loaded_vertices over memory kept from one call to the next: one block of up to
+// kKeptPoints bytes, handed back when the array goes (the end of the call), as the mass kernel keeps its edge
+// tables. Fresh pages cost more than the widening itself (about 5 us each on a VM, 3000 of them for 10^6
+// triangles' positions); a call that finds the block taken (another thread) or too small allocates its own.
+struct PointsBlock {
+  void* data = nullptr;
+  std::size_t bytes = 0;
+};
+constexpr std::size_t kKeptPoints = std::size_t(64) << 20;
+
+std::mutex& kept_points_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+PointsBlock& kept_points() {
+  static PointsBlock b;
+  return b;
+}
+
+Array kept_points_array(std::size_t n) {
+  const std::size_t bytes = std::max<std::size_t>(1, n) * 3 * sizeof(double);
+  auto* block = new PointsBlock();
+  {
+    std::lock_guard<std::mutex> lock(kept_points_mutex());
+    PointsBlock& kept = kept_points();
+    if (kept.data && kept.bytes >= bytes) std::swap(*block, kept);
+  }
+  if (!block->data) {
+    block->data = std::malloc(bytes);
+    if (!block->data) {
+      delete block;
+      throw std::bad_alloc();
+    }
+    block->bytes = bytes;
+  }
+  py::capsule owner(block, [](void* p) {
+    auto* b = static_cast<PointsBlock*>(p);
+    PointsBlock drop = *b;
+    if (b->bytes <= kKeptPoints) {
+      std::lock_guard<std::mutex> lock(kept_points_mutex());
+      PointsBlock& kept = kept_points();
+      if (!kept.data || kept.bytes < b->bytes) std::swap(drop, kept);  // keep the larger
+    }
+    std::free(drop.data);
+    delete b;
+  });
+  return Array({static_cast<py::ssize_t>(n), py::ssize_t(3)},
+               {static_cast<py::ssize_t>(3 * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+               static_cast<double*>(block->data), owner);
+}
+
 // The vertices as the core takes them: float32 (n, 3) C-contiguous arrays (Blender's positions)
 // widened here in one pass rather than through a numpy copy, and with a transform the points
 // moved by it (load_points); otherwise the object itself.
@@ -99,7 +154,7 @@ py::object loaded_vertices(py::handle vertices_obj, py::handle transform_obj, co
     pd = v.data();
     n = static_cast<std::size_t>(v.core[0]);
   }
-  Array out = make_out({static_cast<py::ssize_t>(n)}, {3});
+  Array out = kept_points_array(n);
   double* dst = out.mutable_data();
   const Status st = without_gil([&] { return pf ? load_points(pf, n, M, dst) : load_points(pd, n, M, dst); });
   if (!st.ok()) throw py::value_error(std::string(fn) + ": argument 'transform': " + st.message());

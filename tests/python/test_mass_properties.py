@@ -305,6 +305,31 @@ def test_float32_vertices_and_a_transform_match_trimesh_on_the_moved_points(rng)
         assert rotkit.mass_properties(V32, F).volume == pytest.approx(plain.volume, rel=1e-12), name
 
 
+def test_float32_widening_memory_reused_across_sizes_and_threads(rng):
+    # The widened points live in a block kept from call to call: meshes of growing, shrinking and growing
+    # sizes, one after another and from four threads at once, each give trimesh's values on its own points
+    # (a block handed to two calls at once, or a stale tail of a larger mesh, would not).
+    import concurrent.futures
+
+    meshes = [trimesh.creation.icosphere(subdivisions=s, radius=1.0 + s) for s in (4, 1, 5, 2, 5, 3)]
+    for m in meshes:
+        m.apply_translation(rng.normal(size=3) * 3)
+    truth = [trimesh.triangles.mass_properties(np.asarray(m.vertices, np.float32).astype(np.float64)[m.faces])
+             for m in meshes]
+
+    def check(i):
+        m = meshes[i]
+        r = rotkit.mass_properties(np.asarray(m.vertices, dtype=np.float32), np.asarray(m.faces))
+        assert r.volume == pytest.approx(truth[i].volume, rel=1e-11), i
+        assert np.allclose(r.center_of_mass, truth[i].center_mass, rtol=0, atol=1e-9), i
+        return i
+
+    for i in range(len(meshes)):
+        check(i)
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        assert sorted(pool.map(check, list(range(len(meshes))) * 4)) == sorted(list(range(len(meshes))) * 4)
+
+
 def test_float32_and_transform_errors_are_named():
     V = np.eye(3, dtype=np.float32)
     V[1, 2] = np.nan
