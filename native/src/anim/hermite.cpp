@@ -23,34 +23,8 @@ std::size_t segment_of(const double* kt, std::size_t n, double t) {
 
 double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
 
-// The channel values at time t into v (#k).
-void channels_at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
-  const std::size_t n = ch.keys;
-  if (n < 2) {
-    for (std::size_t c = 0; c < ch.channels; ++c) v[c] = round32(ch.values[c * n]);
-    return;
-  }
-  const double* kt = ch.key_times;
-  // Ascending times walk the segments; anything else searches.
-  if (!(t >= kt[seg] && (seg + 2 >= n || t < kt[seg + 1]))) {
-    if (t >= kt[seg] && seg + 2 < n && t < kt[seg + 2])
-      ++seg;
-    else
-      seg = segment_of(kt, n, t);
-  }
-  const std::size_t i = seg;
-  const double h = kt[i + 1] - kt[i];
-  const double u = std::clamp((t - kt[i]) / h, 0.0, 1.0);
-  const double u2 = u * u, u3 = u2 * u;
-  const double b0 = 2 * u3 - 3 * u2 + 1, b1 = -2 * u3 + 3 * u2, b2 = (u3 - 2 * u2 + u) * h, b3 = (u3 - u2) * h;
-  for (std::size_t c = 0; c < ch.channels; ++c) {
-    const double* vv = ch.values + c * n;
-    v[c] = b0 * round32(vv[i]) + b1 * round32(vv[i + 1]) + b2 * ch.right[c * n + i] + b3 * ch.left[c * n + i + 1];
-  }
-}
-
-// channels_at for times mostly ascending: each segment's float32 key values and slopes kept from one sample
-// to the next (the same values, bit for bit).
+// The channel values at time t into v (#k), for times mostly ascending: they walk the segments (anything else
+// searches), each segment's float32 key values and slopes kept from one sample to the next.
 struct SegmentCoefficients {
   std::size_t cached = std::numeric_limits<std::size_t>::max();
   double a[4], b[4], r[4], l[4], t0 = 0.0, h = 1.0;
@@ -58,7 +32,7 @@ struct SegmentCoefficients {
   void at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
     const std::size_t n = ch.keys;
     if (n < 2) {
-      channels_at(ch, t, seg, v);
+      for (std::size_t c = 0; c < ch.channels; ++c) v[c] = round32(ch.values[c * n]);
       return;
     }
     const double* kt = ch.key_times;
@@ -115,8 +89,9 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       }
       return;
     }
+    SegmentCoefficients coef;
     for (std::size_t s = s0; s < s1; ++s) {
-      channels_at(ch, times[s], seg, v);
+      coef.at(ch, times[s], seg, v);
       const vec3 axis(v[1], v[2], v[3]);
       const quat q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
                          ? math::quat_from_axis_angle(axis, v[0])
