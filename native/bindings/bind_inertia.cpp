@@ -1,9 +1,6 @@
 // Mass-property bindings: conversion and wiring only; the integration is in
 // native/src/geometry/mass_properties.cpp.
-#include <algorithm>
 #include <cstdint>
-#include <cstdlib>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +10,7 @@
 #include "checks.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
 #include "rotkit/geometry/mass_properties.hpp"
+#include "rotkit/kept_memory.hpp"
 
 namespace rotkit::bind {
 
@@ -79,51 +77,21 @@ auto on_triangles(const Arg& v, const IndexArray& t, Core&& core) {
   });
 }
 
-// An (n, 3) float64 array for loaded_vertices over memory kept from one call to the next: one block of up to
-// kKeptPoints bytes, handed back when the array goes (the end of the call), as the mass kernel keeps its edge
-// tables. Fresh pages cost more than the widening itself (about 5 us each on a VM, 3000 of them for 10^6
-// triangles' positions); a call that finds the block taken (another thread) or too small allocates its own.
-struct PointsBlock {
-  void* data = nullptr;
-  std::size_t bytes = 0;
-};
-constexpr std::size_t kKeptPoints = std::size_t(64) << 20;
-
-std::mutex& kept_points_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-PointsBlock& kept_points() {
-  static PointsBlock b;
-  return b;
-}
-
+// An (n, 3) float64 array for loaded_vertices over memory kept from one call to the next (KeptMemory, up to
+// 64 MiB), handed back when the array goes (the end of the call): fresh pages cost more than the widening
+// itself, 3000 of them for 10^6 triangles' positions.
 Array kept_points_array(std::size_t n) {
-  const std::size_t bytes = std::max<std::size_t>(1, n) * 3 * sizeof(double);
-  auto* block = new PointsBlock();
-  {
-    std::lock_guard<std::mutex> lock(kept_points_mutex());
-    PointsBlock& kept = kept_points();
-    if (kept.data && kept.bytes >= bytes) std::swap(*block, kept);
-  }
-  if (!block->data) {
-    block->data = std::malloc(bytes);
-    if (!block->data) {
-      delete block;
-      throw std::bad_alloc();
-    }
-    block->bytes = bytes;
+  static KeptMemory kept(std::size_t(64) << 20);
+  auto* block = new KeptMemory::Block();
+  try {
+    *block = kept.take(n * 3 * sizeof(double));
+  } catch (...) {
+    delete block;
+    throw;
   }
   py::capsule owner(block, [](void* p) {
-    auto* b = static_cast<PointsBlock*>(p);
-    PointsBlock drop = *b;
-    if (b->bytes <= kKeptPoints) {
-      std::lock_guard<std::mutex> lock(kept_points_mutex());
-      PointsBlock& kept = kept_points();
-      if (!kept.data || kept.bytes < b->bytes) std::swap(drop, kept);  // keep the larger
-    }
-    std::free(drop.data);
+    auto* b = static_cast<KeptMemory::Block*>(p);
+    kept.give(*b);
     delete b;
   });
   return Array({static_cast<py::ssize_t>(n), py::ssize_t(3)},

@@ -38,7 +38,7 @@ class ConvertPlan:
     interpolation: str  # LINEAR (every frame), BEZIER (sparser keys) or CONSTANT (stepped source)
     delta: np.ndarray  # (4,) the delta rotation Blender applies in the new mode
     worst_frame: float | None = None  # where the fidelity (the largest angle) is, once applied
-    # Fitted handles (handles="fitted"): (k, K, 2) (frame, value) per key, and the sub-frame check.
+    # Fitted handles (handles="fitted"): (k, K, 2) (frame, value) per key.
     handle_left: np.ndarray | None = None
     handle_right: np.ndarray | None = None
     # (The sub-frame check's samples and original rotations stay with the planning: a plan keeps only what

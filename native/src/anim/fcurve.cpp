@@ -17,10 +17,22 @@ struct P2 {
 
 P2 at(const double* a, std::size_t i) { return {a[2 * i], a[2 * i + 1]}; }
 
+// The cubic Bernstein weights at parameter t into w (products grouped left to right, as bezier() used them).
+void bernstein(double t, double* w) {
+  const double s = 1.0 - t;
+  w[0] = s * s * s, w[1] = 3.0 * s * s * t, w[2] = 3.0 * s * t * t, w[3] = t * t * t;
+}
+
+// The curve of weights w at points p0..p3.
+double weighted(const double* w, double p0, double p1, double p2, double p3) {
+  return w[0] * p0 + w[1] * p1 + w[2] * p2 + w[3] * p3;
+}
+
 // Cubic Bezier coordinate at parameter t.
 double bezier(double p0, double p1, double p2, double p3, double t) {
-  const double s = 1.0 - t;
-  return s * s * s * p0 + 3.0 * s * s * t * p1 + 3.0 * s * t * t * p2 + t * t * t * p3;
+  double w[4];
+  bernstein(t, w);
+  return weighted(w, p0, p1, p2, p3);
 }
 
 // Blender's handle correction (since 2.91): neither handle may reach past the
@@ -218,17 +230,11 @@ void fcurves_sample_same_frames(const FCurveKeys* const* curves, std::size_t nc,
   auto flush = [&]() {
     if (nb == 0) return;
     math::bezier_parameters(bx[0], bx[1], bx[2], bx[3], bx[4], nb, bt);
-    // bezier()'s four products of s = 1 - t and t, once for all the curves (the same values: its products
-    // group left to right).
-    double w[4][kBatch];
-    for (std::size_t j = 0; j < nb; ++j) {
-      const double t = bt[j], s = 1.0 - t;
-      w[0][j] = s * s * s, w[1][j] = 3.0 * s * s * t, w[2][j] = 3.0 * s * t * t, w[3][j] = t * t * t;
-    }
-    for (std::size_t j = 0; j < nb; ++j) {
+    for (std::size_t j = 0; j < nb; ++j) {  // the weights once for all the curves
+      double w[4];
+      bernstein(bt[j], w);
       const double(*y)[4] = ys[slot_of[j]];
-      for (std::size_t c = 0; c < nc; ++c)
-        out[c][sample_of[j]] = w[0][j] * y[c][0] + w[1][j] * y[c][1] + w[2][j] * y[c][2] + w[3][j] * y[c][3];
+      for (std::size_t c = 0; c < nc; ++c) out[c][sample_of[j]] = weighted(w, y[c][0], y[c][1], y[c][2], y[c][3]);
     }
     nb = 0, slots = 0;
   };

@@ -580,19 +580,13 @@ Status fit_pass(const double* src, const FitGrid& g, const FitSettings& s, const
   std::size_t t = 0, check = 0;
   const std::size_t n = std::max<std::size_t>(1, g.subframes);
   // The source as Blender's float32 properties hold it: the rotations (source delta on) of its channels
-  // rounded to float32 at the frames' samples (the key values come from them), and where `held` at every
-  // sample (the original rotations then), a batch at a time (rounded_rotations).
+  // rounded to float32 at the frames' samples `ats` (the key values come from them), and where `held` at
+  // every sample (the original rotations then), in one batch (rotations_of).
   std::vector<std::size_t> ats(F);
-  for (std::size_t i = 0, u = 0; i < F; ++i) {
-    if (analytic) {
-      ats[i] = u++;
-    } else {
-      u += kink(g, i) ? 2 : 1;
-      ats[i] = u++;
-      u += kink(g, i) ? 2 : 1;
-    }
-    if (i + 1 < F) u += n - 1;
-  }
+  if (analytic)
+    for (std::size_t i = 0; i < F; ++i) ats[i] = i * n;  // the check samples alone: n a frame interval
+  else
+    walk_grid(g, eps, [](double, int) {}, [&](std::size_t i, const FrameSlots& slots) { ats[i] = slots.at; });
   const std::size_t R = held ? T : same ? 0 : F;  // rotations of the rounded source: all samples, or the frames'
   std::vector<double>& rounded = scratch(9, ks * R);
   std::vector<double>& held_rot = scratch(10, 4 * R);

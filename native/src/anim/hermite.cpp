@@ -26,10 +26,10 @@ double round32(double v) { return static_cast<double>(static_cast<float>(v)); }
 // The channel values at time t into v (#k), for times mostly ascending: they walk the segments (anything else
 // searches), each segment's float32 key values and slopes kept from one sample to the next.
 struct SegmentCoefficients {
-  std::size_t cached = std::numeric_limits<std::size_t>::max();
+  std::size_t seg = 0, cached = std::numeric_limits<std::size_t>::max();
   double a[4], b[4], r[4], l[4], t0 = 0.0, h = 1.0;
 
-  void at(const HermiteChannels& ch, double t, std::size_t& seg, double* v) {
+  void at(const HermiteChannels& ch, double t, double* v) {
     const std::size_t n = ch.keys;
     if (n < 2) {
       for (std::size_t c = 0; c < ch.channels; ++c) v[c] = round32(ch.values[c * n]);
@@ -71,17 +71,16 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
   // math::check_angles (four lanes with AVX2); axis-angle sample by sample.
   constexpr std::size_t kBlock = 64;
   split_in_two_shared(count, kParallelItems, [&](std::size_t s0, std::size_t s1) {
-    std::size_t seg = 0;
+    SegmentCoefficients coef;
     double v[4] = {0.0, 0.0, 0.0, 0.0};
     if (ch.mode != ChannelMode::axis_angle) {
       const bool quaternion = ch.mode == ChannelMode::quaternion;
       double block[4][kBlock];
       const double* rows[4] = {block[0], block[1], block[2], block[3]};
-      SegmentCoefficients coef;
       for (std::size_t s = s0; s < s1; s += kBlock) {
         const std::size_t m = std::min(kBlock, s1 - s);
         for (std::size_t j = 0; j < m; ++j) {
-          coef.at(ch, times[s + j], seg, v);
+          coef.at(ch, times[s + j], v);
           for (std::size_t c = 0; c < ch.channels; ++c) block[c][j] = v[c];
         }
         const std::size_t z = math::check_angles(quaternion, ch.order, rows, m, delta, original + 4 * s, angles + s);
@@ -89,9 +88,8 @@ Status hermite_angles(const HermiteChannels& ch, const double* times, std::size_
       }
       return;
     }
-    SegmentCoefficients coef;
     for (std::size_t s = s0; s < s1; ++s) {
-      coef.at(ch, times[s], seg, v);
+      coef.at(ch, times[s], v);
       const vec3 axis(v[1], v[2], v[3]);
       const quat q = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z) > 0.0
                          ? math::quat_from_axis_angle(axis, v[0])

@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -15,6 +14,7 @@
 #include "mass_kernel.hpp"
 #include "numeric.hpp"
 #include "rotkit/geometry/convex_hull.hpp"
+#include "rotkit/kept_memory.hpp"
 #include "rotkit/math/diagonalize.hpp"
 #include "rotkit/parallel.hpp"
 
@@ -412,58 +412,29 @@ int unit_exponent(const vec3& half) {
 // Scratch memory for the edge tables, which the sweep writes at scattered
 // places: 2 MiB-aligned and, on Linux, advised for transparent huge pages
 // (under a hypervisor a TLB miss is a two-level page walk). One block of up
-// to kKeptScratch bytes is kept for the next call, since pages faulted in
-// afresh cost more than the work here; a call that finds it taken (another
-// thread) or too small allocates its own.
+// to 64 MiB (0.9 M vertices at 72 bytes) is kept for the next call
+// (KeptMemory).
 class Scratch {
  public:
-  explicit Scratch(std::size_t bytes) {
-    bytes = (bytes + kAlign - 1) / kAlign * kAlign;
-    {
-      std::lock_guard<std::mutex> lock(mutex());
-      Block& kept = kept_block();
-      if (kept.data && kept.bytes >= bytes) {
-        block_ = kept;
-        kept = Block{};
-        return;
-      }
-    }
-    block_.data = std::aligned_alloc(kAlign, bytes);
-    if (!block_.data) throw std::bad_alloc();
-    block_.bytes = bytes;
+  explicit Scratch(std::size_t bytes)
+      : block_(kept().take(bytes, [](const KeptMemory::Block& b) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(block_.data, bytes, MADV_HUGEPAGE);  // advice only: a failure changes nothing
+          madvise(b.data, b.bytes, MADV_HUGEPAGE);  // advice only: a failure changes nothing
+#else
+          (void)b;
 #endif
-  }
-  ~Scratch() {
-    Block drop = block_;
-    if (block_.bytes <= kKeptScratch) {
-      std::lock_guard<std::mutex> lock(mutex());
-      Block& kept = kept_block();
-      if (!kept.data || kept.bytes < block_.bytes) std::swap(drop, kept);  // keep the larger
-    }
-    std::free(drop.data);
-  }
+        })) {}
+  ~Scratch() { kept().give(block_); }
   Scratch(const Scratch&) = delete;
   Scratch& operator=(const Scratch&) = delete;
   std::uint32_t* words() const { return static_cast<std::uint32_t*>(block_.data); }
 
  private:
-  static constexpr std::size_t kAlign = std::size_t(2) << 20;
-  static constexpr std::size_t kKeptScratch = std::size_t(64) << 20;  // 0.9 M vertices at 72 bytes
-  struct Block {
-    void* data = nullptr;
-    std::size_t bytes = 0;
-  };
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
+  static KeptMemory& kept() {
+    static KeptMemory k(std::size_t(64) << 20, std::size_t(2) << 20);
+    return k;
   }
-  static Block& kept_block() {
-    static Block b;
-    return b;
-  }
-  Block block_;
+  KeptMemory::Block block_;
 };
 
 // Diagnostics and integrals of one triangle set. Edge uses: the sweep files
