@@ -341,6 +341,16 @@ Mesh shuffled_triangles(const Mesh& m, unsigned seed) {
   return s;
 }
 
+// The same triangles with every quad's first triangle listed first and its
+// second one after all the first ones (revolve lists them in pairs).
+Mesh halves_in_turn(const Mesh& m) {
+  Mesh h = m;
+  std::size_t out = 0;
+  for (std::size_t parity = 0; parity < 2; ++parity)
+    for (std::size_t t = parity; t < m.nt(); t += 2, ++out) std::copy(&m.T[3 * t], &m.T[3 * t] + 3, &h.T[3 * out]);
+  return h;
+}
+
 // Edge uses counted one edge at a time in a std::map.
 MeshDiagnostics brute_force(const Mesh& m) {
   std::map<std::pair<std::int32_t, std::int32_t>, std::pair<int, int>> uses;  // (lo, hi) -> (lo->hi, hi->lo)
@@ -379,7 +389,19 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   for (std::size_t t = 50; t < bad.nt(); t += 7919) bad.T.insert(bad.T.end(), {bad.T[3 * t], bad.T[3 * t + 1], 5});
   for (std::size_t t = 0; t < bad.nt(); t += 11111) bad.T[3 * t + 2] = bad.T[3 * t];
   bad.T.erase(bad.T.begin() + 3 * 45000, bad.T.begin() + 3 * 45004);
-  for (auto* idx : {&bad}) {
+  // The same defects in a mesh listing its quads' first triangles, then their
+  // second ones: each thread's triangles then come from both halves of the list.
+  Mesh bad_halves = halves_in_turn(m);
+  for (std::size_t t = 100; t < bad_halves.nt(); t += 9001) std::swap(bad_halves.T[3 * t + 1], bad_halves.T[3 * t + 2]);
+  for (std::size_t t = 50; t < bad_halves.nt(); t += 7919)
+    bad_halves.T.insert(bad_halves.T.end(), {bad_halves.T[3 * t], bad_halves.T[3 * t + 1], 5});
+  for (std::size_t t = 0; t < bad_halves.nt(); t += 11111) bad_halves.T[3 * t + 2] = bad_halves.T[3 * t];
+  bad_halves.T.erase(bad_halves.T.begin() + 3 * 45000, bad_halves.T.begin() + 3 * 45004);
+  const Mesh good_halves = halves_in_turn(m);
+  const MassProperties halves = props_of(good_halves.V.data(), good_halves.nv(), good_halves.T.data(), good_halves.nt());
+  EXPECT_TRUE(halves.diagnostics.closed);
+  EXPECT_NEAR(halves.volume, ordered.volume, 1e-13 * ordered.volume);
+  for (auto* idx : {&bad, &bad_halves}) {
     const MeshDiagnostics want = brute_force(*idx);
     const MeshDiagnostics got = diagnostics_of(idx->V.data(), idx->nv(), idx->T.data(), idx->nt());
     std::vector<std::int64_t> T64(idx->T.begin(), idx->T.end());
@@ -403,6 +425,46 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   EXPECT_EQ(refused.code(), Code::out_of_range) << "no error";
   EXPECT_NE(refused.message().find("triangle " + std::to_string(far.nt() - 3)), std::string::npos)
       << refused.message();
+}
+
+TEST(TwoThreadSplit, CoversEveryTriangleOnceAndKeepsEachPartToItsOwnVertices) {
+  // 2 * 300 * 150 = 90000 triangles in quad order, in halves (every vertex
+  // reached from both halves of the list) and shuffled.
+  const Mesh quads = testing::torus(2.0, 0.5, 300, 150);
+  const Mesh halves = halves_in_turn(quads), shuffled = shuffled_triangles(quads, 5);
+  for (const Mesh* m : {&quads, &halves, &shuffled}) {
+    const auto parts = detail::two_thread_split(m->T.data(), m->nt());
+    std::vector<int> part_of(m->nt(), -1);
+    std::size_t sizes[2] = {0, 0};
+    for (int k = 0; k < 2; ++k)
+      for (const auto& [t0, t1] : parts[k]) {
+        ASSERT_LT(t0, t1);
+        ASSERT_LE(t1, m->nt());
+        for (std::size_t t = t0; t < t1; ++t) {
+          ASSERT_EQ(part_of[t], -1) << "triangle " << t << " in two runs";
+          part_of[t] = k;
+        }
+        sizes[k] += t1 - t0;
+      }
+    ASSERT_EQ(sizes[0] + sizes[1], m->nt());  // with the check above: each triangle exactly once
+    EXPECT_LE(sizes[0] > sizes[1] ? sizes[0] - sizes[1] : sizes[1] - sizes[0], detail::kSplitChunk);
+    // The vertices under which both parts file edges (the smallest and middle corner of a triangle).
+    std::vector<unsigned> filed_by(m->nv(), 0);
+    for (std::size_t t = 0; t < m->nt(); ++t) {
+      std::int32_t c[3] = {m->T[3 * t], m->T[3 * t + 1], m->T[3 * t + 2]};
+      std::sort(c, c + 3);
+      filed_by[c[0]] |= 1u << part_of[t];
+      filed_by[c[1]] |= 1u << part_of[t];
+    }
+    const double both = std::count(filed_by.begin(), filed_by.end(), 3u) / static_cast<double>(m->nv());
+    // Split by position, the halves would share every vertex (and a shuffled
+    // mesh has no order to follow): the test can tell. The parts' borders are
+    // ragged by a chunk (4096 triangles, here some 14 of the 150 rings).
+    if (m == &shuffled)
+      EXPECT_GT(both, 0.5);
+    else
+      EXPECT_LT(both, 0.12) << (m == &quads ? "quads" : "halves");
+  }
 }
 
 TEST(MassProperties, EveryCornerOrderFilesTheSameEdges) {

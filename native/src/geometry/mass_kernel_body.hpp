@@ -63,13 +63,22 @@ template <class Ops, bool kShell, bool kScaled>
   // Only live lanes count: padding (a corner thrice) is a zero triangle only
   // while that corner minus ref is finite (not where it overflows).
   const V flat_at = Ops::set1(1e-24) * l1 * l2;
-  s.degenerate += static_cast<std::size_t>(__builtin_popcount(Ops::mask_le(cr2, flat_at) & live));
+  const unsigned flat = Ops::mask_le(cr2, flat_at);
+  s.degenerate += static_cast<std::size_t>(__builtin_popcount(flat & live));
   // The box of the corners of the non-degenerate triangles (the padding is
   // degenerate): a degenerate one adds nothing to the sums, and its corners
-  // may be anywhere (a repeated index with one far vertex).
-  for (int j = 0; j < 3; ++j) {
-    s.lo[j] = Ops::min_unless_le(s.lo[j], cr2, flat_at, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
-    s.hi[j] = Ops::max_unless_le(s.hi[j], cr2, flat_at, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
+  // may be anywhere (a repeated index with one far vertex). Lanes masked only
+  // where some lane is degenerate (rare but for the padding).
+  if (__builtin_expect(flat == 0, 1)) {
+    for (int j = 0; j < 3; ++j) {
+      s.lo[j] = Ops::min(s.lo[j], Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
+      s.hi[j] = Ops::max(s.hi[j], Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
+    }
+  } else {
+    for (int j = 0; j < 3; ++j) {
+      s.lo[j] = Ops::min_unless_le(s.lo[j], cr2, flat_at, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
+      s.hi[j] = Ops::max_unless_le(s.hi[j], cr2, flat_at, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
+    }
   }
   const V area2 = Ops::sqrt(cr2);
   const V det = ax * nx + ay * ny + az * nz;
@@ -156,7 +165,15 @@ bool fused_body(const double* V, std::size_t nv, const I* tb, std::size_t n, con
   constexpr std::size_t W = Ops::width;
   if (!Ops::index_pass(tb, n, nv, ent)) return false;
   LaneSums<Ops> s;
+  // The next block's indices (tb + 3 n on, the usual caller's next call),
+  // fetched while this block's integrals run: the index pass reads a block in
+  // a burst that outruns the hardware's prefetch. Past the array's end a
+  // prefetch does nothing.
+  const std::uintptr_t next = reinterpret_cast<std::uintptr_t>(tb + 3 * n);
   for (std::size_t k = 0; k < n; k += W) {
+    const std::uintptr_t ahead = next + 3 * k * sizeof(I);
+    __builtin_prefetch(reinterpret_cast<const void*>(ahead));
+    if (3 * W * sizeof(I) > 64) __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64));
     Vec p[9];
     Ops::corners(V, tb + 3 * k, p);
     add_triangles<Ops, kShell, kScaled>(p, (1u << W) - 1u, in.ref, in.scale, s);

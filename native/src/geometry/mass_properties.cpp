@@ -1,6 +1,7 @@
 #include "rotkit/geometry/mass_properties.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "mass_kernel.hpp"
@@ -80,10 +82,12 @@ Status bad_index(const I* T, std::size_t nt, std::size_t nv) {
   throw std::logic_error("bad_index: no index out of range");
 }
 
-// One part's share of the sweep: triangles [t0, t1). Aligned so two parts
-// updated by two threads never share a cache line.
+using detail::TriangleRange;
+
+// One part's share of the sweep: its runs of triangles, in the order it takes
+// them. Aligned so two parts updated by two threads never share a cache line.
 struct alignas(64) Part {
-  std::size_t t0 = 0, t1 = 0;
+  std::vector<TriangleRange> ranges;
   Neumaier total[11];
   double lo[3], hi[3];  // the non-degenerate triangles' corners' box (lo > hi: none)
   std::size_t degenerate = 0;
@@ -200,7 +204,7 @@ void file_entries(const detail::EdgeEntries& ent, std::size_t n, Part& p) {
   }
 }
 
-// The sweep over one part, block by block. With a fused kernel (every ISA; off only in tests):
+// The sweep over one part, run by run and block by block. With a fused kernel (every ISA; off only in tests):
 // the block's leading multiple of 8 triangles straight from the arrays, its
 // edge entries filed after (file_entries). Otherwise, and for the rest of a
 // block: the range check, the gather of the block into a structure-of-arrays
@@ -234,34 +238,36 @@ void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, 
     }
     p.degenerate += out.degenerate;
   };
-  for (std::size_t b0 = p.t0; b0 < p.t1; b0 += detail::kMassBlock) {
-    const std::size_t end = std::min(b0 + detail::kMassBlock, p.t1);
-    std::size_t k0 = b0;  // the copying path from here
-    if (fused && end - b0 >= 8) {
-      const std::size_t n = (end - b0) / 8 * 8;
-      detail::MassBlockOut out;
-      if (!fused(V, nv, T + 3 * b0, n, *in, shell, out, entries.get())) {
+  for (const auto& [t0, t1] : p.ranges) {
+    for (std::size_t b0 = t0; b0 < t1; b0 += detail::kMassBlock) {
+      const std::size_t end = std::min(b0 + detail::kMassBlock, t1);
+      std::size_t k0 = b0;  // the copying path from here
+      if (fused && end - b0 >= 8) {
+        const std::size_t n = (end - b0) / 8 * 8;
+        detail::MassBlockOut out;
+        if (!fused(V, nv, T + 3 * b0, n, *in, shell, out, entries.get())) {
+          p.bad_index = true;
+          return;
+        }
+        if (file_edges) file_entries(*entries, n, p);
+        add(out);
+        k0 = b0 + n;
+      }
+      if (k0 == end) continue;
+      const std::size_t n = end - k0;
+      if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * k0, n, in->soa, p)
+                       : gather_and_file<false>(V, nv, T + 3 * k0, n, in->soa, p))) {
         p.bad_index = true;
         return;
       }
-      if (file_edges) file_entries(*entries, n, p);
+      const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
+      for (std::size_t k = n; k < padded; ++k)
+        for (int j = 0; j < 9; ++j) in->soa[j][k] = in->soa[j % 3][0];
+      in->n = n;
+      detail::MassBlockOut out;
+      kernel(*in, shell, out);
       add(out);
-      k0 = b0 + n;
     }
-    if (k0 == end) continue;
-    const std::size_t n = end - k0;
-    if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * k0, n, in->soa, p)
-                     : gather_and_file<false>(V, nv, T + 3 * k0, n, in->soa, p))) {
-      p.bad_index = true;
-      return;
-    }
-    const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
-    for (std::size_t k = n; k < padded; ++k)
-      for (int j = 0; j < 9; ++j) in->soa[j][k] = in->soa[j % 3][0];
-    in->n = n;
-    detail::MassBlockOut out;
-    kernel(*in, shell, out);
-    add(out);
   }
 }
 
@@ -442,7 +448,8 @@ class Scratch {
 // per vertex and part, spilling to a list), then every vertex's few entries
 // are sorted and checked: O(#T), no hash table, no second pass over the
 // triangles. Large meshes split the work between two threads: triangles for
-// the sweep, vertices for the check.
+// the sweep (detail::two_thread_split: by where in the vertex array they lie),
+// vertices for the check.
 template <class I>
 Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell,
                      MeshDiagnostics& d) {
@@ -460,9 +467,11 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
   const bool threaded = nt >= kThreadedTriangles;
   const int np = threaded ? 2 : 1;
   Part parts[2];
-  for (int k = 0; k < np; ++k) {
-    parts[k].t0 = nt * k / np;
-    parts[k].t1 = nt * (k + 1) / np;
+  if (threaded) {
+    auto split = detail::two_thread_split(T, nt);
+    for (int k = 0; k < 2; ++k) parts[k].ranges = std::move(split[k]);
+  } else {
+    parts[0].ranges.emplace_back(0, nt);
   }
   // The slots need no clearing: only the counted ones are read.
   const std::size_t stride = detail::kEdgeSlots * nv;
@@ -723,6 +732,37 @@ Status load_points(const float* points, std::size_t num_points, const double* M,
 Status load_points(const double* points, std::size_t num_points, const double* M, double* out) {
   return load_points_impl(points, num_points, M, out);
 }
+
+namespace detail {
+
+template <class I>
+std::array<std::vector<TriangleRange>, 2> two_thread_split(const I* T, std::size_t nt) {
+  using U = std::make_unsigned_t<I>;
+  const std::size_t nc = (nt + kSplitChunk - 1) / kSplitChunk;
+  std::vector<std::pair<U, std::size_t>> order(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t t = (c * kSplitChunk + std::min(nt, (c + 1) * kSplitChunk)) / 2;
+    const U a = static_cast<U>(T[3 * t]), b = static_cast<U>(T[3 * t + 1]), d = static_cast<U>(T[3 * t + 2]);
+    order[c] = {std::min({a, b, d}), c};  // as unsigned: an index out of range only moves its chunk
+  }
+  std::sort(order.begin(), order.end());
+  std::array<std::vector<TriangleRange>, 2> parts;
+  std::size_t taken = 0;
+  for (const auto& [key, c] : order) {
+    const std::size_t t0 = c * kSplitChunk, t1 = std::min(nt, t0 + kSplitChunk);
+    std::vector<TriangleRange>& r = parts[taken < nt / 2 ? 0 : 1];
+    if (!r.empty() && r.back().second == t0)
+      r.back().second = t1;  // chunks in a row: one range
+    else
+      r.emplace_back(t0, t1);
+    taken += t1 - t0;
+  }
+  return parts;
+}
+template std::array<std::vector<TriangleRange>, 2> two_thread_split(const std::int32_t*, std::size_t);
+template std::array<std::vector<TriangleRange>, 2> two_thread_split(const std::int64_t*, std::size_t);
+
+}  // namespace detail
 
 const char* mass_kernel_isa() { return detail::mass_kernel_name(); }
 
