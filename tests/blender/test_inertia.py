@@ -580,25 +580,29 @@ def test_a_stored_result_that_no_longer_fits_is_not_used_silently(scene):
     assert result == {"ERROR"} and "its mesh changed since" in out
 
 
-def test_a_result_stored_by_an_earlier_version_is_still_recognised(scene):
-    """Files saved before the fingerprint became CRC-32 + Adler-32 hold a BLAKE2b digest of the
-    evaluated positions (float32), the face and corner counts (int64) and in world space the
-    transform (4 x 4 doubles, row-major): built here with hashlib, it still counts as fitting; an
-    edit still makes it stale; computing again stores the new kind."""
+@pytest.mark.parametrize("kind", ["blake2b", "crc_adler"])
+def test_a_result_stored_by_an_earlier_version_is_still_recognised(scene, kind):
+    """Files saved by earlier versions hold a BLAKE2b digest, or CRC-32 + Adler-32 (prefix "c2:"),
+    of the evaluated positions (float32), the face and corner counts (int64) and in world space
+    the transform (4 x 4 doubles, row-major): built here with hashlib and zlib, each still counts
+    as fitting; an edit still makes it stale; computing again stores today's kind ("c3:")."""
     import hashlib
+    import zlib
 
     ob = _add(bpy.ops.mesh.primitive_cube_add, size=1.0)
     ob.location = (1.0, 2.0, 3.0)
     bpy.context.view_layer.update()
     assert _compute(density=1000.0)[0] == {"FINISHED"}
-    assert ob.rotkit.mass.source.startswith("c2:") and len(ob.rotkit.mass.source) == 19
+    assert ob.rotkit.mass.source.startswith("c3:") and len(ob.rotkit.mass.source) == 19
     me = ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
     pos = np.empty(len(me.vertices) * 3, np.float32)
     me.vertices.foreach_get("co", pos)
-    h = hashlib.blake2b(pos.tobytes(), digest_size=16)
-    h.update(np.array([len(me.polygons), len(me.loops)], np.int64).tobytes())
-    h.update(np.array(ob.matrix_world, np.float64).tobytes())
-    ob.rotkit.mass.source = h.hexdigest()
+    data = b"".join([pos.tobytes(), np.array([len(me.polygons), len(me.loops)], np.int64).tobytes(),
+                     np.array(ob.matrix_world, np.float64).tobytes()])
+    if kind == "blake2b":
+        ob.rotkit.mass.source = hashlib.blake2b(data, digest_size=16).hexdigest()
+    else:
+        ob.rotkit.mass.source = f"c2:{zlib.crc32(data):08x}{zlib.adler32(data):08x}"
     result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass, add_rigid_body=True)
     assert result == {"FINISHED"}, out
     ob.data.vertices[0].co.x += 0.25
@@ -606,6 +610,10 @@ def test_a_result_stored_by_an_earlier_version_is_still_recognised(scene):
     bpy.context.view_layer.update()
     result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass)
     assert result == {"ERROR"} and "changed since Compute Mass Properties" in out, out
+    assert _compute(density=1000.0)[0] == {"FINISHED"}
+    assert ob.rotkit.mass.source.startswith("c3:")
+    result, out = operator_reports(bpy.ops.object.rotkit_set_rigid_body_mass)
+    assert result == {"FINISHED"}, out
 
 
 def test_a_mirrored_object_is_not_reported_inverted(scene):

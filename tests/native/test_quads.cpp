@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "rotkit/geometry/quads.hpp"
@@ -42,7 +43,7 @@ TEST(Quads, SplitFollowsTheFoldTest) {
   EXPECT_EQ(t, (std::vector<std::int32_t>{0, 1, 2, 0, 2, 3, 4, 5, 7, 5, 6, 7}));
   std::mt19937_64 rng(11);
   std::normal_distribution<float> g;
-  const std::size_t n = 2000, nv = 3000;
+  const std::size_t n = 100000, nv = 150000;  // above the two-thread threshold (2^15 quads)
   std::vector<float> pos(3 * nv);
   for (float& x : pos) x = g(rng);
   std::vector<std::int32_t> quads(4 * n);
@@ -70,6 +71,50 @@ TEST(Quads, SplitNamesAnIndexOutOfRange) {
   const rotkit::Status s = split_quads(q, 1, p, 3, t);
   EXPECT_EQ(s.code(), rotkit::Code::out_of_range);
   EXPECT_NE(s.message().find("corner 3"), std::string::npos) << s.message();
+}
+
+TEST(Quads, SplitOnTwoThreadsNamesTheFirstIndexOutOfRange) {
+  const std::size_t n = 100000, nv = 1000;
+  std::vector<float> pos(3 * nv, 0.0f);
+  for (std::size_t v = 0; v < nv; ++v) pos[3 * v] = static_cast<float>(v);
+  std::vector<std::int32_t> q(4 * n);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<std::int32_t>(i % nv);
+  std::vector<std::int32_t> t(6 * n);
+  std::vector<std::int32_t> late = q, both = q;
+  late[4 * (n - 2) + 1] = -1;  // only in the second thread's half
+  both[4 * (n - 2) + 1] = -1;
+  both[4 * 10 + 2] = static_cast<std::int32_t>(nv);  // and one in the first half, before it
+  const rotkit::Status a = split_quads(late.data(), n, pos.data(), nv, t.data());
+  EXPECT_EQ(a.code(), rotkit::Code::out_of_range);
+  EXPECT_NE(a.message().find("corner " + std::to_string(4 * (n - 2) + 1) + " "), std::string::npos) << a.message();
+  const rotkit::Status b = split_quads(both.data(), n, pos.data(), nv, t.data());
+  EXPECT_NE(b.message().find("corner 42 "), std::string::npos) << b.message();
+  EXPECT_TRUE(split_quads(q.data(), n, pos.data(), nv, t.data()).ok());
+}
+
+TEST(Quads, CornersFormQuadsOnTwoThreadsFindsABrokenQuadInEitherHalf) {
+  // A strip of n quads: vertices 0..n on the bottom row, n+1..2n+1 on the top; quad i is
+  // (i, i + 1, top(i + 1), top(i)); edges: bottom i, top i, rungs i.
+  const std::size_t n = 100000;
+  const auto top = [&](std::size_t i) { return static_cast<std::int32_t>(n + 1 + i); };
+  std::vector<std::int32_t> ev, cv, ce;
+  for (std::size_t i = 0; i < n; ++i) ev.insert(ev.end(), {static_cast<std::int32_t>(i), static_cast<std::int32_t>(i + 1)});
+  for (std::size_t i = 0; i < n; ++i) ev.insert(ev.end(), {top(i), top(i + 1)});
+  for (std::size_t i = 0; i <= n; ++i) ev.insert(ev.end(), {static_cast<std::int32_t>(i), top(i)});
+  const auto bottom_edge = [](std::size_t i) { return static_cast<std::int32_t>(i); };
+  const auto top_edge = [&](std::size_t i) { return static_cast<std::int32_t>(n + i); };
+  const auto rung = [&](std::size_t i) { return static_cast<std::int32_t>(2 * n + i); };
+  for (std::size_t i = 0; i < n; ++i) {
+    cv.insert(cv.end(), {static_cast<std::int32_t>(i), static_cast<std::int32_t>(i + 1), top(i + 1), top(i)});
+    ce.insert(ce.end(), {bottom_edge(i), rung(i + 1), top_edge(i), rung(i)});
+  }
+  const std::size_t edges = ev.size() / 2;
+  EXPECT_TRUE(corners_form_quads(cv.data(), ce.data(), cv.size(), ev.data(), edges));
+  for (std::size_t broken : {std::size_t(7), n - 3}) {  // one quad in each thread's half
+    std::vector<std::int32_t> c = ce;
+    c[4 * broken + 2] = bottom_edge(broken);  // the top corner's edge now runs along the bottom
+    EXPECT_FALSE(corners_form_quads(cv.data(), c.data(), cv.size(), ev.data(), edges)) << "quad " << broken;
+  }
 }
 
 TEST(Quads, CornersFormQuadsOnlyForQuads) {

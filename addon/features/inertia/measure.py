@@ -57,37 +57,54 @@ def _unmirrored(ob, triangles):
     return triangles[:, ::-1] if ob.matrix_world.determinant() < 0.0 else triangles
 
 
-def source_fingerprint(ob, depsgraph, world_space: bool, legacy: bool = False) -> str:
+def source_fingerprint(ob, depsgraph, world_space: bool, kind: str | None = None) -> str:
     """What a stored result was computed from: the evaluated mesh's positions and face layout,
-    and in world space the object's transform (see stale_reason)."""
+    and in world space the object's transform (see stale_reason). kind: FINGERPRINT (None), or
+    an earlier kind (CRC_ADLER, BLAKE2B) to compare with a result stored by an earlier version."""
     with meshes.evaluated_mesh(ob, depsgraph) as mesh:
-        return _fingerprint(ob, mesh, meshes.mesh_positions(mesh), world_space, legacy)
+        return _fingerprint(ob, mesh, meshes.mesh_positions(mesh), world_space, kind)
 
 
-# The fingerprint: CRC-32 and Adler-32 of the bytes (64 bits, at memory speed: ~1.7 ms for the
-# 6 MB of a 10^6-triangle mesh's positions against 15 ms for BLAKE2b), marked with this prefix.
-# Results stored before it hold a BLAKE2b digest (no prefix), which stale_reason still reads.
-FINGERPRINT = "c2:"
+# The fingerprint: rotkit.checksum (64 bits, at memory speed: the 6 MB of a 10^6-triangle mesh's
+# positions in about 1 ms, where CRC-32 + Adler-32 took 2-5 ms and BLAKE2b 15 ms) of the positions,
+# the face and corner counts and in world space the transform, marked with this prefix. Results
+# stored by earlier versions hold CRC-32 + Adler-32 (prefix "c2:") or a BLAKE2b digest (no
+# prefix), which stale_reason still reads.
+FINGERPRINT = "c3:"
+CRC_ADLER = "c2:"
+BLAKE2B = ""
 
 
-def _fingerprint(ob, mesh, positions, world_space: bool, legacy: bool = False) -> str:
+def fingerprint_kind(source: str) -> str:
+    """Which kind of fingerprint a stored source is (FINGERPRINT, CRC_ADLER or BLAKE2B)."""
+    for kind in (FINGERPRINT, CRC_ADLER):
+        if source.startswith(kind):
+            return kind
+    return BLAKE2B
+
+
+def _fingerprint(ob, mesh, positions, world_space: bool, kind: str | None = None) -> str:
     parts = [np.ascontiguousarray(positions), np.array([len(mesh.polygons), len(mesh.loops)], dtype=np.int64)]
     if world_space:
         parts.append(transforms.matrix_to_array(ob.matrix_world))
-    if legacy:
+    if kind == BLAKE2B:
         h = hashlib.blake2b(parts[0].tobytes(), digest_size=16)
         for part in parts[1:]:
             h.update(part.tobytes())
         return h.hexdigest()
-    crc, adler = checksum.crc_adler(*parts)
-    return f"{FINGERPRINT}{crc:08x}{adler:08x}"
+    if kind == CRC_ADLER:
+        crc, adler = checksum.crc_adler(*parts)
+        return f"{CRC_ADLER}{crc:08x}{adler:08x}"
+    digest = 0
+    for part in parts:
+        digest = rotkit.checksum(part, digest)
+    return f"{FINGERPRINT}{digest:016x}"
 
 
 def stale_reason(ob, depsgraph) -> str:
     """Why ob's stored result no longer fits it, or '' (also when it has no fingerprint)."""
     p = ob.rotkit.mass
-    legacy = not p.source.startswith(FINGERPRINT)
-    if not p.source or source_fingerprint(ob, depsgraph, p.world_space, legacy) == p.source:
+    if not p.source or source_fingerprint(ob, depsgraph, p.world_space, fingerprint_kind(p.source)) == p.source:
         return ""
     what = "mesh or transform" if p.world_space else "mesh"
     return f"its {what} changed since Compute Mass Properties; compute again"

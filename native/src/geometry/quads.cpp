@@ -2,14 +2,20 @@
 
 #include <string>
 
+#include "rotkit/parallel.hpp"
+
 #include "rotkit/status.hpp"
 
 namespace rotkit::geometry {
 
-bool corners_form_quads(const std::int32_t* corner_verts, const std::int32_t* corner_edges, std::size_t corners,
-                        const std::int32_t* edge_verts, std::size_t edges) {
-  if (corners % 4 != 0) return false;
-  for (std::size_t s = 0; s < corners; s += 4) {
+namespace {
+
+// Quads from which the passes below take a second thread (each quad's result its own).
+constexpr std::size_t kParallelQuads = std::size_t(1) << 15;
+
+bool quads_in_range_form_quads(const std::int32_t* corner_verts, const std::int32_t* corner_edges, std::size_t q0,
+                               std::size_t q1, const std::int32_t* edge_verts, std::size_t edges) {
+  for (std::size_t s = 4 * q0; s < 4 * q1; s += 4) {
     const std::int32_t* q = corner_verts + s;
     if (q[0] == q[2] || q[1] == q[3]) return false;
     for (int k = 0; k < 4; ++k) {
@@ -21,6 +27,18 @@ bool corners_form_quads(const std::int32_t* corner_verts, const std::int32_t* co
     }
   }
   return true;
+}
+
+}  // namespace
+
+bool corners_form_quads(const std::int32_t* corner_verts, const std::int32_t* corner_edges, std::size_t corners,
+                        const std::int32_t* edge_verts, std::size_t edges) {
+  if (corners % 4 != 0) return false;
+  bool ok[2] = {true, true};
+  split_in_two_shared(corners / 4, kParallelQuads, [&](std::size_t q0, std::size_t q1) {
+    ok[q0 != 0] = quads_in_range_form_quads(corner_verts, corner_edges, q0, q1, edge_verts, edges);
+  });
+  return ok[0] && ok[1];
 }
 
 namespace {
@@ -37,11 +55,9 @@ inline bool folds(const float* v1, const float* v2, const float* v3, const float
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] > 0.0f;
 }
 
-}  // namespace
-
-Status split_quads(const std::int32_t* corner_verts, std::size_t quads, const float* positions, std::size_t nv,
-                   std::int32_t* out) {
-  for (std::size_t i = 0; i < quads; ++i) {
+Status split_quads_in_range(const std::int32_t* corner_verts, std::size_t q0, std::size_t q1, const float* positions,
+                            std::size_t nv, std::int32_t* out) {
+  for (std::size_t i = q0; i < q1; ++i) {
     const std::int32_t* q = corner_verts + 4 * i;
     for (int k = 0; k < 4; ++k)
       if (static_cast<std::uint32_t>(q[k]) >= nv)
@@ -59,6 +75,17 @@ Status split_quads(const std::int32_t* corner_verts, std::size_t quads, const fl
     t[5] = q[3];
   }
   return Status();
+}
+
+}  // namespace
+
+Status split_quads(const std::int32_t* corner_verts, std::size_t quads, const float* positions, std::size_t nv,
+                   std::int32_t* out) {
+  Status half[2];
+  split_in_two_shared(quads, kParallelQuads, [&](std::size_t q0, std::size_t q1) {
+    half[q0 != 0] = split_quads_in_range(corner_verts, q0, q1, positions, nv, out);
+  });
+  return half[0].ok() ? half[1] : half[0];  // the first bad corner: the first half's, if it has one
 }
 
 Result<std::size_t> face_sizes_from_edges(const std::int32_t* corner_verts, const std::int32_t* corner_edges,
