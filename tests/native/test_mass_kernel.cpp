@@ -427,44 +427,65 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
       << refused.message();
 }
 
-TEST(TwoThreadSplit, CoversEveryTriangleOnceAndKeepsEachPartToItsOwnVertices) {
+TEST(RunsInVertexOrder, CoverEveryTriangleOnceAndKeepEachEndToItsOwnVertices) {
   // 2 * 300 * 150 = 90000 triangles in quad order, in halves (every vertex
   // reached from both halves of the list) and shuffled.
   const Mesh quads = testing::torus(2.0, 0.5, 300, 150);
   const Mesh halves = halves_in_turn(quads), shuffled = shuffled_triangles(quads, 5);
   for (const Mesh* m : {&quads, &halves, &shuffled}) {
-    const auto parts = detail::two_thread_split(m->T.data(), m->nt());
-    std::vector<int> part_of(m->nt(), -1);
-    std::size_t sizes[2] = {0, 0};
-    for (int k = 0; k < 2; ++k)
-      for (const auto& [t0, t1] : parts[k]) {
-        ASSERT_LT(t0, t1);
-        ASSERT_LE(t1, m->nt());
-        for (std::size_t t = t0; t < t1; ++t) {
-          ASSERT_EQ(part_of[t], -1) << "triangle " << t << " in two runs";
-          part_of[t] = k;
-        }
-        sizes[k] += t1 - t0;
+    const std::vector<detail::TriangleRange> runs = detail::runs_in_vertex_order(m->T.data(), m->nt());
+    // The two threads meeting half way: the runs before the middle (by triangles) and after it.
+    std::vector<int> end_of(m->nt(), -1);
+    std::size_t taken = 0;
+    for (const auto& [t0, t1] : runs) {
+      ASSERT_LT(t0, t1);
+      ASSERT_LE(t1, m->nt());
+      ASSERT_LE(t1 - t0, detail::kSplitChunk);
+      for (std::size_t t = t0; t < t1; ++t) {
+        ASSERT_EQ(end_of[t], -1) << "triangle " << t << " in two runs";
+        end_of[t] = taken < m->nt() / 2 ? 0 : 1;
       }
-    ASSERT_EQ(sizes[0] + sizes[1], m->nt());  // with the check above: each triangle exactly once
-    EXPECT_LE(sizes[0] > sizes[1] ? sizes[0] - sizes[1] : sizes[1] - sizes[0], detail::kSplitChunk);
-    // The vertices under which both parts file edges (the smallest and middle corner of a triangle).
+      taken += t1 - t0;
+    }
+    ASSERT_EQ(taken, m->nt());  // with the check above: each triangle exactly once
+    // The vertices under which both ends file edges (the smallest and middle corner of a triangle).
     std::vector<unsigned> filed_by(m->nv(), 0);
     for (std::size_t t = 0; t < m->nt(); ++t) {
       std::int32_t c[3] = {m->T[3 * t], m->T[3 * t + 1], m->T[3 * t + 2]};
       std::sort(c, c + 3);
-      filed_by[c[0]] |= 1u << part_of[t];
-      filed_by[c[1]] |= 1u << part_of[t];
+      filed_by[c[0]] |= 1u << end_of[t];
+      filed_by[c[1]] |= 1u << end_of[t];
     }
     const double both = std::count(filed_by.begin(), filed_by.end(), 3u) / static_cast<double>(m->nv());
-    // Split by position, the halves would share every vertex (and a shuffled
-    // mesh has no order to follow): the test can tell. The parts' borders are
+    // In position order, the halves would share every vertex (and a shuffled
+    // mesh has no order to follow): the test can tell. Where the ends meet is
     // ragged by a chunk (4096 triangles, here some 14 of the 150 rings).
     if (m == &shuffled)
       EXPECT_GT(both, 0.5);
     else
       EXPECT_LT(both, 0.12) << (m == &quads ? "quads" : "halves");
   }
+}
+
+TEST(MassProperties, LargeMeshesGiveTheSameBitsWhicheverThreadTakesWhichRun) {
+  // The runs go to whichever thread gets to them first: calls one after the
+  // other and four at once (so the threads' timing varies) must agree bit for bit.
+  const Mesh m = halves_in_turn(testing::torus(2.0, 0.5, 300, 150));
+  const MassProperties first = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
+  const auto same = [&](const MassProperties& p) {
+    bool eq = p.volume == first.volume && p.area == first.area && p.center_of_mass == first.center_of_mass;
+    for (int i = 0; i < 3; ++i) eq = eq && p.inertia[i] == first.inertia[i];
+    return eq;
+  };
+  for (int k = 0; k < 10; ++k) EXPECT_TRUE(same(props_of(m.V.data(), m.nv(), m.T.data(), m.nt()))) << "call " << k;
+  std::vector<std::thread> threads;
+  int agree[4] = {0, 0, 0, 0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 5; ++k) agree[t] += same(props_of(m.V.data(), m.nv(), m.T.data(), m.nt()));
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(agree[t], 5) << "thread " << t;
 }
 
 TEST(MassProperties, EveryCornerOrderFilesTheSameEdges) {

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <thread>
 #include <utility>
@@ -41,6 +42,31 @@ void run_two(bool threaded, F&& f) {
   }
   other.join();
   if (err) std::rethrow_exception(err);
+}
+
+// Items [0, n) taken from both ends: f(0, i) here for i = 0, 1, 2, ... and, when threaded, f(1, i) on a
+// second thread for i = n - 1, n - 2, ..., each until the two meet, so each item is taken exactly once and a
+// thread that runs slower or starts late (a busy machine) takes fewer; each thread's items are a run of
+// neighbours. Which thread takes which item varies from call to call: what f computes must not depend on it
+// (results kept per item and combined in item order after). n < 2^32.
+template <class F>
+void run_from_both_ends(bool threaded, std::size_t n, F&& f) {
+  if (!threaded) {
+    for (std::size_t i = 0; i < n; ++i) f(0, i);
+    return;
+  }
+  std::atomic<std::uint64_t> ends{static_cast<std::uint64_t>(n) << 32};  // low word: the front's next, high: the back's end
+  run_two(true, [&](int side) {
+    std::uint64_t e = ends.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::uint64_t front = e & 0xFFFFFFFFu, back = e >> 32;
+      if (front >= back) return;
+      const std::uint64_t next = side == 0 ? e + 1 : e - (std::uint64_t(1) << 32);
+      if (!ends.compare_exchange_weak(e, next, std::memory_order_relaxed)) continue;  // e reloaded
+      f(side, static_cast<std::size_t>(side == 0 ? front : back - 1));
+      e = ends.load(std::memory_order_relaxed);
+    }
+  });
 }
 
 // f(0, n) here, or when n >= min_items f(0, n / 2) here and f(n / 2, n) on a

@@ -5,7 +5,6 @@
 // time (mass_kernel(), edge_kernel(), ...). Private to src/geometry.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -108,24 +107,25 @@ void box_scan_avx512(const double* V, std::size_t v0, std::size_t v1, double* lo
 // A run of triangles [first, second).
 using TriangleRange = std::pair<std::size_t, std::size_t>;
 
-// Triangles per chunk of two_thread_split (a multiple of the block).
+// Triangles per chunk of runs_in_vertex_order (a multiple of the block).
 constexpr std::size_t kSplitChunk = 16 * kMassBlock;
 
-// The two threads' parts of the sweep over nt >= 1 triangles T (mass_properties.cpp):
+// The runs of the two threads' sweep over nt >= 1 triangles T (mass_properties.cpp):
 // chunks of kSplitChunk triangles in the order of where in the vertex array
 // they lie (the smallest index of each chunk's middle triangle; ties by
-// position), the first half of that order (by triangles) to part 0, the rest
-// to part 1, each part's runs in that order. So each part files its edges
-// under mostly its own vertices, in whatever order the triangles come: a mesh
-// that lists all its quads' first triangles, then all their second ones,
-// reaches every vertex from both halves of its list, and split by position
-// each vertex would have entries in both parts' tables -- twice the table
-// memory touched, and the check gathering each vertex's entries from two
-// places. Within a part the chunks that share vertices come one after the
-// other, filing into table rows still in cache. A fixed rule: the split, and
-// so the rounding of the sums, is the same on every machine.
+// position). One thread takes them from the front, the other from the back
+// (run_from_both_ends), so each files its edges under mostly its own vertices,
+// in whatever order the triangles come: a mesh that lists all its quads'
+// first triangles, then all their second ones, reaches every vertex from both
+// halves of its list, and split by position each vertex would have entries in
+// both threads' tables -- twice the table memory touched, and the check
+// gathering each vertex's entries from two places. The chunks that share
+// vertices come one after the other, filing into table rows still in cache;
+// and where they meet depends on how fast each thread runs, not on a fixed
+// half. Each run's sums are kept apart and combined in this order: the same
+// on every machine, whichever thread took which run.
 template <class I>
-std::array<std::vector<TriangleRange>, 2> two_thread_split(const I* T, std::size_t nt);  // int32_t, int64_t
+std::vector<TriangleRange> runs_in_vertex_order(const I* T, std::size_t nt);  // int32_t, int64_t
 
 // The widest kernels this CPU runs (SSE2, AVX2 + FMA or AVX-512): mass_kernel_dispatch.cpp.
 // The environment variable ROTKIT_MASS_ISA = sse2 or avx2, read once, caps

@@ -1,7 +1,6 @@
 #include "rotkit/geometry/mass_properties.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -84,19 +83,22 @@ Status bad_index(const I* T, std::size_t nt, std::size_t nv) {
 
 using detail::TriangleRange;
 
-// One part's share of the sweep: its runs of triangles, in the order it takes
-// them. Aligned so two parts updated by two threads never share a cache line.
-struct alignas(64) Part {
-  std::vector<TriangleRange> ranges;
+// The sums of one run of triangles (one item of the sweep).
+struct alignas(64) RunSums {
   Neumaier total[11];
   double lo[3], hi[3];  // the non-degenerate triangles' corners' box (lo > hi: none)
   std::size_t degenerate = 0;
   bool bad_index = false;
-  // The part's edge entries filed under their smaller vertex v: the first
-  // kEdgeSlots at slots[kEdgeSlots v ..], the rest in overflow as (v << 32) | entry.
-  std::uint32_t* count = nullptr;  // entries per vertex
+};
+
+// One thread's edge tables: its edge entries filed under their smaller vertex v,
+// the first kEdgeSlots at slots[kEdgeSlots v ..], the rest in overflow as
+// (v << 32) | entry. Aligned so the two threads' never share a cache line.
+struct alignas(64) Part {
+  std::uint32_t* count = nullptr;  // entries per vertex (cleared by the thread before its first run)
   std::uint32_t* slots = nullptr;
   std::vector<std::uint64_t> overflow;
+  bool filed = false;  // whether the thread took any run (and cleared count)
 };
 
 // Files entry e under vertex v (the edge's smaller one): in v's next slot, or
@@ -204,72 +206,101 @@ void file_entries(const detail::EdgeEntries& ent, std::size_t n, Part& p) {
   }
 }
 
-// The sweep over one part, run by run and block by block. With a fused kernel (every ISA; off only in tests):
-// the block's leading multiple of 8 triangles straight from the arrays, its
-// edge entries filed after (file_entries). Otherwise, and for the rest of a
-// block: the range check, the gather of the block into a structure-of-arrays
-// copy and (with file_edges) the filing of its edge entries
-// (gather_and_file), then the integrals (the SIMD kernel) on it. Either way
-// the triangles are read once, while the block is in cache.
+// The sweep of a run of triangles, block by block, for one thread (side 0 or
+// 1: its block buffers and, with file_edges, its edge tables). With a fused
+// kernel (every ISA; off only in tests): the block's leading multiple of 8
+// triangles straight from the arrays, its edge entries filed after
+// (file_entries). Otherwise, and for the rest of a block: the range check, the
+// gather of the block into a structure-of-arrays copy and (with file_edges) the
+// filing of its edge entries (gather_and_file), then the integrals (the SIMD
+// kernel) on it. Either way the triangles are read once, while the block is in
+// cache.
 template <class I>
-void sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, bool shell, bool file_edges,
-           Part& p) {
-  const detail::MassKernel kernel = detail::mass_kernel();
-  const detail::FusedKernel<I> fused = detail::fused_kernel<I>();
-  auto in = std::make_unique<detail::MassBlockIn>();
-  std::unique_ptr<detail::EdgeEntries> entries;
-  if (fused && file_edges) entries = std::make_unique<detail::EdgeEntries>();
-  in->ref[0] = ref.x;
-  in->ref[1] = ref.y;
-  in->ref[2] = ref.z;
-  in->scale = std::ldexp(1.0, -e);
-  for (auto& t : p.total) t = Neumaier{};
-  p.degenerate = 0;
-  for (int j = 0; j < 3; ++j) {
-    p.lo[j] = std::numeric_limits<double>::infinity();
-    p.hi[j] = -std::numeric_limits<double>::infinity();
-  }
-  if (file_edges) std::fill(p.count, p.count + nv, 0u);  // here, on the part's own thread
-  const auto add = [&p](const detail::MassBlockOut& out) {
-    for (int j = 0; j < 11; ++j) p.total[j].add(out.m[j]);
+class Sweep {
+ public:
+  Sweep(const double* V, std::size_t nv, const I* T, const vec3& ref, int e, bool shell, bool file_edges)
+      : V_(V), nv_(nv), T_(T), ref_(ref), scale_(std::ldexp(1.0, -e)), shell_(shell), file_edges_(file_edges) {}
+
+  void run(int side, const TriangleRange& r, Part& p, RunSums& s) {
+    detail::MassBlockIn& in = block_in(side);
+    detail::EdgeEntries* entries = file_edges_ && fused_ ? &edge_entries(side) : nullptr;
+    for (auto& t : s.total) t = Neumaier{};
+    s.degenerate = 0;
+    s.bad_index = false;
     for (int j = 0; j < 3; ++j) {
-      p.lo[j] = std::min(p.lo[j], out.lo[j]);
-      p.hi[j] = std::max(p.hi[j], out.hi[j]);
+      s.lo[j] = std::numeric_limits<double>::infinity();
+      s.hi[j] = -std::numeric_limits<double>::infinity();
     }
-    p.degenerate += out.degenerate;
-  };
-  for (const auto& [t0, t1] : p.ranges) {
-    for (std::size_t b0 = t0; b0 < t1; b0 += detail::kMassBlock) {
-      const std::size_t end = std::min(b0 + detail::kMassBlock, t1);
+    if (file_edges_ && !p.filed) {
+      std::fill(p.count, p.count + nv_, 0u);  // here, on the thread's own core
+      p.filed = true;
+    }
+    const auto add = [&s](const detail::MassBlockOut& out) {
+      for (int j = 0; j < 11; ++j) s.total[j].add(out.m[j]);
+      for (int j = 0; j < 3; ++j) {
+        s.lo[j] = std::min(s.lo[j], out.lo[j]);
+        s.hi[j] = std::max(s.hi[j], out.hi[j]);
+      }
+      s.degenerate += out.degenerate;
+    };
+    for (std::size_t b0 = r.first; b0 < r.second; b0 += detail::kMassBlock) {
+      const std::size_t end = std::min(b0 + detail::kMassBlock, r.second);
       std::size_t k0 = b0;  // the copying path from here
-      if (fused && end - b0 >= 8) {
+      if (fused_ && end - b0 >= 8) {
         const std::size_t n = (end - b0) / 8 * 8;
         detail::MassBlockOut out;
-        if (!fused(V, nv, T + 3 * b0, n, *in, shell, out, entries.get())) {
-          p.bad_index = true;
+        if (!fused_(V_, nv_, T_ + 3 * b0, n, in, shell_, out, entries)) {
+          s.bad_index = true;
           return;
         }
-        if (file_edges) file_entries(*entries, n, p);
+        if (entries) file_entries(*entries, n, p);
         add(out);
         k0 = b0 + n;
       }
       if (k0 == end) continue;
       const std::size_t n = end - k0;
-      if (!(file_edges ? gather_and_file<true>(V, nv, T + 3 * k0, n, in->soa, p)
-                       : gather_and_file<false>(V, nv, T + 3 * k0, n, in->soa, p))) {
-        p.bad_index = true;
+      if (!(file_edges_ ? gather_and_file<true>(V_, nv_, T_ + 3 * k0, n, in.soa, p)
+                        : gather_and_file<false>(V_, nv_, T_ + 3 * k0, n, in.soa, p))) {
+        s.bad_index = true;
         return;
       }
       const std::size_t padded = std::min(detail::kMassBlock, (n + 7) / 8 * 8);
       for (std::size_t k = n; k < padded; ++k)
-        for (int j = 0; j < 9; ++j) in->soa[j][k] = in->soa[j % 3][0];
-      in->n = n;
+        for (int j = 0; j < 9; ++j) in.soa[j][k] = in.soa[j % 3][0];
+      in.n = n;
       detail::MassBlockOut out;
-      kernel(*in, shell, out);
+      kernel_(in, shell_, out);
       add(out);
     }
   }
-}
+
+ private:
+  detail::MassBlockIn& block_in(int side) {
+    if (!in_[side]) {
+      in_[side] = std::make_unique<detail::MassBlockIn>();
+      in_[side]->ref[0] = ref_.x;
+      in_[side]->ref[1] = ref_.y;
+      in_[side]->ref[2] = ref_.z;
+      in_[side]->scale = scale_;
+    }
+    return *in_[side];
+  }
+  detail::EdgeEntries& edge_entries(int side) {
+    if (!entries_[side]) entries_[side] = std::make_unique<detail::EdgeEntries>();
+    return *entries_[side];
+  }
+
+  const double* V_;
+  std::size_t nv_;
+  const I* T_;
+  vec3 ref_;
+  double scale_;
+  bool shell_, file_edges_;
+  detail::MassKernel kernel_ = detail::mass_kernel();
+  detail::FusedKernel<I> fused_ = detail::fused_kernel<I>();
+  std::unique_ptr<detail::MassBlockIn> in_[2];
+  std::unique_ptr<detail::EdgeEntries> entries_[2];
+};
 
 struct EdgeCounts {
   std::size_t boundary = 0, nonmanifold = 0, misoriented = 0;
@@ -364,32 +395,35 @@ struct Box {
 };
 
 // The center of the vertices' bounding box, and the check that every
-// coordinate is finite, in one pass (box_kernel); halves on two threads when
-// large.
+// coordinate is finite, in one pass (box_kernel); on two threads when large.
 Result<Box> bounding_box(const double* V, std::size_t nv) {
-  double lo[2][3], hi[2][3];
-  bool finite[2] = {true, true};
+  // Runs of vertices taken from both ends by two threads when large (the box
+  // and the finiteness do not depend on who took which).
+  struct alignas(64) SideBox {
+    double lo[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity()};
+    double hi[3] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                    -std::numeric_limits<double>::infinity()};
+    bool finite = true;
+  } side_box[2];
+  constexpr std::size_t kRun = std::size_t(1) << 14;
   const bool threaded = nv >= (std::size_t(1) << 16);
-  const std::size_t half = threaded ? nv / 2 : nv;
   const detail::BoxKernel scan = detail::box_kernel();
-  run_two(threaded, [&](int h) {
-    double l[3], u[3];  // local: the two threads' results would share a cache line
+  run_from_both_ends(threaded, (nv + kRun - 1) / kRun, [&](int side, std::size_t r) {
+    double l[3], u[3];
     bool f;
-    scan(V, h ? half : 0, h ? nv : half, l, u, &f);
+    scan(V, r * kRun, std::min(nv, (r + 1) * kRun), l, u, &f);
+    SideBox& b = side_box[side];
     for (int j = 0; j < 3; ++j) {
-      lo[h][j] = l[j];
-      hi[h][j] = u[j];
+      b.lo[j] = std::min(b.lo[j], l[j]);
+      b.hi[j] = std::max(b.hi[j], u[j]);
     }
-    finite[h] = f;
+    b.finite = b.finite && f;
   });
-  if (!finite[0] || !finite[1]) return non_finite(V, nv);
+  if (!side_box[0].finite || !side_box[1].finite) return non_finite(V, nv);
   vec3 c, size;
   for (int j = 0; j < 3; ++j) {
-    double l = lo[0][j], u = hi[0][j];
-    if (threaded) {
-      l = std::min(l, lo[1][j]);
-      u = std::max(u, hi[1][j]);
-    }
+    const double l = std::min(side_box[0].lo[j], side_box[1].lo[j]), u = std::max(side_box[0].hi[j], side_box[1].hi[j]);
     c[j] = 0.5 * l + 0.5 * u;  // (l + u) could overflow
     size[j] = 0.5 * u - 0.5 * l;
   }
@@ -448,8 +482,8 @@ class Scratch {
 // per vertex and part, spilling to a list), then every vertex's few entries
 // are sorted and checked: O(#T), no hash table, no second pass over the
 // triangles. Large meshes split the work between two threads: triangles for
-// the sweep (detail::two_thread_split: by where in the vertex array they lie),
-// vertices for the check.
+// the sweep (chunks in vertex order, detail::runs_in_vertex_order, taken from
+// both ends), vertices for the check.
 template <class I>
 Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt, bool shell,
                      MeshDiagnostics& d) {
@@ -466,13 +500,12 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
 
   const bool threaded = nt >= kThreadedTriangles;
   const int np = threaded ? 2 : 1;
+  // The runs: a small mesh's triangles in one, a large one's in chunks in
+  // vertex order, taken from both ends by the two threads (run_from_both_ends).
+  const std::vector<TriangleRange> runs =
+      threaded ? detail::runs_in_vertex_order(T, nt) : std::vector<TriangleRange>{{0, nt}};
+  std::vector<RunSums> run_sums(runs.size());
   Part parts[2];
-  if (threaded) {
-    auto split = detail::two_thread_split(T, nt);
-    for (int k = 0; k < 2; ++k) parts[k].ranges = std::move(split[k]);
-  } else {
-    parts[0].ranges.emplace_back(0, nt);
-  }
   // The slots need no clearing: only the counted ones are read.
   const std::size_t stride = detail::kEdgeSlots * nv;
   Scratch scratch(np * (stride + nv) * sizeof(std::uint32_t));
@@ -480,12 +513,34 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
     parts[k].slots = scratch.words() + k * stride;
     parts[k].count = scratch.words() + np * stride + k * nv;
   }
-  run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, true, parts[k]); });
-  for (int k = 0; k < np; ++k)
-    if (parts[k].bad_index) return bad_index(T, nt, nv);
+  // The sweep over every run; the runs' sums combined in run order, so the
+  // same whichever thread took which run.
+  RunSums all;
+  const auto sweep_all = [&](bool file_edges) {
+    Sweep<I> sweep(V, nv, T, s.ref, scale_exp, shell, file_edges);
+    run_from_both_ends(threaded, runs.size(), [&](int side, std::size_t c) {
+      sweep.run(side, runs[c], parts[side], run_sums[c]);
+    });
+    all = RunSums{};
+    for (int j = 0; j < 3; ++j) {
+      all.lo[j] = std::numeric_limits<double>::infinity();
+      all.hi[j] = -std::numeric_limits<double>::infinity();
+    }
+    for (const RunSums& r : run_sums) {
+      for (int j = 0; j < 11; ++j) all.total[j].add(r.total[j].value());
+      for (int j = 0; j < 3; ++j) {
+        all.lo[j] = std::min(all.lo[j], r.lo[j]);
+        all.hi[j] = std::max(all.hi[j], r.hi[j]);
+      }
+      all.degenerate += r.degenerate;
+      all.bad_index = all.bad_index || r.bad_index;
+    }
+  };
+  sweep_all(true);
+  if (all.bad_index) return bad_index(T, nt, nv);
   for (int j = 0; j < 3; ++j) {
-    s.lo[j] = std::min(parts[0].lo[j], parts[np - 1].lo[j]);
-    s.hi[j] = std::max(parts[0].hi[j], parts[np - 1].hi[j]);
+    s.lo[j] = all.lo[j];
+    s.hi[j] = all.hi[j];
   }
   // Vertices outside the box of the (non-degenerate) triangles' corners moved
   // the center: the integrals again, about that box's center (the same
@@ -501,37 +556,47 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
   if (any && off > 0.25 * std::max({corner_half.x, corner_half.y, corner_half.z})) {
     s.ref = center;
     scale_exp = unit_exponent(corner_half);
-    run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
+    sweep_all(false);
   }
   // The sums back at the mesh's scale: each is of some degree in x.
   static constexpr int kSolidDegree[11] = {3, 4, 4, 4, 5, 5, 5, 5, 5, 5, 2};
   static constexpr int kShellDegree[11] = {2, 3, 3, 3, 4, 4, 4, 4, 4, 4, 3};
   auto collect = [&] {
-    for (int j = 0; j < 11; ++j) {
-      Neumaier t = parts[0].total[j];
-      if (threaded) t.add(parts[1].total[j].value());
-      s.m[j] = std::ldexp(t.value(), (shell ? kShellDegree[j] : kSolidDegree[j]) * scale_exp);
-    }
+    for (int j = 0; j < 11; ++j)
+      s.m[j] = std::ldexp(all.total[j].value(), (shell ? kShellDegree[j] : kSolidDegree[j]) * scale_exp);
     s.extent = 0.0;
     for (int j = 0; j < 3; ++j) s.extent = std::max({s.extent, s.hi[j] - s.ref[j], s.ref[j] - s.lo[j]});
+    s.degenerate = all.degenerate;
   };
   collect();
-  s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
 
+  // The edge tables of the threads that took runs (both, unless one thread
+  // took them all: it started late or the other ran fast).
+  Part* filed = parts[0].filed ? parts : parts + 1;
+  const int nf = parts[0].filed && parts[1].filed ? 2 : 1;
   // (A second thread costs ~50 us to start: only for long lists.)
   std::size_t spilled = 0;
-  for (int k = 0; k < np; ++k) spilled += parts[k].overflow.size();
-  const bool long_lists = spilled >= (std::size_t(1) << 16);
-  run_two(threaded && long_lists, [&](int h) {
-    for (int k = 0; k < np; ++k)
-      if (!(threaded && long_lists) || k == h) std::sort(parts[k].overflow.begin(), parts[k].overflow.end());
+  for (int k = 0; k < nf; ++k) spilled += filed[k].overflow.size();
+  const bool long_lists = nf > 1 && spilled >= (std::size_t(1) << 16);
+  run_two(long_lists, [&](int h) {
+    for (int k = 0; k < nf; ++k)
+      if (!long_lists || k == h) std::sort(filed[k].overflow.begin(), filed[k].overflow.end());
   });
-  const std::size_t half = threaded ? nv / 2 : nv;
-  EdgeCounts e[2];
-  run_two(threaded, [&](int h) { e[h] = count_uses(parts, np, nv, h ? half : 0, h ? nv : half); });
-  d.boundary_edges = e[0].boundary + e[1].boundary;
-  d.nonmanifold_edges = e[0].nonmanifold + e[1].nonmanifold;
-  d.misoriented_edges = e[0].misoriented + e[1].misoriented;
+  // The check over runs of vertices, taken from both ends (the counts do not
+  // depend on who took which).
+  constexpr std::size_t kCheckRun = std::size_t(1) << 14;
+  struct alignas(64) SideCounts {
+    EdgeCounts e;
+  } e[2];
+  run_from_both_ends(threaded, (nv + kCheckRun - 1) / kCheckRun, [&](int side, std::size_t r) {
+    const EdgeCounts c = count_uses(filed, nf, nv, r * kCheckRun, std::min(nv, (r + 1) * kCheckRun));
+    e[side].e.boundary += c.boundary;
+    e[side].e.nonmanifold += c.nonmanifold;
+    e[side].e.misoriented += c.misoriented;
+  });
+  d.boundary_edges = e[0].e.boundary + e[1].e.boundary;
+  d.nonmanifold_edges = e[0].e.nonmanifold + e[1].e.nonmanifold;
+  d.misoriented_edges = e[0].e.misoriented + e[1].e.misoriented;
 
   // The second moments about ref carry rounding of about eps * extent^2 per
   // unit of mass, the inertia about the center of mass is mass * rho^2 (rho the
@@ -554,9 +619,8 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
     const bool inside = glm::all(glm::greaterThanEqual(at, s.lo)) && glm::all(glm::lessThanEqual(at, s.hi));
     if (!(rho2 > 1e-4 * s.extent * s.extent) && inside) {
       s.ref = at;
-      run_two(threaded, [&](int k) { sweep(V, nv, T, s.ref, scale_exp, shell, false, parts[k]); });
+      sweep_all(false);
       collect();
-      s.degenerate = parts[0].degenerate + (threaded ? parts[1].degenerate : 0);
     }
   }
 
@@ -736,7 +800,7 @@ Status load_points(const double* points, std::size_t num_points, const double* M
 namespace detail {
 
 template <class I>
-std::array<std::vector<TriangleRange>, 2> two_thread_split(const I* T, std::size_t nt) {
+std::vector<TriangleRange> runs_in_vertex_order(const I* T, std::size_t nt) {
   using U = std::make_unsigned_t<I>;
   const std::size_t nc = (nt + kSplitChunk - 1) / kSplitChunk;
   std::vector<std::pair<U, std::size_t>> order(nc);
@@ -746,21 +810,15 @@ std::array<std::vector<TriangleRange>, 2> two_thread_split(const I* T, std::size
     order[c] = {std::min({a, b, d}), c};  // as unsigned: an index out of range only moves its chunk
   }
   std::sort(order.begin(), order.end());
-  std::array<std::vector<TriangleRange>, 2> parts;
-  std::size_t taken = 0;
-  for (const auto& [key, c] : order) {
-    const std::size_t t0 = c * kSplitChunk, t1 = std::min(nt, t0 + kSplitChunk);
-    std::vector<TriangleRange>& r = parts[taken < nt / 2 ? 0 : 1];
-    if (!r.empty() && r.back().second == t0)
-      r.back().second = t1;  // chunks in a row: one range
-    else
-      r.emplace_back(t0, t1);
-    taken += t1 - t0;
+  std::vector<TriangleRange> runs(nc);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const std::size_t t0 = order[i].second * kSplitChunk;
+    runs[i] = {t0, std::min(nt, t0 + kSplitChunk)};
   }
-  return parts;
+  return runs;
 }
-template std::array<std::vector<TriangleRange>, 2> two_thread_split(const std::int32_t*, std::size_t);
-template std::array<std::vector<TriangleRange>, 2> two_thread_split(const std::int64_t*, std::size_t);
+template std::vector<TriangleRange> runs_in_vertex_order(const std::int32_t*, std::size_t);
+template std::vector<TriangleRange> runs_in_vertex_order(const std::int64_t*, std::size_t);
 
 }  // namespace detail
 
