@@ -92,6 +92,12 @@ if __name__ == "__main__":
     ensure_extension()
     cli = importlib.import_module(MODULE + ".cli")
     code = cli._execute(sys.argv[1:], early_signals=EARLY_SIGNALS)
+    # The run is over and its summary written: a stop from now on changes nothing. Ignored, it
+    # cannot end the process with 128 + its number during Blender's teardown either (Python's
+    # finalization sets the handlers it installed back to the default, which would kill us, but
+    # leaves ignored signals ignored), so the exit code is the run's.
+    for _sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(_sig, signal.SIG_IGN)
     if bpy.app.version[:2] == (4, 2):
         # bpy 4.2 as a module crashes after Python is finalized (a segmentation fault in bpy_class_free)
         # when a registered property has an update callback, as the add-on's do: the work is done and

@@ -505,6 +505,9 @@ def _run(task, args, signals, engine=None) -> int:
             if engine is not None and engine.abort():  # e.g. the Dask scheduler is gone
                 raise _Stop(*engine.abort())
             time.sleep(0.05)
+        # Every file is done: a stop from here on changes nothing (raised in the `finally` below, it
+        # would skip the summary and the files' accounting).
+        signals.hold()
     except (KeyboardInterrupt, _Stop) as why:
         signals.hold()  # one stop: the clean-up is not cut short
         stop = why if isinstance(why, _Stop) else _Stop("Ctrl-C", 130)
@@ -535,7 +538,6 @@ def _run(task, args, signals, engine=None) -> int:
     finally:
         for w in workers:
             w.stop()
-    signals.hold()  # finished: the summary is written whatever arrives now
     _account(to_run, results, pending_names=0, record=record)
     elapsed = time.perf_counter() - t0
     return _summarize(task, results, out_dir, elapsed, console, run_id=run_id, shard=shards.describe(args))

@@ -3,6 +3,7 @@ files from build/realdata (a generated Rigify human, pybullet_data meshes) and f
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -88,9 +89,16 @@ def test_a_stop_while_the_tool_starts_gives_its_exit_code_a_summary_and_a_log_li
     proc.send_signal(sig)  # the batch's own process, while it imports bpy and enables the extension
     sent = time.monotonic() - t0
     stdout, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == code, (sent, stdout, stderr)
     assert "Traceback" not in stderr and "Segmentation" not in stderr, stderr
     summary = json.loads((out / "summary-report.json").read_text())
+    if delay >= 1.0 and summary["interrupted"] is None:
+        # A fast start (bpy 5.3 warm: the three files done in about 1 s): the stop came after the
+        # summary was written. It changes nothing then: the run's own exit code, every file done
+        # (it once ended the process with 143 during Blender's teardown).
+        assert proc.returncode == 0 and summary["ok"] == 3, (sent, proc.returncode, summary, stderr)
+        assert "INTERRUPTED" not in stdout, stdout
+        return
+    assert proc.returncode == code, (sent, stdout, stderr)
     assert summary["interrupted"]["reason"] == reason and summary["files"] == 3, summary
     assert f"INTERRUPTED ({reason})" in stdout, stdout
     run = [e for e in log_entries(out) if e["run"] == summary["run"]]
@@ -100,6 +108,39 @@ def test_a_stop_while_the_tool_starts_gives_its_exit_code_a_summary_and_a_log_li
     never = [e["input"] for e in run if e["status"] == "not_started"]
     assert sorted(never) == summary["interrupted"]["not_started_files"]
     assert len(never) == summary["interrupted"]["not_started"]
+
+
+@pytest.mark.skipif(signal.getsignal(signal.SIGTERM) is signal.SIG_IGN, reason="SIGTERM is ignored in this test run")
+def test_a_stop_as_the_run_ends_is_either_a_stop_or_nothing_and_never_half_of_each(three_files, batch_env, tmp_path):
+    """SIGTERM sent at moments around the end of a run (its own length measured first): the run
+    either stopped (143, the summary says interrupted, and names every file) or finished (0, every
+    file done); never a finished run's exit 143, nor a run without a summary. Both happened: a stop
+    while the workers were being shut down skipped the summary and said "nothing was written", and
+    one during Blender's teardown ended the process with 143 after the summary said done."""
+    def run(delay=None):
+        out = tmp_path / f"out-{delay}"
+        shutil.rmtree(out, ignore_errors=True)
+        t0 = time.monotonic()
+        proc = subprocess.Popen([str(ROOT / "scripts" / "batch"), "report", str(three_files), "-o", str(out)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=batch_env)
+        if delay is not None:
+            time.sleep(max(0.0, delay - (time.monotonic() - t0)))
+            proc.send_signal(signal.SIGTERM)
+        stdout, stderr = proc.communicate(timeout=120)
+        return time.monotonic() - t0, proc.returncode, out, stdout, stderr
+
+    length, code, *_ = run()
+    assert code == 0
+    for frac in (0.8, 0.86, 0.9, 0.94, 0.97, 1.0, 0.92, 0.99):
+        _, code, out, stdout, stderr = run(frac * length)
+        assert "Traceback" not in stderr and "nothing was written" not in stderr, (frac, stderr)
+        summary = json.loads((out / "summary-report.json").read_text())
+        assert summary["files"] == 3, summary
+        if summary["interrupted"] is None:
+            assert code == 0 and summary["ok"] == 3 and "INTERRUPTED" not in stdout, (frac, code, summary)
+        else:
+            assert code == 143 and summary["interrupted"]["reason"] == "SIGTERM", (frac, code, summary)
+            assert "INTERRUPTED (SIGTERM)" in stdout, stdout
 
 
 def _rig_with_props(path: Path, rig_file: Path):
