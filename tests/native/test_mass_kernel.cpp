@@ -383,20 +383,17 @@ TEST(MassProperties, TwoThreadPathCountsEdgesLikeABruteForceCount) {
   const MassProperties ordered = props_of(m.V.data(), m.nv(), m.T.data(), m.nt());
   EXPECT_NEAR(whole.volume, ordered.volume, 1e-13 * ordered.volume);
 
-  // Defects spread over the array: holes, flips, fins, repeated indices.
-  Mesh bad = s;
-  for (std::size_t t = 100; t < bad.nt(); t += 9001) std::swap(bad.T[3 * t + 1], bad.T[3 * t + 2]);
-  for (std::size_t t = 50; t < bad.nt(); t += 7919) bad.T.insert(bad.T.end(), {bad.T[3 * t], bad.T[3 * t + 1], 5});
-  for (std::size_t t = 0; t < bad.nt(); t += 11111) bad.T[3 * t + 2] = bad.T[3 * t];
-  bad.T.erase(bad.T.begin() + 3 * 45000, bad.T.begin() + 3 * 45004);
-  // The same defects in a mesh listing its quads' first triangles, then their
-  // second ones: each thread's triangles then come from both halves of the list.
-  Mesh bad_halves = halves_in_turn(m);
-  for (std::size_t t = 100; t < bad_halves.nt(); t += 9001) std::swap(bad_halves.T[3 * t + 1], bad_halves.T[3 * t + 2]);
-  for (std::size_t t = 50; t < bad_halves.nt(); t += 7919)
-    bad_halves.T.insert(bad_halves.T.end(), {bad_halves.T[3 * t], bad_halves.T[3 * t + 1], 5});
-  for (std::size_t t = 0; t < bad_halves.nt(); t += 11111) bad_halves.T[3 * t + 2] = bad_halves.T[3 * t];
-  bad_halves.T.erase(bad_halves.T.begin() + 3 * 45000, bad_halves.T.begin() + 3 * 45004);
+  // Defects spread over the array: holes, flips, fins, repeated indices; also in a mesh listing
+  // its quads' first triangles, then their second ones: each thread's triangles then come from
+  // both halves of the list.
+  const auto with_defects = [](Mesh bad) {
+    for (std::size_t t = 100; t < bad.nt(); t += 9001) std::swap(bad.T[3 * t + 1], bad.T[3 * t + 2]);
+    for (std::size_t t = 50; t < bad.nt(); t += 7919) bad.T.insert(bad.T.end(), {bad.T[3 * t], bad.T[3 * t + 1], 5});
+    for (std::size_t t = 0; t < bad.nt(); t += 11111) bad.T[3 * t + 2] = bad.T[3 * t];
+    bad.T.erase(bad.T.begin() + 3 * 45000, bad.T.begin() + 3 * 45004);
+    return bad;
+  };
+  const Mesh bad = with_defects(s), bad_halves = with_defects(halves_in_turn(m));
   const Mesh good_halves = halves_in_turn(m);
   const MassProperties halves = props_of(good_halves.V.data(), good_halves.nv(), good_halves.T.data(), good_halves.nt());
   EXPECT_TRUE(halves.diagnostics.closed);

@@ -69,16 +69,10 @@ template <class Ops, bool kShell, bool kScaled>
   // degenerate): a degenerate one adds nothing to the sums, and its corners
   // may be anywhere (a repeated index with one far vertex). Lanes masked only
   // where some lane is degenerate (rare but for the padding).
-  if (__builtin_expect(flat == 0, 1)) {
-    for (int j = 0; j < 3; ++j) {
-      s.lo[j] = Ops::min(s.lo[j], Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
-      s.hi[j] = Ops::max(s.hi[j], Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
-    }
-  } else {
-    for (int j = 0; j < 3; ++j) {
-      s.lo[j] = Ops::min_unless_le(s.lo[j], cr2, flat_at, Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]));
-      s.hi[j] = Ops::max_unless_le(s.hi[j], cr2, flat_at, Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]));
-    }
+  for (int j = 0; j < 3; ++j) {
+    const V lo = Ops::min(Ops::min(p[j], p[3 + j]), p[6 + j]), hi = Ops::max(Ops::max(p[j], p[3 + j]), p[6 + j]);
+    s.lo[j] = __builtin_expect(flat == 0, 1) ? Ops::min(s.lo[j], lo) : Ops::min_unless_le(s.lo[j], cr2, flat_at, lo);
+    s.hi[j] = __builtin_expect(flat == 0, 1) ? Ops::max(s.hi[j], hi) : Ops::max_unless_le(s.hi[j], cr2, flat_at, hi);
   }
   const V area2 = Ops::sqrt(cr2);
   const V det = ax * nx + ay * ny + az * nz;

@@ -85,10 +85,20 @@ using detail::TriangleRange;
 
 // The sums of one run of triangles (one item of the sweep).
 struct alignas(64) RunSums {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   Neumaier total[11];
-  double lo[3], hi[3];  // the non-degenerate triangles' corners' box (lo > hi: none)
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};  // the non-degenerate triangles' corners' box (lo > hi: none)
   std::size_t degenerate = 0;
   bool bad_index = false;
+  // Adds sums m (a block's, or another run's) and their box and degenerate count.
+  void add(const double* m, const double* l, const double* h, std::size_t degenerates) {
+    for (int j = 0; j < 11; ++j) total[j].add(m[j]);
+    for (int j = 0; j < 3; ++j) {
+      lo[j] = std::min(lo[j], l[j]);
+      hi[j] = std::max(hi[j], h[j]);
+    }
+    degenerate += degenerates;
+  }
 };
 
 // One thread's edge tables: its edge entries filed under their smaller vertex v,
@@ -224,25 +234,12 @@ class Sweep {
   void run(int side, const TriangleRange& r, Part& p, RunSums& s) {
     detail::MassBlockIn& in = block_in(side);
     detail::EdgeEntries* entries = file_edges_ && fused_ ? &edge_entries(side) : nullptr;
-    for (auto& t : s.total) t = Neumaier{};
-    s.degenerate = 0;
-    s.bad_index = false;
-    for (int j = 0; j < 3; ++j) {
-      s.lo[j] = std::numeric_limits<double>::infinity();
-      s.hi[j] = -std::numeric_limits<double>::infinity();
-    }
+    s = RunSums{};
     if (file_edges_ && !p.filed) {
       std::fill(p.count, p.count + nv_, 0u);  // here, on the thread's own core
       p.filed = true;
     }
-    const auto add = [&s](const detail::MassBlockOut& out) {
-      for (int j = 0; j < 11; ++j) s.total[j].add(out.m[j]);
-      for (int j = 0; j < 3; ++j) {
-        s.lo[j] = std::min(s.lo[j], out.lo[j]);
-        s.hi[j] = std::max(s.hi[j], out.hi[j]);
-      }
-      s.degenerate += out.degenerate;
-    };
+    const auto add = [&s](const detail::MassBlockOut& out) { s.add(out.m, out.lo, out.hi, out.degenerate); };
     for (std::size_t b0 = r.first; b0 < r.second; b0 += detail::kMassBlock) {
       const std::size_t end = std::min(b0 + detail::kMassBlock, r.second);
       std::size_t k0 = b0;  // the copying path from here
@@ -522,17 +519,10 @@ Result<Sums> analyse(const double* V, std::size_t nv, const I* T, std::size_t nt
       sweep.run(side, runs[c], parts[side], run_sums[c]);
     });
     all = RunSums{};
-    for (int j = 0; j < 3; ++j) {
-      all.lo[j] = std::numeric_limits<double>::infinity();
-      all.hi[j] = -std::numeric_limits<double>::infinity();
-    }
     for (const RunSums& r : run_sums) {
-      for (int j = 0; j < 11; ++j) all.total[j].add(r.total[j].value());
-      for (int j = 0; j < 3; ++j) {
-        all.lo[j] = std::min(all.lo[j], r.lo[j]);
-        all.hi[j] = std::max(all.hi[j], r.hi[j]);
-      }
-      all.degenerate += r.degenerate;
+      double m[11];
+      for (int j = 0; j < 11; ++j) m[j] = r.total[j].value();
+      all.add(m, r.lo, r.hi, r.degenerate);
       all.bad_index = all.bad_index || r.bad_index;
     }
   };
